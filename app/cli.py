@@ -1,0 +1,235 @@
+"""The `rotvis` command line (FORMATS.md section 1).
+
+Exit status: 0 on success, 2 for bad arguments or bad input (one line saying what
+and where), 1 for anything else. Results go to standard output (`--json`: one JSON
+object), progress and warnings to standard error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import traceback
+from pathlib import Path
+
+from app.progress import TerminalProgress
+from core import __version__
+from core.errors import InputError
+from core.files import plain
+
+EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with rotvis's one-line errors (exit status 2)."""
+
+    def error(self, message: str):
+        self.exit(EXIT_BAD_INPUT, f"rotvis: error: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="rotvis", description="Calibration of rotating vision measurement "
+                     "systems: a camera on a pan/tilt turntable.")
+    parser.add_argument("--version", action="version", version=f"rotvis {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    from core.pipeline import STEPS
+
+    p = commands.add_parser("batch", help="run every step the image set has frames for")
+    p.add_argument("imageset", help="imageset.yaml or the folder holding it")
+    p.add_argument("-o", "--output", required=True, help="calibration file to write (merged "
+                   "into if it exists)")
+    p.add_argument("--steps", help=f"comma-separated steps to run (of: {', '.join(STEPS)})")
+    _common_step_options(p)
+    p.set_defaults(run=_cmd_batch)
+
+    p = commands.add_parser("intrinsics", help="camera intrinsics by Zhang's method")
+    p.add_argument("imageset", help="imageset.yaml or the folder holding it")
+    p.add_argument("-o", "--output", required=True, help="calibration file to write (merged "
+                   "into if it exists)")
+    p.add_argument("--camera", action="append", help="calibrate only this camera (repeatable)")
+    _common_step_options(p)
+    p.set_defaults(run=_cmd_intrinsics)
+
+    from core.export import FORMATS
+
+    p = commands.add_parser("export", help="a camera's intrinsics in another tool's format")
+    p.add_argument("calibration", help="calibration.yaml")
+    p.add_argument("--format", required=True, choices=FORMATS)
+    p.add_argument("-o", "--output", required=True, help="file to write")
+    p.add_argument("--camera", help="camera to export (default: main, or the only camera)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.set_defaults(run=_cmd_export)
+
+    p = commands.add_parser("simulate", help="write a synthetic image set from the digital twin")
+    p.add_argument("scenario", nargs="?", help="scenario name (see --list)")
+    p.add_argument("-o", "--output", help="folder to write the image set into")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--list", action="store_true", help="name the scenarios and exit")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.set_defaults(run=_cmd_simulate)
+    return parser
+
+
+def _common_step_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--calib", help="earlier results (a calibration file); wins over the "
+                   "manifest's")
+    p.add_argument("--model", choices=("standard", "rational"), default="standard",
+                   help="distortion model: standard = k1 k2 p1 p2 k3 (default), rational = 8")
+    p.add_argument("--fix-principal-point", action="store_true",
+                   help="keep the principal point at the image centre")
+    p.add_argument("--fix-aspect-ratio", action="store_true", help="fx = fy")
+    p.add_argument("--keep-outliers", action="store_true", help="do not reject outlier views")
+    p.add_argument("--workers", type=int, help="detection processes (default: every core)")
+    p.add_argument("--no-cache", action="store_true", help="do not use the detection cache")
+    p.add_argument("--json", action="store_true", help="print the results as one JSON object")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress on standard error")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not args.command:
+        parser.print_help()
+        return EXIT_OK
+    progress = TerminalProgress(enabled=not getattr(args, "quiet", False))
+    try:
+        result = args.run(args, progress)
+    except InputError as exc:
+        progress.end_line()
+        print(f"rotvis: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        progress.end_line()
+        print("rotvis: interrupted; nothing was written", file=sys.stderr)
+        return EXIT_FAILURE
+    except Exception as exc:  # a defect or an environment failure: say so, with the trace
+        progress.end_line()
+        traceback.print_exc()
+        print(f"rotvis: internal error: {exc}", file=sys.stderr)
+        return EXIT_FAILURE
+    for warning in result.get("warnings", []):
+        print(f"rotvis: warning: {warning}", file=sys.stderr)
+    if getattr(args, "json", False):
+        shown = plain({k: v for k, v in result.items() if k != "summary"})
+        print(json.dumps(_finite_or_null(shown), indent=2))
+    else:
+        for line in result.get("summary", []):
+            print(line)
+    return EXIT_OK
+
+
+def _finite_or_null(value):
+    """JSON has no NaN: an undetermined standard deviation is written as null."""
+    if isinstance(value, dict):
+        return {k: _finite_or_null(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_finite_or_null(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+# --- commands: each returns {"summary": [lines], "warnings": [...], ...results} ----------
+
+def _cmd_batch(args, progress) -> dict:
+    steps = [s.strip() for s in args.steps.split(",") if s.strip()] if args.steps else None
+    return _run_steps(args, progress, steps)
+
+
+def _cmd_intrinsics(args, progress) -> dict:
+    return _run_steps(args, progress, ["intrinsics"], cameras=args.camera)
+
+
+def _run_steps(args, progress, steps: list[str] | None, cameras: list[str] | None = None):
+    from core.calibfile import load_calibration, merge_calibration, save_calibration
+    from core.detection import DetectionCache
+    from core.imageset import load_imageset
+    from core.intrinsics import IntrinsicsOptions
+    from core.jobs import run_job
+    from core.pipeline import StepReport, intrinsics_step, run_batch, supplied_calibration
+
+    if args.workers is not None and args.workers < 1:
+        raise InputError("--workers must be at least 1")
+    imageset = load_imageset(args.imageset)
+    output = Path(args.output)
+    existing = load_calibration(output) if output.exists() else {}
+    base = merge_calibration(existing, supplied_calibration(imageset, args.calib))
+    options = IntrinsicsOptions(model=args.model, fix_principal_point=args.fix_principal_point,
+                                fix_aspect_ratio=args.fix_aspect_ratio,
+                                reject_outliers=not args.keep_outliers)
+    cache = None if args.no_cache else str(DetectionCache.default_folder())
+    if cameras:
+        report: StepReport = run_job(intrinsics_step(imageset, options, cameras, args.workers,
+                                                     cache), progress)
+        calibration, reports, warnings = (merge_calibration(base, report.sections),
+                                          {"intrinsics": report}, report.warnings)
+    else:
+        batch = run_job(run_batch(imageset, steps, base, options, args.workers, cache), progress)
+        calibration, reports, warnings = batch.calibration, batch.steps, batch.warnings
+    save_calibration(output, calibration)
+    return _results(reports, output, warnings)
+
+
+def _results(reports: dict, output: Path, warnings: list[str]) -> dict:
+    from core.intrinsics import DIST_NAMES
+
+    cameras, summary = {}, []
+    intrinsics = reports.get("intrinsics")
+    for name, r in (intrinsics.intrinsics.items() if intrinsics else []):
+        k, std = r.camera.camera_matrix, r.camera_matrix_std_px
+        cameras[name] = {
+            "image_size": list(r.camera.image_size),
+            "fx": k[0, 0], "fy": k[1, 1], "cx": k[0, 2], "cy": k[1, 2],
+            "std_px": std, "dist_coeffs": r.camera.dist_coeffs,
+            "dist_coeffs_std": r.dist_coeffs_std, "rms_px": r.rms_px,
+            "views_used": r.views_used, "rejected_views": r.rejected_views,
+            "coverage_fraction": r.coverage.covered_fraction,
+        }
+        w, h = r.camera.image_size
+        summary.append(f"camera {name}: {w}x{h}, {r.views_used} views used"
+                       f"{f', {len(r.rejected_views)} rejected' if r.rejected_views else ''}, "
+                       f"RMS {r.rms_px:.3f} px")
+        summary.append("  " + "  ".join(f"{key} {k[i, j]:.2f} ± {std[key]:.2f}" for key, (i, j)
+                                        in (("fx", (0, 0)), ("fy", (1, 1)), ("cx", (0, 2)),
+                                            ("cy", (1, 2)))))
+        summary.append("  " + "  ".join(f"{n} {v:.5f} ± {s:.5f}" for n, v, s in
+                                        zip(DIST_NAMES, r.camera.dist_coeffs, r.dist_coeffs_std,
+                                            strict=False)))
+        summary.append(f"  coverage: {r.coverage.covered_fraction:.0%} of the image "
+                       f"({r.coverage.grid[0]}x{r.coverage.grid[1]} cells)")
+        summary.extend(f"    {row}" for row in r.coverage.text())
+    summary.append(f"wrote {output}")
+    return {"output": str(output), "cameras": cameras, "warnings": warnings, "summary": summary}
+
+
+def _cmd_export(args, progress) -> dict:
+    from core.calibfile import load_calibration
+    from core.export import export_camera
+
+    doc = load_calibration(args.calibration)
+    names = list(doc.get("cameras", {}))
+    camera = args.camera or ("main" if "main" in names else names[0] if len(names) == 1 else None)
+    if camera is None:
+        raise InputError(f"holds several cameras ({', '.join(names) or 'none'}): choose one "
+                         "with --camera", args.calibration)
+    export_camera(doc, camera, args.format, args.output, where=args.calibration)
+    return {"output": args.output, "camera": camera, "format": args.format,
+            "summary": [f"wrote {args.output} ({args.format}, camera {camera})"]}
+
+
+def _cmd_simulate(args, progress) -> dict:
+    from core.twin.scenarios import SCENARIOS, simulate
+
+    if args.list:
+        return {"scenarios": {n: s.description for n, s in SCENARIOS.items()},
+                "summary": [f"{n:12s} {s.description}" for n, s in SCENARIOS.items()]}
+    if not args.scenario or not args.output:
+        raise InputError("give a scenario and -o DIR (or --list)")
+    from core.jobs import run_job
+
+    written = run_job(simulate(args.scenario, args.output, seed=args.seed), progress)
+    return {"output": str(written), "scenario": args.scenario, "seed": args.seed,
+            "summary": [f"wrote {written}"]}

@@ -1,0 +1,35 @@
+"""Typed errors that say what went wrong and where, so every front end can explain them.
+
+`InputError` and its subclasses are the user's to fix (bad file, bad argument,
+too little data): the command line turns them into one line and exit status 2.
+Anything else is a defect or an environment failure (exit status 1).
+"""
+
+
+class RotvisError(Exception):
+    """Base of every error rotvis raises on purpose."""
+
+
+class InputError(RotvisError):
+    """Bad input: a file, an entry in it, or an argument. `where` names the place."""
+
+    def __init__(self, message: str, where: str | None = None):
+        self.message = message
+        self.where = where
+        super().__init__(f"{where}: {message}" if where else message)
+
+
+class SchemaError(InputError):
+    """A YAML file of another program, of a future schema version, or not YAML at all."""
+
+
+class TargetNotFound(InputError):
+    """The target was not detected in enough images to go on."""
+
+
+class DegenerateGeometry(InputError):
+    """The data cannot determine what is asked: too few views, all views alike, and so on."""
+
+
+class Cancelled(RotvisError):
+    """A long job was cancelled by its caller between two steps."""

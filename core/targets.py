@@ -1,0 +1,135 @@
+"""Calibration targets: what they look like and where their points are on the board.
+
+The board frame (mm): origin at point 0, x along a row of points (towards point 1),
+y down the rows, z = x × y (into the board, away from a camera that sees its face).
+Points are numbered row by row, as OpenCV's detectors order them.
+
+Kinds (FORMATS.md section 2):
+- ``chessboard``: ``grid`` = inner corners (columns, rows), ``spacing_mm`` = square size.
+- ``circles``: symmetric grid of dots, ``grid`` = dots (columns, rows).
+- ``acircles``: asymmetric grid as OpenCV's ``findCirclesGrid`` uses it; the dot in
+  row i, column j lies at ((2j + i % 2) s, i s).
+- ``charuco``: ``grid`` = squares (columns, rows), ``spacing_mm`` = square size,
+  ``dictionary`` (an OpenCV ArUco dictionary name) and ``marker_mm``; its points are
+  the (columns-1) x (rows-1) inner corners, identified by id, so a partly hidden
+  board still gives points.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from core.errors import InputError
+
+KINDS = ("chessboard", "circles", "acircles", "charuco")
+
+
+@dataclass(frozen=True)
+class Target:
+    """A planar calibration target. Units: mm."""
+
+    kind: str
+    grid: tuple[int, int]
+    spacing_mm: float
+    diameter_mm: float | None = None  # circles: dot diameter (default: half the spacing)
+    dictionary: str | None = None  # charuco only
+    marker_mm: float | None = None  # charuco only
+
+    @property
+    def point_count(self) -> int:
+        cols, rows = self.grid
+        if self.kind == "charuco":
+            return (cols - 1) * (rows - 1)
+        return cols * rows
+
+    @property
+    def pattern_size(self) -> tuple[int, int]:
+        """OpenCV's ``patternSize`` (points per row, rows); charuco: inner corners."""
+        cols, rows = self.grid
+        return (cols - 1, rows - 1) if self.kind == "charuco" else (cols, rows)
+
+    @property
+    def dot_diameter_mm(self) -> float:
+        return self.diameter_mm if self.diameter_mm else self.spacing_mm / 2.0
+
+    def object_points(self) -> np.ndarray:
+        """All points of the target in the board frame, shape (N, 3), mm, by id."""
+        cols, rows = self.pattern_size
+        s = self.spacing_mm
+        i, j = np.divmod(np.arange(cols * rows), cols)  # row, column of each point
+        x = (2 * j + i % 2) * s if self.kind == "acircles" else j * s
+        return np.column_stack([x, i * s, np.zeros(cols * rows)]).astype(np.float64)
+
+    def key(self) -> str:
+        """A short stable hash of the target's description, for caches."""
+        text = json.dumps(asdict(self), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    def to_spec(self) -> dict:
+        """The manifest form (FORMATS.md section 2)."""
+        spec = {"type": self.kind, "grid": list(self.grid), "spacing_mm": self.spacing_mm}
+        for name in ("diameter_mm", "dictionary", "marker_mm"):
+            if getattr(self, name) is not None:
+                spec[name] = getattr(self, name)
+        return spec
+
+    @classmethod
+    def from_spec(cls, spec: object, where: str) -> Target:
+        """Build a target from its manifest entry; `where` names the entry for errors."""
+        if not isinstance(spec, dict):
+            raise InputError("a target must be a mapping with type, grid and spacing_mm", where)
+        kind = spec.get("type")
+        if kind not in KINDS:
+            raise InputError(f"unknown target type {kind!r} (known: {', '.join(KINDS)})", where)
+        grid = spec.get("grid")
+        if (
+            not isinstance(grid, list | tuple)
+            or len(grid) != 2
+            or not all(isinstance(g, int) and not isinstance(g, bool) for g in grid)
+        ):
+            raise InputError(f"grid must be two integers [columns, rows], got {grid!r}", where)
+        smallest = 3 if kind == "charuco" else 2
+        if min(grid) < smallest:
+            raise InputError(f"grid {list(grid)} is too small for a {kind} target", where)
+        spacing = _positive(spec.get("spacing_mm"), "spacing_mm", where)
+        diameter = spec.get("diameter_mm")
+        if diameter is not None:
+            diameter = _positive(diameter, "diameter_mm", where)
+            if diameter >= spacing * (1.0 if kind == "circles" else 2.0**0.5):
+                raise InputError("diameter_mm is too large: the dots would touch", where)
+        dictionary = marker = None
+        if kind == "charuco":
+            dictionary = spec.get("dictionary", "DICT_4X4_50")
+            if not isinstance(dictionary, str) or not dictionary.startswith("DICT_"):
+                raise InputError(f"unknown ArUco dictionary {dictionary!r}", where)
+            import cv2
+
+            if not hasattr(cv2.aruco, dictionary):
+                raise InputError(f"unknown ArUco dictionary {dictionary!r}", where)
+            marker = _positive(spec.get("marker_mm", 0.75 * spacing), "marker_mm", where)
+            if marker >= spacing:
+                raise InputError("marker_mm must be smaller than the square (spacing_mm)", where)
+            markers_needed = (grid[0] * grid[1]) // 2
+            capacity = cv2.aruco.getPredefinedDictionary(getattr(cv2.aruco, dictionary))
+            if capacity.bytesList.shape[0] < markers_needed:
+                raise InputError(
+                    f"{dictionary} has too few markers for a {grid[0]}x{grid[1]} board", where
+                )
+        return cls(
+            kind=kind,
+            grid=(int(grid[0]), int(grid[1])),
+            spacing_mm=spacing,
+            diameter_mm=diameter,
+            dictionary=dictionary,
+            marker_mm=marker,
+        )
+
+
+def _positive(value: object, name: str, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not value > 0:
+        raise InputError(f"{name} must be a positive number of millimetres, got {value!r}", where)
+    return float(value)

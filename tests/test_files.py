@@ -1,0 +1,155 @@
+"""Image-set manifests, calibration files and exports: round trips and bad input."""
+
+import cv2
+import numpy as np
+import pytest
+import yaml
+
+from core.calibfile import (
+    camera_model,
+    load_calibration,
+    merge_calibration,
+    save_calibration,
+)
+from core.errors import InputError, SchemaError
+from core.export import export_camera, ros_camera_info
+from core.files import write_with
+from core.imageset import load_imageset
+from tests.conftest import write_manifest
+
+BOARD = {"type": "chessboard", "grid": [9, 6], "spacing_mm": 25.0}
+CAMERA = {
+    "image_size": [1280, 1024],
+    "camera_matrix": [[1700.5, 0, 641.2], [0, 1701.5, 511.9], [0, 0, 1]],
+    "dist_coeffs": [-0.21, 0.13, 0.001, -0.0005, 0.02],
+    "rms_px": 0.05,
+}
+
+
+def _frames():
+    return [{"image": "img/a.png", "camera": "main", "target": "board", "role": "intrinsics"},
+            {"image": "img/b.png", "camera": "aux1", "target": "board", "role": "axis-pan",
+             "pan_deg": 17.0, "tilt_deg": 0.0, "shot": 117}]
+
+
+def test_imageset_round_trip(tmp_path):
+    path = write_manifest(tmp_path, {"board": BOARD}, _frames(),
+                          cameras={"main": {}, "aux1": {"intrinsics": "aux1.yaml"}})
+    first = load_imageset(path)
+    assert first.frames[1].pan_deg == 17.0 and first.frames[1].shot == 117
+    assert first.cameras["aux1"].intrinsics == "aux1.yaml"
+    again = load_imageset(first.save(tmp_path / "copy.yaml"))
+    assert again.frames == first.frames and again.targets == first.targets
+    assert load_imageset(tmp_path).frames == first.frames  # the folder works as well
+
+
+@pytest.mark.parametrize("change, words, where", [
+    (lambda d: d["frames"][1].update(camera="aux9"), "unknown camera 'aux9'", "frames[1]"),
+    (lambda d: d["frames"][0].update(target="dots"), "unknown target 'dots'", "frames[0]"),
+    (lambda d: d["frames"][0].update(role="selfie"), "unknown role", "frames[0]"),
+    (lambda d: d["frames"][1].update(pan_deg="ten"), "pan_deg must be a number", "frames[1]"),
+    (lambda d: d["frames"][0].update(colour="red"), "unknown key(s) colour", "frames[0]"),
+    (lambda d: d.update(rotvis_imageset=7), "newer rotvis", ""),
+    (lambda d: d.pop("rotvis_imageset"), "not a rotvis image set", ""),
+    (lambda d: d["targets"]["board"].update(grid=[9]), "grid must be", "targets.board"),
+])
+def test_bad_manifests_say_what_and_where(tmp_path, change, words, where):
+    doc = {"rotvis_imageset": 1, "targets": {"board": dict(BOARD)},
+           "cameras": {"main": {}, "aux1": {}}, "frames": _frames()}
+    change(doc)
+    path = tmp_path / "imageset.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    with pytest.raises(InputError) as err:
+        load_imageset(path)
+    assert words in str(err.value)
+    assert str(path) in str(err.value) and where in str(err.value)
+
+
+def test_manifest_that_is_not_yaml(tmp_path):
+    path = tmp_path / "imageset.yaml"
+    path.write_text("rotvis_imageset: 1\nframes: [unclosed\n")
+    with pytest.raises(SchemaError, match="not valid YAML"):
+        load_imageset(path)
+
+
+def test_missing_manifest(tmp_path):
+    with pytest.raises(InputError, match="file not found"):
+        load_imageset(tmp_path / "nothing.yaml")
+
+
+def test_calibration_round_trip_and_merge(tmp_path):
+    path = tmp_path / "calibration.yaml"
+    save_calibration(path, {"cameras": {"main": CAMERA}, "rig_reference": "aux1"})
+    doc = load_calibration(path)
+    assert doc["software"].startswith("rotvis ") and doc["created"].endswith("Z")
+    model = camera_model(doc, "main", path)
+    np.testing.assert_allclose(model.camera_matrix, CAMERA["camera_matrix"])
+    assert model.image_size == (1280, 1024)
+    pose = {"R": np.eye(3).tolist(), "t": [1.0, 2.0, 3.0]}
+    merged = merge_calibration(doc, {"cameras": {"main": {"pose_in_reference": pose}}})
+    new_intrinsics = merge_calibration(merged, {"cameras": {"main": {**CAMERA, "rms_px": 0.04}}})
+    assert new_intrinsics["cameras"]["main"]["pose_in_reference"] == pose  # kept
+    assert new_intrinsics["cameras"]["main"]["rms_px"] == 0.04  # replaced
+    assert new_intrinsics["rig_reference"] == "aux1"
+
+
+def test_calibration_file_loads_with_any_yaml_library(tmp_path):
+    path = tmp_path / "calibration.yaml"
+    save_calibration(path, {"cameras": {"main": {**CAMERA, "camera_matrix":
+                                                 np.array(CAMERA["camera_matrix"])}}})
+    plain = yaml.load(path.read_text(), Loader=yaml.BaseLoader)  # no Python tags at all
+    assert plain["cameras"]["main"]["image_size"] == ["1280", "1024"]
+
+
+@pytest.mark.parametrize("text, words", [
+    ("%YAML 1.2\n---\nros_camera_info: {}\n", "not a rotvis calibration file"),
+    ("rotvis_calibration: 99\n", "newer rotvis"),
+    ("cameras: [oops\n", "not valid YAML"),
+])
+def test_calibration_of_another_program_or_version(tmp_path, text, words):
+    path = tmp_path / "calibration.yaml"
+    path.write_text(text)
+    with pytest.raises(SchemaError, match=words):
+        load_calibration(path)
+
+
+def test_a_failed_write_leaves_no_file(tmp_path):
+    def broken_writer(tmp):
+        with open(tmp, "w") as f:
+            f.write("half of it")
+        raise OSError("disk full")
+
+    with pytest.raises(OSError):
+        write_with(tmp_path / "out.yaml", broken_writer)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_opencv_export_loads_with_filestorage(tmp_path):
+    out = tmp_path / "main.yaml"
+    export_camera({"cameras": {"main": CAMERA}}, "main", "opencv", out)
+    fs = cv2.FileStorage(str(out), cv2.FILE_STORAGE_READ)
+    np.testing.assert_allclose(fs.getNode("camera_matrix").mat(), CAMERA["camera_matrix"])
+    np.testing.assert_allclose(fs.getNode("distortion_coefficients").mat().ravel(),
+                               CAMERA["dist_coeffs"])
+    assert int(fs.getNode("image_width").real()) == 1280
+    assert int(fs.getNode("image_height").real()) == 1024
+    fs.release()
+
+
+def test_ros_camera_info(tmp_path):
+    out = tmp_path / "main_ros.yaml"
+    export_camera({"cameras": {"main": CAMERA}}, "main", "ros", out)
+    info = yaml.safe_load(out.read_text())
+    assert info["distortion_model"] == "plumb_bob"
+    assert info["camera_matrix"]["data"][0] == 1700.5
+    assert info["projection_matrix"]["cols"] == 4 and len(info["projection_matrix"]["data"]) == 12
+    assert info["rectification_matrix"]["data"] == np.eye(3).ravel().tolist()
+    rational = camera_model({"cameras": {"c": {**CAMERA, "dist_coeffs": [0.1] * 8}}}, "c")
+    assert ros_camera_info(rational, "c")["distortion_model"] == "rational_polynomial"
+
+
+def test_export_of_a_camera_without_intrinsics(tmp_path):
+    with pytest.raises(InputError, match="no intrinsics"):
+        export_camera({"cameras": {"aux2": {"pose_in_reference": {}}}}, "aux2", "ros",
+                      tmp_path / "x.yaml")
+    assert not (tmp_path / "x.yaml").exists()

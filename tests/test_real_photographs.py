@@ -1,0 +1,205 @@
+"""Detection and intrinsics on real photographs (../shared/data), against plain OpenCV.
+
+The reference in every test is OpenCV used the plain way: findChessboardCorners or
+findCirclesGrid, cornerSubPix, calibrateCamera. Its cornerSubPix window is 5x5
+(half-size 5): the squares of these boards are 20 to 40 px wide, and OpenCV
+sample's 11 reaches over neighbouring corners (it drags a corner of left02.jpg by
+6 px and makes that view look like an outlier at 1.2 px RMS).
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+import pytest
+import yaml
+
+from app.cli import main
+from core.detection import detect_file
+from core.targets import Target
+from tests.conftest import write_manifest
+
+pytestmark = pytest.mark.realdata
+
+LEFT = {"type": "chessboard", "grid": [9, 6], "spacing_mm": 1.0}
+SETS = {
+    "opencv-chessboard-left": LEFT,
+    "udacity-carnd-camera-cal": LEFT,
+    "boofcv-fisheye-chessboard": {"type": "chessboard", "grid": [6, 4], "spacing_mm": 1.0},
+    "boofcv-sony-chessboard": {"type": "chessboard", "grid": [6, 4], "spacing_mm": 30.0},
+    "boofcv-bumblebee2-stereo-chessboard": {"type": "chessboard", "grid": [6, 4],
+                                            "spacing_mm": 30.0},
+    "boofcv-trinocular-ecocheck": {"type": "chessboard", "grid": [9, 13], "spacing_mm": 1.0},
+    "boofcv-sony-circlegrid-symmetric": {"type": "circles", "grid": [10, 8], "spacing_mm": 25.0,
+                                         "diameter_mm": 15.0},
+    "boofcv-sony-circlegrid-asymmetric": {"type": "acircles", "grid": [4, 5],
+                                          "spacing_mm": 30.0, "diameter_mm": 20.0},
+    "kalibr-aslam-test-images": {"type": "circles", "grid": [7, 5], "spacing_mm": 1.0},
+}
+
+
+def plain_opencv_points(path, target: Target):
+    gray = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
+    if target.kind == "chessboard":
+        ok, corners = cv2.findChessboardCorners(gray, target.pattern_size)
+        if ok:
+            corners = cv2.cornerSubPix(gray, corners, (5, 5), (-1, -1),
+                                       (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 30,
+                                        1e-3))
+    else:
+        grid = (cv2.CALIB_CB_SYMMETRIC_GRID if target.kind == "circles"
+                else cv2.CALIB_CB_ASYMMETRIC_GRID)
+        ok, corners = cv2.findCirclesGrid(gray, target.pattern_size, flags=grid)
+        if not ok:
+            ok, corners = cv2.findCirclesGrid(gray, target.pattern_size,
+                                              flags=grid | cv2.CALIB_CB_CLUSTERING)
+    return (corners.reshape(-1, 2), gray.shape[::-1]) if ok else (None, gray.shape[::-1])
+
+
+def reference_calibration(paths, target: Target, flags=0, guess=None):
+    """Plain OpenCV on the images where plain OpenCV finds the target (first image size)."""
+    object_points, image_points, size = [], [], None
+    for path in paths:
+        corners, image_size = plain_opencv_points(path, target)
+        if corners is not None and size in (None, image_size):
+            size = image_size
+            object_points.append(target.object_points().astype(np.float32))
+            image_points.append(corners.astype(np.float32))
+    k = np.eye(3) if guess is None else guess
+    if guess is not None:
+        flags |= cv2.CALIB_USE_INTRINSIC_GUESS
+    rms, k, d, *_ = cv2.calibrateCamera(object_points, image_points, size, k, None, flags=flags)
+    return rms, k, d.ravel()
+
+
+def run_intrinsics(manifest, tmp_path, *options):
+    tmp_path.mkdir(exist_ok=True)
+    out = tmp_path / "calibration.yaml"
+    assert main(["intrinsics", str(manifest), "-o", str(out), "-q", *options]) == 0
+    return yaml.safe_load(out.read_text())["cameras"]
+
+
+@pytest.mark.parametrize("folder", sorted(SETS))
+def test_detects_wherever_plain_opencv_does(shared_data, folder):
+    target = Target.from_spec(SETS[folder], folder)
+    images = sorted((shared_data / folder).rglob("*.jpg"))
+    for path in images:
+        reference, _ = plain_opencv_points(path, target)
+        ours = detect_file(path, target)
+        if reference is not None:
+            assert ours.found, f"{path.name}: {ours.reason}"
+            # same points in the same order: within a pixel of plain OpenCV's
+            assert np.median(np.linalg.norm(ours.points_px - reference, axis=1)) < 0.5
+        if not ours.found:
+            assert ours.reason, "a failure must say why"
+
+
+def test_opencv_left_matches_reference(shared_data, photo_set, tmp_path):
+    manifest = photo_set("opencv-chessboard-left", LEFT)
+    camera = run_intrinsics(manifest, tmp_path)["main"]
+    k = np.array(camera["camera_matrix"])
+    target = Target.from_spec(LEFT, "left")
+    _, ref, _ = reference_calibration(sorted((shared_data / "opencv-chessboard-left")
+                                             .glob("*.jpg")), target)
+    assert abs(k[0, 0] / ref[0, 0] - 1) < 0.005 and abs(k[1, 1] / ref[1, 1] - 1) < 0.005
+    assert abs(k[0, 2] - ref[0, 2]) < 2 and abs(k[1, 2] - ref[1, 2]) < 2
+    assert camera["rms_px"] < 0.5
+    assert camera["views_used"] == 13
+    assert all(s > 0 for s in camera["focal_std_px"] + camera["principal_point_std_px"])
+
+
+def test_outlier_view_is_rejected_and_reported(shared_data, tmp_path, capsys):
+    """A view whose corners are off (left02 with its corners moved) is found and dropped."""
+    source = sorted((shared_data / "opencv-chessboard-left").glob("*.jpg"))
+    frames = [{"image": str(p), "camera": "main", "target": "board", "role": "intrinsics"}
+              for p in source]
+    # a wrong board description for one image: a 9x6 board whose grid is mirrored left-right
+    gray = cv2.imread(str(source[1]), cv2.IMREAD_GRAYSCALE)
+    warped = cv2.warpPerspective(gray, np.array([[1, 0.08, 0], [0.06, 1, 0], [1e-4, 2e-4, 1]]),
+                                 gray.shape[::-1])
+    bad = tmp_path / "skewed.png"
+    cv2.imwrite(str(bad), warped)
+    frames.append({"image": str(bad), "camera": "main", "target": "board", "role": "intrinsics"})
+    manifest = write_manifest(tmp_path / "set", {"board": LEFT}, frames)
+    camera = run_intrinsics(manifest, tmp_path)["main"]
+    assert str(bad) in camera["rejected_views"]
+    assert camera["rejected_views"][str(bad)] > 1.0
+    assert "rejected as an outlier" in capsys.readouterr().err
+
+
+def test_symmetric_circle_grid(shared_data, photo_set, tmp_path):
+    """Two views only: the principal point is fixed, and fx agrees to 1 % with plain OpenCV."""
+    spec = SETS["boofcv-sony-circlegrid-symmetric"]
+    camera = run_intrinsics(photo_set("boofcv-sony-circlegrid-symmetric", spec), tmp_path,
+                            "--fix-principal-point")["main"]
+    _, ref, _ = reference_calibration(sorted((shared_data / "boofcv-sony-circlegrid-symmetric")
+                                             .glob("*.jpg")), Target.from_spec(spec, "s"),
+                                      cv2.CALIB_FIX_PRINCIPAL_POINT)
+    k = np.array(camera["camera_matrix"])
+    assert abs(k[0, 0] / ref[0, 0] - 1) < 0.01
+    assert camera["rms_px"] < 0.5
+
+
+def test_asymmetric_circle_grid(shared_data, photo_set, tmp_path):
+    """Three views of 20 dots: fx within 0.5 %, principal point within 2 px of plain OpenCV."""
+    spec = SETS["boofcv-sony-circlegrid-asymmetric"]
+    camera = run_intrinsics(photo_set("boofcv-sony-circlegrid-asymmetric", spec), tmp_path)["main"]
+    _, ref, _ = reference_calibration(sorted((shared_data / "boofcv-sony-circlegrid-asymmetric")
+                                             .glob("*.jpg")), Target.from_spec(spec, "a"))
+    k = np.array(camera["camera_matrix"])
+    assert abs(k[0, 0] / ref[0, 0] - 1) < 0.005
+    assert abs(k[0, 2] - ref[0, 2]) < 2 and abs(k[1, 2] - ref[1, 2]) < 2
+    assert camera["rms_px"] < 0.5
+
+
+def test_partly_visible_boards_and_odd_sizes(shared_data, photo_set, tmp_path, capsys):
+    """Udacity: boards cut by the frame are reported, the 1281x721 image is not mixed in."""
+    camera = run_intrinsics(photo_set("udacity-carnd-camera-cal", LEFT), tmp_path)["main"]
+    err = capsys.readouterr().err
+    assert camera["image_size"] == [1280, 720]
+    assert "calibration1.jpg: no 9x6 chessboard found" in err
+    assert "calibration7.jpg: image size 1281x721 differs" in err
+    assert camera["views_used"] == 3
+
+
+def test_fisheye_needs_the_rational_model(shared_data, photo_set, tmp_path):
+    """The standard model leaves pixels of error; the rational one fits to half a pixel.
+
+    Plain OpenCV's rational calibration from its default start stalls at 3.7 px on
+    these images; started from our result it agrees within 1 % in fx and fy."""
+    spec = SETS["boofcv-fisheye-chessboard"]
+    manifest = photo_set("boofcv-fisheye-chessboard", spec)
+    standard = run_intrinsics(manifest, tmp_path / "s", "--keep-outliers")["main"]
+    rational = run_intrinsics(manifest, tmp_path / "r", "--model", "rational",
+                              "--keep-outliers")["main"]
+    assert standard["rms_px"] > 1.5
+    assert rational["rms_px"] < 0.6
+    assert len(rational["dist_coeffs"]) == 8
+    k = np.array(rational["camera_matrix"])
+    _, ref, _ = reference_calibration(sorted((shared_data / "boofcv-fisheye-chessboard")
+                                             .glob("*.jpg")), Target.from_spec(spec, "f"),
+                                      cv2.CALIB_RATIONAL_MODEL, guess=k)
+    assert abs(k[0, 0] / ref[0, 0] - 1) < 0.01 and abs(k[1, 1] / ref[1, 1] - 1) < 0.01
+
+
+def test_three_cameras_in_one_set(shared_data, tmp_path):
+    """The trinocular rig: one image set, three cameras, each calibrated on its own.
+
+    Four views each: fx within 0.5 % and the principal point within 5 px of plain
+    OpenCV (its standard deviation here is 3 to 4 px, so 2 px is not resolvable)."""
+    spec = SETS["boofcv-trinocular-ecocheck"]
+    folder = shared_data / "boofcv-trinocular-ecocheck"
+    frames = [{"image": str(p), "camera": p.parent.name, "target": "board", "role": "intrinsics"}
+              for p in sorted(folder.rglob("*.jpg"))]
+    manifest = write_manifest(tmp_path / "set", {"board": spec}, frames)
+    out = tmp_path / "calibration.yaml"
+    assert main(["batch", str(manifest), "-o", str(out), "-q"]) == 0
+    cameras = yaml.safe_load(out.read_text())["cameras"]
+    assert sorted(cameras) == ["left", "middle", "right"]
+    for name, camera in cameras.items():
+        _, ref, _ = reference_calibration(sorted((folder / name).glob("*.jpg")),
+                                          Target.from_spec(spec, name))
+        k = np.array(camera["camera_matrix"])
+        assert abs(k[0, 0] / ref[0, 0] - 1) < 0.005, name
+        assert abs(k[0, 2] - ref[0, 2]) < 5 and abs(k[1, 2] - ref[1, 2]) < 5, name
+        assert camera["rms_px"] < 0.3
