@@ -1,0 +1,145 @@
+"""The command line as a user meets it: exit codes, one-line errors, nothing half-written."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+
+import cv2
+import pytest
+import yaml
+
+from app.cli import main
+from tests.conftest import write_manifest
+
+LEFT = {"type": "chessboard", "grid": [9, 6], "spacing_mm": 1.0}
+
+
+@pytest.fixture
+def left_set(tmp_path, shared_data):
+    """The OpenCV left images copied next to a manifest, so tests may spoil some."""
+    folder = tmp_path / "left"
+    (folder / "img").mkdir(parents=True)
+    frames = []
+    for p in sorted((shared_data / "opencv-chessboard-left").glob("*.jpg")):
+        shutil.copy(p, folder / "img" / p.name)
+        frames.append({"image": f"img/{p.name}", "camera": "main", "target": "board",
+                       "role": "intrinsics"})
+    write_manifest(folder, {"board": LEFT}, frames)
+    return folder
+
+
+def _run(args, capsys):
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_version():
+    result = subprocess.run([sys.executable, "-m", "app", "--version"], capture_output=True,
+                            text=True, check=True)
+    assert result.stdout.startswith("rotvis ")
+
+
+def test_intrinsics_json_and_rerun_from_cache(left_set, tmp_path, capsys):
+    out = tmp_path / "calibration.yaml"
+    code, stdout, _ = _run(["intrinsics", str(left_set), "-o", str(out), "--json", "-q"], capsys)
+    assert code == 0
+    result = json.loads(stdout)
+    assert result["cameras"]["main"]["views_used"] == 13
+    assert out.exists()
+    from core.detection import DetectionCache
+    cached = list(DetectionCache.default_folder().glob("*.json"))
+    assert len(cached) == 13
+    code, again, _ = _run(["intrinsics", str(left_set), "-o", str(out), "--json", "-q"], capsys)
+    assert code == 0 and json.loads(again)["cameras"] == result["cameras"]
+
+
+def test_bad_images_among_many_are_warnings(left_set, tmp_path, capsys):
+    (left_set / "img" / "left03.jpg").unlink()  # missing
+    data = (left_set / "img" / "left04.jpg").read_bytes()
+    (left_set / "img" / "left04.jpg").write_bytes(data[: len(data) // 2])  # truncated
+    (left_set / "img" / "left05.jpg").write_bytes(b"not an image at all")  # unreadable
+    blank = cv2.imread(str(left_set / "img" / "left06.jpg"), cv2.IMREAD_GRAYSCALE) * 0 + 128
+    cv2.imwrite(str(left_set / "img" / "left06.jpg"), blank)  # no target in it
+    out = tmp_path / "calibration.yaml"
+    code, _, err = _run(["intrinsics", str(left_set), "-o", str(out), "-q"], capsys)
+    assert code == 0
+    assert "left03.jpg: file not found" in err
+    assert "left04.jpg: truncated JPEG file" in err
+    assert "left05.jpg: not an image file" in err
+    assert "left06.jpg: no 9x6 chessboard found" in err
+    assert yaml.safe_load(out.read_text())["cameras"]["main"]["views_used"] == 9
+
+
+@pytest.mark.parametrize("spoil, words", [
+    (lambda d: d["targets"]["board"].update(grid=[12, 9]), "found in none of its 13 images"),
+    (lambda d: d.update(frames=d["frames"][:2]), "2 usable view(s)"),
+    (lambda d: d["frames"][0].update(camera="aux7"), "unknown camera 'aux7'"),
+    (lambda d: d.update(rotvis_imageset=2), "newer rotvis"),
+    (lambda d: d.clear() or d.update(ros={"image_width": 640}), "not a rotvis image set"),
+])
+def test_fatal_input_exits_2_and_writes_nothing(left_set, tmp_path, capsys, spoil, words):
+    manifest = left_set / "imageset.yaml"
+    doc = yaml.safe_load(manifest.read_text())
+    spoil(doc)
+    manifest.write_text(yaml.safe_dump(doc))
+    out = tmp_path / "calibration.yaml"
+    code, stdout, err = _run(["intrinsics", str(left_set), "-o", str(out), "-q"], capsys)
+    assert code == 2
+    assert words in err
+    assert len(err.strip().splitlines()) == 1 and err.startswith("rotvis: error: ")
+    assert not out.exists() and stdout == ""
+
+
+def test_manifest_that_is_not_yaml_exits_2(tmp_path, capsys):
+    (tmp_path / "imageset.yaml").write_text("frames: [\n")
+    code, _, err = _run(["batch", str(tmp_path), "-o", str(tmp_path / "c.yaml")], capsys)
+    assert code == 2 and "not valid YAML" in err
+    assert not (tmp_path / "c.yaml").exists()
+
+
+def test_output_of_another_program_is_not_overwritten(left_set, tmp_path, capsys):
+    out = tmp_path / "camera.yaml"
+    out.write_text("image_width: 640\ncamera_name: left\n")
+    code, _, err = _run(["intrinsics", str(left_set), "-o", str(out), "-q"], capsys)
+    assert code == 2 and "not a rotvis calibration file" in err
+    assert out.read_text() == "image_width: 640\ncamera_name: left\n"
+
+
+def test_rerun_keeps_other_sections(left_set, tmp_path, capsys):
+    out = tmp_path / "calibration.yaml"
+    out.write_text("rotvis_calibration: 1\nrig_reference: aux1\n"
+                   "cameras: {main: {pose_in_reference: {R: [[1,0,0],[0,1,0],[0,0,1]], "
+                   "t: [1, 2, 3]}}}\n")
+    assert _run(["batch", str(left_set), "-o", str(out), "-q"], capsys)[0] == 0
+    doc = yaml.safe_load(out.read_text())
+    assert doc["rig_reference"] == "aux1"
+    assert doc["cameras"]["main"]["pose_in_reference"]["t"] == [1, 2, 3]
+    assert doc["cameras"]["main"]["views_used"] == 13
+
+
+def test_export_both_formats(left_set, tmp_path, capsys):
+    calib = tmp_path / "calibration.yaml"
+    assert _run(["batch", str(left_set), "-o", str(calib), "-q"], capsys)[0] == 0
+    opencv, ros = tmp_path / "main.xml", tmp_path / "main_ros.yaml"
+    assert _run(["export", str(calib), "--format", "opencv", "-o", str(opencv)], capsys)[0] == 0
+    fs = cv2.FileStorage(str(opencv), cv2.FILE_STORAGE_READ)
+    assert fs.getNode("camera_matrix").mat().shape == (3, 3)
+    assert _run(["export", str(calib), "--format", "ros", "-o", str(ros)], capsys)[0] == 0
+    assert yaml.safe_load(ros.read_text())["camera_name"] == "main"
+    code, _, err = _run(["export", str(calib), "--format", "ros", "-o", str(ros), "--camera",
+                         "aux3"], capsys)
+    assert code == 2 and "aux3" in err
+
+
+def test_bad_arguments_exit_2(capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(["intrinsics"])
+    assert exit_info.value.code == 2
+    assert "rotvis: error:" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exit_info:
+        main(["export", "x.yaml", "--format", "matlab", "-o", "y"])
+    assert exit_info.value.code == 2
