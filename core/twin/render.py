@@ -1,0 +1,425 @@
+"""Rendering of planar calibration targets as a simulated camera sees them.
+
+A `Renderer` belongs to one camera. Its constructor traces every sub-pixel sample back
+through the lens: the distorted ray of the sample is turned into an ideal normalized
+direction (x, y, 1) in the camera frame with `CameraModel.normalized`, which inverts
+OpenCV's distortion model to 1e-9 px, so a rendered image carries exactly the
+distortion the model describes. `Renderer.render` intersects those rays with the board
+plane of a pose (for ideal rays a plane projective map of normalized coordinates, so
+nothing is approximated), shades the pattern at the board points and averages the
+samples of each pixel.
+
+Anti-aliasing works at two levels. Each sample stands for its sub-pixel cell: it
+evaluates the pattern box-filtered over the cell's footprint on the board, i.e. a
+linear ramp across every edge, the footprint being measured from the board
+coordinates of the neighbouring samples. The samples of a pixel are then averaged.
+A pixel's grey level is thus a continuous function of where edges pass through it, and
+detected corners and edges do not snap to the sample grid.
+
+Units and frames: board coordinates in mm in the board frame of `core.targets`
+(x along a row of points, y down the rows, z = x × y away from a camera that sees the
+face); poses map board to camera, x_cam = R @ x_board + t; pixels have their origin
+at the centre of the top-left pixel (OpenCV), so pixel (u, v) covers
+[u - 0.5, u + 0.5] x [v - 0.5, v + 0.5]; grey levels are 0..255.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Protocol
+
+import cv2
+import numpy as np
+
+from core.camera import CameraModel
+from core.targets import Target
+
+# Samples per block when back-projecting rays in the constructor (bounds temporary memory).
+_RAY_BLOCK = 1 << 16
+# Samples per block when shading: small enough for the temporaries to stay in cache.
+_SHADE_BLOCK = 1 << 16
+# Rays closer than this to the board plane's horizon (n · d, with d = (x, y, 1)) miss it.
+_GRAZING = 1e-6
+# Board coordinate (pattern units) given to rays that miss the board plane: off the paper.
+_FAR = np.float32(-1e9)
+
+
+class Renderer:
+    """Renders planar targets as seen by one camera, with exact lens distortion.
+
+    `supersample` s gives s x s samples per pixel, at the centres of an s x s grid of
+    sub-pixel cells. The ideal normalized ray of every sample is precomputed once
+    and kept in `rays`: 16 bytes per sample (725 MB for 5 megapixels at s = 3), a few
+    seconds per megapixel at s = 3. Rendering then shades blocks of sample rows small
+    enough for their temporaries to stay in cache, so it needs little more memory than
+    the image and takes about 0.2 s per megapixel at s = 3 on one core.
+    """
+
+    camera: CameraModel
+    supersample: int
+    rays: np.ndarray
+    """Ideal normalized ray directions, float64 (2, H·s, W·s): ``rays[:, i, j]`` is
+    (x, y) with (x, y, 1) the camera-frame direction seen by the sample at pixel
+    position (u, v) = ((j + 0.5) / s - 0.5, (i + 0.5) / s - 0.5)."""
+
+    def __init__(self, camera: CameraModel, supersample: int = 3):
+        if isinstance(supersample, bool) or not isinstance(supersample, int) or supersample < 1:
+            raise ValueError(f"supersample must be a positive integer, got {supersample!r}")
+        width, height = camera.image_size
+        s = supersample
+        if width * s < 2 or height * s < 2:
+            raise ValueError(f"image size {camera.image_size} is too small to render")
+        self.camera = camera
+        self.supersample = s
+        cols, rows = width * s, height * s
+        u = (np.arange(cols) + 0.5) / s - 0.5
+        v = (np.arange(rows) + 0.5) / s - 0.5
+        self.rays = np.empty((2, rows, cols))
+        step = max(1, _RAY_BLOCK // cols)
+        for r0 in range(0, rows, step):
+            vs = v[r0 : r0 + step]
+            pixels = np.column_stack([np.tile(u, vs.size), np.repeat(vs, cols)])
+            self.rays[:, r0 : r0 + vs.size] = camera.normalized(pixels).T.reshape(2, vs.size, cols)
+        # Whole pixel rows per shading block, at least two sample rows (finite differences).
+        self._block_rows = max(1, _SHADE_BLOCK // (cols * s), -(-2 // s))
+
+    def render(
+        self,
+        target: Target,
+        R_cam_board: np.ndarray,
+        t_cam_board_mm: np.ndarray,
+        *,
+        blur_sigma_px: float = 0.0,
+        noise_std: float = 0.0,
+        rng: np.random.Generator | None = None,
+        black: float = 25,
+        white: float = 230,
+        background: float = 110,
+    ) -> np.ndarray:
+        """The uint8 greyscale image (H, W) of `target` in the pose (R, t) (board to camera, mm).
+
+        White paper with black print; everything off the paper, and every ray that
+        misses the board plane (parallel to it, or meeting it behind the camera), sees
+        `background`. Seen from behind, the board is blank paper. Then, in this order:
+        a Gaussian blur of `blur_sigma_px` px (optics, focus), additive Gaussian noise
+        of `noise_std` grey levels drawn from `rng` (required when noise_std > 0),
+        rounding and clipping to 0..255.
+        """
+        if noise_std > 0 and rng is None:
+            raise ValueError("noise_std > 0 needs a random generator (rng)")
+        pattern = _pattern(target)
+        width, height = self.camera.image_size
+        s = self.supersample
+        image = np.full((height, width), background, np.float32)
+        to_board = _rays_to_board(np.asarray(R_cam_board, float).reshape(3, 3),
+                                  np.asarray(t_cam_board_mm, float).reshape(3))
+        if to_board is not None:
+            homography, front = to_board
+            homography = pattern.from_board @ homography
+            levels = (np.float32(background), np.float32(white - background),
+                      np.float32(white - black))
+            for y0 in range(0, height, self._block_rows):
+                y1 = min(height, y0 + self._block_rows)
+                samples = self._shade(pattern, homography, front, y0 * s, y1 * s, levels)
+                image[y0:y1] = cv2.resize(samples, (width, y1 - y0),
+                                          interpolation=cv2.INTER_AREA)
+        if blur_sigma_px > 0:
+            image = cv2.GaussianBlur(image, (0, 0), blur_sigma_px)
+        if noise_std > 0:
+            image += rng.normal(0.0, noise_std, image.shape).astype(np.float32)
+        return np.clip(np.rint(image), 0, 255).astype(np.uint8)
+
+    def _shade(self, pattern: _Pattern, homography: np.ndarray, front: bool, r0: int, r1: int,
+               levels: tuple[np.float32, np.float32, np.float32]) -> np.ndarray:
+        """Grey levels (float32) of the samples in sample rows r0..r1."""
+        # float32 from here on: 1e-4 px of ray precision is plenty to shade, and much faster.
+        x = self.rays[0, r0:r1].astype(np.float32)
+        y = self.rays[1, r0:r1].astype(np.float32)
+        den = _affine(homography[2], x, y)
+        qx = _affine(homography[0], x, y)
+        qy = _affine(homography[1], x, y)
+        miss = None
+        if not den.min() > _GRAZING:
+            miss = ~(den > _GRAZING)
+            den[miss] = 1.0
+        np.divide(1, den, out=den)
+        qx *= den
+        qy *= den
+        if miss is not None:
+            qx[miss] = _FAR
+            qy[miss] = _FAR
+        wx = _footprint(qx)
+        wy = _footprint(qy)
+        x0, x1, y0, y1 = pattern.paper
+        paper = _coverage(qx, x0, x1, wx)
+        paper *= _coverage(qy, y0, y1, wy)
+        background, paper_step, ink_step = levels
+        if front:
+            shade = pattern.ink(qx, qy, wx, wy)
+            shade *= -ink_step
+            shade += paper_step
+        else:
+            shade = np.full_like(paper, paper_step)
+        shade *= paper
+        shade += background
+        return shade
+
+
+def _rays_to_board(R: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, bool] | None:
+    """The map of ideal normalized rays to the board plane, and whether its face is seen.
+
+    Returns (G, front): G (3, 3) takes d = (x, y, 1) to homogeneous board coordinates
+    (mm) G @ d = w (x_b, y_b, 1), scaled so that w > 0 exactly for the rays that meet
+    the plane in front of the camera; front is True when the camera sees the printed
+    face (it is on the side opposite the board's z axis). None when the camera lies in
+    the board plane and sees it edge-on.
+    """
+    normal = R[:, 2]
+    h = normal @ t  # signed distance of the camera from the plane, along -z_board
+    if h == 0:
+        return None
+    rows = [h * R[:, k] - (R[:, k] @ t) * normal for k in (0, 1)]
+    return np.sign(h) * np.vstack([*rows, normal]), bool(h > 0)
+
+
+def _affine(row: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """row[0] x + row[1] y + row[2], in float32 like x and y."""
+    a, b, c = row.astype(np.float32)
+    out = x * a
+    out += y * b
+    out += c
+    return out
+
+
+def _footprint(q: np.ndarray) -> np.ndarray:
+    """Extent of each sample's sub-pixel cell along the pattern coordinate q (pattern units).
+
+    |dq/du| + |dq/dv| per sample step, by forward differences between neighbouring
+    samples (the last column and row repeat their neighbour's). Capped at one pattern
+    unit: larger footprints only occur where the pattern is far below the pixel
+    resolution, or next to rays that miss the plane.
+    """
+    w = np.empty_like(q)
+    np.subtract(q[:, 1:], q[:, :-1], out=w[:, :-1])
+    w[:, -1] = w[:, -2]
+    np.abs(w, out=w)
+    dv = np.empty_like(q)
+    np.subtract(q[1:], q[:-1], out=dv[:-1])
+    dv[-1] = dv[-2]
+    np.abs(dv, out=dv)
+    w += dv
+    np.clip(w, 1e-6, 1.0, out=w)
+    return w
+
+
+def _coverage(q: np.ndarray, lo: float, hi: float, w: np.ndarray) -> np.ndarray:
+    """Fraction of each sample's footprint (width w) inside the interval lo <= q <= hi."""
+    c = np.minimum(q - np.float32(lo), np.float32(hi) - q)
+    c /= w
+    c += np.float32(0.5)
+    np.clip(c, 0.0, 1.0, out=c)
+    return c
+
+
+def _square_wave(q: np.ndarray, w: np.ndarray, lo: float, hi: float) -> np.ndarray:
+    """+1 on [2k - 1, 2k], -1 on [2k, 2k + 1], box-filtered over footprints w (units).
+
+    q is first clamped to [lo, hi]: beyond, the wave keeps the value it has there.
+    """
+    g = np.clip(q, np.float32(lo), np.float32(hi))
+    g *= np.float32(0.5)
+    g -= np.float32(0.25)  # (q - 1/2) / 2: one period per unit
+    g -= np.floor(g)
+    g -= np.float32(0.5)
+    np.abs(g, out=g)
+    g *= np.float32(4.0)
+    g -= np.float32(1.0)  # twice the signed distance (units) to the nearest edge
+    g /= w
+    np.clip(g, -1.0, 1.0, out=g)
+    return g
+
+
+class _Pattern(Protocol):
+    """A target's print in pattern units (a scaled board frame).
+
+    from_board: (3, 3) affine map of board mm to pattern units; paper: the paper's
+    extent (x0, x1, y0, y1) in pattern units; ink(qx, qy, wx, wy): ink coverage in
+    0..1 (float32) of samples at pattern coordinates (qx, qy) with footprints (wx, wy).
+    """
+
+    from_board: np.ndarray
+    paper: tuple[float, float, float, float]
+
+    def ink(self, qx: np.ndarray, qy: np.ndarray, wx: np.ndarray,
+            wy: np.ndarray) -> np.ndarray: ...
+
+
+class _Checkers:
+    """Chessboard squares of one unit (the square size); inner corner (i, j) at (j, i).
+
+    cols x rows inner corners, so (cols + 1) x (rows + 1) squares covering
+    [-1, cols] x [-1, rows]; the corner square at (-1, -1) is black when
+    `first_black`. Paper extends one square beyond the squares.
+    """
+
+    def __init__(self, cols: int, rows: int, square_mm: float, first_black: bool = True):
+        self.cols, self.rows = cols, rows
+        self.sign = np.float32(1.0 if first_black else -1.0)
+        self.from_board = np.diag([1 / square_mm, 1 / square_mm, 1.0])
+        self.paper = (-2.0, cols + 1.0, -2.0, rows + 1.0)
+
+    def ink(self, qx, qy, wx, wy):
+        # Box-filtering a product of functions of x and of y over an axis-aligned box
+        # is the product of the filtered factors: the checker is (1 + Sx Sy) / 2.
+        # The squares end at an edge of the wave; clamping to the centres of the outer
+        # squares keeps their colour up to and across that edge, where the coverage
+        # of the squares' area takes over.
+        checker = _square_wave(qx, wx, -0.5, self.cols - 0.5)
+        checker *= _square_wave(qy, wy, -0.5, self.rows - 0.5)
+        checker *= self.sign
+        checker += np.float32(1.0)
+        checker *= np.float32(0.5)
+        checker *= _coverage(qx, -1.0, self.cols, wx)
+        checker *= _coverage(qy, -1.0, self.rows, wy)
+        return checker
+
+
+class _Dots:
+    """Round dots of a circle grid in units of the spacing.
+
+    The dots form rectangular sub-lattices (origin x, origin y, step, count x,
+    count y): one for a symmetric grid, the even and the odd rows for an asymmetric
+    one. The nearest dot of a sub-lattice is its per-axis clamped rounding.
+    """
+
+    def __init__(self, target: Target):
+        cols, rows = target.pattern_size
+        s = target.spacing_mm
+        if target.kind == "circles":
+            self.lattices = [(0.0, 0.0, 1.0, cols, rows)]
+        else:
+            self.lattices = [(0.0, 0.0, 2.0, cols, (rows + 1) // 2),
+                             (1.0, 1.0, 2.0, cols, rows // 2)]
+        self.radius = np.float32(target.dot_diameter_mm / 2 / s)
+        self.from_board = np.diag([1 / s, 1 / s, 1.0])
+        points = target.object_points()[:, :2] / s
+        (x0, y0), (x1, y1) = points.min(axis=0) - 1.0, points.max(axis=0) + 1.0
+        self.paper = (x0, x1, y0, y1)
+
+    def ink(self, qx, qy, wx, wy):
+        nearest = None
+        for ox, oy, step, nx, ny in self.lattices:
+            d2 = _lattice_offset(qx, ox, step, nx)
+            d2 *= d2
+            dy = _lattice_offset(qy, oy, step, ny)
+            dy *= dy
+            d2 += dy
+            nearest = d2 if nearest is None else np.minimum(nearest, d2, out=nearest)
+        rho = np.sqrt(nearest, out=nearest)  # distance to the nearest dot centre
+        dot = self.radius - rho
+        dot /= _footprint(rho)
+        dot += np.float32(0.5)
+        np.clip(dot, 0.0, 1.0, out=dot)
+        return dot
+
+
+def _lattice_offset(q: np.ndarray, origin: float, step: float, count: int) -> np.ndarray:
+    """q minus the nearest of the positions origin + k step, k = 0..count-1."""
+    k = q - np.float32(origin)
+    k *= np.float32(1 / step)
+    np.rint(k, out=k)
+    np.clip(k, 0, count - 1, out=k)
+    k *= np.float32(-step)
+    k += q
+    k -= np.float32(origin)
+    return k
+
+
+class _Charuco(_Checkers):
+    """A ChArUco board: squares drawn as a chessboard, markers sampled from OpenCV.
+
+    OpenCV's `CharucoBoard.generateImage` is the authority on which squares are black
+    and on the markers' bits, ids and placement; its frame has the origin at the
+    board's outer corner, so our point 0 (the first inner corner) is its (s, s), i.e.
+    the squares cover [-1, cols - 1] x [-1, rows - 1] in our square units. The black
+    squares are rendered analytically like a chessboard's (exact, anti-aliased corners);
+    the markers come from the generated image with the black squares erased, at a
+    resolution that makes marker cells whole texture pixels, box-filtered over each
+    sample's footprint like the rest (`_texel_coordinate`).
+    """
+
+    def __init__(self, target: Target):
+        cols, rows = target.grid
+        dictionary = cv2.aruco.getPredefinedDictionary(getattr(cv2.aruco, target.dictionary))
+        board = cv2.aruco.CharucoBoard((cols, rows), target.spacing_mm, target.marker_mm,
+                                       dictionary)
+        n = _texels_per_square(target.marker_mm / target.spacing_mm,
+                               dictionary.markerSize + 2)
+        image = board.generateImage((cols * n, rows * n), marginSize=0, borderBits=1)
+        ink = (image < 128).astype(np.float32)
+        squares = ink.reshape(rows, n, cols, n)
+        black = squares[:, 0, :, 0] == 1  # a square's corner texel: never a marker's
+        parity = (np.add.outer(np.arange(rows), np.arange(cols)) % 2 == 0)
+        if not ((black == parity).all() or (black == ~parity).all()):
+            raise ValueError("OpenCV's ChArUco squares do not alternate as a chessboard's")
+        squares.transpose(0, 2, 1, 3)[black] = 0  # keep only the markers
+        super().__init__(cols - 1, rows - 1, target.spacing_mm, first_black=bool(black[0, 0]))
+        self.markers = ink
+        self.texels = np.float32(n)
+
+    def ink(self, qx, qy, wx, wy):
+        checker = super().ink(qx, qy, wx, wy)
+        markers = cv2.remap(self.markers, _texel_coordinate(qx, wx, self.texels),
+                            _texel_coordinate(qy, wy, self.texels), cv2.INTER_LINEAR,
+                            borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+        return np.maximum(checker, markers, out=checker)
+
+
+def _texel_coordinate(q: np.ndarray, w: np.ndarray, texels: np.float32) -> np.ndarray:
+    """remap coordinate that makes bilinear lookup box-filter a texture of hard texels.
+
+    Texel k covers [k, k + 1) of c = (q + 1) n (n texels per square). Of a footprint
+    w n wide at c, the fraction t = clip(1/2 + (c - e) / (w n)) lies beyond the nearest
+    texel boundary e; bilinear lookup at e - 1 + t (remap puts texel centres at
+    integers) weighs the two texels by exactly those fractions (to remap's 1/32).
+    """
+    c = q * texels
+    c += texels
+    e = np.rint(c)
+    c -= e
+    c /= w
+    c /= texels
+    c += np.float32(0.5)
+    np.clip(c, 0.0, 1.0, out=c)
+    c += e
+    c -= np.float32(1.0)
+    return c
+
+
+def _texels_per_square(marker_ratio: float, cells: int, most: int = 256) -> int:
+    """Texels per square that make marker cells and the marker's inset whole texels.
+
+    The marker (marker_ratio squares wide, `cells` cells including its border) sits
+    centred in its square. When no count up to `most` works (an irrational-looking
+    ratio), `most` texels per square keep generateImage's rounding of the markers'
+    placement below 1/256 of a square, irrelevant to their only job (being decoded).
+    """
+    for n in range(1, most + 1):
+        cell = n * marker_ratio / cells
+        inset = n * (1 - marker_ratio) / 2
+        if abs(cell - round(cell)) < 1e-6 and abs(inset - round(inset)) < 1e-6 and cell >= 1:
+            return n
+    return most
+
+
+@lru_cache(maxsize=16)
+def _pattern(target: Target) -> _Pattern:
+    """The print of a target (cached: a ChArUco texture takes a moment to generate)."""
+    if target.kind == "chessboard":
+        cols, rows = target.pattern_size
+        return _Checkers(cols, rows, target.spacing_mm)
+    if target.kind in ("circles", "acircles"):
+        return _Dots(target)
+    if target.kind == "charuco":
+        return _Charuco(target)
+    raise ValueError(f"cannot render a target of kind {target.kind!r}")
