@@ -149,7 +149,7 @@ def _run_steps(args, progress, steps: list[str] | None, cameras: list[str] | Non
     from core.imageset import load_imageset
     from core.intrinsics import IntrinsicsOptions
     from core.jobs import run_job
-    from core.pipeline import StepReport, intrinsics_step, run_batch, supplied_calibration
+    from core.pipeline import run_batch, supplied_calibration
 
     if args.workers is not None and args.workers < 1:
         raise InputError("--workers must be at least 1")
@@ -161,16 +161,10 @@ def _run_steps(args, progress, steps: list[str] | None, cameras: list[str] | Non
                                 fix_aspect_ratio=args.fix_aspect_ratio,
                                 reject_outliers=not args.keep_outliers)
     cache = None if args.no_cache else str(DetectionCache.default_folder())
-    if cameras:
-        report: StepReport = run_job(intrinsics_step(imageset, options, cameras, args.workers,
-                                                     cache), progress)
-        calibration, reports, warnings = (merge_calibration(base, report.sections),
-                                          {"intrinsics": report}, report.warnings)
-    else:
-        batch = run_job(run_batch(imageset, steps, base, options, args.workers, cache), progress)
-        calibration, reports, warnings = batch.calibration, batch.steps, batch.warnings
-    save_calibration(output, calibration)
-    return _results(reports, output, warnings)
+    batch = run_job(run_batch(imageset, steps, base, options, args.workers, cache, cameras),
+                    progress)
+    save_calibration(output, batch.calibration)
+    return _results(batch.steps, output, batch.warnings)
 
 
 def _results(reports: dict, output: Path, warnings: list[str]) -> dict:

@@ -109,8 +109,11 @@ def intrinsics_step(imageset: ImageSet, options: IntrinsicsOptions = IntrinsicsO
 
 def run_batch(imageset: ImageSet, steps: list[str] | None = None,
               base: dict | None = None, intrinsics_options: IntrinsicsOptions = IntrinsicsOptions(),
-              workers: int | None = None, cache_folder: str | None = None) -> Job[BatchReport]:
-    """Run every requested step that the set has frames for; returns the merged calibration."""
+              workers: int | None = None, cache_folder: str | None = None,
+              cameras: list[str] | None = None) -> Job[BatchReport]:
+    """Run every requested step that the set has frames for; returns the merged calibration.
+
+    `cameras` limits the intrinsics step to the cameras named."""
     wanted = steps or [s for s in STEPS if _has_frames(imageset, s)]
     unknown = [s for s in wanted if s not in STEPS]
     if unknown:
@@ -120,11 +123,13 @@ def run_batch(imageset: ImageSet, steps: list[str] | None = None,
         raise InputError("the image set has no frames for any step this version runs "
                          f"({', '.join(STEPS)})")
     calibration = base if base is not None else new_calibration()
+    if "simulated" in imageset.extra:  # never let simulated results pass for measured ones
+        calibration = merge_calibration(calibration, {"simulated": imageset.extra["simulated"]})
     reports: dict[str, StepReport] = {}
     for step in [s for s in STEPS if s in wanted]:
         if step == "intrinsics":
-            report = yield from intrinsics_step(imageset, intrinsics_options, workers=workers,
-                                                cache_folder=cache_folder)
+            report = yield from intrinsics_step(imageset, intrinsics_options, cameras, workers,
+                                                cache_folder)
         reports[step] = report
         calibration = merge_calibration(calibration, report.sections)
     roles_left = sorted({f.role for f in imageset.frames if f.role not in STEPS})
