@@ -322,10 +322,22 @@ def detect_file(path: str | os.PathLike, target: Target, cache_folder: str | Non
     return result
 
 
-def _worker_init() -> None:
-    import cv2
+def _pool_context():
+    """How to start the pool's processes. Forking is instant (0.75 s against 1.5 s with a
+    fork server for 24 five-megapixel images) but only safe while this process runs no
+    other thread; the desktop application runs jobs on worker threads, and then a fork
+    server that has imported the detector starts them instead (spawn where there is none)."""
+    import multiprocessing
+    import threading
 
-    cv2.setNumThreads(1)  # the pool already uses every core
+    methods = multiprocessing.get_all_start_methods()
+    if "fork" in methods and threading.active_count() == 1:
+        return multiprocessing.get_context("fork")
+    if "forkserver" in methods:
+        context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload(["core.detection"])
+        return context
+    return multiprocessing.get_context("spawn")
 
 
 def detect_files(tasks: list[tuple[str, Target, str]], *, workers: int | None = None,
@@ -344,12 +356,9 @@ def detect_files(tasks: list[tuple[str, Target, str]], *, workers: int | None = 
             results[k] = detect_file(path, target, cache_folder, label)
             yield Progress(stage, k + 1, total, label)
         return results
-    import multiprocessing
-
-    context = multiprocessing.get_context("forkserver")
-    context.set_forkserver_preload(["core.detection", "cv2", "numpy"])
-    with ProcessPoolExecutor(min(workers, total), mp_context=context,
-                             initializer=_worker_init) as pool:
+    # No cv2.setNumThreads in the workers: in a forked child it deadlocks when the parent
+    # has used OpenCV's thread pool (seen with OpenCV 5.1); OpenCV itself copes with fork.
+    with ProcessPoolExecutor(min(workers, total), mp_context=_pool_context()) as pool:
         futures = {pool.submit(detect_file, path, target, cache_folder, label): k
                    for k, (path, target, label) in enumerate(tasks)}
         try:

@@ -1,0 +1,128 @@
+"""Detection on rendered images with known points: accuracy, partial views, pool, cache."""
+
+from __future__ import annotations
+
+import threading
+
+import cv2
+import numpy as np
+import pytest
+
+from core.camera import CameraModel
+from core.detection import DetectionCache, detect_file, detect_files
+from core.jobs import run_job
+from core.targets import Target
+from core.twin.poses import board_views
+from core.twin.render import Renderer
+
+LARGE = CameraModel(np.array([[3600.0, 0, 1295.5], [0, 3600.0, 971.5], [0, 0, 1]]),
+                    np.array([-0.12, 0.18, 0.0005, -0.0004, 0.0]), (2592, 1944))
+SMALL = CameraModel(np.array([[900.0, 0, 399.5], [0, 900.0, 299.5], [0, 0, 1]]),
+                    np.array([-0.1, 0.05, 0.0, 0.0, 0.0]), (800, 600))
+CHESSBOARD = Target("chessboard", (11, 8), 20.0)
+CHARUCO = Target("charuco", (8, 6), 30.0, dictionary="DICT_4X4_50", marker_mm=22.0)
+
+
+def _render(tmp_path, camera, target, pose, name, rng, noise=1.0):
+    image = Renderer(camera, supersample=2).render(target, *pose, blur_sigma_px=0.8,
+                                                   noise_std=noise, rng=rng)
+    path = tmp_path / name
+    cv2.imwrite(str(path), image)
+    return path, camera.project(target.object_points() @ pose[0].T + pose[1])
+
+
+def test_large_image_corners_to_hundredths_of_a_pixel(tmp_path):
+    """A 5-megapixel image is searched on a reduced copy and refined at full resolution."""
+    rng = np.random.default_rng(4)
+    pose = board_views(LARGE, CHESSBOARD, 1, rng)[0]
+    path, truth = _render(tmp_path, LARGE, CHESSBOARD, pose, "large.png", rng)
+    found = detect_file(path, CHESSBOARD)
+    assert found.found and found.image_size == (2592, 1944)
+    errors = np.linalg.norm(found.points_px - truth, axis=1)
+    errors = min(errors, np.linalg.norm(found.points_px - truth[::-1], axis=1),
+                 key=np.mean)  # the 11 x 8 board may be numbered from either end
+    assert np.sqrt(np.mean(errors**2)) < 0.05
+
+
+def test_charuco_partly_out_of_view(tmp_path):
+    """A ChArUco board cut by the image border still gives its visible corners, by id."""
+    rng = np.random.default_rng(8)
+    centre = CHARUCO.object_points().mean(axis=0)
+    rotation, _ = cv2.Rodrigues(np.array([0.2, 0.15, 0.05]))
+    translation = np.array([210.0, 0.0, 650.0]) - rotation @ centre  # shifted right: cut
+    path, truth = _render(tmp_path, SMALL, CHARUCO, (rotation, translation), "cut.png", rng)
+    inside = (truth[:, 0] > 5) & (truth[:, 0] < 795)
+    assert 0 < inside.sum() < CHARUCO.point_count  # the board really is cut
+    found = detect_file(path, CHARUCO)
+    assert found.found, found.reason
+    assert len(found.ids) >= 0.7 * inside.sum()
+    assert set(found.ids) <= set(np.flatnonzero(inside))
+    errors = np.linalg.norm(found.points_px - truth[found.ids], axis=1)
+    assert errors.max() < 0.3
+
+
+def test_a_plain_chessboard_cut_by_the_border_is_reported(tmp_path):
+    rng = np.random.default_rng(8)
+    centre = CHESSBOARD.object_points().mean(axis=0)
+    rotation, _ = cv2.Rodrigues(np.array([0.1, -0.1, 0.0]))
+    translation = np.array([260.0, 0.0, 700.0]) - rotation @ centre
+    path, _ = _render(tmp_path, SMALL, CHESSBOARD, (rotation, translation), "cut.png", rng)
+    found = detect_file(path, CHESSBOARD)
+    assert not found.found and "no 11x8 chessboard found" in found.reason
+
+
+@pytest.fixture
+def four_images(tmp_path):
+    rng = np.random.default_rng(2)
+    poses = board_views(SMALL, CHESSBOARD, 4, rng)
+    return [_render(tmp_path, SMALL, CHESSBOARD, pose, f"v{k}.png", rng)[0]
+            for k, pose in enumerate(poses)]
+
+
+def test_pool_keeps_order_and_reports_progress(four_images, tmp_path):
+    tasks = [(str(p), CHESSBOARD, p.name) for p in four_images]
+    progress = []
+    pooled = run_job(detect_files(tasks, workers=2), progress.append)
+    alone = run_job(detect_files(tasks, workers=1))
+    assert [d.image for d in pooled] == [p.name for p in four_images]
+    for a, b in zip(pooled, alone, strict=True):
+        np.testing.assert_array_equal(a.points_px, b.points_px)
+    assert progress[-1].done == progress[-1].total == 4
+
+
+def test_pool_from_a_worker_thread(four_images):
+    """As the desktop application runs it: the job on a thread, the pool from a fork server."""
+    tasks = [(str(p), CHESSBOARD, p.name) for p in four_images]
+    results = []
+    thread = threading.Thread(target=lambda: results.append(run_job(detect_files(tasks,
+                                                                                 workers=2))))
+    thread.start()
+    thread.join(timeout=120)
+    assert not thread.is_alive()
+    assert all(d.found for d in results[0])
+
+
+def test_cache_is_keyed_by_content_and_target(four_images, tmp_path):
+    cache = str(tmp_path / "cache")
+    first = detect_file(four_images[0], CHESSBOARD, cache)
+    again = detect_file(four_images[0], CHESSBOARD, cache)
+    assert not first.cached and again.cached
+    np.testing.assert_array_equal(first.points_px, again.points_px)
+    other_target = Target("chessboard", (11, 8), 25.0)
+    assert not detect_file(four_images[0], other_target, cache).cached
+    second = detect_file(four_images[1], CHESSBOARD, cache)
+    four_images[0].write_bytes(four_images[1].read_bytes())  # same name, v1's content
+    changed = detect_file(four_images[0], CHESSBOARD, cache)
+    assert changed.cached  # keyed by content: v1's result, not v0's
+    np.testing.assert_array_equal(changed.points_px, second.points_px)
+    assert len(list(DetectionCache(cache).folder.glob("*.json"))) == 3
+
+
+def test_cancel_between_images(four_images):
+    tasks = [(str(p), CHESSBOARD, p.name) for p in four_images]
+    job = detect_files(tasks, workers=1)
+    next(job)
+    next(job)
+    job.close()  # what run_job does when asked to stop
+    with pytest.raises(StopIteration):
+        next(job)
