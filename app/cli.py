@@ -172,6 +172,12 @@ def _results(reports: dict, output: Path, warnings: list[str]) -> dict:
 
     cameras, summary = {}, []
     intrinsics = reports.get("intrinsics")
+    images = [{"image": d.image, "found": d.found, "points": len(d.ids),
+               **({"reason": d.reason} if not d.found else {})}
+              for report in reports.values() for d in report.detections]
+    if images:
+        summary.append(f"target found in {sum(i['found'] for i in images)} of {len(images)} "
+                       "images")
     for name, r in (intrinsics.intrinsics.items() if intrinsics else []):
         k, std = r.camera.camera_matrix, r.camera_matrix_std_px
         cameras[name] = {
@@ -196,7 +202,8 @@ def _results(reports: dict, output: Path, warnings: list[str]) -> dict:
                        f"({r.coverage.grid[0]}x{r.coverage.grid[1]} cells)")
         summary.extend(f"    {row}" for row in r.coverage.text())
     summary.append(f"wrote {output}")
-    return {"output": str(output), "cameras": cameras, "warnings": warnings, "summary": summary}
+    return {"output": str(output), "cameras": cameras, "images": images, "warnings": warnings,
+            "summary": summary}
 
 
 def _cmd_export(args, progress) -> dict:

@@ -72,6 +72,11 @@ def test_bad_images_among_many_are_warnings(left_set, tmp_path, capsys):
     assert "left05.jpg: not an image file" in err
     assert "left06.jpg: no 9x6 chessboard found" in err
     assert yaml.safe_load(out.read_text())["cameras"]["main"]["views_used"] == 9
+    code, stdout, _ = _run(["intrinsics", str(left_set), "-o", str(out), "-q", "--json"], capsys)
+    images = {i["image"]: i for i in json.loads(stdout)["images"]}
+    assert len(images) == 13 and images["img/left01.jpg"] == {"image": "img/left01.jpg",
+                                                               "found": True, "points": 54}
+    assert images["img/left03.jpg"]["reason"] == "file not found"
 
 
 @pytest.mark.parametrize("spoil, words", [
