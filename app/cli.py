@@ -155,6 +155,8 @@ def _run_steps(args, progress, steps: list[str] | None, cameras: list[str] | Non
         raise InputError("--workers must be at least 1")
     imageset = load_imageset(args.imageset)
     output = Path(args.output)
+    if not output.absolute().parent.is_dir():  # say so before the work, not after it
+        raise InputError("the folder to write into does not exist", str(output.parent))
     existing = load_calibration(output) if output.exists() else {}
     base = merge_calibration(existing, supplied_calibration(imageset, args.calib))
     options = IntrinsicsOptions(model=args.model, fix_principal_point=args.fix_principal_point,
