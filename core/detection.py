@@ -26,9 +26,10 @@ from core.files import write_atomically
 from core.jobs import Job, Progress
 from core.targets import Target
 
-DETECTOR_VERSION = 1  # bump when a change alters detections, to invalidate caches
+DETECTOR_VERSION = 2  # bump when a change alters detections, to invalidate caches
 DETECT_LONG_SIDE_PX = 1000  # the reduced copy's long side, roughly
 MIN_CHARUCO_CORNERS = 6
+SMOOTHING_PER_SPACING = 0.06  # Gaussian sigma before corner refinement, per px of square
 
 
 @dataclass(frozen=True, eq=False)
@@ -165,10 +166,20 @@ def _refine(gray: np.ndarray, start: np.ndarray, ids: np.ndarray, target: Target
         half = max(2, int(0.8 * clear * spacing))
     else:
         half = int(min(max(2, 0.2 * spacing), 15))
+    # cornerSubPix is biased by up to 0.1 px on sharp edges, by where the corner falls
+    # within its pixel; smoothing first removes most of it (on rendered boards with known
+    # corners: 0.058 px RMS unsmoothed, 0.019 px with sigma 1.6; on real photographs the
+    # calibration RMS drops a little too). Only the board's surroundings are smoothed.
+    sigma = float(np.clip(SMOOTHING_PER_SPACING * spacing, 0.8, 2.0))
+    pad = half + int(3 * sigma) + 2
+    (u0, v0), (u1, v1) = (np.floor(start.min(axis=0)).astype(int) - pad,
+                          np.ceil(start.max(axis=0)).astype(int) + pad)
+    u0, v0 = max(u0, 0), max(v0, 0)
+    region = cv2.GaussianBlur(gray[v0:v1, u0:u1], (0, 0), sigma)
     criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 50, 0.001)
-    corners = start.astype(np.float32).reshape(-1, 1, 2).copy()
-    cv2.cornerSubPix(gray, corners, (half, half), (-1, -1), criteria)
-    return corners.reshape(-1, 2).astype(float)
+    corners = (start - [u0, v0]).astype(np.float32).reshape(-1, 1, 2)
+    cv2.cornerSubPix(region, corners, (half, half), (-1, -1), criteria)
+    return corners.reshape(-1, 2).astype(float) + [u0, v0]
 
 
 def _refine_dots(gray: np.ndarray, start: np.ndarray, diameter_px: np.ndarray) -> np.ndarray:
