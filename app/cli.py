@@ -67,6 +67,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario", nargs="?", help="scenario name (see --list)")
     p.add_argument("-o", "--output", help="folder to write the image set into")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--rig", help="a rig description (rig.yaml; default: the built-in rig, "
+                   "which every simulated set carries as rig.yaml)")
+    p.add_argument("--noise", type=float, default=1.5, help="pixel noise, grey levels "
+                   "(default 1.5)")
+    p.add_argument("--blur", type=float, default=0.6, help="optical blur, px (default 0.6)")
+    p.add_argument("--reading-noise", type=float, help="turntable reading noise, degrees "
+                   "(default: the rig's)")
+    p.add_argument("--sweep", help="the pan sweep START:STOP:STEP in degrees")
+    p.add_argument("--image-size", help="the main camera's image size WIDTHxHEIGHT (its "
+                   "focal length and principal point scale with it)")
+    p.add_argument("--workers", type=int, help="rendering processes (default: every core)")
     p.add_argument("--list", action="store_true", help="name the scenarios and exit")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(run=_cmd_simulate)
@@ -166,10 +177,16 @@ def _run_steps(args, progress, steps: list[str] | None, cameras: list[str] | Non
     batch = run_job(run_batch(imageset, steps, base, options, args.workers, cache, cameras),
                     progress)
     save_calibration(output, batch.calibration)
-    return _results(batch.steps, output, batch.warnings)
+    truth_file = imageset.folder / "truth.yaml"
+    truth = (load_calibration(truth_file) if "simulated" in imageset.extra
+             and truth_file.is_file() else None)
+    return _results(batch.steps, output, batch.warnings, truth)
 
 
-def _results(reports: dict, output: Path, warnings: list[str]) -> dict:
+def _results(reports: dict, output: Path, warnings: list[str], truth: dict | None) -> dict:
+    """The results as JSON and as summary lines; beside the truth for a simulated set."""
+    import numpy as np
+
     from core.intrinsics import DIST_NAMES
 
     cameras, summary = {}, []
@@ -194,9 +211,15 @@ def _results(reports: dict, output: Path, warnings: list[str]) -> dict:
         summary.append(f"camera {name}: {w}x{h}, {r.views_used} views used"
                        f"{f', {len(r.rejected_views)} rejected' if r.rejected_views else ''}, "
                        f"RMS {r.rms_px:.3f} px")
-        summary.append("  " + "  ".join(f"{key} {k[i, j]:.2f} ± {std[key]:.2f}" for key, (i, j)
-                                        in (("fx", (0, 0)), ("fy", (1, 1)), ("cx", (0, 2)),
-                                            ("cy", (1, 2)))))
+        true_k = (np.asarray(truth["cameras"][name]["camera_matrix"])
+                  if truth and name in truth.get("cameras", {}) else None)
+        entries = (("fx", (0, 0)), ("fy", (1, 1)), ("cx", (0, 2)), ("cy", (1, 2)))
+        summary.append("  " + "  ".join(
+            f"{key} {k[i, j]:.2f} ± {std[key]:.2f}"
+            + (f" (true {true_k[i, j]:.2f})" if true_k is not None else "")
+            for key, (i, j) in entries))
+        if true_k is not None:
+            cameras[name]["truth"] = {key: true_k[i, j] for key, (i, j) in entries}
         summary.append("  " + "  ".join(f"{n} {v:.5f} ± {s:.5f}" for n, v, s in
                                         zip(DIST_NAMES, r.camera.dist_coeffs, r.dist_coeffs_std,
                                             strict=False)))
@@ -232,7 +255,32 @@ def _cmd_simulate(args, progress) -> dict:
     if not args.scenario or not args.output:
         raise InputError("give a scenario and -o DIR (or --list)")
     from core.jobs import run_job
+    from core.twin.rig import load_rig
+    from core.twin.scenarios import SimulationOptions
 
-    written = run_job(simulate(args.scenario, args.output, seed=args.seed), progress)
+    if args.noise < 0 or args.blur < 0:
+        raise InputError("--noise and --blur must not be negative")
+    options = SimulationOptions(noise_std=args.noise, blur_sigma_px=args.blur,
+                                reading_noise_deg=args.reading_noise,
+                                sweep_deg=_numbers(args.sweep, ":", 3, "--sweep"),
+                                image_size=_numbers(args.image_size, "x", 2, "--image-size",
+                                                    int),
+                                workers=args.workers)
+    rig = load_rig(args.rig) if args.rig else None
+    written = run_job(simulate(args.scenario, args.output, args.seed, options, rig), progress)
     return {"output": str(written), "scenario": args.scenario, "seed": args.seed,
             "summary": [f"wrote {written}"]}
+
+
+def _numbers(text: str | None, separator: str, count: int, option: str, kind=float):
+    """'a:b:c' (or 'WxH') as a tuple of `count` numbers, or None when not given."""
+    if text is None:
+        return None
+    try:
+        values = tuple(kind(v) for v in text.split(separator))
+    except ValueError:
+        values = ()
+    if len(values) != count:
+        example = "START:STOP:STEP" if count == 3 else "WIDTHxHEIGHT"
+        raise InputError(f"{option} {text!r}: expected {example}")
+    return values

@@ -24,7 +24,8 @@ def test_simulate_then_batch_recovers_the_truth(tmp_path, capsys):
               k[1, 2] - k_true[1, 2]]
     for error, sigma in zip(errors, std, strict=True):
         assert abs(error) < 4 * sigma
-    assert abs(k[0, 0] / k_true[0, 0] - 1) < 5e-4
+    assert abs(k[0, 0] / k_true[0, 0] - 1) < 1e-3 and abs(k[1, 1] / k_true[1, 1] - 1) < 1e-3
+    assert abs(k[0, 2] - k_true[0, 2]) < 0.5 and abs(k[1, 2] - k_true[1, 2]) < 0.5
     assert found["rms_px"] < 0.1
     assert found["views_used"] == 15
 

@@ -1,16 +1,25 @@
 """Synthetic image sets from the digital twin (`rotvis simulate`).
 
-Each scenario writes images, `imageset.yaml` and `truth.yaml` (the keys of
-calibration.yaml filled with the true values, plus the truth of every frame) into
-a folder, from a seed, so that any procedure can be checked against its truth.
-The manifest records that the set is simulated.
+Each scenario plans its shots on a rig (the built-in one or the user's `rig.yaml`),
+renders every frame in which a camera sees the whole target (never a frame with the
+target partly outside the image), and writes into a folder: the images,
+`imageset.yaml` (marked as simulated), `truth.yaml` (the keys of calibration.yaml
+filled with the true values, plus the truth of every frame) and `rig.yaml` (the rig,
+to copy and change). The same seed gives the same images.
+
+Scenarios: intrinsics; offset (seed 000: the camera turns about the pan axis before a
+static board); axes (seed 001: a board on the turntable, four auxiliary cameras, rig
+and register shots, pan and tilt sweeps); localize (seed 001: a 7x7 circle grid all
+around the rig, the turntable turned towards it); full (all of them in one set).
 """
 
 from __future__ import annotations
 
+import functools
 import os
 from collections.abc import Callable
-from dataclasses import dataclass
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -20,69 +29,355 @@ from core.errors import InputError
 from core.files import dump_yaml, write_atomically, write_with
 from core.imageset import CameraEntry, Frame, ImageSet
 from core.jobs import Job, Progress
+from core.kinematics import Pose, miss_distance_mm, skew_angle_deg
 from core.targets import Target
+from core.twin.rig import Rig, TwinCamera, TwinTarget, board_facing, default_rig, sees
+
+CALIBRATION_BOARD = Target("chessboard", (11, 8), 15.0)  # held by hand for intrinsics
+INTRINSICS_VIEWS = 15
+REFERENCE = "aux1"
+
+
+@dataclass(frozen=True)
+class SimulationOptions:
+    """What the user may change: image quality, the main sweep, the main camera's size."""
+
+    noise_std: float = 1.5  # grey levels (of 255)
+    blur_sigma_px: float = 0.6
+    reading_noise_deg: float | None = None  # None: the rig's own
+    sweep_deg: tuple[float, float, float] | None = None  # start, stop, step of the pan sweep
+    image_size: tuple[int, int] | None = None  # of the main camera; None: the rig's
+    workers: int | None = None
+
+
+@dataclass
+class Shot:
+    """One image to render: which camera sees which target where, and its truth."""
+
+    frame: Frame
+    board_in_camera: Pose
+    truth: dict
+
+
+@dataclass
+class Plan:
+    shots: list[Shot] = field(default_factory=list)
+    truth: dict = field(default_factory=dict)
+    targets: dict[str, Target] = field(default_factory=dict)
+    next_shot: int = 0
+
+    def new_shot(self) -> int:
+        self.next_shot += 1
+        return self.next_shot - 1
 
 
 @dataclass(frozen=True)
 class Scenario:
     description: str
-    run: Callable[[Path, int], Job[Path]]
+    plan: Callable[[Rig, SimulationOptions, np.random.Generator, Plan], None]
 
 
-# The main camera of seed 000's rig: f = 1763 px on a 1224 x 1025 sensor, mild distortion.
-MAIN_CAMERA = CameraModel(np.array([[1763.25, 0, 629.74], [0, 1764.13, 489.04], [0, 0, 1]]),
-                          np.array([-0.0476, 0.2805, -0.0015, 0.0016, 0.0]), (1224, 1025))
-BOARD = Target(kind="chessboard", grid=(11, 8), spacing_mm=15.0)  # seed 000's board
+# --- planning ----------------------------------------------------------------------------
+
+def _add(plan: Plan, rig: Rig, camera: str, target: str, board_in_world: Pose, role: str,
+         readings: tuple[float, float] | None, true_angles: tuple[float, float],
+         shot: int | None, extra: dict | None = None, tilt_in_frame: bool = True) -> bool:
+    """Add the frame if the camera sees the whole target; say whether it did."""
+    placed = rig.targets[target]
+    pose = rig.board_in_camera(camera, board_in_world, *true_angles)
+    if not sees(rig.cameras[camera].model, placed.target, pose):
+        return False
+    index = sum(1 for s in plan.shots if s.frame.camera == camera and s.frame.role == role)
+    name = f"img/{role}_{camera}_{index:03d}.png"
+    pan, tilt = readings if readings else (None, None)
+    frame = Frame(image=name, camera=camera, target=target, role=role, shot=shot,
+                  pan_deg=pan, tilt_deg=tilt if tilt_in_frame else None,
+                  position=(extra or {}).get("position"))
+    truth = {"image": name, "board_in_camera": pose.to_spec()}
+    if readings:
+        truth.update(true_pan_deg=true_angles[0], true_tilt_deg=true_angles[1])
+    plan.shots.append(Shot(frame, pose, truth))
+    plan.targets[target] = placed.target
+    return True
 
 
-def _intrinsics(folder: Path, seed: int, views: int = 15) -> Job[Path]:
-    """The main camera sees the board in `views` poses an operator would take."""
+def _sweep(options: SimulationOptions, default: tuple[float, float, float]) -> np.ndarray:
+    start, stop, step = options.sweep_deg or default
+    if step <= 0 or stop < start:
+        raise InputError(f"sweep {start}:{stop}:{step}: the step must be positive and the "
+                         "end not before the start")
+    return np.arange(start, stop + step / 2, step)
+
+
+def _plan_intrinsics(rig: Rig, options, rng, plan: Plan, cameras=("main",)) -> None:
     from core.twin.poses import board_views
-    from core.twin.render import Renderer
 
-    rng = np.random.default_rng(seed)
-    poses = board_views(MAIN_CAMERA, BOARD, views, rng)
-    renderer = Renderer(MAIN_CAMERA, supersample=3)
-    (folder / "img").mkdir(parents=True, exist_ok=True)
-    frames, frame_truth = [], []
-    yield Progress("rendering", 0, views)
-    for k, (rotation, translation) in enumerate(poses):
-        image = renderer.render(BOARD, rotation, translation, blur_sigma_px=0.6, noise_std=1.5,
-                                rng=rng)
-        name = f"img/main_int_{k:03d}.png"
-        _write_png(folder / name, image)
-        frames.append(Frame(image=name, camera="main", target="board", role="intrinsics"))
-        frame_truth.append({"image": name, "board_in_camera": {"R": rotation, "t": translation}})
-        yield Progress("rendering", k + 1, views, name)
-    truth = {"rotvis_calibration": 1, "cameras": {"main": _camera_truth(MAIN_CAMERA)},
-             "frames": frame_truth}
-    return _finish(folder, "intrinsics", seed, {"board": BOARD}, ["main"], frames, truth)
+    rig.targets.setdefault("cal", TwinTarget(CALIBRATION_BOARD, "room", Pose.identity()))
+    for camera in cameras:
+        for rotation, translation in board_views(rig.cameras[camera].model, CALIBRATION_BOARD,
+                                                 INTRINSICS_VIEWS, rng):
+            in_world = Pose(rotation, translation).then(rig.camera_in_world(camera))
+            _add(plan, rig, camera, "cal", in_world, "intrinsics", None, (0.0, 0.0), None)
+
+
+def _plan_offset(rig: Rig, options, rng, plan: Plan) -> None:
+    """Seed 000: the main camera turns about the pan axis before the static board `wall`."""
+    readings = _sweep(options, (-10.0, 10.0, 1.0))
+    wall = rig.board_in_world("wall")
+    used = 0
+    for pan in readings:
+        true = rig.turntable.true_angles(float(pan), 0.0, rng)
+        used += _add(plan, rig, "main", "wall", wall, "offset", (float(pan), 0.0), true,
+                     plan.new_shot(), tilt_in_frame=False)
+    if used < 2:
+        raise InputError(f"the main camera sees the whole board 'wall' in {used} of the "
+                         f"{len(readings)} frames of the sweep: at least 2 are needed")
+    foot = rig.turntable.pan.foot(np.zeros(3))  # the optical centre is the world's origin
+    n = rig.turntable.pan.direction
+    x_perp, z_perp = (_unit(v - (v @ n) * n) for v in (np.eye(3)[0], np.eye(3)[2]))
+    centre = -foot
+    distance = float(np.linalg.norm(foot))
+    azimuth = float(np.degrees(np.arctan2(centre @ x_perp, centre @ z_perp)))
+    plan.truth["offset"] = {
+        "distance_mm": distance, "azimuth_deg": azimuth, "move_camera_mm": foot,
+        "move_world_mm": {"dY": abs(distance * np.sin(np.radians(azimuth))),
+                          "dZ": abs(distance * np.cos(np.radians(azimuth)))}}
+
+
+def _plan_axes(rig: Rig, options, rng, plan: Plan) -> None:
+    """Seed 001: the board on the turntable seen by the auxiliary cameras."""
+    aux = [name for name in rig.cameras if name != "main"]
+    if REFERENCE not in aux:
+        raise InputError(f"the axes scenario needs auxiliary cameras, {REFERENCE} among them")
+    seen = dict.fromkeys(aux, 0)
+    # rig shots: the board turned to face between neighbours, seen by two cameras at once
+    for pan in np.arange(-180.0, 180.0, 15.0):
+        for tilt in (-10.0, 10.0):
+            true = rig.turntable.true_angles(pan, tilt, rng)
+            board = rig.board_in_world("board", *true)
+            pose = {c: rig.board_in_camera(c, board, *true) for c in aux}
+            visible = [c for c in aux if sees(rig.cameras[c].model, rig.targets["board"].target,
+                                              pose[c])]
+            if len(visible) >= 2:
+                shot = plan.new_shot()
+                for c in visible:
+                    _add(plan, rig, c, "board", board, "rig", None, true, shot)
+    # register shots: the reference board moved to three places that main and aux1 see
+    ref = rig.targets["ref"]
+    centre = ref.pose_in_world.apply(ref.target.object_points().mean(axis=0))
+    viewer = 0.5 * rig.camera_in_world(REFERENCE).t
+    for offset, lean in (((0, 0, 0), (0, 0, 0)), ((-50, 20, -80), (350, 0, 0)),
+                         ((50, -20, 120), (-400, 150, 0))):
+        placed = board_facing(ref.target, centre + offset, viewer + lean)
+        shot = plan.new_shot()
+        for c in ("main", REFERENCE):
+            if not _add(plan, rig, c, "ref", placed, "register", None, (0.0, 0.0), shot):
+                raise InputError(f"camera {c} does not see the reference board 'ref' of the "
+                                 "register shots: move it or the camera in the rig description")
+    # pan sweep at tilt 0, tilt sweep at pan 0
+    for role, readings in (("axis-pan", [(float(p), 0.0) for p in
+                                         _sweep(options, (-180.0, 170.0, 10.0))]),
+                           ("axis-tilt", [(0.0, float(t)) for t in
+                                          np.arange(-40.0, 40.0 + 2.5, 5.0)])):
+        for reading in readings:
+            true = rig.turntable.true_angles(*reading, rng)
+            board = rig.board_in_world("board", *true)
+            shot = plan.new_shot()
+            for c in aux:
+                seen[c] += _add(plan, rig, c, "board", board, role, reading, true, shot)
+    blind = [c for c, n in seen.items() if n == 0]
+    if blind:
+        raise InputError(f"camera(s) {', '.join(blind)} never see the whole board 'board' "
+                         "over the pan and tilt sweeps")
+    reference = rig.camera_in_world(REFERENCE).inverse()  # world -> aux1
+    plan.truth["rig_reference"] = REFERENCE
+    plan.truth["main_in_reference"] = reference.to_spec()  # main at zero is the world
+    plan.truth["aux_poses"] = {c: rig.camera_in_world(c).then(reference).to_spec() for c in aux}
+    plan.truth["turntable"] = _turntable_truth(rig)
+
+
+def _plan_localize(rig: Rig, options, rng, plan: Plan) -> None:
+    """Seed 001: the circle grid `dots` at twelve places all around, two frames each."""
+    dots = rig.targets["dots"].target
+    hub = rig.turntable.pan.foot(np.zeros(3))
+    positions = {}
+    for k in range(12):
+        azimuth, elevation = np.radians(30.0 * k + 5.0), np.radians((-12.0, 8.0, 20.0)[k % 3])
+        distance = (750.0, 1100.0, 1450.0)[k % 3]
+        direction = np.array([np.sin(azimuth) * np.cos(elevation), -np.sin(elevation),
+                              np.cos(azimuth) * np.cos(elevation)])
+        centre = hub + distance * direction
+        board = board_facing(dots, centre, hub)
+        name = f"P{k + 1:02d}"
+        pan, tilt = _point_at(rig, centre)
+        for nudge in ((0.0, 0.0), (1.0, -0.7)):
+            reading = (round(pan + nudge[0], 3), round(tilt + nudge[1], 3))
+            true = rig.turntable.true_angles(*reading, rng)
+            _add(plan, rig, "main", "dots", board, "localize", reading, true, plan.new_shot(),
+                 {"position": name})
+        positions[name] = {"xyz": centre}
+    plan.truth["localization"] = {"frame": "main", "positions": positions}
+    plan.truth["turntable"] = _turntable_truth(rig)
+
+
+def _point_at(rig: Rig, point: np.ndarray) -> tuple[float, float]:
+    """Readings that put `point` on the main camera's optical axis."""
+    from scipy.optimize import least_squares
+
+    def off_axis(angles):
+        p = rig.camera_in_world("main", *angles).inverse().apply(point)
+        return p[:2] / p[2]
+
+    start = np.degrees([np.arctan2(-point[0], point[2]),
+                        np.arctan2(-point[1], np.hypot(point[0], point[2]))])
+    return tuple(float(a) for a in least_squares(off_axis, start).x)
+
+
+def _plan_full(rig: Rig, options, rng, plan: Plan) -> None:
+    _plan_intrinsics(rig, options, rng, plan, cameras=tuple(rig.cameras))
+    _plan_axes(rig, options, rng, plan)
+    _plan_offset(rig, options, rng, plan)
+    _plan_localize(rig, options, rng, plan)
+
+
+def _turntable_truth(rig: Rig) -> dict:
+    table = rig.turntable
+    return {"frame": "main", "pan": table.pan.to_spec(), "tilt": table.tilt.to_spec(),
+            "reading_noise_deg": table.reading_noise_deg,
+            "reading_offset_deg": list(table.reading_offset_deg),
+            "skew_deg": skew_angle_deg(table.pan, table.tilt),
+            "miss_distance_mm": miss_distance_mm(table.pan, table.tilt)}
 
 
 SCENARIOS: dict[str, Scenario] = {
     "intrinsics": Scenario("the main camera sees a chessboard in 15 poses (Zhang's method)",
-                           _intrinsics),
+                           _plan_intrinsics),
+    "offset": Scenario("seed 000: the main camera turns about the pan axis before a static "
+                       "board", _plan_offset),
+    "axes": Scenario("seed 001: a board on the turntable, four auxiliary cameras, rig and "
+                     "register shots, pan and tilt sweeps", _plan_axes),
+    "localize": Scenario("seed 001: a 7x7 circle grid at 12 places all around the rig",
+                         _plan_localize),
+    "full": Scenario("all of the above in one image set, for rotvis batch", _plan_full),
 }
 
 
-def simulate(name: str, folder: str | os.PathLike, seed: int = 0) -> Job[Path]:
+# --- rendering and writing -----------------------------------------------------------------
+
+def simulate(name: str, folder: str | os.PathLike, seed: int = 0,
+             options: SimulationOptions = SimulationOptions(),
+             rig: Rig | None = None) -> Job[Path]:
     """Write scenario `name` into `folder` (created if needed); returns the manifest path."""
     if name not in SCENARIOS:
         raise InputError(f"unknown scenario {name!r} (known: {', '.join(SCENARIOS)})")
+    rig = _adjusted(rig or default_rig(), options)
+    plan = Plan()
+    rig = replace(rig, targets=dict(rig.targets))  # scenarios may add their own targets
+    SCENARIOS[name].plan(rig, options, np.random.default_rng(seed), plan)
     folder = Path(folder)
     try:
-        folder.mkdir(parents=True, exist_ok=True)
+        (folder / "img").mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise InputError(f"cannot create the folder ({exc.strerror})", str(folder)) from None
-    return (yield from SCENARIOS[name].run(folder, seed))
+    yield from _render_all(folder, rig, plan, seed, options)
+    cameras = list(dict.fromkeys(s.frame.camera for s in plan.shots))
+    truth = {"rotvis_calibration": 1, "simulated": {"scenario": name, "seed": seed},
+             "cameras": {c: _camera_truth(rig, c, plan.truth) for c in cameras}}
+    truth.update({k: v for k, v in plan.truth.items() if k != "aux_poses"})
+    truth["frames"] = [s.truth for s in plan.shots]
+    write_atomically(folder / "truth.yaml", dump_yaml(truth))
+    write_atomically(folder / "rig.yaml", dump_yaml(rig.to_document()))
+    imageset = ImageSet(folder=folder, targets=plan.targets,
+                        cameras={c: CameraEntry() for c in cameras},
+                        frames=[s.frame for s in plan.shots],
+                        extra={"simulated": {"scenario": name, "seed": seed}})
+    return imageset.save()
 
 
-def _camera_truth(camera: CameraModel) -> dict:
-    return {"image_size": list(camera.image_size), "camera_matrix": camera.camera_matrix,
-            "dist_coeffs": camera.dist_coeffs}
+def _adjusted(rig: Rig, options: SimulationOptions) -> Rig:
+    """The rig with the user's reading noise and main-camera image size."""
+    if options.reading_noise_deg is not None:
+        if options.reading_noise_deg < 0:
+            raise InputError("the reading noise must not be negative")
+        rig = replace(rig, turntable=replace(rig.turntable,
+                                             reading_noise_deg=options.reading_noise_deg))
+    if options.image_size:
+        width, height = options.image_size
+        if not (16 <= width <= 20000 and 16 <= height <= 20000):
+            raise InputError(f"impossible image size {width}x{height}: from 16 to 20000 px")
+        model = rig.cameras["main"].model
+        sx, sy = width / model.image_size[0], height / model.image_size[1]
+        k = model.camera_matrix.copy()
+        k[0, 0], k[0, 2] = k[0, 0] * sx, (k[0, 2] + 0.5) * sx - 0.5
+        k[1, 1], k[1, 2] = k[1, 1] * sy, (k[1, 2] + 0.5) * sy - 0.5
+        cameras = dict(rig.cameras)
+        cameras["main"] = TwinCamera(CameraModel(k, model.dist_coeffs, (width, height)))
+        rig = replace(rig, cameras=cameras)
+    return rig
 
 
-def _write_png(path: Path, image: np.ndarray) -> None:
+def _camera_truth(rig: Rig, camera: str, truth: dict) -> dict:
+    model = rig.cameras[camera].model
+    entry = {"image_size": list(model.image_size), "camera_matrix": model.camera_matrix,
+             "dist_coeffs": model.dist_coeffs}
+    if camera in truth.get("aux_poses", {}):
+        entry["pose_in_reference"] = truth["aux_poses"][camera]
+    return entry
+
+
+def _render_all(folder: Path, rig: Rig, plan: Plan, seed: int,
+                options: SimulationOptions) -> Job[None]:
+    """Render every shot, on a process pool, a chunk of one camera's shots per task."""
+    from core.detection import _pool_context
+
+    tasks = []
+    for camera in dict.fromkeys(s.frame.camera for s in plan.shots):
+        mine = [(k, s) for k, s in enumerate(plan.shots) if s.frame.camera == camera]
+        for start in range(0, len(mine), 8):
+            tasks.append([(k, rig.cameras[camera].model, plan.targets[s.frame.target],
+                           s.board_in_camera, str(folder / s.frame.image))
+                          for k, s in mine[start:start + 8]])
+    total, done = len(plan.shots), 0
+    yield Progress("rendering", 0, total)
+    workers = options.workers or os.cpu_count() or 1
+    quality = (options.blur_sigma_px, options.noise_std, seed)
+    if workers == 1:
+        for task in tasks:
+            done += _render_chunk(task, quality)
+            yield Progress("rendering", done, total)
+        return
+    with ProcessPoolExecutor(min(workers, len(tasks)), mp_context=_pool_context()) as pool:
+        futures = [pool.submit(_render_chunk, task, quality) for task in tasks]
+        try:
+            for future in as_completed(futures):
+                done += future.result()
+                yield Progress("rendering", done, total)
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
+
+
+@functools.lru_cache(maxsize=2)
+def _renderer(matrix: bytes, distortion: bytes, size: tuple[int, int]):
+    """One renderer per camera and process (building its ray map is the costly part),
+    keyed by the camera's values: a pool's task brings a fresh copy of the camera."""
+    from core.twin.render import Renderer
+
+    model = CameraModel(np.frombuffer(matrix).reshape(3, 3), np.frombuffer(distortion), size)
+    return Renderer(model, supersample=3)
+
+
+def _render_chunk(task: list, quality: tuple[float, float, int]) -> int:
+    blur, noise, seed = quality
+    for index, camera, target, pose, path in task:
+        rng = np.random.default_rng([seed, index])  # per image: the same in any order
+        renderer = _renderer(camera.camera_matrix.tobytes(), camera.dist_coeffs.tobytes(),
+                             tuple(camera.image_size))
+        _write_png(path, renderer.render(target, pose.R, pose.t, blur_sigma_px=blur,
+                                         noise_std=noise, rng=rng))
+    return len(task)
+
+
+def _write_png(path: str, image: np.ndarray) -> None:
     import cv2
 
     def encode(tmp: str) -> None:
@@ -92,10 +387,5 @@ def _write_png(path: Path, image: np.ndarray) -> None:
     write_with(path, encode)
 
 
-def _finish(folder: Path, scenario: str, seed: int, targets: dict[str, Target],
-            cameras: list[str], frames: list[Frame], truth: dict) -> Path:
-    write_atomically(folder / "truth.yaml", dump_yaml(truth))
-    imageset = ImageSet(folder=folder, targets=targets,
-                        cameras={name: CameraEntry() for name in cameras}, frames=frames,
-                        extra={"simulated": {"scenario": scenario, "seed": seed}})
-    return imageset.save()
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v)

@@ -1,0 +1,154 @@
+"""The digital twin: rig descriptions, scenarios, truth, determinism, bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import yaml
+
+from app.cli import main
+from core.calibfile import camera_model, load_calibration
+from core.detection import detect_file
+from core.errors import InputError
+from core.imageset import load_imageset
+from core.jobs import run_job
+from core.kinematics import Pose
+from core.twin.rig import default_rig, load_rig, rig_from_document
+from core.twin.scenarios import SimulationOptions, simulate
+
+SMALL_SWEEP = SimulationOptions(sweep_deg=(-2.0, 2.0, 1.0), workers=1)
+
+
+def test_rig_description_round_trip(tmp_path):
+    rig = default_rig()
+    path = tmp_path / "rig.yaml"
+    path.write_text(yaml.safe_dump(rig.to_document()))
+    again = load_rig(path)
+    for camera in rig.cameras:
+        for pan, tilt in ((0, 0), (37, -12)):
+            a = rig.board_in_camera(camera, rig.board_in_world("board", pan, tilt), pan, tilt)
+            b = again.board_in_camera(camera, again.board_in_world("board", pan, tilt), pan,
+                                      tilt)
+            np.testing.assert_allclose(a.R, b.R, atol=1e-12)
+            np.testing.assert_allclose(a.t, b.t, atol=1e-9)
+
+
+def test_default_rig_has_the_papers_imperfections():
+    truth = default_rig().turntable
+    assert truth.pan.distance_to(np.zeros(3)) == pytest.approx(82.02, abs=0.01)
+    from core.kinematics import miss_distance_mm, skew_angle_deg
+    assert 0.05 < skew_angle_deg(truth.pan, truth.tilt) < 1
+    assert 0.5 < miss_distance_mm(truth.pan, truth.tilt) < 5
+    assert truth.reading_noise_deg == 0.003
+
+
+@pytest.mark.parametrize("spoil, words, where", [
+    (lambda d: d["turntable"]["pan"].update(direction=[0, -0.9, 0]), "not a unit vector",
+     "turntable.pan.direction"),
+    (lambda d: d["turntable"]["tilt"].update(direction=[0, 0, 0]), "direction is zero",
+     "turntable.tilt.direction"),
+    (lambda d: d["cameras"]["aux2"].update(image_size=[0, 1024]), "impossible image size",
+     "cameras.aux2"),
+    (lambda d: d["cameras"]["main"].update(pose={"R": np.eye(3).tolist(), "t": [0, 0, 0]}),
+     "rides the turntable", "cameras.main"),
+    (lambda d: d["cameras"]["aux1"].pop("pose"), "needs a pose", "cameras.aux1"),
+    (lambda d: d["cameras"]["aux1"].update(pose={"R": [[1, 0, 0], [0, 1, 0], [0, 0, 2]],
+                                                 "t": [0, 0, 0]}), "rotation matrix",
+     "cameras.aux1.pose"),
+    (lambda d: d["targets"]["board"].update(mount="ceiling"), "mount must be",
+     "targets.board"),
+    (lambda d: d.update(rotvis_rig=3), "newer rotvis", ""),
+])
+def test_bad_rig_descriptions(tmp_path, spoil, words, where):
+    doc = default_rig().to_document()
+    spoil(doc)
+    path = tmp_path / "rig.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    with pytest.raises(InputError) as err:
+        load_rig(path)
+    assert words in str(err.value) and where in str(err.value)
+
+
+def test_look_at_poses_in_a_description():
+    doc = default_rig().to_document()
+    doc["cameras"]["aux3"]["pose"] = {"position": [0, -250, 1000], "look_at": [0, -250, 0]}
+    rig = rig_from_document(doc)
+    pose = rig.camera_in_world("aux3")
+    np.testing.assert_allclose(pose.R[:, 2], [0, 0, -1], atol=1e-12)  # looks back
+    np.testing.assert_allclose(pose.R[:, 1], [0, 1, 0], atol=1e-12)  # upright: y down
+
+
+def test_a_camera_that_never_sees_the_board(tmp_path, capsys):
+    doc = default_rig().to_document()
+    doc["cameras"]["aux3"]["pose"] = {"position": [0, -5000, 0], "look_at": [0, -6000, 0],
+                                      "up": [0, 0, 1]}
+    path = tmp_path / "rig.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    assert main(["simulate", "axes", "-o", str(tmp_path / "out"), "--rig", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "aux3 never see the whole board" in err and len(err.strip().splitlines()) == 1
+
+
+def test_offset_scenario_truth_and_determinism(tmp_path):
+    first = run_job(simulate("offset", tmp_path / "a", seed=5, options=SMALL_SWEEP))
+    run_job(simulate("offset", tmp_path / "b", seed=5, options=SMALL_SWEEP))
+    run_job(simulate("offset", tmp_path / "c", seed=6, options=SMALL_SWEEP))
+    imageset = load_imageset(first)
+    assert [f.pan_deg for f in imageset.frames] == [-2.0, -1.0, 0.0, 1.0, 2.0]
+    for frame in imageset.frames:
+        data = (tmp_path / "a" / frame.image).read_bytes()
+        assert data == (tmp_path / "b" / frame.image).read_bytes()
+        assert data != (tmp_path / "c" / frame.image).read_bytes()
+    truth = load_calibration(tmp_path / "a" / "truth.yaml")  # readable as a calibration file
+    camera_model(truth, "main")
+    offset = truth["offset"]
+    assert offset["distance_mm"] == pytest.approx(82.02, abs=0.01)
+    assert offset["azimuth_deg"] == pytest.approx(18.89, abs=0.01)
+    np.testing.assert_allclose(np.linalg.norm(offset["move_camera_mm"]), offset["distance_mm"])
+    frames = truth["frames"]
+    assert all(abs(f["true_pan_deg"] - r) < 0.02 for f, r in
+               zip(frames, [-2, -1, 0, 1, 2], strict=True))  # reading noise 0.003 deg
+    assert yaml.safe_load((tmp_path / "a" / "imageset.yaml").read_text())["simulated"] == {
+        "scenario": "offset", "seed": 5}
+
+
+def test_noise_free_renders_detected_at_the_truth(tmp_path):
+    """With the twin's optics (0.6 px blur) and no noise, corners within 0.05 px RMS."""
+    options = SimulationOptions(noise_std=0.0, sweep_deg=(-3.0, 3.0, 3.0), workers=1)
+    manifest = run_job(simulate("offset", tmp_path, seed=1, options=options))
+    imageset = load_imageset(manifest)
+    truth = yaml.safe_load((tmp_path / "truth.yaml").read_text())
+    model = camera_model(truth, "main")
+    errors = []
+    for frame, frame_truth in zip(imageset.frames, truth["frames"], strict=True):
+        target = imageset.targets[frame.target]
+        pose = Pose(**frame_truth["board_in_camera"])
+        expected = model.project(pose.apply(target.object_points()))
+        found = detect_file(imageset.path_of(frame.image), target)
+        assert found.found
+        errors.append(min(np.linalg.norm(found.points_px - expected, axis=1),
+                          np.linalg.norm(found.points_px - expected[::-1], axis=1),
+                          key=np.mean))
+    assert np.sqrt(np.mean(np.concatenate(errors) ** 2)) < 0.05
+
+
+def test_every_frame_holds_the_whole_target(tmp_path):
+    manifest = run_job(simulate("localize", tmp_path, seed=2, options=SimulationOptions(
+        workers=2)))
+    imageset = load_imageset(manifest)
+    truth = yaml.safe_load((tmp_path / "truth.yaml").read_text())
+    assert len({f.position for f in imageset.frames}) == 12
+    for frame, frame_truth in zip(imageset.frames, truth["frames"], strict=True):
+        model = camera_model(truth, frame.camera)
+        target = imageset.targets[frame.target]
+        uv = model.project(Pose(**frame_truth["board_in_camera"]).apply(target.object_points()))
+        assert uv.min() > 0 and np.all(uv < model.image_size)
+
+
+def test_main_camera_image_size_option(tmp_path):
+    options = SimulationOptions(image_size=(612, 512), sweep_deg=(0.0, 1.0, 1.0), workers=1)
+    run_job(simulate("offset", tmp_path, seed=1, options=options))
+    truth = load_calibration(tmp_path / "truth.yaml")
+    model = camera_model(truth, "main")
+    assert model.image_size == (612, 512)
+    assert model.camera_matrix[0, 0] == pytest.approx(1763.25 / 2)
