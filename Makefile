@@ -16,7 +16,7 @@ $(VENV)/.installed: pyproject.toml | $(BIN)/python
 	touch $@
 
 run: $(VENV)/.installed
-	$(BIN)/rotvis simulate intrinsics -o $(DEMO) --seed 1
+	$(BIN)/rotvis simulate full -o $(DEMO) --seed 1
 	$(BIN)/rotvis batch $(DEMO)/imageset.yaml -o $(DEMO)/calibration.yaml
 
 test: $(VENV)/.installed
