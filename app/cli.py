@@ -80,6 +80,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, help="rendering processes (default: every core)")
     p.add_argument("--list", action="store_true", help="name the scenarios and exit")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress on standard error")
     p.set_defaults(run=_cmd_simulate)
     return parser
 

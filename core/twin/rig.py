@@ -33,6 +33,7 @@ SCHEMA_VERSION = 1
 WORLD_UP = np.array([0.0, -1.0, 0.0])  # OpenCV's y points down
 MOUNTS = ("room", "turntable")
 MAX_IMAGE_SIDE_PX = 20000
+MIN_POINT_SPACING_PX = 6.0  # neighbouring points closer than this in an image: not detectable
 
 
 def look_at(position, target, up=WORLD_UP) -> Pose:
@@ -138,7 +139,8 @@ def sees(camera: CameraModel, target: Target, board_in_camera: Pose,
 
     Every point (and, for dots, the whole dot) lies inside the image with a margin
     (default 2 % of the width), in front of the camera, with the printed face towards
-    it, no more than `max_obliquity_deg` from face-on along the line of sight.
+    it, no more than `max_obliquity_deg` from face-on along the line of sight, and
+    neighbouring points at least MIN_POINT_SPACING_PX apart.
     """
     points = board_in_camera.apply(target.object_points())
     if np.any(points[:, 2] <= 1.0):
@@ -153,7 +155,11 @@ def sees(camera: CameraModel, target: Target, board_in_camera: Pose,
     if target.kind in ("circles", "acircles"):
         margin += 0.5 * target.dot_diameter_mm * camera.camera_matrix[0, 0] / points[:, 2].min()
     uv = camera.project(points)
-    return bool(np.all((uv >= margin) & (uv <= [width - 1 - margin, height - 1 - margin])))
+    if not np.all((uv >= margin) & (uv <= [width - 1 - margin, height - 1 - margin])):
+        return False
+    cols = target.pattern_size[0]
+    along_rows = np.linalg.norm(np.diff(uv.reshape(-1, cols, 2), axis=1), axis=2)
+    return bool(along_rows.min() >= MIN_POINT_SPACING_PX)  # else too small to detect
 
 
 # --- reading a rig description ------------------------------------------------------------

@@ -210,11 +210,16 @@ def _plan_localize(rig: Rig, options, rng, plan: Plan) -> None:
         board = board_facing(dots, centre, hub)
         name = f"P{k + 1:02d}"
         pan, tilt = _point_at(rig, centre)
+        seen = 0
         for nudge in ((0.0, 0.0), (1.0, -0.7)):
             reading = (round(pan + nudge[0], 3), round(tilt + nudge[1], 3))
             true = rig.turntable.true_angles(*reading, rng)
-            _add(plan, rig, "main", "dots", board, "localize", reading, true, plan.new_shot(),
-                 {"position": name})
+            seen += _add(plan, rig, "main", "dots", board, "localize", reading, true,
+                         plan.new_shot(), {"position": name})
+        if not seen:
+            raise InputError(f"the main camera never sees the whole target 'dots' at {name} "
+                             f"({distance:.0f} mm away, turned to pan {pan:.1f}, tilt "
+                             f"{tilt:.1f} deg): the target is outside its view or too small in it")
         positions[name] = {"xyz": centre}
     plan.truth["localization"] = {"frame": "main", "positions": positions}
     plan.truth["turntable"] = _turntable_truth(rig)
