@@ -72,6 +72,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--noise", type=float, default=1.5, help="pixel noise, grey levels "
                    "(default 1.5)")
     p.add_argument("--blur", type=float, default=0.6, help="optical blur, px (default 0.6)")
+    p.add_argument("--exposure", type=float, default=1.0, help="light gain (default 1; above "
+                   "1 the white paper saturates)")
+    p.add_argument("--vignetting", type=float, default=0.0, help="light lost at the image "
+                   "corners, 0 to <1 (default 0)")
     p.add_argument("--reading-noise", type=float, help="turntable reading noise, degrees "
                    "(default: the rig's)")
     p.add_argument("--sweep", help="the pan sweep START:STOP:STEP in degrees")
@@ -261,7 +265,10 @@ def _cmd_simulate(args, progress) -> dict:
 
     if args.noise < 0 or args.blur < 0:
         raise InputError("--noise and --blur must not be negative")
+    if args.exposure <= 0 or not 0 <= args.vignetting < 1:
+        raise InputError("--exposure must be positive and --vignetting from 0 to below 1")
     options = SimulationOptions(noise_std=args.noise, blur_sigma_px=args.blur,
+                                exposure=args.exposure, vignetting=args.vignetting,
                                 reading_noise_deg=args.reading_noise,
                                 sweep_deg=_numbers(args.sweep, ":", 3, "--sweep"),
                                 image_size=_numbers(args.image_size, "x", 2, "--image-size",

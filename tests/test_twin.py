@@ -152,3 +152,31 @@ def test_main_camera_image_size_option(tmp_path):
     model = camera_model(truth, "main")
     assert model.image_size == (612, 512)
     assert model.camera_matrix[0, 0] == pytest.approx(1763.25 / 2)
+
+
+def test_vignetting_and_exposure(tmp_path):
+    from core.twin.render import Renderer
+
+    rig = default_rig()
+    model = rig.cameras["main"].model
+    renderer = Renderer(model, supersample=1)
+    wall = rig.targets["wall"].target
+    far = Pose(np.eye(3), [0, 0, -100.0])  # behind the camera: the image is all background
+    flat = renderer.render(wall, far.R, far.t, background=200)
+    dim = renderer.render(wall, far.R, far.t, background=200, vignetting=0.3)
+    assert flat.min() == flat.max() == 200
+    cx, cy = (int(round(c)) for c in model.camera_matrix[:2, 2])
+    assert dim[cy, cx] == 200 and dim[-1, 0] == 140  # the farthest corner: 30 % less light
+    bright = renderer.render(wall, far.R, far.t, background=200, exposure=1.5)
+    assert bright.min() == 255  # saturated
+    with pytest.raises(ValueError):
+        renderer.render(wall, far.R, far.t, vignetting=1.2)
+
+
+def test_vignetted_renders_are_still_detected(tmp_path):
+    options = SimulationOptions(vignetting=0.35, exposure=1.1, sweep_deg=(-8.0, 8.0, 8.0),
+                                workers=1)
+    manifest = run_job(simulate("offset", tmp_path, seed=1, options=options))
+    imageset = load_imageset(manifest)
+    for frame in imageset.frames:
+        assert detect_file(imageset.path_of(frame.image), imageset.targets[frame.target]).found

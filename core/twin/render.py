@@ -95,16 +95,23 @@ class Renderer:
         black: float = 25,
         white: float = 230,
         background: float = 110,
+        exposure: float = 1.0,
+        vignetting: float = 0.0,
     ) -> np.ndarray:
         """The uint8 greyscale image (H, W) of `target` in the pose (R, t) (board to camera, mm).
 
         White paper with black print; everything off the paper, and every ray that
         misses the board plane (parallel to it, or meeting it behind the camera), sees
         `background`. Seen from behind, the board is blank paper. Then, in this order:
-        a Gaussian blur of `blur_sigma_px` px (optics, focus), additive Gaussian noise
-        of `noise_std` grey levels drawn from `rng` (required when noise_std > 0),
-        rounding and clipping to 0..255.
+        the light times `exposure` (above 1, bright paper saturates) and times the
+        lens's fall-off, 1 - `vignetting` (r / r_corner)^2 with r the distance from the
+        principal point (0.3: the corners get 30 % less light); a Gaussian blur of
+        `blur_sigma_px` px (optics, focus); additive Gaussian noise of `noise_std` grey
+        levels drawn from `rng` (required when noise_std > 0); rounding and clipping
+        to 0..255.
         """
+        if exposure <= 0 or not 0 <= vignetting < 1:
+            raise ValueError("exposure must be positive and vignetting in [0, 1)")
         if noise_std > 0 and rng is None:
             raise ValueError("noise_std > 0 needs a random generator (rng)")
         pattern = _pattern(target)
@@ -123,11 +130,24 @@ class Renderer:
                 samples = self._shade(pattern, homography, front, y0 * s, y1 * s, levels)
                 image[y0:y1] = cv2.resize(samples, (width, y1 - y0),
                                           interpolation=cv2.INTER_AREA)
+        if exposure != 1 or vignetting:
+            image *= self._light(exposure, vignetting)
         if blur_sigma_px > 0:
             image = cv2.GaussianBlur(image, (0, 0), blur_sigma_px)
         if noise_std > 0:
             image += rng.normal(0.0, noise_std, image.shape).astype(np.float32)
         return np.clip(np.rint(image), 0, 255).astype(np.uint8)
+
+    def _light(self, exposure: float, vignetting: float) -> np.ndarray:
+        """Gain per pixel (H, W): exposure times the radial fall-off of the lens."""
+        width, height = self.camera.image_size
+        cx, cy = self.camera.camera_matrix[0, 2], self.camera.camera_matrix[1, 2]
+        u = np.arange(width, dtype=np.float32) - np.float32(cx)
+        v = np.arange(height, dtype=np.float32) - np.float32(cy)
+        r2 = u[None, :] ** 2 + v[:, None] ** 2
+        r2 /= max(cx**2 + cy**2, (width - 1 - cx) ** 2 + cy**2, cx**2 + (height - 1 - cy) ** 2,
+                  (width - 1 - cx) ** 2 + (height - 1 - cy) ** 2)
+        return np.float32(exposure) * (np.float32(1) - np.float32(vignetting) * r2)
 
     def _shade(self, pattern: _Pattern, homography: np.ndarray, front: bool, r0: int, r1: int,
                levels: tuple[np.float32, np.float32, np.float32]) -> np.ndarray:

@@ -44,6 +44,8 @@ class SimulationOptions:
 
     noise_std: float = 1.5  # grey levels (of 255)
     blur_sigma_px: float = 0.6
+    exposure: float = 1.0  # light gain; above 1 the paper saturates
+    vignetting: float = 0.0  # light lost at the image corners (0.3: 30 %)
     reading_noise_deg: float | None = None  # None: the rig's own
     sweep_deg: tuple[float, float, float] | None = None  # start, stop, step of the pan sweep
     image_size: tuple[int, int] | None = None  # of the main camera; None: the rig's
@@ -345,7 +347,8 @@ def _render_all(folder: Path, rig: Rig, plan: Plan, seed: int,
     total, done = len(plan.shots), 0
     yield Progress("rendering", 0, total)
     workers = options.workers or os.cpu_count() or 1
-    quality = (options.blur_sigma_px, options.noise_std, seed)
+    quality = (options.blur_sigma_px, options.noise_std, options.exposure, options.vignetting,
+               seed)
     if workers == 1:
         for task in tasks:
             done += _render_chunk(task, quality)
@@ -371,14 +374,15 @@ def _renderer(matrix: bytes, distortion: bytes, size: tuple[int, int]):
     return Renderer(model, supersample=3)
 
 
-def _render_chunk(task: list, quality: tuple[float, float, int]) -> int:
-    blur, noise, seed = quality
+def _render_chunk(task: list, quality: tuple[float, float, float, float, int]) -> int:
+    blur, noise, exposure, vignetting, seed = quality
     for index, camera, target, pose, path in task:
         rng = np.random.default_rng([seed, index])  # per image: the same in any order
         renderer = _renderer(camera.camera_matrix.tobytes(), camera.dist_coeffs.tobytes(),
                              tuple(camera.image_size))
         _write_png(path, renderer.render(target, pose.R, pose.t, blur_sigma_px=blur,
-                                         noise_std=noise, rng=rng))
+                                         noise_std=noise, rng=rng, exposure=exposure,
+                                         vignetting=vignetting))
     return len(task)
 
 
