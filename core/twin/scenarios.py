@@ -31,7 +31,7 @@ from core.imageset import CameraEntry, Frame, ImageSet
 from core.jobs import Job, Progress
 from core.kinematics import Pose, miss_distance_mm, skew_angle_deg
 from core.targets import Target
-from core.twin.rig import Rig, TwinCamera, TwinTarget, board_facing, default_rig, sees
+from core.twin.rig import Rig, TwinCamera, board_facing, default_rig, sees
 
 CALIBRATION_BOARD = Target("chessboard", (11, 8), 15.0)  # held by hand for intrinsics
 INTRINSICS_VIEWS = 15
@@ -66,6 +66,7 @@ class Plan:
     shots: list[Shot] = field(default_factory=list)
     truth: dict = field(default_factory=dict)
     targets: dict[str, Target] = field(default_factory=dict)
+    counts: dict[tuple[str, str], int] = field(default_factory=dict)  # frames per camera, role
     next_shot: int = 0
 
     def new_shot(self) -> int:
@@ -83,13 +84,16 @@ class Scenario:
 
 def _add(plan: Plan, rig: Rig, camera: str, target: str, board_in_world: Pose, role: str,
          readings: tuple[float, float] | None, true_angles: tuple[float, float],
-         shot: int | None, extra: dict | None = None, tilt_in_frame: bool = True) -> bool:
-    """Add the frame if the camera sees the whole target; say whether it did."""
-    placed = rig.targets[target]
+         shot: int | None, extra: dict | None = None, tilt_in_frame: bool = True,
+         board: Target | None = None) -> bool:
+    """Add the frame if the camera sees the whole target; say whether it did.
+
+    `board` is the target's description when it is not one of the rig's."""
+    board = board or rig.targets[target].target
     pose = rig.board_in_camera(camera, board_in_world, *true_angles)
-    if not sees(rig.cameras[camera].model, placed.target, pose):
+    if not sees(rig.cameras[camera].model, board, pose):
         return False
-    index = sum(1 for s in plan.shots if s.frame.camera == camera and s.frame.role == role)
+    index = plan.counts[(camera, role)] = plan.counts.get((camera, role), -1) + 1
     name = f"img/{role}_{camera}_{index:03d}.png"
     pan, tilt = readings if readings else (None, None)
     frame = Frame(image=name, camera=camera, target=target, role=role, shot=shot,
@@ -99,7 +103,7 @@ def _add(plan: Plan, rig: Rig, camera: str, target: str, board_in_world: Pose, r
     if readings:
         truth.update(true_pan_deg=true_angles[0], true_tilt_deg=true_angles[1])
     plan.shots.append(Shot(frame, pose, truth))
-    plan.targets[target] = placed.target
+    plan.targets[target] = board
     return True
 
 
@@ -114,12 +118,12 @@ def _sweep(options: SimulationOptions, default: tuple[float, float, float]) -> n
 def _plan_intrinsics(rig: Rig, options, rng, plan: Plan, cameras=("main",)) -> None:
     from core.twin.poses import board_views
 
-    rig.targets.setdefault("cal", TwinTarget(CALIBRATION_BOARD, "room", Pose.identity()))
     for camera in cameras:
         for rotation, translation in board_views(rig.cameras[camera].model, CALIBRATION_BOARD,
                                                  INTRINSICS_VIEWS, rng):
             in_world = Pose(rotation, translation).then(rig.camera_in_world(camera))
-            _add(plan, rig, camera, "cal", in_world, "intrinsics", None, (0.0, 0.0), None)
+            _add(plan, rig, camera, "cal", in_world, "intrinsics", None, (0.0, 0.0), None,
+                 board=CALIBRATION_BOARD)
 
 
 def _plan_offset(rig: Rig, options, rng, plan: Plan) -> None:
@@ -279,7 +283,6 @@ def simulate(name: str, folder: str | os.PathLike, seed: int = 0,
         raise InputError(f"unknown scenario {name!r} (known: {', '.join(SCENARIOS)})")
     rig = _adjusted(rig or default_rig(), options)
     plan = Plan()
-    rig = replace(rig, targets=dict(rig.targets))  # scenarios may add their own targets
     SCENARIOS[name].plan(rig, options, np.random.default_rng(seed), plan)
     folder = Path(folder)
     try:
