@@ -53,6 +53,43 @@ def build_parser() -> argparse.ArgumentParser:
     _common_step_options(p)
     p.set_defaults(run=_cmd_intrinsics)
 
+    p = commands.add_parser("offset", help="optical centre to pan axis (seed 000): distance, "
+                            "direction, the move, and the check after it")
+    p.add_argument("imageset", help="imageset.yaml or the folder holding it")
+    p.add_argument("-o", "--output", required=True, help="calibration file to write (merged "
+                   "into if it exists)")
+    _common_step_options(p)
+    p.set_defaults(run=lambda args, progress: _run_steps(args, progress, ["offset"]))
+
+    p = commands.add_parser("offset-pairs", help="seed 000's closed form on pixel pairs "
+                            "(CSV)")
+    p.add_argument("pairs", help="CSV: u1_before,v1_before,u2_before,v2_before,u1_after,"
+                   "v1_after,u2_after,v2_after,distance_mm")
+    for name in ("fx", "fy", "cx", "cy"):
+        p.add_argument(f"--{name}", type=float, required=True, help="intrinsics, px")
+    p.add_argument("--angle", type=float, required=True, help="the turn between the two "
+                   "images, degrees (positive: the camera turned right)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.set_defaults(run=_cmd_offset_pairs)
+
+    p = commands.add_parser("plan", help="which sweep reaches the accuracy wanted")
+    plans = p.add_subparsers(dest="what", metavar="PROCEDURE", parser_class=_Parser,
+                             required=True)
+    q = plans.add_parser("offset", help="the sweep for the optical-centre offset")
+    q.add_argument("--calib", help="take the main camera's intrinsics from this file")
+    q.add_argument("--camera", default="main", help="camera in --calib (default main)")
+    q.add_argument("--f", type=float, default=1700.0, help="focal length, px (default 1700)")
+    q.add_argument("--image-size", default="1224x1025", help="WIDTHxHEIGHT (default 1224x1025)")
+    q.add_argument("--board", default="11x8", help="chessboard inner corners (default 11x8)")
+    q.add_argument("--spacing-mm", type=float, default=15.0, help="square size (default 15)")
+    q.add_argument("--distance-mm", type=float, default=850.0, help="board distance (850)")
+    q.add_argument("--noise-px", type=float, default=0.29, help="corner noise, px (0.29)")
+    q.add_argument("--offset-mm", type=float, default=50.0, help="a guess of the offset (50)")
+    q.add_argument("--accuracy-mm", type=float, required=True, help="the distance's one-sigma "
+                   "uncertainty wanted, mm")
+    q.add_argument("--json", action="store_true", help="print the result as JSON")
+    q.set_defaults(run=_cmd_plan_offset)
+
     from core.export import FORMATS
 
     p = commands.add_parser("export", help="a camera's intrinsics in another tool's format")
@@ -231,9 +268,55 @@ def _results(reports: dict, output: Path, warnings: list[str], truth: dict | Non
         summary.append(f"  coverage: {r.coverage.covered_fraction:.0%} of the image "
                        f"({r.coverage.grid[0]}x{r.coverage.grid[1]} cells)")
         summary.extend(f"    {row}" for row in r.coverage.text())
+    result = {"output": str(output), "cameras": cameras, "images": images}
+    if "offset" in reports:
+        offset = reports["offset"].sections["offset"]
+        result["offset"] = offset
+        summary.extend(_offset_summary(offset, truth))
     summary.append(f"wrote {output}")
-    return {"output": str(output), "cameras": cameras, "images": images, "warnings": warnings,
-            "summary": summary}
+    return {**result, "warnings": warnings, "summary": summary}
+
+
+def _offset_summary(offset: dict, truth_file: dict | None) -> list[str]:
+    """The offset results as lines, each method beside the others (and the truth)."""
+    truth = (truth_file or {}).get("offset")
+
+    def true(key, unit):
+        return f" (true {truth[key]:.3f} {unit})" if truth else ""
+
+    lines = [f"offset ({offset['method']} fit, {offset['frames_used']} frames, "
+             f"{offset['sweep_deg'][0]:g} to {offset['sweep_deg'][1]:g} deg):"]
+    std = offset.get("distance_std_mm")
+    lines.append(f"  distance {offset['distance_mm']:.3f}"
+                 + (f" ± {std:.3f}" if std is not None else "") + " mm"
+                 + true("distance_mm", "mm"))
+    lines.append(f"  azimuth {offset['azimuth_deg']:.2f}"
+                 + (f" ± {offset['azimuth_std_deg']:.2f}" if "azimuth_std_deg" in offset
+                    else "") + " deg" + true("azimuth_deg", "deg"))
+    move = offset["move_camera_mm"]
+    lines.append(f"  move the camera by x {move[0]:+.3f}, y {move[1]:+.3f}, z {move[2]:+.3f} mm "
+                 "(its own axes) to put its optical centre on the axis")
+    world = offset["move_world_mm"]
+    lines.append(f"  seed 000's eq. 13: dY {world['dY']:.3f} mm, dZ {world['dZ']:.3f} mm")
+    methods = offset["methods"]
+    if "coordinate_transformation" in methods:
+        lines.append(f"  coordinate transformation: "
+                     f"{methods['coordinate_transformation']['distance_mm']:.3f} mm")
+    closed = methods["closed_form"]
+    lines.append(f"  closed form: {closed['mean_mm']:.3f} ± {closed['std_mm']:.3f} mm over "
+                 f"{closed['pairs']} pairs" + ("" if closed["assumption_holds"]
+                                               else " (its assumption does not hold)"))
+    if "verification" in offset:
+        check = offset["verification"]
+        sx, sy, sz = check["std_mm"]
+        lines.append(f"  check after the move, {check['frames']} frames: optical centres "
+                     f"within x {sx:.3f}, y {sy:.3f}, z {sz:.3f} mm (one sigma, PnP)")
+        if "distance_mm" in check:
+            after = (truth_file or {}).get("offset_after_move")
+            lines.append(f"  distance to the axis after the move: {check['distance_mm']:.3f} ± "
+                         f"{check['distance_std_mm']:.3f} mm"
+                         + (f" (true {after['distance_mm']:.3f} mm)" if after else ""))
+    return lines
 
 
 def _cmd_export(args, progress) -> dict:
@@ -292,3 +375,95 @@ def _numbers(text: str | None, separator: str, count: int, option: str, kind=flo
         example = "START:STOP:STEP" if count == 3 else "WIDTHxHEIGHT"
         raise InputError(f"{option} {text!r}: expected {example}")
     return values
+
+
+def _cmd_offset_pairs(args, progress) -> dict:
+    import numpy as np
+
+    from core.offset_closed_form import distance_from_pairs
+
+    columns = ("u1_before", "v1_before", "u2_before", "v2_before", "u1_after", "v1_after",
+               "u2_after", "v2_after", "distance_mm")
+    rows = _read_csv(args.pairs, columns)
+    if not rows:
+        raise InputError("no pairs in the file", args.pairs)
+    data = np.array(rows)
+    centre, focal = np.array([args.cx, args.cy]), np.array([args.fx, args.fy])
+    if np.any(focal <= 0):
+        raise InputError("--fx and --fy must be positive")
+    if abs(args.angle) < 1e-9:
+        raise InputError("--angle must not be zero: the closed form needs a turn")
+    norm = [(data[:, k:k + 2] - centre) / focal for k in (0, 2, 4, 6)]
+    per_pair = distance_from_pairs(norm[0], norm[1], norm[2], norm[3], data[:, 8], args.angle)
+    summary = [f"pair {k + 1}: l = {v:.2f} mm" for k, v in enumerate(per_pair)]
+    summary.append(f"mean: {per_pair.mean():.2f} mm over {len(per_pair)} pairs")
+    return {"per_pair_mm": per_pair, "mean_mm": float(per_pair.mean()), "summary": summary}
+
+
+def _read_csv(path: str, columns: tuple[str, ...]) -> list[list[float]]:
+    """Rows of numbers under a header that has `columns` (any order, more allowed)."""
+    import csv
+
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            reader = csv.DictReader(f)
+            missing = [c for c in columns if c not in (reader.fieldnames or [])]
+            if missing:
+                raise InputError(f"the header lacks {', '.join(missing)}", path)
+            rows = []
+            for line, row in enumerate(reader, start=2):
+                try:
+                    rows.append([float(row[c]) for c in columns])
+                except (TypeError, ValueError):
+                    raise InputError("a value is not a number", f"{path}:{line}") from None
+            return rows
+    except FileNotFoundError:
+        raise InputError("file not found", path) from None
+    except UnicodeDecodeError:
+        raise InputError("not a text (CSV) file", path) from None
+
+
+def _cmd_plan_offset(args, progress) -> dict:
+    import numpy as np
+
+    from core.calibfile import camera_model, load_calibration
+    from core.camera import CameraModel
+    from core.offset_plan import plan_offset_sweep
+    from core.targets import Target
+
+    if args.calib:
+        camera = camera_model(load_calibration(args.calib), args.camera, args.calib)
+    else:
+        width, height = _numbers(args.image_size, "x", 2, "--image-size", int)
+        camera = CameraModel(np.array([[args.f, 0, (width - 1) / 2], [0, args.f,
+                                                                       (height - 1) / 2],
+                                       [0, 0, 1]]), np.zeros(5), (width, height))
+    cols, rows = _numbers(args.board, "x", 2, "--board", int)
+    board = Target.from_spec({"type": "chessboard", "grid": [cols, rows],
+                              "spacing_mm": args.spacing_mm}, "--board")
+    for name in ("distance_mm", "noise_px", "offset_mm", "accuracy_mm"):
+        if getattr(args, name) <= 0:
+            raise InputError(f"--{name.replace('_', '-')} must be positive")
+    plan = plan_offset_sweep(camera, board, args.distance_mm, args.noise_px, args.accuracy_mm,
+                             args.offset_mm)
+    if not plan.options:
+        raise InputError(f"the board ({cols}x{rows} of {args.spacing_mm:g} mm at "
+                         f"{args.distance_mm:g} mm) does not fit in the image")
+    summary = [f"{'sweep':>14s} {'step':>6s} {'frames':>7s} {'distance std mm':>16s}"]
+    for o in plan.options:
+        mark = "  <- plan" if o == plan.chosen else ""
+        summary.append(f"{-o.range_deg:+6.1f}..{o.range_deg:+5.1f} {o.step_deg:6.1f} "
+                       f"{o.frames:7d} {o.distance_std_mm:16.4f}{mark}")
+    if plan.chosen:
+        c = plan.chosen
+        summary.append(f"plan: turn from {-c.range_deg:g} to {c.range_deg:g} deg in steps of "
+                       f"{c.step_deg:g} deg ({c.frames} frames): the distance to "
+                       f"±{c.distance_std_mm:.4f} mm (one sigma), {args.accuracy_mm:g} wanted")
+    else:
+        best = min(plan.options, key=lambda o: o.distance_std_mm)
+        summary.append(f"no sweep reaches ±{args.accuracy_mm:g} mm; the best, "
+                       f"{-best.range_deg:g}..{best.range_deg:g} deg in {best.step_deg:g} deg "
+                       f"steps, gives ±{best.distance_std_mm:.4f} mm: bring the board closer, "
+                       "use a larger one or a longer lens")
+    return {"options": [o.__dict__ for o in plan.options],
+            "plan": plan.chosen.__dict__ if plan.chosen else None, "summary": summary}

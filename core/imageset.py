@@ -17,7 +17,8 @@ from core.files import check_schema, dump_yaml, read_yaml, write_atomically
 from core.targets import Target
 
 SCHEMA_VERSION = 1
-ROLES = ("intrinsics", "rig", "register", "axis-pan", "axis-tilt", "offset", "localize")
+ROLES = ("intrinsics", "rig", "register", "axis-pan", "axis-tilt", "offset", "offset-verify",
+         "localize")
 _FRAME_KEYS = {"image", "camera", "target", "role", "shot", "pan_deg", "tilt_deg", "position"}
 
 

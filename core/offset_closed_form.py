@@ -27,7 +27,7 @@ import numpy as np
 from core.camera import CameraModel
 from core.errors import DegenerateGeometry
 
-ASSUMPTION_RESIDUAL_PX = 1.0  # the model's prediction missing by more: its geometry fails
+ASSUMPTION_FACTOR = 3.0  # model misses the second view by more than this times the noise
 MOST_PAIRS = 2000  # corner pairs used from two frames (the farthest apart first)
 
 
@@ -77,20 +77,27 @@ class ClosedFormResult:
 
 
 def closed_form_on_frames(camera: CameraModel, object_points: np.ndarray, ids_before,
-                          points_before, ids_after, points_after, theta_deg: float
-                          ) -> ClosedFormResult:
-    """The closed form on every pair of board corners seen in both frames.
+                          points_before, ids_after, points_after, turn_deg: float,
+                          noise_px: float = 0.3) -> ClosedFormResult:
+    """The closed form on the pairs of board corners seen in both frames.
 
     object_points (M, 3) mm: the board's points (their distances are known); ids and
-    pixel points (N, 2) of each frame, undistorted here with the camera's model.
+    pixel points (N, 2) of each frame, undistorted here with the camera's model;
+    turn_deg: the change of the reading. The form's θ turns about the camera's +y
+    (down); a pan axis pointing up turns the other way, so the sign that puts the
+    points in front of the camera is taken. Its assumption is said not to hold when
+    its model misses the second view by more than ASSUMPTION_FACTOR times `noise_px`
+    (the corners' noise, px).
     """
     common, ia, ib = np.intersect1d(ids_before, ids_after, return_indices=True)
     if len(common) < 2:
         raise DegenerateGeometry("the two frames share fewer than 2 board points")
-    if abs(theta_deg) < 1e-6:
+    if abs(turn_deg) < 1e-6:
         raise DegenerateGeometry("the two frames are at one angle: the closed form needs a turn")
     before = camera.normalized(np.asarray(points_before)[ia])
     after = camera.normalized(np.asarray(points_after)[ib])
+    in_front = np.median(depth_over_l(before[:, 0], after[:, 0], np.radians(turn_deg))) > 0
+    theta_deg = turn_deg if in_front else -turn_deg
     board = object_points[common]
     pairs = np.array(list(itertools.combinations(range(len(common)), 2)))
     span = np.linalg.norm(board[pairs[:, 0]] - board[pairs[:, 1]], axis=1)
@@ -104,7 +111,7 @@ def closed_form_on_frames(camera: CameraModel, object_points: np.ndarray, ids_be
     residual = _model_residual(camera, before, after, l_mm, np.radians(theta_deg))
     return ClosedFormResult(per_pair, float(per_pair.mean()), float(per_pair.std(ddof=1))
                             if per_pair.size > 1 else 0.0, theta_deg, residual,
-                            residual <= ASSUMPTION_RESIDUAL_PX)
+                            residual <= ASSUMPTION_FACTOR * max(noise_px, 0.05))
 
 
 def _model_residual(camera: CameraModel, before: np.ndarray, after: np.ndarray, l_mm: float,

@@ -12,6 +12,8 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from core.calibfile import load_calibration, merge_calibration, new_calibration
 from core.detection import Detection, detect_files
 from core.errors import InputError, TargetNotFound
@@ -19,7 +21,9 @@ from core.imageset import ImageSet
 from core.intrinsics import IntrinsicsOptions, IntrinsicsResult, calibrate_intrinsics
 from core.jobs import Job, Progress
 
-STEPS = ("intrinsics",)
+STEPS = ("intrinsics", "offset")
+SMALL_SWEEP_FRACTION = 0.05  # a distance less certain than this fraction: say the sweep is small
+CLOSED_FORM_PAIRS_REPORTED = 10  # seed 000 reports ten pairs
 
 
 @dataclass
@@ -30,6 +34,7 @@ class StepReport:
     warnings: list[str] = field(default_factory=list)
     intrinsics: dict[str, IntrinsicsResult] = field(default_factory=dict)
     detections: list[Detection] = field(default_factory=list)
+    offset: object | None = None  # the offset step's chosen OffsetEstimate
 
 
 @dataclass
@@ -130,12 +135,110 @@ def run_batch(imageset: ImageSet, steps: list[str] | None = None,
         if step == "intrinsics":
             report = yield from intrinsics_step(imageset, intrinsics_options, cameras, workers,
                                                 cache_folder)
+        else:
+            report = yield from offset_step(imageset, calibration, workers, cache_folder)
         reports[step] = report
         calibration = merge_calibration(calibration, report.sections)
-    roles_left = sorted({f.role for f in imageset.frames if f.role not in STEPS})
+    handled = {"intrinsics", "offset", "offset-verify"}
+    roles_left = sorted({f.role for f in imageset.frames if f.role not in handled})
     notes = [f"frames of role(s) {', '.join(roles_left)} are not processed by this version"
              ] if roles_left else []
     return BatchReport(calibration=calibration, steps=reports, notes=notes)
+
+
+def offset_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
+                cache_folder: str | None = None) -> Job[StepReport]:
+    """Seed 000's procedure: the distance of the optical centre from the pan axis, its
+    direction and the move, by the joint fit (the result), the coordinate-transformation
+    method and the closed form (beside it); the check of `offset-verify` frames."""
+    from core.calibfile import camera_model
+    from core.offset import OffsetView, coordinate_transformation, joint_fit, verification
+    from core.offset_closed_form import closed_form_on_frames
+
+    frames = [f for f in imageset.frames if f.role in ("offset", "offset-verify")]
+    if not frames:
+        raise InputError("the image set has no offset frames")
+    for index, frame in enumerate(imageset.frames):
+        if frame.role in ("offset", "offset-verify") and frame.pan_deg is None:
+            raise InputError(f"an offset frame needs the turntable's reading (pan_deg): "
+                             f"{frame.image}", f"frames[{index}]")
+    names = sorted({f.camera for f in frames})
+    if len(names) > 1:
+        raise InputError(f"offset frames come from several cameras ({', '.join(names)}): "
+                         "the procedure is for one camera")
+    targets = {f.target for f in frames}
+    if len(targets) > 1:
+        raise InputError(f"offset frames show several targets ({', '.join(sorted(targets))}):"
+                         " the board must stay the same")
+    try:
+        camera = camera_model(calibration, names[0])
+    except InputError:
+        raise InputError(f"no intrinsics for camera {names[0]}: give intrinsics frames or an "
+                         "earlier calibration (--calib)") from None
+    target = imageset.targets[targets.pop()]
+    tasks = [(str(imageset.path_of(f.image)), target, f.image) for f in frames]
+    detections = yield from detect_files(tasks, workers=workers, cache_folder=cache_folder,
+                                         stage="detecting the offset board")
+    report = StepReport(sections={}, detections=detections)
+    views = {"offset": [], "offset-verify": []}
+    for frame, found in zip(frames, detections, strict=True):
+        if found.found:
+            views[frame.role].append(OffsetView(frame.image, frame.pan_deg, found.ids,
+                                                found.points_px))
+        else:
+            report.warnings.append(f"{_display_path(imageset.path_of(found.image))}: "
+                                   f"{found.reason}; frame left out")
+    sweep = views["offset"]
+    yield Progress("fitting the axis", 0, 1)
+    transform = coordinate_transformation(camera, target, sweep)
+    if len(sweep) >= 3:
+        chosen = joint_fit(camera, target, sweep, start=transform)
+        noise_px = chosen.rms_px / np.sqrt(2)
+    else:
+        chosen, noise_px = transform, 0.3
+        report.warnings.append("two frames only: the joint fit needs three or more; the "
+                               "result is the coordinate-transformation method's, without "
+                               "an uncertainty")
+    section = chosen.section()
+    section["method"] = chosen.method
+    section["methods"] = {"joint": chosen.section()} if chosen is not transform else {}
+    section["methods"]["coordinate_transformation"] = transform.section()
+    first = min(sweep, key=lambda v: abs(v.reading_deg))
+    last = max(sweep, key=lambda v: abs(v.reading_deg - first.reading_deg))
+    closed = closed_form_on_frames(camera, target.object_points(), first.ids, first.points_px,
+                                   last.ids, last.points_px,
+                                   last.reading_deg - first.reading_deg, noise_px)
+    section["per_pair_mm"] = closed.per_pair_mm[:CLOSED_FORM_PAIRS_REPORTED]
+    section["methods"]["closed_form"] = {
+        "mean_mm": closed.mean_mm, "std_mm": closed.std_mm, "pairs": int(closed.per_pair_mm.size),
+        "frames": [first.image, last.image], "theta_deg": closed.theta_deg,
+        "model_residual_px": closed.model_residual_px,
+        "assumption_holds": closed.assumption_holds}
+    if not closed.assumption_holds:
+        report.warnings.append(
+            "the closed form's assumption (the offset along the optical axis, the axis "
+            "parallel to the camera's y axis) does not hold here: its model misses the "
+            f"second view by {closed.model_residual_px:.2f} px, and its "
+            f"{closed.mean_mm:.2f} mm is biased; the result is the {chosen.method} fit's")
+    if chosen.rms_px is not None:
+        section["residuals"] = {"rms_px": chosen.rms_px,
+                                "per_frame_rms_px": chosen.per_view_rms_px}
+    section["frames_used"] = len(sweep)
+    readings = [v.reading_deg for v in sweep]
+    section["sweep_deg"] = [min(readings), max(readings)]
+    if (chosen.distance_std_mm is not None
+            and chosen.distance_std_mm > SMALL_SWEEP_FRACTION * chosen.distance_mm):
+        report.warnings.append(
+            f"the sweep covers only {min(readings):g} to {max(readings):g} deg: the distance "
+            f"is uncertain to ±{chosen.distance_std_mm:.2f} mm; a wider sweep helps "
+            "(rotvis plan offset says which)")
+    if views["offset-verify"]:
+        section["verification"] = verification(camera, target, views["offset-verify"],
+                                               chosen.axis.direction)
+    report.sections["offset"] = section
+    report.offset = chosen
+    yield Progress("fitting the axis", 1, 1)
+    return report
 
 
 def _has_frames(imageset: ImageSet, step: str) -> bool:

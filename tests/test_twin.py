@@ -94,7 +94,8 @@ def test_offset_scenario_truth_and_determinism(tmp_path):
     run_job(simulate("offset", tmp_path / "b", seed=5, options=SMALL_SWEEP))
     run_job(simulate("offset", tmp_path / "c", seed=6, options=SMALL_SWEEP))
     imageset = load_imageset(first)
-    assert [f.pan_deg for f in imageset.frames] == [-2.0, -1.0, 0.0, 1.0, 2.0]
+    assert [f.pan_deg for f in imageset.frames_of("offset")] == [-2.0, -1.0, 0.0, 1.0, 2.0]
+    assert [f.pan_deg for f in imageset.frames_of("offset-verify")] == list(range(-6, 7))
     for frame in imageset.frames:
         data = (tmp_path / "a" / frame.image).read_bytes()
         assert data == (tmp_path / "b" / frame.image).read_bytes()
@@ -105,9 +106,10 @@ def test_offset_scenario_truth_and_determinism(tmp_path):
     assert offset["distance_mm"] == pytest.approx(82.02, abs=0.01)
     assert offset["azimuth_deg"] == pytest.approx(18.89, abs=0.01)
     np.testing.assert_allclose(np.linalg.norm(offset["move_camera_mm"]), offset["distance_mm"])
-    frames = truth["frames"]
+    frames = truth["frames"][:5]
     assert all(abs(f["true_pan_deg"] - r) < 0.02 for f, r in
                zip(frames, [-2, -1, 0, 1, 2], strict=True))  # reading noise 0.003 deg
+    assert truth["offset_after_move"]["distance_mm"] < 0.3
     assert yaml.safe_load((tmp_path / "a" / "imageset.yaml").read_text())["simulated"] == {
         "scenario": "offset", "seed": 5}
 
@@ -120,7 +122,7 @@ def test_noise_free_renders_detected_at_the_truth(tmp_path):
     truth = yaml.safe_load((tmp_path / "truth.yaml").read_text())
     model = camera_model(truth, "main")
     errors = []
-    for frame, frame_truth in zip(imageset.frames, truth["frames"], strict=True):
+    for frame, frame_truth in list(zip(imageset.frames, truth["frames"], strict=True))[:3]:
         target = imageset.targets[frame.target]
         pose = Pose(**frame_truth["board_in_camera"])
         expected = model.project(pose.apply(target.object_points()))

@@ -139,6 +139,7 @@ def _plan_offset(rig: Rig, options, rng, plan: Plan) -> None:
         raise InputError(f"the main camera sees the whole board 'wall' in {used} of the "
                          f"{len(readings)} frames of the sweep: at least 2 are needed")
     foot = rig.turntable.pan.foot(np.zeros(3))  # the optical centre is the world's origin
+    _plan_offset_check(rig, rng, plan, foot, wall)
     n = rig.turntable.pan.direction
     x_perp, z_perp = (_unit(v - (v @ n) * n) for v in (np.eye(3)[0], np.eye(3)[2]))
     centre = -foot
@@ -148,6 +149,27 @@ def _plan_offset(rig: Rig, options, rng, plan: Plan) -> None:
         "distance_mm": distance, "azimuth_deg": azimuth, "move_camera_mm": foot,
         "move_world_mm": {"dY": abs(distance * np.sin(np.radians(azimuth))),
                           "dZ": abs(distance * np.cos(np.radians(azimuth)))}}
+
+
+ALIGNMENT_ERROR_MM = 0.05  # one sigma per axis: how well an operator follows the move
+
+
+def _plan_offset_check(rig: Rig, rng, plan: Plan, move: np.ndarray, wall: Pose) -> None:
+    """Seed 000's check after the move: the camera moved by `move` (its frame, mm), give or
+    take ALIGNMENT_ERROR_MM, then 12 turns of 1 degree, -6 to 6 (role offset-verify)."""
+    error = rng.normal(0.0, ALIGNMENT_ERROR_MM, 3)
+    shift = Pose(np.eye(3), -(move + error))  # old world -> the moved camera's world
+    table = rig.turntable
+    moved = replace(rig, turntable=replace(table, pan=table.pan.moved(shift),
+                                           tilt=table.tilt.moved(shift)))
+    wall_moved = wall.then(shift)
+    for pan in np.arange(-6.0, 6.5, 1.0):
+        true = moved.turntable.true_angles(float(pan), 0.0, rng)
+        _add(plan, moved, "main", "wall", wall_moved, "offset-verify", (float(pan), 0.0), true,
+             plan.new_shot(), tilt_in_frame=False)
+    plan.truth["offset_after_move"] = {
+        "distance_mm": moved.turntable.pan.distance_to(np.zeros(3)),
+        "alignment_error_mm": error}
 
 
 def _plan_axes(rig: Rig, options, rng, plan: Plan) -> None:

@@ -1,0 +1,370 @@
+"""Optical centre to pan axis (seed 000): distance, direction, the move, and the check.
+
+The camera turns about the pan axis before a static board. Three estimators:
+- `coordinate_transformation` (seed 000's ref. 20): PnP of the board in every frame
+  gives the optical centre in the board's frame; the centres lie on a circle about
+  the axis (plane and circle fit).
+- `joint_fit`: one least-squares fit of every detected corner of every frame, with
+  the board's pose, the axis direction and position (and optionally a scale error of
+  the readings) as unknowns: the maximum-likelihood estimate, with its covariance.
+  A constant offset of the readings is not observable (it turns the board's pose
+  with it) and does not change the distance or the move.
+- the closed form (core.offset_closed_form), on two frames.
+
+Frames: the camera frame (OpenCV axes, mm). The axis, written in the camera's own
+frame, is the same at every reading: the camera turns about it. The optical centre
+is the camera frame's origin, so the move that puts it on the axis is the foot of
+the perpendicular from the origin to the axis (FORMATS.md section 3).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from core.camera import CameraModel
+from core.circle_fit import fit_circle
+from core.errors import DegenerateGeometry
+from core.kinematics import Axis, Pose
+from core.targets import Target
+
+
+@dataclass(frozen=True, eq=False)
+class OffsetView:
+    """One frame of the sweep: the turntable's reading (deg) and the detected corners."""
+
+    image: str
+    reading_deg: float
+    ids: np.ndarray  # (N,) into the target's points
+    points_px: np.ndarray  # (N, 2)
+
+
+@dataclass(frozen=True, eq=False)
+class OffsetEstimate:
+    """The pan axis in the camera's frame and what follows from it."""
+
+    method: str
+    axis: Axis  # in the camera frame, mm
+    distance_std_mm: float | None = None
+    azimuth_std_deg: float | None = None
+    rms_px: float | None = None
+    per_view_rms_px: dict[str, float] = field(default_factory=dict)
+    reading_scale: float = 1.0
+    reading_noise_deg: float | None = None  # the readings' noise, as the fit took it
+    reading_errors_deg: dict[str, float] = field(default_factory=dict)  # per frame
+
+    @property
+    def move_camera_mm(self) -> np.ndarray:
+        """The optical centre's move onto the axis, in the camera frame (3,) mm."""
+        return self.axis.foot(np.zeros(3))
+
+    @property
+    def distance_mm(self) -> float:
+        return float(np.linalg.norm(self.move_camera_mm))
+
+    @property
+    def azimuth_deg(self) -> float:
+        return azimuth_deg(self.axis)
+
+    def section(self) -> dict:
+        """This estimate's keys of the `offset` section of calibration.yaml."""
+        out = {"distance_mm": self.distance_mm, "azimuth_deg": self.azimuth_deg,
+               "move_camera_mm": self.move_camera_mm, "move_world_mm": move_world(self)}
+        if self.distance_std_mm is not None:
+            out["distance_std_mm"] = self.distance_std_mm
+        if self.azimuth_std_deg is not None:
+            out["azimuth_std_deg"] = self.azimuth_std_deg
+        out["axis_in_camera"] = self.axis.to_spec()
+        if self.rms_px is not None:
+            out["rms_px"] = self.rms_px
+        if self.reading_scale != 1.0:
+            out["reading_scale"] = self.reading_scale
+        if self.reading_noise_deg is not None:
+            out["reading_noise_deg"] = self.reading_noise_deg
+            out["reading_errors_deg"] = self.reading_errors_deg
+        return out
+
+
+def azimuth_deg(axis: Axis) -> float:
+    """Seed 000's ω: the direction of the optical centre seen from the axis, in the plane
+    perpendicular to it; atan2(c·x⊥, c·z⊥) with c = -move (FORMATS.md section 3)."""
+    n = axis.direction
+    x_perp, z_perp = (_unit(v - (v @ n) * n) for v in (np.eye(3)[0], np.eye(3)[2]))
+    c = -axis.foot(np.zeros(3))
+    return float(np.degrees(np.arctan2(c @ x_perp, c @ z_perp)))
+
+
+def move_world(estimate: OffsetEstimate) -> dict:
+    """Seed 000's eq. 13: ΔY_w = |l sin ω|, ΔZ_w = |l cos ω| (mm)."""
+    w = np.radians(estimate.azimuth_deg)
+    return {"dY": abs(estimate.distance_mm * np.sin(w)),
+            "dZ": abs(estimate.distance_mm * np.cos(w))}
+
+
+# --- board poses ---------------------------------------------------------------------------
+
+def board_pose(camera: CameraModel, target: Target, ids: np.ndarray, points_px: np.ndarray
+               ) -> Pose:
+    """T_cam_board by PnP: IPPE for the planar board, then Levenberg-Marquardt."""
+    import cv2
+
+    objects = target.object_points()[ids].astype(np.float64)
+    image = np.asarray(points_px, np.float64).reshape(-1, 1, 2)
+    ok, rvec, tvec = cv2.solvePnP(objects, image, camera.camera_matrix, camera.dist_coeffs,
+                                  flags=cv2.SOLVEPNP_IPPE)
+    if not ok:
+        raise DegenerateGeometry("PnP failed: the board's points are degenerate")
+    rvec, tvec = cv2.solvePnPRefineLM(objects, image, camera.camera_matrix,
+                                      camera.dist_coeffs, rvec, tvec)
+    return Pose(cv2.Rodrigues(rvec)[0], tvec.ravel())
+
+
+def check_sweep(views: list[OffsetView]) -> None:
+    if len(views) < 2:
+        raise DegenerateGeometry(f"{len(views)} usable offset frame(s): at least 2 are needed")
+    readings = np.array([v.reading_deg for v in views])
+    if np.ptp(readings) < 1e-6:
+        raise DegenerateGeometry(f"all offset frames are at one angle ({readings[0]:g} deg): "
+                                 "the camera must turn between them")
+
+
+# --- the coordinate-transformation method -------------------------------------------------
+
+def coordinate_transformation(camera: CameraModel, target: Target, views: list[OffsetView]
+                              ) -> OffsetEstimate:
+    """Seed 000's ref. 20: optical centres by PnP, a circle through them, the axis."""
+    check_sweep(views)
+    poses = [board_pose(camera, target, v.ids, v.points_px) for v in views]
+    centres = np.array([p.inverse().t for p in poses])  # optical centres in the board frame
+    readings = np.array([v.reading_deg for v in views])
+    if len(views) == 2:
+        axis_board = _axis_from_two(centres, poses, readings)
+    else:
+        circle = fit_circle(centres)
+        normal = circle.normal
+        order = np.argsort(readings)
+        swept = np.cross(centres[order[0]] - circle.centre, centres[order[-1]] - circle.centre)
+        if swept @ normal < 0:  # right-handed with increasing readings
+            normal = -normal
+        axis_board = Axis(normal, circle.centre)
+    # the same line in each camera's frame; average them (identical without noise)
+    in_camera = [axis_board.moved(p) for p in poses]
+    direction = _unit(np.mean([a.direction for a in in_camera], axis=0))
+    point = np.mean([a.foot(np.zeros(3)) for a in in_camera], axis=0)
+    return OffsetEstimate("coordinate transformation", Axis(direction, point))
+
+
+def _axis_from_two(centres, poses, readings) -> Axis:
+    """The axis from two frames: the relative rotation's axis, through both centres' bisector."""
+    import cv2
+
+    relative = poses[1].inverse().R @ poses[0].R  # board-frame rotation from frame 0 to 1
+    rvec = cv2.Rodrigues(relative.T)[0].ravel()
+    angle = np.linalg.norm(rvec)
+    if angle < 1e-9:
+        raise DegenerateGeometry("the two frames show no turn")
+    n = rvec / angle * np.sign(readings[1] - readings[0])
+    chord = centres[1] - centres[0]
+    half = np.linalg.norm(chord) / 2
+    towards = _unit(np.cross(n, chord))
+    middle = (centres[0] + centres[1]) / 2
+    return Axis(n, middle + towards * half / np.tan(np.radians(abs(readings[1] - readings[0]))
+                                                    / 2))
+
+
+# --- the joint fit --------------------------------------------------------------------------
+
+@dataclass(frozen=True, eq=False)
+class _Model:
+    """The joint fit's unknowns around a start: the board's pose (rotation vector, t) at
+    reading 0; the axis direction and point, each moved in the plane perpendicular to the
+    start's direction (the point's slide along the axis is no unknown); the reading
+    scale (optional); and each frame's reading error (deg). Residuals are normalized:
+    pixel errors over the corner noise `noise_px`, reading errors over `reading_noise_deg`
+    (their prior), so that the fit is the maximum-likelihood one for both."""
+
+    camera: CameraModel
+    target: Target
+    views: list[OffsetView]
+    start: Axis
+    fit_scale: bool
+    noise_px: float
+    reading_noise_deg: float
+
+    @property
+    def base(self) -> int:
+        return 11 if self.fit_scale else 10
+
+    def basis(self):
+        n0 = self.start.direction
+        e1 = _unit(np.cross(n0, [1.0, 0, 0] if abs(n0[0]) < 0.9 else [0, 1.0, 0]))
+        return n0, e1, np.cross(n0, e1)
+
+    def unpack(self, p: np.ndarray) -> tuple[Pose, Axis, float, np.ndarray]:
+        import cv2
+
+        n0, e1, e2 = self.basis()
+        board = Pose(cv2.Rodrigues(p[:3])[0], p[3:6])
+        axis = Axis(_unit(n0 + p[6] * e1 + p[7] * e2), self.start.point_mm + p[8] * e1
+                    + p[9] * e2)
+        scale = (1.0 + p[10]) if self.fit_scale else 1.0
+        return board, axis, scale, p[self.base:]
+
+    def pixel_residuals(self, p: np.ndarray) -> np.ndarray:
+        """Projected minus detected corners, px, frame after frame."""
+        import cv2
+
+        board, axis, scale, errors = self.unpack(p)
+        out = []
+        for v, error in zip(self.views, errors, strict=True):
+            camera_in_zero = axis.motion(scale * v.reading_deg + error)  # T_cam0_camk
+            in_camera = board.then(camera_in_zero.inverse())
+            uv, _ = cv2.projectPoints(self.target.object_points()[v.ids], cv2.Rodrigues(
+                in_camera.R)[0], in_camera.t, self.camera.camera_matrix,
+                self.camera.dist_coeffs)
+            out.append((uv.reshape(-1, 2) - v.points_px).ravel())
+        return np.concatenate(out)
+
+    def residuals(self, p: np.ndarray) -> np.ndarray:
+        return np.concatenate([self.pixel_residuals(p) / self.noise_px,
+                               p[self.base:] / self.reading_noise_deg])
+
+
+READING_NOISE_FLOOR_DEG = 1e-5  # readings taken as exact below this
+FIRST_READING_NOISE_DEG = 0.005  # the start of its estimate (seed 000's turntable: < 0.005)
+
+
+def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
+              start: OffsetEstimate | None = None, fit_scale: bool = False,
+              reading_noise_deg: float | None = None) -> OffsetEstimate:
+    """The maximum-likelihood axis from all corners of all frames, with its covariance.
+
+    The readings carry noise: each frame's reading error is an unknown with a Gaussian
+    prior of `reading_noise_deg`; None estimates that noise from the data (the spread of
+    the frames' fitted reading errors), and the corner noise likewise from the residuals.
+    Without this, a turntable's 0.003 deg of noise shifts a board at 850 mm by 0.09 px,
+    frame by frame, and a fit that ignores it reports a distance four times too certain.
+    """
+    import cv2
+    from scipy.optimize import least_squares
+
+    check_sweep(views)
+    start = start or coordinate_transformation(camera, target, views)
+    nearest = min(views, key=lambda v: abs(v.reading_deg))
+    board_k = board_pose(camera, target, nearest.ids, nearest.points_px)
+    board0 = board_k.then(start.axis.motion(nearest.reading_deg))  # x_cam0 = Rot(α) x_camk
+    p = np.concatenate([cv2.Rodrigues(board0.R)[0].ravel(), board0.t, np.zeros(4),
+                        np.zeros(1 if fit_scale else 0), np.zeros(len(views))])
+    noise_px, reading = 0.1, reading_noise_deg or FIRST_READING_NOISE_DEG
+    for _ in range(4 if reading_noise_deg is None else 2):
+        model = _Model(camera, target, views, start.axis, fit_scale, noise_px,
+                       max(reading, READING_NOISE_FLOOR_DEG))
+        fit = least_squares(model.residuals, p, method="lm", x_scale="jac")
+        p = fit.x
+        pixels = model.pixel_residuals(p)
+        dof = pixels.size - model.base - len(views)
+        if dof <= 0:
+            raise DegenerateGeometry("too few corners for the joint fit")
+        noise_px = float(np.sqrt(pixels @ pixels / dof))
+        if reading_noise_deg is None:
+            reading = float(np.sqrt(np.mean(p[model.base:] ** 2)))
+    model = _Model(camera, target, views, start.axis, fit_scale, noise_px,
+                   max(reading, READING_NOISE_FLOOR_DEG))
+    covariance = _covariance(_numeric_jacobian(model.residuals, p), 1.0)
+    _, axis, scale, errors = model.unpack(p)
+    distance_std, azimuth_std = _derived_std(model, p, covariance)
+    counts = np.cumsum([0] + [2 * len(v.ids) for v in views])
+    per_view = {v.image: float(np.sqrt(np.mean(pixels[a:b] ** 2) * 2))
+                for v, a, b in zip(views, counts[:-1], counts[1:], strict=True)}
+    return OffsetEstimate("joint", axis, distance_std, azimuth_std,
+                          float(np.sqrt(np.mean(pixels**2) * 2)), per_view, scale,
+                          reading_noise_deg=model.reading_noise_deg,
+                          reading_errors_deg={v.image: float(e) for v, e in
+                                              zip(views, errors, strict=True)})
+
+
+def _covariance(jacobian: np.ndarray, sigma2: float) -> np.ndarray:
+    information = jacobian.T @ jacobian
+    try:
+        return sigma2 * np.linalg.inv(information)
+    except np.linalg.LinAlgError:
+        raise DegenerateGeometry("the sweep does not determine the axis (singular fit)") from None
+
+
+def _derived_std(model: _Model, p: np.ndarray, covariance: np.ndarray) -> tuple[float, float]:
+    """One-sigma of the distance (mm) and the azimuth (deg), by linear propagation."""
+    def derived(q):
+        axis = model.unpack(q)[1]
+        return np.array([np.linalg.norm(axis.foot(np.zeros(3))), azimuth_deg(axis)])
+
+    gradient = _numeric_jacobian(derived, p)
+    variance = np.einsum("ij,jk,ik->i", gradient, covariance, gradient)
+    return float(np.sqrt(variance[0])), float(np.sqrt(variance[1]))
+
+
+def cramer_rao_distance_std(camera: CameraModel, target: Target, axis: Axis, board0: Pose,
+                            readings_deg: np.ndarray, noise_px: float,
+                            reading_noise_deg: float = 0.0) -> float:
+    """The Cramér–Rao bound (mm, one sigma) on the distance for a sweep: the joint fit's
+    covariance at the truth, with Gaussian corner noise and reading noise."""
+    import cv2
+
+    ids = np.arange(target.point_count)
+    views = []
+    for reading in readings_deg:
+        in_camera = board0.then(axis.motion(reading).inverse())
+        views.append(OffsetView(f"{reading}", float(reading), ids,
+                                camera.project(in_camera.apply(target.object_points()))))
+    model = _Model(camera, target, views, axis, False, noise_px,
+                   max(reading_noise_deg, READING_NOISE_FLOOR_DEG))
+    p = np.concatenate([cv2.Rodrigues(board0.R)[0].ravel(), board0.t, np.zeros(4),
+                        np.zeros(len(views))])
+    covariance = _covariance(_numeric_jacobian(model.residuals, p), 1.0)
+    return _derived_std(model, p, covariance)[0]
+
+
+def _numeric_jacobian(function, p: np.ndarray) -> np.ndarray:
+    base = function(p)
+    columns = []
+    for i in range(p.size):
+        step = 1e-6 * max(1.0, abs(p[i]))
+        q = p.copy()
+        q[i] += step
+        columns.append((function(q) - base) / step)
+    return np.column_stack(columns)
+
+
+# --- the check after the move ---------------------------------------------------------------
+
+def verification(camera: CameraModel, target: Target, views: list[OffsetView],
+                 axis_direction: np.ndarray | None = None) -> dict:
+    """The check after the move, from a new sweep.
+
+    Seed 000's (its Table 11): the optical centre of every frame by PnP, in the board's
+    frame, and their standard deviation about the centroid per axis (mm); PnP's own
+    noise (0.1 to 0.4 mm at 850 mm) dominates it. With three frames or more and the
+    axis direction known from the measurement, also the joint fit of the new sweep,
+    started on the axis through the optical centre: the remaining distance with its
+    uncertainty, which is the figure to judge the alignment by.
+    """
+    if len(views) < 2:
+        raise DegenerateGeometry(f"{len(views)} verification frame(s): at least 2 are needed")
+    centres = np.array([board_pose(camera, target, v.ids, v.points_px).inverse().t
+                        for v in views])
+    centroid = centres.mean(axis=0)
+    result = {"frames": len(views), "centroid_mm": centroid,
+              "std_mm": centres.std(axis=0, ddof=1),
+              "max_from_centroid_mm": float(np.linalg.norm(centres - centroid, axis=1).max())}
+    if axis_direction is not None and len(views) >= 3:
+        start = OffsetEstimate("start", Axis(axis_direction, np.zeros(3)))
+        remaining = joint_fit(camera, target, views, start=start)
+        result["distance_mm"] = remaining.distance_mm
+        result["distance_std_mm"] = remaining.distance_std_mm
+        result["move_camera_mm"] = remaining.move_camera_mm
+    return result
+
+
+def _unit(v) -> np.ndarray:
+    v = np.asarray(v, float)
+    return v / np.linalg.norm(v)
