@@ -252,6 +252,8 @@ def _check(start: np.ndarray, refined: np.ndarray, ids: np.ndarray, target: Targ
 def _decode(data: bytes, path: str) -> np.ndarray:
     import cv2
 
+    if not data:
+        raise NotFound("empty file")
     head = data[:8]
     if head.startswith(b"\xff\xd8") and not data.rstrip(b"\x00\r\n ").endswith(b"\xff\xd9"):
         raise NotFound("truncated JPEG file (no end marker)")

@@ -24,7 +24,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from core.camera import CameraModel
-from core.circle_fit import fit_circle
 from core.errors import DegenerateGeometry
 from core.kinematics import Axis, Pose
 from core.targets import Target
@@ -53,6 +52,7 @@ class OffsetEstimate:
     reading_scale: float = 1.0
     reading_noise_deg: float | None = None  # the readings' noise, as the fit took it
     reading_errors_deg: dict[str, float] = field(default_factory=dict)  # per frame
+    per_pair_mm: dict[str, float] = field(default_factory=dict)  # the distance per frame pair
 
     @property
     def move_camera_mm(self) -> np.ndarray:
@@ -83,6 +83,8 @@ class OffsetEstimate:
         if self.reading_noise_deg is not None:
             out["reading_noise_deg"] = self.reading_noise_deg
             out["reading_errors_deg"] = self.reading_errors_deg
+        if self.per_pair_mm:
+            out["per_pair_mm"] = self.per_pair_mm
         return out
 
 
@@ -133,44 +135,54 @@ def check_sweep(views: list[OffsetView]) -> None:
 
 def coordinate_transformation(camera: CameraModel, target: Target, views: list[OffsetView]
                               ) -> OffsetEstimate:
-    """Seed 000's ref. 20: optical centres by PnP, a circle through them, the axis."""
+    """Seed 000's ref. 20: the camera's poses by PnP, moved into the board's frame; the
+    axis direction from the rotations between them; then, as seed 000's Table 8 lists
+    one distance per turn, the first frame against every other: the axis point that
+    turns the one optical centre into the other by the readings' difference; their mean.
+
+    The rotations give the direction far better than a plane through the centres: over
+    ±12 deg at 50 mm the centres' arc rises 1 mm out of its chord, about PnP's own noise.
+    """
+    import cv2
+
     check_sweep(views)
     poses = [board_pose(camera, target, v.ids, v.points_px) for v in views]
     centres = np.array([p.inverse().t for p in poses])  # optical centres in the board frame
     readings = np.array([v.reading_deg for v in views])
-    if len(views) == 2:
-        axis_board = _axis_from_two(centres, poses, readings)
-    else:
-        circle = fit_circle(centres)
-        normal = circle.normal
-        order = np.argsort(readings)
-        swept = np.cross(centres[order[0]] - circle.centre, centres[order[-1]] - circle.centre)
-        if swept @ normal < 0:  # right-handed with increasing readings
-            normal = -normal
-        axis_board = Axis(normal, circle.centre)
+    middle = int(np.argmin(np.abs(readings - np.median(readings))))
+    turn = np.zeros(3)
+    for pose, reading in zip(poses, readings, strict=True):
+        if reading != readings[middle]:  # R(n, Δα) = R_board_camk R_board_cam0^T
+            relative = pose.R.T @ poses[middle].R
+            turn += cv2.Rodrigues(relative)[0].ravel() * np.sign(reading - readings[middle])
+    if np.linalg.norm(turn) < 1e-9:
+        raise DegenerateGeometry("the frames show no turn of the camera")
+    normal = _unit(turn)  # right-handed with increasing readings
+    # as seed 000's Table 8: the first frame against each other one, an axis point each
+    first = int(np.argmin(readings))
+    points = [_axis_from_two(centres[[first, k]], normal, readings[[first, k]]).point_mm
+              for k in range(len(views)) if k != first]
+    axis_board = Axis(normal, np.mean(points, axis=0))
     # the same line in each camera's frame; average them (identical without noise)
     in_camera = [axis_board.moved(p) for p in poses]
     direction = _unit(np.mean([a.direction for a in in_camera], axis=0))
     point = np.mean([a.foot(np.zeros(3)) for a in in_camera], axis=0)
-    return OffsetEstimate("coordinate transformation", Axis(direction, point))
+    per_pair = {views[k].image: Axis(normal, q).distance_to(centres[first])
+                for k, q in zip([k for k in range(len(views)) if k != first], points,
+                                strict=True)}
+    return OffsetEstimate("coordinate transformation", Axis(direction, point),
+                          per_pair_mm=per_pair)
 
 
-def _axis_from_two(centres, poses, readings) -> Axis:
-    """The axis from two frames: the relative rotation's axis, through both centres' bisector."""
-    import cv2
-
-    relative = poses[1].inverse().R @ poses[0].R  # board-frame rotation from frame 0 to 1
-    rvec = cv2.Rodrigues(relative.T)[0].ravel()
-    angle = np.linalg.norm(rvec)
-    if angle < 1e-9:
-        raise DegenerateGeometry("the two frames show no turn")
-    n = rvec / angle * np.sign(readings[1] - readings[0])
+def _axis_from_two(centres: np.ndarray, normal: np.ndarray, readings: np.ndarray) -> Axis:
+    """The axis through two optical centres turned by the readings' difference about
+    `normal`: on the chord's perpendicular bisector, at the distance the angle sets."""
     chord = centres[1] - centres[0]
-    half = np.linalg.norm(chord) / 2
-    towards = _unit(np.cross(n, chord))
+    chord -= (chord @ normal) * normal
+    turn = np.radians(readings[1] - readings[0])
+    towards = _unit(np.cross(normal, chord))
     middle = (centres[0] + centres[1]) / 2
-    return Axis(n, middle + towards * half / np.tan(np.radians(abs(readings[1] - readings[0]))
-                                                    / 2))
+    return Axis(normal, middle + towards * np.linalg.norm(chord) / 2 / np.tan(turn / 2))
 
 
 # --- the joint fit --------------------------------------------------------------------------
@@ -256,7 +268,8 @@ def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
     board0 = board_k.then(start.axis.motion(nearest.reading_deg))  # x_cam0 = Rot(α) x_camk
     p = np.concatenate([cv2.Rodrigues(board0.R)[0].ravel(), board0.t, np.zeros(4),
                         np.zeros(1 if fit_scale else 0), np.zeros(len(views))])
-    noise_px, reading = 0.1, reading_noise_deg or FIRST_READING_NOISE_DEG
+    noise_px = 0.1
+    reading = FIRST_READING_NOISE_DEG if reading_noise_deg is None else reading_noise_deg
     for _ in range(4 if reading_noise_deg is None else 2):
         model = _Model(camera, target, views, start.axis, fit_scale, noise_px,
                        max(reading, READING_NOISE_FLOOR_DEG))

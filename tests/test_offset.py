@@ -1,0 +1,246 @@
+"""Optical centre to pan axis (seed 000): the closed form against the paper's tables, the
+joint fit and the coordinate-transformation method against the twin's truth, bad input."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from app.cli import main
+from core.camera import CameraModel
+from core.jobs import run_job
+from core.kinematics import Axis
+from core.offset import (
+    OffsetView,
+    coordinate_transformation,
+    cramer_rao_distance_std,
+    joint_fit,
+)
+from core.offset_closed_form import closed_form_on_frames, distance_from_pairs
+from core.targets import Target
+from core.twin.rig import board_facing
+from core.twin.scenarios import SimulationOptions, simulate
+
+SEED_000 = {"f": (1700.0, 1700.0), "c": (600.0, 500.0)}
+# seed 000 Table 2 (linear model) and Table 3 (distortion model): angle, before a, before b,
+# after a, after b, D (mm), printed l (mm)
+TABLE_2 = [
+    (6, (1000, 810), (730, 810), (805.79, 804.28), (541.27, 809.32), 135, 50.0),
+    (6, (1030, 720), (790, 720), (834.65, 715.55), (600.80, 718.71), 120, 50.0),
+    (12, (1000, 810), (730, 810), (616.59, 802.21), (351.12, 812.26), 135, 50.0),
+    (12, (1030, 720), (790, 720), (645.04, 713.71), (411.63, 719.98), 120, 50.0),
+    (18, (1000, 810), (730, 810), (427.79, 803.66), (154.86, 818.99), 135, 50.0),
+    (18, (1030, 720), (790, 720), (456.50, 714.35), (217.86, 723.87), 120, 50.0),
+]
+TABLE_3 = [
+    (6, (999.62, 809.28), (729.91, 809.40), (805.60, 803.68), (541.49, 808.65), 135, 49.33),
+    (6, (1029.64, 719.50), (789.89, 719.70), (834.50, 715.22), (600.86, 718.44), 120, 49.02),
+    (12, (999.62, 809.28), (729.91, 809.40), (616.66, 801.63), (351.99, 811.25), 135, 48.94),
+    (12, (1029.64, 719.50), (789.89, 719.70), (645.05, 713.47), (412.07, 719.49), 120, 49.46),
+    (18, (999.62, 809.28), (729.91, 809.40), (428.33, 802.84), (156.72, 817.65), 135, 48.32),
+    (18, (1029.64, 719.50), (789.89, 719.70), (456.80, 713.96), (219.27, 723.01), 120, 49.12),
+]
+
+
+def _l(row, pixels=None):
+    angle, *points, distance, _ = row
+    pixels = np.array(points, float) if pixels is None else pixels
+    norm = (pixels - SEED_000["c"]) / SEED_000["f"]
+    return distance_from_pairs(norm[0:1], norm[1:2], norm[2:3], norm[3:4], [distance],
+                               angle)[0]
+
+
+@pytest.mark.parametrize("row", TABLE_2)
+def test_seed_000_table_2(row):
+    assert _l(row) == pytest.approx(50.0, abs=0.015)  # printed pixels carry 0.005 px
+
+
+@pytest.mark.parametrize("row", TABLE_3)
+def test_seed_000_table_3_to_the_printed_digits(row):
+    """Each printed l lies within what the rounding of the printed pixels (±0.005 px)
+    and of l itself (±0.005 mm) allows."""
+    pixels = np.array(row[1:5], float)
+    gradient = np.zeros_like(pixels)
+    for index in np.ndindex(pixels.shape):
+        step = pixels.copy()
+        step[index] += 1e-4
+        gradient[index] = (_l(row, step) - _l(row)) / 1e-4
+    allowed = 0.005 * np.abs(gradient).sum() + 0.005
+    assert abs(_l(row) - row[-1]) <= allowed
+
+
+def test_offset_pairs_command(tmp_path, capsys):
+    csv = tmp_path / "pairs.csv"
+    csv.write_text("u1_before,v1_before,u2_before,v2_before,u1_after,v1_after,u2_after,v2_after,"
+                   "distance_mm\n1000,810,730,810,805.79,804.28,541.27,809.32,135\n"
+                   "1030,720,790,720,834.65,715.55,600.80,718.71,120\n")
+    assert main(["offset-pairs", str(csv), "--fx", "1700", "--fy", "1700", "--cx", "600",
+                 "--cy", "500", "--angle", "6", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["per_pair_mm"] == pytest.approx([50.0, 50.0], abs=0.015)
+    csv.write_text("u1_before,v1_before\n1,2\n")
+    assert main(["offset-pairs", str(csv), "--fx", "1700", "--fy", "1700", "--cx", "600",
+                 "--cy", "500", "--angle", "6"]) == 2
+    assert "the header lacks" in capsys.readouterr().err
+
+
+CAMERA = CameraModel(np.array([[1700.0, 0, 600], [0, 1700.0, 500], [0, 0, 1]]), np.zeros(5),
+                     (1224, 1025))
+BOARD = Target("chessboard", (11, 8), 15.0)
+
+
+def _views(axis, readings, rng, noise_px=0.29):
+    board0 = board_facing(BOARD, [0, 0, 850], [0, 0, 0])
+    ids = np.arange(BOARD.point_count)
+    views = []
+    for reading in readings:
+        pose = board0.then(axis.motion(reading).inverse())
+        uv = CAMERA.project(pose.apply(BOARD.object_points()))
+        views.append(OffsetView(f"{reading}", float(reading), ids,
+                                uv + rng.normal(0, noise_px, uv.shape)))
+    return views, board0
+
+
+def test_closed_form_holds_only_in_its_geometry():
+    rng = np.random.default_rng(0)
+    along = Axis([0, 1.0, 0], [0, 0, -50.0])  # seed 000's model: behind, parallel to y
+    views, _ = _views(along, [0.0, 12.0], rng, noise_px=0.0)
+    good = closed_form_on_frames(CAMERA, BOARD.object_points(), views[0].ids,
+                                 views[0].points_px, views[1].ids, views[1].points_px, 12.0)
+    assert good.mean_mm == pytest.approx(50.0, abs=1e-6) and good.assumption_holds
+    aside = Axis([0, 1.0, 0], [20.0, 0, -50.0])  # a sideways component
+    views, _ = _views(aside, [0.0, 12.0], rng, noise_px=0.0)
+    bad = closed_form_on_frames(CAMERA, BOARD.object_points(), views[0].ids,
+                                views[0].points_px, views[1].ids, views[1].points_px, 12.0,
+                                noise_px=0.0)
+    assert not bad.assumption_holds and abs(bad.mean_mm - np.hypot(20, 50)) > 1.0
+
+
+def test_joint_fit_reaches_the_bound_and_is_honest():
+    """Seed 000's geometry, -12..12 deg in 1.5 deg steps: the bound is about 0.029 mm."""
+    axis = Axis([0, -1.0, 0], [0, 0, -50.0])
+    readings = np.arange(-12, 12.01, 1.5)
+    board0 = board_facing(BOARD, [0, 0, 850], [0, 0, 0])
+    bound = cramer_rao_distance_std(CAMERA, BOARD, axis, board0, readings, 0.29)
+    assert bound == pytest.approx(0.029, abs=0.002)
+    rng = np.random.default_rng(4)
+    errors, reported = [], []
+    for _ in range(12):
+        views, _ = _views(axis, readings, rng)
+        fit = joint_fit(CAMERA, BOARD, views, reading_noise_deg=0.0)
+        errors.append(fit.distance_mm - 50.0)
+        reported.append(fit.distance_std_mm)
+    assert np.sqrt(np.mean(np.square(errors))) < 2.0 * bound  # 12 runs: a loose check
+    assert np.mean(reported) == pytest.approx(bound, rel=0.2)
+
+
+def test_methods_in_any_direction():
+    rng = np.random.default_rng(6)
+    direction = np.array([np.sin(2.0), 0, np.cos(2.0)])  # beside and in front of the camera
+    axis = Axis([0, -1.0, 0], -60.0 * direction)
+    views, _ = _views(axis, np.arange(-12, 12.01, 1.0), rng)
+    joint = joint_fit(CAMERA, BOARD, views)
+    assert joint.distance_mm == pytest.approx(60.0, abs=4 * joint.distance_std_mm + 0.01)
+    assert joint.azimuth_deg == pytest.approx(np.degrees(2.0), abs=1.0)  # c = -move = 60 dir
+    transform = coordinate_transformation(CAMERA, BOARD, views)
+    assert transform.distance_mm == pytest.approx(60.0, abs=8.0)
+
+
+@pytest.fixture(scope="module")
+def offset_set(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("offset")
+    run_job(simulate("offset", folder, seed=3, options=SimulationOptions(
+        sweep_deg=(-9.0, 9.0, 1.5))))
+    return folder
+
+
+def _run(args, capsys):
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_offset_on_the_twin(offset_set, tmp_path, capsys):
+    out = tmp_path / "calibration.yaml"
+    code, stdout, err = _run(["offset", str(offset_set), "-o", str(out), "--calib",
+                              str(offset_set / "truth.yaml"), "--json", "-q"], capsys)
+    assert code == 0
+    offset = yaml.safe_load(out.read_text())["offset"]
+    truth = yaml.safe_load((offset_set / "truth.yaml").read_text())["offset"]
+    assert offset["method"] == "joint"
+    assert abs(offset["distance_mm"] - truth["distance_mm"]) < 4 * offset["distance_std_mm"]
+    assert abs(offset["azimuth_deg"] - truth["azimuth_deg"]) < 4 * offset["azimuth_std_deg"]
+    np.testing.assert_allclose(offset["move_camera_mm"], truth["move_camera_mm"], atol=0.5)
+    assert offset["move_world_mm"]["dZ"] == pytest.approx(truth["move_world_mm"]["dZ"],
+                                                           abs=0.5)
+    assert 0.001 < offset["reading_noise_deg"] < 0.006  # the twin's 0.003 deg, estimated
+    assert len(offset["per_pair_mm"]) == 10
+    assert set(offset["methods"]) == {"joint", "coordinate_transformation", "closed_form"}
+    assert "closed form's assumption" in err  # azimuth 19 deg: the offset is not along z
+    check = offset["verification"]
+    assert check["frames"] == 13 and len(check["std_mm"]) == 3
+    assert check["distance_mm"] < 1.0
+    assert json.loads(stdout)["offset"]["distance_mm"] == offset["distance_mm"]
+
+
+def _spoiled(offset_set, tmp_path, change):
+    import shutil
+
+    folder = tmp_path / "set"
+    shutil.copytree(offset_set, folder)
+    doc = yaml.safe_load((folder / "imageset.yaml").read_text())
+    change(doc, folder)
+    (folder / "imageset.yaml").write_text(yaml.safe_dump(doc))
+    return folder
+
+
+def _sweep(doc):
+    return [f for f in doc["frames"] if f["role"] == "offset"]
+
+
+@pytest.mark.parametrize("change, words", [
+    (lambda d, f: [x.update(pan_deg=0.0) for x in _sweep(d)], "all offset frames are at one"),
+    (lambda d, f: _sweep(d)[2].pop("pan_deg"), "needs the turntable's reading"),
+    (lambda d, f: d.update(frames=_sweep(d)[:1]), "1 usable offset frame"),
+])
+def test_bad_sweeps_exit_2(offset_set, tmp_path, capsys, change, words):
+    folder = _spoiled(offset_set, tmp_path, change)
+    out = tmp_path / "c.yaml"
+    code, _, err = _run(["offset", str(folder), "-o", str(out), "--calib",
+                         str(folder / "truth.yaml"), "-q"], capsys)
+    assert code == 2 and words in err and not out.exists()
+
+
+def test_no_intrinsics(offset_set, tmp_path, capsys):
+    code, _, err = _run(["offset", str(offset_set), "-o", str(tmp_path / "c.yaml"), "-q"],
+                        capsys)
+    assert code == 2 and "no intrinsics for camera main" in err
+
+
+def test_lost_board_and_two_frames(offset_set, tmp_path, capsys):
+    def lose_one(doc, folder):
+        (folder / _sweep(doc)[3]["image"]).write_bytes(b"")
+
+    folder = _spoiled(offset_set, tmp_path, lose_one)
+    out = tmp_path / "c.yaml"
+    code, _, err = _run(["offset", str(folder), "-o", str(out), "--calib",
+                         str(folder / "truth.yaml"), "-q"], capsys)
+    assert code == 0 and "frame left out" in err
+    assert yaml.safe_load(out.read_text())["offset"]["frames_used"] == 12
+
+    two = _spoiled(offset_set, tmp_path / "two",
+                   lambda d, f: d.update(frames=[_sweep(d)[0], _sweep(d)[-1]]))
+    code, _, err = _run(["offset", str(two), "-o", str(tmp_path / "two.yaml"), "--calib",
+                         str(two / "truth.yaml"), "-q"], capsys)
+    assert code == 0 and "two frames only" in err
+
+
+def test_plan_offset(capsys):
+    assert main(["plan", "offset", "--accuracy-mm", "0.03", "--json"]) == 0
+    plan = json.loads(capsys.readouterr().out)["plan"]
+    assert plan["distance_std_mm"] <= 0.03
+    assert main(["plan", "offset", "--accuracy-mm", "0.0001"]) == 0
+    assert "no sweep reaches" in capsys.readouterr().out
