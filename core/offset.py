@@ -245,6 +245,8 @@ class _Model:
 
 READING_NOISE_FLOOR_DEG = 1e-5  # readings taken as exact below this
 FIRST_READING_NOISE_DEG = 0.005  # the start of its estimate (seed 000's turntable: < 0.005)
+FRAMES_TO_ESTIMATE_READING_NOISE = 8  # fewer: too few reading errors to judge their spread,
+# so the readings keep FIRST_READING_NOISE_DEG (a small sweep is then not overconfident)
 
 
 def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
@@ -254,7 +256,8 @@ def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
 
     The readings carry noise: each frame's reading error is an unknown with a Gaussian
     prior of `reading_noise_deg`; None estimates that noise from the data (the spread of
-    the frames' fitted reading errors), and the corner noise likewise from the residuals.
+    the frames' fitted reading errors, from FRAMES_TO_ESTIMATE_READING_NOISE frames on),
+    and the corner noise likewise from the residuals.
     Without this, a turntable's 0.003 deg of noise shifts a board at 850 mm by 0.09 px,
     frame by frame, and a fit that ignores it reports a distance four times too certain.
     """
@@ -270,7 +273,8 @@ def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
                         np.zeros(1 if fit_scale else 0), np.zeros(len(views))])
     noise_px = 0.1
     reading = FIRST_READING_NOISE_DEG if reading_noise_deg is None else reading_noise_deg
-    for _ in range(4 if reading_noise_deg is None else 2):
+    estimate_reading = reading_noise_deg is None and len(views) >= FRAMES_TO_ESTIMATE_READING_NOISE
+    for _ in range(4 if estimate_reading else 2):
         model = _Model(camera, target, views, start.axis, fit_scale, noise_px,
                        max(reading, READING_NOISE_FLOOR_DEG))
         fit = least_squares(model.residuals, p, method="lm", x_scale="jac")
@@ -280,7 +284,7 @@ def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
         if dof <= 0:
             raise DegenerateGeometry("too few corners for the joint fit")
         noise_px = float(np.sqrt(pixels @ pixels / dof))
-        if reading_noise_deg is None:
+        if estimate_reading:
             reading = float(np.sqrt(np.mean(p[model.base:] ** 2)))
     model = _Model(camera, target, views, start.axis, fit_scale, noise_px,
                    max(reading, READING_NOISE_FLOOR_DEG))

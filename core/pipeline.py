@@ -22,7 +22,7 @@ from core.intrinsics import IntrinsicsOptions, IntrinsicsResult, calibrate_intri
 from core.jobs import Job, Progress
 
 STEPS = ("intrinsics", "offset")
-SMALL_SWEEP_FRACTION = 0.05  # a distance less certain than this fraction: say the sweep is small
+SMALL_SWEEP_STD_MM = 0.25  # a distance less certain than this cannot guide seed 000's 0.16 mm
 CLOSED_FORM_PAIRS_REPORTED = 10  # seed 000 reports ten pairs
 
 
@@ -226,12 +226,8 @@ def offset_step(imageset: ImageSet, calibration: dict, workers: int | None = Non
     section["frames_used"] = len(sweep)
     readings = [v.reading_deg for v in sweep]
     section["sweep_deg"] = [min(readings), max(readings)]
-    if (chosen.distance_std_mm is not None
-            and chosen.distance_std_mm > SMALL_SWEEP_FRACTION * chosen.distance_mm):
-        report.warnings.append(
-            f"the sweep covers only {min(readings):g} to {max(readings):g} deg: the distance "
-            f"is uncertain to ±{chosen.distance_std_mm:.2f} mm; a wider sweep helps "
-            "(rotvis plan offset says which)")
+    if chosen.distance_std_mm is not None and chosen.distance_std_mm > SMALL_SWEEP_STD_MM:
+        report.warnings.append(_small_sweep(camera, target, sweep, chosen, noise_px))
     if views["offset-verify"]:
         section["verification"] = verification(camera, target, views["offset-verify"],
                                                chosen.axis.direction)
@@ -239,6 +235,26 @@ def offset_step(imageset: ImageSet, calibration: dict, workers: int | None = Non
     report.offset = chosen
     yield Progress("fitting the axis", 1, 1)
     return report
+
+
+def _small_sweep(camera, target, sweep, estimate, noise_px: float) -> str:
+    """What a sweep too small gives, and what three times its range would (the bound on
+    this geometry, as measured, with the same step and the readings' noise)."""
+    from core.offset import board_pose, cramer_rao_distance_std
+
+    readings = np.array(sorted(v.reading_deg for v in sweep))
+    step = float(np.min(np.diff(readings)))
+    centre, half = readings.mean(), 1.5 * np.ptp(readings)
+    wider = np.arange(centre - half, centre + half + step / 2, step)
+    nearest = min(sweep, key=lambda v: abs(v.reading_deg))
+    board0 = board_pose(camera, target, nearest.ids, nearest.points_px).then(
+        estimate.axis.motion(nearest.reading_deg))
+    better = cramer_rao_distance_std(camera, target, estimate.axis, board0, wider, noise_px,
+                                     estimate.reading_noise_deg or 0.0)
+    return (f"the sweep covers only {readings[0]:g} to {readings[-1]:g} deg: the distance is "
+            f"uncertain to ±{estimate.distance_std_mm:.2f} mm; {wider[0]:g} to {wider[-1]:g} "
+            f"deg in steps of {step:g} would give ±{better:.3f} mm if the board stays in view "
+            "(rotvis plan offset)")
 
 
 def _has_frames(imageset: ImageSet, step: str) -> bool:

@@ -244,3 +244,12 @@ def test_plan_offset(capsys):
     assert plan["distance_std_mm"] <= 0.03
     assert main(["plan", "offset", "--accuracy-mm", "0.0001"]) == 0
     assert "no sweep reaches" in capsys.readouterr().out
+
+
+def test_a_sweep_too_small_says_what_a_wider_one_gives(offset_set, tmp_path, capsys):
+    folder = _spoiled(offset_set, tmp_path, lambda d, f: d.update(
+        frames=[x for x in _sweep(d) if abs(x["pan_deg"]) <= 1.5]))
+    code, _, err = _run(["offset", str(folder), "-o", str(tmp_path / "c.yaml"), "--calib",
+                         str(folder / "truth.yaml"), "-q"], capsys)
+    assert code == 0
+    assert "the sweep covers only -1.5 to 1.5 deg" in err and "would give" in err
