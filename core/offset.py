@@ -138,7 +138,8 @@ def coordinate_transformation(camera: CameraModel, target: Target, views: list[O
     """Seed 000's ref. 20: the camera's poses by PnP, moved into the board's frame; the
     axis direction from the rotations between them; then, as seed 000's Table 8 lists
     one distance per turn, the first frame against every other: the axis point that
-    turns the one optical centre into the other by the readings' difference; their mean.
+    turns the one optical centre into the other by the readings' difference; their mean,
+    weighted by the squared chord (short turns say little).
 
     The rotations give the direction far better than a plane through the centres: over
     ±12 deg at 50 mm the centres' arc rises 1 mm out of its chord, about PnP's own noise.
@@ -160,16 +161,18 @@ def coordinate_transformation(camera: CameraModel, target: Target, views: list[O
     normal = _unit(turn)  # right-handed with increasing readings
     # as seed 000's Table 8: the first frame against each other one, an axis point each
     first = int(np.argmin(readings))
+    others = [k for k in range(len(views)) if k != first]
     points = [_axis_from_two(centres[[first, k]], normal, readings[[first, k]]).point_mm
-              for k in range(len(views)) if k != first]
-    axis_board = Axis(normal, np.mean(points, axis=0))
+              for k in others]
+    # a pair's axis point is as uncertain as its chord is short: weight by chord squared
+    weights = np.sin(np.radians(readings[others] - readings[first]) / 2) ** 2
+    axis_board = Axis(normal, np.average(points, axis=0, weights=weights))
     # the same line in each camera's frame; average them (identical without noise)
     in_camera = [axis_board.moved(p) for p in poses]
     direction = _unit(np.mean([a.direction for a in in_camera], axis=0))
     point = np.mean([a.foot(np.zeros(3)) for a in in_camera], axis=0)
     per_pair = {views[k].image: Axis(normal, q).distance_to(centres[first])
-                for k, q in zip([k for k in range(len(views)) if k != first], points,
-                                strict=True)}
+                for k, q in zip(others, points, strict=True)}
     return OffsetEstimate("coordinate transformation", Axis(direction, point),
                           per_pair_mm=per_pair)
 
@@ -256,8 +259,8 @@ def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
 
     The readings carry noise: each frame's reading error is an unknown with a Gaussian
     prior of `reading_noise_deg`; None estimates that noise from the data (the spread of
-    the frames' fitted reading errors, from FRAMES_TO_ESTIMATE_READING_NOISE frames on),
-    and the corner noise likewise from the residuals.
+    the frames' fitted reading errors with their posterior variances, an EM step, from
+    FRAMES_TO_ESTIMATE_READING_NOISE frames on), and the corner noise from the residuals.
     Without this, a turntable's 0.003 deg of noise shifts a board at 850 mm by 0.09 px,
     frame by frame, and a fit that ignores it reports a distance four times too certain.
     """
@@ -284,8 +287,9 @@ def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
         if dof <= 0:
             raise DegenerateGeometry("too few corners for the joint fit")
         noise_px = float(np.sqrt(pixels @ pixels / dof))
-        if estimate_reading:
-            reading = float(np.sqrt(np.mean(p[model.base:] ** 2)))
+        if estimate_reading:  # EM: the errors' squares plus their posterior variances
+            errors_variance = np.diag(_covariance(fit.jac, 1.0))[model.base:]
+            reading = float(np.sqrt(np.mean(p[model.base:] ** 2 + errors_variance)))
     model = _Model(camera, target, views, start.axis, fit_scale, noise_px,
                    max(reading, READING_NOISE_FLOOR_DEG))
     covariance = _covariance(_numeric_jacobian(model.residuals, p), 1.0)

@@ -69,7 +69,8 @@ class ClosedFormResult:
     """l per corner pair of two frames (mm), their mean and spread, and the check."""
 
     per_pair_mm: np.ndarray
-    mean_mm: float
+    mean_mm: float  # as seed 000 reports it; noise biases it low (|ΔP| grows with noise)
+    median_mm: float
     std_mm: float
     theta_deg: float
     model_residual_px: float  # RMS miss of the model's predicted second view
@@ -109,7 +110,8 @@ def closed_form_on_frames(camera: CameraModel, object_points: np.ndarray, ids_be
         raise DegenerateGeometry("the closed form is undefined for these frames")
     l_mm = float(np.median(per_pair))
     residual = _model_residual(camera, before, after, l_mm, np.radians(theta_deg))
-    return ClosedFormResult(per_pair, float(per_pair.mean()), float(per_pair.std(ddof=1))
+    return ClosedFormResult(per_pair, float(per_pair.mean()), float(np.median(per_pair)),
+                            float(per_pair.std(ddof=1))
                             if per_pair.size > 1 else 0.0, theta_deg, residual,
                             residual <= ASSUMPTION_FACTOR * max(noise_px, 0.05))
 

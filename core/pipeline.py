@@ -210,7 +210,8 @@ def offset_step(imageset: ImageSet, calibration: dict, workers: int | None = Non
                                    last.reading_deg - first.reading_deg, noise_px)
     section["per_pair_mm"] = closed.per_pair_mm[:CLOSED_FORM_PAIRS_REPORTED]
     section["methods"]["closed_form"] = {
-        "mean_mm": closed.mean_mm, "std_mm": closed.std_mm, "pairs": int(closed.per_pair_mm.size),
+        "mean_mm": closed.mean_mm, "median_mm": closed.median_mm, "std_mm": closed.std_mm,
+        "pairs": int(closed.per_pair_mm.size),
         "frames": [first.image, last.image], "theta_deg": closed.theta_deg,
         "model_residual_px": closed.model_residual_px,
         "assumption_holds": closed.assumption_holds}

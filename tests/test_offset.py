@@ -10,6 +10,7 @@ import pytest
 import yaml
 
 from app.cli import main
+from benchmarks.seed000_tables import TABLE_2, TABLE_3, rounding_allowance, row_distance
 from core.camera import CameraModel
 from core.jobs import run_job
 from core.kinematics import Axis
@@ -19,57 +20,22 @@ from core.offset import (
     cramer_rao_distance_std,
     joint_fit,
 )
-from core.offset_closed_form import closed_form_on_frames, distance_from_pairs
+from core.offset_closed_form import closed_form_on_frames
 from core.targets import Target
 from core.twin.rig import board_facing
 from core.twin.scenarios import SimulationOptions, simulate
 
-SEED_000 = {"f": (1700.0, 1700.0), "c": (600.0, 500.0)}
-# seed 000 Table 2 (linear model) and Table 3 (distortion model): angle, before a, before b,
-# after a, after b, D (mm), printed l (mm)
-TABLE_2 = [
-    (6, (1000, 810), (730, 810), (805.79, 804.28), (541.27, 809.32), 135, 50.0),
-    (6, (1030, 720), (790, 720), (834.65, 715.55), (600.80, 718.71), 120, 50.0),
-    (12, (1000, 810), (730, 810), (616.59, 802.21), (351.12, 812.26), 135, 50.0),
-    (12, (1030, 720), (790, 720), (645.04, 713.71), (411.63, 719.98), 120, 50.0),
-    (18, (1000, 810), (730, 810), (427.79, 803.66), (154.86, 818.99), 135, 50.0),
-    (18, (1030, 720), (790, 720), (456.50, 714.35), (217.86, 723.87), 120, 50.0),
-]
-TABLE_3 = [
-    (6, (999.62, 809.28), (729.91, 809.40), (805.60, 803.68), (541.49, 808.65), 135, 49.33),
-    (6, (1029.64, 719.50), (789.89, 719.70), (834.50, 715.22), (600.86, 718.44), 120, 49.02),
-    (12, (999.62, 809.28), (729.91, 809.40), (616.66, 801.63), (351.99, 811.25), 135, 48.94),
-    (12, (1029.64, 719.50), (789.89, 719.70), (645.05, 713.47), (412.07, 719.49), 120, 49.46),
-    (18, (999.62, 809.28), (729.91, 809.40), (428.33, 802.84), (156.72, 817.65), 135, 48.32),
-    (18, (1029.64, 719.50), (789.89, 719.70), (456.80, 713.96), (219.27, 723.01), 120, 49.12),
-]
-
-
-def _l(row, pixels=None):
-    angle, *points, distance, _ = row
-    pixels = np.array(points, float) if pixels is None else pixels
-    norm = (pixels - SEED_000["c"]) / SEED_000["f"]
-    return distance_from_pairs(norm[0:1], norm[1:2], norm[2:3], norm[3:4], [distance],
-                               angle)[0]
-
 
 @pytest.mark.parametrize("row", TABLE_2)
 def test_seed_000_table_2(row):
-    assert _l(row) == pytest.approx(50.0, abs=0.015)  # printed pixels carry 0.005 px
+    assert row_distance(row) == pytest.approx(50.0, abs=0.015)  # printed pixels: ±0.005 px
 
 
 @pytest.mark.parametrize("row", TABLE_3)
 def test_seed_000_table_3_to_the_printed_digits(row):
     """Each printed l lies within what the rounding of the printed pixels (±0.005 px)
     and of l itself (±0.005 mm) allows."""
-    pixels = np.array(row[1:5], float)
-    gradient = np.zeros_like(pixels)
-    for index in np.ndindex(pixels.shape):
-        step = pixels.copy()
-        step[index] += 1e-4
-        gradient[index] = (_l(row, step) - _l(row)) / 1e-4
-    allowed = 0.005 * np.abs(gradient).sum() + 0.005
-    assert abs(_l(row) - row[-1]) <= allowed
+    assert abs(row_distance(row) - row[-1]) <= rounding_allowance(row)
 
 
 def test_offset_pairs_command(tmp_path, capsys):
