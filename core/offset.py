@@ -123,6 +123,7 @@ def board_pose(camera: CameraModel, target: Target, ids: np.ndarray, points_px: 
 
 
 def check_sweep(views: list[OffsetView]) -> None:
+    """Raise DegenerateGeometry for a sweep that cannot show an axis."""
     if len(views) < 2:
         raise DegenerateGeometry(f"{len(views)} usable offset frame(s): at least 2 are needed")
     readings = np.array([v.reading_deg for v in views])
@@ -161,7 +162,7 @@ def coordinate_transformation(camera: CameraModel, target: Target, views: list[O
     normal = _unit(turn)  # right-handed with increasing readings
     # as seed 000's Table 8: the first frame against each other one, an axis point each
     first = int(np.argmin(readings))
-    others = [k for k in range(len(views)) if k != first]
+    others = [k for k in range(len(views)) if readings[k] != readings[first]]
     points = [_axis_from_two(centres[[first, k]], normal, readings[[first, k]]).point_mm
               for k in others]
     # a pair's axis point is as uncertain as its chord is short: weight by chord squared
