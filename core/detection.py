@@ -26,7 +26,7 @@ from core.files import write_atomically
 from core.jobs import Job, Progress
 from core.targets import Target
 
-DETECTOR_VERSION = 2  # bump when a change alters detections, to invalidate caches
+DETECTOR_VERSION = 3  # bump when a change alters detections, to invalidate caches
 DETECT_LONG_SIDE_PX = 1000  # the reduced copy's long side, roughly
 MIN_CHARUCO_CORNERS = 6
 SMOOTHING_PER_SPACING = 0.06  # Gaussian sigma before corner refinement, per px of square
@@ -70,6 +70,8 @@ def detect_target(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndar
         start = (points + 0.5) * f - 0.5  # pixel centres of the reduced copy, in full pixels
         refined = _refine(gray, start, ids, target)
         _check(start, refined, ids, target, f)
+        if target.kind == "chessboard" and _turned_over(gray, refined, target):
+            refined = refined[::-1].copy()  # the same corners, numbered from the other end
         return refined, ids
     raise NotFound(failure)
 
@@ -245,6 +247,36 @@ def _check(start: np.ndarray, refined: np.ndarray, ids: np.ndarray, target: Targ
         bend = np.linalg.norm(second, axis=2) / np.maximum(span, 1e-9)
         if bend.max() > 0.3:
             raise NotFound("the grid found is irregular (a point is off its row): rejected")
+
+
+def _turned_over(gray: np.ndarray, points: np.ndarray, target: Target) -> bool:
+    """Whether OpenCV numbered the corners from the far end of the board.
+
+    A chessboard of (columns + 1) x (rows + 1) squares with an odd sum of the two looks
+    different turned by 180 degrees, but OpenCV may start from either end, and then two
+    cameras (or two frames) disagree about which corner is which. rotvis numbers them so
+    that the square diagonally before point 0 is black (as OpenCV's pattern generator
+    prints it and the digital twin renders it): the inner squares whose corner indices
+    add up to an even number are black. Boards that look the same turned over (an even
+    sum) cannot be told apart this way and are left as found.
+    """
+    import cv2
+
+    cols, rows = target.pattern_size
+    if (cols + rows) % 2 == 0:
+        return False
+    board = target.object_points()[:, :2] / target.spacing_mm
+    homography, _ = cv2.findHomography(board, points)
+    if homography is None:
+        return False
+    i, j = np.meshgrid(np.arange(cols - 1), np.arange(rows - 1))
+    centres = np.column_stack([i.ravel() + 0.5, j.ravel() + 0.5]).reshape(-1, 1, 2)
+    uv = cv2.perspectiveTransform(centres, homography).reshape(-1, 2)
+    u = np.clip(np.rint(uv[:, 0]).astype(int), 0, gray.shape[1] - 1)
+    v = np.clip(np.rint(uv[:, 1]).astype(int), 0, gray.shape[0] - 1)
+    values = gray[v, u].astype(float)
+    black = (i.ravel() + j.ravel()) % 2 == 0
+    return bool(values[black].mean() > values[~black].mean())
 
 
 # --- files, cache and many images ------------------------------------------------------

@@ -126,3 +126,23 @@ def test_cancel_between_images(four_images):
     job.close()  # what run_job does when asked to stop
     with pytest.raises(StopIteration):
         next(job)
+
+
+@pytest.mark.parametrize("roll_deg", [0.0, 90.0, 175.0, -100.0])
+def test_corners_numbered_the_same_however_the_board_is_turned(tmp_path, roll_deg):
+    """Point 0 is the corner whose diagonal square is black, whichever way the corners come:
+    the truth's order is kept and its reverse is turned back."""
+    from core.detection import _turned_over
+
+    rng = np.random.default_rng(1)
+    centre = CHESSBOARD.object_points().mean(axis=0)
+    rotation, _ = cv2.Rodrigues(np.array([0.15, -0.1, np.radians(roll_deg)]))
+    translation = np.array([0.0, 0.0, 700.0]) - rotation @ centre
+    path, truth = _render(tmp_path, SMALL, CHESSBOARD, (rotation, translation), "turned.png",
+                          rng)
+    found = detect_file(path, CHESSBOARD)
+    assert found.found
+    assert np.abs(found.points_px - truth).max() < 0.2
+    gray = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
+    assert not _turned_over(gray, truth, CHESSBOARD)
+    assert _turned_over(gray, truth[::-1], CHESSBOARD)
