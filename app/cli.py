@@ -53,6 +53,14 @@ def build_parser() -> argparse.ArgumentParser:
     _common_step_options(p)
     p.set_defaults(run=_cmd_intrinsics)
 
+    p = commands.add_parser("rig", help="the auxiliary cameras' poses in aux1 (rig shots) "
+                            "and the main camera's (register shots)")
+    p.add_argument("imageset", help="imageset.yaml or the folder holding it")
+    p.add_argument("-o", "--output", required=True, help="calibration file to write (merged "
+                   "into if it exists)")
+    _common_step_options(p)
+    p.set_defaults(run=lambda args, progress: _run_steps(args, progress, ["rig"]))
+
     p = commands.add_parser("offset", help="optical centre to pan axis (seed 000): distance, "
                             "direction, the move, and the check after it")
     p.add_argument("imageset", help="imageset.yaml or the folder holding it")
@@ -269,12 +277,49 @@ def _results(reports: dict, output: Path, warnings: list[str], truth: dict | Non
                        f"({r.coverage.grid[0]}x{r.coverage.grid[1]} cells)")
         summary.extend(f"    {row}" for row in r.coverage.text())
     result = {"output": str(output), "cameras": cameras, "images": images}
+    if "rig" in reports:
+        rig = reports["rig"].sections
+        result["rig"] = rig
+        summary.extend(_rig_summary(rig, truth))
     if "offset" in reports:
         offset = reports["offset"].sections["offset"]
         result["offset"] = offset
         summary.extend(_offset_summary(offset, truth))
     summary.append(f"wrote {output}")
     return {**result, "warnings": warnings, "summary": summary}
+
+
+def _rig_summary(sections: dict, truth: dict | None) -> list[str]:
+    """Each placed camera's pose, its uncertainty, and its error when the truth is known."""
+    import numpy as np
+
+    from core.kinematics import Pose
+    from core.rig_extrinsics import rotation_error_deg
+
+    def against(name: str, entry: dict, true: dict | None) -> str:
+        line = (f"  {name}: t = [{', '.join(f'{v:.2f}' for v in entry['t'])}] mm, "
+                f"± {entry['rotation_std_deg']:.4f} deg, ± {entry['translation_std_mm']:.3f} "
+                f"mm, RMS {entry['rms_px']:.3f} px")
+        if true:
+            found, real = Pose(entry["R"], entry["t"]), Pose(true["R"], true["t"])
+            line += (f" (off the truth by {rotation_error_deg(found, real):.4f} deg, "
+                     f"{np.linalg.norm(found.t - real.t):.3f} mm)")
+        return line
+
+    lines = []
+    placed = {n: c["pose_in_reference"] for n, c in sections.get("cameras", {}).items()}
+    if placed:
+        lines.append(f"rig, in {sections['rig_reference']} ({sections['rig']['shots']} shots, "
+                     f"RMS {sections['rig']['rms_px']:.3f} px):")
+        for name, entry in placed.items():
+            true = ((truth or {}).get("cameras", {}).get(name, {}).get("pose_in_reference"))
+            lines.append(against(name, entry, true))
+    if "main_in_reference" in sections:
+        lines.append(f"main camera at pan = tilt = 0, from {sections['main_in_reference']['shots']}"
+                     " register shots:")
+        lines.append(against("main", sections["main_in_reference"],
+                             (truth or {}).get("main_in_reference")))
+    return lines
 
 
 def _offset_summary(offset: dict, truth_file: dict | None) -> list[str]:

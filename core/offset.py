@@ -26,6 +26,7 @@ import numpy as np
 from core.camera import CameraModel
 from core.errors import DegenerateGeometry
 from core.kinematics import Axis, Pose
+from core.pnp import board_pose
 from core.targets import Target
 
 
@@ -102,24 +103,6 @@ def move_world(estimate: OffsetEstimate) -> dict:
     w = np.radians(estimate.azimuth_deg)
     return {"dY": abs(estimate.distance_mm * np.sin(w)),
             "dZ": abs(estimate.distance_mm * np.cos(w))}
-
-
-# --- board poses ---------------------------------------------------------------------------
-
-def board_pose(camera: CameraModel, target: Target, ids: np.ndarray, points_px: np.ndarray
-               ) -> Pose:
-    """T_cam_board by PnP: IPPE for the planar board, then Levenberg-Marquardt."""
-    import cv2
-
-    objects = target.object_points()[ids].astype(np.float64)
-    image = np.asarray(points_px, np.float64).reshape(-1, 1, 2)
-    ok, rvec, tvec = cv2.solvePnP(objects, image, camera.camera_matrix, camera.dist_coeffs,
-                                  flags=cv2.SOLVEPNP_IPPE)
-    if not ok:
-        raise DegenerateGeometry("PnP failed: the board's points are degenerate")
-    rvec, tvec = cv2.solvePnPRefineLM(objects, image, camera.camera_matrix,
-                                      camera.dist_coeffs, rvec, tvec)
-    return Pose(cv2.Rodrigues(rvec)[0], tvec.ravel())
 
 
 def check_sweep(views: list[OffsetView]) -> None:

@@ -21,7 +21,8 @@ from core.imageset import ImageSet
 from core.intrinsics import IntrinsicsOptions, IntrinsicsResult, calibrate_intrinsics
 from core.jobs import Job, Progress
 
-STEPS = ("intrinsics", "offset")
+STEPS = ("intrinsics", "rig", "offset")
+RIG_REFERENCE = "aux1"
 SMALL_SWEEP_STD_MM = 0.25  # a distance less certain than this cannot guide seed 000's 0.16 mm
 CLOSED_FORM_PAIRS_REPORTED = 10  # seed 000 reports ten pairs
 
@@ -135,15 +136,85 @@ def run_batch(imageset: ImageSet, steps: list[str] | None = None,
         if step == "intrinsics":
             report = yield from intrinsics_step(imageset, intrinsics_options, cameras, workers,
                                                 cache_folder)
+        elif step == "rig":
+            report = yield from rig_step(imageset, calibration, workers, cache_folder)
         else:
             report = yield from offset_step(imageset, calibration, workers, cache_folder)
         reports[step] = report
         calibration = merge_calibration(calibration, report.sections)
-    handled = {"intrinsics", "offset", "offset-verify"}
+    handled = {"intrinsics", "rig", "register", "offset", "offset-verify"}
     roles_left = sorted({f.role for f in imageset.frames if f.role not in handled})
     notes = [f"frames of role(s) {', '.join(roles_left)} are not processed by this version"
              ] if roles_left else []
     return BatchReport(calibration=calibration, steps=reports, notes=notes)
+
+
+def rig_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
+             cache_folder: str | None = None) -> Job[StepReport]:
+    """The auxiliary cameras' poses in aux1 from `rig` shots (chained, then refined
+    jointly), and the main camera's from `register` shots when the set has them."""
+    from core.calibfile import camera_model
+    from core.kinematics import Pose
+    from core.rig_extrinsics import BoardView, fit_rig, register
+
+    frames = imageset.frames_of("rig") + imageset.frames_of("register")
+    for index, frame in enumerate(imageset.frames):
+        if frame.role in ("rig", "register") and frame.shot is None:
+            raise InputError(f"a {frame.role} frame needs its shot number: {frame.image}",
+                             f"frames[{index}]")
+    models = {}
+    for name in sorted({f.camera for f in frames}):
+        try:
+            models[name] = camera_model(calibration, name)
+        except InputError:
+            raise InputError(f"no intrinsics for camera {name}: give intrinsics frames or an "
+                             "earlier calibration (--calib)") from None
+    tasks = [(str(imageset.path_of(f.image)), imageset.targets[f.target], f.image)
+             for f in frames]
+    detections = yield from detect_files(tasks, workers=workers, cache_folder=cache_folder,
+                                         stage="detecting the rig's boards")
+    report = StepReport(sections={}, detections=detections)
+    views = {"rig": [], "register": []}
+    for frame, found in zip(frames, detections, strict=True):
+        if found.found:
+            views[frame.role].append((frame.target, BoardView(frame.shot, frame.camera,
+                                                              frame.image, found.ids,
+                                                              found.points_px)))
+        else:
+            report.warnings.append(f"{_display_path(imageset.path_of(found.image))}: "
+                                   f"{found.reason}; view left out")
+    yield Progress("fitting the rig", 0, 1)
+    sections: dict = {"cameras": {}}
+    poses = {RIG_REFERENCE: Pose.identity()}
+    if views["rig"]:
+        target = _one_target(imageset, [t for t, _ in views["rig"]], "rig")
+        rig = fit_rig([v for _, v in views["rig"]], models, target, RIG_REFERENCE)
+        sections["rig_reference"] = RIG_REFERENCE
+        sections["rig"] = {"rms_px": rig.rms_px, "shots": rig.shots,
+                           "chained": {c: p.to_spec() for c, p in rig.chained.items()}}
+        for name, placed in rig.cameras.items():
+            sections["cameras"][name] = {"pose_in_reference": placed.section()}
+            poses[name] = placed.pose
+    else:
+        for name, entry in calibration.get("cameras", {}).items():
+            if "pose_in_reference" in entry and name != "main":
+                poses[name] = Pose(entry["pose_in_reference"]["R"],
+                                   entry["pose_in_reference"]["t"])
+    if views["register"]:
+        target = _one_target(imageset, [t for t, _ in views["register"]], "register")
+        main = register([v for _, v in views["register"]], models, target, poses)
+        sections["main_in_reference"] = {**main.section(),
+                                         "shots": len({v.shot for _, v in views["register"]})}
+    report.sections = sections
+    yield Progress("fitting the rig", 1, 1)
+    return report
+
+
+def _one_target(imageset: ImageSet, names: list[str], role: str):
+    if len(set(names)) > 1:
+        raise InputError(f"{role} frames show several targets ({', '.join(sorted(set(names)))})"
+                         ": one board per role")
+    return imageset.targets[names[0]]
 
 
 def offset_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
@@ -241,7 +312,8 @@ def offset_step(imageset: ImageSet, calibration: dict, workers: int | None = Non
 def _small_sweep(camera, target, sweep, estimate, noise_px: float) -> str:
     """What a sweep too small gives, and what three times its range would (the bound on
     this geometry, as measured, with the same step and the readings' noise)."""
-    from core.offset import board_pose, cramer_rao_distance_std
+    from core.offset import cramer_rao_distance_std
+    from core.pnp import board_pose
 
     readings = np.array(sorted(v.reading_deg for v in sweep))
     step = float(np.min(np.diff(readings)))
