@@ -61,6 +61,14 @@ def build_parser() -> argparse.ArgumentParser:
     _common_step_options(p)
     p.set_defaults(run=lambda args, progress: _run_steps(args, progress, ["rig"]))
 
+    p = commands.add_parser("axes", help="the turntable's pan and tilt axes from the "
+                            "auxiliary cameras (seed 001)")
+    p.add_argument("imageset", help="imageset.yaml or the folder holding it")
+    p.add_argument("-o", "--output", required=True, help="calibration file to write (merged "
+                   "into if it exists)")
+    _common_step_options(p)
+    p.set_defaults(run=lambda args, progress: _run_steps(args, progress, ["axes"]))
+
     p = commands.add_parser("offset", help="optical centre to pan axis (seed 000): distance, "
                             "direction, the move, and the check after it")
     p.add_argument("imageset", help="imageset.yaml or the folder holding it")
@@ -281,6 +289,10 @@ def _results(reports: dict, output: Path, warnings: list[str], truth: dict | Non
         rig = reports["rig"].sections
         result["rig"] = rig
         summary.extend(_rig_summary(rig, truth))
+    if "axes" in reports:
+        table = reports["axes"].sections["turntable"]
+        result["turntable"] = table
+        summary.extend(_axes_summary(table, truth))
     if "offset" in reports:
         offset = reports["offset"].sections["offset"]
         result["offset"] = offset
@@ -319,6 +331,31 @@ def _rig_summary(sections: dict, truth: dict | None) -> list[str]:
                      " register shots:")
         lines.append(against("main", sections["main_in_reference"],
                              (truth or {}).get("main_in_reference")))
+    return lines
+
+
+def _axes_summary(table: dict, truth: dict | None) -> list[str]:
+    """The axes, their uncertainties and diagnostics (and the truth, for the twin)."""
+    from core.axes import direction_error_deg, position_error_mm
+    from core.kinematics import Axis
+
+    true = (truth or {}).get("turntable")
+    lines = [f"turntable axes (joint fit, {table['frames_used']} frames, RMS "
+             f"{table['rms_px']:.3f} px), in {table['frame']}:"]
+    for name in ("pan", "tilt"):
+        axis = table[name]
+        line = (f"  {name}: direction [{', '.join(f'{v:.5f}' for v in axis['direction'])}] "
+                f"± {axis['direction_std_deg']:.4f} deg, point "
+                f"[{', '.join(f'{v:.2f}' for v in axis['point'])}] ± {axis['point_std_mm']:.3f} mm")
+        if true and table["frame"] == true["frame"]:
+            found, real = (Axis(a["direction"], a["point"]) for a in (axis, true[name]))
+            line += (f" (off the truth by {direction_error_deg(found, real):.4f} deg, "
+                     f"{position_error_mm(found, real):.3f} mm)")
+        lines.append(line)
+    lines.append(f"  tilt is {table['skew_deg']:.3f} deg from perpendicular to pan and misses it "
+                 f"by {table['miss_distance_mm']:.3f} mm"
+                 + (f" (true {true['skew_deg']:.3f} deg, {true['miss_distance_mm']:.3f} mm)"
+                    if true else ""))
     return lines
 
 

@@ -21,7 +21,7 @@ from core.imageset import ImageSet
 from core.intrinsics import IntrinsicsOptions, IntrinsicsResult, calibrate_intrinsics
 from core.jobs import Job, Progress
 
-STEPS = ("intrinsics", "rig", "offset")
+STEPS = ("intrinsics", "rig", "axes", "offset")
 RIG_REFERENCE = "aux1"
 SMALL_SWEEP_STD_MM = 0.25  # a distance less certain than this cannot guide seed 000's 0.16 mm
 CLOSED_FORM_PAIRS_REPORTED = 10  # seed 000 reports ten pairs
@@ -138,11 +138,14 @@ def run_batch(imageset: ImageSet, steps: list[str] | None = None,
                                                 cache_folder)
         elif step == "rig":
             report = yield from rig_step(imageset, calibration, workers, cache_folder)
+        elif step == "axes":
+            report = yield from axes_step(imageset, calibration, workers, cache_folder)
         else:
             report = yield from offset_step(imageset, calibration, workers, cache_folder)
         reports[step] = report
         calibration = merge_calibration(calibration, report.sections)
-    handled = {"intrinsics", "rig", "register", "offset", "offset-verify"}
+    handled = {"intrinsics", "rig", "register", "axis-pan", "axis-tilt", "offset",
+               "offset-verify"}
     roles_left = sorted({f.role for f in imageset.frames if f.role not in handled})
     notes = [f"frames of role(s) {', '.join(roles_left)} are not processed by this version"
              ] if roles_left else []
@@ -208,6 +211,86 @@ def rig_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
     report.sections = sections
     yield Progress("fitting the rig", 1, 1)
     return report
+
+
+def axes_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
+              cache_folder: str | None = None) -> Job[StepReport]:
+    """The pan and tilt axes from the auxiliary cameras' `axis-pan` and `axis-tilt` frames:
+    the joint fit (the result) and seed 001's pipeline beside it, in aux1 and, when the
+    main camera is registered, in its frame at pan = tilt = 0."""
+    from core.axes import AxisView, joint_axes, paper_axes
+    from core.calibfile import camera_model
+    from core.kinematics import Pose
+
+    frames = imageset.frames_of("axis-pan") + imageset.frames_of("axis-tilt")
+    for index, frame in enumerate(imageset.frames):
+        if frame.role in ("axis-pan", "axis-tilt") and (
+                frame.pan_deg is None or frame.tilt_deg is None or frame.shot is None):
+            raise InputError(f"an axis frame needs pan_deg, tilt_deg and its shot: "
+                             f"{frame.image}", f"frames[{index}]")
+    models, rig = {}, {}
+    for name in sorted({f.camera for f in frames}):
+        entry = calibration.get("cameras", {}).get(name, {})
+        try:
+            models[name] = camera_model(calibration, name)
+        except InputError:
+            raise InputError(f"no intrinsics for camera {name}: give intrinsics frames or an "
+                             "earlier calibration (--calib)") from None
+        if name == RIG_REFERENCE:
+            rig[name] = Pose.identity()
+        elif "pose_in_reference" in entry:
+            rig[name] = Pose(entry["pose_in_reference"]["R"], entry["pose_in_reference"]["t"])
+        else:
+            raise InputError(f"camera {name} has no pose in {RIG_REFERENCE}: give rig shots "
+                             "or an earlier calibration (--calib)")
+    target = _one_target(imageset, [f.target for f in frames], "axis")
+    tasks = [(str(imageset.path_of(f.image)), target, f.image) for f in frames]
+    detections = yield from detect_files(tasks, workers=workers, cache_folder=cache_folder,
+                                         stage="detecting the turntable's board")
+    report = StepReport(sections={}, detections=detections)
+    views = {"axis-pan": [], "axis-tilt": []}
+    for frame, found in zip(frames, detections, strict=True):
+        if found.found:
+            views[frame.role].append(AxisView(frame.camera, frame.image, frame.shot,
+                                              frame.pan_deg, frame.tilt_deg, found.ids,
+                                              found.points_px))
+        else:
+            report.warnings.append(f"{_display_path(imageset.path_of(found.image))}: "
+                                   f"{found.reason}; frame left out")
+    yield Progress("fitting the axes", 0, 1)
+    paper = paper_axes(views["axis-pan"], views["axis-tilt"], models, rig, target)
+    joint = joint_axes(views["axis-pan"] + views["axis-tilt"], models, rig, target, paper)
+    in_reference = {"frame": RIG_REFERENCE, **_axes_section(joint.pan, joint.tilt,
+                                                            joint.pan_std, joint.tilt_std)}
+    section = dict(in_reference)
+    registered = calibration.get("main_in_reference")
+    if registered:  # carry the axes into main; the registration's uncertainty adds to theirs
+        to_main = Pose(registered["R"], registered["t"]).inverse()
+        extra = (registered.get("rotation_std_deg", 0.0), registered.get("translation_std_mm",
+                                                                         0.0))
+        widen = [tuple(float(np.hypot(a, b)) for a, b in zip(std, extra, strict=True))
+                 for std in (joint.pan_std, joint.tilt_std)]
+        section = {"frame": "main", **_axes_section(joint.pan.moved(to_main),
+                                                    joint.tilt.moved(to_main), *widen)}
+    section.update({
+        "method": "joint", "rms_px": joint.rms_px, "skew_deg": joint.skew_deg,
+        "miss_distance_mm": joint.miss_mm, "reading_errors_deg": {
+            shot: list(errors) for shot, errors in joint.reading_errors_deg.items()},
+        "in_reference": in_reference,
+        "seed_001": {"frame": RIG_REFERENCE, **_axes_section(paper.pan, paper.tilt)},
+        "frames_used": sum(len(v) for v in views.values())})
+    report.sections["turntable"] = section
+    yield Progress("fitting the axes", 1, 1)
+    return report
+
+
+def _axes_section(pan, tilt, pan_std=None, tilt_std=None) -> dict:
+    out = {}
+    for name, axis, std in (("pan", pan, pan_std), ("tilt", tilt, tilt_std)):
+        out[name] = axis.to_spec()
+        if std is not None:
+            out[name].update(direction_std_deg=std[0], point_std_mm=std[1])
+    return out
 
 
 def _one_target(imageset: ImageSet, names: list[str], role: str):
@@ -331,7 +414,8 @@ def _small_sweep(camera, target, sweep, estimate, noise_px: float) -> str:
 
 
 def _has_frames(imageset: ImageSet, step: str) -> bool:
-    return bool(imageset.frames_of(step))
+    roles = {"axes": ("axis-pan", "axis-tilt")}.get(step, (step,))
+    return any(imageset.frames_of(role) for role in roles)
 
 
 def _describe(target) -> str:

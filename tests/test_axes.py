@@ -69,3 +69,33 @@ def test_right_handed_direction_over_a_whole_turn():
     views = _sweeps(np.random.default_rng(2), reading_noise_deg=0.0)
     paper = paper_axes(views["pan"], views["tilt"], MODELS, POSES, BOARD)
     assert paper.pan.direction @ RIG.turntable.pan.moved(TO_REFERENCE).direction > 0.999
+
+
+def test_batch_rig_and_axes_on_the_twin(tmp_path, capsys):
+    """The rendered axes scenario through rotvis batch: rig, registration, axes in main."""
+    import yaml
+
+    from app.cli import main
+    from core.jobs import run_job
+    from core.kinematics import Axis
+    from core.twin.scenarios import simulate
+
+    folder = tmp_path / "axes"
+    run_job(simulate("axes", folder, seed=5))
+    truth = yaml.safe_load((folder / "truth.yaml").read_text())
+    intrinsics = tmp_path / "intrinsics.yaml"  # the true intrinsics, and nothing else
+    intrinsics.write_text(yaml.safe_dump({"rotvis_calibration": 1, "cameras": {
+        name: {k: v for k, v in entry.items() if k != "pose_in_reference"}
+        for name, entry in truth["cameras"].items()}}))
+    out = tmp_path / "calibration.yaml"
+    assert main(["batch", str(folder), "-o", str(out), "--calib", str(intrinsics), "-q"]) == 0
+    table = yaml.safe_load(out.read_text())["turntable"]
+    assert table["frame"] == "main" and table["in_reference"]["frame"] == "aux1"
+    for name in ("pan", "tilt"):
+        found = Axis(table[name]["direction"], table[name]["point"])
+        real = Axis(truth["turntable"][name]["direction"], truth["turntable"][name]["point"])
+        # in main, the registration's 0.05 mm dominates (MATH.md section 3)
+        assert direction_error_deg(found, real) < 0.02
+        assert position_error_mm(found, real) < 4 * table[name]["point_std_mm"]
+    assert table["skew_deg"] == pytest.approx(truth["turntable"]["skew_deg"], abs=0.02)
+    assert "turntable axes (joint fit" in capsys.readouterr().out
