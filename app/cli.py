@@ -53,29 +53,12 @@ def build_parser() -> argparse.ArgumentParser:
     _common_step_options(p)
     p.set_defaults(run=_cmd_intrinsics)
 
-    p = commands.add_parser("rig", help="the auxiliary cameras' poses in aux1 (rig shots) "
-                            "and the main camera's (register shots)")
-    p.add_argument("imageset", help="imageset.yaml or the folder holding it")
-    p.add_argument("-o", "--output", required=True, help="calibration file to write (merged "
-                   "into if it exists)")
-    _common_step_options(p)
-    p.set_defaults(run=lambda args, progress: _run_steps(args, progress, ["rig"]))
-
-    p = commands.add_parser("axes", help="the turntable's pan and tilt axes from the "
-                            "auxiliary cameras (seed 001)")
-    p.add_argument("imageset", help="imageset.yaml or the folder holding it")
-    p.add_argument("-o", "--output", required=True, help="calibration file to write (merged "
-                   "into if it exists)")
-    _common_step_options(p)
-    p.set_defaults(run=lambda args, progress: _run_steps(args, progress, ["axes"]))
-
-    p = commands.add_parser("offset", help="optical centre to pan axis (seed 000): distance, "
-                            "direction, the move, and the check after it")
-    p.add_argument("imageset", help="imageset.yaml or the folder holding it")
-    p.add_argument("-o", "--output", required=True, help="calibration file to write (merged "
-                   "into if it exists)")
-    _common_step_options(p)
-    p.set_defaults(run=lambda args, progress: _run_steps(args, progress, ["offset"]))
+    _step_command(commands, "rig", "the auxiliary cameras' poses in aux1 (rig shots) and "
+                  "the main camera's (register shots)")
+    _step_command(commands, "axes", "the turntable's pan and tilt axes from the auxiliary "
+                  "cameras (seed 001)")
+    _step_command(commands, "offset", "optical centre to pan axis (seed 000): distance, "
+                  "direction, the move, and the check after it")
 
     p = commands.add_parser("offset-pairs", help="seed 000's closed form on pixel pairs "
                             "(CSV)")
@@ -140,6 +123,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on standard error")
     p.set_defaults(run=_cmd_simulate)
     return parser
+
+
+def _step_command(commands, name: str, description: str) -> None:
+    """A command that runs one step of the batch on an image set."""
+    p = commands.add_parser(name, help=description)
+    p.add_argument("imageset", help="imageset.yaml or the folder holding it")
+    p.add_argument("-o", "--output", required=True, help="calibration file to write (merged "
+                   "into if it exists)")
+    _common_step_options(p)
+    p.set_defaults(run=lambda args, progress: _run_steps(args, progress, [name]))
 
 
 def _common_step_options(p: argparse.ArgumentParser) -> None:

@@ -152,11 +152,43 @@ def run_batch(imageset: ImageSet, steps: list[str] | None = None,
     return BatchReport(calibration=calibration, steps=reports, notes=notes)
 
 
+def _intrinsics(calibration: dict, names) -> dict:
+    """The camera models of `names`, or InputError naming the first without intrinsics."""
+    from core.calibfile import camera_model
+
+    models = {}
+    for name in sorted(names):
+        try:
+            models[name] = camera_model(calibration, name)
+        except InputError:
+            raise InputError(f"no intrinsics for camera {name}: give intrinsics frames or an "
+                             "earlier calibration (--calib)") from None
+    return models
+
+
+def _detect_views(imageset: ImageSet, frames: list, make_view, stage: str,
+                  workers: int | None, cache_folder: str | None):
+    """Detect each frame's target; returns (report, {role: [make_view(frame, detection)]}),
+    the frames whose target is not found left out with a warning each."""
+    tasks = [(str(imageset.path_of(f.image)), imageset.targets[f.target], f.image)
+             for f in frames]
+    detections = yield from detect_files(tasks, workers=workers, cache_folder=cache_folder,
+                                         stage=stage)
+    report = StepReport(sections={}, detections=detections)
+    views: dict[str, list] = {f.role: [] for f in frames}
+    for frame, found in zip(frames, detections, strict=True):
+        if found.found:
+            views[frame.role].append(make_view(frame, found))
+        else:
+            report.warnings.append(f"{_display_path(imageset.path_of(found.image))}: "
+                                   f"{found.reason}; frame left out")
+    return report, views
+
+
 def rig_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
              cache_folder: str | None = None) -> Job[StepReport]:
     """The auxiliary cameras' poses in aux1 from `rig` shots (chained, then refined
     jointly), and the main camera's from `register` shots when the set has them."""
-    from core.calibfile import camera_model
     from core.kinematics import Pose
     from core.rig_extrinsics import BoardView, fit_rig, register
 
@@ -165,27 +197,13 @@ def rig_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
         if frame.role in ("rig", "register") and frame.shot is None:
             raise InputError(f"a {frame.role} frame needs its shot number: {frame.image}",
                              f"frames[{index}]")
-    models = {}
-    for name in sorted({f.camera for f in frames}):
-        try:
-            models[name] = camera_model(calibration, name)
-        except InputError:
-            raise InputError(f"no intrinsics for camera {name}: give intrinsics frames or an "
-                             "earlier calibration (--calib)") from None
-    tasks = [(str(imageset.path_of(f.image)), imageset.targets[f.target], f.image)
-             for f in frames]
-    detections = yield from detect_files(tasks, workers=workers, cache_folder=cache_folder,
-                                         stage="detecting the rig's boards")
-    report = StepReport(sections={}, detections=detections)
-    views = {"rig": [], "register": []}
-    for frame, found in zip(frames, detections, strict=True):
-        if found.found:
-            views[frame.role].append((frame.target, BoardView(frame.shot, frame.camera,
-                                                              frame.image, found.ids,
-                                                              found.points_px)))
-        else:
-            report.warnings.append(f"{_display_path(imageset.path_of(found.image))}: "
-                                   f"{found.reason}; view left out")
+    models = _intrinsics(calibration, {f.camera for f in frames})
+    report, views = yield from _detect_views(
+        imageset, frames, lambda frame, found: (frame.target, BoardView(
+            frame.shot, frame.camera, frame.image, found.ids, found.points_px)),
+        "detecting the rig's boards", workers, cache_folder)
+    views.setdefault("rig", [])
+    views.setdefault("register", [])
     yield Progress("fitting the rig", 0, 1)
     sections: dict = {"cameras": {}}
     poses = {RIG_REFERENCE: Pose.identity()}
@@ -219,7 +237,6 @@ def axes_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
     the joint fit (the result) and seed 001's pipeline beside it, in aux1 and, when the
     main camera is registered, in its frame at pan = tilt = 0."""
     from core.axes import AxisView, joint_axes, paper_axes
-    from core.calibfile import camera_model
     from core.kinematics import Pose
 
     frames = imageset.frames_of("axis-pan") + imageset.frames_of("axis-tilt")
@@ -228,14 +245,9 @@ def axes_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
                 frame.pan_deg is None or frame.tilt_deg is None or frame.shot is None):
             raise InputError(f"an axis frame needs pan_deg, tilt_deg and its shot: "
                              f"{frame.image}", f"frames[{index}]")
-    models, rig = {}, {}
-    for name in sorted({f.camera for f in frames}):
+    models, rig = _intrinsics(calibration, {f.camera for f in frames}), {}
+    for name in models:
         entry = calibration.get("cameras", {}).get(name, {})
-        try:
-            models[name] = camera_model(calibration, name)
-        except InputError:
-            raise InputError(f"no intrinsics for camera {name}: give intrinsics frames or an "
-                             "earlier calibration (--calib)") from None
         if name == RIG_REFERENCE:
             rig[name] = Pose.identity()
         elif "pose_in_reference" in entry:
@@ -244,19 +256,12 @@ def axes_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
             raise InputError(f"camera {name} has no pose in {RIG_REFERENCE}: give rig shots "
                              "or an earlier calibration (--calib)")
     target = _one_target(imageset, [f.target for f in frames], "axis")
-    tasks = [(str(imageset.path_of(f.image)), target, f.image) for f in frames]
-    detections = yield from detect_files(tasks, workers=workers, cache_folder=cache_folder,
-                                         stage="detecting the turntable's board")
-    report = StepReport(sections={}, detections=detections)
-    views = {"axis-pan": [], "axis-tilt": []}
-    for frame, found in zip(frames, detections, strict=True):
-        if found.found:
-            views[frame.role].append(AxisView(frame.camera, frame.image, frame.shot,
-                                              frame.pan_deg, frame.tilt_deg, found.ids,
-                                              found.points_px))
-        else:
-            report.warnings.append(f"{_display_path(imageset.path_of(found.image))}: "
-                                   f"{found.reason}; frame left out")
+    report, views = yield from _detect_views(
+        imageset, frames, lambda frame, found: AxisView(
+            frame.camera, frame.image, frame.shot, frame.pan_deg, frame.tilt_deg, found.ids,
+            found.points_px), "detecting the turntable's board", workers, cache_folder)
+    views.setdefault("axis-pan", [])
+    views.setdefault("axis-tilt", [])
     yield Progress("fitting the axes", 0, 1)
     paper = paper_axes(views["axis-pan"], views["axis-tilt"], models, rig, target)
     joint = joint_axes(views["axis-pan"] + views["axis-tilt"], models, rig, target, paper)
@@ -305,7 +310,6 @@ def offset_step(imageset: ImageSet, calibration: dict, workers: int | None = Non
     """Seed 000's procedure: the distance of the optical centre from the pan axis, its
     direction and the move, by the joint fit (the result), the coordinate-transformation
     method and the closed form (beside it); the check of `offset-verify` frames."""
-    from core.calibfile import camera_model
     from core.offset import OffsetView, coordinate_transformation, joint_fit, verification
     from core.offset_closed_form import closed_form_on_frames
 
@@ -324,24 +328,14 @@ def offset_step(imageset: ImageSet, calibration: dict, workers: int | None = Non
     if len(targets) > 1:
         raise InputError(f"offset frames show several targets ({', '.join(sorted(targets))}):"
                          " the board must stay the same")
-    try:
-        camera = camera_model(calibration, names[0])
-    except InputError:
-        raise InputError(f"no intrinsics for camera {names[0]}: give intrinsics frames or an "
-                         "earlier calibration (--calib)") from None
+    camera = _intrinsics(calibration, names)[names[0]]
     target = imageset.targets[targets.pop()]
-    tasks = [(str(imageset.path_of(f.image)), target, f.image) for f in frames]
-    detections = yield from detect_files(tasks, workers=workers, cache_folder=cache_folder,
-                                         stage="detecting the offset board")
-    report = StepReport(sections={}, detections=detections)
-    views = {"offset": [], "offset-verify": []}
-    for frame, found in zip(frames, detections, strict=True):
-        if found.found:
-            views[frame.role].append(OffsetView(frame.image, frame.pan_deg, found.ids,
-                                                found.points_px))
-        else:
-            report.warnings.append(f"{_display_path(imageset.path_of(found.image))}: "
-                                   f"{found.reason}; frame left out")
+    report, views = yield from _detect_views(
+        imageset, frames, lambda frame, found: OffsetView(frame.image, frame.pan_deg,
+                                                         found.ids, found.points_px),
+        "detecting the offset board", workers, cache_folder)
+    views.setdefault("offset", [])
+    views.setdefault("offset-verify", [])
     sweep = views["offset"]
     yield Progress("fitting the axis", 0, 1)
     transform = coordinate_transformation(camera, target, sweep)
