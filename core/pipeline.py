@@ -128,6 +128,10 @@ def run_batch(imageset: ImageSet, steps: list[str] | None = None,
     if not wanted:
         raise InputError("the image set has no frames for any step this version runs "
                          f"({', '.join(STEPS)})")
+    for step in wanted:
+        if not _has_frames(imageset, step):
+            raise InputError(f"the image set has no frames for the {step} step (roles "
+                             f"{', '.join(STEP_ROLES[step])})")
     calibration = base if base is not None else new_calibration()
     if "simulated" in imageset.extra:  # never let simulated results pass for measured ones
         calibration = merge_calibration(calibration, {"simulated": imageset.extra["simulated"]})
@@ -144,8 +148,7 @@ def run_batch(imageset: ImageSet, steps: list[str] | None = None,
             report = yield from offset_step(imageset, calibration, workers, cache_folder)
         reports[step] = report
         calibration = merge_calibration(calibration, report.sections)
-    handled = {"intrinsics", "rig", "register", "axis-pan", "axis-tilt", "offset",
-               "offset-verify"}
+    handled = {role for roles in STEP_ROLES.values() for role in roles}
     roles_left = sorted({f.role for f in imageset.frames if f.role not in handled})
     notes = [f"frames of role(s) {', '.join(roles_left)} are not processed by this version"
              ] if roles_left else []
@@ -407,9 +410,12 @@ def _small_sweep(camera, target, sweep, estimate, noise_px: float) -> str:
             "(rotvis plan offset)")
 
 
+STEP_ROLES = {"intrinsics": ("intrinsics",), "rig": ("rig", "register"),
+              "axes": ("axis-pan", "axis-tilt"), "offset": ("offset", "offset-verify")}
+
+
 def _has_frames(imageset: ImageSet, step: str) -> bool:
-    roles = {"axes": ("axis-pan", "axis-tilt")}.get(step, (step,))
-    return any(imageset.frames_of(role) for role in roles)
+    return any(imageset.frames_of(role) for role in STEP_ROLES[step])
 
 
 def _describe(target) -> str:

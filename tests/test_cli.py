@@ -148,3 +148,10 @@ def test_bad_arguments_exit_2(capsys):
     with pytest.raises(SystemExit) as exit_info:
         main(["export", "x.yaml", "--format", "matlab", "-o", "y"])
     assert exit_info.value.code == 2
+
+
+@pytest.mark.parametrize("step", ["rig", "axes", "offset"])
+def test_a_step_without_its_frames(left_set, tmp_path, capsys, step):
+    out = tmp_path / "c.yaml"
+    code, _, err = _run([step, str(left_set), "-o", str(out), "-q"], capsys)
+    assert code == 2 and f"no frames for the {step} step" in err and not out.exists()
