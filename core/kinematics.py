@@ -18,6 +18,12 @@ from dataclasses import dataclass
 import numpy as np
 
 
+def unit(v) -> np.ndarray:
+    """The vector `v` scaled to length 1."""
+    v = np.asarray(v, float)
+    return v / np.linalg.norm(v)
+
+
 def rotation_about(direction: np.ndarray, angle_rad: float) -> np.ndarray:
     """The (3, 3) right-handed rotation by `angle_rad` about the unit vector `direction`."""
     n = np.asarray(direction, float)

@@ -2,13 +2,14 @@
 
 The camera turns about the pan axis before a static board. Three estimators:
 - `coordinate_transformation` (seed 000's ref. 20): PnP of the board in every frame
-  gives the optical centre in the board's frame; the centres lie on a circle about
-  the axis (plane and circle fit).
+  gives the optical centre in the board's frame; the axis comes from the rotations
+  between frames and from the first frame paired with each other one.
 - `joint_fit`: one least-squares fit of every detected corner of every frame, with
-  the board's pose, the axis direction and position (and optionally a scale error of
-  the readings) as unknowns: the maximum-likelihood estimate, with its covariance.
-  A constant offset of the readings is not observable (it turns the board's pose
-  with it) and does not change the distance or the move.
+  the board's pose, the axis direction and position and each frame's reading error
+  as unknowns: the maximum-likelihood estimate, with its covariance. A constant
+  offset of the readings is not observable (it turns the board's pose with it) and
+  does not change the distance or the move; a scale error of the readings is barely
+  observable over a sweep the board stays in view for (it trades with the distance).
 - the closed form (core.offset_closed_form), on two frames.
 
 Frames: the camera frame (OpenCV axes, mm). The axis, written in the camera's own
@@ -25,7 +26,7 @@ import numpy as np
 
 from core.camera import CameraModel
 from core.errors import DegenerateGeometry
-from core.kinematics import Axis, Pose
+from core.kinematics import Axis, Pose, unit
 from core.pnp import board_pose
 from core.targets import Target
 
@@ -50,7 +51,6 @@ class OffsetEstimate:
     azimuth_std_deg: float | None = None
     rms_px: float | None = None
     per_view_rms_px: dict[str, float] = field(default_factory=dict)
-    reading_scale: float = 1.0
     reading_noise_deg: float | None = None  # the readings' noise, as the fit took it
     reading_errors_deg: dict[str, float] = field(default_factory=dict)  # per frame
     per_pair_mm: dict[str, float] = field(default_factory=dict)  # the distance per frame pair
@@ -79,8 +79,6 @@ class OffsetEstimate:
         out["axis_in_camera"] = self.axis.to_spec()
         if self.rms_px is not None:
             out["rms_px"] = self.rms_px
-        if self.reading_scale != 1.0:
-            out["reading_scale"] = self.reading_scale
         if self.reading_noise_deg is not None:
             out["reading_noise_deg"] = self.reading_noise_deg
             out["reading_errors_deg"] = self.reading_errors_deg
@@ -93,7 +91,7 @@ def azimuth_deg(axis: Axis) -> float:
     """Seed 000's ω: the direction of the optical centre seen from the axis, in the plane
     perpendicular to it; atan2(c·x⊥, c·z⊥) with c = -move (FORMATS.md section 3)."""
     n = axis.direction
-    x_perp, z_perp = (_unit(v - (v @ n) * n) for v in (np.eye(3)[0], np.eye(3)[2]))
+    x_perp, z_perp = (unit(v - (v @ n) * n) for v in (np.eye(3)[0], np.eye(3)[2]))
     c = -axis.foot(np.zeros(3))
     return float(np.degrees(np.arctan2(c @ x_perp, c @ z_perp)))
 
@@ -142,7 +140,7 @@ def coordinate_transformation(camera: CameraModel, target: Target, views: list[O
             turn += cv2.Rodrigues(relative)[0].ravel() * np.sign(reading - readings[middle])
     if np.linalg.norm(turn) < 1e-9:
         raise DegenerateGeometry("the frames show no turn of the camera")
-    normal = _unit(turn)  # right-handed with increasing readings
+    normal = unit(turn)  # right-handed with increasing readings
     # as seed 000's Table 8: the first frame against each other one, an axis point each
     first = int(np.argmin(readings))
     others = [k for k in range(len(views)) if readings[k] != readings[first]]
@@ -153,7 +151,7 @@ def coordinate_transformation(camera: CameraModel, target: Target, views: list[O
     axis_board = Axis(normal, np.average(points, axis=0, weights=weights))
     # the same line in each camera's frame; average them (identical without noise)
     in_camera = [axis_board.moved(p) for p in poses]
-    direction = _unit(np.mean([a.direction for a in in_camera], axis=0))
+    direction = unit(np.mean([a.direction for a in in_camera], axis=0))
     point = np.mean([a.foot(np.zeros(3)) for a in in_camera], axis=0)
     per_pair = {views[k].image: Axis(normal, q).distance_to(centres[first])
                 for k, q in zip(others, points, strict=True)}
@@ -167,7 +165,7 @@ def _axis_from_two(centres: np.ndarray, normal: np.ndarray, readings: np.ndarray
     chord = centres[1] - centres[0]
     chord -= (chord @ normal) * normal
     turn = np.radians(readings[1] - readings[0])
-    towards = _unit(np.cross(normal, chord))
+    towards = unit(np.cross(normal, chord))
     middle = (centres[0] + centres[1]) / 2
     return Axis(normal, middle + towards * np.linalg.norm(chord) / 2 / np.tan(turn / 2))
 
@@ -178,8 +176,8 @@ def _axis_from_two(centres: np.ndarray, normal: np.ndarray, readings: np.ndarray
 class _Model:
     """The joint fit's unknowns around a start: the board's pose (rotation vector, t) at
     reading 0; the axis direction and point, each moved in the plane perpendicular to the
-    start's direction (the point's slide along the axis is no unknown); the reading
-    scale (optional); and each frame's reading error (deg). Residuals are normalized:
+    start's direction (the point's slide along the axis is no unknown); and each frame's
+    reading error (deg). Residuals are normalized:
     pixel errors over the corner noise `noise_px`, reading errors over `reading_noise_deg`
     (their prior), so that the fit is the maximum-likelihood one for both."""
 
@@ -187,37 +185,33 @@ class _Model:
     target: Target
     views: list[OffsetView]
     start: Axis
-    fit_scale: bool
     noise_px: float
     reading_noise_deg: float
 
-    @property
-    def base(self) -> int:
-        return 11 if self.fit_scale else 10
+    base = 10  # unknowns before the reading errors
 
     def basis(self):
         n0 = self.start.direction
-        e1 = _unit(np.cross(n0, [1.0, 0, 0] if abs(n0[0]) < 0.9 else [0, 1.0, 0]))
+        e1 = unit(np.cross(n0, [1.0, 0, 0] if abs(n0[0]) < 0.9 else [0, 1.0, 0]))
         return n0, e1, np.cross(n0, e1)
 
-    def unpack(self, p: np.ndarray) -> tuple[Pose, Axis, float, np.ndarray]:
+    def unpack(self, p: np.ndarray) -> tuple[Pose, Axis, np.ndarray]:
         import cv2
 
         n0, e1, e2 = self.basis()
         board = Pose(cv2.Rodrigues(p[:3])[0], p[3:6])
-        axis = Axis(_unit(n0 + p[6] * e1 + p[7] * e2), self.start.point_mm + p[8] * e1
+        axis = Axis(unit(n0 + p[6] * e1 + p[7] * e2), self.start.point_mm + p[8] * e1
                     + p[9] * e2)
-        scale = (1.0 + p[10]) if self.fit_scale else 1.0
-        return board, axis, scale, p[self.base:]
+        return board, axis, p[self.base:]
 
     def pixel_residuals(self, p: np.ndarray) -> np.ndarray:
         """Projected minus detected corners, px, frame after frame."""
         import cv2
 
-        board, axis, scale, errors = self.unpack(p)
+        board, axis, errors = self.unpack(p)
         out = []
         for v, error in zip(self.views, errors, strict=True):
-            camera_in_zero = axis.motion(scale * v.reading_deg + error)  # T_cam0_camk
+            camera_in_zero = axis.motion(v.reading_deg + error)  # T_cam0_camk
             in_camera = board.then(camera_in_zero.inverse())
             uv, _ = cv2.projectPoints(self.target.object_points()[v.ids], cv2.Rodrigues(
                 in_camera.R)[0], in_camera.t, self.camera.camera_matrix,
@@ -237,7 +231,7 @@ FRAMES_TO_ESTIMATE_READING_NOISE = 8  # fewer: too few reading errors to judge t
 
 
 def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
-              start: OffsetEstimate | None = None, fit_scale: bool = False,
+              start: OffsetEstimate | None = None,
               reading_noise_deg: float | None = None) -> OffsetEstimate:
     """The maximum-likelihood axis from all corners of all frames, with its covariance.
 
@@ -257,12 +251,12 @@ def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
     board_k = board_pose(camera, target, nearest.ids, nearest.points_px)
     board0 = board_k.then(start.axis.motion(nearest.reading_deg))  # x_cam0 = Rot(α) x_camk
     p = np.concatenate([cv2.Rodrigues(board0.R)[0].ravel(), board0.t, np.zeros(4),
-                        np.zeros(1 if fit_scale else 0), np.zeros(len(views))])
+                        np.zeros(len(views))])
     noise_px = 0.1
     reading = FIRST_READING_NOISE_DEG if reading_noise_deg is None else reading_noise_deg
     estimate_reading = reading_noise_deg is None and len(views) >= FRAMES_TO_ESTIMATE_READING_NOISE
     for _ in range(4 if estimate_reading else 2):
-        model = _Model(camera, target, views, start.axis, fit_scale, noise_px,
+        model = _Model(camera, target, views, start.axis, noise_px,
                        max(reading, READING_NOISE_FLOOR_DEG))
         fit = least_squares(model.residuals, p, method="lm", x_scale="jac")
         p = fit.x
@@ -274,16 +268,16 @@ def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
         if estimate_reading:  # EM: the errors' squares plus their posterior variances
             errors_variance = np.diag(_covariance(fit.jac, 1.0))[model.base:]
             reading = float(np.sqrt(np.mean(p[model.base:] ** 2 + errors_variance)))
-    model = _Model(camera, target, views, start.axis, fit_scale, noise_px,
+    model = _Model(camera, target, views, start.axis, noise_px,
                    max(reading, READING_NOISE_FLOOR_DEG))
     covariance = _covariance(_numeric_jacobian(model.residuals, p), 1.0)
-    _, axis, scale, errors = model.unpack(p)
+    _, axis, errors = model.unpack(p)
     distance_std, azimuth_std = _derived_std(model, p, covariance)
     counts = np.cumsum([0] + [2 * len(v.ids) for v in views])
     per_view = {v.image: float(np.sqrt(np.mean(pixels[a:b] ** 2) * 2))
                 for v, a, b in zip(views, counts[:-1], counts[1:], strict=True)}
     return OffsetEstimate("joint", axis, distance_std, azimuth_std,
-                          float(np.sqrt(np.mean(pixels**2) * 2)), per_view, scale,
+                          float(np.sqrt(np.mean(pixels**2) * 2)), per_view,
                           reading_noise_deg=model.reading_noise_deg,
                           reading_errors_deg={v.image: float(e) for v, e in
                                               zip(views, errors, strict=True)})
@@ -321,7 +315,7 @@ def cramer_rao_distance_std(camera: CameraModel, target: Target, axis: Axis, boa
         in_camera = board0.then(axis.motion(reading).inverse())
         views.append(OffsetView(f"{reading}", float(reading), ids,
                                 camera.project(in_camera.apply(target.object_points()))))
-    model = _Model(camera, target, views, axis, False, noise_px,
+    model = _Model(camera, target, views, axis, noise_px,
                    max(reading_noise_deg, READING_NOISE_FLOOR_DEG))
     p = np.concatenate([cv2.Rodrigues(board0.R)[0].ravel(), board0.t, np.zeros(4),
                         np.zeros(len(views))])
@@ -368,8 +362,3 @@ def verification(camera: CameraModel, target: Target, views: list[OffsetView],
         result["distance_std_mm"] = remaining.distance_std_mm
         result["move_camera_mm"] = remaining.move_camera_mm
     return result
-
-
-def _unit(v) -> np.ndarray:
-    v = np.asarray(v, float)
-    return v / np.linalg.norm(v)

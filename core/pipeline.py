@@ -2,8 +2,8 @@
 
 Each step takes the image set and the calibration so far, and returns the
 sections it adds; `run_batch` chains them and the command line, the tests and the
-desktop application all call the same functions. Steps, in order: intrinsics
-(this version); the rig, axes, offset and localization steps join them here.
+desktop application all call the same functions. Steps, in order: intrinsics,
+rig (with the registration), axes, offset; localization joins them here.
 """
 
 from __future__ import annotations
@@ -22,6 +22,8 @@ from core.intrinsics import IntrinsicsOptions, IntrinsicsResult, calibrate_intri
 from core.jobs import Job, Progress
 
 STEPS = ("intrinsics", "rig", "axes", "offset")
+STEP_ROLES = {"intrinsics": ("intrinsics",), "rig": ("rig", "register"),
+              "axes": ("axis-pan", "axis-tilt"), "offset": ("offset", "offset-verify")}
 RIG_REFERENCE = "aux1"
 SMALL_SWEEP_STD_MM = 0.25  # a distance less certain than this cannot guide seed 000's 0.16 mm
 CLOSED_FORM_PAIRS_REPORTED = 10  # seed 000 reports ten pairs
@@ -35,7 +37,6 @@ class StepReport:
     warnings: list[str] = field(default_factory=list)
     intrinsics: dict[str, IntrinsicsResult] = field(default_factory=dict)
     detections: list[Detection] = field(default_factory=list)
-    offset: object | None = None  # the offset step's chosen OffsetEstimate
 
 
 @dataclass
@@ -169,16 +170,17 @@ def _intrinsics(calibration: dict, names) -> dict:
     return models
 
 
-def _detect_views(imageset: ImageSet, frames: list, make_view, stage: str,
+def _detect_views(imageset: ImageSet, step: str, frames: list, make_view, stage: str,
                   workers: int | None, cache_folder: str | None):
-    """Detect each frame's target; returns (report, {role: [make_view(frame, detection)]}),
-    the frames whose target is not found left out with a warning each."""
+    """Detect each frame's target; returns (report, {role: [make_view(frame, detection)]})
+    with every role of `step`, the frames whose target is not found left out with a
+    warning each."""
     tasks = [(str(imageset.path_of(f.image)), imageset.targets[f.target], f.image)
              for f in frames]
     detections = yield from detect_files(tasks, workers=workers, cache_folder=cache_folder,
                                          stage=stage)
     report = StepReport(sections={}, detections=detections)
-    views: dict[str, list] = {f.role: [] for f in frames}
+    views: dict[str, list] = {role: [] for role in STEP_ROLES[step]}
     for frame, found in zip(frames, detections, strict=True):
         if found.found:
             views[frame.role].append(make_view(frame, found))
@@ -195,18 +197,16 @@ def rig_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
     from core.kinematics import Pose
     from core.rig_extrinsics import BoardView, fit_rig, register
 
-    frames = imageset.frames_of("rig") + imageset.frames_of("register")
+    frames = [f for f in imageset.frames if f.role in STEP_ROLES["rig"]]
     for index, frame in enumerate(imageset.frames):
         if frame.role in ("rig", "register") and frame.shot is None:
             raise InputError(f"a {frame.role} frame needs its shot number: {frame.image}",
                              f"frames[{index}]")
     models = _intrinsics(calibration, {f.camera for f in frames})
     report, views = yield from _detect_views(
-        imageset, frames, lambda frame, found: (frame.target, BoardView(
+        imageset, "rig", frames, lambda frame, found: (frame.target, BoardView(
             frame.shot, frame.camera, frame.image, found.ids, found.points_px)),
         "detecting the rig's boards", workers, cache_folder)
-    views.setdefault("rig", [])
-    views.setdefault("register", [])
     yield Progress("fitting the rig", 0, 1)
     sections: dict = {"cameras": {}}
     poses = {RIG_REFERENCE: Pose.identity()}
@@ -242,7 +242,7 @@ def axes_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
     from core.axes import AxisView, joint_axes, paper_axes
     from core.kinematics import Pose
 
-    frames = imageset.frames_of("axis-pan") + imageset.frames_of("axis-tilt")
+    frames = [f for f in imageset.frames if f.role in STEP_ROLES["axes"]]
     for index, frame in enumerate(imageset.frames):
         if frame.role in ("axis-pan", "axis-tilt") and (
                 frame.pan_deg is None or frame.tilt_deg is None or frame.shot is None):
@@ -260,11 +260,9 @@ def axes_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
                              "or an earlier calibration (--calib)")
     target = _one_target(imageset, [f.target for f in frames], "axis")
     report, views = yield from _detect_views(
-        imageset, frames, lambda frame, found: AxisView(
+        imageset, "axes", frames, lambda frame, found: AxisView(
             frame.camera, frame.image, frame.shot, frame.pan_deg, frame.tilt_deg, found.ids,
             found.points_px), "detecting the turntable's board", workers, cache_folder)
-    views.setdefault("axis-pan", [])
-    views.setdefault("axis-tilt", [])
     yield Progress("fitting the axes", 0, 1)
     paper = paper_axes(views["axis-pan"], views["axis-tilt"], models, rig, target)
     joint = joint_axes(views["axis-pan"] + views["axis-tilt"], models, rig, target, paper)
@@ -316,7 +314,7 @@ def offset_step(imageset: ImageSet, calibration: dict, workers: int | None = Non
     from core.offset import OffsetView, coordinate_transformation, joint_fit, verification
     from core.offset_closed_form import closed_form_on_frames
 
-    frames = [f for f in imageset.frames if f.role in ("offset", "offset-verify")]
+    frames = [f for f in imageset.frames if f.role in STEP_ROLES["offset"]]
     if not frames:
         raise InputError("the image set has no offset frames")
     for index, frame in enumerate(imageset.frames):
@@ -334,11 +332,9 @@ def offset_step(imageset: ImageSet, calibration: dict, workers: int | None = Non
     camera = _intrinsics(calibration, names)[names[0]]
     target = imageset.targets[targets.pop()]
     report, views = yield from _detect_views(
-        imageset, frames, lambda frame, found: OffsetView(frame.image, frame.pan_deg,
+        imageset, "offset", frames, lambda frame, found: OffsetView(frame.image, frame.pan_deg,
                                                          found.ids, found.points_px),
         "detecting the offset board", workers, cache_folder)
-    views.setdefault("offset", [])
-    views.setdefault("offset-verify", [])
     sweep = views["offset"]
     yield Progress("fitting the axis", 0, 1)
     transform = coordinate_transformation(camera, target, sweep)
@@ -384,7 +380,6 @@ def offset_step(imageset: ImageSet, calibration: dict, workers: int | None = Non
         section["verification"] = verification(camera, target, views["offset-verify"],
                                                chosen.axis.direction)
     report.sections["offset"] = section
-    report.offset = chosen
     yield Progress("fitting the axis", 1, 1)
     return report
 
@@ -408,10 +403,6 @@ def _small_sweep(camera, target, sweep, estimate, noise_px: float) -> str:
             f"uncertain to ±{estimate.distance_std_mm:.2f} mm; {wider[0]:g} to {wider[-1]:g} "
             f"deg in steps of {step:g} would give ±{better:.3f} mm if the board stays in view "
             "(rotvis plan offset)")
-
-
-STEP_ROLES = {"intrinsics": ("intrinsics",), "rig": ("rig", "register"),
-              "axes": ("axis-pan", "axis-tilt"), "offset": ("offset", "offset-verify")}
 
 
 def _has_frames(imageset: ImageSet, step: str) -> bool:

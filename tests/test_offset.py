@@ -219,3 +219,4 @@ def test_a_sweep_too_small_says_what_a_wider_one_gives(offset_set, tmp_path, cap
                          str(folder / "truth.yaml"), "-q"], capsys)
     assert code == 0
     assert "the sweep covers only -1.5 to 1.5 deg" in err and "would give" in err
+

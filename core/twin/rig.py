@@ -26,7 +26,7 @@ from core.calibfile import camera_model
 from core.camera import CameraModel
 from core.errors import InputError
 from core.files import check_schema, read_yaml
-from core.kinematics import Axis, Pose, turntable_motion
+from core.kinematics import Axis, Pose, turntable_motion, unit
 from core.targets import Target
 
 SCHEMA_VERSION = 1
@@ -180,7 +180,7 @@ def rig_from_document(doc: dict, where: str = "rig") -> Rig:
         place = f"{where}: cameras.{name}"
         if not isinstance(spec, dict):
             raise InputError("a camera must be a mapping", place)
-        _check_image_size(spec.get("image_size"), place)
+        check_image_size(spec.get("image_size"), place)
         model = camera_model({"cameras": {name: spec}}, name, where)
         pose = None
         if name != "main":
@@ -220,7 +220,8 @@ def rig_from_document(doc: dict, where: str = "rig") -> Rig:
     return Rig(cameras, turntable, targets)
 
 
-def _check_image_size(size: object, place: str) -> None:
+def check_image_size(size: object, place: str) -> None:
+    """Raise InputError unless `size` is [width, height] of a possible image (px)."""
     if (not isinstance(size, list | tuple) or len(size) != 2
             or not all(isinstance(v, int) and not isinstance(v, bool) for v in size)
             or min(size) < 16 or max(size) > MAX_IMAGE_SIDE_PX):
@@ -284,8 +285,8 @@ def default_rig() -> Rig:
     """
     main = CameraModel(np.array([[1763.25, 0, 629.74], [0, 1764.13, 489.04], [0, 0, 1]]),
                        np.array([-0.0476, 0.2805, -0.0015, 0.0016, 0.0]), (1224, 1025))
-    pan = Axis(_unit([0.0008, -1.0, 0.0012]), [-26.56, 0.0, -77.60])
-    tilt = Axis(_unit([1.0, 0.0035, -0.0020]), [0.0, 25.0, -75.6])
+    pan = Axis(unit([0.0008, -1.0, 0.0012]), [-26.56, 0.0, -77.60])
+    tilt = Axis(unit([1.0, 0.0035, -0.0020]), [0.0, 25.0, -75.6])
     board = Target("chessboard", (11, 8), 25.0)
     centre = np.array([-26.56, -250.0, -77.60])
     cameras = {"main": TwinCamera(main)}
@@ -308,8 +309,3 @@ def default_rig() -> Rig:
                                         [0, 0, 900], [0, 0, 0])),
     }
     return Rig(cameras, Turntable(pan, tilt, reading_noise_deg=0.003), targets)
-
-
-def _unit(v) -> np.ndarray:
-    v = np.asarray(v, float)
-    return v / np.linalg.norm(v)

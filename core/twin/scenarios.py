@@ -29,9 +29,9 @@ from core.errors import InputError
 from core.files import dump_yaml, write_atomically, write_with
 from core.imageset import CameraEntry, Frame, ImageSet
 from core.jobs import Job, Progress
-from core.kinematics import Pose, miss_distance_mm, skew_angle_deg
+from core.kinematics import Pose, miss_distance_mm, skew_angle_deg, unit
 from core.targets import Target
-from core.twin.rig import Rig, TwinCamera, board_facing, default_rig, sees
+from core.twin.rig import Rig, TwinCamera, board_facing, check_image_size, default_rig, sees
 
 CALIBRATION_BOARD = Target("chessboard", (11, 8), 15.0)  # held by hand for intrinsics
 INTRINSICS_VIEWS = 15
@@ -141,7 +141,7 @@ def _plan_offset(rig: Rig, options, rng, plan: Plan) -> None:
     foot = rig.turntable.pan.foot(np.zeros(3))  # the optical centre is the world's origin
     _plan_offset_check(rig, rng, plan, foot, wall)
     n = rig.turntable.pan.direction
-    x_perp, z_perp = (_unit(v - (v @ n) * n) for v in (np.eye(3)[0], np.eye(3)[2]))
+    x_perp, z_perp = (unit(v - (v @ n) * n) for v in (np.eye(3)[0], np.eye(3)[2]))
     centre = -foot
     distance = float(np.linalg.norm(foot))
     azimuth = float(np.degrees(np.arctan2(centre @ x_perp, centre @ z_perp)))
@@ -335,8 +335,7 @@ def _adjusted(rig: Rig, options: SimulationOptions) -> Rig:
                                              reading_noise_deg=options.reading_noise_deg))
     if options.image_size:
         width, height = options.image_size
-        if not (16 <= width <= 20000 and 16 <= height <= 20000):
-            raise InputError(f"impossible image size {width}x{height}: from 16 to 20000 px")
+        check_image_size(list(options.image_size), "--image-size")
         model = rig.cameras["main"].model
         sx, sy = width / model.image_size[0], height / model.image_size[1]
         k = model.camera_matrix.copy()
@@ -419,7 +418,3 @@ def _write_png(path: str, image: np.ndarray) -> None:
             raise OSError(f"cannot write {path}")
 
     write_with(path, encode)
-
-
-def _unit(v: np.ndarray) -> np.ndarray:
-    return v / np.linalg.norm(v)
