@@ -329,26 +329,62 @@ def _rig_summary(sections: dict, truth: dict | None) -> list[str]:
 
 def _axes_summary(table: dict, truth: dict | None) -> list[str]:
     """The axes, their uncertainties and diagnostics (and the truth, for the twin)."""
+    import numpy as np
+
     from core.axes import direction_error_deg, position_error_mm
-    from core.kinematics import Axis
+    from core.kinematics import Axis, Pose
 
     true = (truth or {}).get("turntable")
+
+    def axis_line(name: str, axis: dict, real: dict | None, to_frame: Pose | None) -> str:
+        line = f"  {name}: direction [{', '.join(f'{v:.5f}' for v in axis['direction'])}]"
+        if "direction_std_deg" in axis:
+            line += f" ± {axis['direction_std_deg']:.4f} deg"
+        line += f", point [{', '.join(f'{v:.2f}' for v in axis['point'])}]"
+        if "point_std_mm" in axis:
+            line += f" ± {axis['point_std_mm']:.3f} mm"
+        line += f"; off its circles by {axis['rms_mm']:.3f} mm RMS"
+        if real is not None and to_frame is not None:
+            found = Axis(axis["direction"], axis["point"])
+            real_axis = Axis(real["direction"], real["point"]).moved(to_frame)
+            line += (f" (off the truth by {direction_error_deg(found, real_axis):.4f} deg, "
+                     f"{position_error_mm(found, real_axis):.3f} mm)")
+        return line
+
+    def to(frame: str) -> Pose | None:  # the truth's frame (main) into `frame`
+        if not true or frame == true["frame"]:
+            return Pose.identity() if true else None
+        registered = (truth or {}).get("main_in_reference")
+        return Pose(registered["R"], registered["t"]) if registered else None
+
     lines = [f"turntable axes (joint fit, {table['frames_used']} frames, RMS "
              f"{table['rms_px']:.3f} px), in {table['frame']}:"]
-    for name in ("pan", "tilt"):
-        axis = table[name]
-        line = (f"  {name}: direction [{', '.join(f'{v:.5f}' for v in axis['direction'])}] "
-                f"± {axis['direction_std_deg']:.4f} deg, point "
-                f"[{', '.join(f'{v:.2f}' for v in axis['point'])}] ± {axis['point_std_mm']:.3f} mm")
-        if true and table["frame"] == true["frame"]:
-            found, real = (Axis(a["direction"], a["point"]) for a in (axis, true[name]))
-            line += (f" (off the truth by {direction_error_deg(found, real):.4f} deg, "
-                     f"{position_error_mm(found, real):.3f} mm)")
-        lines.append(line)
+    lines += [axis_line(n, table[n], true and true[n], to(table["frame"]))
+              for n in ("pan", "tilt")]
+    for label, key in (("the same, in", "in_reference"), ("seed 001's pipeline, in", "seed_001")):
+        if table["frame"] != table[key]["frame"] or key == "seed_001":
+            lines.append(f"  {label} {table[key]['frame']}:")
+            lines += ["  " + axis_line(n, table[key][n], true and true[n],
+                                       to(table[key]["frame"])) for n in ("pan", "tilt")]
     lines.append(f"  tilt is {table['skew_deg']:.3f} deg from perpendicular to pan and misses it "
                  f"by {table['miss_distance_mm']:.3f} mm"
                  + (f" (true {true['skew_deg']:.3f} deg, {true['miss_distance_mm']:.3f} mm)"
                     if true else ""))
+    errors = table["angle_errors"]
+    parts = []
+    for name in ("pan", "tilt"):
+        values = np.array([e[f"{name}_error_deg"] for e in errors])
+        worst = errors[int(np.argmax(np.abs(values)))]
+        parts.append(f"{name} RMS {np.sqrt(np.mean(values**2)):.4f} deg, largest "
+                     f"{worst[f'{name}_error_deg']:+.4f} deg at pan {worst['pan_deg']:g}, "
+                     f"tilt {worst['tilt_deg']:g}")
+    lines.append(f"  turntable angle error (measured from the images minus the reading, "
+                 f"{len(errors)} shots): {'; '.join(parts)}; the readings' noise "
+                 f"{table['reading_noise_deg']:.4f} deg"
+                 + (f" (true {true['reading_noise_deg']:.4f} deg)" if true else ""))
+    if table["frames_left_out"]:
+        lines.append(f"  {len(table['frames_left_out'])} frame(s) left out as disagreeing "
+                     "with the rest (see the warnings)")
     return lines
 
 

@@ -18,14 +18,23 @@ At readings (α, β) the board has moved by M(α, β) = Rot(pan, α) ∘ Rot(til
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from core.axes_checks import check_sweep, circle_rms_mm
 from core.camera import CameraModel
 from core.circle_fit import fit_circle
+from core.covariance import robust_covariance
 from core.errors import DegenerateGeometry
-from core.kinematics import Axis, Pose, miss_distance_mm, skew_angle_deg, turntable_motion
+from core.kinematics import (
+    Axis,
+    Pose,
+    miss_distance_mm,
+    skew_angle_deg,
+    turntable_motion,
+    unit,
+)
 from core.pnp import board_pose
 from core.targets import Target
 
@@ -43,6 +52,17 @@ class AxisView:
     points_px: np.ndarray
 
 
+@dataclass(frozen=True)
+class ReadingError:
+    """A shot's true angles minus its readings (deg), as the images measure them, each
+    with its one-sigma uncertainty."""
+
+    pan_deg: float
+    tilt_deg: float
+    pan_std_deg: float
+    tilt_std_deg: float
+
+
 @dataclass(frozen=True, eq=False)
 class AxesEstimate:
     """Both axes in the reference camera's frame, with what an operator can act on."""
@@ -53,8 +73,11 @@ class AxesEstimate:
     pan_std: tuple[float, float] | None = None  # direction (deg), position (mm), one sigma
     tilt_std: tuple[float, float] | None = None
     rms_px: float | None = None
-    reading_errors_deg: dict[str, tuple[float, float]] = field(default_factory=dict)
+    reading_errors: dict[int, ReadingError] = field(default_factory=dict)  # by shot
     board_in_reference: Pose | None = None  # at zero readings
+    view_rms: np.ndarray | None = None  # px, per view fitted
+    disagreeing_views: dict[str, float] = field(default_factory=dict)  # image: RMS px
+    reading_noise_deg: float | None = None  # the readings' noise the fit estimated
 
     @property
     def skew_deg(self) -> float:
@@ -76,10 +99,6 @@ def _board_points_in_reference(views, models, rig, target) -> list[np.ndarray]:
 
 def _fit_one_axis(points_by_frame: list[np.ndarray], readings: np.ndarray) -> Axis:
     """Seed 001's fit of one axis from the board points' positions over a sweep."""
-    if len(points_by_frame) < 3:
-        raise DegenerateGeometry(f"{len(points_by_frame)} frames: a circle needs 3 or more")
-    if np.ptp(readings) < 1e-6:
-        raise DegenerateGeometry("all frames of the sweep are at one angle")
     stack = np.stack(points_by_frame)  # (frames, points, 3)
     order = np.argsort(readings)
     normals, centres = [], []
@@ -105,15 +124,20 @@ def paper_axes(pan_views: list[AxisView], tilt_views: list[AxisView],
     axes = []
     for name, sweep, reading in (("pan", pan_views, "pan_deg"), ("tilt", tilt_views,
                                                                  "tilt_deg")):
+        per_shot = {v.shot: getattr(v, reading) for v in sweep}
+        check_sweep(f"the {name} sweep", list(per_shot.values()))
         cameras: dict[str, list[AxisView]] = {}
         for v in sweep:
             if len(v.ids) == target.point_count:
                 cameras.setdefault(v.camera, []).append(v)
         if not cameras:
             raise DegenerateGeometry(f"no camera sees the whole board in the {name} sweep")
-        chosen = max(cameras.values(), key=len)
+        camera, chosen = max(cameras.items(), key=lambda item: len(item[1]))
+        readings = np.array([getattr(v, reading) for v in chosen])
+        check_sweep(f"the part of the {name} sweep in which {camera} sees the whole board",
+                    readings)
         points = _board_points_in_reference(chosen, models, rig, target)
-        axes.append(_fit_one_axis(points, np.array([getattr(v, reading) for v in chosen])))
+        axes.append(_fit_one_axis(points, readings))
     return AxesEstimate("seed 001", axes[0], axes[1])
 
 
@@ -121,13 +145,15 @@ def paper_axes(pan_views: list[AxisView], tilt_views: list[AxisView],
 class _AxesModel:
     """Unknowns around a start: the pan and tilt axes (direction and point, each moved in
     the plane perpendicular to the start's direction), the board's pose at zero readings
-    (rotation vector and translation, applied to the start's), and each shot's pan and
-    tilt reading errors (deg). Residuals: pixel errors over `noise_px`, reading errors
-    over `reading_noise_deg`."""
+    (a small change of the start's), a small change of each uncertain camera's pose in
+    the reference (with its covariance as a prior), and each shot's pan and tilt reading
+    errors (deg). Residuals: pixel errors over `noise_px`, the cameras' changes whitened
+    by their covariances, reading errors over `reading_noise_deg`."""
 
     views: list[AxisView]
     models: dict[str, CameraModel]
     rig: dict[str, Pose]
+    whiteners: dict[str, np.ndarray]  # camera: W with W.T @ W the inverse covariance
     target: Target
     start: AxesEstimate
     shots: list[int]
@@ -135,6 +161,18 @@ class _AxesModel:
     reading_noise_deg: float
 
     BASE = 14
+
+    @property
+    def free_cameras(self) -> list[str]:
+        return sorted(self.whiteners)
+
+    @property
+    def readings_at(self) -> int:
+        return self.BASE + 6 * len(self.whiteners)
+
+    def camera_change(self, p: np.ndarray, k: int) -> np.ndarray:
+        """The change of the k-th free camera's pose (as `Pose.perturbed` takes it)."""
+        return p[self.BASE + 6 * k:self.BASE + 6 * k + 6]
 
     @staticmethod
     def _moved(axis: Axis, p: np.ndarray) -> Axis:
@@ -146,25 +184,25 @@ class _AxesModel:
         return Axis(n / np.linalg.norm(n), axis.point_mm + p[2] * e1 + p[3] * e2)
 
     def unpack(self, p: np.ndarray):
-        import cv2
-
         pan = self._moved(self.start.pan, p[0:4])
         tilt = self._moved(self.start.tilt, p[4:8])
-        base = self.start.board_in_reference
-        board = Pose(cv2.Rodrigues(p[8:11])[0] @ base.R, base.t + p[11:14])
-        errors = p[self.BASE:].reshape(-1, 2)
-        return pan, tilt, board, errors
+        board = self.start.board_in_reference.perturbed(p[8:14])
+        cameras = dict(self.rig)
+        for k, name in enumerate(self.free_cameras):
+            cameras[name] = self.rig[name].perturbed(self.camera_change(p, k))
+        errors = p[self.readings_at:].reshape(-1, 2)
+        return pan, tilt, board, cameras, errors
 
     def pixel_residuals(self, p: np.ndarray) -> np.ndarray:
         import cv2
 
-        pan, tilt, board, errors = self.unpack(p)
+        pan, tilt, board, cameras, errors = self.unpack(p)
         index = {s: k for k, s in enumerate(self.shots)}
         out = []
         for v in self.views:
             da, db = errors[index[v.shot]]
             moved = board.then(turntable_motion(pan, tilt, v.pan_deg + da, v.tilt_deg + db))
-            in_camera = moved.then(self.rig[v.camera].inverse())
+            in_camera = moved.then(cameras[v.camera].inverse())
             model = self.models[v.camera]
             uv, _ = cv2.projectPoints(self.target.object_points()[v.ids],
                                       cv2.Rodrigues(in_camera.R)[0], in_camera.t,
@@ -173,32 +211,77 @@ class _AxesModel:
         return np.concatenate(out)
 
     def residuals(self, p: np.ndarray) -> np.ndarray:
-        return np.concatenate([self.pixel_residuals(p) / self.noise_px,
-                               p[self.BASE:] / self.reading_noise_deg])
+        priors = [self.whiteners[name] @ self.camera_change(p, k)
+                  for k, name in enumerate(self.free_cameras)]
+        return np.concatenate([self.pixel_residuals(p) / self.noise_px, *priors,
+                               p[self.readings_at:] / self.reading_noise_deg])
 
     def sparsity(self):
         from scipy.sparse import lil_matrix
 
         index = {s: k for k, s in enumerate(self.shots)}
+        camera_at = {name: self.BASE + 6 * k for k, name in enumerate(self.free_cameras)}
         rows = np.cumsum([0] + [2 * len(v.ids) for v in self.views])
-        size = self.BASE + 2 * len(self.shots)
-        pattern = lil_matrix((rows[-1] + 2 * len(self.shots), size), dtype=int)
+        readings = 2 * len(self.shots)
+        pattern = lil_matrix((rows[-1] + 6 * len(camera_at) + readings,
+                              self.readings_at + readings), dtype=int)
         for v, r0, r1 in zip(self.views, rows[:-1], rows[1:], strict=True):
             pattern[r0:r1, :self.BASE] = 1
-            k = self.BASE + 2 * index[v.shot]
+            if v.camera in camera_at:
+                pattern[r0:r1, camera_at[v.camera]:camera_at[v.camera] + 6] = 1
+            k = self.readings_at + 2 * index[v.shot]
             pattern[r0:r1, k:k + 2] = 1
-        for k in range(2 * len(self.shots)):
-            pattern[rows[-1] + k, self.BASE + k] = 1
+        row = rows[-1]
+        for column in camera_at.values():
+            pattern[row:row + 6, column:column + 6] = 1
+            row += 6
+        for k in range(readings):
+            pattern[row + k, self.readings_at + k] = 1
         return pattern
+
+    def clusters(self) -> np.ndarray:
+        """Each residual's view (its errors shared with the view's other points), -1 for
+        the priors' rows (see `core.covariance`)."""
+        counts = [2 * len(v.ids) for v in self.views]
+        priors = 6 * len(self.whiteners) + 2 * len(self.shots)
+        return np.concatenate([np.repeat(np.arange(len(counts)), counts), -np.ones(priors, int)])
+
+    def view_rms_px(self, p: np.ndarray) -> np.ndarray:
+        """Each view's RMS reprojection error (px, per point)."""
+        pixels = self.pixel_residuals(p)
+        rows = np.cumsum([0] + [2 * len(v.ids) for v in self.views])
+        return np.array([np.sqrt(np.mean(pixels[r0:r1]**2) * 2)
+                         for r0, r1 in zip(rows[:-1], rows[1:], strict=True)])
 
 
 MIN_SHOTS_TO_ESTIMATE_READING_NOISE = 8
 FIRST_READING_NOISE_DEG = 0.005
+DISAGREEING_VIEW_FACTOR = 3.0  # a view whose RMS exceeds this many times the median
+MAX_LEFT_OUT = 0.1  # the share of views that may be left out as disagreeing
 
 
 def joint_axes(views: list[AxisView], models: dict[str, CameraModel], rig: dict[str, Pose],
-               target: Target, start: AxesEstimate) -> AxesEstimate:
-    """Both axes fitted to every corner of every frame, from `start` (the paper's result)."""
+               target: Target, start: AxesEstimate,
+               rig_covariance: dict[str, np.ndarray] | None = None) -> AxesEstimate:
+    """Both axes fitted to every corner of every frame, from `start` (the paper's result).
+
+    `rig_covariance` (camera: 6 x 6, as `CameraPose.covariance`) lets those cameras'
+    poses move within their uncertainty, so that it enters the axes'. Views that
+    disagree with the rest (RMS over `DISAGREEING_VIEW_FACTOR` times the median) are
+    left out one at a time, the worst first, and the fit repeated (at most a tenth of the
+    views); they are listed in `disagreeing_views`."""
+    disagreeing: dict[str, float] = {}
+    while True:
+        kept = [v for v in views if v.image not in disagreeing]
+        fit = _fit_joint(kept, models, rig, target, start, rig_covariance or {})
+        worst = int(np.argmax(fit.view_rms))
+        limit = DISAGREEING_VIEW_FACTOR * float(np.median(fit.view_rms))
+        if fit.view_rms[worst] <= limit or len(disagreeing) >= MAX_LEFT_OUT * len(views):
+            return replace(fit, disagreeing_views=disagreeing)
+        disagreeing[kept[worst].image] = float(fit.view_rms[worst])  # worst first: it drags
+
+
+def _fit_joint(views, models, rig, target, start, rig_covariance) -> AxesEstimate:
     from scipy.optimize import least_squares
 
     shots = sorted({v.shot for v in views})
@@ -208,33 +291,35 @@ def joint_axes(views: list[AxisView], models: dict[str, CameraModel], rig: dict[
     back = turntable_motion(start.pan, start.tilt, nearest.pan_deg, nearest.tilt_deg).inverse()
     start = AxesEstimate(start.method, start.pan, start.tilt,
                          board_in_reference=in_reference.then(back))
-    p = np.zeros(_AxesModel.BASE + 2 * len(shots))
-    noise_px, reading = 0.1, FIRST_READING_NOISE_DEG
+    used = {v.camera for v in views}
+    whiteners = {name: np.linalg.inv(np.linalg.cholesky(cov))
+                 for name, cov in rig_covariance.items()
+                 if name in used and np.all(np.linalg.eigvalsh(cov) > 0)}
+    model = _AxesModel(views, models, rig, whiteners, target, start, shots, 0.1,
+                       FIRST_READING_NOISE_DEG)
+    p = np.zeros(model.readings_at + 2 * len(shots))
     estimate = len(shots) >= MIN_SHOTS_TO_ESTIMATE_READING_NOISE
     for _ in range(4 if estimate else 2):
-        model = _AxesModel(views, models, rig, target, start, shots, noise_px, reading)
         fit = least_squares(model.residuals, p, jac_sparsity=model.sparsity(), method="trf",
                             x_scale="jac")
         p = fit.x
         pixels = model.pixel_residuals(p)
-        dof = pixels.size - _AxesModel.BASE
-        noise_px = float(np.sqrt(pixels @ pixels / dof))
-        jac = fit.jac.toarray()
-        try:
-            covariance = np.linalg.inv(jac.T @ jac)
-        except np.linalg.LinAlgError:
-            raise DegenerateGeometry("the sweeps do not determine the axes") from None
+        noise_px = float(np.sqrt(pixels @ pixels / (pixels.size - _AxesModel.BASE)))
+        covariance = robust_covariance(fit.jac, fit.fun, model.clusters())
+        reading = model.reading_noise_deg
         if estimate:  # EM: squared errors plus their posterior variances
-            errors = p[_AxesModel.BASE:]
-            variance = np.diag(covariance)[_AxesModel.BASE:]
+            errors = p[model.readings_at:]
+            variance = np.diag(covariance)[model.readings_at:]
             reading = max(float(np.sqrt(np.mean(errors**2 + variance))), 1e-5)
-    model = _AxesModel(views, models, rig, target, start, shots, noise_px, reading)
-    pan, tilt, board, errors = model.unpack(p)
-    return AxesEstimate("joint", pan, tilt, _axis_std(covariance, 0), _axis_std(covariance, 4),
-                        float(np.sqrt(np.mean(pixels**2) * 2)),
-                        {str(s): (float(a), float(b)) for s, (a, b) in zip(shots, errors,
-                                                                           strict=True)},
-                        board)
+        model = replace(model, noise_px=noise_px, reading_noise_deg=reading)
+    pan, tilt, board, _, errors = model.unpack(p)
+    error_std = np.sqrt(np.diag(covariance)[model.readings_at:]).reshape(-1, 2)
+    return AxesEstimate(
+        "joint", pan, tilt, _axis_std(covariance, 0), _axis_std(covariance, 4),
+        float(np.sqrt(np.mean(pixels**2) * 2)),
+        {s: ReadingError(float(e[0]), float(e[1]), float(sd[0]), float(sd[1]))
+         for s, e, sd in zip(shots, errors, error_std, strict=True)},
+        board, model.view_rms_px(p), reading_noise_deg=reading)
 
 
 def _axis_std(covariance: np.ndarray, k: int) -> tuple[float, float]:
@@ -242,6 +327,37 @@ def _axis_std(covariance: np.ndarray, k: int) -> tuple[float, float]:
     direction = np.degrees(np.sqrt(covariance[k, k] + covariance[k + 1, k + 1]))
     position = np.sqrt(covariance[k + 2, k + 2] + covariance[k + 3, k + 3])
     return float(direction), float(position)
+
+
+def carried_into(axis: Axis, std: tuple[float, float], frame_in_reference: Pose,
+                 covariance: np.ndarray) -> tuple[Axis, tuple[float, float]]:
+    """The axis written in another frame (T_ref_frame given, with its 6 x 6 covariance as
+    `CameraPose.covariance`), its one-sigma widened by that pose's: the pose's rotation
+    turns the axis about the reference's origin, so a far axis moves with it."""
+    moved = axis.moved(frame_in_reference.inverse())
+    n = moved.direction
+    e1 = unit(np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0]))
+    basis = np.stack([e1, np.cross(n, e1)])
+    foot = moved.foot(np.zeros(3))
+    step = 1e-6
+    jacobian = np.zeros((4, 6))
+    for k in range(6):
+        change = np.zeros(6)
+        change[k] = step
+        other = axis.moved(frame_in_reference.perturbed(change).inverse())
+        jacobian[:2, k] = basis @ (other.direction - n) / step
+        jacobian[2:, k] = basis @ (other.foot(foot) - foot) / step
+    spread = jacobian @ covariance @ jacobian.T
+    direction = np.hypot(std[0], np.degrees(np.sqrt(spread[0, 0] + spread[1, 1])))
+    position = np.hypot(std[1], np.sqrt(spread[2, 2] + spread[3, 3]))
+    return moved, (float(direction), float(position))
+
+
+def sweep_rms_mm(views: list[AxisView], models: dict[str, CameraModel],
+                 rig: dict[str, Pose], target: Target, axis: Axis) -> float:
+    """How far the sweep's board points (PnP in each view) lie from circles about `axis`
+    (mm; see `circle_rms_mm`)."""
+    return circle_rms_mm(_board_points_in_reference(views, models, rig, target), axis)
 
 
 def direction_error_deg(a: Axis, b: Axis) -> float:

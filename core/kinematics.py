@@ -60,6 +60,15 @@ class Pose:
     def to_spec(self) -> dict:
         return {"R": self.R.tolist(), "t": self.t.tolist()}
 
+    def perturbed(self, change) -> Pose:
+        """This pose changed by `change` = (rotation vector r (rad), translation d (mm)),
+        both in its outer frame: R -> Rod(r) R, t -> t + d. Fits and covariances of poses
+        use this parametrization."""
+        change = np.asarray(change, float)
+        angle = float(np.linalg.norm(change[:3]))
+        turn = rotation_about(change[:3] / angle, angle) if angle > 0 else np.eye(3)
+        return Pose(turn @ self.R, self.t + change[3:6])
+
 
 @dataclass(frozen=True, eq=False)
 class Axis:

@@ -220,10 +220,7 @@ def rig_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
             sections["cameras"][name] = {"pose_in_reference": placed.section()}
             poses[name] = placed.pose
     else:
-        for name, entry in calibration.get("cameras", {}).items():
-            if "pose_in_reference" in entry and name != "main":
-                poses[name] = Pose(entry["pose_in_reference"]["R"],
-                                   entry["pose_in_reference"]["t"])
+        poses.update({name: c.pose for name, c in _placed_cameras(calibration).items()})
     if views["register"]:
         target = _one_target(imageset, [t for t, _ in views["register"]], "register")
         main = register([v for _, v in views["register"]], models, target, poses)
@@ -239,7 +236,8 @@ def axes_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
     """The pan and tilt axes from the auxiliary cameras' `axis-pan` and `axis-tilt` frames:
     the joint fit (the result) and seed 001's pipeline beside it, in aux1 and, when the
     main camera is registered, in its frame at pan = tilt = 0."""
-    from core.axes import AxisView, joint_axes, paper_axes
+    from core.axes import AxisView, carried_into, joint_axes, paper_axes, sweep_rms_mm
+    from core.axes_checks import consistent_corner_order
     from core.kinematics import Pose
 
     frames = [f for f in imageset.frames if f.role in STEP_ROLES["axes"]]
@@ -248,55 +246,90 @@ def axes_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
                 frame.pan_deg is None or frame.tilt_deg is None or frame.shot is None):
             raise InputError(f"an axis frame needs pan_deg, tilt_deg and its shot: "
                              f"{frame.image}", f"frames[{index}]")
-    models, rig = _intrinsics(calibration, {f.camera for f in frames}), {}
+    models = _intrinsics(calibration, {f.camera for f in frames})
+    placed = _placed_cameras(calibration)
     for name in models:
-        entry = calibration.get("cameras", {}).get(name, {})
-        if name == RIG_REFERENCE:
-            rig[name] = Pose.identity()
-        elif "pose_in_reference" in entry:
-            rig[name] = Pose(entry["pose_in_reference"]["R"], entry["pose_in_reference"]["t"])
-        else:
+        if name != RIG_REFERENCE and name not in placed:
             raise InputError(f"camera {name} has no pose in {RIG_REFERENCE}: give rig shots "
                              "or an earlier calibration (--calib)")
+    rig = {RIG_REFERENCE: Pose.identity(), **{n: c.pose for n, c in placed.items()}}
     target = _one_target(imageset, [f.target for f in frames], "axis")
     report, views = yield from _detect_views(
         imageset, "axes", frames, lambda frame, found: AxisView(
             frame.camera, frame.image, frame.shot, frame.pan_deg, frame.tilt_deg, found.ids,
             found.points_px), "detecting the turntable's board", workers, cache_folder)
     yield Progress("fitting the axes", 0, 1)
-    paper = paper_axes(views["axis-pan"], views["axis-tilt"], models, rig, target)
-    joint = joint_axes(views["axis-pan"] + views["axis-tilt"], models, rig, target, paper)
-    in_reference = {"frame": RIG_REFERENCE, **_axes_section(joint.pan, joint.tilt,
-                                                            joint.pan_std, joint.tilt_std)}
+    ordered, renumbered = consistent_corner_order(views["axis-pan"] + views["axis-tilt"],
+                                                  models, rig, target)
+    report.warnings.extend(f"{image}: the board's corners were numbered from the other end "
+                           "than in the rest of the sweep; renumbered" for image in renumbered)
+    pan_count = len(views["axis-pan"])  # the order is kept: pan views first
+    sweeps = {"pan": ordered[:pan_count], "tilt": ordered[pan_count:]}
+    paper = paper_axes(sweeps["pan"], sweeps["tilt"], models, rig, target)
+    joint = joint_axes(ordered, models, rig, target, paper,
+                       {n: c.covariance for n, c in placed.items()})
+    report.warnings.extend(f"{image}: disagrees with the other frames ({rms:.3f} px RMS "
+                           f"against {np.median(joint.view_rms):.3f} px for most); left out"
+                           for image, rms in joint.disagreeing_views.items())
+    fitted = [v for v in ordered if v.image not in joint.disagreeing_views]
+
+    def section_of(estimate, stds=(None, None)) -> dict:
+        out = {}
+        for name, axis, std in (("pan", estimate.pan, stds[0]), ("tilt", estimate.tilt,
+                                                                 stds[1])):
+            sweep = [v for v in sweeps[name] if v.image not in joint.disagreeing_views]
+            out[name] = {**axis.to_spec(),
+                         "rms_mm": sweep_rms_mm(sweep, models, rig, target, axis)}
+            if std is not None:
+                out[name].update(direction_std_deg=std[0], point_std_mm=std[1])
+        return out
+
+    in_reference = {"frame": RIG_REFERENCE, **section_of(joint, (joint.pan_std,
+                                                                 joint.tilt_std))}
     section = dict(in_reference)
-    registered = calibration.get("main_in_reference")
-    if registered:  # carry the axes into main; the registration's uncertainty adds to theirs
-        to_main = Pose(registered["R"], registered["t"]).inverse()
-        extra = (registered.get("rotation_std_deg", 0.0), registered.get("translation_std_mm",
-                                                                         0.0))
-        widen = [tuple(float(np.hypot(a, b)) for a, b in zip(std, extra, strict=True))
-                 for std in (joint.pan_std, joint.tilt_std)]
-        section = {"frame": "main", **_axes_section(joint.pan.moved(to_main),
-                                                    joint.tilt.moved(to_main), *widen)}
+    if "main_in_reference" in calibration:  # the registration's uncertainty adds to theirs
+        from core.rig_extrinsics import CameraPose
+
+        main = CameraPose.from_section(calibration["main_in_reference"])
+        section = {"frame": "main"}
+        for name, axis, std in (("pan", joint.pan, joint.pan_std),
+                                ("tilt", joint.tilt, joint.tilt_std)):
+            moved, widened = carried_into(axis, std, main.pose, main.covariance)
+            section[name] = {**moved.to_spec(), "rms_mm": in_reference[name]["rms_mm"],
+                             "direction_std_deg": widened[0], "point_std_mm": widened[1]}
+    reading_errors = [
+        {"shot": v.shot, "pan_deg": v.pan_deg, "tilt_deg": v.tilt_deg,
+         "pan_error_deg": e.pan_deg, "tilt_error_deg": e.tilt_deg,
+         "pan_error_std_deg": e.pan_std_deg, "tilt_error_std_deg": e.tilt_std_deg}
+        for v, e in ((_first_view_of(fitted, shot), e)
+                     for shot, e in joint.reading_errors.items())]
     section.update({
         "method": "joint", "rms_px": joint.rms_px, "skew_deg": joint.skew_deg,
-        "miss_distance_mm": joint.miss_mm, "reading_errors_deg": {
-            shot: list(errors) for shot, errors in joint.reading_errors_deg.items()},
+        "miss_distance_mm": joint.miss_mm, "reading_noise_deg": joint.reading_noise_deg,
+        "angle_errors": reading_errors,
+        "frame_rms_px": {v.image: float(r) for v, r in zip(fitted, joint.view_rms,
+                                                            strict=True)},
+        "frames_left_out": dict(joint.disagreeing_views),
         "in_reference": in_reference,
-        "seed_001": {"frame": RIG_REFERENCE, **_axes_section(paper.pan, paper.tilt)},
-        "frames_used": sum(len(v) for v in views.values())})
+        "seed_001": {"frame": RIG_REFERENCE, **section_of(paper)},
+        "frames_used": len(fitted)})
     report.sections["turntable"] = section
     yield Progress("fitting the axes", 1, 1)
     return report
 
 
-def _axes_section(pan, tilt, pan_std=None, tilt_std=None) -> dict:
-    out = {}
-    for name, axis, std in (("pan", pan, pan_std), ("tilt", tilt, tilt_std)):
-        out[name] = axis.to_spec()
-        if std is not None:
-            out[name].update(direction_std_deg=std[0], point_std_mm=std[1])
-    return out
+def _first_view_of(views: list, shot: int):
+    return next(v for v in views if v.shot == shot)
+
+
+def _placed_cameras(calibration: dict) -> dict:
+    """The auxiliary cameras' poses in the reference (`CameraPose`) that `calibration`
+    holds, the reference's own left out."""
+    from core.rig_extrinsics import CameraPose
+
+    return {name: CameraPose.from_section(entry["pose_in_reference"])
+            for name, entry in calibration.get("cameras", {}).items()
+            if "pose_in_reference" in entry and name not in (RIG_REFERENCE, "main")}
 
 
 def _one_target(imageset: ImageSet, names: list[str], role: str):

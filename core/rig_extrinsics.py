@@ -6,7 +6,8 @@ A `rig` shot is one instant at which two or more auxiliary cameras see the board
 camera see a static board. Poses start from a chain (PnP in each camera; neighbours
 joined through the shots they share, as seed 001 does) and are then refined jointly,
 every corner of every view at once: a chain accumulates error, a joint fit does not.
-The covariance of the joint fit gives each pose's uncertainty.
+The joint fit's covariance (cluster-robust: one image's corner errors may be
+correlated, `core.covariance`) gives each pose's uncertainty.
 
 Frames: every pose is T_ref_cam (x_ref = R x_cam + t, mm) with `ref` the reference
 camera (aux1); the board of each shot has its own pose in `ref`.
@@ -20,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from core.camera import CameraModel
+from core.covariance import robust_covariance
 from core.errors import DegenerateGeometry, InputError
 from core.kinematics import Pose
 from core.pnp import board_pose
@@ -39,18 +41,42 @@ class BoardView:
 
 @dataclass(frozen=True, eq=False)
 class CameraPose:
-    """T_ref_cam with its one-sigma uncertainty (rotation: the total angle, deg; translation:
-    the length, mm) and the RMS reprojection error of the camera's views (px)."""
+    """T_ref_cam with its covariance and the RMS reprojection error of its views (px).
+
+    The covariance (6 x 6) is that of a small change of the pose as `Pose.perturbed`
+    takes it (rotation vector (rad) and translation (mm), in the reference frame); the
+    summaries are the one-sigma total angle (deg) and translation length (mm)."""
 
     pose: Pose
-    rotation_std_deg: float
-    translation_std_mm: float
+    covariance: np.ndarray
     rms_px: float
     views: int
 
+    @property
+    def rotation_std_deg(self) -> float:
+        return float(np.degrees(np.sqrt(np.trace(self.covariance[:3, :3]))))
+
+    @property
+    def translation_std_mm(self) -> float:
+        return float(np.sqrt(np.trace(self.covariance[3:, 3:])))
+
+    @classmethod
+    def from_section(cls, spec: dict) -> CameraPose:
+        """From `section()`'s output; a file without the covariance (written by an older
+        version) gives one spread evenly over the axes from the two summaries."""
+        if "covariance" in spec:
+            covariance = np.asarray(spec["covariance"], float).reshape(6, 6)
+        else:
+            rotation = np.radians(spec.get("rotation_std_deg", 0.0))**2 / 3
+            translation = spec.get("translation_std_mm", 0.0)**2 / 3
+            covariance = np.diag([rotation] * 3 + [translation] * 3)
+        return cls(Pose(spec["R"], spec["t"]), covariance, spec.get("rms_px", 0.0),
+                   spec.get("views", 0))
+
     def section(self) -> dict:
         return {**self.pose.to_spec(), "rotation_std_deg": self.rotation_std_deg,
-                "translation_std_mm": self.translation_std_mm, "rms_px": self.rms_px,
+                "translation_std_mm": self.translation_std_mm,
+                "covariance": self.covariance.tolist(), "rms_px": self.rms_px,
                 "views": self.views}
 
 
@@ -116,8 +142,7 @@ def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Ta
             sparsity[r0:r1, c:c + 6] = 1
 
     def pose_of(p, key, base: Pose) -> Pose:
-        k = column[key]
-        return Pose(cv2.Rodrigues(p[k:k + 3])[0] @ base.R, base.t + p[k + 3:k + 6])
+        return base.perturbed(p[column[key]:column[key] + 6])
 
     def residuals(p):
         out = []
@@ -138,12 +163,9 @@ def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Ta
     dof = fit.fun.size - p0.size
     if dof <= 0:
         raise DegenerateGeometry("too few corners to fit the poses")
-    sigma2 = float(fit.fun @ fit.fun) / dof
-    jac = fit.jac.toarray() if hasattr(fit.jac, "toarray") else fit.jac
-    try:
-        covariance = sigma2 * np.linalg.inv(jac.T @ jac)
-    except np.linalg.LinAlgError:
-        raise DegenerateGeometry("the shots do not determine the poses (singular fit)") from None
+    sigma = np.sqrt(float(fit.fun @ fit.fun) / dof)  # px: the residuals' own spread
+    views_of_rows = np.repeat(np.arange(len(views)), [2 * len(v.ids) for v in views])
+    covariance = robust_covariance(fit.jac / sigma, fit.fun / sigma, views_of_rows)
     result = {}
     for camera in free:
         k = column[("camera", camera)]
@@ -151,9 +173,7 @@ def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Ta
                                zip(views, rows[:-1], rows[1:], strict=True)
                                if v.camera == camera])
         result[camera] = CameraPose(
-            pose_of(fit.x, ("camera", camera), start[camera]),
-            float(np.degrees(np.sqrt(np.trace(covariance[k:k + 3, k:k + 3])))),
-            float(np.sqrt(np.trace(covariance[k + 3:k + 6, k + 3:k + 6]))),
+            pose_of(fit.x, ("camera", camera), start[camera]), covariance[k:k + 6, k:k + 6],
             float(np.sqrt(np.mean(mine**2) * 2)), sum(v.camera == camera for v in views))
     return result, float(np.sqrt(np.mean(fit.fun**2) * 2))
 

@@ -3,11 +3,23 @@ fit against the twin's truth, on projected corners with known noise."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
-from core.axes import AxisView, direction_error_deg, joint_axes, paper_axes, position_error_mm
+from core.axes import (
+    AxisView,
+    carried_into,
+    direction_error_deg,
+    joint_axes,
+    paper_axes,
+    position_error_mm,
+)
+from core.axes_checks import circle_rms_mm, consistent_corner_order, half_turn_ids
 from core.errors import DegenerateGeometry
+from core.kinematics import Axis, Pose
+from core.targets import Target
 from core.twin.rig import default_rig, sees
 
 RIG = default_rig()
@@ -18,13 +30,17 @@ TO_REFERENCE = RIG.camera_in_world("aux1").inverse()  # world (main at zero) -> 
 POSES = {c: RIG.camera_in_world(c).then(TO_REFERENCE) for c in AUX}  # T_aux1_cam
 
 
-def _sweeps(rng, noise_px=0.04, reading_noise_deg=0.003):
+def _sweeps(rng, noise_px=0.04, reading_noise_deg=0.003, errors=None):
+    """Views of a pan and a tilt sweep; `errors` (if given) collects each shot's true
+    angles minus its readings."""
     views = {"pan": [], "tilt": []}
     shot = 0
     for name, readings in (("pan", [(float(a), 0.0) for a in np.arange(-180, 180, 10)]),
                            ("tilt", [(0.0, float(b)) for b in np.arange(-40, 41, 5)])):
         for pan, tilt in readings:
             true = (pan + rng.normal(0, reading_noise_deg), tilt + rng.normal(0, reading_noise_deg))
+            if errors is not None:
+                errors[shot] = (true[0] - pan, true[1] - tilt)
             board = RIG.board_in_world("board", *true)
             for camera in AUX:
                 pose = RIG.board_in_camera(camera, board)
@@ -55,13 +71,109 @@ def test_joint_fit_meets_the_figures_and_beats_the_paper():
     assert joint.skew_deg == pytest.approx(0.155, abs=0.02)
     assert joint.miss_mm == pytest.approx(2.08, abs=0.1)
     assert joint.pan_std[0] > 0 and joint.tilt_std[1] > 0
-    assert len(joint.reading_errors_deg) == len({v.shot for vs in views.values() for v in vs})
+    assert len(joint.reading_errors) == len({v.shot for vs in views.values() for v in vs})
 
 
-def test_a_sweep_that_sees_too_little():
+def test_a_sweep_that_covers_too_little_says_how_much():
     views = _sweeps(np.random.default_rng(1))
-    with pytest.raises(DegenerateGeometry):
-        paper_axes(views["pan"], views["tilt"][:2], MODELS, POSES, BOARD)
+    short = [v for v in views["tilt"] if abs(v.tilt_deg) <= 5]
+    with pytest.raises(DegenerateGeometry, match="the tilt sweep covers 10.0 deg of the circle"):
+        paper_axes(views["pan"], short, MODELS, POSES, BOARD)
+    with pytest.raises(DegenerateGeometry, match="in 1 frame"):
+        paper_axes(views["pan"], short[:1], MODELS, POSES, BOARD)
+
+
+def test_angle_errors_follow_the_turntables_own():
+    """Each shot's reading error measured from the images against the one put in."""
+    true_errors = {}
+    views = _sweeps(np.random.default_rng(3), reading_noise_deg=0.01, errors=true_errors)
+    paper = paper_axes(views["pan"], views["tilt"], MODELS, POSES, BOARD)
+    joint = joint_axes(views["pan"] + views["tilt"], MODELS, POSES, BOARD, paper)
+    found = np.array([[e.pan_deg, e.tilt_deg] for e in joint.reading_errors.values()])
+    real = np.array([true_errors[s] for s in joint.reading_errors])
+    # a constant offset cannot be seen (it turns the board's pose with it): compare shapes
+    miss = (found - found.mean(axis=0)) - (real - real.mean(axis=0))
+    assert np.sqrt(np.mean(miss**2)) < 0.5 * np.sqrt(np.mean(real**2))
+    assert joint.reading_noise_deg == pytest.approx(0.01, rel=0.35)
+    std = np.array([[e.pan_std_deg, e.tilt_std_deg] for e in joint.reading_errors.values()])
+    assert 0.6 < np.sqrt(np.mean((miss / std)**2)) < 1.5  # each point's sigma is honest
+
+
+def test_a_board_numbered_from_the_other_end_is_renumbered():
+    views = _sweeps(np.random.default_rng(4))
+    flip = half_turn_ids(BOARD)
+    assert np.array_equal(flip, np.arange(BOARD.point_count)[::-1])  # row by row: reversed
+    assert half_turn_ids(Target("charuco", (5, 7), 30.0, dictionary="DICT_4X4_50",
+                                marker_mm=22.0)) is None
+    everything = views["pan"] + views["tilt"]
+    turned = {everything[k].image for k in (3, 10, 11, 40, len(everything) - 1)}
+    spoilt = [replace(v, ids=flip[v.ids]) if v.image in turned else v for v in everything]
+    fixed, renumbered = consistent_corner_order(spoilt, MODELS, POSES, BOARD)
+    assert set(renumbered) == turned
+    assert all(np.array_equal(a.ids, b.ids) for a, b in zip(fixed, everything, strict=True))
+    # most of the views turned over: the first view is then the odd one out
+    flipped_all = [replace(v, ids=flip[v.ids]) if v.image not in turned else v
+                   for v in everything]
+    _, renumbered = consistent_corner_order(flipped_all, MODELS, POSES, BOARD)
+    assert set(renumbered) == turned
+
+
+def test_a_disagreeing_frame_is_left_out():
+    views = _sweeps(np.random.default_rng(5))
+    everything = views["pan"] + views["tilt"]
+    bad = everything[7]
+    spoilt = [replace(v, points_px=v.points_px + [0.8, -0.5]) if v is bad else v
+              for v in everything]
+    paper = paper_axes(spoilt[:len(views["pan"])], spoilt[len(views["pan"]):], MODELS, POSES,
+                       BOARD)
+    joint = joint_axes(spoilt, MODELS, POSES, BOARD, paper)
+    assert list(joint.disagreeing_views) == [bad.image]
+    assert len(joint.view_rms) == len(everything) - 1
+    truth_pan = RIG.turntable.pan.moved(TO_REFERENCE)
+    assert position_error_mm(joint.pan, truth_pan) < 0.05
+
+
+def test_rig_uncertainty_enters_the_axes():
+    """Cameras placed with errors drawn from their covariance: with the covariance given,
+    the axes' reported sigma covers their error; without it, it is too small."""
+    rng = np.random.default_rng(6)
+    covariance = np.diag([np.radians(0.003)**2] * 3 + [0.04**2] * 3)
+    placed = {c: (POSES[c].perturbed(rng.multivariate_normal(np.zeros(6), covariance))
+                  if c != "aux1" else POSES[c]) for c in AUX}
+    views = _sweeps(np.random.default_rng(7))
+    paper = paper_axes(views["pan"], views["tilt"], MODELS, placed, BOARD)
+    truth = RIG.turntable.pan.moved(TO_REFERENCE)
+    blind = joint_axes(views["pan"] + views["tilt"], MODELS, placed, BOARD, paper)
+    aware = joint_axes(views["pan"] + views["tilt"], MODELS, placed, BOARD, paper,
+                       {c: covariance for c in AUX if c != "aux1"})
+    assert position_error_mm(blind.pan, truth) > 3 * blind.pan_std[1]
+    for name in ("pan", "tilt"):
+        truth = getattr(RIG.turntable, name).moved(TO_REFERENCE)
+        found, std = getattr(aware, name), getattr(aware, f"{name}_std")
+        assert position_error_mm(found, truth) < 3 * std[1]
+        assert direction_error_deg(found, truth) < 3 * std[0]
+
+
+def test_an_axis_carried_into_another_frame_takes_its_uncertainty():
+    """A rotation about z of 1 mrad moves an axis along z at 1000 mm by 1 mm."""
+    axis = Axis([0, 0, 1.0], [0, 1000.0, 0])
+    covariance = np.zeros((6, 6))
+    covariance[2, 2] = 1e-6
+    moved, std = carried_into(axis, (0.0, 0.0), Pose.identity(), covariance)
+    assert moved.direction == pytest.approx([0, 0, 1])
+    assert std[0] == pytest.approx(0.0, abs=1e-6) and std[1] == pytest.approx(1.0, rel=1e-3)
+    _, std = carried_into(axis, (0.01, 0.02), Pose.identity(), np.zeros((6, 6)))
+    assert std == pytest.approx((0.01, 0.02))
+
+
+def test_circle_rms_is_the_points_distance_from_their_circles():
+    axis = Axis([0, 0, 1.0], [5.0, 0, 0])
+    angles = np.radians(np.arange(0, 360, 15))
+    frames = [np.array([[5 + r * np.cos(a), r * np.sin(a), h] for r, h in ((50, 0), (80, 10))])
+              for a in angles]
+    assert circle_rms_mm(frames, axis) == pytest.approx(0.0, abs=1e-9)
+    noisy = [f + np.random.default_rng(k).normal(0, 0.01, f.shape) for k, f in enumerate(frames)]
+    assert circle_rms_mm(noisy, axis) == pytest.approx(0.01 * np.sqrt(2), rel=0.25)
 
 
 def test_right_handed_direction_over_a_whole_turn():
@@ -98,4 +210,19 @@ def test_batch_rig_and_axes_on_the_twin(tmp_path, capsys):
         assert direction_error_deg(found, real) < 0.02
         assert position_error_mm(found, real) < 4 * table[name]["point_std_mm"]
     assert table["skew_deg"] == pytest.approx(truth["turntable"]["skew_deg"], abs=0.02)
+    shots = {f["shot"] for f in yaml.safe_load((folder / "imageset.yaml").read_text())["frames"]
+             if f["role"].startswith("axis")}
+    assert {e["shot"] for e in table["angle_errors"]} == shots  # the curve: every shot
+    assert len(table["frame_rms_px"]) == table["frames_used"]
+    assert 0 < table["pan"]["rms_mm"] < 0.05 and 0 < table["seed_001"]["tilt"]["rms_mm"] < 0.05
     assert "turntable axes (joint fit" in capsys.readouterr().out
+    # the same set with a tilt sweep of only -5..+5 deg: one line saying how much it covers
+    manifest = yaml.safe_load((folder / "imageset.yaml").read_text())
+    manifest["frames"] = [f for f in manifest["frames"]
+                          if f["role"] != "axis-tilt" or abs(f["tilt_deg"]) <= 5]
+    (folder / "short.yaml").write_text(yaml.safe_dump(manifest))
+    assert main(["axes", str(folder / "short.yaml"), "-o", str(tmp_path / "short_calib.yaml"),
+                 "--calib", str(out), "-q"]) == 2
+    error = capsys.readouterr().err.strip()
+    assert error.count("\n") == 0 and "the tilt sweep covers 10.0 deg of the circle" in error
+    assert not (tmp_path / "short_calib.yaml").exists()
