@@ -19,6 +19,7 @@ At readings (α, β) the board has moved by M(α, β) = Rot(pan, α) ∘ Rot(til
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -193,22 +194,44 @@ class _AxesModel:
         errors = p[self.readings_at:].reshape(-1, 2)
         return pan, tilt, board, cameras, errors
 
-    def pixel_residuals(self, p: np.ndarray) -> np.ndarray:
-        import cv2
-
-        pan, tilt, board, cameras, errors = self.unpack(p)
+    @cached_property
+    def _layout(self) -> dict:
+        """What stays fixed between evaluations: every view's points, stacked."""
+        counts = [len(v.ids) for v in self.views]
         index = {s: k for k, s in enumerate(self.shots)}
-        out = []
-        for v in self.views:
-            da, db = errors[index[v.shot]]
-            moved = board.then(turntable_motion(pan, tilt, v.pan_deg + da, v.tilt_deg + db))
-            in_camera = moved.then(cameras[v.camera].inverse())
-            model = self.models[v.camera]
-            uv, _ = cv2.projectPoints(self.target.object_points()[v.ids],
-                                      cv2.Rodrigues(in_camera.R)[0], in_camera.t,
-                                      model.camera_matrix, model.dist_coeffs)
-            out.append((uv.reshape(-1, 2) - v.points_px).ravel())
-        return np.concatenate(out)
+        view_of_point = np.repeat(np.arange(len(self.views)), counts)
+        cameras = np.array([v.camera for v in self.views])
+        return {"view_of_point": view_of_point,
+                "board_points": self.target.object_points()[np.concatenate(
+                    [v.ids for v in self.views])],
+                "observed": np.concatenate([v.points_px for v in self.views]),
+                "shot_of_view": np.array([index[v.shot] for v in self.views]),
+                "readings": np.array([(v.pan_deg, v.tilt_deg) for v in self.views]),
+                "points_of_camera": {c: np.flatnonzero(cameras[view_of_point] == c)
+                                     for c in sorted(set(cameras))},
+                "cameras": cameras}
+
+    def pixel_residuals(self, p: np.ndarray) -> np.ndarray:
+        """Projected minus detected pixels of every point, view by view, (u, v) each:
+        x_cam = T_ref_cam^-1 M(α + δα, β + δβ) T_ref_board0 x_board, for all views at
+        once (the fit evaluates this hundreds of times)."""
+        pan, tilt, board, cameras, errors = self.unpack(p)
+        layout = self._layout
+        angles = np.radians(layout["readings"] + errors[layout["shot_of_view"]])
+        tilt_r, tilt_t = _turns(tilt, angles[:, 1])
+        pan_r, pan_t = _turns(pan, angles[:, 0])
+        to_camera = np.stack([cameras[c].R.T for c in layout["cameras"]])
+        camera_t = np.stack([cameras[c].t for c in layout["cameras"]])
+        rotation = to_camera @ pan_r @ tilt_r @ board.R
+        inner = np.einsum("vij,j->vi", tilt_r, board.t) + tilt_t
+        shift = np.einsum("vij,vj->vi", pan_r, inner) + pan_t - camera_t
+        translation = np.einsum("vij,vj->vi", to_camera, shift)
+        k = layout["view_of_point"]
+        in_camera = np.einsum("pij,pj->pi", rotation[k], layout["board_points"]) + translation[k]
+        uv = np.empty((len(k), 2))
+        for camera, points in layout["points_of_camera"].items():
+            uv[points] = self.models[camera].project(in_camera[points])
+        return (uv - layout["observed"]).ravel()
 
     def residuals(self, p: np.ndarray) -> np.ndarray:
         priors = [self.whiteners[name] @ self.camera_change(p, k)
@@ -358,6 +381,15 @@ def sweep_rms_mm(views: list[AxisView], models: dict[str, CameraModel],
     """How far the sweep's board points (PnP in each view) lie from circles about `axis`
     (mm; see `circle_rms_mm`)."""
     return circle_rms_mm(_board_points_in_reference(views, models, rig, target), axis)
+
+
+def _turns(axis: Axis, angles_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """`Axis.motion` for many angles at once: rotations (V, 3, 3), translations (V, 3)."""
+    n = axis.direction
+    cross = np.array([[0, -n[2], n[1]], [n[2], 0, -n[0]], [-n[1], n[0], 0]])
+    rotation = (np.eye(3) + np.sin(angles_rad)[:, None, None] * cross
+                + (1 - np.cos(angles_rad))[:, None, None] * (cross @ cross))
+    return rotation, axis.point_mm - rotation @ axis.point_mm
 
 
 def direction_error_deg(a: Axis, b: Axis) -> float:

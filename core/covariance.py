@@ -27,16 +27,20 @@ def robust_covariance(jacobian, residuals: np.ndarray, clusters: np.ndarray) -> 
     optimum, both of the whitened residuals the fit minimised; clusters (rows,): an
     integer label per row, rows with one label sharing their errors, -1 for a prior's
     rows."""
-    jac = jacobian.toarray() if hasattr(jacobian, "toarray") else np.asarray(jacobian)
+    from scipy import sparse
+
+    jac = sparse.csr_matrix(jacobian)
     try:
-        inverse = np.linalg.inv(jac.T @ jac)
+        inverse = np.linalg.inv((jac.T @ jac).toarray())
     except np.linalg.LinAlgError:
         raise DegenerateGeometry("the data do not determine the fit (singular)") from None
     clusters = np.asarray(clusters)
-    data = clusters >= 0
+    data = np.flatnonzero(clusters >= 0)
     labels, index = np.unique(clusters[data], return_inverse=True)
-    scores = np.zeros((len(labels), jac.shape[1]))
-    np.add.at(scores, index, jac[data] * residuals[data, None])
     count = len(labels)
-    meat = scores.T @ scores * (count / max(count - 1, 1)) + jac[~data].T @ jac[~data]
+    members = sparse.csr_matrix((residuals[data], (index, data)),
+                                shape=(count, jac.shape[0]))  # r of each row, by cluster
+    scores = (members @ jac).toarray()  # g_c = J_c^T r_c, one row per cluster
+    prior = jac[np.flatnonzero(clusters < 0)]
+    meat = scores.T @ scores * (count / max(count - 1, 1)) + (prior.T @ prior).toarray()
     return inverse @ meat @ inverse

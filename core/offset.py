@@ -206,17 +206,14 @@ class _Model:
 
     def pixel_residuals(self, p: np.ndarray) -> np.ndarray:
         """Projected minus detected corners, px, frame after frame."""
-        import cv2
 
         board, axis, errors = self.unpack(p)
         out = []
         for v, error in zip(self.views, errors, strict=True):
             camera_in_zero = axis.motion(v.reading_deg + error)  # T_cam0_camk
             in_camera = board.then(camera_in_zero.inverse())
-            uv, _ = cv2.projectPoints(self.target.object_points()[v.ids], cv2.Rodrigues(
-                in_camera.R)[0], in_camera.t, self.camera.camera_matrix,
-                self.camera.dist_coeffs)
-            out.append((uv.reshape(-1, 2) - v.points_px).ravel())
+            uv = self.camera.project(in_camera.apply(self.target.object_points()[v.ids]))
+            out.append((uv - v.points_px).ravel())
         return np.concatenate(out)
 
     def residuals(self, p: np.ndarray) -> np.ndarray:

@@ -125,7 +125,6 @@ def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Ta
               ) -> tuple[dict[str, CameraPose], float]:
     """Jointly refine the poses in `start` (cameras not in `fixed`) and every shot's board
     pose, minimising the reprojection error of every corner of every view."""
-    import cv2
     from scipy.optimize import least_squares
     from scipy.sparse import lil_matrix
 
@@ -151,11 +150,8 @@ def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Ta
                       if ("camera", v.camera) in column else fixed[v.camera])
             board = pose_of(p, ("board", v.shot), boards[v.shot])
             in_camera = board.then(camera.inverse())
-            model = models[v.camera]
-            uv, _ = cv2.projectPoints(target.object_points()[v.ids],
-                                      cv2.Rodrigues(in_camera.R)[0], in_camera.t,
-                                      model.camera_matrix, model.dist_coeffs)
-            out.append((uv.reshape(-1, 2) - v.points_px).ravel())
+            uv = models[v.camera].project(in_camera.apply(target.object_points()[v.ids]))
+            out.append((uv - v.points_px).ravel())
         return np.concatenate(out)
 
     p0 = np.zeros(6 * (len(free) + len(shots)))
