@@ -60,6 +60,18 @@ def build_parser() -> argparse.ArgumentParser:
     _step_command(commands, "offset", "optical centre to pan axis (seed 000): distance, "
                   "direction, the move, and the check after it")
 
+    p = commands.add_parser("localize", help="targets located all around the rig (seed 001), "
+                            "through the calibrated axes")
+    p.add_argument("imageset", help="imageset.yaml or the folder holding it")
+    p.add_argument("-o", "--output", required=True, help="positions CSV to write "
+                   "(position,x_mm,y_mm,z_mm,std_mm,frames,rms_px)")
+    p.add_argument("--reference", help="CSV of reference distances (from,to,distance_mm) "
+                   "to compare with")
+    p.add_argument("--comparison", help="where to write the comparison (default: "
+                   "OUTPUT_reference.csv beside the output)")
+    _common_step_options(p)
+    p.set_defaults(run=_cmd_localize)
+
     p = commands.add_parser("offset-pairs", help="seed 000's closed form on pixel pairs "
                             "(CSV)")
     p.add_argument("pairs", help="CSV: u1_before,v1_before,u2_before,v2_before,u1_after,"
@@ -206,7 +218,27 @@ def _cmd_intrinsics(args, progress) -> dict:
 
 
 def _run_steps(args, progress, steps: list[str] | None, cameras: list[str] | None = None):
-    from core.calibfile import load_calibration, merge_calibration, save_calibration
+    from core.calibfile import load_calibration, save_calibration
+
+    output = _checked_output(args.output)
+    existing = load_calibration(output) if output.exists() else {}
+    batch, truth = _batch(args, progress, steps, existing, cameras)
+    save_calibration(output, batch.calibration)
+    return _results(batch.steps, output, batch.warnings, truth)
+
+
+def _checked_output(path: str) -> Path:
+    output = Path(path)
+    if not output.absolute().parent.is_dir():  # say so before the work, not after it
+        raise InputError("the folder to write into does not exist", str(output.parent))
+    return output
+
+
+def _batch(args, progress, steps: list[str] | None, existing: dict,
+           cameras: list[str] | None = None):
+    """Run the steps on args.imageset over `existing` results and the supplied ones;
+    returns (the BatchReport, the truth of a simulated set or None)."""
+    from core.calibfile import load_calibration, merge_calibration
     from core.detection import DetectionCache
     from core.imageset import load_imageset
     from core.intrinsics import IntrinsicsOptions
@@ -216,10 +248,6 @@ def _run_steps(args, progress, steps: list[str] | None, cameras: list[str] | Non
     if args.workers is not None and args.workers < 1:
         raise InputError("--workers must be at least 1")
     imageset = load_imageset(args.imageset)
-    output = Path(args.output)
-    if not output.absolute().parent.is_dir():  # say so before the work, not after it
-        raise InputError("the folder to write into does not exist", str(output.parent))
-    existing = load_calibration(output) if output.exists() else {}
     base = merge_calibration(existing, supplied_calibration(imageset, args.calib))
     options = IntrinsicsOptions(model=args.model, fix_principal_point=args.fix_principal_point,
                                 fix_aspect_ratio=args.fix_aspect_ratio,
@@ -227,11 +255,37 @@ def _run_steps(args, progress, steps: list[str] | None, cameras: list[str] | Non
     cache = None if args.no_cache else str(DetectionCache.default_folder())
     batch = run_job(run_batch(imageset, steps, base, options, args.workers, cache, cameras),
                     progress)
-    save_calibration(output, batch.calibration)
     truth_file = imageset.folder / "truth.yaml"
     truth = (load_calibration(truth_file) if "simulated" in imageset.extra
              and truth_file.is_file() else None)
-    return _results(batch.steps, output, batch.warnings, truth)
+    return batch, truth
+
+
+def _cmd_localize(args, progress) -> dict:
+    """`rotvis localize`: the positions as CSV (and against reference distances)."""
+    from core.files import write_atomically
+    from core.localize import (
+        comparison_csv,
+        positions_csv,
+        read_reference_distances,
+        reference_comparison,
+    )
+
+    output = _checked_output(args.output)
+    references = read_reference_distances(args.reference) if args.reference else None
+    comparison_path = (_checked_output(args.comparison) if args.comparison else
+                       output.with_name(f"{output.stem}_reference.csv"))
+    batch, truth = _batch(args, progress, ["localize"], {})
+    section = batch.calibration["localization"]
+    result = _results(batch.steps, output, batch.warnings, truth)
+    rows = (reference_comparison(section["positions"], references) if references is not None
+            else None)  # before writing anything: a bad reference file leaves no file
+    write_atomically(output, positions_csv(section["positions"]))
+    if rows is not None:
+        write_atomically(comparison_path, comparison_csv(rows))
+        result["reference_comparison"] = rows
+        result["summary"][-1:-1] = _reference_summary(rows) + [f"wrote {comparison_path}"]
+    return result
 
 
 def _results(reports: dict, output: Path, warnings: list[str], truth: dict | None) -> dict:
@@ -290,6 +344,10 @@ def _results(reports: dict, output: Path, warnings: list[str], truth: dict | Non
         offset = reports["offset"].sections["offset"]
         result["offset"] = offset
         summary.extend(_offset_summary(offset, truth))
+    if "localize" in reports:
+        located = reports["localize"].sections["localization"]
+        result["localization"] = located
+        summary.extend(_localization_summary(located, truth))
     summary.append(f"wrote {output}")
     return {**result, "warnings": warnings, "summary": summary}
 
@@ -385,6 +443,42 @@ def _axes_summary(table: dict, truth: dict | None) -> list[str]:
     if table["frames_left_out"]:
         lines.append(f"  {len(table['frames_left_out'])} frame(s) left out as disagreeing "
                      "with the rest (see the warnings)")
+    return lines
+
+
+def _localization_summary(located: dict, truth: dict | None) -> list[str]:
+    """Each position with its uncertainty (and its error, for the twin)."""
+    import numpy as np
+
+    true = (truth or {}).get("localization", {}).get("positions", {})
+    lines = [f"positions in {located['frame']} ({located['turntable']} turntable):"]
+    errors = []
+    for name, p in located["positions"].items():
+        line = (f"  {name}: [{', '.join(f'{v:.2f}' for v in p['xyz'])}] ± {p['std_mm']:.3f} mm, "
+                f"{p['frames']} frame(s), RMS {p['rms_px']:.3f} px")
+        if p.get("circle_bias_px"):
+            line += (f", circle-centre bias up to {p['circle_bias_px']:.3f} px corrected "
+                     f"({p['circle_bias_shift_mm']:.3f} mm)")
+        if name in true:
+            errors.append(float(np.linalg.norm(np.subtract(p["xyz"], true[name]["xyz"]))))
+            line += f" (off the truth by {errors[-1]:.3f} mm)"
+        lines.append(line)
+    if errors:
+        lines.append(f"  off the truth: mean {np.mean(errors):.3f} mm, largest "
+                     f"{np.max(errors):.3f} mm")
+    return lines
+
+
+def _reference_summary(rows: list[dict]) -> list[str]:
+    """Seed 001's Table 2: measured distances against the reference ones."""
+    import numpy as np
+
+    lines = ["against the reference distances (mm):",
+             f"  {'from':<8} {'to':<8} {'reference':>10} {'measured':>10} {'error':>8} "
+             f"{'± std':>7}"]
+    lines += [f"  {r['from']:<8} {r['to']:<8} {r['reference_mm']:10.3f} {r['measured_mm']:10.3f}"
+              f" {r['error_mm']:+8.3f} {r['std_mm']:7.3f}" for r in rows]
+    lines.append(f"  mean absolute error {np.mean([abs(r['error_mm']) for r in rows]):.3f} mm")
     return lines
 
 

@@ -3,7 +3,7 @@
 Each step takes the image set and the calibration so far, and returns the
 sections it adds; `run_batch` chains them and the command line, the tests and the
 desktop application all call the same functions. Steps, in order: intrinsics,
-rig (with the registration), axes, offset; localization joins them here.
+rig (with the registration), axes, offset, localize.
 """
 
 from __future__ import annotations
@@ -21,9 +21,10 @@ from core.imageset import ImageSet
 from core.intrinsics import IntrinsicsOptions, IntrinsicsResult, calibrate_intrinsics
 from core.jobs import Job, Progress
 
-STEPS = ("intrinsics", "rig", "axes", "offset")
+STEPS = ("intrinsics", "rig", "axes", "offset", "localize")
 STEP_ROLES = {"intrinsics": ("intrinsics",), "rig": ("rig", "register"),
-              "axes": ("axis-pan", "axis-tilt"), "offset": ("offset", "offset-verify")}
+              "axes": ("axis-pan", "axis-tilt"), "offset": ("offset", "offset-verify"),
+              "localize": ("localize",)}
 RIG_REFERENCE = "aux1"
 SMALL_SWEEP_STD_MM = 0.25  # a distance less certain than this cannot guide seed 000's 0.16 mm
 CLOSED_FORM_PAIRS_REPORTED = 10  # seed 000 reports ten pairs
@@ -145,8 +146,10 @@ def run_batch(imageset: ImageSet, steps: list[str] | None = None,
             report = yield from rig_step(imageset, calibration, workers, cache_folder)
         elif step == "axes":
             report = yield from axes_step(imageset, calibration, workers, cache_folder)
-        else:
+        elif step == "offset":
             report = yield from offset_step(imageset, calibration, workers, cache_folder)
+        else:
+            report = yield from localize_step(imageset, calibration, workers, cache_folder)
         reports[step] = report
         calibration = merge_calibration(calibration, report.sections)
     handled = {role for roles in STEP_ROLES.values() for role in roles}
@@ -307,6 +310,7 @@ def axes_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
         "method": "joint", "rms_px": joint.rms_px, "skew_deg": joint.skew_deg,
         "miss_distance_mm": joint.miss_mm, "reading_noise_deg": joint.reading_noise_deg,
         "angle_errors": reading_errors,
+        "calibrated_range_deg": _calibrated_ranges(sweeps),
         "frame_rms_px": {v.image: float(r) for v, r in zip(fitted, joint.view_rms,
                                                             strict=True)},
         "frames_left_out": dict(joint.disagreeing_views),
@@ -316,6 +320,22 @@ def axes_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
     report.sections["turntable"] = section
     yield Progress("fitting the axes", 1, 1)
     return report
+
+
+ALL_ROUND_DEG = 330.0  # a sweep this wide calibrates every angle of its axis
+
+
+def _calibrated_ranges(sweeps: dict) -> dict:
+    """The readings each axis was calibrated over, (min, max) deg; an axis swept all
+    round is left out (every reading of it is inside)."""
+    from core.axes_checks import sweep_coverage_deg
+
+    out = {}
+    for name, views in sweeps.items():
+        readings = [getattr(v, f"{name}_deg") for v in views]
+        if sweep_coverage_deg(readings) < ALL_ROUND_DEG:
+            out[name] = [min(readings), max(readings)]
+    return out
 
 
 def _first_view_of(views: list, shot: int):
@@ -414,6 +434,66 @@ def offset_step(imageset: ImageSet, calibration: dict, workers: int | None = Non
                                                chosen.axis.direction)
     report.sections["offset"] = section
     yield Progress("fitting the axis", 1, 1)
+    return report
+
+
+def localize_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
+                  cache_folder: str | None = None) -> Job[StepReport]:
+    """Seed 001's omnidirectional localization: every `position` of the `localize` frames
+    in the main camera's frame at pan = tilt = 0, through the calibrated axes."""
+    from core.localize import LocalizeView, locate, turntable_from_calibration
+
+    frames = [f for f in imageset.frames if f.role in STEP_ROLES["localize"]]
+    table = turntable_from_calibration(calibration)
+    for index, frame in enumerate(imageset.frames):
+        if frame.role != "localize":
+            continue
+        if frame.position is None or frame.pan_deg is None:
+            raise InputError(f"a localize frame needs its position and pan_deg: {frame.image}",
+                             f"frames[{index}]")
+        if table.tilt is not None and frame.tilt_deg is None:
+            raise InputError(f"a localize frame needs tilt_deg on a two-axis turntable: "
+                             f"{frame.image}", f"frames[{index}]")
+        if table.tilt is None and frame.tilt_deg:
+            raise InputError(f"the calibration has the pan axis only, but the frame was "
+                             f"taken at tilt {frame.tilt_deg:g} deg: {frame.image}",
+                             f"frames[{index}]")
+    names = sorted({f.camera for f in frames})
+    if len(names) > 1:
+        raise InputError(f"localize frames come from several cameras ({', '.join(names)}): "
+                         "only the camera on the turntable locates")
+    camera = _intrinsics(calibration, names)[names[0]]
+    report, views = yield from _detect_views(
+        imageset, "localize", frames, lambda frame, found: (frame.target, LocalizeView(
+            frame.image, frame.position, frame.pan_deg, frame.tilt_deg or 0.0, found.ids,
+            found.points_px)), "detecting the targets", workers, cache_folder)
+    for frame in frames:
+        for axis in ("pan", "tilt"):
+            low, high = table.ranges_deg.get(axis, (-np.inf, np.inf))
+            reading = getattr(frame, f"{axis}_deg") or 0.0
+            if not low - 1e-9 <= reading <= high + 1e-9:
+                report.warnings.append(f"{frame.image}: {axis} {reading:g} deg is outside the "
+                                       f"range the axes were calibrated over ({low:g} to "
+                                       f"{high:g} deg)")
+    positions = list(dict.fromkeys(f.position for f in frames))
+    located = {}
+    for k, name in enumerate(positions):
+        yield Progress("locating", k, len(positions), name)
+        mine = [v for _, v in views["localize"] if v.position == name]
+        if not mine:
+            count = sum(f.position == name for f in frames)
+            report.warnings.append(f"position {name}: the target was found in none of its "
+                                   f"{count} frame(s); not located")
+            continue
+        target = _one_target(imageset, [t for t, v in views["localize"] if v.position == name],
+                             f"position {name}'s")
+        located[name] = locate(name, mine, camera, target, table).section()
+    yield Progress("locating", len(positions), len(positions))
+    if not located:
+        raise TargetNotFound("the target was found in no localize frame")
+    report.sections["localization"] = {
+        "frame": "main", "turntable": "two-axis" if table.tilt is not None else "pan only",
+        "positions": located}
     return report
 
 

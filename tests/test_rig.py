@@ -12,7 +12,7 @@ from core.jobs import run_job
 from core.kinematics import Pose
 from core.rig_extrinsics import BoardView, fit_rig, register, rotation_error_deg
 from core.twin.rig import board_facing, default_rig, sees
-from core.twin.scenarios import SimulationOptions, simulate
+from core.twin.scenarios import REGISTER_PLACES, SimulationOptions, simulate
 
 RIG = default_rig()
 MODELS = {name: camera.model for name, camera in RIG.cameras.items()}
@@ -111,7 +111,7 @@ def test_rig_command_on_the_twin(axes_set, tmp_path, capsys):
         assert rotation_error_deg(Pose(found["R"], found["t"]), Pose(true["R"], true["t"])) < 0.02
         assert np.linalg.norm(np.subtract(found["t"], true["t"])) < 0.1
     main_pose = doc["main_in_reference"]
-    assert main_pose["shots"] == 3
+    assert main_pose["shots"] == len(REGISTER_PLACES)
     assert np.linalg.norm(np.subtract(main_pose["t"], truth["main_in_reference"]["t"])) < \
         4 * main_pose["translation_std_mm"]
     assert "off the truth by" in capsys.readouterr().out
