@@ -26,7 +26,7 @@ import numpy as np
 from core.axes_checks import check_sweep, circle_rms_mm
 from core.camera import CameraModel
 from core.circle_fit import fit_circle
-from core.covariance import robust_covariance
+from core.covariance import held_covariance, robust_covariance
 from core.errors import DegenerateGeometry
 from core.kinematics import (
     Axis,
@@ -285,18 +285,20 @@ MAX_LEFT_OUT = 0.1  # the share of views that may be left out as disagreeing
 
 def joint_axes(views: list[AxisView], models: dict[str, CameraModel], rig: dict[str, Pose],
                target: Target, start: AxesEstimate,
-               rig_covariance: dict[str, np.ndarray] | None = None) -> AxesEstimate:
+               rig_covariance: dict[str, np.ndarray] | None = None,
+               spreads: dict[str, list[CameraModel]] | None = None) -> AxesEstimate:
     """Both axes fitted to every corner of every frame, from `start` (the paper's result).
 
     `rig_covariance` (camera: 6 x 6, as `CameraPose.covariance`) lets those cameras'
-    poses move within their uncertainty, so that it enters the axes'. Views that
+    poses move within their uncertainty, so that it enters the axes'; `spreads` (as
+    `core.rig_extrinsics.fit_poses` takes them) does the same for the intrinsics. Views that
     disagree with the rest (RMS over `DISAGREEING_VIEW_FACTOR` times the median) are
     left out one at a time, the worst first, and the fit repeated (at most a tenth of the
     views); they are listed in `disagreeing_views`."""
     disagreeing: dict[str, float] = {}
     while True:
         kept = [v for v in views if v.image not in disagreeing]
-        fit = _fit_joint(kept, models, rig, target, start, rig_covariance or {})
+        fit = _fit_joint(kept, models, rig, target, start, rig_covariance or {}, spreads or {})
         worst = int(np.argmax(fit.view_rms))
         limit = DISAGREEING_VIEW_FACTOR * float(np.median(fit.view_rms))
         if fit.view_rms[worst] <= limit or len(disagreeing) >= MAX_LEFT_OUT * len(views):
@@ -304,7 +306,7 @@ def joint_axes(views: list[AxisView], models: dict[str, CameraModel], rig: dict[
         disagreeing[kept[worst].image] = float(fit.view_rms[worst])  # worst first: it drags
 
 
-def _fit_joint(views, models, rig, target, start, rig_covariance) -> AxesEstimate:
+def _fit_joint(views, models, rig, target, start, rig_covariance, spreads) -> AxesEstimate:
     from scipy.optimize import least_squares
 
     shots = sorted({v.shot for v in views})
@@ -334,7 +336,11 @@ def _fit_joint(views, models, rig, target, start, rig_covariance) -> AxesEstimat
             errors = p[model.readings_at:]
             variance = np.diag(covariance)[model.readings_at:]
             reading = max(float(np.sqrt(np.mean(errors**2 + variance))), 1e-5)
-        model = replace(model, noise_px=noise_px, reading_noise_deg=reading)
+        fitted, model = model, replace(model, noise_px=noise_px, reading_noise_deg=reading)
+    changes = [replace(fitted, models={**models, name: moved}).residuals(p) - fit.fun
+               for name, variants in spreads.items() if name in used for moved in variants]
+    if changes:  # the intrinsics' uncertainty, which the fit holds fixed
+        covariance = covariance + held_covariance(fit.jac, changes)
     pan, tilt, board, _, errors = model.unpack(p)
     error_std = np.sqrt(np.diag(covariance)[model.readings_at:]).reshape(-1, 2)
     return AxesEstimate(

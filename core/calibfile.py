@@ -87,3 +87,24 @@ def camera_model(doc: dict, name: str, where: str | os.PathLike = "calibration")
     if w <= 0 or h <= 0:
         raise InputError("image_size must be two positive integers", place)
     return CameraModel(k, d, (w, h))
+
+
+def camera_model_spread(doc: dict, name: str) -> list[CameraModel]:
+    """Camera `name` moved by one sigma in each of its main intrinsic unknowns, for
+    carrying their uncertainty into what is measured with it: the focal length (fx and
+    fy together: they come from the same views and err together), cx, cy. Empty when
+    the calibration holds no uncertainties for the camera (given by hand, or the truth)."""
+    entry = doc.get("cameras", {}).get(name, {})
+    if "focal_std_px" not in entry or "principal_point_std_px" not in entry:
+        return []
+    model = camera_model(doc, name)
+    (fx_std, fy_std), (cx_std, cy_std) = entry["focal_std_px"], entry["principal_point_std_px"]
+
+    def moved(changes: dict) -> CameraModel:
+        k = model.camera_matrix.copy()
+        for index, amount in changes.items():
+            k[index] += amount
+        return CameraModel(k, model.dist_coeffs, model.image_size)
+
+    return [moved({(0, 0): fx_std, (1, 1): fy_std}), moved({(0, 2): cx_std}),
+            moved({(1, 2): cy_std})]

@@ -44,3 +44,24 @@ def robust_covariance(jacobian, residuals: np.ndarray, clusters: np.ndarray) -> 
     prior = jac[np.flatnonzero(clusters < 0)]
     meat = scores.T @ scores * (count / max(count - 1, 1)) + (prior.T @ prior).toarray()
     return inverse @ meat @ inverse
+
+
+def held_covariance(jacobian, residual_changes: list[np.ndarray]) -> np.ndarray:
+    """The covariance a fit's parameters take from quantities it holds at their estimates
+    (a camera's intrinsics, say), each independent of the others: `residual_changes`
+    holds, for each, the change of the residuals at the optimum when it moves by one
+    sigma, in the fit's own (whitened) units; the fit's linearization carries it to the
+    parameters, dp = -(J^T J)^-1 J^T dr. One evaluation of the residuals each, where
+    refitting would cost a whole fit."""
+    from scipy import sparse
+
+    jac = sparse.csr_matrix(jacobian)
+    try:
+        inverse = np.linalg.inv((jac.T @ jac).toarray())
+    except np.linalg.LinAlgError:
+        raise DegenerateGeometry("the data do not determine the fit (singular)") from None
+    out = np.zeros((jac.shape[1], jac.shape[1]))
+    for change in residual_changes:
+        shift = -inverse @ (jac.T @ change)
+        out += np.outer(shift, shift)
+    return out

@@ -8,7 +8,8 @@ reading noise as their prior) are fitted to every detected point of every frame,
 that the frames fuse into one estimate. The position is the centroid of the target's
 grid points. Its uncertainty adds, to the fit's own (pixel noise and reading noise),
 the calibrated axes' (each axis's direction and position spread evenly over the two
-directions across it, and carried through by refitting with each moved by its sigma).
+directions across it) and the camera's intrinsics' (focal length, principal point),
+each carried through by refitting with it moved by its sigma.
 
 Circle centres seen in perspective are biased (`core.circle_bias`): for circle grids
 the fit is repeated with the detected centres corrected by the bias at the fitted pose,
@@ -171,8 +172,10 @@ def _fit_position(views: list[LocalizeView], camera: CameraModel, target: Target
 
 
 def locate(name: str, views: list[LocalizeView], camera: CameraModel, target: Target,
-           table: CalibratedTurntable) -> Position:
-    """One position from all its frames, with its uncertainty."""
+           table: CalibratedTurntable, camera_spread: list[CameraModel] = ()) -> Position:
+    """One position from all its frames, with its uncertainty; `camera_spread`: the
+    camera moved by one sigma in each of its intrinsic unknowns
+    (`core.calibfile.camera_model_spread`), whose uncertainty then enters too."""
     if not views:
         raise DegenerateGeometry(f"position {name}: no frame found the target")
     first = views[0]
@@ -194,19 +197,22 @@ def locate(name: str, views: list[LocalizeView], camera: CameraModel, target: Ta
         bias_px = float(max(np.abs(c).max() for c in corrections))
         shift_mm = float(np.linalg.norm(pose.apply(centre) - uncorrected))
     xyz = pose.apply(centre)
-    covariance = covariance + _axes_covariance(views, camera, target, table, pose, xyz)
+    variants = [(camera, table.shifted(k, std)) for k, std in
+                enumerate(table.parameter_std()) if std > 0]
+    variants += [(moved, table) for moved in camera_spread]
+    covariance = covariance + _held_covariance(views, target, pose, xyz, variants)
     return Position(name, xyz, covariance, len(views), rms, pose, bias_px, shift_mm,
                     [v.image for v in views])
 
 
-def _axes_covariance(views, camera, target, table, pose, xyz) -> np.ndarray:
-    """The position's covariance from the axes' uncertainty: each axis parameter moved
-    by its sigma, the frames refitted (without the bias correction's small change)."""
+def _held_covariance(views, target, pose, xyz, variants) -> np.ndarray:
+    """The position's covariance from unknowns the fit holds at their estimates (the axes,
+    the camera's intrinsics): each variant (camera, turntable) is the calibration moved
+    by one sigma in one of them, independent of the others; the frames are refitted with
+    it (without the bias correction's small change)."""
     out = np.zeros((3, 3))
-    for k, std in enumerate(table.parameter_std()):
-        if std <= 0:
-            continue
-        moved, *_ = _fit_position(views, camera, target, table.shifted(k, std), pose)
+    for camera, table in variants:
+        moved, *_ = _fit_position(views, camera, target, table, pose)
         change = moved.apply(target.object_points().mean(axis=0)) - xyz
         out += np.outer(change, change)
     return out

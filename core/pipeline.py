@@ -14,7 +14,12 @@ from pathlib import Path
 
 import numpy as np
 
-from core.calibfile import load_calibration, merge_calibration, new_calibration
+from core.calibfile import (
+    camera_model_spread,
+    load_calibration,
+    merge_calibration,
+    new_calibration,
+)
 from core.detection import Detection, detect_files
 from core.errors import InputError, TargetNotFound
 from core.imageset import ImageSet
@@ -206,6 +211,7 @@ def rig_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
             raise InputError(f"a {frame.role} frame needs its shot number: {frame.image}",
                              f"frames[{index}]")
     models = _intrinsics(calibration, {f.camera for f in frames})
+    spreads = {name: camera_model_spread(calibration, name) for name in models}
     report, views = yield from _detect_views(
         imageset, "rig", frames, lambda frame, found: (frame.target, BoardView(
             frame.shot, frame.camera, frame.image, found.ids, found.points_px)),
@@ -215,7 +221,7 @@ def rig_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
     poses = {RIG_REFERENCE: Pose.identity()}
     if views["rig"]:
         target = _one_target(imageset, [t for t, _ in views["rig"]], "rig")
-        rig = fit_rig([v for _, v in views["rig"]], models, target, RIG_REFERENCE)
+        rig = fit_rig([v for _, v in views["rig"]], models, target, RIG_REFERENCE, spreads)
         sections["rig_reference"] = RIG_REFERENCE
         sections["rig"] = {"rms_px": rig.rms_px, "shots": rig.shots,
                            "chained": {c: p.to_spec() for c, p in rig.chained.items()}}
@@ -226,7 +232,8 @@ def rig_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
         poses.update({name: c.pose for name, c in _placed_cameras(calibration).items()})
     if views["register"]:
         target = _one_target(imageset, [t for t, _ in views["register"]], "register")
-        main = register([v for _, v in views["register"]], models, target, poses)
+        main = register([v for _, v in views["register"]], models, target, poses,
+                        spreads=spreads)
         sections["main_in_reference"] = {**main.section(),
                                          "shots": len({v.shot for _, v in views["register"]})}
     report.sections = sections
@@ -270,7 +277,8 @@ def axes_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
     sweeps = {"pan": ordered[:pan_count], "tilt": ordered[pan_count:]}
     paper = paper_axes(sweeps["pan"], sweeps["tilt"], models, rig, target)
     joint = joint_axes(ordered, models, rig, target, paper,
-                       {n: c.covariance for n, c in placed.items()})
+                       {n: c.covariance for n, c in placed.items()},
+                       {name: camera_model_spread(calibration, name) for name in models})
     report.warnings.extend(f"{image}: disagrees with the other frames ({rms:.3f} px RMS "
                            f"against {np.median(joint.view_rms):.3f} px for most); left out"
                            for image, rms in joint.disagreeing_views.items())
@@ -463,6 +471,7 @@ def localize_step(imageset: ImageSet, calibration: dict, workers: int | None = N
         raise InputError(f"localize frames come from several cameras ({', '.join(names)}): "
                          "only the camera on the turntable locates")
     camera = _intrinsics(calibration, names)[names[0]]
+    spread = camera_model_spread(calibration, names[0])
     report, views = yield from _detect_views(
         imageset, "localize", frames, lambda frame, found: (frame.target, LocalizeView(
             frame.image, frame.position, frame.pan_deg, frame.tilt_deg or 0.0, found.ids,
@@ -487,7 +496,7 @@ def localize_step(imageset: ImageSet, calibration: dict, workers: int | None = N
             continue
         target = _one_target(imageset, [t for t, v in views["localize"] if v.position == name],
                              f"position {name}'s")
-        located[name] = locate(name, mine, camera, target, table).section()
+        located[name] = locate(name, mine, camera, target, table, spread).section()
     yield Progress("locating", len(positions), len(positions))
     if not located:
         raise TargetNotFound("the target was found in no localize frame")

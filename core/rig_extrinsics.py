@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from core.camera import CameraModel
-from core.covariance import robust_covariance
+from core.covariance import held_covariance, robust_covariance
 from core.errors import DegenerateGeometry, InputError
 from core.kinematics import Pose
 from core.pnp import board_pose
@@ -121,10 +121,15 @@ def chain(views: list[BoardView], models: dict[str, CameraModel], target: Target
 
 
 def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Target,
-              fixed: dict[str, Pose], start: dict[str, Pose], boards: dict[int, Pose]
+              fixed: dict[str, Pose], start: dict[str, Pose], boards: dict[int, Pose],
+              spreads: dict[str, list[CameraModel]] | None = None
               ) -> tuple[dict[str, CameraPose], float]:
     """Jointly refine the poses in `start` (cameras not in `fixed`) and every shot's board
-    pose, minimising the reprojection error of every corner of every view."""
+    pose, minimising the reprojection error of every corner of every view.
+
+    `spreads` (camera: the camera moved by one sigma in each of its intrinsic unknowns,
+    `core.calibfile.camera_model_spread`) carries the intrinsics' uncertainty into the
+    poses'."""
     from scipy.optimize import least_squares
     from scipy.sparse import lil_matrix
 
@@ -143,7 +148,7 @@ def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Ta
     def pose_of(p, key, base: Pose) -> Pose:
         return base.perturbed(p[column[key]:column[key] + 6])
 
-    def residuals(p):
+    def residuals(p, models=models):
         out = []
         for v in views:
             camera = (pose_of(p, ("camera", v.camera), start[v.camera])
@@ -162,6 +167,12 @@ def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Ta
     sigma = np.sqrt(float(fit.fun @ fit.fun) / dof)  # px: the residuals' own spread
     views_of_rows = np.repeat(np.arange(len(views)), [2 * len(v.ids) for v in views])
     covariance = robust_covariance(fit.jac / sigma, fit.fun / sigma, views_of_rows)
+    used = {v.camera for v in views}
+    changes = [(residuals(fit.x, {**models, name: moved}) - fit.fun) / sigma
+               for name, variants in (spreads or {}).items() if name in used
+               for moved in variants]
+    if changes:
+        covariance = covariance + held_covariance(fit.jac / sigma, changes)
     result = {}
     for camera in free:
         k = column[("camera", camera)]
@@ -175,21 +186,24 @@ def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Ta
 
 
 def fit_rig(views: list[BoardView], models: dict[str, CameraModel], target: Target,
-            reference: str) -> RigPoses:
-    """The auxiliary cameras' poses in `reference`: the chain, then the joint fit."""
+            reference: str, spreads: dict[str, list[CameraModel]] | None = None) -> RigPoses:
+    """The auxiliary cameras' poses in `reference`: the chain, then the joint fit
+    (`spreads`: as `fit_poses` takes them)."""
     if reference not in {v.camera for v in views}:
         raise InputError(f"the reference camera {reference} is in no rig shot")
     chained, boards = chain(views, models, target, reference)
     refined, rms = fit_poses(views, models, target, {reference: Pose.identity()}, chained,
-                             boards)
+                             boards, spreads)
     return RigPoses(reference, refined, {c: p for c, p in chained.items() if c != reference},
                     rms, len(boards))
 
 
 def register(views: list[BoardView], models: dict[str, CameraModel], target: Target,
-             rig: dict[str, Pose], camera: str = "main") -> CameraPose:
+             rig: dict[str, Pose], camera: str = "main",
+             spreads: dict[str, list[CameraModel]] | None = None) -> CameraPose:
     """The main camera's pose in the reference from `register` shots, the other cameras'
-    poses (`rig`, the reference's among them) held fixed."""
+    poses (`rig`, the reference's among them) held fixed (`spreads`: as `fit_poses`
+    takes them)."""
     shots_with = {v.shot for v in views if v.camera == camera}
     usable = [v for v in views if v.shot in shots_with and (v.camera == camera
                                                             or v.camera in rig)]
@@ -205,7 +219,7 @@ def register(views: list[BoardView], models: dict[str, CameraModel], target: Tar
     first = next(s for s in sorted(boards) if (s, camera) in in_camera)
     start = {camera: in_camera[(first, camera)].inverse().then(boards[first])}
     usable = [v for v in usable if v.shot in boards]
-    refined, _ = fit_poses(usable, models, target, rig, start, boards)
+    refined, _ = fit_poses(usable, models, target, rig, start, boards, spreads)
     return refined[camera]
 
 

@@ -45,3 +45,20 @@ def test_prior_rows_enter_by_their_information():
     covariance = robust_covariance(jacobian, residuals, clusters)
     inverse, prior = np.linalg.inv(jacobian.T @ jacobian), jacobian[400:].T @ jacobian[400:]
     assert np.allclose(covariance, inverse @ prior @ inverse)  # the data rows fit exactly
+
+
+def test_held_covariance_against_monte_carlo():
+    """y = a + b x + c x^2 fitted for (a, b) with c held at a value that errs by sigma_c."""
+    from core.covariance import held_covariance
+
+    x = np.linspace(-1.0, 1.0, 50)
+    design = np.column_stack([np.ones(50), x])
+    sigma_c = 0.3
+    rng = np.random.default_rng(1)
+    estimates = []
+    for _ in range(2000):
+        c_error = rng.normal(0, sigma_c)  # the held value is c + c_error; the data have c
+        p, *_ = np.linalg.lstsq(design, -c_error * x**2, rcond=None)
+        estimates.append(p)
+    held = held_covariance(design, [sigma_c * x**2])  # the residuals' change for +1 sigma
+    assert np.allclose(np.diag(held), np.var(estimates, axis=0), rtol=0.1)

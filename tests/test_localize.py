@@ -91,6 +91,29 @@ def test_the_axes_uncertainty_enters_the_positions():
     assert uncertain.std_mm > exact.std_mm + 0.05
 
 
+def test_the_intrinsics_uncertainty_enters_the_positions():
+    from core.calibfile import camera_model_spread
+
+    doc = {"cameras": {"main": {"camera_matrix": CAMERA.camera_matrix.tolist(),
+                                "dist_coeffs": CAMERA.dist_coeffs.tolist(),
+                                "image_size": list(CAMERA.image_size),
+                                "focal_std_px": [0.5, 0.5],
+                                "principal_point_std_px": [0.3, 0.4]}}}
+    spread = camera_model_spread(doc, "main")
+    assert [m.camera_matrix[0, 0] - CAMERA.camera_matrix[0, 0] for m in spread] == \
+        pytest.approx([0.5, 0, 0])
+    assert spread[2].camera_matrix[1, 2] - CAMERA.camera_matrix[1, 2] == pytest.approx(0.4)
+    assert camera_model_spread({"cameras": {"main": {}}}, "main") == []
+    centre = np.array([300.0, 0.0, 1400.0])
+    views, _ = _views(centre, [_aimed(centre)], np.random.default_rng(8))
+    plain = locate("P", views, CAMERA, DOTS, TABLE)
+    spread_out = locate("P", views, CAMERA, DOTS, TABLE, spread)
+    # at 1.4 m, half a pixel of focal length is 0.4 mm of depth, 0.3 and 0.4 px of
+    # principal point 0.24 and 0.32 mm across
+    expected = np.sqrt(plain.std_mm**2 + (1400 / 1763)**2 * (0.5**2 + 0.3**2 + 0.4**2))
+    assert spread_out.std_mm == pytest.approx(expected, rel=0.15)
+
+
 def test_the_circle_centre_bias_is_corrected():
     """Close and oblique: the ellipses' centres are off by a visible amount."""
     centre = np.array([150.0, 60.0, 400.0])

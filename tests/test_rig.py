@@ -120,3 +120,40 @@ def test_rig_command_on_the_twin(axes_set, tmp_path, capsys):
 def test_rig_without_intrinsics(axes_set, tmp_path, capsys):
     assert main(["rig", str(axes_set), "-o", str(tmp_path / "c.yaml"), "-q"]) == 2
     assert "no intrinsics for camera" in capsys.readouterr().err
+
+
+def test_registration_takes_on_the_intrinsics_uncertainty():
+    """aux1's focal length 0.1 % off: the registration moves by about 0.1 % of the
+    board's distance from aux1 in depth; given the focal length's sigma, its own sigma
+    covers that."""
+    from core.calibfile import camera_model_spread
+    from core.camera import CameraModel
+
+    ref = RIG.targets["ref"]
+    centre = ref.pose_in_world.apply(ref.target.object_points().mean(axis=0))
+    views = []
+    for shot, (offset, lean) in enumerate(REGISTER_PLACES):
+        board = board_facing(ref.target, centre + offset,
+                             0.5 * RIG.camera_in_world("aux1").t + lean)
+        for camera in ("main", "aux1"):
+            pose = RIG.board_in_camera(camera, board)
+            uv = MODELS[camera].project(pose.apply(ref.target.object_points()))
+            views.append(BoardView(shot, camera, f"{shot}-{camera}",
+                                   np.arange(ref.target.point_count), uv))
+    aux1 = MODELS["aux1"]
+    f_std = 0.001 * aux1.camera_matrix[0, 0]
+    wrong = CameraModel(aux1.camera_matrix + np.diag([f_std, f_std, 0]), aux1.dist_coeffs,
+                        aux1.image_size)
+    doc = {"cameras": {"aux1": {"camera_matrix": wrong.camera_matrix.tolist(),
+                                "dist_coeffs": wrong.dist_coeffs.tolist(),
+                                "image_size": list(wrong.image_size),
+                                "focal_std_px": [f_std, f_std],
+                                "principal_point_std_px": [0.01, 0.01]}}}
+    models = {**MODELS, "aux1": wrong}
+    blind = register(views, models, ref.target, {"aux1": Pose.identity()})
+    aware = register(views, models, ref.target, {"aux1": Pose.identity()},
+                     spreads={"aux1": camera_model_spread(doc, "aux1")})
+    truth = RIG.camera_in_world("aux1").inverse()
+    error = np.linalg.norm(aware.pose.t - truth.t)
+    assert error > 1.0 and error > 10 * blind.translation_std_mm  # 0.1 % of 1.7 m
+    assert 0.5 * error < aware.translation_std_mm < 2 * error
