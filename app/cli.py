@@ -14,9 +14,10 @@ import sys
 import traceback
 from pathlib import Path
 
+from app.device_cli import add_device_commands
 from app.progress import TerminalProgress
 from core import __version__
-from core.errors import InputError
+from core.errors import DeviceError, InputError
 from core.files import plain
 
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
@@ -103,6 +104,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     from core.export import FORMATS
 
+    add_device_commands(commands)
+
     p = commands.add_parser("export", help="a camera's intrinsics in another tool's format")
     p.add_argument("calibration", help="calibration.yaml")
     p.add_argument("--format", required=True, choices=FORMATS)
@@ -175,6 +178,10 @@ def main(argv: list[str] | None = None) -> int:
         progress.end_line()
         print(f"rotvis: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except DeviceError as exc:  # the hardware's: one line, what it said included
+        progress.end_line()
+        print(f"rotvis: device error: {exc}", file=sys.stderr)
+        return EXIT_FAILURE
     except KeyboardInterrupt:
         progress.end_line()
         print("rotvis: interrupted; nothing was written", file=sys.stderr)

@@ -2,7 +2,9 @@
 
 `InputError` and its subclasses are the user's to fix (bad file, bad argument,
 too little data): the command line turns them into one line and exit status 2.
-Anything else is a defect or an environment failure (exit status 1).
+`DeviceError` is the hardware's (a port, a controller, a camera): one line and exit
+status 1. Anything else is a defect or an environment failure (exit status 1, with
+the trace).
 """
 
 
@@ -29,6 +31,18 @@ class TargetNotFound(InputError):
 
 class DegenerateGeometry(InputError):
     """The data cannot determine what is asked: too few views, all views alike, and so on."""
+
+
+class DeviceError(RotvisError):
+    """A device failed: it cannot be opened, does not answer, answers garbage, reports an
+    error or an alarm, or went away. `device` names it (driver and port); `said` is the
+    controller's own words, when it gave any."""
+
+    def __init__(self, device: str, message: str, said: str | None = None):
+        self.device = device
+        self.message = message
+        self.said = said
+        super().__init__(f"{device}: {message}" + (f" (it said: {said})" if said else ""))
 
 
 class Cancelled(RotvisError):

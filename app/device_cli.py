@@ -1,0 +1,127 @@
+"""`rotvis device ...`: the motion controllers from the command line (FORMATS section 1).
+
+list (ports and drivers), position, move, home, stop, and emulate (serve an emulated
+controller on a pseudo-terminal until stopped). Each command returns the result dict
+that `app.cli.main` prints.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+
+def add_device_commands(commands) -> None:
+    device = commands.add_parser("device", help="motion controllers: list, position, move, "
+                                 "home, stop, emulate")
+    actions = device.add_subparsers(dest="action", metavar="ACTION", required=True,
+                                    parser_class=type(device))
+    p = actions.add_parser("list", help="the serial ports this machine has, and the drivers")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.set_defaults(run=_list)
+    for name, help_text, run in (
+            ("position", "the controller's axis positions (deg, or mm for a linear stage)",
+             _position),
+            ("move", "move one axis and wait until it is on target", _move),
+            ("home", "find an axis's reference (all axes without --axis)", _home),
+            ("stop", "stop every axis now", _stop)):
+        p = actions.add_parser(name, help=help_text)
+        p.add_argument("--driver", required=True, help="pi-gcs (see rotvis device list)")
+        p.add_argument("--port", required=True, help="serial port, e.g. /dev/ttyUSB0 or the "
+                       "path rotvis device emulate printed")
+        p.add_argument("--timeout", type=float, default=60.0, help="seconds to wait for a "
+                       "move (default 60)")
+        if name in ("move", "home"):
+            p.add_argument("--axis", required=name == "move", help="the controller's axis")
+        if name == "move":
+            p.add_argument("--to", type=float, required=True, help="the target (deg or mm)")
+        p.add_argument("--json", action="store_true", help="print the result as JSON")
+        p.set_defaults(run=run)
+    p = actions.add_parser("emulate", help="serve an emulated controller on a pseudo-terminal "
+                           "(prints its port) until stopped")
+    p.add_argument("driver", help="pi-gcs")
+    p.set_defaults(run=_emulate)
+
+
+def _list(args: argparse.Namespace, progress) -> dict:
+    from serial.tools import list_ports
+
+    from devices.registry import DRIVERS
+
+    ports = [{"port": p.device, "description": p.description} for p in list_ports.comports()]
+    summary = ["serial ports:"] + ([f"  {p['port']}: {p['description']}" for p in ports]
+                                   or ["  none"])
+    summary += ["drivers:"] + [f"  {name}: {text}" for name, (_, text) in DRIVERS.items()]
+    return {"ports": ports, "drivers": list(DRIVERS), "summary": summary}
+
+
+def _connected(args):
+    from devices.registry import open_controller
+
+    return open_controller(args.driver, args.port)
+
+
+def _position(args, progress) -> dict:
+    controller = _connected(args)
+    try:
+        positions = {axis: controller.position(axis) for axis in controller.axes()}
+        unit = controller.limits(controller.axes()[0]).unit
+    finally:
+        controller.close()
+    return {**positions, "summary": [f"{axis}: {value:g} {unit}"
+                                     for axis, value in positions.items()]}
+
+
+def _move(args, progress) -> dict:
+    controller = _connected(args)
+    try:
+        reached = controller.move_to(args.axis, args.to, timeout_s=args.timeout)
+        unit = controller.limits(args.axis).unit
+    finally:
+        controller.close()
+    return {"axis": args.axis, "position": reached,
+            "summary": [f"axis {args.axis} on target at {reached:g} {unit}"]}
+
+
+def _home(args, progress) -> dict:
+    controller = _connected(args)
+    try:
+        axes = [args.axis] if args.axis else controller.axes()
+        for axis in axes:
+            controller.home(axis, timeout_s=args.timeout)
+        positions = {axis: controller.position(axis) for axis in axes}
+    finally:
+        controller.close()
+    return {"homed": positions, "summary": [f"axis {axis} referenced, at {value:g}"
+                                            for axis, value in positions.items()]}
+
+
+def _stop(args, progress) -> dict:
+    controller = _connected(args)
+    try:
+        controller.stop()
+        positions = {axis: controller.position(axis) for axis in controller.axes()}
+    finally:
+        controller.close()
+    return {"stopped": positions, "summary": [f"stopped; {axis} at {value:g}"
+                                              for axis, value in positions.items()]}
+
+
+def _emulate(args, progress) -> dict:
+    import contextlib
+    import signal
+    import sys
+    import threading
+
+    from devices.pty_server import PtyServer
+    from devices.registry import new_emulator
+
+    emulator = new_emulator(args.driver)
+    done = threading.Event()
+    signal.signal(signal.SIGTERM, lambda *_: done.set())
+    with PtyServer(emulator) as server:
+        print(server.port, flush=True)
+        print(f"rotvis: emulating a {args.driver} controller on {server.port}; "
+              "Ctrl-C or SIGTERM stops it", file=sys.stderr, flush=True)
+        with contextlib.suppress(KeyboardInterrupt):  # Ctrl-C: the normal end
+            done.wait()
+    return {"summary": []}

@@ -1,0 +1,58 @@
+"""What the rest of rotvis needs from a motion controller (a turntable's axes, a
+translation stage): the protocol that every driver in `devices` implements, so that
+acquisition and alignment in `core` drive any of them without importing a driver.
+
+Units: degrees for rotation axes, mm for linear ones. Axes are named by the
+controller's own identifiers ("1", "2", "X", ...); a rig configuration maps them to
+pan, tilt and the stage's axes. Every failure is a `core.errors.DeviceError` carrying
+the controller's words; a move is confirmed by reading the position back.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+
+@dataclass(frozen=True)
+class AxisLimits:
+    """An axis's travel (`low`, `high`) in `unit` ("deg" or "mm")."""
+
+    low: float
+    high: float
+    unit: str
+
+    def contains(self, value: float) -> bool:
+        return self.low <= value <= self.high
+
+
+class MotionController(Protocol):
+    """A connected motion controller."""
+
+    name: str  # driver and port, for messages
+
+    def axes(self) -> list[str]:
+        """The controller's axis identifiers."""
+
+    def limits(self, axis: str) -> AxisLimits: ...
+
+    def position(self, axis: str) -> float: ...
+
+    def on_target(self, axis: str) -> bool: ...
+
+    def move_to(self, axis: str, value: float, wait: bool = True,
+                timeout_s: float = 60.0) -> float:
+        """Start a move to `value`; with `wait`, until on target, returning the position
+        read back. Past the limits: InputError (the request is wrong) before anything
+        moves; no arrival in `timeout_s`: the axis is stopped and DeviceError raised."""
+
+    def home(self, axis: str, timeout_s: float = 120.0) -> None:
+        """Find the axis's reference (its home) and wait until it is done."""
+
+    def stop(self) -> None:
+        """Stop every axis now."""
+
+    def status(self) -> dict:
+        """What the controller reports about itself and its axes, for display."""
+
+    def close(self) -> None: ...

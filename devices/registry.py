@@ -1,0 +1,37 @@
+"""The drivers rotvis has, by the names the command line and the rig configuration use,
+and their emulators for `rotvis device emulate`."""
+
+from __future__ import annotations
+
+from core.errors import InputError
+
+
+def _pi_gcs(port: str, **options):
+    from devices.pi_gcs import PiGcsController
+
+    return PiGcsController(port, **options)
+
+
+def _pi_gcs_emulator():
+    from devices.pi_gcs_emulator import PiGcsEmulator
+
+    return PiGcsEmulator()
+
+
+DRIVERS = {"pi-gcs": (_pi_gcs, "Physik Instrumente GCS 2 controllers (C-863, C-884, ...)")}
+EMULATORS = {"pi-gcs": _pi_gcs_emulator}
+
+
+def open_controller(driver: str, port: str, **options):
+    """A connected `core.motion.MotionController`; InputError for an unknown driver."""
+    if driver not in DRIVERS:
+        raise InputError(f"unknown driver {driver!r} (this version has: "
+                         f"{', '.join(DRIVERS)})", "--driver")
+    return DRIVERS[driver][0](port, **options)
+
+
+def new_emulator(driver: str):
+    if driver not in EMULATORS:
+        raise InputError(f"no emulator for {driver!r} (this version emulates: "
+                         f"{', '.join(EMULATORS)})")
+    return EMULATORS[driver]()

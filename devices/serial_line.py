@@ -1,0 +1,96 @@
+"""A line-oriented serial connection: the transport under the text-protocol drivers.
+
+It owns the line endings and the timeouts, logs every exchange (logger
+`rotvis.devices`, level DEBUG), and turns every failure of the port into a
+`DeviceError` naming the device. Ports open with pyserial's `serial_for_url`, so a
+device path, a pseudo-terminal, `loop://` and `socket://host:port` all work.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+
+from core.errors import DeviceError
+
+LOG = logging.getLogger("rotvis.devices")
+
+
+class SerialLine:
+    """Lines of text to and from one device."""
+
+    def __init__(self, url: str, device: str, *, baudrate: int = 115200,
+                 timeout_s: float = 1.0, newline: bytes = b"\n"):
+        import serial
+
+        self.device = device
+        self.newline = newline
+        self.timeout_s = timeout_s
+        try:
+            self._port = serial.serial_for_url(url, baudrate=baudrate, timeout=timeout_s,
+                                               write_timeout=timeout_s, exclusive=True)
+        except (serial.SerialException, OSError, ValueError) as exc:
+            raise DeviceError(device, f"cannot open the port ({_reason(exc)})") from None
+
+    def write_line(self, text: str) -> None:
+        import serial
+
+        LOG.debug("%s > %s", self.device, text)
+        try:
+            self._port.write(text.encode("ascii") + self.newline)
+            self._port.flush()
+        except (serial.SerialException, OSError) as exc:
+            raise DeviceError(self.device, f"the connection was lost ({_reason(exc)})") from None
+
+    def write_bytes(self, data: bytes) -> None:
+        """Raw bytes without a line ending (single-character commands)."""
+        import serial
+
+        LOG.debug("%s > %r", self.device, data)
+        try:
+            self._port.write(data)
+            self._port.flush()
+        except (serial.SerialException, OSError) as exc:
+            raise DeviceError(self.device, f"the connection was lost ({_reason(exc)})") from None
+
+    def read_line(self, timeout_s: float | None = None) -> str:
+        """The next line without its ending; DeviceError when none comes in time."""
+        import serial
+
+        if timeout_s is not None:
+            self._port.timeout = timeout_s
+        try:
+            raw = self._port.read_until(self.newline)
+        except (serial.SerialException, OSError) as exc:
+            raise DeviceError(self.device, f"the connection was lost ({_reason(exc)})") from None
+        finally:
+            if timeout_s is not None:
+                self._port.timeout = self.timeout_s
+        if not raw.endswith(self.newline):
+            waited = timeout_s if timeout_s is not None else self.timeout_s
+            raise DeviceError(self.device, f"no answer within {waited:g} s"
+                              + (f" (an unfinished line: {raw!r})" if raw else ""))
+        text = raw[:-len(self.newline)].decode("ascii", errors="replace").rstrip("\r")
+        LOG.debug("%s < %s", self.device, text)
+        return text
+
+    def discard_input(self) -> None:
+        """Forget whatever the device sent that nobody read."""
+        import serial
+
+        try:
+            self._port.reset_input_buffer()
+        except (serial.SerialException, OSError) as exc:
+            raise DeviceError(self.device, f"the connection was lost ({_reason(exc)})") from None
+
+    def close(self) -> None:
+        with contextlib.suppress(OSError):  # a port that went away: nothing to release
+            self._port.close()
+
+
+def _reason(exc: Exception) -> str:
+    """The operating system's words for a port failure, without pyserial's wrapping."""
+    text = str(exc)
+    if "[Errno" in text:  # "[Errno 2] could not open port X: [Errno 2] No such file ...: 'X'"
+        text = text[text.rindex("[Errno"):].split("]", 1)[-1].split(": '")[0].strip()
+    return text.rstrip(".:") or type(exc).__name__
