@@ -25,7 +25,7 @@ def add_device_commands(commands) -> None:
             ("home", "find an axis's reference (all axes without --axis)", _home),
             ("stop", "stop every axis now", _stop)):
         p = actions.add_parser(name, help=help_text)
-        p.add_argument("--driver", required=True, help="pi-gcs (see rotvis device list)")
+        p.add_argument("--driver", required=True, help="pi-gcs or grbl (see rotvis device list)")
         p.add_argument("--port", required=True, help="serial port, e.g. /dev/ttyUSB0 or the "
                        "path rotvis device emulate printed")
         p.add_argument("--timeout", type=float, default=60.0, help="seconds to wait for a "
@@ -38,7 +38,7 @@ def add_device_commands(commands) -> None:
         p.set_defaults(run=run)
     p = actions.add_parser("emulate", help="serve an emulated controller on a pseudo-terminal "
                            "(prints its port) until stopped")
-    p.add_argument("driver", help="pi-gcs")
+    p.add_argument("driver", help="pi-gcs or grbl")
     p.set_defaults(run=_emulate)
 
 

@@ -12,14 +12,27 @@ def _pi_gcs(port: str, **options):
     return PiGcsController(port, **options)
 
 
+def _grbl(port: str, **options):
+    from devices.grbl import GrblController
+
+    return GrblController(port, **options)
+
+
+def _grbl_emulator():
+    from devices.grbl_emulator import GrblEmulator
+
+    return GrblEmulator()
+
+
 def _pi_gcs_emulator():
     from devices.pi_gcs_emulator import PiGcsEmulator
 
     return PiGcsEmulator()
 
 
-DRIVERS = {"pi-gcs": (_pi_gcs, "Physik Instrumente GCS 2 controllers (C-863, C-884, ...)")}
-EMULATORS = {"pi-gcs": _pi_gcs_emulator}
+DRIVERS = {"pi-gcs": (_pi_gcs, "Physik Instrumente GCS 2 controllers (C-863, C-884, ...)"),
+           "grbl": (_grbl, "GRBL 1.1 G-code controllers (home-built and open turntables)")}
+EMULATORS = {"pi-gcs": _pi_gcs_emulator, "grbl": _grbl_emulator}
 
 
 def open_controller(driver: str, port: str, **options):

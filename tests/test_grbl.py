@@ -1,0 +1,120 @@
+"""The grbl driver against the emulated GRBL 1.1 over a real pseudo-terminal: every
+command, alarms and errors in the controller's words, and the faults."""
+
+from __future__ import annotations
+
+import threading
+import time
+
+import pytest
+
+from core.errors import DeviceError, InputError
+from devices.grbl import GrblController
+from devices.grbl_emulator import GrblEmulator
+from devices.pty_server import PtyServer
+
+
+@pytest.fixture
+def server():
+    with PtyServer(GrblEmulator()) as served:
+        yield served
+
+
+@pytest.fixture
+def controller(server):
+    connected = GrblController(server.port)
+    yield connected
+    connected.close()
+
+
+def test_banner_settings_and_limits(controller):
+    assert controller.banner.startswith("Grbl 1.1")
+    assert controller.settings[20] == 1 and controller.settings[130] == 360
+    travel = controller.limits("X")
+    assert (travel.low, travel.high) == (-360.0, 0.0)
+
+
+def test_locked_until_homed_then_moves_and_reads_back(controller):
+    with pytest.raises(DeviceError, match="error 9") as raised:
+        controller.move_to("X", -10.0)
+    assert raised.value.said == "G-code locked out during alarm or jog state."
+    controller.home()
+    assert controller.move_to("X", -45.0) == pytest.approx(-45.0)
+    assert controller.on_target("X")
+    controller.move_to("Y", -30.0, wait=False)
+    assert not controller.on_target("Y")
+    assert controller.status()["state"] == "Run"
+    time.sleep(0.5)
+    assert controller.on_target("Y") and controller.position("Y") == pytest.approx(-30.0)
+
+
+def test_stop_in_the_middle_of_a_move_keeps_the_position(controller):
+    controller.home()
+    controller.move_to("X", -300.0, wait=False)
+    time.sleep(0.3)
+    controller.stop()
+    here = controller.position("X")
+    time.sleep(0.2)
+    assert -300 < here < -5 and controller.position("X") == here
+    assert controller.status()["state"] == "Idle"  # a feed hold first: no alarm
+    assert controller.move_to("X", -10.0) == pytest.approx(-10.0)
+
+
+def test_past_the_limits_and_the_soft_limit_alarm(server, controller):
+    controller.home()
+    with pytest.raises(InputError, match="past its limits .-360 to 0 deg.; nothing moved"):
+        controller.move_to("X", 20.0)
+    assert controller.position("X") == 0.0
+    server.emulator.settings[130] = 100.0  # the controller's travel, changed behind it
+    with pytest.raises(DeviceError, match="alarm 2") as raised:
+        controller.move_to("X", -300.0)
+    assert "exceeds machine travel" in raised.value.said
+
+
+def test_a_move_that_does_not_arrive_in_time_is_stopped(server, controller):
+    controller.home()
+    server.emulator.settings[110] = 300.0  # 5 deg/s
+    with pytest.raises(DeviceError, match="did not reach -90 within 0.3 s; stopped at"):
+        controller.move_to("X", -90.0, timeout_s=0.3)
+    here = controller.position("X")
+    time.sleep(0.2)
+    assert -5 < here < 0 and controller.position("X") == here
+
+
+def test_a_controller_that_stops_answering_or_answers_garbage(server, controller):
+    server.emulator.mute = True
+    with pytest.raises(DeviceError, match="no answer within 1 s"):
+        controller.position("X")
+    server.emulator.mute = False
+    server.emulator.garbage = True
+    with pytest.raises(DeviceError, match="a status report GRBL does not give"):
+        controller.position("X")
+    server.emulator.garbage = False
+    assert controller.position("X") == 0.0
+
+
+def test_no_banner_no_port(server):
+    server.emulator.mute = True
+    with pytest.raises(DeviceError, match="no answer"):
+        GrblController(server.port)
+    with pytest.raises(DeviceError, match="cannot open the port"):
+        GrblController("/dev/rotvis-no-such-port")
+
+
+def test_a_disconnect_in_the_middle_of_a_move(server, controller):
+    controller.home()
+    threading.Timer(0.2, server.disconnect).start()
+    with pytest.raises(DeviceError, match="connection was lost"):
+        controller.move_to("X", -350.0, timeout_s=5.0)
+
+
+def test_rotvis_device_on_grbl(server, capsys):
+    from app.cli import main
+
+    common = ["--driver", "grbl", "--port", server.port]
+    assert main(["device", "home", *common]) == 0
+    assert main(["device", "move", *common, "--axis", "Y", "--to", "-20"]) == 0
+    capsys.readouterr()
+    assert main(["device", "position", *common, "--json"]) == 0
+    assert capsys.readouterr().out.replace(" ", "").replace("\n", "") == \
+        '{"X":0.0,"Y":-20.0,"Z":0.0}'
