@@ -14,7 +14,7 @@ import sys
 import traceback
 from pathlib import Path
 
-from app.device_cli import add_device_commands
+from app.device_cli import add_acquire_command, add_device_commands
 from app.progress import TerminalProgress
 from core import __version__
 from core.errors import DeviceError, InputError
@@ -105,6 +105,7 @@ def build_parser() -> argparse.ArgumentParser:
     from core.export import FORMATS
 
     add_device_commands(commands)
+    add_acquire_command(commands)
 
     p = commands.add_parser("export", help="a camera's intrinsics in another tool's format")
     p.add_argument("calibration", help="calibration.yaml")

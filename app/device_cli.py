@@ -125,3 +125,41 @@ def _emulate(args, progress) -> dict:
         with contextlib.suppress(KeyboardInterrupt):  # Ctrl-C: the normal end
             done.wait()
     return {"summary": []}
+
+
+def add_acquire_command(commands) -> None:
+    p = commands.add_parser("acquire", help="run an acquisition sequence into an image set "
+                            "(valid after every frame; a rerun resumes it)")
+    p.add_argument("sequence", help="the sequence file (YAML)")
+    p.add_argument("-o", "--output", required=True, help="the image set's folder")
+    p.add_argument("--port", help="the turntable's port (wins over the sequence file's)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress on standard error")
+    p.set_defaults(run=_acquire)
+
+
+def _acquire(args, progress) -> dict:
+    from core.acquisition import acquire, load_sequence
+    from core.imageset import load_imageset
+    from core.jobs import run_job
+    from devices.cameras import open_camera
+    from devices.registry import open_controller
+
+    sequence = load_sequence(args.sequence)
+    table = sequence.turntable
+    turntable = open_controller(table["driver"], args.port or table.get("port", ""))
+    cameras = {}
+    try:
+        for name, spec in sequence.cameras.items():
+            cameras[name] = open_camera(name, spec, turntable, table["axes"])
+        simulated = table["driver"] == "sim" or any(
+            spec.get("backend") == "twin" for spec in sequence.cameras.values())
+        manifest = run_job(acquire(sequence, args.output, turntable, cameras, simulated),
+                           progress)
+    finally:
+        for camera in cameras.values():
+            camera.close()
+        turntable.close()
+    frames = len(load_imageset(manifest).frames)
+    return {"imageset": str(manifest), "frames": frames,
+            "summary": [f"{frames} frames in {manifest}"]}

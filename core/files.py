@@ -100,3 +100,14 @@ def dump_yaml(document: dict) -> str:
     """YAML text of a plain document: mappings in block style, number lists inline."""
     return yaml.safe_dump(plain(document), sort_keys=False, default_flow_style=None,
                           allow_unicode=True, width=100)
+
+
+def write_png(path: str | os.PathLike, image) -> None:
+    """Write an image (numpy array) as PNG, whole or not at all."""
+    import cv2
+
+    def encode(tmp: str) -> None:
+        if not cv2.imwrite(tmp, image):
+            raise OSError(f"cannot write {path}")
+
+    write_with(path, encode)

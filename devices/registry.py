@@ -24,6 +24,12 @@ def _grbl_emulator():
     return GrblEmulator()
 
 
+def _sim(port: str, **options):
+    from devices.sim_turntable import SimTurntable
+
+    return SimTurntable(port, **options)
+
+
 def _pi_gcs_emulator():
     from devices.pi_gcs_emulator import PiGcsEmulator
 
@@ -31,7 +37,8 @@ def _pi_gcs_emulator():
 
 
 DRIVERS = {"pi-gcs": (_pi_gcs, "Physik Instrumente GCS 2 controllers (C-863, C-884, ...)"),
-           "grbl": (_grbl, "GRBL 1.1 G-code controllers (home-built and open turntables)")}
+           "grbl": (_grbl, "GRBL 1.1 G-code controllers (home-built and open turntables)"),
+           "sim": (_sim, "the digital twin's turntable, in this process (simulated)")}
 EMULATORS = {"pi-gcs": _pi_gcs_emulator, "grbl": _grbl_emulator}
 
 

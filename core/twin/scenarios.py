@@ -26,7 +26,7 @@ import numpy as np
 
 from core.camera import CameraModel
 from core.errors import InputError
-from core.files import dump_yaml, write_atomically, write_with
+from core.files import dump_yaml, write_atomically, write_png
 from core.imageset import CameraEntry, Frame, ImageSet
 from core.jobs import Job, Progress
 from core.kinematics import Pose, miss_distance_mm, skew_angle_deg, unit
@@ -416,17 +416,7 @@ def _render_chunk(task: list, quality: tuple[float, float, float, float, int]) -
         rng = np.random.default_rng([seed, index])  # per image: the same in any order
         renderer = _renderer(camera.camera_matrix.tobytes(), camera.dist_coeffs.tobytes(),
                              tuple(camera.image_size))
-        _write_png(path, renderer.render(target, pose.R, pose.t, blur_sigma_px=blur,
-                                         noise_std=noise, rng=rng, exposure=exposure,
-                                         vignetting=vignetting))
+        write_png(path, renderer.render(target, pose.R, pose.t, blur_sigma_px=blur,
+                                        noise_std=noise, rng=rng, exposure=exposure,
+                                        vignetting=vignetting))
     return len(task)
-
-
-def _write_png(path: str, image: np.ndarray) -> None:
-    import cv2
-
-    def encode(tmp: str) -> None:
-        if not cv2.imwrite(tmp, image):
-            raise OSError(f"cannot write {path}")
-
-    write_with(path, encode)

@@ -1,0 +1,158 @@
+"""Acquisition sequences: turn the turntable, wait, take every camera's image, and write
+the image set after every frame, so that an interruption leaves a valid set that the
+next run resumes (`rotvis acquire`).
+
+A sequence file (YAML):
+
+    rotvis_sequence: 1
+    turntable: {driver: pi-gcs, port: /dev/ttyUSB0, axes: {pan: "1", tilt: "2"}}
+    settle_s: 0.2                       # after on-target, before the images
+    targets: {wall: {type: chessboard, grid: [11, 8], spacing_mm: 15}}
+    cameras:                            # backend: opencv (source), replay, twin (target)
+      main: {backend: twin, target: wall}
+    shots:                              # angles: a number or {from, to, step} (deg)
+      - {role: offset, target: wall, cameras: [main], pan_deg: {from: -10, to: 10, step: 1}}
+
+Every shot's readings are the turntable's read back after the move, not the ones
+asked for. Images are `img/<role>_<camera>_<shot>.png`; a rerun skips every shot
+whose images the manifest already lists.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from core.errors import InputError
+from core.files import check_schema, read_yaml, write_png
+from core.imageset import ROLES, CameraEntry, Frame, ImageSet, load_imageset
+from core.jobs import Job, Progress
+from core.targets import Target
+
+SCHEMA_VERSION = 1
+
+
+@dataclass(frozen=True)
+class PlannedShot:
+    """One instant: every camera of `cameras` takes an image at these readings (deg)."""
+
+    index: int
+    role: str
+    target: str
+    cameras: tuple[str, ...]
+    pan_deg: float
+    tilt_deg: float
+    position: str | None = None
+
+    def image(self, camera: str) -> str:
+        return f"img/{self.role}_{camera}_{self.index:04d}.png"
+
+
+@dataclass(frozen=True)
+class Sequence:
+    turntable: dict  # driver, port, axes {pan: id, tilt: id}
+    cameras: dict[str, dict]  # name: backend options
+    targets: dict[str, Target]
+    shots: list[PlannedShot]
+    settle_s: float = 0.2
+
+
+def load_sequence(path: str | os.PathLike) -> Sequence:
+    """Read and check a sequence file; InputError naming the place of any mistake."""
+    path = Path(path)
+    doc = check_schema(read_yaml(path), "rotvis_sequence", SCHEMA_VERSION, path, "sequence")
+    where = str(path)
+    table = doc.get("turntable")
+    if not isinstance(table, dict) or "driver" not in table:
+        raise InputError("turntable: needs a driver (and a port, and its axes)", where)
+    axes = table.get("axes", {"pan": "pan", "tilt": "tilt"})
+    if not isinstance(axes, dict) or "pan" not in axes:
+        raise InputError("turntable.axes: map pan (and tilt) to the controller's axes", where)
+    cameras = doc.get("cameras")
+    if not isinstance(cameras, dict) or not cameras:
+        raise InputError("cameras: name at least one camera and its backend", where)
+    targets = {name: Target.from_spec(spec, f"{where}: targets.{name}")
+               for name, spec in (doc.get("targets") or {}).items()}
+    shots: list[PlannedShot] = []
+    for k, spec in enumerate(doc.get("shots") or []):
+        place = f"{where}: shots[{k}]"
+        if not isinstance(spec, dict):
+            raise InputError("a shot is a mapping (role, target, cameras, pan_deg, ...)", place)
+        role, target = spec.get("role"), spec.get("target")
+        if role not in ROLES:
+            raise InputError(f"role {role!r} is not one of {', '.join(ROLES)}", place)
+        if target not in targets:
+            raise InputError(f"target {target!r} is not among the targets", place)
+        names = tuple(spec.get("cameras") or cameras)
+        unknown = [c for c in names if c not in cameras]
+        if unknown:
+            raise InputError(f"camera(s) {', '.join(unknown)} not among the cameras", place)
+        pans = _angles(spec.get("pan_deg", 0.0), f"{place}.pan_deg")
+        tilts = _angles(spec.get("tilt_deg", 0.0), f"{place}.tilt_deg")
+        if "tilt" not in axes and any(tilts):
+            raise InputError("a tilt angle, but the turntable has no tilt axis", place)
+        for pan, tilt in itertools.product(pans, tilts):
+            shots.append(PlannedShot(len(shots), role, target, names, pan, tilt,
+                                     spec.get("position")))
+    if not shots:
+        raise InputError("shots: the sequence takes no images", where)
+    settle = doc.get("settle_s", 0.2)
+    if not isinstance(settle, int | float) or settle < 0:
+        raise InputError("settle_s must be a number of seconds, 0 or more", where)
+    return Sequence({**table, "axes": axes}, cameras, targets, shots, float(settle))
+
+
+def _angles(spec, where: str) -> list[float]:
+    if isinstance(spec, int | float) and not isinstance(spec, bool):
+        return [float(spec)]
+    if isinstance(spec, dict) and {"from", "to", "step"} <= set(spec):
+        start, stop, step = (float(spec[k]) for k in ("from", "to", "step"))
+        if step <= 0 or stop < start:
+            raise InputError("from <= to and a positive step, please", where)
+        return [float(a) for a in np.round(np.arange(start, stop + step / 2, step), 6)]
+    raise InputError("an angle is a number or {from, to, step} in degrees", where)
+
+
+def acquire(sequence: Sequence, folder: str | os.PathLike, turntable, cameras: dict,
+            simulated: bool = False) -> Job[Path]:
+    """Take the sequence's shots into the image set in `folder` (resuming it); returns the
+    manifest's path. `turntable`: a `core.motion.MotionController`; `cameras`: name to
+    `core.capture.Camera`."""
+    folder = Path(folder)
+    (folder / "img").mkdir(parents=True, exist_ok=True)
+    manifest = folder / "imageset.yaml"
+    if manifest.exists():
+        imageset = load_imageset(manifest)
+    else:
+        imageset = ImageSet(folder, dict(sequence.targets),
+                            {name: CameraEntry() for name in sequence.cameras})
+    if simulated:
+        imageset.extra["simulated"] = {"acquired": "from the digital twin"}
+    listed = {f.image for f in imageset.frames}
+    todo = [s for s in sequence.shots if not all(s.image(c) in listed for c in s.cameras)]
+    axes = sequence.turntable["axes"]
+    done = len(sequence.shots) - len(todo)
+    yield Progress("acquiring", done, len(sequence.shots))
+    for shot in todo:
+        turntable.move_to(axes["pan"], shot.pan_deg)
+        if "tilt" in axes:
+            turntable.move_to(axes["tilt"], shot.tilt_deg)
+        time.sleep(sequence.settle_s)
+        pan = turntable.position(axes["pan"])
+        tilt = turntable.position(axes["tilt"]) if "tilt" in axes else 0.0
+        for name in shot.cameras:
+            grab = cameras[name].grab()
+            write_png(folder / shot.image(name), grab.image)
+            imageset.frames = [f for f in imageset.frames if f.image != shot.image(name)]
+            imageset.frames.append(Frame(shot.image(name), name, shot.target, shot.role,
+                                         shot.index, round(pan, 6), round(tilt, 6),
+                                         shot.position))
+        imageset.save()  # whole or not at all, after every shot
+        done += 1
+        yield Progress("acquiring", done, len(sequence.shots), shot.image(shot.cameras[0]))
+    return manifest

@@ -1,0 +1,164 @@
+"""Camera backends (`core.capture.Camera`): OpenCV capture devices, replay of a saved
+image set, and the digital twin's cameras rendering live at the turntable's angles.
+
+`open_camera` builds one from a sequence file's entry.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from core.capture import Grab
+from core.errors import DeviceError, InputError
+
+
+class OpenCvCamera:
+    """cv2.VideoCapture: a device index ("0"), a stream URL or a video file."""
+
+    def __init__(self, source: str):
+        import cv2
+
+        self.name = f"opencv camera {source}"
+        self._capture = cv2.VideoCapture(int(source) if str(source).isdigit() else source)
+        if not self._capture.isOpened():
+            raise DeviceError(self.name, "cannot open it (no such device, stream or file)")
+
+    def image_size(self) -> tuple[int, int]:
+        import cv2
+
+        return (int(self._capture.get(cv2.CAP_PROP_FRAME_WIDTH)),
+                int(self._capture.get(cv2.CAP_PROP_FRAME_HEIGHT)))
+
+    def grab(self) -> Grab:
+        import cv2
+
+        ok, frame = self._capture.read()
+        if not ok or frame is None:
+            raise DeviceError(self.name, "the grab failed (no frame came)")
+        grey = cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY) if frame.ndim == 3 else frame
+        return Grab(grey, time.time())
+
+    def _set(self, prop: int, value: float, what: str) -> None:
+        if not self._capture.set(prop, value):
+            raise DeviceError(self.name, f"it does not let its {what} be set")
+
+    def set_exposure_ms(self, value: float) -> None:
+        import cv2
+
+        self._set(cv2.CAP_PROP_EXPOSURE, value, "exposure")
+
+    def set_gain(self, value: float) -> None:
+        import cv2
+
+        self._set(cv2.CAP_PROP_GAIN, value, "gain")
+
+    def close(self) -> None:
+        self._capture.release()
+
+
+class ReplayCamera:
+    """The images one camera of a saved image set took, in order, as if live."""
+
+    def __init__(self, imageset: str, camera: str):
+        from core.imageset import load_imageset
+
+        self.name = f"replay of {camera} from {imageset}"
+        self._set = load_imageset(imageset)
+        self._images = [f.image for f in self._set.frames if f.camera == camera]
+        if not self._images:
+            raise InputError(f"the image set has no frames of camera {camera}", imageset)
+        self._next = 0
+
+    def image_size(self) -> tuple[int, int]:
+        height, width = self._read(self._images[0]).shape
+        return width, height
+
+    def _read(self, image: str) -> np.ndarray:
+        import cv2
+
+        grey = cv2.imread(str(self._set.path_of(image)), cv2.IMREAD_GRAYSCALE)
+        if grey is None:
+            raise DeviceError(self.name, f"cannot read {image}")
+        return grey
+
+    def grab(self) -> Grab:
+        if self._next >= len(self._images):
+            raise DeviceError(self.name, f"no more images (all {len(self._images)} replayed)")
+        self._next += 1
+        return Grab(self._read(self._images[self._next - 1]), time.time())
+
+    def set_exposure_ms(self, value: float) -> None:
+        raise DeviceError(self.name, "a replay has no exposure to set")
+
+    def set_gain(self, value: float) -> None:
+        raise DeviceError(self.name, "a replay has no gain to set")
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+
+class TwinLiveCamera:
+    """One of the twin's cameras, rendering `target` as it stands at the turntable's
+    current angles (read from `turntable`, any motion controller, and its `axes`
+    mapping of pan and tilt to the controller's axis names)."""
+
+    def __init__(self, camera: str, target: str, turntable, axes: dict[str, str],
+                 rig=None, noise_std: float = 1.5, blur_sigma_px: float = 0.6, seed: int = 0):
+        from core.twin.render import Renderer
+        from core.twin.rig import default_rig
+
+        self.rig = rig or default_rig()
+        if camera not in self.rig.cameras:
+            raise InputError(f"the rig has no camera {camera!r} (it has "
+                             f"{', '.join(self.rig.cameras)})")
+        if target not in self.rig.targets:
+            raise InputError(f"the rig has no target {target!r} (it has "
+                             f"{', '.join(self.rig.targets)})")
+        self.name = f"twin camera {camera}"
+        self.camera, self.target = camera, target
+        self.turntable, self.axes = turntable, axes
+        self.noise_std, self.blur_sigma_px = noise_std, blur_sigma_px
+        self._rng = np.random.default_rng(seed)
+        self._renderer = Renderer(self.rig.cameras[camera].model, supersample=2)
+        self.exposure = 1.0
+
+    def image_size(self) -> tuple[int, int]:
+        return tuple(self.rig.cameras[self.camera].model.image_size)
+
+    def angles(self) -> tuple[float, float]:
+        return tuple(self.turntable.position(self.axes[name]) if name in self.axes else 0.0
+                     for name in ("pan", "tilt"))
+
+    def grab(self) -> Grab:
+        pan, tilt = self.angles()
+        board = self.rig.board_in_world(self.target, pan, tilt)
+        pose = self.rig.board_in_camera(self.camera, board, pan, tilt)
+        image = self._renderer.render(self.rig.targets[self.target].target, pose.R, pose.t,
+                                      blur_sigma_px=self.blur_sigma_px,
+                                      noise_std=self.noise_std, rng=self._rng,
+                                      exposure=self.exposure)
+        return Grab(image, time.time())
+
+    def set_exposure_ms(self, value: float) -> None:
+        self.exposure = value / 10.0  # 10 ms: the renderer's nominal light
+
+    def set_gain(self, value: float) -> None:
+        raise DeviceError(self.name, "the twin's cameras have no gain")
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+
+def open_camera(name: str, spec: dict, turntable, axes: dict[str, str]):
+    """A camera from a sequence file's entry: backend opencv (source), replay
+    (imageset, camera) or twin (target, camera: the rig's camera, default `name`)."""
+    backend = spec.get("backend")
+    if backend == "opencv":
+        return OpenCvCamera(str(spec.get("source", "0")))
+    if backend == "replay":
+        return ReplayCamera(spec["imageset"], spec.get("camera", name))
+    if backend == "twin":
+        return TwinLiveCamera(spec.get("camera", name), spec["target"], turntable, axes)
+    raise InputError(f"camera {name}: backend {backend!r} is not one of opencv, replay, twin")

@@ -1,0 +1,115 @@
+"""Acquisition sequences: the sequence file, the runner on the simulated rig, an
+interrupted run resumed, a camera that fails, and `rotvis acquire` turning the
+emulated PI controller over a real pseudo-terminal while the twin's cameras render."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from core.acquisition import acquire, load_sequence
+from core.errors import DeviceError, InputError
+from core.imageset import load_imageset
+from core.jobs import run_job
+from core.twin.rig import default_rig
+from devices.cameras import ReplayCamera, TwinLiveCamera
+from devices.sim_turntable import SimTurntable
+
+SEQUENCE = {
+    "rotvis_sequence": 1,
+    "turntable": {"driver": "sim", "axes": {"pan": "pan", "tilt": "tilt"}},
+    "settle_s": 0.0,
+    "targets": {"wall": {"type": "chessboard", "grid": [11, 8], "spacing_mm": 15}},
+    "cameras": {"main": {"backend": "twin", "target": "wall"}},
+    "shots": [{"role": "offset", "target": "wall", "cameras": ["main"],
+               "pan_deg": {"from": -4, "to": 4, "step": 2}}],
+}
+
+
+def _sequence(tmp_path, **changes):
+    path = tmp_path / "sequence.yaml"
+    path.write_text(yaml.safe_dump({**SEQUENCE, **changes}))
+    return path
+
+
+def test_the_sequence_file(tmp_path):
+    sequence = load_sequence(_sequence(tmp_path))
+    assert [s.pan_deg for s in sequence.shots] == [-4.0, -2.0, 0.0, 2.0, 4.0]
+    assert sequence.shots[3].image("main") == "img/offset_main_0003.png"
+    for shots, message in (([{"role": "dance", "target": "wall"}], "role 'dance'"),
+                           ([{"role": "offset", "target": "moon"}], "target 'moon'"),
+                           ([{"role": "offset", "target": "wall", "cameras": ["aux9"]}],
+                            "aux9 not among the cameras"),
+                           ([{"role": "offset", "target": "wall",
+                              "pan_deg": {"from": 5, "to": 1, "step": 1}}], "from <= to")):
+        with pytest.raises(InputError, match=message):
+            load_sequence(_sequence(tmp_path, shots=shots))
+
+
+def test_an_interrupted_acquisition_resumes(tmp_path):
+    sequence = load_sequence(_sequence(tmp_path))
+    turntable = SimTurntable()
+    cameras = {"main": TwinLiveCamera("main", "wall", turntable, {"pan": "pan",
+                                                                 "tilt": "tilt"})}
+    folder = tmp_path / "set"
+    job = acquire(sequence, folder, turntable, cameras, simulated=True)
+    for _ in range(3):  # the first report, then two shots: then the operator stops it
+        next(job)
+    job.close()
+    partial = load_imageset(folder)
+    assert [f.image for f in partial.frames] == ["img/offset_main_0000.png",
+                                                 "img/offset_main_0001.png"]
+    assert partial.frames[1].pan_deg == pytest.approx(-2.0)  # read back from the turntable
+    run_job(acquire(sequence, folder, turntable, cameras, simulated=True))
+    whole = load_imageset(folder)
+    assert len(whole.frames) == 5 and len({f.image for f in whole.frames}) == 5
+    assert whole.extra["simulated"]
+    assert all((folder / f.image).stat().st_size > 1000 for f in whole.frames)
+
+
+def test_a_camera_that_fails_keeps_the_frames_taken(tmp_path):
+    sequence = load_sequence(_sequence(tmp_path))
+    turntable = SimTurntable()
+    source = tmp_path / "source"
+    run_job(acquire(load_sequence(_sequence(tmp_path, shots=[
+        {"role": "offset", "target": "wall", "pan_deg": {"from": 0, "to": 2, "step": 1}}])),
+        source, turntable, {"main": TwinLiveCamera("main", "wall", turntable,
+                                                   {"pan": "pan"})}))
+    replay = {"main": ReplayCamera(str(source), "main")}  # three images for five shots
+    with pytest.raises(DeviceError, match="no more images"):
+        run_job(acquire(sequence, tmp_path / "set", turntable, replay))
+    assert len(load_imageset(tmp_path / "set").frames) == 3
+
+
+def test_rotvis_acquire_turns_the_emulated_controller(tmp_path, capsys):
+    from app.cli import main
+
+    emulator = subprocess.Popen([sys.executable, "-m", "app", "device", "emulate", "pi-gcs"],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        port = emulator.stdout.readline().strip()
+        assert main(["device", "home", "--driver", "pi-gcs", "--port", port]) == 0
+        sequence = _sequence(tmp_path, turntable={"driver": "pi-gcs", "port": port,
+                                                  "axes": {"pan": "1", "tilt": "2"}})
+        out = tmp_path / "sweep"
+        assert main(["acquire", str(sequence), "-o", str(out), "-q"]) == 0
+        frames = load_imageset(out).frames
+        assert [f.pan_deg for f in frames] == pytest.approx([-4, -2, 0, 2, 4])
+        # and the sweep is a real offset set: rotvis finds seed 000's 82.02 mm in it
+        truth = tmp_path / "truth.yaml"
+        model = default_rig().cameras["main"].model
+        truth.write_text(yaml.safe_dump({"rotvis_calibration": 1, "cameras": {"main": {
+            "image_size": list(model.image_size),
+            "camera_matrix": model.camera_matrix.tolist(),
+            "dist_coeffs": model.dist_coeffs.tolist()}}}))
+        calibration = tmp_path / "calibration.yaml"
+        assert main(["offset", str(out), "--calib", str(truth), "-o", str(calibration),
+                     "-q"]) == 0
+        offset = yaml.safe_load(calibration.read_text())["offset"]
+        assert offset["distance_mm"] == pytest.approx(82.02, abs=4 * offset["distance_std_mm"])
+    finally:
+        emulator.terminate()
+        emulator.wait(timeout=5)
