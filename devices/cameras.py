@@ -102,10 +102,13 @@ class ReplayCamera:
 class TwinLiveCamera:
     """One of the twin's cameras, rendering `target` as it stands at the turntable's
     current angles (read from `turntable`, any motion controller, and its `axes`
-    mapping of pan and tilt to the controller's axis names)."""
+    mapping of pan and tilt to the controller's axis names). With a `stage` (a motion
+    controller whose axes `stage_axes` maps from the camera's own "x", "y", "z", mm)
+    the camera sits moved by the stage's positions along its own axes."""
 
     def __init__(self, camera: str, target: str, turntable, axes: dict[str, str],
-                 rig=None, noise_std: float = 1.5, blur_sigma_px: float = 0.6, seed: int = 0):
+                 rig=None, noise_std: float = 1.5, blur_sigma_px: float = 0.6, seed: int = 0,
+                 stage=None, stage_axes: dict[str, str] | None = None):
         from core.twin.render import Renderer
         from core.twin.rig import default_rig
 
@@ -119,6 +122,7 @@ class TwinLiveCamera:
         self.name = f"twin camera {camera}"
         self.camera, self.target = camera, target
         self.turntable, self.axes = turntable, axes
+        self.stage, self.stage_axes = stage, stage_axes or {}
         self.noise_std, self.blur_sigma_px = noise_std, blur_sigma_px
         self._rng = np.random.default_rng(seed)
         self._renderer = Renderer(self.rig.cameras[camera].model, supersample=2)
@@ -131,10 +135,21 @@ class TwinLiveCamera:
         return tuple(self.turntable.position(self.axes[name]) if name in self.axes else 0.0
                      for name in ("pan", "tilt"))
 
+    def shift_mm(self) -> np.ndarray:
+        """Where the stage has moved the camera, in its own frame (mm)."""
+        if self.stage is None:
+            return np.zeros(3)
+        return np.array([self.stage.position(self.stage_axes[c]) if c in self.stage_axes
+                         else 0.0 for c in "xyz"])
+
     def grab(self) -> Grab:
+        from core.kinematics import Pose
+
         pan, tilt = self.angles()
         board = self.rig.board_in_world(self.target, pan, tilt)
-        pose = self.rig.board_in_camera(self.camera, board, pan, tilt)
+        seat = self.rig.camera_in_world(self.camera, pan, tilt)
+        seat = Pose(seat.R, seat.t + seat.R @ self.shift_mm())  # x_world = R (x + d) + t
+        pose = board.then(seat.inverse())
         image = self._renderer.render(self.rig.targets[self.target].target, pose.R, pose.t,
                                       blur_sigma_px=self.blur_sigma_px,
                                       noise_std=self.noise_std, rng=self._rng,

@@ -25,9 +25,15 @@ def _grbl_emulator():
 
 
 def _sim(port: str, **options):
-    from devices.sim_turntable import SimTurntable
+    from devices.sim_motion import sim_turntable
 
-    return SimTurntable(port, **options)
+    return sim_turntable(port or "twin")
+
+
+def _sim_stage(port: str, **options):
+    from devices.sim_motion import sim_stage
+
+    return sim_stage(port or "twin")
 
 
 def _pi_gcs_emulator():
@@ -38,7 +44,9 @@ def _pi_gcs_emulator():
 
 DRIVERS = {"pi-gcs": (_pi_gcs, "Physik Instrumente GCS 2 controllers (C-863, C-884, ...)"),
            "grbl": (_grbl, "GRBL 1.1 G-code controllers (home-built and open turntables)"),
-           "sim": (_sim, "the digital twin's turntable, in this process (simulated)")}
+           "sim": (_sim, "the digital twin's turntable, in this process (simulated)"),
+           "sim-stage": (_sim_stage, "the digital twin's translation stage under the main "
+                         "camera, in this process (simulated)")}
 EMULATORS = {"pi-gcs": _pi_gcs_emulator, "grbl": _grbl_emulator}
 
 

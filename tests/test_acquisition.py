@@ -16,7 +16,7 @@ from core.imageset import load_imageset
 from core.jobs import run_job
 from core.twin.rig import default_rig
 from devices.cameras import ReplayCamera, TwinLiveCamera
-from devices.sim_turntable import SimTurntable
+from devices.sim_motion import sim_turntable
 
 SEQUENCE = {
     "rotvis_sequence": 1,
@@ -51,7 +51,7 @@ def test_the_sequence_file(tmp_path):
 
 def test_an_interrupted_acquisition_resumes(tmp_path):
     sequence = load_sequence(_sequence(tmp_path))
-    turntable = SimTurntable()
+    turntable = sim_turntable()
     cameras = {"main": TwinLiveCamera("main", "wall", turntable, {"pan": "pan",
                                                                  "tilt": "tilt"})}
     folder = tmp_path / "set"
@@ -72,7 +72,7 @@ def test_an_interrupted_acquisition_resumes(tmp_path):
 
 def test_a_camera_that_fails_keeps_the_frames_taken(tmp_path):
     sequence = load_sequence(_sequence(tmp_path))
-    turntable = SimTurntable()
+    turntable = sim_turntable()
     source = tmp_path / "source"
     run_job(acquire(load_sequence(_sequence(tmp_path, shots=[
         {"role": "offset", "target": "wall", "pan_deg": {"from": 0, "to": 2, "step": 1}}])),

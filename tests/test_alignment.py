@@ -1,0 +1,54 @@
+"""Closed-loop alignment on the simulated rig: the offset measured, the stage moved,
+measured again, until the optical centre is on the pan axis."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from core.alignment import align
+from core.errors import DegenerateGeometry
+from core.jobs import run_job
+from devices.cameras import TwinLiveCamera
+from devices.sim_motion import sim_stage, sim_turntable
+
+
+def _rig():
+    turntable, stage = sim_turntable(), sim_stage()
+    camera = TwinLiveCamera("main", "wall", turntable, {"pan": "pan", "tilt": "tilt"},
+                            stage=stage, stage_axes={"x": "x", "z": "z"})
+    return turntable, stage, camera
+
+
+def test_the_loop_puts_the_optical_centre_on_the_axis():
+    turntable, stage, camera = _rig()
+    wall = camera.rig.targets["wall"].target
+    result = run_job(align(turntable, "pan", stage, {"x": "x", "z": "z"}, camera,
+                           camera.rig.cameras["main"].model, wall,
+                           list(np.arange(-10.0, 10.5, 2.0)), tolerance_mm=0.3,
+                           max_steps=4, settle_s=0.0))
+    assert result.converged and result.distance_mm <= 0.3
+    assert result.log[0]["distance_mm"] == pytest.approx(82.02, abs=0.5)
+    assert 2 <= len(result.log) <= 4  # one move does most of it
+    # the truth: how far the moved optical centre now is from the twin's pan axis
+    shift = camera.shift_mm()
+    assert camera.rig.turntable.pan.distance_to(shift) < 0.3
+    assert result.log[0]["left_for_the_operator_mm"]["y"] == pytest.approx(0.0, abs=0.5)
+
+
+def test_steps_run_out_and_everything_is_logged():
+    turntable, stage, camera = _rig()
+    wall = camera.rig.targets["wall"].target
+    result = run_job(align(turntable, "pan", stage, {"x": "x", "z": "z"}, camera,
+                           camera.rig.cameras["main"].model, wall, [-6.0, -2.0, 2.0, 6.0],
+                           tolerance_mm=0.001, max_steps=1, settle_s=0.0))
+    assert not result.converged and len(result.log) == 2
+    assert result.log[1]["distance_mm"] < result.log[0]["distance_mm"]
+
+
+def test_a_sweep_that_loses_the_target():
+    turntable, stage, camera = _rig()
+    with pytest.raises(DegenerateGeometry, match="found in 0 of 3 frames"):
+        run_job(align(turntable, "pan", stage, {"x": "x", "z": "z"}, camera,
+                      camera.rig.cameras["main"].model, camera.rig.targets["wall"].target,
+                      [120.0, 130.0, 140.0], tolerance_mm=0.3, settle_s=0.0))
