@@ -14,7 +14,7 @@ import sys
 import traceback
 from pathlib import Path
 
-from app.device_cli import add_acquire_command, add_device_commands
+from app.device_cli import add_acquire_command, add_align_command, add_device_commands
 from app.progress import TerminalProgress
 from core import __version__
 from core.errors import DeviceError, InputError
@@ -106,6 +106,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_device_commands(commands)
     add_acquire_command(commands)
+    add_align_command(commands)
 
     p = commands.add_parser("export", help="a camera's intrinsics in another tool's format")
     p.add_argument("calibration", help="calibration.yaml")
@@ -185,7 +186,8 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_FAILURE
     except KeyboardInterrupt:
         progress.end_line()
-        print("rotvis: interrupted; nothing was written", file=sys.stderr)
+        print(f"rotvis: interrupted; {getattr(args, 'interrupted', 'nothing was written')}",
+              file=sys.stderr)
         return EXIT_FAILURE
     except Exception as exc:  # a defect or an environment failure: say so, with the trace
         progress.end_line()

@@ -135,7 +135,8 @@ def add_acquire_command(commands) -> None:
     p.add_argument("--port", help="the turntable's port (wins over the sequence file's)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on standard error")
-    p.set_defaults(run=_acquire)
+    p.set_defaults(run=_acquire, interrupted="the image set keeps every shot taken; the "
+                   "same command resumes it")
 
 
 def _acquire(args, progress) -> dict:
@@ -163,3 +164,65 @@ def _acquire(args, progress) -> dict:
     frames = len(load_imageset(manifest).frames)
     return {"imageset": str(manifest), "frames": frames,
             "summary": [f"{frames} frames in {manifest}"]}
+
+
+def add_align_command(commands) -> None:
+    p = commands.add_parser("align", help="closed-loop alignment (seed 000): measure the "
+                            "offset, move the stage, until the optical centre is on the axis")
+    p.add_argument("sequence", help="the sequence file with its alignment section")
+    p.add_argument("--calib", required=True, help="a calibration file with the camera's "
+                   "intrinsics")
+    p.add_argument("--log", help="where to write every measurement (YAML; default "
+                   "alignment_log.yaml beside the sequence)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress on standard error")
+    p.set_defaults(run=_align, interrupted="the log keeps every measurement made")
+
+
+def _align(args, progress) -> dict:
+    from pathlib import Path
+
+    from core.acquisition import load_sequence
+    from core.alignment import align
+    from core.calibfile import camera_model, load_calibration
+    from core.errors import InputError
+    from core.files import dump_yaml, write_atomically
+    from core.jobs import run_job
+    from devices.cameras import open_camera
+    from devices.registry import open_controller
+
+    sequence = load_sequence(args.sequence)
+    plan = sequence.alignment
+    if plan is None:
+        raise InputError("the sequence has no alignment section (stage, camera, target, "
+                         "pan_deg, tolerance_mm)", args.sequence)
+    model = camera_model(load_calibration(args.calib), plan.camera, args.calib)
+    log_path = Path(args.log) if args.log else Path(args.sequence).with_name(
+        "alignment_log.yaml")
+    table, stage_spec = sequence.turntable, plan.stage
+    turntable = open_controller(table["driver"], table.get("port", ""))
+    stage = camera = None
+    log: list[dict] = []
+    try:
+        stage = open_controller(stage_spec["driver"], stage_spec.get("port", ""))
+        camera = open_camera(plan.camera, sequence.cameras[plan.camera], turntable,
+                             table["axes"], stage, stage_spec["axes"])
+        result = run_job(align(turntable, table["axes"]["pan"], stage, stage_spec["axes"],
+                               camera, model, sequence.targets[plan.target], plan.angles_deg,
+                               plan.tolerance_mm, plan.max_steps, sequence.settle_s,
+                               stage_spec.get("signs"), log), progress)
+    finally:
+        if log:  # every measurement made, also when a device failed half way
+            write_atomically(log_path, dump_yaml({"rotvis_alignment_log": 1,
+                                                  "measurements": log}))
+        for device in (camera, stage, turntable):
+            if device is not None:
+                device.close()
+    lines = [f"step {e['step']}: {e['distance_mm']:.3f} ± {e['distance_std_mm']:.3f} mm from "
+             "the axis" for e in result.log]
+    lines.append(("aligned: " if result.converged else "not aligned after "
+                  f"{plan.max_steps} moves: ") + f"{result.distance_mm:.3f} mm (tolerance "
+                 f"{plan.tolerance_mm:g} mm)")
+    lines.append(f"wrote {log_path}")
+    return {"converged": result.converged, "distance_mm": result.distance_mm,
+            "log": result.log, "summary": lines}

@@ -12,6 +12,16 @@ A sequence file (YAML):
       main: {backend: twin, target: wall}
     shots:                              # angles: a number or {from, to, step} (deg)
       - {role: offset, target: wall, cameras: [main], pan_deg: {from: -10, to: 10, step: 1}}
+    alignment:                          # for rotvis align (core.alignment), optional
+      stage: {driver: pi-gcs, port: /dev/ttyUSB1, axes: {x: "1", z: "2"}, signs: {z: -1}}
+      camera: main
+      target: wall
+      pan_deg: {from: -10, to: 10, step: 2}
+      tolerance_mm: 0.1
+      max_steps: 5
+
+The file is the rig's configuration too: which controller axes are pan and tilt, which
+stage axes move the camera along its own x and z.
 
 Every shot's readings are the turntable's read back after the move, not the ones
 asked for. Images are `img/<role>_<camera>_<shot>.png`; a rerun skips every shot
@@ -54,12 +64,26 @@ class PlannedShot:
 
 
 @dataclass(frozen=True)
+class AlignmentPlan:
+    """What `rotvis align` does: the stage (driver, port, axes from the camera's x, y, z
+    to the stage's, signs), the camera and target it watches, the sweep, the goal."""
+
+    stage: dict
+    camera: str
+    target: str
+    angles_deg: list[float]
+    tolerance_mm: float
+    max_steps: int
+
+
+@dataclass(frozen=True)
 class Sequence:
     turntable: dict  # driver, port, axes {pan: id, tilt: id}
     cameras: dict[str, dict]  # name: backend options
     targets: dict[str, Target]
     shots: list[PlannedShot]
     settle_s: float = 0.2
+    alignment: AlignmentPlan | None = None
 
 
 def load_sequence(path: str | os.PathLike) -> Sequence:
@@ -99,12 +123,38 @@ def load_sequence(path: str | os.PathLike) -> Sequence:
         for pan, tilt in itertools.product(pans, tilts):
             shots.append(PlannedShot(len(shots), role, target, names, pan, tilt,
                                      spec.get("position")))
-    if not shots:
+    alignment = _alignment(doc.get("alignment"), cameras, targets, f"{where}: alignment")
+    if not shots and alignment is None:
         raise InputError("shots: the sequence takes no images", where)
     settle = doc.get("settle_s", 0.2)
     if not isinstance(settle, int | float) or settle < 0:
         raise InputError("settle_s must be a number of seconds, 0 or more", where)
-    return Sequence({**table, "axes": axes}, cameras, targets, shots, float(settle))
+    return Sequence({**table, "axes": axes}, cameras, targets, shots, float(settle), alignment)
+
+
+def _alignment(spec, cameras: dict, targets: dict, where: str) -> AlignmentPlan | None:
+    if spec is None:
+        return None
+    if not isinstance(spec, dict):
+        raise InputError("a mapping: stage, camera, target, pan_deg, tolerance_mm", where)
+    stage = spec.get("stage")
+    if not isinstance(stage, dict) or "driver" not in stage or not isinstance(
+            stage.get("axes"), dict) or not set(stage["axes"]) <= {"x", "y", "z"}:
+        raise InputError("stage: a driver, its port, and axes from the camera's x, y, z to "
+                         "the stage's", where)
+    camera, target = spec.get("camera"), spec.get("target")
+    if camera not in cameras:
+        raise InputError(f"camera {camera!r} is not among the cameras", where)
+    if target not in targets:
+        raise InputError(f"target {target!r} is not among the targets", where)
+    tolerance, steps = spec.get("tolerance_mm", 0.1), spec.get("max_steps", 5)
+    if not isinstance(tolerance, int | float) or tolerance <= 0:
+        raise InputError("tolerance_mm must be a positive number", where)
+    if not isinstance(steps, int) or steps < 1:
+        raise InputError("max_steps must be a whole number, 1 or more", where)
+    angles = _angles(spec.get("pan_deg", {"from": -10, "to": 10, "step": 2}),
+                     f"{where}.pan_deg")
+    return AlignmentPlan(stage, camera, target, angles, float(tolerance), steps)
 
 
 def _angles(spec, where: str) -> list[float]:

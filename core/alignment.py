@@ -37,15 +37,18 @@ class AlignmentResult:
 def align(turntable, pan_axis: str, stage, stage_axes: dict[str, str], camera,
           model: CameraModel, target: Target, angles_deg: list[float], tolerance_mm: float,
           max_steps: int = 5, settle_s: float = 0.1,
-          stage_signs: dict[str, float] | None = None) -> Job[AlignmentResult]:
+          stage_signs: dict[str, float] | None = None,
+          log: list[dict] | None = None) -> Job[AlignmentResult]:
     """The loop. `turntable`, `stage`: `core.motion.MotionController`s; `camera`: a
     `core.capture.Camera` on the turntable, `model` its intrinsics; `angles_deg`: the
-    pan readings of each sweep (a few degrees either side of where it sees `target`)."""
+    pan readings of each sweep (a few degrees either side of where it sees `target`).
+    `log`, when given, receives each measurement as it is made (so that a caller keeps
+    them when a device fails half way)."""
     from core.detection import NotFound, detect_target
     from core.offset import OffsetView, coordinate_transformation, joint_fit
 
     signs = {c: 1.0 for c in stage_axes} | (stage_signs or {})
-    log: list[dict] = []
+    log = [] if log is None else log
     total = max_steps + 1
     for step in range(total):
         yield Progress("measuring the offset", step, total)

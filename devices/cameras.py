@@ -166,14 +166,17 @@ class TwinLiveCamera:
         """Nothing to release."""
 
 
-def open_camera(name: str, spec: dict, turntable, axes: dict[str, str]):
+def open_camera(name: str, spec: dict, turntable, axes: dict[str, str], stage=None,
+                stage_axes: dict[str, str] | None = None):
     """A camera from a sequence file's entry: backend opencv (source), replay
-    (imageset, camera) or twin (target, camera: the rig's camera, default `name`)."""
+    (imageset, camera) or twin (target, camera: the rig's camera, default `name`; riding
+    `stage` when given)."""
     backend = spec.get("backend")
     if backend == "opencv":
         return OpenCvCamera(str(spec.get("source", "0")))
     if backend == "replay":
         return ReplayCamera(spec["imageset"], spec.get("camera", name))
     if backend == "twin":
-        return TwinLiveCamera(spec.get("camera", name), spec["target"], turntable, axes)
+        return TwinLiveCamera(spec.get("camera", name), spec["target"], turntable, axes,
+                              stage=stage, stage_axes=stage_axes)
     raise InputError(f"camera {name}: backend {backend!r} is not one of opencv, replay, twin")

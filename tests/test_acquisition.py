@@ -113,3 +113,26 @@ def test_rotvis_acquire_turns_the_emulated_controller(tmp_path, capsys):
     finally:
         emulator.terminate()
         emulator.wait(timeout=5)
+
+
+def test_rotvis_acquire_interrupted_then_resumed(tmp_path):
+    """Ctrl-C in the middle of `rotvis acquire`: a valid, partial set; the same command
+    again finishes it."""
+    import signal
+    import time
+
+    sequence = _sequence(tmp_path, settle_s=0.4)
+    out = tmp_path / "sweep"
+    command = [sys.executable, "-m", "app", "acquire", str(sequence), "-o", str(out), "-q"]
+    running = subprocess.Popen(command, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not (out / "imageset.yaml").exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    running.send_signal(signal.SIGINT)
+    _, err = running.communicate(timeout=30)
+    assert running.returncode == 1 and "keeps every shot taken" in err
+    taken = len(load_imageset(out).frames)
+    assert 1 <= taken < 5
+    finished = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert finished.returncode == 0, finished.stderr
+    assert [f.pan_deg for f in load_imageset(out).frames] == pytest.approx([-4, -2, 0, 2, 4])

@@ -52,3 +52,32 @@ def test_a_sweep_that_loses_the_target():
         run_job(align(turntable, "pan", stage, {"x": "x", "z": "z"}, camera,
                       camera.rig.cameras["main"].model, camera.rig.targets["wall"].target,
                       [120.0, 130.0, 140.0], tolerance_mm=0.3, settle_s=0.0))
+
+
+def test_rotvis_align_on_the_simulated_rig(tmp_path, capsys):
+    import yaml
+
+    from app.cli import main
+    from core.twin.rig import default_rig
+
+    model = default_rig().cameras["main"].model
+    calibration = tmp_path / "calibration.yaml"
+    calibration.write_text(yaml.safe_dump({"rotvis_calibration": 1, "cameras": {"main": {
+        "image_size": list(model.image_size), "camera_matrix": model.camera_matrix.tolist(),
+        "dist_coeffs": model.dist_coeffs.tolist()}}}))
+    sequence = tmp_path / "rig.yaml"
+    sequence.write_text(yaml.safe_dump({
+        "rotvis_sequence": 1, "settle_s": 0.0,
+        "turntable": {"driver": "sim", "axes": {"pan": "pan", "tilt": "tilt"}},
+        "targets": {"wall": {"type": "chessboard", "grid": [11, 8], "spacing_mm": 15}},
+        "cameras": {"main": {"backend": "twin", "target": "wall"}},
+        "alignment": {"stage": {"driver": "sim-stage", "axes": {"x": "x", "z": "z"}},
+                      "camera": "main", "target": "wall",
+                      "pan_deg": {"from": -10, "to": 10, "step": 4}, "tolerance_mm": 0.5,
+                      "max_steps": 3}}))
+    assert main(["align", str(sequence), "--calib", str(calibration), "-q"]) == 0
+    out = capsys.readouterr().out
+    assert "aligned: " in out
+    log = yaml.safe_load((tmp_path / "alignment_log.yaml").read_text())["measurements"]
+    assert log[0]["distance_mm"] == pytest.approx(82.02, abs=0.5)
+    assert log[-1]["distance_mm"] < 0.5
