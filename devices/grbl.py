@@ -179,6 +179,11 @@ class GrblController:
         self._command("$H", timeout_s=timeout_s)
         self._targets.clear()
 
+    def unlock(self) -> None:
+        """Clear the alarm lock without homing ($X), for a turntable without limit
+        switches: its position is then wherever it was at power-up."""
+        self._command("$X")
+
     def stop(self) -> None:
         """Feed hold (the motion decelerates and stops, position kept), then a soft reset
         to drop what was still planned."""

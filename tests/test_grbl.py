@@ -48,6 +48,12 @@ def test_locked_until_homed_then_moves_and_reads_back(controller):
     assert controller.on_target("Y") and controller.position("Y") == pytest.approx(-30.0)
 
 
+def test_unlock_without_homing(controller):
+    controller.unlock()
+    assert controller.status()["state"] == "Idle"
+    assert controller.move_to("Z", -5.0) == pytest.approx(-5.0)
+
+
 def test_stop_in_the_middle_of_a_move_keeps_the_position(controller):
     controller.home()
     controller.move_to("X", -300.0, wait=False)
