@@ -104,6 +104,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     from core.export import FORMATS
 
+    p = commands.add_parser("gui", help="the desktop application")
+    p.add_argument("--sim", action="store_true", help="on the simulated rig (also the "
+                   "default while no hardware is configured)")
+    p.add_argument("--screenshot", metavar="DIR", help="save PNGs of the main window and "
+                   "of each wizard's first page into DIR, and exit")
+    p.set_defaults(run=_cmd_gui)
+
     add_device_commands(commands)
     add_acquire_command(commands)
     add_align_command(commands)
@@ -217,6 +224,16 @@ def _finite_or_null(value):
 
 
 # --- commands: each returns {"summary": [lines], "warnings": [...], ...results} ----------
+
+def _cmd_gui(args, progress) -> dict:
+    from app.gui.launch import run_gui
+
+    status = run_gui(simulated=True, screenshot_dir=args.screenshot)
+    summary = [f"screenshots in {args.screenshot}"] if args.screenshot else []
+    if status:
+        raise InputError(f"the application ended with status {status}")
+    return {"summary": summary}
+
 
 def _cmd_batch(args, progress) -> dict:
     steps = [s.strip() for s in args.steps.split(",") if s.strip()] if args.steps else None

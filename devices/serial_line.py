@@ -16,6 +16,18 @@ from core.errors import DeviceError
 LOG = logging.getLogger("rotvis.devices")
 
 
+def _port_errors() -> tuple:
+    """What a failing port raises: pyserial's errors, the system's, and on POSIX the
+    terminal layer's (tcdrain on a hung-up line raises termios.error, not OSError)."""
+    import serial
+
+    try:
+        import termios
+    except ImportError:  # Windows
+        return (serial.SerialException, OSError)
+    return (serial.SerialException, OSError, termios.error)
+
+
 class SerialLine:
     """Lines of text to and from one device."""
 
@@ -33,35 +45,32 @@ class SerialLine:
             raise DeviceError(device, f"cannot open the port ({_reason(exc)})") from None
 
     def write_line(self, text: str) -> None:
-        import serial
 
         LOG.debug("%s > %s", self.device, text)
         try:
             self._port.write(text.encode("ascii") + self.newline)
             self._port.flush()
-        except (serial.SerialException, OSError) as exc:
+        except _port_errors() as exc:
             raise DeviceError(self.device, f"the connection was lost ({_reason(exc)})") from None
 
     def write_bytes(self, data: bytes) -> None:
         """Raw bytes without a line ending (single-character commands)."""
-        import serial
 
         LOG.debug("%s > %r", self.device, data)
         try:
             self._port.write(data)
             self._port.flush()
-        except (serial.SerialException, OSError) as exc:
+        except _port_errors() as exc:
             raise DeviceError(self.device, f"the connection was lost ({_reason(exc)})") from None
 
     def read_line(self, timeout_s: float | None = None) -> str:
         """The next line without its ending; DeviceError when none comes in time."""
-        import serial
 
         if timeout_s is not None:
             self._port.timeout = timeout_s
         try:
             raw = self._port.read_until(self.newline)
-        except (serial.SerialException, OSError) as exc:
+        except _port_errors() as exc:
             raise DeviceError(self.device, f"the connection was lost ({_reason(exc)})") from None
         finally:
             if timeout_s is not None:
@@ -76,11 +85,10 @@ class SerialLine:
 
     def discard_input(self) -> None:
         """Forget whatever the device sent that nobody read."""
-        import serial
 
         try:
             self._port.reset_input_buffer()
-        except (serial.SerialException, OSError) as exc:
+        except _port_errors() as exc:
             raise DeviceError(self.device, f"the connection was lost ({_reason(exc)})") from None
 
     def close(self) -> None:

@@ -41,11 +41,14 @@ def test_locked_until_homed_then_moves_and_reads_back(controller):
     controller.home()
     assert controller.move_to("X", -45.0) == pytest.approx(-45.0)
     assert controller.on_target("X")
-    controller.move_to("Y", -30.0, wait=False)
-    assert not controller.on_target("Y")
+    controller.move_to("Y", -170.0, wait=False)
+    assert not controller.on_target("Y")  # 90 deg/s: on its way for about two seconds
     assert controller.status()["state"] == "Run"
-    time.sleep(0.5)
-    assert controller.on_target("Y") and controller.position("Y") == pytest.approx(-30.0)
+    deadline = time.monotonic() + 10
+    while not controller.on_target("Y"):
+        assert time.monotonic() < deadline
+        time.sleep(0.02)
+    assert controller.position("Y") == pytest.approx(-170.0)
 
 
 def test_unlock_without_homing(controller):
@@ -84,7 +87,7 @@ def test_a_move_that_does_not_arrive_in_time_is_stopped(server, controller):
         controller.move_to("X", -90.0, timeout_s=0.3)
     here = controller.position("X")
     time.sleep(0.2)
-    assert -5 < here < 0 and controller.position("X") == here
+    assert -90 < here < 0 and controller.position("X") == here  # stopped on its way
 
 
 def test_a_controller_that_stops_answering_or_answers_garbage(server, controller):

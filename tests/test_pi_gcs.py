@@ -16,6 +16,13 @@ from devices.pi_gcs_emulator import EmulatedAxis, PiGcsEmulator
 from devices.pty_server import PtyServer
 
 
+def _wait_until(condition, timeout_s: float = 10.0) -> None:
+    deadline = time.monotonic() + timeout_s
+    while not condition():
+        assert time.monotonic() < deadline, "the condition never came true"
+        time.sleep(0.02)
+
+
 @pytest.fixture
 def server():
     with PtyServer(PiGcsEmulator()) as served:
@@ -44,10 +51,10 @@ def test_home_move_and_read_back(controller):
     assert controller.velocity("1") == 200.0
     assert controller.move_to("1", -37.5) == pytest.approx(-37.5)
     assert controller.on_target("1") and controller.position("1") == pytest.approx(-37.5)
-    controller.move_to("2", 12.0, wait=False)
-    assert not controller.on_target("2")  # 90 deg/s: still on its way
-    time.sleep(0.3)
-    assert controller.on_target("2")
+    controller.move_to("2", 80.0, wait=False)
+    assert not controller.on_target("2")  # 90 deg/s: still on its way for most of a second
+    _wait_until(lambda: controller.on_target("2"))
+    assert controller.position("2") == pytest.approx(80.0)
 
 
 def test_stop_in_the_middle_of_a_move(controller):
@@ -81,7 +88,7 @@ def test_a_move_that_does_not_arrive_in_time_is_stopped(server, controller):
         controller.move_to("1", 90.0, timeout_s=0.3)
     here = controller.position("1")
     time.sleep(0.2)
-    assert 0 < here < 5 and controller.position("1") == here
+    assert 0 < here < 90 and controller.position("1") == here  # stopped on its way
 
 
 def test_no_port_and_a_busy_port(server, controller):

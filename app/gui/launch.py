@@ -1,0 +1,38 @@
+"""`rotvis gui`: start the application, or save screenshots of it and exit."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+
+def run_gui(simulated: bool = True, screenshot_dir: str | None = None) -> int:
+    from app.gui.main_window import MainWindow
+    from app.gui.qt import QtWidgets
+
+    app = QtWidgets.QApplication.instance() or QtWidgets.QApplication(sys.argv[:1])
+    window = MainWindow(simulated=simulated)
+    window.show()
+    if screenshot_dir is None:
+        return app.exec()
+    folder = Path(screenshot_dir)
+    folder.mkdir(parents=True, exist_ok=True)
+    save_screenshots(window, folder)
+    window.close()
+    return 0
+
+
+def save_screenshots(window, folder: Path) -> list[Path]:
+    """PNGs of the main window and of each wizard's first page."""
+    from app.gui.qt import QtWidgets
+
+    app = QtWidgets.QApplication.instance()
+    app.processEvents()
+    written = [folder / "main_window.png"]
+    window.grab().save(str(written[0]))
+    wizard = window.open_intrinsics()
+    app.processEvents()
+    written.append(folder / "intrinsics_wizard.png")
+    wizard.grab().save(str(written[1]))
+    wizard.reject()
+    return written

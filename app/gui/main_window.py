@@ -1,0 +1,141 @@
+"""The main window: the rig (simulated unless hardware is configured, and always saying
+which), the project folder, the wizards, the results so far, and the log.
+
+Settings (the project folder) are kept between runs with QSettings.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+from app.gui.qt import QtCore, QtGui, QtWidgets
+
+LOG = logging.getLogger("rotvis")
+
+
+class LogPane(QtWidgets.QPlainTextEdit):
+    """The log: what every step did, and the details of what went wrong."""
+
+    line = QtCore.Signal(str)  # from any thread: appended on the UI thread
+
+    def __init__(self):
+        super().__init__()
+        self.setReadOnly(True)
+        self.setMaximumBlockCount(5000)
+        self.line.connect(self.appendPlainText)
+
+
+class _ToPane(logging.Handler):
+    def __init__(self, pane: LogPane):
+        super().__init__(logging.INFO)
+        self.pane = pane
+        self.setFormatter(logging.Formatter("%(asctime)s %(message)s", "%H:%M:%S"))
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.pane.line.emit(self.format(record))
+
+
+class MainWindow(QtWidgets.QMainWindow):
+    def __init__(self, simulated: bool = True, settings: QtCore.QSettings | None = None):
+        super().__init__()
+        self.settings = settings or QtCore.QSettings("rotvis", "rotvis")
+        self.pool = QtCore.QThreadPool()
+        self.simulated = simulated
+        self.setWindowTitle("rotvis" + (" — simulated rig" if simulated else ""))
+        self.resize(1000, 680)
+
+        self.log_pane = LogPane()
+        self._handler = _ToPane(self.log_pane)
+        LOG.addHandler(self._handler)
+        LOG.setLevel(logging.INFO)
+
+        rig = QtWidgets.QGroupBox("Rig")
+        rig_layout = QtWidgets.QVBoxLayout(rig)
+        self.rig_label = QtWidgets.QLabel(
+            "Simulated rig: the digital twin (no hardware configured). Everything taken "
+            "with it is marked simulated." if simulated else "Hardware rig")
+        self.rig_label.setWordWrap(True)
+        if simulated:
+            self.rig_label.setStyleSheet("color: #a04000; font-weight: bold;")
+        rig_layout.addWidget(self.rig_label)
+
+        project = QtWidgets.QGroupBox("Project")
+        project_layout = QtWidgets.QHBoxLayout(project)
+        self.project_label = QtWidgets.QLabel()
+        self.project_label.setTextInteractionFlags(QtCore.Qt.TextSelectableByMouse)
+        change = QtWidgets.QPushButton("Change…")
+        change.clicked.connect(self._choose_project)
+        project_layout.addWidget(self.project_label, 1)
+        project_layout.addWidget(change)
+
+        wizards = QtWidgets.QGroupBox("Wizards")
+        wizards_layout = QtWidgets.QVBoxLayout(wizards)
+        self.intrinsics_button = QtWidgets.QPushButton("Camera intrinsics…")
+        self.intrinsics_button.clicked.connect(self.open_intrinsics)
+        wizards_layout.addWidget(self.intrinsics_button)
+        wizards_layout.addStretch(1)
+
+        self.results = QtWidgets.QPlainTextEdit()
+        self.results.setReadOnly(True)
+        results_box = QtWidgets.QGroupBox("Results so far (calibration.yaml)")
+        QtWidgets.QVBoxLayout(results_box).addWidget(self.results)
+
+        left = QtWidgets.QWidget()
+        left_layout = QtWidgets.QVBoxLayout(left)
+        for box in (rig, project, wizards):
+            left_layout.addWidget(box)
+        upper = QtWidgets.QSplitter()
+        upper.addWidget(left)
+        upper.addWidget(results_box)
+        upper.setStretchFactor(1, 1)
+        log_box = QtWidgets.QGroupBox("Log")
+        QtWidgets.QVBoxLayout(log_box).addWidget(self.log_pane)
+        main = QtWidgets.QSplitter(QtCore.Qt.Vertical)
+        main.addWidget(upper)
+        main.addWidget(log_box)
+        main.setStretchFactor(0, 3)
+        self.setCentralWidget(main)
+
+        default = Path.home() / "rotvis-project"
+        self.set_project(Path(self.settings.value("project", str(default))))
+        LOG.info("rotvis started on the %s", "simulated rig" if simulated else "hardware rig")
+
+    # --- the project -------------------------------------------------------------------
+
+    @property
+    def project(self) -> Path:
+        return self._project
+
+    def set_project(self, folder: Path) -> None:
+        folder.mkdir(parents=True, exist_ok=True)
+        self._project = folder
+        self.settings.setValue("project", str(folder))
+        self.project_label.setText(str(folder))
+        self.show_results()
+
+    def _choose_project(self) -> None:
+        folder = QtWidgets.QFileDialog.getExistingDirectory(self, "Project folder",
+                                                            str(self.project))
+        if folder:
+            self.set_project(Path(folder))
+
+    def show_results(self) -> None:
+        path = self.project / "calibration.yaml"
+        self.results.setPlainText(path.read_text() if path.exists() else
+                                  "Nothing calibrated in this project yet.")
+
+    # --- wizards -----------------------------------------------------------------------
+
+    def open_intrinsics(self):
+        from app.gui.intrinsics_wizard import IntrinsicsWizard
+
+        wizard = IntrinsicsWizard(self.project, self.pool, LOG.info, self)
+        wizard.written.connect(lambda _: self.show_results())
+        wizard.show()
+        return wizard
+
+    def closeEvent(self, event: QtGui.QCloseEvent) -> None:
+        LOG.removeHandler(self._handler)
+        self.pool.waitForDone(5000)
+        super().closeEvent(event)

@@ -1,0 +1,56 @@
+"""Run a `core` job (a generator of `Progress`) off the UI thread.
+
+Only Qt signals cross from the worker into the window: progress, the result, a
+failure as one plain sentence (the trace goes to the log), or that it was cancelled.
+Cancel is checked between two of the job's steps.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+import traceback
+from collections.abc import Callable
+
+from app.gui.qt import QtCore
+from core.errors import Cancelled, RotvisError
+from core.jobs import run_job
+
+LOG = logging.getLogger("rotvis.gui")
+
+
+class JobSignals(QtCore.QObject):
+    progress = QtCore.Signal(str, int, int)  # stage, done, total
+    finished = QtCore.Signal(object)
+    failed = QtCore.Signal(str)
+    cancelled = QtCore.Signal()
+
+
+class JobWorker(QtCore.QRunnable):
+    """`make_job()` builds the generator in the worker thread and runs it there."""
+
+    def __init__(self, make_job: Callable):
+        super().__init__()
+        self.make_job = make_job
+        self.signals = JobSignals()
+        self._cancel = threading.Event()
+        self.setAutoDelete(False)  # the window keeps it until its signals are handled
+
+    def cancel(self) -> None:
+        self._cancel.set()
+
+    def run(self) -> None:
+        try:
+            result = run_job(self.make_job(),
+                             lambda p: self.signals.progress.emit(p.stage, p.done, p.total),
+                             self._cancel.is_set)
+        except Cancelled:
+            self.signals.cancelled.emit()
+        except RotvisError as exc:  # bad input, a device, too little data: its own words
+            self.signals.failed.emit(str(exc))
+        except Exception as exc:  # a defect: one sentence on screen, the trace in the log
+            LOG.error("internal error:\n%s", traceback.format_exc())
+            self.signals.failed.emit(f"An internal error stopped the work ({exc}); the "
+                                     "log has the details.")
+        else:
+            self.signals.finished.emit(result)

@@ -1,0 +1,88 @@
+"""The desktop application, driven as an operator would on the simulated rig (offscreen):
+the main window, the intrinsics wizard end to end, cancel in the middle, a bad image
+set, and the screenshots of `rotvis gui --screenshot`."""
+
+from __future__ import annotations
+
+import pytest
+
+pytest.importorskip("pytestqt")
+
+from app.gui.main_window import MainWindow  # noqa: E402
+from app.gui.qt import QtCore  # noqa: E402
+
+
+@pytest.fixture
+def window(qtbot, tmp_path):
+    settings = QtCore.QSettings(str(tmp_path / "settings.ini"), QtCore.QSettings.IniFormat)
+    settings.setValue("project", str(tmp_path / "project"))
+    shown = MainWindow(simulated=True, settings=settings)
+    qtbot.addWidget(shown)
+    shown.show()
+    yield shown
+    shown.pool.waitForDone(10000)
+
+
+def test_the_main_window_says_it_is_simulated(window, tmp_path):
+    assert "simulated" in window.windowTitle()
+    assert "Simulated rig" in window.rig_label.text()
+    assert window.project == tmp_path / "project"
+    assert "Nothing calibrated" in window.results.toPlainText()
+    assert "started on the simulated rig" in window.log_pane.toPlainText()
+
+
+def test_intrinsics_from_the_simulated_rig_to_calibration_yaml(window, qtbot, tmp_path):
+    wizard = window.open_intrinsics()
+    source = wizard.page(0)
+    qtbot.mouseClick(source.simulate_button, QtCore.Qt.LeftButton)
+    qtbot.waitUntil(source.isComplete, timeout=60000)
+    assert "simulated" in source.status.text()
+    wizard.next()
+    run = wizard.page(1)
+    qtbot.waitUntil(lambda: wizard.currentId() == 2, timeout=120000)
+    results = wizard.page(2)
+    assert results.table.rowCount() == 1 and results.table.item(0, 0).text() == "main"
+    assert "±" in results.table.item(0, 1).text()
+    assert (tmp_path / "project" / "calibration.yaml").exists()
+    assert "camera_matrix" in window.results.toPlainText()
+    assert "simulated" in results.written.text()
+    assert run.report is not None
+
+
+def test_cancel_in_the_middle(window, qtbot):
+    from core.jobs import run_job
+    from core.twin.scenarios import simulate
+
+    folder = window.project / "set"
+    run_job(simulate("intrinsics", folder))
+    wizard = window.open_intrinsics()
+    wizard.page(0).path.setText(str(folder))
+    wizard.next()
+    run = wizard.page(1)
+    run.cancel()
+    qtbot.waitUntil(lambda: "Cancelled" in run.status.text() or run.report is not None,
+                    timeout=60000)
+    assert run.report is None and run.status.text() == "Cancelled."
+    assert not run.isComplete()
+
+
+def test_a_bad_image_set_says_why_in_one_sentence(window, qtbot):
+    broken = window.project / "broken"
+    broken.mkdir()
+    (broken / "imageset.yaml").write_text("rotvis_imageset: 1\nframes: [{image: a.png}]\n")
+    wizard = window.open_intrinsics()
+    wizard.page(0).path.setText(str(broken))
+    wizard.next()
+    run = wizard.page(1)
+    qtbot.waitUntil(lambda: run.status.text() not in ("", "Starting…"), timeout=30000)
+    text = run.status.text()
+    assert "imageset.yaml" in text and "Traceback" not in text and "\n" not in text
+    assert "intrinsics:" in window.log_pane.toPlainText()
+
+
+def test_screenshots(window, tmp_path):
+    from app.gui.launch import save_screenshots
+
+    written = save_screenshots(window, tmp_path)
+    assert [p.name for p in written] == ["main_window.png", "intrinsics_wizard.png"]
+    assert all(p.stat().st_size > 5000 for p in written)
