@@ -228,7 +228,7 @@ def _finite_or_null(value):
 def _cmd_gui(args, progress) -> dict:
     from app.gui.launch import run_gui
 
-    status = run_gui(simulated=True, screenshot_dir=args.screenshot)
+    status = run_gui(screenshot_dir=args.screenshot)
     summary = [f"screenshots in {args.screenshot}"] if args.screenshot else []
     if status:
         raise InputError(f"the application ended with status {status}")

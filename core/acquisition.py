@@ -157,6 +157,15 @@ def _alignment(spec, cameras: dict, targets: dict, where: str) -> AlignmentPlan 
     return AlignmentPlan(stage, camera, target, angles, float(tolerance), steps)
 
 
+def pan_sweep(role: str, target_name: str, target: Target, camera: str, camera_spec: dict,
+              angles_deg: list[float], turntable: dict, settle_s: float = 0.0) -> Sequence:
+    """A sequence of one camera's pan sweep before one target, tilt at 0 (what the
+    offset procedure takes)."""
+    shots = [PlannedShot(k, role, target_name, (camera,), float(pan), 0.0)
+             for k, pan in enumerate(angles_deg)]
+    return Sequence(turntable, {camera: camera_spec}, {target_name: target}, shots, settle_s)
+
+
 def _angles(spec, where: str) -> list[float]:
     if isinstance(spec, int | float) and not isinstance(spec, bool):
         return [float(spec)]

@@ -16,7 +16,7 @@ from app.gui.qt import QtCore  # noqa: E402
 def window(qtbot, tmp_path):
     settings = QtCore.QSettings(str(tmp_path / "settings.ini"), QtCore.QSettings.IniFormat)
     settings.setValue("project", str(tmp_path / "project"))
-    shown = MainWindow(simulated=True, settings=settings)
+    shown = MainWindow(settings=settings)
     qtbot.addWidget(shown)
     shown.show()
     yield shown
@@ -84,5 +84,34 @@ def test_screenshots(window, tmp_path):
     from app.gui.launch import save_screenshots
 
     written = save_screenshots(window, tmp_path)
-    assert [p.name for p in written] == ["main_window.png", "intrinsics_wizard.png"]
+    assert [p.name for p in written] == ["main_window.png", "intrinsics_wizard.png",
+                                         "offset_wizard.png"]
     assert all(p.stat().st_size > 5000 for p in written)
+
+
+def test_offset_sweep_result_and_alignment_on_the_simulated_rig(window, qtbot, tmp_path):
+    """Planned, swept on the simulated turntable, fitted, aligned with the stage."""
+    import yaml
+
+    model = window.rig.cameras["main"].model  # as if the intrinsics wizard had run
+    (window.project / "calibration.yaml").write_text(yaml.safe_dump({
+        "rotvis_calibration": 1, "cameras": {"main": {
+            "image_size": list(model.image_size),
+            "camera_matrix": model.camera_matrix.tolist(),
+            "dist_coeffs": model.dist_coeffs.tolist()}}}))
+    wizard = window.open_offset()
+    plan = wizard.page(0)
+    plan.accuracy.setValue(0.05)
+    plan.plan()
+    assert "expected" in plan.suggestion.text() and plan.stop.value() > 0
+    wizard.next()
+    qtbot.waitUntil(lambda: wizard.currentId() == 2, timeout=120000)
+    result = wizard.page(2)
+    assert "from the pan axis" in result.summary.text()
+    written = yaml.safe_load((window.project / "calibration.yaml").read_text())
+    assert abs(written["offset"]["distance_mm"] - 82.02) < 0.5
+    qtbot.mouseClick(result.align_button, QtCore.Qt.LeftButton)
+    qtbot.waitUntil(lambda: result.aligned is not None, timeout=180000)
+    assert result.aligned.converged and result.aligned.distance_mm < 0.2
+    centre = [window.stage.position("x"), 0.0, window.stage.position("z")]  # moved so far
+    assert window.rig.turntable.pan.distance_to(centre) < 0.3

@@ -6,12 +6,13 @@ import sys
 from pathlib import Path
 
 
-def run_gui(simulated: bool = True, screenshot_dir: str | None = None) -> int:
+def run_gui(screenshot_dir: str | None = None) -> int:
+    """The application on the simulated rig (this version configures no hardware)."""
     from app.gui.main_window import MainWindow
     from app.gui.qt import QtWidgets
 
     app = QtWidgets.QApplication.instance() or QtWidgets.QApplication(sys.argv[:1])
-    window = MainWindow(simulated=simulated)
+    window = MainWindow()
     window.show()
     if screenshot_dir is None:
         return app.exec()
@@ -30,9 +31,11 @@ def save_screenshots(window, folder: Path) -> list[Path]:
     app.processEvents()
     written = [folder / "main_window.png"]
     window.grab().save(str(written[0]))
-    wizard = window.open_intrinsics()
-    app.processEvents()
-    written.append(folder / "intrinsics_wizard.png")
-    wizard.grab().save(str(written[1]))
-    wizard.reject()
+    for name, open_wizard in (("intrinsics_wizard", window.open_intrinsics),
+                              ("offset_wizard", window.open_offset)):
+        wizard = open_wizard()
+        app.processEvents()
+        written.append(folder / f"{name}.png")
+        wizard.grab().save(str(written[-1]))
+        wizard.reject()
     return written

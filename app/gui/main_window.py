@@ -37,12 +37,15 @@ class _ToPane(logging.Handler):
 
 
 class MainWindow(QtWidgets.QMainWindow):
-    def __init__(self, simulated: bool = True, settings: QtCore.QSettings | None = None):
+    """On the simulated rig: this version has no hardware configuration yet."""
+
+    def __init__(self, settings: QtCore.QSettings | None = None):
         super().__init__()
         self.settings = settings or QtCore.QSettings("rotvis", "rotvis")
         self.pool = QtCore.QThreadPool()
-        self.simulated = simulated
-        self.setWindowTitle("rotvis" + (" — simulated rig" if simulated else ""))
+        self.simulated = True
+        self._open_rig()
+        self.setWindowTitle("rotvis — simulated rig")
         self.resize(1000, 680)
 
         self.log_pane = LogPane()
@@ -54,10 +57,9 @@ class MainWindow(QtWidgets.QMainWindow):
         rig_layout = QtWidgets.QVBoxLayout(rig)
         self.rig_label = QtWidgets.QLabel(
             "Simulated rig: the digital twin (no hardware configured). Everything taken "
-            "with it is marked simulated." if simulated else "Hardware rig")
+            "with it is marked simulated.")
         self.rig_label.setWordWrap(True)
-        if simulated:
-            self.rig_label.setStyleSheet("color: #a04000; font-weight: bold;")
+        self.rig_label.setStyleSheet("color: #a04000; font-weight: bold;")
         rig_layout.addWidget(self.rig_label)
 
         project = QtWidgets.QGroupBox("Project")
@@ -74,6 +76,9 @@ class MainWindow(QtWidgets.QMainWindow):
         self.intrinsics_button = QtWidgets.QPushButton("Camera intrinsics…")
         self.intrinsics_button.clicked.connect(self.open_intrinsics)
         wizards_layout.addWidget(self.intrinsics_button)
+        self.offset_button = QtWidgets.QPushButton("Optical centre to pan axis…")
+        self.offset_button.clicked.connect(self.open_offset)
+        wizards_layout.addWidget(self.offset_button)
         wizards_layout.addStretch(1)
 
         self.results = QtWidgets.QPlainTextEdit()
@@ -99,7 +104,15 @@ class MainWindow(QtWidgets.QMainWindow):
 
         default = Path.home() / "rotvis-project"
         self.set_project(Path(self.settings.value("project", str(default))))
-        LOG.info("rotvis started on the %s", "simulated rig" if simulated else "hardware rig")
+        LOG.info("rotvis started on the simulated rig")
+
+    def _open_rig(self) -> None:
+        """The rig's devices, built once and handed to every wizard (no globals)."""
+        from core.twin.rig import default_rig
+        from devices.sim_motion import sim_stage, sim_turntable
+
+        self.rig = default_rig()
+        self.turntable, self.stage = sim_turntable(), sim_stage()
 
     # --- the project -------------------------------------------------------------------
 
@@ -131,6 +144,15 @@ class MainWindow(QtWidgets.QMainWindow):
         from app.gui.intrinsics_wizard import IntrinsicsWizard
 
         wizard = IntrinsicsWizard(self.project, self.pool, LOG.info, self)
+        wizard.written.connect(lambda _: self.show_results())
+        wizard.show()
+        return wizard
+
+    def open_offset(self):
+        from app.gui.offset_wizard import OffsetWizard
+
+        wizard = OffsetWizard(self.project, self.pool, self.turntable, self.stage, self.rig,
+                              LOG.info, self)
         wizard.written.connect(lambda _: self.show_results())
         wizard.show()
         return wizard
