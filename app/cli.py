@@ -363,18 +363,12 @@ def _results(reports: dict, output: Path, warnings: list[str], truth: dict | Non
         rig = reports["rig"].sections
         result["rig"] = rig
         summary.extend(_rig_summary(rig, truth))
-    if "axes" in reports:
-        table = reports["axes"].sections["turntable"]
-        result["turntable"] = table
-        summary.extend(_axes_summary(table, truth))
-    if "offset" in reports:
-        offset = reports["offset"].sections["offset"]
-        result["offset"] = offset
-        summary.extend(_offset_summary(offset, truth))
-    if "localize" in reports:
-        located = reports["localize"].sections["localization"]
-        result["localization"] = located
-        summary.extend(_localization_summary(located, truth))
+    for step, key, describe in (("axes", "turntable", _axes_summary),
+                                ("offset", "offset", _offset_summary),
+                                ("localize", "localization", _localization_summary)):
+        if step in reports:
+            result[key] = reports[step].sections[key]
+            summary.extend(describe(result[key], truth))
     summary.append(f"wrote {output}")
     return {**result, "warnings": warnings, "summary": summary}
 

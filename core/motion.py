@@ -13,6 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Protocol
 
+from core.errors import InputError
+
 
 @dataclass(frozen=True)
 class AxisLimits:
@@ -24,6 +26,13 @@ class AxisLimits:
 
     def contains(self, value: float) -> bool:
         return self.low <= value <= self.high
+
+    def check(self, device: str, axis: str, value: float) -> None:
+        """InputError, before anything moves, when `value` is past these limits."""
+        if not self.contains(value):
+            raise InputError(f"axis {axis}: {value:g} {self.unit} is past its limits "
+                             f"({self.low:g} to {self.high:g} {self.unit}); nothing moved",
+                             device)
 
 
 class MotionController(Protocol):

@@ -13,7 +13,7 @@ from __future__ import annotations
 import re
 import time
 
-from core.errors import DeviceError, InputError
+from core.errors import DeviceError
 from core.motion import AxisLimits
 from devices.serial_line import SerialLine
 
@@ -153,11 +153,7 @@ class GrblController:
 
     def move_to(self, axis: str, value: float, wait: bool = True,
                 timeout_s: float = 60.0) -> float:
-        travel = self.limits(axis)
-        if not travel.contains(value):
-            raise InputError(f"axis {axis}: {value:g} {travel.unit} is past its limits "
-                             f"({travel.low:g} to {travel.high:g} {travel.unit}); nothing "
-                             "moved", self.name)
+        self.limits(axis).check(self.name, axis, value)
         self._command(f"G90 G0 {axis}{value:.3f}")
         self._targets[axis] = value
         if not wait:

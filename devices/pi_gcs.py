@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import time
 
-from core.errors import DeviceError, InputError
+from core.errors import DeviceError
 from core.motion import AxisLimits
 from devices.serial_line import SerialLine
 
@@ -120,11 +120,7 @@ class PiGcsController:
 
     def move_to(self, axis: str, value: float, wait: bool = True,
                 timeout_s: float = 60.0) -> float:
-        travel = self.limits(axis)
-        if not travel.contains(value):
-            raise InputError(f"axis {axis}: {value:g} {travel.unit} is past its limits "
-                             f"({travel.low:g} to {travel.high:g} {travel.unit}); nothing "
-                             "moved", self.name)
+        self.limits(axis).check(self.name, axis, value)
         if self._values("SVO?", axis) != "1":
             self._send(f"SVO {axis} 1")
         self._send(f"MOV {axis} {value:.6f}")

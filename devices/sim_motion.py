@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import time
 
-from core.errors import DeviceError, InputError
+from core.errors import DeviceError
 from core.motion import AxisLimits
 
 TURNTABLE = {"pan": AxisLimits(-180.0, 180.0, "deg"), "tilt": AxisLimits(-90.0, 90.0, "deg")}
@@ -55,11 +55,7 @@ class SimController:
 
     def move_to(self, axis: str, value: float, wait: bool = True,
                 timeout_s: float = 60.0) -> float:
-        travel = self.limits(axis)
-        if not travel.contains(value):
-            raise InputError(f"axis {axis}: {value:g} {travel.unit} is past its limits "
-                             f"({travel.low:g} to {travel.high:g} {travel.unit}); nothing "
-                             "moved", self.name)
+        self.limits(axis).check(self.name, axis, value)
         self._moves[axis] = (self.position(axis), float(value), time.monotonic())
         deadline = time.monotonic() + timeout_s
         while wait and not self.on_target(axis):

@@ -46,7 +46,7 @@ def test_intrinsics_from_the_simulated_rig_to_calibration_yaml(window, qtbot, tm
     assert (tmp_path / "project" / "calibration.yaml").exists()
     assert "camera_matrix" in window.results.toPlainText()
     assert "simulated" in results.written.text()
-    assert run.report is not None
+    assert run.result is not None
 
 
 def test_cancel_in_the_middle(window, qtbot):
@@ -60,9 +60,9 @@ def test_cancel_in_the_middle(window, qtbot):
     wizard.next()
     run = wizard.page(1)
     run.cancel()
-    qtbot.waitUntil(lambda: "Cancelled" in run.status.text() or run.report is not None,
+    qtbot.waitUntil(lambda: "Cancelled" in run.status.text() or run.result is not None,
                     timeout=60000)
-    assert run.report is None and run.status.text() == "Cancelled."
+    assert run.result is None and run.status.text() == "Cancelled."
     assert not run.isComplete()
 
 

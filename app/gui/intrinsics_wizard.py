@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from app.gui.job_page import JobPage
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
 from app.gui.worker import JobWorker
 
@@ -77,74 +78,25 @@ class SourcePage(QtWidgets.QWizardPage):
         return bool(text) and Path(text).exists()
 
 
-class RunPage(QtWidgets.QWizardPage):
-    """The calibration running: progress, cancel, or the reason it stopped."""
+class RunPage(JobPage):
+    """The calibration running."""
 
     def __init__(self, pool: QtCore.QThreadPool):
-        super().__init__()
-        self.pool = pool
-        self.setTitle("Calibrating")
-        self.setSubTitle("Detecting the target in every image, then Zhang's method with "
-                         "outlier rejection.")
-        self.bar = QtWidgets.QProgressBar()
-        self.status = QtWidgets.QLabel()
-        self.status.setWordWrap(True)
-        self.cancel_button = QtWidgets.QPushButton("Cancel")
-        self.cancel_button.clicked.connect(self.cancel)
-        layout = QtWidgets.QVBoxLayout(self)
-        layout.addWidget(self.bar)
-        layout.addWidget(self.status)
-        layout.addWidget(self.cancel_button, 0, QtCore.Qt.AlignLeft)
-        layout.addStretch(1)
-        self.worker = None
-        self.report = None
+        super().__init__(pool, "Calibrating", "Detecting the target in every image, then "
+                         "Zhang's method with outlier rejection.", "intrinsics")
 
     def initializePage(self) -> None:
         from core.imageset import load_imageset
         from core.pipeline import run_batch
 
-        self.report = None
-        self.completeChanged.emit()
         source = self.wizard().page(0).path.text().strip()
-        self.status.setText("Starting…")
-        self.cancel_button.setEnabled(True)
 
         def job():
             imageset = load_imageset(source)
             report = yield from run_batch(imageset, ["intrinsics"])
             return imageset, report
 
-        self.worker = JobWorker(job)
-        self.worker.signals.progress.connect(self._progress)
-        self.worker.signals.finished.connect(self._finished)
-        self.worker.signals.failed.connect(self._stopped)
-        self.worker.signals.cancelled.connect(lambda: self._stopped("Cancelled."))
-        self.pool.start(self.worker)
-
-    def _progress(self, stage: str, done: int, total: int) -> None:
-        self.bar.setMaximum(max(total, 1))
-        self.bar.setValue(done)
-        self.status.setText(f"{stage}: {done} of {total}")
-
-    def _finished(self, result) -> None:
-        self.report = result
-        self.cancel_button.setEnabled(False)
-        self.status.setText("Done.")
-        self.completeChanged.emit()
-        self.wizard().next()
-
-    def _stopped(self, sentence: str) -> None:
-        self.cancel_button.setEnabled(False)
-        self.status.setText(sentence)
-        self.wizard().log(f"intrinsics: {sentence}")
-
-    def cancel(self) -> None:
-        if self.worker is not None:
-            self.worker.cancel()
-            self.status.setText("Cancelling after the current step…")
-
-    def isComplete(self) -> bool:
-        return self.report is not None
+        self.start(job)
 
 
 class ResultsPage(QtWidgets.QWizardPage):
@@ -173,7 +125,7 @@ class ResultsPage(QtWidgets.QWizardPage):
     def initializePage(self) -> None:
         from core.calibfile import load_calibration, merge_calibration, save_calibration
 
-        imageset, batch = self.wizard().page(1).report
+        imageset, batch = self.wizard().page(1).result
         results = batch.steps["intrinsics"].intrinsics
         self.table.setRowCount(len(results))
         self.plot.clear()

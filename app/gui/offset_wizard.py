@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from app.gui.job_page import JobPage
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
 from app.gui.worker import JobWorker
 
@@ -88,34 +89,19 @@ class PlanPage(QtWidgets.QWizardPage):
         self.step.setValue(chosen.step_deg)
 
 
-class MeasurePage(QtWidgets.QWizardPage):
-    """The sweep taken and the distance fitted, with progress and cancel."""
+class MeasurePage(JobPage):
+    """The sweep taken and the distance fitted."""
 
     def __init__(self, project: Path, pool, turntable, stage):
-        super().__init__()
-        self.project, self.pool, self.turntable, self.stage = project, pool, turntable, stage
-        self.setTitle("Measuring")
-        self.bar = QtWidgets.QProgressBar()
-        self.status = QtWidgets.QLabel()
-        self.status.setWordWrap(True)
-        self.cancel_button = QtWidgets.QPushButton("Cancel")
-        self.cancel_button.clicked.connect(self.cancel)
-        layout = QtWidgets.QVBoxLayout(self)
-        layout.addWidget(self.bar)
-        layout.addWidget(self.status)
-        layout.addWidget(self.cancel_button, 0, QtCore.Qt.AlignLeft)
-        layout.addStretch(1)
-        self.worker = None
-        self.report = None
+        super().__init__(pool, "Measuring", "The turntable turns, the camera takes the "
+                         "board, the fit finds the axis.", "offset")
+        self.project, self.turntable, self.stage = project, turntable, stage
 
     def initializePage(self) -> None:
         plan = self.wizard().page(0)
         saved = plan.saved.text().strip()
         angles = {"from": plan.start.value(), "to": plan.stop.value(),
                   "step": plan.step.value()}
-        self.report = None
-        self.cancel_button.setEnabled(True)
-        self.status.setText("Starting…")
         project, turntable, stage = self.project, self.turntable, self.stage
 
         def job():
@@ -133,36 +119,7 @@ class MeasurePage(QtWidgets.QWizardPage):
             batch = yield from run_batch(load_imageset(folder), ["offset"], base=base)
             return batch
 
-        self.worker = JobWorker(job)
-        self.worker.signals.progress.connect(self._progress)
-        self.worker.signals.finished.connect(self._finished)
-        self.worker.signals.failed.connect(self._stopped)
-        self.worker.signals.cancelled.connect(lambda: self._stopped("Cancelled."))
-        self.pool.start(self.worker)
-
-    def _progress(self, stage: str, done: int, total: int) -> None:
-        self.bar.setMaximum(max(total, 1))
-        self.bar.setValue(done)
-        self.status.setText(f"{stage}: {done} of {total}")
-
-    def _finished(self, batch) -> None:
-        self.report = batch
-        self.cancel_button.setEnabled(False)
-        self.completeChanged.emit()
-        self.wizard().next()
-
-    def _stopped(self, sentence: str) -> None:
-        self.cancel_button.setEnabled(False)
-        self.status.setText(sentence)
-        self.wizard().log(f"offset: {sentence}")
-
-    def cancel(self) -> None:
-        if self.worker is not None:
-            self.worker.cancel()
-            self.status.setText("Cancelling after the current step…")
-
-    def isComplete(self) -> bool:
-        return self.report is not None
+        self.start(job)
 
 
 def _take_sweep(folder: Path, angles: dict, turntable, stage):
@@ -214,7 +171,7 @@ class ResultPage(QtWidgets.QWizardPage):
     def initializePage(self) -> None:
         from core.calibfile import load_calibration, merge_calibration, save_calibration
 
-        batch = self.wizard().page(1).report
+        batch = self.wizard().page(1).result
         offset = batch.calibration["offset"]
         move = offset["move_camera_mm"]
         std = offset.get("distance_std_mm")

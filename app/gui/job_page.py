@@ -1,0 +1,68 @@
+"""A wizard page that runs one `core` job: a progress bar, a status line and Cancel.
+
+The page is complete once the job has returned (`result`) and then moves on; a failure
+or a cancel shows as one sentence, which the wizard's log receives too.
+"""
+
+from __future__ import annotations
+
+from app.gui.qt import QtCore, QtWidgets
+from app.gui.worker import JobWorker
+
+
+class JobPage(QtWidgets.QWizardPage):
+    def __init__(self, pool: QtCore.QThreadPool, title: str, subtitle: str, log_name: str):
+        super().__init__()
+        self.pool, self.log_name = pool, log_name
+        self.setTitle(title)
+        self.setSubTitle(subtitle)
+        self.bar = QtWidgets.QProgressBar()
+        self.status = QtWidgets.QLabel()
+        self.status.setWordWrap(True)
+        self.cancel_button = QtWidgets.QPushButton("Cancel")
+        self.cancel_button.clicked.connect(self.cancel)
+        layout = QtWidgets.QVBoxLayout(self)
+        layout.addWidget(self.bar)
+        layout.addWidget(self.status)
+        layout.addWidget(self.cancel_button, 0, QtCore.Qt.AlignLeft)
+        layout.addStretch(1)
+        self.worker = None
+        self.result = None
+
+    def start(self, make_job) -> None:
+        """Run `make_job()` (a generator function's call) on the pool."""
+        self.result = None
+        self.completeChanged.emit()
+        self.status.setText("Starting…")
+        self.cancel_button.setEnabled(True)
+        self.worker = JobWorker(make_job)
+        self.worker.signals.progress.connect(self._progress)
+        self.worker.signals.finished.connect(self._finished)
+        self.worker.signals.failed.connect(self._stopped)
+        self.worker.signals.cancelled.connect(lambda: self._stopped("Cancelled."))
+        self.pool.start(self.worker)
+
+    def _progress(self, stage: str, done: int, total: int) -> None:
+        self.bar.setMaximum(max(total, 1))
+        self.bar.setValue(done)
+        self.status.setText(f"{stage}: {done} of {total}")
+
+    def _finished(self, result) -> None:
+        self.result = result
+        self.cancel_button.setEnabled(False)
+        self.status.setText("Done.")
+        self.completeChanged.emit()
+        self.wizard().next()
+
+    def _stopped(self, sentence: str) -> None:
+        self.cancel_button.setEnabled(False)
+        self.status.setText(sentence)
+        self.wizard().log(f"{self.log_name}: {sentence}")
+
+    def cancel(self) -> None:
+        if self.worker is not None:
+            self.worker.cancel()
+            self.status.setText("Cancelling after the current step…")
+
+    def isComplete(self) -> bool:
+        return self.result is not None
