@@ -46,15 +46,22 @@ def write_with(path: str | os.PathLike, writer: Callable[[str], object]) -> None
         raise
 
 
-def read_yaml(path: str | os.PathLike) -> object:
-    """Load a YAML file with the safe loader; missing or malformed files raise InputError."""
+def read_text(path: str | os.PathLike) -> str:
+    """A text file's contents (UTF-8, a byte-order mark allowed); InputError when it is
+    missing or unreadable."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        return path.read_text(encoding="utf-8-sig")
     except FileNotFoundError:
         raise InputError("file not found", str(path)) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"cannot read the file ({exc})", str(path)) from None
+
+
+def read_yaml(path: str | os.PathLike) -> object:
+    """Load a YAML file with the safe loader; missing or malformed files raise InputError."""
+    path = Path(path)
+    text = read_text(path)
     try:
         return yaml.safe_load(text)
     except yaml.YAMLError as exc:

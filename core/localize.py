@@ -268,15 +268,10 @@ def read_reference_distances(path) -> list[dict]:
     """Reference distances between named positions (a CSV with columns from, to,
     distance_mm, as a laser rangefinder gives them); InputError naming the line."""
     import csv
-    from pathlib import Path
 
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise InputError("no such file", str(path)) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot read the reference distances ({exc})", str(path)) from None
+    from core.files import read_text
+
+    text = read_text(path)
     reader = csv.DictReader(text.splitlines())
     missing = [c for c in REFERENCE_COLUMNS if c not in (reader.fieldnames or [])]
     if missing:

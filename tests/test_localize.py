@@ -177,7 +177,7 @@ def test_reference_distances(tmp_path):
     path.write_text("from,to,distance_mm\nA,B,far\n")
     with pytest.raises(InputError, match="distances.csv:2"):
         read_reference_distances(path)
-    with pytest.raises(InputError, match="no such file"):
+    with pytest.raises(InputError, match="file not found"):
         read_reference_distances(tmp_path / "missing.csv")
 
 
