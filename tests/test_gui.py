@@ -85,7 +85,7 @@ def test_screenshots(window, tmp_path):
 
     written = save_screenshots(window, tmp_path)
     assert [p.name for p in written] == ["main_window.png", "intrinsics_wizard.png",
-                                         "offset_wizard.png"]
+                                         "offset_wizard.png", "localize_wizard.png"]
     assert all(p.stat().st_size > 5000 for p in written)
 
 
@@ -115,3 +115,51 @@ def test_offset_sweep_result_and_alignment_on_the_simulated_rig(window, qtbot, t
     assert result.aligned.converged and result.aligned.distance_mm < 0.2
     centre = [window.stage.position("x"), 0.0, window.stage.position("z")]  # moved so far
     assert window.rig.turntable.pan.distance_to(centre) < 0.3
+
+
+def test_localization_capture_locate_and_compare(window, qtbot, tmp_path):
+    """Two positions placed, aimed at, captured, located through the axes (the twin's
+    true ones, as if the axes wizard had run), drawn (from above: no OpenGL offscreen),
+    and compared with a reference distance."""
+    import numpy as np
+    import yaml
+
+
+    rig = window.rig
+    model = rig.cameras["main"].model
+    table = rig.turntable
+    (window.project / "calibration.yaml").write_text(yaml.safe_dump({
+        "rotvis_calibration": 1, "cameras": {"main": {
+            "image_size": list(model.image_size),
+            "camera_matrix": model.camera_matrix.tolist(),
+            "dist_coeffs": model.dist_coeffs.tolist()}},
+        "turntable": {"frame": "main", "pan": table.pan.to_spec(),
+                      "tilt": table.tilt.to_spec(), "reading_noise_deg": 0.001}}))
+    wizard = window.open_localize()
+    capture = wizard.page(0)
+    truth = {}
+    for count, (name, azimuth) in enumerate((("P01", 40.0), ("P02", -100.0)), start=1):
+        capture.azimuth.setValue(azimuth)
+        capture.place_target()
+        truth[name] = rig.targets["dots"].pose_in_world.apply(
+            rig.targets["dots"].target.object_points().mean(axis=0))
+        capture.turn()
+        qtbot.waitUntil(lambda: "in view" in capture.status.text(), timeout=30000)
+        capture.position.setText(name)
+        qtbot.mouseClick(capture.capture_button, QtCore.Qt.LeftButton)
+        qtbot.waitUntil(lambda n=count: capture.frames == n, timeout=30000)
+    wizard.next()
+    qtbot.waitUntil(lambda: wizard.currentId() == 2, timeout=60000)
+    positions = wizard.page(2)
+    assert positions.table.rowCount() == 2
+    for name, real in truth.items():
+        assert np.linalg.norm(np.subtract(positions.positions[name]["xyz"], real)) < 0.3
+    assert "from above" in positions.notice.text()
+    reference = tmp_path / "distances.csv"
+    reference.write_text(f"from,to,distance_mm\nP01,P02,"
+                         f"{np.linalg.norm(truth['P01'] - truth['P02']):.3f}\n")
+    positions.compare(str(reference))
+    assert positions.comparison.rowCount() == 1
+    assert abs(float(positions.comparison.item(0, 4).text().split()[0])) < 0.3
+    saved = yaml.safe_load((window.project / "calibration.yaml").read_text())
+    assert set(saved["localization"]["positions"]) == {"P01", "P02"}

@@ -32,7 +32,8 @@ def save_screenshots(window, folder: Path) -> list[Path]:
     written = [folder / "main_window.png"]
     window.grab().save(str(written[0]))
     for name, open_wizard in (("intrinsics_wizard", window.open_intrinsics),
-                              ("offset_wizard", window.open_offset)):
+                              ("offset_wizard", window.open_offset),
+                              ("localize_wizard", window.open_localize)):
         wizard = open_wizard()
         app.processEvents()
         written.append(folder / f"{name}.png")

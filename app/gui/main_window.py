@@ -79,6 +79,9 @@ class MainWindow(QtWidgets.QMainWindow):
         self.offset_button = QtWidgets.QPushButton("Optical centre to pan axis…")
         self.offset_button.clicked.connect(self.open_offset)
         wizards_layout.addWidget(self.offset_button)
+        self.localize_button = QtWidgets.QPushButton("Omnidirectional localization…")
+        self.localize_button.clicked.connect(self.open_localize)
+        wizards_layout.addWidget(self.localize_button)
         wizards_layout.addStretch(1)
 
         self.results = QtWidgets.QPlainTextEdit()
@@ -153,6 +156,15 @@ class MainWindow(QtWidgets.QMainWindow):
 
         wizard = OffsetWizard(self.project, self.pool, self.turntable, self.stage, self.rig,
                               LOG.info, self)
+        wizard.written.connect(lambda _: self.show_results())
+        wizard.show()
+        return wizard
+
+    def open_localize(self):
+        from app.gui.localize_wizard import LocalizeWizard
+
+        wizard = LocalizeWizard(self.project, self.pool, self.turntable, self.rig, LOG.info,
+                                self)
         wizard.written.connect(lambda _: self.show_results())
         wizard.show()
         return wizard
