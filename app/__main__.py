@@ -4,4 +4,5 @@ import sys
 
 from app.cli import main
 
-sys.exit(main())
+if __name__ == "__main__":  # not again in a process pool's workers, which import __main__
+    sys.exit(main())

@@ -85,7 +85,8 @@ def test_screenshots(window, tmp_path):
 
     written = save_screenshots(window, tmp_path)
     assert [p.name for p in written] == ["main_window.png", "intrinsics_wizard.png",
-                                         "offset_wizard.png", "localize_wizard.png"]
+                                         "axes_wizard.png", "offset_wizard.png",
+                                         "localize_wizard.png"]
     assert all(p.stat().st_size > 5000 for p in written)
 
 
@@ -163,3 +164,20 @@ def test_localization_capture_locate_and_compare(window, qtbot, tmp_path):
     assert abs(float(positions.comparison.item(0, 4).text().split()[0])) < 0.3
     saved = yaml.safe_load((window.project / "calibration.yaml").read_text())
     assert set(saved["localization"]["positions"]) == {"P01", "P02"}
+
+
+def test_rig_and_axes_from_the_simulated_rig(window, qtbot):
+    """The whole of seed 001's procedure taken by the simulated rig, fitted, shown."""
+    import yaml
+
+    wizard = window.open_axes()
+    assert wizard.page(0).isComplete()  # the simulated rig by default
+    wizard.next()
+    qtbot.waitUntil(lambda: wizard.currentId() == 2, timeout=300000)
+    results = wizard.page(2)
+    assert "from perpendicular to pan" in results.summary.text()
+    assert results.views.count() == 4
+    assert "from above" in results.notice.text()  # offscreen: no OpenGL
+    saved = yaml.safe_load((window.project / "calibration.yaml").read_text())
+    assert saved["turntable"]["frame"] == "main"
+    assert abs(saved["turntable"]["skew_deg"] - 0.155) < 0.02

@@ -32,6 +32,7 @@ def save_screenshots(window, folder: Path) -> list[Path]:
     written = [folder / "main_window.png"]
     window.grab().save(str(written[0]))
     for name, open_wizard in (("intrinsics_wizard", window.open_intrinsics),
+                              ("axes_wizard", window.open_axes),
                               ("offset_wizard", window.open_offset),
                               ("localize_wizard", window.open_localize)):
         wizard = open_wizard()

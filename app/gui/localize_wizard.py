@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from app.gui.job_page import JobPage
-from app.gui.qt import QtCore, QtGui, QtWidgets, pyqtgraph
+from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
 from app.gui.worker import JobWorker
 from core.jobs import Progress
 
@@ -295,34 +295,14 @@ class PositionsPage(QtWidgets.QWizardPage):
                 self.comparison.setItem(k, column, QtWidgets.QTableWidgetItem(text))
 
 
-def opengl_available() -> bool:
-    """Whether this display can draw pyqtgraph's 3D views (remote desktops and some
-    virtual machines cannot)."""
-    app = QtWidgets.QApplication.instance()
-    if app is None or app.platformName() in ("offscreen", "minimal", "vnc"):
-        return False
-    try:
-        from PySide6.QtGui import QOffscreenSurface, QOpenGLContext
-    except ImportError:
-        return False
-    context = QOpenGLContext()
-    if not context.create():
-        return False
-    surface = QOffscreenSurface()
-    surface.create()
-    ok = context.makeCurrent(surface)
-    context.doneCurrent()
-    return bool(ok)
-
-
 def _positions_view(xyz: np.ndarray, notice: QtWidgets.QLabel) -> QtWidgets.QWidget:
     """The positions around the rig (main frame, mm): 3D with OpenGL, else from above."""
     if opengl_available():
         import pyqtgraph.opengl as gl
 
         view = gl.GLViewWidget()
-        view.addItem(gl.GLGridItem(size=QtGui.QVector3D(3000, 3000, 1), spacing=QtGui.QVector3D(
-            250, 250, 1)))
+        view.addItem(gl.GLGridItem(size=QtGui.QVector3D(3000, 3000, 1),
+                                   spacing=QtGui.QVector3D(250, 250, 1)))
         # main frame (x right, y down, z forward) drawn with z up: (x, z, -y)
         points = np.column_stack([xyz[:, 0], xyz[:, 2], -xyz[:, 1]])
         view.addItem(gl.GLScatterPlotItem(pos=points, size=12, color=(0.8, 0.2, 0.1, 1)))

@@ -76,6 +76,9 @@ class MainWindow(QtWidgets.QMainWindow):
         self.intrinsics_button = QtWidgets.QPushButton("Camera intrinsics…")
         self.intrinsics_button.clicked.connect(self.open_intrinsics)
         wizards_layout.addWidget(self.intrinsics_button)
+        self.axes_button = QtWidgets.QPushButton("Auxiliary cameras and axes…")
+        self.axes_button.clicked.connect(self.open_axes)
+        wizards_layout.addWidget(self.axes_button)
         self.offset_button = QtWidgets.QPushButton("Optical centre to pan axis…")
         self.offset_button.clicked.connect(self.open_offset)
         wizards_layout.addWidget(self.offset_button)
@@ -147,6 +150,14 @@ class MainWindow(QtWidgets.QMainWindow):
         from app.gui.intrinsics_wizard import IntrinsicsWizard
 
         wizard = IntrinsicsWizard(self.project, self.pool, LOG.info, self)
+        wizard.written.connect(lambda _: self.show_results())
+        wizard.show()
+        return wizard
+
+    def open_axes(self):
+        from app.gui.axes_wizard import AxesWizard
+
+        wizard = AxesWizard(self.project, self.pool, LOG.info, self)
         wizard.written.connect(lambda _: self.show_results())
         wizard.show()
         return wizard

@@ -9,3 +9,23 @@ import pyqtgraph
 
 pyqtgraph.setConfigOptions(imageAxisOrder="row-major", antialias=True, background="w",
                            foreground="k")
+
+
+def opengl_available() -> bool:
+    """Whether this display can draw pyqtgraph's 3D views (remote desktops and some
+    virtual machines cannot)."""
+    app = QtWidgets.QApplication.instance()
+    if app is None or app.platformName() in ("offscreen", "minimal", "vnc"):
+        return False
+    try:
+        from PySide6.QtGui import QOffscreenSurface, QOpenGLContext
+    except ImportError:
+        return False
+    context = QOpenGLContext()
+    if not context.create():
+        return False
+    surface = QOffscreenSurface()
+    surface.create()
+    ok = context.makeCurrent(surface)
+    context.doneCurrent()
+    return bool(ok)

@@ -10,7 +10,8 @@ to copy and change). The same seed gives the same images.
 Scenarios: intrinsics; offset (seed 000: the camera turns about the pan axis before a
 static board); axes (seed 001: a board on the turntable, four auxiliary cameras, rig
 and register shots, pan and tilt sweeps); localize (seed 001: a 7x7 circle grid all
-around the rig, the turntable turned towards it); full (all of them in one set).
+around the rig, the turntable turned towards it); rig-and-axes (axes with intrinsics
+frames for every camera); full (all of them in one set).
 """
 
 from __future__ import annotations
@@ -278,6 +279,11 @@ def _point_at(rig: Rig, point: np.ndarray) -> tuple[float, float]:
     return tuple(float(a) for a in least_squares(off_axis, start).x)
 
 
+def _plan_rig_and_axes(rig: Rig, options, rng, plan: Plan) -> None:
+    _plan_intrinsics(rig, options, rng, plan, cameras=tuple(rig.cameras))
+    _plan_axes(rig, options, rng, plan)
+
+
 def _plan_full(rig: Rig, options, rng, plan: Plan) -> None:
     _plan_intrinsics(rig, options, rng, plan, cameras=tuple(rig.cameras))
     _plan_axes(rig, options, rng, plan)
@@ -303,6 +309,8 @@ SCENARIOS: dict[str, Scenario] = {
                      "register shots, pan and tilt sweeps", _plan_axes),
     "localize": Scenario("seed 001: a 7x7 circle grid at 12 places all around the rig",
                          _plan_localize),
+    "rig-and-axes": Scenario("axes, with intrinsics frames for every camera: the whole of "
+                             "seed 001's calibration in one set", _plan_rig_and_axes),
     "full": Scenario("all of the above in one image set, for rotvis batch", _plan_full),
 }
 

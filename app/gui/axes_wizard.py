@@ -1,0 +1,214 @@
+"""The auxiliary-cameras-and-axes wizard (seed 001): the image set of the procedure
+(intrinsics of every camera, rig shots, register shots, pan and tilt sweeps; saved,
+or taken by the simulated rig), the four auxiliary cameras' views side by side, the
+rig and the axes fitted, and a view of the cameras and the axes around the rig (3D,
+or from above without OpenGL) with the diagnostics an operator acts on.
+
+The work is `core.pipeline.run_batch(..., ["intrinsics", "rig", "axes"])`, as
+`rotvis batch` does.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from app.gui.job_page import JobPage
+from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
+
+TITLE = "Auxiliary cameras and axes"
+AUX = ("aux1", "aux2", "aux3", "aux4")
+
+
+class SourcePage(QtWidgets.QWizardPage):
+    def __init__(self):
+        super().__init__()
+        self.setTitle("The images")
+        self.setSubTitle("An image set of seed 001's procedure: intrinsics frames of every "
+                         "camera, rig and register shots, pan and tilt sweeps of the board on "
+                         "the turntable.")
+        self.simulated = QtWidgets.QRadioButton("Take them on the simulated rig "
+                                                "(about 200 images, a minute)")
+        self.saved = QtWidgets.QRadioButton("A saved image set:")
+        self.simulated.setChecked(True)
+        self.path = QtWidgets.QLineEdit()
+        self.path.setPlaceholderText("imageset.yaml or the folder holding it")
+        self.path.textChanged.connect(self.completeChanged)
+        self.saved.toggled.connect(self.completeChanged)
+        layout = QtWidgets.QVBoxLayout(self)
+        layout.addWidget(self.simulated)
+        row = QtWidgets.QHBoxLayout()
+        row.addWidget(self.saved)
+        row.addWidget(self.path, 1)
+        layout.addLayout(row)
+        layout.addStretch(1)
+
+    def isComplete(self) -> bool:
+        return self.simulated.isChecked() or Path(self.path.text().strip()).exists()
+
+
+class FitPage(JobPage):
+    def __init__(self, project: Path, pool):
+        super().__init__(pool, "Calibrating the rig and the axes", "Intrinsics, the rig "
+                         "(chained, then jointly), the registration, the axes (seed 001's "
+                         "pipeline and the joint fit).", "axes")
+        self.project = project
+
+    def initializePage(self) -> None:
+        source = self.wizard().page(0)
+        saved = None if source.simulated.isChecked() else Path(source.path.text().strip())
+        project = self.project
+
+        def job():
+            from core.imageset import load_imageset
+            from core.pipeline import run_batch
+            from core.twin.scenarios import simulate
+
+            manifest = saved
+            if manifest is None:
+                manifest = yield from simulate("rig-and-axes", project / "axes-set")
+            imageset = load_imageset(manifest)
+            batch = yield from run_batch(imageset, ["intrinsics", "rig", "axes"])
+            return imageset, batch
+
+        self.start(job)
+
+
+class ResultsPage(QtWidgets.QWizardPage):
+    def __init__(self, project: Path):
+        super().__init__()
+        self.project = project
+        self.setTitle("The rig and the axes")
+        self.views = QtWidgets.QHBoxLayout()
+        self.summary = QtWidgets.QLabel()
+        self.summary.setWordWrap(True)
+        self.summary.setTextInteractionFlags(QtCore.Qt.TextSelectableByMouse)
+        self.notice = QtWidgets.QLabel()
+        self.holder = QtWidgets.QVBoxLayout()
+        layout = QtWidgets.QVBoxLayout(self)
+        layout.addLayout(self.views)
+        layout.addWidget(self.summary)
+        layout.addWidget(self.notice)
+        layout.addLayout(self.holder, 1)
+        self.view = None
+
+    def initializePage(self) -> None:
+        from core.calibfile import load_calibration, merge_calibration, save_calibration
+
+        imageset, batch = self.wizard().page(1).result
+        self._thumbnails(imageset)
+        calibration = batch.calibration
+        table = calibration["turntable"]
+        pan, tilt = table["pan"], table["tilt"]
+        self.summary.setText(
+            f"Pan axis ± {pan['direction_std_deg']:.4f}° and ± {pan['point_std_mm']:.3f} mm, "
+            f"tilt axis ± {tilt['direction_std_deg']:.4f}° and ± {tilt['point_std_mm']:.3f} mm"
+            f" (in {table['frame']}). Tilt is {table['skew_deg']:.3f}° from perpendicular to "
+            f"pan and misses it by {table['miss_distance_mm']:.3f} mm. The board points lie "
+            f"{pan['rms_mm']:.3f} and {tilt['rms_mm']:.3f} mm from their circles; the "
+            f"turntable's readings err by {table['reading_noise_deg']:.4f}° (one sigma). "
+            f"{len(table['frames_left_out'])} frame(s) left out as disagreeing.")
+        self._draw(calibration)
+        output = self.project / "calibration.yaml"
+        existing = load_calibration(output) if output.exists() else {}
+        save_calibration(output, merge_calibration(existing, calibration))
+        self.wizard().log(f"axes: skew {table['skew_deg']:.3f} deg, miss "
+                          f"{table['miss_distance_mm']:.3f} mm; wrote {output}")
+        self.wizard().written.emit(str(output))
+
+    def _thumbnails(self, imageset) -> None:
+        """The first pan-sweep image of each auxiliary camera, with its name."""
+        import cv2
+
+        while self.views.count():
+            self.views.takeAt(0).widget().setParent(None)
+        for name in AUX:
+            box = QtWidgets.QGroupBox(name)
+            picture = QtWidgets.QLabel("no image")
+            picture.setAlignment(QtCore.Qt.AlignCenter)
+            picture.setMinimumSize(160, 128)
+            frames = imageset.frames_of("axis-pan", name)
+            grey = (cv2.imread(str(imageset.path_of(frames[0].image)), cv2.IMREAD_GRAYSCALE)
+                    if frames else None)
+            if grey is not None:
+                image = QtGui.QImage(grey.data, grey.shape[1], grey.shape[0], grey.strides[0],
+                                     QtGui.QImage.Format_Grayscale8).copy()
+                picture.setPixmap(QtGui.QPixmap.fromImage(image).scaled(
+                    200, 160, QtCore.Qt.KeepAspectRatio, QtCore.Qt.SmoothTransformation))
+                picture.setToolTip(frames[0].image)
+            QtWidgets.QVBoxLayout(box).addWidget(picture)
+            self.views.addWidget(box)
+
+    def _draw(self, calibration: dict) -> None:
+        from core.kinematics import Axis, Pose
+
+        if self.view is not None:
+            self.view.setParent(None)
+        to_main = Pose(calibration["main_in_reference"]["R"],
+                       calibration["main_in_reference"]["t"]).inverse()
+        centres = {"aux1": to_main.t}
+        for name in AUX[1:]:
+            placed = calibration["cameras"].get(name, {}).get("pose_in_reference")
+            if placed:
+                centres[name] = to_main.apply(np.asarray(placed["t"], float))
+        table = calibration["turntable"]
+        lines = {name: Axis(table[name]["direction"], table[name]["point"]) for name in
+                 ("pan", "tilt")}
+        points = np.array(list(centres.values()) + [np.zeros(3)])
+        if opengl_available():
+            import pyqtgraph.opengl as gl
+
+            view = gl.GLViewWidget()
+            view.addItem(gl.GLGridItem(size=QtGui.QVector3D(3000, 3000, 1),
+                                       spacing=QtGui.QVector3D(250, 250, 1)))
+            up = np.array([[1, 0, 0], [0, 0, 1], [0, -1, 0]], float)  # main (y down) to z up
+            view.addItem(gl.GLScatterPlotItem(pos=points @ up.T, size=14,
+                                              color=(0.2, 0.4, 0.8, 1)))
+            for axis, colour in zip(lines.values(), ((0.8, 0.2, 0.1, 1), (0.1, 0.6, 0.2, 1)),
+                                    strict=True):
+                ends = np.array([axis.point_mm - 600 * axis.direction,
+                                 axis.point_mm + 600 * axis.direction]) @ up.T
+                view.addItem(gl.GLLinePlotItem(pos=ends, color=colour, width=3))
+            view.setCameraPosition(distance=4000)
+            self.notice.setText("")
+            self.view = view
+        else:
+            plot = pyqtgraph.PlotWidget()
+            plot.setAspectLocked(True)
+            plot.addLegend()
+            plot.setLabel("bottom", "x (mm), main camera at zero")
+            plot.setLabel("left", "z (mm), forward")
+            plot.plot(points[:, 0], points[:, 2], pen=None, symbol="s",
+                      symbolBrush="#4a7bb7", name="cameras")
+            pan_axis, tilt_axis = lines["pan"], lines["tilt"]
+            ends = np.array([tilt_axis.point_mm - 600 * tilt_axis.direction,
+                             tilt_axis.point_mm + 600 * tilt_axis.direction])
+            plot.plot(ends[:, 0], ends[:, 2], pen=pyqtgraph.mkPen("#27ae60", width=3),
+                      name="tilt axis")
+            foot = pan_axis.foot(np.zeros(3))  # the pan axis stands up out of this view
+            plot.plot([foot[0]], [foot[2]], pen=None, symbol="+", symbolSize=18,
+                      symbolPen=pyqtgraph.mkPen("#c0392b", width=3), name="pan axis")
+            self.notice.setText("No OpenGL on this display: the rig is shown from above "
+                                "(x, z) instead of in 3D.")
+            self.view = plot
+        self.holder.addWidget(self.view)
+
+
+class AxesWizard(QtWidgets.QWizard):
+    written = QtCore.Signal(str)
+
+    def __init__(self, project: Path, pool, log, parent=None):
+        super().__init__(parent)
+        self.log = log
+        self.setWindowTitle(TITLE)
+        self.setWizardStyle(QtWidgets.QWizard.ModernStyle)
+        self.addPage(SourcePage())
+        self.addPage(FitPage(project, pool))
+        self.addPage(ResultsPage(project))
+        self.resize(900, 720)
+
+    def reject(self) -> None:
+        if self.page(1).worker is not None:
+            self.page(1).worker.cancel()
+        super().reject()
