@@ -146,39 +146,33 @@ class MainWindow(QtWidgets.QMainWindow):
 
     # --- wizards -----------------------------------------------------------------------
 
-    def open_intrinsics(self):
-        from app.gui.intrinsics_wizard import IntrinsicsWizard
-
-        wizard = IntrinsicsWizard(self.project, self.pool, LOG.info, self)
+    def _shown(self, wizard):
+        """Show a wizard; the results pane follows whatever it writes."""
         wizard.written.connect(lambda _: self.show_results())
         wizard.show()
         return wizard
+
+    def open_intrinsics(self):
+        from app.gui.intrinsics_wizard import IntrinsicsWizard
+
+        return self._shown(IntrinsicsWizard(self.project, self.pool, LOG.info, self))
 
     def open_axes(self):
         from app.gui.axes_wizard import AxesWizard
 
-        wizard = AxesWizard(self.project, self.pool, LOG.info, self)
-        wizard.written.connect(lambda _: self.show_results())
-        wizard.show()
-        return wizard
+        return self._shown(AxesWizard(self.project, self.pool, LOG.info, self))
 
     def open_offset(self):
         from app.gui.offset_wizard import OffsetWizard
 
-        wizard = OffsetWizard(self.project, self.pool, self.turntable, self.stage, self.rig,
-                              LOG.info, self)
-        wizard.written.connect(lambda _: self.show_results())
-        wizard.show()
-        return wizard
+        return self._shown(OffsetWizard(self.project, self.pool, self.turntable, self.stage,
+                                        self.rig, LOG.info, self))
 
     def open_localize(self):
         from app.gui.localize_wizard import LocalizeWizard
 
-        wizard = LocalizeWizard(self.project, self.pool, self.turntable, self.rig, LOG.info,
-                                self)
-        wizard.written.connect(lambda _: self.show_results())
-        wizard.show()
-        return wizard
+        return self._shown(LocalizeWizard(self.project, self.pool, self.turntable, self.rig,
+                                          LOG.info, self))
 
     def closeEvent(self, event: QtGui.QCloseEvent) -> None:
         LOG.removeHandler(self._handler)
