@@ -15,6 +15,7 @@ import traceback
 from pathlib import Path
 
 from app.device_cli import add_acquire_command, add_align_command, add_device_commands
+from app.pattern_cli import add_pattern_command
 from app.progress import TerminalProgress
 from core import __version__
 from core.errors import DeviceError, InputError
@@ -114,6 +115,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_device_commands(commands)
     add_acquire_command(commands)
     add_align_command(commands)
+    add_pattern_command(commands)
 
     p = commands.add_parser("export", help="a camera's intrinsics in another tool's format")
     p.add_argument("calibration", help="calibration.yaml")

@@ -24,6 +24,12 @@ def write_atomically(path: str | os.PathLike, data: str | bytes) -> None:
                                                        else data))
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def write_with(path: str | os.PathLike, writer: Callable[[str], object]) -> None:
     """Call `writer(temporary_path)` and rename the result to `path` if it succeeds.
 
@@ -40,6 +46,7 @@ def write_with(path: str | os.PathLike, writer: Callable[[str], object]) -> None
         writer(tmp)
         with open(tmp, "rb+") as f:
             os.fsync(f.fileno())
+        os.chmod(tmp, 0o666 & ~_umask())  # as an ordinary new file, not mkstemp's 0600
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

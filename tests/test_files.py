@@ -153,3 +153,16 @@ def test_export_of_a_camera_without_intrinsics(tmp_path):
         export_camera({"cameras": {"aux2": {"pose_in_reference": {}}}}, "aux2", "ros",
                       tmp_path / "x.yaml")
     assert not (tmp_path / "x.yaml").exists()
+
+
+def test_written_files_get_the_usual_permissions(tmp_path):
+    import os
+    import stat
+
+    from core.files import write_atomically
+
+    path = tmp_path / "out.yaml"
+    write_atomically(path, "a: 1\n")
+    mask = os.umask(0)
+    os.umask(mask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~mask
