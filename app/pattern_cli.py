@@ -62,15 +62,24 @@ def _pdf(page, path: str) -> None:
         os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")  # no screen needed to print
     from app.gui.qt import QtCore, QtGui
 
-    app = QtGui.QGuiApplication.instance() or QtGui.QGuiApplication([])
+    app = QtGui.QGuiApplication.instance() or QtGui.QGuiApplication([])  # fonts need one
     writer = QtGui.QPdfWriter(path)
     writer.setResolution(1200)
     writer.setPageSize(QtGui.QPageSize(QtCore.QSizeF(page.width_mm, page.height_mm),
                                        QtGui.QPageSize.Millimeter))
     writer.setPageMargins(QtCore.QMarginsF(0, 0, 0, 0))
     painter = QtGui.QPainter(writer)
-    dots_per_mm = 1200 / 25.4
-    painter.scale(dots_per_mm, dots_per_mm)  # draw in mm from here
+    draw_sheet(painter, page, 1200 / 25.4)
+    painter.end()
+    app.processEvents()
+
+
+def draw_sheet(painter, page, dots_per_mm: float) -> None:
+    """The sheet on any Qt paint device whose resolution is `dots_per_mm`."""
+    from app.gui.qt import QtCore, QtGui
+
+    painter.save()
+    painter.scale(dots_per_mm, dots_per_mm)  # draw in mm
     painter.setPen(QtCore.Qt.NoPen)
     painter.setBrush(QtGui.QColor("black"))
     for x, y, w, h in page.rectangles:
@@ -79,12 +88,9 @@ def _pdf(page, path: str) -> None:
         painter.drawEllipse(QtCore.QPointF(x, y), r, r)
     x, y, length = page.scale_bar
     painter.drawRect(QtCore.QRectF(x, y, length, 1.5))
+    painter.restore()  # text in points on the page, not scaled by the mm drawing
     painter.setPen(QtGui.QColor("black"))
     font = QtGui.QFont("sans-serif")
-    font.setPointSizeF(3.5 / 0.3528 * 1.0)  # 3.5 mm letters: points are 0.3528 mm
+    font.setPointSizeF(10.0)  # about 3.5 mm capitals
     painter.setFont(font)
-    painter.resetTransform()
-    painter.scale(dots_per_mm, dots_per_mm)
-    painter.drawText(QtCore.QPointF(x, y - 3), page.label)
-    painter.end()
-    del app
+    painter.drawText(QtCore.QPointF(x * dots_per_mm, (y - 3) * dots_per_mm), page.label)

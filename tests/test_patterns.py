@@ -73,3 +73,31 @@ def test_bad_options(tmp_path, capsys):
     assert main(["pattern", "--type", "chessboard", "--grid", "7x7", "--spacing", "15",
                  "-o", str(tmp_path / "x.png")]) == 2
     assert not list(tmp_path.iterdir())
+
+
+def test_the_pdf_drawing_is_detected_at_its_scale():
+    """The PDF's drawing (`draw_sheet`) on an image of the same resolution logic."""
+    import os
+
+    os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+    from PySide6 import QtGui
+
+    from app.pattern_cli import draw_sheet
+
+    QtGui.QGuiApplication.instance() or QtGui.QGuiApplication([])
+    target = Target("circles", (7, 7), 15.0, diameter_mm=7.5)
+    page = sheet(target)
+    image = QtGui.QImage(int(page.width_mm * PIXELS_PER_MM), int(page.height_mm * PIXELS_PER_MM),
+                         QtGui.QImage.Format_Grayscale8)
+    image.setDotsPerMeterX(int(PIXELS_PER_MM * 1000))
+    image.setDotsPerMeterY(int(PIXELS_PER_MM * 1000))
+    image.fill(255)
+    painter = QtGui.QPainter(image)
+    draw_sheet(painter, page, PIXELS_PER_MM)
+    painter.end()
+    gray = np.frombuffer(image.constBits(), np.uint8).reshape(
+        image.height(), image.bytesPerLine())[:, :image.width()].copy()
+    points, ids = detect_target(gray, target)
+    assert len(ids) == 49
+    spacing = np.linalg.norm(points[list(ids).index(1)] - points[list(ids).index(0)])
+    assert spacing == pytest.approx(15.0 * PIXELS_PER_MM, rel=0.01)
