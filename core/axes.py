@@ -278,6 +278,7 @@ class _AxesModel:
 
 
 MIN_SHOTS_TO_ESTIMATE_READING_NOISE = 8
+EM_SETTLED = 0.05  # the noises changed by less than this share: the fit is done
 FIRST_READING_NOISE_DEG = 0.005
 DISAGREEING_VIEW_FACTOR = 3.0  # a view whose RMS exceeds this many times the median
 MAX_LEFT_OUT = 0.1  # the share of views that may be left out as disagreeing
@@ -336,7 +337,11 @@ def _fit_joint(views, models, rig, target, start, rig_covariance, spreads) -> Ax
             errors = p[model.readings_at:]
             variance = np.diag(covariance)[model.readings_at:]
             reading = max(float(np.sqrt(np.mean(errors**2 + variance))), 1e-5)
+        settled = (abs(reading / model.reading_noise_deg - 1) < EM_SETTLED
+                   and abs(noise_px / model.noise_px - 1) < EM_SETTLED)
         fitted, model = model, replace(model, noise_px=noise_px, reading_noise_deg=reading)
+        if settled:  # another round would move nothing that matters
+            break
     changes = [replace(fitted, models={**models, name: moved}).residuals(p) - fit.fun
                for name, variants in spreads.items() if name in used for moved in variants]
     if changes:  # the intrinsics' uncertainty, which the fit holds fixed
