@@ -1,15 +1,15 @@
 """The desktop application, driven as an operator would on the simulated rig (offscreen):
-the main window, the intrinsics wizard end to end, cancel in the middle, a bad image
-set, and the screenshots of `rotvis gui --screenshot`."""
+the main window, every wizard end to end, cancel in the middle, a bad image set, the
+export dialog, and the screenshots of `rotvis gui --screenshot`."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
-pytest.importorskip("pytestqt")
-
-from app.gui.main_window import MainWindow  # noqa: E402
-from app.gui.qt import QtCore  # noqa: E402
+from app.gui.main_window import MainWindow
+from app.gui.qt import QtCore
 
 
 @pytest.fixture
@@ -181,3 +181,27 @@ def test_rig_and_axes_from_the_simulated_rig(window, qtbot):
     saved = yaml.safe_load((window.project / "calibration.yaml").read_text())
     assert saved["turntable"]["frame"] == "main"
     assert abs(saved["turntable"]["skew_deg"] - 0.155) < 0.02
+
+
+def test_export_for_opencv_and_ros(window):
+    import cv2
+    import yaml
+
+    model = window.rig.cameras["main"].model
+    (window.project / "calibration.yaml").write_text(yaml.safe_dump({
+        "rotvis_calibration": 1, "cameras": {"main": {
+            "image_size": list(model.image_size),
+            "camera_matrix": model.camera_matrix.tolist(),
+            "dist_coeffs": model.dist_coeffs.tolist()}}}))
+    window.show_results()
+    assert window.export_button.isEnabled()
+    dialog = window.open_export()
+    assert dialog.export() and "Written" in dialog.status.text()
+    stored = cv2.FileStorage(dialog.path.text(), cv2.FILE_STORAGE_READ)
+    assert abs(stored.getNode("camera_matrix").mat()[0, 0] - model.camera_matrix[0, 0]) < 1e-6
+    dialog.format.setCurrentText("ROS (camera_info)")
+    assert dialog.export()
+    ros = yaml.safe_load(Path(dialog.path.text()).read_text())
+    assert ros["image_width"] == model.image_size[0]
+    dialog.path.setText(str(window.project / "no" / "such" / "folder" / "x.yaml"))
+    assert not dialog.export() and "does not exist" in dialog.status.text()

@@ -89,8 +89,12 @@ class MainWindow(QtWidgets.QMainWindow):
 
         self.results = QtWidgets.QPlainTextEdit()
         self.results.setReadOnly(True)
+        self.export_button = QtWidgets.QPushButton("Export…")
+        self.export_button.clicked.connect(self.open_export)
         results_box = QtWidgets.QGroupBox("Results so far (calibration.yaml)")
-        QtWidgets.QVBoxLayout(results_box).addWidget(self.results)
+        results_layout = QtWidgets.QVBoxLayout(results_box)
+        results_layout.addWidget(self.results)
+        results_layout.addWidget(self.export_button, 0, QtCore.Qt.AlignRight)
 
         left = QtWidgets.QWidget()
         left_layout = QtWidgets.QVBoxLayout(left)
@@ -143,6 +147,15 @@ class MainWindow(QtWidgets.QMainWindow):
         path = self.project / "calibration.yaml"
         self.results.setPlainText(path.read_text() if path.exists() else
                                   "Nothing calibrated in this project yet.")
+        self.export_button.setEnabled(path.exists())
+
+    def open_export(self):
+        """The export dialog for the project's calibration (OpenCV, ROS)."""
+        from app.gui.export_dialog import ExportDialog
+
+        dialog = ExportDialog(self.project / "calibration.yaml", self)
+        dialog.show()
+        return dialog
 
     # --- wizards -----------------------------------------------------------------------
 
