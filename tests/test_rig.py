@@ -68,14 +68,13 @@ def test_a_camera_that_shares_no_shot():
         fit_rig(views, MODELS, BOARD, "aux1")
 
 
-def test_registration():
-    rng = np.random.default_rng(2)
+def _register_views(places, rng, noise_px: float) -> list[BoardView]:
+    """Register shots of the reference board at `places` (offset, lean), projected into
+    main and aux1 with `noise_px` of noise."""
     ref = RIG.targets["ref"]
     centre = ref.pose_in_world.apply(ref.target.object_points().mean(axis=0))
     views = []
-    for shot, (offset, lean) in enumerate((((0, 0, 0), (0, 0, 0)),
-                                           ((-50, 20, -80), (350, 0, 0)),
-                                           ((50, -20, 120), (-400, 150, 0)))):
+    for shot, (offset, lean) in enumerate(places):
         board = board_facing(ref.target, centre + offset,
                              0.5 * RIG.camera_in_world("aux1").t + lean)
         for camera in ("main", "aux1"):
@@ -83,7 +82,14 @@ def test_registration():
             uv = MODELS[camera].project(pose.apply(ref.target.object_points()))
             views.append(BoardView(shot, camera, f"{shot}-{camera}",
                                    np.arange(ref.target.point_count),
-                                   uv + rng.normal(0, 0.1, uv.shape)))
+                                   uv + rng.normal(0, noise_px, uv.shape)))
+    return views
+
+
+def test_registration():
+    ref = RIG.targets["ref"]
+    views = _register_views((((0, 0, 0), (0, 0, 0)), ((-50, 20, -80), (350, 0, 0)),
+                             ((50, -20, 120), (-400, 150, 0))), np.random.default_rng(2), 0.1)
     main_pose = register(views, MODELS, ref.target, {"aux1": Pose.identity()})
     truth = RIG.camera_in_world("aux1").inverse()  # main at zero is the world
     assert rotation_error_deg(main_pose.pose, truth) < 4 * main_pose.rotation_std_deg + 1e-4
@@ -130,16 +136,7 @@ def test_registration_takes_on_the_intrinsics_uncertainty():
     from core.camera import CameraModel
 
     ref = RIG.targets["ref"]
-    centre = ref.pose_in_world.apply(ref.target.object_points().mean(axis=0))
-    views = []
-    for shot, (offset, lean) in enumerate(REGISTER_PLACES):
-        board = board_facing(ref.target, centre + offset,
-                             0.5 * RIG.camera_in_world("aux1").t + lean)
-        for camera in ("main", "aux1"):
-            pose = RIG.board_in_camera(camera, board)
-            uv = MODELS[camera].project(pose.apply(ref.target.object_points()))
-            views.append(BoardView(shot, camera, f"{shot}-{camera}",
-                                   np.arange(ref.target.point_count), uv))
+    views = _register_views(REGISTER_PLACES, np.random.default_rng(0), 0.0)
     aux1 = MODELS["aux1"]
     f_std = 0.001 * aux1.camera_matrix[0, 0]
     wrong = CameraModel(aux1.camera_matrix + np.diag([f_std, f_std, 0]), aux1.dist_coeffs,

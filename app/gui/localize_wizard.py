@@ -16,21 +16,13 @@ import numpy as np
 
 from app.gui.job_page import JobPage
 from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
+from app.gui.widgets import number_box
 from app.gui.worker import JobWorker
 from core.jobs import Progress
 
 TITLE = "Omnidirectional localization"
 TARGET = "dots"  # the twin's 7x7 circle grid
 SET_FOLDER = "localize-set"
-
-
-def _spin(value: float, low: float, high: float, step: float, decimals: int = 1):
-    box = QtWidgets.QDoubleSpinBox()
-    box.setRange(low, high)
-    box.setSingleStep(step)
-    box.setDecimals(decimals)
-    box.setValue(value)
-    return box
 
 
 class CapturePage(QtWidgets.QWizardPage):
@@ -46,12 +38,12 @@ class CapturePage(QtWidgets.QWizardPage):
         self.setTitle("Aim and capture")
         self.setSubTitle("Turn the camera towards the target, look, and capture one or "
                          "more frames of each position.")
-        self.distance, self.azimuth, self.elevation = (_spin(1100, 500, 1500, 50, 0),
-                                                       _spin(40, -180, 180, 5),
-                                                       _spin(5, -30, 30, 1))
+        self.distance, self.azimuth, self.elevation = (number_box(1100, 500, 1500, 50, 0),
+                                                       number_box(40, -180, 180, 5),
+                                                       number_box(5, -30, 30, 1))
         place = QtWidgets.QPushButton("Place the simulated target")
         place.clicked.connect(self.place_target)
-        self.pan, self.tilt = _spin(0, -180, 180, 1, 2), _spin(0, -60, 60, 1, 2)
+        self.pan, self.tilt = number_box(0, -180, 180, 1, 2), number_box(0, -60, 60, 1, 2)
         turn = QtWidgets.QPushButton("Turn and look")
         turn.clicked.connect(self.turn)
         self.view = QtWidgets.QLabel("No image yet")

@@ -15,6 +15,7 @@ import numpy as np
 
 from app.gui.job_page import JobPage
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
+from app.gui.widgets import number_box
 from app.gui.worker import JobWorker
 
 TITLE = "Optical centre to pan axis"
@@ -22,15 +23,6 @@ BOARD = "wall"  # the twin's static board before the main camera
 # each measurement of the alignment loop: near the axis a short sweep cannot tell the
 # direction across it (core.alignment)
 ALIGNMENT_SWEEP_DEG = [float(a) for a in np.arange(-10.0, 10.5, 2.0)]
-
-
-def _spin(value: float, low: float, high: float, step: float, decimals: int = 2):
-    box = QtWidgets.QDoubleSpinBox()
-    box.setRange(low, high)
-    box.setSingleStep(step)
-    box.setDecimals(decimals)
-    box.setValue(value)
-    return box
 
 
 class PlanPage(QtWidgets.QWizardPage):
@@ -43,13 +35,14 @@ class PlanPage(QtWidgets.QWizardPage):
         self.setSubTitle("The camera turns about the pan axis before a static board. Ask "
                          "for an accuracy: the planner finds the shortest sweep that "
                          "reaches it.")
-        self.accuracy = _spin(0.05, 0.005, 5.0, 0.01, 3)
+        self.accuracy = number_box(0.05, 0.005, 5.0, 0.01, 3)
         plan = QtWidgets.QPushButton("Plan the sweep")
         plan.clicked.connect(self.plan)
         self.suggestion = QtWidgets.QLabel()
         self.suggestion.setWordWrap(True)
-        self.start, self.stop, self.step = (_spin(-10, -60, 60, 1), _spin(10, -60, 60, 1),
-                                            _spin(1, 0.1, 10, 0.5))
+        self.start = number_box(-10, -60, 60, 1, 2)
+        self.stop = number_box(10, -60, 60, 1, 2)
+        self.step = number_box(1, 0.1, 10, 0.5, 2)
         self.saved = QtWidgets.QLineEdit()
         self.saved.setPlaceholderText("optional: a saved image set with offset frames "
                                       "instead of the rig")
