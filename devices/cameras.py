@@ -180,3 +180,64 @@ def open_camera(name: str, spec: dict, turntable, axes: dict[str, str], stage=No
         return TwinLiveCamera(spec.get("camera", name), spec["target"], turntable, axes,
                               stage=stage, stage_axes=stage_axes)
     raise InputError(f"camera {name}: backend {backend!r} is not one of opencv, replay, twin")
+
+
+class TwinHandheldCamera:
+    """One of the twin's cameras watching a simulated operator hold `target` up to it:
+    the board rests at one of `board_views`' calibration poses for `hold_frames` grabs,
+    then glides to the next over `move_frames` grabs (rotation slerped, translation
+    straight), and so on around `poses` poses; as a person does for the intrinsics
+    wizard's live capture. Deterministic: every grab is the next step."""
+
+    def __init__(self, camera: str, target: str, rig=None, poses: int = 20,
+                 hold_frames: int = 12, move_frames: int = 8, noise_std: float = 1.5,
+                 blur_sigma_px: float = 0.6, seed: int = 0):
+        from core.twin.poses import board_views
+        from core.twin.render import Renderer
+        from core.twin.rig import default_rig
+
+        self.rig = rig or default_rig()
+        if camera not in self.rig.cameras:
+            raise InputError(f"the rig has no camera {camera!r}")
+        self.name = f"twin camera {camera} (board held by hand)"
+        self.model = self.rig.cameras[camera].model
+        self.target = self.rig.targets[target].target
+        self._rng = np.random.default_rng(seed)
+        self._views = board_views(self.model, self.target, poses, self._rng)
+        self.hold_frames, self.move_frames = hold_frames, move_frames
+        self.noise_std, self.blur_sigma_px = noise_std, blur_sigma_px
+        self._renderer = Renderer(self.model, supersample=1)
+        self._step = 0
+
+    def image_size(self) -> tuple[int, int]:
+        return tuple(self.model.image_size)
+
+    def board_pose(self, step: int) -> tuple[np.ndarray, np.ndarray]:
+        """R_cam_board, t_cam_board_mm at grab number `step`."""
+        from scipy.spatial.transform import Rotation, Slerp
+
+        period = self.hold_frames + self.move_frames
+        index, phase = divmod(step, period)
+        (R0, t0) = self._views[index % len(self._views)]
+        if phase < self.hold_frames:
+            return R0, t0
+        R1, t1 = self._views[(index + 1) % len(self._views)]
+        s = (phase - self.hold_frames + 1) / (self.move_frames + 1)
+        R = Slerp([0.0, 1.0], Rotation.from_matrix([R0, R1]))(s).as_matrix()
+        return R, (1 - s) * t0 + s * t1
+
+    def grab(self) -> Grab:
+        R, t = self.board_pose(self._step)
+        self._step += 1
+        image = self._renderer.render(self.target, R, t, blur_sigma_px=self.blur_sigma_px,
+                                      noise_std=self.noise_std, rng=self._rng)
+        return Grab(image, time.time())
+
+    def set_exposure_ms(self, value: float) -> None:
+        raise DeviceError(self.name, "the simulated hand-held view has no exposure to set")
+
+    def set_gain(self, value: float) -> None:
+        raise DeviceError(self.name, "the twin's cameras have no gain")
+
+    def close(self) -> None:
+        """Nothing to release."""

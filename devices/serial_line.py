@@ -102,3 +102,10 @@ def _reason(exc: Exception) -> str:
     if "[Errno" in text:  # "[Errno 2] could not open port X: [Errno 2] No such file ...: 'X'"
         text = text[text.rindex("[Errno"):].split("]", 1)[-1].split(": '")[0].strip()
     return text.rstrip(".:") or type(exc).__name__
+
+
+def serial_ports() -> list[tuple[str, str]]:
+    """The serial ports this machine has: (device, description), for choosing one."""
+    from serial.tools import list_ports
+
+    return [(port.device, port.description or "") for port in sorted(list_ports.comports())]

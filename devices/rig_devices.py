@@ -1,0 +1,80 @@
+"""The rig's devices opened from a `core.hardware.HardwareConfig`: the turntable, the
+stage (if any) and the cameras, built once by the application and handed to every
+wizard (no globals), closed together.
+
+Cameras are opened when first asked for (a capture device can be open only once, so
+the same object is handed out again). A ``twin`` camera renders the digital twin at
+the turntable's read-back angles, riding the stage if it is the main camera; asked
+for a board "held by hand" (the intrinsics wizard), it shows the twin's simulated
+operator holding it instead.
+"""
+
+from __future__ import annotations
+
+from core.errors import InputError
+from core.hardware import HardwareConfig
+from devices.cameras import OpenCvCamera, TwinHandheldCamera, TwinLiveCamera
+from devices.registry import open_controller
+
+
+class RigDevices:
+    def __init__(self, config: HardwareConfig, turntable, stage, rig):
+        self.config, self.turntable, self.stage, self.rig = config, turntable, stage, rig
+        self._opened: dict[str, object] = {}
+
+    @property
+    def simulated(self) -> bool:
+        return self.config.simulated
+
+    @property
+    def pan_axis(self) -> str:
+        """The controller's name of the pan axis."""
+        return self.config.turntable.axes["pan"]
+
+    @property
+    def turntable_axes(self) -> dict[str, str]:
+        return dict(self.config.turntable.axes)
+
+    @property
+    def stage_axes(self) -> dict[str, str]:
+        return {} if self.config.stage is None else dict(self.config.stage.axes)
+
+    def camera(self, name: str, target: str, held_by_hand: bool = False):
+        """The `core.capture.Camera` called `name`, watching `target` (for the twin: the
+        rig's target of that name)."""
+        spec = self.config.cameras.get(name)
+        if spec is None:
+            raise InputError(f"the hardware configuration has no camera {name!r} (it has "
+                             f"{', '.join(self.config.cameras)})")
+        if spec["backend"] == "opencv":
+            if name not in self._opened:
+                self._opened[name] = OpenCvCamera(spec["source"])
+            return self._opened[name]
+        if held_by_hand:
+            return TwinHandheldCamera(name, target, self.rig)
+        on_stage = self.stage is not None and name == "main"
+        return TwinLiveCamera(name, target, self.turntable, self.turntable_axes, rig=self.rig,
+                              stage=self.stage if on_stage else None,
+                              stage_axes=self.stage_axes if on_stage else None)
+
+    def close(self) -> None:
+        for device in [*self._opened.values(), self.turntable, self.stage]:
+            if device is not None:
+                device.close()
+        self._opened.clear()
+
+
+def connect(config: HardwareConfig, rig=None) -> RigDevices:
+    """Open the configuration's controllers (a DeviceError or InputError names the one
+    that failed; those opened before it are closed again). `rig`: the digital twin the
+    ``twin`` cameras render (its default when None)."""
+    from core.twin.rig import default_rig
+
+    turntable = open_controller(config.turntable.driver, config.turntable.port)
+    try:
+        stage = (None if config.stage is None
+                 else open_controller(config.stage.driver, config.stage.port))
+    except Exception:
+        turntable.close()
+        raise
+    return RigDevices(config, turntable, stage, rig or default_rig())

@@ -1,0 +1,63 @@
+"""The hardware configuration: read back what it writes, say where a mistake is, and
+open its devices (the emulated controller on a real pseudo-terminal, the twin)."""
+
+from __future__ import annotations
+
+import pytest
+
+from core.errors import InputError
+from core.hardware import hardware_from_document, simulated_hardware
+from devices.pi_gcs_emulator import PiGcsEmulator
+from devices.pty_server import PtyServer
+from devices.rig_devices import connect
+
+
+def test_the_simulated_rig_reads_back_and_says_so():
+    config = simulated_hardware()
+    assert config.simulated
+    again = hardware_from_document(config.to_document())
+    assert again == config and again.describe().startswith("turntable sim (pan pan")
+
+
+@pytest.mark.parametrize("change, words", [
+    (lambda d: d.pop("turntable"), "turntable: needs a driver"),
+    (lambda d: d["turntable"].update(axes={"tilt": "2"}), "name the controller's pan axis"),
+    (lambda d: d["turntable"].update(axes={"roll": "3"}), "map pan, tilt"),
+    (lambda d: d.update(cameras={}), "name at least one camera"),
+    (lambda d: d["cameras"].update(main={"backend": "gige"}), "cameras.main"),
+    (lambda d: d["cameras"].update(main={"backend": "opencv"}), "needs a source"),
+    (lambda d: d.update(rotvis_hardware=7), "newer rotvis"),
+])
+def test_mistakes_are_named_with_their_place(change, words):
+    doc = simulated_hardware().to_document()
+    change(doc)
+    with pytest.raises(InputError, match=words):
+        hardware_from_document(doc, "settings")
+
+
+def test_a_real_controller_and_twin_cameras_at_its_angles():
+    with PtyServer(PiGcsEmulator()) as server:
+        config = hardware_from_document({
+            "rotvis_hardware": 1,
+            "turntable": {"driver": "pi-gcs", "port": server.port,
+                          "axes": {"pan": "1", "tilt": "2"}},
+            "cameras": {"main": {"backend": "twin"}}})
+        assert not config.simulated
+        devices = connect(config)
+        try:
+            for axis in devices.turntable_axes.values():
+                devices.turntable.home(axis)
+            devices.turntable.move_to(devices.pan_axis, 30.0)
+            camera = devices.camera("main", "board")
+            assert camera.angles() == pytest.approx((30.0, 0.0))
+            with pytest.raises(InputError, match="no camera 'aux9'"):
+                devices.camera("aux9", "board")
+        finally:
+            devices.close()
+
+
+def test_an_unknown_driver_opens_nothing():
+    doc = simulated_hardware().to_document()
+    doc["stage"]["driver"] = "no-such"
+    with pytest.raises(InputError, match="unknown driver 'no-such'"):
+        connect(hardware_from_document(doc))
