@@ -74,3 +74,10 @@ class CameraModel:
             dy = (fx[:, 0] * f[:, 1] - f[:, 0] * fx[:, 1]) / det
             xy = xy - np.column_stack([dx, dy])
         return xy
+
+    def undistort_image(self, image: np.ndarray) -> np.ndarray:
+        """`image` as the ideal pinhole camera with the same camera matrix would see it
+        (straight lines straight), same size; what falls outside the image is black."""
+        import cv2
+
+        return cv2.undistort(image, self.camera_matrix, self.dist_coeffs)

@@ -28,6 +28,7 @@ from core.targets import Target
 
 DETECTOR_VERSION = 3  # bump when a change alters detections, to invalidate caches
 DETECT_LONG_SIDE_PX = 1000  # the reduced copy's long side, roughly
+LIVE_LONG_SIDE_PX = 640  # the live view's reduced copy
 MIN_CHARUCO_CORNERS = 6
 SMOOTHING_PER_SPACING = 0.06  # Gaussian sigma before corner refinement, per px of square
 
@@ -76,7 +77,24 @@ def detect_target(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndar
     raise NotFound(failure)
 
 
-def _find(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndarray]:
+def detect_live(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndarray]:
+    """Where `target`'s points roughly are (N, 2) px in the full image, and their ids, for
+    a live view: on a copy reduced to about LIVE_LONG_SIDE_PX with the quick searches
+    only and no refinement, so a frame without the target costs little; raise NotFound.
+    The points are good to a pixel or two: detect_target measures."""
+    import cv2
+
+    height, width = gray.shape
+    factor = max(1, round(max(width, height) / LIVE_LONG_SIDE_PX))
+    small = gray if factor == 1 else cv2.resize(gray, (width // factor, height // factor),
+                                                interpolation=cv2.INTER_AREA)
+    points, ids = _find(small, target, thorough=False)
+    return (points + 0.5) * factor - 0.5, ids
+
+
+def _find(gray: np.ndarray, target: Target,
+          thorough: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """The points on `gray` by OpenCV's finders; `thorough` tries the slower ones too."""
     import cv2
 
     size = target.pattern_size
@@ -84,7 +102,7 @@ def _find(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndarray]:
         flags = (cv2.CALIB_CB_ADAPTIVE_THRESH | cv2.CALIB_CB_NORMALIZE_IMAGE
                  | cv2.CALIB_CB_FAST_CHECK)
         ok, corners = cv2.findChessboardCorners(gray, size, flags=flags)
-        if not ok:
+        if not ok and thorough:
             ok, corners = cv2.findChessboardCornersSB(gray, size,
                                                       flags=cv2.CALIB_CB_NORMALIZE_IMAGE)
         if not ok:
@@ -94,8 +112,9 @@ def _find(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndarray]:
         grid = cv2.CALIB_CB_SYMMETRIC_GRID if target.kind == "circles" else \
             cv2.CALIB_CB_ASYMMETRIC_GRID
         default, relaxed = cv2.SimpleBlobDetector_create(), _relaxed_blob_detector(gray.shape)
-        for detector, flags in ((default, grid), (default, grid | cv2.CALIB_CB_CLUSTERING),
-                                (relaxed, grid), (relaxed, grid | cv2.CALIB_CB_CLUSTERING)):
+        searches = ((default, grid), (default, grid | cv2.CALIB_CB_CLUSTERING),
+                    (relaxed, grid), (relaxed, grid | cv2.CALIB_CB_CLUSTERING))
+        for detector, flags in searches if thorough else searches[:1]:
             ok, centres = cv2.findCirclesGrid(gray, size, flags=flags, blobDetector=detector)
             if ok:
                 return centres.reshape(-1, 2).astype(float), np.arange(target.point_count)

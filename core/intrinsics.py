@@ -36,6 +36,7 @@ class IntrinsicsOptions:
     reject_factor: float = 3.0
     reject_floor_px: float = 0.3
     coverage_grid: tuple[int, int] = (8, 6)  # cells across, down
+    left_out: tuple[str, ...] = ()  # images the operator chose to leave out
 
     @property
     def parameter_count(self) -> int:
@@ -93,6 +94,8 @@ class IntrinsicsResult:
                                             ("aspect_ratio", self.options.fix_aspect_ratio)) if on],
             "per_view_rms_px": {k: round(v, 6) for k, v in self.per_view_rms_px.items()},
             "rejected_views": {k: round(v, 6) for k, v in self.rejected_views.items()},
+            **({"left_out_views": list(self.options.left_out)} if self.options.left_out
+               else {}),
             "coverage": {"grid": list(self.coverage.grid),
                          "covered_fraction": round(self.coverage.covered_fraction, 3)},
         }
@@ -105,7 +108,7 @@ def calibrate_intrinsics(detections: list[tuple[Detection, Target]],
     import cv2
 
     warnings: list[str] = []
-    views = [(d, t) for d, t in detections if d.found]
+    views = [(d, t) for d, t in detections if d.found and d.image not in options.left_out]
     if not views:
         raise DegenerateGeometry("the target was found in none of the images",
                                  f"camera {camera_name}")
@@ -152,7 +155,7 @@ def calibrate_intrinsics(detections: list[tuple[Detection, Target]],
         camera_matrix_std_px=dict(zip(("fx", "fy", "cx", "cy"), map(float, std[:4]),
                                       strict=True)),
         dist_coeffs_std=std[4:4 + n_dist],
-        coverage=coverage([v for v, _ in views], image_size, options.coverage_grid),
+        coverage=coverage([v.points_px for v, _ in views], image_size, options.coverage_grid),
         warnings=warnings,
     )
 
@@ -223,14 +226,15 @@ def _solve(views, image_size: tuple[int, int], flags: int, start: dict | None = 
             "std": std.ravel(), "per_view": per_view.ravel()}
 
 
-def coverage(detections: list[Detection], image_size: tuple[int, int],
+def coverage(views_px: list[np.ndarray], image_size: tuple[int, int],
              grid: tuple[int, int]) -> Coverage:
-    """How many detected points fall in each cell of a `grid` (cols, rows) over the image."""
+    """How many of the views' points (each (N, 2) px) fall in each cell of a `grid`
+    (cols, rows) over the image."""
     cols, rows = grid
     counts = np.zeros((rows, cols), int)
     width, height = image_size
-    for d in detections:
-        c = np.clip((d.points_px[:, 0] / width * cols).astype(int), 0, cols - 1)
-        r = np.clip((d.points_px[:, 1] / height * rows).astype(int), 0, rows - 1)
+    for points in views_px:
+        c = np.clip((points[:, 0] / width * cols).astype(int), 0, cols - 1)
+        r = np.clip((points[:, 1] / height * rows).astype(int), 0, rows - 1)
         np.add.at(counts, (r, c), 1)
     return Coverage(grid, counts)

@@ -36,11 +36,11 @@ def test_intrinsics_from_the_simulated_rig_to_calibration_yaml(window, qtbot, tm
     source = wizard.page(0)
     qtbot.mouseClick(source.simulate_button, QtCore.Qt.LeftButton)
     qtbot.waitUntil(source.isComplete, timeout=60000)
-    assert "simulated" in source.status.text()
+    assert "simulated" in source.status.text() and source.saved.isChecked()
     wizard.next()
-    run = wizard.page(1)
-    qtbot.waitUntil(lambda: wizard.currentId() == 2, timeout=120000)
-    results = wizard.page(2)
+    run = wizard.page(2)
+    qtbot.waitUntil(lambda: wizard.currentId() == 3, timeout=120000)
+    results = wizard.page(3)
     assert results.table.rowCount() == 1 and results.table.item(0, 0).text() == "main"
     assert "±" in results.table.item(0, 1).text()
     assert (tmp_path / "project" / "calibration.yaml").exists()
@@ -56,9 +56,10 @@ def test_cancel_in_the_middle(window, qtbot):
     folder = window.project / "set"
     run_job(simulate("intrinsics", folder))
     wizard = window.open_intrinsics()
+    wizard.page(0).saved.setChecked(True)
     wizard.page(0).path.setText(str(folder))
     wizard.next()
-    run = wizard.page(1)
+    run = wizard.page(2)
     run.cancel()
     qtbot.waitUntil(lambda: "Cancelled" in run.status.text() or run.result is not None,
                     timeout=60000)
@@ -71,13 +72,92 @@ def test_a_bad_image_set_says_why_in_one_sentence(window, qtbot):
     broken.mkdir()
     (broken / "imageset.yaml").write_text("rotvis_imageset: 1\nframes: [{image: a.png}]\n")
     wizard = window.open_intrinsics()
+    wizard.page(0).saved.setChecked(True)
     wizard.page(0).path.setText(str(broken))
     wizard.next()
-    run = wizard.page(1)
+    run = wizard.page(2)
     qtbot.waitUntil(lambda: run.status.text() not in ("", "Starting…"), timeout=30000)
     text = run.status.text()
     assert "imageset.yaml" in text and "Traceback" not in text and "\n" not in text
     assert "intrinsics:" in window.log_pane.toPlainText()
+
+
+def test_live_intrinsics_with_guidance_outliers_and_undistortion(window, qtbot):
+    """The simulated operator holds the board; new poses held still are taken
+    automatically, the coverage and the hint follow; a view left out is left out."""
+    import yaml
+
+    wizard = window.open_intrinsics()
+    assert wizard.page(0).live.isChecked() and wizard.page(0).camera.currentText() == "main"
+    wizard.next()
+    live = wizard.page(1)
+    first_hint = live.hint.text()
+    assert "reaches the" in first_hint
+    qtbot.waitUntil(lambda: len(live.guide.views) >= 12, timeout=120000)
+    assert live.view.frames_per_second > 0 and live.hint.text() != first_hint
+    assert live.guide.coverage().covered_fraction > 0.9
+    manifest = yaml.safe_load(live.manifest.read_text())  # written after every view
+    assert len(manifest["frames"]) == len(live.guide.views) and "simulated" in manifest
+    wizard.next()
+    qtbot.waitUntil(lambda: wizard.currentId() == 3, timeout=120000)
+    results = wizard.page(3)
+    true_fx = window.devices.rig.cameras["main"].model.camera_matrix[0, 0]
+    fx, fx_std = (float(v) for v in results.table.item(0, 1).text().split(" ± "))
+    assert abs(fx - true_fx) < max(4 * fx_std, 0.002 * true_fx)
+    assert results.preview_image.image is not None  # the undistorted first view
+    views = results.views.count()
+    left_out = results.views.item(0).data(QtCore.Qt.UserRole)
+    results.views.item(0).setCheckState(QtCore.Qt.Checked)
+    qtbot.mouseClick(results.again, QtCore.Qt.LeftButton)
+    qtbot.waitUntil(lambda: "left out" in results.views.item(views - 1).text(), timeout=60000)
+    saved = yaml.safe_load((window.project / "calibration.yaml").read_text())
+    assert saved["cameras"]["main"]["left_out_views"] == [left_out]
+    assert left_out not in saved["cameras"]["main"]["per_view_rms_px"]
+
+
+def test_hardware_over_a_serial_port_and_a_controller_that_does_not_answer(window, qtbot):
+    """The hardware dialog connects the pi-gcs driver to the emulated controller on a
+    pseudo-terminal (kept in the settings); a port where nothing answers leaves the rig
+    as it was, saying why in one sentence."""
+    import os
+
+    import yaml
+
+    from devices.pi_gcs_emulator import PiGcsEmulator
+    from devices.pty_server import PtyServer
+
+    dialog = window.open_hardware()
+    with PtyServer(PiGcsEmulator()) as server:
+        dialog.driver.setCurrentText("pi-gcs")
+        dialog.port.setCurrentText(server.port)
+        dialog.pan.setText("1")
+        dialog.tilt.setText("2")
+        dialog.stage_box.setChecked(False)
+        dialog.accept()
+        qtbot.waitUntil(lambda: "Connected" in window.rig_label.text(), timeout=20000)
+        assert "pi-gcs on " + server.port in window.rig_label.text()
+        assert "simulated" not in window.windowTitle()
+        saved = yaml.safe_load(window.settings.value("hardware"))
+        assert saved["turntable"]["port"] == server.port
+        with qtbot.waitSignal(window.homed, timeout=30000) as homed:
+            window.home_button.click()
+        assert homed.args == [True] and "homed" in window.log_pane.toPlainText()
+        window.devices.turntable.move_to("1", 12.5)
+        assert abs(window.devices.turntable.position("1") - 12.5) < 1e-3
+    silent_master, silent = os.openpty()  # a port with nothing on the other end
+    try:
+        dialog = window.open_hardware()
+        dialog.driver.setCurrentText("pi-gcs")
+        dialog.port.setCurrentText(os.ttyname(silent))
+        with qtbot.waitSignal(window.connection_tried, timeout=30000):
+            dialog.accept()
+    finally:
+        os.close(silent_master)
+        os.close(silent)
+    assert "pi-gcs" in window.rig_label.text()  # still the rig connected before
+    assert "Not connected" in window.rig_error.text()
+    log = window.log_pane.toPlainText()
+    assert "not connected" in log and "Traceback" not in log
 
 
 def test_screenshots(window, tmp_path):
@@ -94,7 +174,7 @@ def test_offset_sweep_result_and_alignment_on_the_simulated_rig(window, qtbot, t
     """Planned, swept on the simulated turntable, fitted, aligned with the stage."""
     import yaml
 
-    model = window.rig.cameras["main"].model  # as if the intrinsics wizard had run
+    model = window.devices.rig.cameras["main"].model  # as if the intrinsics wizard had run
     (window.project / "calibration.yaml").write_text(yaml.safe_dump({
         "rotvis_calibration": 1, "cameras": {"main": {
             "image_size": list(model.image_size),
@@ -114,8 +194,9 @@ def test_offset_sweep_result_and_alignment_on_the_simulated_rig(window, qtbot, t
     qtbot.mouseClick(result.align_button, QtCore.Qt.LeftButton)
     qtbot.waitUntil(lambda: result.aligned is not None, timeout=180000)
     assert result.aligned.converged and result.aligned.distance_mm < 0.2
-    centre = [window.stage.position("x"), 0.0, window.stage.position("z")]  # moved so far
-    assert window.rig.turntable.pan.distance_to(centre) < 0.3
+    stage = window.devices.stage
+    centre = [stage.position("x"), 0.0, stage.position("z")]  # where it moved the camera
+    assert window.devices.rig.turntable.pan.distance_to(centre) < 0.3
 
 
 def test_localization_capture_locate_and_compare(window, qtbot, tmp_path):
@@ -126,7 +207,7 @@ def test_localization_capture_locate_and_compare(window, qtbot, tmp_path):
     import yaml
 
 
-    rig = window.rig
+    rig = window.devices.rig
     model = rig.cameras["main"].model
     table = rig.turntable
     (window.project / "calibration.yaml").write_text(yaml.safe_dump({
@@ -187,7 +268,7 @@ def test_export_for_opencv_and_ros(window):
     import cv2
     import yaml
 
-    model = window.rig.cameras["main"].model
+    model = window.devices.rig.cameras["main"].model
     (window.project / "calibration.yaml").write_text(yaml.safe_dump({
         "rotvis_calibration": 1, "cameras": {"main": {
             "image_size": list(model.image_size),

@@ -6,13 +6,14 @@ import sys
 from pathlib import Path
 
 
-def run_gui(screenshot_dir: str | None = None) -> int:
-    """The application on the simulated rig (this version configures no hardware)."""
+def run_gui(screenshot_dir: str | None = None, simulated: bool = False) -> int:
+    """The application, on the configured hardware or (`simulated`, or none configured)
+    on the simulated rig."""
     from app.gui.main_window import MainWindow
     from app.gui.qt import QtWidgets
 
     app = QtWidgets.QApplication.instance() or QtWidgets.QApplication(sys.argv[:1])
-    window = MainWindow()
+    window = MainWindow(simulated=simulated or screenshot_dir is not None)
     window.show()
     if screenshot_dir is None:
         return app.exec()

@@ -1,7 +1,9 @@
 """The main window: the rig (simulated unless hardware is configured, and always saying
 which), the project folder, the wizards, the results so far, and the log.
 
-Settings (the project folder) are kept between runs with QSettings.
+Settings (the project folder, the hardware configuration as YAML) are kept between
+runs with QSettings. The rig's devices are opened once (`devices.rig_devices.connect`,
+off the UI thread when the operator changes them) and handed to every wizard.
 """
 
 from __future__ import annotations
@@ -9,7 +11,13 @@ from __future__ import annotations
 import logging
 from pathlib import Path
 
+import yaml
+
 from app.gui.qt import QtCore, QtGui, QtWidgets
+from app.gui.worker import JobWorker
+from core.errors import InputError, RotvisError
+from core.hardware import HardwareConfig, hardware_from_document, simulated_hardware
+from core.jobs import Progress
 
 LOG = logging.getLogger("rotvis")
 
@@ -37,15 +45,16 @@ class _ToPane(logging.Handler):
 
 
 class MainWindow(QtWidgets.QMainWindow):
-    """On the simulated rig: this version has no hardware configuration yet."""
+    """`simulated`: start on the simulated rig whatever the settings say."""
 
-    def __init__(self, settings: QtCore.QSettings | None = None):
+    connection_tried = QtCore.Signal(bool)  # whether the hardware chosen is connected
+    homed = QtCore.Signal(bool)  # whether homing the turntable succeeded
+
+    def __init__(self, settings: QtCore.QSettings | None = None, simulated: bool = False):
         super().__init__()
         self.settings = settings or QtCore.QSettings("rotvis", "rotvis")
         self.pool = QtCore.QThreadPool()
-        self.simulated = True
-        self._open_rig()
-        self.setWindowTitle("rotvis — simulated rig")
+        self.devices = None
         self.resize(1000, 680)
 
         self.log_pane = LogPane()
@@ -53,14 +62,24 @@ class MainWindow(QtWidgets.QMainWindow):
         LOG.addHandler(self._handler)
         LOG.setLevel(logging.INFO)
 
-        rig = QtWidgets.QGroupBox("Rig")
+        rig = QtWidgets.QGroupBox(self.tr("Rig"))
         rig_layout = QtWidgets.QVBoxLayout(rig)
-        self.rig_label = QtWidgets.QLabel(
-            "Simulated rig: the digital twin (no hardware configured). Everything taken "
-            "with it is marked simulated.")
+        self.rig_label = QtWidgets.QLabel()
         self.rig_label.setWordWrap(True)
-        self.rig_label.setStyleSheet("color: #a04000; font-weight: bold;")
+        self.hardware_button = QtWidgets.QPushButton(self.tr("Hardware…"))
+        self.hardware_button.clicked.connect(self.open_hardware)
+        self.rig_error = QtWidgets.QLabel()
+        self.rig_error.setWordWrap(True)
+        self.rig_error.setStyleSheet("color: #b00000;")
+        self.home_button = QtWidgets.QPushButton(self.tr("Home the turntable"))
+        self.home_button.clicked.connect(self.home_turntable)
         rig_layout.addWidget(self.rig_label)
+        rig_layout.addWidget(self.rig_error)
+        buttons = QtWidgets.QHBoxLayout()
+        buttons.addWidget(self.hardware_button)
+        buttons.addWidget(self.home_button)
+        buttons.addStretch(1)
+        rig_layout.addLayout(buttons)
 
         project = QtWidgets.QGroupBox("Project")
         project_layout = QtWidgets.QHBoxLayout(project)
@@ -114,15 +133,117 @@ class MainWindow(QtWidgets.QMainWindow):
 
         default = Path.home() / "rotvis-project"
         self.set_project(Path(self.settings.value("project", str(default))))
-        LOG.info("rotvis started on the simulated rig")
+        self._open_devices(simulated_hardware() if simulated else self.saved_hardware())
+        LOG.info("rotvis started on %s", "the simulated rig" if self.devices.simulated
+                 else self.devices.config.describe())
 
-    def _open_rig(self) -> None:
-        """The rig's devices, built once and handed to every wizard (no globals)."""
-        from core.twin.rig import default_rig
-        from devices.sim_motion import sim_stage, sim_turntable
+    # --- the rig -----------------------------------------------------------------------
 
-        self.rig = default_rig()
-        self.turntable, self.stage = sim_turntable(), sim_stage()
+    def saved_hardware(self) -> HardwareConfig:
+        """The configuration kept in the settings; the simulated rig if none (or if it no
+        longer reads, which the log says)."""
+        text = self.settings.value("hardware", "")
+        if not text:
+            return simulated_hardware()
+        try:
+            return hardware_from_document(yaml.safe_load(text), "the saved hardware")
+        except (InputError, yaml.YAMLError) as exc:
+            LOG.warning("the saved hardware configuration does not read (%s); on the "
+                        "simulated rig", exc)
+            return simulated_hardware()
+
+    def _open_devices(self, config: HardwareConfig) -> None:
+        """Connect at start (the simulated rig if the configured one does not answer)."""
+        from devices.rig_devices import connect
+
+        try:
+            self._use(connect(config))
+        except RotvisError as exc:
+            LOG.warning("%s; on the simulated rig until it is connected", exc)
+            self._use(connect(simulated_hardware()))
+
+    def _use(self, devices) -> None:
+        if self.devices is not None:
+            self.devices.close()
+        self.devices = devices
+        simulated = devices.simulated
+        self.setWindowTitle(self.tr("rotvis — simulated rig") if simulated
+                            else self.tr("rotvis — {rig}").format(
+                                rig=devices.config.turntable.driver))
+        self.rig_label.setText(
+            self.tr("Simulated rig: the digital twin (no hardware configured). Everything "
+                    "taken with it is marked simulated.") if simulated
+            else self.tr("Connected: {devices}").format(devices=devices.config.describe()))
+        self.rig_label.setStyleSheet("color: #a04000; font-weight: bold;" if simulated
+                                     else "color: #206020; font-weight: bold;")
+        LOG.info("rig: %s", devices.config.describe())
+
+    def open_hardware(self):
+        """The hardware dialog; the chosen rig is connected off the UI thread."""
+        from app.gui.hardware_dialog import HardwareDialog
+
+        dialog = HardwareDialog(self.devices.config, self)
+        dialog.accepted.connect(lambda: self.connect_hardware(dialog.config))
+        dialog.show()
+        return dialog
+
+    def connect_hardware(self, config: HardwareConfig) -> None:
+        from devices.rig_devices import connect
+
+        def job():
+            yield Progress("connecting", 0, 1)
+            return connect(config)
+
+        self.hardware_button.setEnabled(False)
+        self.rig_label.setText(self.tr("Connecting…"))
+        self._connecting = JobWorker(job)
+        self._connecting.signals.finished.connect(lambda devices: self._connected(devices))
+        self._connecting.signals.failed.connect(self._not_connected)
+        self.pool.start(self._connecting)
+
+    def home_turntable(self) -> None:
+        """Reference every turntable axis (controllers refuse moves before), off the UI
+        thread; the result in the log, a failure under the rig."""
+        turntable, axes = self.devices.turntable, list(self.devices.turntable_axes.values())
+
+        def job():
+            for done, axis in enumerate(axes):
+                yield Progress("homing", done, len(axes))
+                turntable.home(axis)
+            return axes
+
+        self.home_button.setEnabled(False)
+        self._homing = JobWorker(job)
+        self._homing.signals.finished.connect(self._homed)
+        self._homing.signals.failed.connect(self._not_homed)
+        self.pool.start(self._homing)
+
+    def _homed(self, axes) -> None:
+        self.home_button.setEnabled(True)
+        self.rig_error.clear()
+        LOG.info("turntable homed (axes %s)", ", ".join(axes))
+        self.homed.emit(True)
+
+    def _not_homed(self, sentence: str) -> None:
+        self.home_button.setEnabled(True)
+        self.rig_error.setText(self.tr("Not homed: {reason}").format(reason=sentence))
+        LOG.warning("not homed: %s", sentence)
+        self.homed.emit(False)
+
+    def _connected(self, devices) -> None:
+        self.hardware_button.setEnabled(True)
+        self.settings.setValue("hardware", yaml.safe_dump(devices.config.to_document()))
+        self.rig_error.clear()
+        self._use(devices)
+        self.connection_tried.emit(True)
+
+    def _not_connected(self, sentence: str) -> None:
+        """The rig in use stays; the reason is shown under it and logged."""
+        self.hardware_button.setEnabled(True)
+        self._use(self.devices)
+        self.rig_error.setText(self.tr("Not connected: {reason}").format(reason=sentence))
+        LOG.warning("not connected: %s", sentence)
+        self.connection_tried.emit(False)
 
     # --- the project -------------------------------------------------------------------
 
@@ -168,7 +289,8 @@ class MainWindow(QtWidgets.QMainWindow):
     def open_intrinsics(self):
         from app.gui.intrinsics_wizard import IntrinsicsWizard
 
-        return self._shown(IntrinsicsWizard(self.project, self.pool, LOG.info, self))
+        return self._shown(IntrinsicsWizard(self.project, self.pool, self.devices, LOG.info,
+                                            self))
 
     def open_axes(self):
         from app.gui.axes_wizard import AxesWizard
@@ -178,16 +300,18 @@ class MainWindow(QtWidgets.QMainWindow):
     def open_offset(self):
         from app.gui.offset_wizard import OffsetWizard
 
-        return self._shown(OffsetWizard(self.project, self.pool, self.turntable, self.stage,
-                                        self.rig, LOG.info, self))
+        d = self.devices
+        return self._shown(OffsetWizard(self.project, self.pool, d.turntable, d.stage, d.rig,
+                                        LOG.info, self))
 
     def open_localize(self):
         from app.gui.localize_wizard import LocalizeWizard
 
-        return self._shown(LocalizeWizard(self.project, self.pool, self.turntable, self.rig,
-                                          LOG.info, self))
+        return self._shown(LocalizeWizard(self.project, self.pool, self.devices.turntable,
+                                          self.devices.rig, LOG.info, self))
 
     def closeEvent(self, event: QtGui.QCloseEvent) -> None:
         LOG.removeHandler(self._handler)
         self.pool.waitForDone(5000)
+        self.devices.close()
         super().closeEvent(event)
