@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 DEMO := build/demo
 
-.PHONY: run test lint benchmark clean
+.PHONY: run test lint benchmark translations clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -26,6 +26,14 @@ test: $(VENV)/.installed
 
 benchmark: $(VENV)/.installed
 	$(BIN)/python benchmarks/detection_speed.py
+
+# The Chinese strings from app/gui/*.py into the .ts (translations kept, those of texts
+# gone dropped), then the .qm the application loads; both are committed.
+TS := resources/translations/rotvis_zh_CN.ts
+translations: $(VENV)/.installed
+	$(BIN)/pyside6-lupdate app/gui/*.py -locations none -no-obsolete \
+		-source-language en -target-language zh_CN -ts $(TS)
+	$(BIN)/pyside6-lrelease $(TS) -qm $(TS:.ts=.qm)
 
 clean:
 	rm -rf build $(VENV)

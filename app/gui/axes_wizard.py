@@ -17,23 +17,22 @@ import numpy as np
 from app.gui.job_page import JobPage
 from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
 
-TITLE = "Auxiliary cameras and axes"
 AUX = ("aux1", "aux2", "aux3", "aux4")
 
 
 class SourcePage(QtWidgets.QWizardPage):
     def __init__(self):
         super().__init__()
-        self.setTitle("The images")
-        self.setSubTitle("An image set of seed 001's procedure: intrinsics frames of every "
-                         "camera, rig and register shots, pan and tilt sweeps of the board on "
-                         "the turntable.")
-        self.simulated = QtWidgets.QRadioButton("Take them on the simulated rig "
-                                                "(about 200 images, a minute)")
-        self.saved = QtWidgets.QRadioButton("A saved image set:")
+        self.setTitle(self.tr("The images"))
+        self.setSubTitle(self.tr("An image set of seed 001's procedure: intrinsics frames of "
+                                 "every camera, rig and register shots, pan and tilt sweeps "
+                                 "of the board on the turntable."))
+        self.simulated = QtWidgets.QRadioButton(self.tr("Take them on the simulated rig "
+                                                        "(about 200 images, a minute)"))
+        self.saved = QtWidgets.QRadioButton(self.tr("A saved image set:"))
         self.simulated.setChecked(True)
         self.path = QtWidgets.QLineEdit()
-        self.path.setPlaceholderText("imageset.yaml or the folder holding it")
+        self.path.setPlaceholderText(self.tr("imageset.yaml or the folder holding it"))
         self.path.textChanged.connect(self.completeChanged)
         self.saved.toggled.connect(self.completeChanged)
         layout = QtWidgets.QVBoxLayout(self)
@@ -50,9 +49,10 @@ class SourcePage(QtWidgets.QWizardPage):
 
 class FitPage(JobPage):
     def __init__(self, project: Path, pool):
-        super().__init__(pool, "Calibrating the rig and the axes", "Intrinsics, the rig "
-                         "(chained, then jointly), the registration, the axes (seed 001's "
-                         "pipeline and the joint fit).", "axes")
+        super().__init__(pool, self.tr("Calibrating the rig and the axes"),
+                         self.tr("Intrinsics, the rig (chained, then jointly), the "
+                                 "registration, the axes (seed 001's pipeline and the joint "
+                                 "fit)."), self.tr("axes"))
         self.project = project
 
     def initializePage(self) -> None:
@@ -79,7 +79,7 @@ class ResultsPage(QtWidgets.QWizardPage):
     def __init__(self, project: Path):
         super().__init__()
         self.project = project
-        self.setTitle("The rig and the axes")
+        self.setTitle(self.tr("The rig and the axes"))
         self.views = QtWidgets.QHBoxLayout()
         self.summary = QtWidgets.QLabel()
         self.summary.setWordWrap(True)
@@ -101,20 +101,25 @@ class ResultsPage(QtWidgets.QWizardPage):
         calibration = batch.calibration
         table = calibration["turntable"]
         pan, tilt = table["pan"], table["tilt"]
-        self.summary.setText(
-            f"Pan axis ± {pan['direction_std_deg']:.4f}° and ± {pan['point_std_mm']:.3f} mm, "
-            f"tilt axis ± {tilt['direction_std_deg']:.4f}° and ± {tilt['point_std_mm']:.3f} mm"
-            f" (in {table['frame']}). Tilt is {table['skew_deg']:.3f}° from perpendicular to "
-            f"pan and misses it by {table['miss_distance_mm']:.3f} mm. The board points lie "
-            f"{pan['rms_mm']:.3f} and {tilt['rms_mm']:.3f} mm from their circles; the "
-            f"turntable's readings err by {table['reading_noise_deg']:.4f}° (one sigma). "
-            f"{len(table['frames_left_out'])} frame(s) left out as disagreeing.")
+        self.summary.setText(self.tr(
+            "Pan axis ± {pan_deg:.4f}° and ± {pan_mm:.3f} mm, tilt axis ± {tilt_deg:.4f}° and "
+            "± {tilt_mm:.3f} mm (in {frame}). Tilt is {skew_deg:.3f}° from perpendicular to "
+            "pan and misses it by {miss_mm:.3f} mm. The board points lie {pan_rms_mm:.3f} and "
+            "{tilt_rms_mm:.3f} mm from their circles; the turntable's readings err by "
+            "{noise_deg:.4f}° (one sigma). {left_out} frame(s) left out as disagreeing.").format(
+            pan_deg=pan["direction_std_deg"], pan_mm=pan["point_std_mm"],
+            tilt_deg=tilt["direction_std_deg"], tilt_mm=tilt["point_std_mm"],
+            frame=table["frame"], skew_deg=table["skew_deg"],
+            miss_mm=table["miss_distance_mm"], pan_rms_mm=pan["rms_mm"],
+            tilt_rms_mm=tilt["rms_mm"], noise_deg=table["reading_noise_deg"],
+            left_out=len(table["frames_left_out"])))
         self._draw(calibration)
         output = self.project / "calibration.yaml"
         existing = load_calibration(output) if output.exists() else {}
         save_calibration(output, merge_calibration(existing, calibration))
-        self.wizard().log(f"axes: skew {table['skew_deg']:.3f} deg, miss "
-                          f"{table['miss_distance_mm']:.3f} mm; wrote {output}")
+        self.wizard().log(self.tr("axes: skew {skew_deg:.3f} deg, miss {miss_mm:.3f} mm; "
+                                  "wrote {path}").format(
+            skew_deg=table["skew_deg"], miss_mm=table["miss_distance_mm"], path=output))
         self.wizard().written.emit(str(output))
 
     def _thumbnails(self, imageset) -> None:
@@ -125,7 +130,7 @@ class ResultsPage(QtWidgets.QWizardPage):
             self.views.takeAt(0).widget().setParent(None)
         for name in AUX:
             box = QtWidgets.QGroupBox(name)
-            picture = QtWidgets.QLabel("no image")
+            picture = QtWidgets.QLabel(self.tr("no image"))
             picture.setAlignment(QtCore.Qt.AlignCenter)
             picture.setMinimumSize(160, 128)
             frames = imageset.frames_of("axis-pan", name)
@@ -177,20 +182,20 @@ class ResultsPage(QtWidgets.QWizardPage):
             plot = pyqtgraph.PlotWidget()
             plot.setAspectLocked(True)
             plot.addLegend()
-            plot.setLabel("bottom", "x (mm), main camera at zero")
-            plot.setLabel("left", "z (mm), forward")
+            plot.setLabel("bottom", self.tr("x (mm), main camera at zero"))
+            plot.setLabel("left", self.tr("z (mm), forward"))
             plot.plot(points[:, 0], points[:, 2], pen=None, symbol="s",
-                      symbolBrush="#4a7bb7", name="cameras")
+                      symbolBrush="#4a7bb7", name=self.tr("cameras"))
             pan_axis, tilt_axis = lines["pan"], lines["tilt"]
             ends = np.array([tilt_axis.point_mm - 600 * tilt_axis.direction,
                              tilt_axis.point_mm + 600 * tilt_axis.direction])
             plot.plot(ends[:, 0], ends[:, 2], pen=pyqtgraph.mkPen("#27ae60", width=3),
-                      name="tilt axis")
+                      name=self.tr("tilt axis"))
             foot = pan_axis.foot(np.zeros(3))  # the pan axis stands up out of this view
             plot.plot([foot[0]], [foot[2]], pen=None, symbol="+", symbolSize=18,
-                      symbolPen=pyqtgraph.mkPen("#c0392b", width=3), name="pan axis")
-            self.notice.setText("No OpenGL on this display: the rig is shown from above "
-                                "(x, z) instead of in 3D.")
+                      symbolPen=pyqtgraph.mkPen("#c0392b", width=3), name=self.tr("pan axis"))
+            self.notice.setText(self.tr("No OpenGL on this display: the rig is shown from "
+                                        "above (x, z) instead of in 3D."))
             self.view = plot
         self.holder.addWidget(self.view)
 
@@ -201,7 +206,7 @@ class AxesWizard(QtWidgets.QWizard):
     def __init__(self, project: Path, pool, log, parent=None):
         super().__init__(parent)
         self.log = log
-        self.setWindowTitle(TITLE)
+        self.setWindowTitle(self.tr("Auxiliary cameras and axes"))
         self.setWizardStyle(QtWidgets.QWizard.ModernStyle)
         self.addPage(SourcePage())
         self.addPage(FitPage(project, pool))

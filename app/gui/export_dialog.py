@@ -8,7 +8,7 @@ from pathlib import Path
 
 from app.gui.qt import QtWidgets
 
-FORMATS = {"OpenCV (FileStorage)": ("opencv", ".yaml"), "ROS (camera_info)": ("ros", ".yaml")}
+FORMATS = {"opencv": ".yaml", "ros": ".yaml"}  # core.export's format: the file's suffix
 
 
 class ExportDialog(QtWidgets.QDialog):
@@ -16,14 +16,16 @@ class ExportDialog(QtWidgets.QDialog):
         from core.calibfile import load_calibration
 
         super().__init__(parent)
-        self.setWindowTitle("Export")
+        self.setWindowTitle(self.tr("Export"))
         self.calibration_file = calibration_file
         self.doc = load_calibration(calibration_file)
         self.camera = QtWidgets.QComboBox()
         self.camera.addItems([name for name, entry in self.doc.get("cameras", {}).items()
                               if "camera_matrix" in entry])
         self.format = QtWidgets.QComboBox()
-        self.format.addItems(list(FORMATS))
+        names = {"opencv": self.tr("OpenCV (FileStorage)"), "ros": self.tr("ROS (camera_info)")}
+        for kind in FORMATS:
+            self.format.addItem(names[kind], kind)
         self.path = QtWidgets.QLineEdit()
         self.status = QtWidgets.QLabel()
         self.status.setWordWrap(True)
@@ -34,31 +36,32 @@ class ExportDialog(QtWidgets.QDialog):
         buttons.accepted.connect(self.export)
         buttons.rejected.connect(self.reject)
         form = QtWidgets.QFormLayout(self)
-        form.addRow("Camera", self.camera)
-        form.addRow("Format", self.format)
-        form.addRow("File", self.path)
+        form.addRow(self.tr("Camera"), self.camera)
+        form.addRow(self.tr("Format"), self.format)
+        form.addRow(self.tr("File"), self.path)
         form.addRow(self.status)
         form.addRow(buttons)
         self._suggest()
 
     def _suggest(self) -> None:
-        kind, suffix = FORMATS[self.format.currentText()]
+        kind = self.format.currentData()
         self.path.setText(str(self.calibration_file.with_name(
-            f"{self.camera.currentText()}_{kind}{suffix}")))
+            f"{self.camera.currentText()}_{kind}{FORMATS[kind]}")))
 
     def export(self) -> bool:
         """Write the file; the outcome as one sentence in the dialog."""
         from core.errors import RotvisError
         from core.export import export_camera
 
-        kind, _ = FORMATS[self.format.currentText()]
+        kind = self.format.currentData()
         if not self.camera.currentText():
-            self.status.setText("The calibration has no camera intrinsics to export yet.")
+            self.status.setText(self.tr("The calibration has no camera intrinsics to export "
+                                        "yet."))
             return False
         try:
             export_camera(self.doc, self.camera.currentText(), kind, self.path.text())
         except RotvisError as exc:
             self.status.setText(str(exc))
             return False
-        self.status.setText(f"Written to {self.path.text()}.")
+        self.status.setText(self.tr("Written to {path}.").format(path=self.path.text()))
         return True

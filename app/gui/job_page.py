@@ -9,6 +9,18 @@ from __future__ import annotations
 from app.gui.qt import QtCore, QtWidgets
 from app.gui.worker import JobWorker
 
+# The stages core's jobs report (core.jobs.Progress.stage), for the translation files:
+# a stage not listed here (or not translated) shows as core words it.
+STAGES = (QtCore.QT_TRANSLATE_NOOP("Progress", "detecting"),
+          QtCore.QT_TRANSLATE_NOOP("Progress", "detecting targets"),
+          QtCore.QT_TRANSLATE_NOOP("Progress", "rendering"),
+          QtCore.QT_TRANSLATE_NOOP("Progress", "acquiring"),
+          QtCore.QT_TRANSLATE_NOOP("Progress", "measuring the offset"),
+          QtCore.QT_TRANSLATE_NOOP("Progress", "fitting the rig"),
+          QtCore.QT_TRANSLATE_NOOP("Progress", "fitting the axes"),
+          QtCore.QT_TRANSLATE_NOOP("Progress", "fitting the axis"),
+          QtCore.QT_TRANSLATE_NOOP("Progress", "locating"))
+
 
 class JobPage(QtWidgets.QWizardPage):
     def __init__(self, pool: QtCore.QThreadPool, title: str, subtitle: str, log_name: str):
@@ -19,7 +31,7 @@ class JobPage(QtWidgets.QWizardPage):
         self.bar = QtWidgets.QProgressBar()
         self.status = QtWidgets.QLabel()
         self.status.setWordWrap(True)
-        self.cancel_button = QtWidgets.QPushButton("Cancel")
+        self.cancel_button = QtWidgets.QPushButton(self.tr("Cancel"))
         self.cancel_button.clicked.connect(self.cancel)
         layout = QtWidgets.QVBoxLayout(self)
         layout.addWidget(self.bar)
@@ -33,36 +45,38 @@ class JobPage(QtWidgets.QWizardPage):
         """Run `make_job()` (a generator function's call) on the pool."""
         self.result = None
         self.completeChanged.emit()
-        self.status.setText("Starting…")
+        self.status.setText(self.tr("Starting…"))
         self.cancel_button.setEnabled(True)
         self.worker = JobWorker(make_job)
         self.worker.signals.progress.connect(self._progress)
         self.worker.signals.finished.connect(self._finished)
         self.worker.signals.failed.connect(self._stopped)
-        self.worker.signals.cancelled.connect(lambda: self._stopped("Cancelled."))
+        self.worker.signals.cancelled.connect(lambda: self._stopped(self.tr("Cancelled.")))
         self.pool.start(self.worker)
 
     def _progress(self, stage: str, done: int, total: int) -> None:
         self.bar.setMaximum(max(total, 1))
         self.bar.setValue(done)
-        self.status.setText(f"{stage}: {done} of {total}")
+        self.status.setText(self.tr("{stage}: {done} of {total}").format(
+            stage=QtCore.QCoreApplication.translate("Progress", stage), done=done, total=total))
 
     def _finished(self, result) -> None:
         self.result = result
         self.cancel_button.setEnabled(False)
-        self.status.setText("Done.")
+        self.status.setText(self.tr("Done."))
         self.completeChanged.emit()
         self.wizard().next()
 
     def _stopped(self, sentence: str) -> None:
         self.cancel_button.setEnabled(False)
         self.status.setText(sentence)
-        self.wizard().log(f"{self.log_name}: {sentence}")
+        self.wizard().log(self.tr("{name}: {sentence}").format(name=self.log_name,
+                                                               sentence=sentence))
 
     def cancel(self) -> None:
         if self.worker is not None:
             self.worker.cancel()
-            self.status.setText("Cancelling after the current step…")
+            self.status.setText(self.tr("Cancelling after the current step…"))
 
     def isComplete(self) -> bool:
         return self.result is not None

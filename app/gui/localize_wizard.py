@@ -20,7 +20,6 @@ from app.gui.widgets import number_box
 from app.gui.worker import JobWorker
 from core.jobs import Progress
 
-TITLE = "Omnidirectional localization"
 TARGET = "dots"  # the twin's 7x7 circle grid
 SET_FOLDER = "localize-set"
 
@@ -35,23 +34,23 @@ class CapturePage(QtWidgets.QWizardPage):
         self.project, self.pool, self.turntable, self.rig = project, pool, turntable, rig
         self.camera = TwinLiveCamera("main", TARGET, turntable, {"pan": "pan", "tilt": "tilt"},
                                      rig=rig)
-        self.setTitle("Aim and capture")
-        self.setSubTitle("Turn the camera towards the target, look, and capture one or "
-                         "more frames of each position.")
+        self.setTitle(self.tr("Aim and capture"))
+        self.setSubTitle(self.tr("Turn the camera towards the target, look, and capture one "
+                                 "or more frames of each position."))
         self.distance, self.azimuth, self.elevation = (number_box(1100, 500, 1500, 50, 0),
                                                        number_box(40, -180, 180, 5),
                                                        number_box(5, -30, 30, 1))
-        place = QtWidgets.QPushButton("Place the simulated target")
+        place = QtWidgets.QPushButton(self.tr("Place the simulated target"))
         place.clicked.connect(self.place_target)
         self.pan, self.tilt = number_box(0, -180, 180, 1, 2), number_box(0, -60, 60, 1, 2)
-        turn = QtWidgets.QPushButton("Turn and look")
+        turn = QtWidgets.QPushButton(self.tr("Turn and look"))
         turn.clicked.connect(self.turn)
-        self.view = QtWidgets.QLabel("No image yet")
+        self.view = QtWidgets.QLabel(self.tr("No image yet"))
         self.view.setMinimumSize(420, 320)
         self.view.setAlignment(QtCore.Qt.AlignCenter)
         self.view.setStyleSheet("background: #222; color: #ccc;")
         self.position = QtWidgets.QLineEdit("P01")
-        self.capture_button = QtWidgets.QPushButton("Capture")
+        self.capture_button = QtWidgets.QPushButton(self.tr("Capture"))
         self.capture_button.clicked.connect(self.capture)
         self.captured = QtWidgets.QListWidget()
         self.status = QtWidgets.QLabel()
@@ -59,25 +58,26 @@ class CapturePage(QtWidgets.QWizardPage):
 
         controls = QtWidgets.QFormLayout()
         target_row = QtWidgets.QHBoxLayout()
-        for label, box in (("distance (mm)", self.distance), ("azimuth", self.azimuth),
-                           ("elevation", self.elevation)):
+        for label, box in ((self.tr("distance (mm)"), self.distance),
+                           (self.tr("azimuth"), self.azimuth),
+                           (self.tr("elevation"), self.elevation)):
             target_row.addWidget(QtWidgets.QLabel(label))
             target_row.addWidget(box)
-        controls.addRow("Simulated target", target_row)
+        controls.addRow(self.tr("Simulated target"), target_row)
         controls.addRow("", place)
         aim = QtWidgets.QHBoxLayout()
-        aim.addWidget(QtWidgets.QLabel("pan (deg)"))
+        aim.addWidget(QtWidgets.QLabel(self.tr("pan (deg)")))
         aim.addWidget(self.pan)
-        aim.addWidget(QtWidgets.QLabel("tilt (deg)"))
+        aim.addWidget(QtWidgets.QLabel(self.tr("tilt (deg)")))
         aim.addWidget(self.tilt)
         aim.addWidget(turn)
-        controls.addRow("Turntable", aim)
+        controls.addRow(self.tr("Turntable"), aim)
         capture_row = QtWidgets.QHBoxLayout()
         capture_row.addWidget(self.position)
         capture_row.addWidget(self.capture_button)
-        controls.addRow("Position", capture_row)
+        controls.addRow(self.tr("Position"), capture_row)
         side = QtWidgets.QVBoxLayout()
-        side.addWidget(QtWidgets.QLabel("Captured"))
+        side.addWidget(QtWidgets.QLabel(self.tr("Captured")))
         side.addWidget(self.captured)
         body = QtWidgets.QHBoxLayout()
         body.addWidget(self.view, 2)
@@ -104,9 +104,9 @@ class CapturePage(QtWidgets.QWizardPage):
         self.pan.setValue(float(np.degrees(np.arctan2(-centre[0], centre[2]))))
         self.tilt.setValue(float(np.degrees(np.arctan2(-centre[1],
                                                        np.hypot(centre[0], centre[2])))))
-        self.status.setText("The simulated target stands at "
-                            f"[{', '.join(f'{v:.0f}' for v in centre)}] mm; the turntable "
-                            "readings point at it.")
+        self.status.setText(self.tr("The simulated target stands at [{point_mm}] mm; the "
+                                    "turntable readings point at it.").format(
+            point_mm=", ".join(f"{v:.0f}" for v in centre)))
 
     def _run(self, make_job, done) -> None:
         self.worker = JobWorker(make_job)
@@ -124,7 +124,7 @@ class CapturePage(QtWidgets.QWizardPage):
             turntable.move_to("tilt", tilt)
             return camera.grab().image
 
-        self.status.setText("Turning…")
+        self.status.setText(self.tr("Turning…"))
         self._run(job, self._show)
 
     def _show(self, image: np.ndarray) -> None:
@@ -134,7 +134,7 @@ class CapturePage(QtWidgets.QWizardPage):
                              QtGui.QImage.Format_Grayscale8).copy()
         try:
             points, _ = detect_target(image, self.rig.targets[TARGET].target)
-            found = f"the target is in view ({len(points)} dots)"
+            found = self.tr("the target is in view ({dots} dots)").format(dots=len(points))
             rgb = shown.convertToFormat(QtGui.QImage.Format_RGB32)
             painter = QtGui.QPainter(rgb)
             painter.setPen(QtGui.QPen(QtGui.QColor("#2ecc71"), 3))
@@ -143,18 +143,20 @@ class CapturePage(QtWidgets.QWizardPage):
             painter.end()
             shown = rgb
         except NotFound:
-            found = "the whole target is not in view"
+            found = self.tr("the whole target is not in view")
         self.view.setPixmap(QtGui.QPixmap.fromImage(shown).scaled(
             self.view.size(), QtCore.Qt.KeepAspectRatio, QtCore.Qt.SmoothTransformation))
-        self.status.setText(f"At pan {self.turntable.position('pan'):.2f}, tilt "
-                            f"{self.turntable.position('tilt'):.2f} deg: {found}.")
+        self.status.setText(self.tr("At pan {pan_deg:.2f}, tilt {tilt_deg:.2f} deg: "
+                                    "{found}.").format(
+            pan_deg=self.turntable.position("pan"), tilt_deg=self.turntable.position("tilt"),
+            found=found))
 
     def capture(self) -> None:
         from core.acquisition import PlannedShot, Sequence, acquire
 
         name = self.position.text().strip()
         if not name:
-            self.status.setText("Name the position first.")
+            self.status.setText(self.tr("Name the position first."))
             return
         shot = PlannedShot(self.frames, "localize", TARGET, ("main",), self.pan.value(),
                            self.tilt.value(), name)
@@ -170,14 +172,14 @@ class CapturePage(QtWidgets.QWizardPage):
     def _captured(self, name: str) -> None:
         self.frames += 1
         self.capture_button.setEnabled(True)
-        self.captured.addItem(f"{name} at pan {self.pan.value():.2f}, tilt "
-                              f"{self.tilt.value():.2f}")
+        self.captured.addItem(self.tr("{name} at pan {pan_deg:.2f}, tilt {tilt_deg:.2f}").format(
+            name=name, pan_deg=self.pan.value(), tilt_deg=self.tilt.value()))
         self.completeChanged.emit()
 
     def _failed(self, sentence: str) -> None:
         self.capture_button.setEnabled(True)
         self.status.setText(sentence)
-        self.wizard().log(f"localization: {sentence}")
+        self.wizard().log(self.tr("localization: {sentence}").format(sentence=sentence))
 
     def initializePage(self) -> None:
         import shutil
@@ -192,8 +194,9 @@ class CapturePage(QtWidgets.QWizardPage):
 
 class LocatePage(JobPage):
     def __init__(self, project: Path, pool):
-        super().__init__(pool, "Locating", "Every position from its frames, through the "
-                         "calibrated axes.", "localization")
+        super().__init__(pool, self.tr("Locating"),
+                         self.tr("Every position from its frames, through the calibrated "
+                                 "axes."), self.tr("localization"))
         self.project = project
 
     def initializePage(self) -> None:
@@ -219,18 +222,21 @@ class PositionsPage(QtWidgets.QWizardPage):
     def __init__(self, project: Path):
         super().__init__()
         self.project = project
-        self.setTitle("Positions")
+        self.setTitle(self.tr("Positions"))
         self.table = QtWidgets.QTableWidget(0, 6)
-        self.table.setHorizontalHeaderLabels(["position", "x (mm)", "y (mm)", "z (mm)",
-                                              "± (mm)", "frames"])
+        self.table.setHorizontalHeaderLabels([self.tr("position"), self.tr("x (mm)"),
+                                              self.tr("y (mm)"), self.tr("z (mm)"),
+                                              self.tr("± (mm)"), self.tr("frames")])
         self.notice = QtWidgets.QLabel()
         self.notice.setWordWrap(True)
         self.view_holder = QtWidgets.QVBoxLayout()
-        reference = QtWidgets.QPushButton("Compare with reference distances…")
+        reference = QtWidgets.QPushButton(self.tr("Compare with reference distances…"))
         reference.clicked.connect(self._choose_reference)
         self.comparison = QtWidgets.QTableWidget(0, 5)
-        self.comparison.setHorizontalHeaderLabels(["from", "to", "reference (mm)",
-                                                   "measured (mm)", "error (mm)"])
+        self.comparison.setHorizontalHeaderLabels([self.tr("from"), self.tr("to"),
+                                                   self.tr("reference (mm)"),
+                                                   self.tr("measured (mm)"),
+                                                   self.tr("error (mm)")])
         layout = QtWidgets.QVBoxLayout(self)
         layout.addWidget(self.table)
         layout.addWidget(self.notice)
@@ -255,7 +261,8 @@ class PositionsPage(QtWidgets.QWizardPage):
         output = self.project / "calibration.yaml"
         existing = load_calibration(output) if output.exists() else {}
         save_calibration(output, merge_calibration(existing, {"localization": located}))
-        self.wizard().log(f"localization: {len(self.positions)} position(s); wrote {output}")
+        self.wizard().log(self.tr("localization: {count} position(s); wrote {path}").format(
+            count=len(self.positions), path=output))
         self.wizard().written.emit(str(output))
 
     def _draw(self, xyz: np.ndarray) -> None:
@@ -265,8 +272,9 @@ class PositionsPage(QtWidgets.QWizardPage):
         self.view_holder.addWidget(self.view)
 
     def _choose_reference(self) -> None:
-        path, _ = QtWidgets.QFileDialog.getOpenFileName(self, "Reference distances",
-                                                        str(self.project), "CSV (*.csv)")
+        path, _ = QtWidgets.QFileDialog.getOpenFileName(self, self.tr("Reference distances"),
+                                                        str(self.project),
+                                                        self.tr("CSV (*.csv)"))
         if path:
             self.compare(path)
 
@@ -305,12 +313,13 @@ def _positions_view(xyz: np.ndarray, notice: QtWidgets.QLabel) -> QtWidgets.QWid
         return view
     plot = pyqtgraph.PlotWidget()
     plot.setAspectLocked(True)
-    plot.setLabel("bottom", "x (mm)")
-    plot.setLabel("left", "z (mm), forward")
+    plot.setLabel("bottom", QtCore.QCoreApplication.translate("PositionsPage", "x (mm)"))
+    plot.setLabel("left", QtCore.QCoreApplication.translate("PositionsPage", "z (mm), forward"))
     plot.plot(xyz[:, 0], xyz[:, 2], pen=None, symbol="o", symbolBrush="#c0392b")
     plot.plot([0], [0], pen=None, symbol="s", symbolBrush="#4a7bb7")
-    notice.setText("No OpenGL on this display: the positions are shown from above (x, z) "
-                   "instead of in 3D.")
+    notice.setText(QtCore.QCoreApplication.translate(
+        "PositionsPage", "No OpenGL on this display: the positions are shown from above "
+        "(x, z) instead of in 3D."))
     return plot
 
 
@@ -320,7 +329,7 @@ class LocalizeWizard(QtWidgets.QWizard):
     def __init__(self, project: Path, pool, turntable, rig, log, parent=None):
         super().__init__(parent)
         self.log = log
-        self.setWindowTitle(TITLE)
+        self.setWindowTitle(self.tr("Omnidirectional localization"))
         self.setWizardStyle(QtWidgets.QWizard.ModernStyle)
         self.addPage(CapturePage(project, pool, turntable, rig))
         self.addPage(LocatePage(project, pool))

@@ -18,7 +18,6 @@ from app.gui.qt import QtCore, QtWidgets, pyqtgraph
 from app.gui.widgets import number_box
 from app.gui.worker import JobWorker
 
-TITLE = "Optical centre to pan axis"
 BOARD = "wall"  # the twin's static board before the main camera
 # each measurement of the alignment loop: near the axis a short sweep cannot tell the
 # direction across it (core.alignment)
@@ -31,12 +30,12 @@ class PlanPage(QtWidgets.QWizardPage):
     def __init__(self, rig):
         super().__init__()
         self.rig = rig
-        self.setTitle("The sweep")
-        self.setSubTitle("The camera turns about the pan axis before a static board. Ask "
-                         "for an accuracy: the planner finds the shortest sweep that "
-                         "reaches it.")
+        self.setTitle(self.tr("The sweep"))
+        self.setSubTitle(self.tr("The camera turns about the pan axis before a static board. "
+                                 "Ask for an accuracy: the planner finds the shortest sweep "
+                                 "that reaches it."))
         self.accuracy = number_box(0.05, 0.005, 5.0, 0.01, 3)
-        plan = QtWidgets.QPushButton("Plan the sweep")
+        plan = QtWidgets.QPushButton(self.tr("Plan the sweep"))
         plan.clicked.connect(self.plan)
         self.suggestion = QtWidgets.QLabel()
         self.suggestion.setWordWrap(True)
@@ -44,18 +43,18 @@ class PlanPage(QtWidgets.QWizardPage):
         self.stop = number_box(10, -60, 60, 1, 2)
         self.step = number_box(1, 0.1, 10, 0.5, 2)
         self.saved = QtWidgets.QLineEdit()
-        self.saved.setPlaceholderText("optional: a saved image set with offset frames "
-                                      "instead of the rig")
+        self.saved.setPlaceholderText(self.tr("optional: a saved image set with offset "
+                                              "frames instead of the rig"))
         form = QtWidgets.QFormLayout(self)
         row = QtWidgets.QHBoxLayout()
         row.addWidget(self.accuracy)
         row.addWidget(plan)
-        form.addRow("Accuracy (mm, one sigma)", row)
+        form.addRow(self.tr("Accuracy (mm, one sigma)"), row)
         form.addRow("", self.suggestion)
-        form.addRow("From (deg)", self.start)
-        form.addRow("To (deg)", self.stop)
-        form.addRow("Step (deg)", self.step)
-        form.addRow("Or the images of", self.saved)
+        form.addRow(self.tr("From (deg)"), self.start)
+        form.addRow(self.tr("To (deg)"), self.stop)
+        form.addRow(self.tr("Step (deg)"), self.step)
+        form.addRow(self.tr("Or the images of"), self.saved)
 
     def plan(self) -> None:
         from core.offset_plan import plan_offset_sweep
@@ -68,15 +67,19 @@ class PlanPage(QtWidgets.QWizardPage):
                                    self.accuracy.value())
         if result.chosen is None:
             best = min(result.options, key=lambda o: o.distance_std_mm)
-            self.suggestion.setText(f"No sweep reaches {self.accuracy.value():g} mm; the best "
-                                    f"is ±{best.range_deg:g}° in {best.step_deg:g}° steps "
-                                    f"({best.distance_std_mm:.3f} mm).")
+            self.suggestion.setText(self.tr(
+                "No sweep reaches {accuracy_mm:g} mm; the best is ±{range_deg:g}° in "
+                "{step_deg:g}° steps ({std_mm:.3f} mm).").format(
+                accuracy_mm=self.accuracy.value(), range_deg=best.range_deg,
+                step_deg=best.step_deg, std_mm=best.distance_std_mm))
             chosen = best
         else:
             chosen = result.chosen
-            self.suggestion.setText(f"±{chosen.range_deg:g}° in {chosen.step_deg:g}° steps: "
-                                    f"{chosen.frames} frames, {chosen.distance_std_mm:.3f} mm "
-                                    "expected (one sigma).")
+            self.suggestion.setText(self.tr(
+                "±{range_deg:g}° in {step_deg:g}° steps: {frames} frames, {std_mm:.3f} mm "
+                "expected (one sigma).").format(
+                range_deg=chosen.range_deg, step_deg=chosen.step_deg, frames=chosen.frames,
+                std_mm=chosen.distance_std_mm))
         self.start.setValue(-chosen.range_deg)
         self.stop.setValue(chosen.range_deg)
         self.step.setValue(chosen.step_deg)
@@ -86,8 +89,9 @@ class MeasurePage(JobPage):
     """The sweep taken and the distance fitted."""
 
     def __init__(self, project: Path, pool, turntable, stage):
-        super().__init__(pool, "Measuring", "The turntable turns, the camera takes the "
-                         "board, the fit finds the axis.", "offset")
+        super().__init__(pool, self.tr("Measuring"),
+                         self.tr("The turntable turns, the camera takes the board, the fit "
+                                 "finds the axis."), self.tr("offset"))
         self.project, self.turntable, self.stage = project, turntable, stage
 
     def initializePage(self) -> None:
@@ -141,16 +145,16 @@ class ResultPage(QtWidgets.QWizardPage):
     def __init__(self, project: Path, pool, turntable, stage):
         super().__init__()
         self.project, self.pool, self.turntable, self.stage = project, pool, turntable, stage
-        self.setTitle("Result")
+        self.setTitle(self.tr("Result"))
         self.summary = QtWidgets.QLabel()
         self.summary.setWordWrap(True)
         self.summary.setTextInteractionFlags(QtCore.Qt.TextSelectableByMouse)
         self.plot = pyqtgraph.PlotWidget()
         self.plot.setAspectLocked(True)
-        self.plot.setLabel("bottom", "camera x (mm)")
-        self.plot.setLabel("left", "camera z (mm)")
+        self.plot.setLabel("bottom", self.tr("camera x (mm)"))
+        self.plot.setLabel("left", self.tr("camera z (mm)"))
         self.plot.addLegend()
-        self.align_button = QtWidgets.QPushButton("Align with the stage")
+        self.align_button = QtWidgets.QPushButton(self.tr("Align with the stage"))
         self.align_button.clicked.connect(self.align)
         self.alignment = QtWidgets.QListWidget()
         layout = QtWidgets.QVBoxLayout(self)
@@ -168,26 +172,30 @@ class ResultPage(QtWidgets.QWizardPage):
         offset = batch.calibration["offset"]
         move = offset["move_camera_mm"]
         std = offset.get("distance_std_mm")
-        self.summary.setText(
-            f"The optical centre is {offset['distance_mm']:.3f}"
-            + (f" ± {std:.3f}" if std is not None else "") + " mm from the pan axis, at "
-            f"azimuth {offset['azimuth_deg']:.2f}°. Move the camera by x {move[0]:+.3f}, "
-            f"y {move[1]:+.3f}, z {move[2]:+.3f} mm (its own axes) to put it on the axis.")
+        distance = f"{offset['distance_mm']:.3f}" + (f" ± {std:.3f}" if std is not None
+                                                     else "")
+        self.summary.setText(self.tr(
+            "The optical centre is {distance} mm from the pan axis, at azimuth "
+            "{azimuth_deg:.2f}°. Move the camera by x {x_mm:+.3f}, y {y_mm:+.3f}, "
+            "z {z_mm:+.3f} mm (its own axes) to put it on the axis.").format(
+            distance=distance, azimuth_deg=offset["azimuth_deg"], x_mm=move[0], y_mm=move[1],
+            z_mm=move[2]))
         self.plot.clear()
         self.plot.plot([0], [0], symbol="o", symbolBrush="#4a7bb7", pen=None,
-                       name="optical centre")
+                       name=self.tr("optical centre"))
         self.plot.plot([move[0]], [move[2]], symbol="+", symbolSize=16, pen=None,
-                       symbolPen="#c0392b", name="pan axis")
+                       symbolPen="#c0392b", name=self.tr("pan axis"))
         self.plot.addItem(pyqtgraph.ArrowItem(pos=(move[0], move[2]),
                                               angle=180 + np.degrees(np.arctan2(-move[2],
                                                                                 move[0])),
                                               headLen=18, brush="#c0392b"))
         self.plot.plot([0, move[0]], [0, move[2]], pen=pyqtgraph.mkPen("#c0392b", width=2),
-                       name="the move")
+                       name=self.tr("the move"))
         output = self.project / "calibration.yaml"
         existing = load_calibration(output) if output.exists() else {}
         save_calibration(output, merge_calibration(existing, {"offset": offset}))
-        self.wizard().log(f"offset: {offset['distance_mm']:.3f} mm; wrote {output}")
+        self.wizard().log(self.tr("offset: {distance_mm:.3f} mm; wrote {path}").format(
+            distance_mm=offset["distance_mm"], path=output))
         self.wizard().written.emit(str(output))
 
     def align(self) -> None:
@@ -214,22 +222,25 @@ class ResultPage(QtWidgets.QWizardPage):
     def _show(self, log: list[dict]) -> None:
         while self.alignment.count() < len(log):
             e = log[self.alignment.count()]
-            self.alignment.addItem(f"step {e['step']}: {e['distance_mm']:.3f} ± "
-                                   f"{e['distance_std_mm']:.3f} mm from the axis")
+            self.alignment.addItem(self.tr(
+                "step {step}: {distance_mm:.3f} ± {std_mm:.3f} mm from the axis").format(
+                step=e["step"], distance_mm=e["distance_mm"], std_mm=e["distance_std_mm"]))
 
     def _aligned(self, result) -> None:
         self._show(result.log)
         self.aligned = result
         self.align_button.setEnabled(True)
-        self.alignment.addItem(("Aligned: " if result.converged else "Not aligned: ")
-                               + f"{result.distance_mm:.3f} mm from the axis")
-        self.wizard().log(f"alignment: {result.distance_mm:.3f} mm after "
-                          f"{len(result.log) - 1} moves")
+        self.alignment.addItem(
+            (self.tr("Aligned: {distance_mm:.3f} mm from the axis") if result.converged else
+             self.tr("Not aligned: {distance_mm:.3f} mm from the axis")).format(
+                distance_mm=result.distance_mm))
+        self.wizard().log(self.tr("alignment: {distance_mm:.3f} mm after {moves} moves").format(
+            distance_mm=result.distance_mm, moves=len(result.log) - 1))
 
     def _failed(self, sentence: str) -> None:
         self.align_button.setEnabled(True)
         self.alignment.addItem(sentence)
-        self.wizard().log(f"alignment: {sentence}")
+        self.wizard().log(self.tr("alignment: {sentence}").format(sentence=sentence))
 
 
 class OffsetWizard(QtWidgets.QWizard):
@@ -238,7 +249,7 @@ class OffsetWizard(QtWidgets.QWizard):
     def __init__(self, project: Path, pool, turntable, stage, rig, log, parent=None):
         super().__init__(parent)
         self.log = log
-        self.setWindowTitle(TITLE)
+        self.setWindowTitle(self.tr("Optical centre to pan axis"))
         self.setWizardStyle(QtWidgets.QWizard.ModernStyle)
         self.addPage(PlanPage(rig))
         self.addPage(MeasurePage(project, pool, turntable, stage))

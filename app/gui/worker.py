@@ -50,7 +50,8 @@ class JobWorker(QtCore.QRunnable):
             self.signals.failed.emit(str(exc))
         except Exception as exc:  # a defect: one sentence on screen, the trace in the log
             LOG.error("internal error:\n%s", traceback.format_exc())
-            self.signals.failed.emit(f"An internal error stopped the work ({exc}); the "
-                                     "log has the details.")
+            self.signals.failed.emit(QtCore.QCoreApplication.translate(
+                "JobWorker", "An internal error stopped the work ({error}); the log has the "
+                "details.").format(error=exc))
         else:
             self.signals.finished.emit(result)

@@ -1,0 +1,1015 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!DOCTYPE TS>
+<TS version="2.1" language="zh_CN" sourcelanguage="en">
+<context>
+    <name>AxesWizard</name>
+    <message>
+        <source>Auxiliary cameras and axes</source>
+        <translation>辅助相机与转轴</translation>
+    </message>
+</context>
+<context>
+    <name>CapturePage</name>
+    <message>
+        <source>Aim and capture</source>
+        <translation>瞄准与采集</translation>
+    </message>
+    <message>
+        <source>Turn the camera towards the target, look, and capture one or more frames of each position.</source>
+        <translation>将相机转向靶标，查看画面，并为每个点位采集一帧或多帧图像。</translation>
+    </message>
+    <message>
+        <source>Place the simulated target</source>
+        <translation>放置仿真靶标</translation>
+    </message>
+    <message>
+        <source>Turn and look</source>
+        <translation>转动并查看</translation>
+    </message>
+    <message>
+        <source>No image yet</source>
+        <translation>尚无图像</translation>
+    </message>
+    <message>
+        <source>Capture</source>
+        <translation>采集</translation>
+    </message>
+    <message>
+        <source>distance (mm)</source>
+        <translation>距离 (mm)</translation>
+    </message>
+    <message>
+        <source>azimuth</source>
+        <translation>方位角</translation>
+    </message>
+    <message>
+        <source>elevation</source>
+        <translation>仰角</translation>
+    </message>
+    <message>
+        <source>Simulated target</source>
+        <translation>仿真靶标</translation>
+    </message>
+    <message>
+        <source>pan (deg)</source>
+        <translation>方位 (°)</translation>
+    </message>
+    <message>
+        <source>tilt (deg)</source>
+        <translation>俯仰 (°)</translation>
+    </message>
+    <message>
+        <source>Turntable</source>
+        <translation>转台</translation>
+    </message>
+    <message>
+        <source>Position</source>
+        <translation>点位</translation>
+    </message>
+    <message>
+        <source>Captured</source>
+        <translation>已采集</translation>
+    </message>
+    <message>
+        <source>The simulated target stands at [{point_mm}] mm; the turntable readings point at it.</source>
+        <translation>仿真靶标位于 [{point_mm}] mm；转台读数已指向它。</translation>
+    </message>
+    <message>
+        <source>Turning…</source>
+        <translation>正在转动…</translation>
+    </message>
+    <message>
+        <source>the target is in view ({dots} dots)</source>
+        <translation>靶标在视野内（{dots} 个圆点）</translation>
+    </message>
+    <message>
+        <source>the whole target is not in view</source>
+        <translation>靶标未完整处于视野内</translation>
+    </message>
+    <message>
+        <source>At pan {pan_deg:.2f}, tilt {tilt_deg:.2f} deg: {found}.</source>
+        <translation>方位 {pan_deg:.2f}°、俯仰 {tilt_deg:.2f}° 处：{found}。</translation>
+    </message>
+    <message>
+        <source>Name the position first.</source>
+        <translation>请先为点位命名。</translation>
+    </message>
+    <message>
+        <source>{name} at pan {pan_deg:.2f}, tilt {tilt_deg:.2f}</source>
+        <translation>{name}：方位 {pan_deg:.2f}°，俯仰 {tilt_deg:.2f}°</translation>
+    </message>
+    <message>
+        <source>localization: {sentence}</source>
+        <translation>定位：{sentence}</translation>
+    </message>
+</context>
+<context>
+    <name>ExportDialog</name>
+    <message>
+        <source>Export</source>
+        <translation>导出</translation>
+    </message>
+    <message>
+        <source>OpenCV (FileStorage)</source>
+        <translation>OpenCV（FileStorage 格式）</translation>
+    </message>
+    <message>
+        <source>ROS (camera_info)</source>
+        <translation>ROS（camera_info 格式）</translation>
+    </message>
+    <message>
+        <source>Camera</source>
+        <translation>相机</translation>
+    </message>
+    <message>
+        <source>Format</source>
+        <translation>格式</translation>
+    </message>
+    <message>
+        <source>File</source>
+        <translation>文件</translation>
+    </message>
+    <message>
+        <source>The calibration has no camera intrinsics to export yet.</source>
+        <translation>标定结果中还没有可导出的相机内参。</translation>
+    </message>
+    <message>
+        <source>Written to {path}.</source>
+        <translation>已写入 {path}。</translation>
+    </message>
+</context>
+<context>
+    <name>FitPage</name>
+    <message>
+        <source>Calibrating the rig and the axes</source>
+        <translation>正在标定相机组与转轴</translation>
+    </message>
+    <message>
+        <source>Intrinsics, the rig (chained, then jointly), the registration, the axes (seed 001&apos;s pipeline and the joint fit).</source>
+        <translation>内参、相机组（先链式求解，再联合优化）、配准、转轴（seed 001 的流程与联合拟合）。</translation>
+    </message>
+    <message>
+        <source>axes</source>
+        <translation>转轴</translation>
+    </message>
+</context>
+<context>
+    <name>HardwareDialog</name>
+    <message>
+        <source>Hardware</source>
+        <translation>硬件</translation>
+    </message>
+    <message>
+        <source>empty: a one-axis turntable</source>
+        <translation>留空：单轴转台</translation>
+    </message>
+    <message>
+        <source>Turntable</source>
+        <translation>转台</translation>
+    </message>
+    <message>
+        <source>Driver</source>
+        <translation>驱动</translation>
+    </message>
+    <message>
+        <source>Port</source>
+        <translation>端口</translation>
+    </message>
+    <message>
+        <source>Pan axis (controller&apos;s name)</source>
+        <translation>方位轴（控制器中的轴名）</translation>
+    </message>
+    <message>
+        <source>Tilt axis (controller&apos;s name)</source>
+        <translation>俯仰轴（控制器中的轴名）</translation>
+    </message>
+    <message>
+        <source>Motorized stage under the main camera</source>
+        <translation>主相机下方的电动位移台</translation>
+    </message>
+    <message>
+        <source>Axis along the camera&apos;s x</source>
+        <translation>沿相机 x 方向的轴</translation>
+    </message>
+    <message>
+        <source>Axis along the camera&apos;s z (optical axis)</source>
+        <translation>沿相机 z 方向（光轴）的轴</translation>
+    </message>
+    <message>
+        <source>Cameras</source>
+        <translation>相机</translation>
+    </message>
+    <message>
+        <source>Backend</source>
+        <translation>后端</translation>
+    </message>
+    <message>
+        <source>Source (device index, stream URL or video file)</source>
+        <translation>来源（设备编号、视频流 URL 或视频文件）</translation>
+    </message>
+    <message>
+        <source>The simulated rig</source>
+        <translation>仿真装置</translation>
+    </message>
+    <message>
+        <source>hardware</source>
+        <translation>硬件配置</translation>
+    </message>
+</context>
+<context>
+    <name>Hint</name>
+    <message>
+        <source>top left</source>
+        <translation>左上角</translation>
+    </message>
+    <message>
+        <source>top</source>
+        <translation>上部</translation>
+    </message>
+    <message>
+        <source>top right</source>
+        <translation>右上角</translation>
+    </message>
+    <message>
+        <source>left</source>
+        <translation>左侧</translation>
+    </message>
+    <message>
+        <source>centre</source>
+        <translation>中央</translation>
+    </message>
+    <message>
+        <source>right</source>
+        <translation>右侧</translation>
+    </message>
+    <message>
+        <source>bottom left</source>
+        <translation>左下角</translation>
+    </message>
+    <message>
+        <source>bottom</source>
+        <translation>下部</translation>
+    </message>
+    <message>
+        <source>bottom right</source>
+        <translation>右下角</translation>
+    </message>
+    <message>
+        <source>turn the board&apos;s left edge away from the camera</source>
+        <translation>将标定板左边缘转离相机</translation>
+    </message>
+    <message>
+        <source>turn the board&apos;s right edge away from the camera</source>
+        <translation>将标定板右边缘转离相机</translation>
+    </message>
+    <message>
+        <source>tip the board&apos;s top edge away from the camera</source>
+        <translation>将标定板上边缘向后倾离相机</translation>
+    </message>
+    <message>
+        <source>tip the board&apos;s bottom edge away from the camera</source>
+        <translation>将标定板下边缘向后倾离相机</translation>
+    </message>
+    <message>
+        <source>Hold the board so that it reaches the {region} of the image.</source>
+        <translation>移动标定板，使其到达图像的{region}。</translation>
+    </message>
+    <message>
+        <source>The image is covered; now {tilt} (30 to 40 degrees).</source>
+        <translation>图像已覆盖完整；现在请{tilt}（30° 至 40°）。</translation>
+    </message>
+    <message>
+        <source>Good coverage and tilts; take {count} more at varied places and angles.</source>
+        <translation>覆盖与倾斜均已足够；请在不同位置和角度再采集 {count} 幅。</translation>
+    </message>
+    <message>
+        <source>Enough views: go on to calibrate.</source>
+        <translation>视图已足够：请继续标定。</translation>
+    </message>
+</context>
+<context>
+    <name>IntrinsicsWizard</name>
+    <message>
+        <source>Camera intrinsics</source>
+        <translation>相机内参</translation>
+    </message>
+</context>
+<context>
+    <name>JobPage</name>
+    <message>
+        <source>Cancel</source>
+        <translation>取消</translation>
+    </message>
+    <message>
+        <source>Starting…</source>
+        <translation>正在启动…</translation>
+    </message>
+    <message>
+        <source>Cancelled.</source>
+        <translation>已取消。</translation>
+    </message>
+    <message>
+        <source>{stage}: {done} of {total}</source>
+        <translation>{stage}：{done} / {total}</translation>
+    </message>
+    <message>
+        <source>Done.</source>
+        <translation>完成。</translation>
+    </message>
+    <message>
+        <source>{name}: {sentence}</source>
+        <translation>{name}：{sentence}</translation>
+    </message>
+    <message>
+        <source>Cancelling after the current step…</source>
+        <translation>将在当前步骤完成后取消…</translation>
+    </message>
+</context>
+<context>
+    <name>JobWorker</name>
+    <message>
+        <source>An internal error stopped the work ({error}); the log has the details.</source>
+        <translation>内部错误中止了运行（{error}），详情见日志。</translation>
+    </message>
+</context>
+<context>
+    <name>LivePage</name>
+    <message>
+        <source>Show the board to the camera</source>
+        <translation>将标定板置于相机前</translation>
+    </message>
+    <message>
+        <source>Red cells: no view has reached them yet. Take a view with the button, or let automatic capture take each new pose held still.</source>
+        <translation>红色格子：尚无视图覆盖。可用按钮采集一幅视图，或让自动采集在每个新姿态静止时拍摄。</translation>
+    </message>
+    <message>
+        <source>Take this view</source>
+        <translation>采集此视图</translation>
+    </message>
+    <message>
+        <source>Take new poses automatically</source>
+        <translation>自动采集新姿态</translation>
+    </message>
+    <message>
+        <source>Remove the selected view</source>
+        <translation>删除所选视图</translation>
+    </message>
+    <message>
+        <source>Views taken</source>
+        <translation>已采集的视图</translation>
+    </message>
+    <message>
+        <source>No board in view: nothing taken.</source>
+        <translation>视野内没有标定板：未采集。</translation>
+    </message>
+    <message>
+        <source>{views} views; {covered:.0f} % of the image covered; written to {folder}</source>
+        <translation>{views} 幅视图；图像覆盖 {covered:.0f} %；已写入 {folder}</translation>
+    </message>
+</context>
+<context>
+    <name>LiveView</name>
+    <message>
+        <source>{fps:.0f} frames a second; detection {ms:.0f} ms; {found}</source>
+        <translation>每秒 {fps:.0f} 帧；检测 {ms:.0f} ms；{found}</translation>
+    </message>
+    <message>
+        <source>target found</source>
+        <translation>已找到靶标</translation>
+    </message>
+    <message>
+        <source>no target in view</source>
+        <translation>视野内无靶标</translation>
+    </message>
+</context>
+<context>
+    <name>LocalizeWizard</name>
+    <message>
+        <source>Omnidirectional localization</source>
+        <translation>全方位定位</translation>
+    </message>
+</context>
+<context>
+    <name>LocatePage</name>
+    <message>
+        <source>Locating</source>
+        <translation>正在定位</translation>
+    </message>
+    <message>
+        <source>Every position from its frames, through the calibrated axes.</source>
+        <translation>由各点位的图像帧，经已标定的转轴求出每个点位。</translation>
+    </message>
+    <message>
+        <source>localization</source>
+        <translation>定位</translation>
+    </message>
+</context>
+<context>
+    <name>MainWindow</name>
+    <message>
+        <source>Rig</source>
+        <translation>装置</translation>
+    </message>
+    <message>
+        <source>Hardware…</source>
+        <translation>硬件…</translation>
+    </message>
+    <message>
+        <source>Home the turntable</source>
+        <translation>转台回零</translation>
+    </message>
+    <message>
+        <source>rotvis — simulated rig</source>
+        <translation>rotvis — 仿真装置</translation>
+    </message>
+    <message>
+        <source>rotvis — {rig}</source>
+        <translation>rotvis — {rig}</translation>
+    </message>
+    <message>
+        <source>Simulated rig: the digital twin (no hardware configured). Everything taken with it is marked simulated.</source>
+        <translation>仿真装置：数字孪生（未配置硬件）。用它采集的一切数据都标记为仿真。</translation>
+    </message>
+    <message>
+        <source>Connected: {devices}</source>
+        <translation>已连接：{devices}</translation>
+    </message>
+    <message>
+        <source>Connecting…</source>
+        <translation>正在连接…</translation>
+    </message>
+    <message>
+        <source>Not homed: {reason}</source>
+        <translation>未回零：{reason}</translation>
+    </message>
+    <message>
+        <source>Not connected: {reason}</source>
+        <translation>未连接：{reason}</translation>
+    </message>
+</context>
+<context>
+    <name>MeasurePage</name>
+    <message>
+        <source>Measuring</source>
+        <translation>正在测量</translation>
+    </message>
+    <message>
+        <source>The turntable turns, the camera takes the board, the fit finds the axis.</source>
+        <translation>转台转动，相机拍摄标定板，拟合求出方位轴。</translation>
+    </message>
+    <message>
+        <source>offset</source>
+        <translation>光心偏距</translation>
+    </message>
+</context>
+<context>
+    <name>OffsetWizard</name>
+    <message>
+        <source>Optical centre to pan axis</source>
+        <translation>光心到方位轴的距离</translation>
+    </message>
+</context>
+<context>
+    <name>PlanPage</name>
+    <message>
+        <source>The sweep</source>
+        <translation>扫描方案</translation>
+    </message>
+    <message>
+        <source>The camera turns about the pan axis before a static board. Ask for an accuracy: the planner finds the shortest sweep that reaches it.</source>
+        <translation>相机在静止的标定板前绕方位轴转动。给定所需精度，规划器会找出达到该精度的最短扫描。</translation>
+    </message>
+    <message>
+        <source>Plan the sweep</source>
+        <translation>规划扫描</translation>
+    </message>
+    <message>
+        <source>optional: a saved image set with offset frames instead of the rig</source>
+        <translation>可选：用含光心偏距帧的已保存图像集代替装置</translation>
+    </message>
+    <message>
+        <source>Accuracy (mm, one sigma)</source>
+        <translation>精度（mm，1σ）</translation>
+    </message>
+    <message>
+        <source>From (deg)</source>
+        <translation>起始 (°)</translation>
+    </message>
+    <message>
+        <source>To (deg)</source>
+        <translation>终止 (°)</translation>
+    </message>
+    <message>
+        <source>Step (deg)</source>
+        <translation>步长 (°)</translation>
+    </message>
+    <message>
+        <source>Or the images of</source>
+        <translation>或使用图像集</translation>
+    </message>
+    <message>
+        <source>No sweep reaches {accuracy_mm:g} mm; the best is ±{range_deg:g}° in {step_deg:g}° steps ({std_mm:.3f} mm).</source>
+        <translation>没有扫描能达到 {accuracy_mm:g} mm；最佳为 ±{range_deg:g}°、步长 {step_deg:g}°（{std_mm:.3f} mm）。</translation>
+    </message>
+    <message>
+        <source>±{range_deg:g}° in {step_deg:g}° steps: {frames} frames, {std_mm:.3f} mm expected (one sigma).</source>
+        <translation>±{range_deg:g}°，步长 {step_deg:g}°：{frames} 帧，预计 {std_mm:.3f} mm（1σ）。</translation>
+    </message>
+</context>
+<context>
+    <name>PositionsPage</name>
+    <message>
+        <source>Positions</source>
+        <translation>点位</translation>
+    </message>
+    <message>
+        <source>position</source>
+        <translation>点位</translation>
+    </message>
+    <message>
+        <source>x (mm)</source>
+        <translation>x (mm)</translation>
+    </message>
+    <message>
+        <source>y (mm)</source>
+        <translation>y (mm)</translation>
+    </message>
+    <message>
+        <source>z (mm)</source>
+        <translation>z (mm)</translation>
+    </message>
+    <message>
+        <source>± (mm)</source>
+        <translation>± (mm)</translation>
+    </message>
+    <message>
+        <source>frames</source>
+        <translation>帧数</translation>
+    </message>
+    <message>
+        <source>Compare with reference distances…</source>
+        <translation>与参考距离比较…</translation>
+    </message>
+    <message>
+        <source>from</source>
+        <translation>起点</translation>
+    </message>
+    <message>
+        <source>to</source>
+        <translation>终点</translation>
+    </message>
+    <message>
+        <source>reference (mm)</source>
+        <translation>参考值 (mm)</translation>
+    </message>
+    <message>
+        <source>measured (mm)</source>
+        <translation>测量值 (mm)</translation>
+    </message>
+    <message>
+        <source>error (mm)</source>
+        <translation>误差 (mm)</translation>
+    </message>
+    <message>
+        <source>localization: {count} position(s); wrote {path}</source>
+        <translation>定位：{count} 个点位；已写入 {path}</translation>
+    </message>
+    <message>
+        <source>Reference distances</source>
+        <translation>参考距离</translation>
+    </message>
+    <message>
+        <source>CSV (*.csv)</source>
+        <translation>CSV 文件 (*.csv)</translation>
+    </message>
+    <message>
+        <source>z (mm), forward</source>
+        <translation>z (mm)，前方</translation>
+    </message>
+    <message>
+        <source>No OpenGL on this display: the positions are shown from above (x, z) instead of in 3D.</source>
+        <translation>此显示环境不支持 OpenGL：点位以俯视图 (x, z) 显示，而非三维视图。</translation>
+    </message>
+</context>
+<context>
+    <name>Progress</name>
+    <message>
+        <source>detecting</source>
+        <translation>检测</translation>
+    </message>
+    <message>
+        <source>detecting targets</source>
+        <translation>检测靶标</translation>
+    </message>
+    <message>
+        <source>rendering</source>
+        <translation>渲染</translation>
+    </message>
+    <message>
+        <source>acquiring</source>
+        <translation>采集</translation>
+    </message>
+    <message>
+        <source>measuring the offset</source>
+        <translation>测量光心偏距</translation>
+    </message>
+    <message>
+        <source>fitting the rig</source>
+        <translation>拟合相机组</translation>
+    </message>
+    <message>
+        <source>fitting the axes</source>
+        <translation>拟合转轴</translation>
+    </message>
+    <message>
+        <source>fitting the axis</source>
+        <translation>拟合方位轴</translation>
+    </message>
+    <message>
+        <source>locating</source>
+        <translation>定位</translation>
+    </message>
+</context>
+<context>
+    <name>ResultPage</name>
+    <message>
+        <source>Result</source>
+        <translation>结果</translation>
+    </message>
+    <message>
+        <source>camera x (mm)</source>
+        <translation>相机 x (mm)</translation>
+    </message>
+    <message>
+        <source>camera z (mm)</source>
+        <translation>相机 z (mm)</translation>
+    </message>
+    <message>
+        <source>Align with the stage</source>
+        <translation>用位移台对准</translation>
+    </message>
+    <message>
+        <source>The optical centre is {distance} mm from the pan axis, at azimuth {azimuth_deg:.2f}°. Move the camera by x {x_mm:+.3f}, y {y_mm:+.3f}, z {z_mm:+.3f} mm (its own axes) to put it on the axis.</source>
+        <translation>光心距方位轴 {distance} mm，方位角 {azimuth_deg:.2f}°。将相机沿其自身坐标轴移动 x {x_mm:+.3f}、y {y_mm:+.3f}、z {z_mm:+.3f} mm，即可使光心位于方位轴上。</translation>
+    </message>
+    <message>
+        <source>optical centre</source>
+        <translation>光心</translation>
+    </message>
+    <message>
+        <source>pan axis</source>
+        <translation>方位轴</translation>
+    </message>
+    <message>
+        <source>the move</source>
+        <translation>移动量</translation>
+    </message>
+    <message>
+        <source>offset: {distance_mm:.3f} mm; wrote {path}</source>
+        <translation>光心偏距：{distance_mm:.3f} mm；已写入 {path}</translation>
+    </message>
+    <message>
+        <source>step {step}: {distance_mm:.3f} ± {std_mm:.3f} mm from the axis</source>
+        <translation>第 {step} 步：距方位轴 {distance_mm:.3f} ± {std_mm:.3f} mm</translation>
+    </message>
+    <message>
+        <source>Aligned: {distance_mm:.3f} mm from the axis</source>
+        <translation>已对准：距方位轴 {distance_mm:.3f} mm</translation>
+    </message>
+    <message>
+        <source>Not aligned: {distance_mm:.3f} mm from the axis</source>
+        <translation>未对准：距方位轴 {distance_mm:.3f} mm</translation>
+    </message>
+    <message>
+        <source>alignment: {distance_mm:.3f} mm after {moves} moves</source>
+        <translation>对准：移动 {moves} 次后距方位轴 {distance_mm:.3f} mm</translation>
+    </message>
+    <message>
+        <source>alignment: {sentence}</source>
+        <translation>对准：{sentence}</translation>
+    </message>
+</context>
+<context>
+    <name>ResultsPage</name>
+    <message>
+        <source>The rig and the axes</source>
+        <translation>相机组与转轴</translation>
+    </message>
+    <message>
+        <source>Pan axis ± {pan_deg:.4f}° and ± {pan_mm:.3f} mm, tilt axis ± {tilt_deg:.4f}° and ± {tilt_mm:.3f} mm (in {frame}). Tilt is {skew_deg:.3f}° from perpendicular to pan and misses it by {miss_mm:.3f} mm. The board points lie {pan_rms_mm:.3f} and {tilt_rms_mm:.3f} mm from their circles; the turntable&apos;s readings err by {noise_deg:.4f}° (one sigma). {left_out} frame(s) left out as disagreeing.</source>
+        <translation>方位轴 ± {pan_deg:.4f}°、± {pan_mm:.3f} mm，俯仰轴 ± {tilt_deg:.4f}°、± {tilt_mm:.3f} mm（{frame} 坐标系）。俯仰轴与方位轴的垂直度偏差为 {skew_deg:.3f}°，异面距离为 {miss_mm:.3f} mm。标定板各点偏离其圆周 {pan_rms_mm:.3f} mm（方位）和 {tilt_rms_mm:.3f} mm（俯仰）；转台读数误差为 {noise_deg:.4f}°（1σ）。{left_out} 帧因与其余帧不一致而被剔除。</translation>
+    </message>
+    <message>
+        <source>axes: skew {skew_deg:.3f} deg, miss {miss_mm:.3f} mm; wrote {path}</source>
+        <translation>转轴：垂直度偏差 {skew_deg:.3f}°，异面距离 {miss_mm:.3f} mm；已写入 {path}</translation>
+    </message>
+    <message>
+        <source>no image</source>
+        <translation>无图像</translation>
+    </message>
+    <message>
+        <source>x (mm), main camera at zero</source>
+        <translation>x (mm)，以零位主相机为原点</translation>
+    </message>
+    <message>
+        <source>z (mm), forward</source>
+        <translation>z (mm)，前方</translation>
+    </message>
+    <message>
+        <source>cameras</source>
+        <translation>相机</translation>
+    </message>
+    <message>
+        <source>tilt axis</source>
+        <translation>俯仰轴</translation>
+    </message>
+    <message>
+        <source>pan axis</source>
+        <translation>方位轴</translation>
+    </message>
+    <message>
+        <source>No OpenGL on this display: the rig is shown from above (x, z) instead of in 3D.</source>
+        <translation>此显示环境不支持 OpenGL：装置以俯视图 (x, z) 显示，而非三维视图。</translation>
+    </message>
+    <message>
+        <source>Results</source>
+        <translation>结果</translation>
+    </message>
+    <message>
+        <source>camera</source>
+        <translation>相机</translation>
+    </message>
+    <message>
+        <source>RMS (px)</source>
+        <translation>均方根 (px)</translation>
+    </message>
+    <message>
+        <source>views</source>
+        <translation>视图数</translation>
+    </message>
+    <message>
+        <source>RMS error (px)</source>
+        <translation>均方根误差 (px)</translation>
+    </message>
+    <message>
+        <source>view</source>
+        <translation>视图</translation>
+    </message>
+    <message>
+        <source>Leave the ticked views out and calibrate again</source>
+        <translation>剔除勾选的视图并重新标定</translation>
+    </message>
+    <message>
+        <source>Undistorted</source>
+        <translation>去畸变</translation>
+    </message>
+    <message>
+        <source>Views (tick to leave out; red: rejected as outliers)</source>
+        <translation>视图（勾选以剔除；红色：已作为离群值剔除）</translation>
+    </message>
+    <message>
+        <source>Per-view error of the first camera (red: rejected as outliers)</source>
+        <translation>第一台相机各视图的误差（红色：已作为离群值剔除）</translation>
+    </message>
+    <message>
+        <source> (from simulated images)</source>
+        <translation>（来自仿真图像）</translation>
+    </message>
+    <message>
+        <source>Written to {file}</source>
+        <translation>已写入 {file}</translation>
+    </message>
+    <message>
+        <source>{image}  left out</source>
+        <translation>{image}  已剔除</translation>
+    </message>
+    <message>
+        <source>Calibrating again without {count} views…</source>
+        <translation>剔除 {count} 幅视图后重新标定…</translation>
+    </message>
+</context>
+<context>
+    <name>RunPage</name>
+    <message>
+        <source>Calibrating</source>
+        <translation>正在标定</translation>
+    </message>
+    <message>
+        <source>Detecting the target in every image, then Zhang&apos;s method with outlier rejection.</source>
+        <translation>在每幅图像中检测靶标，然后用张正友标定法标定并剔除离群值。</translation>
+    </message>
+</context>
+<context>
+    <name>ScreenTargetDialog</name>
+    <message>
+        <source>Show a target on a screen</source>
+        <translation>在屏幕上显示靶标</translation>
+    </message>
+    <message>
+        <source>Chessboard</source>
+        <translation>棋盘格</translation>
+    </message>
+    <message>
+        <source>Circle grid</source>
+        <translation>圆点阵列</translation>
+    </message>
+    <message>
+        <source>Asymmetric circle grid</source>
+        <translation>非对称圆点阵列</translation>
+    </message>
+    <message>
+        <source>ChArUco</source>
+        <translation>ChArUco</translation>
+    </message>
+    <message>
+        <source> mm</source>
+        <translation> mm</translation>
+    </message>
+    <message>
+        <source>Show full screen</source>
+        <translation>全屏显示</translation>
+    </message>
+    <message>
+        <source>Copy</source>
+        <translation>复制</translation>
+    </message>
+    <message>
+        <source>Save…</source>
+        <translation>保存…</translation>
+    </message>
+    <message>
+        <source>Target</source>
+        <translation>靶标</translation>
+    </message>
+    <message>
+        <source>ArUco dictionary</source>
+        <translation>ArUco 字典</translation>
+    </message>
+    <message>
+        <source>Monitor</source>
+        <translation>显示器</translation>
+    </message>
+    <message>
+        <source>Pixel pitch</source>
+        <translation>像素间距</translation>
+    </message>
+    <message>
+        <source>Manifest entry</source>
+        <translation>清单条目</translation>
+    </message>
+    <message>
+        <source>This screen reports no physical size: enter its pixel pitch (from the panel&apos;s data sheet, or its width in mm over its width in pixels).</source>
+        <translation>此屏幕未报告物理尺寸：请输入其像素间距（见面板规格书，或以毫米宽度除以像素宽度）。</translation>
+    </message>
+    <message>
+        <source>Prefilled from the size the screen reports ({width:.0f} × {height:.0f} mm), which is often wrong: measure the pattern on the screen with a ruler and correct the pitch.</source>
+        <translation>已按屏幕报告的尺寸（{width:.0f} × {height:.0f} mm）预填，该尺寸常有误：请用直尺测量屏幕上的图案并修正像素间距。</translation>
+    </message>
+    <message>
+        <source>Screen {number}</source>
+        <translation>屏幕 {number}</translation>
+    </message>
+    <message>
+        <source>{name} — {width} × {height} px</source>
+        <translation>{name} — {width} × {height} px</translation>
+    </message>
+    <message>
+        <source>The seed paper&apos;s LCD has {pitch} mm.</source>
+        <translation>seed 论文所用 LCD 的像素间距为 {pitch} mm。</translation>
+    </message>
+    <message>
+        <source>Inner corners</source>
+        <translation>内角点</translation>
+    </message>
+    <message>
+        <source>Squares</source>
+        <translation>方格</translation>
+    </message>
+    <message>
+        <source>Dots</source>
+        <translation>圆点</translation>
+    </message>
+    <message>
+        <source>No screen is connected.</source>
+        <translation>未连接屏幕。</translation>
+    </message>
+    <message>
+        <source>Dots {px} px apart: {mm:g} mm.</source>
+        <translation>圆点间距 {px} px：{mm:g} mm。</translation>
+    </message>
+    <message>
+        <source>Squares of {px} px: {mm:g} mm.</source>
+        <translation>方格边长 {px} px：{mm:g} mm。</translation>
+    </message>
+    <message>
+        <source>Pattern {width:.1f} × {height:.1f} mm ({width_px} × {height_px} px) on a screen of {screen_w} × {screen_h} px.</source>
+        <translation>图案 {width:.1f} × {height:.1f} mm（{width_px} × {height_px} px），屏幕 {screen_w} × {screen_h} px。</translation>
+    </message>
+    <message>
+        <source># shown full screen on {name} ({width} × {height} px, pixel pitch {pitch:g} mm): spacing {px} px</source>
+        <translation># 全屏显示于 {name}（{width} × {height} px，像素间距 {pitch:g} mm）：间距 {px} px</translation>
+    </message>
+    <message>
+        <source>The entry is on the clipboard.</source>
+        <translation>条目已复制到剪贴板。</translation>
+    </message>
+    <message>
+        <source>Save the target entry</source>
+        <translation>保存靶标条目</translation>
+    </message>
+    <message>
+        <source>YAML files (*.yaml *.yml)</source>
+        <translation>YAML 文件 (*.yaml *.yml)</translation>
+    </message>
+    <message>
+        <source>Written to {path}.</source>
+        <translation>已写入 {path}。</translation>
+    </message>
+</context>
+<context>
+    <name>SourcePage</name>
+    <message>
+        <source>The images</source>
+        <translation>图像</translation>
+    </message>
+    <message>
+        <source>An image set of seed 001&apos;s procedure: intrinsics frames of every camera, rig and register shots, pan and tilt sweeps of the board on the turntable.</source>
+        <translation>seed 001 流程的图像集：每台相机的内参帧、相机组与配准拍摄，以及转台上标定板的方位与俯仰扫描。</translation>
+    </message>
+    <message>
+        <source>Take them on the simulated rig (about 200 images, a minute)</source>
+        <translation>在仿真装置上拍摄（约 200 幅图像，约一分钟）</translation>
+    </message>
+    <message>
+        <source>A saved image set:</source>
+        <translation>已保存的图像集：</translation>
+    </message>
+    <message>
+        <source>imageset.yaml or the folder holding it</source>
+        <translation>imageset.yaml 或其所在文件夹</translation>
+    </message>
+    <message>
+        <source>Hold a board before one of the rig&apos;s cameras, or take an image set with intrinsics frames (imageset.yaml).</source>
+        <translation>将标定板置于装置中某台相机前，或使用含内参帧的图像集（imageset.yaml）。</translation>
+    </message>
+    <message>
+        <source>Live, from the camera</source>
+        <translation>实时，来自相机</translation>
+    </message>
+    <message>
+        <source>A saved image set</source>
+        <translation>已保存的图像集</translation>
+    </message>
+    <message>
+        <source>Camera</source>
+        <translation>相机</translation>
+    </message>
+    <message>
+        <source>Target</source>
+        <translation>靶标</translation>
+    </message>
+    <message>
+        <source>Grid (inner corners or dots)</source>
+        <translation>阵列（内角点或圆点数）</translation>
+    </message>
+    <message>
+        <source>Square or dot spacing (mm)</source>
+        <translation>方格或圆点间距 (mm)</translation>
+    </message>
+    <message>
+        <source>Browse…</source>
+        <translation>浏览…</translation>
+    </message>
+    <message>
+        <source>Render a set on the simulated rig</source>
+        <translation>在仿真装置上渲染一组图像</translation>
+    </message>
+    <message>
+        <source>The simulated operator holds the rig&apos;s chessboard.</source>
+        <translation>仿真操作员手持装置的棋盘格标定板。</translation>
+    </message>
+    <message>
+        <source>The image set&apos;s folder</source>
+        <translation>图像集所在文件夹</translation>
+    </message>
+    <message>
+        <source>The simulated rig is taking the images…</source>
+        <translation>仿真装置正在拍摄图像…</translation>
+    </message>
+    <message>
+        <source>{stage}: {done} of {total}</source>
+        <translation>{stage}：{done} / {total}</translation>
+    </message>
+    <message>
+        <source>Taken: {manifest} (simulated; every result from it says so).</source>
+        <translation>已拍摄：{manifest}（仿真数据；由其得出的每个结果都会注明）。</translation>
+    </message>
+</context>
+<context>
+    <name>TargetWindow</name>
+    <message>
+        <source>rotvis target</source>
+        <translation>rotvis 靶标</translation>
+    </message>
+</context>
+</TS>

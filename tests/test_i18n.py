@@ -1,0 +1,291 @@
+"""The languages: the Chinese .ts complete, its placeholders those of the English, the .ts
+current with the sources and the .qm built from it; the wizards in Chinese once it is
+installed (Qt's own buttons too); the language chosen from the setting, else the locale."""
+
+from __future__ import annotations
+
+import ast
+import gc
+import re
+import shutil
+import string
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+from app.gui import i18n
+from app.gui.qt import QtCore, QtWidgets
+
+ROOT = Path(__file__).resolve().parents[1]
+TS = i18n.translations_dir() / "rotvis_zh_CN.ts"
+QM = TS.with_suffix(".qm")
+# the files whose every user-visible string is wrapped (the others' owners add theirs)
+WRAPPED = ["axes_wizard.py", "offset_wizard.py", "localize_wizard.py", "export_dialog.py",
+           "job_page.py", "worker.py"]
+
+
+def _tool(name: str) -> str:
+    """pyside6-lupdate or pyside6-lrelease of this environment."""
+    found = (shutil.which(f"pyside6-{name}", path=str(Path(sys.executable).parent))
+             or shutil.which(f"pyside6-{name}"))
+    if found is None:
+        pytest.skip(f"pyside6-{name} is not installed here")
+    return found
+
+
+def _messages(path: Path) -> dict[tuple[str, str], ET.Element]:
+    """(context, source) -> its <translation>, leaving out obsolete and vanished ones."""
+    found = {}
+    for context in ET.parse(path).getroot().iter("context"):
+        name = context.findtext("name")
+        for message in context.iter("message"):
+            translation = message.find("translation")
+            if translation.get("type") not in ("obsolete", "vanished"):
+                found[(name, message.findtext("source"))] = translation
+    return found
+
+
+def _placeholders(text: str) -> set[tuple[str, str, str | None]]:
+    """The {name:format!conversion} fields of a str.format template."""
+    return {(name, spec, conversion) for _, name, spec, conversion
+            in string.Formatter().parse(text) if name is not None}
+
+
+@pytest.fixture
+def chinese(qapp):
+    """zh_CN installed for one test, English again after it (whatever the test did)."""
+    installed = i18n.install_translators("zh_CN", qapp)
+    yield installed
+    i18n.remove_translators(qapp)
+
+
+@pytest.fixture
+def settings(tmp_path):
+    return QtCore.QSettings(str(tmp_path / "settings.ini"), QtCore.QSettings.IniFormat)
+
+
+# --- the files -------------------------------------------------------------------------
+
+def test_every_text_is_translated_with_the_placeholders_of_its_source():
+    messages = _messages(TS)
+    assert len(messages) > 100
+    wrong = []
+    for (context, source), translation in messages.items():
+        text = translation.text or ""
+        if translation.get("type") == "unfinished" or not text.strip():
+            wrong.append(f"{context}: {source!r} is not translated")
+            continue
+        try:
+            same = _placeholders(source) == _placeholders(text)
+        except ValueError as exc:  # a brace unbalanced
+            wrong.append(f"{context}: {text!r}: {exc}")
+            continue
+        if not same:
+            wrong.append(f"{context}: {source!r} has {sorted(_placeholders(source))}, its "
+                         f"translation {text!r} has {sorted(_placeholders(text))}")
+    assert not wrong, "\n".join(wrong)
+
+
+def test_the_ts_holds_every_text_of_the_sources(tmp_path):
+    """lupdate on a copy finds no text the committed .ts lacks: `make translations` ran."""
+    copy = tmp_path / TS.name
+    shutil.copy(TS, copy)
+    subprocess.run([_tool("lupdate"), *sorted(map(str, (ROOT / "app" / "gui").glob("*.py"))),
+                    "-locations", "none", "-no-obsolete", "-source-language", "en",
+                    "-target-language", "zh_CN", "-ts", str(copy)],
+                   check=True, capture_output=True)
+    missing = set(_messages(copy)) - set(_messages(TS))
+    gone = set(_messages(TS)) - set(_messages(copy))
+    assert not missing and not gone, (f"run make translations: new texts {sorted(missing)}, "
+                                      f"texts gone {sorted(gone)}")
+
+
+def test_the_qm_is_built_from_the_ts(qapp):
+    """The .qm the application loads says what the .ts says, message by message (its
+    bytes may differ between lrelease versions)."""
+    from app.gui.qt import QtCore
+
+    translator = QtCore.QTranslator()
+    assert translator.load(str(QM))
+    stale = [(context, source) for (context, source), translation in _messages(TS).items()
+             if translator.translate(context, source) != translation.text]
+    assert not stale, f"run make translations: the .qm is stale for {stale[:3]}"
+
+
+def _text_arguments(call: ast.Call) -> list[ast.expr]:
+    """The arguments of a Qt call that are shown to the user."""
+    func = call.func
+    name = func.attr if isinstance(func, ast.Attribute) else getattr(func, "id", "")
+    positions = {"setTitle": [0], "setSubTitle": [0], "setText": [0], "setWindowTitle": [0],
+                 "setPlaceholderText": [0], "setToolTip": [0], "addRow": [0],
+                 "addItem": [0], "addItems": [0], "setHorizontalHeaderLabels": [0],
+                 "QLabel": [0], "QPushButton": [0], "QRadioButton": [0], "QCheckBox": [0],
+                 "QGroupBox": [0], "setLabel": [1], "log": [0], "emit": [0],
+                 "getOpenFileName": [1, 3], "getSaveFileName": [1, 3]}.get(name, [])
+    chosen = [call.args[k] for k in positions if k < len(call.args)]
+    return chosen + [k.value for k in call.keywords if k.arg == "name"]
+
+
+def _bare_text(node: ast.expr) -> bool:
+    """Whether an expression holds words not passed through tr()/translate()."""
+    if isinstance(node, ast.Call):
+        return False
+    if isinstance(node, ast.Constant):
+        return isinstance(node.value, str) and re.search("[A-Za-z]", node.value) is not None
+    if isinstance(node, ast.JoinedStr):
+        return any(_bare_text(part) for part in node.values if isinstance(part, ast.Constant))
+    return any(_bare_text(child) for child in ast.iter_child_nodes(node)
+               if isinstance(child, ast.expr))
+
+
+def _unwrapped(source: str) -> list[str]:
+    """Bare words in what a widget shows, and texts in tr() or translate() that are not
+    literals (lupdate reads nothing else; a name is a lookup of a text marked elsewhere)."""
+    wrong = []
+    for call in (n for n in ast.walk(ast.parse(source)) if isinstance(n, ast.Call)):
+        func = call.func
+        called = func.attr if isinstance(func, ast.Attribute) else getattr(func, "id", "")
+        if called in ("tr", "translate"):
+            text = call.args[-1 if called == "translate" else 0] if call.args else None
+            if text is not None and not isinstance(text, ast.Constant | ast.Name):
+                wrong.append(f"line {call.lineno}: {called}() of a text lupdate cannot read")
+        elif any(_bare_text(arg) for arg in _text_arguments(call)):
+            wrong.append(f"line {call.lineno}: {called}() shows untranslated text")
+    return wrong
+
+
+@pytest.mark.parametrize("name", WRAPPED)
+def test_user_visible_strings_go_through_tr(name):
+    wrong = _unwrapped((ROOT / "app" / "gui" / name).read_text())
+    assert not wrong, "\n".join(wrong)
+
+
+def test_the_check_of_wrapped_strings_finds_what_lupdate_would_miss():
+    source = """
+label = QtWidgets.QLabel("no image")
+page.setTitle(f"step {k}")
+plot.setLabel("bottom", "x (mm)")
+plot.plot(x, y, name="cameras")
+self.status.setText(self.tr(f"{n} frames"))
+box.addItem(("Aligned: " if ok else "Not aligned: ") + self.tr("x"))
+self.setTitle(self.tr("fine"))
+plot.setLabel("left", self.tr("z (mm)"))
+self.status.setText(self.tr("{n} frames").format(n=3))
+self.status.setText(str(exc))
+form.addRow("", widget)
+text = QtCore.QCoreApplication.translate("Progress", stage)
+"""
+    assert sorted(int(line.split(":")[0].split()[1]) for line in _unwrapped(source)) == [
+        2, 3, 4, 5, 6, 7]
+
+
+def test_the_stages_of_core_jobs_are_in_the_translations():
+    from app.gui.job_page import STAGES
+
+    stages = set()
+    for path in (ROOT / "core").rglob("*.py"):
+        stages |= set(re.findall(r"(?:Progress\(\s*|stage: str = |stage=)\"([^\"{]+)\"",
+                                 path.read_text()))
+    assert stages and stages <= set(STAGES), f"not in job_page.STAGES: {stages - set(STAGES)}"
+
+
+# --- installed -------------------------------------------------------------------------
+
+def test_the_export_dialog_in_chinese(chinese, qtbot, tmp_path):
+    import yaml
+
+    from app.gui.export_dialog import ExportDialog
+
+    assert len(chinese) == 2  # rotvis's own and Qt's qtbase
+    calibration = tmp_path / "calibration.yaml"
+    calibration.write_text(yaml.safe_dump({"rotvis_calibration": 1, "cameras": {"main": {
+        "image_size": [640, 480], "camera_matrix": [[500, 0, 320], [0, 500, 240], [0, 0, 1]],
+        "dist_coeffs": [0, 0, 0, 0, 0]}}}))
+    dialog = ExportDialog(calibration)
+    qtbot.addWidget(dialog)
+    assert dialog.windowTitle() == "导出"
+    labels = {w.text() for w in dialog.findChildren(QtWidgets.QLabel)}
+    assert {"相机", "格式", "文件"} <= labels
+    assert dialog.format.itemText(1) == "ROS（camera_info 格式）"
+    assert {b.text() for b in dialog.findChildren(QtWidgets.QPushButton)} == {"保存", "关闭"}
+    assert dialog.export() and dialog.status.text().startswith("已写入 ")
+    assert Path(dialog.path.text()).name == "main_opencv.yaml"
+
+
+def test_the_offset_wizard_in_chinese(chinese, qtbot, tmp_path):
+    from app.gui.offset_wizard import OffsetWizard
+    from core.twin.rig import default_rig
+    from devices.sim_motion import sim_stage, sim_turntable
+
+    pool = QtCore.QThreadPool()
+    wizard = OffsetWizard(tmp_path, pool, sim_turntable(), sim_stage(), default_rig(),
+                          lambda line: None)
+    qtbot.addWidget(wizard)
+    wizard.show()
+    plan = wizard.page(0)
+    assert wizard.windowTitle() == "光心到方位轴的距离"
+    assert plan.title() == "扫描方案" and "规划器" in plan.subTitle()
+    assert "下一步" in wizard.button(QtWidgets.QWizard.NextButton).text()  # Qt's qtbase
+    assert wizard.button(QtWidgets.QWizard.CancelButton).text() == "取消"
+    plan.accuracy.setValue(0.05)
+    plan.plan()  # a sentence with numbers, through its placeholders
+    assert "预计" in plan.suggestion.text() and "{" not in plan.suggestion.text()
+    assert wizard.page(1).cancel_button.text() == "取消"
+    pool.waitForDone(5000)
+
+
+def test_english_again_once_the_translators_are_out(qapp, qtbot, tmp_path):
+    from app.gui.axes_wizard import AxesWizard
+
+    i18n.install_translators("zh_CN", qapp)
+    i18n.install_translators("zh_CN", qapp)  # a second call replaces, does not stack
+    assert len(qapp.findChildren(QtCore.QTranslator, "rotvis-translator")) == 2
+    gc.collect()  # the application keeps them
+    assert QtCore.QCoreApplication.translate("AxesWizard", "Auxiliary cameras and axes") \
+        == "辅助相机与转轴"
+    assert i18n.install_translators("en", qapp) == []
+    assert not qapp.findChildren(QtCore.QTranslator, "rotvis-translator")
+    wizard = AxesWizard(tmp_path, QtCore.QThreadPool(), lambda line: None)
+    qtbot.addWidget(wizard)
+    assert wizard.windowTitle() == "Auxiliary cameras and axes"
+    assert wizard.page(0).title() == "The images"
+    with pytest.raises(ValueError, match="unknown language"):
+        i18n.install_translators("fr", qapp)
+
+
+# --- the choice ------------------------------------------------------------------------
+
+@pytest.mark.parametrize(("locale", "language"), [
+    (QtCore.QLocale(QtCore.QLocale.Chinese, QtCore.QLocale.China), "zh_CN"),
+    (QtCore.QLocale("zh_TW"), "zh_CN"),
+    (QtCore.QLocale("zh_Hant_HK"), "zh_CN"),
+    (QtCore.QLocale("en_US"), "en"),
+    (QtCore.QLocale("de_DE"), "en"),
+    (QtCore.QLocale("ja_JP"), "en"),
+    (QtCore.QLocale.c(), "en"),
+])
+def test_the_language_follows_the_locale(settings, locale, language):
+    assert i18n.system_language(locale) == language
+    assert i18n.choose_language(settings, locale) == language
+
+
+def test_the_saved_setting_wins_over_the_locale(settings):
+    chinese, german = QtCore.QLocale("zh_CN"), QtCore.QLocale("de_DE")
+    assert i18n.choose_language(settings) == i18n.system_language(QtCore.QLocale.system())
+    i18n.save_language(settings, "en")
+    assert i18n.choose_language(settings, chinese) == "en"
+    i18n.save_language(settings, "zh_CN")
+    assert i18n.choose_language(settings, german) == "zh_CN"
+    settings.sync()
+    reread = QtCore.QSettings(settings.fileName(), QtCore.QSettings.IniFormat)
+    assert i18n.choose_language(reread, german) == "zh_CN"
+    i18n.save_language(settings, None)  # follow the system again
+    assert i18n.choose_language(settings, german) == "en"
+    settings.setValue("language", "fr")  # not offered: the system's
+    assert i18n.choose_language(settings, chinese) == "zh_CN"
+    with pytest.raises(ValueError, match="unknown language"):
+        i18n.save_language(settings, "fr")
+    assert set(i18n.LANGUAGES) == {"en", "zh_CN"}
