@@ -125,6 +125,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(run=_cmd_export)
 
+    p = commands.add_parser("report", help="an HTML page of a calibration file's results, "
+                            "with their uncertainties, for the lab notebook")
+    p.add_argument("calibration", help="calibration.yaml")
+    p.add_argument("-o", "--output", help="HTML file to write (default: report.html beside "
+                   "the calibration file)")
+    p.add_argument("--reference", help="CSV of reference distances (from,to,distance_mm) "
+                   "to compare the localized positions with")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.set_defaults(run=_cmd_report)
+
     p = commands.add_parser("simulate", help="write a synthetic image set from the digital twin")
     p.add_argument("scenario", nargs="?", help="scenario name (see --list)")
     p.add_argument("-o", "--output", help="folder to write the image set into")
@@ -230,7 +240,7 @@ def _finite_or_null(value):
 def _cmd_gui(args, progress) -> dict:
     from app.gui.launch import run_gui
 
-    status = run_gui(screenshot_dir=args.screenshot)
+    status = run_gui(screenshot_dir=args.screenshot, simulated=args.sim)
     summary = [f"screenshots in {args.screenshot}"] if args.screenshot else []
     if status:
         raise InputError(f"the application ended with status {status}")
@@ -560,6 +570,33 @@ def _cmd_export(args, progress) -> dict:
     export_camera(doc, camera, args.format, args.output, where=args.calibration)
     return {"output": args.output, "camera": camera, "format": args.format,
             "summary": [f"wrote {args.output} ({args.format}, camera {camera})"]}
+
+
+def _cmd_report(args, progress) -> dict:
+    """`rotvis report`: the calibration file as one self-contained HTML page."""
+    from core.calibfile import load_calibration
+    from core.report import write_calibration_report
+
+    doc = load_calibration(args.calibration)
+    output = _checked_output(args.output
+                             or str(Path(args.calibration).with_name("report.html")))
+    comparison = None
+    if args.reference:
+        from core.localize import read_reference_distances, reference_comparison
+
+        references = read_reference_distances(args.reference)
+        located = doc.get("localization")
+        positions = located.get("positions") if isinstance(located, dict) else None
+        if not isinstance(positions, dict):
+            raise InputError("holds no localized positions to compare with the reference "
+                             "distances", args.calibration)
+        try:
+            comparison = reference_comparison(positions, references)
+        except (KeyError, TypeError, ValueError):
+            raise InputError("the localized positions lack their xyz or covariance_mm2",
+                             args.calibration) from None
+    write_calibration_report(output, doc, args.calibration, comparison)
+    return {"output": str(output), "summary": [f"wrote {output}"]}
 
 
 def _cmd_simulate(args, progress) -> dict:
