@@ -411,3 +411,19 @@ def position_error_mm(found: Axis, truth: Axis) -> float:
     """How far the found axis passes from the true one, at the true axis's foot from the
     frame's origin (mm)."""
     return found.distance_to(truth.foot(np.zeros(3)))
+
+
+def board_circles(turntable: dict, steps: int = 90) -> dict[str, np.ndarray]:
+    """The circles (steps, 3) mm the board's centre traces about the pan and the tilt
+    axis, in the frame of `turntable` (a calibration's turntable section), from its
+    place at zero readings over the readings each axis was calibrated over (all round
+    for an axis swept all round): what the axes wizard draws with the axes."""
+    start = np.asarray(turntable["board_centre_at_zero_mm"], float)
+    ranges = turntable.get("calibrated_range_deg", {})
+    circles = {}
+    for name in ("pan", "tilt"):
+        axis = Axis(turntable[name]["direction"], turntable[name]["point"])
+        low, high = ranges.get(name, (-180.0, 180.0))
+        circles[name] = np.array([axis.motion(angle).apply(start[None])[0]
+                                  for angle in np.linspace(low, high, steps)])
+    return circles

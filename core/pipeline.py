@@ -295,14 +295,17 @@ def axes_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
                 out[name].update(direction_std_deg=std[0], point_std_mm=std[1])
         return out
 
+    centre = joint.board_in_reference.apply(target.object_points().mean(axis=0)[None])[0]
     in_reference = {"frame": RIG_REFERENCE, **section_of(joint, (joint.pan_std,
-                                                                 joint.tilt_std))}
+                                                                 joint.tilt_std)),
+                    "board_centre_at_zero_mm": centre}
     section = dict(in_reference)
     if "main_in_reference" in calibration:  # the registration's uncertainty adds to theirs
         from core.rig_extrinsics import CameraPose
 
         main = CameraPose.from_section(calibration["main_in_reference"])
-        section = {"frame": "main"}
+        section = {"frame": "main",
+                   "board_centre_at_zero_mm": main.pose.inverse().apply(centre[None])[0]}
         for name, axis, std in (("pan", joint.pan, joint.pan_std),
                                 ("tilt", joint.tilt, joint.tilt_std)):
             moved, widened = carried_into(axis, std, main.pose, main.covariance)

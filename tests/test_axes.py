@@ -10,6 +10,7 @@ import pytest
 
 from core.axes import (
     AxisView,
+    board_circles,
     carried_into,
     direction_error_deg,
     joint_axes,
@@ -190,6 +191,7 @@ def test_batch_rig_and_axes_on_the_twin(tmp_path, capsys):
     from app.cli import main
     from core.jobs import run_job
     from core.kinematics import Axis
+    from core.twin.rig import load_rig
     from core.twin.scenarios import simulate
 
     folder = tmp_path / "axes"
@@ -210,6 +212,15 @@ def test_batch_rig_and_axes_on_the_twin(tmp_path, capsys):
         assert direction_error_deg(found, real) < 0.02
         assert position_error_mm(found, real) < 4 * table[name]["point_std_mm"]
     assert table["skew_deg"] == pytest.approx(truth["turntable"]["skew_deg"], abs=0.02)
+    rig = load_rig(folder / "rig.yaml")  # the board's centre, drawn on its circles
+    board = rig.targets["board"]
+    centre = rig.camera_in_world("main").inverse().apply(rig.board_in_world("board").apply(
+        board.target.object_points().mean(axis=0)[None]))[0]
+    assert np.linalg.norm(np.subtract(table["board_centre_at_zero_mm"], centre)) < 0.2
+    circles = board_circles(table)
+    pan = Axis(table["pan"]["direction"], table["pan"]["point"])
+    radii = [pan.distance_to(p) for p in circles["pan"]]
+    assert np.ptp(radii) < 1e-9 and radii[0] == pytest.approx(pan.distance_to(centre), abs=0.2)
     shots = {f["shot"] for f in yaml.safe_load((folder / "imageset.yaml").read_text())["frames"]
              if f["role"].startswith("axis")}
     assert {e["shot"] for e in table["angle_errors"]} == shots  # the curve: every shot
