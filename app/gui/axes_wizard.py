@@ -16,6 +16,7 @@ import numpy as np
 
 from app.gui.job_page import JobPage
 from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
+from app.gui.widgets import view_3d
 
 AUX = ("aux1", "aux2", "aux3", "aux4")
 
@@ -146,6 +147,7 @@ class ResultsPage(QtWidgets.QWizardPage):
             self.views.addWidget(box)
 
     def _draw(self, calibration: dict) -> None:
+        from core.axes import board_circles
         from core.kinematics import Axis, Pose
 
         if self.view is not None:
@@ -161,21 +163,21 @@ class ResultsPage(QtWidgets.QWizardPage):
         lines = {name: Axis(table[name]["direction"], table[name]["point"]) for name in
                  ("pan", "tilt")}
         points = np.array(list(centres.values()) + [np.zeros(3)])
+        circles = board_circles(table)  # in main, as the axes
         if opengl_available():
             import pyqtgraph.opengl as gl
 
-            view = gl.GLViewWidget()
-            view.addItem(gl.GLGridItem(size=QtGui.QVector3D(3000, 3000, 1),
-                                       spacing=QtGui.QVector3D(250, 250, 1)))
+            view = view_3d()
             up = np.array([[1, 0, 0], [0, 0, 1], [0, -1, 0]], float)  # main (y down) to z up
             view.addItem(gl.GLScatterPlotItem(pos=points @ up.T, size=14,
                                               color=(0.2, 0.4, 0.8, 1)))
-            for axis, colour in zip(lines.values(), ((0.8, 0.2, 0.1, 1), (0.1, 0.6, 0.2, 1)),
-                                    strict=True):
+            for name, colour in (("pan", (0.8, 0.2, 0.1, 1)), ("tilt", (0.1, 0.6, 0.2, 1))):
+                axis = lines[name]
                 ends = np.array([axis.point_mm - 600 * axis.direction,
                                  axis.point_mm + 600 * axis.direction]) @ up.T
                 view.addItem(gl.GLLinePlotItem(pos=ends, color=colour, width=3))
-            view.setCameraPosition(distance=4000)
+                view.addItem(gl.GLLinePlotItem(pos=circles[name] @ up.T, color=colour,
+                                               width=1.5))
             self.notice.setText("")
             self.view = view
         else:
@@ -191,6 +193,9 @@ class ResultsPage(QtWidgets.QWizardPage):
                              tilt_axis.point_mm + 600 * tilt_axis.direction])
             plot.plot(ends[:, 0], ends[:, 2], pen=pyqtgraph.mkPen("#27ae60", width=3),
                       name=self.tr("tilt axis"))
+            for name, colour in (("pan", "#c0392b"), ("tilt", "#27ae60")):
+                plot.plot(circles[name][:, 0], circles[name][:, 2],
+                          pen=pyqtgraph.mkPen(colour, width=1, style=QtCore.Qt.DashLine))
             foot = pan_axis.foot(np.zeros(3))  # the pan axis stands up out of this view
             plot.plot([foot[0]], [foot[2]], pen=None, symbol="+", symbolSize=18,
                       symbolPen=pyqtgraph.mkPen("#c0392b", width=3), name=self.tr("pan axis"))

@@ -18,6 +18,7 @@ def opengl_available() -> bool:
     if app is None or app.platformName() in ("offscreen", "minimal", "vnc"):
         return False
     try:
+        import pyqtgraph.opengl  # noqa: F401  (needs PyOpenGL)
         from PySide6.QtGui import QOffscreenSurface, QOpenGLContext
     except ImportError:
         return False
