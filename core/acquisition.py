@@ -26,6 +26,10 @@ stage axes move the camera along its own x and z.
 Every shot's readings are the turntable's read back after the move, not the ones
 asked for. Images are `img/<role>_<camera>_<shot>.png`; a rerun skips every shot
 whose images the manifest already lists.
+
+`axes_procedure` builds seed 001's procedure on the turntable (rig shots, the register
+shot, pan and tilt sweeps) as a sequence; `acquire_per_target` takes a sequence whose
+cameras depend on the target they watch (the twin's), one camera per camera and target.
 """
 
 from __future__ import annotations
@@ -33,11 +37,13 @@ from __future__ import annotations
 import itertools
 import os
 import time
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
+from core.capture import Camera
 from core.errors import InputError
 from core.files import check_schema, read_yaml, write_png
 from core.imageset import ROLES, CameraEntry, Frame, ImageSet, load_imageset
@@ -177,6 +183,67 @@ def _angles(spec, where: str) -> list[float]:
     raise InputError("an angle is a number or {from, to, step} in degrees", where)
 
 
+AUX_CAMERAS = ("aux1", "aux2", "aux3", "aux4")
+
+
+def angle_range(start_deg: float, stop_deg: float, step_deg: float) -> list[float]:
+    """start, start + step, ... up to stop included (deg), as a sequence file writes
+    {from, to, step}."""
+    return _angles({"from": start_deg, "to": stop_deg, "step": step_deg}, "angles")
+
+
+# seed 001's procedure on the turntable (as the twin's scenario plans it, core.twin.scenarios)
+RIG_PAN_DEG = tuple(angle_range(-180.0, 165.0, 15.0))
+RIG_TILT_DEG = (-10.0, 10.0)
+PAN_SWEEP_DEG = tuple(angle_range(-180.0, 170.0, 10.0))  # at tilt 0
+TILT_SWEEP_DEG = tuple(angle_range(-40.0, 40.0, 5.0))  # at pan 0
+
+
+def axes_procedure(turntable: dict, board: Target, reference: Target,
+                   rig_pan_deg=RIG_PAN_DEG, rig_tilt_deg=RIG_TILT_DEG,
+                   pan_sweep_deg=PAN_SWEEP_DEG, tilt_sweep_deg=TILT_SWEEP_DEG,
+                   register_deg: tuple[float, float] = (0.0, 0.0),
+                   cameras: dict[str, dict] | None = None, aux=AUX_CAMERAS,
+                   main: str = "main", settle_s: float = 0.2) -> Sequence:
+    """Seed 001's procedure on the turntable as one sequence, in this order:
+
+    - rig shots (role ``rig``, target ``board``, the board on the turntable): every pan
+      of `rig_pan_deg` at every tilt of `rig_tilt_deg`, all auxiliary cameras `aux`;
+    - one register shot (``register``, target ``ref``, the static reference board) by
+      `main` and the reference camera ``aux[0]``, at `register_deg` (pan, tilt; the
+      registration's frame is the main camera there, so pan = tilt = 0);
+    - the pan sweep (``axis-pan``) at tilt 0 and the tilt sweep (``axis-tilt``) at pan 0,
+      all auxiliary cameras.
+
+    Every camera takes every shot of its step: which of them sees the whole board at an
+    angle is not known before (the twin's scenario knows it, a real rig does not). The
+    steps leave out, with a warning each, the frames in which the board is not found
+    (`core.pipeline`). `turntable`: the hardware configuration's entry (driver, port,
+    axes {pan, tilt: the controller's names}); `cameras`: backend options by name, kept
+    in the sequence; angles in degrees."""
+    axes = turntable.get("axes") or {}
+    if "pan" not in axes or "tilt" not in axes:
+        raise InputError("seed 001's procedure turns pan and tilt: the turntable needs both "
+                         "axes (turntable.axes: pan, tilt)")
+    if not aux:
+        raise InputError("seed 001's procedure needs the auxiliary cameras")
+    steps = {"rig pans": rig_pan_deg, "rig tilts": rig_tilt_deg, "pan sweep": pan_sweep_deg,
+             "tilt sweep": tilt_sweep_deg}
+    empty = [name for name, angles in steps.items() if len(angles) == 0]
+    if empty:
+        raise InputError(f"no angles for the {', '.join(empty)}")
+    aux = tuple(aux)
+    planned = ([("rig", "board", aux, pan, tilt) for pan in rig_pan_deg for tilt in rig_tilt_deg]
+               + [("register", "ref", (main, aux[0]), *register_deg)]
+               + [("axis-pan", "board", aux, pan, 0.0) for pan in pan_sweep_deg]
+               + [("axis-tilt", "board", aux, 0.0, tilt) for tilt in tilt_sweep_deg])
+    shots = [PlannedShot(k, role, target, names, float(pan), float(tilt))
+             for k, (role, target, names, pan, tilt) in enumerate(planned)]
+    specs = cameras or {}
+    return Sequence(dict(turntable), {name: dict(specs.get(name, {})) for name in (main, *aux)},
+                    {"board": board, "ref": reference}, shots, settle_s)
+
+
 def acquire(sequence: Sequence, folder: str | os.PathLike, turntable, cameras: dict,
             simulated: bool = False) -> Job[Path]:
     """Take the sequence's shots into the image set in `folder` (resuming it); returns the
@@ -214,4 +281,37 @@ def acquire(sequence: Sequence, folder: str | os.PathLike, turntable, cameras: d
         imageset.save()  # whole or not at all, after every shot
         done += 1
         yield Progress("acquiring", done, len(sequence.shots), shot.image(shot.cameras[0]))
+    return manifest
+
+
+def acquire_per_target(sequence: Sequence, folder: str | os.PathLike, turntable,
+                       camera_for: Callable[[str, str], Camera],
+                       simulated: bool = False) -> Job[Path]:
+    """`acquire` for cameras that depend on the target they watch (the twin's render one
+    target each): each run of consecutive shots of one target is acquired with
+    `camera_for(name, target)` (asked once per camera and target), into the one image
+    set, resuming as `acquire` does; progress counts the whole sequence's shots."""
+    folder = Path(folder)
+    manifest = folder / "imageset.yaml"
+    opened: dict[tuple[str, str], Camera] = {}
+    total, before = len(sequence.shots), 0
+    for target, run in itertools.groupby(sequence.shots, key=lambda shot: shot.target):
+        run = list(run)
+        cameras = {}
+        for name in dict.fromkeys(c for shot in run for c in shot.cameras):
+            if (name, target) not in opened:
+                opened[(name, target)] = camera_for(name, target)
+            cameras[name] = opened[(name, target)]
+        job = acquire(replace(sequence, shots=run), folder, turntable, cameras, simulated)
+        try:
+            while True:
+                try:
+                    progress = next(job)
+                except StopIteration as stop:
+                    manifest = stop.value
+                    break
+                yield replace(progress, done=before + progress.done, total=total)
+        finally:
+            job.close()
+        before += len(run)
     return manifest
