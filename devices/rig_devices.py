@@ -16,11 +16,14 @@ from core.hardware import HardwareConfig
 from devices.cameras import OpenCvCamera, TwinHandheldCamera, TwinLiveCamera
 from devices.registry import open_controller
 
+SETTLE_S = 0.2  # a real turntable, after on-target and before the image (s)
+
 
 class RigDevices:
     def __init__(self, config: HardwareConfig, turntable, stage, rig):
         self.config, self.turntable, self.stage, self.rig = config, turntable, stage, rig
-        self._opened: dict[str, object] = {}
+        self._opened: dict[str, object] = {}  # capture devices, open until close()
+        self._twins: dict[str, object] = {}  # the twin's cameras, by camera and target
 
     @property
     def simulated(self) -> bool:
@@ -39,6 +42,20 @@ class RigDevices:
     def stage_axes(self) -> dict[str, str]:
         return {} if self.config.stage is None else dict(self.config.stage.axes)
 
+    @property
+    def settle_s(self) -> float:
+        """How long the turntable is left to settle before an image (none for the twin's)."""
+        return 0.0 if self.config.turntable.driver == "sim" else SETTLE_S
+
+    def is_twin(self, camera: str) -> bool:
+        """Whether the camera is the digital twin's (its images are simulated)."""
+        return self.config.cameras.get(camera, {}).get("backend") == "twin"
+
+    def sequence_turntable(self) -> dict:
+        """The turntable entry of a `core.acquisition.Sequence` (driver, port, the
+        controller's names of pan and tilt)."""
+        return self.config.turntable.to_spec()
+
     def camera(self, name: str, target: str, held_by_hand: bool = False):
         """The `core.capture.Camera` called `name`, watching `target` (for the twin: the
         rig's target of that name)."""
@@ -52,16 +69,21 @@ class RigDevices:
             return self._opened[name]
         if held_by_hand:
             return TwinHandheldCamera(name, target, self.rig)
-        on_stage = self.stage is not None and name == "main"
-        return TwinLiveCamera(name, target, self.turntable, self.turntable_axes, rig=self.rig,
-                              stage=self.stage if on_stage else None,
-                              stage_axes=self.stage_axes if on_stage else None)
+        key = f"{name} {target}"  # a twin camera's renderer takes seconds to prepare
+        if key not in self._twins:
+            on_stage = self.stage is not None and name == "main"
+            self._twins[key] = TwinLiveCamera(
+                name, target, self.turntable, self.turntable_axes, rig=self.rig,
+                stage=self.stage if on_stage else None,
+                stage_axes=self.stage_axes if on_stage else None)
+        return self._twins[key]
 
     def close(self) -> None:
         for device in [*self._opened.values(), self.turntable, self.stage]:
             if device is not None:
                 device.close()
         self._opened.clear()
+        self._twins.clear()
 
 
 def connect(config: HardwareConfig, rig=None) -> RigDevices:
