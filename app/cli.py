@@ -110,6 +110,11 @@ def build_parser() -> argparse.ArgumentParser:
                    "default while no hardware is configured)")
     p.add_argument("--screenshot", metavar="DIR", help="save PNGs of the main window and "
                    "of each wizard's first page into DIR, and exit")
+    p.add_argument("--every-page", action="store_true", help="with --screenshot: walk every "
+                   "wizard to its end on the simulated rig, a PNG of each page (minutes)")
+    p.add_argument("--language", choices=["en", "zh_CN"], help="the language (default: the "
+                   "one chosen in the application, else the system's; English for "
+                   "screenshots)")
     p.set_defaults(run=_cmd_gui)
 
     add_device_commands(commands)
@@ -240,7 +245,8 @@ def _finite_or_null(value):
 def _cmd_gui(args, progress) -> dict:
     from app.gui.launch import run_gui
 
-    status = run_gui(screenshot_dir=args.screenshot, simulated=args.sim)
+    status = run_gui(screenshot_dir=args.screenshot, simulated=args.sim,
+                     language=args.language, every_page=args.every_page)
     summary = [f"screenshots in {args.screenshot}"] if args.screenshot else []
     if status:
         raise InputError(f"the application ended with status {status}")

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from app.gui.main_window import MainWindow
-from app.gui.qt import QtCore
+from app.gui.qt import QtCore, QtWidgets
 
 
 @pytest.fixture
@@ -21,6 +21,43 @@ def window(qtbot, tmp_path):
     shown.show()
     yield shown
     shown.pool.waitForDone(10000)
+
+
+@pytest.fixture
+def pi_controller(window, qtbot):
+    """The window connected to a pi-gcs controller emulated on a real pseudo-terminal
+    (pan "1", tilt "2"), the twin's cameras, no stage; homed. Yields the server."""
+    from core.hardware import hardware_from_document
+    from devices.pi_gcs_emulator import PiGcsEmulator
+    from devices.pty_server import PtyServer
+
+    with PtyServer(PiGcsEmulator()) as server:
+        config = hardware_from_document({
+            "rotvis_hardware": 1,
+            "turntable": {"driver": "pi-gcs", "port": server.port,
+                          "axes": {"pan": "1", "tilt": "2"}},
+            "cameras": {name: {"backend": "twin"} for name in ("main", "aux1")}})
+        with qtbot.waitSignal(window.connection_tried, timeout=20000) as tried:
+            window.connect_hardware(config)
+        assert tried.args == [True] and window.devices.stage is None
+        with qtbot.waitSignal(window.homed, timeout=30000) as homed:
+            window.home_turntable()
+        assert homed.args == [True]
+        yield server
+        window.pool.waitForDone(10000)
+
+
+def _true_intrinsics(window, **sections) -> None:
+    """calibration.yaml with the twin's main camera (as if the intrinsics wizard had run)
+    and `sections`."""
+    import yaml
+
+    model = window.devices.rig.cameras["main"].model
+    (window.project / "calibration.yaml").write_text(yaml.safe_dump({
+        "rotvis_calibration": 1, "cameras": {"main": {
+            "image_size": list(model.image_size),
+            "camera_matrix": model.camera_matrix.tolist(),
+            "dist_coeffs": model.dist_coeffs.tolist()}}, **sections}))
 
 
 def test_the_main_window_says_it_is_simulated(window, tmp_path):
@@ -191,12 +228,23 @@ def test_offset_sweep_result_and_alignment_on_the_simulated_rig(window, qtbot, t
     assert "from the pan axis" in result.summary.text()
     written = yaml.safe_load((window.project / "calibration.yaml").read_text())
     assert abs(written["offset"]["distance_mm"] - 82.02) < 0.5
+    assert not result.align_button.isHidden() and result.verify_button.isHidden()
+    assert result.instructions.isHidden()  # a motorized stage: no hand moves to describe
     qtbot.mouseClick(result.align_button, QtCore.Qt.LeftButton)
     qtbot.waitUntil(lambda: result.aligned is not None, timeout=180000)
     assert result.aligned.converged and result.aligned.distance_mm < 0.2
     stage = window.devices.stage
     centre = [stage.position("x"), 0.0, stage.position("z")]  # where it moved the camera
     assert window.devices.rig.turntable.pan.distance_to(centre) < 0.3
+    # the verification plot: one point (± 1 sigma) per step of the loop, and the tolerance
+    log = result.aligned.log
+    steps, distances = result.verification_points.getData()
+    assert len(log) >= 2 and list(steps) == [e["step"] for e in log]
+    assert list(distances) == pytest.approx([e["distance_mm"] for e in log])
+    assert list(result.error_bars.opts["top"]) == pytest.approx(
+        [e["distance_std_mm"] for e in log])
+    assert result.tolerance_line.value() == pytest.approx(0.2)
+    assert distances[-1] <= result.tolerance_line.value() < distances[0]
 
 
 def test_localization_capture_locate_and_compare(window, qtbot, tmp_path):
@@ -286,3 +334,198 @@ def test_export_for_opencv_and_ros(window):
     assert ros["image_width"] == model.image_size[0]
     dialog.path.setText(str(window.project / "no" / "such" / "folder" / "x.yaml"))
     assert not dialog.export() and "does not exist" in dialog.status.text()
+
+
+def test_menus_report_language_and_the_dialogs(window, qtbot, tmp_path):
+    """The report beside the calibration, the language kept for the next start, and the
+    main window's dialogs photographed as the documentation tour does."""
+    import yaml
+
+    from app.gui import i18n
+    from app.gui.launch import tour_main_window
+
+    assert not window.report_button.isEnabled()  # nothing calibrated yet
+    model = window.devices.rig.cameras["main"].model
+    (window.project / "calibration.yaml").write_text(yaml.safe_dump({
+        "rotvis_calibration": 1, "cameras": {"main": {
+            "image_size": list(model.image_size),
+            "camera_matrix": model.camera_matrix.tolist(),
+            "dist_coeffs": model.dist_coeffs.tolist()}}}))
+    window.show_results()
+    report = window.write_report(open_it=False)
+    assert report == window.project / "report.html"
+    assert f"{model.camera_matrix[0, 0]:.1f}"[:5] in report.read_text()
+    (window.project / "calibration.yaml").write_text("rotvis_calibration: [")
+    assert window.write_report(open_it=False) is None
+    assert "Report not written" in window.statusBar().currentMessage()
+    try:
+        window.choose_language("zh_CN")
+        assert window.settings.value(i18n.SETTING_KEY) == "zh_CN"
+        assert window.open_target_screen().windowTitle() != "Show a target on a screen"
+    finally:
+        window.choose_language("en")
+        i18n.remove_translators()
+    shots = tour_main_window(window, tmp_path)
+    assert [p.name for p in shots] == ["main_window.png", "hardware_dialog.png",
+                                       "target_screen_dialog.png", "export_dialog.png"]
+    export = window.open_export()  # the calibration is broken: it says so, and where
+    assert "not valid YAML" in export.status.text() and "calibration.yaml" in export.status.text()
+    assert all(p.stat().st_size > 3000 for p in shots)
+
+
+def test_offset_on_a_pi_controller_with_a_manual_stage(window, qtbot, pi_controller):
+    """The sweep turns the pi-gcs controller (its axis "1") on a real serial port; the
+    twin's camera sees the wall board at its angles; the distance is found, and with no
+    motorized stage the operator is told how far and which way to move the camera, then
+    Verify sweeps again and adds a point to the verification plot."""
+    import numpy as np
+    import yaml
+
+    _true_intrinsics(window)
+    wizard = window.open_offset()
+    plan = wizard.page(0)
+    plan.accuracy.setValue(0.05)
+    plan.plan()
+    assert "expected" in plan.suggestion.text()
+    wizard.next()
+    qtbot.waitUntil(lambda: wizard.currentId() == 2, timeout=180000)
+    written = yaml.safe_load((window.project / "calibration.yaml").read_text())["offset"]
+    assert abs(written["distance_mm"] - 82.02) < 0.5
+    sweep = yaml.safe_load((window.project / "offset-sweep" / "imageset.yaml").read_text())
+    assert "simulated" in sweep  # the twin's camera: simulated images, whatever turned it
+    assert [f["pan_deg"] for f in sweep["frames"]] == pytest.approx(plan.angles(), abs=1e-3)
+    result = wizard.page(2)
+    assert result.align_button.isHidden() and not result.verify_button.isHidden()
+    assert not result.instructions.isHidden()
+    text = result.instructions.text()
+    true_move = window.devices.rig.turntable.pan.foot(np.zeros(3))  # camera at pan 0
+    x_words = "to the right" if true_move[0] > 0 else "to the left"
+    z_words = "forward" if true_move[2] > 0 else "backward"
+    for shown, words, true_mm in ((written["move_camera_mm"][0], x_words, true_move[0]),
+                                  (written["move_camera_mm"][2], z_words, true_move[2])):
+        assert f"{abs(shown):.3f} mm {words}" in text
+        assert abs(abs(shown) - abs(true_mm)) < 0.5
+    assert "Verify" in text
+    (steps, distances) = result.verification_points.getData()
+    assert list(steps) == [0] and distances[0] == pytest.approx(written["distance_mm"])
+    qtbot.mouseClick(result.verify_button, QtCore.Qt.LeftButton)
+    assert not result.verify_button.isEnabled()  # one sweep at a time, and no going back
+    assert not wizard.button(QtWidgets.QWizard.BackButton).isEnabled()  # to start another
+    qtbot.waitUntil(lambda: len(result.history) == 2, timeout=120000)
+    steps, distances = result.verification_points.getData()
+    assert list(steps) == [0, 1]
+    assert abs(distances[1] - 82.02) < 0.5  # nothing moved the camera: the same distance
+    assert result.tolerance_line.value() == pytest.approx(result.tolerance.value())
+    assert "check 1" in result.alignment.item(result.alignment.count() - 1).text()
+
+
+def test_the_controller_stops_answering_in_the_middle_of_the_sweep(window, qtbot,
+                                                                  pi_controller):
+    """The cable pulled after a few frames: one sentence naming the device, no trace;
+    the frames taken so far stay in the image set on disk."""
+    import re
+
+    import yaml
+
+    _true_intrinsics(window)
+    wizard = window.open_offset()
+    plan = wizard.page(0)
+    plan.start.setValue(-10)
+    plan.stop.setValue(10)
+    plan.step.setValue(1)
+    wizard.next()
+    measure = wizard.page(1)
+    qtbot.waitUntil(lambda: measure.bar.value() >= 4, timeout=60000)
+    pi_controller.disconnect()
+    port = pi_controller.port
+    qtbot.waitUntil(lambda: f"pi-gcs at {port}" in measure.status.text(), timeout=30000)
+    text = measure.status.text()
+    assert "\n" not in text and "Traceback" not in text
+    assert len(re.findall(r"[.!?](?:\s|$)", text)) <= 1  # one sentence
+    assert "Traceback" not in window.log_pane.toPlainText()
+    assert wizard.currentId() == 1 and measure.result is None
+    folder = window.project / "offset-sweep"
+    frames = yaml.safe_load((folder / "imageset.yaml").read_text())["frames"]
+    assert 4 <= len(frames) < 21
+    assert all((folder / f["image"]).stat().st_size > 1000 for f in frames)
+    assert [f["pan_deg"] for f in frames] == pytest.approx(
+        plan.angles()[:len(frames)], abs=1e-3)
+    assert f"{len(frames)} of 21 frames" in measure.kept.text()
+    # connected again: the same sweep keeps those frames and takes only the rest
+    from core.hardware import hardware_from_document
+    from devices.pi_gcs_emulator import PiGcsEmulator
+    from devices.pty_server import PtyServer
+
+    kept = {f["image"]: (folder / f["image"]).stat().st_mtime_ns for f in frames}
+    with PtyServer(PiGcsEmulator()) as server:
+        config = hardware_from_document({**window.devices.config.to_document(),
+                                         "turntable": {"driver": "pi-gcs", "port": server.port,
+                                                       "axes": {"pan": "1", "tilt": "2"}}})
+        with qtbot.waitSignal(window.connection_tried, timeout=20000):
+            window.connect_hardware(config)
+        with qtbot.waitSignal(window.homed, timeout=30000):
+            window.home_turntable()
+        wizard.reject()
+        wizard = window.open_offset()
+        wizard.page(0).step.setValue(1)
+        wizard.next()
+        qtbot.waitUntil(lambda: wizard.currentId() == 2, timeout=120000)
+        window.pool.waitForDone(10000)
+    frames = yaml.safe_load((folder / "imageset.yaml").read_text())["frames"]
+    assert len(frames) == 21
+    assert {image: (folder / image).stat().st_mtime_ns for image in kept} == kept
+    offset = yaml.safe_load((window.project / "calibration.yaml").read_text())["offset"]
+    assert abs(offset["distance_mm"] - 82.02) < 0.5
+
+
+def test_jogging_pan_and_tilt_on_a_pi_controller(window, qtbot, pi_controller):
+    """Jog buttons move the controller's own axes ("1" pan, "2" tilt) by the step chosen,
+    off the UI thread, and the view follows."""
+    wizard = window.open_localize()
+    capture = wizard.page(0)
+    assert not capture.simulated_target.isHidden()  # the twin's camera: it can be placed
+    turntable = window.devices.turntable
+    pan0, tilt0 = turntable.position("1"), turntable.position("2")
+    capture.jog_step.setCurrentIndex(capture.jog_step.findData(1.0))
+    qtbot.mouseClick(capture.jog_buttons[("pan", 1)], QtCore.Qt.LeftButton)
+    assert not capture.jog_buttons[("pan", -1)].isEnabled()  # one move at a time
+    qtbot.waitUntil(lambda: "At pan" in capture.status.text(), timeout=30000)
+    assert turntable.position("1") - pan0 == pytest.approx(1.0, abs=1e-4)
+    assert turntable.position("2") == pytest.approx(tilt0, abs=1e-4)
+    assert capture.pan.value() == pytest.approx(pan0 + 1.0, abs=0.01)
+    first = capture.view.pixmap().cacheKey()
+    capture.jog_step.setCurrentIndex(capture.jog_step.findData(10.0))
+    qtbot.mouseClick(capture.jog_buttons[("tilt", -1)], QtCore.Qt.LeftButton)
+    qtbot.waitUntil(lambda: "tilt -10.00" in capture.status.text(), timeout=30000)
+    assert turntable.position("2") - tilt0 == pytest.approx(-10.0, abs=1e-4)
+    assert turntable.position("1") - pan0 == pytest.approx(1.0, abs=1e-4)
+    assert capture.view.pixmap().cacheKey() != first  # the view refreshed
+    assert capture.jog_buttons[("pan", 1)].isEnabled()
+
+
+def test_localization_on_a_real_camera_offers_no_simulated_target(window, qtbot, tmp_path):
+    """A main camera that is not the twin's (an OpenCV image sequence here): the
+    placement of the simulated target is hidden, the target is described instead, and
+    jogging still turns and looks."""
+    import cv2
+    import numpy as np
+
+    from core.hardware import hardware_from_document
+
+    frames = tmp_path / "frames"
+    frames.mkdir()
+    for k in range(5):
+        cv2.imwrite(str(frames / f"f{k:02d}.png"), np.full((240, 320), 40 * k, np.uint8))
+    config = hardware_from_document({
+        "rotvis_hardware": 1, "turntable": {"driver": "sim", "axes": {"pan": "pan"}},
+        "cameras": {"main": {"backend": "opencv", "source": str(frames / "f%02d.png")}}})
+    with qtbot.waitSignal(window.connection_tried, timeout=20000):
+        window.connect_hardware(config)
+    wizard = window.open_localize()
+    capture = wizard.page(0)
+    assert capture.simulated_target.isHidden() and not capture.board.isHidden()
+    assert not capture.jog_buttons[("tilt", 1)].isEnabled()  # a one-axis turntable
+    qtbot.mouseClick(capture.jog_buttons[("pan", -1)], QtCore.Qt.LeftButton)
+    qtbot.waitUntil(lambda: "At pan" in capture.status.text(), timeout=30000)
+    assert "not in view" in capture.status.text()
+    assert window.devices.turntable.position("pan") == pytest.approx(-1.0, abs=1e-6)

@@ -217,12 +217,12 @@ def test_the_export_dialog_in_chinese(chinese, qtbot, tmp_path):
 
 def test_the_offset_wizard_in_chinese(chinese, qtbot, tmp_path):
     from app.gui.offset_wizard import OffsetWizard
-    from core.twin.rig import default_rig
-    from devices.sim_motion import sim_stage, sim_turntable
+    from core.hardware import simulated_hardware
+    from devices.rig_devices import connect
 
     pool = QtCore.QThreadPool()
-    wizard = OffsetWizard(tmp_path, pool, sim_turntable(), sim_stage(), default_rig(),
-                          lambda line: None)
+    devices = connect(simulated_hardware())
+    wizard = OffsetWizard(tmp_path, pool, devices, lambda line: None)
     qtbot.addWidget(wizard)
     wizard.show()
     plan = wizard.page(0)
@@ -235,6 +235,7 @@ def test_the_offset_wizard_in_chinese(chinese, qtbot, tmp_path):
     assert "预计" in plan.suggestion.text() and "{" not in plan.suggestion.text()
     assert wizard.page(1).cancel_button.text() == "取消"
     pool.waitForDone(5000)
+    devices.close()
 
 
 def test_english_again_once_the_translators_are_out(qapp, qtbot, tmp_path):
@@ -248,7 +249,11 @@ def test_english_again_once_the_translators_are_out(qapp, qtbot, tmp_path):
         == "辅助相机与转轴"
     assert i18n.install_translators("en", qapp) == []
     assert not qapp.findChildren(QtCore.QTranslator, "rotvis-translator")
-    wizard = AxesWizard(tmp_path, QtCore.QThreadPool(), lambda line: None)
+    from core.hardware import simulated_hardware
+    from devices.rig_devices import connect
+
+    wizard = AxesWizard(tmp_path, QtCore.QThreadPool(), connect(simulated_hardware()),
+                        lambda line: None)
     qtbot.addWidget(wizard)
     assert wizard.windowTitle() == "Auxiliary cameras and axes"
     assert wizard.page(0).title() == "The images"

@@ -1,63 +1,210 @@
-"""The auxiliary-cameras-and-axes wizard (seed 001): the image set of the procedure
-(intrinsics of every camera, rig shots, register shots, pan and tilt sweeps; saved,
-or taken by the simulated rig), the four auxiliary cameras' views side by side, the
-rig and the axes fitted, and a view of the cameras and the axes around the rig (3D,
-or from above without OpenGL) with the diagnostics an operator acts on.
+"""The auxiliary-cameras-and-axes wizard (seed 001): the image set of the procedure,
+taken on the rig's turntable with the rig's cameras (rig shots, the register shot, pan
+and tilt sweeps; the four auxiliary cameras' views side by side as they come), or
+rendered whole by the simulated rig (intrinsics frames of every camera too), or a saved
+set; the rig and the axes fitted, and a view of the cameras, the board's circles and
+the axes around the rig (3D, or from above without OpenGL) with the diagnostics an
+operator acts on.
 
-The work is `core.pipeline.run_batch(..., ["intrinsics", "rig", "axes"])`, as
-`rotvis batch` does.
+On the turntable the procedure is `core.acquisition.axes_procedure`, taken by
+`core.acquisition.acquire_per_target` (the twin's cameras render one target each: the
+turntable's board, or the reference board for the register shot), then
+`core.pipeline.run_batch(..., ["rig", "axes"])` on the cameras' intrinsics in the
+project's calibration.yaml (the intrinsics wizard writes them, one camera at a time);
+the other sources run `run_batch(..., ["intrinsics", "rig", "axes"])`, as `rotvis batch`
+does.
 """
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import numpy as np
 
 from app.gui.job_page import JobPage
 from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
-from app.gui.widgets import view_3d
+from app.gui.widgets import TargetRow, view_3d
 
+SOURCE, FIT, RESULTS = range(3)
+MAIN = "main"
 AUX = ("aux1", "aux2", "aux3", "aux4")
+BOARD, REFERENCE = "board", "ref"  # on the turntable; static, for the register shot
+
+
+class CameraViews(QtWidgets.QHBoxLayout):
+    """The auxiliary cameras' images side by side, each under its name."""
+
+    def __init__(self):
+        super().__init__()
+        self.pictures = {}
+        for name in AUX:
+            box = QtWidgets.QGroupBox(name)
+            picture = QtWidgets.QLabel(self.tr("no image"))
+            picture.setAlignment(QtCore.Qt.AlignCenter)
+            picture.setMinimumSize(160, 128)
+            QtWidgets.QVBoxLayout(box).addWidget(picture)
+            self.addWidget(box)
+            self.pictures[name] = picture
+
+    def show_image(self, name: str, path: Path | None) -> None:
+        """Camera `name`'s image at `path` (none: "no image")."""
+        import cv2
+
+        picture = self.pictures[name]
+        grey = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE) if path is not None else None
+        if grey is None:
+            picture.clear()
+            picture.setText(self.tr("no image"))
+            picture.setToolTip("")
+            return
+        image = QtGui.QImage(grey.data, grey.shape[1], grey.shape[0], grey.strides[0],
+                             QtGui.QImage.Format_Grayscale8).copy()
+        picture.setPixmap(QtGui.QPixmap.fromImage(image).scaled(
+            200, 160, QtCore.Qt.KeepAspectRatio, QtCore.Qt.SmoothTransformation))
+        picture.setToolTip(path.name)
 
 
 class SourcePage(QtWidgets.QWizardPage):
-    def __init__(self):
+    """Where the images come from: the simulated rig's whole scenario, the rig's
+    turntable and cameras, or a saved set."""
+
+    def __init__(self, project: Path, devices):
         super().__init__()
+        self.project, self.devices = project, devices
         self.setTitle(self.tr("The images"))
-        self.setSubTitle(self.tr("An image set of seed 001's procedure: intrinsics frames of "
-                                 "every camera, rig and register shots, pan and tilt sweeps "
-                                 "of the board on the turntable."))
+        self.setSubTitle(self.tr("Seed 001's procedure: rig and register shots, pan and tilt "
+                                 "sweeps of the board on the turntable, seen by the "
+                                 "auxiliary cameras."))
         self.simulated = QtWidgets.QRadioButton(self.tr("Take them on the simulated rig "
                                                         "(about 200 images, a minute)"))
+        self.turntable = QtWidgets.QRadioButton(self.tr(
+            "Take them on the rig's turntable (rig shots, register shot, sweeps)"))
         self.saved = QtWidgets.QRadioButton(self.tr("A saved image set:"))
-        self.simulated.setChecked(True)
+        # the twin's whole scenario on the simulated rig, the real turntable otherwise
+        (self.simulated if devices.simulated else self.turntable).setChecked(True)
         self.path = QtWidgets.QLineEdit()
         self.path.setPlaceholderText(self.tr("imageset.yaml or the folder holding it"))
         self.path.textChanged.connect(self.completeChanged)
-        self.saved.toggled.connect(self.completeChanged)
+        for button in (self.simulated, self.turntable, self.saved):
+            button.toggled.connect(self.completeChanged)
+        self.turntable.toggled.connect(lambda _: self.check_turntable())
+
+        self.board, self.reference = TargetRow(), TargetRow()
+        self.twin = any(devices.is_twin(name) for name in (MAIN, *AUX))
+        if self.twin:  # the twin renders its own boards: described as they are
+            for row, name in ((self.board, BOARD), (self.reference, REFERENCE)):
+                row.show_target(devices.rig.targets[name].target, editable=False)
+        self.boards = QtWidgets.QWidget()
+        form = QtWidgets.QFormLayout(self.boards)
+        form.setContentsMargins(24, 0, 0, 0)
+        form.addRow(self.tr("Board on the turntable (grid, spacing mm)"), self.board)
+        form.addRow(self.tr("Reference board of the register shot"), self.reference)
+        self.note = QtWidgets.QLabel()
+        self.note.setWordWrap(True)
+        self.note.setStyleSheet("color: #b00000;")
+
         layout = QtWidgets.QVBoxLayout(self)
         layout.addWidget(self.simulated)
+        layout.addWidget(self.turntable)
+        layout.addWidget(self.boards)
         row = QtWidgets.QHBoxLayout()
         row.addWidget(self.saved)
         row.addWidget(self.path, 1)
         layout.addLayout(row)
+        layout.addWidget(self.note)
         layout.addStretch(1)
+        self.check_turntable()
+
+    def target(self, which: str):
+        """The turntable's board (`BOARD`) or the reference board (`REFERENCE`): the twin's,
+        or as described here."""
+        if self.twin:
+            return self.devices.rig.targets[which].target
+        return (self.board if which == BOARD else self.reference).target(which)
+
+    def turntable_problem(self) -> str | None:
+        """Why the procedure cannot start on the turntable, in one sentence; None when it
+        can (every camera configured, a tilt axis, every camera's intrinsics known)."""
+        from core.calibfile import camera_model, load_calibration
+        from core.errors import InputError
+
+        names = (MAIN, *AUX)
+        absent = [name for name in names if name not in self.devices.config.cameras]
+        if absent:
+            return self.tr("The hardware configuration has no camera {cameras}: seed 001's "
+                           "procedure needs main and aux1 to aux4 (Rig, Hardware…)."
+                           ).format(cameras=", ".join(absent))
+        if "tilt" not in self.devices.turntable_axes:
+            return self.tr("The turntable has no tilt axis: seed 001's procedure sweeps pan "
+                           "and tilt (Rig, Hardware…).")
+        path = self.project / "calibration.yaml"
+        try:
+            calibration = load_calibration(path) if path.exists() else {}
+        except InputError as exc:
+            return str(exc)
+        missing = []
+        for name in names:
+            try:
+                camera_model(calibration, name, path)
+            except InputError:
+                missing.append(name)
+        if not missing:
+            return None
+        if self.devices.simulated:
+            return self.tr("calibration.yaml has no intrinsics for {cameras}: calibrate each "
+                           "of them first with the camera intrinsics wizard, or take the "
+                           "whole procedure, intrinsics frames included, on the simulated "
+                           "rig (the first choice).").format(cameras=", ".join(missing))
+        return self.tr("calibration.yaml has no intrinsics for {cameras}: calibrate each of "
+                       "them first with the camera intrinsics wizard.").format(
+            cameras=", ".join(missing))
+
+    def check_turntable(self) -> bool:
+        """Say why the turntable cannot be used (when it is chosen); whether it can."""
+        self.boards.setVisible(self.turntable.isChecked())
+        problem = self.turntable_problem() if self.turntable.isChecked() else None
+        self.note.setText(problem or "")
+        return problem is None
+
+    def initializePage(self) -> None:
+        self.check_turntable()
+
+    def validatePage(self) -> bool:
+        """Nothing starts on the turntable while a camera's intrinsics are missing
+        (calibration.yaml is read again: the intrinsics wizard may have written it)."""
+        return self.check_turntable()
 
     def isComplete(self) -> bool:
-        return self.simulated.isChecked() or Path(self.path.text().strip()).exists()
+        if self.saved.isChecked():
+            return Path(self.path.text().strip()).exists()
+        return True
 
 
 class FitPage(JobPage):
-    def __init__(self, project: Path, pool):
+    """The images taken (on the turntable: the four views as they come) and the fit."""
+
+    def __init__(self, project: Path, pool, devices):
         super().__init__(pool, self.tr("Calibrating the rig and the axes"),
                          self.tr("Intrinsics, the rig (chained, then jointly), the "
                                  "registration, the axes (seed 001's pipeline and the joint "
                                  "fit)."), self.tr("axes"))
-        self.project = project
+        self.project, self.devices = project, devices
+        self.views = CameraViews()
+        self.view_box = QtWidgets.QWidget()
+        self.view_box.setLayout(self.views)
+        self.layout().insertWidget(2, self.view_box)
+        self.sequence = self.folder = None  # of the turntable's procedure
 
     def initializePage(self) -> None:
-        source = self.wizard().page(0)
+        source = self.wizard().page(SOURCE)
+        self.view_box.setVisible(source.turntable.isChecked())
+        if source.turntable.isChecked():
+            self._on_turntable(source)
+            return
+        self.setSubTitle(self.tr("Intrinsics, the rig (chained, then jointly), the "
+                                 "registration, the axes (seed 001's pipeline and the joint "
+                                 "fit)."))
         saved = None if source.simulated.isChecked() else Path(source.path.text().strip())
         project = self.project
 
@@ -75,13 +222,64 @@ class FitPage(JobPage):
 
         self.start(job)
 
+    def _on_turntable(self, source: SourcePage) -> None:
+        """Seed 001's procedure on the rig's turntable and cameras, then the rig and the
+        axes fitted on the cameras' intrinsics in calibration.yaml. A procedure stopped
+        part way and started again unchanged takes only the shots it lacks."""
+        from core.acquisition import acquire_per_target, axes_procedure
+        from core.errors import InputError
+
+        self.setSubTitle(self.tr("The turntable turns, the cameras take the boards; then the "
+                                 "rig (chained, then jointly), the registration and the axes "
+                                 "on the cameras' intrinsics from calibration.yaml."))
+        devices = self.devices
+        try:
+            sequence = axes_procedure(devices.sequence_turntable(), source.target(BOARD),
+                                      source.target(REFERENCE),
+                                      cameras=dict(devices.config.cameras),
+                                      settle_s=devices.settle_s, **self.wizard().procedure)
+        except InputError as exc:
+            self._stopped(str(exc))
+            return
+        if sequence != self.sequence or self.result is not None or self.folder is None:
+            self.folder = self.project / f"axes-{time.strftime('%Y%m%d-%H%M%S')}"
+        self.sequence = sequence
+        for name in AUX:
+            self.views.show_image(name, None)
+        folder, calibration = self.folder, self.project / "calibration.yaml"
+        simulated = any(devices.is_twin(name) for name in sequence.cameras)
+
+        def job():
+            from core.calibfile import load_calibration
+            from core.imageset import load_imageset
+            from core.pipeline import run_batch
+
+            base = load_calibration(calibration)
+            manifest = yield from acquire_per_target(sequence, folder, devices.turntable,
+                                                     devices.camera, simulated=simulated)
+            imageset = load_imageset(manifest)
+            batch = yield from run_batch(imageset, ["rig", "axes"], base=base)
+            return imageset, batch
+
+        self.start(job)
+        self.worker.signals.progress.connect(self._shot_taken)
+
+    def _shot_taken(self, stage: str, done: int, total: int) -> None:
+        """The auxiliary cameras' images of the shot just taken."""
+        if stage != "acquiring" or not 0 < done <= len(self.sequence.shots):
+            return
+        shot = self.sequence.shots[done - 1]
+        for name in AUX:
+            if name in shot.cameras:
+                self.views.show_image(name, self.folder / shot.image(name))
+
 
 class ResultsPage(QtWidgets.QWizardPage):
     def __init__(self, project: Path):
         super().__init__()
         self.project = project
         self.setTitle(self.tr("The rig and the axes"))
-        self.views = QtWidgets.QHBoxLayout()
+        self.views = CameraViews()
         self.summary = QtWidgets.QLabel()
         self.summary.setWordWrap(True)
         self.summary.setTextInteractionFlags(QtCore.Qt.TextSelectableByMouse)
@@ -97,12 +295,12 @@ class ResultsPage(QtWidgets.QWizardPage):
     def initializePage(self) -> None:
         from core.calibfile import load_calibration, merge_calibration, save_calibration
 
-        imageset, batch = self.wizard().page(1).result
-        self._thumbnails(imageset)
+        imageset, batch = self.wizard().page(FIT).result
+        self._thumbnails(imageset, batch)
         calibration = batch.calibration
         table = calibration["turntable"]
         pan, tilt = table["pan"], table["tilt"]
-        self.summary.setText(self.tr(
+        summary = self.tr(
             "Pan axis ± {pan_deg:.4f}° and ± {pan_mm:.3f} mm, tilt axis ± {tilt_deg:.4f}° and "
             "± {tilt_mm:.3f} mm (in {frame}). Tilt is {skew_deg:.3f}° from perpendicular to "
             "pan and misses it by {miss_mm:.3f} mm. The board points lie {pan_rms_mm:.3f} and "
@@ -113,7 +311,15 @@ class ResultsPage(QtWidgets.QWizardPage):
             frame=table["frame"], skew_deg=table["skew_deg"],
             miss_mm=table["miss_distance_mm"], pan_rms_mm=pan["rms_mm"],
             tilt_rms_mm=tilt["rms_mm"], noise_deg=table["reading_noise_deg"],
-            left_out=len(table["frames_left_out"])))
+            left_out=len(table["frames_left_out"]))
+        detections = [d for step in ("rig", "axes") for d in batch.steps[step].detections]
+        missed = sum(not d.found for d in detections)
+        if missed:  # every camera takes every shot on the turntable: some see no board
+            summary += " " + self.tr(
+                "The board was not found in {missed} of the {images} images (a camera that "
+                "did not see all of it); they were left out.").format(
+                missed=missed, images=len(detections))
+        self.summary.setText(summary)
         self._draw(calibration)
         output = self.project / "calibration.yaml"
         existing = load_calibration(output) if output.exists() else {}
@@ -123,28 +329,14 @@ class ResultsPage(QtWidgets.QWizardPage):
             skew_deg=table["skew_deg"], miss_mm=table["miss_distance_mm"], path=output))
         self.wizard().written.emit(str(output))
 
-    def _thumbnails(self, imageset) -> None:
-        """The first pan-sweep image of each auxiliary camera, with its name."""
-        import cv2
-
-        while self.views.count():
-            self.views.takeAt(0).widget().setParent(None)
+    def _thumbnails(self, imageset, batch) -> None:
+        """Each auxiliary camera's first pan-sweep image in which the board was found (its
+        first, when it was found in none)."""
+        found = {d.image for d in batch.steps["axes"].detections if d.found}
         for name in AUX:
-            box = QtWidgets.QGroupBox(name)
-            picture = QtWidgets.QLabel(self.tr("no image"))
-            picture.setAlignment(QtCore.Qt.AlignCenter)
-            picture.setMinimumSize(160, 128)
             frames = imageset.frames_of("axis-pan", name)
-            grey = (cv2.imread(str(imageset.path_of(frames[0].image)), cv2.IMREAD_GRAYSCALE)
-                    if frames else None)
-            if grey is not None:
-                image = QtGui.QImage(grey.data, grey.shape[1], grey.shape[0], grey.strides[0],
-                                     QtGui.QImage.Format_Grayscale8).copy()
-                picture.setPixmap(QtGui.QPixmap.fromImage(image).scaled(
-                    200, 160, QtCore.Qt.KeepAspectRatio, QtCore.Qt.SmoothTransformation))
-                picture.setToolTip(frames[0].image)
-            QtWidgets.QVBoxLayout(box).addWidget(picture)
-            self.views.addWidget(box)
+            chosen = next((f for f in frames if f.image in found), frames[0] if frames else None)
+            self.views.show_image(name, imageset.path_of(chosen.image) if chosen else None)
 
     def _draw(self, calibration: dict) -> None:
         from core.axes import board_circles
@@ -206,19 +398,24 @@ class ResultsPage(QtWidgets.QWizardPage):
 
 
 class AxesWizard(QtWidgets.QWizard):
+    """On the rig's `devices` (`devices.rig_devices.RigDevices`)."""
+
     written = QtCore.Signal(str)
 
-    def __init__(self, project: Path, pool, log, parent=None):
+    def __init__(self, project: Path, pool, devices, log, parent=None):
         super().__init__(parent)
         self.log = log
+        # keyword arguments of core.acquisition.axes_procedure (fewer angles, say); none:
+        # seed 001's
+        self.procedure: dict = {}
         self.setWindowTitle(self.tr("Auxiliary cameras and axes"))
         self.setWizardStyle(QtWidgets.QWizard.ModernStyle)
-        self.addPage(SourcePage())
-        self.addPage(FitPage(project, pool))
-        self.addPage(ResultsPage(project))
+        self.setPage(SOURCE, SourcePage(project, devices))
+        self.setPage(FIT, FitPage(project, pool, devices))
+        self.setPage(RESULTS, ResultsPage(project))
         self.resize(900, 720)
 
     def reject(self) -> None:
-        if self.page(1).worker is not None:
-            self.page(1).worker.cancel()
+        if self.page(FIT).worker is not None:
+            self.page(FIT).worker.cancel()
         super().reject()

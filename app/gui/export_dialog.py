@@ -14,11 +14,15 @@ FORMATS = {"opencv": ".yaml", "ros": ".yaml"}  # core.export's format: the file'
 class ExportDialog(QtWidgets.QDialog):
     def __init__(self, calibration_file: Path, parent=None):
         from core.calibfile import load_calibration
+        from core.errors import RotvisError
 
         super().__init__(parent)
         self.setWindowTitle(self.tr("Export"))
         self.calibration_file = calibration_file
-        self.doc = load_calibration(calibration_file)
+        try:
+            self.doc, unreadable = load_calibration(calibration_file), ""
+        except RotvisError as exc:  # said in the dialog; nothing to export then
+            self.doc, unreadable = {}, str(exc)
         self.camera = QtWidgets.QComboBox()
         self.camera.addItems([name for name, entry in self.doc.get("cameras", {}).items()
                               if "camera_matrix" in entry])
@@ -42,6 +46,8 @@ class ExportDialog(QtWidgets.QDialog):
         form.addRow(self.status)
         form.addRow(buttons)
         self._suggest()
+        if unreadable:
+            self.status.setText(unreadable)
 
     def _suggest(self) -> None:
         kind = self.format.currentData()

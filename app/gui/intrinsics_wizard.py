@@ -19,22 +19,12 @@ import numpy as np
 from app.gui.job_page import JobPage
 from app.gui.live_view import LiveView
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
-from app.gui.widgets import number_box
+from app.gui.widgets import TargetRow
 from app.gui.worker import JobWorker
 
 SOURCE, LIVE, RUN, RESULTS = range(4)
 BOARD = "board"  # the rig's chessboard, as the twin renders it
 MIN_VIEWS = 6  # fewer do not determine the standard model well
-
-
-def _target_spec_widgets():
-    kind = QtWidgets.QComboBox()
-    kind.addItems(["chessboard", "circles", "acircles", "charuco"])
-    cols, rows = QtWidgets.QSpinBox(), QtWidgets.QSpinBox()
-    for box, value in ((cols, 11), (rows, 8)):
-        box.setRange(3, 60)
-        box.setValue(value)
-    return kind, cols, rows, number_box(25.0, 0.1, 500.0, 0.5, 3)
 
 
 class SourcePage(QtWidgets.QWizardPage):
@@ -53,19 +43,12 @@ class SourcePage(QtWidgets.QWizardPage):
         self.camera = QtWidgets.QComboBox()
         self.camera.addItems(list(devices.config.cameras))
         self.camera.currentTextChanged.connect(self._camera_chosen)
-        self.kind, self.cols, self.rows, self.spacing = _target_spec_widgets()
+        self.board = TargetRow()
         self.board_note = QtWidgets.QLabel()
         self.board_note.setWordWrap(True)
         live_form = QtWidgets.QFormLayout()
         live_form.addRow(self.tr("Camera"), self.camera)
-        live_form.addRow(self.tr("Target"), self.kind)
-        grid = QtWidgets.QHBoxLayout()
-        grid.addWidget(self.cols)
-        grid.addWidget(QtWidgets.QLabel("×"))
-        grid.addWidget(self.rows)
-        grid.addStretch(1)
-        live_form.addRow(self.tr("Grid (inner corners or dots)"), grid)
-        live_form.addRow(self.tr("Square or dot spacing (mm)"), self.spacing)
+        live_form.addRow(self.tr("Target (grid of inner corners or dots)"), self.board)
         live_form.addRow(self.board_note)
 
         self.path = QtWidgets.QLineEdit()
@@ -97,23 +80,15 @@ class SourcePage(QtWidgets.QWizardPage):
 
     def _camera_chosen(self, name: str) -> None:
         twin = self.devices.config.cameras.get(name, {}).get("backend") == "twin"
-        for widget in (self.kind, self.cols, self.rows, self.spacing):
-            widget.setEnabled(not twin)
         if twin:
-            spec = self.devices.rig.targets[BOARD].target
-            self.kind.setCurrentText(spec.kind)
-            self.cols.setValue(spec.grid[0])
-            self.rows.setValue(spec.grid[1])
-            self.spacing.setValue(spec.spacing_mm)
+            self.board.show_target(self.devices.rig.targets[BOARD].target, editable=False)
+        else:
+            self.board.show_target(self.board.target(), editable=True)
         self.board_note.setText(self.tr("The simulated operator holds the rig's chessboard.")
                                 if twin else "")
 
     def target(self):
-        from core.targets import Target
-
-        return Target.from_spec({"type": self.kind.currentText(),
-                                 "grid": [self.cols.value(), self.rows.value()],
-                                 "spacing_mm": self.spacing.value()}, "target")
+        return self.board.target()
 
     def _browse(self) -> None:
         folder = QtWidgets.QFileDialog.getExistingDirectory(
@@ -356,11 +331,12 @@ class ResultsPage(QtWidgets.QWizardPage):
                                               "cx (px)", "cy (px)", self.tr("RMS (px)"),
                                               self.tr("views")])
         self.table.horizontalHeader().setStretchLastSection(True)
-        self.table.setMaximumHeight(110)
+        self.table.setMaximumHeight(90)
+        self.table.verticalHeader().setVisible(False)
         self.plot = pyqtgraph.PlotWidget()
         self.plot.setLabel("left", self.tr("RMS error (px)"))
         self.plot.setLabel("bottom", self.tr("view"))
-        self.plot.setMinimumHeight(150)
+        self.plot.setMinimumHeight(120)
         self.views = QtWidgets.QListWidget()
         self.views.currentRowChanged.connect(self._preview)
         self.again = QtWidgets.QPushButton(self.tr("Leave the ticked views out and calibrate "
@@ -377,22 +353,23 @@ class ResultsPage(QtWidgets.QWizardPage):
         self.written = QtWidgets.QLabel()
         self.written.setWordWrap(True)
 
-        lists = QtWidgets.QVBoxLayout()
-        lists.addWidget(QtWidgets.QLabel(self.tr("Views (tick to leave out; red: rejected "
-                                                 "as outliers)")))
-        lists.addWidget(self.views, 1)
-        lists.addWidget(self.again)
-        previews = QtWidgets.QVBoxLayout()
-        previews.addWidget(self.undistorted)
-        previews.addWidget(self.preview, 1)
+        self.preview.setMinimumSize(360, 280)
+        left = QtWidgets.QVBoxLayout()
+        left.addWidget(QtWidgets.QLabel(self.tr("Per-view error of the first camera (red: "
+                                                "rejected as outliers)")))
+        left.addWidget(self.plot, 1)
+        left.addWidget(QtWidgets.QLabel(self.tr("Views (tick to leave out; red: rejected "
+                                                "as outliers)")))
+        left.addWidget(self.views, 1)
+        left.addWidget(self.again)
+        right = QtWidgets.QVBoxLayout()
+        right.addWidget(self.undistorted)
+        right.addWidget(self.preview, 1)
         lower = QtWidgets.QHBoxLayout()
-        lower.addLayout(lists, 1)
-        lower.addLayout(previews, 2)
+        lower.addLayout(left, 1)
+        lower.addLayout(right, 1)
         layout = QtWidgets.QVBoxLayout(self)
         layout.addWidget(self.table)
-        layout.addWidget(QtWidgets.QLabel(self.tr("Per-view error of the first camera (red: "
-                                                  "rejected as outliers)")))
-        layout.addWidget(self.plot)
         layout.addLayout(lower, 1)
         layout.addWidget(self.written)
         self.imageset = self.batch = self.worker = None

@@ -1,44 +1,182 @@
-"""`rotvis gui`: start the application, or save screenshots of it and exit."""
+"""`rotvis gui`: start the application, or save screenshots of it and exit.
+
+Screenshots are taken in a throw-away project with throw-away settings, so that they
+neither show nor change the operator's. With `every_page`, each wizard is walked from
+its first page to its last on the simulated rig, as an operator would (a few minutes:
+it renders and calibrates for real), for the documentation in both languages.
+"""
 
 from __future__ import annotations
 
 import sys
+import tempfile
+import time
 from pathlib import Path
 
 
-def run_gui(screenshot_dir: str | None = None, simulated: bool = False) -> int:
+def run_gui(screenshot_dir: str | None = None, simulated: bool = False,
+            language: str | None = None, every_page: bool = False) -> int:
     """The application, on the configured hardware or (`simulated`, or none configured)
-    on the simulated rig."""
+    on the simulated rig, in `language` (default: the saved choice, else the system's)."""
+    from app.gui import i18n
     from app.gui.main_window import MainWindow
-    from app.gui.qt import QtWidgets
+    from app.gui.qt import QtCore, QtWidgets
 
     app = QtWidgets.QApplication.instance() or QtWidgets.QApplication(sys.argv[:1])
-    window = MainWindow(simulated=simulated or screenshot_dir is not None)
-    window.show()
     if screenshot_dir is None:
+        settings = QtCore.QSettings("rotvis", "rotvis")
+        i18n.install_translators(language or i18n.choose_language(settings))
+        window = MainWindow(settings, simulated=simulated)
+        window.show()
         return app.exec()
+    i18n.install_translators(language or "en")
     folder = Path(screenshot_dir)
     folder.mkdir(parents=True, exist_ok=True)
-    save_screenshots(window, folder)
-    window.close()
+    with tempfile.TemporaryDirectory(prefix="rotvis-screenshots-") as scratch:
+        settings = QtCore.QSettings(str(Path(scratch) / "settings.ini"),
+                                    QtCore.QSettings.IniFormat)
+        settings.setValue("project", str(Path(scratch) / "project"))
+        window = MainWindow(settings, simulated=True)
+        window.show()
+        if every_page:
+            save_every_page(window, folder)
+        else:
+            save_screenshots(window, folder)
+        window.close()
     return 0
+
+
+def _shoot(widget, path: Path) -> Path:
+    from app.gui.qt import QtWidgets
+
+    QtWidgets.QApplication.processEvents()
+    widget.grab().save(str(path))
+    return path
 
 
 def save_screenshots(window, folder: Path) -> list[Path]:
     """PNGs of the main window and of each wizard's first page."""
-    from app.gui.qt import QtWidgets
-
-    app = QtWidgets.QApplication.instance()
-    app.processEvents()
-    written = [folder / "main_window.png"]
-    window.grab().save(str(written[0]))
+    written = [_shoot(window, folder / "main_window.png")]
     for name, open_wizard in (("intrinsics_wizard", window.open_intrinsics),
                               ("axes_wizard", window.open_axes),
                               ("offset_wizard", window.open_offset),
                               ("localize_wizard", window.open_localize)):
         wizard = open_wizard()
-        app.processEvents()
-        written.append(folder / f"{name}.png")
-        wizard.grab().save(str(written[-1]))
+        written.append(_shoot(wizard, folder / f"{name}.png"))
         wizard.reject()
     return written
+
+
+def wait_until(condition, timeout_s: float, what: str) -> None:
+    """Let the application run until `condition()` holds; RuntimeError naming `what` if
+    it does not within `timeout_s`."""
+    from app.gui.qt import QtWidgets
+
+    deadline = time.monotonic() + timeout_s
+    while not condition():
+        if time.monotonic() > deadline:
+            raise RuntimeError(f"screenshots: {what} did not happen in {timeout_s:.0f} s")
+        QtWidgets.QApplication.processEvents()
+        time.sleep(0.01)
+
+
+def tour_intrinsics(window, folder: Path) -> list[Path]:
+    """Live capture with the simulated operator, the calibration, the results."""
+    wizard = window.open_intrinsics()
+    shots = [_shoot(wizard, folder / "intrinsics_1_source.png")]
+    wizard.next()
+    live = wizard.page(1)
+    wait_until(lambda: live.guide is not None and len(live.guide.views) >= 7, 180,
+               "taking seven live views")
+    shots.append(_shoot(wizard, folder / "intrinsics_2_live.png"))
+    wizard.next()
+    shots.append(_shoot(wizard, folder / "intrinsics_3_calibrating.png"))
+    wait_until(lambda: wizard.currentId() == 3, 300, "the intrinsics calibration")
+    shots.append(_shoot(wizard, folder / "intrinsics_4_results.png"))
+    wizard.accept()
+    return shots
+
+
+def tour_axes(window, folder: Path) -> list[Path]:
+    """Seed 001's procedure taken by the simulated rig, fitted, drawn."""
+    wizard = window.open_axes()
+    shots = [_shoot(wizard, folder / "axes_1_source.png")]
+    wizard.next()
+    wait_until(lambda: wizard.page(1).bar.value() > 0, 600, "the axes images starting")
+    shots.append(_shoot(wizard, folder / "axes_2_fitting.png"))
+    wait_until(lambda: wizard.currentId() == 2, 900, "the rig and axes fit")
+    shots.append(_shoot(wizard, folder / "axes_3_results.png"))
+    wizard.accept()
+    return shots
+
+
+def tour_offset(window, folder: Path) -> list[Path]:
+    """The planned sweep, measured, the move drawn, aligned with the stage, verified."""
+    wizard = window.open_offset()
+    plan = wizard.page(0)
+    plan.accuracy.setValue(0.05)
+    plan.plan()
+    shots = [_shoot(wizard, folder / "offset_1_plan.png")]
+    wizard.next()
+    shots.append(_shoot(wizard, folder / "offset_2_measuring.png"))
+    wait_until(lambda: wizard.currentId() == 2, 300, "the offset sweep")
+    result = wizard.page(2)
+    shots.append(_shoot(wizard, folder / "offset_3_result.png"))
+    result.align_button.click()
+    wait_until(lambda: result.aligned is not None, 600, "the alignment")
+    shots.append(_shoot(wizard, folder / "offset_4_aligned.png"))
+    wizard.accept()
+    return shots
+
+
+def tour_localize(window, folder: Path) -> list[Path]:
+    """Two positions of the simulated circle grid aimed at, captured, located, and
+    compared with their distance as a laser tracker would give it (the twin's)."""
+    import numpy as np
+
+    wizard = window.open_localize()
+    capture = wizard.page(0)
+    rig = window.devices.rig
+    centres = {}
+    for count, (name, azimuth) in enumerate((("P01", 40.0), ("P02", -100.0)), start=1):
+        capture.azimuth.setValue(azimuth)
+        capture.place_target()
+        placed = rig.targets["dots"]
+        centres[name] = placed.pose_in_world.apply(placed.target.object_points().mean(axis=0))
+        capture.turn()
+        wait_until(lambda: "in view" in capture.status.text(), 60, "aiming at the target")
+        capture.position.setText(name)
+        capture.capture_button.click()
+        wait_until(lambda n=count: capture.frames == n, 60, "the capture")
+    shots = [_shoot(wizard, folder / "localize_1_capture.png")]
+    wizard.next()
+    wait_until(lambda: wizard.currentId() == 2, 300, "the localization")
+    reference = folder / "reference_distances.csv"
+    reference.write_text("from,to,distance_mm\nP01,P02,"
+                         f"{np.linalg.norm(centres['P01'] - centres['P02']):.3f}\n")
+    wizard.page(2).compare(str(reference))
+    reference.unlink()
+    shots.append(_shoot(wizard, folder / "localize_2_positions.png"))
+    wizard.accept()
+    return shots
+
+
+def tour_main_window(window, folder: Path) -> list[Path]:
+    """The main window with what the tours calibrated, and its dialogs."""
+    shots = [_shoot(window, folder / "main_window.png")]
+    for name, open_dialog in (("hardware_dialog", window.open_hardware),
+                              ("target_screen_dialog", window.open_target_screen),
+                              ("export_dialog", window.open_export)):
+        dialog = open_dialog()
+        shots.append(_shoot(dialog, folder / f"{name}.png"))
+        dialog.reject()
+    return shots
+
+
+TOURS = (tour_intrinsics, tour_axes, tour_offset, tour_localize, tour_main_window)
+
+
+def save_every_page(window, folder: Path) -> list[Path]:
+    """PNGs of every page of every wizard, walked end to end, and of the main window
+    with the results and its dialogs."""
+    return [shot for tour in TOURS for shot in tour(window, folder)]

@@ -3,9 +3,12 @@ target, look, capture frames of each position, locate them through the calibrate
 axes, and see them around the rig (3D, or a 2D top view where OpenGL is missing), with
 the table against reference distances.
 
+It works on the rig's devices (`devices.rig_devices.RigDevices`: any configured
+controller, turned to a reading or jogged in steps, the twin's camera or a real one).
 The work is `core.acquisition.acquire` (one shot at a time) and `core.pipeline.run_batch
-(..., ["localize"])`, as `rotvis acquire` and `rotvis localize` do. On the simulated rig
-the operator also places the simulated target (distance, azimuth, elevation).
+(..., ["localize"])`, as `rotvis acquire` and `rotvis localize` do. When the main camera
+is the twin's, the operator also places the simulated target (distance, azimuth,
+elevation).
 """
 
 from __future__ import annotations
@@ -16,24 +19,29 @@ import numpy as np
 
 from app.gui.job_page import JobPage
 from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
-from app.gui.widgets import number_box
+from app.gui.widgets import TargetRow, number_box
 from app.gui.worker import JobWorker
 from core.jobs import Progress
 
 TARGET = "dots"  # the twin's 7x7 circle grid
 SET_FOLDER = "localize-set"
+JOG_STEPS_DEG = (0.1, 1.0, 10.0)
 
 
 class CapturePage(QtWidgets.QWizardPage):
-    """Aim, look, capture: frames of named positions into the project's image set."""
+    """Aim (turn to a reading, or jog pan and tilt), look, capture: frames of named
+    positions into the project's image set. On the rig's `devices`: the turntable by its
+    controller's axis names, the main camera; the simulated target's placement only when
+    that camera is the twin's (it moves the twin's target)."""
 
-    def __init__(self, project: Path, pool, turntable, rig):
+    def __init__(self, project: Path, pool, devices):
         super().__init__()
-        from devices.cameras import TwinLiveCamera
-
-        self.project, self.pool, self.turntable, self.rig = project, pool, turntable, rig
-        self.camera = TwinLiveCamera("main", TARGET, turntable, {"pan": "pan", "tilt": "tilt"},
-                                     rig=rig)
+        self.project, self.pool, self.devices = project, pool, devices
+        self.turntable, self.rig = devices.turntable, devices.rig
+        self.axes = devices.turntable_axes  # pan, tilt -> the controller's names
+        self.twin = devices.is_twin("main")
+        self.camera = None  # opened with the page
+        self._no_camera = ""  # why it did not open
         self.setTitle(self.tr("Aim and capture"))
         self.setSubTitle(self.tr("Turn the camera towards the target, look, and capture one "
                                  "or more frames of each position."))
@@ -43,8 +51,21 @@ class CapturePage(QtWidgets.QWizardPage):
         place = QtWidgets.QPushButton(self.tr("Place the simulated target"))
         place.clicked.connect(self.place_target)
         self.pan, self.tilt = number_box(0, -180, 180, 1, 2), number_box(0, -60, 60, 1, 2)
-        turn = QtWidgets.QPushButton(self.tr("Turn and look"))
-        turn.clicked.connect(self.turn)
+        self.turn_button = QtWidgets.QPushButton(self.tr("Turn and look"))
+        self.turn_button.clicked.connect(self.turn)
+        self.jog_step = QtWidgets.QComboBox()
+        for step in JOG_STEPS_DEG:
+            self.jog_step.addItem(self.tr("{step_deg:g}°").format(step_deg=step), step)
+        self.jog_step.setCurrentIndex(JOG_STEPS_DEG.index(1.0))
+        self.jog_buttons = {}
+        for name, sign, text in (("pan", -1, self.tr("◀ pan −")), ("pan", 1, self.tr("pan + ▶")),
+                                 ("tilt", -1, self.tr("▼ tilt −")),
+                                 ("tilt", 1, self.tr("tilt + ▲"))):
+            button = QtWidgets.QPushButton(text)
+            button.clicked.connect(lambda _=False, n=name, s=sign: self.jog(n, s))
+            button.setEnabled(name in self.axes)
+            self.jog_buttons[(name, sign)] = button
+        self.tilt.setEnabled("tilt" in self.axes)
         self.view = QtWidgets.QLabel(self.tr("No image yet"))
         self.view.setMinimumSize(420, 320)
         self.view.setAlignment(QtCore.Qt.AlignCenter)
@@ -56,22 +77,34 @@ class CapturePage(QtWidgets.QWizardPage):
         self.status = QtWidgets.QLabel()
         self.status.setWordWrap(True)
 
-        controls = QtWidgets.QFormLayout()
-        target_row = QtWidgets.QHBoxLayout()
+        self.simulated_target = QtWidgets.QGroupBox(self.tr("Simulated target"))
+        target_row = QtWidgets.QHBoxLayout(self.simulated_target)
         for label, box in ((self.tr("distance (mm)"), self.distance),
                            (self.tr("azimuth"), self.azimuth),
                            (self.tr("elevation"), self.elevation)):
             target_row.addWidget(QtWidgets.QLabel(label))
             target_row.addWidget(box)
-        controls.addRow(self.tr("Simulated target"), target_row)
-        controls.addRow("", place)
+        target_row.addWidget(place)
+        self.simulated_target.setVisible(self.twin)
+        self.board = QtWidgets.QGroupBox(self.tr("Target (circle grid)"))
+        self.target_row = TargetRow(self.rig.targets[TARGET].target)  # a starting point
+        QtWidgets.QHBoxLayout(self.board).addWidget(self.target_row)
+        self.board.setVisible(not self.twin)  # the twin's target is the twin's
+
+        controls = QtWidgets.QFormLayout()
         aim = QtWidgets.QHBoxLayout()
         aim.addWidget(QtWidgets.QLabel(self.tr("pan (deg)")))
         aim.addWidget(self.pan)
         aim.addWidget(QtWidgets.QLabel(self.tr("tilt (deg)")))
         aim.addWidget(self.tilt)
-        aim.addWidget(turn)
+        aim.addWidget(self.turn_button)
         controls.addRow(self.tr("Turntable"), aim)
+        jog = QtWidgets.QHBoxLayout()
+        jog.addWidget(self.jog_step)
+        for button in self.jog_buttons.values():
+            jog.addWidget(button)
+        jog.addStretch(1)
+        controls.addRow(self.tr("Jog by"), jog)
         capture_row = QtWidgets.QHBoxLayout()
         capture_row.addWidget(self.position)
         capture_row.addWidget(self.capture_button)
@@ -83,11 +116,20 @@ class CapturePage(QtWidgets.QWizardPage):
         body.addWidget(self.view, 2)
         body.addLayout(side, 1)
         layout = QtWidgets.QVBoxLayout(self)
+        layout.addWidget(self.simulated_target)
+        layout.addWidget(self.board)
         layout.addLayout(controls)
         layout.addLayout(body, 1)
         layout.addWidget(self.status)
         self.worker = None
         self.frames = 0
+
+    def target(self):
+        """The target the camera looks for: the twin's, or the one described here."""
+
+        if self.twin:
+            return self.rig.targets[TARGET].target
+        return self.target_row.target()
 
     def place_target(self) -> None:
         """Stand the simulated circle grid where asked, facing the rig, and aim at it."""
@@ -108,32 +150,64 @@ class CapturePage(QtWidgets.QWizardPage):
                                     "turntable readings point at it.").format(
             point_mm=", ".join(f"{v:.0f}" for v in centre)))
 
+    def _busy(self, busy: bool) -> None:
+        """One move at a time: the controls that start one are off while one runs."""
+        for button in (self.turn_button, self.capture_button):
+            button.setEnabled(not busy)
+        for (name, _), button in self.jog_buttons.items():
+            button.setEnabled(not busy and name in self.axes)
+
     def _run(self, make_job, done) -> None:
+        self._busy(True)
         self.worker = JobWorker(make_job)
         self.worker.signals.finished.connect(done)
         self.worker.signals.failed.connect(self._failed)
         self.pool.start(self.worker)
 
-    def turn(self) -> None:
-        pan, tilt = self.pan.value(), self.tilt.value()
-        turntable, camera = self.turntable, self.camera
+    def _look(self, goals) -> None:
+        """Move the turntable (off the UI thread) to `goals(reading)`, a dict from pan and
+        tilt to degrees given a function reading an axis, then take an image; the view
+        shows it with the readings."""
+        if self.camera is None:
+            self.status.setText(self.tr("No camera: {reason}").format(reason=self._no_camera))
+            return
+        turntable, axes, camera = self.turntable, self.axes, self.camera
 
         def job():
             yield Progress("turning", 0, 1)
-            turntable.move_to("pan", pan)
-            turntable.move_to("tilt", tilt)
-            return camera.grab().image
+            for name, value in goals(lambda n: turntable.position(axes[n])).items():
+                turntable.move_to(axes[name], value)
+            readings = {n: turntable.position(axes[n]) if n in axes else 0.0
+                        for n in ("pan", "tilt")}
+            return camera.grab().image, readings
 
         self.status.setText(self.tr("Turning…"))
         self._run(job, self._show)
 
-    def _show(self, image: np.ndarray) -> None:
-        from core.detection import NotFound, detect_target
+    def turn(self) -> None:
+        """To the readings in the boxes."""
+        goals = {"pan": self.pan.value()}
+        if "tilt" in self.axes:
+            goals["tilt"] = self.tilt.value()
+        self._look(lambda _reading: goals)
 
+    def jog(self, name: str, sign: int) -> None:
+        """`name` (pan or tilt) by the chosen step, `sign` +1 or -1, from where it is."""
+        step = sign * float(self.jog_step.currentData())
+        self._look(lambda reading: {name: reading(name) + step})
+
+    def _show(self, looked) -> None:
+        from core.detection import NotFound, detect_target
+        from core.errors import InputError
+
+        self._busy(False)
+        image, readings = looked
+        self.pan.setValue(readings["pan"])  # a capture takes it where it is now
+        self.tilt.setValue(readings["tilt"])
         shown = QtGui.QImage(image.data, image.shape[1], image.shape[0], image.strides[0],
                              QtGui.QImage.Format_Grayscale8).copy()
         try:
-            points, _ = detect_target(image, self.rig.targets[TARGET].target)
+            points, _ = detect_target(image, self.target())
             found = self.tr("the target is in view ({dots} dots)").format(dots=len(points))
             rgb = shown.convertToFormat(QtGui.QImage.Format_RGB32)
             painter = QtGui.QPainter(rgb)
@@ -144,49 +218,66 @@ class CapturePage(QtWidgets.QWizardPage):
             shown = rgb
         except NotFound:
             found = self.tr("the whole target is not in view")
+        except InputError as exc:  # the target described is not one
+            found = str(exc)
         self.view.setPixmap(QtGui.QPixmap.fromImage(shown).scaled(
             self.view.size(), QtCore.Qt.KeepAspectRatio, QtCore.Qt.SmoothTransformation))
         self.status.setText(self.tr("At pan {pan_deg:.2f}, tilt {tilt_deg:.2f} deg: "
                                     "{found}.").format(
-            pan_deg=self.turntable.position("pan"), tilt_deg=self.turntable.position("tilt"),
-            found=found))
+            pan_deg=readings["pan"], tilt_deg=readings["tilt"], found=found))
 
     def capture(self) -> None:
         from core.acquisition import PlannedShot, Sequence, acquire
+        from core.errors import InputError
 
         name = self.position.text().strip()
         if not name:
             self.status.setText(self.tr("Name the position first."))
             return
+        if self.camera is None:
+            self.status.setText(self.tr("No camera: {reason}").format(reason=self._no_camera))
+            return
+        try:
+            target = self.target()
+        except InputError as exc:
+            self.status.setText(str(exc))
+            return
         shot = PlannedShot(self.frames, "localize", TARGET, ("main",), self.pan.value(),
                            self.tilt.value(), name)
-        sequence = Sequence({"driver": "sim", "axes": {"pan": "pan", "tilt": "tilt"}},
-                            {"main": {"backend": "twin", "target": TARGET}},
-                            {TARGET: self.rig.targets[TARGET].target}, [shot], 0.0)
+        sequence = Sequence(self.devices.sequence_turntable(),
+                            {"main": self.devices.config.cameras["main"]}, {TARGET: target},
+                            [shot], self.devices.settle_s)
         folder = self.project / SET_FOLDER
-        turntable, camera = self.turntable, self.camera
-        self.capture_button.setEnabled(False)
+        turntable, camera, twin = self.turntable, self.camera, self.twin
+        pan, tilt = self.pan.value(), self.tilt.value()
         self._run(lambda: acquire(sequence, folder, turntable, {"main": camera},
-                                  simulated=True), lambda _: self._captured(name))
+                                  simulated=twin), lambda _: self._captured(name, pan, tilt))
 
-    def _captured(self, name: str) -> None:
+    def _captured(self, name: str, pan: float, tilt: float) -> None:
+        self._busy(False)
         self.frames += 1
-        self.capture_button.setEnabled(True)
         self.captured.addItem(self.tr("{name} at pan {pan_deg:.2f}, tilt {tilt_deg:.2f}").format(
-            name=name, pan_deg=self.pan.value(), tilt_deg=self.tilt.value()))
+            name=name, pan_deg=pan, tilt_deg=tilt))
         self.completeChanged.emit()
 
     def _failed(self, sentence: str) -> None:
-        self.capture_button.setEnabled(True)
+        self._busy(False)
         self.status.setText(sentence)
         self.wizard().log(self.tr("localization: {sentence}").format(sentence=sentence))
 
     def initializePage(self) -> None:
         import shutil
 
+        from core.errors import RotvisError
+
         shutil.rmtree(self.project / SET_FOLDER, ignore_errors=True)  # a new session
         self.frames = 0
         self.captured.clear()
+        try:
+            self.camera = self.devices.camera("main", TARGET)
+        except RotvisError as exc:  # the device's own words: one sentence
+            self.camera, self._no_camera = None, str(exc)
+            self.status.setText(self.tr("No camera: {reason}").format(reason=str(exc)))
 
     def isComplete(self) -> bool:
         return self.frames > 0
@@ -324,14 +415,16 @@ def _positions_view(xyz: np.ndarray, notice: QtWidgets.QLabel) -> QtWidgets.QWid
 
 
 class LocalizeWizard(QtWidgets.QWizard):
+    """On the rig's `devices` (`devices.rig_devices.RigDevices`)."""
+
     written = QtCore.Signal(str)
 
-    def __init__(self, project: Path, pool, turntable, rig, log, parent=None):
+    def __init__(self, project: Path, pool, devices, log, parent=None):
         super().__init__(parent)
         self.log = log
         self.setWindowTitle(self.tr("Omnidirectional localization"))
         self.setWizardStyle(QtWidgets.QWizard.ModernStyle)
-        self.addPage(CapturePage(project, pool, turntable, rig))
+        self.addPage(CapturePage(project, pool, devices))
         self.addPage(LocatePage(project, pool))
         self.addPage(PositionsPage(project))
         self.resize(900, 720)

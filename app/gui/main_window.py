@@ -13,6 +13,7 @@ from pathlib import Path
 
 import yaml
 
+from app.gui import i18n
 from app.gui.qt import QtCore, QtGui, QtWidgets
 from app.gui.worker import JobWorker
 from core.errors import InputError, RotvisError
@@ -81,39 +82,48 @@ class MainWindow(QtWidgets.QMainWindow):
         buttons.addStretch(1)
         rig_layout.addLayout(buttons)
 
-        project = QtWidgets.QGroupBox("Project")
+        project = QtWidgets.QGroupBox(self.tr("Project"))
         project_layout = QtWidgets.QHBoxLayout(project)
         self.project_label = QtWidgets.QLabel()
         self.project_label.setTextInteractionFlags(QtCore.Qt.TextSelectableByMouse)
-        change = QtWidgets.QPushButton("Change…")
+        change = QtWidgets.QPushButton(self.tr("Change…"))
         change.clicked.connect(self._choose_project)
         project_layout.addWidget(self.project_label, 1)
         project_layout.addWidget(change)
 
-        wizards = QtWidgets.QGroupBox("Wizards")
+        wizards = QtWidgets.QGroupBox(self.tr("Wizards"))
         wizards_layout = QtWidgets.QVBoxLayout(wizards)
-        self.intrinsics_button = QtWidgets.QPushButton("Camera intrinsics…")
+        self.intrinsics_button = QtWidgets.QPushButton(self.tr("Camera intrinsics…"))
         self.intrinsics_button.clicked.connect(self.open_intrinsics)
         wizards_layout.addWidget(self.intrinsics_button)
-        self.axes_button = QtWidgets.QPushButton("Auxiliary cameras and axes…")
+        self.axes_button = QtWidgets.QPushButton(
+            self.tr("Auxiliary cameras and axes…"))
         self.axes_button.clicked.connect(self.open_axes)
         wizards_layout.addWidget(self.axes_button)
-        self.offset_button = QtWidgets.QPushButton("Optical centre to pan axis…")
+        self.offset_button = QtWidgets.QPushButton(
+            self.tr("Optical centre to pan axis…"))
         self.offset_button.clicked.connect(self.open_offset)
         wizards_layout.addWidget(self.offset_button)
-        self.localize_button = QtWidgets.QPushButton("Omnidirectional localization…")
+        self.localize_button = QtWidgets.QPushButton(
+            self.tr("Omnidirectional localization…"))
         self.localize_button.clicked.connect(self.open_localize)
         wizards_layout.addWidget(self.localize_button)
         wizards_layout.addStretch(1)
 
         self.results = QtWidgets.QPlainTextEdit()
         self.results.setReadOnly(True)
-        self.export_button = QtWidgets.QPushButton("Export…")
+        self.export_button = QtWidgets.QPushButton(self.tr("Export…"))
         self.export_button.clicked.connect(self.open_export)
-        results_box = QtWidgets.QGroupBox("Results so far (calibration.yaml)")
+        self.report_button = QtWidgets.QPushButton(self.tr("Report…"))
+        self.report_button.clicked.connect(self.write_report)
+        results_box = QtWidgets.QGroupBox(self.tr("Results so far (calibration.yaml)"))
         results_layout = QtWidgets.QVBoxLayout(results_box)
         results_layout.addWidget(self.results)
-        results_layout.addWidget(self.export_button, 0, QtCore.Qt.AlignRight)
+        result_buttons = QtWidgets.QHBoxLayout()
+        result_buttons.addStretch(1)
+        result_buttons.addWidget(self.report_button)
+        result_buttons.addWidget(self.export_button)
+        results_layout.addLayout(result_buttons)
 
         left = QtWidgets.QWidget()
         left_layout = QtWidgets.QVBoxLayout(left)
@@ -123,13 +133,14 @@ class MainWindow(QtWidgets.QMainWindow):
         upper.addWidget(left)
         upper.addWidget(results_box)
         upper.setStretchFactor(1, 1)
-        log_box = QtWidgets.QGroupBox("Log")
+        log_box = QtWidgets.QGroupBox(self.tr("Log"))
         QtWidgets.QVBoxLayout(log_box).addWidget(self.log_pane)
         main = QtWidgets.QSplitter(QtCore.Qt.Vertical)
         main.addWidget(upper)
         main.addWidget(log_box)
         main.setStretchFactor(0, 3)
         self.setCentralWidget(main)
+        self._add_menus()
 
         default = Path.home() / "rotvis-project"
         self.set_project(Path(self.settings.value("project", str(default))))
@@ -259,7 +270,7 @@ class MainWindow(QtWidgets.QMainWindow):
         self.show_results()
 
     def _choose_project(self) -> None:
-        folder = QtWidgets.QFileDialog.getExistingDirectory(self, "Project folder",
+        folder = QtWidgets.QFileDialog.getExistingDirectory(self, self.tr("Project folder"),
                                                             str(self.project))
         if folder:
             self.set_project(Path(folder))
@@ -267,8 +278,74 @@ class MainWindow(QtWidgets.QMainWindow):
     def show_results(self) -> None:
         path = self.project / "calibration.yaml"
         self.results.setPlainText(path.read_text() if path.exists() else
-                                  "Nothing calibrated in this project yet.")
+                                  self.tr("Nothing calibrated in this project yet."))
         self.export_button.setEnabled(path.exists())
+        self.report_button.setEnabled(path.exists())
+
+    def write_report(self, open_it: bool = True) -> Path | None:
+        """The project's calibration as an HTML report (as `rotvis report`), beside it;
+        shown in the browser unless `open_it` is False. None if it could not be written."""
+        from core.calibfile import load_calibration
+        from core.report import write_calibration_report
+
+        source = self.project / "calibration.yaml"
+        output = self.project / "report.html"
+        try:
+            write_calibration_report(output, load_calibration(source), str(source))
+        except RotvisError as exc:
+            LOG.warning("report not written: %s", exc)
+            self.statusBar().showMessage(self.tr("Report not written: {reason}").format(
+                reason=exc))
+            return None
+        LOG.info("report written to %s", output)
+        self.statusBar().showMessage(self.tr("Report written to {file}").format(file=output))
+        if open_it:
+            QtGui.QDesktopServices.openUrl(QtCore.QUrl.fromLocalFile(str(output)))
+        return output
+
+    # --- menus and settings ------------------------------------------------------------
+
+    def _add_menus(self) -> None:
+        bar = self.menuBar()
+        project = bar.addMenu(self.tr("&Project"))
+        project.addAction(self.tr("Change the folder…"), self._choose_project)
+        project.addAction(self.tr("Write the report"), self.write_report)
+        project.addAction(self.tr("Export…"), self.open_export)
+        project.addSeparator()
+        project.addAction(self.tr("Quit"), self.close)
+        rig = bar.addMenu(self.tr("&Rig"))
+        rig.addAction(self.tr("Hardware…"), self.open_hardware)
+        rig.addAction(self.tr("Home the turntable"), self.home_turntable)
+        rig.addAction(self.tr("Show a target on a screen…"), self.open_target_screen)
+        language = bar.addMenu(self.tr("&Language"))
+        group = QtGui.QActionGroup(self)
+        saved = self.settings.value(i18n.SETTING_KEY, "")
+        for code, name in [("", self.tr("As the system")), *i18n.LANGUAGES.items()]:
+            action = language.addAction(name)
+            action.setCheckable(True)
+            action.setChecked(code == saved)
+            action.setData(code)
+            group.addAction(action)
+        group.triggered.connect(lambda action: self.choose_language(action.data()))
+
+    def choose_language(self, code: str) -> None:
+        """Keep the language chosen ("" for the system's); windows opened from now on
+        speak it, the main window from the next start."""
+        i18n.save_language(self.settings, code or None)
+        chosen = i18n.choose_language(self.settings)
+        i18n.install_translators(chosen)
+        LOG.info("language: %s", i18n.LANGUAGES[chosen])
+        self.statusBar().showMessage(self.tr(
+            "Language: {language}. Wizards opened from now on use it; the main window "
+            "after a restart.").format(language=i18n.LANGUAGES[chosen]))
+
+    def open_target_screen(self):
+        """A target shown full-screen on a chosen monitor, and its manifest entry."""
+        from app.gui.target_screen import ScreenTargetDialog
+
+        dialog = ScreenTargetDialog(self)
+        dialog.show()
+        return dialog
 
     def open_export(self):
         """The export dialog for the project's calibration (OpenCV, ROS)."""
@@ -295,20 +372,19 @@ class MainWindow(QtWidgets.QMainWindow):
     def open_axes(self):
         from app.gui.axes_wizard import AxesWizard
 
-        return self._shown(AxesWizard(self.project, self.pool, LOG.info, self))
+        return self._shown(AxesWizard(self.project, self.pool, self.devices, LOG.info,
+                                      self))
 
     def open_offset(self):
         from app.gui.offset_wizard import OffsetWizard
 
-        d = self.devices
-        return self._shown(OffsetWizard(self.project, self.pool, d.turntable, d.stage, d.rig,
-                                        LOG.info, self))
+        return self._shown(OffsetWizard(self.project, self.pool, self.devices, LOG.info, self))
 
     def open_localize(self):
         from app.gui.localize_wizard import LocalizeWizard
 
-        return self._shown(LocalizeWizard(self.project, self.pool, self.devices.turntable,
-                                          self.devices.rig, LOG.info, self))
+        return self._shown(LocalizeWizard(self.project, self.pool, self.devices, LOG.info,
+                                          self))
 
     def closeEvent(self, event: QtGui.QCloseEvent) -> None:
         LOG.removeHandler(self._handler)

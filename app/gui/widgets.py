@@ -18,14 +18,58 @@ def number_box(value: float, low: float, high: float, step: float,
 
 def view_3d(extent_mm: float = 3000.0, spacing_mm: float = 250.0, distance_mm: float = 4000.0):
     """A pyqtgraph.opengl view with a floor grid of `extent_mm` in squares of
-    `spacing_mm`, seen from `distance_mm`; only where `qt.opengl_available()`."""
+    `spacing_mm`, seen from `distance_mm`, on a dark ground (pyqtgraph's 3D items blend
+    additively: on the 2D plots' white they vanish); only where `qt.opengl_available()`."""
     import pyqtgraph.opengl as gl
 
     from app.gui.qt import QtGui
 
     view = gl.GLViewWidget()
+    view.setBackgroundColor((28, 30, 36))
     grid = gl.GLGridItem(size=QtGui.QVector3D(extent_mm, extent_mm, 1))
     grid.setSpacing(spacing_mm, spacing_mm, 1)
     view.addItem(grid)
     view.setCameraPosition(distance=distance_mm)
     return view
+
+
+class TargetRow(QtWidgets.QWidget):
+    """A target described in one row: its kind, grid (columns × rows of inner corners
+    or dots) and spacing (mm); `target()` is the `core.targets.Target` it describes.
+    Read-only (`show_target(..., editable=False)`) where the twin's own target is meant."""
+
+    def __init__(self, target=None):
+        super().__init__()
+        self.kind = QtWidgets.QComboBox()
+        self.kind.addItems(["chessboard", "circles", "acircles", "charuco"])
+        self.cols, self.rows = QtWidgets.QSpinBox(), QtWidgets.QSpinBox()
+        for box in (self.cols, self.rows):
+            box.setRange(3, 60)
+        self.spacing = number_box(25.0, 0.1, 500.0, 0.5, 3)
+        row = QtWidgets.QHBoxLayout(self)
+        row.setContentsMargins(0, 0, 0, 0)
+        for widget in (self.kind, self.cols, QtWidgets.QLabel("×"), self.rows,
+                       QtWidgets.QLabel(self.tr("spacing (mm)")), self.spacing):
+            row.addWidget(widget)
+        row.addStretch(1)
+        if target is not None:
+            self.show_target(target)
+        else:
+            self.cols.setValue(11)
+            self.rows.setValue(8)
+
+    def show_target(self, target, editable: bool = True) -> None:
+        self.kind.setCurrentText(target.kind)
+        self.cols.setValue(target.grid[0])
+        self.rows.setValue(target.grid[1])
+        self.spacing.setValue(target.spacing_mm)
+        for widget in (self.kind, self.cols, self.rows, self.spacing):
+            widget.setEnabled(editable)
+
+    def target(self, where: str = "target"):
+        """The Target described; InputError (naming `where`) for one that cannot be."""
+        from core.targets import Target
+
+        return Target.from_spec({"type": self.kind.currentText(),
+                                 "grid": [self.cols.value(), self.rows.value()],
+                                 "spacing_mm": self.spacing.value()}, where)

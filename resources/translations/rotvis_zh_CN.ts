@@ -9,6 +9,13 @@
     </message>
 </context>
 <context>
+    <name>CameraViews</name>
+    <message>
+        <source>no image</source>
+        <translation>无图像</translation>
+    </message>
+</context>
+<context>
     <name>CapturePage</name>
     <message>
         <source>Aim and capture</source>
@@ -51,6 +58,30 @@
         <translation>仿真靶标</translation>
     </message>
     <message>
+        <source>{step_deg:g}°</source>
+        <translation>{step_deg:g}°</translation>
+    </message>
+    <message>
+        <source>◀ pan −</source>
+        <translation>◀ 方位 −</translation>
+    </message>
+    <message>
+        <source>pan + ▶</source>
+        <translation>方位 + ▶</translation>
+    </message>
+    <message>
+        <source>▼ tilt −</source>
+        <translation>▼ 俯仰 −</translation>
+    </message>
+    <message>
+        <source>tilt + ▲</source>
+        <translation>俯仰 + ▲</translation>
+    </message>
+    <message>
+        <source>Target (circle grid)</source>
+        <translation>靶标（圆点阵列）</translation>
+    </message>
+    <message>
         <source>pan (deg)</source>
         <translation>方位 (°)</translation>
     </message>
@@ -63,6 +94,10 @@
         <translation>转台</translation>
     </message>
     <message>
+        <source>Jog by</source>
+        <translation>点动步长</translation>
+    </message>
+    <message>
         <source>Position</source>
         <translation>点位</translation>
     </message>
@@ -73,6 +108,10 @@
     <message>
         <source>The simulated target stands at [{point_mm}] mm; the turntable readings point at it.</source>
         <translation>仿真靶标位于 [{point_mm}] mm；转台读数已指向它。</translation>
+    </message>
+    <message>
+        <source>No camera: {reason}</source>
+        <translation>没有相机：{reason}</translation>
     </message>
     <message>
         <source>Turning…</source>
@@ -151,6 +190,10 @@
     <message>
         <source>axes</source>
         <translation>转轴</translation>
+    </message>
+    <message>
+        <source>The turntable turns, the cameras take the boards; then the rig (chained, then jointly), the registration and the axes on the cameras&apos; intrinsics from calibration.yaml.</source>
+        <translation>转台转动，各相机拍摄标定板；随后基于 calibration.yaml 中各相机的内参，求解相机组（先链式，再联合）、配准与转轴。</translation>
     </message>
 </context>
 <context>
@@ -419,6 +462,50 @@
         <translation>转台回零</translation>
     </message>
     <message>
+        <source>Project</source>
+        <translation>项目</translation>
+    </message>
+    <message>
+        <source>Change…</source>
+        <translation>更改…</translation>
+    </message>
+    <message>
+        <source>Wizards</source>
+        <translation>向导</translation>
+    </message>
+    <message>
+        <source>Camera intrinsics…</source>
+        <translation>相机内参…</translation>
+    </message>
+    <message>
+        <source>Auxiliary cameras and axes…</source>
+        <translation>辅助相机与转轴…</translation>
+    </message>
+    <message>
+        <source>Optical centre to pan axis…</source>
+        <translation>光心到方位轴的距离…</translation>
+    </message>
+    <message>
+        <source>Omnidirectional localization…</source>
+        <translation>全方位定位…</translation>
+    </message>
+    <message>
+        <source>Export…</source>
+        <translation>导出…</translation>
+    </message>
+    <message>
+        <source>Report…</source>
+        <translation>报告…</translation>
+    </message>
+    <message>
+        <source>Results so far (calibration.yaml)</source>
+        <translation>目前的结果（calibration.yaml）</translation>
+    </message>
+    <message>
+        <source>Log</source>
+        <translation>日志</translation>
+    </message>
+    <message>
         <source>rotvis — simulated rig</source>
         <translation>rotvis — 仿真装置</translation>
     </message>
@@ -446,6 +533,58 @@
         <source>Not connected: {reason}</source>
         <translation>未连接：{reason}</translation>
     </message>
+    <message>
+        <source>Project folder</source>
+        <translation>项目文件夹</translation>
+    </message>
+    <message>
+        <source>Nothing calibrated in this project yet.</source>
+        <translation>本项目尚未进行任何标定。</translation>
+    </message>
+    <message>
+        <source>Report not written: {reason}</source>
+        <translation>报告未写入：{reason}</translation>
+    </message>
+    <message>
+        <source>Report written to {file}</source>
+        <translation>报告已写入 {file}</translation>
+    </message>
+    <message>
+        <source>&amp;Project</source>
+        <translation>项目(&amp;P)</translation>
+    </message>
+    <message>
+        <source>Change the folder…</source>
+        <translation>更改文件夹…</translation>
+    </message>
+    <message>
+        <source>Write the report</source>
+        <translation>生成报告</translation>
+    </message>
+    <message>
+        <source>Quit</source>
+        <translation>退出</translation>
+    </message>
+    <message>
+        <source>&amp;Rig</source>
+        <translation>装置(&amp;R)</translation>
+    </message>
+    <message>
+        <source>Show a target on a screen…</source>
+        <translation>在屏幕上显示靶标…</translation>
+    </message>
+    <message>
+        <source>&amp;Language</source>
+        <translation>语言(&amp;L)</translation>
+    </message>
+    <message>
+        <source>As the system</source>
+        <translation>跟随系统</translation>
+    </message>
+    <message>
+        <source>Language: {language}. Wizards opened from now on use it; the main window after a restart.</source>
+        <translation>语言：{language}。此后打开的向导使用该语言；主窗口在重新启动后使用。</translation>
+    </message>
 </context>
 <context>
     <name>MeasurePage</name>
@@ -460,6 +599,10 @@
     <message>
         <source>offset</source>
         <translation>光心偏距</translation>
+    </message>
+    <message>
+        <source>{taken} of {planned} frames taken are kept in {folder}; measuring again with the same sweep takes only the rest.</source>
+        <translation>计划的 {planned} 帧中已采集的 {taken} 帧保存在 {folder}；以相同的扫描再次测量时只采集其余的帧。</translation>
     </message>
 </context>
 <context>
@@ -488,8 +631,16 @@
         <translation>可选：用含光心偏距帧的已保存图像集代替装置</translation>
     </message>
     <message>
+        <source>at (mm)</source>
+        <translation>距离 (mm)</translation>
+    </message>
+    <message>
         <source>Accuracy (mm, one sigma)</source>
         <translation>精度（mm，1σ）</translation>
+    </message>
+    <message>
+        <source>Board</source>
+        <translation>标定板</translation>
     </message>
     <message>
         <source>From (deg)</source>
@@ -506,6 +657,14 @@
     <message>
         <source>Or the images of</source>
         <translation>或使用图像集</translation>
+    </message>
+    <message>
+        <source>The planner needs the main camera&apos;s intrinsics: calibrate them first (Camera intrinsics).</source>
+        <translation>规划器需要主相机的内参：请先标定内参（相机内参）。</translation>
+    </message>
+    <message>
+        <source>The camera does not see the whole board in any sweep the planner tries: check the board and its distance.</source>
+        <translation>在规划器尝试的任何扫描中，相机都看不到完整的标定板：请检查标定板及其距离。</translation>
     </message>
     <message>
         <source>No sweep reaches {accuracy_mm:g} mm; the best is ±{range_deg:g}° in {step_deg:g}° steps ({std_mm:.3f} mm).</source>
@@ -637,8 +796,16 @@
         <translation>结果</translation>
     </message>
     <message>
+        <source>camera x (mm), stage axis {axis}</source>
+        <translation>相机 x (mm)，位移台轴 {axis}</translation>
+    </message>
+    <message>
         <source>camera x (mm)</source>
         <translation>相机 x (mm)</translation>
+    </message>
+    <message>
+        <source>camera z (mm), stage axis {axis}</source>
+        <translation>相机 z (mm)，位移台轴 {axis}</translation>
     </message>
     <message>
         <source>camera z (mm)</source>
@@ -647,6 +814,26 @@
     <message>
         <source>Align with the stage</source>
         <translation>用位移台对准</translation>
+    </message>
+    <message>
+        <source>Verify</source>
+        <translation>验证</translation>
+    </message>
+    <message>
+        <source>After moving the camera: a new sweep, and the distance measured again</source>
+        <translation>移动相机之后：重新扫描，再次测量距离</translation>
+    </message>
+    <message>
+        <source>step</source>
+        <translation>步</translation>
+    </message>
+    <message>
+        <source>distance from the pan axis (mm)</source>
+        <translation>距方位轴的距离 (mm)</translation>
+    </message>
+    <message>
+        <source>Tolerance (mm)</source>
+        <translation>容差 (mm)</translation>
     </message>
     <message>
         <source>The optical centre is {distance} mm from the pan axis, at azimuth {azimuth_deg:.2f}°. Move the camera by x {x_mm:+.3f}, y {y_mm:+.3f}, z {z_mm:+.3f} mm (its own axes) to put it on the axis.</source>
@@ -661,16 +848,64 @@
         <translation>方位轴</translation>
     </message>
     <message>
-        <source>the move</source>
-        <translation>移动量</translation>
-    </message>
-    <message>
         <source>offset: {distance_mm:.3f} mm; wrote {path}</source>
         <translation>光心偏距：{distance_mm:.3f} mm；已写入 {path}</translation>
     </message>
     <message>
+        <source>along x: {move_mm:+.3f} mm</source>
+        <translation>沿 x：{move_mm:+.3f} mm</translation>
+    </message>
+    <message>
+        <source>along z: {move_mm:+.3f} mm</source>
+        <translation>沿 z：{move_mm:+.3f} mm</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;The optical centre is on the pan axis&lt;/b&gt; (within the tolerance): nothing to move.</source>
+        <translation>&lt;b&gt;光心已位于方位轴上&lt;/b&gt;（在容差之内）：无需移动。</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;Move the camera on its manual stage&lt;/b&gt; (directions as the camera looks at the board):&lt;ol&gt;&lt;li&gt;{along_x}&lt;/li&gt;&lt;li&gt;{along_z}&lt;/li&gt;&lt;li&gt;Press &lt;b&gt;Verify&lt;/b&gt;: the turntable sweeps again and the distance is measured anew.&lt;/li&gt;&lt;/ol&gt;</source>
+        <translation>&lt;b&gt;在手动位移台上移动相机&lt;/b&gt;（方向以相机朝向标定板时为准）：&lt;ol&gt;&lt;li&gt;{along_x}&lt;/li&gt;&lt;li&gt;{along_z}&lt;/li&gt;&lt;li&gt;点击&lt;b&gt;验证&lt;/b&gt;：转台重新扫描，并再次测量距离。&lt;/li&gt;&lt;/ol&gt;</translation>
+    </message>
+    <message>
+        <source>Along its x axis: no move.</source>
+        <translation>沿相机 x 轴：无需移动。</translation>
+    </message>
+    <message>
+        <source>Along its x axis: {distance_mm:.3f} mm to the right (+x).</source>
+        <translation>沿相机 x 轴：向右移动 {distance_mm:.3f} mm (+x)。</translation>
+    </message>
+    <message>
+        <source>Along its x axis: {distance_mm:.3f} mm to the left (−x).</source>
+        <translation>沿相机 x 轴：向左移动 {distance_mm:.3f} mm (−x)。</translation>
+    </message>
+    <message>
+        <source>Along its z axis (the optical axis): no move.</source>
+        <translation>沿相机 z 轴（光轴）：无需移动。</translation>
+    </message>
+    <message>
+        <source>Along its z axis (the optical axis): {distance_mm:.3f} mm forward, towards the board (+z).</source>
+        <translation>沿相机 z 轴（光轴）：向前移动 {distance_mm:.3f} mm，靠近标定板 (+z)。</translation>
+    </message>
+    <message>
+        <source>Along its z axis (the optical axis): {distance_mm:.3f} mm backward, away from the board (−z).</source>
+        <translation>沿相机 z 轴（光轴）：向后移动 {distance_mm:.3f} mm，远离标定板 (−z)。</translation>
+    </message>
+    <message>
+        <source>tolerance {tolerance_mm:.3f} mm</source>
+        <translation>容差 {tolerance_mm:.3f} mm</translation>
+    </message>
+    <message>
+        <source>distance ± 1σ</source>
+        <translation>距离 ± 1σ</translation>
+    </message>
+    <message>
         <source>step {step}: {distance_mm:.3f} ± {std_mm:.3f} mm from the axis</source>
         <translation>第 {step} 步：距方位轴 {distance_mm:.3f} ± {std_mm:.3f} mm</translation>
+    </message>
+    <message>
+        <source>the stage has no axis along the camera&apos;s {axes}: move it by hand ({moves})</source>
+        <translation>位移台没有沿相机 {axes} 方向的轴：请手动移动（{moves}）</translation>
     </message>
     <message>
         <source>Aligned: {distance_mm:.3f} mm from the axis</source>
@@ -688,6 +923,18 @@
         <source>alignment: {sentence}</source>
         <translation>对准：{sentence}</translation>
     </message>
+    <message>
+        <source>Verifying: a new sweep…</source>
+        <translation>正在验证：重新扫描…</translation>
+    </message>
+    <message>
+        <source>check {number}: {distance_mm:.3f} ± {std_mm:.3f} mm from the axis</source>
+        <translation>第 {number} 次验证：距方位轴 {distance_mm:.3f} ± {std_mm:.3f} mm</translation>
+    </message>
+    <message>
+        <source>alignment: check {number}, {distance_mm:.3f} mm from the axis</source>
+        <translation>对准：第 {number} 次验证，距方位轴 {distance_mm:.3f} mm</translation>
+    </message>
 </context>
 <context>
     <name>ResultsPage</name>
@@ -700,12 +947,12 @@
         <translation>方位轴 ± {pan_deg:.4f}°、± {pan_mm:.3f} mm，俯仰轴 ± {tilt_deg:.4f}°、± {tilt_mm:.3f} mm（{frame} 坐标系）。俯仰轴与方位轴的垂直度偏差为 {skew_deg:.3f}°，异面距离为 {miss_mm:.3f} mm。标定板各点偏离其圆周 {pan_rms_mm:.3f} mm（方位）和 {tilt_rms_mm:.3f} mm（俯仰）；转台读数误差为 {noise_deg:.4f}°（1σ）。{left_out} 帧因与其余帧不一致而被剔除。</translation>
     </message>
     <message>
-        <source>axes: skew {skew_deg:.3f} deg, miss {miss_mm:.3f} mm; wrote {path}</source>
-        <translation>转轴：垂直度偏差 {skew_deg:.3f}°，异面距离 {miss_mm:.3f} mm；已写入 {path}</translation>
+        <source>The board was not found in {missed} of the {images} images (a camera that did not see all of it); they were left out.</source>
+        <translation>在 {images} 幅图像中有 {missed} 幅未找到标定板（相机未看到完整的标定板）；这些图像已被剔除。</translation>
     </message>
     <message>
-        <source>no image</source>
-        <translation>无图像</translation>
+        <source>axes: skew {skew_deg:.3f} deg, miss {miss_mm:.3f} mm; wrote {path}</source>
+        <translation>转轴：垂直度偏差 {skew_deg:.3f}°，异面距离 {miss_mm:.3f} mm；已写入 {path}</translation>
     </message>
     <message>
         <source>x (mm), main camera at zero</source>
@@ -933,12 +1180,16 @@
         <translation>图像</translation>
     </message>
     <message>
-        <source>An image set of seed 001&apos;s procedure: intrinsics frames of every camera, rig and register shots, pan and tilt sweeps of the board on the turntable.</source>
-        <translation>seed 001 流程的图像集：每台相机的内参帧、相机组与配准拍摄，以及转台上标定板的方位与俯仰扫描。</translation>
+        <source>Seed 001&apos;s procedure: rig and register shots, pan and tilt sweeps of the board on the turntable, seen by the auxiliary cameras.</source>
+        <translation>seed 001 的流程：相机组拍摄与配准拍摄，以及辅助相机观察下转台上标定板的方位扫描和俯仰扫描。</translation>
     </message>
     <message>
         <source>Take them on the simulated rig (about 200 images, a minute)</source>
         <translation>在仿真装置上拍摄（约 200 幅图像，约一分钟）</translation>
+    </message>
+    <message>
+        <source>Take them on the rig&apos;s turntable (rig shots, register shot, sweeps)</source>
+        <translation>在装置的转台上拍摄（相机组拍摄、配准拍摄、扫描）</translation>
     </message>
     <message>
         <source>A saved image set:</source>
@@ -947,6 +1198,30 @@
     <message>
         <source>imageset.yaml or the folder holding it</source>
         <translation>imageset.yaml 或其所在文件夹</translation>
+    </message>
+    <message>
+        <source>Board on the turntable (grid, spacing mm)</source>
+        <translation>转台上的标定板（网格，间距 mm）</translation>
+    </message>
+    <message>
+        <source>Reference board of the register shot</source>
+        <translation>配准拍摄的参考标定板</translation>
+    </message>
+    <message>
+        <source>The hardware configuration has no camera {cameras}: seed 001&apos;s procedure needs main and aux1 to aux4 (Rig, Hardware…).</source>
+        <translation>硬件配置中没有相机 {cameras}：seed 001 的流程需要 main 以及 aux1 至 aux4（装置，硬件…）。</translation>
+    </message>
+    <message>
+        <source>The turntable has no tilt axis: seed 001&apos;s procedure sweeps pan and tilt (Rig, Hardware…).</source>
+        <translation>转台没有俯仰轴：seed 001 的流程需要进行方位扫描和俯仰扫描（装置，硬件…）。</translation>
+    </message>
+    <message>
+        <source>calibration.yaml has no intrinsics for {cameras}: calibrate each of them first with the camera intrinsics wizard, or take the whole procedure, intrinsics frames included, on the simulated rig (the first choice).</source>
+        <translation>calibration.yaml 中没有 {cameras} 的内参：请先用相机内参向导逐一标定，或在仿真装置上完成包括内参帧在内的整个流程（第一个选项）。</translation>
+    </message>
+    <message>
+        <source>calibration.yaml has no intrinsics for {cameras}: calibrate each of them first with the camera intrinsics wizard.</source>
+        <translation>calibration.yaml 中没有 {cameras} 的内参：请先用相机内参向导逐一标定。</translation>
     </message>
     <message>
         <source>Hold a board before one of the rig&apos;s cameras, or take an image set with intrinsics frames (imageset.yaml).</source>
@@ -965,16 +1240,8 @@
         <translation>相机</translation>
     </message>
     <message>
-        <source>Target</source>
-        <translation>靶标</translation>
-    </message>
-    <message>
-        <source>Grid (inner corners or dots)</source>
-        <translation>阵列（内角点或圆点数）</translation>
-    </message>
-    <message>
-        <source>Square or dot spacing (mm)</source>
-        <translation>方格或圆点间距 (mm)</translation>
+        <source>Target (grid of inner corners or dots)</source>
+        <translation>靶标（内角点或圆点的网格）</translation>
     </message>
     <message>
         <source>Browse…</source>
@@ -1003,6 +1270,13 @@
     <message>
         <source>Taken: {manifest} (simulated; every result from it says so).</source>
         <translation>已拍摄：{manifest}（仿真数据；由其得出的每个结果都会注明）。</translation>
+    </message>
+</context>
+<context>
+    <name>TargetRow</name>
+    <message>
+        <source>spacing (mm)</source>
+        <translation>间距 (mm)</translation>
     </message>
 </context>
 <context>

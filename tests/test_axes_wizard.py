@@ -1,0 +1,123 @@
+"""The axes wizard taking seed 001's procedure on the rig's turntable (the simulated rig,
+offscreen): rig shots, the register shot, the pan and tilt sweeps turned and taken by
+the rig's cameras, the four views shown as they come, the rig and the axes fitted on the
+cameras' intrinsics from calibration.yaml; and, with an intrinsics missing, the one
+sentence that says so and nothing started."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+import yaml
+
+from app.gui.main_window import MainWindow
+from app.gui.qt import QtCore
+from core.acquisition import angle_range
+from core.imageset import load_imageset
+from core.twin.scenarios import _turntable_truth
+
+CAMERAS = ("main", "aux1", "aux2", "aux3", "aux4")
+# fewer angles than seed 001's (about 100 images instead of 400): rig shots closing the
+# ring of neighbours (aux3-aux4, aux1-aux4, aux1-aux2, aux2-aux3), sweeps of coarser steps
+QUICK = {"rig_pan_deg": [-135.0, -45.0, 45.0, 135.0], "rig_tilt_deg": [-10.0],
+         "pan_sweep_deg": angle_range(-180, 150, 30), "tilt_sweep_deg": angle_range(-40, 40, 10)}
+
+
+@pytest.fixture
+def window(qtbot, tmp_path):
+    settings = QtCore.QSettings(str(tmp_path / "settings.ini"), QtCore.QSettings.IniFormat)
+    settings.setValue("project", str(tmp_path / "project"))
+    shown = MainWindow(settings=settings)
+    qtbot.addWidget(shown)
+    shown.show()
+    yield shown
+    shown.pool.waitForDone(10000)
+
+
+def _true_intrinsics(window, names) -> None:
+    """calibration.yaml with the twin's intrinsics of `names` (as if the intrinsics wizard
+    had run for each)."""
+    cameras = {}
+    for name in names:
+        model = window.devices.rig.cameras[name].model
+        cameras[name] = {"image_size": list(model.image_size),
+                         "camera_matrix": model.camera_matrix.tolist(),
+                         "dist_coeffs": model.dist_coeffs.tolist()}
+    (window.project / "calibration.yaml").write_text(yaml.safe_dump({
+        "rotvis_calibration": 1, "cameras": cameras}))
+
+
+def test_seed_001s_procedure_on_the_turntable(window, qtbot):
+    _true_intrinsics(window, CAMERAS)
+    wizard = window.open_axes()
+    source = wizard.page(0)
+    assert source.simulated.isChecked()  # on the simulated rig: its whole scenario first
+    source.turntable.setChecked(True)
+    assert source.note.text() == "" and not source.boards.isHidden()
+    wizard.procedure = dict(QUICK)
+    started = time.monotonic()
+    wizard.next()
+    fit = wizard.page(1)
+    assert wizard.currentId() == 1 and fit.worker is not None
+    qtbot.waitUntil(lambda: fit.bar.value() > 0, timeout=60000)
+    qtbot.waitUntil(lambda: wizard.currentId() == 2 or not fit.cancel_button.isEnabled(),
+                    timeout=300000)
+    assert wizard.currentId() == 2, fit.status.text()
+    print(f"the turntable's procedure, taken and fitted: {time.monotonic() - started:.1f} s")
+
+    # the frames on disk: every camera of every shot, at the turntable's readings
+    sequence, folder = fit.sequence, fit.folder
+    assert folder.parent == window.project and folder.name.startswith("axes-")
+    imageset = load_imageset(folder / "imageset.yaml")
+    assert "simulated" in imageset.extra
+    assert len(imageset.frames) == sum(len(s.cameras) for s in sequence.shots) == 102
+    assert all(imageset.path_of(f.image).stat().st_size > 1000 for f in imageset.frames)
+    planned = {s.image(c): s for s in sequence.shots for c in s.cameras}
+    for frame in imageset.frames:
+        shot = planned[frame.image]
+        assert (frame.role, frame.target, frame.shot) == (shot.role, shot.target, shot.index)
+        assert frame.pan_deg == pytest.approx(shot.pan_deg, abs=1e-6)
+        assert frame.tilt_deg == pytest.approx(shot.tilt_deg, abs=1e-6)
+    assert {(f.camera, f.target) for f in imageset.frames_of("register")} == {
+        ("main", "ref"), ("aux1", "ref")}
+    # the four views showed the images as they came
+    assert all(not p.pixmap().isNull() for p in fit.views.pictures.values())
+
+    results = wizard.page(2)
+    assert "from perpendicular to pan" in results.summary.text()
+    assert "The board was not found in" in results.summary.text()  # cameras looking away
+    assert results.views.count() == 4
+    assert all(not p.pixmap().isNull() for p in results.views.pictures.values())
+    saved = yaml.safe_load((window.project / "calibration.yaml").read_text())
+    truth = _turntable_truth(window.devices.rig)
+    assert saved["turntable"]["frame"] == "main" and "simulated" in saved
+    assert abs(saved["turntable"]["skew_deg"] - truth["skew_deg"]) < 0.02
+    assert abs(saved["turntable"]["miss_distance_mm"] - truth["miss_distance_mm"]) < 0.5
+    assert saved["main_in_reference"]["shots"] == 1
+    for name in CAMERAS:  # the intrinsics given are kept, the poses added
+        assert saved["cameras"][name]["camera_matrix"]
+    assert {"aux2", "aux3", "aux4"} <= {n for n, c in saved["cameras"].items()
+                                        if "pose_in_reference" in c}
+    assert "axes: skew" in window.log_pane.toPlainText()
+
+
+def test_a_missing_intrinsics_says_so_and_starts_nothing(window, qtbot):
+    wizard = window.open_axes()
+    source = wizard.page(0)
+    source.turntable.setChecked(True)  # no calibration.yaml at all
+    assert "main, aux1, aux2, aux3, aux4" in source.note.text()
+    _true_intrinsics(window, ("main", "aux1", "aux3"))
+    wizard.next()  # the file is read again
+    text = source.note.text()
+    assert text.startswith("calibration.yaml has no intrinsics for aux2, aux4:")
+    assert "intrinsics wizard" in text
+    assert "\n" not in text and text.endswith(".") and ". " not in text  # one sentence
+    assert wizard.currentId() == 0 and wizard.page(1).worker is None
+    assert not list(window.project.glob("axes-*"))
+    assert window.pool.activeThreadCount() == 0
+    source.simulated.setChecked(True)  # the note is about the turntable only
+    assert source.note.text() == ""
+    _true_intrinsics(window, CAMERAS)
+    source.turntable.setChecked(True)
+    assert source.note.text() == "" and source.validatePage()
