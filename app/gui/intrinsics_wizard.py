@@ -331,7 +331,6 @@ class ResultsPage(QtWidgets.QWizardPage):
                                               "cx (px)", "cy (px)", self.tr("RMS (px)"),
                                               self.tr("views")])
         self.table.horizontalHeader().setStretchLastSection(True)
-        self.table.setMaximumHeight(90)
         self.table.verticalHeader().setVisible(False)
         self.plot = pyqtgraph.PlotWidget()
         self.plot.setLabel("left", self.tr("RMS error (px)"))
@@ -395,6 +394,8 @@ class ResultsPage(QtWidgets.QWizardPage):
             if row == 0:
                 self._show_views(r)
         self.table.resizeColumnsToContents()
+        self.table.setFixedHeight(self.table.horizontalHeader().height() + 4
+                                  + sum(self.table.rowHeight(r) for r in range(len(results))))
         output = self.project / "calibration.yaml"
         existing = load_calibration(output) if output.exists() else {}
         save_calibration(output, merge_calibration(existing, batch.calibration))

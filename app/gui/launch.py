@@ -144,7 +144,7 @@ def tour_localize(window, folder: Path) -> list[Path]:
         placed = rig.targets["dots"]
         centres[name] = placed.pose_in_world.apply(placed.target.object_points().mean(axis=0))
         capture.turn()
-        wait_until(lambda: "in view" in capture.status.text(), 60, "aiming at the target")
+        wait_until(lambda: capture.in_view, 120, "aiming at the target")
         capture.position.setText(name)
         capture.capture_button.click()
         wait_until(lambda n=count: capture.frames == n, 60, "the capture")
@@ -173,7 +173,9 @@ def tour_main_window(window, folder: Path) -> list[Path]:
     return shots
 
 
-TOURS = (tour_intrinsics, tour_axes, tour_offset, tour_localize, tour_main_window)
+# in an operator's order on this rig: the offset's alignment moves the main camera, so it
+# comes after the localization that uses the axes found in its frame
+TOURS = (tour_intrinsics, tour_axes, tour_localize, tour_offset, tour_main_window)
 
 
 def save_every_page(window, folder: Path) -> list[Path]:

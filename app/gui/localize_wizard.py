@@ -19,7 +19,7 @@ import numpy as np
 
 from app.gui.job_page import JobPage
 from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
-from app.gui.widgets import TargetRow, number_box
+from app.gui.widgets import TargetRow, number_box, view_3d
 from app.gui.worker import JobWorker
 from core.jobs import Progress
 
@@ -123,6 +123,7 @@ class CapturePage(QtWidgets.QWizardPage):
         layout.addWidget(self.status)
         self.worker = None
         self.frames = 0
+        self.in_view = None  # whether the last image showed the whole target
 
     def target(self):
         """The target the camera looks for: the twin's, or the one described here."""
@@ -172,6 +173,7 @@ class CapturePage(QtWidgets.QWizardPage):
             self.status.setText(self.tr("No camera: {reason}").format(reason=self._no_camera))
             return
         turntable, axes, camera = self.turntable, self.axes, self.camera
+        self.in_view = None  # known once the image is looked at
 
         def job():
             yield Progress("turning", 0, 1)
@@ -206,8 +208,10 @@ class CapturePage(QtWidgets.QWizardPage):
         self.tilt.setValue(readings["tilt"])
         shown = QtGui.QImage(image.data, image.shape[1], image.shape[0], image.strides[0],
                              QtGui.QImage.Format_Grayscale8).copy()
+        self.in_view = False
         try:
             points, _ = detect_target(image, self.target())
+            self.in_view = True
             found = self.tr("the target is in view ({dots} dots)").format(dots=len(points))
             rgb = shown.convertToFormat(QtGui.QImage.Format_RGB32)
             painter = QtGui.QPainter(rgb)
@@ -328,12 +332,15 @@ class PositionsPage(QtWidgets.QWizardPage):
                                                    self.tr("reference (mm)"),
                                                    self.tr("measured (mm)"),
                                                    self.tr("error (mm)")])
+        for table in (self.table, self.comparison):
+            table.setMaximumHeight(150)
+            table.horizontalHeader().setStretchLastSection(True)
         layout = QtWidgets.QVBoxLayout(self)
         layout.addWidget(self.table)
         layout.addWidget(self.notice)
-        layout.addLayout(self.view_holder, 1)
+        layout.addLayout(self.view_holder, 3)
         layout.addWidget(reference, 0, QtCore.Qt.AlignLeft)
-        layout.addWidget(self.comparison)
+        layout.addWidget(self.comparison, 1)
         self.positions: dict = {}
         self.view = None
 
@@ -359,7 +366,7 @@ class PositionsPage(QtWidgets.QWizardPage):
     def _draw(self, xyz: np.ndarray) -> None:
         if self.view is not None:
             self.view.setParent(None)
-        self.view = _positions_view(xyz, self.notice)
+        self.view = _positions_view(list(self.positions), xyz, self.notice)
         self.view_holder.addWidget(self.view)
 
     def _choose_reference(self) -> None:
@@ -386,20 +393,22 @@ class PositionsPage(QtWidgets.QWizardPage):
                 self.comparison.setItem(k, column, QtWidgets.QTableWidgetItem(text))
 
 
-def _positions_view(xyz: np.ndarray, notice: QtWidgets.QLabel) -> QtWidgets.QWidget:
-    """The positions around the rig (main frame, mm): 3D with OpenGL, else from above."""
+def _positions_view(names: list[str], xyz: np.ndarray,
+                    notice: QtWidgets.QLabel) -> QtWidgets.QWidget:
+    """The positions around the rig (main frame, mm), named: 3D with OpenGL, else from
+    above."""
     if opengl_available():
         import pyqtgraph.opengl as gl
 
-        view = gl.GLViewWidget()
-        view.addItem(gl.GLGridItem(size=QtGui.QVector3D(3000, 3000, 1),
-                                   spacing=QtGui.QVector3D(250, 250, 1)))
+        view = view_3d()
         # main frame (x right, y down, z forward) drawn with z up: (x, z, -y)
         points = np.column_stack([xyz[:, 0], xyz[:, 2], -xyz[:, 1]])
         view.addItem(gl.GLScatterPlotItem(pos=points, size=12, color=(0.8, 0.2, 0.1, 1)))
+        for name, point in zip(names, points, strict=True):
+            view.addItem(gl.GLTextItem(pos=point + [0, 0, 60], text=name,
+                                       color=(230, 230, 230, 255)))
         view.addItem(gl.GLScatterPlotItem(pos=np.zeros((1, 3)), size=16,
                                           color=(0.2, 0.4, 0.8, 1)))
-        view.setCameraPosition(distance=4000)
         notice.setText("")
         return view
     plot = pyqtgraph.PlotWidget()

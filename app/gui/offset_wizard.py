@@ -498,6 +498,12 @@ class ResultPage(QtWidgets.QWizardPage):
                 distance_mm=result.distance_mm))
         self.wizard().log(self.tr("alignment: {distance_mm:.3f} mm after {moves} moves").format(
             distance_mm=result.distance_mm, moves=len(result.log) - 1))
+        if len(result.log) > 1:  # the camera moved: main-frame results are of its old place
+            warning = self.tr("The main camera has moved: the registration and the axes in "
+                              "calibration.yaml are of its old place; take the axes again "
+                              "before localizing.")
+            self.alignment.addItem(warning)
+            self.wizard().log(warning)
 
     def _failed(self, sentence: str) -> None:
         if self.motorized and self._log:

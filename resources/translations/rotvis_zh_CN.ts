@@ -920,6 +920,10 @@
         <translation>对准：移动 {moves} 次后距方位轴 {distance_mm:.3f} mm</translation>
     </message>
     <message>
+        <source>The main camera has moved: the registration and the axes in calibration.yaml are of its old place; take the axes again before localizing.</source>
+        <translation>主相机已移动：calibration.yaml 中的配准与转轴仍属于其原位置；定位前请重新标定转轴。</translation>
+    </message>
+    <message>
         <source>alignment: {sentence}</source>
         <translation>对准：{sentence}</translation>
     </message>
