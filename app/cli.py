@@ -98,6 +98,9 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--distance-mm", type=float, default=850.0, help="board distance (850)")
     q.add_argument("--noise-px", type=float, default=0.29, help="corner noise, px (0.29)")
     q.add_argument("--offset-mm", type=float, default=50.0, help="a guess of the offset (50)")
+    q.add_argument("--reading-noise-deg", type=float, default=0.003, help="the turntable's "
+                   "reading noise, deg (0.003; calibration.yaml's turntable section has it "
+                   "once the axes are calibrated)")
     q.add_argument("--accuracy-mm", type=float, required=True, help="the distance's one-sigma "
                    "uncertainty wanted, mm")
     q.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -715,8 +718,10 @@ def _cmd_plan_offset(args, progress) -> dict:
     for name in ("distance_mm", "noise_px", "offset_mm", "accuracy_mm"):
         if getattr(args, name) <= 0:
             raise InputError(f"--{name.replace('_', '-')} must be positive")
+    if args.reading_noise_deg < 0:
+        raise InputError("--reading-noise-deg must be 0 or more")
     plan = plan_offset_sweep(camera, board, args.distance_mm, args.noise_px, args.accuracy_mm,
-                             args.offset_mm)
+                             args.offset_mm, args.reading_noise_deg)
     if not plan.options:
         raise InputError(f"the board ({cols}x{rows} of {args.spacing_mm:g} mm at "
                          f"{args.distance_mm:g} mm) does not fit in the image")

@@ -1,7 +1,9 @@
 """Which sweep measures the optical-centre offset to the accuracy wanted (`rotvis plan`).
 
-From the camera, the board, its distance, the corner noise and a guess of the offset,
-the Cramér–Rao bound of the joint fit (core.offset) for each candidate sweep:
+From the camera, the board, its distance, the corner noise, the turntable's reading
+noise (it dominates short sweeps: 0.003 degrees per reading makes a ±4 degree sweep's
+bound four times its noise-free one) and a guess of the offset, the Cramér–Rao bound
+of the joint fit (core.offset) for each candidate sweep:
 symmetric ranges ±R in steps S, keeping only the frames in which the camera sees the
 whole board. The plan is the candidate with the fewest frames that reaches the
 accuracy (the smaller range among equals). The geometry is seed 000's: the board
@@ -41,8 +43,8 @@ class SweepPlan:
 
 
 def plan_offset_sweep(camera: CameraModel, target: Target, board_distance_mm: float,
-                      noise_px: float, accuracy_mm: float, offset_mm: float = 50.0
-                      ) -> SweepPlan:
+                      noise_px: float, accuracy_mm: float, offset_mm: float = 50.0,
+                      reading_noise_deg: float = 0.0) -> SweepPlan:
     """Evaluate the candidate sweeps; the bound for each, and the cheapest that suffices."""
     axis = Axis([0.0, -1.0, 0.0], [0.0, 0.0, -offset_mm])
     board0 = board_facing(target, [0.0, 0.0, board_distance_mm], [0.0, 0.0, 0.0])
@@ -55,7 +57,7 @@ def plan_offset_sweep(camera: CameraModel, target: Target, board_distance_mm: fl
             if len(seen) < 3:
                 continue
             std = cramer_rao_distance_std(camera, target, axis, board0, np.array(seen),
-                                          noise_px)
+                                          noise_px, reading_noise_deg)
             options.append(SweepOption(range_deg, step, len(seen), std))
     good = [o for o in options if o.distance_std_mm <= accuracy_mm]
     chosen = min(good, key=lambda o: (o.frames, o.range_deg)) if good else None

@@ -219,7 +219,7 @@ def test_offset_sweep_result_and_alignment_on_the_simulated_rig(window, qtbot, t
             "dist_coeffs": model.dist_coeffs.tolist()}}}))
     wizard = window.open_offset()
     plan = wizard.page(0)
-    plan.accuracy.setValue(0.05)
+    plan.accuracy.setValue(0.1)
     plan.plan()
     assert "expected" in plan.suggestion.text() and plan.stop.value() > 0
     wizard.next()
@@ -384,7 +384,7 @@ def test_offset_on_a_pi_controller_with_a_manual_stage(window, qtbot, pi_control
     _true_intrinsics(window)
     wizard = window.open_offset()
     plan = wizard.page(0)
-    plan.accuracy.setValue(0.05)
+    plan.accuracy.setValue(0.1)
     plan.plan()
     assert "expected" in plan.suggestion.text()
     wizard.next()

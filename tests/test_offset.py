@@ -205,11 +205,30 @@ def test_lost_board_and_two_frames(offset_set, tmp_path, capsys):
 
 
 def test_plan_offset(capsys):
-    assert main(["plan", "offset", "--accuracy-mm", "0.03", "--json"]) == 0
-    plan = json.loads(capsys.readouterr().out)["plan"]
-    assert plan["distance_std_mm"] <= 0.03
+    assert main(["plan", "offset", "--accuracy-mm", "0.03", "--reading-noise-deg", "0",
+                 "--json"]) == 0
+    exact = json.loads(capsys.readouterr().out)["plan"]
+    assert exact["distance_std_mm"] <= 0.03
     assert main(["plan", "offset", "--accuracy-mm", "0.0001"]) == 0
     assert "no sweep reaches" in capsys.readouterr().out
+
+
+def test_the_turntables_reading_noise_enters_the_plan():
+    """0.003 deg a reading (the twin's turntable) widens a short sweep's bound several
+    times: planned without it, the wizard promised 0.044 mm and measured 0.6 mm."""
+    from core.offset_plan import plan_offset_sweep
+    from core.twin.rig import default_rig
+
+    rig = default_rig()
+    camera, board = rig.cameras["main"].model, rig.targets["wall"].target
+    exact = plan_offset_sweep(camera, board, 850.0, 0.29, 0.05, 82.0)
+    noisy = plan_offset_sweep(camera, board, 850.0, 0.29, 0.05, 82.0, 0.003)
+    short = {(o.range_deg, o.step_deg): o.distance_std_mm for o in exact.options}
+    for option in noisy.options:
+        assert option.distance_std_mm > short[(option.range_deg, option.step_deg)]
+    assert noisy.options[0].distance_std_mm > 3 * short[(noisy.options[0].range_deg,
+                                                          noisy.options[0].step_deg)]
+    assert noisy.chosen is None or noisy.chosen.frames > exact.chosen.frames
 
 
 def test_a_sweep_too_small_says_what_a_wider_one_gives(offset_set, tmp_path, capsys):

@@ -114,7 +114,7 @@ def tour_offset(window, folder: Path) -> list[Path]:
     """The planned sweep, measured, the move drawn, aligned with the stage, verified."""
     wizard = window.open_offset()
     plan = wizard.page(0)
-    plan.accuracy.setValue(0.05)
+    plan.accuracy.setValue(0.1)
     plan.plan()
     shots = [_shoot(wizard, folder / "offset_1_plan.png")]
     wizard.next()

@@ -30,6 +30,8 @@ SWEEP_FOLDER = "offset-sweep"
 # a short sweep cannot tell the direction across it (core.alignment)
 ALIGNMENT_SWEEP_DEG = [float(a) for a in np.arange(-10.0, 10.5, 2.0)]
 ZERO_MM = 0.0005  # a component of the move that rounds to 0.000 mm
+# what the plan assumes where the project does not know better (rotvis plan's defaults)
+PLAN_NOISE_PX, PLAN_READING_NOISE_DEG, PLAN_OFFSET_MM = 0.29, 0.003, 50.0
 
 
 class PlanPage(QtWidgets.QWizardPage):
@@ -83,6 +85,26 @@ class PlanPage(QtWidgets.QWizardPage):
             return self.devices.rig.targets[BOARD].target
         return self.board.target("board")
 
+    def planning_guesses(self) -> tuple[float, float, float]:
+        """The corner noise (px), the turntable's reading noise (deg) and the offset (mm)
+        the plan assumes: the project's calibration where it has them (the camera's RMS,
+        the axes' reading noise, an earlier offset), else the twin's or typical ones."""
+        from core.calibfile import load_calibration
+        from core.errors import InputError
+
+        path = self.project / "calibration.yaml"
+        try:
+            doc = load_calibration(path) if path.exists() else {}
+        except InputError:
+            doc = {}
+        noise_px = doc.get("cameras", {}).get(CAMERA, {}).get("rms_px") or PLAN_NOISE_PX
+        reading = (doc.get("turntable", {}).get("reading_noise_deg")
+                   or (self.devices.rig.turntable.reading_noise_deg
+                       if self.devices.config.turntable.driver == "sim"
+                       else PLAN_READING_NOISE_DEG))
+        offset_mm = doc.get("offset", {}).get("distance_mm") or PLAN_OFFSET_MM
+        return float(noise_px), float(reading), float(offset_mm)
+
     def camera_model(self):
         """The main camera's intrinsics: the project's calibration, else the twin's; None
         when neither has them."""
@@ -106,8 +128,10 @@ class PlanPage(QtWidgets.QWizardPage):
             self.suggestion.setText(self.tr("The planner needs the main camera's intrinsics: "
                                             "calibrate them first (Camera intrinsics)."))
             return
-        result = plan_offset_sweep(camera, self.target(), self.board_distance.value(), 0.1,
-                                   self.accuracy.value())
+        noise_px, reading_noise_deg, offset_mm = self.planning_guesses()
+        result = plan_offset_sweep(camera, self.target(), self.board_distance.value(),
+                                   noise_px, self.accuracy.value(), offset_mm,
+                                   reading_noise_deg)
         if not result.options:
             self.suggestion.setText(self.tr("The camera does not see the whole board in any "
                                             "sweep the planner tries: check the board and "

@@ -9,6 +9,10 @@ import pyqtgraph
 
 pyqtgraph.setConfigOptions(imageAxisOrder="row-major", antialias=True, background="w",
                            foreground="k")
+# each wizard's 3D view is a QOpenGLWidget in its own window: pyqtgraph's shaders,
+# compiled once, work in every one only if their contexts share (set before the
+# QApplication exists, which importing this module precedes)
+QtCore.QCoreApplication.setAttribute(QtCore.Qt.AA_ShareOpenGLContexts)
 
 
 def opengl_available() -> bool:
