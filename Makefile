@@ -1,10 +1,11 @@
-# rotvis: make run (the simulated rig), make test (the whole suite, headless).
+# rotvis: make run (the application on the simulated rig), make demo (the whole batch
+# pipeline on a simulated image set), make test (the whole suite, headless).
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 DEMO := build/demo
 
-.PHONY: run test lint benchmark translations clean
+.PHONY: run demo test lint benchmark translations installer clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -16,6 +17,9 @@ $(VENV)/.installed: pyproject.toml | $(BIN)/python
 	touch $@
 
 run: $(VENV)/.installed
+	$(BIN)/rotvis gui --sim
+
+demo: $(VENV)/.installed
 	$(BIN)/rotvis simulate full -o $(DEMO) --seed 1
 	$(BIN)/rotvis batch $(DEMO)/imageset.yaml -o $(DEMO)/calibration.yaml
 
@@ -34,6 +38,16 @@ translations: $(VENV)/.installed
 	$(BIN)/pyside6-lupdate app/gui/*.py -locations none -no-obsolete \
 		-source-language en -target-language zh_CN -ts $(TS)
 	$(BIN)/pyside6-lrelease $(TS) -qm $(TS:.ts=.qm)
+
+# The application as one self-contained folder for the lab machines (installer/): PyInstaller
+# (the `installer` extra) builds build/installer/rotvis/ and its archive, prints the size,
+# then the bundle's smoke test runs it with an empty environment (needs xvfb-run).
+$(VENV)/.installer: pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e '.[installer]'
+	touch $@
+
+installer: $(VENV)/.installer
+	$(BIN)/python installer/build.py
 
 clean:
 	rm -rf build $(VENV)
