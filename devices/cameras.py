@@ -109,7 +109,6 @@ class TwinLiveCamera:
     def __init__(self, camera: str, target: str, turntable, axes: dict[str, str],
                  rig=None, noise_std: float = 1.5, blur_sigma_px: float = 0.6, seed: int = 0,
                  stage=None, stage_axes: dict[str, str] | None = None):
-        from core.twin.render import Renderer
         from core.twin.rig import default_rig
 
         self.rig = rig or default_rig()
@@ -125,7 +124,7 @@ class TwinLiveCamera:
         self.stage, self.stage_axes = stage, stage_axes or {}
         self.noise_std, self.blur_sigma_px = noise_std, blur_sigma_px
         self._rng = np.random.default_rng(seed)
-        self._renderer = Renderer(self.rig.cameras[camera].model, supersample=2)
+        self._renderer = None  # prepared at the first grab (seconds), on the grabbing thread
         self.exposure = 1.0
 
     def image_size(self) -> tuple[int, int]:
@@ -144,12 +143,15 @@ class TwinLiveCamera:
 
     def grab(self) -> Grab:
         from core.kinematics import Pose
+        from core.twin.render import Renderer
 
         pan, tilt = self.angles()
         board = self.rig.board_in_world(self.target, pan, tilt)
         seat = self.rig.camera_in_world(self.camera, pan, tilt)
         seat = Pose(seat.R, seat.t + seat.R @ self.shift_mm())  # x_world = R (x + d) + t
         pose = board.then(seat.inverse())
+        if self._renderer is None:
+            self._renderer = Renderer(self.rig.cameras[self.camera].model, supersample=2)
         image = self._renderer.render(self.rig.targets[self.target].target, pose.R, pose.t,
                                       blur_sigma_px=self.blur_sigma_px,
                                       noise_std=self.noise_std, rng=self._rng,
@@ -192,8 +194,6 @@ class TwinHandheldCamera:
     def __init__(self, camera: str, target: str, rig=None, poses: int = 20,
                  hold_frames: int = 12, move_frames: int = 8, noise_std: float = 1.5,
                  blur_sigma_px: float = 0.6, seed: int = 0):
-        from core.twin.poses import board_views
-        from core.twin.render import Renderer
         from core.twin.rig import default_rig
 
         self.rig = rig or default_rig()
@@ -203,10 +203,10 @@ class TwinHandheldCamera:
         self.model = self.rig.cameras[camera].model
         self.target = self.rig.targets[target].target
         self._rng = np.random.default_rng(seed)
-        self._views = board_views(self.model, self.target, poses, self._rng)
+        self._poses = poses
+        self._views = self._renderer = None  # prepared at the first grab (a second)
         self.hold_frames, self.move_frames = hold_frames, move_frames
         self.noise_std, self.blur_sigma_px = noise_std, blur_sigma_px
-        self._renderer = Renderer(self.model, supersample=1)
         self._step = 0
 
     def image_size(self) -> tuple[int, int]:
@@ -215,6 +215,11 @@ class TwinHandheldCamera:
     def board_pose(self, step: int) -> tuple[np.ndarray, np.ndarray]:
         """R_cam_board, t_cam_board_mm at grab number `step`."""
         from scipy.spatial.transform import Rotation, Slerp
+
+        from core.twin.poses import board_views
+
+        if self._views is None:
+            self._views = board_views(self.model, self.target, self._poses, self._rng)
 
         period = self.hold_frames + self.move_frames
         index, phase = divmod(step, period)
@@ -227,8 +232,12 @@ class TwinHandheldCamera:
         return R, (1 - s) * t0 + s * t1
 
     def grab(self) -> Grab:
+        from core.twin.render import Renderer
+
         R, t = self.board_pose(self._step)
         self._step += 1
+        if self._renderer is None:
+            self._renderer = Renderer(self.model, supersample=1)
         image = self._renderer.render(self.target, R, t, blur_sigma_px=self.blur_sigma_px,
                                       noise_std=self.noise_std, rng=self._rng)
         return Grab(image, time.time())

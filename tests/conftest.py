@@ -46,3 +46,36 @@ def photo_set(tmp_path, shared_data):
         return write_manifest(tmp_path / f"set-{folder}", {"board": target}, frames)
 
     return make
+
+
+@pytest.fixture
+def window(qtbot, tmp_path):
+    """The application's main window on the simulated rig, its settings and project in
+    `tmp_path`, driven offscreen."""
+    from app.gui.main_window import MainWindow
+    from app.gui.qt import QtCore
+
+    settings = QtCore.QSettings(str(tmp_path / "settings.ini"), QtCore.QSettings.IniFormat)
+    settings.setValue("project", str(tmp_path / "project"))
+    shown = MainWindow(settings=settings)
+    qtbot.addWidget(shown)
+    shown.show()
+    yield shown
+    shown.pool.waitForDone(10000)
+
+
+@pytest.fixture
+def twin_intrinsics(window):
+    """Write the project's calibration.yaml with the twin's intrinsics of the cameras
+    named (as if the intrinsics wizard had run for each) and any further `sections`."""
+    def write(names=("main",), **sections) -> None:
+        cameras = {}
+        for name in names:
+            model = window.devices.rig.cameras[name].model
+            cameras[name] = {"image_size": list(model.image_size),
+                             "camera_matrix": model.camera_matrix.tolist(),
+                             "dist_coeffs": model.dist_coeffs.tolist()}
+        (window.project / "calibration.yaml").write_text(yaml.safe_dump({
+            "rotvis_calibration": 1, "cameras": cameras, **sections}))
+
+    return write

@@ -11,8 +11,6 @@ import time
 import pytest
 import yaml
 
-from app.gui.main_window import MainWindow
-from app.gui.qt import QtCore
 from core.acquisition import angle_range
 from core.imageset import load_imageset
 from core.twin.scenarios import _turntable_truth
@@ -24,32 +22,8 @@ QUICK = {"rig_pan_deg": [-135.0, -45.0, 45.0, 135.0], "rig_tilt_deg": [-10.0],
          "pan_sweep_deg": angle_range(-180, 150, 30), "tilt_sweep_deg": angle_range(-40, 40, 10)}
 
 
-@pytest.fixture
-def window(qtbot, tmp_path):
-    settings = QtCore.QSettings(str(tmp_path / "settings.ini"), QtCore.QSettings.IniFormat)
-    settings.setValue("project", str(tmp_path / "project"))
-    shown = MainWindow(settings=settings)
-    qtbot.addWidget(shown)
-    shown.show()
-    yield shown
-    shown.pool.waitForDone(10000)
-
-
-def _true_intrinsics(window, names) -> None:
-    """calibration.yaml with the twin's intrinsics of `names` (as if the intrinsics wizard
-    had run for each)."""
-    cameras = {}
-    for name in names:
-        model = window.devices.rig.cameras[name].model
-        cameras[name] = {"image_size": list(model.image_size),
-                         "camera_matrix": model.camera_matrix.tolist(),
-                         "dist_coeffs": model.dist_coeffs.tolist()}
-    (window.project / "calibration.yaml").write_text(yaml.safe_dump({
-        "rotvis_calibration": 1, "cameras": cameras}))
-
-
-def test_seed_001s_procedure_on_the_turntable(window, qtbot):
-    _true_intrinsics(window, CAMERAS)
+def test_seed_001s_procedure_on_the_turntable(window, qtbot, twin_intrinsics):
+    twin_intrinsics(CAMERAS)
     wizard = window.open_axes()
     source = wizard.page(0)
     assert source.simulated.isChecked()  # on the simulated rig: its whole scenario first
@@ -102,12 +76,12 @@ def test_seed_001s_procedure_on_the_turntable(window, qtbot):
     assert "axes: skew" in window.log_pane.toPlainText()
 
 
-def test_a_missing_intrinsics_says_so_and_starts_nothing(window, qtbot):
+def test_a_missing_intrinsics_says_so_and_starts_nothing(window, qtbot, twin_intrinsics):
     wizard = window.open_axes()
     source = wizard.page(0)
     source.turntable.setChecked(True)  # no calibration.yaml at all
     assert "main, aux1, aux2, aux3, aux4" in source.note.text()
-    _true_intrinsics(window, ("main", "aux1", "aux3"))
+    twin_intrinsics(("main", "aux1", "aux3"))
     wizard.next()  # the file is read again
     text = source.note.text()
     assert text.startswith("calibration.yaml has no intrinsics for aux2, aux4:")
@@ -118,6 +92,6 @@ def test_a_missing_intrinsics_says_so_and_starts_nothing(window, qtbot):
     assert window.pool.activeThreadCount() == 0
     source.simulated.setChecked(True)  # the note is about the turntable only
     assert source.note.text() == ""
-    _true_intrinsics(window, CAMERAS)
+    twin_intrinsics(CAMERAS)
     source.turntable.setChecked(True)
     assert source.note.text() == "" and source.validatePage()

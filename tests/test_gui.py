@@ -8,19 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from app.gui.main_window import MainWindow
 from app.gui.qt import QtCore, QtWidgets
-
-
-@pytest.fixture
-def window(qtbot, tmp_path):
-    settings = QtCore.QSettings(str(tmp_path / "settings.ini"), QtCore.QSettings.IniFormat)
-    settings.setValue("project", str(tmp_path / "project"))
-    shown = MainWindow(settings=settings)
-    qtbot.addWidget(shown)
-    shown.show()
-    yield shown
-    shown.pool.waitForDone(10000)
 
 
 @pytest.fixture
@@ -47,19 +35,6 @@ def pi_controller(window, qtbot):
         window.pool.waitForDone(10000)
 
 
-def _true_intrinsics(window, **sections) -> None:
-    """calibration.yaml with the twin's main camera (as if the intrinsics wizard had run)
-    and `sections`."""
-    import yaml
-
-    model = window.devices.rig.cameras["main"].model
-    (window.project / "calibration.yaml").write_text(yaml.safe_dump({
-        "rotvis_calibration": 1, "cameras": {"main": {
-            "image_size": list(model.image_size),
-            "camera_matrix": model.camera_matrix.tolist(),
-            "dist_coeffs": model.dist_coeffs.tolist()}}, **sections}))
-
-
 def test_the_main_window_says_it_is_simulated(window, tmp_path):
     assert "simulated" in window.windowTitle()
     assert "Simulated rig" in window.rig_label.text()
@@ -84,6 +59,10 @@ def test_intrinsics_from_the_simulated_rig_to_calibration_yaml(window, qtbot, tm
     assert "camera_matrix" in window.results.toPlainText()
     assert "simulated" in results.written.text()
     assert run.result is not None
+    export = wizard.button(QtWidgets.QWizard.CustomButton1)
+    assert export.isVisible()  # the last page offers the export dialog
+    export.click()
+    assert wizard.export_dialog.camera.currentText() == "main"
 
 
 def test_cancel_in_the_middle(window, qtbot):
@@ -207,20 +186,17 @@ def test_screenshots(window, tmp_path):
     assert all(p.stat().st_size > 5000 for p in written)
 
 
-def test_offset_sweep_result_and_alignment_on_the_simulated_rig(window, qtbot, tmp_path):
+def test_offset_sweep_result_and_alignment_on_the_simulated_rig(window, qtbot,
+                                                                twin_intrinsics):
     """Planned, swept on the simulated turntable, fitted, aligned with the stage."""
     import yaml
 
-    model = window.devices.rig.cameras["main"].model  # as if the intrinsics wizard had run
-    (window.project / "calibration.yaml").write_text(yaml.safe_dump({
-        "rotvis_calibration": 1, "cameras": {"main": {
-            "image_size": list(model.image_size),
-            "camera_matrix": model.camera_matrix.tolist(),
-            "dist_coeffs": model.dist_coeffs.tolist()}}}))
+    twin_intrinsics()
     wizard = window.open_offset()
     plan = wizard.page(0)
     plan.accuracy.setValue(0.1)
-    plan.plan()
+    with qtbot.waitSignal(plan.planned, timeout=60000):
+        plan.plan()
     assert "expected" in plan.suggestion.text() and plan.stop.value() > 0
     wizard.next()
     qtbot.waitUntil(lambda: wizard.currentId() == 2, timeout=120000)
@@ -247,7 +223,7 @@ def test_offset_sweep_result_and_alignment_on_the_simulated_rig(window, qtbot, t
     assert distances[-1] <= result.tolerance_line.value() < distances[0]
 
 
-def test_localization_capture_locate_and_compare(window, qtbot, tmp_path):
+def test_localization_capture_locate_and_compare(window, qtbot, tmp_path, twin_intrinsics):
     """Two positions placed, aimed at, captured, located through the axes (the twin's
     true ones, as if the axes wizard had run), drawn (from above: no OpenGL offscreen),
     and compared with a reference distance."""
@@ -256,15 +232,9 @@ def test_localization_capture_locate_and_compare(window, qtbot, tmp_path):
 
 
     rig = window.devices.rig
-    model = rig.cameras["main"].model
     table = rig.turntable
-    (window.project / "calibration.yaml").write_text(yaml.safe_dump({
-        "rotvis_calibration": 1, "cameras": {"main": {
-            "image_size": list(model.image_size),
-            "camera_matrix": model.camera_matrix.tolist(),
-            "dist_coeffs": model.dist_coeffs.tolist()}},
-        "turntable": {"frame": "main", "pan": table.pan.to_spec(),
-                      "tilt": table.tilt.to_spec(), "reading_noise_deg": 0.001}}))
+    twin_intrinsics(turntable={"frame": "main", "pan": table.pan.to_spec(),
+                               "tilt": table.tilt.to_spec(), "reading_noise_deg": 0.001})
     wizard = window.open_localize()
     capture = wizard.page(0)
     truth = {}
@@ -312,16 +282,12 @@ def test_rig_and_axes_from_the_simulated_rig(window, qtbot):
     assert abs(saved["turntable"]["skew_deg"] - 0.155) < 0.02
 
 
-def test_export_for_opencv_and_ros(window):
+def test_export_for_opencv_and_ros(window, twin_intrinsics):
     import cv2
     import yaml
 
     model = window.devices.rig.cameras["main"].model
-    (window.project / "calibration.yaml").write_text(yaml.safe_dump({
-        "rotvis_calibration": 1, "cameras": {"main": {
-            "image_size": list(model.image_size),
-            "camera_matrix": model.camera_matrix.tolist(),
-            "dist_coeffs": model.dist_coeffs.tolist()}}}))
+    twin_intrinsics()
     window.show_results()
     assert window.export_button.isEnabled()
     dialog = window.open_export()
@@ -336,21 +302,16 @@ def test_export_for_opencv_and_ros(window):
     assert not dialog.export() and "does not exist" in dialog.status.text()
 
 
-def test_menus_report_language_and_the_dialogs(window, qtbot, tmp_path):
+def test_menus_report_language_and_the_dialogs(window, qtbot, tmp_path, twin_intrinsics):
     """The report beside the calibration, the language kept for the next start, and the
     main window's dialogs photographed as the documentation tour does."""
-    import yaml
 
     from app.gui import i18n
     from app.gui.launch import tour_main_window
 
     assert not window.report_button.isEnabled()  # nothing calibrated yet
     model = window.devices.rig.cameras["main"].model
-    (window.project / "calibration.yaml").write_text(yaml.safe_dump({
-        "rotvis_calibration": 1, "cameras": {"main": {
-            "image_size": list(model.image_size),
-            "camera_matrix": model.camera_matrix.tolist(),
-            "dist_coeffs": model.dist_coeffs.tolist()}}}))
+    twin_intrinsics()
     window.show_results()
     report = window.write_report(open_it=False)
     assert report == window.project / "report.html"
@@ -373,7 +334,8 @@ def test_menus_report_language_and_the_dialogs(window, qtbot, tmp_path):
     assert all(p.stat().st_size > 3000 for p in shots)
 
 
-def test_offset_on_a_pi_controller_with_a_manual_stage(window, qtbot, pi_controller):
+def test_offset_on_a_pi_controller_with_a_manual_stage(window, qtbot, pi_controller,
+                                                       twin_intrinsics):
     """The sweep turns the pi-gcs controller (its axis "1") on a real serial port; the
     twin's camera sees the wall board at its angles; the distance is found, and with no
     motorized stage the operator is told how far and which way to move the camera, then
@@ -381,11 +343,12 @@ def test_offset_on_a_pi_controller_with_a_manual_stage(window, qtbot, pi_control
     import numpy as np
     import yaml
 
-    _true_intrinsics(window)
+    twin_intrinsics()
     wizard = window.open_offset()
     plan = wizard.page(0)
     plan.accuracy.setValue(0.1)
-    plan.plan()
+    with qtbot.waitSignal(plan.planned, timeout=60000):
+        plan.plan()
     assert "expected" in plan.suggestion.text()
     wizard.next()
     qtbot.waitUntil(lambda: wizard.currentId() == 2, timeout=180000)
@@ -420,14 +383,14 @@ def test_offset_on_a_pi_controller_with_a_manual_stage(window, qtbot, pi_control
 
 
 def test_the_controller_stops_answering_in_the_middle_of_the_sweep(window, qtbot,
-                                                                  pi_controller):
+                                                                  pi_controller, twin_intrinsics):
     """The cable pulled after a few frames: one sentence naming the device, no trace;
     the frames taken so far stay in the image set on disk."""
     import re
 
     import yaml
 
-    _true_intrinsics(window)
+    twin_intrinsics()
     wizard = window.open_offset()
     plan = wizard.page(0)
     plan.start.setValue(-10)

@@ -230,8 +230,9 @@ def test_the_offset_wizard_in_chinese(chinese, qtbot, tmp_path):
     assert plan.title() == "扫描方案" and "规划器" in plan.subTitle()
     assert "下一步" in wizard.button(QtWidgets.QWizard.NextButton).text()  # Qt's qtbase
     assert wizard.button(QtWidgets.QWizard.CancelButton).text() == "取消"
-    plan.accuracy.setValue(0.05)
-    plan.plan()  # a sentence with numbers, through its placeholders
+    plan.accuracy.setValue(0.1)
+    with qtbot.waitSignal(plan.planned, timeout=60000):
+        plan.plan()  # a sentence with numbers, through its placeholders
     assert "预计" in plan.suggestion.text() and "{" not in plan.suggestion.text()
     assert wizard.page(1).cancel_button.text() == "取消"
     pool.waitForDone(5000)

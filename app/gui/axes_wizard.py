@@ -24,7 +24,7 @@ import numpy as np
 
 from app.gui.job_page import JobPage
 from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
-from app.gui.widgets import TargetRow, view_3d
+from app.gui.widgets import TargetRow, offer_export, view_3d
 
 SOURCE, FIT, RESULTS = range(3)
 MAIN = "main"
@@ -414,6 +414,7 @@ class AxesWizard(QtWidgets.QWizard):
         self.setPage(FIT, FitPage(project, pool, devices))
         self.setPage(RESULTS, ResultsPage(project))
         self.resize(900, 720)
+        offer_export(self, project / "calibration.yaml")
 
     def reject(self) -> None:
         if self.page(FIT).worker is not None:

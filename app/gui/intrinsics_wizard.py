@@ -19,7 +19,7 @@ import numpy as np
 from app.gui.job_page import JobPage
 from app.gui.live_view import LiveView
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
-from app.gui.widgets import TargetRow
+from app.gui.widgets import TargetRow, offer_export
 from app.gui.worker import JobWorker
 
 SOURCE, LIVE, RUN, RESULTS = range(4)
@@ -483,6 +483,7 @@ class IntrinsicsWizard(QtWidgets.QWizard):
         self.setPage(RUN, RunPage(pool))
         self.setPage(RESULTS, ResultsPage(project, pool))
         self.resize(900, 700)
+        offer_export(self, project / "calibration.yaml")
 
     def manifest(self) -> str:
         """The image set to calibrate: the one captured live, or the one chosen."""

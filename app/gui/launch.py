@@ -115,7 +115,10 @@ def tour_offset(window, folder: Path) -> list[Path]:
     wizard = window.open_offset()
     plan = wizard.page(0)
     plan.accuracy.setValue(0.1)
+    planned = []
+    plan.planned.connect(lambda: planned.append(True))
     plan.plan()
+    wait_until(lambda: planned, 120, "the plan")
     shots = [_shoot(wizard, folder / "offset_1_plan.png")]
     wizard.next()
     shots.append(_shoot(wizard, folder / "offset_2_measuring.png"))

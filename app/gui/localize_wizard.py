@@ -19,7 +19,7 @@ import numpy as np
 
 from app.gui.job_page import JobPage
 from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
-from app.gui.widgets import TargetRow, number_box, view_3d
+from app.gui.widgets import TargetRow, number_box, offer_export, view_3d
 from app.gui.worker import JobWorker
 from core.jobs import Progress
 
@@ -437,6 +437,7 @@ class LocalizeWizard(QtWidgets.QWizard):
         self.addPage(LocatePage(project, pool))
         self.addPage(PositionsPage(project))
         self.resize(900, 720)
+        offer_export(self, project / "calibration.yaml")
 
     def reject(self) -> None:
         for page in (self.page(0), self.page(1)):

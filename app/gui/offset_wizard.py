@@ -20,7 +20,7 @@ import numpy as np
 
 from app.gui.job_page import JobPage
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
-from app.gui.widgets import TargetRow, number_box
+from app.gui.widgets import TargetRow, number_box, offer_export
 from app.gui.worker import JobWorker
 
 BOARD = "wall"  # the twin's static board before the main camera
@@ -37,15 +37,18 @@ PLAN_NOISE_PX, PLAN_READING_NOISE_DEG, PLAN_OFFSET_MM = 0.29, 0.003, 50.0
 class PlanPage(QtWidgets.QWizardPage):
     """How precise, which sweep (the planner's suggestion), from where."""
 
-    def __init__(self, project: Path, devices):
+    planned = QtCore.Signal()  # the plan (or why there is none) is shown
+
+    def __init__(self, project: Path, pool, devices):
         super().__init__()
-        self.project, self.devices = project, devices
+        self.project, self.pool, self.devices = project, pool, devices
+        self.worker = None
         self.setTitle(self.tr("The sweep"))
         self.setSubTitle(self.tr("The camera turns about the pan axis before a static board. "
                                  "Ask for an accuracy: the planner finds the shortest sweep "
                                  "that reaches it."))
-        self.accuracy = number_box(0.05, 0.005, 5.0, 0.01, 3)
-        plan = QtWidgets.QPushButton(self.tr("Plan the sweep"))
+        self.accuracy = number_box(0.1, 0.005, 5.0, 0.01, 3)
+        self.plan_button = plan = QtWidgets.QPushButton(self.tr("Plan the sweep"))
         plan.clicked.connect(self.plan)
         self.suggestion = QtWidgets.QLabel()
         self.suggestion.setWordWrap(True)
@@ -121,6 +124,9 @@ class PlanPage(QtWidgets.QWizardPage):
         return None
 
     def plan(self) -> None:
+        """The planner's sweep for the accuracy asked, worked out off the UI thread (it
+        weighs some fifty sweeps: seconds); `planned` is emitted once it is shown."""
+        from core.jobs import Progress
         from core.offset_plan import plan_offset_sweep
 
         camera = self.camera_model()
@@ -129,9 +135,32 @@ class PlanPage(QtWidgets.QWizardPage):
                                             "calibrate them first (Camera intrinsics)."))
             return
         noise_px, reading_noise_deg, offset_mm = self.planning_guesses()
-        result = plan_offset_sweep(camera, self.target(), self.board_distance.value(),
-                                   noise_px, self.accuracy.value(), offset_mm,
-                                   reading_noise_deg)
+        target, distance, accuracy = (self.target(), self.board_distance.value(),
+                                      self.accuracy.value())
+
+        def job():
+            yield Progress("planning", 0, 1)
+            return plan_offset_sweep(camera, target, distance, noise_px, accuracy, offset_mm,
+                                     reading_noise_deg)
+
+        self.plan_button.setEnabled(False)
+        self.suggestion.setText(self.tr("Planning…"))
+        self.worker = JobWorker(job)
+        self.worker.signals.finished.connect(self._planned)
+        self.worker.signals.failed.connect(self._not_planned)
+        self.pool.start(self.worker)
+
+    def _not_planned(self, sentence: str) -> None:
+        self.plan_button.setEnabled(True)
+        self.suggestion.setText(sentence)
+        self.planned.emit()
+
+    def _planned(self, result) -> None:
+        self.plan_button.setEnabled(True)
+        self.show_plan(result)
+        self.planned.emit()
+
+    def show_plan(self, result) -> None:
         if not result.options:
             self.suggestion.setText(self.tr("The camera does not see the whole board in any "
                                             "sweep the planner tries: check the board and "
@@ -585,13 +614,14 @@ class OffsetWizard(QtWidgets.QWizard):
         self.log = log
         self.setWindowTitle(self.tr("Optical centre to pan axis"))
         self.setWizardStyle(QtWidgets.QWizard.ModernStyle)
-        self.addPage(PlanPage(project, devices))
+        self.addPage(PlanPage(project, pool, devices))
         self.addPage(MeasurePage(project, pool, devices))
         self.addPage(ResultPage(project, pool, devices))
         self.resize(900, 720)
+        offer_export(self, project / "calibration.yaml")
 
     def reject(self) -> None:
-        for page in (self.page(1), self.page(2)):
+        for page in (self.page(0), self.page(1), self.page(2)):
             if page.worker is not None:
                 page.worker.cancel()
         super().reject()

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from app.gui.qt import QtWidgets
+from app.gui.qt import QtCore, QtWidgets
 
 
 def number_box(value: float, low: float, high: float, step: float,
@@ -73,3 +73,27 @@ class TargetRow(QtWidgets.QWidget):
         return Target.from_spec({"type": self.kind.currentText(),
                                  "grid": [self.cols.value(), self.rows.value()],
                                  "spacing_mm": self.spacing.value()}, where)
+
+
+def offer_export(wizard: QtWidgets.QWizard, calibration_file) -> None:
+    """An "Export…" button on the wizard's last page, once `calibration_file` exists: the
+    export dialog (OpenCV, ROS) for what the wizard wrote."""
+    from app.gui.export_dialog import ExportDialog
+
+    wizard.setButtonText(QtWidgets.QWizard.CustomButton1,
+                         QtCore.QCoreApplication.translate("Wizard", "Export…"))
+    wizard.setOption(QtWidgets.QWizard.HaveCustomButton1, True)
+    button = wizard.button(QtWidgets.QWizard.CustomButton1)
+    button.setVisible(False)
+
+    def follow(_page_id: int) -> None:
+        page = wizard.currentPage()
+        button.setVisible(page is not None and page.isFinalPage()
+                          and calibration_file.exists())
+
+    def export() -> None:
+        wizard.export_dialog = ExportDialog(calibration_file, wizard)
+        wizard.export_dialog.show()
+
+    wizard.currentIdChanged.connect(follow)
+    button.clicked.connect(export)

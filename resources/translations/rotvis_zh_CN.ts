@@ -663,6 +663,10 @@
         <translation>规划器需要主相机的内参：请先标定内参（相机内参）。</translation>
     </message>
     <message>
+        <source>Planning…</source>
+        <translation>正在规划…</translation>
+    </message>
+    <message>
         <source>The camera does not see the whole board in any sweep the planner tries: check the board and its distance.</source>
         <translation>在规划器尝试的任何扫描中，相机都看不到完整的标定板：请检查标定板及其距离。</translation>
     </message>
@@ -1288,6 +1292,13 @@
     <message>
         <source>rotvis target</source>
         <translation>rotvis 靶标</translation>
+    </message>
+</context>
+<context>
+    <name>Wizard</name>
+    <message>
+        <source>Export…</source>
+        <translation>导出…</translation>
     </message>
 </context>
 </TS>
