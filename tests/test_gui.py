@@ -112,6 +112,7 @@ def test_live_intrinsics_with_guidance_outliers_and_undistortion(window, qtbot):
     qtbot.waitUntil(lambda: len(live.guide.views) >= 12, timeout=120000)
     assert live.view.frames_per_second > 0 and live.hint.text() != first_hint
     assert live.guide.coverage().covered_fraction > 0.9
+    live.writer.waitForDone()  # each view written off the UI thread, in order
     manifest = yaml.safe_load(live.manifest.read_text())  # written after every view
     assert len(manifest["frames"]) == len(live.guide.views) and "simulated" in manifest
     wizard.next()

@@ -178,6 +178,10 @@ class LivePage(QtWidgets.QWizardPage):
         self.guide = self.imageset = self.camera = None
         self._points = self._previous = None
         self._image = None
+        self.writer = QtCore.QThreadPool()  # one thread: the writes land in order
+        self.writer.setMaxThreadCount(1)
+        self._writes: list[JobWorker] = []
+        self._numbered = 0
 
     def initializePage(self) -> None:
         from core.capture_guide import CaptureGuide
@@ -197,6 +201,7 @@ class LivePage(QtWidgets.QWizardPage):
         if self.devices.config.cameras[name]["backend"] == "twin":
             self.imageset.extra["simulated"] = {"acquired": "from the digital twin"}
         self.guide = CaptureGuide(size, target.pattern_size)
+        self._numbered, self._writes = 0, []
         self.taken.clear()
         self._show_guidance()
         self.view.start(self.camera, target, self.status.setText)
@@ -215,19 +220,17 @@ class LivePage(QtWidgets.QWizardPage):
 
     def capture(self) -> None:
         """Take the frame on screen (if the board is in it) into the image set."""
-        from core.files import write_png
         from core.imageset import Frame
 
         if self._points is None or self._image is None or self.guide is None:
             self.status.setText(self.tr("No board in view: nothing taken."))
             return
-        number = len(self.imageset.frames)
+        number = self._numbered
+        self._numbered += 1
         image = f"img/intrinsics_{self.camera_name}_{number:04d}.png"
-        (self.imageset.folder / "img").mkdir(parents=True, exist_ok=True)
-        write_png(self.imageset.path_of(image), self._image)
         self.imageset.frames.append(Frame(image, self.camera_name, BOARD, "intrinsics",
                                           shot=number))
-        self.manifest = self.imageset.save()
+        self._write((image, self._image))
         self.guide.add(self._points)
         self.taken.addItem(Path(image).name)
         self._previous = None  # the next capture needs the board held still again
@@ -241,9 +244,32 @@ class LivePage(QtWidgets.QWizardPage):
         self.taken.takeItem(row)
         del self.imageset.frames[row]
         self.guide.remove(row)
-        self.manifest = self.imageset.save()
+        self._write()
         self._show_guidance()
         self.completeChanged.emit()
+
+    def _write(self, png: tuple[str, np.ndarray] | None = None) -> None:
+        """The image set as it stands now (and a new view's PNG first) written off the UI
+        thread, in order: a PNG of 1.3 megapixels takes some 100 ms to write."""
+        from dataclasses import replace
+
+        from core.files import write_png
+        from core.jobs import Progress
+
+        snapshot = replace(self.imageset, frames=list(self.imageset.frames))
+
+        def job():
+            yield Progress("writing", 0, 1)
+            if png is not None:
+                (snapshot.folder / "img").mkdir(parents=True, exist_ok=True)
+                write_png(snapshot.path_of(png[0]), png[1])
+            return snapshot.save()
+
+        worker = JobWorker(job)
+        worker.signals.failed.connect(self.status.setText)
+        self._writes.append(worker)  # kept until its signals are handled
+        self.writer.start(worker)
+        self.manifest = snapshot.folder / "imageset.yaml"
 
     def _show_guidance(self) -> None:
         coverage = self.guide.coverage()
@@ -262,6 +288,7 @@ class LivePage(QtWidgets.QWizardPage):
 
     def validatePage(self) -> bool:
         self.view.stop()
+        self.writer.waitForDone()  # the set complete on disk before it is calibrated
         return True
 
 
