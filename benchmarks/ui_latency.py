@@ -85,6 +85,7 @@ def main() -> None:
         wizard.accept()
         meter.report("offset (plan, sweep, fit, alignment)")
         window.close()
+        app.processEvents()
 
 
 if __name__ == "__main__":
