@@ -171,8 +171,15 @@ def test_hardware_over_a_serial_port_and_a_controller_that_does_not_answer(windo
     finally:
         os.close(silent_master)
         os.close(silent)
-    assert "pi-gcs" in window.rig_label.text()  # still the rig connected before
+    assert "pi-gcs" in window.rig_label.text()  # still the rig connected before, open
+    assert window.devices.turntable._line._port.is_open  # not closed under its users
     assert "Not connected" in window.rig_error.text()
+    wizard = window.open_localize()  # its devices stay while it is open
+    with qtbot.waitSignal(window.connection_tried) as tried:
+        window.connect_hardware(window.devices.config)
+    assert tried.args == [False] and "close it first" in window.rig_error.text()
+    wizard.reject()
+    assert not window.open_wizards
     log = window.log_pane.toPlainText()
     assert "not connected" in log and "Traceback" not in log
 

@@ -56,6 +56,7 @@ class MainWindow(QtWidgets.QMainWindow):
         self.settings = settings or QtCore.QSettings("rotvis", "rotvis")
         self.pool = QtCore.QThreadPool()
         self.devices = None
+        self.open_wizards: set = set()
         self.resize(1000, 680)
 
         self.log_pane = LogPane()
@@ -174,7 +175,7 @@ class MainWindow(QtWidgets.QMainWindow):
             self._use(connect(simulated_hardware()))
 
     def _use(self, devices) -> None:
-        if self.devices is not None:
+        if self.devices is not None and self.devices is not devices:
             self.devices.close()
         self.devices = devices
         simulated = devices.simulated
@@ -199,7 +200,12 @@ class MainWindow(QtWidgets.QMainWindow):
         return dialog
 
     def connect_hardware(self, config: HardwareConfig) -> None:
+        """Open `config`'s devices in place of the rig's, unless a wizard is using those."""
         from devices.rig_devices import connect
+
+        if self.open_wizards:
+            self._not_connected(self.tr("a wizard is using the rig: close it first"))
+            return
 
         def job():
             yield Progress("connecting", 0, 1)
@@ -358,8 +364,11 @@ class MainWindow(QtWidgets.QMainWindow):
     # --- wizards -----------------------------------------------------------------------
 
     def _shown(self, wizard):
-        """Show a wizard; the results pane follows whatever it writes."""
+        """Show a wizard; the results pane follows whatever it writes. While it is open,
+        the rig's devices it was given stay connected."""
         wizard.written.connect(lambda _: self.show_results())
+        self.open_wizards.add(wizard)
+        wizard.finished.connect(lambda _: self.open_wizards.discard(wizard))
         wizard.show()
         return wizard
 

@@ -522,6 +522,10 @@
         <translation>已连接：{devices}</translation>
     </message>
     <message>
+        <source>a wizard is using the rig: close it first</source>
+        <translation>有向导正在使用该设备：请先关闭向导</translation>
+    </message>
+    <message>
         <source>Connecting…</source>
         <translation>正在连接…</translation>
     </message>
