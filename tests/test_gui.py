@@ -432,11 +432,12 @@ def test_the_controller_stops_answering_in_the_middle_of_the_sweep(window, qtbot
         config = hardware_from_document({**window.devices.config.to_document(),
                                          "turntable": {"driver": "pi-gcs", "port": server.port,
                                                        "axes": {"pan": "1", "tilt": "2"}}})
-        with qtbot.waitSignal(window.connection_tried, timeout=20000):
+        wizard.reject()  # the wizard lets the rig go; then the controller is reconnected
+        with qtbot.waitSignal(window.connection_tried, timeout=20000) as connected:
             window.connect_hardware(config)
+        assert connected.args == [True]
         with qtbot.waitSignal(window.homed, timeout=30000):
             window.home_turntable()
-        wizard.reject()
         wizard = window.open_offset()
         wizard.page(0).step.setValue(1)
         wizard.next()
