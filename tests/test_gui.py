@@ -98,6 +98,26 @@ def test_a_bad_image_set_says_why_in_one_sentence(window, qtbot):
     assert "intrinsics:" in window.log_pane.toPlainText()
 
 
+def test_an_image_set_with_missing_files_calibrates_the_rest_and_says_which(window, qtbot):
+    from core.jobs import run_job
+    from core.twin.scenarios import simulate
+
+    folder = window.project / "set"
+    manifest = run_job(simulate("intrinsics", folder))
+    missing = sorted((folder / "img").glob("*.png"))[2]
+    missing.unlink()
+    wizard = window.open_intrinsics()
+    wizard.page(0).saved.setChecked(True)
+    wizard.page(0).path.setText(str(manifest))
+    wizard.next()
+    qtbot.waitUntil(lambda: wizard.currentId() == 3, timeout=120000)
+    results = wizard.page(3)
+    assert results.table.item(0, 6).text() == "14"  # the other views calibrated
+    assert missing.name in results.warnings.text() and "Traceback" not in results.warnings.text()
+    assert any("warning:" in line and missing.name in line
+               for line in window.log_pane.toPlainText().splitlines())
+
+
 def test_live_intrinsics_with_guidance_outliers_and_undistortion(window, qtbot):
     """The simulated operator holds the board; new poses held still are taken
     automatically, the coverage and the hint follow; a view left out is left out."""

@@ -24,7 +24,7 @@ import numpy as np
 
 from app.gui.job_page import JobPage
 from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
-from app.gui.widgets import TargetRow, offer_export, view_3d
+from app.gui.widgets import TargetRow, offer_export, show_warnings, view_3d, warnings_label
 
 SOURCE, FIT, RESULTS = range(3)
 MAIN = "main"
@@ -289,6 +289,8 @@ class ResultsPage(QtWidgets.QWizardPage):
         layout.addLayout(self.views)
         layout.addWidget(self.summary)
         layout.addWidget(self.notice)
+        self.warnings = warnings_label()
+        layout.addWidget(self.warnings)
         layout.addLayout(self.holder, 1)
         self.view = None
 
@@ -297,6 +299,7 @@ class ResultsPage(QtWidgets.QWizardPage):
 
         imageset, batch = self.wizard().page(FIT).result
         self._thumbnails(imageset, batch)
+        show_warnings(self.warnings, batch.warnings, self.wizard().log)
         calibration = batch.calibration
         table = calibration["turntable"]
         pan, tilt = table["pan"], table["tilt"]

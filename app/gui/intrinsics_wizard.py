@@ -19,7 +19,7 @@ import numpy as np
 from app.gui.job_page import JobPage
 from app.gui.live_view import LiveView
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
-from app.gui.widgets import TargetRow, offer_export
+from app.gui.widgets import TargetRow, offer_export, show_warnings, warnings_label
 from app.gui.worker import JobWorker
 
 SOURCE, LIVE, RUN, RESULTS = range(4)
@@ -398,6 +398,8 @@ class ResultsPage(QtWidgets.QWizardPage):
         layout.addWidget(self.table)
         layout.addLayout(lower, 1)
         layout.addWidget(self.written)
+        self.warnings = warnings_label()
+        layout.addWidget(self.warnings)
         self.imageset = self.batch = self.worker = None
 
     def initializePage(self) -> None:
@@ -429,6 +431,7 @@ class ResultsPage(QtWidgets.QWizardPage):
         note = self.tr(" (from simulated images)") if "simulated" in imageset.extra else ""
         self.written.setText(self.tr("Written to {file}").format(file=output) + note)
         self.wizard().log(f"intrinsics: wrote {output}")
+        show_warnings(self.warnings, batch.warnings, self.wizard().log)
         self.wizard().written.emit(str(output))
 
     def _show_views(self, result) -> None:

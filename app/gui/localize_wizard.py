@@ -19,7 +19,14 @@ import numpy as np
 
 from app.gui.job_page import JobPage
 from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
-from app.gui.widgets import TargetRow, number_box, offer_export, view_3d
+from app.gui.widgets import (
+    TargetRow,
+    number_box,
+    offer_export,
+    show_warnings,
+    view_3d,
+    warnings_label,
+)
 from app.gui.worker import JobWorker
 from core.jobs import Progress
 
@@ -335,8 +342,10 @@ class PositionsPage(QtWidgets.QWizardPage):
         for table in (self.table, self.comparison):
             table.setMaximumHeight(150)
             table.horizontalHeader().setStretchLastSection(True)
+        self.warnings = warnings_label()
         layout = QtWidgets.QVBoxLayout(self)
         layout.addWidget(self.table)
+        layout.addWidget(self.warnings)
         layout.addWidget(self.notice)
         layout.addLayout(self.view_holder, 3)
         layout.addWidget(reference, 0, QtCore.Qt.AlignLeft)
@@ -348,6 +357,7 @@ class PositionsPage(QtWidgets.QWizardPage):
         from core.calibfile import load_calibration, merge_calibration, save_calibration
 
         batch = self.wizard().page(1).result
+        show_warnings(self.warnings, batch.warnings, self.wizard().log)
         located = batch.calibration["localization"]
         self.positions = located["positions"]
         self.table.setRowCount(len(self.positions))

@@ -20,7 +20,7 @@ import numpy as np
 
 from app.gui.job_page import JobPage
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
-from app.gui.widgets import TargetRow, number_box, offer_export
+from app.gui.widgets import TargetRow, number_box, offer_export, show_warnings, warnings_label
 from app.gui.worker import JobWorker
 
 BOARD = "wall"  # the twin's static board before the main camera
@@ -357,8 +357,10 @@ class ResultPage(QtWidgets.QWizardPage):
         plots = QtWidgets.QHBoxLayout()
         plots.addWidget(self.plot, 1)
         plots.addWidget(self.verification, 1)
+        self.warnings = warnings_label()
         layout = QtWidgets.QVBoxLayout(self)
         layout.addWidget(self.summary)
+        layout.addWidget(self.warnings)
         layout.addLayout(plots, 1)
         layout.addWidget(self.instructions)
         layout.addLayout(controls)
@@ -373,6 +375,7 @@ class ResultPage(QtWidgets.QWizardPage):
         from core.calibfile import load_calibration, merge_calibration, save_calibration
 
         batch = self.wizard().page(1).result
+        show_warnings(self.warnings, batch.warnings, self.wizard().log)
         offset = batch.calibration["offset"]
         move = offset["move_camera_mm"]
         std = offset.get("distance_std_mm")

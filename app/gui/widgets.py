@@ -97,3 +97,28 @@ def offer_export(wizard: QtWidgets.QWizard, calibration_file) -> None:
 
     wizard.currentIdChanged.connect(follow)
     button.clicked.connect(export)
+
+
+WARNINGS_SHOWN = 4  # the first few on the page; all of them in the log
+
+
+def warnings_label() -> QtWidgets.QLabel:
+    """Where a results page says what the step left out or could not read."""
+    label = QtWidgets.QLabel()
+    label.setWordWrap(True)
+    label.setStyleSheet("color: #a04000;")
+    label.setTextInteractionFlags(QtCore.Qt.TextSelectableByMouse)
+    return label
+
+
+def show_warnings(label: QtWidgets.QLabel, warnings: list[str], log) -> None:
+    """A step's warnings (`core.pipeline`'s, in its words: an image that does not read, a
+    view rejected, a frame left out) on its page, the first few, and each in the log."""
+    for warning in warnings:
+        log(f"warning: {warning}")
+    lines = warnings[:WARNINGS_SHOWN]
+    if len(warnings) > WARNINGS_SHOWN:
+        lines.append(QtCore.QCoreApplication.translate(
+            "Warnings", "… and {count} more, in the log.").format(
+            count=len(warnings) - WARNINGS_SHOWN))
+    label.setText("\n".join(lines))

@@ -1299,6 +1299,13 @@
     </message>
 </context>
 <context>
+    <name>Warnings</name>
+    <message>
+        <source>… and {count} more, in the log.</source>
+        <translation>… 另有 {count} 条，见日志。</translation>
+    </message>
+</context>
+<context>
     <name>Wizard</name>
     <message>
         <source>Export…</source>
