@@ -108,6 +108,7 @@ def warnings_label() -> QtWidgets.QLabel:
     label.setWordWrap(True)
     label.setStyleSheet("color: #a04000;")
     label.setTextInteractionFlags(QtCore.Qt.TextSelectableByMouse)
+    label.setVisible(False)  # until there is something to say
     return label
 
 
@@ -122,3 +123,4 @@ def show_warnings(label: QtWidgets.QLabel, warnings: list[str], log) -> None:
             "Warnings", "… and {count} more, in the log.").format(
             count=len(warnings) - WARNINGS_SHOWN))
     label.setText("\n".join(lines))
+    label.setVisible(bool(lines))
