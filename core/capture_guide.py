@@ -29,16 +29,12 @@ STEADY_PX = 2.0
 # A view is tilted when its `perspective` passes this: about 12 degrees with a lens
 # whose focal length is the image width, 24 degrees with one of twice that.
 TILTED = 0.2
-TILTS_WANTED = 4  # one each way: left, right, up, down
 VIEWS_WANTED = 15
 # The image's nine regions, as (column third, row third), and what to tell the operator.
 REGIONS = {(0, 0): "top left", (1, 0): "top", (2, 0): "top right",
            (0, 1): "left", (1, 1): "centre", (2, 1): "right",
            (0, 2): "bottom left", (1, 2): "bottom", (2, 2): "bottom right"}
-TILT_WORDS = {"left": "turn the board's left edge away from the camera",
-              "right": "turn the board's right edge away from the camera",
-              "up": "tip the board's top edge away from the camera",
-              "down": "tip the board's bottom edge away from the camera"}
+TILTS = ("left", "right", "up", "down")  # which edge of the board to turn away
 
 
 def perspective(points: np.ndarray, pattern_size: tuple[int, int],
@@ -71,21 +67,11 @@ def tilt_direction(points: np.ndarray, pattern_size: tuple[int, int],
 @dataclass(frozen=True)
 class Hint:
     """Where to hold the board next: `kind` region (`detail` one of REGIONS' names),
-    tilt (one of TILT_WORDS), more (how many views), or enough. The application words
-    it in the operator's language; `text` is the English."""
+    tilt (one of TILTS), more (how many views), or enough; the application words it in
+    the operator's language."""
 
     kind: str
     detail: str
-
-    def text(self) -> str:
-        if self.kind == "region":
-            return f"Hold the board so that it reaches the {self.detail} of the image."
-        if self.kind == "tilt":
-            return f"The image is covered; now {TILT_WORDS[self.detail]} (30 to 40 degrees)."
-        if self.kind == "more":
-            return (f"Good coverage and tilts; take {self.detail} more at varied places "
-                    "and angles.")
-        return "Enough views: go on to calibrate."
 
 
 @dataclass
@@ -127,7 +113,7 @@ class CaptureGuide:
         empty = self.empty_regions()
         if empty:
             return Hint("region", empty[0])
-        missing = [d for d in TILT_WORDS if d not in self.tilts()]
+        missing = [d for d in TILTS if d not in self.tilts()]
         if missing:
             return Hint("tilt", missing[0])
         if len(self.views) < VIEWS_WANTED:
