@@ -31,11 +31,11 @@ test: $(VENV)/.installed
 benchmark: $(VENV)/.installed
 	$(BIN)/python benchmarks/detection_speed.py
 
-# The Chinese strings from app/gui/*.py into the .ts (translations kept, those of texts
+# The Chinese strings from app/gui/ (and its wizards/) into the .ts (translations kept, those of texts
 # gone dropped), then the .qm the application loads; both are committed.
 TS := resources/translations/rotvis_zh_CN.ts
 translations: $(VENV)/.installed
-	$(BIN)/pyside6-lupdate app/gui/*.py -locations none -no-obsolete \
+	$(BIN)/pyside6-lupdate app/gui/*.py app/gui/wizards/*.py -locations none -no-obsolete \
 		-source-language en -target-language zh_CN -ts $(TS)
 	$(BIN)/pyside6-lrelease $(TS) -qm $(TS:.ts=.qm)
 

@@ -1,1 +1,1 @@
-"""rotvis front ends: the command line (`app.cli`) and, later, the desktop application."""
+"""rotvis front ends: the command line (`app.cli`) and the desktop application (`app.gui`)."""

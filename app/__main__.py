@@ -2,7 +2,7 @@
 
 import sys
 
-from app.cli import main
+from app.cli.main import main
 
 if __name__ == "__main__":  # not again in a process pool's workers, which import __main__
     sys.exit(main())

@@ -36,12 +36,12 @@ import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from core.axes import direction_error_deg, position_error_mm  # noqa: E402
-from core.imageset import load_imageset  # noqa: E402
+from core.formats.imageset import load_imageset  # noqa: E402
+from core.geometry.kinematics import Axis, Pose  # noqa: E402
 from core.jobs import run_job  # noqa: E402
-from core.kinematics import Axis, Pose  # noqa: E402
 from core.pipeline import run_batch  # noqa: E402
-from core.rig_extrinsics import rotation_error_deg  # noqa: E402
+from core.procedures.axes import direction_error_deg, position_error_mm  # noqa: E402
+from core.procedures.rig import rotation_error_deg  # noqa: E402
 from core.twin.scenarios import SimulationOptions, simulate  # noqa: E402
 
 FOLDER = Path(__file__).resolve().parents[1] / "build" / "bench-axes"

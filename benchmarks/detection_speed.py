@@ -26,10 +26,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from core.camera import CameraModel  # noqa: E402
-from core.detection import detect_files  # noqa: E402
+from core.detection.images import detect_files  # noqa: E402
+from core.geometry.camera import CameraModel  # noqa: E402
+from core.geometry.targets import Target  # noqa: E402
 from core.jobs import run_job  # noqa: E402
-from core.targets import Target  # noqa: E402
 from core.twin.poses import board_views  # noqa: E402
 from core.twin.render import Renderer  # noqa: E402
 

@@ -18,8 +18,8 @@ import numpy as np
 
 from app.gui.live_view import LiveView
 from app.gui.qt import QtWidgets
-from core.capture import Grab
-from devices.cameras import TwinHandheldCamera
+from core.acquisition.capture import Grab
+from devices.cameras.twin import TwinHandheldCamera
 
 SECONDS = 6.0
 

@@ -32,8 +32,8 @@ import yaml
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from benchmarks.axes_accuracy import rendered, true_intrinsics  # noqa: E402
-from core.calibfile import merge_calibration  # noqa: E402
-from core.imageset import load_imageset  # noqa: E402
+from core.calibration.document import merge_calibration  # noqa: E402
+from core.formats.imageset import load_imageset  # noqa: E402
 from core.jobs import run_job  # noqa: E402
 from core.pipeline import run_batch  # noqa: E402
 from core.twin.scenarios import simulate  # noqa: E402

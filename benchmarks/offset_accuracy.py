@@ -61,17 +61,17 @@ from benchmarks.seed000_tables import (  # noqa: E402
     rounding_allowance,
     row_distance,
 )
-from core.camera import CameraModel  # noqa: E402
 from core.errors import RotvisError  # noqa: E402
-from core.kinematics import Axis, Pose, rotation_about  # noqa: E402
-from core.offset import (  # noqa: E402
+from core.geometry.camera import CameraModel  # noqa: E402
+from core.geometry.kinematics import Axis, Pose, rotation_about  # noqa: E402
+from core.geometry.targets import Target  # noqa: E402
+from core.procedures.offset import (  # noqa: E402
     OffsetView,
     coordinate_transformation,
     cramer_rao_distance_std,
     joint_fit,
 )
-from core.offset_closed_form import closed_form_on_frames  # noqa: E402
-from core.targets import Target  # noqa: E402
+from core.procedures.offset_closed_form import closed_form_on_frames  # noqa: E402
 from core.twin.rig import board_facing, sees  # noqa: E402
 
 # seed 000's simulated geometry (its section 3; MATH.md section 4)

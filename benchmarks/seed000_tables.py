@@ -7,7 +7,7 @@ Table 2 is the linear model, Table 3 the distorted one (l computed as if linear)
 
 import numpy as np
 
-from core.offset_closed_form import distance_from_pairs
+from core.procedures.offset_closed_form import distance_from_pairs
 
 SEED_000 = {"f": (1700.0, 1700.0), "c": (600.0, 500.0)}
 TABLE_2 = [

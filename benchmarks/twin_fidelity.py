@@ -14,11 +14,11 @@ twin's renderer at 3 x 3 samples per pixel. Prints three tables:
    dots that localization uses), over distance and tilt, on a distortion-free camera
    with the same K: the error of rotvis's detected centres against the projected true
    centres, the exact perspective bias (centre of the dot's projected ellipse minus the
-   projected centre, `core.circle_bias`), and what is left of the error once the bias
+   projected centre, `core.geometry.circle_bias`), and what is left of the error once the bias
    is taken off (the detector's own error).
 
 Errors are image distances in pixels (origin at the centre of the top-left pixel);
-poses map board to camera (mm), x_cam = R @ x_board + t, board frame of `core.targets`.
+poses map board to camera (mm), x_cam = R @ x_board + t, board frame of `core.geometry.targets`.
 Everything runs on one core; the whole run takes about 20 s.
 
 Run: .venv/bin/python benchmarks/twin_fidelity.py
@@ -36,10 +36,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from core.camera import CameraModel  # noqa: E402
-from core.circle_bias import ellipse_centre_bias_px  # noqa: E402
-from core.detection import NotFound, detect_target  # noqa: E402
-from core.targets import Target  # noqa: E402
+from core.detection.points import NotFound, detect_target  # noqa: E402
+from core.geometry.camera import CameraModel  # noqa: E402
+from core.geometry.circle_bias import ellipse_centre_bias_px  # noqa: E402
+from core.geometry.targets import Target  # noqa: E402
 from core.twin.poses import board_views  # noqa: E402
 from core.twin.render import Renderer  # noqa: E402
 

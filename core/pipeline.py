@@ -14,17 +14,17 @@ from pathlib import Path
 
 import numpy as np
 
-from core.calibfile import (
+from core.calibration.document import (
     camera_model_spread,
     load_calibration,
     merge_calibration,
     new_calibration,
 )
-from core.detection import Detection, detect_files
+from core.detection.images import Detection, detect_files
 from core.errors import InputError, TargetNotFound
-from core.imageset import ImageSet
-from core.intrinsics import IntrinsicsOptions, IntrinsicsResult, calibrate_intrinsics
+from core.formats.imageset import ImageSet
 from core.jobs import Job, Progress
+from core.procedures.intrinsics import IntrinsicsOptions, IntrinsicsResult, calibrate_intrinsics
 
 STEPS = ("intrinsics", "rig", "axes", "offset", "localize")
 STEP_ROLES = {"intrinsics": ("intrinsics",), "rig": ("rig", "register"),
@@ -166,7 +166,7 @@ def run_batch(imageset: ImageSet, steps: list[str] | None = None,
 
 def _intrinsics(calibration: dict, names) -> dict:
     """The camera models of `names`, or InputError naming the first without intrinsics."""
-    from core.calibfile import camera_model
+    from core.calibration.document import camera_model
 
     models = {}
     for name in sorted(names):
@@ -202,8 +202,8 @@ def rig_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
              cache_folder: str | None = None) -> Job[StepReport]:
     """The auxiliary cameras' poses in aux1 from `rig` shots (chained, then refined
     jointly), and the main camera's from `register` shots when the set has them."""
-    from core.kinematics import Pose
-    from core.rig_extrinsics import BoardView, fit_rig, register
+    from core.geometry.kinematics import Pose
+    from core.procedures.rig import BoardView, fit_rig, register
 
     frames = [f for f in imageset.frames if f.role in STEP_ROLES["rig"]]
     for index, frame in enumerate(imageset.frames):
@@ -246,9 +246,9 @@ def axes_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
     """The pan and tilt axes from the auxiliary cameras' `axis-pan` and `axis-tilt` frames:
     the joint fit (the result) and seed 001's pipeline beside it, in aux1 and, when the
     main camera is registered, in its frame at pan = tilt = 0."""
-    from core.axes import AxisView, carried_into, joint_axes, paper_axes, sweep_rms_mm
-    from core.axes_checks import consistent_corner_order
-    from core.kinematics import Pose
+    from core.geometry.kinematics import Pose
+    from core.procedures.axes import AxisView, carried_into, joint_axes, paper_axes, sweep_rms_mm
+    from core.procedures.axes_checks import consistent_corner_order
 
     frames = [f for f in imageset.frames if f.role in STEP_ROLES["axes"]]
     for index, frame in enumerate(imageset.frames):
@@ -301,7 +301,7 @@ def axes_step(imageset: ImageSet, calibration: dict, workers: int | None = None,
                     "board_centre_at_zero_mm": centre}
     section = dict(in_reference)
     if "main_in_reference" in calibration:  # the registration's uncertainty adds to theirs
-        from core.rig_extrinsics import CameraPose
+        from core.procedures.rig import CameraPose
 
         main = CameraPose.from_section(calibration["main_in_reference"])
         section = {"frame": "main",
@@ -339,7 +339,7 @@ ALL_ROUND_DEG = 330.0  # a sweep this wide calibrates every angle of its axis
 def _calibrated_ranges(sweeps: dict) -> dict:
     """The readings each axis was calibrated over, (min, max) deg; an axis swept all
     round is left out (every reading of it is inside)."""
-    from core.axes_checks import sweep_coverage_deg
+    from core.procedures.axes_checks import sweep_coverage_deg
 
     out = {}
     for name, views in sweeps.items():
@@ -356,7 +356,7 @@ def _first_view_of(views: list, shot: int):
 def _placed_cameras(calibration: dict) -> dict:
     """The auxiliary cameras' poses in the reference (`CameraPose`) that `calibration`
     holds, the reference's own left out."""
-    from core.rig_extrinsics import CameraPose
+    from core.procedures.rig import CameraPose
 
     return {name: CameraPose.from_section(entry["pose_in_reference"])
             for name, entry in calibration.get("cameras", {}).items()
@@ -375,8 +375,13 @@ def offset_step(imageset: ImageSet, calibration: dict, workers: int | None = Non
     """Seed 000's procedure: the distance of the optical centre from the pan axis, its
     direction and the move, by the joint fit (the result), the coordinate-transformation
     method and the closed form (beside it); the check of `offset-verify` frames."""
-    from core.offset import OffsetView, coordinate_transformation, joint_fit, verification
-    from core.offset_closed_form import closed_form_on_frames
+    from core.procedures.offset import (
+        OffsetView,
+        coordinate_transformation,
+        joint_fit,
+        verification,
+    )
+    from core.procedures.offset_closed_form import closed_form_on_frames
 
     frames = [f for f in imageset.frames if f.role in STEP_ROLES["offset"]]
     if not frames:
@@ -452,7 +457,7 @@ def localize_step(imageset: ImageSet, calibration: dict, workers: int | None = N
                   cache_folder: str | None = None) -> Job[StepReport]:
     """Seed 001's omnidirectional localization: every `position` of the `localize` frames
     in the main camera's frame at pan = tilt = 0, through the calibrated axes."""
-    from core.localize import LocalizeView, locate, turntable_from_calibration
+    from core.procedures.localize import LocalizeView, locate, turntable_from_calibration
 
     frames = [f for f in imageset.frames if f.role in STEP_ROLES["localize"]]
     table = turntable_from_calibration(calibration)
@@ -512,8 +517,8 @@ def localize_step(imageset: ImageSet, calibration: dict, workers: int | None = N
 def _small_sweep(camera, target, sweep, estimate, noise_px: float) -> str:
     """What a sweep too small gives, and what three times its range would (the bound on
     this geometry, as measured, with the same step and the readings' noise)."""
-    from core.offset import cramer_rao_distance_std
-    from core.pnp import board_pose
+    from core.geometry.pnp import board_pose
+    from core.procedures.offset import cramer_rao_distance_std
 
     readings = np.array(sorted(v.reading_deg for v in sweep))
     step = float(np.min(np.diff(readings)))

@@ -7,37 +7,37 @@ from core.errors import InputError
 
 
 def _pi_gcs(port: str, **options):
-    from devices.pi_gcs import PiGcsController
+    from devices.controllers.pi_gcs import PiGcsController
 
     return PiGcsController(port, **options)
 
 
 def _grbl(port: str, **options):
-    from devices.grbl import GrblController
+    from devices.controllers.grbl import GrblController
 
     return GrblController(port, **options)
 
 
 def _grbl_emulator():
-    from devices.grbl_emulator import GrblEmulator
+    from devices.emulators.grbl import GrblEmulator
 
     return GrblEmulator()
 
 
 def _sim(port: str, **options):
-    from devices.sim_motion import sim_turntable
+    from devices.controllers.sim import sim_turntable
 
     return sim_turntable(port or "twin")
 
 
 def _sim_stage(port: str, **options):
-    from devices.sim_motion import sim_stage
+    from devices.controllers.sim import sim_stage
 
     return sim_stage(port or "twin")
 
 
 def _pi_gcs_emulator():
-    from devices.pi_gcs_emulator import PiGcsEmulator
+    from devices.emulators.pi_gcs import PiGcsEmulator
 
     return PiGcsEmulator()
 
@@ -51,7 +51,7 @@ EMULATORS = {"pi-gcs": _pi_gcs_emulator, "grbl": _grbl_emulator}
 
 
 def open_controller(driver: str, port: str, **options):
-    """A connected `core.motion.MotionController`; InputError for an unknown driver."""
+    """A connected `core.acquisition.motion.MotionController`; InputError for an unknown driver."""
     if driver not in DRIVERS:
         raise InputError(f"unknown driver {driver!r} (this version has: "
                          f"{', '.join(DRIVERS)})", "--driver")
@@ -63,3 +63,25 @@ def new_emulator(driver: str):
         raise InputError(f"no emulator for {driver!r} (this version emulates: "
                          f"{', '.join(EMULATORS)})")
     return EMULATORS[driver]()
+
+
+def open_camera(name: str, spec: dict, turntable, axes: dict[str, str], stage=None,
+                stage_axes: dict[str, str] | None = None):
+    """A camera from a sequence file's entry: backend opencv (source), replay
+    (imageset, camera) or twin (target, camera: the rig's camera, default `name`; riding
+    `stage` when given)."""
+    backend = spec.get("backend")
+    if backend == "opencv":
+        from devices.cameras.opencv import OpenCvCamera
+
+        return OpenCvCamera(str(spec.get("source", "0")))
+    if backend == "replay":
+        from devices.cameras.replay import ReplayCamera
+
+        return ReplayCamera(spec["imageset"], spec.get("camera", name))
+    if backend == "twin":
+        from devices.cameras.twin import TwinLiveCamera
+
+        return TwinLiveCamera(spec.get("camera", name), spec["target"], turntable, axes,
+                              stage=stage, stage_axes=stage_axes)
+    raise InputError(f"camera {name}: backend {backend!r} is not one of opencv, replay, twin")

@@ -1,4 +1,4 @@
-"""The rig's devices opened from a `core.hardware.HardwareConfig`: the turntable, the
+"""The rig's devices opened from a `core.acquisition.hardware.HardwareConfig`: the turntable, the
 stage (if any) and the cameras, built once by the application and handed to every
 wizard (no globals), closed together.
 
@@ -11,9 +11,10 @@ operator holding it instead.
 
 from __future__ import annotations
 
+from core.acquisition.hardware import HardwareConfig
 from core.errors import InputError
-from core.hardware import HardwareConfig
-from devices.cameras import OpenCvCamera, TwinHandheldCamera, TwinLiveCamera
+from devices.cameras.opencv import OpenCvCamera
+from devices.cameras.twin import TwinHandheldCamera, TwinLiveCamera
 from devices.registry import open_controller
 
 SETTLE_S = 0.2  # a real turntable, after on-target and before the image (s)
@@ -52,12 +53,12 @@ class RigDevices:
         return self.config.cameras.get(camera, {}).get("backend") == "twin"
 
     def sequence_turntable(self) -> dict:
-        """The turntable entry of a `core.acquisition.Sequence` (driver, port, the
+        """The turntable entry of a `core.acquisition.sequences.Sequence` (driver, port, the
         controller's names of pan and tilt)."""
         return self.config.turntable.to_spec()
 
     def camera(self, name: str, target: str, held_by_hand: bool = False):
-        """The `core.capture.Camera` called `name`, watching `target` (for the twin: the
+        """The `core.acquisition.capture.Camera` called `name`, watching `target` (for the twin: the
         rig's target of that name)."""
         spec = self.config.cameras.get(name)
         if spec is None:

@@ -136,7 +136,7 @@ a = Analysis(
         (str(ROOT / "resources" / "icons" / "rotvis.png"), "resources/icons"),
     ],
     # the pools' workers import these by name (pickled functions), not through __main__
-    hiddenimports=["core.detection", "core.twin.scenarios"],
+    hiddenimports=["core.detection.images", "core.twin.scenarios"],
     excludes=EXCLUDES,
     noarchive=False,
 )

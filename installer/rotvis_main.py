@@ -33,14 +33,14 @@ def _main() -> int:
     method = os.environ.get("ROTVIS_POOL_START_METHOD")
     if method:
         _start_pools_with(method)
-    from app.cli import main
+    from app.cli.main import main
 
     return main(argv)
 
 
 def _start_pools_with(method: str) -> None:
-    """Replace the pools' choice of start method (core.detection._pool_context)."""
-    import core.detection
+    """Replace the pools' choice of start method (core.detection.images.process_pool_context)."""
+    import core.detection.images
 
     if method not in multiprocessing.get_all_start_methods():
         sys.exit(f"rotvis: error: ROTVIS_POOL_START_METHOD={method}: this platform has "
@@ -49,10 +49,10 @@ def _start_pools_with(method: str) -> None:
     def context():
         chosen = multiprocessing.get_context(method)
         if method == "forkserver":
-            chosen.set_forkserver_preload(["core.detection"])
+            chosen.set_forkserver_preload(["core.detection.images"])
         return chosen
 
-    core.detection._pool_context = context
+    core.detection.images.process_pool_context = context
 
 
 if __name__ == "__main__":

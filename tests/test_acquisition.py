@@ -10,13 +10,14 @@ import sys
 import pytest
 import yaml
 
-from core.acquisition import acquire, load_sequence
+from core.acquisition.sequences import acquire, load_sequence
 from core.errors import DeviceError, InputError
-from core.imageset import load_imageset
+from core.formats.imageset import load_imageset
 from core.jobs import run_job
 from core.twin.rig import default_rig
-from devices.cameras import ReplayCamera, TwinLiveCamera
-from devices.sim_motion import sim_turntable
+from devices.cameras.replay import ReplayCamera
+from devices.cameras.twin import TwinLiveCamera
+from devices.controllers.sim import sim_turntable
 
 SEQUENCE = {
     "rotvis_sequence": 1,
@@ -85,7 +86,7 @@ def test_a_camera_that_fails_keeps_the_frames_taken(tmp_path):
 
 
 def test_rotvis_acquire_turns_the_emulated_controller(tmp_path, capsys):
-    from app.cli import main
+    from app.cli.main import main
 
     emulator = subprocess.Popen([sys.executable, "-m", "app", "device", "emulate", "pi-gcs"],
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

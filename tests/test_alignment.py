@@ -6,11 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core.alignment import align
 from core.errors import DegenerateGeometry
 from core.jobs import run_job
-from devices.cameras import TwinLiveCamera
-from devices.sim_motion import sim_stage, sim_turntable
+from core.procedures.alignment import align
+from devices.cameras.twin import TwinLiveCamera
+from devices.controllers.sim import sim_stage, sim_turntable
 
 
 def _rig():
@@ -57,7 +57,7 @@ def test_a_sweep_that_loses_the_target():
 def test_rotvis_align_on_the_simulated_rig(tmp_path, capsys):
     import yaml
 
-    from app.cli import main
+    from app.cli.main import main
     from core.twin.rig import default_rig
 
     model = default_rig().cameras["main"].model

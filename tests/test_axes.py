@@ -8,7 +8,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from core.axes import (
+from core.errors import DegenerateGeometry
+from core.geometry.kinematics import Axis, Pose
+from core.geometry.targets import Target
+from core.procedures.axes import (
     AxisView,
     board_circles,
     carried_into,
@@ -17,10 +20,7 @@ from core.axes import (
     paper_axes,
     position_error_mm,
 )
-from core.axes_checks import circle_rms_mm, consistent_corner_order, half_turn_ids
-from core.errors import DegenerateGeometry
-from core.kinematics import Axis, Pose
-from core.targets import Target
+from core.procedures.axes_checks import circle_rms_mm, consistent_corner_order, half_turn_ids
 from core.twin.rig import default_rig, sees
 
 RIG = default_rig()
@@ -188,9 +188,9 @@ def test_batch_rig_and_axes_on_the_twin(tmp_path, capsys):
     """The rendered axes scenario through rotvis batch: rig, registration, axes in main."""
     import yaml
 
-    from app.cli import main
+    from app.cli.main import main
+    from core.geometry.kinematics import Axis
     from core.jobs import run_job
-    from core.kinematics import Axis
     from core.twin.rig import load_rig
     from core.twin.scenarios import simulate
 

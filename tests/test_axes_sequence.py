@@ -10,7 +10,8 @@ from collections import Counter
 import numpy as np
 import pytest
 
-from core.acquisition import (
+from core.acquisition.capture import Grab
+from core.acquisition.sequences import (
     PAN_SWEEP_DEG,
     RIG_PAN_DEG,
     TILT_SWEEP_DEG,
@@ -18,11 +19,10 @@ from core.acquisition import (
     angle_range,
     axes_procedure,
 )
-from core.capture import Grab
 from core.errors import InputError
-from core.imageset import load_imageset
+from core.formats.imageset import load_imageset
+from core.geometry.targets import Target
 from core.jobs import run_job
-from core.targets import Target
 
 TURNTABLE = {"driver": "pi-gcs", "port": "/dev/ttyUSB0", "axes": {"pan": "1", "tilt": "2"}}
 BOARD = Target("chessboard", (11, 8), 25.0)

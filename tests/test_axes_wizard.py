@@ -11,8 +11,8 @@ import time
 import pytest
 import yaml
 
-from core.acquisition import angle_range
-from core.imageset import load_imageset
+from core.acquisition.sequences import angle_range
+from core.formats.imageset import load_imageset
 from core.twin.scenarios import _turntable_truth
 
 CAMERAS = ("main", "aux1", "aux2", "aux3", "aux4")

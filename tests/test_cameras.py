@@ -8,8 +8,10 @@ import numpy as np
 import pytest
 
 from core.errors import DeviceError
-from devices.cameras import OpenCvCamera, TwinLiveCamera, open_camera
-from devices.sim_motion import sim_turntable
+from devices.cameras.opencv import OpenCvCamera
+from devices.cameras.twin import TwinLiveCamera
+from devices.controllers.sim import sim_turntable
+from devices.registry import open_camera
 
 
 def test_a_video_file_through_opencv(tmp_path):

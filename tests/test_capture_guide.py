@@ -6,11 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core.capture_guide import CaptureGuide, is_steady, tilt_direction
-from core.detection import NotFound, detect_live, detect_target
-from core.kinematics import Pose
+from core.detection.points import NotFound, detect_live, detect_target
+from core.geometry.kinematics import Pose
+from core.procedures.capture_guide import CaptureGuide, is_steady, tilt_direction
 from core.twin.rig import default_rig
-from devices.cameras import TwinHandheldCamera
+from devices.cameras.twin import TwinHandheldCamera
 
 
 def _seen(rotvec_deg, distance_mm=900.0):  # +y turn: the right edge nearer

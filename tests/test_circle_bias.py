@@ -4,7 +4,7 @@ import cv2
 import numpy as np
 import pytest
 
-from core.circle_bias import ellipse_centre_bias_px
+from core.geometry.circle_bias import ellipse_centre_bias_px
 
 K = np.array([[1700.0, 0.0, 639.5], [0.0, 1700.0, 511.5], [0.0, 0.0, 1.0]])
 RADIUS_MM = 3.75

@@ -11,7 +11,7 @@ import cv2
 import pytest
 import yaml
 
-from app.cli import main
+from app.cli.main import main
 from tests.conftest import write_manifest
 
 LEFT = {"type": "chessboard", "grid": [9, 6], "spacing_mm": 1.0}
@@ -50,7 +50,7 @@ def test_intrinsics_json_and_rerun_from_cache(left_set, tmp_path, capsys):
     result = json.loads(stdout)
     assert result["cameras"]["main"]["views_used"] == 13
     assert out.exists()
-    from core.detection import DetectionCache
+    from core.detection.images import DetectionCache
     cached = list(DetectionCache.default_folder().glob("*.json"))
     assert len(cached) == 13
     code, again, _ = _run(["intrinsics", str(left_set), "-o", str(out), "--json", "-q"], capsys)

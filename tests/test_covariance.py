@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from core.covariance import robust_covariance
+from core.geometry.covariance import robust_covariance
 
 X = np.linspace(-1.0, 1.0, 10)
 CLUSTERS = np.repeat(np.arange(40), 10)  # 40 images of 10 points each
@@ -49,7 +49,7 @@ def test_prior_rows_enter_by_their_information():
 
 def test_held_covariance_against_monte_carlo():
     """y = a + b x + c x^2 fitted for (a, b) with c held at a value that errs by sigma_c."""
-    from core.covariance import held_covariance
+    from core.geometry.covariance import held_covariance
 
     x = np.linspace(-1.0, 1.0, 50)
     design = np.column_stack([np.ones(50), x])

@@ -8,10 +8,10 @@ import cv2
 import numpy as np
 import pytest
 
-from core.camera import CameraModel
-from core.detection import DetectionCache, detect_file, detect_files
+from core.detection.images import DetectionCache, detect_file, detect_files
+from core.geometry.camera import CameraModel
+from core.geometry.targets import Target
 from core.jobs import run_job
-from core.targets import Target
 from core.twin.poses import board_views
 from core.twin.render import Renderer
 
@@ -132,7 +132,7 @@ def test_cancel_between_images(four_images):
 def test_corners_numbered_the_same_however_the_board_is_turned(tmp_path, roll_deg):
     """Point 0 is the corner whose diagonal square is black, whichever way the corners come:
     the truth's order is kept and its reverse is turned back."""
-    from core.detection import _turned_over
+    from core.detection.points import _turned_over
 
     rng = np.random.default_rng(1)
     centre = CHESSBOARD.object_points().mean(axis=0)

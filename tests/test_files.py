@@ -5,16 +5,16 @@ import numpy as np
 import pytest
 import yaml
 
-from core.calibfile import (
+from core.calibration.document import (
     camera_model,
     load_calibration,
     merge_calibration,
     save_calibration,
 )
 from core.errors import InputError, SchemaError
-from core.export import export_camera, ros_camera_info
 from core.files import write_with
-from core.imageset import load_imageset
+from core.formats.export import export_camera, ros_camera_info
+from core.formats.imageset import load_imageset
 from tests.conftest import write_manifest
 
 BOARD = {"type": "chessboard", "grid": [9, 6], "spacing_mm": 25.0}

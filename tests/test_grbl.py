@@ -9,9 +9,9 @@ import time
 import pytest
 
 from core.errors import DeviceError, InputError
-from devices.grbl import GrblController
-from devices.grbl_emulator import GrblEmulator
-from devices.pty_server import PtyServer
+from devices.controllers.grbl import GrblController
+from devices.emulators.grbl import GrblEmulator
+from devices.emulators.pty_server import PtyServer
 
 
 @pytest.fixture
@@ -118,7 +118,7 @@ def test_a_disconnect_in_the_middle_of_a_move(server, controller):
 
 
 def test_rotvis_device_on_grbl(server, capsys):
-    from app.cli import main
+    from app.cli.main import main
 
     common = ["--driver", "grbl", "--port", server.port]
     assert main(["device", "home", *common]) == 0

@@ -15,9 +15,9 @@ from app.gui.qt import QtCore, QtWidgets
 def pi_controller(window, qtbot):
     """The window connected to a pi-gcs controller emulated on a real pseudo-terminal
     (pan "1", tilt "2"), the twin's cameras, no stage; homed. Yields the server."""
-    from core.hardware import hardware_from_document
-    from devices.pi_gcs_emulator import PiGcsEmulator
-    from devices.pty_server import PtyServer
+    from core.acquisition.hardware import hardware_from_document
+    from devices.emulators.pi_gcs import PiGcsEmulator
+    from devices.emulators.pty_server import PtyServer
 
     with PtyServer(PiGcsEmulator()) as server:
         config = hardware_from_document({
@@ -160,8 +160,8 @@ def test_hardware_over_a_serial_port_and_a_controller_that_does_not_answer(windo
 
     import yaml
 
-    from devices.pi_gcs_emulator import PiGcsEmulator
-    from devices.pty_server import PtyServer
+    from devices.emulators.pi_gcs import PiGcsEmulator
+    from devices.emulators.pty_server import PtyServer
 
     dialog = window.open_hardware()
     with PtyServer(PiGcsEmulator()) as server:
@@ -443,9 +443,9 @@ def test_the_controller_stops_answering_in_the_middle_of_the_sweep(window, qtbot
         plan.angles()[:len(frames)], abs=1e-3)
     assert f"{len(frames)} of 21 frames" in measure.kept.text()
     # connected again: the same sweep keeps those frames and takes only the rest
-    from core.hardware import hardware_from_document
-    from devices.pi_gcs_emulator import PiGcsEmulator
-    from devices.pty_server import PtyServer
+    from core.acquisition.hardware import hardware_from_document
+    from devices.emulators.pi_gcs import PiGcsEmulator
+    from devices.emulators.pty_server import PtyServer
 
     kept = {f["image"]: (folder / f["image"]).stat().st_mtime_ns for f in frames}
     with PtyServer(PiGcsEmulator()) as server:
@@ -502,7 +502,7 @@ def test_localization_on_a_real_camera_offers_no_simulated_target(window, qtbot,
     import cv2
     import numpy as np
 
-    from core.hardware import hardware_from_document
+    from core.acquisition.hardware import hardware_from_document
 
     frames = tmp_path / "frames"
     frames.mkdir()

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import pytest
 
+from core.acquisition.hardware import hardware_from_document, simulated_hardware
 from core.errors import InputError
-from core.hardware import hardware_from_document, simulated_hardware
-from devices.pi_gcs_emulator import PiGcsEmulator
-from devices.pty_server import PtyServer
+from devices.emulators.pi_gcs import PiGcsEmulator
+from devices.emulators.pty_server import PtyServer
 from devices.rig_devices import connect
 
 

@@ -23,8 +23,8 @@ ROOT = Path(__file__).resolve().parents[1]
 TS = i18n.translations_dir() / "rotvis_zh_CN.ts"
 QM = TS.with_suffix(".qm")
 # the files whose every user-visible string is wrapped (the others' owners add theirs)
-WRAPPED = ["axes_wizard.py", "offset_wizard.py", "localize_wizard.py", "export_dialog.py",
-           "job_page.py", "worker.py"]
+WRAPPED = ["wizards/axes.py", "wizards/offset.py", "wizards/localize.py", "export_dialog.py",
+           "wizards/job_page.py", "worker.py"]
 
 
 def _tool(name: str) -> str:
@@ -93,7 +93,7 @@ def test_the_ts_holds_every_text_of_the_sources(tmp_path):
     """lupdate on a copy finds no text the committed .ts lacks: `make translations` ran."""
     copy = tmp_path / TS.name
     shutil.copy(TS, copy)
-    subprocess.run([_tool("lupdate"), *sorted(map(str, (ROOT / "app" / "gui").glob("*.py"))),
+    subprocess.run([_tool("lupdate"), *sorted(map(str, (ROOT / "app" / "gui").rglob("*.py"))),
                     "-locations", "none", "-no-obsolete", "-source-language", "en",
                     "-target-language", "zh_CN", "-ts", str(copy)],
                    check=True, capture_output=True)
@@ -183,7 +183,7 @@ text = QtCore.QCoreApplication.translate("Progress", stage)
 
 
 def test_the_stages_of_core_jobs_are_in_the_translations():
-    from app.gui.job_page import STAGES
+    from app.gui.wizards.job_page import STAGES
 
     stages = set()
     for path in (ROOT / "core").rglob("*.py"):
@@ -216,8 +216,8 @@ def test_the_export_dialog_in_chinese(chinese, qtbot, tmp_path):
 
 
 def test_the_offset_wizard_in_chinese(chinese, qtbot, tmp_path):
-    from app.gui.offset_wizard import OffsetWizard
-    from core.hardware import simulated_hardware
+    from app.gui.wizards.offset import OffsetWizard
+    from core.acquisition.hardware import simulated_hardware
     from devices.rig_devices import connect
 
     pool = QtCore.QThreadPool()
@@ -240,7 +240,7 @@ def test_the_offset_wizard_in_chinese(chinese, qtbot, tmp_path):
 
 
 def test_english_again_once_the_translators_are_out(qapp, qtbot, tmp_path):
-    from app.gui.axes_wizard import AxesWizard
+    from app.gui.wizards.axes import AxesWizard
 
     i18n.install_translators("zh_CN", qapp)
     i18n.install_translators("zh_CN", qapp)  # a second call replaces, does not stack
@@ -250,7 +250,7 @@ def test_english_again_once_the_translators_are_out(qapp, qtbot, tmp_path):
         == "辅助相机与转轴"
     assert i18n.install_translators("en", qapp) == []
     assert not qapp.findChildren(QtCore.QTranslator, "rotvis-translator")
-    from core.hardware import simulated_hardware
+    from core.acquisition.hardware import simulated_hardware
     from devices.rig_devices import connect
 
     wizard = AxesWizard(tmp_path, QtCore.QThreadPool(), connect(simulated_hardware()),

@@ -6,11 +6,11 @@ import cv2
 import numpy as np
 import pytest
 
-from core.camera import CameraModel
-from core.detection import Detection
+from core.detection.images import Detection
 from core.errors import DegenerateGeometry
-from core.intrinsics import IntrinsicsOptions, calibrate_intrinsics
-from core.targets import Target
+from core.geometry.camera import CameraModel
+from core.geometry.targets import Target
+from core.procedures.intrinsics import IntrinsicsOptions, calibrate_intrinsics
 
 TRUTH = CameraModel(np.array([[1700.0, 0, 630.0], [0, 1702.0, 500.0], [0, 0, 1]]),
                     np.array([-0.2, 0.15, 0.001, -0.0008, -0.05]), (1280, 1024))

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from core.kinematics import (
+from core.geometry.kinematics import (
     Axis,
     Pose,
     miss_distance_mm,

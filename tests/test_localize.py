@@ -6,16 +6,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core.circle_bias import ellipse_centre_bias_px
 from core.errors import InputError
-from core.localize import (
+from core.geometry.circle_bias import ellipse_centre_bias_px
+from core.geometry.targets import Target
+from core.procedures.localize import (
     CalibratedTurntable,
     LocalizeView,
     locate,
     read_reference_distances,
     reference_comparison,
 )
-from core.targets import Target
 from core.twin.rig import board_facing, default_rig, sees
 
 RIG = default_rig()
@@ -92,7 +92,7 @@ def test_the_axes_uncertainty_enters_the_positions():
 
 
 def test_the_intrinsics_uncertainty_enters_the_positions():
-    from core.calibfile import camera_model_spread
+    from core.calibration.document import camera_model_spread
 
     doc = {"cameras": {"main": {"camera_matrix": CAMERA.camera_matrix.tolist(),
                                 "dist_coeffs": CAMERA.dist_coeffs.tolist(),
@@ -188,7 +188,7 @@ def test_rotvis_localize_on_rendered_images(tmp_path, capsys):
 
     import yaml
 
-    from app.cli import main
+    from app.cli.main import main
     from core.jobs import run_job
     from core.twin.scenarios import simulate
 

@@ -9,19 +9,19 @@ import numpy as np
 import pytest
 import yaml
 
-from app.cli import main
+from app.cli.main import main
 from benchmarks.seed000_tables import TABLE_2, TABLE_3, rounding_allowance, row_distance
-from core.camera import CameraModel
+from core.geometry.camera import CameraModel
+from core.geometry.kinematics import Axis
+from core.geometry.targets import Target
 from core.jobs import run_job
-from core.kinematics import Axis
-from core.offset import (
+from core.procedures.offset import (
     OffsetView,
     coordinate_transformation,
     cramer_rao_distance_std,
     joint_fit,
 )
-from core.offset_closed_form import closed_form_on_frames
-from core.targets import Target
+from core.procedures.offset_closed_form import closed_form_on_frames
 from core.twin.rig import board_facing
 from core.twin.scenarios import SimulationOptions, simulate
 
@@ -216,7 +216,7 @@ def test_plan_offset(capsys):
 def test_the_turntables_reading_noise_enters_the_plan():
     """0.003 deg a reading (the twin's turntable) widens a short sweep's bound several
     times: planned without it, the wizard promised 0.044 mm and measured 0.6 mm."""
-    from core.offset_plan import plan_offset_sweep
+    from core.procedures.planning import plan_offset_sweep
     from core.twin.rig import default_rig
 
     rig = default_rig()

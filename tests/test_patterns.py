@@ -8,10 +8,10 @@ import re
 import numpy as np
 import pytest
 
-from app.cli import main
-from core.detection import detect_target
-from core.patterns import sheet, svg
-from core.targets import Target
+from app.cli.main import main
+from core.detection.points import detect_target
+from core.formats.patterns import sheet, svg
+from core.geometry.targets import Target
 
 PIXELS_PER_MM = 4.0
 
@@ -82,7 +82,7 @@ def test_the_pdf_drawing_is_detected_at_its_scale():
     os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
     from PySide6 import QtGui
 
-    from app.pattern_cli import draw_sheet
+    from app.cli.patterns import draw_sheet
 
     QtGui.QGuiApplication.instance() or QtGui.QGuiApplication([])
     target = Target("circles", (7, 7), 15.0, diameter_mm=7.5)

@@ -11,9 +11,9 @@ import time
 import pytest
 
 from core.errors import DeviceError, InputError
-from devices.pi_gcs import PiGcsController
-from devices.pi_gcs_emulator import EmulatedAxis, PiGcsEmulator
-from devices.pty_server import PtyServer
+from devices.controllers.pi_gcs import PiGcsController
+from devices.emulators.pi_gcs import EmulatedAxis, PiGcsEmulator
+from devices.emulators.pty_server import PtyServer
 
 
 def _wait_until(condition, timeout_s: float = 10.0) -> None:
@@ -123,7 +123,7 @@ def test_a_disconnect_in_the_middle_of_a_move(server, controller):
 
 def test_the_device_commands_against_rotvis_device_emulate(capsys):
     """`rotvis device emulate pi-gcs` in its own process, driven by the other commands."""
-    from app.cli import main
+    from app.cli.main import main
 
     emulator = subprocess.Popen([sys.executable, "-m", "app", "device", "emulate", "pi-gcs"],
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

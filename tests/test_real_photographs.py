@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 import yaml
 
-from app.cli import main
-from core.detection import detect_file
-from core.targets import Target
+from app.cli.main import main
+from core.detection.images import detect_file
+from core.geometry.targets import Target
 from tests.conftest import write_manifest
 
 pytestmark = pytest.mark.realdata

@@ -4,8 +4,8 @@ import cv2
 import numpy as np
 import pytest
 
-from core.camera import CameraModel
-from core.targets import Target
+from core.geometry.camera import CameraModel
+from core.geometry.targets import Target
 from core.twin.poses import board_views
 from core.twin.render import Renderer
 

@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 import yaml
 
-from app.cli import main
-from core.calibfile import load_calibration
+from app.cli.main import main
+from core.calibration.document import load_calibration
 from core.jobs import run_job
-from core.report import calibration_report
+from core.reporting.report import calibration_report
 from core.twin.scenarios import SimulationOptions, simulate
 
 HOSTILE = "<script>alert('x')</script>"

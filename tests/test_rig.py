@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 import yaml
 
-from app.cli import main
+from app.cli.main import main
 from core.errors import InputError
+from core.geometry.kinematics import Pose
 from core.jobs import run_job
-from core.kinematics import Pose
-from core.rig_extrinsics import BoardView, fit_rig, register, rotation_error_deg
+from core.procedures.rig import BoardView, fit_rig, register, rotation_error_deg
 from core.twin.rig import board_facing, default_rig, sees
 from core.twin.scenarios import REGISTER_PLACES, SimulationOptions, simulate
 
@@ -132,8 +132,8 @@ def test_registration_takes_on_the_intrinsics_uncertainty():
     """aux1's focal length 0.1 % off: the registration moves by about 0.1 % of the
     board's distance from aux1 in depth; given the focal length's sigma, its own sigma
     covers that."""
-    from core.calibfile import camera_model_spread
-    from core.camera import CameraModel
+    from core.calibration.document import camera_model_spread
+    from core.geometry.camera import CameraModel
 
     ref = RIG.targets["ref"]
     views = _register_views(REGISTER_PLACES, np.random.default_rng(0), 0.0)

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 import yaml
 
-from core.detection import detect_target
+from core.detection.points import detect_target
 from core.errors import InputError
-from core.patterns import SCREEN_MARGIN, Sheet, board_size_mm, draw_pixels, fit_to_screen
-from core.targets import Target
+from core.formats.patterns import SCREEN_MARGIN, Sheet, board_size_mm, draw_pixels, fit_to_screen
+from core.geometry.targets import Target
 
 SEED_PITCH_MM = 0.2835
 FULL_HD = (1920, 1080)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
-from app.cli import main
+from app.cli.main import main
 
 
 def test_simulate_then_batch_recovers_the_truth(tmp_path, capsys):

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from core.errors import InputError
-from core.targets import Target
+from core.geometry.targets import Target
 
 
 def test_chessboard_points_row_by_row():

@@ -6,13 +6,13 @@ import numpy as np
 import pytest
 import yaml
 
-from app.cli import main
-from core.calibfile import camera_model, load_calibration
-from core.detection import detect_file
+from app.cli.main import main
+from core.calibration.document import camera_model, load_calibration
+from core.detection.images import detect_file
 from core.errors import InputError
-from core.imageset import load_imageset
+from core.formats.imageset import load_imageset
+from core.geometry.kinematics import Pose
 from core.jobs import run_job
-from core.kinematics import Pose
 from core.twin.rig import default_rig, load_rig, rig_from_document
 from core.twin.scenarios import SimulationOptions, simulate
 
@@ -36,7 +36,7 @@ def test_rig_description_round_trip(tmp_path):
 def test_default_rig_has_the_papers_imperfections():
     truth = default_rig().turntable
     assert truth.pan.distance_to(np.zeros(3)) == pytest.approx(82.02, abs=0.01)
-    from core.kinematics import miss_distance_mm, skew_angle_deg
+    from core.geometry.kinematics import miss_distance_mm, skew_angle_deg
     assert 0.05 < skew_angle_deg(truth.pan, truth.tilt) < 1
     assert 0.5 < miss_distance_mm(truth.pan, truth.tilt) < 5
     assert truth.reading_noise_deg == 0.003

@@ -1,6 +1,6 @@
 """The export dialog: one camera's intrinsics from the project's calibration.yaml, for
 OpenCV (FileStorage: .yaml, .xml or .json) or ROS (camera_info YAML), through
-`core.export.export_camera` as `rotvis export` does."""
+`core.formats.export.export_camera` as `rotvis export` does."""
 
 from __future__ import annotations
 
@@ -8,12 +8,12 @@ from pathlib import Path
 
 from app.gui.qt import QtWidgets
 
-FORMATS = {"opencv": ".yaml", "ros": ".yaml"}  # core.export's format: the file's suffix
+FORMATS = {"opencv": ".yaml", "ros": ".yaml"}  # core.formats.export's format: the file's suffix
 
 
 class ExportDialog(QtWidgets.QDialog):
     def __init__(self, calibration_file: Path, parent=None):
-        from core.calibfile import load_calibration
+        from core.calibration.document import load_calibration
         from core.errors import RotvisError
 
         super().__init__(parent)
@@ -57,7 +57,7 @@ class ExportDialog(QtWidgets.QDialog):
     def export(self) -> bool:
         """Write the file; the outcome as one sentence in the dialog."""
         from core.errors import RotvisError
-        from core.export import export_camera
+        from core.formats.export import export_camera
 
         kind = self.format.currentData()
         if not self.camera.currentText():

@@ -1,15 +1,15 @@
 """The hardware configuration dialog: which driver and port turn the turntable (and
 the controller's names of pan and tilt), the stage under the main camera, and each
-camera's backend; or the simulated rig. It edits a `core.hardware.HardwareConfig`
-and checks it with `core.hardware.hardware_from_document`; connecting is the main
+camera's backend; or the simulated rig. It edits a `core.acquisition.hardware.HardwareConfig`
+and checks it with `core.acquisition.hardware.hardware_from_document`; connecting is the main
 window's (off the UI thread).
 """
 
 from __future__ import annotations
 
 from app.gui.qt import QtWidgets
+from core.acquisition.hardware import HardwareConfig, hardware_from_document, simulated_hardware
 from core.errors import InputError
-from core.hardware import HardwareConfig, hardware_from_document, simulated_hardware
 
 CAMERAS = ("main", "aux1", "aux2", "aux3", "aux4")
 NOT_USED = "—"
@@ -17,7 +17,7 @@ NOT_USED = "—"
 
 def _port_box(current: str) -> QtWidgets.QComboBox:
     """An editable list of this machine's serial ports (any pyserial URL may be typed)."""
-    from devices.serial_line import serial_ports
+    from devices.transport.serial_line import serial_ports
 
     box = QtWidgets.QComboBox()
     box.setEditable(True)

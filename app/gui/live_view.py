@@ -1,6 +1,6 @@
 """A camera's live view with the detected target drawn over it.
 
-`LiveFeed` grabs and detects on its own thread (`core.detection.detect_live`, a few
+`LiveFeed` grabs and detects on its own thread (`core.detection.points.detect_live`, a few
 milliseconds at 1.3 megapixels) and hands the UI thread only the newest frame: while
 the view is still drawing one, newer frames replace it rather than queue up, so a slow
 display lowers the frame rate but never the responsiveness. `LiveView` draws the image,
@@ -46,7 +46,7 @@ class LiveFeed(QtCore.QThread):
         return latest
 
     def run(self) -> None:
-        from core.detection import NotFound, detect_live
+        from core.detection.points import NotFound, detect_live
 
         while not self._stop.is_set():
             try:

@@ -16,8 +16,8 @@ import yaml
 from app.gui import i18n
 from app.gui.qt import QtCore, QtGui, QtWidgets
 from app.gui.worker import JobWorker
+from core.acquisition.hardware import HardwareConfig, hardware_from_document, simulated_hardware
 from core.errors import InputError, RotvisError
-from core.hardware import HardwareConfig, hardware_from_document, simulated_hardware
 from core.jobs import Progress
 
 LOG = logging.getLogger("rotvis")
@@ -291,8 +291,8 @@ class MainWindow(QtWidgets.QMainWindow):
     def write_report(self, open_it: bool = True) -> Path | None:
         """The project's calibration as an HTML report (as `rotvis report`), beside it;
         shown in the browser unless `open_it` is False. None if it could not be written."""
-        from core.calibfile import load_calibration
-        from core.report import write_calibration_report
+        from core.calibration.document import load_calibration
+        from core.reporting.report import write_calibration_report
 
         source = self.project / "calibration.yaml"
         output = self.project / "report.html"
@@ -373,24 +373,24 @@ class MainWindow(QtWidgets.QMainWindow):
         return wizard
 
     def open_intrinsics(self):
-        from app.gui.intrinsics_wizard import IntrinsicsWizard
+        from app.gui.wizards.intrinsics import IntrinsicsWizard
 
         return self._shown(IntrinsicsWizard(self.project, self.pool, self.devices, LOG.info,
                                             self))
 
     def open_axes(self):
-        from app.gui.axes_wizard import AxesWizard
+        from app.gui.wizards.axes import AxesWizard
 
         return self._shown(AxesWizard(self.project, self.pool, self.devices, LOG.info,
                                       self))
 
     def open_offset(self):
-        from app.gui.offset_wizard import OffsetWizard
+        from app.gui.wizards.offset import OffsetWizard
 
         return self._shown(OffsetWizard(self.project, self.pool, self.devices, LOG.info, self))
 
     def open_localize(self):
-        from app.gui.localize_wizard import LocalizeWizard
+        from app.gui.wizards.localize import LocalizeWizard
 
         return self._shown(LocalizeWizard(self.project, self.pool, self.devices, LOG.info,
                                           self))

@@ -3,7 +3,7 @@ manifest entry.
 
 A screen is a flat, rigid target of known scale: every square (or dot spacing) is a
 whole number of the monitor's pixels, so its size in mm is that number times the
-pixel pitch. The layout and the drawing are `core.patterns.fit_to_screen`; this
+pixel pitch. The layout and the drawing are `core.formats.patterns.fit_to_screen`; this
 module picks the monitor, prefills its pitch, shows the image 1:1 in device pixels
 and writes the target's entry for an image set's `targets` (FORMATS.md section 2).
 """
@@ -77,7 +77,7 @@ class ScreenTargetDialog(QtWidgets.QDialog):
     def __init__(self, parent=None):
         super().__init__(parent)
         self.setWindowTitle(self.tr("Show a target on a screen"))
-        self.fitted = None  # core.patterns.ScreenTarget, None while the choice does not fit
+        self.fitted = None  # core.formats.patterns.ScreenTarget, None while the choice does not fit
         self.target_window: TargetWindow | None = None
         self.screens: list[QtGui.QScreen] = []
 
@@ -194,7 +194,7 @@ class ScreenTargetDialog(QtWidgets.QDialog):
     def _update(self) -> None:
         """Fit the target to the chosen screen: the sizes and the entry, or why it does not."""
         from core.errors import InputError
-        from core.patterns import fit_to_screen
+        from core.formats.patterns import fit_to_screen
 
         screen = self.chosen_screen()
         self.fitted = None

@@ -35,7 +35,7 @@ def view_3d(extent_mm: float = 3000.0, spacing_mm: float = 250.0, distance_mm: f
 
 class TargetRow(QtWidgets.QWidget):
     """A target described in one row: its kind, grid (columns × rows of inner corners
-    or dots) and spacing (mm); `target()` is the `core.targets.Target` it describes.
+    or dots) and spacing (mm); `target()` is the `core.geometry.targets.Target` it describes.
     Read-only (`show_target(..., editable=False)`) where the twin's own target is meant."""
 
     def __init__(self, target=None):
@@ -68,7 +68,7 @@ class TargetRow(QtWidgets.QWidget):
 
     def target(self, where: str = "target"):
         """The Target described; InputError (naming `where`) for one that cannot be."""
-        from core.targets import Target
+        from core.geometry.targets import Target
 
         return Target.from_spec({"type": self.kind.currentText(),
                                  "grid": [self.cols.value(), self.rows.value()],

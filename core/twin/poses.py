@@ -5,7 +5,7 @@ focal length observable), shows it at a range of sizes, and brings its points in
 every part of the image, corners and edges included (that is what makes the
 distortion observable). `board_views` draws such a set at random, reproducibly.
 
-Frames: poses map the board frame of `core.targets` to the camera frame (OpenCV:
+Frames: poses map the board frame of `core.geometry.targets` to the camera frame (OpenCV:
 x right, y down, z forward), x_cam = R @ x_board + t, lengths in mm; image positions
 are pixels with the origin at the centre of the top-left pixel.
 """
@@ -15,8 +15,8 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from core.camera import CameraModel
-from core.targets import Target
+from core.geometry.camera import CameraModel
+from core.geometry.targets import Target
 
 # In-plane rotation of the board (degrees, either way): operators hold it about upright,
 # which also keeps the point order of symmetric grids unambiguous for OpenCV's detectors.

@@ -16,7 +16,7 @@ coordinates of the neighbouring samples. The samples of a pixel are then average
 A pixel's grey level is thus a continuous function of where edges pass through it, and
 detected corners and edges do not snap to the sample grid.
 
-Units and frames: board coordinates in mm in the board frame of `core.targets`
+Units and frames: board coordinates in mm in the board frame of `core.geometry.targets`
 (x along a row of points, y down the rows, z = x × y away from a camera that sees the
 face); poses map board to camera, x_cam = R @ x_board + t; pixels have their origin
 at the centre of the top-left pixel (OpenCV), so pixel (u, v) covers
@@ -31,8 +31,8 @@ from typing import Protocol
 import cv2
 import numpy as np
 
-from core.camera import CameraModel
-from core.targets import Target
+from core.geometry.camera import CameraModel
+from core.geometry.targets import Target
 
 # Samples per block when back-projecting rays in the constructor (bounds temporary memory).
 _RAY_BLOCK = 1 << 16

@@ -5,7 +5,7 @@ OpenCV axes, mm), so the twin's true axes are written in the frame the calibrati
 reports them in. The main camera rides on the tilt stage; auxiliary cameras stand
 still in the room; a target stands in the room or is fixed on the tilt stage and
 moves with it. At readings (α, β) a body on the tilt stage has moved by
-M(α, β) = Rot(pan, α) ∘ Rot(tilt, β) (core.kinematics). The turntable's true angle
+M(α, β) = Rot(pan, α) ∘ Rot(tilt, β) (core.geometry.kinematics). The turntable's true angle
 is its reading plus a fixed offset plus Gaussian reading noise.
 
 A rig is described in YAML (`rig.yaml`, see `default_rig().to_document()`); poses are
@@ -22,12 +22,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from core.calibfile import camera_model
-from core.camera import CameraModel
+from core.calibration.document import camera_model
 from core.errors import InputError
 from core.files import check_schema, read_yaml
-from core.kinematics import Axis, Pose, turntable_motion, unit
-from core.targets import Target
+from core.geometry.camera import CameraModel
+from core.geometry.kinematics import Axis, Pose, turntable_motion, unit
+from core.geometry.targets import Target
 
 SCHEMA_VERSION = 1
 WORLD_UP = np.array([0.0, -1.0, 0.0])  # OpenCV's y points down

@@ -25,13 +25,13 @@ from pathlib import Path
 
 import numpy as np
 
-from core.camera import CameraModel
 from core.errors import InputError
 from core.files import dump_yaml, write_atomically, write_png
-from core.imageset import CameraEntry, Frame, ImageSet
+from core.formats.imageset import CameraEntry, Frame, ImageSet
+from core.geometry.camera import CameraModel
+from core.geometry.kinematics import Pose, miss_distance_mm, skew_angle_deg, unit
+from core.geometry.targets import Target
 from core.jobs import Job, Progress
-from core.kinematics import Pose, miss_distance_mm, skew_angle_deg, unit
-from core.targets import Target
 from core.twin.rig import Rig, TwinCamera, board_facing, check_image_size, default_rig, sees
 
 CALIBRATION_BOARD = Target("chessboard", (11, 8), 15.0)  # held by hand for intrinsics
@@ -379,7 +379,7 @@ def _camera_truth(rig: Rig, camera: str, truth: dict) -> dict:
 def _render_all(folder: Path, rig: Rig, plan: Plan, seed: int,
                 options: SimulationOptions) -> Job[None]:
     """Render every shot, on a process pool, a chunk of one camera's shots per task."""
-    from core.detection import _pool_context
+    from core.detection.images import process_pool_context
 
     tasks = []
     for camera in dict.fromkeys(s.frame.camera for s in plan.shots):
@@ -398,7 +398,7 @@ def _render_all(folder: Path, rig: Rig, plan: Plan, seed: int,
             done += _render_chunk(task, quality)
             yield Progress("rendering", done, total)
         return
-    with ProcessPoolExecutor(min(workers, len(tasks)), mp_context=_pool_context()) as pool:
+    with ProcessPoolExecutor(min(workers, len(tasks)), mp_context=process_pool_context()) as pool:
         futures = [pool.submit(_render_chunk, task, quality) for task in tasks]
         try:
             for future in as_completed(futures):

@@ -1,0 +1,1 @@
+"""The rotvis command line."""

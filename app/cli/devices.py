@@ -1,0 +1,226 @@
+"""`rotvis device ...`: the motion controllers from the command line (FORMATS section 1).
+
+list (ports and drivers), position, move, home, stop, and emulate (serve an emulated
+controller on a pseudo-terminal until stopped). Each command returns the result dict
+that `app.cli.main.main` prints.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+
+def add_device_commands(commands) -> None:
+    device = commands.add_parser("device", help="motion controllers: list, position, move, "
+                                 "home, stop, emulate")
+    actions = device.add_subparsers(dest="action", metavar="ACTION", required=True,
+                                    parser_class=type(device))
+    p = actions.add_parser("list", help="the serial ports this machine has, and the drivers")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.set_defaults(run=_list)
+    for name, help_text, run in (
+            ("position", "the controller's axis positions (deg, or mm for a linear stage)",
+             _position),
+            ("move", "move one axis and wait until it is on target", _move),
+            ("home", "find an axis's reference (all axes without --axis)", _home),
+            ("stop", "stop every axis now", _stop)):
+        p = actions.add_parser(name, help=help_text)
+        p.add_argument("--driver", required=True, help="pi-gcs or grbl (see rotvis device list)")
+        p.add_argument("--port", required=True, help="serial port, e.g. /dev/ttyUSB0 or the "
+                       "path rotvis device emulate printed")
+        p.add_argument("--timeout", type=float, default=60.0, help="seconds to wait for a "
+                       "move (default 60)")
+        if name in ("move", "home"):
+            p.add_argument("--axis", required=name == "move", help="the controller's axis")
+        if name == "move":
+            p.add_argument("--to", type=float, required=True, help="the target (deg or mm)")
+        p.add_argument("--json", action="store_true", help="print the result as JSON")
+        p.set_defaults(run=run)
+    p = actions.add_parser("emulate", help="serve an emulated controller on a pseudo-terminal "
+                           "(prints its port) until stopped")
+    p.add_argument("driver", help="pi-gcs or grbl")
+    p.set_defaults(run=_emulate)
+
+
+def _list(args: argparse.Namespace, progress) -> dict:
+    from serial.tools import list_ports
+
+    from devices.registry import DRIVERS
+
+    ports = [{"port": p.device, "description": p.description} for p in list_ports.comports()]
+    summary = ["serial ports:"] + ([f"  {p['port']}: {p['description']}" for p in ports]
+                                   or ["  none"])
+    summary += ["drivers:"] + [f"  {name}: {text}" for name, (_, text) in DRIVERS.items()]
+    return {"ports": ports, "drivers": list(DRIVERS), "summary": summary}
+
+
+def _connected(args):
+    from devices.registry import open_controller
+
+    return open_controller(args.driver, args.port)
+
+
+def _position(args, progress) -> dict:
+    controller = _connected(args)
+    try:
+        positions = {axis: controller.position(axis) for axis in controller.axes()}
+        unit = controller.limits(controller.axes()[0]).unit
+    finally:
+        controller.close()
+    return {**positions, "summary": [f"{axis}: {value:g} {unit}"
+                                     for axis, value in positions.items()]}
+
+
+def _move(args, progress) -> dict:
+    controller = _connected(args)
+    try:
+        reached = controller.move_to(args.axis, args.to, timeout_s=args.timeout)
+        unit = controller.limits(args.axis).unit
+    finally:
+        controller.close()
+    return {"axis": args.axis, "position": reached,
+            "summary": [f"axis {args.axis} on target at {reached:g} {unit}"]}
+
+
+def _home(args, progress) -> dict:
+    controller = _connected(args)
+    try:
+        axes = [args.axis] if args.axis else controller.axes()
+        for axis in axes:
+            controller.home(axis, timeout_s=args.timeout)
+        positions = {axis: controller.position(axis) for axis in axes}
+    finally:
+        controller.close()
+    return {"homed": positions, "summary": [f"axis {axis} referenced, at {value:g}"
+                                            for axis, value in positions.items()]}
+
+
+def _stop(args, progress) -> dict:
+    controller = _connected(args)
+    try:
+        controller.stop()
+        positions = {axis: controller.position(axis) for axis in controller.axes()}
+    finally:
+        controller.close()
+    return {"stopped": positions, "summary": [f"stopped; {axis} at {value:g}"
+                                              for axis, value in positions.items()]}
+
+
+def _emulate(args, progress) -> dict:
+    import contextlib
+    import signal
+    import sys
+    import threading
+
+    from devices.emulators.pty_server import PtyServer
+    from devices.registry import new_emulator
+
+    emulator = new_emulator(args.driver)
+    done = threading.Event()
+    signal.signal(signal.SIGTERM, lambda *_: done.set())
+    with PtyServer(emulator) as server:
+        print(server.port, flush=True)
+        print(f"rotvis: emulating a {args.driver} controller on {server.port}; "
+              "Ctrl-C or SIGTERM stops it", file=sys.stderr, flush=True)
+        with contextlib.suppress(KeyboardInterrupt):  # Ctrl-C: the normal end
+            done.wait()
+    return {"summary": []}
+
+
+def add_acquire_command(commands) -> None:
+    p = commands.add_parser("acquire", help="run an acquisition sequence into an image set "
+                            "(valid after every frame; a rerun resumes it)")
+    p.add_argument("sequence", help="the sequence file (YAML)")
+    p.add_argument("-o", "--output", required=True, help="the image set's folder")
+    p.add_argument("--port", help="the turntable's port (wins over the sequence file's)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress on standard error")
+    p.set_defaults(run=_acquire, interrupted="the image set keeps every shot taken; the "
+                   "same command resumes it")
+
+
+def _acquire(args, progress) -> dict:
+    from core.acquisition.sequences import acquire, load_sequence
+    from core.formats.imageset import load_imageset
+    from core.jobs import run_job
+    from devices.registry import open_camera, open_controller
+
+    sequence = load_sequence(args.sequence)
+    table = sequence.turntable
+    turntable = open_controller(table["driver"], args.port or table.get("port", ""))
+    cameras = {}
+    try:
+        for name, spec in sequence.cameras.items():
+            cameras[name] = open_camera(name, spec, turntable, table["axes"])
+        simulated = table["driver"] == "sim" or any(
+            spec.get("backend") == "twin" for spec in sequence.cameras.values())
+        manifest = run_job(acquire(sequence, args.output, turntable, cameras, simulated),
+                           progress)
+    finally:
+        for camera in cameras.values():
+            camera.close()
+        turntable.close()
+    frames = len(load_imageset(manifest).frames)
+    return {"imageset": str(manifest), "frames": frames,
+            "summary": [f"{frames} frames in {manifest}"]}
+
+
+def add_align_command(commands) -> None:
+    p = commands.add_parser("align", help="closed-loop alignment (seed 000): measure the "
+                            "offset, move the stage, until the optical centre is on the axis")
+    p.add_argument("sequence", help="the sequence file with its alignment section")
+    p.add_argument("--calib", required=True, help="a calibration file with the camera's "
+                   "intrinsics")
+    p.add_argument("--log", help="where to write every measurement (YAML; default "
+                   "alignment_log.yaml beside the sequence)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress on standard error")
+    p.set_defaults(run=_align, interrupted="the log keeps every measurement made")
+
+
+def _align(args, progress) -> dict:
+    from pathlib import Path
+
+    from core.acquisition.sequences import load_sequence
+    from core.calibration.document import camera_model, load_calibration
+    from core.errors import InputError
+    from core.files import dump_yaml, write_atomically
+    from core.jobs import run_job
+    from core.procedures.alignment import align
+    from devices.registry import open_camera, open_controller
+
+    sequence = load_sequence(args.sequence)
+    plan = sequence.alignment
+    if plan is None:
+        raise InputError("the sequence has no alignment section (stage, camera, target, "
+                         "pan_deg, tolerance_mm)", args.sequence)
+    model = camera_model(load_calibration(args.calib), plan.camera, args.calib)
+    log_path = Path(args.log) if args.log else Path(args.sequence).with_name(
+        "alignment_log.yaml")
+    table, stage_spec = sequence.turntable, plan.stage
+    turntable = open_controller(table["driver"], table.get("port", ""))
+    stage = camera = None
+    log: list[dict] = []
+    try:
+        stage = open_controller(stage_spec["driver"], stage_spec.get("port", ""))
+        camera = open_camera(plan.camera, sequence.cameras[plan.camera], turntable,
+                             table["axes"], stage, stage_spec["axes"])
+        result = run_job(align(turntable, table["axes"]["pan"], stage, stage_spec["axes"],
+                               camera, model, sequence.targets[plan.target], plan.angles_deg,
+                               plan.tolerance_mm, plan.max_steps, sequence.settle_s,
+                               stage_spec.get("signs"), log), progress)
+    finally:
+        if log:  # every measurement made, also when a device failed half way
+            write_atomically(log_path, dump_yaml({"rotvis_alignment_log": 1,
+                                                  "measurements": log}))
+        for device in (camera, stage, turntable):
+            if device is not None:
+                device.close()
+    lines = [f"step {e['step']}: {e['distance_mm']:.3f} ± {e['distance_std_mm']:.3f} mm from "
+             "the axis" for e in result.log]
+    lines.append(("aligned: " if result.converged else "not aligned after "
+                  f"{plan.max_steps} moves: ") + f"{result.distance_mm:.3f} mm (tolerance "
+                 f"{plan.tolerance_mm:g} mm)")
+    lines.append(f"wrote {log_path}")
+    return {"converged": result.converged, "distance_mm": result.distance_mm,
+            "log": result.log, "summary": lines}

@@ -1,0 +1,425 @@
+"""The auxiliary-cameras-and-axes wizard (seed 001): the image set of the procedure,
+taken on the rig's turntable with the rig's cameras (rig shots, the register shot, pan
+and tilt sweeps; the four auxiliary cameras' views side by side as they come), or
+rendered whole by the simulated rig (intrinsics frames of every camera too), or a saved
+set; the rig and the axes fitted, and a view of the cameras, the board's circles and
+the axes around the rig (3D, or from above without OpenGL) with the diagnostics an
+operator acts on.
+
+On the turntable the procedure is `core.acquisition.sequences.axes_procedure`, taken by
+`core.acquisition.sequences.acquire_per_target` (the twin's cameras render one target each: the
+turntable's board, or the reference board for the register shot), then
+`core.pipeline.run_batch(..., ["rig", "axes"])` on the cameras' intrinsics in the
+project's calibration.yaml (the intrinsics wizard writes them, one camera at a time);
+the other sources run `run_batch(..., ["intrinsics", "rig", "axes"])`, as `rotvis batch`
+does.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
+from app.gui.widgets import TargetRow, offer_export, show_warnings, view_3d, warnings_label
+from app.gui.wizards.job_page import JobPage
+
+SOURCE, FIT, RESULTS = range(3)
+MAIN = "main"
+AUX = ("aux1", "aux2", "aux3", "aux4")
+BOARD, REFERENCE = "board", "ref"  # on the turntable; static, for the register shot
+
+
+class CameraViews(QtWidgets.QHBoxLayout):
+    """The auxiliary cameras' images side by side, each under its name."""
+
+    def __init__(self):
+        super().__init__()
+        self.pictures = {}
+        for name in AUX:
+            box = QtWidgets.QGroupBox(name)
+            picture = QtWidgets.QLabel(self.tr("no image"))
+            picture.setAlignment(QtCore.Qt.AlignCenter)
+            picture.setMinimumSize(160, 128)
+            QtWidgets.QVBoxLayout(box).addWidget(picture)
+            self.addWidget(box)
+            self.pictures[name] = picture
+
+    def show_image(self, name: str, path: Path | None) -> None:
+        """Camera `name`'s image at `path` (none: "no image")."""
+        import cv2
+
+        picture = self.pictures[name]
+        grey = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE) if path is not None else None
+        if grey is None:
+            picture.clear()
+            picture.setText(self.tr("no image"))
+            picture.setToolTip("")
+            return
+        image = QtGui.QImage(grey.data, grey.shape[1], grey.shape[0], grey.strides[0],
+                             QtGui.QImage.Format_Grayscale8).copy()
+        picture.setPixmap(QtGui.QPixmap.fromImage(image).scaled(
+            200, 160, QtCore.Qt.KeepAspectRatio, QtCore.Qt.SmoothTransformation))
+        picture.setToolTip(path.name)
+
+
+class SourcePage(QtWidgets.QWizardPage):
+    """Where the images come from: the simulated rig's whole scenario, the rig's
+    turntable and cameras, or a saved set."""
+
+    def __init__(self, project: Path, devices):
+        super().__init__()
+        self.project, self.devices = project, devices
+        self.setTitle(self.tr("The images"))
+        self.setSubTitle(self.tr("Seed 001's procedure: rig and register shots, pan and tilt "
+                                 "sweeps of the board on the turntable, seen by the "
+                                 "auxiliary cameras."))
+        self.simulated = QtWidgets.QRadioButton(self.tr("Take them on the simulated rig "
+                                                        "(about 200 images, a minute)"))
+        self.turntable = QtWidgets.QRadioButton(self.tr(
+            "Take them on the rig's turntable (rig shots, register shot, sweeps)"))
+        self.saved = QtWidgets.QRadioButton(self.tr("A saved image set:"))
+        # the twin's whole scenario on the simulated rig, the real turntable otherwise
+        (self.simulated if devices.simulated else self.turntable).setChecked(True)
+        self.path = QtWidgets.QLineEdit()
+        self.path.setPlaceholderText(self.tr("imageset.yaml or the folder holding it"))
+        self.path.textChanged.connect(self.completeChanged)
+        for button in (self.simulated, self.turntable, self.saved):
+            button.toggled.connect(self.completeChanged)
+        self.turntable.toggled.connect(lambda _: self.check_turntable())
+
+        self.board, self.reference = TargetRow(), TargetRow()
+        self.twin = any(devices.is_twin(name) for name in (MAIN, *AUX))
+        if self.twin:  # the twin renders its own boards: described as they are
+            for row, name in ((self.board, BOARD), (self.reference, REFERENCE)):
+                row.show_target(devices.rig.targets[name].target, editable=False)
+        self.boards = QtWidgets.QWidget()
+        form = QtWidgets.QFormLayout(self.boards)
+        form.setContentsMargins(24, 0, 0, 0)
+        form.addRow(self.tr("Board on the turntable (grid, spacing mm)"), self.board)
+        form.addRow(self.tr("Reference board of the register shot"), self.reference)
+        self.note = QtWidgets.QLabel()
+        self.note.setWordWrap(True)
+        self.note.setStyleSheet("color: #b00000;")
+
+        layout = QtWidgets.QVBoxLayout(self)
+        layout.addWidget(self.simulated)
+        layout.addWidget(self.turntable)
+        layout.addWidget(self.boards)
+        row = QtWidgets.QHBoxLayout()
+        row.addWidget(self.saved)
+        row.addWidget(self.path, 1)
+        layout.addLayout(row)
+        layout.addWidget(self.note)
+        layout.addStretch(1)
+        self.check_turntable()
+
+    def target(self, which: str):
+        """The turntable's board (`BOARD`) or the reference board (`REFERENCE`): the twin's,
+        or as described here."""
+        if self.twin:
+            return self.devices.rig.targets[which].target
+        return (self.board if which == BOARD else self.reference).target(which)
+
+    def turntable_problem(self) -> str | None:
+        """Why the procedure cannot start on the turntable, in one sentence; None when it
+        can (every camera configured, a tilt axis, every camera's intrinsics known)."""
+        from core.calibration.document import camera_model, load_calibration
+        from core.errors import InputError
+
+        names = (MAIN, *AUX)
+        absent = [name for name in names if name not in self.devices.config.cameras]
+        if absent:
+            return self.tr("The hardware configuration has no camera {cameras}: seed 001's "
+                           "procedure needs main and aux1 to aux4 (Rig, Hardware…)."
+                           ).format(cameras=", ".join(absent))
+        if "tilt" not in self.devices.turntable_axes:
+            return self.tr("The turntable has no tilt axis: seed 001's procedure sweeps pan "
+                           "and tilt (Rig, Hardware…).")
+        path = self.project / "calibration.yaml"
+        try:
+            calibration = load_calibration(path) if path.exists() else {}
+        except InputError as exc:
+            return str(exc)
+        missing = []
+        for name in names:
+            try:
+                camera_model(calibration, name, path)
+            except InputError:
+                missing.append(name)
+        if not missing:
+            return None
+        if self.devices.simulated:
+            return self.tr("calibration.yaml has no intrinsics for {cameras}: calibrate each "
+                           "of them first with the camera intrinsics wizard, or take the "
+                           "whole procedure, intrinsics frames included, on the simulated "
+                           "rig (the first choice).").format(cameras=", ".join(missing))
+        return self.tr("calibration.yaml has no intrinsics for {cameras}: calibrate each of "
+                       "them first with the camera intrinsics wizard.").format(
+            cameras=", ".join(missing))
+
+    def check_turntable(self) -> bool:
+        """Say why the turntable cannot be used (when it is chosen); whether it can."""
+        self.boards.setVisible(self.turntable.isChecked())
+        problem = self.turntable_problem() if self.turntable.isChecked() else None
+        self.note.setText(problem or "")
+        return problem is None
+
+    def initializePage(self) -> None:
+        self.check_turntable()
+
+    def validatePage(self) -> bool:
+        """Nothing starts on the turntable while a camera's intrinsics are missing
+        (calibration.yaml is read again: the intrinsics wizard may have written it)."""
+        return self.check_turntable()
+
+    def isComplete(self) -> bool:
+        if self.saved.isChecked():
+            return Path(self.path.text().strip()).exists()
+        return True
+
+
+class FitPage(JobPage):
+    """The images taken (on the turntable: the four views as they come) and the fit."""
+
+    def __init__(self, project: Path, pool, devices):
+        super().__init__(pool, self.tr("Calibrating the rig and the axes"),
+                         self.tr("Intrinsics, the rig (chained, then jointly), the "
+                                 "registration, the axes (seed 001's pipeline and the joint "
+                                 "fit)."), self.tr("axes"))
+        self.project, self.devices = project, devices
+        self.views = CameraViews()
+        self.view_box = QtWidgets.QWidget()
+        self.view_box.setLayout(self.views)
+        self.layout().insertWidget(2, self.view_box)
+        self.sequence = self.folder = None  # of the turntable's procedure
+
+    def initializePage(self) -> None:
+        source = self.wizard().page(SOURCE)
+        self.view_box.setVisible(source.turntable.isChecked())
+        if source.turntable.isChecked():
+            self._on_turntable(source)
+            return
+        self.setSubTitle(self.tr("Intrinsics, the rig (chained, then jointly), the "
+                                 "registration, the axes (seed 001's pipeline and the joint "
+                                 "fit)."))
+        saved = None if source.simulated.isChecked() else Path(source.path.text().strip())
+        project = self.project
+
+        def job():
+            from core.formats.imageset import load_imageset
+            from core.pipeline import run_batch
+            from core.twin.scenarios import simulate
+
+            manifest = saved
+            if manifest is None:
+                manifest = yield from simulate("rig-and-axes", project / "axes-set")
+            imageset = load_imageset(manifest)
+            batch = yield from run_batch(imageset, ["intrinsics", "rig", "axes"])
+            return imageset, batch
+
+        self.start(job)
+
+    def _on_turntable(self, source: SourcePage) -> None:
+        """Seed 001's procedure on the rig's turntable and cameras, then the rig and the
+        axes fitted on the cameras' intrinsics in calibration.yaml. A procedure stopped
+        part way and started again unchanged takes only the shots it lacks."""
+        from core.acquisition.sequences import acquire_per_target, axes_procedure
+        from core.errors import InputError
+
+        self.setSubTitle(self.tr("The turntable turns, the cameras take the boards; then the "
+                                 "rig (chained, then jointly), the registration and the axes "
+                                 "on the cameras' intrinsics from calibration.yaml."))
+        devices = self.devices
+        try:
+            sequence = axes_procedure(devices.sequence_turntable(), source.target(BOARD),
+                                      source.target(REFERENCE),
+                                      cameras=dict(devices.config.cameras),
+                                      settle_s=devices.settle_s, **self.wizard().procedure)
+        except InputError as exc:
+            self._stopped(str(exc))
+            return
+        if sequence != self.sequence or self.result is not None or self.folder is None:
+            self.folder = self.project / f"axes-{time.strftime('%Y%m%d-%H%M%S')}"
+        self.sequence = sequence
+        for name in AUX:
+            self.views.show_image(name, None)
+        folder, calibration = self.folder, self.project / "calibration.yaml"
+        simulated = any(devices.is_twin(name) for name in sequence.cameras)
+
+        def job():
+            from core.calibration.document import load_calibration
+            from core.formats.imageset import load_imageset
+            from core.pipeline import run_batch
+
+            base = load_calibration(calibration)
+            manifest = yield from acquire_per_target(sequence, folder, devices.turntable,
+                                                     devices.camera, simulated=simulated)
+            imageset = load_imageset(manifest)
+            batch = yield from run_batch(imageset, ["rig", "axes"], base=base)
+            return imageset, batch
+
+        self.start(job)
+        self.worker.signals.progress.connect(self._shot_taken)
+
+    def _shot_taken(self, stage: str, done: int, total: int) -> None:
+        """The auxiliary cameras' images of the shot just taken."""
+        if stage != "acquiring" or not 0 < done <= len(self.sequence.shots):
+            return
+        shot = self.sequence.shots[done - 1]
+        for name in AUX:
+            if name in shot.cameras:
+                self.views.show_image(name, self.folder / shot.image(name))
+
+
+class ResultsPage(QtWidgets.QWizardPage):
+    def __init__(self, project: Path):
+        super().__init__()
+        self.project = project
+        self.setTitle(self.tr("The rig and the axes"))
+        self.views = CameraViews()
+        self.summary = QtWidgets.QLabel()
+        self.summary.setWordWrap(True)
+        self.summary.setTextInteractionFlags(QtCore.Qt.TextSelectableByMouse)
+        self.notice = QtWidgets.QLabel()
+        self.holder = QtWidgets.QVBoxLayout()
+        layout = QtWidgets.QVBoxLayout(self)
+        layout.addLayout(self.views)
+        layout.addWidget(self.summary)
+        layout.addWidget(self.notice)
+        self.warnings = warnings_label()
+        layout.addWidget(self.warnings)
+        layout.addLayout(self.holder, 1)
+        self.view = None
+
+    def initializePage(self) -> None:
+        from core.calibration.document import load_calibration, merge_calibration, save_calibration
+
+        imageset, batch = self.wizard().page(FIT).result
+        self._thumbnails(imageset, batch)
+        show_warnings(self.warnings, batch.warnings, self.wizard().log)
+        calibration = batch.calibration
+        table = calibration["turntable"]
+        pan, tilt = table["pan"], table["tilt"]
+        summary = self.tr(
+            "Pan axis ± {pan_deg:.4f}° and ± {pan_mm:.3f} mm, tilt axis ± {tilt_deg:.4f}° and "
+            "± {tilt_mm:.3f} mm (in {frame}). Tilt is {skew_deg:.3f}° from perpendicular to "
+            "pan and misses it by {miss_mm:.3f} mm. The board points lie {pan_rms_mm:.3f} and "
+            "{tilt_rms_mm:.3f} mm from their circles; the turntable's readings err by "
+            "{noise_deg:.4f}° (one sigma). {left_out} frame(s) left out as disagreeing.").format(
+            pan_deg=pan["direction_std_deg"], pan_mm=pan["point_std_mm"],
+            tilt_deg=tilt["direction_std_deg"], tilt_mm=tilt["point_std_mm"],
+            frame=table["frame"], skew_deg=table["skew_deg"],
+            miss_mm=table["miss_distance_mm"], pan_rms_mm=pan["rms_mm"],
+            tilt_rms_mm=tilt["rms_mm"], noise_deg=table["reading_noise_deg"],
+            left_out=len(table["frames_left_out"]))
+        detections = [d for step in ("rig", "axes") for d in batch.steps[step].detections]
+        missed = sum(not d.found for d in detections)
+        if missed:  # every camera takes every shot on the turntable: some see no board
+            summary += " " + self.tr(
+                "The board was not found in {missed} of the {images} images (a camera that "
+                "did not see all of it); they were left out.").format(
+                missed=missed, images=len(detections))
+        self.summary.setText(summary)
+        self._draw(calibration)
+        output = self.project / "calibration.yaml"
+        existing = load_calibration(output) if output.exists() else {}
+        save_calibration(output, merge_calibration(existing, calibration))
+        self.wizard().log(self.tr("axes: skew {skew_deg:.3f} deg, miss {miss_mm:.3f} mm; "
+                                  "wrote {path}").format(
+            skew_deg=table["skew_deg"], miss_mm=table["miss_distance_mm"], path=output))
+        self.wizard().written.emit(str(output))
+
+    def _thumbnails(self, imageset, batch) -> None:
+        """Each auxiliary camera's first pan-sweep image in which the board was found (its
+        first, when it was found in none)."""
+        found = {d.image for d in batch.steps["axes"].detections if d.found}
+        for name in AUX:
+            frames = imageset.frames_of("axis-pan", name)
+            chosen = next((f for f in frames if f.image in found), frames[0] if frames else None)
+            self.views.show_image(name, imageset.path_of(chosen.image) if chosen else None)
+
+    def _draw(self, calibration: dict) -> None:
+        from core.geometry.kinematics import Axis, Pose
+        from core.procedures.axes import board_circles
+
+        if self.view is not None:
+            self.view.setParent(None)
+        to_main = Pose(calibration["main_in_reference"]["R"],
+                       calibration["main_in_reference"]["t"]).inverse()
+        centres = {"aux1": to_main.t}
+        for name in AUX[1:]:
+            placed = calibration["cameras"].get(name, {}).get("pose_in_reference")
+            if placed:
+                centres[name] = to_main.apply(np.asarray(placed["t"], float))
+        table = calibration["turntable"]
+        lines = {name: Axis(table[name]["direction"], table[name]["point"]) for name in
+                 ("pan", "tilt")}
+        points = np.array(list(centres.values()) + [np.zeros(3)])
+        circles = board_circles(table)  # in main, as the axes
+        if opengl_available():
+            import pyqtgraph.opengl as gl
+
+            view = view_3d()
+            up = np.array([[1, 0, 0], [0, 0, 1], [0, -1, 0]], float)  # main (y down) to z up
+            view.addItem(gl.GLScatterPlotItem(pos=points @ up.T, size=14,
+                                              color=(0.2, 0.4, 0.8, 1)))
+            for name, colour in (("pan", (0.8, 0.2, 0.1, 1)), ("tilt", (0.1, 0.6, 0.2, 1))):
+                axis = lines[name]
+                ends = np.array([axis.point_mm - 600 * axis.direction,
+                                 axis.point_mm + 600 * axis.direction]) @ up.T
+                view.addItem(gl.GLLinePlotItem(pos=ends, color=colour, width=3))
+                view.addItem(gl.GLLinePlotItem(pos=circles[name] @ up.T, color=colour,
+                                               width=1.5))
+            self.notice.setText("")
+            self.view = view
+        else:
+            plot = pyqtgraph.PlotWidget()
+            plot.setAspectLocked(True)
+            plot.addLegend()
+            plot.setLabel("bottom", self.tr("x (mm), main camera at zero"))
+            plot.setLabel("left", self.tr("z (mm), forward"))
+            plot.plot(points[:, 0], points[:, 2], pen=None, symbol="s",
+                      symbolBrush="#4a7bb7", name=self.tr("cameras"))
+            pan_axis, tilt_axis = lines["pan"], lines["tilt"]
+            ends = np.array([tilt_axis.point_mm - 600 * tilt_axis.direction,
+                             tilt_axis.point_mm + 600 * tilt_axis.direction])
+            plot.plot(ends[:, 0], ends[:, 2], pen=pyqtgraph.mkPen("#27ae60", width=3),
+                      name=self.tr("tilt axis"))
+            for name, colour in (("pan", "#c0392b"), ("tilt", "#27ae60")):
+                plot.plot(circles[name][:, 0], circles[name][:, 2],
+                          pen=pyqtgraph.mkPen(colour, width=1, style=QtCore.Qt.DashLine))
+            foot = pan_axis.foot(np.zeros(3))  # the pan axis stands up out of this view
+            plot.plot([foot[0]], [foot[2]], pen=None, symbol="+", symbolSize=18,
+                      symbolPen=pyqtgraph.mkPen("#c0392b", width=3), name=self.tr("pan axis"))
+            self.notice.setText(self.tr("No OpenGL on this display: the rig is shown from "
+                                        "above (x, z) instead of in 3D."))
+            self.view = plot
+        self.holder.addWidget(self.view)
+
+
+class AxesWizard(QtWidgets.QWizard):
+    """On the rig's `devices` (`devices.rig_devices.RigDevices`)."""
+
+    written = QtCore.Signal(str)
+
+    def __init__(self, project: Path, pool, devices, log, parent=None):
+        super().__init__(parent)
+        self.log = log
+        # keyword arguments of core.acquisition.sequences.axes_procedure (fewer angles, say); none:
+        # seed 001's
+        self.procedure: dict = {}
+        self.setWindowTitle(self.tr("Auxiliary cameras and axes"))
+        self.setWizardStyle(QtWidgets.QWizard.ModernStyle)
+        self.setPage(SOURCE, SourcePage(project, devices))
+        self.setPage(FIT, FitPage(project, pool, devices))
+        self.setPage(RESULTS, ResultsPage(project))
+        self.resize(900, 720)
+        offer_export(self, project / "calibration.yaml")
+
+    def reject(self) -> None:
+        if self.page(FIT).worker is not None:
+            self.page(FIT).worker.cancel()
+        super().reject()

@@ -1,0 +1,531 @@
+"""The camera-intrinsics wizard: capture views live (the rig's camera with the detected
+board drawn over it, a coverage map, a hint where to hold the board next, capture by
+button or automatically on a new pose held still), or take a saved image set, or let
+the simulated rig render one; calibrate with progress and cancel; see every camera's
+result with its uncertainties and the per-view errors (outliers marked), leave views
+out and calibrate again, preview the undistorted images; write calibration.yaml.
+
+The work is `core`'s: `core.procedures.capture_guide` for the guidance, `core.pipeline.run_batch
+(..., ["intrinsics"])` for the calibration, as `rotvis intrinsics` does.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from app.gui.live_view import LiveView
+from app.gui.qt import QtCore, QtWidgets, pyqtgraph
+from app.gui.widgets import TargetRow, offer_export, show_warnings, warnings_label
+from app.gui.wizards.job_page import JobPage
+from app.gui.worker import JobWorker
+
+SOURCE, LIVE, RUN, RESULTS = range(4)
+BOARD = "board"  # the rig's chessboard, as the twin renders it
+MIN_VIEWS = 6  # fewer do not determine the standard model well
+
+
+class SourcePage(QtWidgets.QWizardPage):
+    """Where the views come from: a live camera of the rig, a saved image set, or a set
+    the simulated rig renders."""
+
+    def __init__(self, project: Path, pool: QtCore.QThreadPool, devices):
+        super().__init__()
+        self.project, self.pool, self.devices = project, pool, devices
+        self.setTitle(self.tr("The images"))
+        self.setSubTitle(self.tr("Hold a board before one of the rig's cameras, or take an "
+                                 "image set with intrinsics frames (imageset.yaml)."))
+        self.live = QtWidgets.QRadioButton(self.tr("Live, from the camera"))
+        self.saved = QtWidgets.QRadioButton(self.tr("A saved image set"))
+        self.live.setChecked(True)
+        self.camera = QtWidgets.QComboBox()
+        self.camera.addItems(list(devices.config.cameras))
+        self.camera.currentTextChanged.connect(self._camera_chosen)
+        self.board = TargetRow()
+        self.board_note = QtWidgets.QLabel()
+        self.board_note.setWordWrap(True)
+        live_form = QtWidgets.QFormLayout()
+        live_form.addRow(self.tr("Camera"), self.camera)
+        live_form.addRow(self.tr("Target (grid of inner corners or dots)"), self.board)
+        live_form.addRow(self.board_note)
+
+        self.path = QtWidgets.QLineEdit()
+        self.path.setPlaceholderText(self.tr("imageset.yaml or the folder holding it"))
+        self.path.textChanged.connect(self.completeChanged)
+        browse = QtWidgets.QPushButton(self.tr("Browse…"))
+        browse.clicked.connect(self._browse)
+        self.simulate_button = QtWidgets.QPushButton(self.tr("Render a set on the simulated rig"))
+        self.simulate_button.clicked.connect(self._simulate)
+        self.status = QtWidgets.QLabel()
+        self.status.setWordWrap(True)
+        row = QtWidgets.QHBoxLayout()
+        row.addWidget(self.path, 1)
+        row.addWidget(browse)
+
+        layout = QtWidgets.QVBoxLayout(self)
+        layout.addWidget(self.live)
+        layout.addLayout(live_form)
+        layout.addSpacing(12)
+        layout.addWidget(self.saved)
+        layout.addLayout(row)
+        layout.addWidget(self.simulate_button, 0, QtCore.Qt.AlignLeft)
+        layout.addWidget(self.status)
+        layout.addStretch(1)
+        for button in (self.live, self.saved):
+            button.toggled.connect(self.completeChanged)
+        self.worker = None
+        self._camera_chosen(self.camera.currentText())
+
+    def _camera_chosen(self, name: str) -> None:
+        twin = self.devices.config.cameras.get(name, {}).get("backend") == "twin"
+        if twin:
+            self.board.show_target(self.devices.rig.targets[BOARD].target, editable=False)
+        else:
+            self.board.show_target(self.board.target(), editable=True)
+        self.board_note.setText(self.tr("The simulated operator holds the rig's chessboard.")
+                                if twin else "")
+
+    def target(self):
+        return self.board.target()
+
+    def _browse(self) -> None:
+        folder = QtWidgets.QFileDialog.getExistingDirectory(
+            self, self.tr("The image set's folder"), str(self.project))
+        if folder:
+            self.path.setText(folder)
+
+    def _simulate(self) -> None:
+        from core.twin.scenarios import simulate
+
+        folder = self.project / "simulated-intrinsics"
+        self.saved.setChecked(True)
+        self.simulate_button.setEnabled(False)
+        self.status.setText(self.tr("The simulated rig is taking the images…"))
+        self.worker = JobWorker(lambda: simulate("intrinsics", folder))
+        self.worker.signals.progress.connect(
+            lambda stage, done, total: self.status.setText(
+                self.tr("{stage}: {done} of {total}").format(
+                    stage=QtCore.QCoreApplication.translate("Progress", stage), done=done,
+                    total=total)))
+        self.worker.signals.finished.connect(self._simulated)
+        self.worker.signals.failed.connect(self._failed)
+        self.pool.start(self.worker)
+
+    def _simulated(self, manifest) -> None:
+        self.simulate_button.setEnabled(True)
+        self.status.setText(self.tr("Taken: {manifest} (simulated; every result from it says "
+                                    "so).").format(manifest=manifest))
+        self.path.setText(str(manifest))
+
+    def _failed(self, sentence: str) -> None:
+        self.simulate_button.setEnabled(True)
+        self.status.setText(sentence)
+
+    def isComplete(self) -> bool:
+        if self.live.isChecked():
+            return self.camera.count() > 0
+        text = self.path.text().strip()
+        return bool(text) and Path(text).exists()
+
+    def nextId(self) -> int:
+        return LIVE if self.live.isChecked() else RUN
+
+
+class LivePage(QtWidgets.QWizardPage):
+    """The live view, the coverage, the hint; views taken into an image set that is
+    written whole after every view (an interruption loses nothing)."""
+
+    def __init__(self, project: Path, devices):
+        super().__init__()
+        self.project, self.devices = project, devices
+        self.setTitle(self.tr("Show the board to the camera"))
+        self.setSubTitle(self.tr("Red cells: no view has reached them yet. Take a view with "
+                                 "the button, or let automatic capture take each new pose "
+                                 "held still."))
+        self.view = LiveView()
+        self.view.drawn.connect(self._frame)
+        self.hint = QtWidgets.QLabel()
+        self.hint.setWordWrap(True)
+        self.hint.setStyleSheet("font-weight: bold;")
+        self.capture_button = QtWidgets.QPushButton(self.tr("Take this view"))
+        self.capture_button.clicked.connect(self.capture)
+        self.automatic = QtWidgets.QCheckBox(self.tr("Take new poses automatically"))
+        self.automatic.setChecked(True)
+        self.taken = QtWidgets.QListWidget()
+        self.taken.setMaximumWidth(220)
+        remove = QtWidgets.QPushButton(self.tr("Remove the selected view"))
+        remove.clicked.connect(self._remove)
+        self.status = QtWidgets.QLabel()
+        self.status.setWordWrap(True)
+        side = QtWidgets.QVBoxLayout()
+        side.addWidget(QtWidgets.QLabel(self.tr("Views taken")))
+        side.addWidget(self.taken, 1)
+        side.addWidget(remove)
+        row = QtWidgets.QHBoxLayout()
+        row.addWidget(self.view, 1)
+        row.addLayout(side)
+        buttons = QtWidgets.QHBoxLayout()
+        buttons.addWidget(self.capture_button)
+        buttons.addWidget(self.automatic)
+        buttons.addStretch(1)
+        layout = QtWidgets.QVBoxLayout(self)
+        layout.addLayout(row, 1)
+        layout.addWidget(self.hint)
+        layout.addLayout(buttons)
+        layout.addWidget(self.status)
+        self.guide = self.imageset = self.camera = None
+        self._points = self._previous = None
+        self._image = None
+        self.writer = QtCore.QThreadPool()  # one thread: the writes land in order
+        self.writer.setMaxThreadCount(1)
+        self._writes: list[JobWorker] = []
+        self._numbered = 0
+
+    def initializePage(self) -> None:
+        from core.formats.imageset import CameraEntry, ImageSet
+        from core.procedures.capture_guide import CaptureGuide
+
+        source = self.wizard().page(SOURCE)
+        name, target = source.camera.currentText(), source.target()
+        self.camera_name = name
+        try:
+            self.camera = self.devices.camera(name, BOARD, held_by_hand=True)
+            size = self.camera.image_size()
+        except Exception as exc:  # a device's own words: one sentence
+            self.status.setText(str(exc))
+            return
+        folder = self.project / f"intrinsics-{name}-{time.strftime('%Y%m%d-%H%M%S')}"
+        self.imageset = ImageSet(folder, {BOARD: target}, {name: CameraEntry()})
+        if self.devices.config.cameras[name]["backend"] == "twin":
+            self.imageset.extra["simulated"] = {"acquired": "from the digital twin"}
+        self.guide = CaptureGuide(size, target.pattern_size)
+        self._numbered, self._writes = 0, []
+        self.taken.clear()
+        self._show_guidance()
+        self.view.start(self.camera, target, self.status.setText)
+
+    def cleanupPage(self) -> None:
+        self.view.stop()
+
+    def _frame(self, points) -> None:
+        self._image = self.view.image.image
+        self._previous, self._points = self._points, points
+        from core.procedures.capture_guide import is_steady
+
+        if (self.automatic.isChecked() and points is not None and self.guide is not None
+                and is_steady(points, self._previous) and self.guide.is_new_pose(points)):
+            self.capture()
+
+    def capture(self) -> None:
+        """Take the frame on screen (if the board is in it) into the image set."""
+        from core.formats.imageset import Frame
+
+        if self._points is None or self._image is None or self.guide is None:
+            self.status.setText(self.tr("No board in view: nothing taken."))
+            return
+        number = self._numbered
+        self._numbered += 1
+        image = f"img/intrinsics_{self.camera_name}_{number:04d}.png"
+        self.imageset.frames.append(Frame(image, self.camera_name, BOARD, "intrinsics",
+                                          shot=number))
+        self._write((image, self._image))
+        self.guide.add(self._points)
+        self.taken.addItem(Path(image).name)
+        self._previous = None  # the next capture needs the board held still again
+        self._show_guidance()
+        self.completeChanged.emit()
+
+    def _remove(self) -> None:
+        row = self.taken.currentRow()
+        if row < 0:
+            return
+        self.taken.takeItem(row)
+        del self.imageset.frames[row]
+        self.guide.remove(row)
+        self._write()
+        self._show_guidance()
+        self.completeChanged.emit()
+
+    def _write(self, png: tuple[str, np.ndarray] | None = None) -> None:
+        """The image set as it stands now (and a new view's PNG first) written off the UI
+        thread, in order: a PNG of 1.3 megapixels takes some 100 ms to write."""
+        from dataclasses import replace
+
+        from core.files import write_png
+        from core.jobs import Progress
+
+        snapshot = replace(self.imageset, frames=list(self.imageset.frames))
+
+        def job():
+            yield Progress("writing", 0, 1)
+            if png is not None:
+                (snapshot.folder / "img").mkdir(parents=True, exist_ok=True)
+                write_png(snapshot.path_of(png[0]), png[1])
+            return snapshot.save()
+
+        worker = JobWorker(job)
+        worker.signals.failed.connect(self.status.setText)
+        self._writes.append(worker)  # kept until its signals are handled
+        self.writer.start(worker)
+        self.manifest = snapshot.folder / "imageset.yaml"
+
+    def _show_guidance(self) -> None:
+        coverage = self.guide.coverage()
+        self.view.show_coverage(coverage.counts, self.guide.image_size)
+        self.hint.setText(hint_text(self.guide.hint()))
+        self.status.setText(self.tr("{views} views; {covered:.0f} % of the image covered; "
+                                    "written to {folder}").format(
+            views=len(self.guide.views), covered=100 * coverage.covered_fraction,
+            folder=self.imageset.folder))
+
+    def isComplete(self) -> bool:
+        return self.guide is not None and len(self.guide.views) >= MIN_VIEWS
+
+    def nextId(self) -> int:
+        return RUN
+
+    def validatePage(self) -> bool:
+        self.view.stop()
+        self.writer.waitForDone()  # the set complete on disk before it is calibrated
+        return True
+
+
+def hint_text(hint) -> str:
+    """A `core.procedures.capture_guide.Hint` in the operator's language."""
+    translate = QtCore.QCoreApplication.translate
+    regions = {"top left": translate("Hint", "top left"), "top": translate("Hint", "top"),
+               "top right": translate("Hint", "top right"), "left": translate("Hint", "left"),
+               "centre": translate("Hint", "centre"), "right": translate("Hint", "right"),
+               "bottom left": translate("Hint", "bottom left"),
+               "bottom": translate("Hint", "bottom"),
+               "bottom right": translate("Hint", "bottom right")}
+    tilts = {"left": translate("Hint", "turn the board's left edge away from the camera"),
+             "right": translate("Hint", "turn the board's right edge away from the camera"),
+             "up": translate("Hint", "tip the board's top edge away from the camera"),
+             "down": translate("Hint", "tip the board's bottom edge away from the camera")}
+    if hint.kind == "region":
+        return translate("Hint", "Hold the board so that it reaches the {region} of the "
+                         "image.").format(region=regions[hint.detail])
+    if hint.kind == "tilt":
+        return translate("Hint", "The image is covered; now {tilt} (30 to 40 degrees)."
+                         ).format(tilt=tilts[hint.detail])
+    if hint.kind == "more":
+        return translate("Hint", "Good coverage and tilts; take {count} more at varied places "
+                         "and angles.").format(count=hint.detail)
+    return translate("Hint", "Enough views: go on to calibrate.")
+
+
+class RunPage(JobPage):
+    """The calibration running."""
+
+    def __init__(self, pool: QtCore.QThreadPool):
+        translate = QtCore.QCoreApplication.translate
+        super().__init__(pool, translate("RunPage", "Calibrating"), translate(
+            "RunPage", "Detecting the target in every image, then Zhang's method with "
+            "outlier rejection."), "intrinsics")
+
+    def initializePage(self) -> None:
+        self.start(_calibration(self.wizard().manifest(), ()))
+
+
+def _calibration(manifest, left_out: tuple[str, ...]):
+    """The job that calibrates the set's intrinsics frames, leaving out `left_out`."""
+    from core.formats.imageset import load_imageset
+    from core.pipeline import run_batch
+    from core.procedures.intrinsics import IntrinsicsOptions
+
+    def job():
+        imageset = load_imageset(manifest)
+        report = yield from run_batch(imageset, ["intrinsics"],
+                                      intrinsics_options=IntrinsicsOptions(left_out=left_out))
+        return imageset, report
+
+    return job
+
+
+class ResultsPage(QtWidgets.QWizardPage):
+    """Each camera's intrinsics with their one-sigma, the per-view errors (views can be
+    left out and the camera calibrated again), the undistortion preview, and the file."""
+
+    def __init__(self, project: Path, pool: QtCore.QThreadPool):
+        super().__init__()
+        self.project, self.pool = project, pool
+        self.setTitle(self.tr("Results"))
+        self.table = QtWidgets.QTableWidget(0, 7)
+        self.table.setHorizontalHeaderLabels([self.tr("camera"), "fx (px)", "fy (px)",
+                                              "cx (px)", "cy (px)", self.tr("RMS (px)"),
+                                              self.tr("views")])
+        self.table.horizontalHeader().setStretchLastSection(True)
+        self.table.verticalHeader().setVisible(False)
+        self.plot = pyqtgraph.PlotWidget()
+        self.plot.setLabel("left", self.tr("RMS error (px)"))
+        self.plot.setLabel("bottom", self.tr("view"))
+        self.plot.setMinimumHeight(120)
+        self.views = QtWidgets.QListWidget()
+        self.views.currentRowChanged.connect(self._preview)
+        self.again = QtWidgets.QPushButton(self.tr("Leave the ticked views out and calibrate "
+                                                   "again"))
+        self.again.clicked.connect(self._calibrate_again)
+        self.undistorted = QtWidgets.QCheckBox(self.tr("Undistorted"))
+        self.undistorted.setChecked(True)
+        self.undistorted.toggled.connect(lambda _: self._preview(self.views.currentRow()))
+        self.preview = pyqtgraph.GraphicsLayoutWidget()
+        self.preview_box = self.preview.addViewBox(lockAspect=True, invertY=True,
+                                                   enableMouse=False)
+        self.preview_image = pyqtgraph.ImageItem(levels=(0, 255))
+        self.preview_box.addItem(self.preview_image)
+        self.written = QtWidgets.QLabel()
+        self.written.setWordWrap(True)
+
+        self.preview.setMinimumSize(360, 280)
+        left = QtWidgets.QVBoxLayout()
+        left.addWidget(QtWidgets.QLabel(self.tr("Per-view error of the first camera (red: "
+                                                "rejected as outliers)")))
+        left.addWidget(self.plot, 1)
+        left.addWidget(QtWidgets.QLabel(self.tr("Views (tick to leave out; red: rejected "
+                                                "as outliers)")))
+        left.addWidget(self.views, 1)
+        left.addWidget(self.again)
+        right = QtWidgets.QVBoxLayout()
+        right.addWidget(self.undistorted)
+        right.addWidget(self.preview, 1)
+        lower = QtWidgets.QHBoxLayout()
+        lower.addLayout(left, 1)
+        lower.addLayout(right, 1)
+        layout = QtWidgets.QVBoxLayout(self)
+        layout.addWidget(self.table)
+        layout.addLayout(lower, 1)
+        layout.addWidget(self.written)
+        self.warnings = warnings_label()
+        layout.addWidget(self.warnings)
+        self.imageset = self.batch = self.worker = None
+
+    def initializePage(self) -> None:
+        self.show_result(*self.wizard().page(RUN).result)
+
+    def show_result(self, imageset, batch) -> None:
+        from core.calibration.document import load_calibration, merge_calibration, save_calibration
+
+        self.imageset, self.batch = imageset, batch
+        results = batch.steps["intrinsics"].intrinsics
+        self.table.setRowCount(len(results))
+        self.plot.clear()
+        self.views.clear()
+        for row, (name, r) in enumerate(results.items()):
+            k, std = r.camera.camera_matrix, r.camera_matrix_std_px
+            cells = [name] + [f"{k[i, j]:.2f} ± {std[key]:.2f}" for key, (i, j) in
+                              (("fx", (0, 0)), ("fy", (1, 1)), ("cx", (0, 2)),
+                               ("cy", (1, 2)))] + [f"{r.rms_px:.3f}", str(r.views_used)]
+            for column, text in enumerate(cells):
+                self.table.setItem(row, column, QtWidgets.QTableWidgetItem(text))
+            if row == 0:
+                self._show_views(r)
+        self.table.resizeColumnsToContents()
+        self.table.setFixedHeight(self.table.horizontalHeader().height() + 4
+                                  + sum(self.table.rowHeight(r) for r in range(len(results))))
+        output = self.project / "calibration.yaml"
+        existing = load_calibration(output) if output.exists() else {}
+        save_calibration(output, merge_calibration(existing, batch.calibration))
+        note = self.tr(" (from simulated images)") if "simulated" in imageset.extra else ""
+        self.written.setText(self.tr("Written to {file}").format(file=output) + note)
+        self.wizard().log(f"intrinsics: wrote {output}")
+        show_warnings(self.warnings, batch.warnings, self.wizard().log)
+        self.wizard().written.emit(str(output))
+
+    def _show_views(self, result) -> None:
+        kept = list(result.per_view_rms_px.values())
+        rejected = list(result.rejected_views.values())
+        self.plot.addItem(pyqtgraph.BarGraphItem(x=list(range(len(kept))), height=kept,
+                                                 width=0.7, brush="#4a7bb7"))
+        if rejected:
+            self.plot.addItem(pyqtgraph.BarGraphItem(
+                x=list(range(len(kept), len(kept) + len(rejected))), height=rejected,
+                width=0.7, brush="#c0392b"))
+        self.camera = result.camera
+        rows = ([(image, rms, False) for image, rms in result.per_view_rms_px.items()]
+                + [(image, rms, True) for image, rms in result.rejected_views.items()]
+                + [(image, None, False) for image in result.options.left_out])
+        for image, rms, outlier in rows:
+            text = (f"{Path(image).name}  {rms:.3f} px" if rms is not None
+                    else self.tr("{image}  left out").format(image=Path(image).name))
+            item = QtWidgets.QListWidgetItem(text)
+            item.setData(QtCore.Qt.UserRole, image)
+            item.setFlags(item.flags() | QtCore.Qt.ItemIsUserCheckable)
+            item.setCheckState(QtCore.Qt.Checked if rms is None else QtCore.Qt.Unchecked)
+            if outlier:
+                item.setForeground(QtCore.Qt.red)
+            self.views.addItem(item)
+        if self.views.count():
+            self.views.setCurrentRow(0)
+
+    def ticked(self) -> tuple[str, ...]:
+        return tuple(self.views.item(i).data(QtCore.Qt.UserRole)
+                     for i in range(self.views.count())
+                     if self.views.item(i).checkState() == QtCore.Qt.Checked)
+
+    def _calibrate_again(self) -> None:
+        self.again.setEnabled(False)
+        self.written.setText(self.tr("Calibrating again without {count} views…").format(
+            count=len(self.ticked())))
+        self.worker = JobWorker(_calibration(self.wizard().manifest(), self.ticked()))
+        self.worker.signals.finished.connect(self._recalibrated)
+        self.worker.signals.failed.connect(self._failed)
+        self.pool.start(self.worker)
+
+    def _recalibrated(self, result) -> None:
+        self.again.setEnabled(True)
+        self.show_result(*result)
+
+    def _failed(self, sentence: str) -> None:
+        self.again.setEnabled(True)
+        self.written.setText(sentence)
+        self.wizard().log(f"intrinsics: {sentence}")
+
+    def _preview(self, row: int) -> None:
+        """The view's image as taken, or undistorted by the calibration."""
+        import cv2
+
+        if row < 0 or self.imageset is None:
+            return
+        image = cv2.imread(str(self.imageset.path_of(self.views.item(row).data(
+            QtCore.Qt.UserRole))), cv2.IMREAD_GRAYSCALE)
+        if image is None:
+            self.preview_image.clear()
+            return
+        if self.undistorted.isChecked():
+            image = self.camera.undistort_image(image)
+        self.preview_image.setImage(np.ascontiguousarray(image), autoLevels=False,
+                                    levels=(0, 255))
+
+
+class IntrinsicsWizard(QtWidgets.QWizard):
+    written = QtCore.Signal(str)  # the calibration file, when it has been written
+
+    def __init__(self, project: Path, pool: QtCore.QThreadPool, devices, log, parent=None):
+        super().__init__(parent)
+        self.log = log
+        self.setWindowTitle(self.tr("Camera intrinsics"))
+        self.setWizardStyle(QtWidgets.QWizard.ModernStyle)
+        self.setPage(SOURCE, SourcePage(project, pool, devices))
+        self.setPage(LIVE, LivePage(project, devices))
+        self.setPage(RUN, RunPage(pool))
+        self.setPage(RESULTS, ResultsPage(project, pool))
+        self.resize(900, 700)
+        offer_export(self, project / "calibration.yaml")
+
+    def manifest(self) -> str:
+        """The image set to calibrate: the one captured live, or the one chosen."""
+        if self.page(SOURCE).live.isChecked():
+            return str(self.page(LIVE).manifest)
+        return self.page(SOURCE).path.text().strip()
+
+    def done(self, result: int) -> None:
+        """Closed either way: the live view and any running work stop."""
+        self.page(LIVE).view.stop()
+        for page in (SOURCE, RUN, RESULTS):
+            running = self.page(page).worker
+            if running is not None:
+                running.cancel()
+        super().done(result)

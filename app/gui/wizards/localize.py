@@ -1,0 +1,456 @@
+"""The omnidirectional-localization wizard (seed 001): turn the camera towards the
+target, look, capture frames of each position, locate them through the calibrated
+axes, and see them around the rig (3D, or a 2D top view where OpenGL is missing), with
+the table against reference distances.
+
+It works on the rig's devices (`devices.rig_devices.RigDevices`: any configured
+controller, turned to a reading or jogged in steps, the twin's camera or a real one).
+The work is `core.acquisition.sequences.acquire` (one shot at a time) and `core.pipeline.run_batch
+(..., ["localize"])`, as `rotvis acquire` and `rotvis localize` do. When the main camera
+is the twin's, the operator also places the simulated target (distance, azimuth,
+elevation).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
+from app.gui.widgets import (
+    TargetRow,
+    number_box,
+    offer_export,
+    show_warnings,
+    view_3d,
+    warnings_label,
+)
+from app.gui.wizards.job_page import JobPage
+from app.gui.worker import JobWorker
+from core.jobs import Progress
+
+TARGET = "dots"  # the twin's 7x7 circle grid
+SET_FOLDER = "localize-set"
+JOG_STEPS_DEG = (0.1, 1.0, 10.0)
+
+
+class CapturePage(QtWidgets.QWizardPage):
+    """Aim (turn to a reading, or jog pan and tilt), look, capture: frames of named
+    positions into the project's image set. On the rig's `devices`: the turntable by its
+    controller's axis names, the main camera; the simulated target's placement only when
+    that camera is the twin's (it moves the twin's target)."""
+
+    def __init__(self, project: Path, pool, devices):
+        super().__init__()
+        self.project, self.pool, self.devices = project, pool, devices
+        self.turntable, self.rig = devices.turntable, devices.rig
+        self.axes = devices.turntable_axes  # pan, tilt -> the controller's names
+        self.twin = devices.is_twin("main")
+        self.camera = None  # opened with the page
+        self._no_camera = ""  # why it did not open
+        self.setTitle(self.tr("Aim and capture"))
+        self.setSubTitle(self.tr("Turn the camera towards the target, look, and capture one "
+                                 "or more frames of each position."))
+        self.distance, self.azimuth, self.elevation = (number_box(1100, 500, 1500, 50, 0),
+                                                       number_box(40, -180, 180, 5),
+                                                       number_box(5, -30, 30, 1))
+        place = QtWidgets.QPushButton(self.tr("Place the simulated target"))
+        place.clicked.connect(self.place_target)
+        self.pan, self.tilt = number_box(0, -180, 180, 1, 2), number_box(0, -60, 60, 1, 2)
+        self.turn_button = QtWidgets.QPushButton(self.tr("Turn and look"))
+        self.turn_button.clicked.connect(self.turn)
+        self.jog_step = QtWidgets.QComboBox()
+        for step in JOG_STEPS_DEG:
+            self.jog_step.addItem(self.tr("{step_deg:g}°").format(step_deg=step), step)
+        self.jog_step.setCurrentIndex(JOG_STEPS_DEG.index(1.0))
+        self.jog_buttons = {}
+        for name, sign, text in (("pan", -1, self.tr("◀ pan −")), ("pan", 1, self.tr("pan + ▶")),
+                                 ("tilt", -1, self.tr("▼ tilt −")),
+                                 ("tilt", 1, self.tr("tilt + ▲"))):
+            button = QtWidgets.QPushButton(text)
+            button.clicked.connect(lambda _=False, n=name, s=sign: self.jog(n, s))
+            button.setEnabled(name in self.axes)
+            self.jog_buttons[(name, sign)] = button
+        self.tilt.setEnabled("tilt" in self.axes)
+        self.view = QtWidgets.QLabel(self.tr("No image yet"))
+        self.view.setMinimumSize(420, 320)
+        self.view.setAlignment(QtCore.Qt.AlignCenter)
+        self.view.setStyleSheet("background: #222; color: #ccc;")
+        self.position = QtWidgets.QLineEdit("P01")
+        self.capture_button = QtWidgets.QPushButton(self.tr("Capture"))
+        self.capture_button.clicked.connect(self.capture)
+        self.captured = QtWidgets.QListWidget()
+        self.status = QtWidgets.QLabel()
+        self.status.setWordWrap(True)
+
+        self.simulated_target = QtWidgets.QGroupBox(self.tr("Simulated target"))
+        target_row = QtWidgets.QHBoxLayout(self.simulated_target)
+        for label, box in ((self.tr("distance (mm)"), self.distance),
+                           (self.tr("azimuth"), self.azimuth),
+                           (self.tr("elevation"), self.elevation)):
+            target_row.addWidget(QtWidgets.QLabel(label))
+            target_row.addWidget(box)
+        target_row.addWidget(place)
+        self.simulated_target.setVisible(self.twin)
+        self.board = QtWidgets.QGroupBox(self.tr("Target (circle grid)"))
+        self.target_row = TargetRow(self.rig.targets[TARGET].target)  # a starting point
+        QtWidgets.QHBoxLayout(self.board).addWidget(self.target_row)
+        self.board.setVisible(not self.twin)  # the twin's target is the twin's
+
+        controls = QtWidgets.QFormLayout()
+        aim = QtWidgets.QHBoxLayout()
+        aim.addWidget(QtWidgets.QLabel(self.tr("pan (deg)")))
+        aim.addWidget(self.pan)
+        aim.addWidget(QtWidgets.QLabel(self.tr("tilt (deg)")))
+        aim.addWidget(self.tilt)
+        aim.addWidget(self.turn_button)
+        controls.addRow(self.tr("Turntable"), aim)
+        jog = QtWidgets.QHBoxLayout()
+        jog.addWidget(self.jog_step)
+        for button in self.jog_buttons.values():
+            jog.addWidget(button)
+        jog.addStretch(1)
+        controls.addRow(self.tr("Jog by"), jog)
+        capture_row = QtWidgets.QHBoxLayout()
+        capture_row.addWidget(self.position)
+        capture_row.addWidget(self.capture_button)
+        controls.addRow(self.tr("Position"), capture_row)
+        side = QtWidgets.QVBoxLayout()
+        side.addWidget(QtWidgets.QLabel(self.tr("Captured")))
+        side.addWidget(self.captured)
+        body = QtWidgets.QHBoxLayout()
+        body.addWidget(self.view, 2)
+        body.addLayout(side, 1)
+        layout = QtWidgets.QVBoxLayout(self)
+        layout.addWidget(self.simulated_target)
+        layout.addWidget(self.board)
+        layout.addLayout(controls)
+        layout.addLayout(body, 1)
+        layout.addWidget(self.status)
+        self.worker = None
+        self.frames = 0
+        self.in_view = None  # whether the last image showed the whole target
+
+    def target(self):
+        """The target the camera looks for: the twin's, or the one described here."""
+
+        if self.twin:
+            return self.rig.targets[TARGET].target
+        return self.target_row.target()
+
+    def place_target(self) -> None:
+        """Stand the simulated circle grid where asked, facing the rig, and aim at it."""
+        from core.twin.rig import TwinTarget, board_facing
+
+        hub = self.rig.turntable.pan.foot(np.zeros(3))
+        azimuth, elevation = np.radians([self.azimuth.value(), self.elevation.value()])
+        centre = hub + self.distance.value() * np.array(
+            [np.sin(azimuth) * np.cos(elevation), -np.sin(elevation),
+             np.cos(azimuth) * np.cos(elevation)])
+        placed = self.rig.targets[TARGET]
+        self.rig.targets[TARGET] = TwinTarget(placed.target, "room",
+                                              board_facing(placed.target, centre, hub))
+        self.pan.setValue(float(np.degrees(np.arctan2(-centre[0], centre[2]))))
+        self.tilt.setValue(float(np.degrees(np.arctan2(-centre[1],
+                                                       np.hypot(centre[0], centre[2])))))
+        self.status.setText(self.tr("The simulated target stands at [{point_mm}] mm; the "
+                                    "turntable readings point at it.").format(
+            point_mm=", ".join(f"{v:.0f}" for v in centre)))
+
+    def _busy(self, busy: bool) -> None:
+        """One move at a time: the controls that start one are off while one runs."""
+        for button in (self.turn_button, self.capture_button):
+            button.setEnabled(not busy)
+        for (name, _), button in self.jog_buttons.items():
+            button.setEnabled(not busy and name in self.axes)
+
+    def _run(self, make_job, done) -> None:
+        self._busy(True)
+        self.worker = JobWorker(make_job)
+        self.worker.signals.finished.connect(done)
+        self.worker.signals.failed.connect(self._failed)
+        self.pool.start(self.worker)
+
+    def _look(self, goals) -> None:
+        """Move the turntable (off the UI thread) to `goals(reading)`, a dict from pan and
+        tilt to degrees given a function reading an axis, then take an image; the view
+        shows it with the readings."""
+        if self.camera is None:
+            self.status.setText(self.tr("No camera: {reason}").format(reason=self._no_camera))
+            return
+        turntable, axes, camera = self.turntable, self.axes, self.camera
+        self.in_view = None  # known once the image is looked at
+
+        def job():
+            yield Progress("turning", 0, 1)
+            for name, value in goals(lambda n: turntable.position(axes[n])).items():
+                turntable.move_to(axes[name], value)
+            readings = {n: turntable.position(axes[n]) if n in axes else 0.0
+                        for n in ("pan", "tilt")}
+            return camera.grab().image, readings
+
+        self.status.setText(self.tr("Turning…"))
+        self._run(job, self._show)
+
+    def turn(self) -> None:
+        """To the readings in the boxes."""
+        goals = {"pan": self.pan.value()}
+        if "tilt" in self.axes:
+            goals["tilt"] = self.tilt.value()
+        self._look(lambda _reading: goals)
+
+    def jog(self, name: str, sign: int) -> None:
+        """`name` (pan or tilt) by the chosen step, `sign` +1 or -1, from where it is."""
+        step = sign * float(self.jog_step.currentData())
+        self._look(lambda reading: {name: reading(name) + step})
+
+    def _show(self, looked) -> None:
+        from core.detection.points import NotFound, detect_target
+        from core.errors import InputError
+
+        self._busy(False)
+        image, readings = looked
+        self.pan.setValue(readings["pan"])  # a capture takes it where it is now
+        self.tilt.setValue(readings["tilt"])
+        shown = QtGui.QImage(image.data, image.shape[1], image.shape[0], image.strides[0],
+                             QtGui.QImage.Format_Grayscale8).copy()
+        self.in_view = False
+        try:
+            points, _ = detect_target(image, self.target())
+            self.in_view = True
+            found = self.tr("the target is in view ({dots} dots)").format(dots=len(points))
+            rgb = shown.convertToFormat(QtGui.QImage.Format_RGB32)
+            painter = QtGui.QPainter(rgb)
+            painter.setPen(QtGui.QPen(QtGui.QColor("#2ecc71"), 3))
+            for u, v in points:
+                painter.drawEllipse(QtCore.QPointF(u, v), 6, 6)
+            painter.end()
+            shown = rgb
+        except NotFound:
+            found = self.tr("the whole target is not in view")
+        except InputError as exc:  # the target described is not one
+            found = str(exc)
+        self.view.setPixmap(QtGui.QPixmap.fromImage(shown).scaled(
+            self.view.size(), QtCore.Qt.KeepAspectRatio, QtCore.Qt.SmoothTransformation))
+        self.status.setText(self.tr("At pan {pan_deg:.2f}, tilt {tilt_deg:.2f} deg: "
+                                    "{found}.").format(
+            pan_deg=readings["pan"], tilt_deg=readings["tilt"], found=found))
+
+    def capture(self) -> None:
+        from core.acquisition.sequences import PlannedShot, Sequence, acquire
+        from core.errors import InputError
+
+        name = self.position.text().strip()
+        if not name:
+            self.status.setText(self.tr("Name the position first."))
+            return
+        if self.camera is None:
+            self.status.setText(self.tr("No camera: {reason}").format(reason=self._no_camera))
+            return
+        try:
+            target = self.target()
+        except InputError as exc:
+            self.status.setText(str(exc))
+            return
+        shot = PlannedShot(self.frames, "localize", TARGET, ("main",), self.pan.value(),
+                           self.tilt.value(), name)
+        sequence = Sequence(self.devices.sequence_turntable(),
+                            {"main": self.devices.config.cameras["main"]}, {TARGET: target},
+                            [shot], self.devices.settle_s)
+        folder = self.project / SET_FOLDER
+        turntable, camera, twin = self.turntable, self.camera, self.twin
+        pan, tilt = self.pan.value(), self.tilt.value()
+        self._run(lambda: acquire(sequence, folder, turntable, {"main": camera},
+                                  simulated=twin), lambda _: self._captured(name, pan, tilt))
+
+    def _captured(self, name: str, pan: float, tilt: float) -> None:
+        self._busy(False)
+        self.frames += 1
+        self.captured.addItem(self.tr("{name} at pan {pan_deg:.2f}, tilt {tilt_deg:.2f}").format(
+            name=name, pan_deg=pan, tilt_deg=tilt))
+        self.completeChanged.emit()
+
+    def _failed(self, sentence: str) -> None:
+        self._busy(False)
+        self.status.setText(sentence)
+        self.wizard().log(self.tr("localization: {sentence}").format(sentence=sentence))
+
+    def initializePage(self) -> None:
+        import shutil
+
+        from core.errors import RotvisError
+
+        shutil.rmtree(self.project / SET_FOLDER, ignore_errors=True)  # a new session
+        self.frames = 0
+        self.captured.clear()
+        try:
+            self.camera = self.devices.camera("main", TARGET)
+        except RotvisError as exc:  # the device's own words: one sentence
+            self.camera, self._no_camera = None, str(exc)
+            self.status.setText(self.tr("No camera: {reason}").format(reason=str(exc)))
+
+    def isComplete(self) -> bool:
+        return self.frames > 0
+
+
+class LocatePage(JobPage):
+    def __init__(self, project: Path, pool):
+        super().__init__(pool, self.tr("Locating"),
+                         self.tr("Every position from its frames, through the calibrated "
+                                 "axes."), self.tr("localization"))
+        self.project = project
+
+    def initializePage(self) -> None:
+        project = self.project
+
+        def job():
+            from core.calibration.document import load_calibration
+            from core.formats.imageset import load_imageset
+            from core.pipeline import run_batch
+
+            calibration_file = project / "calibration.yaml"
+            base = load_calibration(calibration_file) if calibration_file.exists() else {}
+            batch = yield from run_batch(load_imageset(project / SET_FOLDER), ["localize"],
+                                         base=base)
+            return batch
+
+        self.start(job)
+
+
+class PositionsPage(QtWidgets.QWizardPage):
+    """The positions: a table, a view around the rig, and the reference comparison."""
+
+    def __init__(self, project: Path):
+        super().__init__()
+        self.project = project
+        self.setTitle(self.tr("Positions"))
+        self.table = QtWidgets.QTableWidget(0, 6)
+        self.table.setHorizontalHeaderLabels([self.tr("position"), self.tr("x (mm)"),
+                                              self.tr("y (mm)"), self.tr("z (mm)"),
+                                              self.tr("± (mm)"), self.tr("frames")])
+        self.notice = QtWidgets.QLabel()
+        self.notice.setWordWrap(True)
+        self.view_holder = QtWidgets.QVBoxLayout()
+        reference = QtWidgets.QPushButton(self.tr("Compare with reference distances…"))
+        reference.clicked.connect(self._choose_reference)
+        self.comparison = QtWidgets.QTableWidget(0, 5)
+        self.comparison.setHorizontalHeaderLabels([self.tr("from"), self.tr("to"),
+                                                   self.tr("reference (mm)"),
+                                                   self.tr("measured (mm)"),
+                                                   self.tr("error (mm)")])
+        for table in (self.table, self.comparison):
+            table.setMaximumHeight(150)
+            table.horizontalHeader().setStretchLastSection(True)
+        self.warnings = warnings_label()
+        layout = QtWidgets.QVBoxLayout(self)
+        layout.addWidget(self.table)
+        layout.addWidget(self.warnings)
+        layout.addWidget(self.notice)
+        layout.addLayout(self.view_holder, 3)
+        layout.addWidget(reference, 0, QtCore.Qt.AlignLeft)
+        layout.addWidget(self.comparison, 1)
+        self.positions: dict = {}
+        self.view = None
+
+    def initializePage(self) -> None:
+        from core.calibration.document import load_calibration, merge_calibration, save_calibration
+
+        batch = self.wizard().page(1).result
+        show_warnings(self.warnings, batch.warnings, self.wizard().log)
+        located = batch.calibration["localization"]
+        self.positions = located["positions"]
+        self.table.setRowCount(len(self.positions))
+        for row, (name, p) in enumerate(self.positions.items()):
+            for column, text in enumerate([name, *(f"{v:.2f}" for v in p["xyz"]),
+                                           f"{p['std_mm']:.3f}", str(p["frames"])]):
+                self.table.setItem(row, column, QtWidgets.QTableWidgetItem(text))
+        self._draw(np.array([p["xyz"] for p in self.positions.values()]))
+        output = self.project / "calibration.yaml"
+        existing = load_calibration(output) if output.exists() else {}
+        save_calibration(output, merge_calibration(existing, {"localization": located}))
+        self.wizard().log(self.tr("localization: {count} position(s); wrote {path}").format(
+            count=len(self.positions), path=output))
+        self.wizard().written.emit(str(output))
+
+    def _draw(self, xyz: np.ndarray) -> None:
+        if self.view is not None:
+            self.view.setParent(None)
+        self.view = _positions_view(list(self.positions), xyz, self.notice)
+        self.view_holder.addWidget(self.view)
+
+    def _choose_reference(self) -> None:
+        path, _ = QtWidgets.QFileDialog.getOpenFileName(self, self.tr("Reference distances"),
+                                                        str(self.project),
+                                                        self.tr("CSV (*.csv)"))
+        if path:
+            self.compare(path)
+
+    def compare(self, path: str) -> None:
+        from core.errors import InputError
+        from core.procedures.localize import read_reference_distances, reference_comparison
+
+        try:
+            rows = reference_comparison(self.positions, read_reference_distances(path))
+        except InputError as exc:
+            self.notice.setText(str(exc))
+            return
+        self.comparison.setRowCount(len(rows))
+        for k, r in enumerate(rows):
+            for column, text in enumerate([r["from"], r["to"], f"{r['reference_mm']:.3f}",
+                                           f"{r['measured_mm']:.3f}",
+                                           f"{r['error_mm']:+.3f} ± {r['std_mm']:.3f}"]):
+                self.comparison.setItem(k, column, QtWidgets.QTableWidgetItem(text))
+
+
+def _positions_view(names: list[str], xyz: np.ndarray,
+                    notice: QtWidgets.QLabel) -> QtWidgets.QWidget:
+    """The positions around the rig (main frame, mm), named: 3D with OpenGL, else from
+    above."""
+    if opengl_available():
+        import pyqtgraph.opengl as gl
+
+        view = view_3d()
+        # main frame (x right, y down, z forward) drawn with z up: (x, z, -y)
+        points = np.column_stack([xyz[:, 0], xyz[:, 2], -xyz[:, 1]])
+        view.addItem(gl.GLScatterPlotItem(pos=points, size=12, color=(0.8, 0.2, 0.1, 1)))
+        for name, point in zip(names, points, strict=True):
+            view.addItem(gl.GLTextItem(pos=point + [0, 0, 60], text=name,
+                                       color=(230, 230, 230, 255)))
+        view.addItem(gl.GLScatterPlotItem(pos=np.zeros((1, 3)), size=16,
+                                          color=(0.2, 0.4, 0.8, 1)))
+        notice.setText("")
+        return view
+    plot = pyqtgraph.PlotWidget()
+    plot.setAspectLocked(True)
+    plot.setLabel("bottom", QtCore.QCoreApplication.translate("PositionsPage", "x (mm)"))
+    plot.setLabel("left", QtCore.QCoreApplication.translate("PositionsPage", "z (mm), forward"))
+    plot.plot(xyz[:, 0], xyz[:, 2], pen=None, symbol="o", symbolBrush="#c0392b")
+    plot.plot([0], [0], pen=None, symbol="s", symbolBrush="#4a7bb7")
+    notice.setText(QtCore.QCoreApplication.translate(
+        "PositionsPage", "No OpenGL on this display: the positions are shown from above "
+        "(x, z) instead of in 3D."))
+    return plot
+
+
+class LocalizeWizard(QtWidgets.QWizard):
+    """On the rig's `devices` (`devices.rig_devices.RigDevices`)."""
+
+    written = QtCore.Signal(str)
+
+    def __init__(self, project: Path, pool, devices, log, parent=None):
+        super().__init__(parent)
+        self.log = log
+        self.setWindowTitle(self.tr("Omnidirectional localization"))
+        self.setWizardStyle(QtWidgets.QWizard.ModernStyle)
+        self.addPage(CapturePage(project, pool, devices))
+        self.addPage(LocatePage(project, pool))
+        self.addPage(PositionsPage(project))
+        self.resize(900, 720)
+        offer_export(self, project / "calibration.yaml")
+
+    def reject(self) -> None:
+        for page in (self.page(0), self.page(1)):
+            if page.worker is not None:
+                page.worker.cancel()
+        super().reject()

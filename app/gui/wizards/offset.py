@@ -1,0 +1,630 @@
+"""The optical-centre-distance wizard (seed 000): the planner's sweep for the accuracy
+asked, the sweep taken on the rig's turntable (or a saved image set), the distance
+with its uncertainty, the azimuth and the move drawn as arrows on the stage's axes;
+then the centre put on the axis, by closed-loop alignment with a motorized stage or by
+step-by-step instructions for a manual one (each hand move checked by a new sweep),
+and the verification plot: the distance after every step against the tolerance. The
+result is written to calibration.yaml.
+
+It works on the rig's devices (`devices.rig_devices.RigDevices`: any configured
+controller, the twin's cameras or real ones) or on a saved image set. The work is
+`core.acquisition.sequences.acquire`, `core.pipeline.run_batch(..., ["offset"])` and
+`core.procedures.alignment.align`, as `rotvis acquire`, `rotvis offset` and `rotvis align` do.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from app.gui.qt import QtCore, QtWidgets, pyqtgraph
+from app.gui.widgets import TargetRow, number_box, offer_export, show_warnings, warnings_label
+from app.gui.wizards.job_page import JobPage
+from app.gui.worker import JobWorker
+
+BOARD = "wall"  # the twin's static board before the main camera
+CAMERA = "main"
+SWEEP_FOLDER = "offset-sweep"
+# each measurement of the alignment loop (and each check of a hand move): near the axis
+# a short sweep cannot tell the direction across it (core.procedures.alignment)
+ALIGNMENT_SWEEP_DEG = [float(a) for a in np.arange(-10.0, 10.5, 2.0)]
+ZERO_MM = 0.0005  # a component of the move that rounds to 0.000 mm
+# what the plan assumes where the project does not know better (rotvis plan's defaults)
+PLAN_NOISE_PX, PLAN_READING_NOISE_DEG, PLAN_OFFSET_MM = 0.29, 0.003, 50.0
+
+
+class PlanPage(QtWidgets.QWizardPage):
+    """How precise, which sweep (the planner's suggestion), from where."""
+
+    planned = QtCore.Signal()  # the plan (or why there is none) is shown
+
+    def __init__(self, project: Path, pool, devices):
+        super().__init__()
+        self.project, self.pool, self.devices = project, pool, devices
+        self.worker = None
+        self.setTitle(self.tr("The sweep"))
+        self.setSubTitle(self.tr("The camera turns about the pan axis before a static board. "
+                                 "Ask for an accuracy: the planner finds the shortest sweep "
+                                 "that reaches it."))
+        self.accuracy = number_box(0.1, 0.005, 5.0, 0.01, 3)
+        self.plan_button = plan = QtWidgets.QPushButton(self.tr("Plan the sweep"))
+        plan.clicked.connect(self.plan)
+        self.suggestion = QtWidgets.QLabel()
+        self.suggestion.setWordWrap(True)
+        self.start = number_box(-10, -60, 60, 1, 2)
+        self.stop = number_box(10, -60, 60, 1, 2)
+        self.step = number_box(1, 0.1, 10, 0.5, 2)
+        self.saved = QtWidgets.QLineEdit()
+        self.saved.setPlaceholderText(self.tr("optional: a saved image set with offset "
+                                              "frames instead of the rig"))
+        self.board = TargetRow()
+        self.board_distance = number_box(850, 100, 10000, 50, 0)
+        board = QtWidgets.QHBoxLayout()
+        board.addWidget(self.board)
+        board.addWidget(QtWidgets.QLabel(self.tr("at (mm)")))
+        board.addWidget(self.board_distance)
+        form = QtWidgets.QFormLayout(self)
+        row = QtWidgets.QHBoxLayout()
+        row.addWidget(self.accuracy)
+        row.addWidget(plan)
+        form.addRow(self.tr("Accuracy (mm, one sigma)"), row)
+        form.addRow("", self.suggestion)
+        form.addRow(self.tr("Board"), board)
+        form.addRow(self.tr("From (deg)"), self.start)
+        form.addRow(self.tr("To (deg)"), self.stop)
+        form.addRow(self.tr("Step (deg)"), self.step)
+        form.addRow(self.tr("Or the images of"), self.saved)
+        if devices.is_twin(CAMERA):  # the twin's wall board, where it stands
+            placed = devices.rig.targets[BOARD]
+            self.board.show_target(placed.target, editable=False)
+            self.board_distance.setEnabled(False)
+            self.board_distance.setValue(float(np.linalg.norm(placed.pose_in_world.apply(
+                placed.target.object_points().mean(axis=0)))))
+
+    def target(self):
+        """The board the camera sees: the twin's, or the one described here."""
+        if self.devices.is_twin(CAMERA):
+            return self.devices.rig.targets[BOARD].target
+        return self.board.target("board")
+
+    def planning_guesses(self) -> tuple[float, float, float]:
+        """The corner noise (px), the turntable's reading noise (deg) and the offset (mm)
+        the plan assumes: the project's calibration where it has them (the camera's RMS,
+        the axes' reading noise, an earlier offset), else the twin's or typical ones."""
+        from core.calibration.document import load_calibration
+        from core.errors import InputError
+
+        path = self.project / "calibration.yaml"
+        try:
+            doc = load_calibration(path) if path.exists() else {}
+        except InputError:
+            doc = {}
+        noise_px = doc.get("cameras", {}).get(CAMERA, {}).get("rms_px") or PLAN_NOISE_PX
+        reading = (doc.get("turntable", {}).get("reading_noise_deg")
+                   or (self.devices.rig.turntable.reading_noise_deg
+                       if self.devices.config.turntable.driver == "sim"
+                       else PLAN_READING_NOISE_DEG))
+        offset_mm = doc.get("offset", {}).get("distance_mm") or PLAN_OFFSET_MM
+        return float(noise_px), float(reading), float(offset_mm)
+
+    def camera_model(self):
+        """The main camera's intrinsics: the project's calibration, else the twin's; None
+        when neither has them."""
+        from core.calibration.document import camera_model, load_calibration
+        from core.errors import InputError
+
+        path = self.project / "calibration.yaml"
+        try:
+            return camera_model(load_calibration(path), CAMERA, path)
+        except (InputError, OSError):
+            pass
+        if self.devices.is_twin(CAMERA):
+            return self.devices.rig.cameras[CAMERA].model
+        return None
+
+    def plan(self) -> None:
+        """The planner's sweep for the accuracy asked, worked out off the UI thread (it
+        weighs some fifty sweeps: seconds); `planned` is emitted once it is shown."""
+        from core.jobs import Progress
+        from core.procedures.planning import plan_offset_sweep
+
+        camera = self.camera_model()
+        if camera is None:
+            self.suggestion.setText(self.tr("The planner needs the main camera's intrinsics: "
+                                            "calibrate them first (Camera intrinsics)."))
+            return
+        noise_px, reading_noise_deg, offset_mm = self.planning_guesses()
+        target, distance, accuracy = (self.target(), self.board_distance.value(),
+                                      self.accuracy.value())
+
+        def job():
+            yield Progress("planning", 0, 1)
+            return plan_offset_sweep(camera, target, distance, noise_px, accuracy, offset_mm,
+                                     reading_noise_deg)
+
+        self.plan_button.setEnabled(False)
+        self.suggestion.setText(self.tr("Planning…"))
+        self.worker = JobWorker(job)
+        self.worker.signals.finished.connect(self._planned)
+        self.worker.signals.failed.connect(self._not_planned)
+        self.pool.start(self.worker)
+
+    def _not_planned(self, sentence: str) -> None:
+        self.plan_button.setEnabled(True)
+        self.suggestion.setText(sentence)
+        self.planned.emit()
+
+    def _planned(self, result) -> None:
+        self.plan_button.setEnabled(True)
+        self.show_plan(result)
+        self.planned.emit()
+
+    def show_plan(self, result) -> None:
+        if not result.options:
+            self.suggestion.setText(self.tr("The camera does not see the whole board in any "
+                                            "sweep the planner tries: check the board and "
+                                            "its distance."))
+            return
+        if result.chosen is None:
+            best = min(result.options, key=lambda o: o.distance_std_mm)
+            self.suggestion.setText(self.tr(
+                "No sweep reaches {accuracy_mm:g} mm; the best is ±{range_deg:g}° in "
+                "{step_deg:g}° steps ({std_mm:.3f} mm).").format(
+                accuracy_mm=self.accuracy.value(), range_deg=best.range_deg,
+                step_deg=best.step_deg, std_mm=best.distance_std_mm))
+            chosen = best
+        else:
+            chosen = result.chosen
+            self.suggestion.setText(self.tr(
+                "±{range_deg:g}° in {step_deg:g}° steps: {frames} frames, {std_mm:.3f} mm "
+                "expected (one sigma).").format(
+                range_deg=chosen.range_deg, step_deg=chosen.step_deg, frames=chosen.frames,
+                std_mm=chosen.distance_std_mm))
+        self.start.setValue(-chosen.range_deg)
+        self.stop.setValue(chosen.range_deg)
+        self.step.setValue(chosen.step_deg)
+
+    def validatePage(self) -> bool:
+        """The board described must be one (a real camera's): else say why, stay here."""
+        from core.errors import InputError
+
+        try:
+            self.target()
+        except InputError as exc:
+            self.suggestion.setText(str(exc))
+            return False
+        return True
+
+    def angles(self) -> list[float]:
+        """The sweep's pan readings (deg)."""
+        start, stop, step = self.start.value(), self.stop.value(), self.step.value()
+        return [float(a) for a in np.round(np.arange(start, stop + step / 2, step), 6)]
+
+
+class MeasurePage(JobPage):
+    """The sweep taken and the distance fitted. A sweep the rig stopped part way keeps
+    its frames; measuring again with the same sweep takes only the rest."""
+
+    def __init__(self, project: Path, pool, devices):
+        super().__init__(pool, self.tr("Measuring"),
+                         self.tr("The turntable turns, the camera takes the board, the fit "
+                                 "finds the axis."), self.tr("offset"))
+        self.project, self.devices = project, devices
+        self.kept = QtWidgets.QLabel()
+        self.kept.setWordWrap(True)
+        self.layout().insertWidget(2, self.kept)
+        self.folder = None
+        self.planned = 0
+
+    def initializePage(self) -> None:
+        plan = self.wizard().page(0)
+        saved = plan.saved.text().strip()
+        angles, target = plan.angles(), plan.target()
+        project, devices = self.project, self.devices
+        self.folder = None if saved else project / SWEEP_FOLDER
+        self.planned = len(angles)
+        self.kept.clear()
+
+        def job():
+            from core.formats.imageset import load_imageset
+            from core.pipeline import run_batch
+
+            base = _calibration(project)
+            folder = Path(saved) if saved else project / SWEEP_FOLDER
+            if not saved:
+                yield from take_sweep(folder, angles, devices, target, resume=True)
+            batch = yield from run_batch(load_imageset(folder), ["offset"], base=base)
+            return batch
+
+        self.start(job)
+
+    def _stopped(self, sentence: str) -> None:
+        super()._stopped(sentence)
+        taken = _frames_in(self.folder) if self.folder is not None else 0
+        if taken:
+            self.kept.setText(self.tr(
+                "{taken} of {planned} frames taken are kept in {folder}; measuring again "
+                "with the same sweep takes only the rest.").format(
+                taken=taken, planned=self.planned, folder=self.folder))
+        self.layout().activate()  # the wrapped sentences take their height now
+
+
+def _calibration(project: Path) -> dict:
+    from core.calibration.document import load_calibration
+
+    path = project / "calibration.yaml"
+    return load_calibration(path) if path.exists() else {}
+
+
+def _frames_in(folder: Path) -> int:
+    """How many frames the image set in `folder` lists (0 when there is none)."""
+    from core.errors import RotvisError
+    from core.formats.imageset import load_imageset
+
+    try:
+        return len(load_imageset(folder / "imageset.yaml").frames)
+    except (RotvisError, OSError):
+        return 0
+
+
+def _stopped_part_way(folder: Path, angles_deg: list[float], target) -> bool:
+    """Whether the set in `folder` is this very sweep (same board, every frame at its
+    planned reading) stopped before its end."""
+    from core.errors import RotvisError
+    from core.formats.imageset import load_imageset
+
+    try:
+        imageset = load_imageset(folder / "imageset.yaml")
+    except (RotvisError, OSError):
+        return False
+    frames = imageset.frames
+    return (0 < len(frames) < len(angles_deg) and imageset.targets.get(BOARD) == target
+            and all(f.shot is not None and 0 <= f.shot < len(angles_deg)
+                    and f.pan_deg is not None and abs(f.pan_deg - angles_deg[f.shot]) < 0.05
+                    for f in frames))
+
+
+def take_sweep(folder: Path, angles_deg: list[float], devices, target, resume: bool):
+    """The sweep on the rig, as `rotvis acquire`: its turntable turns (the controller's
+    own axis names), its main camera takes the board, the image set is written after
+    every frame; a job returning the manifest. With `resume`, a set in `folder` that is
+    this sweep stopped part way is completed; any other is replaced."""
+    import shutil
+
+    from core.acquisition.sequences import acquire, pan_sweep
+
+    if not (resume and _stopped_part_way(folder, angles_deg, target)):
+        shutil.rmtree(folder, ignore_errors=True)
+    camera = devices.camera(CAMERA, BOARD)
+    sequence = pan_sweep("offset", BOARD, target, CAMERA, devices.config.cameras[CAMERA],
+                         angles_deg, devices.sequence_turntable(), devices.settle_s)
+    manifest = yield from acquire(sequence, folder, devices.turntable, {CAMERA: camera},
+                                  simulated=devices.is_twin(CAMERA))
+    return manifest
+
+
+class ResultPage(QtWidgets.QWizardPage):
+    """The distance and the move, drawn; the alignment (with the motorized stage, or by
+    hand and verified), its verification plot; the file written."""
+
+    def __init__(self, project: Path, pool, devices):
+        super().__init__()
+        self.project, self.pool, self.devices = project, pool, devices
+        self.motorized = devices.stage is not None
+        self.setTitle(self.tr("Result"))
+        self.summary = QtWidgets.QLabel()
+        self.summary.setWordWrap(True)
+        self.summary.setTextInteractionFlags(QtCore.Qt.TextSelectableByMouse)
+        self.plot = pyqtgraph.PlotWidget()
+        self.plot.setAspectLocked(True)
+        x_axis, z_axis = (devices.stage_axes.get(c) for c in "xz")
+        self.plot.setLabel("bottom", self.tr("camera x (mm), stage axis {axis}").format(
+            axis=x_axis) if x_axis else self.tr("camera x (mm)"))
+        self.plot.setLabel("left", self.tr("camera z (mm), stage axis {axis}").format(
+            axis=z_axis) if z_axis else self.tr("camera z (mm)"))
+        self.plot.addLegend()
+
+        self.tolerance = number_box(0.2, 0.005, 10.0, 0.05, 3)
+        self.tolerance.valueChanged.connect(lambda _: self._draw_verification())
+        self.align_button = QtWidgets.QPushButton(self.tr("Align with the stage"))
+        self.align_button.clicked.connect(self.align)
+        self.instructions = QtWidgets.QLabel()
+        self.instructions.setWordWrap(True)
+        self.instructions.setTextFormat(QtCore.Qt.RichText)
+        self.verify_button = QtWidgets.QPushButton(self.tr("Verify"))
+        self.verify_button.setToolTip(self.tr("After moving the camera: a new sweep, and the "
+                                              "distance measured again"))
+        self.verify_button.clicked.connect(self.verify)
+        self.align_button.setVisible(self.motorized)
+        self.instructions.setVisible(not self.motorized)
+        self.verify_button.setVisible(not self.motorized)
+        self.alignment = QtWidgets.QListWidget()
+        self.alignment.setMaximumHeight(110)
+        self.verification = pyqtgraph.PlotWidget()
+        self.verification.setLabel("bottom", self.tr("step"))
+        self.verification.setLabel("left", self.tr("distance from the pan axis (mm)"))
+        self.verification.getAxis("bottom").setTickSpacing(1, 1)  # whole steps
+        self.verification.addLegend()
+        self.error_bars = self.verification_points = self.tolerance_line = None
+
+        controls = QtWidgets.QHBoxLayout()
+        controls.addWidget(QtWidgets.QLabel(self.tr("Tolerance (mm)")))
+        controls.addWidget(self.tolerance)
+        controls.addWidget(self.align_button)
+        controls.addWidget(self.verify_button)
+        controls.addStretch(1)
+        plots = QtWidgets.QHBoxLayout()
+        plots.addWidget(self.plot, 1)
+        plots.addWidget(self.verification, 1)
+        self.warnings = warnings_label()
+        layout = QtWidgets.QVBoxLayout(self)
+        layout.addWidget(self.summary)
+        layout.addWidget(self.warnings)
+        layout.addLayout(plots, 1)
+        layout.addWidget(self.instructions)
+        layout.addLayout(controls)
+        layout.addWidget(self.alignment)
+        self.worker = None
+        self._log: list[dict] = []  # the running loop's measurements
+        self.aligned = None  # the loop's AlignmentResult
+        self.history: list[tuple[int, float, float]] = []  # step, distance, sigma (mm)
+        self.verifications = 0
+
+    def initializePage(self) -> None:
+        from core.calibration.document import load_calibration, merge_calibration, save_calibration
+
+        batch = self.wizard().page(1).result
+        show_warnings(self.warnings, batch.warnings, self.wizard().log)
+        offset = batch.calibration["offset"]
+        move = offset["move_camera_mm"]
+        std = offset.get("distance_std_mm")
+        distance = f"{offset['distance_mm']:.3f}" + (f" ± {std:.3f}" if std is not None
+                                                     else "")
+        self.summary.setText(self.tr(
+            "The optical centre is {distance} mm from the pan axis, at azimuth "
+            "{azimuth_deg:.2f}°. Move the camera by x {x_mm:+.3f}, y {y_mm:+.3f}, "
+            "z {z_mm:+.3f} mm (its own axes) to put it on the axis.").format(
+            distance=distance, azimuth_deg=offset["azimuth_deg"], x_mm=move[0], y_mm=move[1],
+            z_mm=move[2]))
+        self._draw_move(move)
+        self.aligned = None
+        self.alignment.clear()
+        self.verifications = 0
+        self.history = [] if self.motorized else [(0, offset["distance_mm"], std or 0.0)]
+        self._draw_verification()
+        self._instruct(move, offset["distance_mm"])
+        output = self.project / "calibration.yaml"
+        existing = load_calibration(output) if output.exists() else {}
+        save_calibration(output, merge_calibration(existing, {"offset": offset}))
+        self.wizard().log(self.tr("offset: {distance_mm:.3f} mm; wrote {path}").format(
+            distance_mm=offset["distance_mm"], path=output))
+        self.wizard().written.emit(str(output))
+
+    # --- the move ----------------------------------------------------------------------
+
+    def _draw_move(self, move) -> None:
+        """The optical centre at the origin, the pan axis where the move ends, and the
+        move as one arrow along each of the stage's axes (camera x, then z)."""
+        x_mm, z_mm = float(move[0]), float(move[2])
+        self.plot.clear()
+        self.plot.plot([0], [0], symbol="o", symbolBrush="#4a7bb7", pen=None,
+                       name=self.tr("optical centre"))
+        self.plot.plot([x_mm], [z_mm], symbol="+", symbolSize=16, pen=None,
+                       symbolPen="#c0392b", name=self.tr("pan axis"))
+        legs = ((0.0, 0.0, x_mm, 0.0, "#c0392b",
+                 self.tr("along x: {move_mm:+.3f} mm").format(move_mm=x_mm)),
+                (x_mm, 0.0, x_mm, z_mm, "#d68910",
+                 self.tr("along z: {move_mm:+.3f} mm").format(move_mm=z_mm)))
+        for x0, y0, x1, y1, colour, name in legs:
+            if abs(x1 - x0) + abs(y1 - y0) < ZERO_MM:
+                continue
+            self.plot.plot([x0, x1], [y0, y1], pen=pyqtgraph.mkPen(colour, width=2),
+                           name=name)
+            self.plot.addItem(pyqtgraph.ArrowItem(
+                pos=(x1, y1), angle=180 + np.degrees(np.arctan2(-(y1 - y0), x1 - x0)),
+                headLen=18, brush=colour, pen=colour))
+
+    def _instruct(self, move, distance_mm: float) -> None:
+        """For a manual stage: how far to move along the camera's x and z, which way."""
+        if self.motorized:
+            return
+        if distance_mm <= self.tolerance.value():
+            self.instructions.setText(self.tr(
+                "<b>The optical centre is on the pan axis</b> (within the tolerance): "
+                "nothing to move."))
+            return
+        x_mm, z_mm = float(move[0]), float(move[2])
+        self.instructions.setText(self.tr(
+            "<b>Move the camera on its manual stage</b> (directions as the camera looks at "
+            "the board):<ol><li>{along_x}</li><li>{along_z}</li><li>Press <b>Verify</b>: "
+            "the turntable sweeps again and the distance is measured anew.</li></ol>").format(
+            along_x=self._along_x(x_mm), along_z=self._along_z(z_mm)))
+
+    def _along_x(self, x_mm: float) -> str:
+        if abs(x_mm) < ZERO_MM:
+            return self.tr("Along its x axis: no move.")
+        if x_mm > 0:
+            return self.tr("Along its x axis: {distance_mm:.3f} mm to the right "
+                           "(+x).").format(distance_mm=x_mm)
+        return self.tr("Along its x axis: {distance_mm:.3f} mm to the left "
+                       "(−x).").format(distance_mm=-x_mm)
+
+    def _along_z(self, z_mm: float) -> str:
+        if abs(z_mm) < ZERO_MM:
+            return self.tr("Along its z axis (the optical axis): no move.")
+        if z_mm > 0:
+            return self.tr("Along its z axis (the optical axis): {distance_mm:.3f} mm "
+                           "forward, towards the board (+z).").format(distance_mm=z_mm)
+        return self.tr("Along its z axis (the optical axis): {distance_mm:.3f} mm "
+                       "backward, away from the board (−z).").format(distance_mm=-z_mm)
+
+    # --- the verification plot ---------------------------------------------------------
+
+    def _draw_verification(self) -> None:
+        """The distance (± 1σ) after every step, and the tolerance as a line."""
+        self.verification.clear()
+        tolerance = self.tolerance.value()
+        self.tolerance_line = pyqtgraph.InfiniteLine(
+            pos=tolerance, angle=0, pen=pyqtgraph.mkPen("#27ae60", width=2,
+                                                        style=QtCore.Qt.DashLine),
+            label=self.tr("tolerance {tolerance_mm:.3f} mm").format(tolerance_mm=tolerance),
+            labelOpts={"position": 0.9, "color": "#27ae60", "anchors": [(1, 1), (1, 1)]})
+        self.verification.addItem(self.tolerance_line)
+        if not self.history:
+            self.error_bars = self.verification_points = None
+            return
+        steps, distances, sigmas = (np.array(column, float) for column in zip(*self.history,
+                                                                               strict=True))
+        self.error_bars = pyqtgraph.ErrorBarItem(x=steps, y=distances, top=sigmas,
+                                                 bottom=sigmas, beam=0.15,
+                                                 pen=pyqtgraph.mkPen("#4a7bb7", width=2))
+        self.verification.addItem(self.error_bars)
+        self.verification_points = self.verification.plot(
+            steps, distances, pen=pyqtgraph.mkPen("#4a7bb7"), symbol="o",
+            symbolBrush="#4a7bb7", name=self.tr("distance ± 1σ"))
+
+    # --- motorized: the closed loop ----------------------------------------------------
+
+    def align(self) -> None:
+        from core.calibration.document import camera_model
+        from core.errors import RotvisError
+        from core.procedures.alignment import align
+
+        try:
+            model = camera_model(_calibration(self.project), CAMERA)
+        except RotvisError as exc:
+            self._failed(str(exc))
+            return
+        devices, target = self.devices, self.wizard().page(0).target()
+        tolerance = self.tolerance.value()
+        self._running(True)
+        self.alignment.clear()
+        self.aligned = None
+        self.history = []
+        self._draw_verification()
+        log: list[dict] = []  # filled as it measures: kept if a device fails half way
+        self._log = log
+
+        def job():
+            camera = devices.camera(CAMERA, BOARD)
+            result = yield from align(devices.turntable, devices.pan_axis, devices.stage,
+                                      devices.stage_axes, camera, model, target,
+                                      ALIGNMENT_SWEEP_DEG, tolerance_mm=tolerance,
+                                      max_steps=4, settle_s=devices.settle_s, log=log)
+            return result
+
+        self.worker = JobWorker(job)
+        self.worker.signals.progress.connect(lambda *_: self._show(log))
+        self.worker.signals.finished.connect(self._aligned)
+        self.worker.signals.failed.connect(self._failed)
+        self.pool.start(self.worker)
+
+    def _running(self, running: bool) -> None:
+        """While the rig moves, no second job: neither button, nor Back (a new sweep)."""
+        self.align_button.setEnabled(not running)
+        self.verify_button.setEnabled(not running)
+        self.wizard().button(QtWidgets.QWizard.BackButton).setEnabled(not running)
+
+    def _show(self, log: list[dict]) -> None:
+        """The loop's measurements so far (core.procedures.alignment's log), listed and plotted."""
+        entries = list(log)
+        for e in entries[len(self.history):]:
+            self.alignment.addItem(self.tr(
+                "step {step}: {distance_mm:.3f} ± {std_mm:.3f} mm from the axis").format(
+                step=e["step"], distance_mm=e["distance_mm"], std_mm=e["distance_std_mm"]))
+            by_hand = {c: v for c, v in e["left_for_the_operator_mm"].items()
+                       if c in "xz" and abs(v) >= ZERO_MM}  # y: along the axis, no matter
+            if by_hand:
+                self.alignment.addItem(self.tr(
+                    "the stage has no axis along the camera's {axes}: move it by hand "
+                    "({moves})").format(axes=", ".join(by_hand), moves=", ".join(
+                        f"{c} {v:+.3f} mm" for c, v in by_hand.items())))
+        self.history = [(e["step"], e["distance_mm"], e["distance_std_mm"] or 0.0)
+                        for e in entries]
+        self._draw_verification()
+
+    def _aligned(self, result) -> None:
+        self._show(result.log)
+        self.aligned = result
+        self._running(False)
+        self.alignment.addItem(
+            (self.tr("Aligned: {distance_mm:.3f} mm from the axis") if result.converged else
+             self.tr("Not aligned: {distance_mm:.3f} mm from the axis")).format(
+                distance_mm=result.distance_mm))
+        self.wizard().log(self.tr("alignment: {distance_mm:.3f} mm after {moves} moves").format(
+            distance_mm=result.distance_mm, moves=len(result.log) - 1))
+        if len(result.log) > 1:  # the camera moved: main-frame results are of its old place
+            warning = self.tr("The main camera has moved: the registration and the axes in "
+                              "calibration.yaml are of its old place; take the axes again "
+                              "before localizing.")
+            self.alignment.addItem(warning)
+            self.wizard().log(warning)
+
+    def _failed(self, sentence: str) -> None:
+        if self.motorized and self._log:
+            self._show(self._log)  # what was measured before the failure
+        self._running(False)
+        self.alignment.addItem(sentence)
+        self.wizard().log(self.tr("alignment: {sentence}").format(sentence=sentence))
+
+    # --- manual: moved by hand, then verified ------------------------------------------
+
+    def verify(self) -> None:
+        """A new sweep (the alignment loop's), the distance measured again."""
+        devices, target = self.devices, self.wizard().page(0).target()
+        number = self.verifications + 1
+        folder = self.project / f"offset-verify-{number}"
+        project = self.project
+
+        def job():
+            from core.formats.imageset import load_imageset
+            from core.pipeline import run_batch
+
+            base = _calibration(project)
+            yield from take_sweep(folder, ALIGNMENT_SWEEP_DEG, devices, target, resume=False)
+            batch = yield from run_batch(load_imageset(folder), ["offset"], base=base)
+            return batch.calibration["offset"]
+
+        self._running(True)
+        self.alignment.addItem(self.tr("Verifying: a new sweep…"))
+        self.worker = JobWorker(job)
+        self.worker.signals.finished.connect(lambda offset: self._verified(number, offset))
+        self.worker.signals.failed.connect(self._failed)
+        self.pool.start(self.worker)
+
+    def _verified(self, number: int, offset: dict) -> None:
+        self._running(False)
+        self.verifications = number
+        distance, std = offset["distance_mm"], offset.get("distance_std_mm") or 0.0
+        self.history.append((number, distance, std))
+        self._draw_verification()
+        self.alignment.addItem(self.tr(
+            "check {number}: {distance_mm:.3f} ± {std_mm:.3f} mm from the axis").format(
+            number=number, distance_mm=distance, std_mm=std))
+        self._instruct(offset["move_camera_mm"], distance)
+        self.wizard().log(self.tr("alignment: check {number}, {distance_mm:.3f} mm from the "
+                                  "axis").format(number=number, distance_mm=distance))
+
+
+class OffsetWizard(QtWidgets.QWizard):
+    """On the rig's `devices` (`devices.rig_devices.RigDevices`)."""
+
+    written = QtCore.Signal(str)
+
+    def __init__(self, project: Path, pool, devices, log, parent=None):
+        super().__init__(parent)
+        self.log = log
+        self.setWindowTitle(self.tr("Optical centre to pan axis"))
+        self.setWizardStyle(QtWidgets.QWizard.ModernStyle)
+        self.addPage(PlanPage(project, pool, devices))
+        self.addPage(MeasurePage(project, pool, devices))
+        self.addPage(ResultPage(project, pool, devices))
+        self.resize(900, 720)
+        offer_export(self, project / "calibration.yaml")
+
+    def reject(self) -> None:
+        for page in (self.page(0), self.page(1), self.page(2)):
+            if page.worker is not None:
+                page.worker.cancel()
+        super().reject()

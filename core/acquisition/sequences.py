@@ -1,0 +1,317 @@
+"""Acquisition sequences: turn the turntable, wait, take every camera's image, and write
+the image set after every frame, so that an interruption leaves a valid set that the
+next run resumes (`rotvis acquire`).
+
+A sequence file (YAML):
+
+    rotvis_sequence: 1
+    turntable: {driver: pi-gcs, port: /dev/ttyUSB0, axes: {pan: "1", tilt: "2"}}
+    settle_s: 0.2                       # after on-target, before the images
+    targets: {wall: {type: chessboard, grid: [11, 8], spacing_mm: 15}}
+    cameras:                            # backend: opencv (source), replay, twin (target)
+      main: {backend: twin, target: wall}
+    shots:                              # angles: a number or {from, to, step} (deg)
+      - {role: offset, target: wall, cameras: [main], pan_deg: {from: -10, to: 10, step: 1}}
+    alignment:                          # for rotvis align (core.procedures.alignment), optional
+      stage: {driver: pi-gcs, port: /dev/ttyUSB1, axes: {x: "1", z: "2"}, signs: {z: -1}}
+      camera: main
+      target: wall
+      pan_deg: {from: -10, to: 10, step: 2}
+      tolerance_mm: 0.1
+      max_steps: 5
+
+The file is the rig's configuration too: which controller axes are pan and tilt, which
+stage axes move the camera along its own x and z.
+
+Every shot's readings are the turntable's read back after the move, not the ones
+asked for. Images are `img/<role>_<camera>_<shot>.png`; a rerun skips every shot
+whose images the manifest already lists.
+
+`axes_procedure` builds seed 001's procedure on the turntable (rig shots, the register
+shot, pan and tilt sweeps) as a sequence; `acquire_per_target` takes a sequence whose
+cameras depend on the target they watch (the twin's), one camera per camera and target.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from core.acquisition.capture import Camera
+from core.errors import InputError
+from core.files import check_schema, read_yaml, write_png
+from core.formats.imageset import ROLES, CameraEntry, Frame, ImageSet, load_imageset
+from core.geometry.targets import Target
+from core.jobs import Job, Progress
+
+SCHEMA_VERSION = 1
+
+
+@dataclass(frozen=True)
+class PlannedShot:
+    """One instant: every camera of `cameras` takes an image at these readings (deg)."""
+
+    index: int
+    role: str
+    target: str
+    cameras: tuple[str, ...]
+    pan_deg: float
+    tilt_deg: float
+    position: str | None = None
+
+    def image(self, camera: str) -> str:
+        return f"img/{self.role}_{camera}_{self.index:04d}.png"
+
+
+@dataclass(frozen=True)
+class AlignmentPlan:
+    """What `rotvis align` does: the stage (driver, port, axes from the camera's x, y, z
+    to the stage's, signs), the camera and target it watches, the sweep, the goal."""
+
+    stage: dict
+    camera: str
+    target: str
+    angles_deg: list[float]
+    tolerance_mm: float
+    max_steps: int
+
+
+@dataclass(frozen=True)
+class Sequence:
+    turntable: dict  # driver, port, axes {pan: id, tilt: id}
+    cameras: dict[str, dict]  # name: backend options
+    targets: dict[str, Target]
+    shots: list[PlannedShot]
+    settle_s: float = 0.2
+    alignment: AlignmentPlan | None = None
+
+
+def load_sequence(path: str | os.PathLike) -> Sequence:
+    """Read and check a sequence file; InputError naming the place of any mistake."""
+    path = Path(path)
+    doc = check_schema(read_yaml(path), "rotvis_sequence", SCHEMA_VERSION, path, "sequence")
+    where = str(path)
+    table = doc.get("turntable")
+    if not isinstance(table, dict) or "driver" not in table:
+        raise InputError("turntable: needs a driver (and a port, and its axes)", where)
+    axes = table.get("axes", {"pan": "pan", "tilt": "tilt"})
+    if not isinstance(axes, dict) or "pan" not in axes:
+        raise InputError("turntable.axes: map pan (and tilt) to the controller's axes", where)
+    cameras = doc.get("cameras")
+    if not isinstance(cameras, dict) or not cameras:
+        raise InputError("cameras: name at least one camera and its backend", where)
+    targets = {name: Target.from_spec(spec, f"{where}: targets.{name}")
+               for name, spec in (doc.get("targets") or {}).items()}
+    shots: list[PlannedShot] = []
+    for k, spec in enumerate(doc.get("shots") or []):
+        place = f"{where}: shots[{k}]"
+        if not isinstance(spec, dict):
+            raise InputError("a shot is a mapping (role, target, cameras, pan_deg, ...)", place)
+        role, target = spec.get("role"), spec.get("target")
+        if role not in ROLES:
+            raise InputError(f"role {role!r} is not one of {', '.join(ROLES)}", place)
+        if target not in targets:
+            raise InputError(f"target {target!r} is not among the targets", place)
+        names = tuple(spec.get("cameras") or cameras)
+        unknown = [c for c in names if c not in cameras]
+        if unknown:
+            raise InputError(f"camera(s) {', '.join(unknown)} not among the cameras", place)
+        pans = _angles(spec.get("pan_deg", 0.0), f"{place}.pan_deg")
+        tilts = _angles(spec.get("tilt_deg", 0.0), f"{place}.tilt_deg")
+        if "tilt" not in axes and any(tilts):
+            raise InputError("a tilt angle, but the turntable has no tilt axis", place)
+        for pan, tilt in itertools.product(pans, tilts):
+            shots.append(PlannedShot(len(shots), role, target, names, pan, tilt,
+                                     spec.get("position")))
+    alignment = _alignment(doc.get("alignment"), cameras, targets, f"{where}: alignment")
+    if not shots and alignment is None:
+        raise InputError("shots: the sequence takes no images", where)
+    settle = doc.get("settle_s", 0.2)
+    if not isinstance(settle, int | float) or settle < 0:
+        raise InputError("settle_s must be a number of seconds, 0 or more", where)
+    return Sequence({**table, "axes": axes}, cameras, targets, shots, float(settle), alignment)
+
+
+def _alignment(spec, cameras: dict, targets: dict, where: str) -> AlignmentPlan | None:
+    if spec is None:
+        return None
+    if not isinstance(spec, dict):
+        raise InputError("a mapping: stage, camera, target, pan_deg, tolerance_mm", where)
+    stage = spec.get("stage")
+    if not isinstance(stage, dict) or "driver" not in stage or not isinstance(
+            stage.get("axes"), dict) or not set(stage["axes"]) <= {"x", "y", "z"}:
+        raise InputError("stage: a driver, its port, and axes from the camera's x, y, z to "
+                         "the stage's", where)
+    camera, target = spec.get("camera"), spec.get("target")
+    if camera not in cameras:
+        raise InputError(f"camera {camera!r} is not among the cameras", where)
+    if target not in targets:
+        raise InputError(f"target {target!r} is not among the targets", where)
+    tolerance, steps = spec.get("tolerance_mm", 0.1), spec.get("max_steps", 5)
+    if not isinstance(tolerance, int | float) or tolerance <= 0:
+        raise InputError("tolerance_mm must be a positive number", where)
+    if not isinstance(steps, int) or steps < 1:
+        raise InputError("max_steps must be a whole number, 1 or more", where)
+    angles = _angles(spec.get("pan_deg", {"from": -10, "to": 10, "step": 2}),
+                     f"{where}.pan_deg")
+    return AlignmentPlan(stage, camera, target, angles, float(tolerance), steps)
+
+
+def pan_sweep(role: str, target_name: str, target: Target, camera: str, camera_spec: dict,
+              angles_deg: list[float], turntable: dict, settle_s: float = 0.0) -> Sequence:
+    """A sequence of one camera's pan sweep before one target, tilt at 0 (what the
+    offset procedure takes)."""
+    shots = [PlannedShot(k, role, target_name, (camera,), float(pan), 0.0)
+             for k, pan in enumerate(angles_deg)]
+    return Sequence(turntable, {camera: camera_spec}, {target_name: target}, shots, settle_s)
+
+
+def _angles(spec, where: str) -> list[float]:
+    if isinstance(spec, int | float) and not isinstance(spec, bool):
+        return [float(spec)]
+    if isinstance(spec, dict) and {"from", "to", "step"} <= set(spec):
+        start, stop, step = (float(spec[k]) for k in ("from", "to", "step"))
+        if step <= 0 or stop < start:
+            raise InputError("from <= to and a positive step, please", where)
+        return [float(a) for a in np.round(np.arange(start, stop + step / 2, step), 6)]
+    raise InputError("an angle is a number or {from, to, step} in degrees", where)
+
+
+AUX_CAMERAS = ("aux1", "aux2", "aux3", "aux4")
+
+
+def angle_range(start_deg: float, stop_deg: float, step_deg: float) -> list[float]:
+    """start, start + step, ... up to stop included (deg), as a sequence file writes
+    {from, to, step}."""
+    return _angles({"from": start_deg, "to": stop_deg, "step": step_deg}, "angles")
+
+
+# seed 001's procedure on the turntable (as the twin's scenario plans it, core.twin.scenarios)
+RIG_PAN_DEG = tuple(angle_range(-180.0, 165.0, 15.0))
+RIG_TILT_DEG = (-10.0, 10.0)
+PAN_SWEEP_DEG = tuple(angle_range(-180.0, 170.0, 10.0))  # at tilt 0
+TILT_SWEEP_DEG = tuple(angle_range(-40.0, 40.0, 5.0))  # at pan 0
+
+
+def axes_procedure(turntable: dict, board: Target, reference: Target,
+                   rig_pan_deg=RIG_PAN_DEG, rig_tilt_deg=RIG_TILT_DEG,
+                   pan_sweep_deg=PAN_SWEEP_DEG, tilt_sweep_deg=TILT_SWEEP_DEG,
+                   register_deg: tuple[float, float] = (0.0, 0.0),
+                   cameras: dict[str, dict] | None = None, aux=AUX_CAMERAS,
+                   main: str = "main", settle_s: float = 0.2) -> Sequence:
+    """Seed 001's procedure on the turntable as one sequence, in this order:
+
+    - rig shots (role ``rig``, target ``board``, the board on the turntable): every pan
+      of `rig_pan_deg` at every tilt of `rig_tilt_deg`, all auxiliary cameras `aux`;
+    - one register shot (``register``, target ``ref``, the static reference board) by
+      `main` and the reference camera ``aux[0]``, at `register_deg` (pan, tilt; the
+      registration's frame is the main camera there, so pan = tilt = 0);
+    - the pan sweep (``axis-pan``) at tilt 0 and the tilt sweep (``axis-tilt``) at pan 0,
+      all auxiliary cameras.
+
+    Every camera takes every shot of its step: which of them sees the whole board at an
+    angle is not known before (the twin's scenario knows it, a real rig does not). The
+    steps leave out, with a warning each, the frames in which the board is not found
+    (`core.pipeline`). `turntable`: the hardware configuration's entry (driver, port,
+    axes {pan, tilt: the controller's names}); `cameras`: backend options by name, kept
+    in the sequence; angles in degrees."""
+    axes = turntable.get("axes") or {}
+    if "pan" not in axes or "tilt" not in axes:
+        raise InputError("seed 001's procedure turns pan and tilt: the turntable needs both "
+                         "axes (turntable.axes: pan, tilt)")
+    if not aux:
+        raise InputError("seed 001's procedure needs the auxiliary cameras")
+    steps = {"rig pans": rig_pan_deg, "rig tilts": rig_tilt_deg, "pan sweep": pan_sweep_deg,
+             "tilt sweep": tilt_sweep_deg}
+    empty = [name for name, angles in steps.items() if len(angles) == 0]
+    if empty:
+        raise InputError(f"no angles for the {', '.join(empty)}")
+    aux = tuple(aux)
+    planned = ([("rig", "board", aux, pan, tilt) for pan in rig_pan_deg for tilt in rig_tilt_deg]
+               + [("register", "ref", (main, aux[0]), *register_deg)]
+               + [("axis-pan", "board", aux, pan, 0.0) for pan in pan_sweep_deg]
+               + [("axis-tilt", "board", aux, 0.0, tilt) for tilt in tilt_sweep_deg])
+    shots = [PlannedShot(k, role, target, names, float(pan), float(tilt))
+             for k, (role, target, names, pan, tilt) in enumerate(planned)]
+    specs = cameras or {}
+    return Sequence(dict(turntable), {name: dict(specs.get(name, {})) for name in (main, *aux)},
+                    {"board": board, "ref": reference}, shots, settle_s)
+
+
+def acquire(sequence: Sequence, folder: str | os.PathLike, turntable, cameras: dict,
+            simulated: bool = False) -> Job[Path]:
+    """Take the sequence's shots into the image set in `folder` (resuming it); returns the
+    manifest's path. `turntable`: a `core.acquisition.motion.MotionController`; `cameras`: name to
+    `core.acquisition.capture.Camera`."""
+    folder = Path(folder)
+    (folder / "img").mkdir(parents=True, exist_ok=True)
+    manifest = folder / "imageset.yaml"
+    if manifest.exists():
+        imageset = load_imageset(manifest)
+    else:
+        imageset = ImageSet(folder, dict(sequence.targets),
+                            {name: CameraEntry() for name in sequence.cameras})
+    if simulated:
+        imageset.extra["simulated"] = {"acquired": "from the digital twin"}
+    listed = {f.image for f in imageset.frames}
+    todo = [s for s in sequence.shots if not all(s.image(c) in listed for c in s.cameras)]
+    axes = sequence.turntable["axes"]
+    done = len(sequence.shots) - len(todo)
+    yield Progress("acquiring", done, len(sequence.shots))
+    for shot in todo:
+        turntable.move_to(axes["pan"], shot.pan_deg)
+        if "tilt" in axes:
+            turntable.move_to(axes["tilt"], shot.tilt_deg)
+        time.sleep(sequence.settle_s)
+        pan = turntable.position(axes["pan"])
+        tilt = turntable.position(axes["tilt"]) if "tilt" in axes else 0.0
+        for name in shot.cameras:
+            grab = cameras[name].grab()
+            write_png(folder / shot.image(name), grab.image)
+            imageset.frames = [f for f in imageset.frames if f.image != shot.image(name)]
+            imageset.frames.append(Frame(shot.image(name), name, shot.target, shot.role,
+                                         shot.index, round(pan, 6), round(tilt, 6),
+                                         shot.position))
+        imageset.save()  # whole or not at all, after every shot
+        done += 1
+        yield Progress("acquiring", done, len(sequence.shots), shot.image(shot.cameras[0]))
+    return manifest
+
+
+def acquire_per_target(sequence: Sequence, folder: str | os.PathLike, turntable,
+                       camera_for: Callable[[str, str], Camera],
+                       simulated: bool = False) -> Job[Path]:
+    """`acquire` for cameras that depend on the target they watch (the twin's render one
+    target each): each run of consecutive shots of one target is acquired with
+    `camera_for(name, target)` (asked once per camera and target), into the one image
+    set, resuming as `acquire` does; progress counts the whole sequence's shots."""
+    folder = Path(folder)
+    manifest = folder / "imageset.yaml"
+    opened: dict[tuple[str, str], Camera] = {}
+    total, before = len(sequence.shots), 0
+    for target, run in itertools.groupby(sequence.shots, key=lambda shot: shot.target):
+        run = list(run)
+        cameras = {}
+        for name in dict.fromkeys(c for shot in run for c in shot.cameras):
+            if (name, target) not in opened:
+                opened[(name, target)] = camera_for(name, target)
+            cameras[name] = opened[(name, target)]
+        job = acquire(replace(sequence, shots=run), folder, turntable, cameras, simulated)
+        try:
+            while True:
+                try:
+                    progress = next(job)
+                except StopIteration as stop:
+                    manifest = stop.value
+                    break
+                yield replace(progress, done=before + progress.done, total=total)
+        finally:
+            job.close()
+        before += len(run)
+    return manifest

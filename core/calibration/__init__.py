@@ -1,0 +1,1 @@
+"""The calibration model: calibration.yaml read, merged and written."""

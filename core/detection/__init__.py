@@ -1,0 +1,3 @@
+"""Finding a target's points: in one grey image (points), and in image files, many at a
+time on a process pool with a cache (images).
+"""

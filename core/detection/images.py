@@ -1,0 +1,170 @@
+"""Detection in image files: one file (decoded, checked, its result cached by content),
+and many on a process pool, with progress.
+
+Every file gives a `Detection`, found or not with the reason; a bad image is never an
+exception. Results are cached per image content, target and detector version.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from core.detection.points import DETECTOR_VERSION, NotFound, detect_target
+from core.files import write_atomically
+from core.geometry.targets import Target
+from core.jobs import Job, Progress
+
+
+@dataclass(frozen=True, eq=False)
+class Detection:
+    """What one image gave. `points_px` (N, 2) and `ids` (N,) index target.object_points()."""
+
+    image: str
+    found: bool
+    reason: str = ""
+    image_size: tuple[int, int] | None = None  # (width, height) px
+    points_px: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    ids: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+    cached: bool = False
+
+
+def _decode(data: bytes, path: str) -> np.ndarray:
+    import cv2
+
+    if not data:
+        raise NotFound("empty file")
+    head = data[:8]
+    if head.startswith(b"\xff\xd8") and not data.rstrip(b"\x00\r\n ").endswith(b"\xff\xd9"):
+        raise NotFound("truncated JPEG file (no end marker)")
+    if head.startswith(b"\x89PNG") and b"IEND" not in data[-16:]:
+        raise NotFound("truncated PNG file (no IEND chunk)")
+    image = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_GRAYSCALE)
+    if image is None:
+        raise NotFound("not an image file that OpenCV can decode")
+    return image
+
+
+class DetectionCache:
+    """Detections stored per image content and target, so a rerun skips the work.
+
+    One small JSON file per (image bytes, target, detector version) in `folder`.
+    """
+
+    def __init__(self, folder: str | os.PathLike):
+        self.folder = Path(folder)
+
+    @staticmethod
+    def default_folder() -> Path:
+        """$ROTVIS_CACHE_DIR, else $XDG_CACHE_HOME/rotvis/detections, else ~/.cache/..."""
+        if os.environ.get("ROTVIS_CACHE_DIR"):
+            return Path(os.environ["ROTVIS_CACHE_DIR"])
+        base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+        return Path(base) / "rotvis" / "detections"
+
+    def _file(self, digest: str, target: Target) -> Path:
+        return self.folder / f"{digest}-{target.key()}-v{DETECTOR_VERSION}.json"
+
+    def get(self, digest: str, target: Target, image: str) -> Detection | None:
+        try:
+            doc = json.loads(self._file(digest, target).read_text())
+        except (OSError, ValueError):
+            return None
+        return Detection(image=image, found=doc["found"], reason=doc["reason"],
+                         image_size=tuple(doc["image_size"]),
+                         points_px=np.array(doc["points_px"], float).reshape(-1, 2),
+                         ids=np.array(doc["ids"], int), cached=True)
+
+    def put(self, digest: str, target: Target, detection: Detection) -> None:
+        doc = {"found": detection.found, "reason": detection.reason,
+               "image_size": list(detection.image_size),
+               "points_px": detection.points_px.tolist(), "ids": detection.ids.tolist()}
+        try:
+            self.folder.mkdir(parents=True, exist_ok=True)
+            write_atomically(self._file(digest, target), json.dumps(doc))
+        except OSError:
+            pass  # a cache that cannot be written only costs time
+
+
+def detect_file(path: str | os.PathLike, target: Target, cache_folder: str | None = None,
+                label: str | None = None) -> Detection:
+    """Detect `target` in one image file; never raises for a bad image, says why instead."""
+    label = label or str(path)
+    try:
+        data = Path(path).read_bytes()
+    except FileNotFoundError:
+        return Detection(label, False, "file not found")
+    except OSError as exc:
+        return Detection(label, False, f"cannot read the file ({exc.strerror})")
+    cache = DetectionCache(cache_folder) if cache_folder else None
+    digest = hashlib.sha256(data).hexdigest()
+    if cache and (hit := cache.get(digest, target, label)):
+        return hit
+    try:
+        gray = _decode(data, label)
+    except NotFound as exc:
+        return Detection(label, False, str(exc))
+    size = (gray.shape[1], gray.shape[0])
+    try:
+        points, ids = detect_target(gray, target)
+        result = Detection(label, True, "", size, points, ids)
+    except NotFound as exc:
+        result = Detection(label, False, str(exc), size)
+    if cache:
+        cache.put(digest, target, result)
+    return result
+
+
+def process_pool_context():
+    """How to start the pool's processes. Forking is instant (0.75 s against 1.5 s with a
+    fork server for 24 five-megapixel images) but only safe while this process runs no
+    other thread; the desktop application runs jobs on worker threads, and then a fork
+    server that has imported the detector starts them instead (spawn where there is none)."""
+    import multiprocessing
+    import threading
+
+    methods = multiprocessing.get_all_start_methods()
+    if "fork" in methods and threading.active_count() == 1:
+        return multiprocessing.get_context("fork")
+    if "forkserver" in methods:
+        context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload(["core.detection.images"])
+        return context
+    return multiprocessing.get_context("spawn")
+
+
+def detect_files(tasks: list[tuple[str, Target, str]], *, workers: int | None = None,
+                 cache_folder: str | None = None, stage: str = "detecting") -> Job[list[Detection]]:
+    """Detect in many images on a process pool; yields Progress, returns Detections in order.
+
+    tasks: (file path, target, label) per image; the label names it in reports.
+    workers: processes (default: every core); 1 runs in this process.
+    """
+    total = len(tasks)
+    results: list[Detection | None] = [None] * total
+    workers = workers or os.cpu_count() or 1
+    yield Progress(stage, 0, total)
+    if workers == 1 or total <= 1:
+        for k, (path, target, label) in enumerate(tasks):
+            results[k] = detect_file(path, target, cache_folder, label)
+            yield Progress(stage, k + 1, total, label)
+        return results
+    # No cv2.setNumThreads in the workers: in a forked child it deadlocks when the parent
+    # has used OpenCV's thread pool (seen with OpenCV 5.1); OpenCV itself copes with fork.
+    with ProcessPoolExecutor(min(workers, total), mp_context=process_pool_context()) as pool:
+        futures = {pool.submit(detect_file, path, target, cache_folder, label): k
+                   for k, (path, target, label) in enumerate(tasks)}
+        try:
+            for done, future in enumerate(as_completed(futures), start=1):
+                k = futures[future]
+                results[k] = future.result()
+                yield Progress(stage, done, total, results[k].image)
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
+    return results

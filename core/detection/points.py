@@ -1,0 +1,276 @@
+"""Finding a target's points in one grey image, fast on large images, with sub-pixel
+accuracy.
+
+Strategy: find the target on a reduced copy (large images only; detection cost grows
+with the pixel count, accuracy does not need it), then refine every point at full
+resolution (corners by `cv2.cornerSubPix`, dots by a grey-level centroid), then check
+the result (points distinct, the grid locally regular, no point dragged off by the
+refinement). If the reduced copy fails, the full image is tried before giving up.
+`NotFound` says why when the target is not found.
+
+Points are in pixels with the origin at the centre of the top-left pixel (OpenCV).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from core.geometry.targets import Target
+
+DETECTOR_VERSION = 3  # bump when a change alters detections, to invalidate caches
+DETECT_LONG_SIDE_PX = 1000  # the reduced copy's long side, roughly
+LIVE_LONG_SIDE_PX = 640  # the live view's reduced copy
+MIN_CHARUCO_CORNERS = 6
+SMOOTHING_PER_SPACING = 0.06  # Gaussian sigma before corner refinement, per px of square
+
+
+class NotFound(Exception):
+    """The target is not in the image; the message says what failed."""
+
+
+def detect_target(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndarray]:
+    """Points (N, 2) px and their ids (N,) of `target` in a greyscale image; raise NotFound."""
+    import cv2
+
+    height, width = gray.shape
+    factor = max(1, round(max(width, height) / DETECT_LONG_SIDE_PX))
+    attempts = [factor, 1] if factor > 1 else [1]
+    failure = ""
+    for f in attempts:
+        small = gray if f == 1 else cv2.resize(gray, (width // f, height // f),
+                                               interpolation=cv2.INTER_AREA)
+        try:
+            points, ids = _find(small, target)
+        except NotFound as exc:
+            failure = str(exc)
+            continue
+        start = (points + 0.5) * f - 0.5  # pixel centres of the reduced copy, in full pixels
+        refined = _refine(gray, start, ids, target)
+        _check(start, refined, ids, target, f)
+        if target.kind == "chessboard" and _turned_over(gray, refined, target):
+            refined = refined[::-1].copy()  # the same corners, numbered from the other end
+        return refined, ids
+    raise NotFound(failure)
+
+
+def detect_live(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndarray]:
+    """Where `target`'s points roughly are (N, 2) px in the full image, and their ids, for
+    a live view: on a copy reduced to about LIVE_LONG_SIDE_PX with the quick searches
+    only and no refinement, so a frame without the target costs little; raise NotFound.
+    The points are good to a pixel or two: detect_target measures."""
+    import cv2
+
+    height, width = gray.shape
+    factor = max(1, round(max(width, height) / LIVE_LONG_SIDE_PX))
+    small = gray if factor == 1 else cv2.resize(gray, (width // factor, height // factor),
+                                                interpolation=cv2.INTER_AREA)
+    points, ids = _find(small, target, thorough=False)
+    return (points + 0.5) * factor - 0.5, ids
+
+
+def _find(gray: np.ndarray, target: Target,
+          thorough: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """The points on `gray` by OpenCV's finders; `thorough` tries the slower ones too."""
+    import cv2
+
+    size = target.pattern_size
+    if target.kind == "chessboard":
+        flags = (cv2.CALIB_CB_ADAPTIVE_THRESH | cv2.CALIB_CB_NORMALIZE_IMAGE
+                 | cv2.CALIB_CB_FAST_CHECK)
+        ok, corners = cv2.findChessboardCorners(gray, size, flags=flags)
+        if not ok and thorough:
+            ok, corners = cv2.findChessboardCornersSB(gray, size,
+                                                      flags=cv2.CALIB_CB_NORMALIZE_IMAGE)
+        if not ok:
+            raise NotFound(f"no {size[0]}x{size[1]} chessboard found")
+        return corners.reshape(-1, 2).astype(float), np.arange(target.point_count)
+    if target.kind in ("circles", "acircles"):
+        grid = cv2.CALIB_CB_SYMMETRIC_GRID if target.kind == "circles" else \
+            cv2.CALIB_CB_ASYMMETRIC_GRID
+        default, relaxed = cv2.SimpleBlobDetector_create(), _relaxed_blob_detector(gray.shape)
+        searches = ((default, grid), (default, grid | cv2.CALIB_CB_CLUSTERING),
+                    (relaxed, grid), (relaxed, grid | cv2.CALIB_CB_CLUSTERING))
+        for detector, flags in searches if thorough else searches[:1]:
+            ok, centres = cv2.findCirclesGrid(gray, size, flags=flags, blobDetector=detector)
+            if ok:
+                return centres.reshape(-1, 2).astype(float), np.arange(target.point_count)
+        raise NotFound(f"no {size[0]}x{size[1]} {target.kind} grid found")
+    return _find_charuco(gray, target)
+
+
+def _relaxed_blob_detector(shape: tuple[int, int]):
+    """OpenCV's blob detector for dots smaller or larger than its defaults allow."""
+    import cv2
+
+    params = cv2.SimpleBlobDetector_Params()
+    params.minArea = 8
+    params.maxArea = 0.05 * shape[0] * shape[1]
+    params.minDistBetweenBlobs = 3
+    return cv2.SimpleBlobDetector_create(params)
+
+
+def charuco_board(target: Target):
+    """OpenCV's board object for a charuco target (its frame: origin at the outer corner)."""
+    import cv2
+
+    dictionary = cv2.aruco.getPredefinedDictionary(getattr(cv2.aruco, target.dictionary))
+    return cv2.aruco.CharucoBoard(target.grid, target.spacing_mm, target.marker_mm, dictionary)
+
+
+def _find_charuco(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndarray]:
+    import cv2
+
+    detector = cv2.aruco.CharucoDetector(charuco_board(target))
+    corners, ids, _, marker_ids = detector.detectBoard(gray)
+    markers = 0 if marker_ids is None else len(marker_ids)
+    count = 0 if ids is None else len(ids)
+    if count < MIN_CHARUCO_CORNERS:
+        raise NotFound(f"charuco board: {markers} markers and {count} corners found, "
+                       f"at least {MIN_CHARUCO_CORNERS} corners needed")
+    points = corners.reshape(-1, 2).astype(float)
+    centred = points - points.mean(axis=0)
+    s = np.linalg.svd(centred, compute_uv=False)
+    if s[1] < 0.05 * s[0]:
+        raise NotFound(f"charuco board: the {count} corners found lie on one line")
+    return points, ids.ravel().astype(int)
+
+
+def _pixels_per_mm(points: np.ndarray, ids: np.ndarray, target: Target) -> np.ndarray:
+    """Each point's local image scale (N,): px per mm of board to its nearest grid neighbour."""
+    cols = target.pattern_size[0]
+    board = target.object_points()[:, :2]
+    index = {int(i): k for k, i in enumerate(ids)}
+    scale = np.full(len(ids), np.inf)
+    for k, i in enumerate(int(i) for i in ids):
+        for j in (i + 1, i + cols):
+            if j in index and (j == i + cols or (i + 1) % cols):
+                ratio = np.linalg.norm(points[index[j]] - points[k]) / np.linalg.norm(
+                    board[j] - board[i])
+                scale[k] = min(scale[k], ratio)
+                scale[index[j]] = min(scale[index[j]], ratio)
+    return scale
+
+
+def _refine(gray: np.ndarray, start: np.ndarray, ids: np.ndarray, target: Target) -> np.ndarray:
+    import cv2
+
+    scale = _pixels_per_mm(start, ids, target)
+    spacing = scale.min() * target.spacing_mm
+    if target.kind in ("circles", "acircles"):
+        return _refine_dots(gray, start, scale * target.dot_diameter_mm)
+    if target.kind == "charuco":
+        clear = 0.5 * (target.spacing_mm - target.marker_mm) / target.spacing_mm
+        half = max(2, int(0.8 * clear * spacing))
+    else:
+        half = int(min(max(2, 0.2 * spacing), 15))
+    # cornerSubPix is biased by up to 0.1 px on sharp edges, by where the corner falls
+    # within its pixel; smoothing first removes most of it (on rendered boards with known
+    # corners: 0.058 px RMS unsmoothed, 0.019 px with sigma 1.6; on real photographs the
+    # calibration RMS drops a little too). Only the board's surroundings are smoothed.
+    sigma = float(np.clip(SMOOTHING_PER_SPACING * spacing, 0.8, 2.0))
+    pad = half + int(3 * sigma) + 2
+    (u0, v0), (u1, v1) = (np.floor(start.min(axis=0)).astype(int) - pad,
+                          np.ceil(start.max(axis=0)).astype(int) + pad)
+    u0, v0 = max(u0, 0), max(v0, 0)
+    region = cv2.GaussianBlur(gray[v0:v1, u0:u1], (0, 0), sigma)
+    criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 50, 0.001)
+    corners = (start - [u0, v0]).astype(np.float32).reshape(-1, 1, 2)
+    cv2.cornerSubPix(region, corners, (half, half), (-1, -1), criteria)
+    return corners.reshape(-1, 2).astype(float) + [u0, v0]
+
+
+def _refine_dots(gray: np.ndarray, start: np.ndarray, diameter_px: np.ndarray) -> np.ndarray:
+    """Dot centres by the grey-level centroid of each dot's own dark blob.
+
+    In a window somewhat larger than the dot, the blob is the dark connected region
+    under the first estimate; its pixels, weighted by how dark they are, give the
+    centre. A blob that reaches the window's edge (the dot runs into the board's
+    edge, a shadow or the image border) keeps the first estimate.
+    """
+    import cv2
+
+    height, width = gray.shape
+    refined = start.copy()
+    for k, (u, v) in enumerate(start):
+        radius = max(3, int(math.ceil(0.8 * diameter_px[k])))
+        cu, cv = int(round(u)), int(round(v))
+        u0, v0 = cu - radius, cv - radius
+        if u0 < 0 or v0 < 0 or cu + radius >= width or cv + radius >= height:
+            continue
+        window = gray[v0:cv + radius + 1, u0:cu + radius + 1]
+        dark, light = np.percentile(window, 1), np.percentile(window, 99)
+        if light - dark < 10:
+            continue
+        level = 0.5 * (float(dark) + float(light))
+        mask = (window < level).astype(np.uint8)
+        _, labels = cv2.connectedComponents(mask, connectivity=8)
+        label = labels[radius, radius]
+        if label == 0:
+            continue
+        blob = labels == label
+        if blob[0].any() or blob[-1].any() or blob[:, 0].any() or blob[:, -1].any():
+            continue
+        blob = cv2.dilate(blob.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
+        weight = np.clip((light - window.astype(float)) / (light - dark), 0, 1) * blob
+        yy, xx = np.mgrid[v0:cv + radius + 1, u0:cu + radius + 1]
+        total = weight.sum()
+        refined[k] = ((weight * xx).sum() / total, (weight * yy).sum() / total)
+    return refined
+
+
+def _check(start: np.ndarray, refined: np.ndarray, ids: np.ndarray, target: Target,
+           factor: int) -> None:
+    """Reject results that a wrong refinement or a wrong grid would give."""
+    spacing = _pixels_per_mm(refined, ids, target).min() * target.spacing_mm
+    if spacing < 2.0:
+        raise NotFound(f"points closer than 2 px ({spacing:.1f} px): the target is too small")
+    moved = np.linalg.norm(refined - start, axis=1)
+    if moved.max() > max(2.0 * factor, 0.3 * spacing):
+        raise NotFound(f"refinement moved a point by {moved.max():.1f} px: unstable detection")
+    if target.kind == "charuco":
+        return
+    cols, rows = target.pattern_size
+    grid = refined.reshape(rows, cols, 2)
+    if target.kind == "acircles":
+        return
+    for axis in (0, 1):
+        g = grid if axis == 1 else grid.transpose(1, 0, 2)
+        if g.shape[1] < 3:
+            continue
+        second = g[:, 2:] - 2 * g[:, 1:-1] + g[:, :-2]
+        span = np.linalg.norm(g[:, 2:] - g[:, :-2], axis=2)
+        bend = np.linalg.norm(second, axis=2) / np.maximum(span, 1e-9)
+        if bend.max() > 0.3:
+            raise NotFound("the grid found is irregular (a point is off its row): rejected")
+
+
+def _turned_over(gray: np.ndarray, points: np.ndarray, target: Target) -> bool:
+    """Whether OpenCV numbered the corners from the far end of the board.
+
+    A chessboard of (columns + 1) x (rows + 1) squares with an odd sum of the two looks
+    different turned by 180 degrees, but OpenCV may start from either end, and then two
+    cameras (or two frames) disagree about which corner is which. rotvis numbers them so
+    that the square diagonally before point 0 is black (as OpenCV's pattern generator
+    prints it and the digital twin renders it): the inner squares whose corner indices
+    add up to an even number are black. Boards that look the same turned over (an even
+    sum) cannot be told apart this way and are left as found.
+    """
+    import cv2
+
+    cols, rows = target.pattern_size
+    if (cols + rows) % 2 == 0:
+        return False
+    board = target.object_points()[:, :2] / target.spacing_mm
+    homography, _ = cv2.findHomography(board, points)
+    if homography is None:
+        return False
+    i, j = np.meshgrid(np.arange(cols - 1), np.arange(rows - 1))
+    centres = np.column_stack([i.ravel() + 0.5, j.ravel() + 0.5]).reshape(-1, 1, 2)
+    uv = cv2.perspectiveTransform(centres, homography).reshape(-1, 2)
+    u = np.clip(np.rint(uv[:, 0]).astype(int), 0, gray.shape[1] - 1)
+    v = np.clip(np.rint(uv[:, 1]).astype(int), 0, gray.shape[0] - 1)
+    values = gray[v, u].astype(float)
+    black = (i.ravel() + j.ravel()) % 2 == 0
+    return bool(values[black].mean() > values[~black].mean())

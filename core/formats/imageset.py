@@ -1,0 +1,159 @@
+"""Image sets: a folder of images and its manifest `imageset.yaml` (FORMATS.md section 2).
+
+`load_imageset` validates the whole manifest before anything runs, so that a typo
+in frame 900 is reported at once with its place, not after an hour of detection.
+Image files themselves are checked later, one by one: a missing image among many
+is a warning, not a failure.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from core.errors import InputError
+from core.files import check_schema, dump_yaml, read_yaml, write_atomically
+from core.geometry.targets import Target
+
+SCHEMA_VERSION = 1
+ROLES = ("intrinsics", "rig", "register", "axis-pan", "axis-tilt", "offset", "offset-verify",
+         "localize")
+_FRAME_KEYS = {"image", "camera", "target", "role", "shot", "pan_deg", "tilt_deg", "position"}
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One image of the set. `image` is relative to the manifest's folder; angles in degrees."""
+
+    image: str
+    camera: str
+    target: str
+    role: str
+    shot: int | None = None
+    pan_deg: float | None = None
+    tilt_deg: float | None = None
+    position: str | None = None
+
+    def to_spec(self) -> dict:
+        return {k: v for k, v in self.__dict__.items() if v is not None}
+
+
+@dataclass(frozen=True)
+class CameraEntry:
+    """A camera of the set; `intrinsics` is an optional calibration file (relative path)."""
+
+    intrinsics: str | None = None
+
+
+@dataclass
+class ImageSet:
+    """A loaded manifest. `folder` is where relative paths start."""
+
+    folder: Path
+    targets: dict[str, Target]
+    cameras: dict[str, CameraEntry]
+    frames: list[Frame] = field(default_factory=list)
+    calibration: str | None = None
+    extra: dict = field(default_factory=dict)  # keys of newer or other writers, kept on save
+
+    def path_of(self, relative: str) -> Path:
+        return self.folder / relative
+
+    def frames_of(self, role: str, camera: str | None = None) -> list[Frame]:
+        return [f for f in self.frames
+                if f.role == role and (camera is None or f.camera == camera)]
+
+    def to_document(self) -> dict:
+        doc: dict = {"rotvis_imageset": SCHEMA_VERSION}
+        if self.calibration:
+            doc["calibration"] = self.calibration
+        doc["targets"] = {name: t.to_spec() for name, t in self.targets.items()}
+        doc["cameras"] = {name: ({"intrinsics": c.intrinsics} if c.intrinsics else {})
+                          for name, c in self.cameras.items()}
+        doc.update(self.extra)
+        doc["frames"] = [f.to_spec() for f in self.frames]
+        return doc
+
+    def save(self, path: str | os.PathLike | None = None) -> Path:
+        """Write the manifest atomically (default: `folder/imageset.yaml`)."""
+        path = Path(path) if path else self.folder / "imageset.yaml"
+        write_atomically(path, dump_yaml(self.to_document()))
+        return path
+
+
+def load_imageset(path: str | os.PathLike) -> ImageSet:
+    """Read and validate a manifest; `path` is the YAML file or the folder holding it."""
+    path = Path(path)
+    if path.is_dir():
+        path = path / "imageset.yaml"
+    doc = check_schema(read_yaml(path), "rotvis_imageset", SCHEMA_VERSION, path, "image set")
+    where = str(path)
+
+    targets_spec = doc.get("targets")
+    if not isinstance(targets_spec, dict) or not targets_spec:
+        raise InputError("'targets' must map target names to their descriptions", where)
+    targets = {str(n): Target.from_spec(s, f"{where}: targets.{n}")
+               for n, s in targets_spec.items()}
+
+    cameras_spec = doc.get("cameras")
+    if not isinstance(cameras_spec, dict) or not cameras_spec:
+        raise InputError("'cameras' must map camera names to their entries", where)
+    cameras = {}
+    for name, spec in cameras_spec.items():
+        spec = spec or {}
+        if not isinstance(spec, dict):
+            raise InputError("a camera entry must be a mapping", f"{where}: cameras.{name}")
+        intrinsics = spec.get("intrinsics")
+        if intrinsics is not None and not isinstance(intrinsics, str):
+            raise InputError("intrinsics must be a file path", f"{where}: cameras.{name}")
+        cameras[str(name)] = CameraEntry(intrinsics=intrinsics)
+
+    frames_spec = doc.get("frames")
+    if not isinstance(frames_spec, list):
+        raise InputError("'frames' must be a list", where)
+    frames = [_frame(spec, f"{where}: frames[{i}]", targets, cameras)
+              for i, spec in enumerate(frames_spec)]
+
+    calibration = doc.get("calibration")
+    if calibration is not None and not isinstance(calibration, str):
+        raise InputError("'calibration' must be a file path", where)
+    known = {"rotvis_imageset", "calibration", "targets", "cameras", "frames"}
+    extra = {k: v for k, v in doc.items() if k not in known}
+    return ImageSet(folder=path.parent, targets=targets, cameras=cameras, frames=frames,
+                    calibration=calibration, extra=extra)
+
+
+def _frame(spec: object, where: str, targets: dict, cameras: dict) -> Frame:
+    if not isinstance(spec, dict):
+        raise InputError("a frame must be a mapping", where)
+    unknown = set(spec) - _FRAME_KEYS
+    if unknown:
+        raise InputError(f"unknown key(s) {', '.join(sorted(map(str, unknown)))}", where)
+    image = spec.get("image")
+    if not isinstance(image, str) or not image:
+        raise InputError("'image' must be a file path", where)
+    if spec.get("camera") not in cameras:
+        raise InputError(f"unknown camera {spec.get('camera')!r} (the set has: "
+                         f"{', '.join(cameras)})", where)
+    if spec.get("target") not in targets:
+        raise InputError(f"unknown target {spec.get('target')!r} (the set has: "
+                         f"{', '.join(targets)})", where)
+    if spec.get("role") not in ROLES:
+        raise InputError(f"unknown role {spec.get('role')!r} (known: {', '.join(ROLES)})",
+                         where)
+    for key in ("pan_deg", "tilt_deg"):
+        value = spec.get(key)
+        if value is not None and (isinstance(value, bool) or not isinstance(value, int | float)):
+            raise InputError(f"{key} must be a number of degrees, got {value!r}", where)
+    shot = spec.get("shot")
+    if shot is not None and (isinstance(shot, bool) or not isinstance(shot, int)):
+        raise InputError(f"shot must be an integer, got {shot!r}", where)
+    position = spec.get("position")
+    return Frame(
+        image=image, camera=spec["camera"], target=spec["target"], role=spec["role"],
+        shot=shot,
+        pan_deg=None if spec.get("pan_deg") is None else float(spec["pan_deg"]),
+        tilt_deg=None if spec.get("tilt_deg") is None else float(spec["tilt_deg"]),
+        position=None if position is None else str(position),
+    )

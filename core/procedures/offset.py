@@ -1,0 +1,361 @@
+"""Optical centre to pan axis (seed 000): distance, direction, the move, and the check.
+
+The camera turns about the pan axis before a static board. Three estimators:
+- `coordinate_transformation` (seed 000's ref. 20): PnP of the board in every frame
+  gives the optical centre in the board's frame; the axis comes from the rotations
+  between frames and from the first frame paired with each other one.
+- `joint_fit`: one least-squares fit of every detected corner of every frame, with
+  the board's pose, the axis direction and position and each frame's reading error
+  as unknowns: the maximum-likelihood estimate, with its covariance. A constant
+  offset of the readings is not observable (it turns the board's pose with it) and
+  does not change the distance or the move; a scale error of the readings is barely
+  observable over a sweep the board stays in view for (it trades with the distance).
+- the closed form (core.procedures.offset_closed_form), on two frames.
+
+Frames: the camera frame (OpenCV axes, mm). The axis, written in the camera's own
+frame, is the same at every reading: the camera turns about it. The optical centre
+is the camera frame's origin, so the move that puts it on the axis is the foot of
+the perpendicular from the origin to the axis (FORMATS.md section 3).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from core.errors import DegenerateGeometry
+from core.geometry.camera import CameraModel
+from core.geometry.kinematics import Axis, Pose, unit
+from core.geometry.pnp import board_pose
+from core.geometry.targets import Target
+
+
+@dataclass(frozen=True, eq=False)
+class OffsetView:
+    """One frame of the sweep: the turntable's reading (deg) and the detected corners."""
+
+    image: str
+    reading_deg: float
+    ids: np.ndarray  # (N,) into the target's points
+    points_px: np.ndarray  # (N, 2)
+
+
+@dataclass(frozen=True, eq=False)
+class OffsetEstimate:
+    """The pan axis in the camera's frame and what follows from it."""
+
+    method: str
+    axis: Axis  # in the camera frame, mm
+    distance_std_mm: float | None = None
+    azimuth_std_deg: float | None = None
+    rms_px: float | None = None
+    per_view_rms_px: dict[str, float] = field(default_factory=dict)
+    reading_noise_deg: float | None = None  # the readings' noise, as the fit took it
+    reading_errors_deg: dict[str, float] = field(default_factory=dict)  # per frame
+    per_pair_mm: dict[str, float] = field(default_factory=dict)  # the distance per frame pair
+
+    @property
+    def move_camera_mm(self) -> np.ndarray:
+        """The optical centre's move onto the axis, in the camera frame (3,) mm."""
+        return self.axis.foot(np.zeros(3))
+
+    @property
+    def distance_mm(self) -> float:
+        return float(np.linalg.norm(self.move_camera_mm))
+
+    @property
+    def azimuth_deg(self) -> float:
+        return azimuth_deg(self.axis)
+
+    def section(self) -> dict:
+        """This estimate's keys of the `offset` section of calibration.yaml."""
+        out = {"distance_mm": self.distance_mm, "azimuth_deg": self.azimuth_deg,
+               "move_camera_mm": self.move_camera_mm, "move_world_mm": move_world(self)}
+        if self.distance_std_mm is not None:
+            out["distance_std_mm"] = self.distance_std_mm
+        if self.azimuth_std_deg is not None:
+            out["azimuth_std_deg"] = self.azimuth_std_deg
+        out["axis_in_camera"] = self.axis.to_spec()
+        if self.rms_px is not None:
+            out["rms_px"] = self.rms_px
+        if self.reading_noise_deg is not None:
+            out["reading_noise_deg"] = self.reading_noise_deg
+            out["reading_errors_deg"] = self.reading_errors_deg
+        if self.per_pair_mm:
+            out["per_pair_mm"] = self.per_pair_mm
+        return out
+
+
+def azimuth_deg(axis: Axis) -> float:
+    """Seed 000's ω: the direction of the optical centre seen from the axis, in the plane
+    perpendicular to it; atan2(c·x⊥, c·z⊥) with c = -move (FORMATS.md section 3)."""
+    n = axis.direction
+    x_perp, z_perp = (unit(v - (v @ n) * n) for v in (np.eye(3)[0], np.eye(3)[2]))
+    c = -axis.foot(np.zeros(3))
+    return float(np.degrees(np.arctan2(c @ x_perp, c @ z_perp)))
+
+
+def move_world(estimate: OffsetEstimate) -> dict:
+    """Seed 000's eq. 13: ΔY_w = |l sin ω|, ΔZ_w = |l cos ω| (mm)."""
+    w = np.radians(estimate.azimuth_deg)
+    return {"dY": abs(estimate.distance_mm * np.sin(w)),
+            "dZ": abs(estimate.distance_mm * np.cos(w))}
+
+
+def check_sweep(views: list[OffsetView]) -> None:
+    """Raise DegenerateGeometry for a sweep that cannot show an axis."""
+    if len(views) < 2:
+        raise DegenerateGeometry(f"{len(views)} usable offset frame(s): at least 2 are needed")
+    readings = np.array([v.reading_deg for v in views])
+    if np.ptp(readings) < 1e-6:
+        raise DegenerateGeometry(f"all offset frames are at one angle ({readings[0]:g} deg): "
+                                 "the camera must turn between them")
+
+
+# --- the coordinate-transformation method -------------------------------------------------
+
+def coordinate_transformation(camera: CameraModel, target: Target, views: list[OffsetView]
+                              ) -> OffsetEstimate:
+    """Seed 000's ref. 20: the camera's poses by PnP, moved into the board's frame; the
+    axis direction from the rotations between them; then, as seed 000's Table 8 lists
+    one distance per turn, the first frame against every other: the axis point that
+    turns the one optical centre into the other by the readings' difference; their mean,
+    weighted by the squared chord (short turns say little).
+
+    The rotations give the direction far better than a plane through the centres: over
+    ±12 deg at 50 mm the centres' arc rises 1 mm out of its chord, about PnP's own noise.
+    """
+    import cv2
+
+    check_sweep(views)
+    poses = [board_pose(camera, target, v.ids, v.points_px) for v in views]
+    centres = np.array([p.inverse().t for p in poses])  # optical centres in the board frame
+    readings = np.array([v.reading_deg for v in views])
+    middle = int(np.argmin(np.abs(readings - np.median(readings))))
+    turn = np.zeros(3)
+    for pose, reading in zip(poses, readings, strict=True):
+        if reading != readings[middle]:  # R(n, Δα) = R_board_camk R_board_cam0^T
+            relative = pose.R.T @ poses[middle].R
+            turn += cv2.Rodrigues(relative)[0].ravel() * np.sign(reading - readings[middle])
+    if np.linalg.norm(turn) < 1e-9:
+        raise DegenerateGeometry("the frames show no turn of the camera")
+    normal = unit(turn)  # right-handed with increasing readings
+    # as seed 000's Table 8: the first frame against each other one, an axis point each
+    first = int(np.argmin(readings))
+    others = [k for k in range(len(views)) if readings[k] != readings[first]]
+    points = [_axis_from_two(centres[[first, k]], normal, readings[[first, k]]).point_mm
+              for k in others]
+    # a pair's axis point is as uncertain as its chord is short: weight by chord squared
+    weights = np.sin(np.radians(readings[others] - readings[first]) / 2) ** 2
+    axis_board = Axis(normal, np.average(points, axis=0, weights=weights))
+    # the same line in each camera's frame; average them (identical without noise)
+    in_camera = [axis_board.moved(p) for p in poses]
+    direction = unit(np.mean([a.direction for a in in_camera], axis=0))
+    point = np.mean([a.foot(np.zeros(3)) for a in in_camera], axis=0)
+    per_pair = {views[k].image: Axis(normal, q).distance_to(centres[first])
+                for k, q in zip(others, points, strict=True)}
+    return OffsetEstimate("coordinate transformation", Axis(direction, point),
+                          per_pair_mm=per_pair)
+
+
+def _axis_from_two(centres: np.ndarray, normal: np.ndarray, readings: np.ndarray) -> Axis:
+    """The axis through two optical centres turned by the readings' difference about
+    `normal`: on the chord's perpendicular bisector, at the distance the angle sets."""
+    chord = centres[1] - centres[0]
+    chord -= (chord @ normal) * normal
+    turn = np.radians(readings[1] - readings[0])
+    towards = unit(np.cross(normal, chord))
+    middle = (centres[0] + centres[1]) / 2
+    return Axis(normal, middle + towards * np.linalg.norm(chord) / 2 / np.tan(turn / 2))
+
+
+# --- the joint fit --------------------------------------------------------------------------
+
+@dataclass(frozen=True, eq=False)
+class _Model:
+    """The joint fit's unknowns around a start: the board's pose (rotation vector, t) at
+    reading 0; the axis direction and point, each moved in the plane perpendicular to the
+    start's direction (the point's slide along the axis is no unknown); and each frame's
+    reading error (deg). Residuals are normalized:
+    pixel errors over the corner noise `noise_px`, reading errors over `reading_noise_deg`
+    (their prior), so that the fit is the maximum-likelihood one for both."""
+
+    camera: CameraModel
+    target: Target
+    views: list[OffsetView]
+    start: Axis
+    noise_px: float
+    reading_noise_deg: float
+
+    base = 10  # unknowns before the reading errors
+
+    def basis(self):
+        n0 = self.start.direction
+        e1 = unit(np.cross(n0, [1.0, 0, 0] if abs(n0[0]) < 0.9 else [0, 1.0, 0]))
+        return n0, e1, np.cross(n0, e1)
+
+    def unpack(self, p: np.ndarray) -> tuple[Pose, Axis, np.ndarray]:
+        import cv2
+
+        n0, e1, e2 = self.basis()
+        board = Pose(cv2.Rodrigues(p[:3])[0], p[3:6])
+        axis = Axis(unit(n0 + p[6] * e1 + p[7] * e2), self.start.point_mm + p[8] * e1
+                    + p[9] * e2)
+        return board, axis, p[self.base:]
+
+    def pixel_residuals(self, p: np.ndarray) -> np.ndarray:
+        """Projected minus detected corners, px, frame after frame."""
+
+        board, axis, errors = self.unpack(p)
+        out = []
+        for v, error in zip(self.views, errors, strict=True):
+            camera_in_zero = axis.motion(v.reading_deg + error)  # T_cam0_camk
+            in_camera = board.then(camera_in_zero.inverse())
+            uv = self.camera.project(in_camera.apply(self.target.object_points()[v.ids]))
+            out.append((uv - v.points_px).ravel())
+        return np.concatenate(out)
+
+    def residuals(self, p: np.ndarray) -> np.ndarray:
+        return np.concatenate([self.pixel_residuals(p) / self.noise_px,
+                               p[self.base:] / self.reading_noise_deg])
+
+
+READING_NOISE_FLOOR_DEG = 1e-5  # readings taken as exact below this
+FIRST_READING_NOISE_DEG = 0.005  # the start of its estimate (seed 000's turntable: < 0.005)
+FRAMES_TO_ESTIMATE_READING_NOISE = 8  # fewer: too few reading errors to judge their spread,
+# so the readings keep FIRST_READING_NOISE_DEG (a small sweep is then not overconfident)
+
+
+def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
+              start: OffsetEstimate | None = None,
+              reading_noise_deg: float | None = None) -> OffsetEstimate:
+    """The maximum-likelihood axis from all corners of all frames, with its covariance.
+
+    The readings carry noise: each frame's reading error is an unknown with a Gaussian
+    prior of `reading_noise_deg`; None estimates that noise from the data (the spread of
+    the frames' fitted reading errors with their posterior variances, an EM step, from
+    FRAMES_TO_ESTIMATE_READING_NOISE frames on), and the corner noise from the residuals.
+    Without this, a turntable's 0.003 deg of noise shifts a board at 850 mm by 0.09 px,
+    frame by frame, and a fit that ignores it reports a distance four times too certain.
+    """
+    import cv2
+    from scipy.optimize import least_squares
+
+    check_sweep(views)
+    start = start or coordinate_transformation(camera, target, views)
+    nearest = min(views, key=lambda v: abs(v.reading_deg))
+    board_k = board_pose(camera, target, nearest.ids, nearest.points_px)
+    board0 = board_k.then(start.axis.motion(nearest.reading_deg))  # x_cam0 = Rot(α) x_camk
+    p = np.concatenate([cv2.Rodrigues(board0.R)[0].ravel(), board0.t, np.zeros(4),
+                        np.zeros(len(views))])
+    noise_px = 0.1
+    reading = FIRST_READING_NOISE_DEG if reading_noise_deg is None else reading_noise_deg
+    estimate_reading = reading_noise_deg is None and len(views) >= FRAMES_TO_ESTIMATE_READING_NOISE
+    for _ in range(4 if estimate_reading else 2):
+        model = _Model(camera, target, views, start.axis, noise_px,
+                       max(reading, READING_NOISE_FLOOR_DEG))
+        fit = least_squares(model.residuals, p, method="lm", x_scale="jac")
+        p = fit.x
+        pixels = model.pixel_residuals(p)
+        dof = pixels.size - model.base - len(views)
+        if dof <= 0:
+            raise DegenerateGeometry("too few corners for the joint fit")
+        noise_px = float(np.sqrt(pixels @ pixels / dof))
+        if estimate_reading:  # EM: the errors' squares plus their posterior variances
+            errors_variance = np.diag(_covariance(fit.jac, 1.0))[model.base:]
+            reading = float(np.sqrt(np.mean(p[model.base:] ** 2 + errors_variance)))
+    model = _Model(camera, target, views, start.axis, noise_px,
+                   max(reading, READING_NOISE_FLOOR_DEG))
+    covariance = _covariance(_numeric_jacobian(model.residuals, p), 1.0)
+    _, axis, errors = model.unpack(p)
+    distance_std, azimuth_std = _derived_std(model, p, covariance)
+    counts = np.cumsum([0] + [2 * len(v.ids) for v in views])
+    per_view = {v.image: float(np.sqrt(np.mean(pixels[a:b] ** 2) * 2))
+                for v, a, b in zip(views, counts[:-1], counts[1:], strict=True)}
+    return OffsetEstimate("joint", axis, distance_std, azimuth_std,
+                          float(np.sqrt(np.mean(pixels**2) * 2)), per_view,
+                          reading_noise_deg=model.reading_noise_deg,
+                          reading_errors_deg={v.image: float(e) for v, e in
+                                              zip(views, errors, strict=True)})
+
+
+def _covariance(jacobian: np.ndarray, sigma2: float) -> np.ndarray:
+    information = jacobian.T @ jacobian
+    try:
+        return sigma2 * np.linalg.inv(information)
+    except np.linalg.LinAlgError:
+        raise DegenerateGeometry("the sweep does not determine the axis (singular fit)") from None
+
+
+def _derived_std(model: _Model, p: np.ndarray, covariance: np.ndarray) -> tuple[float, float]:
+    """One-sigma of the distance (mm) and the azimuth (deg), by linear propagation."""
+    def derived(q):
+        axis = model.unpack(q)[1]
+        return np.array([np.linalg.norm(axis.foot(np.zeros(3))), azimuth_deg(axis)])
+
+    gradient = _numeric_jacobian(derived, p)
+    variance = np.einsum("ij,jk,ik->i", gradient, covariance, gradient)
+    return float(np.sqrt(variance[0])), float(np.sqrt(variance[1]))
+
+
+def cramer_rao_distance_std(camera: CameraModel, target: Target, axis: Axis, board0: Pose,
+                            readings_deg: np.ndarray, noise_px: float,
+                            reading_noise_deg: float = 0.0) -> float:
+    """The Cramér–Rao bound (mm, one sigma) on the distance for a sweep: the joint fit's
+    covariance at the truth, with Gaussian corner noise and reading noise."""
+    import cv2
+
+    ids = np.arange(target.point_count)
+    views = []
+    for reading in readings_deg:
+        in_camera = board0.then(axis.motion(reading).inverse())
+        views.append(OffsetView(f"{reading}", float(reading), ids,
+                                camera.project(in_camera.apply(target.object_points()))))
+    model = _Model(camera, target, views, axis, noise_px,
+                   max(reading_noise_deg, READING_NOISE_FLOOR_DEG))
+    p = np.concatenate([cv2.Rodrigues(board0.R)[0].ravel(), board0.t, np.zeros(4),
+                        np.zeros(len(views))])
+    covariance = _covariance(_numeric_jacobian(model.residuals, p), 1.0)
+    return _derived_std(model, p, covariance)[0]
+
+
+def _numeric_jacobian(function, p: np.ndarray) -> np.ndarray:
+    base = function(p)
+    columns = []
+    for i in range(p.size):
+        step = 1e-6 * max(1.0, abs(p[i]))
+        q = p.copy()
+        q[i] += step
+        columns.append((function(q) - base) / step)
+    return np.column_stack(columns)
+
+
+# --- the check after the move ---------------------------------------------------------------
+
+def verification(camera: CameraModel, target: Target, views: list[OffsetView],
+                 axis_direction: np.ndarray | None = None) -> dict:
+    """The check after the move, from a new sweep.
+
+    Seed 000's (its Table 11): the optical centre of every frame by PnP, in the board's
+    frame, and their standard deviation about the centroid per axis (mm); PnP's own
+    noise (0.1 to 0.4 mm at 850 mm) dominates it. With three frames or more and the
+    axis direction known from the measurement, also the joint fit of the new sweep,
+    started on the axis through the optical centre: the remaining distance with its
+    uncertainty, which is the figure to judge the alignment by.
+    """
+    if len(views) < 2:
+        raise DegenerateGeometry(f"{len(views)} verification frame(s): at least 2 are needed")
+    centres = np.array([board_pose(camera, target, v.ids, v.points_px).inverse().t
+                        for v in views])
+    centroid = centres.mean(axis=0)
+    result = {"frames": len(views), "centroid_mm": centroid,
+              "std_mm": centres.std(axis=0, ddof=1),
+              "max_from_centroid_mm": float(np.linalg.norm(centres - centroid, axis=1).max())}
+    if axis_direction is not None and len(views) >= 3:
+        start = OffsetEstimate("start", Axis(axis_direction, np.zeros(3)))
+        remaining = joint_fit(camera, target, views, start=start)
+        result["distance_mm"] = remaining.distance_mm
+        result["distance_std_mm"] = remaining.distance_std_mm
+        result["move_camera_mm"] = remaining.move_camera_mm
+    return result

@@ -1,0 +1,229 @@
+"""Where the auxiliary cameras stand (seed 001): their poses in the reference camera,
+and the main camera's, from shots of a board seen by several cameras at once.
+
+A `rig` shot is one instant at which two or more auxiliary cameras see the board; a
+`register` shot one at which the main camera (at pan = tilt = 0) and the reference
+camera see a static board. Poses start from a chain (PnP in each camera; neighbours
+joined through the shots they share, as seed 001 does) and are then refined jointly,
+every corner of every view at once: a chain accumulates error, a joint fit does not.
+The joint fit's covariance (cluster-robust: one image's corner errors may be
+correlated, `core.geometry.covariance`) gives each pose's uncertainty.
+
+Frames: every pose is T_ref_cam (x_ref = R x_cam + t, mm) with `ref` the reference
+camera (aux1); the board of each shot has its own pose in `ref`.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from dataclasses import dataclass
+
+import numpy as np
+
+from core.errors import DegenerateGeometry, InputError
+from core.geometry.camera import CameraModel
+from core.geometry.covariance import held_covariance, robust_covariance
+from core.geometry.kinematics import Pose
+from core.geometry.pnp import board_pose
+from core.geometry.targets import Target
+
+
+@dataclass(frozen=True, eq=False)
+class BoardView:
+    """One camera's detection of the board in one shot."""
+
+    shot: int
+    camera: str
+    image: str
+    ids: np.ndarray
+    points_px: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class CameraPose:
+    """T_ref_cam with its covariance and the RMS reprojection error of its views (px).
+
+    The covariance (6 x 6) is that of a small change of the pose as `Pose.perturbed`
+    takes it (rotation vector (rad) and translation (mm), in the reference frame); the
+    summaries are the one-sigma total angle (deg) and translation length (mm)."""
+
+    pose: Pose
+    covariance: np.ndarray
+    rms_px: float
+    views: int
+
+    @property
+    def rotation_std_deg(self) -> float:
+        return float(np.degrees(np.sqrt(np.trace(self.covariance[:3, :3]))))
+
+    @property
+    def translation_std_mm(self) -> float:
+        return float(np.sqrt(np.trace(self.covariance[3:, 3:])))
+
+    @classmethod
+    def from_section(cls, spec: dict) -> CameraPose:
+        """From `section()`'s output; a file without the covariance (written by an older
+        version) gives one spread evenly over the axes from the two summaries."""
+        if "covariance" in spec:
+            covariance = np.asarray(spec["covariance"], float).reshape(6, 6)
+        else:
+            rotation = np.radians(spec.get("rotation_std_deg", 0.0))**2 / 3
+            translation = spec.get("translation_std_mm", 0.0)**2 / 3
+            covariance = np.diag([rotation] * 3 + [translation] * 3)
+        return cls(Pose(spec["R"], spec["t"]), covariance, spec.get("rms_px", 0.0),
+                   spec.get("views", 0))
+
+    def section(self) -> dict:
+        return {**self.pose.to_spec(), "rotation_std_deg": self.rotation_std_deg,
+                "translation_std_mm": self.translation_std_mm,
+                "covariance": self.covariance.tolist(), "rms_px": self.rms_px,
+                "views": self.views}
+
+
+@dataclass(frozen=True, eq=False)
+class RigPoses:
+    reference: str
+    cameras: dict[str, CameraPose]  # every camera but the reference
+    chained: dict[str, Pose]  # the chain's start, for comparison
+    rms_px: float
+    shots: int
+
+
+def chain(views: list[BoardView], models: dict[str, CameraModel], target: Target,
+          reference: str) -> tuple[dict[str, Pose], dict[int, Pose]]:
+    """Camera poses in the reference by joining neighbours through shared shots, and each
+    shot's board pose; raises InputError naming the cameras that cannot be joined."""
+    in_camera = {(v.shot, v.camera): board_pose(models[v.camera], target, v.ids, v.points_px)
+                 for v in views}
+    by_shot = defaultdict(list)
+    for v in views:
+        by_shot[v.shot].append(v.camera)
+    known = {reference: Pose.identity()}
+    boards: dict[int, Pose] = {}
+    changed = True
+    while changed:
+        changed = False
+        for shot, cameras in sorted(by_shot.items()):
+            seen = [c for c in cameras if c in known]
+            if not seen:
+                continue
+            board = in_camera[(shot, seen[0])].then(known[seen[0]])  # T_ref_board
+            boards.setdefault(shot, board)
+            for camera in cameras:
+                if camera not in known:  # T_ref_cam = T_ref_board ∘ T_board_cam
+                    known[camera] = in_camera[(shot, camera)].inverse().then(board)
+                    changed = True
+    lonely = sorted({v.camera for v in views} - set(known))
+    if lonely:
+        raise InputError(f"camera(s) {', '.join(lonely)} share no shot with {reference} or "
+                         "a camera joined to it: the rig cannot be joined")
+    return known, boards
+
+
+def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Target,
+              fixed: dict[str, Pose], start: dict[str, Pose], boards: dict[int, Pose],
+              spreads: dict[str, list[CameraModel]] | None = None
+              ) -> tuple[dict[str, CameraPose], float]:
+    """Jointly refine the poses in `start` (cameras not in `fixed`) and every shot's board
+    pose, minimising the reprojection error of every corner of every view.
+
+    `spreads` (camera: the camera moved by one sigma in each of its intrinsic unknowns,
+    `core.calibration.document.camera_model_spread`) carries the intrinsics' uncertainty into the
+    poses'."""
+    from scipy.optimize import least_squares
+    from scipy.sparse import lil_matrix
+
+    free = sorted(c for c in start if c not in fixed)
+    shots = sorted(boards)
+    column = {("camera", c): 6 * k for k, c in enumerate(free)}
+    column.update({("board", s): 6 * (len(free) + k) for k, s in enumerate(shots)})
+    rows = np.cumsum([0] + [2 * len(v.ids) for v in views])
+    sparsity = lil_matrix((rows[-1], 6 * (len(free) + len(shots))), dtype=int)
+    for v, r0, r1 in zip(views, rows[:-1], rows[1:], strict=True):
+        sparsity[r0:r1, column[("board", v.shot)]:column[("board", v.shot)] + 6] = 1
+        if ("camera", v.camera) in column:
+            c = column[("camera", v.camera)]
+            sparsity[r0:r1, c:c + 6] = 1
+
+    def pose_of(p, key, base: Pose) -> Pose:
+        return base.perturbed(p[column[key]:column[key] + 6])
+
+    def residuals(p, models=models):
+        out = []
+        for v in views:
+            camera = (pose_of(p, ("camera", v.camera), start[v.camera])
+                      if ("camera", v.camera) in column else fixed[v.camera])
+            board = pose_of(p, ("board", v.shot), boards[v.shot])
+            in_camera = board.then(camera.inverse())
+            uv = models[v.camera].project(in_camera.apply(target.object_points()[v.ids]))
+            out.append((uv - v.points_px).ravel())
+        return np.concatenate(out)
+
+    p0 = np.zeros(6 * (len(free) + len(shots)))
+    fit = least_squares(residuals, p0, jac_sparsity=sparsity, method="trf", x_scale="jac")
+    dof = fit.fun.size - p0.size
+    if dof <= 0:
+        raise DegenerateGeometry("too few corners to fit the poses")
+    sigma = np.sqrt(float(fit.fun @ fit.fun) / dof)  # px: the residuals' own spread
+    views_of_rows = np.repeat(np.arange(len(views)), [2 * len(v.ids) for v in views])
+    covariance = robust_covariance(fit.jac / sigma, fit.fun / sigma, views_of_rows)
+    used = {v.camera for v in views}
+    changes = [(residuals(fit.x, {**models, name: moved}) - fit.fun) / sigma
+               for name, variants in (spreads or {}).items() if name in used
+               for moved in variants]
+    if changes:
+        covariance = covariance + held_covariance(fit.jac / sigma, changes)
+    result = {}
+    for camera in free:
+        k = column[("camera", camera)]
+        mine = np.concatenate([fit.fun[r0:r1] for v, r0, r1 in
+                               zip(views, rows[:-1], rows[1:], strict=True)
+                               if v.camera == camera])
+        result[camera] = CameraPose(
+            pose_of(fit.x, ("camera", camera), start[camera]), covariance[k:k + 6, k:k + 6],
+            float(np.sqrt(np.mean(mine**2) * 2)), sum(v.camera == camera for v in views))
+    return result, float(np.sqrt(np.mean(fit.fun**2) * 2))
+
+
+def fit_rig(views: list[BoardView], models: dict[str, CameraModel], target: Target,
+            reference: str, spreads: dict[str, list[CameraModel]] | None = None) -> RigPoses:
+    """The auxiliary cameras' poses in `reference`: the chain, then the joint fit
+    (`spreads`: as `fit_poses` takes them)."""
+    if reference not in {v.camera for v in views}:
+        raise InputError(f"the reference camera {reference} is in no rig shot")
+    chained, boards = chain(views, models, target, reference)
+    refined, rms = fit_poses(views, models, target, {reference: Pose.identity()}, chained,
+                             boards, spreads)
+    return RigPoses(reference, refined, {c: p for c, p in chained.items() if c != reference},
+                    rms, len(boards))
+
+
+def register(views: list[BoardView], models: dict[str, CameraModel], target: Target,
+             rig: dict[str, Pose], camera: str = "main",
+             spreads: dict[str, list[CameraModel]] | None = None) -> CameraPose:
+    """The main camera's pose in the reference from `register` shots, the other cameras'
+    poses (`rig`, the reference's among them) held fixed (`spreads`: as `fit_poses`
+    takes them)."""
+    shots_with = {v.shot for v in views if v.camera == camera}
+    usable = [v for v in views if v.shot in shots_with and (v.camera == camera
+                                                            or v.camera in rig)]
+    if not any(v.camera != camera for v in usable):
+        raise InputError(f"no register shot shows the board to {camera} and a placed camera "
+                         "at the same time")
+    in_camera = {(v.shot, v.camera): board_pose(models[v.camera], target, v.ids, v.points_px)
+                 for v in usable}
+    boards = {}
+    for v in usable:
+        if v.camera != camera:
+            boards.setdefault(v.shot, in_camera[(v.shot, v.camera)].then(rig[v.camera]))
+    first = next(s for s in sorted(boards) if (s, camera) in in_camera)
+    start = {camera: in_camera[(first, camera)].inverse().then(boards[first])}
+    usable = [v for v in usable if v.shot in boards]
+    refined, _ = fit_poses(usable, models, target, rig, start, boards, spreads)
+    return refined[camera]
+
+
+def rotation_error_deg(a: Pose, b: Pose) -> float:
+    """The angle of the rotation between two poses' orientations (deg)."""
+    cosine = (np.trace(a.R.T @ b.R) - 1) / 2
+    return float(np.degrees(np.arccos(np.clip(cosine, -1.0, 1.0))))

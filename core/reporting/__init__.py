@@ -1,0 +1,1 @@
+"""The calibration shown to people: the HTML report."""

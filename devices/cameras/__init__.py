@@ -1,0 +1,1 @@
+"""Camera backends (core.acquisition.capture.Camera)."""

@@ -1,0 +1,51 @@
+"""The replay of a saved image set as a camera (`core.acquisition.capture.Camera`)."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from core.acquisition.capture import Grab
+from core.errors import DeviceError, InputError
+
+
+class ReplayCamera:
+    """The images one camera of a saved image set took, in order, as if live."""
+
+    def __init__(self, imageset: str, camera: str):
+        from core.formats.imageset import load_imageset
+
+        self.name = f"replay of {camera} from {imageset}"
+        self._set = load_imageset(imageset)
+        self._images = [f.image for f in self._set.frames if f.camera == camera]
+        if not self._images:
+            raise InputError(f"the image set has no frames of camera {camera}", imageset)
+        self._next = 0
+
+    def image_size(self) -> tuple[int, int]:
+        height, width = self._read(self._images[0]).shape
+        return width, height
+
+    def _read(self, image: str) -> np.ndarray:
+        import cv2
+
+        grey = cv2.imread(str(self._set.path_of(image)), cv2.IMREAD_GRAYSCALE)
+        if grey is None:
+            raise DeviceError(self.name, f"cannot read {image}")
+        return grey
+
+    def grab(self) -> Grab:
+        if self._next >= len(self._images):
+            raise DeviceError(self.name, f"no more images (all {len(self._images)} replayed)")
+        self._next += 1
+        return Grab(self._read(self._images[self._next - 1]), time.time())
+
+    def set_exposure_ms(self, value: float) -> None:
+        raise DeviceError(self.name, "a replay has no exposure to set")
+
+    def set_gain(self, value: float) -> None:
+        raise DeviceError(self.name, "a replay has no gain to set")
+
+    def close(self) -> None:
+        """Nothing to release."""

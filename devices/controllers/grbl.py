@@ -1,0 +1,210 @@
+"""GRBL 1.1 G-code controllers (home-built and open turntables): the `grbl` driver.
+
+GRBL in short: every line sent is answered by `ok` or `error:N`; `ALARM:N` and
+`[MSG:...]` lines may come at any time; `?`, `!`, `~` and Ctrl-X act at once without a
+line end (status report, feed hold, resume, soft reset). The driver works in machine
+coordinates (MPos); with soft limits on ($20=1) an axis travels from -$13x to 0, as
+GRBL's homing sets it. Axes: X, Y, Z; their unit is whatever the controller is set up
+in (`unit`: degrees for a turntable's rotary axes).
+"""
+
+from __future__ import annotations
+
+import re
+import time
+
+from core.acquisition.motion import AxisLimits
+from core.errors import DeviceError
+from devices.transport.serial_line import SerialLine
+
+# the controller's own words (GRBL 1.1 interface documentation), for the codes a
+# turntable meets
+ERROR_TEXTS = {
+    1: "G-code words consist of a letter and a value. Letter was not found.",
+    2: "Numeric value format is not valid or missing an expected value.",
+    3: "Grbl '$' system command was not recognized or supported.",
+    9: "G-code locked out during alarm or jog state.",
+    15: "Jog target exceeds machine travel.",
+    20: "Unsupported or invalid g-code command found in block.",
+}
+ALARM_TEXTS = {
+    1: "Hard limit triggered. Machine position is likely lost due to sudden and immediate "
+       "halt. Re-homing is highly recommended.",
+    2: "G-code motion target exceeds machine travel. Machine position safely retained. "
+       "Alarm may be unlocked.",
+    3: "Reset while in motion. Grbl cannot guarantee position. Lost steps are likely. "
+       "Re-homing is highly recommended.",
+    9: "Homing fail. Could not find limit switch within search distance.",
+}
+AXES = ("X", "Y", "Z")
+STATUS = re.compile(r"^<(?P<state>[A-Za-z]+)(?::\d)?\|MPos:(?P<mpos>[-\d.,]+)")
+POLL_S = 0.02
+TOLERANCE = 1e-3  # GRBL reports three decimals
+
+
+class GrblController:
+    """A connected GRBL controller (implements `core.acquisition.motion.MotionController`)."""
+
+    def __init__(self, port: str, *, baudrate: int = 115200, timeout_s: float = 1.0,
+                 unit: str = "deg"):
+        self.name = f"grbl at {port}"
+        self.unit = unit
+        self._line = SerialLine(port, self.name, baudrate=baudrate, timeout_s=timeout_s,
+                                newline=b"\n")
+        try:
+            self.banner = self._reset()
+            self.settings = self._settings()
+        except DeviceError:
+            self._line.close()
+            raise
+        self._targets: dict[str, float] = {}
+
+    # --- the protocol ------------------------------------------------------------------
+
+    def _reset(self) -> str:
+        """Soft reset (Ctrl-X) and wait for the banner; returns it."""
+        self._line.discard_input()
+        self._line.write_bytes(b"\x18")
+        deadline = time.monotonic() + 3.0
+        while time.monotonic() < deadline:
+            text = self._line.read_line().strip()
+            if text.startswith("Grbl "):
+                return text
+            if text.startswith("ALARM:"):
+                continue  # a reset during a motion says so before the banner
+        raise DeviceError(self.name, "no GRBL banner after a soft reset")
+
+    def _command(self, text: str, timeout_s: float | None = None) -> list[str]:
+        """Send a line; the messages before its `ok`. `error:N` and `ALARM:N` raise with
+        the controller's words."""
+        self._line.write_line(text)
+        messages = []
+        while True:
+            reply = self._line.read_line(timeout_s).strip()
+            if reply == "ok":
+                return messages
+            if reply.startswith("error:"):
+                code = _code(reply, self.name)
+                raise DeviceError(self.name, f"{text} failed: error {code}",
+                                  said=ERROR_TEXTS.get(code, reply))
+            if reply.startswith("ALARM:"):
+                code = _code(reply, self.name)
+                raise DeviceError(self.name, f"{text}: alarm {code}",
+                                  said=ALARM_TEXTS.get(code, reply))
+            if reply.startswith(("[", "<", "$")) or not reply:  # messages, settings
+                messages.append(reply)
+                continue
+            raise DeviceError(self.name, f"an answer to {text} that GRBL does not give",
+                              said=reply)
+
+    def _settings(self) -> dict[int, float]:
+        out = {}
+        for line in self._command("$$"):
+            key, sep, value = line.lstrip("$").partition("=")
+            if sep:
+                try:
+                    out[int(key)] = float(value)
+                except ValueError:
+                    continue  # a setting this driver does not read
+        return out
+
+    def _status(self) -> tuple[str, list[float]]:
+        """(state, machine position) from a `?` status report."""
+        self._line.discard_input()
+        self._line.write_bytes(b"?")
+        for _ in range(5):  # a message or an alarm may come first
+            reply = self._line.read_line().strip()
+            match = STATUS.match(reply)
+            if match:
+                try:
+                    return match["state"], [float(v) for v in match["mpos"].split(",")]
+                except ValueError:
+                    break
+            if reply.startswith("ALARM:"):
+                code = _code(reply, self.name)
+                raise DeviceError(self.name, f"alarm {code}", said=ALARM_TEXTS.get(code, reply))
+            if not reply.startswith("["):
+                raise DeviceError(self.name, "a status report GRBL does not give", said=reply)
+        raise DeviceError(self.name, "no status report")
+
+    def _index(self, axis: str) -> int:
+        if axis not in AXES:
+            raise DeviceError(self.name, f"no axis {axis!r} (GRBL has {', '.join(AXES)})")
+        return AXES.index(axis)
+
+    # --- MotionController --------------------------------------------------------------
+
+    def axes(self) -> list[str]:
+        return list(AXES)
+
+    def limits(self, axis: str) -> AxisLimits:
+        travel = self.settings.get(130 + self._index(axis))
+        if self.settings.get(20) and travel:
+            return AxisLimits(-travel, 0.0, self.unit)
+        return AxisLimits(-float("inf"), float("inf"), self.unit)
+
+    def position(self, axis: str) -> float:
+        return self._status()[1][self._index(axis)]
+
+    def on_target(self, axis: str) -> bool:
+        state, position = self._status()
+        target = self._targets.get(axis, position[self._index(axis)])
+        return state == "Idle" and abs(position[self._index(axis)] - target) <= TOLERANCE
+
+    def move_to(self, axis: str, value: float, wait: bool = True,
+                timeout_s: float = 60.0) -> float:
+        self.limits(axis).check(self.name, axis, value)
+        self._command(f"G90 G0 {axis}{value:.3f}")
+        self._targets[axis] = value
+        if not wait:
+            return self.position(axis)
+        deadline = time.monotonic() + timeout_s
+        while not self.on_target(axis):
+            if time.monotonic() > deadline:
+                self.stop()
+                raise DeviceError(self.name, f"axis {axis} did not reach {value:g} within "
+                                  f"{timeout_s:g} s; stopped at {self.position(axis):g} "
+                                  f"{self.unit}")
+            time.sleep(POLL_S)
+        return self.position(axis)
+
+    def home(self, axis: str | None = None, timeout_s: float = 120.0) -> None:
+        """GRBL homes every axis at once ($H), whichever is named."""
+        if axis is not None:
+            self._index(axis)
+        self._command("$H", timeout_s=timeout_s)
+        self._targets.clear()
+
+    def unlock(self) -> None:
+        """Clear the alarm lock without homing ($X), for a turntable without limit
+        switches: its position is then wherever it was at power-up."""
+        self._command("$X")
+
+    def stop(self) -> None:
+        """Feed hold (the motion decelerates and stops, position kept), then a soft reset
+        to drop what was still planned."""
+        self._line.write_bytes(b"!")
+        deadline = time.monotonic() + 5.0
+        while self._status()[0] not in ("Hold", "Idle", "Alarm"):
+            if time.monotonic() > deadline:
+                break  # reset regardless: it stops the motion too
+            time.sleep(POLL_S)
+        self._reset()
+        self._targets.clear()
+
+    def status(self) -> dict:
+        state, position = self._status()
+        return {"controller": self.banner, "state": state, "axes": {
+            axis: {"position": position[k], "limits": [self.limits(axis).low,
+                                                       self.limits(axis).high],
+                   "unit": self.unit} for k, axis in enumerate(AXES)}}
+
+    def close(self) -> None:
+        self._line.close()
+
+
+def _code(reply: str, device: str) -> int:
+    try:
+        return int(reply.split(":", 1)[1])
+    except (IndexError, ValueError):
+        raise DeviceError(device, "an error or alarm without its number", said=reply) from None

@@ -1,0 +1,173 @@
+"""Physik Instrumente controllers over GCS 2 ASCII (C-863, C-884 and their kin, for PI
+rotation and linear stages such as seed 000's M-406): the `pi-gcs` driver.
+
+GCS 2 in short: one command a line; queries end in `?` and answer `axis=value` lines,
+every line of a multi-line answer but the last ending in a space; commands that set
+something answer nothing, so each is followed by `ERR?`, whose number (0: none) the
+controller clears when read. Units are the stage's: degrees for rotation stages, mm
+for linear ones.
+"""
+
+from __future__ import annotations
+
+import time
+
+from core.acquisition.motion import AxisLimits
+from core.errors import DeviceError
+from devices.transport.serial_line import SerialLine
+
+# the controller's own words for the error numbers it sets most (GCS 2 manuals)
+ERROR_TEXTS = {
+    1: "parameter syntax error",
+    2: "unknown command",
+    5: "unallowable move attempted on an unreferenced axis, or move attempted with servo off",
+    7: "position out of limits",
+    10: "controller was stopped by command",
+    15: "invalid axis identifier",
+}
+POLL_S = 0.02
+
+
+class PiGcsController:
+    """A connected GCS 2 controller (implements `core.acquisition.motion.MotionController`)."""
+
+    def __init__(self, port: str, *, baudrate: int = 115200, timeout_s: float = 1.0,
+                 unit: str = "deg"):
+        self.name = f"pi-gcs at {port}"
+        self.unit = unit
+        self._line = SerialLine(port, self.name, baudrate=baudrate, timeout_s=timeout_s)
+        try:
+            self.identity = self.query("*IDN?")[0]
+            self._axes = self.query("SAI?")
+        except DeviceError:
+            self._line.close()
+            raise
+        if not self._axes:
+            self._line.close()
+            raise DeviceError(self.name, "the controller reports no axes")
+        self._limits: dict[str, AxisLimits] = {}
+
+    # --- the protocol ------------------------------------------------------------------
+
+    def query(self, query: str) -> list[str]:
+        """The lines of a query's answer, e.g. query("POS?") -> ["1=12.5", "2=0.0"]
+        (whatever came unasked before it is dropped: a late answer to an earlier query
+        must not pass for this one's)."""
+        self._line.discard_input()
+        self._line.write_line(query)
+        lines = [self._line.read_line()]
+        while lines[-1].endswith(" "):
+            lines[-1] = lines[-1].rstrip()
+            lines.append(self._line.read_line())
+        return lines
+
+    def _values(self, query: str, axis: str) -> str:
+        """The value an `axis=value` query answers for `axis`."""
+        self._known(axis)
+        answer = self.query(f"{query} {axis}")
+        for line in answer:
+            name, sep, value = line.partition("=")
+            if sep and name.strip() == axis:
+                return value.strip()
+        raise DeviceError(self.name, f"an answer to {query} {axis} that is not axis=value",
+                          said=" / ".join(answer))
+
+    def _number(self, query: str, axis: str) -> float:
+        text = self._values(query, axis)
+        try:
+            return float(text)
+        except ValueError:
+            raise DeviceError(self.name, f"{query} {axis} answered something that is not a "
+                              "number", said=text) from None
+
+    def _send(self, command: str) -> None:
+        """A command, then ERR?: DeviceError with the controller's words if it failed."""
+        self._line.write_line(command)
+        code = self._error_code()
+        if code:
+            raise DeviceError(self.name, f"{command} failed: error {code}",
+                              said=ERROR_TEXTS.get(code, f"error {code}"))
+
+    def _error_code(self) -> int:
+        text = self.query("ERR?")[0]
+        try:
+            return int(text)
+        except ValueError:
+            raise DeviceError(self.name, "ERR? answered something that is not an error "
+                              "number", said=text) from None
+
+    def _known(self, axis: str) -> None:
+        if axis not in self._axes:
+            raise DeviceError(self.name, f"no axis {axis!r} (the controller has "
+                              f"{', '.join(self._axes)})")
+
+    # --- MotionController --------------------------------------------------------------
+
+    def axes(self) -> list[str]:
+        return list(self._axes)
+
+    def limits(self, axis: str) -> AxisLimits:
+        if axis not in self._limits:
+            self._limits[axis] = AxisLimits(self._number("TMN?", axis),
+                                            self._number("TMX?", axis), self.unit)
+        return self._limits[axis]
+
+    def position(self, axis: str) -> float:
+        return self._number("POS?", axis)
+
+    def on_target(self, axis: str) -> bool:
+        return self._values("ONT?", axis) == "1"
+
+    def move_to(self, axis: str, value: float, wait: bool = True,
+                timeout_s: float = 60.0) -> float:
+        self.limits(axis).check(self.name, axis, value)
+        if self._values("SVO?", axis) != "1":
+            self._send(f"SVO {axis} 1")
+        self._send(f"MOV {axis} {value:.6f}")
+        if not wait:
+            return self.position(axis)
+        self._wait(axis, lambda: self.on_target(axis), timeout_s, f"reach {value:g}")
+        return self.position(axis)
+
+    def home(self, axis: str, timeout_s: float = 120.0) -> None:
+        self._known(axis)
+        if self._values("SVO?", axis) != "1":
+            self._send(f"SVO {axis} 1")
+        self._send(f"FRF {axis}")
+        self._wait(axis, lambda: self._values("FRF?", axis) == "1", timeout_s,
+                   "find its reference")
+
+    def set_velocity(self, axis: str, value: float) -> None:
+        """The axis's speed for the next moves (its unit per second)."""
+        self._known(axis)
+        self._send(f"VEL {axis} {value:.6f}")
+
+    def velocity(self, axis: str) -> float:
+        return self._number("VEL?", axis)
+
+    def stop(self) -> None:
+        self._line.write_bytes(b"\x18")  # #24: stop all axes at once
+        self._error_code()  # it sets error 10 ("stopped by command"): read and clear it
+
+    def status(self) -> dict:
+        return {"controller": self.identity, "axes": {
+            axis: {"position": self.position(axis), "on_target": self.on_target(axis),
+                   "servo": self._values("SVO?", axis) == "1",
+                   "referenced": self._values("FRF?", axis) == "1",
+                   "limits": [self.limits(axis).low, self.limits(axis).high],
+                   "unit": self.unit} for axis in self._axes}}
+
+    def close(self) -> None:
+        self._line.close()
+
+    def _wait(self, axis: str, done, timeout_s: float, goal: str) -> None:
+        """Poll until `done()`; past the timeout stop the axis, where it is, and raise."""
+        deadline = time.monotonic() + timeout_s
+        while not done():
+            if time.monotonic() > deadline:
+                self._line.write_line(f"HLT {axis}")
+                self._error_code()
+                raise DeviceError(self.name, f"axis {axis} did not {goal} within "
+                                  f"{timeout_s:g} s; stopped at {self.position(axis):g} "
+                                  f"{self.unit}")
+            time.sleep(POLL_S)

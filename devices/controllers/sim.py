@@ -1,0 +1,96 @@
+"""The digital twin's turntable and translation stage as motion controllers: the `sim`
+and `sim-stage` drivers.
+
+The turntable's axes "pan" and "tilt" (deg), the stage's "x" and "z" (mm, along the
+main camera's own x and z), moving in real time; what the twin's live cameras
+(`devices.cameras.twin.TwinLiveCamera`) read to render what they see. Only by explicit
+choice: every image set written from them is marked simulated.
+"""
+
+from __future__ import annotations
+
+import time
+
+from core.acquisition.motion import AxisLimits
+from core.errors import DeviceError
+
+TURNTABLE = {"pan": AxisLimits(-180.0, 180.0, "deg"), "tilt": AxisLimits(-90.0, 90.0, "deg")}
+STAGE = {"x": AxisLimits(-100.0, 100.0, "mm"), "z": AxisLimits(-100.0, 100.0, "mm")}
+
+
+class SimController:
+    """Implements `core.acquisition.motion.MotionController` in this process, no port: `limits` per
+    axis, every axis at `velocity` units per second."""
+
+    simulated = True
+
+    def __init__(self, name: str, limits: dict[str, AxisLimits], velocity: float):
+        self.name = name
+        self._limits = dict(limits)
+        self.velocity = velocity
+        self._moves = {axis: (0.0, 0.0, 0.0) for axis in limits}  # start, target, since
+
+    def _check(self, axis: str) -> None:
+        if axis not in self._limits:
+            raise DeviceError(self.name, f"no axis {axis!r} (it has "
+                              f"{', '.join(self._limits)})")
+
+    def axes(self) -> list[str]:
+        return list(self._limits)
+
+    def limits(self, axis: str) -> AxisLimits:
+        self._check(axis)
+        return self._limits[axis]
+
+    def position(self, axis: str) -> float:
+        self._check(axis)
+        start, target, since = self._moves[axis]
+        travelled = self.velocity * (time.monotonic() - since)
+        if abs(target - start) <= travelled:
+            return target
+        return start + travelled * (1 if target > start else -1)
+
+    def on_target(self, axis: str) -> bool:
+        return self.position(axis) == self._moves[axis][1]
+
+    def move_to(self, axis: str, value: float, wait: bool = True,
+                timeout_s: float = 60.0) -> float:
+        self.limits(axis).check(self.name, axis, value)
+        self._moves[axis] = (self.position(axis), float(value), time.monotonic())
+        deadline = time.monotonic() + timeout_s
+        while wait and not self.on_target(axis):
+            if time.monotonic() > deadline:
+                self.stop()
+                raise DeviceError(self.name, f"axis {axis} did not reach {value:g} within "
+                                  f"{timeout_s:g} s")
+            time.sleep(0.005)
+        return self.position(axis)
+
+    def home(self, axis: str | None = None, timeout_s: float = 120.0) -> None:
+        for name in [axis] if axis else self.axes():
+            self.move_to(name, 0.0, timeout_s=timeout_s)
+
+    def stop(self) -> None:
+        now = time.monotonic()
+        self._moves = {axis: (self.position(axis), self.position(axis), now)
+                       for axis in self._limits}
+
+    def status(self) -> dict:
+        return {"controller": f"{self.name} (simulated)", "axes": {
+            axis: {"position": self.position(axis), "on_target": self.on_target(axis),
+                   "limits": [travel.low, travel.high], "unit": travel.unit}
+            for axis, travel in self._limits.items()}}
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+
+def sim_turntable(port: str = "twin") -> SimController:
+    """The twin's turntable: pan and tilt, 180 deg/s."""
+    return SimController(f"sim turntable ({port})", TURNTABLE, 180.0)
+
+
+def sim_stage(port: str = "twin") -> SimController:
+    """The twin's translation stage under the main camera: x and z, 200 mm of travel
+    each, 50 mm/s."""
+    return SimController(f"sim stage ({port})", STAGE, 50.0)
