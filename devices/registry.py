@@ -6,16 +6,25 @@ from __future__ import annotations
 from core.errors import InputError
 
 
-def _pi_gcs(port: str, **options):
+def _pi_gcs(port: str, *, baudrate: int = 115200, timeout_s: float = 1.0,
+            unit: str = "deg"):
+    """A PI controller on the serial port `port`: `baudrate` in bit/s, `timeout_s` the
+    seconds each read and write may take, `unit` the stages' ("deg" or "mm")."""
     from devices.controllers.pi_gcs import PiGcsController
+    from devices.transport.serial_line import SerialLine
 
-    return PiGcsController(port, **options)
+    line = SerialLine(port, f"pi-gcs at {port}", baudrate=baudrate, timeout_s=timeout_s)
+    return PiGcsController(line, unit=unit)
 
 
-def _grbl(port: str, **options):
+def _grbl(port: str, *, baudrate: int = 115200, timeout_s: float = 1.0, unit: str = "deg"):
+    """A GRBL controller on the serial port `port`: `baudrate` in bit/s, `timeout_s` the
+    seconds each read and write may take, `unit` the axes' as it is set up ("deg")."""
     from devices.controllers.grbl import GrblController
+    from devices.transport.serial_line import SerialLine
 
-    return GrblController(port, **options)
+    line = SerialLine(port, f"grbl at {port}", baudrate=baudrate, timeout_s=timeout_s)
+    return GrblController(line, unit=unit)
 
 
 def _grbl_emulator():

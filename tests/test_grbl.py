@@ -9,9 +9,9 @@ import time
 import pytest
 
 from core.errors import DeviceError, InputError
-from devices.controllers.grbl import GrblController
 from devices.emulators.grbl import GrblEmulator
 from devices.emulators.pty_server import PtyServer
+from devices.registry import open_controller
 
 
 @pytest.fixture
@@ -22,7 +22,7 @@ def server():
 
 @pytest.fixture
 def controller(server):
-    connected = GrblController(server.port)
+    connected = open_controller("grbl", server.port)
     yield connected
     connected.close()
 
@@ -105,9 +105,9 @@ def test_a_controller_that_stops_answering_or_answers_garbage(server, controller
 def test_no_banner_no_port(server):
     server.emulator.mute = True
     with pytest.raises(DeviceError, match="no answer"):
-        GrblController(server.port)
+        open_controller("grbl", server.port)
     with pytest.raises(DeviceError, match="cannot open the port"):
-        GrblController("/dev/rotvis-no-such-port")
+        open_controller("grbl", "/dev/rotvis-no-such-port")
 
 
 def test_a_disconnect_in_the_middle_of_a_move(server, controller):

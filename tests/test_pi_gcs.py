@@ -11,9 +11,9 @@ import time
 import pytest
 
 from core.errors import DeviceError, InputError
-from devices.controllers.pi_gcs import PiGcsController
 from devices.emulators.pi_gcs import EmulatedAxis, PiGcsEmulator
 from devices.emulators.pty_server import PtyServer
+from devices.registry import open_controller
 
 
 def _wait_until(condition, timeout_s: float = 10.0) -> None:
@@ -31,7 +31,7 @@ def server():
 
 @pytest.fixture
 def controller(server):
-    connected = PiGcsController(server.port)
+    connected = open_controller("pi-gcs", server.port)
     yield connected
     connected.close()
 
@@ -93,9 +93,9 @@ def test_a_move_that_does_not_arrive_in_time_is_stopped(server, controller):
 
 def test_no_port_and_a_busy_port(server, controller):
     with pytest.raises(DeviceError, match="cannot open the port .No such file or directory"):
-        PiGcsController("/dev/rotvis-no-such-port")
+        open_controller("pi-gcs", "/dev/rotvis-no-such-port")
     with pytest.raises(DeviceError, match="cannot open the port"):
-        PiGcsController(server.port)  # the fixture's driver holds it
+        open_controller("pi-gcs", server.port)  # the fixture's driver holds it
 
 
 def test_a_controller_that_stops_answering(server, controller):

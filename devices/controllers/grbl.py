@@ -15,7 +15,7 @@ import time
 
 from core.acquisition.motion import AxisLimits
 from core.errors import DeviceError
-from devices.transport.serial_line import SerialLine
+from devices.transport.line_transport import LineTransport
 
 # the controller's own words (GRBL 1.1 interface documentation), for the codes a
 # turntable meets
@@ -43,14 +43,15 @@ TOLERANCE = 1e-3  # GRBL reports three decimals
 
 
 class GrblController:
-    """A connected GRBL controller (implements `core.acquisition.motion.MotionController`)."""
+    """A connected GRBL controller (implements `core.acquisition.motion.MotionController`)
+    over `line`, which it owns from then on: `close()` closes it, and so does a failed
+    connect (soft reset and banner, `$$`). `unit` is the axes' as the controller is set
+    up ("deg" for a turntable); the name in messages is the line's `device`."""
 
-    def __init__(self, port: str, *, baudrate: int = 115200, timeout_s: float = 1.0,
-                 unit: str = "deg"):
-        self.name = f"grbl at {port}"
+    def __init__(self, line: LineTransport, *, unit: str = "deg"):
+        self.name = line.device
         self.unit = unit
-        self._line = SerialLine(port, self.name, baudrate=baudrate, timeout_s=timeout_s,
-                                newline=b"\n")
+        self._line = line
         try:
             self.banner = self._reset()
             self.settings = self._settings()

@@ -14,7 +14,7 @@ import time
 
 from core.acquisition.motion import AxisLimits
 from core.errors import DeviceError
-from devices.transport.serial_line import SerialLine
+from devices.transport.line_transport import LineTransport
 
 # the controller's own words for the error numbers it sets most (GCS 2 manuals)
 ERROR_TEXTS = {
@@ -29,13 +29,15 @@ POLL_S = 0.02
 
 
 class PiGcsController:
-    """A connected GCS 2 controller (implements `core.acquisition.motion.MotionController`)."""
+    """A connected GCS 2 controller (implements `core.acquisition.motion.MotionController`)
+    over `line`, which it owns from then on: `close()` closes it, and so does a failed
+    connect (`*IDN?`, `SAI?`). `unit` is the stages' ("deg" or "mm"); the name in
+    messages is the line's `device`."""
 
-    def __init__(self, port: str, *, baudrate: int = 115200, timeout_s: float = 1.0,
-                 unit: str = "deg"):
-        self.name = f"pi-gcs at {port}"
+    def __init__(self, line: LineTransport, *, unit: str = "deg"):
+        self.name = line.device
         self.unit = unit
-        self._line = SerialLine(port, self.name, baudrate=baudrate, timeout_s=timeout_s)
+        self._line = line
         try:
             self.identity = self.query("*IDN?")[0]
             self._axes = self.query("SAI?")

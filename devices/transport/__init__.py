@@ -1,1 +1,2 @@
-"""Transports under the drivers: lines of text over a serial port (pyserial URLs)."""
+"""Transports under the drivers (`line_transport.LineTransport`): lines of text over a
+serial port (`serial_line`, pyserial URLs), or played from a script (`scripted`)."""

@@ -1,4 +1,5 @@
-"""A line-oriented serial connection: the transport under the text-protocol drivers.
+"""A line-oriented serial connection: the transport under the text-protocol drivers
+(it meets `devices.transport.line_transport.LineTransport`).
 
 It owns the line endings and the timeouts, logs every exchange (logger
 `rotvis.devices`, level DEBUG), and turns every failure of the port into a
@@ -29,7 +30,8 @@ def _port_errors() -> tuple:
 
 
 class SerialLine:
-    """Lines of text to and from one device."""
+    """Lines of text to and from one device on a serial port; `device` names it in the
+    messages ("pi-gcs at /dev/ttyUSB0"), `timeout_s` bounds every read and write."""
 
     def __init__(self, url: str, device: str, *, baudrate: int = 115200,
                  timeout_s: float = 1.0, newline: bytes = b"\n"):
@@ -45,6 +47,7 @@ class SerialLine:
             raise DeviceError(device, f"cannot open the port ({_reason(exc)})") from None
 
     def write_line(self, text: str) -> None:
+        """`text` and the line ending."""
 
         LOG.debug("%s > %s", self.device, text)
         try:
@@ -92,6 +95,7 @@ class SerialLine:
             raise DeviceError(self.device, f"the connection was lost ({_reason(exc)})") from None
 
     def close(self) -> None:
+        """Release the port."""
         with contextlib.suppress(OSError):  # a port that went away: nothing to release
             self._port.close()
 

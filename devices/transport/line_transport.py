@@ -1,0 +1,40 @@
+"""What a text-protocol driver needs from its connection: lines of text to and from one
+device, and a few raw bytes. The drivers take one as an argument (as pymeasure's
+instruments take an adapter), so the same driver runs over a serial port
+(`devices.transport.serial_line.SerialLine`) and over a recorded exchange
+(`devices.transport.scripted.ScriptedLine`) in exact protocol tests.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+
+class LineTransport(Protocol):
+    """A line-oriented connection to one device. Every failure is a
+    `core.errors.DeviceError` naming `device`; a transport never retries."""
+
+    device: str
+    """The device's name for messages, driver and where it is: "pi-gcs at /dev/ttyUSB0"."""
+
+    def write_line(self, text: str) -> None:
+        """Send `text` (ASCII, without a line ending) and the line ending.
+        DeviceError when the connection is lost or the write does not finish in time."""
+
+    def write_bytes(self, data: bytes) -> None:
+        """Send `data` as it is, without a line ending: the single-character commands
+        that act at once (GRBL's `?`, `!`, Ctrl-X; PI's #24). DeviceError as write_line."""
+
+    def read_line(self, timeout_s: float | None = None) -> str:
+        """The next line the device sent, without its line ending and a trailing "\\r";
+        any other whitespace kept (GCS 2 marks a continued answer with a trailing space).
+        Waits at most `timeout_s` seconds (None: the transport's own timeout);
+        DeviceError "no answer within N s" when no whole line came in time, and
+        DeviceError when the connection is lost."""
+
+    def discard_input(self) -> None:
+        """Drop whatever the device sent that was not read yet, so that a late answer to
+        an earlier command cannot pass for the next one's. DeviceError when lost."""
+
+    def close(self) -> None:
+        """Release the connection; one already gone is not an error."""
