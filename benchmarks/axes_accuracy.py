@@ -32,17 +32,18 @@ import time
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from core.calibration.document import Calibration  # noqa: E402
 from core.formats.imageset import load_imageset  # noqa: E402
-from core.geometry.kinematics import Axis, Pose  # noqa: E402
 from core.jobs import run_job  # noqa: E402
-from core.pipeline import run_batch  # noqa: E402
+from core.pipeline.batch import run_batch  # noqa: E402
+from core.pipeline.context import RunOptions  # noqa: E402
 from core.procedures.axes import direction_error_deg, position_error_mm  # noqa: E402
 from core.procedures.rig import rotation_error_deg  # noqa: E402
 from core.twin.scenarios import SimulationOptions, simulate  # noqa: E402
+from core.twin.truth import load_truth  # noqa: E402
 
 FOLDER = Path(__file__).resolve().parents[1] / "build" / "bench-axes"
 DENSE_SWEEP = (-180.0, 177.5, 2.5)
@@ -57,65 +58,51 @@ def rendered(seed: int, options: SimulationOptions | None = None,
     return folder
 
 
-def true_intrinsics(truth: dict) -> dict:
+def true_intrinsics(truth: Calibration) -> Calibration:
     """A calibration holding only the cameras' true intrinsics."""
-    return {"rotvis_calibration": 1, "cameras": {
-        name: {k: v for k, v in entry.items() if k != "pose_in_reference"}
-        for name, entry in truth["cameras"].items()}}
-
-
-def _pose(spec: dict) -> Pose:
-    return Pose(spec["R"], spec["t"])
-
-
-def _axis(spec: dict) -> Axis:
-    return Axis(spec["direction"], spec["point"])
+    return Calibration().with_results(truth.cameras.values())
 
 
 def errors_of(folder: Path) -> dict:
     """Every figure of one seed: {name: value}."""
-    truth = yaml.safe_load((folder / "truth.yaml").read_text())
-    report = run_job(run_batch(load_imageset(folder), ["rig", "axes"],
-                               base=true_intrinsics(truth), cache_folder=None))
+    truth = load_truth(folder).calibration
+    report = run_job(run_batch(load_imageset(folder), true_intrinsics(truth), ["rig", "axes"],
+                               RunOptions(by="benchmarks/axes_accuracy.py")))
     calib = report.calibration
     out = {}
     rig_rotation, rig_translation, chain_rotation, chain_translation, rig_sigma = [], [], [], [], []
-    for name, entry in truth["cameras"].items():
-        if name in ("aux1", "main") or "pose_in_reference" not in entry:
-            continue
-        real = _pose(entry["pose_in_reference"])
-        found = _pose(calib["cameras"][name]["pose_in_reference"])
-        chained = _pose(calib["rig"]["chained"][name])
-        rig_rotation.append(rotation_error_deg(found, real))
-        rig_translation.append(float(np.linalg.norm(found.t - real.t)))
-        rig_sigma.append(rig_translation[-1]
-                         / calib["cameras"][name]["pose_in_reference"]["translation_std_mm"])
-        chain_rotation.append(rotation_error_deg(chained, real))
-        chain_translation.append(float(np.linalg.norm(chained.t - real.t)))
+    for name, real in truth.rig.cameras.items():
+        found = calib.rig.cameras[name]
+        chained = calib.rig.chained[name]
+        rig_rotation.append(rotation_error_deg(found.pose, real.pose))
+        rig_translation.append(float(np.linalg.norm(found.pose.t - real.pose.t)))
+        rig_sigma.append(rig_translation[-1] / found.translation_std_mm)
+        chain_rotation.append(rotation_error_deg(chained, real.pose))
+        chain_translation.append(float(np.linalg.norm(chained.t - real.pose.t)))
     out.update(rig_deg=max(rig_rotation), rig_mm=max(rig_translation),
                rig_sigma_mm=float(np.sqrt(np.mean(np.square(rig_sigma)))),
                chain_deg=max(chain_rotation), chain_mm=max(chain_translation))
-    real_main, found_main = _pose(truth["main_in_reference"]), _pose(calib["main_in_reference"])
-    out.update(register_deg=rotation_error_deg(found_main, real_main),
-               register_mm=float(np.linalg.norm(found_main.t - real_main.t)))
-    out["register_sigma_mm"] = (out["register_mm"]
-                                / calib["main_in_reference"]["translation_std_mm"])
+    real_main, found_main = truth.registration.main.pose, calib.registration.main
+    out.update(register_deg=rotation_error_deg(found_main.pose, real_main),
+               register_mm=float(np.linalg.norm(found_main.pose.t - real_main.t)))
+    out["register_sigma_mm"] = out["register_mm"] / found_main.translation_std_mm
     to_reference = real_main  # truth's axes are in main: carry them into aux1
-    table = calib["turntable"]
+    table = calib.turntable
     for axis in ("pan", "tilt"):
-        real = _axis(truth["turntable"][axis])
+        real = getattr(truth.turntable.axes, axis).axis
         real_in_reference = real.moved(to_reference)
-        joint = table["in_reference"][axis]
-        paper = table["seed_001"][axis]
-        out[f"{axis}_joint_deg"] = direction_error_deg(_axis(joint), real_in_reference)
-        out[f"{axis}_joint_mm"] = position_error_mm(_axis(joint), real_in_reference)
-        out[f"{axis}_paper_deg"] = direction_error_deg(_axis(paper), real_in_reference)
-        out[f"{axis}_paper_mm"] = position_error_mm(_axis(paper), real_in_reference)
-        out[f"{axis}_sigma_deg"] = out[f"{axis}_joint_deg"] / joint["direction_std_deg"]
-        out[f"{axis}_sigma_mm"] = out[f"{axis}_joint_mm"] / joint["point_std_mm"]
-        out[f"{axis}_main_deg"] = direction_error_deg(_axis(table[axis]), real)
-        out[f"{axis}_main_mm"] = position_error_mm(_axis(table[axis]), real)
-        out[f"{axis}_main_std_mm"] = table[axis]["point_std_mm"]
+        joint = getattr(table.in_reference, axis)
+        paper = getattr(table.seed_001, axis)
+        in_main = getattr(table.axes, axis)
+        out[f"{axis}_joint_deg"] = direction_error_deg(joint.axis, real_in_reference)
+        out[f"{axis}_joint_mm"] = position_error_mm(joint.axis, real_in_reference)
+        out[f"{axis}_paper_deg"] = direction_error_deg(paper.axis, real_in_reference)
+        out[f"{axis}_paper_mm"] = position_error_mm(paper.axis, real_in_reference)
+        out[f"{axis}_sigma_deg"] = out[f"{axis}_joint_deg"] / joint.direction_std_deg
+        out[f"{axis}_sigma_mm"] = out[f"{axis}_joint_mm"] / joint.point_std_mm
+        out[f"{axis}_main_deg"] = direction_error_deg(in_main.axis, real)
+        out[f"{axis}_main_mm"] = position_error_mm(in_main.axis, real)
+        out[f"{axis}_main_std_mm"] = in_main.point_std_mm
     return out
 
 
@@ -163,15 +150,15 @@ def print_accuracy(seeds: list[int]) -> None:
 def print_speed() -> None:
     folder = rendered(100, SimulationOptions(sweep_deg=DENSE_SWEEP), name="dense")
     imageset = load_imageset(folder)
-    truth = yaml.safe_load((folder / "truth.yaml").read_text())
+    truth = load_truth(folder).calibration
     axis_frames = sum(f.role.startswith("axis") for f in imageset.frames)
     print(f"\n4. speed: {len(imageset.frames)} images ({axis_frames} in the sweeps), "
           "rig and axes steps, 2 workers")
     with tempfile.TemporaryDirectory() as cache:
         for label in ("cold (empty detection cache)", "cached detections"):
             start = time.perf_counter()
-            run_job(run_batch(imageset, ["rig", "axes"], base=true_intrinsics(truth),
-                              cache_folder=cache))
+            run_job(run_batch(imageset, true_intrinsics(truth), ["rig", "axes"],
+                              RunOptions(cache_folder=cache, by="benchmarks/axes_accuracy.py")))
             print(f"  {label:<30} {time.perf_counter() - start:6.1f} s")
 
 

@@ -27,16 +27,19 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from benchmarks.axes_accuracy import rendered, true_intrinsics  # noqa: E402
-from core.calibration.document import merge_calibration  # noqa: E402
+from core.calibration.document import Calibration  # noqa: E402
 from core.formats.imageset import load_imageset  # noqa: E402
 from core.jobs import run_job  # noqa: E402
-from core.pipeline import run_batch  # noqa: E402
+from core.pipeline.batch import run_batch  # noqa: E402
+from core.pipeline.context import RunOptions  # noqa: E402
 from core.twin.scenarios import simulate  # noqa: E402
+from core.twin.truth import load_truth  # noqa: E402
+
+OPTIONS = RunOptions(by="benchmarks/localize_accuracy.py")
 
 FOLDER = Path(__file__).resolve().parents[1] / "build" / "bench-localize"
 
@@ -48,20 +51,19 @@ def localize_set(seed: int) -> Path:
     return folder
 
 
-def errors_and_sigmas(folder: Path, calibration: dict
+def errors_and_sigmas(folder: Path, calibration: Calibration
                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Each position's error (mm), reported one-sigma (mm) and error in its covariance."""
-    truth = yaml.safe_load((folder / "truth.yaml").read_text())
-    report = run_job(run_batch(load_imageset(folder), ["localize"], base=calibration))
-    located = report.calibration["localization"]["positions"]
-    real = truth["localization"]["positions"]
-    gaps = {name: np.subtract(p["xyz"], real[name]["xyz"]) for name, p in located.items()}
-    normalized = [gaps[name] @ np.linalg.solve(p["covariance_mm2"], gaps[name])
+    truth = load_truth(folder).calibration
+    report = run_job(run_batch(load_imageset(folder), calibration, ["localize"], OPTIONS))
+    located = report.calibration.localization.positions
+    real = truth.localization.positions
+    gaps = {name: p.xyz_mm - real[name].xyz_mm for name, p in located.items()}
+    normalized = [gaps[name] @ np.linalg.solve(p.covariance_mm2, gaps[name])
                   for name, p in located.items()]
-    inside = [np.abs(gaps[name]) < 2 * np.sqrt(np.diag(p["covariance_mm2"]))
-              for name, p in located.items()]
+    inside = [np.abs(gaps[name]) < 2 * p.xyz_std_mm for name, p in located.items()]
     return (np.array([np.linalg.norm(g) for g in gaps.values()]),
-            np.array([p["std_mm"] for p in located.values()]), np.array(normalized),
+            np.array([p.std_mm for p in located.values()]), np.array(normalized),
             np.array(inside))
 
 
@@ -76,12 +78,12 @@ def main() -> None:
                                                                                    [], [], [])
     for seed in range(args.seeds):
         axes_folder = rendered(seed)
-        truth = yaml.safe_load((axes_folder / "truth.yaml").read_text())
-        calibrated = run_job(run_batch(load_imageset(axes_folder), ["rig", "axes"],
-                                       base=true_intrinsics(truth))).calibration
+        truth = load_truth(axes_folder).calibration
+        calibrated = run_job(run_batch(load_imageset(axes_folder), true_intrinsics(truth),
+                                       ["rig", "axes"], OPTIONS)).calibration
         folder = localize_set(seed)
         errors, sigmas, normalized, inside = errors_and_sigmas(folder, calibrated)
-        exact = merge_calibration(true_intrinsics(truth), {"turntable": truth["turntable"]})
+        exact = true_intrinsics(truth).with_results([truth.turntable])
         exact_errors, _, _, exact_inside = errors_and_sigmas(folder, exact)
         all_errors += list(errors)
         all_normalized += list(normalized)

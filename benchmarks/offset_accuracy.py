@@ -103,7 +103,7 @@ WORKERS = 2
 # --- synthetic sweeps -----------------------------------------------------------------------
 
 def board_at(axis: Axis, board0: Pose, angle_deg: float) -> Pose:
-    """The static board in the camera's frame at the true angle (T_cam_board)."""
+    """The static board in the camera (board_in_camera) at the true angle."""
     return board0.then(axis.motion(angle_deg).inverse())
 
 

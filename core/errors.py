@@ -47,3 +47,14 @@ class DeviceError(RotvisError):
 
 class Cancelled(RotvisError):
     """A long job was cancelled by its caller between two steps."""
+
+
+class StaleInput(InputError):
+    """A step was given a section that no longer holds (its inputs changed after it was
+    computed): `label` names the section, `because` and `since` say why and since when,
+    `step` is the step that computes it again."""
+
+    def __init__(self, label: str, because: str, since: str, step: str):
+        self.label, self.because, self.since, self.step = label, because, since, step
+        super().__init__(f"{label}: stale since {since} ({because}); run the {step} step "
+                         "again, or give --allow-stale to use what is stale anyway")

@@ -150,7 +150,8 @@ def check_offset(b: Bundle) -> str:
          "--calib", str(folder / "truth.yaml"), "--workers", "2", "--json"],
         env=b.environment(**_pool("forkserver"))).stdout)
     distance = result["offset"]["distance_mm"]
-    true = _true_value(folder / "truth.yaml", r"^offset:\n\s+distance_mm: ([-\d.e]+)")
+    true = _true_value(folder / "truth.yaml",
+                       r"^offset:\n(?:\s+camera: \w+\n)?\s+distance_mm: ([-\d.e]+)")
     if abs(distance - true) > 0.5:
         raise Failed(f"offset: {distance:.3f} mm against the truth's {true:.3f} mm")
     return (f"{images} images; offset {distance:.3f} mm (true {true:.3f}); pools: fork, "
@@ -164,7 +165,7 @@ def check_intrinsics(b: Bundle) -> str:
     result = json.loads(b.run(
         ["batch", str(folder), "-o", str(folder / "calibration.yaml"), "--workers", "2",
          "--json"], env=spawn).stdout)
-    fx = result["cameras"]["main"]["fx"]
+    fx = result["cameras"]["main"]["camera_matrix"][0][0]
     true = _true_value(folder / "truth.yaml", r"camera_matrix:\n\s*- \[([-\d.e]+),")
     if abs(fx / true - 1) > 1e-3:
         raise Failed(f"intrinsics: fx {fx:.2f} against the truth's {true:.2f}")

@@ -79,3 +79,37 @@ def twin_intrinsics(window):
             "rotvis_calibration": 1, "cameras": cameras, **sections}))
 
     return write
+
+
+@pytest.fixture(scope="session")
+def rendered(tmp_path_factory):
+    """Factory: the folder of a twin scenario rendered once for the whole run, shared by
+    every test and every xdist worker that asks for the same one (a render takes up to
+    half a minute). Read it; copy it first to change anything in it (`copied`)."""
+    import fcntl
+    import os
+
+    from core.jobs import run_job
+    from core.twin.scenarios import SimulationOptions, simulate
+
+    base = tmp_path_factory.getbasetemp()
+    root = (base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base) / "rendered"
+    root.mkdir(exist_ok=True)
+
+    def render(scenario: str, seed: int = 0, **options) -> Path:
+        key = "-".join([scenario, str(seed)] + [f"{k}={v}" for k, v in sorted(options.items())])
+        folder = root / key.replace(" ", "").replace("/", "_")
+        with open(root / f"{folder.name}.lock", "w") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)  # one worker renders, the others wait for it
+            if not (folder / "truth.yaml").exists():
+                run_job(simulate(scenario, folder, seed, SimulationOptions(**options)))
+        return folder
+
+    return render
+
+
+def copied(folder: Path, into: Path) -> Path:
+    """A copy of a rendered set in `into`, to change."""
+    import shutil
+
+    return Path(shutil.copytree(folder, into / folder.name))

@@ -13,7 +13,6 @@ from core.geometry.kinematics import Axis, Pose
 from core.geometry.targets import Target
 from core.procedures.axes import (
     AxisView,
-    board_circles,
     carried_into,
     direction_error_deg,
     joint_axes,
@@ -184,18 +183,17 @@ def test_right_handed_direction_over_a_whole_turn():
     assert paper.pan.direction @ RIG.turntable.pan.moved(TO_REFERENCE).direction > 0.999
 
 
-def test_batch_rig_and_axes_on_the_twin(tmp_path, capsys):
+def test_batch_rig_and_axes_on_the_twin(tmp_path, capsys, rendered):
     """The rendered axes scenario through rotvis batch: rig, registration, axes in main."""
     import yaml
 
     from app.cli.main import main
+    from core.calibration.document import load_calibration
     from core.geometry.kinematics import Axis
-    from core.jobs import run_job
     from core.twin.rig import load_rig
-    from core.twin.scenarios import simulate
+    from tests.conftest import copied
 
-    folder = tmp_path / "axes"
-    run_job(simulate("axes", folder, seed=5))
+    folder = rendered("axes", 5)
     truth = yaml.safe_load((folder / "truth.yaml").read_text())
     intrinsics = tmp_path / "intrinsics.yaml"  # the true intrinsics, and nothing else
     intrinsics.write_text(yaml.safe_dump({"rotvis_calibration": 1, "cameras": {
@@ -217,7 +215,7 @@ def test_batch_rig_and_axes_on_the_twin(tmp_path, capsys):
     centre = rig.camera_in_world("main").inverse().apply(rig.board_in_world("board").apply(
         board.target.object_points().mean(axis=0)[None]))[0]
     assert np.linalg.norm(np.subtract(table["board_centre_at_zero_mm"], centre)) < 0.2
-    circles = board_circles(table)
+    circles = load_calibration(out).turntable.board_circles()
     pan = Axis(table["pan"]["direction"], table["pan"]["point"])
     radii = [pan.distance_to(p) for p in circles["pan"]]
     assert np.ptp(radii) < 1e-9 and radii[0] == pytest.approx(pan.distance_to(centre), abs=0.2)
@@ -231,6 +229,7 @@ def test_batch_rig_and_axes_on_the_twin(tmp_path, capsys):
     manifest = yaml.safe_load((folder / "imageset.yaml").read_text())
     manifest["frames"] = [f for f in manifest["frames"]
                           if f["role"] != "axis-tilt" or abs(f["tilt_deg"]) <= 5]
+    folder = copied(folder, tmp_path)
     (folder / "short.yaml").write_text(yaml.safe_dump(manifest))
     assert main(["axes", str(folder / "short.yaml"), "-o", str(tmp_path / "short_calib.yaml"),
                  "--calib", str(out), "-q"]) == 2

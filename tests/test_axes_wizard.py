@@ -12,8 +12,9 @@ import pytest
 import yaml
 
 from core.acquisition.sequences import angle_range
+from core.calibration.document import load_calibration
 from core.formats.imageset import load_imageset
-from core.twin.scenarios import _turntable_truth
+from core.geometry.kinematics import miss_distance_mm, skew_angle_deg
 
 CAMERAS = ("main", "aux1", "aux2", "aux3", "aux4")
 # fewer angles than seed 001's (about 100 images instead of 400): rig shots closing the
@@ -42,7 +43,7 @@ def test_seed_001s_procedure_on_the_turntable(window, qtbot, twin_intrinsics):
 
     # the frames on disk: every camera of every shot, at the turntable's readings
     sequence, folder = fit.sequence, fit.folder
-    assert folder.parent == window.project and folder.name.startswith("axes-")
+    assert folder.parent == window.project / "sets" and folder.name.startswith("axes-")
     imageset = load_imageset(folder / "imageset.yaml")
     assert "simulated" in imageset.extra
     assert len(imageset.frames) == sum(len(s.cameras) for s in sequence.shots) == 102
@@ -64,10 +65,13 @@ def test_seed_001s_procedure_on_the_turntable(window, qtbot, twin_intrinsics):
     assert results.views.count() == 4
     assert all(not p.pixmap().isNull() for p in results.views.pictures.values())
     saved = yaml.safe_load((window.project / "calibration.yaml").read_text())
-    truth = _turntable_truth(window.devices.rig)
-    assert saved["turntable"]["frame"] == "main" and "simulated" in saved
-    assert abs(saved["turntable"]["skew_deg"] - truth["skew_deg"]) < 0.02
-    assert abs(saved["turntable"]["miss_distance_mm"] - truth["miss_distance_mm"]) < 0.5
+    table = window.devices.rig.turntable
+    assert saved["turntable"]["frame"] == "main"
+    written = load_calibration(window.project / "calibration.yaml")
+    assert written.turntable.provenance.simulated and written.registration.provenance.simulated
+    assert written.turntable.provenance.by == "the axes wizard"
+    assert abs(written.turntable.skew_deg - skew_angle_deg(table.pan, table.tilt)) < 0.02
+    assert abs(written.turntable.miss_distance_mm - miss_distance_mm(table.pan, table.tilt)) < 0.5
     assert saved["main_in_reference"]["shots"] == 1
     for name in CAMERAS:  # the intrinsics given are kept, the poses added
         assert saved["cameras"][name]["camera_matrix"]

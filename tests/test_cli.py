@@ -54,7 +54,13 @@ def test_intrinsics_json_and_rerun_from_cache(left_set, tmp_path, capsys):
     cached = list(DetectionCache.default_folder().glob("*.json"))
     assert len(cached) == 13
     code, again, _ = _run(["intrinsics", str(left_set), "-o", str(out), "--json", "-q"], capsys)
-    assert code == 0 and json.loads(again)["cameras"] == result["cameras"]
+    assert code == 0
+
+    def results(document):  # a new result: the same numbers, its own identity and time
+        return {name: {k: v for k, v in camera.items() if k != "provenance"}
+                for name, camera in document["cameras"].items()}
+
+    assert results(json.loads(again)) == results(result)
 
 
 def test_bad_images_among_many_are_warnings(left_set, tmp_path, capsys):

@@ -5,12 +5,7 @@ import numpy as np
 import pytest
 import yaml
 
-from core.calibration.document import (
-    camera_model,
-    load_calibration,
-    merge_calibration,
-    save_calibration,
-)
+from core.calibration.document import calibration_from_document, load_calibration
 from core.errors import InputError, SchemaError
 from core.files import write_with
 from core.formats.export import export_camera, ros_camera_info
@@ -24,6 +19,12 @@ CAMERA = {
     "dist_coeffs": [-0.21, 0.13, 0.001, -0.0005, 0.02],
     "rms_px": 0.05,
 }
+
+
+def _calibration(cameras: dict):
+    """A calibration holding `cameras` (name: entry as calibration.yaml writes it)."""
+    return calibration_from_document({"rotvis_calibration": 1, "cameras": cameras}, "test",
+                                     None)
 
 
 def _frames():
@@ -77,30 +78,6 @@ def test_missing_manifest(tmp_path):
         load_imageset(tmp_path / "nothing.yaml")
 
 
-def test_calibration_round_trip_and_merge(tmp_path):
-    path = tmp_path / "calibration.yaml"
-    save_calibration(path, {"cameras": {"main": CAMERA}, "rig_reference": "aux1"})
-    doc = load_calibration(path)
-    assert doc["software"].startswith("rotvis ") and doc["created"].endswith("Z")
-    model = camera_model(doc, "main", path)
-    np.testing.assert_allclose(model.camera_matrix, CAMERA["camera_matrix"])
-    assert model.image_size == (1280, 1024)
-    pose = {"R": np.eye(3).tolist(), "t": [1.0, 2.0, 3.0]}
-    merged = merge_calibration(doc, {"cameras": {"main": {"pose_in_reference": pose}}})
-    new_intrinsics = merge_calibration(merged, {"cameras": {"main": {**CAMERA, "rms_px": 0.04}}})
-    assert new_intrinsics["cameras"]["main"]["pose_in_reference"] == pose  # kept
-    assert new_intrinsics["cameras"]["main"]["rms_px"] == 0.04  # replaced
-    assert new_intrinsics["rig_reference"] == "aux1"
-
-
-def test_calibration_file_loads_with_any_yaml_library(tmp_path):
-    path = tmp_path / "calibration.yaml"
-    save_calibration(path, {"cameras": {"main": {**CAMERA, "camera_matrix":
-                                                 np.array(CAMERA["camera_matrix"])}}})
-    plain = yaml.load(path.read_text(), Loader=yaml.BaseLoader)  # no Python tags at all
-    assert plain["cameras"]["main"]["image_size"] == ["1280", "1024"]
-
-
 @pytest.mark.parametrize("text, words", [
     ("%YAML 1.2\n---\nros_camera_info: {}\n", "not a rotvis calibration file"),
     ("rotvis_calibration: 99\n", "newer rotvis"),
@@ -126,7 +103,7 @@ def test_a_failed_write_leaves_no_file(tmp_path):
 
 def test_opencv_export_loads_with_filestorage(tmp_path):
     out = tmp_path / "main.yaml"
-    export_camera({"cameras": {"main": CAMERA}}, "main", "opencv", out)
+    export_camera(_calibration({"main": CAMERA}), "main", "opencv", out)
     fs = cv2.FileStorage(str(out), cv2.FILE_STORAGE_READ)
     np.testing.assert_allclose(fs.getNode("camera_matrix").mat(), CAMERA["camera_matrix"])
     np.testing.assert_allclose(fs.getNode("distortion_coefficients").mat().ravel(),
@@ -138,20 +115,19 @@ def test_opencv_export_loads_with_filestorage(tmp_path):
 
 def test_ros_camera_info(tmp_path):
     out = tmp_path / "main_ros.yaml"
-    export_camera({"cameras": {"main": CAMERA}}, "main", "ros", out)
+    export_camera(_calibration({"main": CAMERA}), "main", "ros", out)
     info = yaml.safe_load(out.read_text())
     assert info["distortion_model"] == "plumb_bob"
     assert info["camera_matrix"]["data"][0] == 1700.5
     assert info["projection_matrix"]["cols"] == 4 and len(info["projection_matrix"]["data"]) == 12
     assert info["rectification_matrix"]["data"] == np.eye(3).ravel().tolist()
-    rational = camera_model({"cameras": {"c": {**CAMERA, "dist_coeffs": [0.1] * 8}}}, "c")
+    rational = _calibration({"c": {**CAMERA, "dist_coeffs": [0.1] * 8}}).cameras["c"].model
     assert ros_camera_info(rational, "c")["distortion_model"] == "rational_polynomial"
 
 
 def test_export_of_a_camera_without_intrinsics(tmp_path):
     with pytest.raises(InputError, match="no intrinsics"):
-        export_camera({"cameras": {"aux2": {"pose_in_reference": {}}}}, "aux2", "ros",
-                      tmp_path / "x.yaml")
+        export_camera(_calibration({"main": CAMERA}), "aux2", "ros", tmp_path / "x.yaml")
     assert not (tmp_path / "x.yaml").exists()
 
 

@@ -56,7 +56,9 @@ def test_intrinsics_from_the_simulated_rig_to_calibration_yaml(window, qtbot, tm
     assert results.table.rowCount() == 1 and results.table.item(0, 0).text() == "main"
     assert "±" in results.table.item(0, 1).text()
     assert (tmp_path / "project" / "calibration.yaml").exists()
-    assert "camera_matrix" in window.results.toPlainText()
+    shown = window.results.toPlainText()  # every figure as the command line prints it
+    assert "camera main: 1224x1025 [from simulated images (the digital twin)]" in shown
+    assert f"fx: {results.table.item(0, 1).text()}" in shown
     assert "simulated" in results.written.text()
     assert run.result is not None
     export = wizard.button(QtWidgets.QWizard.CustomButton1)
@@ -139,7 +141,8 @@ def test_live_intrinsics_with_guidance_outliers_and_undistortion(window, qtbot):
     qtbot.waitUntil(lambda: wizard.currentId() == 3, timeout=120000)
     results = wizard.page(3)
     true_fx = window.devices.rig.cameras["main"].model.camera_matrix[0, 0]
-    fx, fx_std = (float(v) for v in results.table.item(0, 1).text().split(" ± "))
+    fx, fx_std = (float(v.removesuffix(" px"))
+                  for v in results.table.item(0, 1).text().split(" ± "))
     assert abs(fx - true_fx) < max(4 * fx_std, 0.002 * true_fx)
     assert results.preview_image.image is not None  # the undistorted first view
     views = results.views.count()
@@ -281,7 +284,7 @@ def test_localization_capture_locate_and_compare(window, qtbot, tmp_path, twin_i
     positions = wizard.page(2)
     assert positions.table.rowCount() == 2
     for name, real in truth.items():
-        assert np.linalg.norm(np.subtract(positions.positions[name]["xyz"], real)) < 0.3
+        assert np.linalg.norm(positions.positions[name].xyz_mm - real) < 0.3
     assert "from above" in positions.notice.text()
     reference = tmp_path / "distances.csv"
     reference.write_text(f"from,to,distance_mm\nP01,P02,"
@@ -382,7 +385,9 @@ def test_offset_on_a_pi_controller_with_a_manual_stage(window, qtbot, pi_control
     qtbot.waitUntil(lambda: wizard.currentId() == 2, timeout=180000)
     written = yaml.safe_load((window.project / "calibration.yaml").read_text())["offset"]
     assert abs(written["distance_mm"] - 82.02) < 0.5
-    sweep = yaml.safe_load((window.project / "offset-sweep" / "imageset.yaml").read_text())
+    sweep_folder = wizard.page(1).folder  # a new set of the project's
+    assert sweep_folder.parent == window.project / "sets"
+    sweep = yaml.safe_load((sweep_folder / "imageset.yaml").read_text())
     assert "simulated" in sweep  # the twin's camera: simulated images, whatever turned it
     assert [f["pan_deg"] for f in sweep["frames"]] == pytest.approx(plan.angles(), abs=1e-3)
     result = wizard.page(2)
@@ -435,7 +440,7 @@ def test_the_controller_stops_answering_in_the_middle_of_the_sweep(window, qtbot
     assert len(re.findall(r"[.!?](?:\s|$)", text)) <= 1  # one sentence
     assert "Traceback" not in window.log_pane.toPlainText()
     assert wizard.currentId() == 1 and measure.result is None
-    folder = window.project / "offset-sweep"
+    folder = measure.folder
     frames = yaml.safe_load((folder / "imageset.yaml").read_text())["frames"]
     assert 4 <= len(frames) < 21
     assert all((folder / f["image"]).stat().st_size > 1000 for f in frames)
@@ -463,6 +468,7 @@ def test_the_controller_stops_answering_in_the_middle_of_the_sweep(window, qtbot
         wizard.next()
         qtbot.waitUntil(lambda: wizard.currentId() == 2, timeout=120000)
         window.pool.waitForDone(10000)
+        assert wizard.page(1).folder == folder  # the sweep stopped part way, completed
     frames = yaml.safe_load((folder / "imageset.yaml").read_text())["frames"]
     assert len(frames) == 21
     assert {image: (folder / image).stat().st_mtime_ns for image in kept} == kept

@@ -87,7 +87,6 @@ def test_rational_model_and_fixed_parameters():
     k = fixed.camera.camera_matrix
     assert k[0, 0] == pytest.approx(k[1, 1])
     assert (k[0, 2], k[1, 2]) == pytest.approx((639.5, 511.5))
-    assert fixed.to_section()["fixed"] == ["principal_point", "aspect_ratio"]
 
 
 def test_coverage_map():

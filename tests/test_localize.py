@@ -6,16 +6,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from core.calibration.localization import LocatedPosition
 from core.errors import InputError
-from core.geometry.circle_bias import ellipse_centre_bias_px
-from core.geometry.targets import Target
-from core.procedures.localize import (
-    CalibratedTurntable,
-    LocalizeView,
-    locate,
+from core.formats.positions import (
+    ReferenceDistance,
     read_reference_distances,
     reference_comparison,
 )
+from core.geometry.circle_bias import ellipse_centre_bias_px
+from core.geometry.targets import Target
+from core.procedures.localize import CalibratedTurntable, LocalizeView, locate
 from core.twin.rig import board_facing, default_rig, sees
 
 RIG = default_rig()
@@ -92,18 +92,16 @@ def test_the_axes_uncertainty_enters_the_positions():
 
 
 def test_the_intrinsics_uncertainty_enters_the_positions():
-    from core.calibration.document import camera_model_spread
+    from core.calibration.cameras import CameraIntrinsics
+    from core.calibration.provenance import Provenance
 
-    doc = {"cameras": {"main": {"camera_matrix": CAMERA.camera_matrix.tolist(),
-                                "dist_coeffs": CAMERA.dist_coeffs.tolist(),
-                                "image_size": list(CAMERA.image_size),
-                                "focal_std_px": [0.5, 0.5],
-                                "principal_point_std_px": [0.3, 0.4]}}}
-    spread = camera_model_spread(doc, "main")
+    made = Provenance.new("a test", simulated=True)
+    spread = CameraIntrinsics(name="main", model=CAMERA, focal_std_px=(0.5, 0.5),
+                              principal_point_std_px=(0.3, 0.4), provenance=made).spread()
     assert [m.camera_matrix[0, 0] - CAMERA.camera_matrix[0, 0] for m in spread] == \
         pytest.approx([0.5, 0, 0])
     assert spread[2].camera_matrix[1, 2] - CAMERA.camera_matrix[1, 2] == pytest.approx(0.4)
-    assert camera_model_spread({"cameras": {"main": {}}}, "main") == []
+    assert CameraIntrinsics(name="main", model=CAMERA, provenance=made).spread() == []
     centre = np.array([300.0, 0.0, 1400.0])
     views, _ = _views(centre, [_aimed(centre)], np.random.default_rng(8))
     plain = locate("P", views, CAMERA, DOTS, TABLE)
@@ -163,14 +161,13 @@ def test_reference_distances(tmp_path):
     path = tmp_path / "distances.csv"
     path.write_text("from,to,distance_mm\nA,B,100.0\nA,C,50\n")
     references = read_reference_distances(path)
-    positions = {name: {"xyz": xyz, "covariance_mm2": np.eye(3) * 0.01} for name, xyz in
-                 (("A", [0, 0, 0]), ("B", [100.2, 0, 0]), ("C", [0, 49.9, 0]))}
+    positions = {name: LocatedPosition(np.array(xyz, float), np.eye(3) * 0.01)
+                 for name, xyz in (("A", [0, 0, 0]), ("B", [100.2, 0, 0]), ("C", [0, 49.9, 0]))}
     rows = reference_comparison(positions, references)
-    assert [r["error_mm"] for r in rows] == pytest.approx([0.2, -0.1])
-    assert rows[0]["std_mm"] == pytest.approx(np.sqrt(0.02))
+    assert [r.error_mm for r in rows] == pytest.approx([0.2, -0.1])
+    assert rows[0].std_mm == pytest.approx(np.sqrt(0.02))
     with pytest.raises(InputError, match="D of the reference file were never measured"):
-        reference_comparison(positions, references + [{"from": "A", "to": "D",
-                                                       "distance_mm": 1.0}])
+        reference_comparison(positions, references + [ReferenceDistance("A", "D", 1.0)])
     path.write_text("from,to,length\nA,B,1\n")
     with pytest.raises(InputError, match="missing: distance_mm"):
         read_reference_distances(path)
@@ -181,7 +178,7 @@ def test_reference_distances(tmp_path):
         read_reference_distances(tmp_path / "missing.csv")
 
 
-def test_rotvis_localize_on_rendered_images(tmp_path, capsys):
+def test_rotvis_localize_on_rendered_images(tmp_path, capsys, rendered):
     """The twin's localize scenario through `rotvis localize` and `rotvis batch`: the
     positions CSV, the reference table, a corrupt frame skipped, no axes refused."""
     import csv
@@ -189,11 +186,9 @@ def test_rotvis_localize_on_rendered_images(tmp_path, capsys):
     import yaml
 
     from app.cli.main import main
-    from core.jobs import run_job
-    from core.twin.scenarios import simulate
+    from tests.conftest import copied
 
-    folder = tmp_path / "localize"
-    run_job(simulate("localize", folder, seed=3))
+    folder = copied(rendered("localize", 3), tmp_path)
     truth = yaml.safe_load((folder / "truth.yaml").read_text())
     calibration = tmp_path / "calibration.yaml"
     table = dict(truth["turntable"])

@@ -4,7 +4,6 @@ digital twin, read back with the standard library's parser: the file's numbers w
 
 from __future__ import annotations
 
-import copy
 import re
 from html.parser import HTMLParser
 
@@ -13,7 +12,7 @@ import pytest
 import yaml
 
 from app.cli.main import main
-from core.calibration.document import load_calibration
+from core.calibration.document import calibration_from_document, load_calibration
 from core.jobs import run_job
 from core.reporting.report import calibration_report
 from core.twin.scenarios import SimulationOptions, simulate
@@ -22,7 +21,7 @@ HOSTILE = "<script>alert('x')</script>"
 
 
 @pytest.fixture(scope="module")
-def calibrated(tmp_path_factory):
+def calibrated(tmp_path_factory, rendered):
     """calibration.yaml from `rotvis batch` on three twin sets: the main camera's
     intrinsics, then the offset (seed 000), then the localization (seed 001) through the
     twin's true axes, given with σ (an axes set takes some 45 s to render: too long here).
@@ -32,16 +31,16 @@ def calibrated(tmp_path_factory):
     run_job(simulate("intrinsics", root / "intrinsics", seed=2))
     run_job(simulate("offset", root / "offset", seed=3,
                      options=SimulationOptions(sweep_deg=(-9.0, 9.0, 1.5))))
-    run_job(simulate("localize", root / "localize", seed=3))
-    table = yaml.safe_load((root / "localize" / "truth.yaml").read_text())["turntable"]
+    localize = rendered("localize", 3)
+    table = yaml.safe_load((localize / "truth.yaml").read_text())["turntable"]
     for name in ("pan", "tilt"):
         table[name] = {**table[name], "direction_std_deg": 0.002, "point_std_mm": 0.01}
     table["calibrated_range_deg"] = {"tilt": [-40.0, 40.0]}
     axes = root / "axes.yaml"
     axes.write_text(yaml.safe_dump({"rotvis_calibration": 1, "turntable": table}))
-    for folder, extra in (("intrinsics", []), ("offset", []),
-                          ("localize", ["--calib", str(axes)])):
-        assert main(["batch", str(root / folder), "-o", str(calibration), "--no-cache", "-q",
+    for folder, extra in ((root / "intrinsics", []), (root / "offset", []),
+                          (localize, ["--calib", str(axes)])):
+        assert main(["batch", str(folder), "-o", str(calibration), "--no-cache", "-q",
                      *extra]) == 0
     return calibration
 
@@ -133,15 +132,25 @@ def _run(args, capsys):
 
 
 def test_the_report_shows_the_files_numbers(calibrated, tmp_path, capsys):
-    doc = load_calibration(calibrated)
+    doc = yaml.safe_load(calibrated.read_text())
     out = tmp_path / "notebook.html"
     code, stdout, _ = _run(["report", str(calibrated), "-o", str(out)], capsys)
     assert code == 0 and stdout.strip() == f"wrote {out}"
     page = _read(out)
     assert page.titles[0] == "rotvis calibration report: calibration.yaml"
     assert str(calibrated) in page.text and doc["created"] in page.text
-    assert "These results come from simulated images" in page.text
-    assert page.row("Images")[1].endswith("scenario localize, seed 3")
+    assert "Results here come from simulated images" in page.text
+    assert page.row("Images")[1].startswith("simulated (the digital twin) for the intrinsics "
+                                            "of camera main")
+    # every section's state and provenance: made by which command from which images
+    states = [r[1] for r in page.rows if r[0] == "State"]
+    assert states and set(states) == {"valid"}
+    made = [r[1] for r in page.rows if r[0] == "Made by"]
+    assert made[0].startswith("rotvis batch, rotvis ") and len(made) == len(states)
+    assert any(r[0] == "Image set" and "intrinsics/imageset.yaml" in r[1] for r in page.rows)
+    assert [r[1] for r in page.rows if r[0] == "Computed from"] == [
+        "the intrinsics of camera main",  # the offset's
+        "the turntable's axes; the intrinsics of camera main"]  # the positions'
     # self-contained: no script, nothing loaded from elsewhere, links only within the page
     assert not page.tags("script") and not page.tags("link") and not page.tags("img")
     assert all(a["href"].startswith("#") for a in page.tags("a"))
@@ -160,19 +169,19 @@ def test_the_report_shows_the_files_numbers(calibrated, tmp_path, capsys):
     assert len(rects) >= len(views) and {r["fill"] for r in rects[:len(views)]} == {"#4a6fa5"}
     # the offset and its check
     offset = doc["offset"]
-    _assert_shows(page.row("Distance of the optical centre from the pan axis")[1],
+    _assert_shows(page.row("distance of the optical centre from the pan axis")[1],
                   offset["distance_mm"], offset["distance_std_mm"], " mm")
-    _assert_shows(page.row("Azimuth (seed 000's ω)")[1], offset["azimuth_deg"],
+    _assert_shows(page.row("azimuth (seed 000's ω)")[1], offset["azimuth_deg"],
                   offset["azimuth_std_deg"], "°")
     check = offset["verification"]
-    _assert_shows(page.row("Distance to the axis after the move")[1], check["distance_mm"],
+    _assert_shows(page.row("distance to the axis after the move")[1], check["distance_mm"],
                   check["distance_std_mm"], " mm")
     assert f"{offset['methods']['closed_form']['pairs']} pairs of corners" in page.text
     assert "does not hold" in page.row("closed form")[2]
     # the axes (given) and every localized position with its σ per coordinate
     [pan] = [r for r in page.rows if r[:2] == ["result, in main", "pan"]]
     assert pan[3] == "± 0.0020°" and pan[5] == "± 0.010 mm"
-    assert page.row("Tilt readings calibrated")[1] == "-40 to 40°"
+    assert "tilt readings calibrated: -40 to 40°" in page.text
     positions = doc["localization"]["positions"]
     assert len(positions) == 12
     for name, p in positions.items():
@@ -185,10 +194,9 @@ def test_the_report_shows_the_files_numbers(calibrated, tmp_path, capsys):
 
 
 def test_default_output_and_reference_distances(calibrated, tmp_path, capsys):
-    positions = load_calibration(calibrated)["localization"]["positions"]
+    positions = load_calibration(calibrated).localization.positions
     reference = tmp_path / "distances.csv"
-    measured = float(np.linalg.norm(np.subtract(positions["P04"]["xyz"],
-                                                positions["P01"]["xyz"])))
+    measured = float(np.linalg.norm(positions["P04"].xyz_mm - positions["P01"].xyz_mm))
     reference.write_text(f"from,to,distance_mm\nP01,P04,{measured + 0.25:.4f}\n")
     default = calibrated.with_name("report.html")
     code, _, _ = _run(["report", str(calibrated), "--reference", str(reference)], capsys)
@@ -203,7 +211,7 @@ def test_default_output_and_reference_distances(calibrated, tmp_path, capsys):
 
 
 def test_rejected_views_are_red_and_the_angle_error_curve_has_its_error_bars(calibrated):
-    doc = copy.deepcopy(load_calibration(calibrated))
+    doc = yaml.safe_load(calibrated.read_text())
     camera = doc["cameras"]["main"]
     worst = max(camera["per_view_rms_px"], key=camera["per_view_rms_px"].get)
     camera["rejected_views"] = {worst: camera["per_view_rms_px"].pop(worst)}
@@ -213,7 +221,8 @@ def test_rejected_views_are_red_and_the_angle_error_curve_has_its_error_bars(cal
         {"shot": k, "pan_deg": pan, "tilt_deg": 0.0, "pan_error_deg": error,
          "tilt_error_deg": 0.0, "pan_error_std_deg": std, "tilt_error_std_deg": 0.001}
         for k, (pan, error, std) in enumerate(sweep)]
-    page = Page(calibration_report(doc, "calibration.yaml"))
+    page = Page(calibration_report(calibration_from_document(doc, "test", None),
+                                   "calibration.yaml"))
     assert page.problems == []
     red = [r for r in page.tags("rect") if r["fill"] == "#c0392b"]
     assert len(red) == 1
@@ -286,8 +295,8 @@ def test_a_file_without_results_is_still_a_page(tmp_path, capsys):
     assert [tag for tag, _ in page.elements[:4]] == ["html", "head", "meta", "title"]
     assert not page.tags("h2") and not page.tags("svg")
     assert "The file holds no results yet." in page.text
-    assert page.row("Images")[1] == "not marked as simulated"
-    assert page.row("Made")[1] == "not stamped"
+    assert page.row("Images")[1] == "none marked as simulated"
+    assert page.row("Written")[1] == "not stamped"
     reference = tmp_path / "distances.csv"
     reference.write_text("from,to,distance_mm\nP01,P02,100\n")
     code, _, err = _run(["report", str(calibration), "-o", str(tmp_path / "r.html"),
@@ -296,17 +305,23 @@ def test_a_file_without_results_is_still_a_page(tmp_path, capsys):
     assert not (tmp_path / "r.html").exists()
 
 
-def test_unknown_keys_and_sections_of_another_layout_are_shown(tmp_path):
-    doc = {"rotvis_calibration": 1, "turntable": "both axes, by hand",
-           "offset": {"distance_mm": "far", "move_camera_mm": 12, "operator": "A. N. Other"},
+def test_unknown_keys_are_shown_and_a_section_of_another_layout_refused(tmp_path, capsys):
+    """Keys of other writers are listed as written; a section that is not laid out as a
+    calibration's is refused in one line saying where (nothing else parses the file)."""
+    doc = {"rotvis_calibration": 1,
+           "offset": {"distance_mm": 81.5, "azimuth_deg": 18.9, "move_camera_mm": [-26, 0, -77],
+                      "move_world_mm": {"dY": 26.4, "dZ": 77.1}, "operator": "A. N. Other"},
            "notes": {"lens": "12 mm", "temperature_c": 21.5}}
-    text = calibration_report(doc, "calibration.yaml")
+    text = calibration_report(calibration_from_document(doc, "test", None), "calibration.yaml")
     page = Page(text)
     assert page.problems == []
-    assert re.findall(r"<h2>(.*?)</h2>", text) == [
-        "Turntable axes", "Optical centre to the pan axis (seed 000)", "Other keys"]
-    assert page.row("turntable")[1] == "both axes, by hand"
-    assert page.text.count("Not laid out as this version of rotvis writes it") == 2
-    assert page.row("operator")[1] == "A. N. Other"  # once: as written, not among the others
+    assert re.findall(r"<h2>(.*?)</h2>", text)[-1] == "Other keys"
+    assert page.row("offset.operator")[1] == "A. N. Other"
     assert page.row("lens")[1] == "12 mm" and page.row("temperature_c")[1] == "21.5"
     assert page.row("notes")[1] == "lens12 mmtemperature_c21.5"
+    calibration = tmp_path / "calibration.yaml"
+    calibration.write_text(yaml.safe_dump({**doc, "turntable": "both axes, by hand"}))
+    code, _, err = _run(["report", str(calibration), "-o", str(tmp_path / "r.html")], capsys)
+    assert code == 2 and err.count("\n") == 1
+    assert "calibration.yaml: turntable: must be a mapping" in err
+    assert not (tmp_path / "r.html").exists()

@@ -132,7 +132,8 @@ def test_registration_takes_on_the_intrinsics_uncertainty():
     """aux1's focal length 0.1 % off: the registration moves by about 0.1 % of the
     board's distance from aux1 in depth; given the focal length's sigma, its own sigma
     covers that."""
-    from core.calibration.document import camera_model_spread
+    from core.calibration.cameras import CameraIntrinsics
+    from core.calibration.provenance import Provenance
     from core.geometry.camera import CameraModel
 
     ref = RIG.targets["ref"]
@@ -141,15 +142,13 @@ def test_registration_takes_on_the_intrinsics_uncertainty():
     f_std = 0.001 * aux1.camera_matrix[0, 0]
     wrong = CameraModel(aux1.camera_matrix + np.diag([f_std, f_std, 0]), aux1.dist_coeffs,
                         aux1.image_size)
-    doc = {"cameras": {"aux1": {"camera_matrix": wrong.camera_matrix.tolist(),
-                                "dist_coeffs": wrong.dist_coeffs.tolist(),
-                                "image_size": list(wrong.image_size),
-                                "focal_std_px": [f_std, f_std],
-                                "principal_point_std_px": [0.01, 0.01]}}}
+    calibrated = CameraIntrinsics(name="aux1", model=wrong, focal_std_px=(f_std, f_std),
+                                  principal_point_std_px=(0.01, 0.01),
+                                  provenance=Provenance.new("a test", simulated=True))
     models = {**MODELS, "aux1": wrong}
     blind = register(views, models, ref.target, {"aux1": Pose.identity()})
     aware = register(views, models, ref.target, {"aux1": Pose.identity()},
-                     spreads={"aux1": camera_model_spread(doc, "aux1")})
+                     spreads={"aux1": calibrated.spread()})
     truth = RIG.camera_in_world("aux1").inverse()
     error = np.linalg.norm(aware.pose.t - truth.t)
     assert error > 1.0 and error > 10 * blind.translation_std_mm  # 0.1 % of 1.7 m

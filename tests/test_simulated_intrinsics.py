@@ -17,7 +17,9 @@ def test_simulate_then_batch_recovers_the_truth(tmp_path, capsys):
     truth = yaml.safe_load((folder / "truth.yaml").read_text())["cameras"]["main"]
     doc = yaml.safe_load(out.read_text())
     found = doc["cameras"]["main"]
-    assert doc["simulated"] == {"scenario": "intrinsics", "seed": 3}
+    made = found["provenance"]  # the images were the twin's: every result says so
+    assert made["simulated"] is True and made["by"] == "rotvis batch"
+    assert made["image_set"] == "imageset.yaml" and found["state"] == "valid"
     k, k_true = np.array(found["camera_matrix"]), np.array(truth["camera_matrix"])
     std = found["focal_std_px"] + found["principal_point_std_px"]
     errors = [k[0, 0] - k_true[0, 0], k[1, 1] - k_true[1, 1], k[0, 2] - k_true[0, 2],

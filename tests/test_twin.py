@@ -7,7 +7,7 @@ import pytest
 import yaml
 
 from app.cli.main import main
-from core.calibration.document import camera_model, load_calibration
+from core.calibration.document import load_calibration
 from core.detection.images import detect_file
 from core.errors import InputError
 from core.formats.imageset import load_imageset
@@ -15,6 +15,7 @@ from core.geometry.kinematics import Pose
 from core.jobs import run_job
 from core.twin.rig import default_rig, load_rig, rig_from_document
 from core.twin.scenarios import SimulationOptions, simulate
+from core.twin.truth import load_truth
 
 SMALL_SWEEP = SimulationOptions(sweep_deg=(-2.0, 2.0, 1.0), workers=1)
 
@@ -100,16 +101,17 @@ def test_offset_scenario_truth_and_determinism(tmp_path):
         data = (tmp_path / "a" / frame.image).read_bytes()
         assert data == (tmp_path / "b" / frame.image).read_bytes()
         assert data != (tmp_path / "c" / frame.image).read_bytes()
-    truth = load_calibration(tmp_path / "a" / "truth.yaml")  # readable as a calibration file
-    camera_model(truth, "main")
-    offset = truth["offset"]
-    assert offset["distance_mm"] == pytest.approx(82.02, abs=0.01)
-    assert offset["azimuth_deg"] == pytest.approx(18.89, abs=0.01)
-    np.testing.assert_allclose(np.linalg.norm(offset["move_camera_mm"]), offset["distance_mm"])
-    frames = truth["frames"][:5]
+    truth = load_truth(tmp_path / "a")  # readable as a calibration file
+    assert "main" in truth.calibration.cameras
+    assert all(s.provenance.simulated for s in truth.calibration.sections())
+    offset = truth.calibration.offset.figures
+    assert offset.distance_mm == pytest.approx(82.02, abs=0.01)
+    assert offset.azimuth_deg == pytest.approx(18.89, abs=0.01)
+    np.testing.assert_allclose(np.linalg.norm(offset.move_camera_mm), offset.distance_mm)
+    frames = yaml.safe_load((tmp_path / "a" / "truth.yaml").read_text())["frames"][:5]
     assert all(abs(f["true_pan_deg"] - r) < 0.02 for f, r in
                zip(frames, [-2, -1, 0, 1, 2], strict=True))  # reading noise 0.003 deg
-    assert truth["offset_after_move"]["distance_mm"] < 0.3
+    assert truth.distance_after_move_mm < 0.3
     assert yaml.safe_load((tmp_path / "a" / "imageset.yaml").read_text())["simulated"] == {
         "scenario": "offset", "seed": 5}
 
@@ -120,7 +122,7 @@ def test_noise_free_renders_detected_at_the_truth(tmp_path):
     manifest = run_job(simulate("offset", tmp_path, seed=1, options=options))
     imageset = load_imageset(manifest)
     truth = yaml.safe_load((tmp_path / "truth.yaml").read_text())
-    model = camera_model(truth, "main")
+    model = load_calibration(tmp_path / "truth.yaml").cameras["main"].model
     errors = []
     for frame, frame_truth in list(zip(imageset.frames, truth["frames"], strict=True))[:3]:
         target = imageset.targets[frame.target]
@@ -139,9 +141,10 @@ def test_every_frame_holds_the_whole_target(tmp_path):
         workers=2)))
     imageset = load_imageset(manifest)
     truth = yaml.safe_load((tmp_path / "truth.yaml").read_text())
+    cameras = load_calibration(tmp_path / "truth.yaml").cameras
     assert len({f.position for f in imageset.frames}) == 12
     for frame, frame_truth in zip(imageset.frames, truth["frames"], strict=True):
-        model = camera_model(truth, frame.camera)
+        model = cameras[frame.camera].model
         target = imageset.targets[frame.target]
         uv = model.project(Pose(**frame_truth["board_in_camera"]).apply(target.object_points()))
         assert uv.min() > 0 and np.all(uv < model.image_size)
@@ -150,8 +153,7 @@ def test_every_frame_holds_the_whole_target(tmp_path):
 def test_main_camera_image_size_option(tmp_path):
     options = SimulationOptions(image_size=(612, 512), sweep_deg=(0.0, 1.0, 1.0), workers=1)
     run_job(simulate("offset", tmp_path, seed=1, options=options))
-    truth = load_calibration(tmp_path / "truth.yaml")
-    model = camera_model(truth, "main")
+    model = load_calibration(tmp_path / "truth.yaml").cameras["main"].model
     assert model.image_size == (612, 512)
     assert model.camera_matrix[0, 0] == pytest.approx(1763.25 / 2)
 

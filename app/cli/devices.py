@@ -182,11 +182,12 @@ def _align(args, progress) -> dict:
     from pathlib import Path
 
     from core.acquisition.sequences import load_sequence
-    from core.calibration.document import camera_model, load_calibration
+    from core.calibration.provenance import now_utc
     from core.errors import InputError
     from core.files import dump_yaml, write_atomically
     from core.jobs import run_job
     from core.procedures.alignment import align
+    from core.project import CalibrationFile
     from devices.registry import open_camera, open_controller
 
     sequence = load_sequence(args.sequence)
@@ -194,7 +195,11 @@ def _align(args, progress) -> dict:
     if plan is None:
         raise InputError("the sequence has no alignment section (stage, camera, target, "
                          "pan_deg, tolerance_mm)", args.sequence)
-    model = camera_model(load_calibration(args.calib), plan.camera, args.calib)
+    calibration = CalibrationFile(args.calib)
+    intrinsics = calibration.read().cameras.get(plan.camera)
+    if intrinsics is None:
+        raise InputError(f"holds no intrinsics of camera {plan.camera}", args.calib)
+    model = intrinsics.model
     log_path = Path(args.log) if args.log else Path(args.sequence).with_name(
         "alignment_log.yaml")
     table, stage_spec = sequence.turntable, plan.stage
@@ -213,6 +218,11 @@ def _align(args, progress) -> dict:
         if log:  # every measurement made, also when a device failed half way
             write_atomically(log_path, dump_yaml({"rotvis_alignment_log": 1,
                                                   "measurements": log}))
+            # a move follows every measurement but one inside the tolerance or the last
+            if len(log) > 1 or log[-1]["distance_mm"] > plan.tolerance_mm:
+                calibration.record_camera_moved(
+                    plan.camera, f"the {plan.camera} camera was moved by the alignment of "
+                    f"{now_utc()} (rotvis align)")
         for device in (camera, stage, turntable):
             if device is not None:
                 device.close()
@@ -222,5 +232,7 @@ def _align(args, progress) -> dict:
                   f"{plan.max_steps} moves: ") + f"{result.distance_mm:.3f} mm (tolerance "
                  f"{plan.tolerance_mm:g} mm)")
     lines.append(f"wrote {log_path}")
+    if len(result.log) > 1:
+        lines.append(f"marked stale in {args.calib}: what depends on where the camera stood")
     return {"converged": result.converged, "distance_mm": result.distance_mm,
             "log": result.log, "summary": lines}

@@ -37,42 +37,29 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"rotvis {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
-    from core.pipeline import STEPS
+    from core.pipeline.registry import STEP_NAMES, STEPS
 
     p = commands.add_parser("batch", help="run every step the image set has frames for")
     p.add_argument("imageset", help="imageset.yaml or the folder holding it")
     p.add_argument("-o", "--output", required=True, help="calibration file to write (merged "
                    "into if it exists)")
-    p.add_argument("--steps", help=f"comma-separated steps to run (of: {', '.join(STEPS)})")
+    p.add_argument("--steps", help=f"comma-separated steps to run (of: {', '.join(STEP_NAMES)})")
     _common_step_options(p)
     p.set_defaults(run=_cmd_batch)
 
-    p = commands.add_parser("intrinsics", help="camera intrinsics by Zhang's method")
-    p.add_argument("imageset", help="imageset.yaml or the folder holding it")
-    p.add_argument("-o", "--output", required=True, help="calibration file to write (merged "
-                   "into if it exists)")
-    p.add_argument("--camera", action="append", help="calibrate only this camera (repeatable)")
-    _common_step_options(p)
-    p.set_defaults(run=_cmd_intrinsics)
+    for step in STEPS:
+        if step.name == "localize":
+            _localize_command(commands, step)
+        else:
+            _step_command(commands, step)
 
-    _step_command(commands, "rig", "the auxiliary cameras' poses in aux1 (rig shots) and "
-                  "the main camera's (register shots)")
-    _step_command(commands, "axes", "the turntable's pan and tilt axes from the auxiliary "
-                  "cameras (seed 001)")
-    _step_command(commands, "offset", "optical centre to pan axis (seed 000): distance, "
-                  "direction, the move, and the check after it")
-
-    p = commands.add_parser("localize", help="targets located all around the rig (seed 001), "
-                            "through the calibrated axes")
-    p.add_argument("imageset", help="imageset.yaml or the folder holding it")
-    p.add_argument("-o", "--output", required=True, help="positions CSV to write "
-                   "(position,x_mm,y_mm,z_mm,std_mm,frames,rms_px)")
-    p.add_argument("--reference", help="CSV of reference distances (from,to,distance_mm) "
-                   "to compare with")
-    p.add_argument("--comparison", help="where to write the comparison (default: "
-                   "OUTPUT_reference.csv beside the output)")
-    _common_step_options(p)
-    p.set_defaults(run=_cmd_localize)
+    p = commands.add_parser("moved", help="say that a camera was moved on its stage: what "
+                            "depends on where it stands becomes stale")
+    p.add_argument("calibration", help="calibration.yaml")
+    p.add_argument("--camera", default="main", help="the camera that moved (default main)")
+    p.add_argument("--because", default="", help="what moved it (written into the file)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.set_defaults(run=_cmd_moved)
 
     p = commands.add_parser("offset-pairs", help="seed 000's closed form on pixel pairs "
                             "(CSV)")
@@ -169,19 +156,38 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _step_command(commands, name: str, description: str) -> None:
-    """A command that runs one step of the batch on an image set."""
-    p = commands.add_parser(name, help=description)
+def _step_command(commands, step) -> None:
+    """A command that runs one step of the batch on an image set into a calibration file."""
+    p = commands.add_parser(step.name, help=step.title)
     p.add_argument("imageset", help="imageset.yaml or the folder holding it")
     p.add_argument("-o", "--output", required=True, help="calibration file to write (merged "
                    "into if it exists)")
+    if step.name == "intrinsics":
+        p.add_argument("--camera", action="append", help="calibrate only this camera "
+                       "(repeatable)")
     _common_step_options(p)
-    p.set_defaults(run=lambda args, progress: _run_steps(args, progress, [name]))
+    p.set_defaults(run=lambda args, progress: _run_steps(args, progress, [step.name]))
+
+
+def _localize_command(commands, step) -> None:
+    """`rotvis localize`: the positions into a CSV (and against reference distances)."""
+    p = commands.add_parser(step.name, help=step.title)
+    p.add_argument("imageset", help="imageset.yaml or the folder holding it")
+    p.add_argument("-o", "--output", required=True, help="positions CSV to write "
+                   "(position,x_mm,y_mm,z_mm,std_mm,frames,rms_px)")
+    p.add_argument("--reference", help="CSV of reference distances (from,to,distance_mm) "
+                   "to compare with")
+    p.add_argument("--comparison", help="where to write the comparison (default: "
+                   "OUTPUT_reference.csv beside the output)")
+    _common_step_options(p)
+    p.set_defaults(run=_cmd_localize)
 
 
 def _common_step_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--calib", help="earlier results (a calibration file); wins over the "
                    "manifest's")
+    p.add_argument("--allow-stale", action="store_true", help="use earlier results that are "
+                   "stale (their inputs changed since); the new results then say so")
     p.add_argument("--model", choices=("standard", "rational"), default="standard",
                    help="distortion model: standard = k1 k2 p1 p2 k3 (default), rational = 8")
     p.add_argument("--fix-principal-point", action="store_true",
@@ -261,18 +267,16 @@ def _cmd_batch(args, progress) -> dict:
     return _run_steps(args, progress, steps)
 
 
-def _cmd_intrinsics(args, progress) -> dict:
-    return _run_steps(args, progress, ["intrinsics"], cameras=args.camera)
+def _run_steps(args, progress, steps: list[str] | None):
+    """Run `steps` on args.imageset over the output file's calibration and the supplied
+    one, and commit the results (and the supplied sections they came from) to it."""
+    from core.project import CalibrationFile
 
-
-def _run_steps(args, progress, steps: list[str] | None, cameras: list[str] | None = None):
-    from core.calibration.document import load_calibration, save_calibration
-
-    output = _checked_output(args.output)
-    existing = load_calibration(output) if output.exists() else {}
-    batch, truth = _batch(args, progress, steps, existing, cameras)
-    save_calibration(output, batch.calibration)
-    return _results(batch.steps, output, batch.warnings, truth)
+    output = CalibrationFile(_checked_output(args.output))
+    batch, supplied, truth = _batch(args, progress, steps, output.read())
+    written = output.commit([*supplied.sections(), *batch.sections])
+    warnings = batch.warnings + ([written.note] if written.note else [])
+    return _results(batch, written.path, warnings, truth)
 
 
 def _checked_output(path: str) -> Path:
@@ -282,37 +286,42 @@ def _checked_output(path: str) -> Path:
     return output
 
 
-def _batch(args, progress, steps: list[str] | None, existing: dict,
-           cameras: list[str] | None = None):
+def _batch(args, progress, steps: list[str] | None, existing):
     """Run the steps on args.imageset over `existing` results and the supplied ones;
-    returns (the BatchReport, the truth of a simulated set or None)."""
-    from core.calibration.document import load_calibration, merge_calibration
+    returns (the BatchReport, the supplied calibration, the truth of a simulated set or
+    None)."""
     from core.detection.images import DetectionCache
     from core.formats.imageset import load_imageset
     from core.jobs import run_job
-    from core.pipeline import run_batch, supplied_calibration
+    from core.pipeline.batch import run_batch, supplied_calibration
+    from core.pipeline.context import RunOptions
     from core.procedures.intrinsics import IntrinsicsOptions
+    from core.twin.truth import load_truth
 
     if args.workers is not None and args.workers < 1:
         raise InputError("--workers must be at least 1")
     imageset = load_imageset(args.imageset)
-    base = merge_calibration(existing, supplied_calibration(imageset, args.calib))
-    options = IntrinsicsOptions(model=args.model, fix_principal_point=args.fix_principal_point,
-                                fix_aspect_ratio=args.fix_aspect_ratio,
-                                reject_outliers=not args.keep_outliers)
-    cache = None if args.no_cache else str(DetectionCache.default_folder())
-    batch = run_job(run_batch(imageset, steps, base, options, args.workers, cache, cameras),
+    supplied = supplied_calibration(imageset, args.calib)
+    cameras = getattr(args, "camera", None)
+    options = RunOptions(
+        intrinsics=IntrinsicsOptions(model=args.model,
+                                     fix_principal_point=args.fix_principal_point,
+                                     fix_aspect_ratio=args.fix_aspect_ratio,
+                                     reject_outliers=not args.keep_outliers),
+        cameras=tuple(cameras) if cameras else None, workers=args.workers,
+        cache_folder=None if args.no_cache else str(DetectionCache.default_folder()),
+        allow_stale=args.allow_stale, by=f"rotvis {args.command}")
+    batch = run_job(run_batch(imageset, existing.merged_with(supplied), steps, options),
                     progress)
-    truth_file = imageset.folder / "truth.yaml"
-    truth = (load_calibration(truth_file) if "simulated" in imageset.extra
-             and truth_file.is_file() else None)
-    return batch, truth
+    truth = load_truth(imageset.folder) if imageset.simulated else None
+    return batch, supplied, truth
 
 
 def _cmd_localize(args, progress) -> dict:
     """`rotvis localize`: the positions as CSV (and against reference distances)."""
+    from core.calibration.document import Calibration
     from core.files import write_atomically
-    from core.procedures.localize import (
+    from core.formats.positions import (
         comparison_csv,
         positions_csv,
         read_reference_distances,
@@ -323,260 +332,83 @@ def _cmd_localize(args, progress) -> dict:
     references = read_reference_distances(args.reference) if args.reference else None
     comparison_path = (_checked_output(args.comparison) if args.comparison else
                        output.with_name(f"{output.stem}_reference.csv"))
-    batch, truth = _batch(args, progress, ["localize"], {})
-    section = batch.calibration["localization"]
-    result = _results(batch.steps, output, batch.warnings, truth)
-    rows = (reference_comparison(section["positions"], references) if references is not None
+    batch, _, truth = _batch(args, progress, ["localize"], Calibration())
+    located = batch.steps["localize"].section("localization")
+    result = _results(batch, output, batch.warnings, truth)
+    rows = (reference_comparison(located.positions, references) if references is not None
             else None)  # before writing anything: a bad reference file leaves no file
-    write_atomically(output, positions_csv(section["positions"]))
+    write_atomically(output, positions_csv(located.positions))
     if rows is not None:
         write_atomically(comparison_path, comparison_csv(rows))
-        result["reference_comparison"] = rows
+        result["reference_comparison"] = [r.to_document() for r in rows]
         result["summary"][-1:-1] = _reference_summary(rows) + [f"wrote {comparison_path}"]
     return result
 
 
-def _results(reports: dict, output: Path, warnings: list[str], truth: dict | None) -> dict:
-    """The results as JSON and as summary lines; beside the truth for a simulated set."""
-    import numpy as np
+def _results(batch, output: Path, warnings: list[str], truth) -> dict:
+    """The results as JSON (the sections written, as in the calibration file) and as
+    summary lines (each section's summary); beside the truth for a simulated set."""
+    from core.calibration.document import HEADER as FILE_HEADER
+    from core.calibration.document import Calibration, calibration_document
+    from core.pipeline.registry import step_named
+    from core.reporting.text import summary_lines
 
-    from core.procedures.intrinsics import DIST_NAMES
-
-    cameras, summary = {}, []
-    intrinsics = reports.get("intrinsics")
     images = [{"image": d.image, "found": d.found, "points": len(d.ids),
                **({"reason": d.reason} if not d.found else {})}
-              for report in reports.values() for d in report.detections]
+              for result in batch.steps.values() for d in result.detections]
+    summary = []
     if images:
         summary.append(f"target found in {sum(i['found'] for i in images)} of {len(images)} "
                        "images")
-    for name, r in (intrinsics.intrinsics.items() if intrinsics else []):
-        k, std = r.camera.camera_matrix, r.camera_matrix_std_px
-        cameras[name] = {
-            "image_size": list(r.camera.image_size),
-            "fx": k[0, 0], "fy": k[1, 1], "cx": k[0, 2], "cy": k[1, 2],
-            "std_px": std, "dist_coeffs": r.camera.dist_coeffs,
-            "dist_coeffs_std": r.dist_coeffs_std, "rms_px": r.rms_px,
-            "views_used": r.views_used, "rejected_views": r.rejected_views,
-            "coverage_fraction": r.coverage.covered_fraction,
-        }
-        w, h = r.camera.image_size
-        summary.append(f"camera {name}: {w}x{h}, {r.views_used} views used"
-                       f"{f', {len(r.rejected_views)} rejected' if r.rejected_views else ''}, "
-                       f"RMS {r.rms_px:.3f} px")
-        true_k = (np.asarray(truth["cameras"][name]["camera_matrix"])
-                  if truth and name in truth.get("cameras", {}) else None)
-        entries = (("fx", (0, 0)), ("fy", (1, 1)), ("cx", (0, 2)), ("cy", (1, 2)))
-        summary.append("  " + "  ".join(
-            f"{key} {k[i, j]:.2f} ± {std[key]:.2f}"
-            + (f" (true {true_k[i, j]:.2f})" if true_k is not None else "")
-            for key, (i, j) in entries))
-        if true_k is not None:
-            cameras[name]["truth"] = {key: true_k[i, j] for key, (i, j) in entries}
-        summary.append("  " + "  ".join(f"{n} {v:.5f} ± {s:.5f}" for n, v, s in
-                                        zip(DIST_NAMES, r.camera.dist_coeffs, r.dist_coeffs_std,
-                                            strict=False)))
-        summary.append(f"  coverage: {r.coverage.covered_fraction:.0%} of the image "
-                       f"({r.coverage.grid[0]}x{r.coverage.grid[1]} cells)")
-        summary.extend(f"    {row}" for row in r.coverage.text())
-    result = {"output": str(output), "cameras": cameras, "images": images}
-    if "rig" in reports:
-        rig = reports["rig"].sections
-        result["rig"] = rig
-        summary.extend(_rig_summary(rig, truth))
-    for step, key, describe in (("axes", "turntable", _axes_summary),
-                                ("offset", "offset", _offset_summary),
-                                ("localize", "localization", _localization_summary)):
-        if step in reports:
-            result[key] = reports[step].sections[key]
-            summary.extend(describe(result[key], truth))
+    computed = Calibration().with_results(batch.sections)
+    for name in batch.steps:
+        for shown in step_named(name).summarize(
+                Calibration().with_results(batch.steps[name].sections), truth):
+            summary += summary_lines(shown)
     summary.append(f"wrote {output}")
-    return {**result, "warnings": warnings, "summary": summary}
+    sections = {k: v for k, v in calibration_document(computed, output.parent).items()
+                if k not in FILE_HEADER}
+    return {"output": str(output), **sections, "images": images, "warnings": warnings,
+            "summary": summary}
 
 
-def _rig_summary(sections: dict, truth: dict | None) -> list[str]:
-    """Each placed camera's pose, its uncertainty, and its error when the truth is known."""
-    import numpy as np
-
-    from core.geometry.kinematics import Pose
-    from core.procedures.rig import rotation_error_deg
-
-    def against(name: str, entry: dict, true: dict | None) -> str:
-        line = (f"  {name}: t = [{', '.join(f'{v:.2f}' for v in entry['t'])}] mm, "
-                f"± {entry['rotation_std_deg']:.4f} deg, ± {entry['translation_std_mm']:.3f} "
-                f"mm, RMS {entry['rms_px']:.3f} px")
-        if true:
-            found, real = Pose(entry["R"], entry["t"]), Pose(true["R"], true["t"])
-            line += (f" (off the truth by {rotation_error_deg(found, real):.4f} deg, "
-                     f"{np.linalg.norm(found.t - real.t):.3f} mm)")
-        return line
-
-    lines = []
-    placed = {n: c["pose_in_reference"] for n, c in sections.get("cameras", {}).items()}
-    if placed:
-        lines.append(f"rig, in {sections['rig_reference']} ({sections['rig']['shots']} shots, "
-                     f"RMS {sections['rig']['rms_px']:.3f} px):")
-        for name, entry in placed.items():
-            true = ((truth or {}).get("cameras", {}).get(name, {}).get("pose_in_reference"))
-            lines.append(against(name, entry, true))
-    if "main_in_reference" in sections:
-        lines.append(f"main camera at pan = tilt = 0, from {sections['main_in_reference']['shots']}"
-                     " register shots:")
-        lines.append(against("main", sections["main_in_reference"],
-                             (truth or {}).get("main_in_reference")))
-    return lines
-
-
-def _axes_summary(table: dict, truth: dict | None) -> list[str]:
-    """The axes, their uncertainties and diagnostics (and the truth, for the twin)."""
-    import numpy as np
-
-    from core.geometry.kinematics import Axis, Pose
-    from core.procedures.axes import direction_error_deg, position_error_mm
-
-    true = (truth or {}).get("turntable")
-
-    def axis_line(name: str, axis: dict, real: dict | None, to_frame: Pose | None) -> str:
-        line = f"  {name}: direction [{', '.join(f'{v:.5f}' for v in axis['direction'])}]"
-        if "direction_std_deg" in axis:
-            line += f" ± {axis['direction_std_deg']:.4f} deg"
-        line += f", point [{', '.join(f'{v:.2f}' for v in axis['point'])}]"
-        if "point_std_mm" in axis:
-            line += f" ± {axis['point_std_mm']:.3f} mm"
-        line += f"; off its circles by {axis['rms_mm']:.3f} mm RMS"
-        if real is not None and to_frame is not None:
-            found = Axis(axis["direction"], axis["point"])
-            real_axis = Axis(real["direction"], real["point"]).moved(to_frame)
-            line += (f" (off the truth by {direction_error_deg(found, real_axis):.4f} deg, "
-                     f"{position_error_mm(found, real_axis):.3f} mm)")
-        return line
-
-    def to(frame: str) -> Pose | None:  # the truth's frame (main) into `frame`
-        if not true or frame == true["frame"]:
-            return Pose.identity() if true else None
-        registered = (truth or {}).get("main_in_reference")
-        return Pose(registered["R"], registered["t"]) if registered else None
-
-    lines = [f"turntable axes (joint fit, {table['frames_used']} frames, RMS "
-             f"{table['rms_px']:.3f} px), in {table['frame']}:"]
-    lines += [axis_line(n, table[n], true and true[n], to(table["frame"]))
-              for n in ("pan", "tilt")]
-    for label, key in (("the same, in", "in_reference"), ("seed 001's pipeline, in", "seed_001")):
-        if table["frame"] != table[key]["frame"] or key == "seed_001":
-            lines.append(f"  {label} {table[key]['frame']}:")
-            lines += ["  " + axis_line(n, table[key][n], true and true[n],
-                                       to(table[key]["frame"])) for n in ("pan", "tilt")]
-    lines.append(f"  tilt is {table['skew_deg']:.3f} deg from perpendicular to pan and misses it "
-                 f"by {table['miss_distance_mm']:.3f} mm"
-                 + (f" (true {true['skew_deg']:.3f} deg, {true['miss_distance_mm']:.3f} mm)"
-                    if true else ""))
-    errors = table["angle_errors"]
-    parts = []
-    for name in ("pan", "tilt"):
-        values = np.array([e[f"{name}_error_deg"] for e in errors])
-        worst = errors[int(np.argmax(np.abs(values)))]
-        parts.append(f"{name} RMS {np.sqrt(np.mean(values**2)):.4f} deg, largest "
-                     f"{worst[f'{name}_error_deg']:+.4f} deg at pan {worst['pan_deg']:g}, "
-                     f"tilt {worst['tilt_deg']:g}")
-    lines.append(f"  turntable angle error (measured from the images minus the reading, "
-                 f"{len(errors)} shots): {'; '.join(parts)}; the readings' noise "
-                 f"{table['reading_noise_deg']:.4f} deg"
-                 + (f" (true {true['reading_noise_deg']:.4f} deg)" if true else ""))
-    if table["frames_left_out"]:
-        lines.append(f"  {len(table['frames_left_out'])} frame(s) left out as disagreeing "
-                     "with the rest (see the warnings)")
-    return lines
-
-
-def _localization_summary(located: dict, truth: dict | None) -> list[str]:
-    """Each position with its uncertainty (and its error, for the twin)."""
-    import numpy as np
-
-    true = (truth or {}).get("localization", {}).get("positions", {})
-    lines = [f"positions in {located['frame']} ({located['turntable']} turntable):"]
-    errors = []
-    for name, p in located["positions"].items():
-        line = (f"  {name}: [{', '.join(f'{v:.2f}' for v in p['xyz'])}] ± {p['std_mm']:.3f} mm, "
-                f"{p['frames']} frame(s), RMS {p['rms_px']:.3f} px")
-        if p.get("circle_bias_px"):
-            line += (f", circle-centre bias up to {p['circle_bias_px']:.3f} px corrected "
-                     f"({p['circle_bias_shift_mm']:.3f} mm)")
-        if name in true:
-            errors.append(float(np.linalg.norm(np.subtract(p["xyz"], true[name]["xyz"]))))
-            line += f" (off the truth by {errors[-1]:.3f} mm)"
-        lines.append(line)
-    if errors:
-        lines.append(f"  off the truth: mean {np.mean(errors):.3f} mm, largest "
-                     f"{np.max(errors):.3f} mm")
-    return lines
-
-
-def _reference_summary(rows: list[dict]) -> list[str]:
+def _reference_summary(rows) -> list[str]:
     """Seed 001's Table 2: measured distances against the reference ones."""
     import numpy as np
 
     lines = ["against the reference distances (mm):",
              f"  {'from':<8} {'to':<8} {'reference':>10} {'measured':>10} {'error':>8} "
              f"{'± std':>7}"]
-    lines += [f"  {r['from']:<8} {r['to']:<8} {r['reference_mm']:10.3f} {r['measured_mm']:10.3f}"
-              f" {r['error_mm']:+8.3f} {r['std_mm']:7.3f}" for r in rows]
-    lines.append(f"  mean absolute error {np.mean([abs(r['error_mm']) for r in rows]):.3f} mm")
+    lines += [f"  {r.start:<8} {r.end:<8} {r.reference_mm:10.3f} {r.measured_mm:10.3f}"
+              f" {r.error_mm:+8.3f} {r.std_mm:7.3f}" for r in rows]
+    lines.append(f"  mean absolute error {np.mean([abs(r.error_mm) for r in rows]):.3f} mm")
     return lines
 
 
-def _offset_summary(offset: dict, truth_file: dict | None) -> list[str]:
-    """The offset results as lines, each method beside the others (and the truth)."""
-    truth = (truth_file or {}).get("offset")
+def _cmd_moved(args, progress) -> dict:
+    """`rotvis moved`: a camera moved on its stage; what depends on its place is stale."""
+    from core.calibration.provenance import now_utc
+    from core.project import CalibrationFile
 
-    def true(key, unit):
-        return f" (true {truth[key]:.3f} {unit})" if truth else ""
-
-    lines = [f"offset ({offset['method']} fit, {offset['frames_used']} frames, "
-             f"{offset['sweep_deg'][0]:g} to {offset['sweep_deg'][1]:g} deg):"]
-    std = offset.get("distance_std_mm")
-    lines.append(f"  distance {offset['distance_mm']:.3f}"
-                 + (f" ± {std:.3f}" if std is not None else "") + " mm"
-                 + true("distance_mm", "mm"))
-    lines.append(f"  azimuth {offset['azimuth_deg']:.2f}"
-                 + (f" ± {offset['azimuth_std_deg']:.2f}" if "azimuth_std_deg" in offset
-                    else "") + " deg" + true("azimuth_deg", "deg"))
-    move = offset["move_camera_mm"]
-    lines.append(f"  move the camera by x {move[0]:+.3f}, y {move[1]:+.3f}, z {move[2]:+.3f} mm "
-                 "(its own axes) to put its optical centre on the axis")
-    world = offset["move_world_mm"]
-    lines.append(f"  seed 000's eq. 13: dY {world['dY']:.3f} mm, dZ {world['dZ']:.3f} mm")
-    methods = offset["methods"]
-    if "coordinate_transformation" in methods:
-        lines.append(f"  coordinate transformation: "
-                     f"{methods['coordinate_transformation']['distance_mm']:.3f} mm")
-    closed = methods["closed_form"]
-    lines.append(f"  closed form: {closed['mean_mm']:.3f} ± {closed['std_mm']:.3f} mm over "
-                 f"{closed['pairs']} pairs" + ("" if closed["assumption_holds"]
-                                               else " (its assumption does not hold)"))
-    if "verification" in offset:
-        check = offset["verification"]
-        sx, sy, sz = check["std_mm"]
-        lines.append(f"  check after the move, {check['frames']} frames: optical centres "
-                     f"within x {sx:.3f}, y {sy:.3f}, z {sz:.3f} mm (one sigma, PnP)")
-        if "distance_mm" in check:
-            after = (truth_file or {}).get("offset_after_move")
-            lines.append(f"  distance to the axis after the move: {check['distance_mm']:.3f} ± "
-                         f"{check['distance_std_mm']:.3f} mm"
-                         + (f" (true {after['distance_mm']:.3f} mm)" if after else ""))
-    return lines
+    because = (args.because.strip() or
+               f"the {args.camera} camera was moved (rotvis moved, {now_utc()})")
+    written = CalibrationFile(args.calibration).record_camera_moved(args.camera, because)
+    stale = [s.label for s in written.calibration.sections() if s.is_stale]
+    return {"output": str(written.path), "stale": stale,
+            "summary": [f"now stale: {', '.join(stale) or 'nothing'}", f"wrote {written.path}"]}
 
 
 def _cmd_export(args, progress) -> dict:
     from core.calibration.document import load_calibration
     from core.formats.export import export_camera
 
-    doc = load_calibration(args.calibration)
-    names = list(doc.get("cameras", {}))
+    calibration = load_calibration(args.calibration)
+    names = list(calibration.cameras)
     camera = args.camera or ("main" if "main" in names else names[0] if len(names) == 1 else None)
     if camera is None:
         raise InputError(f"holds several cameras ({', '.join(names) or 'none'}): choose one "
                          "with --camera", args.calibration)
-    export_camera(doc, camera, args.format, args.output, where=args.calibration)
+    export_camera(calibration, camera, args.format, args.output, where=args.calibration)
     return {"output": args.output, "camera": camera, "format": args.format,
             "summary": [f"wrote {args.output} ({args.format}, camera {camera})"]}
 
@@ -586,25 +418,19 @@ def _cmd_report(args, progress) -> dict:
     from core.calibration.document import load_calibration
     from core.reporting.report import write_calibration_report
 
-    doc = load_calibration(args.calibration)
+    calibration = load_calibration(args.calibration)
     output = _checked_output(args.output
                              or str(Path(args.calibration).with_name("report.html")))
     comparison = None
     if args.reference:
-        from core.procedures.localize import read_reference_distances, reference_comparison
+        from core.formats.positions import read_reference_distances, reference_comparison
 
         references = read_reference_distances(args.reference)
-        located = doc.get("localization")
-        positions = located.get("positions") if isinstance(located, dict) else None
-        if not isinstance(positions, dict):
+        if calibration.localization is None:
             raise InputError("holds no localized positions to compare with the reference "
                              "distances", args.calibration)
-        try:
-            comparison = reference_comparison(positions, references)
-        except (KeyError, TypeError, ValueError):
-            raise InputError("the localized positions lack their xyz or covariance_mm2",
-                             args.calibration) from None
-    write_calibration_report(output, doc, args.calibration, comparison)
+        comparison = reference_comparison(calibration.localization.positions, references)
+    write_calibration_report(output, calibration, args.calibration, comparison)
     return {"output": str(output), "summary": [f"wrote {output}"]}
 
 
@@ -700,13 +526,16 @@ def _read_csv(path: str, columns: tuple[str, ...]) -> list[list[float]]:
 def _cmd_plan_offset(args, progress) -> dict:
     import numpy as np
 
-    from core.calibration.document import camera_model, load_calibration
+    from core.calibration.document import load_calibration
     from core.geometry.camera import CameraModel
     from core.geometry.targets import Target
     from core.procedures.planning import plan_offset_sweep
 
     if args.calib:
-        camera = camera_model(load_calibration(args.calib), args.camera, args.calib)
+        found = load_calibration(args.calib).cameras.get(args.camera)
+        if found is None:
+            raise InputError(f"holds no intrinsics of camera {args.camera}", args.calib)
+        camera = found.model
     else:
         width, height = _numbers(args.image_size, "x", 2, "--image-size", int)
         camera = CameraModel(np.array([[args.f, 0, (width - 1) / 2], [0, args.f,

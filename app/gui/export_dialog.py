@@ -13,19 +13,18 @@ FORMATS = {"opencv": ".yaml", "ros": ".yaml"}  # core.formats.export's format: t
 
 class ExportDialog(QtWidgets.QDialog):
     def __init__(self, calibration_file: Path, parent=None):
-        from core.calibration.document import load_calibration
+        from core.calibration.document import Calibration, load_calibration
         from core.errors import RotvisError
 
         super().__init__(parent)
         self.setWindowTitle(self.tr("Export"))
         self.calibration_file = calibration_file
         try:
-            self.doc, unreadable = load_calibration(calibration_file), ""
+            self.calibration, unreadable = load_calibration(calibration_file), ""
         except RotvisError as exc:  # said in the dialog; nothing to export then
-            self.doc, unreadable = {}, str(exc)
+            self.calibration, unreadable = Calibration(), str(exc)
         self.camera = QtWidgets.QComboBox()
-        self.camera.addItems([name for name, entry in self.doc.get("cameras", {}).items()
-                              if "camera_matrix" in entry])
+        self.camera.addItems(list(self.calibration.cameras))
         self.format = QtWidgets.QComboBox()
         names = {"opencv": self.tr("OpenCV (FileStorage)"), "ros": self.tr("ROS (camera_info)")}
         for kind in FORMATS:
@@ -65,7 +64,7 @@ class ExportDialog(QtWidgets.QDialog):
                                         "yet."))
             return False
         try:
-            export_camera(self.doc, self.camera.currentText(), kind, self.path.text())
+            export_camera(self.calibration, self.camera.currentText(), kind, self.path.text())
         except RotvisError as exc:
             self.status.setText(str(exc))
             return False

@@ -118,6 +118,7 @@ class MainWindow(QtWidgets.QMainWindow):
         self.report_button = QtWidgets.QPushButton(self.tr("Report…"))
         self.report_button.clicked.connect(self.write_report)
         results_box = QtWidgets.QGroupBox(self.tr("Results so far (calibration.yaml)"))
+        self.results.setLineWrapMode(QtWidgets.QPlainTextEdit.NoWrap)
         results_layout = QtWidgets.QVBoxLayout(results_box)
         results_layout.addWidget(self.results)
         result_buttons = QtWidgets.QHBoxLayout()
@@ -282,22 +283,65 @@ class MainWindow(QtWidgets.QMainWindow):
             self.set_project(Path(folder))
 
     def show_results(self) -> None:
-        path = self.project / "calibration.yaml"
-        self.results.setPlainText(path.read_text() if path.exists() else
-                                  self.tr("Nothing calibrated in this project yet."))
-        self.export_button.setEnabled(path.exists())
-        self.report_button.setEnabled(path.exists())
+        """Every section of the project's calibration as the command line prints it: its
+        figures with their one-sigma, and its state (stale, simulated) where that asks for
+        attention; or the one sentence that says why calibration.yaml does not read."""
+        from core.pipeline.registry import STEPS
+        from core.project import Project
+        from core.reporting.text import summary_lines
+
+        project = Project(self.project)
+        try:
+            calibration = project.calibration()
+        except RotvisError as exc:
+            self.results.setPlainText(self.tr("calibration.yaml does not read: {reason}. It "
+                                              "is left as it is; results are written beside "
+                                              "it.").format(reason=exc))
+            self._results_written(False)
+            return
+        if calibration.is_empty:
+            self.results.setPlainText(self.tr("Nothing calibrated in this project yet."))
+            self._results_written(False)
+            return
+        lines = []
+        for step in STEPS:
+            for summary in step.summarize(calibration, None):
+                lines += summary_lines(summary) + [""]
+        self.results.setPlainText("\n".join(lines))
+        self._results_written(True)
+
+    def _results_written(self, written: bool) -> None:
+        self.export_button.setEnabled(written)
+        self.report_button.setEnabled(written)
+
+    def camera_moved(self) -> None:
+        """The operator says the main camera was moved on its stage: what depends on where
+        it stands (the registration, the axes in its frame, the offset, the positions)
+        becomes stale in calibration.yaml."""
+        from core.calibration.provenance import now_utc
+        from core.project import Project
+
+        try:
+            Project(self.project).calibration_file.record_camera_moved(
+                "main", f"the main camera was moved on its stage, as the operator said on "
+                        f"{now_utc()}")
+        except RotvisError as exc:
+            self.statusBar().showMessage(self.tr("Not marked: {reason}").format(reason=exc))
+            return
+        LOG.info("the main camera was moved: the results that depend on its place are stale")
+        self.show_results()
 
     def write_report(self, open_it: bool = True) -> Path | None:
         """The project's calibration as an HTML report (as `rotvis report`), beside it;
         shown in the browser unless `open_it` is False. None if it could not be written."""
-        from core.calibration.document import load_calibration
+        from core.project import Project
         from core.reporting.report import write_calibration_report
 
-        source = self.project / "calibration.yaml"
+        project = Project(self.project)
+        source = project.calibration_file.path
         output = self.project / "report.html"
         try:
-            write_calibration_report(output, load_calibration(source), str(source))
+            write_calibration_report(output, project.calibration(), str(source))
         except RotvisError as exc:
             LOG.warning("report not written: %s", exc)
             self.statusBar().showMessage(self.tr("Report not written: {reason}").format(
@@ -317,6 +361,7 @@ class MainWindow(QtWidgets.QMainWindow):
         project.addAction(self.tr("Change the folder…"), self._choose_project)
         project.addAction(self.tr("Write the report"), self.write_report)
         project.addAction(self.tr("Export…"), self.open_export)
+        project.addAction(self.tr("The main camera was moved…"), self.camera_moved)
         project.addSeparator()
         project.addAction(self.tr("Quit"), self.close)
         rig = bar.addMenu(self.tr("&Rig"))

@@ -124,3 +124,45 @@ def show_warnings(label: QtWidgets.QLabel, warnings: list[str], log) -> None:
             count=len(warnings) - WARNINGS_SHOWN))
     label.setText("\n".join(lines))
     label.setVisible(bool(lines))
+
+
+def commit_results(wizard: QtWidgets.QWizard, project, sections, label: QtWidgets.QLabel,
+                   what: str) -> None:
+    """Write `sections` into the project's calibration (`core.project.Project.commit`),
+    say where on `label` and in the log (what the user must know, such as results written
+    beside a calibration.yaml that is not rotvis's, first), and tell the main window."""
+    from core.errors import RotvisError
+
+    translate = QtCore.QCoreApplication.translate
+    try:
+        written = project.commit(sections)
+    except RotvisError as exc:  # a folder gone, a disk full: said, nothing half-written
+        label.setText(translate("Results", "Not written: {reason}").format(reason=exc))
+        wizard.log(f"{what}: not written: {exc}")
+        return
+    text = translate("Results", "Written to {file}").format(file=written.path)
+    if written.note:
+        text = written.note
+        wizard.log(f"{what}: {written.note}")
+    label.setText(text)
+    wizard.log(f"{what}: wrote {written.path}")
+    wizard.written.emit(str(written.path))
+
+
+STEP_WIZARDS = {"intrinsics": QtCore.QT_TRANSLATE_NOOP("Wizards", "Camera intrinsics"),
+                "rig": QtCore.QT_TRANSLATE_NOOP("Wizards", "Auxiliary cameras and axes"),
+                "axes": QtCore.QT_TRANSLATE_NOOP("Wizards", "Auxiliary cameras and axes"),
+                "offset": QtCore.QT_TRANSLATE_NOOP("Wizards", "Optical centre to pan axis"),
+                "localize": QtCore.QT_TRANSLATE_NOOP("Wizards",
+                                                     "Omnidirectional localization")}
+
+
+def stale_sentence(error) -> str:
+    """A `core.errors.StaleInput` as the application says it: what is stale, since when,
+    why, and which wizard computes it again."""
+    translate = QtCore.QCoreApplication.translate
+    return translate("Results", "{what} cannot be used: stale since {since} ({because}). "
+                     "Take them again with the wizard {wizard}.").format(
+        what=error.label[0].upper() + error.label[1:], since=error.since,
+        because=error.because,
+        wizard=translate("Wizards", STEP_WIZARDS.get(error.step, error.step)))

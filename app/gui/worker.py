@@ -13,7 +13,7 @@ import traceback
 from collections.abc import Callable
 
 from app.gui.qt import QtCore
-from core.errors import Cancelled, RotvisError
+from core.errors import Cancelled, RotvisError, StaleInput
 from core.jobs import run_job
 
 LOG = logging.getLogger("rotvis.gui")
@@ -46,6 +46,10 @@ class JobWorker(QtCore.QRunnable):
                              self._cancel.is_set)
         except Cancelled:
             self.signals.cancelled.emit()
+        except StaleInput as exc:  # what is stale, and which wizard takes it again
+            from app.gui.widgets import stale_sentence
+
+            self.signals.failed.emit(stale_sentence(exc))
         except RotvisError as exc:  # bad input, a device, too little data: its own words
             self.signals.failed.emit(str(exc))
         except Exception as exc:  # a defect: one sentence on screen, the trace in the log

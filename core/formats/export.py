@@ -12,17 +12,21 @@ import os
 
 import numpy as np
 
-from core.calibration.document import camera_model
+from core.calibration.document import Calibration
 from core.errors import InputError
 from core.files import dump_yaml, write_atomically, write_with
 
 FORMATS = ("opencv", "ros")
 
 
-def export_camera(doc: dict, camera: str, fmt: str, path: str | os.PathLike,
+def export_camera(calibration: Calibration, camera: str, fmt: str, path: str | os.PathLike,
                   where: str = "calibration") -> None:
-    """Write camera `camera` of calibration document `doc` to `path` in format `fmt`."""
-    model = camera_model(doc, camera, where)
+    """Write camera `camera`'s intrinsics to `path` in format `fmt`."""
+    found = calibration.cameras.get(camera)
+    if found is None:
+        raise InputError(f"holds no intrinsics of camera {camera} (it has: "
+                         f"{', '.join(calibration.cameras) or 'none'})", str(where))
+    model = found.model
     if fmt == "opencv":
         write_with(path, lambda tmp: _write_opencv(tmp, model))
     elif fmt == "ros":

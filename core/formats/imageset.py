@@ -8,6 +8,7 @@ is a warning, not a failure.
 
 from __future__ import annotations
 
+import hashlib
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -56,9 +57,37 @@ class ImageSet:
     frames: list[Frame] = field(default_factory=list)
     calibration: str | None = None
     extra: dict = field(default_factory=dict)  # keys of newer or other writers, kept on save
+    manifest_name: str = "imageset.yaml"
+
+    @property
+    def manifest(self) -> Path:
+        return self.folder / self.manifest_name
+
+    @property
+    def simulated(self) -> bool:
+        """Whether the twin took the images (its manifests say so)."""
+        return "simulated" in self.extra
 
     def path_of(self, relative: str) -> Path:
         return self.folder / relative
+
+    def sha256(self) -> str:
+        """The SHA-256 of the manifest file and of every image it names (each by its path
+        and its content; a missing image as missing), in the manifest's order: what a
+        result's provenance keeps to tell whether its images are still the same."""
+        digest = hashlib.sha256()
+        try:
+            digest.update(self.manifest.read_bytes())
+        except OSError:
+            digest.update(b"no manifest")
+        for image in dict.fromkeys(f.image for f in self.frames):
+            digest.update(image.encode() + b"\0")
+            try:
+                with open(self.path_of(image), "rb") as f:
+                    digest.update(hashlib.file_digest(f, "sha256").digest())
+            except OSError:
+                digest.update(b"missing")
+        return digest.hexdigest()
 
     def frames_of(self, role: str, camera: str | None = None) -> list[Frame]:
         return [f for f in self.frames
@@ -76,8 +105,9 @@ class ImageSet:
         return doc
 
     def save(self, path: str | os.PathLike | None = None) -> Path:
-        """Write the manifest atomically (default: `folder/imageset.yaml`)."""
-        path = Path(path) if path else self.folder / "imageset.yaml"
+        """Write the manifest atomically (default: its own, `folder/imageset.yaml` for a new
+        set)."""
+        path = Path(path) if path else self.manifest
         write_atomically(path, dump_yaml(self.to_document()))
         return path
 
@@ -121,7 +151,7 @@ def load_imageset(path: str | os.PathLike) -> ImageSet:
     known = {"rotvis_imageset", "calibration", "targets", "cameras", "frames"}
     extra = {k: v for k, v in doc.items() if k not in known}
     return ImageSet(folder=path.parent, targets=targets, cameras=cameras, frames=frames,
-                    calibration=calibration, extra=extra)
+                    calibration=calibration, extra=extra, manifest_name=path.name)
 
 
 def _frame(spec: object, where: str, targets: dict, cameras: dict) -> Frame:

@@ -29,20 +29,20 @@ import numpy as np
 
 def ellipse_centre_bias_px(
     camera_matrix: np.ndarray,
-    R_cam_board: np.ndarray,
-    t_cam_board_mm: np.ndarray,
+    R_board_in_camera: np.ndarray,
+    t_board_in_camera_mm: np.ndarray,
     centres_board_mm: np.ndarray,
     radius_mm: float,
 ) -> np.ndarray:
     """Centre of each dot's image minus the image of its centre (N, 2), px.
 
-    camera_matrix: pinhole K (3, 3); (R_cam_board, t_cam_board_mm): board to camera;
+    camera_matrix: pinhole K (3, 3); (R_board_in_camera, t_board_in_camera_mm): board to camera;
     centres_board_mm: dot centres (N, 2) in the board plane (z = 0); radius_mm: the
     dots' radius. Every dot must lie wholly in front of the camera.
     """
     K = np.asarray(camera_matrix, float).reshape(3, 3)
-    R = np.asarray(R_cam_board, float).reshape(3, 3)
-    t = np.asarray(t_cam_board_mm, float).reshape(3)
+    R = np.asarray(R_board_in_camera, float).reshape(3, 3)
+    t = np.asarray(t_board_in_camera_mm, float).reshape(3)
     H = K @ np.column_stack([R[:, 0], R[:, 1], t])  # board (x, y, 1) to pixels
     centres = np.asarray(centres_board_mm, float).reshape(-1, 2)
     homogeneous = np.column_stack([centres, np.ones(len(centres))])

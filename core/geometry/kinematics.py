@@ -2,7 +2,8 @@
 
 Conventions (MATH.md section 2, FORMATS.md): lengths in mm, angles in degrees at the
 interfaces and radians inside. A pose {R, t} of frame A in frame B maps
-x_B = R @ x_A + t; it is named by direction, `T_b_a`.
+x_B = R @ x_A + t; it is named for what it places and where, `a_in_b`
+(`board_in_camera`, `camera_in_world`), as the calibration file names them.
 
 Turning by θ about the axis with unit direction n through the point o:
     Rot(n, o, θ): p -> R(n, θ) (p - o) + o,  i.e. {R(n, θ), (I - R(n, θ)) o}

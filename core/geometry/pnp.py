@@ -2,7 +2,7 @@
 
 IPPE (the planar solution, which never falls into the mirror pose a generic PnP
 start can) then Levenberg-Marquardt on the reprojection error; distortion included.
-Frames: T_cam_board, x_cam = R @ x_board + t (mm).
+Frames: the board in the camera, x_camera = R @ x_board + t (mm).
 """
 
 from __future__ import annotations
@@ -17,7 +17,8 @@ from core.geometry.targets import Target
 
 def board_pose(camera: CameraModel, target: Target, ids: np.ndarray, points_px: np.ndarray
                ) -> Pose:
-    """T_cam_board by PnP: IPPE for the planar board, then Levenberg-Marquardt."""
+    """The board in the camera by PnP: IPPE for the planar board, then
+    Levenberg-Marquardt."""
     import cv2
 
     objects = target.object_points()[ids].astype(np.float64)

@@ -213,8 +213,8 @@ class _AxesModel:
 
     def pixel_residuals(self, p: np.ndarray) -> np.ndarray:
         """Projected minus detected pixels of every point, view by view, (u, v) each:
-        x_cam = T_ref_cam^-1 M(α + δα, β + δβ) T_ref_board0 x_board, for all views at
-        once (the fit evaluates this hundreds of times)."""
+        x_camera = camera_in_reference⁻¹ M(α + δα, β + δβ) board0_in_reference x_board,
+        for all views at once (the fit evaluates this hundreds of times)."""
         pan, tilt, board, cameras, errors = self.unpack(p)
         layout = self._layout
         angles = np.radians(layout["readings"] + errors[layout["shot_of_view"]])
@@ -365,9 +365,10 @@ def _axis_std(covariance: np.ndarray, k: int) -> tuple[float, float]:
 
 def carried_into(axis: Axis, std: tuple[float, float], frame_in_reference: Pose,
                  covariance: np.ndarray) -> tuple[Axis, tuple[float, float]]:
-    """The axis written in another frame (T_ref_frame given, with its 6 x 6 covariance as
-    `CameraPose.covariance`), its one-sigma widened by that pose's: the pose's rotation
-    turns the axis about the reference's origin, so a far axis moves with it."""
+    """The axis written in another frame (frame_in_reference given, with its 6 x 6
+    covariance as `CameraPose.covariance`), its one-sigma widened by that pose's: the
+    pose's rotation turns the axis about the reference's origin, so a far axis moves
+    with it."""
     moved = axis.moved(frame_in_reference.inverse())
     n = moved.direction
     e1 = unit(np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0]))
@@ -411,19 +412,3 @@ def position_error_mm(found: Axis, truth: Axis) -> float:
     """How far the found axis passes from the true one, at the true axis's foot from the
     frame's origin (mm)."""
     return found.distance_to(truth.foot(np.zeros(3)))
-
-
-def board_circles(turntable: dict, steps: int = 90) -> dict[str, np.ndarray]:
-    """The circles (steps, 3) mm the board's centre traces about the pan and the tilt
-    axis, in the frame of `turntable` (a calibration's turntable section), from its
-    place at zero readings over the readings each axis was calibrated over (all round
-    for an axis swept all round): what the axes wizard draws with the axes."""
-    start = np.asarray(turntable["board_centre_at_zero_mm"], float)
-    ranges = turntable.get("calibrated_range_deg", {})
-    circles = {}
-    for name in ("pan", "tilt"):
-        axis = Axis(turntable[name]["direction"], turntable[name]["point"])
-        low, high = ranges.get(name, (-180.0, 180.0))
-        circles[name] = np.array([axis.motion(angle).apply(start[None])[0]
-                                  for angle in np.linspace(low, high, steps)])
-    return circles

@@ -76,30 +76,6 @@ class IntrinsicsResult:
     def views_used(self) -> int:
         return len(self.per_view_rms_px)
 
-    def to_section(self) -> dict:
-        """The camera's entry in calibration.yaml (FORMATS.md section 3)."""
-        k = self.camera.camera_matrix
-        return {
-            "image_size": list(self.camera.image_size),
-            "camera_matrix": k,
-            "dist_coeffs": self.camera.dist_coeffs,
-            "distortion_model": self.options.model,
-            "rms_px": round(self.rms_px, 6),
-            "views_used": self.views_used,
-            "focal_std_px": [self.camera_matrix_std_px["fx"], self.camera_matrix_std_px["fy"]],
-            "principal_point_std_px": [self.camera_matrix_std_px["cx"],
-                                       self.camera_matrix_std_px["cy"]],
-            "dist_coeffs_std": self.dist_coeffs_std,
-            "fixed": [name for name, on in (("principal_point", self.options.fix_principal_point),
-                                            ("aspect_ratio", self.options.fix_aspect_ratio)) if on],
-            "per_view_rms_px": {k: round(v, 6) for k, v in self.per_view_rms_px.items()},
-            "rejected_views": {k: round(v, 6) for k, v in self.rejected_views.items()},
-            **({"left_out_views": list(self.options.left_out)} if self.options.left_out
-               else {}),
-            "coverage": {"grid": list(self.coverage.grid),
-                         "covered_fraction": round(self.coverage.covered_fraction, 3)},
-        }
-
 
 def calibrate_intrinsics(detections: list[tuple[Detection, Target]],
                          options: IntrinsicsOptions = IntrinsicsOptions(),

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from core.errors import DegenerateGeometry, InputError
+from core.errors import DegenerateGeometry
 from core.geometry.camera import CameraModel
 from core.geometry.circle_bias import ellipse_centre_bias_px
 from core.geometry.kinematics import Axis, Pose, turntable_motion, unit
@@ -58,7 +58,7 @@ class CalibratedTurntable:
     ranges_deg: dict[str, tuple[float, float]] = field(default_factory=dict)
 
     def motion(self, pan_deg: float, tilt_deg: float) -> Pose:
-        """T_main_cam at these readings."""
+        """The camera in main at these readings: x_main = R x_camera + t."""
         if self.tilt is None:
             return self.pan.motion(pan_deg)
         return turntable_motion(self.pan, self.tilt, pan_deg, tilt_deg)
@@ -109,16 +109,6 @@ class Position:
     def std_mm(self) -> float:
         """The one-sigma of the position as a whole: sqrt of the covariance's trace."""
         return float(np.sqrt(np.trace(self.covariance)))
-
-    def section(self) -> dict:
-        out = {"xyz": self.xyz_mm.tolist(), "std_mm": self.std_mm,
-               "xyz_std_mm": np.sqrt(np.diag(self.covariance)).tolist(),
-               "covariance_mm2": self.covariance.tolist(), "frames": self.frames,
-               "rms_px": self.rms_px, "images": list(self.images)}
-        if self.circle_bias_px:
-            out.update(circle_bias_px=self.circle_bias_px,
-                       circle_bias_shift_mm=self.circle_bias_shift_mm)
-        return out
 
 
 MIN_READING_NOISE_DEG = 1e-6
@@ -175,7 +165,7 @@ def locate(name: str, views: list[LocalizeView], camera: CameraModel, target: Ta
            table: CalibratedTurntable, camera_spread: list[CameraModel] = ()) -> Position:
     """One position from all its frames, with its uncertainty; `camera_spread`: the
     camera moved by one sigma in each of its intrinsic unknowns
-    (`core.calibration.document.camera_model_spread`), whose uncertainty then enters too."""
+    (`core.calibration.cameras.CameraIntrinsics.spread`), whose uncertainty then enters too."""
     if not views:
         raise DegenerateGeometry(f"position {name}: no frame found the target")
     first = views[0]
@@ -216,108 +206,3 @@ def _held_covariance(views, target, pose, xyz, variants) -> np.ndarray:
         change = moved.apply(target.object_points().mean(axis=0)) - xyz
         out += np.outer(change, change)
     return out
-
-
-def turntable_from_calibration(calibration: dict) -> CalibratedTurntable:
-    """The axes in the main frame from calibration.yaml: its `turntable` section (two
-    axes), else the pan axis that the offset step found (a single-axis turntable)."""
-    table = calibration.get("turntable")
-    if table and "pan" in table:
-        if table.get("frame", "main") != "main":
-            raise InputError(f"the turntable's axes are in frame {table.get('frame')}, not "
-                             "in the main camera's: register the main camera (register "
-                             "shots) so that they can be carried into it", "turntable")
-
-        def axis(name):
-            spec = table[name]
-            return (Axis(spec["direction"], spec["point"]),
-                    (spec.get("direction_std_deg", 0.0), spec.get("point_std_mm", 0.0)))
-
-        pan, pan_std = axis("pan")
-        tilt, tilt_std = axis("tilt") if "tilt" in table else (None, (0.0, 0.0))
-        return CalibratedTurntable(pan, tilt, pan_std, tilt_std,
-                                   float(table.get("reading_noise_deg") or 0.0),
-                                   {k: tuple(v) for k, v in
-                                    table.get("calibrated_range_deg", {}).items()})
-    offset = calibration.get("offset", {})
-    if "axis_in_camera" in offset:
-        spec = offset["axis_in_camera"]
-        return CalibratedTurntable(Axis(spec["direction"], spec["point"]), None,
-                                   reading_noise_deg=float(offset.get("reading_noise_deg")
-                                                           or 0.0))
-    raise InputError("the calibration has no turntable axes (a turntable section, or the "
-                     "offset step's pan axis): run the axes step first or give --calib")
-
-
-POSITION_COLUMNS = ("position", "x_mm", "y_mm", "z_mm", "std_mm", "frames", "rms_px")
-REFERENCE_COLUMNS = ("from", "to", "distance_mm")
-COMPARISON_COLUMNS = ("from", "to", "reference_mm", "measured_mm", "error_mm", "std_mm")
-
-
-def positions_csv(positions: dict[str, dict]) -> str:
-    """The `localization.positions` sections as CSV, one row a position."""
-    rows = [",".join(POSITION_COLUMNS)]
-    for name, p in positions.items():
-        x, y, z = p["xyz"]
-        rows.append(f"{name},{x:.4f},{y:.4f},{z:.4f},{p['std_mm']:.4f},{p['frames']},"
-                    f"{p['rms_px']:.4f}")
-    return "\n".join(rows) + "\n"
-
-
-def read_reference_distances(path) -> list[dict]:
-    """Reference distances between named positions (a CSV with columns from, to,
-    distance_mm, as a laser rangefinder gives them); InputError naming the line."""
-    import csv
-
-    from core.files import read_text
-
-    text = read_text(path)
-    reader = csv.DictReader(text.splitlines())
-    missing = [c for c in REFERENCE_COLUMNS if c not in (reader.fieldnames or [])]
-    if missing:
-        raise InputError(f"the reference file needs the columns {', '.join(REFERENCE_COLUMNS)}"
-                         f" (missing: {', '.join(missing)})", str(path))
-    rows = []
-    for line, row in enumerate(reader, start=2):
-        try:
-            distance = float(row["distance_mm"])
-        except (TypeError, ValueError):
-            raise InputError(f"distance_mm {row['distance_mm']!r} is not a number",
-                             f"{path}:{line}") from None
-        if not (row["from"] or "").strip() or not (row["to"] or "").strip():
-            raise InputError("a row needs the names of both positions", f"{path}:{line}")
-        rows.append({"from": row["from"].strip(), "to": row["to"].strip(),
-                     "distance_mm": distance})
-    if not rows:
-        raise InputError("the reference file has no distances", str(path))
-    return rows
-
-
-def reference_comparison(positions: dict[str, dict], references: list[dict]) -> list[dict]:
-    """Measured against reference distances between named positions (seed 001's Table
-    2), from the `localization.positions` sections: each row {from, to, reference_mm,
-    measured_mm, error_mm, std_mm}. The std treats the two positions as independent:
-    the axes' part of their errors, which they share, is counted twice (conservative)."""
-    unknown = sorted({name for r in references for name in (r["from"], r["to"])}
-                     - set(positions))
-    if unknown:
-        raise InputError(f"position(s) {', '.join(unknown)} of the reference file were never "
-                         f"measured (measured: {', '.join(sorted(positions)) or 'none'})")
-    rows = []
-    for r in references:
-        a, b = positions[r["from"]], positions[r["to"]]
-        gap = np.subtract(b["xyz"], a["xyz"])
-        measured = float(np.linalg.norm(gap))
-        along = gap / measured if measured > 0 else np.zeros(3)
-        spread = np.add(a["covariance_mm2"], b["covariance_mm2"])
-        rows.append({"from": r["from"], "to": r["to"], "reference_mm": r["distance_mm"],
-                     "measured_mm": measured, "error_mm": measured - r["distance_mm"],
-                     "std_mm": float(np.sqrt(along @ spread @ along))})
-    return rows
-
-
-def comparison_csv(rows: list[dict]) -> str:
-    lines = [",".join(COMPARISON_COLUMNS)]
-    lines += [f"{r['from']},{r['to']},{r['reference_mm']:.4f},{r['measured_mm']:.4f},"
-              f"{r['error_mm']:.4f},{r['std_mm']:.4f}" for r in rows]
-    return "\n".join(lines) + "\n"

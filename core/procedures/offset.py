@@ -68,24 +68,6 @@ class OffsetEstimate:
     def azimuth_deg(self) -> float:
         return azimuth_deg(self.axis)
 
-    def section(self) -> dict:
-        """This estimate's keys of the `offset` section of calibration.yaml."""
-        out = {"distance_mm": self.distance_mm, "azimuth_deg": self.azimuth_deg,
-               "move_camera_mm": self.move_camera_mm, "move_world_mm": move_world(self)}
-        if self.distance_std_mm is not None:
-            out["distance_std_mm"] = self.distance_std_mm
-        if self.azimuth_std_deg is not None:
-            out["azimuth_std_deg"] = self.azimuth_std_deg
-        out["axis_in_camera"] = self.axis.to_spec()
-        if self.rms_px is not None:
-            out["rms_px"] = self.rms_px
-        if self.reading_noise_deg is not None:
-            out["reading_noise_deg"] = self.reading_noise_deg
-            out["reading_errors_deg"] = self.reading_errors_deg
-        if self.per_pair_mm:
-            out["per_pair_mm"] = self.per_pair_mm
-        return out
-
 
 def azimuth_deg(axis: Axis) -> float:
     """Seed 000's ω: the direction of the optical centre seen from the axis, in the plane
@@ -96,11 +78,11 @@ def azimuth_deg(axis: Axis) -> float:
     return float(np.degrees(np.arctan2(c @ x_perp, c @ z_perp)))
 
 
-def move_world(estimate: OffsetEstimate) -> dict:
-    """Seed 000's eq. 13: ΔY_w = |l sin ω|, ΔZ_w = |l cos ω| (mm)."""
+def move_world(estimate: OffsetEstimate) -> tuple[float, float]:
+    """Seed 000's eq. 13: (ΔY_w, ΔZ_w) = (|l sin ω|, |l cos ω|), mm."""
     w = np.radians(estimate.azimuth_deg)
-    return {"dY": abs(estimate.distance_mm * np.sin(w)),
-            "dZ": abs(estimate.distance_mm * np.cos(w))}
+    return (float(abs(estimate.distance_mm * np.sin(w))),
+            float(abs(estimate.distance_mm * np.cos(w))))
 
 
 def check_sweep(views: list[OffsetView]) -> None:
@@ -334,7 +316,7 @@ def _numeric_jacobian(function, p: np.ndarray) -> np.ndarray:
 # --- the check after the move ---------------------------------------------------------------
 
 def verification(camera: CameraModel, target: Target, views: list[OffsetView],
-                 axis_direction: np.ndarray | None = None) -> dict:
+                 axis_direction: np.ndarray | None = None) -> Verification:
     """The check after the move, from a new sweep.
 
     Seed 000's (its Table 11): the optical centre of every frame by PnP, in the board's
@@ -349,13 +331,22 @@ def verification(camera: CameraModel, target: Target, views: list[OffsetView],
     centres = np.array([board_pose(camera, target, v.ids, v.points_px).inverse().t
                         for v in views])
     centroid = centres.mean(axis=0)
-    result = {"frames": len(views), "centroid_mm": centroid,
-              "std_mm": centres.std(axis=0, ddof=1),
-              "max_from_centroid_mm": float(np.linalg.norm(centres - centroid, axis=1).max())}
+    remaining = None
     if axis_direction is not None and len(views) >= 3:
         start = OffsetEstimate("start", Axis(axis_direction, np.zeros(3)))
         remaining = joint_fit(camera, target, views, start=start)
-        result["distance_mm"] = remaining.distance_mm
-        result["distance_std_mm"] = remaining.distance_std_mm
-        result["move_camera_mm"] = remaining.move_camera_mm
-    return result
+    return Verification(len(views), centroid, centres.std(axis=0, ddof=1),
+                        float(np.linalg.norm(centres - centroid, axis=1).max()), remaining)
+
+
+@dataclass(frozen=True, eq=False)
+class Verification:
+    """The check after the move: the frames, the optical centres' centroid in the board's
+    frame and their spread per axis (one sigma), the farthest from the centroid (mm), and
+    the joint fit of the new sweep (the distance still left) when it could be made."""
+
+    frames: int
+    centroid_mm: np.ndarray
+    std_mm: np.ndarray
+    max_from_centroid_mm: float
+    remaining: OffsetEstimate | None

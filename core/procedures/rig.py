@@ -9,8 +9,8 @@ every corner of every view at once: a chain accumulates error, a joint fit does 
 The joint fit's covariance (cluster-robust: one image's corner errors may be
 correlated, `core.geometry.covariance`) gives each pose's uncertainty.
 
-Frames: every pose is T_ref_cam (x_ref = R x_cam + t, mm) with `ref` the reference
-camera (aux1); the board of each shot has its own pose in `ref`.
+Frames: every pose is a camera in the reference (x_reference = R x_camera + t, mm),
+the reference camera being aux1; the board of each shot has its own pose in it.
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ import numpy as np
 from core.errors import DegenerateGeometry, InputError
 from core.geometry.camera import CameraModel
 from core.geometry.covariance import held_covariance, robust_covariance
+from core.geometry.estimates import CameraPose
 from core.geometry.kinematics import Pose
 from core.geometry.pnp import board_pose
 from core.geometry.targets import Target
@@ -37,47 +38,6 @@ class BoardView:
     image: str
     ids: np.ndarray
     points_px: np.ndarray
-
-
-@dataclass(frozen=True, eq=False)
-class CameraPose:
-    """T_ref_cam with its covariance and the RMS reprojection error of its views (px).
-
-    The covariance (6 x 6) is that of a small change of the pose as `Pose.perturbed`
-    takes it (rotation vector (rad) and translation (mm), in the reference frame); the
-    summaries are the one-sigma total angle (deg) and translation length (mm)."""
-
-    pose: Pose
-    covariance: np.ndarray
-    rms_px: float
-    views: int
-
-    @property
-    def rotation_std_deg(self) -> float:
-        return float(np.degrees(np.sqrt(np.trace(self.covariance[:3, :3]))))
-
-    @property
-    def translation_std_mm(self) -> float:
-        return float(np.sqrt(np.trace(self.covariance[3:, 3:])))
-
-    @classmethod
-    def from_section(cls, spec: dict) -> CameraPose:
-        """From `section()`'s output; a file without the covariance (written by an older
-        version) gives one spread evenly over the axes from the two summaries."""
-        if "covariance" in spec:
-            covariance = np.asarray(spec["covariance"], float).reshape(6, 6)
-        else:
-            rotation = np.radians(spec.get("rotation_std_deg", 0.0))**2 / 3
-            translation = spec.get("translation_std_mm", 0.0)**2 / 3
-            covariance = np.diag([rotation] * 3 + [translation] * 3)
-        return cls(Pose(spec["R"], spec["t"]), covariance, spec.get("rms_px", 0.0),
-                   spec.get("views", 0))
-
-    def section(self) -> dict:
-        return {**self.pose.to_spec(), "rotation_std_deg": self.rotation_std_deg,
-                "translation_std_mm": self.translation_std_mm,
-                "covariance": self.covariance.tolist(), "rms_px": self.rms_px,
-                "views": self.views}
 
 
 @dataclass(frozen=True, eq=False)
@@ -107,10 +67,10 @@ def chain(views: list[BoardView], models: dict[str, CameraModel], target: Target
             seen = [c for c in cameras if c in known]
             if not seen:
                 continue
-            board = in_camera[(shot, seen[0])].then(known[seen[0]])  # T_ref_board
+            board = in_camera[(shot, seen[0])].then(known[seen[0]])  # board_in_reference
             boards.setdefault(shot, board)
             for camera in cameras:
-                if camera not in known:  # T_ref_cam = T_ref_board ∘ T_board_cam
+                if camera not in known:  # camera_in_reference: camera_in_board, then that
                     known[camera] = in_camera[(shot, camera)].inverse().then(board)
                     changed = True
     lonely = sorted({v.camera for v in views} - set(known))
@@ -128,7 +88,7 @@ def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Ta
     pose, minimising the reprojection error of every corner of every view.
 
     `spreads` (camera: the camera moved by one sigma in each of its intrinsic unknowns,
-    `core.calibration.document.camera_model_spread`) carries the intrinsics' uncertainty into the
+    `core.calibration.cameras.CameraIntrinsics.spread`) carries the intrinsics' uncertainty into the
     poses'."""
     from scipy.optimize import least_squares
     from scipy.sparse import lil_matrix

@@ -47,7 +47,8 @@ def board_views(
     max_tilt_deg: float = 40.0,
     fill: tuple[float, float] = (0.25, 0.6),
 ) -> list[tuple[np.ndarray, np.ndarray]]:
-    """`count` board poses (R_cam_board (3, 3), t_cam_board_mm (3,)) for calibrating `camera`.
+    """`count` board poses (R_board_in_camera (3, 3), t_board_in_camera_mm (3,)) for
+    calibrating `camera`.
 
     Each view tilts the board away from facing the camera squarely (relative to the
     line of sight to the board's centre) by up to `max_tilt_deg` about an axis of

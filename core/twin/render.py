@@ -86,8 +86,8 @@ class Renderer:
     def render(
         self,
         target: Target,
-        R_cam_board: np.ndarray,
-        t_cam_board_mm: np.ndarray,
+        R_board_in_camera: np.ndarray,
+        t_board_in_camera_mm: np.ndarray,
         *,
         blur_sigma_px: float = 0.0,
         noise_std: float = 0.0,
@@ -118,8 +118,8 @@ class Renderer:
         width, height = self.camera.image_size
         s = self.supersample
         image = np.full((height, width), background, np.float32)
-        to_board = _rays_to_board(np.asarray(R_cam_board, float).reshape(3, 3),
-                                  np.asarray(t_cam_board_mm, float).reshape(3))
+        to_board = _rays_to_board(np.asarray(R_board_in_camera, float).reshape(3, 3),
+                                  np.asarray(t_board_in_camera_mm, float).reshape(3))
         if to_board is not None:
             homography, front = to_board
             homography = pattern.from_board @ homography

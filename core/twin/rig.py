@@ -22,9 +22,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from core.calibration.document import camera_model
+from core.calibration.cameras import camera_model_document, read_camera_model
+from core.calibration.fields import Fields
 from core.errors import InputError
-from core.files import check_schema, read_yaml
+from core.files import check_schema, plain, read_yaml
 from core.geometry.camera import CameraModel
 from core.geometry.kinematics import Axis, Pose, turntable_motion, unit
 from core.geometry.targets import Target
@@ -98,7 +99,7 @@ class Rig:
     targets: dict[str, TwinTarget] = field(default_factory=dict)
 
     def camera_in_world(self, camera: str, pan_deg: float = 0.0, tilt_deg: float = 0.0) -> Pose:
-        """T_world_cam at the given true angles."""
+        """The camera in the world (x_world = R x_camera + t) at the given true angles."""
         pose = self.cameras[camera].pose_in_world
         return self.turntable.motion(pan_deg, tilt_deg) if pose is None else pose
 
@@ -110,15 +111,13 @@ class Rig:
 
     def board_in_camera(self, camera: str, board_in_world: Pose, pan_deg: float = 0.0,
                         tilt_deg: float = 0.0) -> Pose:
-        """T_cam_board: x_cam = R @ x_board + t."""
+        """The board in the camera: x_camera = R @ x_board + t."""
         return board_in_world.then(self.camera_in_world(camera, pan_deg, tilt_deg).inverse())
 
     def to_document(self) -> dict:
         cameras = {}
         for name, cam in self.cameras.items():
-            entry = {"image_size": list(cam.model.image_size),
-                     "camera_matrix": cam.model.camera_matrix.tolist(),
-                     "dist_coeffs": cam.model.dist_coeffs.tolist()}
+            entry = plain(camera_model_document(cam.model))
             if cam.pose_in_world is not None:
                 entry["pose"] = cam.pose_in_world.to_spec()
             cameras[name] = entry
@@ -181,7 +180,7 @@ def rig_from_document(doc: dict, where: str = "rig") -> Rig:
         if not isinstance(spec, dict):
             raise InputError("a camera must be a mapping", place)
         check_image_size(spec.get("image_size"), place)
-        model = camera_model({"cameras": {name: spec}}, name, where)
+        model = read_camera_model(Fields(spec, place))
         pose = None
         if name != "main":
             if "pose" not in spec:

@@ -3,9 +3,9 @@
 Each scenario plans its shots on a rig (the built-in one or the user's `rig.yaml`),
 renders every frame in which a camera sees the whole target (never a frame with the
 target partly outside the image), and writes into a folder: the images,
-`imageset.yaml` (marked as simulated), `truth.yaml` (the keys of calibration.yaml
-filled with the true values, plus the truth of every frame) and `rig.yaml` (the rig,
-to copy and change). The same seed gives the same images.
+`imageset.yaml` (marked as simulated), `truth.yaml` (a calibration file of the true
+values, plus the truth of every frame: `core.twin.truth`) and `rig.yaml` (the rig, to
+copy and change). The same seed gives the same images.
 
 Scenarios: intrinsics; offset (seed 000: the camera turns about the pan axis before a
 static board); axes (seed 001: a board on the turntable, four auxiliary cameras, rig
@@ -25,14 +25,18 @@ from pathlib import Path
 
 import numpy as np
 
+from core.calibration.document import save_calibration
+from core.calibration.offset import OffsetFigures
+from core.calibration.provenance import ImageSetRef
 from core.errors import InputError
 from core.files import dump_yaml, write_atomically, write_png
 from core.formats.imageset import CameraEntry, Frame, ImageSet
 from core.geometry.camera import CameraModel
-from core.geometry.kinematics import Pose, miss_distance_mm, skew_angle_deg, unit
+from core.geometry.kinematics import Pose, unit
 from core.geometry.targets import Target
 from core.jobs import Job, Progress
 from core.twin.rig import Rig, TwinCamera, board_facing, check_image_size, default_rig, sees
+from core.twin.truth import TRUTH_FILE, TruthParts, truth_calibration
 
 CALIBRATION_BOARD = Target("chessboard", (11, 8), 15.0)  # held by hand for intrinsics
 INTRINSICS_VIEWS = 15
@@ -78,7 +82,7 @@ class Shot:
 @dataclass
 class Plan:
     shots: list[Shot] = field(default_factory=list)
-    truth: dict = field(default_factory=dict)
+    truth: TruthParts = field(default_factory=TruthParts)
     targets: dict[str, Target] = field(default_factory=dict)
     counts: dict[tuple[str, str], int] = field(default_factory=dict)  # frames per camera, role
     next_shot: int = 0
@@ -159,10 +163,9 @@ def _plan_offset(rig: Rig, options, rng, plan: Plan) -> None:
     centre = -foot
     distance = float(np.linalg.norm(foot))
     azimuth = float(np.degrees(np.arctan2(centre @ x_perp, centre @ z_perp)))
-    plan.truth["offset"] = {
-        "distance_mm": distance, "azimuth_deg": azimuth, "move_camera_mm": foot,
-        "move_world_mm": {"dY": abs(distance * np.sin(np.radians(azimuth))),
-                          "dZ": abs(distance * np.cos(np.radians(azimuth)))}}
+    plan.truth.offset = OffsetFigures(
+        distance, azimuth, foot, (abs(distance * np.sin(np.radians(azimuth))),
+                                  abs(distance * np.cos(np.radians(azimuth)))))
 
 
 ALIGNMENT_ERROR_MM = 0.05  # one sigma per axis: how well an operator follows the move
@@ -181,9 +184,8 @@ def _plan_offset_check(rig: Rig, rng, plan: Plan, move: np.ndarray, wall: Pose) 
         true = moved.turntable.true_angles(float(pan), 0.0, rng)
         _add(plan, moved, "main", "wall", wall_moved, "offset-verify", (float(pan), 0.0), true,
              plan.new_shot(), tilt_in_frame=False)
-    plan.truth["offset_after_move"] = {
-        "distance_mm": moved.turntable.pan.distance_to(np.zeros(3)),
-        "alignment_error_mm": error}
+    plan.truth.after_move = {"distance_mm": moved.turntable.pan.distance_to(np.zeros(3)),
+                             "alignment_error_mm": error}
 
 
 def _plan_axes(rig: Rig, options, rng, plan: Plan) -> None:
@@ -231,10 +233,9 @@ def _plan_axes(rig: Rig, options, rng, plan: Plan) -> None:
         raise InputError(f"camera(s) {', '.join(blind)} never see the whole board 'board' "
                          "over the pan and tilt sweeps")
     reference = rig.camera_in_world(REFERENCE).inverse()  # world -> aux1
-    plan.truth["rig_reference"] = REFERENCE
-    plan.truth["main_in_reference"] = reference.to_spec()  # main at zero is the world
-    plan.truth["aux_poses"] = {c: rig.camera_in_world(c).then(reference).to_spec() for c in aux}
-    plan.truth["turntable"] = _turntable_truth(rig)
+    plan.truth.main_in_reference = reference  # main at zero is the world
+    plan.truth.aux_poses = {c: rig.camera_in_world(c).then(reference) for c in aux}
+    plan.truth.turntable = True
 
 
 def _plan_localize(rig: Rig, options, rng, plan: Plan) -> None:
@@ -261,9 +262,9 @@ def _plan_localize(rig: Rig, options, rng, plan: Plan) -> None:
             raise InputError(f"the main camera never sees the whole target 'dots' at {name} "
                              f"({distance:.0f} mm away, turned to pan {pan:.1f}, tilt "
                              f"{tilt:.1f} deg): the target is outside its view or too small in it")
-        positions[name] = {"xyz": centre}
-    plan.truth["localization"] = {"frame": "main", "positions": positions}
-    plan.truth["turntable"] = _turntable_truth(rig)
+        positions[name] = centre
+    plan.truth.positions = positions
+    plan.truth.turntable = True
 
 
 def _point_at(rig: Rig, point: np.ndarray) -> tuple[float, float]:
@@ -289,15 +290,6 @@ def _plan_full(rig: Rig, options, rng, plan: Plan) -> None:
     _plan_axes(rig, options, rng, plan)
     _plan_offset(rig, options, rng, plan)
     _plan_localize(rig, options, rng, plan)
-
-
-def _turntable_truth(rig: Rig) -> dict:
-    table = rig.turntable
-    return {"frame": "main", "pan": table.pan.to_spec(), "tilt": table.tilt.to_spec(),
-            "reading_noise_deg": table.reading_noise_deg,
-            "reading_offset_deg": list(table.reading_offset_deg),
-            "skew_deg": skew_angle_deg(table.pan, table.tilt),
-            "miss_distance_mm": miss_distance_mm(table.pan, table.tilt)}
 
 
 SCENARIOS: dict[str, Scenario] = {
@@ -333,17 +325,17 @@ def simulate(name: str, folder: str | os.PathLike, seed: int = 0,
         raise InputError(f"cannot create the folder ({exc.strerror})", str(folder)) from None
     yield from _render_all(folder, rig, plan, seed, options)
     cameras = list(dict.fromkeys(s.frame.camera for s in plan.shots))
-    truth = {"rotvis_calibration": 1, "simulated": {"scenario": name, "seed": seed},
-             "cameras": {c: _camera_truth(rig, c, plan.truth) for c in cameras}}
-    truth.update({k: v for k, v in plan.truth.items() if k != "aux_poses"})
-    truth["frames"] = [s.truth for s in plan.shots]
-    write_atomically(folder / "truth.yaml", dump_yaml(truth))
     write_atomically(folder / "rig.yaml", dump_yaml(rig.to_document()))
     imageset = ImageSet(folder=folder, targets=plan.targets,
                         cameras={c: CameraEntry() for c in cameras},
                         frames=[s.frame for s in plan.shots],
                         extra={"simulated": {"scenario": name, "seed": seed}})
-    return imageset.save()
+    manifest = imageset.save()
+    truth = truth_calibration(rig, cameras, plan.truth, REFERENCE,
+                              ImageSetRef(manifest.resolve(), imageset.sha256()),
+                              [s.truth for s in plan.shots], name, seed)
+    save_calibration(folder / TRUTH_FILE, truth)
+    return manifest
 
 
 def _adjusted(rig: Rig, options: SimulationOptions) -> Rig:
@@ -365,15 +357,6 @@ def _adjusted(rig: Rig, options: SimulationOptions) -> Rig:
         cameras["main"] = TwinCamera(CameraModel(k, model.dist_coeffs, (width, height)))
         rig = replace(rig, cameras=cameras)
     return rig
-
-
-def _camera_truth(rig: Rig, camera: str, truth: dict) -> dict:
-    model = rig.cameras[camera].model
-    entry = {"image_size": list(model.image_size), "camera_matrix": model.camera_matrix,
-             "dist_coeffs": model.dist_coeffs}
-    if camera in truth.get("aux_poses", {}):
-        entry["pose_in_reference"] = truth["aux_poses"][camera]
-    return entry
 
 
 def _render_all(folder: Path, rig: Rig, plan: Plan, seed: int,

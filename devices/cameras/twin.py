@@ -110,7 +110,7 @@ class TwinHandheldCamera:
         return tuple(self.model.image_size)
 
     def board_pose(self, step: int) -> tuple[np.ndarray, np.ndarray]:
-        """R_cam_board, t_cam_board_mm at grab number `step`."""
+        """R_board_in_camera, t_board_in_camera_mm at grab number `step`."""
         from scipy.spatial.transform import Rotation, Slerp
 
         from core.twin.poses import board_views

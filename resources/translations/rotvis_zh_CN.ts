@@ -406,6 +406,10 @@
         <translation>视野内没有标定板：未采集。</translation>
     </message>
     <message>
+        <source>No view taken yet.</source>
+        <translation>尚未拍摄视图。</translation>
+    </message>
+    <message>
         <source>{views} views; {covered:.0f} % of the image covered; written to {folder}</source>
         <translation>{views} 幅视图；图像覆盖 {covered:.0f} %；已写入 {folder}</translation>
     </message>
@@ -542,8 +546,16 @@
         <translation>项目文件夹</translation>
     </message>
     <message>
+        <source>calibration.yaml does not read: {reason}. It is left as it is; results are written beside it.</source>
+        <translation>无法读取 calibration.yaml：{reason}。该文件保持原样；结果写入其旁边的新文件。</translation>
+    </message>
+    <message>
         <source>Nothing calibrated in this project yet.</source>
         <translation>本项目尚未进行任何标定。</translation>
+    </message>
+    <message>
+        <source>Not marked: {reason}</source>
+        <translation>未标记：{reason}</translation>
     </message>
     <message>
         <source>Report not written: {reason}</source>
@@ -564,6 +576,10 @@
     <message>
         <source>Write the report</source>
         <translation>生成报告</translation>
+    </message>
+    <message>
+        <source>The main camera was moved…</source>
+        <translation>主相机已移动…</translation>
     </message>
     <message>
         <source>Quit</source>
@@ -663,6 +679,10 @@
         <translation>或使用图像集</translation>
     </message>
     <message>
+        <source>Planned with the simulated camera&apos;s true intrinsics: calibration.yaml has none of the main camera yet.</source>
+        <translation>按仿真相机的真实内参规划：calibration.yaml 中还没有主相机的内参。</translation>
+    </message>
+    <message>
         <source>The planner needs the main camera&apos;s intrinsics: calibrate them first (Camera intrinsics).</source>
         <translation>规划器需要主相机的内参：请先标定内参（相机内参）。</translation>
     </message>
@@ -738,8 +758,8 @@
         <translation>误差 (mm)</translation>
     </message>
     <message>
-        <source>localization: {count} position(s); wrote {path}</source>
-        <translation>定位：{count} 个点位；已写入 {path}</translation>
+        <source>localization: {count} position(s)</source>
+        <translation>定位：{count} 个位置</translation>
     </message>
     <message>
         <source>Reference distances</source>
@@ -844,10 +864,6 @@
         <translation>容差 (mm)</translation>
     </message>
     <message>
-        <source>The optical centre is {distance} mm from the pan axis, at azimuth {azimuth_deg:.2f}°. Move the camera by x {x_mm:+.3f}, y {y_mm:+.3f}, z {z_mm:+.3f} mm (its own axes) to put it on the axis.</source>
-        <translation>光心距方位轴 {distance} mm，方位角 {azimuth_deg:.2f}°。将相机沿其自身坐标轴移动 x {x_mm:+.3f}、y {y_mm:+.3f}、z {z_mm:+.3f} mm，即可使光心位于方位轴上。</translation>
-    </message>
-    <message>
         <source>optical centre</source>
         <translation>光心</translation>
     </message>
@@ -856,8 +872,8 @@
         <translation>方位轴</translation>
     </message>
     <message>
-        <source>offset: {distance_mm:.3f} mm; wrote {path}</source>
-        <translation>光心偏距：{distance_mm:.3f} mm；已写入 {path}</translation>
+        <source>The optical centre is {distance} from the pan axis, at azimuth {azimuth}. Move the camera by x {x_mm:+.3f}, y {y_mm:+.3f}, z {z_mm:+.3f} mm (its own axes) to put it on the axis.</source>
+        <translation>光心距方位轴 {distance}，方位角 {azimuth}。将相机沿其自身坐标轴移动 x {x_mm:+.3f}、y {y_mm:+.3f}、z {z_mm:+.3f} mm，即可使光心位于轴上。</translation>
     </message>
     <message>
         <source>along x: {move_mm:+.3f} mm</source>
@@ -908,6 +924,10 @@
         <translation>距离 ± 1σ</translation>
     </message>
     <message>
+        <source>calibration.yaml has no intrinsics of the main camera: calibrate them first (Camera intrinsics).</source>
+        <translation>calibration.yaml 中没有主相机的内参：请先标定（相机内参）。</translation>
+    </message>
+    <message>
         <source>step {step}: {distance_mm:.3f} ± {std_mm:.3f} mm from the axis</source>
         <translation>第 {step} 步：距方位轴 {distance_mm:.3f} ± {std_mm:.3f} mm</translation>
     </message>
@@ -928,8 +948,12 @@
         <translation>对准：移动 {moves} 次后距方位轴 {distance_mm:.3f} mm</translation>
     </message>
     <message>
-        <source>The main camera has moved: the registration and the axes in calibration.yaml are of its old place; take the axes again before localizing.</source>
-        <translation>主相机已移动：calibration.yaml 中的配准与转轴仍属于其原位置；定位前请重新标定转轴。</translation>
+        <source>alignment: the move is not recorded: {reason}</source>
+        <translation>对准：未记录此次移动：{reason}</translation>
+    </message>
+    <message>
+        <source>The main camera has moved: the registration, the axes and the offset in calibration.yaml are of its old place and now marked stale; take the axes again before localizing.</source>
+        <translation>主相机已移动：calibration.yaml 中的配准、转轴和光心偏距属于其原位置，现已标记为失效；定位前请重新标定转轴。</translation>
     </message>
     <message>
         <source>alignment: {sentence}</source>
@@ -949,22 +973,37 @@
     </message>
 </context>
 <context>
+    <name>Results</name>
+    <message>
+        <source>Not written: {reason}</source>
+        <translation>未写入：{reason}</translation>
+    </message>
+    <message>
+        <source>Written to {file}</source>
+        <translation>已写入 {file}</translation>
+    </message>
+    <message>
+        <source>{what} cannot be used: stale since {since} ({because}). Take them again with the wizard {wizard}.</source>
+        <translation>{what}不能使用：自 {since} 起已失效（{because}）。请用向导“{wizard}”重新标定。</translation>
+    </message>
+</context>
+<context>
     <name>ResultsPage</name>
     <message>
         <source>The rig and the axes</source>
         <translation>相机组与转轴</translation>
     </message>
     <message>
-        <source>Pan axis ± {pan_deg:.4f}° and ± {pan_mm:.3f} mm, tilt axis ± {tilt_deg:.4f}° and ± {tilt_mm:.3f} mm (in {frame}). Tilt is {skew_deg:.3f}° from perpendicular to pan and misses it by {miss_mm:.3f} mm. The board points lie {pan_rms_mm:.3f} and {tilt_rms_mm:.3f} mm from their circles; the turntable&apos;s readings err by {noise_deg:.4f}° (one sigma). {left_out} frame(s) left out as disagreeing.</source>
-        <translation>方位轴 ± {pan_deg:.4f}°、± {pan_mm:.3f} mm，俯仰轴 ± {tilt_deg:.4f}°、± {tilt_mm:.3f} mm（{frame} 坐标系）。俯仰轴与方位轴的垂直度偏差为 {skew_deg:.3f}°，异面距离为 {miss_mm:.3f} mm。标定板各点偏离其圆周 {pan_rms_mm:.3f} mm（方位）和 {tilt_rms_mm:.3f} mm（俯仰）；转台读数误差为 {noise_deg:.4f}°（1σ）。{left_out} 帧因与其余帧不一致而被剔除。</translation>
-    </message>
-    <message>
         <source>The board was not found in {missed} of the {images} images (a camera that did not see all of it); they were left out.</source>
         <translation>在 {images} 幅图像中有 {missed} 幅未找到标定板（相机未看到完整的标定板）；这些图像已被剔除。</translation>
     </message>
     <message>
-        <source>axes: skew {skew_deg:.3f} deg, miss {miss_mm:.3f} mm; wrote {path}</source>
-        <translation>转轴：垂直度偏差 {skew_deg:.3f}°，异面距离 {miss_mm:.3f} mm；已写入 {path}</translation>
+        <source>Pan axis ± {pan_deg} and ± {pan_mm}, tilt axis ± {tilt_deg} and ± {tilt_mm} (in {frame}). Tilt is {skew_deg} from perpendicular to pan and misses it by {miss_mm}. The board points lie {pan_rms_mm} and {tilt_rms_mm} from their circles; the turntable&apos;s readings err by {noise_deg} (one sigma). {left_out} frame(s) left out as disagreeing.</source>
+        <translation>方位轴 ± {pan_deg}、± {pan_mm}，俯仰轴 ± {tilt_deg}、± {tilt_mm}（在 {frame} 坐标系中）。俯仰轴与方位轴的垂直度偏差为 {skew_deg}，异面距离为 {miss_mm}。标定板点到其圆的距离为 {pan_rms_mm} 和 {tilt_rms_mm}；转台读数误差为 {noise_deg}（一倍标准差）。{left_out} 帧因与其余帧不一致而被剔除。</translation>
+    </message>
+    <message>
+        <source>axes: skew {skew_deg}, miss {miss_mm}</source>
+        <translation>转轴：垂直度偏差 {skew_deg}，异面距离 {miss_mm}</translation>
     </message>
     <message>
         <source>x (mm), main camera at zero</source>
@@ -999,12 +1038,12 @@
         <translation>相机</translation>
     </message>
     <message>
-        <source>RMS (px)</source>
-        <translation>均方根 (px)</translation>
-    </message>
-    <message>
         <source>views</source>
         <translation>视图数</translation>
+    </message>
+    <message>
+        <source>RMS</source>
+        <translation>均方根误差</translation>
     </message>
     <message>
         <source>RMS error (px)</source>
@@ -1033,10 +1072,6 @@
     <message>
         <source> (from simulated images)</source>
         <translation>（来自仿真图像）</translation>
-    </message>
-    <message>
-        <source>Written to {file}</source>
-        <translation>已写入 {file}</translation>
     </message>
     <message>
         <source>{image}  left out</source>
@@ -1310,6 +1345,25 @@
     <message>
         <source>Export…</source>
         <translation>导出…</translation>
+    </message>
+</context>
+<context>
+    <name>Wizards</name>
+    <message>
+        <source>Camera intrinsics</source>
+        <translation>相机内参</translation>
+    </message>
+    <message>
+        <source>Auxiliary cameras and axes</source>
+        <translation>辅助相机与转轴</translation>
+    </message>
+    <message>
+        <source>Optical centre to pan axis</source>
+        <translation>光心到方位轴的距离</translation>
+    </message>
+    <message>
+        <source>Omnidirectional localization</source>
+        <translation>全方位定位</translation>
     </message>
 </context>
 </TS>

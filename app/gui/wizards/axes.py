@@ -7,26 +7,35 @@ the axes around the rig (3D, or from above without OpenGL) with the diagnostics 
 operator acts on.
 
 On the turntable the procedure is `core.acquisition.sequences.axes_procedure`, taken by
-`core.acquisition.sequences.acquire_per_target` (the twin's cameras render one target each: the
-turntable's board, or the reference board for the register shot), then
-`core.pipeline.run_batch(..., ["rig", "axes"])` on the cameras' intrinsics in the
-project's calibration.yaml (the intrinsics wizard writes them, one camera at a time);
-the other sources run `run_batch(..., ["intrinsics", "rig", "axes"])`, as `rotvis batch`
-does.
+`core.acquisition.sequences.acquire_per_target` (the twin's cameras render one target
+each: the turntable's board, or the reference board for the register shot) into a new
+set of the project's, then `core.pipeline.batch.run_batch(..., ["rig", "axes"])` on the
+cameras' intrinsics in the project's calibration.yaml (the intrinsics wizard writes
+them, one camera at a time); the other sources run `run_batch(..., ["intrinsics",
+"rig", "axes"])`, as `rotvis batch` does. The results go into calibration.yaml through
+`core.project.Project.commit`.
 """
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np
 
 from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
-from app.gui.widgets import TargetRow, offer_export, show_warnings, view_3d, warnings_label
+from app.gui.widgets import (
+    TargetRow,
+    commit_results,
+    offer_export,
+    show_warnings,
+    view_3d,
+    warnings_label,
+)
 from app.gui.wizards.job_page import JobPage
+from core.pipeline.context import RunOptions
 
 SOURCE, FIT, RESULTS = range(3)
+RUN_OPTIONS = RunOptions(by="the axes wizard")
 MAIN = "main"
 AUX = ("aux1", "aux2", "aux3", "aux4")
 BOARD, REFERENCE = "board", "ref"  # on the turntable; static, for the register shot
@@ -126,8 +135,8 @@ class SourcePage(QtWidgets.QWizardPage):
     def turntable_problem(self) -> str | None:
         """Why the procedure cannot start on the turntable, in one sentence; None when it
         can (every camera configured, a tilt axis, every camera's intrinsics known)."""
-        from core.calibration.document import camera_model, load_calibration
-        from core.errors import InputError
+        from core.errors import RotvisError
+        from core.project import Project
 
         names = (MAIN, *AUX)
         absent = [name for name in names if name not in self.devices.config.cameras]
@@ -138,17 +147,11 @@ class SourcePage(QtWidgets.QWizardPage):
         if "tilt" not in self.devices.turntable_axes:
             return self.tr("The turntable has no tilt axis: seed 001's procedure sweeps pan "
                            "and tilt (Rig, Hardware…).")
-        path = self.project / "calibration.yaml"
         try:
-            calibration = load_calibration(path) if path.exists() else {}
-        except InputError as exc:
+            calibration = Project(self.project).calibration()
+        except RotvisError as exc:
             return str(exc)
-        missing = []
-        for name in names:
-            try:
-                camera_model(calibration, name, path)
-            except InputError:
-                missing.append(name)
+        missing = [name for name in names if name not in calibration.cameras]
         if not missing:
             return None
         if self.devices.simulated:
@@ -210,14 +213,17 @@ class FitPage(JobPage):
 
         def job():
             from core.formats.imageset import load_imageset
-            from core.pipeline import run_batch
+            from core.pipeline.batch import run_batch
+            from core.project import Project
             from core.twin.scenarios import simulate
 
             manifest = saved
             if manifest is None:
-                manifest = yield from simulate("rig-and-axes", project / "axes-set")
+                manifest = yield from simulate("rig-and-axes",
+                                               Project(project).new_set("axes-simulated"))
             imageset = load_imageset(manifest)
-            batch = yield from run_batch(imageset, ["intrinsics", "rig", "axes"])
+            batch = yield from run_batch(imageset, None, ["intrinsics", "rig", "axes"],
+                                         RUN_OPTIONS)
             return imageset, batch
 
         self.start(job)
@@ -241,24 +247,26 @@ class FitPage(JobPage):
         except InputError as exc:
             self._stopped(str(exc))
             return
+        from core.project import Project
+
+        project = Project(self.project)
         if sequence != self.sequence or self.result is not None or self.folder is None:
-            self.folder = self.project / f"axes-{time.strftime('%Y%m%d-%H%M%S')}"
+            self.folder = project.new_set("axes")  # else: the one stopped part way
         self.sequence = sequence
         for name in AUX:
             self.views.show_image(name, None)
-        folder, calibration = self.folder, self.project / "calibration.yaml"
+        folder = self.folder
         simulated = any(devices.is_twin(name) for name in sequence.cameras)
 
         def job():
-            from core.calibration.document import load_calibration
             from core.formats.imageset import load_imageset
-            from core.pipeline import run_batch
+            from core.pipeline.batch import run_batch
 
-            base = load_calibration(calibration)
+            base = project.calibration()
             manifest = yield from acquire_per_target(sequence, folder, devices.turntable,
                                                      devices.camera, simulated=simulated)
             imageset = load_imageset(manifest)
-            batch = yield from run_batch(imageset, ["rig", "axes"], base=base)
+            batch = yield from run_batch(imageset, base, ["rig", "axes"], RUN_OPTIONS)
             return imageset, batch
 
         self.start(job)
@@ -292,29 +300,37 @@ class ResultsPage(QtWidgets.QWizardPage):
         self.warnings = warnings_label()
         layout.addWidget(self.warnings)
         layout.addLayout(self.holder, 1)
+        self.written = QtWidgets.QLabel()
+        self.written.setWordWrap(True)
+        layout.addWidget(self.written)
         self.view = None
 
     def initializePage(self) -> None:
-        from core.calibration.document import load_calibration, merge_calibration, save_calibration
+        from core.calibration.document import Calibration
+        from core.pipeline.axes import summarize
+        from core.project import Project
 
         imageset, batch = self.wizard().page(FIT).result
         self._thumbnails(imageset, batch)
         show_warnings(self.warnings, batch.warnings, self.wizard().log)
-        calibration = batch.calibration
-        table = calibration["turntable"]
-        pan, tilt = table["pan"], table["tilt"]
+        computed = Calibration().with_results(batch.sections)
+        table = computed.turntable
+        [shown] = summarize(computed, None)
+
+        def text(key: str) -> str:
+            return shown.figure(f"turntable.{key}").text
+
         summary = self.tr(
-            "Pan axis ± {pan_deg:.4f}° and ± {pan_mm:.3f} mm, tilt axis ± {tilt_deg:.4f}° and "
-            "± {tilt_mm:.3f} mm (in {frame}). Tilt is {skew_deg:.3f}° from perpendicular to "
-            "pan and misses it by {miss_mm:.3f} mm. The board points lie {pan_rms_mm:.3f} and "
-            "{tilt_rms_mm:.3f} mm from their circles; the turntable's readings err by "
-            "{noise_deg:.4f}° (one sigma). {left_out} frame(s) left out as disagreeing.").format(
-            pan_deg=pan["direction_std_deg"], pan_mm=pan["point_std_mm"],
-            tilt_deg=tilt["direction_std_deg"], tilt_mm=tilt["point_std_mm"],
-            frame=table["frame"], skew_deg=table["skew_deg"],
-            miss_mm=table["miss_distance_mm"], pan_rms_mm=pan["rms_mm"],
-            tilt_rms_mm=tilt["rms_mm"], noise_deg=table["reading_noise_deg"],
-            left_out=len(table["frames_left_out"]))
+            "Pan axis ± {pan_deg} and ± {pan_mm}, tilt axis ± {tilt_deg} and ± {tilt_mm} "
+            "(in {frame}). Tilt is {skew_deg} from perpendicular to pan and misses it by "
+            "{miss_mm}. The board points lie {pan_rms_mm} and {tilt_rms_mm} from their "
+            "circles; the turntable's readings err by {noise_deg} (one sigma). {left_out} "
+            "frame(s) left out as disagreeing.").format(
+            pan_deg=text("pan.direction_std"), pan_mm=text("pan.point_std"),
+            tilt_deg=text("tilt.direction_std"), tilt_mm=text("tilt.point_std"),
+            frame=table.frame, skew_deg=text("skew"), miss_mm=text("miss"),
+            pan_rms_mm=text("pan.circles_rms"), tilt_rms_mm=text("tilt.circles_rms"),
+            noise_deg=text("reading_noise"), left_out=len(table.frames_left_out))
         detections = [d for step in ("rig", "axes") for d in batch.steps[step].detections]
         missed = sum(not d.found for d in detections)
         if missed:  # every camera takes every shot on the turntable: some see no board
@@ -323,14 +339,11 @@ class ResultsPage(QtWidgets.QWizardPage):
                 "did not see all of it); they were left out.").format(
                 missed=missed, images=len(detections))
         self.summary.setText(summary)
-        self._draw(calibration)
-        output = self.project / "calibration.yaml"
-        existing = load_calibration(output) if output.exists() else {}
-        save_calibration(output, merge_calibration(existing, calibration))
-        self.wizard().log(self.tr("axes: skew {skew_deg:.3f} deg, miss {miss_mm:.3f} mm; "
-                                  "wrote {path}").format(
-            skew_deg=table["skew_deg"], miss_mm=table["miss_distance_mm"], path=output))
-        self.wizard().written.emit(str(output))
+        self.wizard().log(self.tr("axes: skew {skew_deg}, miss {miss_mm}").format(
+            skew_deg=text("skew"), miss_mm=text("miss")))
+        self._draw(computed)
+        commit_results(self.wizard(), Project(self.project), batch.sections, self.written,
+                       "axes")
 
     def _thumbnails(self, imageset, batch) -> None:
         """Each auxiliary camera's first pan-sweep image in which the board was found (its
@@ -341,24 +354,29 @@ class ResultsPage(QtWidgets.QWizardPage):
             chosen = next((f for f in frames if f.image in found), frames[0] if frames else None)
             self.views.show_image(name, imageset.path_of(chosen.image) if chosen else None)
 
-    def _draw(self, calibration: dict) -> None:
-        from core.geometry.kinematics import Axis, Pose
-        from core.procedures.axes import board_circles
+    def _draw(self, calibration) -> None:
+        """The cameras, the axes and the circles the board's centre traces around them, in
+        the axes' frame (main once registered, else the reference camera)."""
+        from core.geometry.kinematics import Pose
 
         if self.view is not None:
             self.view.setParent(None)
-        to_main = Pose(calibration["main_in_reference"]["R"],
-                       calibration["main_in_reference"]["t"]).inverse()
-        centres = {"aux1": to_main.t}
-        for name in AUX[1:]:
-            placed = calibration["cameras"].get(name, {}).get("pose_in_reference")
-            if placed:
-                centres[name] = to_main.apply(np.asarray(placed["t"], float))
-        table = calibration["turntable"]
-        lines = {name: Axis(table[name]["direction"], table[name]["point"]) for name in
-                 ("pan", "tilt")}
-        points = np.array(list(centres.values()) + [np.zeros(3)])
-        circles = board_circles(table)  # in main, as the axes
+        table = calibration.turntable
+        registration = calibration.registration
+        # the cameras' places in the axes' frame
+        reference_into = (registration.main.pose.inverse() if table.frame == "main"
+                          and registration is not None else Pose.identity())
+        centres = {"aux1": reference_into.t}
+        if calibration.rig is not None:
+            for name, placed in calibration.rig.cameras.items():
+                centres[name] = reference_into.apply(placed.pose.t)
+        lines = {name: getattr(table.axes, name).axis for name in ("pan", "tilt")}
+        if table.frame == "main":
+            centres["main"] = np.zeros(3)
+        elif registration is not None:
+            centres["main"] = registration.main.pose.t
+        points = np.array(list(centres.values()))
+        circles = table.board_circles()  # in the axes' frame
         if opengl_available():
             import pyqtgraph.opengl as gl
 

@@ -5,20 +5,28 @@ the simulated rig render one; calibrate with progress and cancel; see every came
 result with its uncertainties and the per-view errors (outliers marked), leave views
 out and calibrate again, preview the undistorted images; write calibration.yaml.
 
-The work is `core`'s: `core.procedures.capture_guide` for the guidance, `core.pipeline.run_batch
-(..., ["intrinsics"])` for the calibration, as `rotvis intrinsics` does.
+The work is `core`'s: `core.procedures.capture_guide` for the guidance,
+`core.pipeline.batch.run_batch(..., ["intrinsics"])` for the calibration, as `rotvis
+intrinsics` does; every set taken goes into a new folder of the project's
+(`core.project.Project.new_set`), and the results into calibration.yaml through
+`core.project.Project.commit`.
 """
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np
 
 from app.gui.live_view import LiveView
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
-from app.gui.widgets import TargetRow, offer_export, show_warnings, warnings_label
+from app.gui.widgets import (
+    TargetRow,
+    commit_results,
+    offer_export,
+    show_warnings,
+    warnings_label,
+)
 from app.gui.wizards.job_page import JobPage
 from app.gui.worker import JobWorker
 
@@ -97,9 +105,10 @@ class SourcePage(QtWidgets.QWizardPage):
             self.path.setText(folder)
 
     def _simulate(self) -> None:
+        from core.project import Project
         from core.twin.scenarios import simulate
 
-        folder = self.project / "simulated-intrinsics"
+        folder = Project(self.project).new_set("intrinsics-simulated")
         self.saved.setChecked(True)
         self.simulate_button.setEnabled(False)
         self.status.setText(self.tr("The simulated rig is taking the images…"))
@@ -184,22 +193,18 @@ class LivePage(QtWidgets.QWizardPage):
         self._numbered = 0
 
     def initializePage(self) -> None:
-        from core.formats.imageset import CameraEntry, ImageSet
         from core.procedures.capture_guide import CaptureGuide
 
         source = self.wizard().page(SOURCE)
         name, target = source.camera.currentText(), source.target()
-        self.camera_name = name
+        self.camera_name, self.target = name, target
         try:
             self.camera = self.devices.camera(name, BOARD, held_by_hand=True)
             size = self.camera.image_size()
         except Exception as exc:  # a device's own words: one sentence
             self.status.setText(str(exc))
             return
-        folder = self.project / f"intrinsics-{name}-{time.strftime('%Y%m%d-%H%M%S')}"
-        self.imageset = ImageSet(folder, {BOARD: target}, {name: CameraEntry()})
-        if self.devices.config.cameras[name]["backend"] == "twin":
-            self.imageset.extra["simulated"] = {"acquired": "from the digital twin"}
+        self.imageset = None  # a new set of the project's at the first view taken
         self.guide = CaptureGuide(size, target.pattern_size)
         self._numbered, self._writes = 0, []
         self.taken.clear()
@@ -225,6 +230,8 @@ class LivePage(QtWidgets.QWizardPage):
         if self._points is None or self._image is None or self.guide is None:
             self.status.setText(self.tr("No board in view: nothing taken."))
             return
+        if self.imageset is None:
+            self.imageset = self._new_set()
         number = self._numbered
         self._numbered += 1
         image = f"img/intrinsics_{self.camera_name}_{number:04d}.png"
@@ -236,6 +243,18 @@ class LivePage(QtWidgets.QWizardPage):
         self._previous = None  # the next capture needs the board held still again
         self._show_guidance()
         self.completeChanged.emit()
+
+    def _new_set(self):
+        """The image set this capture goes into: a new folder of the project's, marked
+        simulated when the twin's camera takes it."""
+        from core.formats.imageset import CameraEntry, ImageSet
+        from core.project import Project
+
+        folder = Project(self.project).new_set(f"intrinsics-{self.camera_name}")
+        imageset = ImageSet(folder, {BOARD: self.target}, {self.camera_name: CameraEntry()})
+        if self.devices.is_twin(self.camera_name):
+            imageset.extra["simulated"] = {"acquired": "from the digital twin"}
+        return imageset
 
     def _remove(self) -> None:
         row = self.taken.currentRow()
@@ -275,6 +294,9 @@ class LivePage(QtWidgets.QWizardPage):
         coverage = self.guide.coverage()
         self.view.show_coverage(coverage.counts, self.guide.image_size)
         self.hint.setText(hint_text(self.guide.hint()))
+        if self.imageset is None:
+            self.status.setText(self.tr("No view taken yet."))
+            return
         self.status.setText(self.tr("{views} views; {covered:.0f} % of the image covered; "
                                     "written to {folder}").format(
             views=len(self.guide.views), covered=100 * coverage.covered_fraction,
@@ -333,13 +355,16 @@ class RunPage(JobPage):
 def _calibration(manifest, left_out: tuple[str, ...]):
     """The job that calibrates the set's intrinsics frames, leaving out `left_out`."""
     from core.formats.imageset import load_imageset
-    from core.pipeline import run_batch
+    from core.pipeline.batch import run_batch
+    from core.pipeline.context import RunOptions
     from core.procedures.intrinsics import IntrinsicsOptions
+
+    options = RunOptions(intrinsics=IntrinsicsOptions(left_out=left_out),
+                         by="the intrinsics wizard")
 
     def job():
         imageset = load_imageset(manifest)
-        report = yield from run_batch(imageset, ["intrinsics"],
-                                      intrinsics_options=IntrinsicsOptions(left_out=left_out))
+        report = yield from run_batch(imageset, None, ["intrinsics"], options)
         return imageset, report
 
     return job
@@ -354,9 +379,8 @@ class ResultsPage(QtWidgets.QWizardPage):
         self.project, self.pool = project, pool
         self.setTitle(self.tr("Results"))
         self.table = QtWidgets.QTableWidget(0, 7)
-        self.table.setHorizontalHeaderLabels([self.tr("camera"), "fx (px)", "fy (px)",
-                                              "cx (px)", "cy (px)", self.tr("RMS (px)"),
-                                              self.tr("views")])
+        self.table.setHorizontalHeaderLabels([self.tr("camera"), "fx", "fy", "cx", "cy",
+                                              self.tr("RMS"), self.tr("views")])
         self.table.horizontalHeader().setStretchLastSection(True)
         self.table.verticalHeader().setVisible(False)
         self.plot = pyqtgraph.PlotWidget()
@@ -406,35 +430,34 @@ class ResultsPage(QtWidgets.QWizardPage):
         self.show_result(*self.wizard().page(RUN).result)
 
     def show_result(self, imageset, batch) -> None:
-        from core.calibration.document import load_calibration, merge_calibration, save_calibration
+        from core.pipeline.intrinsics import camera_summary
+        from core.project import Project
 
         self.imageset, self.batch = imageset, batch
-        results = batch.steps["intrinsics"].intrinsics
+        results = batch.steps["intrinsics"].sections
         self.table.setRowCount(len(results))
         self.plot.clear()
         self.views.clear()
-        for row, (name, r) in enumerate(results.items()):
-            k, std = r.camera.camera_matrix, r.camera_matrix_std_px
-            cells = [name] + [f"{k[i, j]:.2f} ± {std[key]:.2f}" for key, (i, j) in
-                              (("fx", (0, 0)), ("fy", (1, 1)), ("cx", (0, 2)),
-                               ("cy", (1, 2)))] + [f"{r.rms_px:.3f}", str(r.views_used)]
+        for row, camera in enumerate(results):
+            summary = camera_summary(camera, None)
+            cells = [camera.name] + [summary.figure(f"{summary.key}.{key}").text
+                                     for key in ("fx", "fy", "cx", "cy", "rms", "views")]
             for column, text in enumerate(cells):
                 self.table.setItem(row, column, QtWidgets.QTableWidgetItem(text))
             if row == 0:
-                self._show_views(r)
+                self._show_views(camera)
         self.table.resizeColumnsToContents()
         self.table.setFixedHeight(self.table.horizontalHeader().height() + 4
                                   + sum(self.table.rowHeight(r) for r in range(len(results))))
-        output = self.project / "calibration.yaml"
-        existing = load_calibration(output) if output.exists() else {}
-        save_calibration(output, merge_calibration(existing, batch.calibration))
-        note = self.tr(" (from simulated images)") if "simulated" in imageset.extra else ""
-        self.written.setText(self.tr("Written to {file}").format(file=output) + note)
-        self.wizard().log(f"intrinsics: wrote {output}")
+        commit_results(self.wizard(), Project(self.project), batch.sections, self.written,
+                       "intrinsics")
+        if imageset.simulated:
+            self.written.setText(self.written.text() + self.tr(" (from simulated images)"))
         show_warnings(self.warnings, batch.warnings, self.wizard().log)
-        self.wizard().written.emit(str(output))
 
     def _show_views(self, result) -> None:
+        """A camera's views (`core.calibration.cameras.CameraIntrinsics`): their RMS, the
+        rejected in red, those left out listed to tick back in."""
         kept = list(result.per_view_rms_px.values())
         rejected = list(result.rejected_views.values())
         self.plot.addItem(pyqtgraph.BarGraphItem(x=list(range(len(kept))), height=kept,
@@ -443,10 +466,10 @@ class ResultsPage(QtWidgets.QWizardPage):
             self.plot.addItem(pyqtgraph.BarGraphItem(
                 x=list(range(len(kept), len(kept) + len(rejected))), height=rejected,
                 width=0.7, brush="#c0392b"))
-        self.camera = result.camera
+        self.camera = result.model
         rows = ([(image, rms, False) for image, rms in result.per_view_rms_px.items()]
                 + [(image, rms, True) for image, rms in result.rejected_views.items()]
-                + [(image, None, False) for image in result.options.left_out])
+                + [(image, None, False) for image in result.left_out_views])
         for image, rms, outlier in rows:
             text = (f"{Path(image).name}  {rms:.3f} px" if rms is not None
                     else self.tr("{image}  left out").format(image=Path(image).name))

@@ -5,10 +5,12 @@ the table against reference distances.
 
 It works on the rig's devices (`devices.rig_devices.RigDevices`: any configured
 controller, turned to a reading or jogged in steps, the twin's camera or a real one).
-The work is `core.acquisition.sequences.acquire` (one shot at a time) and `core.pipeline.run_batch
-(..., ["localize"])`, as `rotvis acquire` and `rotvis localize` do. When the main camera
-is the twin's, the operator also places the simulated target (distance, azimuth,
-elevation).
+The work is `core.acquisition.sequences.acquire` (one shot at a time, into a new set of
+the project's from the first capture on) and `core.pipeline.batch.run_batch(...,
+["localize"])`, as `rotvis acquire` and `rotvis localize` do; stale axes are refused with
+what to take again. The positions go into calibration.yaml through
+`core.project.Project.commit`. When the main camera is the twin's, the operator also
+places the simulated target (distance, azimuth, elevation).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ import numpy as np
 from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
 from app.gui.widgets import (
     TargetRow,
+    commit_results,
     number_box,
     offer_export,
     show_warnings,
@@ -29,9 +32,10 @@ from app.gui.widgets import (
 from app.gui.wizards.job_page import JobPage
 from app.gui.worker import JobWorker
 from core.jobs import Progress
+from core.pipeline.context import RunOptions
 
 TARGET = "dots"  # the twin's 7x7 circle grid
-SET_FOLDER = "localize-set"
+RUN_OPTIONS = RunOptions(by="the localization wizard")
 JOG_STEPS_DEG = (0.1, 1.0, 10.0)
 
 
@@ -129,6 +133,7 @@ class CapturePage(QtWidgets.QWizardPage):
         layout.addLayout(body, 1)
         layout.addWidget(self.status)
         self.worker = None
+        self.folder = None  # the session's image set, from its first capture
         self.frames = 0
         self.in_view = None  # whether the last image showed the whole target
 
@@ -258,7 +263,11 @@ class CapturePage(QtWidgets.QWizardPage):
         sequence = Sequence(self.devices.sequence_turntable(),
                             {"main": self.devices.config.cameras["main"]}, {TARGET: target},
                             [shot], self.devices.settle_s)
-        folder = self.project / SET_FOLDER
+        if self.folder is None:  # the session's set, new at its first capture
+            from core.project import Project
+
+            self.folder = Project(self.project).new_set("localize")
+        folder = self.folder
         turntable, camera, twin = self.turntable, self.camera, self.twin
         pan, tilt = self.pan.value(), self.tilt.value()
         self._run(lambda: acquire(sequence, folder, turntable, {"main": camera},
@@ -277,11 +286,9 @@ class CapturePage(QtWidgets.QWizardPage):
         self.wizard().log(self.tr("localization: {sentence}").format(sentence=sentence))
 
     def initializePage(self) -> None:
-        import shutil
-
         from core.errors import RotvisError
 
-        shutil.rmtree(self.project / SET_FOLDER, ignore_errors=True)  # a new session
+        self.folder = None  # a new session: a new set at its first capture
         self.frames = 0
         self.captured.clear()
         try:
@@ -302,17 +309,16 @@ class LocatePage(JobPage):
         self.project = project
 
     def initializePage(self) -> None:
-        project = self.project
+        from core.project import Project
+
+        project, folder = Project(self.project), self.wizard().page(0).folder
 
         def job():
-            from core.calibration.document import load_calibration
             from core.formats.imageset import load_imageset
-            from core.pipeline import run_batch
+            from core.pipeline.batch import run_batch
 
-            calibration_file = project / "calibration.yaml"
-            base = load_calibration(calibration_file) if calibration_file.exists() else {}
-            batch = yield from run_batch(load_imageset(project / SET_FOLDER), ["localize"],
-                                         base=base)
+            batch = yield from run_batch(load_imageset(folder), project.calibration(),
+                                         ["localize"], RUN_OPTIONS)
             return batch
 
         self.start(job)
@@ -343,9 +349,12 @@ class PositionsPage(QtWidgets.QWizardPage):
             table.setMaximumHeight(150)
             table.horizontalHeader().setStretchLastSection(True)
         self.warnings = warnings_label()
+        self.written = QtWidgets.QLabel()
+        self.written.setWordWrap(True)
         layout = QtWidgets.QVBoxLayout(self)
         layout.addWidget(self.table)
         layout.addWidget(self.warnings)
+        layout.addWidget(self.written)
         layout.addWidget(self.notice)
         layout.addLayout(self.view_holder, 3)
         layout.addWidget(reference, 0, QtCore.Qt.AlignLeft)
@@ -354,24 +363,26 @@ class PositionsPage(QtWidgets.QWizardPage):
         self.view = None
 
     def initializePage(self) -> None:
-        from core.calibration.document import load_calibration, merge_calibration, save_calibration
+        from core.calibration.document import Calibration
+        from core.pipeline.localize import summarize
+        from core.project import Project
 
         batch = self.wizard().page(1).result
         show_warnings(self.warnings, batch.warnings, self.wizard().log)
-        located = batch.calibration["localization"]
-        self.positions = located["positions"]
+        located = batch.steps["localize"].section("localization")
+        [shown] = summarize(Calibration().with_results([located]), None)
+        self.positions = located.positions
         self.table.setRowCount(len(self.positions))
         for row, (name, p) in enumerate(self.positions.items()):
-            for column, text in enumerate([name, *(f"{v:.2f}" for v in p["xyz"]),
-                                           f"{p['std_mm']:.3f}", str(p["frames"])]):
+            xyz = shown.figure(f"localization.{name}")
+            for column, text in enumerate([name, *(f"{v:.2f}" for v in p.xyz_mm),
+                                           xyz.text.rsplit("± ", 1)[-1], str(p.frames)]):
                 self.table.setItem(row, column, QtWidgets.QTableWidgetItem(text))
-        self._draw(np.array([p["xyz"] for p in self.positions.values()]))
-        output = self.project / "calibration.yaml"
-        existing = load_calibration(output) if output.exists() else {}
-        save_calibration(output, merge_calibration(existing, {"localization": located}))
-        self.wizard().log(self.tr("localization: {count} position(s); wrote {path}").format(
-            count=len(self.positions), path=output))
-        self.wizard().written.emit(str(output))
+        self._draw(np.array([p.xyz_mm for p in self.positions.values()]))
+        self.wizard().log(self.tr("localization: {count} position(s)").format(
+            count=len(self.positions)))
+        commit_results(self.wizard(), Project(self.project), batch.sections, self.written,
+                       "localization")
 
     def _draw(self, xyz: np.ndarray) -> None:
         if self.view is not None:
@@ -388,7 +399,7 @@ class PositionsPage(QtWidgets.QWizardPage):
 
     def compare(self, path: str) -> None:
         from core.errors import InputError
-        from core.procedures.localize import read_reference_distances, reference_comparison
+        from core.formats.positions import read_reference_distances, reference_comparison
 
         try:
             rows = reference_comparison(self.positions, read_reference_distances(path))
@@ -397,9 +408,9 @@ class PositionsPage(QtWidgets.QWizardPage):
             return
         self.comparison.setRowCount(len(rows))
         for k, r in enumerate(rows):
-            for column, text in enumerate([r["from"], r["to"], f"{r['reference_mm']:.3f}",
-                                           f"{r['measured_mm']:.3f}",
-                                           f"{r['error_mm']:+.3f} ± {r['std_mm']:.3f}"]):
+            for column, text in enumerate([r.start, r.end, f"{r.reference_mm:.3f}",
+                                           f"{r.measured_mm:.3f}",
+                                           f"{r.error_mm:+.3f} ± {r.std_mm:.3f}"]):
                 self.comparison.setItem(k, column, QtWidgets.QTableWidgetItem(text))
 
 

@@ -8,8 +8,11 @@ result is written to calibration.yaml.
 
 It works on the rig's devices (`devices.rig_devices.RigDevices`: any configured
 controller, the twin's cameras or real ones) or on a saved image set. The work is
-`core.acquisition.sequences.acquire`, `core.pipeline.run_batch(..., ["offset"])` and
-`core.procedures.alignment.align`, as `rotvis acquire`, `rotvis offset` and `rotvis align` do.
+`core.acquisition.sequences.acquire` (into a new set of the project's for every sweep),
+`core.pipeline.batch.run_batch(..., ["offset"])` and `core.procedures.alignment.align`,
+as `rotvis acquire`, `rotvis offset` and `rotvis align` do; the results go into
+calibration.yaml through `core.project.Project.commit`, and a move of the camera (by the
+stage, or by hand before Verify) marks stale what depended on its place.
 """
 
 from __future__ import annotations
@@ -19,13 +22,21 @@ from pathlib import Path
 import numpy as np
 
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
-from app.gui.widgets import TargetRow, number_box, offer_export, show_warnings, warnings_label
+from app.gui.widgets import (
+    TargetRow,
+    commit_results,
+    number_box,
+    offer_export,
+    show_warnings,
+    warnings_label,
+)
 from app.gui.wizards.job_page import JobPage
 from app.gui.worker import JobWorker
+from core.pipeline.context import RunOptions
 
 BOARD = "wall"  # the twin's static board before the main camera
 CAMERA = "main"
-SWEEP_FOLDER = "offset-sweep"
+RUN_OPTIONS = RunOptions(by="the offset wizard")
 # each measurement of the alignment loop (and each check of a hand move): near the axis
 # a short sweep cannot tell the direction across it (core.procedures.alignment)
 ALIGNMENT_SWEEP_DEG = [float(a) for a in np.arange(-10.0, 10.5, 2.0)]
@@ -43,6 +54,7 @@ class PlanPage(QtWidgets.QWizardPage):
         super().__init__()
         self.project, self.pool, self.devices = project, pool, devices
         self.worker = None
+        self.plan_note = ""
         self.setTitle(self.tr("The sweep"))
         self.setSubTitle(self.tr("The camera turns about the pan axis before a static board. "
                                  "Ask for an accuracy: the planner finds the shortest sweep "
@@ -88,53 +100,52 @@ class PlanPage(QtWidgets.QWizardPage):
             return self.devices.rig.targets[BOARD].target
         return self.board.target("board")
 
-    def planning_guesses(self) -> tuple[float, float, float]:
+    def planning_guesses(self, calibration) -> tuple[float, float, float]:
         """The corner noise (px), the turntable's reading noise (deg) and the offset (mm)
         the plan assumes: the project's calibration where it has them (the camera's RMS,
         the axes' reading noise, an earlier offset), else the twin's or typical ones."""
-        from core.calibration.document import load_calibration
-        from core.errors import InputError
-
-        path = self.project / "calibration.yaml"
-        try:
-            doc = load_calibration(path) if path.exists() else {}
-        except InputError:
-            doc = {}
-        noise_px = doc.get("cameras", {}).get(CAMERA, {}).get("rms_px") or PLAN_NOISE_PX
-        reading = (doc.get("turntable", {}).get("reading_noise_deg")
+        camera = calibration.cameras.get(CAMERA)
+        noise_px = (camera.rms_px if camera is not None else None) or PLAN_NOISE_PX
+        table, offset = calibration.turntable, calibration.offset
+        reading = ((table.reading_noise_deg if table is not None else None)
                    or (self.devices.rig.turntable.reading_noise_deg
                        if self.devices.config.turntable.driver == "sim"
                        else PLAN_READING_NOISE_DEG))
-        offset_mm = doc.get("offset", {}).get("distance_mm") or PLAN_OFFSET_MM
+        offset_mm = (offset.figures.distance_mm if offset is not None else None) or PLAN_OFFSET_MM
         return float(noise_px), float(reading), float(offset_mm)
 
-    def camera_model(self):
-        """The main camera's intrinsics: the project's calibration, else the twin's; None
-        when neither has them."""
-        from core.calibration.document import camera_model, load_calibration
-        from core.errors import InputError
-
-        path = self.project / "calibration.yaml"
-        try:
-            return camera_model(load_calibration(path), CAMERA, path)
-        except (InputError, OSError):
-            pass
+    def camera_model(self, calibration):
+        """The main camera's intrinsics and what to say of them: the project's
+        calibration's; else, on the simulated rig, the twin's camera as it truly is (said
+        so: the plan is then only as good as the real calibration will be); else None."""
+        found = calibration.cameras.get(CAMERA)
+        if found is not None:
+            return found.model, ""
         if self.devices.is_twin(CAMERA):
-            return self.devices.rig.cameras[CAMERA].model
-        return None
+            return self.devices.rig.cameras[CAMERA].model, self.tr(
+                "Planned with the simulated camera's true intrinsics: calibration.yaml has "
+                "none of the main camera yet.")
+        return None, ""
 
     def plan(self) -> None:
         """The planner's sweep for the accuracy asked, worked out off the UI thread (it
         weighs some fifty sweeps: seconds); `planned` is emitted once it is shown."""
+        from core.errors import RotvisError
         from core.jobs import Progress
         from core.procedures.planning import plan_offset_sweep
+        from core.project import Project
 
-        camera = self.camera_model()
+        try:
+            calibration = Project(self.project).calibration()
+        except RotvisError as exc:  # said; the twin's true camera is not used silently
+            self.suggestion.setText(str(exc))
+            return
+        camera, self.plan_note = self.camera_model(calibration)
         if camera is None:
             self.suggestion.setText(self.tr("The planner needs the main camera's intrinsics: "
                                             "calibrate them first (Camera intrinsics)."))
             return
-        noise_px, reading_noise_deg, offset_mm = self.planning_guesses()
+        noise_px, reading_noise_deg, offset_mm = self.planning_guesses(calibration)
         target, distance, accuracy = (self.target(), self.board_distance.value(),
                                       self.accuracy.value())
 
@@ -161,6 +172,7 @@ class PlanPage(QtWidgets.QWizardPage):
         self.planned.emit()
 
     def show_plan(self, result) -> None:
+        note = f" {self.plan_note}" if self.plan_note else ""
         if not result.options:
             self.suggestion.setText(self.tr("The camera does not see the whole board in any "
                                             "sweep the planner tries: check the board and "
@@ -172,7 +184,7 @@ class PlanPage(QtWidgets.QWizardPage):
                 "No sweep reaches {accuracy_mm:g} mm; the best is ±{range_deg:g}° in "
                 "{step_deg:g}° steps ({std_mm:.3f} mm).").format(
                 accuracy_mm=self.accuracy.value(), range_deg=best.range_deg,
-                step_deg=best.step_deg, std_mm=best.distance_std_mm))
+                step_deg=best.step_deg, std_mm=best.distance_std_mm) + note)
             chosen = best
         else:
             chosen = result.chosen
@@ -180,7 +192,7 @@ class PlanPage(QtWidgets.QWizardPage):
                 "±{range_deg:g}° in {step_deg:g}° steps: {frames} frames, {std_mm:.3f} mm "
                 "expected (one sigma).").format(
                 range_deg=chosen.range_deg, step_deg=chosen.step_deg, frames=chosen.frames,
-                std_mm=chosen.distance_std_mm))
+                std_mm=chosen.distance_std_mm) + note)
         self.start.setValue(-chosen.range_deg)
         self.stop.setValue(chosen.range_deg)
         self.step.setValue(chosen.step_deg)
@@ -218,23 +230,27 @@ class MeasurePage(JobPage):
         self.planned = 0
 
     def initializePage(self) -> None:
+        from core.project import Project
+
         plan = self.wizard().page(0)
         saved = plan.saved.text().strip()
         angles, target = plan.angles(), plan.target()
-        project, devices = self.project, self.devices
-        self.folder = None if saved else project / SWEEP_FOLDER
+        project, devices = Project(self.project), self.devices
+        # a sweep stopped part way is completed; any other sweep gets a new set
+        self.folder = None if saved else project.resumable_set(
+            "offset", lambda folder: _stopped_part_way(folder, angles, target))
+        folder = Path(saved) if saved else self.folder
         self.planned = len(angles)
         self.kept.clear()
 
         def job():
             from core.formats.imageset import load_imageset
-            from core.pipeline import run_batch
+            from core.pipeline.batch import run_batch
 
-            base = _calibration(project)
-            folder = Path(saved) if saved else project / SWEEP_FOLDER
+            base = project.calibration()
             if not saved:
-                yield from take_sweep(folder, angles, devices, target, resume=True)
-            batch = yield from run_batch(load_imageset(folder), ["offset"], base=base)
+                yield from take_sweep(folder, angles, devices, target)
+            batch = yield from run_batch(load_imageset(folder), base, ["offset"], RUN_OPTIONS)
             return batch
 
         self.start(job)
@@ -248,13 +264,6 @@ class MeasurePage(JobPage):
                 "with the same sweep takes only the rest.").format(
                 taken=taken, planned=self.planned, folder=self.folder))
         self.layout().activate()  # the wrapped sentences take their height now
-
-
-def _calibration(project: Path) -> dict:
-    from core.calibration.document import load_calibration
-
-    path = project / "calibration.yaml"
-    return load_calibration(path) if path.exists() else {}
 
 
 def _frames_in(folder: Path) -> int:
@@ -285,17 +294,13 @@ def _stopped_part_way(folder: Path, angles_deg: list[float], target) -> bool:
                     for f in frames))
 
 
-def take_sweep(folder: Path, angles_deg: list[float], devices, target, resume: bool):
-    """The sweep on the rig, as `rotvis acquire`: its turntable turns (the controller's
-    own axis names), its main camera takes the board, the image set is written after
-    every frame; a job returning the manifest. With `resume`, a set in `folder` that is
-    this sweep stopped part way is completed; any other is replaced."""
-    import shutil
-
+def take_sweep(folder: Path, angles_deg: list[float], devices, target):
+    """The sweep on the rig into `folder` (a new set, or this sweep stopped part way,
+    which is completed), as `rotvis acquire`: its turntable turns (the controller's own
+    axis names), its main camera takes the board, the image set is written after every
+    frame; a job returning the manifest."""
     from core.acquisition.sequences import acquire, pan_sweep
 
-    if not (resume and _stopped_part_way(folder, angles_deg, target)):
-        shutil.rmtree(folder, ignore_errors=True)
     camera = devices.camera(CAMERA, BOARD)
     sequence = pan_sweep("offset", BOARD, target, CAMERA, devices.config.cameras[CAMERA],
                          angles_deg, devices.sequence_turntable(), devices.settle_s)
@@ -358,9 +363,12 @@ class ResultPage(QtWidgets.QWizardPage):
         plots.addWidget(self.plot, 1)
         plots.addWidget(self.verification, 1)
         self.warnings = warnings_label()
+        self.written = QtWidgets.QLabel()
+        self.written.setWordWrap(True)
         layout = QtWidgets.QVBoxLayout(self)
         layout.addWidget(self.summary)
         layout.addWidget(self.warnings)
+        layout.addWidget(self.written)
         layout.addLayout(plots, 1)
         layout.addWidget(self.instructions)
         layout.addLayout(controls)
@@ -372,34 +380,33 @@ class ResultPage(QtWidgets.QWizardPage):
         self.verifications = 0
 
     def initializePage(self) -> None:
-        from core.calibration.document import load_calibration, merge_calibration, save_calibration
+        from core.calibration.document import Calibration
+        from core.pipeline.offset import summarize
+        from core.project import Project
 
         batch = self.wizard().page(1).result
         show_warnings(self.warnings, batch.warnings, self.wizard().log)
-        offset = batch.calibration["offset"]
-        move = offset["move_camera_mm"]
-        std = offset.get("distance_std_mm")
-        distance = f"{offset['distance_mm']:.3f}" + (f" ± {std:.3f}" if std is not None
-                                                     else "")
+        offset = batch.steps["offset"].section("offset")
+        [shown] = summarize(Calibration().with_results([offset]), None)
+        move = offset.figures.move_camera_mm
+        std = offset.figures.distance_std_mm
         self.summary.setText(self.tr(
-            "The optical centre is {distance} mm from the pan axis, at azimuth "
-            "{azimuth_deg:.2f}°. Move the camera by x {x_mm:+.3f}, y {y_mm:+.3f}, "
-            "z {z_mm:+.3f} mm (its own axes) to put it on the axis.").format(
-            distance=distance, azimuth_deg=offset["azimuth_deg"], x_mm=move[0], y_mm=move[1],
+            "The optical centre is {distance} from the pan axis, at azimuth {azimuth}. Move "
+            "the camera by x {x_mm:+.3f}, y {y_mm:+.3f}, z {z_mm:+.3f} mm (its own axes) to "
+            "put it on the axis.").format(
+            distance=shown.figure("offset.distance").text,
+            azimuth=shown.figure("offset.azimuth").text, x_mm=move[0], y_mm=move[1],
             z_mm=move[2]))
         self._draw_move(move)
         self.aligned = None
         self.alignment.clear()
         self.verifications = 0
-        self.history = [] if self.motorized else [(0, offset["distance_mm"], std or 0.0)]
+        self.history = ([] if self.motorized
+                        else [(0, offset.figures.distance_mm, std or 0.0)])
         self._draw_verification()
-        self._instruct(move, offset["distance_mm"])
-        output = self.project / "calibration.yaml"
-        existing = load_calibration(output) if output.exists() else {}
-        save_calibration(output, merge_calibration(existing, {"offset": offset}))
-        self.wizard().log(self.tr("offset: {distance_mm:.3f} mm; wrote {path}").format(
-            distance_mm=offset["distance_mm"], path=output))
-        self.wizard().written.emit(str(output))
+        self._instruct(move, offset.figures.distance_mm)
+        commit_results(self.wizard(), Project(self.project), batch.sections, self.written,
+                       "offset")
 
     # --- the move ----------------------------------------------------------------------
 
@@ -487,15 +494,20 @@ class ResultPage(QtWidgets.QWizardPage):
     # --- motorized: the closed loop ----------------------------------------------------
 
     def align(self) -> None:
-        from core.calibration.document import camera_model
         from core.errors import RotvisError
         from core.procedures.alignment import align
+        from core.project import Project
 
         try:
-            model = camera_model(_calibration(self.project), CAMERA)
+            model = Project(self.project).calibration().cameras.get(CAMERA)
         except RotvisError as exc:
             self._failed(str(exc))
             return
+        if model is None:
+            self._failed(self.tr("calibration.yaml has no intrinsics of the main camera: "
+                                 "calibrate them first (Camera intrinsics)."))
+            return
+        model = model.model
         devices, target = self.devices, self.wizard().page(0).target()
         tolerance = self.tolerance.value()
         self._running(True)
@@ -546,6 +558,7 @@ class ResultPage(QtWidgets.QWizardPage):
 
     def _aligned(self, result) -> None:
         self._show(result.log)
+        self._log = []  # the loop is over: nothing of it is left to record
         self.aligned = result
         self._running(False)
         self.alignment.addItem(
@@ -554,37 +567,61 @@ class ResultPage(QtWidgets.QWizardPage):
                 distance_mm=result.distance_mm))
         self.wizard().log(self.tr("alignment: {distance_mm:.3f} mm after {moves} moves").format(
             distance_mm=result.distance_mm, moves=len(result.log) - 1))
-        if len(result.log) > 1:  # the camera moved: main-frame results are of its old place
-            warning = self.tr("The main camera has moved: the registration and the axes in "
-                              "calibration.yaml are of its old place; take the axes again "
-                              "before localizing.")
-            self.alignment.addItem(warning)
-            self.wizard().log(warning)
+        if len(result.log) > 1:  # the stage moved the camera
+            self._camera_moved("the alignment")
+
+    def _camera_moved(self, by: str) -> None:
+        """The main camera moved: what depended on its place (the registration, the axes in
+        its frame, the offset, the positions) is made stale in calibration.yaml, and said."""
+        from core.calibration.provenance import now_utc
+        from core.errors import RotvisError
+        from core.project import Project
+
+        try:
+            Project(self.project).calibration_file.record_camera_moved(
+                CAMERA, f"the main camera was moved by {by} of {now_utc()}")
+        except RotvisError as exc:
+            self.wizard().log(self.tr("alignment: the move is not recorded: {reason}").format(
+                reason=exc))
+            return
+        warning = self.tr("The main camera has moved: the registration, the axes and the "
+                          "offset in calibration.yaml are of its old place and now marked "
+                          "stale; take the axes again before localizing.")
+        self.alignment.addItem(warning)
+        self.wizard().log(warning)
+        self.wizard().written.emit(str(self.project / "calibration.yaml"))
 
     def _failed(self, sentence: str) -> None:
+        moved = self.motorized and bool(self._log)
         if self.motorized and self._log:
             self._show(self._log)  # what was measured before the failure
         self._running(False)
         self.alignment.addItem(sentence)
         self.wizard().log(self.tr("alignment: {sentence}").format(sentence=sentence))
+        if moved:  # a move follows every measurement that is not yet inside the tolerance
+            self._camera_moved("the alignment (stopped part way)")
+            self._log = []
 
     # --- manual: moved by hand, then verified ------------------------------------------
 
     def verify(self) -> None:
         """A new sweep (the alignment loop's), the distance measured again."""
+        from core.project import Project
+
         devices, target = self.devices, self.wizard().page(0).target()
         number = self.verifications + 1
-        folder = self.project / f"offset-verify-{number}"
-        project = self.project
+        project = Project(self.project)
+        self._camera_moved("hand")  # what the operator did before pressing Verify
+        folder = project.new_set("offset")
 
         def job():
             from core.formats.imageset import load_imageset
-            from core.pipeline import run_batch
+            from core.pipeline.batch import run_batch
 
-            base = _calibration(project)
-            yield from take_sweep(folder, ALIGNMENT_SWEEP_DEG, devices, target, resume=False)
-            batch = yield from run_batch(load_imageset(folder), ["offset"], base=base)
-            return batch.calibration["offset"]
+            base = project.calibration()
+            yield from take_sweep(folder, ALIGNMENT_SWEEP_DEG, devices, target)
+            batch = yield from run_batch(load_imageset(folder), base, ["offset"], RUN_OPTIONS)
+            return batch
 
         self._running(True)
         self.alignment.addItem(self.tr("Verifying: a new sweep…"))
@@ -593,16 +630,21 @@ class ResultPage(QtWidgets.QWizardPage):
         self.worker.signals.failed.connect(self._failed)
         self.pool.start(self.worker)
 
-    def _verified(self, number: int, offset: dict) -> None:
+    def _verified(self, number: int, batch) -> None:
+        from core.project import Project
+
         self._running(False)
         self.verifications = number
-        distance, std = offset["distance_mm"], offset.get("distance_std_mm") or 0.0
+        offset = batch.steps["offset"].section("offset")
+        commit_results(self.wizard(), Project(self.project), batch.sections, self.written,
+                       "offset")  # the offset of the camera's new place
+        distance, std = offset.figures.distance_mm, offset.figures.distance_std_mm or 0.0
         self.history.append((number, distance, std))
         self._draw_verification()
         self.alignment.addItem(self.tr(
             "check {number}: {distance_mm:.3f} ± {std_mm:.3f} mm from the axis").format(
             number=number, distance_mm=distance, std_mm=std))
-        self._instruct(offset["move_camera_mm"], distance)
+        self._instruct(offset.figures.move_camera_mm, distance)
         self.wizard().log(self.tr("alignment: check {number}, {distance_mm:.3f} mm from the "
                                   "axis").format(number=number, distance_mm=distance))
 

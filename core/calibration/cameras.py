@@ -1,0 +1,156 @@
+"""A camera's intrinsics as calibrated: `cameras.NAME` of calibration.yaml.
+
+Pixels have their origin at the centre of the top-left pixel (OpenCV); the distortion
+coefficients are in OpenCV's order.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from core.calibration.fields import Fields
+from core.calibration.section import Section, read_envelope
+from core.errors import SchemaError
+from core.geometry.camera import CameraModel
+
+DISTORTION_COUNTS = (4, 5, 8, 12, 14)  # the coefficient counts OpenCV's models have
+
+
+def read_camera_model(fields: Fields) -> CameraModel:
+    """The pinhole model and distortion of a mapping with `image_size`, `camera_matrix`
+    and `dist_coeffs`, checked (positive focal lengths, a distortion OpenCV has)."""
+    k = fields.array("camera_matrix", (3, 3))
+    d = fields.array("dist_coeffs").ravel()
+    size = fields.array("image_size", (2,))
+    if not np.all(np.isfinite(k)) or k[0, 0] <= 0 or k[1, 1] <= 0:
+        raise SchemaError("camera_matrix must be a 3x3 matrix with positive focal lengths",
+                          fields.where)
+    if d.size not in DISTORTION_COUNTS or not np.all(np.isfinite(d)):
+        raise SchemaError(f"dist_coeffs must have 4, 5, 8, 12 or 14 numbers, not {d.size}",
+                          fields.where)
+    if np.any(size <= 0) or np.any(size != np.round(size)):
+        raise SchemaError("image_size must be two positive whole numbers", fields.where)
+    return CameraModel(k, d, (int(size[0]), int(size[1])))
+
+
+def camera_model_document(model: CameraModel) -> dict:
+    return {"image_size": list(model.image_size), "camera_matrix": model.camera_matrix,
+            "dist_coeffs": model.dist_coeffs}
+
+
+@dataclass(frozen=True, eq=False)
+class Coverage:
+    """How much of the image the views' points reached: a grid of cells (across, down),
+    the fraction of cells with points, and the points in each cell (rows top to bottom;
+    None when the file does not say)."""
+
+    grid: tuple[int, int]
+    covered_fraction: float
+    counts: np.ndarray | None = None
+
+    def map_rows(self) -> list[str]:
+        """The grid as text, a row a line: '#' a cell with points, '.' one without."""
+        if self.counts is None:
+            return []
+        return ["".join("#" if c else "." for c in row) for row in self.counts]
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class CameraIntrinsics(Section):
+    """One camera's intrinsics with their one-sigma (px), the residuals of the
+    calibration, and its views (per-view RMS, those rejected as outliers with their RMS
+    when rejected, those the operator left out)."""
+
+    name: str
+    model: CameraModel
+    distortion_model: str | None = None
+    rms_px: float | None = None
+    views_used: int | None = None
+    focal_std_px: tuple[float, float] | None = None
+    principal_point_std_px: tuple[float, float] | None = None
+    dist_coeffs_std: np.ndarray | None = None
+    fixed: tuple[str, ...] = ()
+    per_view_rms_px: dict[str, float] = field(default_factory=dict)
+    rejected_views: dict[str, float] = field(default_factory=dict)
+    left_out_views: tuple[str, ...] = ()
+    coverage: Coverage | None = None
+
+    @property
+    def address(self) -> str:
+        return f"cameras.{self.name}"
+
+    @property
+    def label(self) -> str:
+        return f"the intrinsics of camera {self.name}"
+
+    def spread(self) -> list[CameraModel]:
+        """The camera moved by one sigma in each of its main intrinsic unknowns, for
+        carrying their uncertainty into what is measured with it: the focal length (fx
+        and fy together: they come from the same views and err together), cx, cy. Empty
+        when the uncertainties are not known (intrinsics given by hand, or the truth)."""
+        if self.focal_std_px is None or self.principal_point_std_px is None:
+            return []
+        (fx_std, fy_std), (cx_std, cy_std) = self.focal_std_px, self.principal_point_std_px
+
+        def moved(changes: dict) -> CameraModel:
+            k = self.model.camera_matrix.copy()
+            for index, amount in changes.items():
+                k[index] += amount
+            return CameraModel(k, self.model.dist_coeffs, self.model.image_size)
+
+        return [moved({(0, 0): fx_std, (1, 1): fy_std}), moved({(0, 2): cx_std}),
+                moved({(1, 2): cy_std})]
+
+    def to_document(self, folder: Path | None) -> dict:
+        out = camera_model_document(self.model)
+        for key, value in (("distortion_model", self.distortion_model),
+                           ("rms_px", self.rms_px), ("views_used", self.views_used),
+                           ("focal_std_px", self.focal_std_px),
+                           ("principal_point_std_px", self.principal_point_std_px),
+                           ("dist_coeffs_std", self.dist_coeffs_std)):
+            if value is not None:
+                out[key] = value
+        if self.fixed or self.rms_px is not None:
+            out["fixed"] = list(self.fixed)
+        if self.per_view_rms_px or self.rms_px is not None:
+            out["per_view_rms_px"] = dict(self.per_view_rms_px)
+            out["rejected_views"] = dict(self.rejected_views)
+        if self.left_out_views:
+            out["left_out_views"] = list(self.left_out_views)
+        if self.coverage is not None:
+            out["coverage"] = {"grid": list(self.coverage.grid),
+                               "covered_fraction": self.coverage.covered_fraction}
+            if self.coverage.counts is not None:
+                out["coverage"]["counts"] = self.coverage.counts
+        return {**out, **self.extra, **self.envelope(folder)}
+
+    @classmethod
+    def from_fields(cls, name: str, fields: Fields, folder: Path | None) -> CameraIntrinsics:
+        fields.mark_read("pose_in_reference")  # the rig's (core.calibration.rig)
+        model = read_camera_model(fields)
+        coverage = fields.sub("coverage")
+        focal = fields.array("focal_std_px", (2,), None)
+        centre = fields.array("principal_point_std_px", (2,), None)
+        stds = fields.array("dist_coeffs_std", None, None)
+        return cls(
+            name=name, model=model, distortion_model=fields.text("distortion_model", None),
+            rms_px=fields.number("rms_px", None), views_used=fields.integer("views_used", None),
+            focal_std_px=None if focal is None else tuple(focal),
+            principal_point_std_px=None if centre is None else tuple(centre),
+            dist_coeffs_std=None if stds is None else stds.ravel(),
+            fixed=fields.texts("fixed", ()),
+            per_view_rms_px=fields.numbers_by_name("per_view_rms_px"),
+            rejected_views=fields.numbers_by_name("rejected_views"),
+            left_out_views=fields.texts("left_out_views", ()),
+            coverage=None if coverage is None else _coverage(coverage),
+            **read_envelope(fields, folder), extra=fields.rest())
+
+
+def _coverage(fields: Fields) -> Coverage:
+    grid = tuple(int(v) for v in fields.array("grid", (2,)))
+    counts = fields.array("counts", (grid[1], grid[0]), None)
+    return Coverage(grid, fields.number("covered_fraction"),
+                    None if counts is None else counts.astype(int))

@@ -1,0 +1,101 @@
+"""Targets located all around the rig (seed 001): `localization` of calibration.yaml.
+
+Positions are in the main camera's frame at pan = tilt = 0 (mm); each is the centroid
+of the target's grid points, with its 3 x 3 covariance (mm²).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from core.calibration.fields import Fields
+from core.calibration.section import Section, read_envelope
+from core.errors import SchemaError
+
+
+@dataclass(frozen=True, eq=False)
+class LocatedPosition:
+    """One position: `xyz_mm` with its covariance (mm², None when not known: the truth),
+    the frames fused, their RMS (px), the images, and the circle-centre bias corrected
+    (the largest correction of a dot's centre, px, and how far it moved the position,
+    mm)."""
+
+    xyz_mm: np.ndarray
+    covariance_mm2: np.ndarray | None = None
+    frames: int | None = None
+    rms_px: float | None = None
+    images: tuple[str, ...] = ()
+    circle_bias_px: float | None = None
+    circle_bias_shift_mm: float | None = None
+
+    @property
+    def std_mm(self) -> float | None:
+        """The one-sigma of the position as a whole: the square root of the covariance's
+        trace."""
+        if self.covariance_mm2 is None:
+            return None
+        return float(np.sqrt(np.trace(self.covariance_mm2)))
+
+    @property
+    def xyz_std_mm(self) -> np.ndarray | None:
+        if self.covariance_mm2 is None:
+            return None
+        return np.sqrt(np.diag(self.covariance_mm2))
+
+    def to_document(self) -> dict:
+        out: dict = {"xyz": self.xyz_mm}
+        if self.covariance_mm2 is not None:
+            out.update(std_mm=self.std_mm, xyz_std_mm=self.xyz_std_mm,
+                       covariance_mm2=self.covariance_mm2)
+        for key, value in (("frames", self.frames), ("rms_px", self.rms_px)):
+            if value is not None:
+                out[key] = value
+        if self.images:
+            out["images"] = list(self.images)
+        if self.circle_bias_px is not None:
+            out.update(circle_bias_px=self.circle_bias_px,
+                       circle_bias_shift_mm=self.circle_bias_shift_mm)
+        return out
+
+    @classmethod
+    def from_fields(cls, fields: Fields) -> LocatedPosition:
+        fields.mark_read("std_mm", "xyz_std_mm")  # they follow from the covariance
+        covariance = fields.array("covariance_mm2", (3, 3), None)
+        xyz = fields.array("xyz", (3,))
+        if not np.all(np.isfinite(xyz)):
+            raise SchemaError("'xyz' must be 3 finite numbers", fields.where)
+        return cls(xyz, covariance, fields.integer("frames", None),
+                   fields.number("rms_px", None), fields.texts("images", ()),
+                   fields.number("circle_bias_px", None),
+                   fields.number("circle_bias_shift_mm", None))
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class LocalizationSection(Section):
+    """Every position located, in `frame`, through a two-axis turntable or the pan axis
+    alone (`turntable`: "two-axis" or "pan only")."""
+
+    frame: str = "main"
+    turntable: str | None = None
+    positions: dict[str, LocatedPosition] = field(default_factory=dict)
+
+    address = "localization"
+    label = "the localized positions"
+
+    def to_document(self, folder: Path | None) -> dict:
+        out: dict = {"frame": self.frame}
+        if self.turntable is not None:
+            out["turntable"] = self.turntable
+        out["positions"] = {name: p.to_document() for name, p in self.positions.items()}
+        return {**out, **self.extra, **self.envelope(folder)}
+
+    @classmethod
+    def from_fields(cls, fields: Fields, folder: Path | None) -> LocalizationSection:
+        positions = fields.required_sub("positions")
+        return cls(frame=fields.text("frame", "main"), turntable=fields.text("turntable", None),
+                   positions={str(name): LocatedPosition.from_fields(
+                       positions.required_sub(name)) for name in positions.mapping},
+                   **read_envelope(fields, folder), extra=fields.rest())

@@ -1,0 +1,119 @@
+"""The localized positions as CSV, reference distances between them (as a laser
+rangefinder gives them), and the two compared (seed 001's Table 2).
+
+positions.csv: `position,x_mm,y_mm,z_mm,std_mm,frames,rms_px`, a row a position (main
+frame, mm); reference distances: `from,to,distance_mm`; the comparison:
+`from,to,reference_mm,measured_mm,error_mm,std_mm`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from core.calibration.localization import LocatedPosition
+from core.errors import InputError
+
+POSITION_COLUMNS = ("position", "x_mm", "y_mm", "z_mm", "std_mm", "frames", "rms_px")
+REFERENCE_COLUMNS = ("from", "to", "distance_mm")
+COMPARISON_COLUMNS = ("from", "to", "reference_mm", "measured_mm", "error_mm", "std_mm")
+
+
+@dataclass(frozen=True)
+class ReferenceDistance:
+    """A distance between two named positions, measured another way (mm)."""
+
+    start: str
+    end: str
+    distance_mm: float
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """A reference distance against the one measured between the two positions, with the
+    measured one's one-sigma (mm)."""
+
+    start: str
+    end: str
+    reference_mm: float
+    measured_mm: float
+    std_mm: float
+
+    @property
+    def error_mm(self) -> float:
+        return self.measured_mm - self.reference_mm
+
+    def to_document(self) -> dict:
+        return {"from": self.start, "to": self.end, "reference_mm": self.reference_mm,
+                "measured_mm": self.measured_mm, "error_mm": self.error_mm,
+                "std_mm": self.std_mm}
+
+
+def positions_csv(positions: dict[str, LocatedPosition]) -> str:
+    """The positions as CSV, one row a position."""
+    rows = [",".join(POSITION_COLUMNS)]
+    for name, p in positions.items():
+        x, y, z = p.xyz_mm
+        rows.append(f"{name},{x:.4f},{y:.4f},{z:.4f},{p.std_mm:.4f},{p.frames},"
+                    f"{p.rms_px:.4f}")
+    return "\n".join(rows) + "\n"
+
+
+def read_reference_distances(path) -> list[ReferenceDistance]:
+    """Reference distances between named positions; InputError naming the line."""
+    import csv
+
+    from core.files import read_text
+
+    reader = csv.DictReader(read_text(path).splitlines())
+    missing = [c for c in REFERENCE_COLUMNS if c not in (reader.fieldnames or [])]
+    if missing:
+        raise InputError(f"the reference file needs the columns {', '.join(REFERENCE_COLUMNS)}"
+                         f" (missing: {', '.join(missing)})", str(path))
+    rows = []
+    for line, row in enumerate(reader, start=2):
+        try:
+            distance = float(row["distance_mm"])
+        except (TypeError, ValueError):
+            raise InputError(f"distance_mm {row['distance_mm']!r} is not a number",
+                             f"{path}:{line}") from None
+        if not (row["from"] or "").strip() or not (row["to"] or "").strip():
+            raise InputError("a row needs the names of both positions", f"{path}:{line}")
+        rows.append(ReferenceDistance(row["from"].strip(), row["to"].strip(), distance))
+    if not rows:
+        raise InputError("the reference file has no distances", str(path))
+    return rows
+
+
+def reference_comparison(positions: dict[str, LocatedPosition],
+                         references: list[ReferenceDistance]) -> list[Comparison]:
+    """Each reference distance against the measured one. The one-sigma treats the two
+    positions as independent: the axes' part of their errors, which they share, is
+    counted twice (conservative)."""
+    unknown = sorted({name for r in references for name in (r.start, r.end)} - set(positions))
+    if unknown:
+        raise InputError(f"position(s) {', '.join(unknown)} of the reference file were never "
+                         f"measured (measured: {', '.join(sorted(positions)) or 'none'})")
+    unknown_spread = sorted(name for r in references for name in (r.start, r.end)
+                            if positions[name].covariance_mm2 is None)
+    if unknown_spread:
+        raise InputError(f"position(s) {', '.join(unknown_spread)} have no covariance: they "
+                         "cannot be compared with an uncertainty")
+    rows = []
+    for r in references:
+        a, b = positions[r.start], positions[r.end]
+        gap = b.xyz_mm - a.xyz_mm
+        measured = float(np.linalg.norm(gap))
+        along = gap / measured if measured > 0 else np.zeros(3)
+        spread = a.covariance_mm2 + b.covariance_mm2
+        rows.append(Comparison(r.start, r.end, r.distance_mm, measured,
+                               float(np.sqrt(along @ spread @ along))))
+    return rows
+
+
+def comparison_csv(rows: list[Comparison]) -> str:
+    lines = [",".join(COMPARISON_COLUMNS)]
+    lines += [f"{r.start},{r.end},{r.reference_mm:.4f},{r.measured_mm:.4f},{r.error_mm:.4f},"
+              f"{r.std_mm:.4f}" for r in rows]
+    return "\n".join(lines) + "\n"

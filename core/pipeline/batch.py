@@ -1,0 +1,98 @@
+"""The steps of a calibration run in order on one image set (batch mode, and every front
+end): each reads the calibration so far, adds its sections, and the next one reads
+them."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from core.calibration.document import Calibration, load_calibration
+from core.calibration.provenance import ImageSetRef
+from core.errors import InputError
+from core.formats.imageset import ImageSet
+from core.jobs import Job
+from core.pipeline.context import RunOptions, StepContext, StepInputs
+from core.pipeline.registry import STEP_NAMES, STEPS, has_frames, step_named
+from core.pipeline.step import StepResult
+
+
+@dataclass
+class BatchReport:
+    """The calibration after the steps, each step's result, and notes on the set."""
+
+    calibration: Calibration
+    steps: dict[str, StepResult]
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def warnings(self) -> list[str]:
+        return self.notes + [w for result in self.steps.values() for w in result.warnings]
+
+    @property
+    def sections(self) -> list:
+        """Every section the steps computed, in their order."""
+        return [s for result in self.steps.values() for s in result.sections]
+
+
+def supplied_calibration(imageset: ImageSet, calib_path: str | os.PathLike | None
+                         ) -> Calibration:
+    """Earlier results given with the set: its `calibration` file, the cameras'
+    `intrinsics` files, then `calib_path` (the command line's --calib), later ones
+    winning."""
+    supplied = Calibration()
+    if imageset.calibration:
+        supplied = supplied.merged_with(load_calibration(imageset.path_of(imageset.calibration)))
+    for name, entry in imageset.cameras.items():
+        if not entry.intrinsics:
+            continue
+        path = imageset.path_of(entry.intrinsics)
+        cameras = load_calibration(path).cameras
+        if name in cameras:
+            chosen = cameras[name]
+        elif len(cameras) == 1:
+            chosen = replace(next(iter(cameras.values())), name=name)
+        else:
+            raise InputError(f"holds no camera named {name!r} (it has: "
+                             f"{', '.join(cameras) or 'none'})", str(path))
+        supplied = supplied.with_results([chosen])
+    if calib_path:
+        supplied = supplied.merged_with(load_calibration(calib_path))
+    return supplied
+
+
+def run_batch(imageset: ImageSet, calibration: Calibration | None = None,
+              steps: list[str] | None = None, options: RunOptions = RunOptions()
+              ) -> Job[BatchReport]:
+    """Run every requested step that the set has frames for (all such when `steps` is
+    None), each over the calibration so far; returns the calibration with their results.
+    A step that reads a stale section stops with `core.errors.StaleInput` unless
+    `options.allow_stale`."""
+    wanted = steps or [s.name for s in STEPS if has_frames(imageset, s)]
+    for name in wanted:
+        step_named(name)
+    if not wanted:
+        raise InputError("the image set has no frames for any step this version runs "
+                         f"({', '.join(STEP_NAMES)})")
+    for name in wanted:
+        step = step_named(name)
+        if not has_frames(imageset, step):
+            raise InputError(f"the image set has no frames for the {name} step (roles "
+                             f"{', '.join(step.roles)})")
+    current = calibration or Calibration()
+    context = StepContext(imageset, ImageSetRef(Path(imageset.manifest).resolve(),
+                                                imageset.sha256()), options)
+    results: dict[str, StepResult] = {}
+    for step in STEPS:
+        if step.name not in wanted:
+            continue
+        inputs = StepInputs(current, step.name, options.allow_stale)
+        result = yield from step.run(context, inputs)
+        results[step.name] = result
+        current = current.with_results(result.sections)
+    handled = {role for step in STEPS for role in step.roles}
+    left = sorted({f.role for f in imageset.frames if f.role not in handled})
+    notes = [f"frames of role(s) {', '.join(left)} are not processed by this version"
+             ] if left else []
+    return BatchReport(current, results, notes)

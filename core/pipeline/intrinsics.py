@@ -1,0 +1,129 @@
+"""The intrinsics step: every camera that has `intrinsics` frames calibrated by Zhang's
+method (`core.procedures.intrinsics`), each into `cameras.NAME`."""
+
+from __future__ import annotations
+
+from core.calibration.cameras import CameraIntrinsics, Coverage
+from core.calibration.document import Calibration
+from core.errors import InputError, TargetNotFound
+from core.jobs import Job, Progress
+from core.pipeline.context import StepContext, StepInputs
+from core.pipeline.frames import detect_frames
+from core.pipeline.step import StepResult
+from core.pipeline.summary import Figure, Point, Series, Summary, number
+from core.twin.truth import Truth
+
+DIST_NAMES = ("k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6", "s1", "s2", "s3", "s4",
+              "τx", "τy")  # OpenCV's order
+
+
+def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
+    """Calibrate every camera with intrinsics frames (or those `context.options.cameras`
+    names); a camera whose target is found in none of its images stops the step."""
+    from core.procedures.intrinsics import calibrate_intrinsics
+
+    imageset, options = context.imageset, context.options
+    frames = imageset.frames_of("intrinsics")
+    if options.cameras:
+        for name in options.cameras:
+            if name not in imageset.cameras:
+                raise InputError(f"no camera {name!r} in the image set (it has: "
+                                 f"{', '.join(imageset.cameras)})")
+        frames = [f for f in frames if f.camera in options.cameras]
+    if not frames:
+        raise InputError("the image set has no intrinsics frames"
+                         + (f" for {', '.join(options.cameras)}" if options.cameras else ""))
+    detected = yield from detect_frames(imageset, frames, "detecting targets",
+                                        options.workers, options.cache_folder, missing="")
+    result = StepResult(sections=[], warnings=list(detected.warnings),
+                        detections=detected.detections)
+    for name in dict.fromkeys(f.camera for f in frames):
+        mine = [(d, imageset.targets[f.target])
+                for f, d in zip(frames, detected.detections, strict=True) if f.camera == name]
+        if not any(d.found for d, _ in mine):
+            targets = ", ".join(sorted({f"{f.target} ({_describe(imageset.targets[f.target])})"
+                                        for f in frames if f.camera == name}))
+            raise TargetNotFound(f"the target {targets} was found in none of its "
+                                 f"{len(mine)} images: check the target's type and grid",
+                                 f"camera {name}")
+        yield Progress(f"calibrating {name}", 0, 1, name)
+        calibrated = calibrate_intrinsics(mine, options.intrinsics, camera_name=name)
+        result.warnings.extend(calibrated.warnings)
+        result.warnings.extend(f"{image}: rejected as an outlier ({rms:.3f} px RMS)"
+                               for image, rms in calibrated.rejected_views.items())
+        std = calibrated.camera_matrix_std_px
+        chosen = options.intrinsics
+        result.sections.append(CameraIntrinsics(
+            name=name, model=calibrated.camera, distortion_model=chosen.model,
+            rms_px=calibrated.rms_px, views_used=calibrated.views_used,
+            focal_std_px=(std["fx"], std["fy"]), principal_point_std_px=(std["cx"], std["cy"]),
+            dist_coeffs_std=calibrated.dist_coeffs_std,
+            fixed=tuple(n for n, on in (("principal_point", chosen.fix_principal_point),
+                                        ("aspect_ratio", chosen.fix_aspect_ratio)) if on),
+            per_view_rms_px=dict(calibrated.per_view_rms_px),
+            rejected_views=dict(calibrated.rejected_views),
+            left_out_views=tuple(chosen.left_out),
+            coverage=Coverage(calibrated.coverage.grid, calibrated.coverage.covered_fraction,
+                              calibrated.coverage.counts),
+            **context.stamp(inputs)))
+    return result
+
+
+def _describe(target) -> str:
+    return f"{target.kind} {target.grid[0]}x{target.grid[1]}"
+
+
+def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
+    """Each camera's intrinsics: fx, fy, cx, cy ± σ (px), the distortion, the RMS, the
+    views, the coverage, the per-view RMS (rejected views flagged)."""
+    return [camera_summary(camera, truth.calibration.cameras.get(name) if truth else None)
+            for name, camera in calibration.cameras.items()]
+
+
+def camera_summary(camera: CameraIntrinsics, true: CameraIntrinsics | None) -> Summary:
+    k = camera.model.camera_matrix
+    stds = dict(zip(("fx", "fy"), camera.focal_std_px or (None, None), strict=True))
+    stds.update(zip(("cx", "cy"), camera.principal_point_std_px or (None, None), strict=True))
+    key = f"cameras.{camera.name}"
+    width, height = camera.model.image_size
+    figures = [Figure(f"{key}.image_size", "image size", f"{width} × {height}", "px")]
+    for name, (i, j) in (("fx", (0, 0)), ("fy", (1, 1)), ("cx", (0, 2)), ("cy", (1, 2))):
+        truth = (f"true {number(float(true.model.camera_matrix[i, j]), 2)} px"
+                 if true is not None else None)
+        figures.append(Figure(f"{key}.{name}", name, float(k[i, j]), "px", stds[name], 2,
+                              truth))
+    if camera.rms_px is not None:
+        figures.append(Figure(f"{key}.rms", "RMS reprojection error", camera.rms_px, "px",
+                              decimals=3))
+    if camera.views_used is not None:
+        figures.append(Figure(f"{key}.views", "views used", camera.views_used))
+    if camera.rejected_views:
+        figures.append(Figure(f"{key}.rejected", "views rejected as outliers",
+                              len(camera.rejected_views)))
+    coefficients = camera.model.dist_coeffs
+    coefficient_stds = (camera.dist_coeffs_std if camera.dist_coeffs_std is not None
+                        else [None] * coefficients.size)
+    figures += [Figure(f"{key}.{DIST_NAMES[i]}", DIST_NAMES[i], float(v), "",
+                       None if s is None else float(s), 5)
+                for i, (v, s) in enumerate(zip(coefficients, coefficient_stds, strict=False))]
+    notes = []
+    if camera.distortion_model:
+        notes.append(f"distortion model {camera.distortion_model}"
+                     + (f"; held fixed: {', '.join(camera.fixed)}" if camera.fixed else ""))
+    if camera.coverage is not None:
+        cols, rows = camera.coverage.grid
+        notes.append(f"coverage: {camera.coverage.covered_fraction:.0%} of the image "
+                     f"({cols}x{rows} cells)")
+        notes += [f"    {row}" for row in camera.coverage.map_rows()]
+    if camera.left_out_views:
+        notes.append(f"{len(camera.left_out_views)} view(s) left out by the operator: "
+                     + ", ".join(camera.left_out_views))
+    views = sorted([(image, rms, False) for image, rms in camera.per_view_rms_px.items()]
+                   + [(image, rms, True) for image, rms in camera.rejected_views.items()])
+    series = (Series(f"{key}.per_view_rms", f"Per-view RMS reprojection error of "
+                     f"{camera.name}", "bars", "view", "RMS (px)",
+                     tuple(Point(None, rms, None, image, bad) for image, rms, bad in views),
+                     "rejected as an outlier"),) if views else ()
+    return Summary(key, f"camera {camera.name}: {width}x{height}", camera, tuple(figures),
+                   tuple(notes), (), series)
+

@@ -1,0 +1,161 @@
+"""The localize step (seed 001): every `position` of the `localize` frames in the main
+camera's frame at pan = tilt = 0, through the calibrated axes (`core.procedures.localize`):
+the turntable section's two axes, or, for a single-axis turntable, the pan axis the
+offset step found."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from core.calibration.document import Calibration
+from core.calibration.localization import LocalizationSection, LocatedPosition
+from core.errors import InputError, TargetNotFound
+from core.jobs import Job, Progress
+from core.pipeline.context import StepContext, StepInputs
+from core.pipeline.frames import detect_frames, one_target
+from core.pipeline.step import StepResult
+from core.pipeline.summary import Figure, Summary, Table, number
+from core.twin.truth import Truth
+
+ROLES = ("localize",)
+
+
+def calibrated_turntable(inputs: StepInputs):
+    """The axes in the main frame as localization takes them
+    (`core.procedures.localize.CalibratedTurntable`): the turntable section's, else the
+    pan axis of the offset step (a single-axis turntable)."""
+    from core.procedures.localize import CalibratedTurntable
+
+    table = inputs.calibration.turntable
+    if table is not None:
+        inputs.take(table)
+        if table.frame != "main":
+            raise InputError(f"the turntable's axes are in frame {table.frame}, not in the main "
+                             "camera's: register the main camera (register shots) so that "
+                             "they can be carried into it", "turntable")
+
+        def std(estimate) -> tuple[float, float]:
+            return (estimate.direction_std_deg or 0.0, estimate.point_std_mm or 0.0)
+
+        pan, tilt = table.axes.pan, table.axes.tilt
+        return CalibratedTurntable(pan.axis, tilt.axis if tilt else None, std(pan),
+                                   std(tilt) if tilt else (0.0, 0.0),
+                                   table.reading_noise_deg or 0.0,
+                                   dict(table.calibrated_range_deg))
+    offset = inputs.calibration.offset
+    if offset is not None and offset.figures.axis_in_camera is not None:
+        inputs.take(offset)
+        return CalibratedTurntable(offset.figures.axis_in_camera, None,
+                                   reading_noise_deg=offset.figures.reading_noise_deg or 0.0)
+    raise InputError("the calibration has no turntable axes (a turntable section, or the "
+                     "offset step's pan axis): run the axes step first or give --calib")
+
+
+def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
+    from core.procedures.localize import LocalizeView, locate
+
+    imageset, options = context.imageset, context.options
+    frames = imageset.frames_of("localize")
+    table = calibrated_turntable(inputs)
+    for index, frame in enumerate(imageset.frames):
+        if frame.role != "localize":
+            continue
+        if frame.position is None or frame.pan_deg is None:
+            raise InputError(f"a localize frame needs its position and pan_deg: {frame.image}",
+                             f"frames[{index}]")
+        if table.tilt is not None and frame.tilt_deg is None:
+            raise InputError(f"a localize frame needs tilt_deg on a two-axis turntable: "
+                             f"{frame.image}", f"frames[{index}]")
+        if table.tilt is None and frame.tilt_deg:
+            raise InputError(f"the calibration has the pan axis only, but the frame was "
+                             f"taken at tilt {frame.tilt_deg:g} deg: {frame.image}",
+                             f"frames[{index}]")
+    names = sorted({f.camera for f in frames})
+    if len(names) > 1:
+        raise InputError(f"localize frames come from several cameras ({', '.join(names)}): "
+                         "only the camera on the turntable locates")
+    intrinsics = inputs.camera(names[0])
+    detected = yield from detect_frames(imageset, frames, "detecting the targets",
+                                        options.workers, options.cache_folder)
+    result = StepResult(sections=[], warnings=list(detected.warnings),
+                        detections=detected.detections)
+    for frame in frames:
+        for axis in ("pan", "tilt"):
+            low, high = table.ranges_deg.get(axis, (-np.inf, np.inf))
+            reading = getattr(frame, f"{axis}_deg") or 0.0
+            if not low - 1e-9 <= reading <= high + 1e-9:
+                result.warnings.append(f"{frame.image}: {axis} {reading:g} deg is outside the "
+                                       f"range the axes were calibrated over ({low:g} to "
+                                       f"{high:g} deg)")
+    positions = list(dict.fromkeys(f.position for f in frames))
+    located = {}
+    for k, name in enumerate(positions):
+        yield Progress("locating", k, len(positions), name)
+        mine = [(f, d) for f, d in detected.found if f.position == name]
+        if not mine:
+            count = sum(f.position == name for f in frames)
+            result.warnings.append(f"position {name}: the target was found in none of its "
+                                   f"{count} frame(s); not located")
+            continue
+        target = one_target(imageset, [f.target for f, _ in mine], f"position {name}'s")
+        views = [LocalizeView(f.image, name, f.pan_deg, f.tilt_deg or 0.0, d.ids, d.points_px)
+                 for f, d in mine]
+        found = locate(name, views, intrinsics.model, target, table, intrinsics.spread())
+        located[name] = LocatedPosition(found.xyz_mm, found.covariance, found.frames,
+                                        found.rms_px, tuple(found.images),
+                                        found.circle_bias_px or None,
+                                        found.circle_bias_shift_mm if found.circle_bias_px
+                                        else None)
+    yield Progress("locating", len(positions), len(positions))
+    if not located:
+        raise TargetNotFound("the target was found in no localize frame")
+    result.sections.append(LocalizationSection(
+        frame="main", turntable="two-axis" if table.tilt is not None else "pan only",
+        positions=located, **context.stamp(inputs)))
+    return result
+
+
+def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
+    """Every position's xyz ± σ (mm), its frames, RMS and circle-centre bias; the error
+    against the truth where it is known."""
+    located = calibration.localization
+    if located is None:
+        return []
+    true = (truth.calibration.localization.positions
+            if truth and truth.calibration.localization else {})
+    figures, rows, errors = [], [], []
+    for name, p in located.positions.items():
+        real = true.get(name)
+        off = None
+        if real is not None:
+            errors.append(float(np.linalg.norm(p.xyz_mm - real.xyz_mm)))
+            off = f"off the truth by {number(errors[-1], 3)} mm"
+        figures.append(Figure(f"localization.{name}", f"position {name}", tuple(p.xyz_mm), "mm",
+                              p.std_mm, 2, off))
+        stds = p.xyz_std_mm if p.xyz_std_mm is not None else (None, None, None)
+        bias = ("" if p.circle_bias_px is None else
+                f"{number(p.circle_bias_px, 3)} px ({number(p.circle_bias_shift_mm, 3)} mm)")
+        rows.append((name, *(Figure("", "", float(v), "", s, 2).text
+                             for v, s in zip(p.xyz_mm, stds, strict=True)),
+                     "" if p.std_mm is None else number(p.std_mm, 3),
+                     "" if p.frames is None else str(p.frames),
+                     "" if p.rms_px is None else number(p.rms_px, 3), bias,
+                     ", ".join(p.images)))
+    notes = []
+    if errors:
+        notes.append(f"off the truth: mean {number(float(np.mean(errors)), 3)} mm, largest "
+                     f"{number(float(np.max(errors)), 3)} mm")
+    corrected = [p for p in located.positions.values() if p.circle_bias_px is not None]
+    if corrected:
+        worst = max(corrected, key=lambda p: p.circle_bias_px)
+        notes.append(f"circle-centre bias corrected: up to {number(worst.circle_bias_px, 3)} px "
+                     f"({number(worst.circle_bias_shift_mm, 3)} mm)")
+    title = (f"positions in {located.frame}"
+             + (f" ({located.turntable} turntable)" if located.turntable else ""))
+    table = Table("localization.positions", "the centroid of the target's points; the full "
+                  "covariances are in the file (covariance_mm2)",
+                  ("position", "x ± 1σ (mm)", "y ± 1σ (mm)", "z ± 1σ (mm)", "σ (mm, √trace)",
+                   "frames", "RMS (px)", "circle-centre bias corrected", "images"), tuple(rows),
+                  detail=True)
+    return [Summary("localization", title, located, tuple(figures), tuple(notes), (table,))]
+

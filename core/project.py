@@ -1,0 +1,189 @@
+"""A calibration file's one writer, and a project folder: its calibration.yaml and the
+image sets taken into it.
+
+Every result reaches a calibration file through `CalibrationFile.commit`: under a lock
+(so that two writers at once never lose each other's sections) the file is read again,
+the results are put in their places (what was computed from the sections they replace
+becomes stale) and the file is written whole. A file that is not a rotvis calibration
+(another program's, broken YAML) is never touched: the results go into a new file
+beside it, which the returned `Written` names.
+
+A project keeps every acquisition in a new folder under `sets/` (`new_set`): raw image
+sets are never deleted or written over; only a set that no result names and that was
+stopped part way is taken up again (`resumable_set`).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+from core.calibration.document import Calibration, load_calibration, save_calibration
+from core.calibration.section import Section
+from core.errors import InputError, SchemaError
+
+CALIBRATION_FILE = "calibration.yaml"
+SETS_FOLDER = "sets"
+
+
+@dataclass(frozen=True)
+class Written:
+    """Where a commit wrote, the calibration now in that file, and what the user must be
+    told (None: nothing; else one sentence, e.g. that the results went beside a foreign
+    file)."""
+
+    path: Path
+    calibration: Calibration
+    note: str | None = None
+
+
+class CalibrationFile:
+    """One calibration file (a project's calibration.yaml, the command line's -o)."""
+
+    def __init__(self, path: str | os.PathLike):
+        self.path = Path(path)
+
+    def read(self) -> Calibration:
+        """The calibration in the file (empty when there is none); SchemaError when the
+        file is not a rotvis calibration, in one sentence."""
+        if not self.path.exists():
+            return Calibration()
+        return load_calibration(self.path)
+
+    def commit(self, sections: Iterable[Section]) -> Written:
+        """Put `sections` into the file, in order, and write it; a foreign or broken file
+        is left as it is, the results going into a new file beside it."""
+        sections = list(sections)
+        with self._locked():
+            try:
+                current = self.read()
+            except SchemaError as exc:
+                beside = self._free_name()
+                calibration = Calibration().with_results(sections)
+                save_calibration(beside, calibration)
+                return Written(beside, calibration, (
+                    f"{self.path.name} is not a rotvis calibration file ({exc.message}): it "
+                    f"was left as it is, and these results were written to {beside}"))
+            calibration = current.with_results(sections)
+            save_calibration(self.path, calibration)
+        return Written(self.path, calibration)
+
+    def record_camera_moved(self, camera: str, because: str) -> Written:
+        """Mark stale what depends on where `camera` stands (`because` says what moved
+        it), and write the file; InputError when it holds no calibration to mark."""
+        with self._locked():
+            current = self.read()
+            if current.is_empty:
+                raise InputError("holds no results to mark", str(self.path))
+            calibration = current.after_camera_moved(camera, because)
+            save_calibration(self.path, calibration)
+        return Written(self.path, calibration)
+
+    def _free_name(self) -> Path:
+        for number in range(1, 10000):
+            candidate = self.path.with_name(f"{self.path.stem}-{number}{self.path.suffix}")
+            if not candidate.exists():
+                return candidate
+        raise InputError("no free name beside it for the results", str(self.path))
+
+    @contextlib.contextmanager
+    def _locked(self) -> Iterator[None]:
+        """Hold the file's lock (a hidden file beside it) while reading and writing it."""
+        folder = self.path.parent if str(self.path.parent) else Path(".")
+        if not folder.is_dir():
+            raise InputError("the folder to write into does not exist", str(folder))
+        lock = folder / f".{self.path.name}.lock"
+        with open(lock, "a+b") as handle:
+            _lock(handle)
+            try:
+                yield
+            finally:
+                _unlock(handle)
+
+
+def _lock(handle) -> None:
+    try:
+        import fcntl
+    except ImportError:  # Windows
+        import msvcrt
+
+        handle.seek(0)
+        while True:
+            try:
+                msvcrt.locking(handle.fileno(), msvcrt.LK_LOCK, 1)
+                return
+            except OSError:  # LK_LOCK gives up after ten seconds: try again
+                continue
+    fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
+
+
+def _unlock(handle) -> None:
+    try:
+        import fcntl
+    except ImportError:
+        import msvcrt
+
+        handle.seek(0)
+        msvcrt.locking(handle.fileno(), msvcrt.LK_UNLCK, 1)
+        return
+    fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
+
+
+class Project:
+    """A project folder: calibration.yaml and the image sets under sets/."""
+
+    def __init__(self, folder: str | os.PathLike):
+        self.folder = Path(folder)
+        self.calibration_file = CalibrationFile(self.folder / CALIBRATION_FILE)
+
+    def calibration(self) -> Calibration:
+        """The project's calibration so far (SchemaError when calibration.yaml is not a
+        rotvis calibration)."""
+        return self.calibration_file.read()
+
+    def commit(self, sections: Iterable[Section]) -> Written:
+        return self.calibration_file.commit(sections)
+
+    def new_set(self, kind: str) -> Path:
+        """A new, empty folder for an acquisition of `kind` ("offset", "axes", ...):
+        sets/KIND-001, -002, ..., never one that exists."""
+        sets = self.folder / SETS_FOLDER
+        sets.mkdir(parents=True, exist_ok=True)
+        taken = [_number(p.name, kind) for p in sets.glob(f"{kind}-*")]
+        number = max([n for n in taken if n is not None], default=0) + 1
+        while True:
+            folder = sets / f"{kind}-{number:03d}"
+            try:
+                folder.mkdir()
+                return folder
+            except FileExistsError:
+                number += 1
+
+    def resumable_set(self, kind: str, is_unfinished: Callable[[Path], bool]) -> Path:
+        """The latest set of `kind` if it was stopped part way (`is_unfinished(folder)`)
+        and no result names it, to be completed; else a new set."""
+        sets = sorted((p for p in (self.folder / SETS_FOLDER).glob(f"{kind}-*")
+                       if _number(p.name, kind) is not None),
+                      key=lambda p: _number(p.name, kind))
+        if sets and is_unfinished(sets[-1]) and not self.is_used(sets[-1]):
+            return sets[-1]
+        return self.new_set(kind)
+
+    def is_used(self, folder: Path) -> bool:
+        """Whether a result in calibration.yaml came from the image set in `folder` (a
+        calibration.yaml that does not read counts as naming every set)."""
+        try:
+            calibration = self.calibration()
+        except SchemaError:
+            return True
+        manifests = {s.provenance.image_set.manifest.parent.resolve()
+                     for s in calibration.sections() if s.provenance.image_set is not None}
+        return Path(folder).resolve() in manifests
+
+
+def _number(name: str, kind: str) -> int | None:
+    tail = name.removeprefix(f"{kind}-")
+    return int(tail) if tail.isdigit() and tail != name else None

@@ -1,0 +1,192 @@
+"""The desktop application keeps the calibration true, tried as an operator would on the
+simulated rig: a move of the main camera makes the axes stale and localization refuses
+them until they are taken again; results of simulated images say so; no raw image set
+is deleted or written over; a calibration.yaml that is not rotvis's never crashes a
+wizard and is left as it was; the same figure reads the same in every front end."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import yaml
+
+from app.gui.qt import QtCore
+from core.calibration.document import load_calibration
+from tests.test_axes_wizard import CAMERAS, QUICK
+
+
+def _capture(qtbot, wizard, name: str, azimuth: float) -> np.ndarray:
+    """Place the twin's dots at `azimuth`, aim, capture one frame of position `name`;
+    the dots' true centre in the world (the main camera at zero, before any move)."""
+    capture = wizard.page(0)
+    capture.azimuth.setValue(azimuth)
+    capture.place_target()
+    rig = capture.rig
+    centre = rig.targets["dots"].pose_in_world.apply(
+        rig.targets["dots"].target.object_points().mean(axis=0))
+    frames = capture.frames
+    capture.turn()
+    qtbot.waitUntil(lambda: "in view" in capture.status.text(), timeout=30000)
+    capture.position.setText(name)
+    qtbot.mouseClick(capture.capture_button, QtCore.Qt.LeftButton)
+    qtbot.waitUntil(lambda: capture.frames == frames + 1, timeout=30000)
+    return centre
+
+
+def _sweep(qtbot, wizard):
+    """The offset wizard's sweep (-10..10 deg in 2 deg steps) taken and fitted."""
+    plan = wizard.page(0)
+    plan.start.setValue(-10)
+    plan.stop.setValue(10)
+    plan.step.setValue(2)
+    wizard.next()
+    qtbot.waitUntil(lambda: wizard.currentId() == 2, timeout=120000)
+    return wizard.page(2)
+
+
+def test_alignment_then_localization_refuses_stale_axes_until_taken_again(
+        window, qtbot, twin_intrinsics):
+    table = window.devices.rig.turntable
+    twin_intrinsics(CAMERAS, turntable={"frame": "main", "pan": table.pan.to_spec(),
+                                        "tilt": table.tilt.to_spec(),
+                                        "reading_noise_deg": 0.003})
+    project = window.project
+    offset = window.open_offset()
+    result = _sweep(qtbot, offset)
+    measured = load_calibration(project / "calibration.yaml").offset
+    assert measured.provenance.simulated and measured.provenance.by == "the offset wizard"
+    qtbot.mouseClick(result.align_button, QtCore.Qt.LeftButton)
+    qtbot.waitUntil(lambda: result.aligned is not None, timeout=180000)
+    assert "marked stale" in result.alignment.item(result.alignment.count() - 1).text()
+    offset.accept()
+    stale = load_calibration(project / "calibration.yaml")
+    assert stale.turntable.is_stale and stale.offset.is_stale
+    assert "moved by the alignment" in stale.turntable.validity.stale_because
+    assert "stale since" in window.results.toPlainText()  # the main window shows it
+
+    # localization: refused, saying what is stale, since when, and what to take again
+    localize = window.open_localize()
+    _capture(qtbot, localize, "P01", 40.0)
+    localize.next()
+    locate = localize.page(1)
+    qtbot.waitUntil(lambda: "cannot be used" in locate.status.text(), timeout=60000)
+    text = locate.status.text()
+    assert text.startswith("The turntable's axes cannot be used: stale since ")
+    assert "moved by the alignment" in text and "Auxiliary cameras and axes" in text
+    assert localize.currentId() == 1 and locate.result is None
+    assert load_calibration(project / "calibration.yaml").localization is None
+    localize.reject()
+
+    # the axes taken again on the rig's turntable, with the camera where it now stands
+    axes = window.open_axes()
+    axes.page(0).turntable.setChecked(True)
+    axes.procedure = dict(QUICK)
+    axes.next()
+    qtbot.waitUntil(lambda: axes.currentId() == 2, timeout=300000)
+    axes.accept()
+    taken = load_calibration(project / "calibration.yaml")
+    assert not taken.turntable.is_stale and not taken.registration.is_stale
+
+    localize = window.open_localize()
+    centre = _capture(qtbot, localize, "P01", 40.0)
+    localize.next()
+    qtbot.waitUntil(lambda: localize.currentId() == 2, timeout=60000)
+    stage = window.devices.stage
+    moved = np.array([stage.position("x"), 0.0, stage.position("z")])  # the camera's move
+    located = localize.page(2).positions["P01"]
+    error = np.linalg.norm(located.xyz_mm - (centre - moved))  # in main, where it now is
+    # stale, it was 82 mm off; now as good as the procedure's one register shot allows
+    # (its registration comes out 1 to 2 mm and 0.14 deg off, far beyond the sigma it
+    # reports: a single shot's covariance is underestimated)
+    assert error < 5.0
+    assert load_calibration(project / "calibration.yaml").localization.provenance.simulated
+
+
+def test_no_wizard_deletes_or_overwrites_a_raw_image_set(window, qtbot, twin_intrinsics):
+    table = window.devices.rig.turntable
+    twin_intrinsics(turntable={"frame": "main", "pan": table.pan.to_spec(),
+                               "tilt": table.tilt.to_spec(), "reading_noise_deg": 0.003})
+    localize = window.open_localize()
+    _capture(qtbot, localize, "P01", 40.0)
+    localize.next()
+    qtbot.waitUntil(lambda: localize.currentId() == 2, timeout=60000)
+    localize.accept()
+    calibration = load_calibration(window.project / "calibration.yaml")
+    first_set = calibration.localization.provenance.image_set.manifest
+    before = {p: p.read_bytes() for p in first_set.parent.rglob("*") if p.is_file()}
+    window.open_localize().reject()  # opened and cancelled: nothing touched
+    offset = window.open_offset()
+    _sweep(qtbot, offset)
+    offset.back()
+    offset.back()
+    offset.next()  # measured again: a new set beside the first
+    qtbot.waitUntil(lambda: offset.currentId() == 2, timeout=120000)
+    offset.accept()
+    sets = sorted(p.name for p in (window.project / "sets").iterdir())
+    assert sets == ["localize-001", "offset-001", "offset-002"]
+    assert {p: p.read_bytes() for p in first_set.parent.rglob("*") if p.is_file()} == before
+    now = load_calibration(window.project / "calibration.yaml")
+    for section in now.sections():  # no section names images that are gone
+        if section.provenance.image_set is not None:
+            assert section.provenance.image_set.manifest.is_file()
+    assert now.offset.provenance.image_set.manifest.parent.name == "offset-002"
+    assert (window.project / "sets" / "offset-001" / "imageset.yaml").is_file()
+
+
+@pytest.mark.parametrize("foreign", [
+    "rotvis_calibration: [\n",  # broken YAML
+    "%YAML:1.0\n---\nimage_width: 1224\nimage_height: 1025\ncamera_matrix: !!opencv-matrix\n"
+    "   rows: 3\n   cols: 3\n   dt: d\n   data: [1763., 0., 630., 0., 1764., 489., 0., 0., 1.]\n",
+])
+def test_a_foreign_calibration_yaml_never_crashes_and_is_left_as_it_was(window, qtbot,
+                                                                        foreign):
+    path = window.project / "calibration.yaml"
+    path.write_text(foreign)
+    window.show_results()
+    assert "does not read" in window.results.toPlainText()
+    before = path.read_bytes()
+    wizard = window.open_intrinsics()
+    source = wizard.page(0)
+    qtbot.mouseClick(source.simulate_button, QtCore.Qt.LeftButton)
+    qtbot.waitUntil(source.isComplete, timeout=60000)
+    wizard.next()
+    qtbot.waitUntil(lambda: wizard.currentId() == 3, timeout=120000)
+    results = wizard.page(3)
+    beside = window.project / "calibration-1.yaml"
+    assert "calibration.yaml is not a rotvis calibration file" in results.written.text()
+    assert str(beside) in results.written.text()
+    assert path.read_bytes() == before
+    kept = load_calibration(beside).cameras["main"]
+    assert kept.provenance.simulated and kept.provenance.by == "the intrinsics wizard"
+    wizard.accept()
+    offset = window.open_offset()  # says why it cannot plan, uses nothing silently
+    offset.page(0).plan()
+    assert "calibration.yaml" in offset.page(0).suggestion.text()
+    axes = window.open_axes()
+    axes.page(0).turntable.setChecked(True)
+    assert "calibration.yaml" in axes.page(0).note.text()
+    assert path.read_bytes() == before
+
+
+def test_a_figure_reads_the_same_in_the_wizard_the_window_and_the_report(
+        window, qtbot, twin_intrinsics, tmp_path):
+    """The offset's distance: the wizard's sentence, the main window's results (the
+    command line's text) and the HTML report show one text for it."""
+    from app.cli.main import main
+    from core.pipeline.offset import summarize
+
+    twin_intrinsics()
+    offset = window.open_offset()
+    result = _sweep(qtbot, offset)
+    calibration = load_calibration(window.project / "calibration.yaml")
+    [summary] = summarize(calibration, None)
+    distance = summary.figure("offset.distance").text
+    assert distance.endswith(" mm") and " ± " in distance
+    assert distance in result.summary.text()
+    assert f"distance of the optical centre from the pan axis: {distance}" in (
+        window.results.toPlainText())
+    report = tmp_path / "report.html"
+    assert main(["report", str(window.project / "calibration.yaml"), "-o", str(report)]) == 0
+    assert f"<td>{distance}</td>" in report.read_text()
+    written = yaml.safe_load((window.project / "calibration.yaml").read_text())["offset"]
+    assert written["provenance"]["simulated"] is True
