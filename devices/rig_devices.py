@@ -14,7 +14,7 @@ from __future__ import annotations
 from core.acquisition.hardware import HardwareConfig
 from core.errors import InputError
 from devices.cameras.opencv import OpenCvCamera
-from devices.cameras.twin import TwinHandheldCamera, TwinLiveCamera
+from devices.cameras.twin import TwinHandheldCamera, TwinLiveCamera, stage_shift_mm
 from devices.registry import open_controller
 
 SETTLE_S = 0.2  # a real turntable, after on-target and before the image (s)
@@ -78,6 +78,13 @@ class RigDevices:
                 stage=self.stage if on_stage else None,
                 stage_axes=self.stage_axes if on_stage else None)
         return self._twins[key]
+
+    def rig_as_it_stands(self):
+        """The twin's rig with the main camera where the stage has put it, as the twin's
+        cameras render it: what a scenario of the simulated rig is to show."""
+        if self.stage is None:
+            return self.rig
+        return self.rig.with_main_camera_moved(stage_shift_mm(self.stage, self.stage_axes))
 
     def close(self) -> None:
         for device in [*self._opened.values(), self.turntable, self.stage]:

@@ -81,20 +81,41 @@ def twin_intrinsics(window):
     return write
 
 
+# what a rendered set depends on: a change in any of these renders the sets again
+RENDER_SOURCES = ("core/twin", "core/geometry", "core/calibration", "core/formats",
+                  "core/files.py", "core/jobs.py")
+RENDERED_SETS = Path(__file__).resolve().parents[1] / "build" / "test-sets"
+
+
+def _sources_digest() -> str:
+    import hashlib
+
+    root = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for source in RENDER_SOURCES:
+        for path in sorted((root / source).rglob("*.py")) if (root / source).is_dir() else [
+                root / source]:
+            digest.update(path.relative_to(root).as_posix().encode() + path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
 @pytest.fixture(scope="session")
-def rendered(tmp_path_factory):
-    """Factory: the folder of a twin scenario rendered once for the whole run, shared by
-    every test and every xdist worker that asks for the same one (a render takes up to
-    half a minute). Read it; copy it first to change anything in it (`copied`)."""
+def rendered():
+    """Factory: the folder of a twin scenario, rendered once and kept in build/test-sets
+    (a render takes up to half a minute): shared by every test and test worker that asks
+    for the same one, and by later runs while the twin's code is unchanged (the folder is
+    named after a digest of it). Read it; copy it first to change anything (`copied`)."""
     import fcntl
-    import os
+    import shutil
 
     from core.jobs import run_job
     from core.twin.scenarios import SimulationOptions, simulate
 
-    base = tmp_path_factory.getbasetemp()
-    root = (base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base) / "rendered"
-    root.mkdir(exist_ok=True)
+    root = RENDERED_SETS / _sources_digest()
+    root.mkdir(parents=True, exist_ok=True)
+    for old in RENDERED_SETS.iterdir():  # sets of an earlier twin are of no more use
+        if old.is_dir() and old != root:
+            shutil.rmtree(old, ignore_errors=True)
 
     def render(scenario: str, seed: int = 0, **options) -> Path:
         key = "-".join([scenario, str(seed)] + [f"{k}={v}" for k, v in sorted(options.items())])
@@ -102,6 +123,7 @@ def rendered(tmp_path_factory):
         with open(root / f"{folder.name}.lock", "w") as lock:
             fcntl.flock(lock, fcntl.LOCK_EX)  # one worker renders, the others wait for it
             if not (folder / "truth.yaml").exists():
+                shutil.rmtree(folder, ignore_errors=True)  # a render stopped part way
                 run_job(simulate(scenario, folder, seed, SimulationOptions(**options)))
         return folder
 

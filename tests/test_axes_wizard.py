@@ -1,8 +1,10 @@
 """The axes wizard taking seed 001's procedure on the rig's turntable (the simulated rig,
 offscreen): rig shots, the register shot, the pan and tilt sweeps turned and taken by
 the rig's cameras, the four views shown as they come, the rig and the axes fitted on the
-cameras' intrinsics from calibration.yaml; and, with an intrinsics missing, the one
-sentence that says so and nothing started."""
+cameras' intrinsics from calibration.yaml (`procedure_on_the_turntable`, which the
+operator's whole chain in tests/test_gui_calibration.py takes after the main camera has
+moved); and, with an intrinsics missing, the one sentence that says so and nothing
+started."""
 
 from __future__ import annotations
 
@@ -23,8 +25,9 @@ QUICK = {"rig_pan_deg": [-135.0, -45.0, 45.0, 135.0], "rig_tilt_deg": [-10.0],
          "pan_sweep_deg": angle_range(-180, 150, 30), "tilt_sweep_deg": angle_range(-40, 40, 10)}
 
 
-def test_seed_001s_procedure_on_the_turntable(window, qtbot, twin_intrinsics):
-    twin_intrinsics(CAMERAS)
+def procedure_on_the_turntable(window, qtbot):
+    """Seed 001's procedure (QUICK) taken on the rig's turntable with the cameras'
+    intrinsics in calibration.yaml, fitted and shown; every step of it checked."""
     wizard = window.open_axes()
     source = wizard.page(0)
     assert source.simulated.isChecked()  # on the simulated rig: its whole scenario first
@@ -78,6 +81,7 @@ def test_seed_001s_procedure_on_the_turntable(window, qtbot, twin_intrinsics):
     assert {"aux2", "aux3", "aux4"} <= {n for n, c in saved["cameras"].items()
                                         if "pose_in_reference" in c}
     assert "axes: skew" in window.log_pane.toPlainText()
+    return wizard
 
 
 def test_a_missing_intrinsics_says_so_and_starts_nothing(window, qtbot, twin_intrinsics):
@@ -92,7 +96,7 @@ def test_a_missing_intrinsics_says_so_and_starts_nothing(window, qtbot, twin_int
     assert "intrinsics wizard" in text
     assert "\n" not in text and text.endswith(".") and ". " not in text  # one sentence
     assert wizard.currentId() == 0 and wizard.page(1).worker is None
-    assert not list(window.project.glob("axes-*"))
+    assert not list(window.project.glob("sets/axes-*"))
     assert window.pool.activeThreadCount() == 0
     source.simulated.setChecked(True)  # the note is about the turntable only
     assert source.note.text() == ""

@@ -12,7 +12,7 @@ import yaml
 
 from app.gui.qt import QtCore
 from core.calibration.document import load_calibration
-from tests.test_axes_wizard import CAMERAS, QUICK
+from tests.test_axes_wizard import CAMERAS, procedure_on_the_turntable
 
 
 def _capture(qtbot, wizard, name: str, azimuth: float) -> np.ndarray:
@@ -78,12 +78,7 @@ def test_alignment_then_localization_refuses_stale_axes_until_taken_again(
     localize.reject()
 
     # the axes taken again on the rig's turntable, with the camera where it now stands
-    axes = window.open_axes()
-    axes.page(0).turntable.setChecked(True)
-    axes.procedure = dict(QUICK)
-    axes.next()
-    qtbot.waitUntil(lambda: axes.currentId() == 2, timeout=300000)
-    axes.accept()
+    procedure_on_the_turntable(window, qtbot).accept()
     taken = load_calibration(project / "calibration.yaml")
     assert not taken.turntable.is_stale and not taken.registration.is_stale
 

@@ -14,7 +14,6 @@ from benchmarks.seed000_tables import TABLE_2, TABLE_3, rounding_allowance, row_
 from core.geometry.camera import CameraModel
 from core.geometry.kinematics import Axis
 from core.geometry.targets import Target
-from core.jobs import run_job
 from core.procedures.offset import (
     OffsetView,
     coordinate_transformation,
@@ -23,7 +22,6 @@ from core.procedures.offset import (
 )
 from core.procedures.offset_closed_form import closed_form_on_frames
 from core.twin.rig import board_facing
-from core.twin.scenarios import SimulationOptions, simulate
 
 
 @pytest.mark.parametrize("row", TABLE_2)
@@ -115,12 +113,9 @@ def test_methods_in_any_direction():
     assert transform.distance_mm == pytest.approx(60.0, abs=8.0)
 
 
-@pytest.fixture(scope="module")
-def offset_set(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("offset")
-    run_job(simulate("offset", folder, seed=3, options=SimulationOptions(
-        sweep_deg=(-9.0, 9.0, 1.5))))
-    return folder
+@pytest.fixture
+def offset_set(rendered):
+    return rendered("offset", 3, sweep_deg=(-9.0, 9.0, 1.5))
 
 
 def _run(args, capsys):

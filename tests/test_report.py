@@ -13,11 +13,10 @@ import yaml
 
 from app.cli.main import main
 from core.calibration.document import calibration_from_document, load_calibration
-from core.jobs import run_job
 from core.reporting.report import calibration_report
-from core.twin.scenarios import SimulationOptions, simulate
 
 HOSTILE = "<script>alert('x')</script>"
+pytestmark = pytest.mark.xdist_group("report")  # one worker makes `calibrated`, once
 
 
 @pytest.fixture(scope="module")
@@ -28,9 +27,8 @@ def calibrated(tmp_path_factory, rendered):
     Detections are not cached: this fixture outlives the per-test private cache."""
     root = tmp_path_factory.mktemp("report")
     calibration = root / "calibration.yaml"
-    run_job(simulate("intrinsics", root / "intrinsics", seed=2))
-    run_job(simulate("offset", root / "offset", seed=3,
-                     options=SimulationOptions(sweep_deg=(-9.0, 9.0, 1.5))))
+    intrinsics = rendered("intrinsics", 2)
+    offset = rendered("offset", 3, sweep_deg=(-9.0, 9.0, 1.5))
     localize = rendered("localize", 3)
     table = yaml.safe_load((localize / "truth.yaml").read_text())["turntable"]
     for name in ("pan", "tilt"):
@@ -38,8 +36,7 @@ def calibrated(tmp_path_factory, rendered):
     table["calibrated_range_deg"] = {"tilt": [-40.0, 40.0]}
     axes = root / "axes.yaml"
     axes.write_text(yaml.safe_dump({"rotvis_calibration": 1, "turntable": table}))
-    for folder, extra in ((root / "intrinsics", []), (root / "offset", []),
-                          (localize, ["--calib", str(axes)])):
+    for folder, extra in ((intrinsics, []), (offset, []), (localize, ["--calib", str(axes)])):
         assert main(["batch", str(folder), "-o", str(calibration), "--no-cache", "-q",
                      *extra]) == 0
     return calibration
@@ -147,7 +144,7 @@ def test_the_report_shows_the_files_numbers(calibrated, tmp_path, capsys):
     assert states and set(states) == {"valid"}
     made = [r[1] for r in page.rows if r[0] == "Made by"]
     assert made[0].startswith("rotvis batch, rotvis ") and len(made) == len(states)
-    assert any(r[0] == "Image set" and "intrinsics/imageset.yaml" in r[1] for r in page.rows)
+    assert any(r[0] == "Image set" and "intrinsics-2/imageset.yaml" in r[1] for r in page.rows)
     assert [r[1] for r in page.rows if r[0] == "Computed from"] == [
         "the intrinsics of camera main",  # the offset's
         "the turntable's axes; the intrinsics of camera main"]  # the positions'

@@ -9,10 +9,9 @@ import yaml
 from app.cli.main import main
 from core.errors import InputError
 from core.geometry.kinematics import Pose
-from core.jobs import run_job
 from core.procedures.rig import BoardView, fit_rig, register, rotation_error_deg
 from core.twin.rig import board_facing, default_rig, sees
-from core.twin.scenarios import REGISTER_PLACES, SimulationOptions, simulate
+from core.twin.scenarios import REGISTER_PLACES
 
 RIG = default_rig()
 MODELS = {name: camera.model for name, camera in RIG.cameras.items()}
@@ -97,11 +96,8 @@ def test_registration():
 
 
 @pytest.fixture(scope="module")
-def axes_set(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("axes")
-    run_job(simulate("axes", folder, seed=4, options=SimulationOptions(
-        sweep_deg=(-180.0, 90.0, 90.0))))
-    return folder
+def axes_set(rendered):
+    return rendered("axes", 5)
 
 
 def test_rig_command_on_the_twin(axes_set, tmp_path, capsys):

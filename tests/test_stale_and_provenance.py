@@ -77,7 +77,7 @@ def test_stale_axes_are_refused_until_taken_again(tmp_path, capsys, rendered):
 def test_every_command_says_simulated_and_names_its_images(tmp_path, capsys, rendered):
     """intrinsics, offset (and batch): each section of the twin's images is marked
     simulated, made by that command from that set; a result given in by hand is not."""
-    offset = rendered("offset", 3, sweep_deg=(-6.0, 6.0, 1.5))
+    offset = rendered("offset", 3, sweep_deg=(-9.0, 9.0, 1.5))
     calibration = tmp_path / "calibration.yaml"
     given = tmp_path / "given.yaml"  # the main camera's intrinsics typed in by hand
     truth = yaml.safe_load((offset / "truth.yaml").read_text())["cameras"]["main"]

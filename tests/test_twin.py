@@ -184,3 +184,28 @@ def test_vignetted_renders_are_still_detected(tmp_path):
     imageset = load_imageset(manifest)
     for frame in imageset.frames:
         assert detect_file(imageset.path_of(frame.image), imageset.targets[frame.target]).found
+
+
+def test_the_rig_as_it_stands_once_the_main_camera_moved():
+    """The twin's world is the main camera at zero readings, wherever its stage put it:
+    the moved rig shows every camera and board as the moved camera's renders do."""
+    rig = default_rig()
+    shift = np.array([-26.5, 0.0, -77.6])  # the stage's move, along the camera's axes
+    moved = rig.with_main_camera_moved(shift)
+    to_new = Pose(np.eye(3), -shift)
+    for pan, tilt in ((0.0, 0.0), (35.0, -12.0)):
+        seat = rig.camera_in_world("main", pan, tilt)
+        on_stage = Pose(seat.R, seat.t + seat.R @ shift).then(to_new)  # as TwinLiveCamera
+        again = moved.camera_in_world("main", pan, tilt)
+        np.testing.assert_allclose(again.R, on_stage.R, atol=1e-12)
+        np.testing.assert_allclose(again.t, on_stage.t, atol=1e-9)
+        for camera in ("main", "aux2"):  # every board seen as before from where it is
+            board = rig.board_in_camera(camera, rig.board_in_world("board", pan, tilt), pan,
+                                        tilt)
+            if camera == "main":
+                board = board.then(Pose(np.eye(3), -shift))  # the camera itself moved
+            seen = moved.board_in_camera(camera, moved.board_in_world("board", pan, tilt),
+                                         pan, tilt)
+            np.testing.assert_allclose(seen.t, board.t, atol=1e-9)
+    assert moved.turntable.pan.distance_to(np.zeros(3)) == pytest.approx(
+        rig.turntable.pan.distance_to(shift), abs=1e-9)

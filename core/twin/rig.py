@@ -18,7 +18,7 @@ looking at `look_at`, or a board centred at `position` whose printed face looks 
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -102,6 +102,21 @@ class Rig:
         """The camera in the world (x_world = R x_camera + t) at the given true angles."""
         pose = self.cameras[camera].pose_in_world
         return self.turntable.motion(pan_deg, tilt_deg) if pose is None else pose
+
+    def with_main_camera_moved(self, shift_mm) -> Rig:
+        """The rig once the main camera has moved by `shift_mm` (3,) along its own axes on
+        a stage under it, written in the twin's world as it then is: the moved camera at
+        zero readings (the axes, the auxiliary cameras and the targets shift the other
+        way)."""
+        to_new = Pose(np.eye(3), -np.asarray(shift_mm, float))
+        table = replace(self.turntable, pan=self.turntable.pan.moved(to_new),
+                        tilt=self.turntable.tilt.moved(to_new))
+        cameras = {name: camera if camera.pose_in_world is None
+                   else replace(camera, pose_in_world=camera.pose_in_world.then(to_new))
+                   for name, camera in self.cameras.items()}
+        targets = {name: replace(placed, pose_in_world=placed.pose_in_world.then(to_new))
+                   for name, placed in self.targets.items()}
+        return Rig(cameras, table, targets)
 
     def board_in_world(self, target: str, pan_deg: float = 0.0, tilt_deg: float = 0.0) -> Pose:
         placed = self.targets[target]

@@ -359,36 +359,71 @@ def _adjusted(rig: Rig, options: SimulationOptions) -> Rig:
     return rig
 
 
+RENDERER_SETUP_S, RENDER_S = 2.7, 0.22  # a camera's ray map, then each image (1.3 MP)
+CHUNK = 8  # shots a task: progress after each
+
+
 def _render_all(folder: Path, rig: Rig, plan: Plan, seed: int,
                 options: SimulationOptions) -> Job[None]:
-    """Render every shot, on a process pool, a chunk of one camera's shots per task."""
+    """Render every shot on `options.workers` processes, a chunk of one camera's shots per
+    task. Each process renders whole cameras where it can (preparing a camera's renderer
+    costs as much as a dozen images): the cameras are shared out so that the processes'
+    work is even (a camera with more than its share is split between processes)."""
+    from contextlib import ExitStack
+
     from core.detection.images import process_pool_context
 
-    tasks = []
-    for camera in dict.fromkeys(s.frame.camera for s in plan.shots):
-        mine = [(k, s) for k, s in enumerate(plan.shots) if s.frame.camera == camera]
-        for start in range(0, len(mine), 8):
-            tasks.append([(k, rig.cameras[camera].model, plan.targets[s.frame.target],
-                           s.board_in_camera, str(folder / s.frame.image))
-                          for k, s in mine[start:start + 8]])
+    by_camera = {}
+    for k, s in enumerate(plan.shots):
+        by_camera.setdefault(s.frame.camera, []).append(
+            (k, rig.cameras[s.frame.camera].model, plan.targets[s.frame.target],
+             s.board_in_camera, str(folder / s.frame.image)))
     total, done = len(plan.shots), 0
     yield Progress("rendering", 0, total)
     workers = options.workers or os.cpu_count() or 1
     quality = (options.blur_sigma_px, options.noise_std, options.exposure, options.vignetting,
                seed)
-    if workers == 1:
-        for task in tasks:
-            done += _render_chunk(task, quality)
-            yield Progress("rendering", done, total)
+    if workers == 1 or total <= CHUNK:
+        for shots in by_camera.values():
+            for start in range(0, len(shots), CHUNK):
+                done += _render_chunk(shots[start:start + CHUNK], quality)
+                yield Progress("rendering", done, total)
         return
-    with ProcessPoolExecutor(min(workers, len(tasks)), mp_context=process_pool_context()) as pool:
-        futures = [pool.submit(_render_chunk, task, quality) for task in tasks]
+    groups = [group for group in _shared_out(list(by_camera.values()), workers) if group]
+    with ExitStack() as stack:  # one single-process pool a group: its cameras stay there
+        pools = [stack.enter_context(ProcessPoolExecutor(1, mp_context=process_pool_context()))
+                 for _ in groups]
+        futures = [pool.submit(_render_chunk, group[start:start + CHUNK], quality)
+                   for pool, group in zip(pools, groups, strict=True)
+                   for start in range(0, len(group), CHUNK)]
         try:
             for future in as_completed(futures):
                 done += future.result()
                 yield Progress("rendering", done, total)
         finally:
-            pool.shutdown(wait=True, cancel_futures=True)
+            for pool in pools:
+                pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _shared_out(cameras: list[list], workers: int) -> list[list]:
+    """The cameras' shots as `workers` groups of about equal work (longest first to the
+    least loaded); a camera with more work than a group's share is split, each part
+    paying its own renderer."""
+    def cost(shots) -> float:
+        return RENDERER_SETUP_S + RENDER_S * len(shots)
+
+    share = sum(cost(shots) for shots in cameras) / workers
+    parts = []
+    for shots in cameras:
+        pieces = max(1, min(workers, int(np.ceil(cost(shots) / share - 1e-9))))
+        size = int(np.ceil(len(shots) / pieces))
+        parts += [shots[k:k + size] for k in range(0, len(shots), size)]
+    groups, loads = [[] for _ in range(workers)], [0.0] * workers
+    for part in sorted(parts, key=cost, reverse=True):
+        least = loads.index(min(loads))
+        groups[least] += part
+        loads[least] += cost(part)
+    return groups
 
 
 @functools.lru_cache(maxsize=2)

@@ -12,6 +12,16 @@ from core.acquisition.capture import Grab
 from core.errors import DeviceError, InputError
 
 
+def stage_shift_mm(stage, stage_axes: dict[str, str]) -> np.ndarray:
+    """Where a stage (a `core.acquisition.motion.MotionController`, or None) has moved the
+    camera on it, along the camera's own x, y, z (`stage_axes` maps them to the stage's
+    axes; one it lacks stays at 0), mm."""
+    if stage is None:
+        return np.zeros(3)
+    return np.array([stage.position(stage_axes[c]) if c in stage_axes else 0.0
+                     for c in "xyz"])
+
+
 class TwinLiveCamera:
     """One of the twin's cameras, rendering `target` as it stands at the turntable's
     current angles (read from `turntable`, any motion controller, and its `axes`
@@ -49,10 +59,7 @@ class TwinLiveCamera:
 
     def shift_mm(self) -> np.ndarray:
         """Where the stage has moved the camera, in its own frame (mm)."""
-        if self.stage is None:
-            return np.zeros(3)
-        return np.array([self.stage.position(self.stage_axes[c]) if c in self.stage_axes
-                         else 0.0 for c in "xyz"])
+        return stage_shift_mm(self.stage, self.stage_axes)
 
     def grab(self) -> Grab:
         from core.geometry.kinematics import Pose

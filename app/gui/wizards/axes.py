@@ -210,6 +210,8 @@ class FitPage(JobPage):
                                  "fit)."))
         saved = None if source.simulated.isChecked() else Path(source.path.text().strip())
         project = self.project
+        # the simulated rig as it stands: its main camera where its stage put it
+        rig = self.devices.rig_as_it_stands() if saved is None else None
 
         def job():
             from core.formats.imageset import load_imageset
@@ -220,7 +222,8 @@ class FitPage(JobPage):
             manifest = saved
             if manifest is None:
                 manifest = yield from simulate("rig-and-axes",
-                                               Project(project).new_set("axes-simulated"))
+                                               Project(project).new_set("axes-simulated"),
+                                               rig=rig)
             imageset = load_imageset(manifest)
             batch = yield from run_batch(imageset, None, ["intrinsics", "rig", "axes"],
                                          RUN_OPTIONS)
