@@ -224,7 +224,22 @@ def test_batch_rig_and_axes_on_the_twin(tmp_path, capsys, rendered):
     assert {e["shot"] for e in table["angle_errors"]} == shots  # the curve: every shot
     assert len(table["frame_rms_px"]) == table["frames_used"]
     assert 0 < table["pan"]["rms_mm"] < 0.05 and 0 < table["seed_001"]["tilt"]["rms_mm"] < 0.05
-    assert "turntable axes (joint fit" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "turntable axes (joint fit" in printed
+    # the turntable's angle error: one figure, the same in the command line and the report
+    from core.pipeline.axes import summarize
+
+    [summary] = summarize(load_calibration(out), None)
+    rms = summary.figure("turntable.pan_angle_error_rms")
+    curve = load_calibration(out).turntable.angle_error_curve("pan")
+    pan_shots = {f["shot"] for f in yaml.safe_load((folder / "imageset.yaml").read_text())[
+        "frames"] if f["role"] == "axis-pan"}
+    assert {e.tilt_deg for e in curve} == {0.0} and pan_shots <= {e.shot for e in curve}
+    assert f"{rms.label}: {rms.text}" in printed
+    report = tmp_path / "report.html"
+    assert main(["report", str(out), "-o", str(report)]) == 0
+    assert f"<td>{rms.text}</td>" in report.read_text()
+    capsys.readouterr()
     # the same set with a tilt sweep of only -5..+5 deg: one line saying how much it covers
     manifest = yaml.safe_load((folder / "imageset.yaml").read_text())
     manifest["frames"] = [f for f in manifest["frames"]

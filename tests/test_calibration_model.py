@@ -117,7 +117,8 @@ def test_a_move_of_the_main_camera_makes_what_depends_on_its_place_stale():
 @pytest.mark.parametrize("change, words", [
     ({"turntable": {"frame": "main", "pan": {"direction": [0, 1], "point": [0, 0, 0]}}},
      "test.turntable.pan: 'direction' must be 3 numbers"),
-    ({"offset": {**OFFSET, "distance_mm": "far"}}, "test.offset: 'distance_mm' must be a number"),
+    ({"offset": {**OFFSET, "distance_mm": "far"}},
+     "test.offset: 'distance_mm' must be a finite number"),
     ({"cameras": {"main": {**CAMERA, "dist_coeffs": [1, 2, 3]}}},
      "dist_coeffs must have 4, 5, 8, 12 or 14 numbers"),
     ({"localization": {"frame": "main", "positions": {"P01": {"xyz": [".nan", 0, 0]}}}},

@@ -29,103 +29,83 @@ class Fields:
     def __contains__(self, key: str) -> bool:
         return key in self.mapping
 
-    def _take(self, key: str, default):
+    def _value(self, key: str, default) -> tuple[object, bool]:
+        """(the value at `key`, whether the file gives it): `default` when it does not,
+        SchemaError when there is no default."""
         self._read.add(key)
-        if key in self.mapping and self.mapping[key] is not None:
-            return self.mapping[key]
+        if self.mapping.get(key) is not None:
+            return self.mapping[key], True
         if default is _MISSING:
             raise SchemaError(f"'{key}' is missing", self.where)
-        return default
+        return default, False
 
     def _fail(self, key: str, expected: str):
         raise SchemaError(f"'{key}' must be {expected}, not {self.mapping.get(key)!r}",
                           self.where)
 
+    def _typed(self, key: str, default, fits, expected: str, convert=None):
+        value, given = self._value(key, default)
+        if not given:
+            return value
+        if not fits(value):
+            self._fail(key, expected)
+        return convert(value) if convert else value
+
     def number(self, key: str, default=_MISSING) -> float:
         """A real number (NaN allowed: an undetermined uncertainty is written so)."""
-        value = self._take(key, default)
-        if value is default and default is not _MISSING:
-            return value
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            self._fail(key, "a number")
-        return float(value)
+        return self._typed(key, default, _is_number, "a number", float)
 
     def finite(self, key: str, default=_MISSING) -> float:
-        value = self.number(key, default)
-        if value is not default and not math.isfinite(value):
-            self._fail(key, "a finite number")
-        return value
+        return self._typed(key, default, lambda v: _is_number(v) and math.isfinite(v),
+                           "a finite number", float)
 
     def integer(self, key: str, default=_MISSING) -> int:
-        value = self._take(key, default)
-        if value is default and default is not _MISSING:
-            return value
-        if isinstance(value, bool) or not isinstance(value, int):
-            self._fail(key, "a whole number")
-        return value
+        return self._typed(key, default, lambda v: isinstance(v, int) and not isinstance(
+            v, bool), "a whole number")
 
     def text(self, key: str, default=_MISSING) -> str:
-        value = self._take(key, default)
-        if value is default and default is not _MISSING:
-            return value
-        if not isinstance(value, str):
-            self._fail(key, "text")
-        return value
+        return self._typed(key, default, lambda v: isinstance(v, str), "text")
 
     def flag(self, key: str, default=_MISSING) -> bool:
-        value = self._take(key, default)
-        if value is default and default is not _MISSING:
-            return value
-        if not isinstance(value, bool):
-            self._fail(key, "true or false")
-        return value
+        return self._typed(key, default, lambda v: isinstance(v, bool), "true or false")
 
     def array(self, key: str, shape: tuple[int, ...] | None = None, default=_MISSING
               ) -> np.ndarray:
         """Numbers in nested lists, as an array of `shape` (any shape when None)."""
-        value = self._take(key, default)
-        if value is default and default is not _MISSING:
+        value, given = self._value(key, default)
+        if not given:
             return value
         try:
             array = np.asarray(value, float)
         except (TypeError, ValueError):
             array = None
-        if array is None or array.dtype != float or (shape is not None
-                                                     and array.shape != shape):
+        if array is None or (shape is not None and array.shape != shape):
             described = ("numbers" if shape is None else f"{shape[0]} numbers" if len(shape) == 1
                          else f"a {'x'.join(map(str, shape))} matrix of numbers")
             self._fail(key, described)
         return array
 
     def texts(self, key: str, default=_MISSING) -> tuple[str, ...]:
-        value = self._take(key, default)
-        if value is default and default is not _MISSING:
-            return value
-        if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
-            self._fail(key, "a list of text")
-        return tuple(value)
+        return self._typed(key, default, lambda v: isinstance(v, list) and all(
+            isinstance(x, str) for x in v), "a list of text", tuple)
 
     def numbers_by_name(self, key: str) -> dict[str, float]:
         """A mapping of names (images, frames) to numbers; empty when absent."""
-        value = self._take(key, {})
-        if not isinstance(value, dict) or not all(
-                isinstance(v, int | float) and not isinstance(v, bool) for v in value.values()):
-            self._fail(key, "a mapping of names to numbers")
-        return {str(k): float(v) for k, v in value.items()}
+        return self._typed(key, {}, lambda v: isinstance(v, dict) and all(
+            _is_number(x) for x in v.values()), "a mapping of names to numbers",
+            lambda v: {str(k): float(x) for k, x in v.items()})
 
     def sub(self, key: str) -> Fields | None:
         """The mapping at `key`, or None when it is absent."""
-        value = self._take(key, None)
-        return None if value is None else Fields(value, f"{self.where}.{key}")
+        value, given = self._value(key, None)
+        return Fields(value, f"{self.where}.{key}") if given else None
 
     def required_sub(self, key: str) -> Fields:
-        return Fields(self._take(key, _MISSING), f"{self.where}.{key}")
+        return Fields(self._value(key, _MISSING)[0], f"{self.where}.{key}")
 
     def list_of(self, key: str) -> list[Fields]:
         """The mappings of the list at `key`; empty when absent."""
-        value = self._take(key, [])
-        if not isinstance(value, list):
-            self._fail(key, "a list")
+        value = self._typed(key, [], lambda v: isinstance(v, list), "a list")
         return [Fields(item, f"{self.where}.{key}[{i}]") for i, item in enumerate(value)]
 
     def mark_read(self, *keys: str) -> None:
@@ -135,3 +115,7 @@ class Fields:
     def rest(self) -> dict:
         """The keys never read, as written: kept on save, listed by the report."""
         return {k: v for k, v in self.mapping.items() if k not in self._read}
+
+
+def _is_number(value) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
