@@ -66,14 +66,6 @@ class RigSection(Section):
     address = "rig"
     label = "the auxiliary cameras' rig"
 
-    def placed(self, name: str) -> CameraPose | None:
-        """Camera `name` in the reference (the reference itself at the identity)."""
-        if name == self.reference:
-            import numpy as np
-
-            return CameraPose(Pose.identity(), np.zeros((6, 6)))
-        return self.cameras.get(name)
-
     def to_document(self, folder: Path | None) -> dict:
         """The `rig` mapping (the poses go into the cameras' entries: `pose_documents`)."""
         out: dict = {}
