@@ -99,6 +99,21 @@ class Axis:
         """The same line written in another frame: `pose` maps this frame into that one."""
         return Axis(pose.R @ self.direction, pose.apply(self.point_mm))
 
+    def across(self) -> tuple[np.ndarray, np.ndarray]:
+        """Two unit vectors perpendicular to the axis and to each other (e1, and e2 = n ×
+        e1): the directions in which every fit moves an axis, so that an axis's
+        parameters and their covariances mean the same everywhere."""
+        n = self.direction
+        e1 = unit(np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0]))
+        return e1, np.cross(n, e1)
+
+    def moved_across(self, change) -> Axis:
+        """This axis with its direction turned towards change[0] e1 + change[1] e2 (rad)
+        and its point moved by change[2] e1 + change[3] e2 (mm), (e1, e2) = `across()`."""
+        e1, e2 = self.across()
+        return Axis(unit(self.direction + change[0] * e1 + change[1] * e2),
+                    self.point_mm + change[2] * e1 + change[3] * e2)
+
     def normalized(self) -> Axis:
         """Direction unit, point the foot of the perpendicular from the frame's origin."""
         return Axis(self.direction, self.foot(np.zeros(3)))

@@ -33,7 +33,6 @@ from core.geometry.kinematics import (
     miss_distance_mm,
     skew_angle_deg,
     turntable_motion,
-    unit,
 )
 from core.geometry.pnp import board_pose
 from core.geometry.targets import Target
@@ -175,18 +174,9 @@ class _AxesModel:
         """The change of the k-th free camera's pose (as `Pose.perturbed` takes it)."""
         return p[self.BASE + 6 * k:self.BASE + 6 * k + 6]
 
-    @staticmethod
-    def _moved(axis: Axis, p: np.ndarray) -> Axis:
-        n0 = axis.direction
-        e1 = np.cross(n0, [1.0, 0, 0] if abs(n0[0]) < 0.9 else [0, 1.0, 0])
-        e1 /= np.linalg.norm(e1)
-        e2 = np.cross(n0, e1)
-        n = n0 + p[0] * e1 + p[1] * e2
-        return Axis(n / np.linalg.norm(n), axis.point_mm + p[2] * e1 + p[3] * e2)
-
     def unpack(self, p: np.ndarray):
-        pan = self._moved(self.start.pan, p[0:4])
-        tilt = self._moved(self.start.tilt, p[4:8])
+        pan = self.start.pan.moved_across(p[0:4])
+        tilt = self.start.tilt.moved_across(p[4:8])
         board = self.start.board_in_reference.perturbed(p[8:14])
         cameras = dict(self.rig)
         for k, name in enumerate(self.free_cameras):
@@ -371,8 +361,7 @@ def carried_into(axis: Axis, std: tuple[float, float], frame_in_reference: Pose,
     with it."""
     moved = axis.moved(frame_in_reference.inverse())
     n = moved.direction
-    e1 = unit(np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0]))
-    basis = np.stack([e1, np.cross(n, e1)])
+    basis = np.stack(moved.across())
     foot = moved.foot(np.zeros(3))
     step = 1e-6
     jacobian = np.zeros((4, 6))

@@ -27,7 +27,7 @@ import numpy as np
 from core.errors import DegenerateGeometry
 from core.geometry.camera import CameraModel
 from core.geometry.circle_bias import ellipse_centre_bias_px
-from core.geometry.kinematics import Axis, Pose, turntable_motion, unit
+from core.geometry.kinematics import Axis, Pose, turntable_motion
 from core.geometry.pnp import board_pose
 from core.geometry.targets import Target
 
@@ -68,13 +68,9 @@ class CalibratedTurntable:
         rad; position across it, twice, mm) moved by `amount`."""
         axes = {"pan": self.pan, "tilt": self.tilt}
         name = "pan" if k < 4 else "tilt"
-        axis, j = axes[name], k % 4
-        across = _across(axis.direction)[j % 2]
-        if j < 2:
-            moved = Axis(unit(axis.direction + amount * across), axis.point_mm)
-        else:
-            moved = Axis(axis.direction, axis.point_mm + amount * across)
-        return replace(self, **{name: moved})
+        change = np.zeros(4)
+        change[k % 4] = amount
+        return replace(self, **{name: axes[name].moved_across(change)})
 
     def parameter_std(self) -> np.ndarray:
         """The one-sigma of each of `shifted`'s parameters (rad or mm)."""
@@ -83,11 +79,6 @@ class CalibratedTurntable:
         for direction_deg, position_mm in stds:
             out += [np.radians(direction_deg) / np.sqrt(2)] * 2 + [position_mm / np.sqrt(2)] * 2
         return np.array(out)
-
-
-def _across(direction: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    e1 = unit(np.cross(direction, [1.0, 0, 0] if abs(direction[0]) < 0.9 else [0, 1.0, 0]))
-    return e1, np.cross(direction, e1)
 
 
 @dataclass(frozen=True, eq=False)

@@ -172,19 +172,11 @@ class _Model:
 
     base = 10  # unknowns before the reading errors
 
-    def basis(self):
-        n0 = self.start.direction
-        e1 = unit(np.cross(n0, [1.0, 0, 0] if abs(n0[0]) < 0.9 else [0, 1.0, 0]))
-        return n0, e1, np.cross(n0, e1)
-
     def unpack(self, p: np.ndarray) -> tuple[Pose, Axis, np.ndarray]:
         import cv2
 
-        n0, e1, e2 = self.basis()
         board = Pose(cv2.Rodrigues(p[:3])[0], p[3:6])
-        axis = Axis(unit(n0 + p[6] * e1 + p[7] * e2), self.start.point_mm + p[8] * e1
-                    + p[9] * e2)
-        return board, axis, p[self.base:]
+        return board, self.start.moved_across(p[6:10]), p[self.base:]
 
     def pixel_residuals(self, p: np.ndarray) -> np.ndarray:
         """Projected minus detected corners, px, frame after frame."""

@@ -1,0 +1,189 @@
+"""The joint adjustment's least-squares problem: every detected point of every image, and
+the priors, as whitened residuals with their sparse analytic Jacobian.
+
+A point's residual is its projection minus its detection, over the corner noise of its
+camera (px); each shot's reading errors have a prior of the readings' noise (deg); a
+block known from elsewhere (a camera's intrinsics given with the set, say) has a prior
+of its covariance. Points far from their projection weigh less (Huber's loss, from
+`HUBER_SIGMAS` corner noises on), so that a stray corner does not drag the fit.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from core.geometry.rotations import rotation_vector
+from core.procedures.adjustment.parameters import AXIS, INTRINSICS, POSE, State
+
+HUBER_SIGMAS = 3.0
+
+
+@dataclass(frozen=True, eq=False)
+class Observation:
+    """One image: the target's points (N, 3, mm) carried by `links` into the camera whose
+    intrinsics are block `camera`, detected at `points_px` (N, 2). `cluster` numbers the
+    image (its points' errors may be correlated: see the covariance)."""
+
+    image: str
+    camera: str
+    object_points: np.ndarray
+    points_px: np.ndarray
+    links: tuple
+    cluster: int
+    role: str = ""
+
+    def in_camera(self, state: State) -> np.ndarray:
+        points = self.object_points
+        for link in self.links:
+            points = link.apply(points, state)
+        return points
+
+
+@dataclass(frozen=True, eq=False)
+class Prior:
+    """Block `key` known from elsewhere as `value` with the inverse covariance W^T W of
+    its change (W (size, size))."""
+
+    key: str
+    value: object
+    whitener: np.ndarray
+
+
+def prior_difference(kind: str, current, prior) -> np.ndarray:
+    """The change of `prior`'s block coordinates that gives `current` (to first order)."""
+    if kind == POSE:
+        return np.concatenate([rotation_vector(current.R @ prior.R.T), current.t - prior.t])
+    if kind == AXIS:
+        e1, e2 = prior.across()
+        n0 = prior.direction
+        # where the current line crosses the plane through the prior's point across it
+        along = -((current.point_mm - prior.point_mm) @ n0) / (current.direction @ n0)
+        crossing = current.point_mm + along * current.direction - prior.point_mm
+        return np.array([current.direction @ e1, current.direction @ e2, crossing @ e1,
+                         crossing @ e2])
+    if kind == INTRINSICS:
+        return _intrinsics_vector(current) - _intrinsics_vector(prior)
+    return np.asarray(current, float) - np.asarray(prior, float)
+
+
+def _intrinsics_vector(intrinsics) -> np.ndarray:
+    k, d = intrinsics.model.camera_matrix, intrinsics.model.dist_coeffs
+    named = {"fx": k[0, 0], "fy": k[1, 1], "f": k[1, 1], "cx": k[0, 2], "cy": k[1, 2]}
+    return np.array([named[name] if name in named else d[int(name[1:])]
+                     for name in intrinsics.free])
+
+
+@dataclass
+class Evaluation:
+    """The whitened residuals and their Jacobian at a state, with what the covariance and
+    the noise estimates need: each point's row pair, each observation's rows, the
+    robust weights, which rows are priors."""
+
+    residuals: np.ndarray
+    jacobian: object  # scipy.sparse.csr_matrix
+    observation_rows: list[slice]
+    point_weights: list[np.ndarray]
+    pixel_residuals: list[np.ndarray]  # (N, 2) px, unweighted, per observation
+    prior_rows: slice
+    reading_rows: slice
+    robust_cost: float  # Huber's loss of the points, plus the priors' squares
+
+    @property
+    def cost(self) -> float:
+        return float(self.residuals @ self.residuals)
+
+
+class JointProblem:
+    """Observations and priors over the blocks of a `State`; `readings` names the blocks
+    of reading errors (each shot's), whose prior is the readings' noise."""
+
+    def __init__(self, observations: list[Observation], priors: list[Prior],
+                 readings: list[str]):
+        self.observations = observations
+        self.priors = priors
+        self.readings = readings
+
+    def evaluate(self, state: State, noise_px: dict[str, float], reading_noise_deg: float,
+                 robust: bool = True) -> Evaluation:
+        """Residuals and Jacobian at `state`, points over their camera's noise `noise_px`
+        (by intrinsics block), reading errors over `reading_noise_deg`."""
+        import cv2
+        from scipy import sparse
+
+        rows, columns, values, residuals = [], [], [], []
+        observation_rows, point_weights, pixel_residuals = [], [], []
+        row, loss = 0, 0.0
+        for observation in self.observations:
+            intrinsics = state[observation.camera]
+            sigma = noise_px[observation.camera]
+            chain = [observation.object_points]
+            for link in observation.links:
+                chain.append(link.apply(chain[-1], state))
+            in_camera = chain[-1]
+            uv, jac = cv2.projectPoints(in_camera.reshape(-1, 1, 3), np.zeros(3), np.zeros(3),
+                                        intrinsics.model.camera_matrix,
+                                        intrinsics.model.dist_coeffs)
+            error = uv.reshape(-1, 2) - observation.points_px
+            pixel_residuals.append(error)
+            count = len(error)
+            whitened = error / sigma
+            weight = np.ones(count)
+            size = np.linalg.norm(whitened, axis=1)
+            far = size > HUBER_SIGMAS if robust else np.zeros(count, bool)
+            weight[far] = HUBER_SIGMAS / size[far]
+            loss += float(np.sum(size[~far] ** 2)
+                          + np.sum(2 * HUBER_SIGMAS * size[far] - HUBER_SIGMAS ** 2))
+            scale = np.repeat(np.sqrt(weight), 2) / sigma  # per row
+            point_weights.append(weight)
+            residuals.append(whitened.ravel() * np.repeat(np.sqrt(weight), 2))
+            by_point = jac[:, 3:6].reshape(count, 2, 3)  # d uv / d point in camera
+            blocks = [(observation.camera, intrinsics.columns(jac))]
+            after = np.eye(3)  # the rotation of the links after the current one
+            for k in range(len(observation.links) - 1, -1, -1):
+                link = observation.links[k]
+                for key, d_out in link.derivatives(chain[k], state):
+                    d_point = np.einsum("ij,njk->nik", after, d_out)
+                    blocks.append((key, np.einsum("nij,njk->nik", by_point,
+                                                  d_point).reshape(2 * count, -1)))
+                after = after @ link.rotation(state)
+            local_rows = row + np.arange(2 * count)
+            for key, block in blocks:
+                start = state.offsets[key]
+                block_rows, block_columns = np.meshgrid(local_rows, start + np.arange(
+                    block.shape[1]), indexing="ij")
+                rows.append(block_rows.ravel())
+                columns.append(block_columns.ravel())
+                values.append((block * scale[:, None]).ravel())
+            observation_rows.append(slice(row, row + 2 * count))
+            row += 2 * count
+        prior_start = row
+        for prior in self.priors:
+            kind = next(b.kind for b in state.blocks if b.key == prior.key)
+            difference = prior_difference(kind, state[prior.key], prior.value)
+            residuals.append(prior.whitener @ difference)
+            size = len(difference)
+            block_rows, block_columns = np.meshgrid(row + np.arange(size),
+                                                    state.offsets[prior.key] + np.arange(size),
+                                                    indexing="ij")
+            rows.append(block_rows.ravel())
+            columns.append(block_columns.ravel())
+            values.append(prior.whitener.ravel())
+            row += size
+        reading_start = row
+        for key in self.readings:
+            errors = np.asarray(state[key], float)
+            residuals.append(errors / reading_noise_deg)
+            rows.append(row + np.arange(len(errors)))
+            columns.append(state.offsets[key] + np.arange(len(errors)))
+            values.append(np.full(len(errors), 1.0 / reading_noise_deg))
+            row += len(errors)
+        jacobian = sparse.csr_matrix((np.concatenate(values), (np.concatenate(rows),
+                                                               np.concatenate(columns))),
+                                     shape=(row, state.size))
+        residuals = np.concatenate(residuals)
+        priors = residuals[prior_start:]
+        return Evaluation(residuals, jacobian, observation_rows, point_weights,
+                          pixel_residuals, slice(prior_start, reading_start),
+                          slice(reading_start, row), loss + float(priors @ priors))

@@ -1,0 +1,154 @@
+"""The joint adjustment's core: its analytic Jacobian against finite differences (every
+kind of link, prior and block), its solution on exact observations, and the honesty of
+its covariance over seeded noisy runs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from core.geometry.camera import CameraModel
+from core.geometry.kinematics import Axis, Pose, unit
+from core.geometry.targets import Target
+from core.procedures.adjustment.covariance import covariance, local_blocks, propagated
+from core.procedures.adjustment.links import Placed, Seen, Turned
+from core.procedures.adjustment.parameters import AXIS, Intrinsics, State
+from core.procedures.adjustment.problem import JointProblem, Observation, Prior, prior_difference
+from core.procedures.adjustment.solver import adjust
+
+BOARD = Target("chessboard", (9, 6), 20.0)
+CAMERA = CameraModel(np.array([[1500.0, 0, 640.0], [0, 1510.0, 512.0], [0, 0, 1]]),
+                     np.array([-0.1, 0.08, 0.001, -0.0005, 0.01]), (1280, 1024))
+
+
+def _rig(rng, turns=12, reading_noise_deg=0.003):
+    """A camera watching a board on a two-axis turntable, from a second camera's frame
+    (the reference), with a prior on the camera's pose: every kind of block."""
+    truth = State.of({
+        "intrinsics cam": Intrinsics.of(CAMERA),
+        "pose cam": Pose.identity().perturbed([0.02, -0.6, 0.01, 600.0, -20.0, 300.0]),
+        "axis pan": Axis(unit([0.001, -1.0, 0.002]), [5.0, 0.0, 900.0]),
+        "axis tilt": Axis(unit([1.0, 0.003, -0.001]), [0.0, 80.0, 905.0]),
+        "board": Pose.identity().perturbed([0.1, 0.3, -0.05, -80.0, -60.0, 880.0]),
+    })
+    observations, readings = [], []
+    for k in range(turns):
+        pan, tilt = -40.0 + 80.0 * k / (turns - 1), 10.0 * np.sin(k)
+        key = f"readings {k}"
+        truth.values[key] = rng.normal(0, reading_noise_deg, 2)
+        readings.append(key)
+        links = (Placed("board"), Turned("axis tilt", tilt, key, 1),
+                 Turned("axis pan", pan, key, 0), Seen("pose cam"))
+        observations.append(Observation(f"view {k}", "intrinsics cam", BOARD.object_points(),
+                                        np.zeros((BOARD.point_count, 2)), links, k, "axis"))
+    truth = State.of({**truth.values})
+    exact = []
+    for o in observations:
+        uv = truth["intrinsics cam"].model.project(o.in_camera(truth))
+        exact.append(Observation(o.image, o.camera, o.object_points, uv, o.links, o.cluster,
+                                 o.role))
+    return truth, exact, readings
+
+
+def _started(truth: State, rng, size=1e-3) -> State:
+    return truth.stepped(rng.normal(0, size, truth.size))
+
+
+def test_the_analytic_jacobian_is_the_derivative():
+    rng = np.random.default_rng(1)
+    truth, observations, readings = _rig(rng, turns=4)
+    state = _started(truth, rng, 1e-2)
+    prior = Prior("pose cam", truth["pose cam"], np.diag([50.0, 40, 30, 0.5, 0.4, 0.3]))
+    problem = JointProblem(observations, [prior], readings)
+    noise = {"intrinsics cam": 0.2}
+    evaluation = problem.evaluate(state, noise, 0.004, robust=False)
+    analytic = evaluation.jacobian.toarray()
+    numeric = np.zeros_like(analytic)
+    step = 1e-6
+    for column in range(state.size):
+        change = np.zeros(state.size)
+        change[column] = step
+        up = problem.evaluate(state.stepped(change), noise, 0.004, robust=False).residuals
+        down = problem.evaluate(state.stepped(-change), noise, 0.004, robust=False).residuals
+        numeric[:, column] = (up - down) / (2 * step)
+    scale = np.abs(numeric).max(axis=0) + 1e-12
+    worst = np.abs(analytic - numeric).max(axis=0) / scale
+    keys = [b.key for b in state.blocks for _ in range(b.size)]
+    assert worst.max() < 1e-4, f"{keys[int(np.argmax(worst))]}: {worst.max():.2e}"
+
+
+def test_exact_observations_give_the_truth_back():
+    rng = np.random.default_rng(2)
+    truth, observations, readings = _rig(rng, reading_noise_deg=0.0)
+    problem = JointProblem(observations, [Prior("pose cam", truth["pose cam"],
+                                                np.eye(6) * 1e3)], readings)
+    solution = adjust(problem, _started(truth, rng), ["intrinsics cam"], 0.003)
+    state = solution.state
+    assert np.abs(state["intrinsics cam"].model.camera_matrix
+                  - CAMERA.camera_matrix).max() < 1e-4
+    assert np.linalg.norm(np.cross(state["axis pan"].direction,
+                                   truth["axis pan"].direction)) < 1e-8
+    assert state["axis tilt"].distance_to(truth["axis tilt"].point_mm) < 1e-4
+    assert np.abs(solution.evaluation.residuals[:-30]).max() < 1e-3
+
+
+def test_local_unknowns_are_found():
+    rng = np.random.default_rng(3)
+    truth, observations, readings = _rig(rng, turns=5)
+    problem = JointProblem(observations, [], readings)
+    local = local_blocks(problem)
+    assert set(local) == set(readings)  # one image a shot: its reading errors its own
+    assert local["readings 3"] == 3
+
+
+def test_the_covariance_is_honest_over_seeded_runs():
+    """Corner noise of 0.2 px and reading noise of 0.02 deg (enough for the images to
+    see it): the errors of the axes, the camera's focal length, a derived distance and a
+    reading error, over their one-sigma, have an RMS near 1 (a covariance off by two
+    would give 0.5 or 2)."""
+    ratios = {"pan direction": [], "tilt point": [], "fx": [], "distance": [], "reading": []}
+    for seed in range(24):
+        rng = np.random.default_rng(100 + seed)
+        truth, observations, readings = _rig(rng, reading_noise_deg=0.02)
+        noisy = [Observation(o.image, o.camera, o.object_points,
+                             o.points_px + rng.normal(0, 0.2, o.points_px.shape), o.links,
+                             o.cluster, o.role) for o in observations]
+        problem = JointProblem(noisy, [Prior("pose cam", truth["pose cam"], np.eye(6) * 1e3)],
+                               readings)
+        solution = adjust(problem, _started(truth, rng), ["intrinsics cam"])
+        state = solution.state
+        v = covariance(problem, solution)
+        pan, tilt = state.columns("axis pan"), state.columns("axis tilt")
+        angles = prior_difference(AXIS, truth["axis pan"], state["axis pan"])[:2]
+        ratios["pan direction"].append(float(np.sqrt(
+            angles @ np.linalg.solve(v[pan, pan][:2, :2], angles) / 2)))
+        offsets = prior_difference(AXIS, truth["axis tilt"], state["axis tilt"])[2:]
+        ratios["tilt point"].append(float(np.sqrt(
+            offsets @ np.linalg.solve(v[tilt, tilt][2:, 2:], offsets) / 2)))
+        intrinsics = state.columns("intrinsics cam")
+        fx_error = state["intrinsics cam"].model.camera_matrix[0, 0] - CAMERA.camera_matrix[0, 0]
+        ratios["fx"].append(fx_error / np.sqrt(v[intrinsics, intrinsics][0, 0]))
+
+        def distance(s: State) -> np.ndarray:
+            return np.array([s["axis pan"].distance_to(s["pose cam"].t)])
+
+        value, spread = propagated(state, v, distance, ["axis pan", "pose cam"])
+        ratios["distance"].append((value[0] - distance(truth)[0]) / np.sqrt(spread[0, 0]))
+        reading = state.columns("readings 5")
+        ratios["reading"].append((state["readings 5"][0] - truth["readings 5"][0])
+                                 / np.sqrt(v[reading, reading][0, 0]))
+    for name, values in ratios.items():
+        rms = float(np.sqrt(np.mean(np.square(values))))
+        assert 0.7 < rms < 1.4, f"{name}: error over sigma RMS {rms:.2f}"
+
+
+@pytest.mark.parametrize("fixed", [("principal",), ("aspect",)])
+def test_fixed_intrinsics_stay_fixed(fixed):
+    intrinsics = Intrinsics.of(CAMERA, fix_principal_point="principal" in fixed,
+                               fix_aspect_ratio="aspect" in fixed)
+    moved = intrinsics.moved(np.ones(intrinsics.size))
+    k = moved.model.camera_matrix
+    if "principal" in fixed:
+        assert (k[0, 2], k[1, 2]) == (640.0, 512.0) and intrinsics.size == 7
+    else:
+        assert k[0, 0] / k[1, 1] == pytest.approx(1500.0 / 1510.0) and intrinsics.size == 8
