@@ -1,16 +1,10 @@
 """Solving the joint adjustment: Levenberg-Marquardt over its sparse normal equations
-(with Huber's weights, re-weighted at every step), in a loop that estimates the corner
-noise of each camera and the turntable readings' noise from the data.
+(with Huber's weights, re-weighted at every step), in rounds that estimate the corner
+noise of each camera and the turntable readings' noise from the data
+(`core.procedures.noise`: variance components), until they settle.
 
 The noises set the weights of the kinds of evidence (pixels of different cameras,
-readings); estimating them is what makes the fit the maximum-likelihood one. They are
-estimated as variance components (Förstner): a group's noise squared is its residuals'
-squares over its redundancy, the number of its rows less the share of the unknowns they
-determine, tr(H^-1 H_group). That has the fixed point of EM but reaches it in a few
-rounds even where the images say little about the readings (EM then crawls and stops
-near its start). The readings' noise is estimated only with enough shots and redundancy
-to judge it by (`SHOTS_TO_ESTIMATE_READING_NOISE`, `REDUNDANCY_TO_ESTIMATE`), and never
-below `READING_NOISE_FLOOR_DEG`.
+readings); estimating them is what makes the fit the maximum-likelihood one.
 """
 
 from __future__ import annotations
@@ -22,13 +16,10 @@ import numpy as np
 from core.errors import DegenerateGeometry
 from core.procedures.adjustment.parameters import State
 from core.procedures.adjustment.problem import Evaluation, JointProblem
+from core.procedures.noise import SETTLED, ReadingNoise, noise_factor
 
-READING_NOISE_FLOOR_DEG = 1e-5
-FIRST_READING_NOISE_DEG = 0.005
 FIRST_NOISE_PX = 0.1
-SHOTS_TO_ESTIMATE_READING_NOISE = 8
-REDUNDANCY_TO_ESTIMATE = 2.0  # rows' worth of redundancy a noise is estimated from
-NOISE_ROUNDS, NOISE_SETTLED = 12, 0.01  # the noises changed by less than this share: done
+NOISE_ROUNDS = 12
 MAX_STEPS = 100
 CONVERGED = 1e-10  # relative decrease of the cost below which a step changes nothing
 
@@ -84,23 +75,23 @@ def adjust(problem: JointProblem, state: State, cameras: list[str],
     """The adjustment with the noises estimated: the corner noise of each camera in
     `cameras` (intrinsics block keys), and the readings' noise unless given."""
     noise = {camera: FIRST_NOISE_PX for camera in cameras}
-    estimate_reading = (reading_noise_deg is None
-                        and len(problem.readings) >= SHOTS_TO_ESTIMATE_READING_NOISE)
-    reading = FIRST_READING_NOISE_DEG if reading_noise_deg is None else reading_noise_deg
-    reading = max(reading, READING_NOISE_FLOOR_DEG)
-    tried: list[tuple[float, float]] = []  # (log reading noise, log of its factor)
+    reading = ReadingNoise(len(problem.readings), reading_noise_deg)
     for _ in range(NOISE_ROUNDS):
-        state, evaluation = least_squares(problem, state, noise, reading)
-        new_noise, factor = variance_components(problem, state, evaluation, noise, reading)
-        new_reading = _next_reading_noise(reading, factor, tried) if estimate_reading \
-            else reading
-        settled = (abs(new_reading / reading - 1) < NOISE_SETTLED
-                   and all(abs(new_noise[c] / noise[c] - 1) < NOISE_SETTLED for c in cameras))
-        noise, reading = new_noise, new_reading
+        state, evaluation = least_squares(problem, state, noise, reading.value)
+        inverse = _inverse(_dense_information(evaluation))
+        new_noise = corner_noises(problem, evaluation, inverse, noise)
+        if problem.readings:
+            columns = np.concatenate([np.arange(*state.columns(key).indices(state.size))
+                                      for key in problem.readings])
+            reading.update(np.concatenate([np.ravel(state[key]) for key in problem.readings]),
+                           np.diag(inverse)[columns])
+        settled = reading.settled and all(abs(new_noise[c] / noise[c] - 1) < SETTLED
+                                          for c in cameras)
+        noise = new_noise
         if settled:
             break
-    state, evaluation = least_squares(problem, state, noise, reading)
-    return Solution(state, evaluation, noise, reading, _dense_information(evaluation))
+    state, evaluation = least_squares(problem, state, noise, reading.value)
+    return Solution(state, evaluation, noise, reading.value, _dense_information(evaluation))
 
 
 def _dense_information(evaluation: Evaluation) -> np.ndarray:
@@ -108,70 +99,34 @@ def _dense_information(evaluation: Evaluation) -> np.ndarray:
     return (jacobian.T @ jacobian).toarray()
 
 
-def variance_components(problem: JointProblem, state: State, evaluation: Evaluation,
-                        noise_px: dict[str, float], reading_noise_deg: float
-                        ) -> tuple[dict[str, float], float]:
-    """The noises re-estimated from the residuals at the solution of `noise_px` and
-    `reading_noise_deg`: each camera's corner noise (px, per coordinate), and the factor
-    on the readings' noise. A group with too little redundancy keeps its noise (factor
-    1)."""
-    information = _dense_information(evaluation)
+def _inverse(information: np.ndarray) -> np.ndarray:
     try:
-        inverse = np.linalg.inv(information)
+        return np.linalg.inv(information)
     except np.linalg.LinAlgError:
         raise DegenerateGeometry("the joint adjustment's equations are singular: the images "
                                  "do not determine every unknown") from None
+
+
+def corner_noises(problem: JointProblem, evaluation: Evaluation, inverse: np.ndarray,
+                  noise_px: dict[str, float]) -> dict[str, float]:
+    """Each camera's corner noise (px, per coordinate) re-estimated from the residuals at
+    the solution of `noise_px`, as a variance component; `inverse`: the inverse of the
+    information. Down-weighted points count by their weight."""
     jacobian, residuals = evaluation.jacobian, evaluation.residuals
-    groups: dict[str, list[np.ndarray]] = {camera: [] for camera in noise_px}
-    for observation, rows in zip(problem.observations, evaluation.observation_rows,
-                                 strict=True):
+    groups: dict[str, list] = {camera: [] for camera in noise_px}
+    weights: dict[str, float] = dict.fromkeys(noise_px, 0.0)
+    for observation, rows, point in zip(problem.observations, evaluation.observation_rows,
+                                        evaluation.point_weights, strict=True):
         groups[observation.camera].append(np.arange(rows.start, rows.stop))
+        weights[observation.camera] += 2 * float(np.sum(point))
     out = {}
     for camera, parts in groups.items():
         if not parts:
             raise DegenerateGeometry(f"no point of camera {camera} is left to fit")
-        out[camera] = max(noise_px[camera] * _scale(np.concatenate(parts), jacobian,
-                                                    residuals, inverse, evaluation), 1e-6)
-    rows = np.arange(evaluation.reading_rows.start, evaluation.reading_rows.stop)
-    return out, _scale(rows, jacobian, residuals, inverse, evaluation)
-
-
-def _next_reading_noise(reading_deg: float, factor: float,
-                        tried: list[tuple[float, float]]) -> float:
-    """The readings' noise for the next round. The plain update (times `factor`) crawls
-    where the images say little about the readings, so from the second round on it is a
-    secant step on log(factor) = 0 over the last two rounds (at most a factor e)."""
-    here = (float(np.log(reading_deg)), float(np.log(factor)))
-    tried.append(here)
-    step = here[1]
-    if len(tried) >= 2:
-        (s0, g0), (s1, g1) = tried[-2], tried[-1]
-        if abs(g1 - g0) > 1e-12 and abs(s1 - s0) > 1e-12:
-            step = -g1 * (s1 - s0) / (g1 - g0)
-    step = float(np.clip(step, -1.0, 1.0))
-    return max(float(np.exp(here[0] + step)), READING_NOISE_FLOOR_DEG)
-
-
-def _scale(rows: np.ndarray, jacobian, residuals: np.ndarray, inverse: np.ndarray,
-           evaluation: Evaluation) -> float:
-    """The factor on a group's noise: sqrt(its whitened squares over its redundancy), 1
-    where it has too little redundancy. Down-weighted points count by their weight."""
-    if len(rows) == 0:
-        return 1.0
-    part = jacobian[rows]
-    determined = float(np.sum(inverse * (part.T @ part).toarray()))
-    weights = _row_weights(rows, evaluation)
-    redundancy = float(np.sum(weights)) - determined
-    if redundancy < REDUNDANCY_TO_ESTIMATE:
-        return 1.0
-    squares = float(residuals[rows] @ residuals[rows])
-    return float(np.sqrt(squares / redundancy))
-
-
-def _row_weights(rows: np.ndarray, evaluation: Evaluation) -> np.ndarray:
-    """Huber's weight of every row in `rows` (1 for rows of priors)."""
-    weights = np.ones(evaluation.residuals.size)
-    for observation_rows, point in zip(evaluation.observation_rows, evaluation.point_weights,
-                                       strict=True):
-        weights[observation_rows] = np.repeat(point, 2)
-    return weights[rows]
+        rows = np.concatenate(parts)
+        part = jacobian[rows]
+        determined = float(np.sum(inverse * (part.T @ part).toarray()))
+        factor = noise_factor(float(residuals[rows] @ residuals[rows]), weights[camera],
+                              determined)
+        out[camera] = max(noise_px[camera] * factor, 1e-6)
+    return out
