@@ -37,6 +37,14 @@ from core.geometry.kinematics import (
 from core.geometry.pnp import board_pose
 from core.geometry.targets import Target
 from core.procedures.axes_checks import check_sweep, circle_rms_mm
+from core.procedures.noise import (
+    FIRST_NOISE_PX,
+    NOISE_ROUNDS,
+    SETTLED,
+    ReadingNoise,
+    determined_share,
+    noise_factor,
+)
 
 
 @dataclass(frozen=True, eq=False)
@@ -267,9 +275,6 @@ class _AxesModel:
                          for r0, r1 in zip(rows[:-1], rows[1:], strict=True)])
 
 
-MIN_SHOTS_TO_ESTIMATE_READING_NOISE = 8
-EM_SETTLED = 0.05  # the noises changed by less than this share: the fit is done
-FIRST_READING_NOISE_DEG = 0.005
 DISAGREEING_VIEW_FACTOR = 3.0  # a view whose RMS exceeds this many times the median
 MAX_LEFT_OUT = 0.1  # the share of views that may be left out as disagreeing
 
@@ -311,25 +316,24 @@ def _fit_joint(views, models, rig, target, start, rig_covariance, spreads) -> Ax
     whiteners = {name: np.linalg.inv(np.linalg.cholesky(cov))
                  for name, cov in rig_covariance.items()
                  if name in used and np.all(np.linalg.eigvalsh(cov) > 0)}
-    model = _AxesModel(views, models, rig, whiteners, target, start, shots, 0.1,
-                       FIRST_READING_NOISE_DEG)
+    reading = ReadingNoise(len(shots))
+    model = _AxesModel(views, models, rig, whiteners, target, start, shots, FIRST_NOISE_PX,
+                       reading.value)
     p = np.zeros(model.readings_at + 2 * len(shots))
-    estimate = len(shots) >= MIN_SHOTS_TO_ESTIMATE_READING_NOISE
-    for _ in range(4 if estimate else 2):
+    for _ in range(NOISE_ROUNDS):
         fit = least_squares(model.residuals, p, jac_sparsity=model.sparsity(), method="trf",
                             x_scale="jac")
         p = fit.x
         pixels = model.pixel_residuals(p)
-        noise_px = float(np.sqrt(pixels @ pixels / (pixels.size - _AxesModel.BASE)))
         covariance = robust_covariance(fit.jac, fit.fun, model.clusters())
-        reading = model.reading_noise_deg
-        if estimate:  # EM: squared errors plus their posterior variances
-            errors = p[model.readings_at:]
-            variance = np.diag(covariance)[model.readings_at:]
-            reading = max(float(np.sqrt(np.mean(errors**2 + variance))), 1e-5)
-        settled = (abs(reading / model.reading_noise_deg - 1) < EM_SETTLED
-                   and abs(noise_px / model.noise_px - 1) < EM_SETTLED)
-        fitted, model = model, replace(model, noise_px=noise_px, reading_noise_deg=reading)
+        inverse = _inverse_information(fit.jac)
+        by_pixels = determined_share(inverse, fit.jac[:pixels.size])
+        noise_px = model.noise_px * noise_factor(float(pixels @ pixels) / model.noise_px**2,
+                                                 pixels.size, by_pixels)
+        reading.update(p[model.readings_at:], np.diag(inverse)[model.readings_at:])
+        settled = reading.settled and abs(noise_px / model.noise_px - 1) < SETTLED
+        fitted, model = model, replace(model, noise_px=noise_px,
+                                       reading_noise_deg=reading.value)
         if settled:  # another round would move nothing that matters
             break
     changes = [replace(fitted, models={**models, name: moved}).residuals(p) - fit.fun
@@ -343,7 +347,18 @@ def _fit_joint(views, models, rig, target, start, rig_covariance, spreads) -> Ax
         float(np.sqrt(np.mean(pixels**2) * 2)),
         {s: ReadingError(float(e[0]), float(e[1]), float(sd[0]), float(sd[1]))
          for s, e, sd in zip(shots, errors, error_std, strict=True)},
-        board, model.view_rms_px(p), reading_noise_deg=reading)
+        board, model.view_rms_px(p), reading_noise_deg=reading.value)
+
+
+def _inverse_information(jacobian) -> np.ndarray:
+    """(J^T J)^-1 of the whitened fit (dense; J dense or scipy sparse)."""
+    from scipy import sparse
+
+    jac = sparse.csr_matrix(jacobian)
+    try:
+        return np.linalg.inv((jac.T @ jac).toarray())
+    except np.linalg.LinAlgError:
+        raise DegenerateGeometry("the data do not determine the fit (singular)") from None
 
 
 def _axis_std(covariance: np.ndarray, k: int) -> tuple[float, float]:

@@ -30,6 +30,7 @@ from core.geometry.circle_bias import ellipse_centre_bias_px
 from core.geometry.kinematics import Axis, Pose, turntable_motion
 from core.geometry.pnp import board_pose
 from core.geometry.targets import Target
+from core.procedures.noise import READING_NOISE_FLOOR_DEG
 
 
 @dataclass(frozen=True, eq=False)
@@ -102,9 +103,6 @@ class Position:
         return float(np.sqrt(np.trace(self.covariance)))
 
 
-MIN_READING_NOISE_DEG = 1e-6
-
-
 def _fit_position(views: list[LocalizeView], camera: CameraModel, target: Target,
                   table: CalibratedTurntable, start: Pose,
                   corrections: list[np.ndarray] | None = None):
@@ -116,7 +114,7 @@ def _fit_position(views: list[LocalizeView], camera: CameraModel, target: Target
     centre = objects.mean(axis=0)
     observed = [v.points_px - (corrections[k] if corrections else 0.0)
                 for k, v in enumerate(views)]
-    reading_noise = max(table.reading_noise_deg, MIN_READING_NOISE_DEG)
+    reading_noise = max(table.reading_noise_deg, READING_NOISE_FLOOR_DEG)
 
     def pixel_residuals(p):
         pose = start.perturbed(p[:6])

@@ -21,20 +21,39 @@ from __future__ import annotations
 import numpy as np
 
 READING_NOISE_FLOOR_DEG = 1e-5
+FIRST_NOISE_PX = 0.1  # the start of a camera's corner noise estimate (px, per coordinate)
 FIRST_READING_NOISE_DEG = 0.005  # the start of its estimate (seed 000's turntable: < 0.005)
 SHOTS_TO_ESTIMATE_READING_NOISE = 8  # fewer: too few errors to judge their spread
 REDUNDANCY_TO_ESTIMATE = 2.0
 SETTLED = 0.01  # a noise that changed by less than this share has settled
+NOISE_ROUNDS = 12  # at most this many fits, each weighed with the noises of the one before
 LARGEST_STEP = 1.0  # of the log of the readings' noise, in one round (a factor e)
 
 
+def redundancy(rows: float, determined: float) -> float:
+    """A group's degrees of freedom: its rows (residuals) less the share of the unknowns
+    they determine; for rows that alone determine every unknown, that share is the count
+    of the unknowns (the usual rows - parameters)."""
+    return float(rows - determined)
+
+
+def determined_share(inverse_information: np.ndarray, group_jacobian) -> float:
+    """The share of the unknowns a group of rows determines, tr(H^-1 J_g^T J_g): H the
+    information of the whole fit (J^T J, whitened), J_g the group's rows of J (dense or
+    scipy sparse). Over all groups it sums to the count of the unknowns; a prior's rows
+    take their part of it, so that the corners are not charged for what a prior fixes."""
+    gram = group_jacobian.T @ group_jacobian
+    gram = gram.toarray() if hasattr(gram, "toarray") else np.asarray(gram)
+    return float(np.sum(inverse_information * gram))
+
+
 def noise_factor(whitened_squares: float, rows: float, determined: float) -> float:
-    """The factor on a group's noise: sqrt(its whitened squares / (rows - determined)),
+    """The factor on a group's noise: sqrt(its whitened squares / its redundancy),
     1 where its redundancy is too small to tell."""
-    redundancy = rows - determined
-    if redundancy < REDUNDANCY_TO_ESTIMATE:
+    left = redundancy(rows, determined)
+    if left < REDUNDANCY_TO_ESTIMATE:
         return 1.0
-    return float(np.sqrt(whitened_squares / redundancy))
+    return float(np.sqrt(whitened_squares / left))
 
 
 class ReadingNoise:

@@ -29,6 +29,16 @@ from core.geometry.camera import CameraModel
 from core.geometry.kinematics import Axis, Pose, unit
 from core.geometry.pnp import board_pose
 from core.geometry.targets import Target
+from core.procedures.noise import (
+    FIRST_NOISE_PX,
+    NOISE_ROUNDS,
+    READING_NOISE_FLOOR_DEG,
+    SETTLED,
+    ReadingNoise,
+    determined_share,
+    noise_factor,
+    redundancy,
+)
 
 
 @dataclass(frozen=True, eq=False)
@@ -195,21 +205,17 @@ class _Model:
                                p[self.base:] / self.reading_noise_deg])
 
 
-READING_NOISE_FLOOR_DEG = 1e-5  # readings taken as exact below this
-FIRST_READING_NOISE_DEG = 0.005  # the start of its estimate (seed 000's turntable: < 0.005)
-FRAMES_TO_ESTIMATE_READING_NOISE = 8  # fewer: too few reading errors to judge their spread,
-# so the readings keep FIRST_READING_NOISE_DEG (a small sweep is then not overconfident)
-
-
 def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
               start: OffsetEstimate | None = None,
               reading_noise_deg: float | None = None) -> OffsetEstimate:
     """The maximum-likelihood axis from all corners of all frames, with its covariance.
 
     The readings carry noise: each frame's reading error is an unknown with a Gaussian
-    prior of `reading_noise_deg`; None estimates that noise from the data (the spread of
-    the frames' fitted reading errors with their posterior variances, an EM step, from
-    FRAMES_TO_ESTIMATE_READING_NOISE frames on), and the corner noise from the residuals.
+    prior of `reading_noise_deg`; None estimates that noise from the data
+    (`core.procedures.noise.ReadingNoise`: from the frames' fitted reading errors, from
+    SHOTS_TO_ESTIMATE_READING_NOISE frames on; fewer keep FIRST_READING_NOISE_DEG, so that
+    a small sweep is not overconfident). The corner noise is estimated from the pixel
+    residuals, both as variance components, fit after fit until they settle.
     Without this, a turntable's 0.003 deg of noise shifts a board at 850 mm by 0.09 px,
     frame by frame, and a fit that ignores it reports a distance four times too certain.
     """
@@ -223,24 +229,25 @@ def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
     board0 = board_k.then(start.axis.motion(nearest.reading_deg))  # x_cam0 = Rot(α) x_camk
     p = np.concatenate([cv2.Rodrigues(board0.R)[0].ravel(), board0.t, np.zeros(4),
                         np.zeros(len(views))])
-    noise_px = 0.1
-    reading = FIRST_READING_NOISE_DEG if reading_noise_deg is None else reading_noise_deg
-    estimate_reading = reading_noise_deg is None and len(views) >= FRAMES_TO_ESTIMATE_READING_NOISE
-    for _ in range(4 if estimate_reading else 2):
-        model = _Model(camera, target, views, start.axis, noise_px,
-                       max(reading, READING_NOISE_FLOOR_DEG))
+    noise_px = FIRST_NOISE_PX
+    reading = ReadingNoise(len(views), reading_noise_deg)
+    for _ in range(NOISE_ROUNDS):
+        model = _Model(camera, target, views, start.axis, noise_px, reading.value)
         fit = least_squares(model.residuals, p, method="lm", x_scale="jac")
         p = fit.x
         pixels = model.pixel_residuals(p)
-        dof = pixels.size - model.base - len(views)
-        if dof <= 0:
+        inverse = _covariance(fit.jac, 1.0)
+        by_pixels = determined_share(inverse, fit.jac[:pixels.size])
+        if redundancy(pixels.size, by_pixels) <= 0:
             raise DegenerateGeometry("too few corners for the joint fit")
-        noise_px = float(np.sqrt(pixels @ pixels / dof))
-        if estimate_reading:  # EM: the errors' squares plus their posterior variances
-            errors_variance = np.diag(_covariance(fit.jac, 1.0))[model.base:]
-            reading = float(np.sqrt(np.mean(p[model.base:] ** 2 + errors_variance)))
-    model = _Model(camera, target, views, start.axis, noise_px,
-                   max(reading, READING_NOISE_FLOOR_DEG))
+        new_px = noise_px * noise_factor(float(pixels @ pixels) / noise_px**2, pixels.size,
+                                         by_pixels)
+        reading.update(p[model.base:], np.diag(inverse)[model.base:])
+        settled = reading.settled and abs(new_px / noise_px - 1) < SETTLED
+        noise_px = new_px
+        if settled:
+            break
+    model = _Model(camera, target, views, start.axis, noise_px, reading.value)
     covariance = _covariance(_numeric_jacobian(model.residuals, p), 1.0)
     _, axis, errors = model.unpack(p)
     distance_std, azimuth_std = _derived_std(model, p, covariance)
