@@ -30,7 +30,7 @@ from core.geometry.circle_bias import ellipse_centre_bias_px
 from core.geometry.kinematics import Axis, Pose, turntable_motion
 from core.geometry.pnp import board_pose
 from core.geometry.targets import Target
-from core.procedures.noise import READING_NOISE_FLOOR_DEG
+from core.procedures.noise import READING_NOISE_FLOOR_DEG, determined_share, noise_factor
 
 
 @dataclass(frozen=True, eq=False)
@@ -134,8 +134,13 @@ def _fit_position(views: list[LocalizeView], camera: CameraModel, target: Target
         fit = least_squares(residuals, p, args=(noise_px,), method="lm", x_scale="jac")
         p = fit.x
         pixels = pixel_residuals(p)
-        noise_px = float(np.sqrt(pixels @ pixels / max(pixels.size - 6, 1)))
-        noise_px = max(noise_px, 1e-6)
+        try:
+            inverse = np.linalg.inv(fit.jac.T @ fit.jac)
+        except np.linalg.LinAlgError:
+            raise DegenerateGeometry("the frames do not determine the target's pose") from None
+        factor = noise_factor(float(pixels @ pixels) / noise_px**2, pixels.size,
+                              determined_share(inverse, fit.jac[:pixels.size]))
+        noise_px = max(noise_px * factor, 1e-6)
     jac = fit.jac
     try:
         covariance = np.linalg.inv(jac.T @ jac)

@@ -14,6 +14,9 @@ A noise is estimated only where the data can judge it: the readings' from
 `SHOTS_TO_ESTIMATE_READING_NOISE` shots on, any group's only with at least
 `REDUNDANCY_TO_ESTIMATE` rows' worth of redundancy; the readings' never goes below
 `READING_NOISE_FLOOR_DEG` (readings taken as exact).
+
+The fits of core/procedures count their degrees of freedom here: `redundancy` (rows less
+the unknowns they determine), with `determined_share` where priors take part of them.
 """
 
 from __future__ import annotations

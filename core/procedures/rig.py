@@ -27,6 +27,7 @@ from core.geometry.estimates import CameraPose
 from core.geometry.kinematics import Pose
 from core.geometry.pnp import board_pose
 from core.geometry.targets import Target
+from core.procedures.noise import redundancy
 
 
 @dataclass(frozen=True, eq=False)
@@ -121,7 +122,7 @@ def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Ta
 
     p0 = np.zeros(6 * (len(free) + len(shots)))
     fit = least_squares(residuals, p0, jac_sparsity=sparsity, method="trf", x_scale="jac")
-    dof = fit.fun.size - p0.size
+    dof = redundancy(fit.fun.size, p0.size)  # the corners alone determine every unknown
     if dof <= 0:
         raise DegenerateGeometry("too few corners to fit the poses")
     sigma = np.sqrt(float(fit.fun @ fit.fun) / dof)  # px: the residuals' own spread
