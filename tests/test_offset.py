@@ -163,9 +163,9 @@ def _sweep(doc):
 
 
 @pytest.mark.parametrize("change, words", [
-    (lambda d, f: [x.update(pan_deg=0.0) for x in _sweep(d)], "all offset frames are at one"),
+    (lambda d, f: [x.update(pan_deg=0.0) for x in _sweep(d)], "the offset sweep covers 0.0 deg"),
     (lambda d, f: _sweep(d)[2].pop("pan_deg"), "needs the turntable's reading"),
-    (lambda d, f: d.update(frames=_sweep(d)[:1]), "1 usable offset frame"),
+    (lambda d, f: d.update(frames=_sweep(d)[:1]), "covers 0.0 deg of the circle in 1 frame(s)"),
 ])
 def test_bad_sweeps_exit_2(offset_set, tmp_path, capsys, change, words):
     folder = _spoiled(offset_set, tmp_path, change)

@@ -1,6 +1,7 @@
 """Checks on the turntable sweeps before and after the axes are fitted (seed 001).
 
-- `check_sweep`: a sweep must cover enough of the circle for a circle fit.
+- `check_sweep`: a sweep must cover enough of the circle for a circle fit (and, with
+  its own minimum, the offset's sweep of seed 000 for its fits).
 - `consistent_corner_order`: a board whose corner numbering turned half round in some
   frames (a chessboard's detector may start from either end) is renumbered to agree
   with the rest of the sweep.
@@ -23,6 +24,7 @@ from core.geometry.pnp import board_pose
 from core.geometry.targets import Target
 
 MIN_SWEEP_DEG = 20.0  # below this the circles' centres are guesses
+ONE_ANGLE_DEG = 1e-6  # readings that span less than this are all at one angle
 
 
 def sweep_coverage_deg(readings) -> float:
@@ -31,15 +33,19 @@ def sweep_coverage_deg(readings) -> float:
     return float(min(np.ptp(readings), 360.0)) if readings.size else 0.0
 
 
-def check_sweep(what: str, readings) -> None:
-    """DegenerateGeometry, saying how much `what` (a sweep) covers, if it is too short."""
+def check_sweep(what: str, readings, min_frames: int = 3,
+                min_deg: float = MIN_SWEEP_DEG) -> None:
+    """DegenerateGeometry, saying how much `what` (a sweep) covers, if it has fewer than
+    `min_frames` frames or covers less than `min_deg` of the circle (deg; 0: any turn,
+    the readings not all at one angle). The axes' circle fits need 3 frames over
+    MIN_SWEEP_DEG; the offset's fits (`core.procedures.offset`) 2 frames at two angles."""
     covered = sweep_coverage_deg(readings)
-    if len(readings) < 3 or covered < MIN_SWEEP_DEG:
+    if len(readings) < min_frames or covered < max(min_deg, ONE_ANGLE_DEG):
         span = (f" ({min(readings):.1f} to {max(readings):.1f} deg)" if len(readings) else "")
+        over = f"over at least {min_deg:g} deg" if min_deg > 0 else "at two angles or more"
         raise DegenerateGeometry(
             f"{what} covers {covered:.1f} deg of the circle in {len(readings)} "
-            f"frame(s){span}: the axis fit needs 3 frames or more over at least "
-            f"{MIN_SWEEP_DEG:.0f} deg")
+            f"frame(s){span}: the axis fit needs {min_frames} frames or more {over}")
 
 
 def half_turn_ids(target: Target) -> np.ndarray | None:

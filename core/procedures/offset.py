@@ -29,6 +29,7 @@ from core.geometry.camera import CameraModel
 from core.geometry.kinematics import Axis, Pose, unit
 from core.geometry.pnp import board_pose
 from core.geometry.targets import Target
+from core.procedures.axes_checks import check_sweep
 from core.procedures.noise import (
     FIRST_NOISE_PX,
     NOISE_ROUNDS,
@@ -39,6 +40,8 @@ from core.procedures.noise import (
     noise_factor,
     redundancy,
 )
+
+MIN_FRAMES = 2  # a sweep shows the axis from two frames at two readings on (`check_sweep`)
 
 
 @dataclass(frozen=True, eq=False)
@@ -95,16 +98,6 @@ def move_world(estimate: OffsetEstimate) -> tuple[float, float]:
             float(abs(estimate.distance_mm * np.cos(w))))
 
 
-def check_sweep(views: list[OffsetView]) -> None:
-    """Raise DegenerateGeometry for a sweep that cannot show an axis."""
-    if len(views) < 2:
-        raise DegenerateGeometry(f"{len(views)} usable offset frame(s): at least 2 are needed")
-    readings = np.array([v.reading_deg for v in views])
-    if np.ptp(readings) < 1e-6:
-        raise DegenerateGeometry(f"all offset frames are at one angle ({readings[0]:g} deg): "
-                                 "the camera must turn between them")
-
-
 # --- the coordinate-transformation method -------------------------------------------------
 
 def coordinate_transformation(camera: CameraModel, target: Target, views: list[OffsetView]
@@ -120,7 +113,7 @@ def coordinate_transformation(camera: CameraModel, target: Target, views: list[O
     """
     import cv2
 
-    check_sweep(views)
+    check_sweep("the offset sweep", [v.reading_deg for v in views], MIN_FRAMES, 0.0)
     poses = [board_pose(camera, target, v.ids, v.points_px) for v in views]
     centres = np.array([p.inverse().t for p in poses])  # optical centres in the board frame
     readings = np.array([v.reading_deg for v in views])
@@ -222,7 +215,7 @@ def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
     import cv2
     from scipy.optimize import least_squares
 
-    check_sweep(views)
+    check_sweep("the offset sweep", [v.reading_deg for v in views], MIN_FRAMES, 0.0)
     start = start or coordinate_transformation(camera, target, views)
     nearest = min(views, key=lambda v: abs(v.reading_deg))
     board_k = board_pose(camera, target, nearest.ids, nearest.points_px)
