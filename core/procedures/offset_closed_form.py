@@ -56,14 +56,6 @@ def distance_from_pairs(before_a: np.ndarray, before_b: np.ndarray, after_a: np.
         return np.asarray(distance_mm, float) / np.linalg.norm(pa - pb, axis=1)
 
 
-def normalized(camera: CameraModel, pixels: np.ndarray, undistort: bool = True) -> np.ndarray:
-    """Normalized coordinates of pixels (N, 2): undistorted, or linear (pinhole only)."""
-    if undistort:
-        return camera.normalized(pixels)
-    k = camera.camera_matrix
-    return (np.asarray(pixels, float) - k[:2, 2]) / [k[0, 0], k[1, 1]]
-
-
 @dataclass(frozen=True, eq=False)
 class ClosedFormResult:
     """l per corner pair of two frames (mm), their mean and spread, and the check."""
