@@ -8,7 +8,7 @@ places all around the rig, 0.75 to 1.45 m away, two frames each, readings with
 the mean and largest position error (goals: 0.1 mm and 0.3 mm), the share of
 positions within two reported sigmas (goal: 90 to 99 %), counted per coordinate:
 each of x, y, z against its own sigma (95 % when honest); beside it the share of
-whole errors within two `std_mm` (the square root of the covariance's trace: some
+whole errors within two `radial_std_mm` (the square root of the covariance's trace: some
 99 % when honest) and the RMS of the error measured in its covariance
 (sqrt(e^T C^-1 e / 3): 1 when honest); and the same
 with the true axes given instead of the calibrated ones (what the localization
@@ -63,7 +63,7 @@ def errors_and_sigmas(folder: Path, calibration: Calibration
                   for name, p in located.items()]
     inside = [np.abs(gaps[name]) < 2 * p.xyz_std_mm for name, p in located.items()]
     return (np.array([np.linalg.norm(g) for g in gaps.values()]),
-            np.array([p.std_mm for p in located.values()]), np.array(normalized),
+            np.array([p.radial_std_mm for p in located.values()]), np.array(normalized),
             np.array(inside))
 
 
@@ -72,7 +72,7 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=5, help="how many seeds (default 5)")
     args = parser.parse_args()
     print(f"{'seed':>4} | {'calibrated axes: mean mm':>24} {'max mm':>7} {'in 2 sigma':>10} "
-          f"{'whole':>6} {'std_mm':>7} {'normalized':>10} | {'true axes: mean mm':>18} "
+          f"{'whole':>6} {'radial_std_mm':>14} {'normalized':>10} | {'true axes: mean mm':>18} "
           f"{'max mm':>7} {'in 2 sigma':>10}")
     all_errors, all_inside, all_whole, all_normalized, true_errors, true_inside = ([], [], [],
                                                                                    [], [], [])
@@ -92,11 +92,11 @@ def main() -> None:
         true_errors += list(exact_errors)
         true_inside += list(exact_inside.ravel())
         print(f"{seed:>4} | {errors.mean():24.3f} {errors.max():7.3f} {inside.mean():10.0%} "
-              f"{np.mean(errors < 2 * sigmas):6.0%} {sigmas.mean():7.3f} "
+              f"{np.mean(errors < 2 * sigmas):6.0%} {sigmas.mean():14.3f} "
               f"{np.sqrt(normalized.mean() / 3):10.2f} | "
               f"{exact_errors.mean():18.3f} {exact_errors.max():7.3f} {exact_inside.mean():10.0%}")
     print(f" all | {np.mean(all_errors):24.3f} {np.max(all_errors):7.3f} "
-          f"{np.mean(all_inside):10.0%} {np.mean(all_whole):6.0%} {'':>7} "
+          f"{np.mean(all_inside):10.0%} {np.mean(all_whole):6.0%} {'':>14} "
           f"{np.sqrt(np.mean(all_normalized) / 3):10.2f} | {np.mean(true_errors):18.3f} "
           f"{np.max(true_errors):7.3f} {np.mean(true_inside):10.0%}")
     print("goals: mean <= 0.1 mm, largest <= 0.3 mm, 90 to 99 % within two sigmas "

@@ -407,7 +407,7 @@ def seed000_table4(table2: dict[str, dict], bounds: dict[str, float]) -> None:
                                                turn, NOISE_PX)
                 values.append(closed.mean_mm)
                 medians.append(np.median(closed.per_pair_mm))
-                spreads.append(closed.std_mm)
+                spreads.append(closed.spread_mm)
             print(f"  {label:34s}{turn:5.0f}{np.mean(values):9.2f}{np.std(values, ddof=1):8.2f}"
                   f"{np.mean(medians):8.2f}{np.std(medians, ddof=1):6.2f}"
                   f"{np.mean(spreads):14.2f}")

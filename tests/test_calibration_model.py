@@ -214,3 +214,31 @@ def test_moving_a_camera_of_an_empty_file_is_refused(tmp_path):
     with pytest.raises(InputError, match="holds no results to mark"):
         CalibrationFile(tmp_path / "calibration.yaml").record_camera_moved("main", "moved")
     assert not (tmp_path / "calibration.yaml").exists()
+
+
+def test_the_older_names_of_three_spreads_still_load_and_the_new_ones_are_written():
+    """`std_mm` alone is the one-sigma of a distance; files before that rule wrote the
+    closed form's spread, the check's per-axis spread and a position's whole one-sigma
+    under it."""
+    from core.calibration.fields import Fields
+    from core.calibration.localization import LocatedPosition
+    from core.calibration.offset import ClosedForm, OffsetCheck
+
+    old = Fields({"mean_mm": 71.6, "median_mm": 71.5, "std_mm": 1.9, "pairs": 10,
+                  "frames": ["a.png", "b.png"], "theta_deg": 20.0, "model_residual_px": 0.46,
+                  "assumption_holds": False}, "offset.closed_form")
+    closed = ClosedForm.from_fields(old)
+    assert closed.spread_mm == 1.9 and old.rest() == {}
+    assert closed.to_document()["spread_mm"] == 1.9 and "std_mm" not in closed.to_document()
+    old = Fields({"frames": 13, "std_mm": [0.449, 0.271, 0.031]}, "offset.verification")
+    check = OffsetCheck.from_fields(old)
+    assert list(check.xyz_std_mm) == [0.449, 0.271, 0.031] and old.rest() == {}
+    assert "xyz_std_mm" in check.to_document() and "std_mm" not in check.to_document()
+    new = Fields({"frames": 13, "xyz_std_mm": [0.4, 0.3, 0.03], "std_mm": [9, 9, 9]}, "o.v")
+    assert list(OffsetCheck.from_fields(new).xyz_std_mm) == [0.4, 0.3, 0.03]
+    old = Fields({"xyz": [1, 2, 3], "std_mm": 0.2, "covariance_mm2": np.eye(3).tolist()},
+                 "localization.positions.P01")
+    position = LocatedPosition.from_fields(old)
+    assert old.rest() == {} and position.radial_std_mm == pytest.approx(np.sqrt(3))
+    written = position.to_document()
+    assert written["radial_std_mm"] == pytest.approx(np.sqrt(3)) and "std_mm" not in written

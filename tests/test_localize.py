@@ -54,7 +54,7 @@ def test_positions_all_around_within_their_sigma(centre):
     found = locate("P", views, CAMERA, DOTS, TABLE)
     error = np.linalg.norm(found.xyz_mm - truth)
     assert error < 0.3  # the project's largest error
-    assert error < 3 * found.std_mm
+    assert error < 3 * found.radial_std_mm
     assert found.frames == 2 and found.rms_px < 0.1
 
 
@@ -66,7 +66,7 @@ def test_other_targets(target):
     views, truth = _views(centre, [(pan, tilt), (pan - 1, tilt + 1)], np.random.default_rng(5),
                           target=target)
     found = locate("P", views, CAMERA, target, TABLE)
-    assert np.linalg.norm(found.xyz_mm - truth) < 3 * found.std_mm
+    assert np.linalg.norm(found.xyz_mm - truth) < 3 * found.radial_std_mm
     assert (found.circle_bias_px > 0) == (target.kind == "acircles")
 
 
@@ -78,8 +78,8 @@ def test_frames_fuse_into_a_smaller_uncertainty():
     views, truth = _views(centre, readings, rng)
     one = locate("P", views[:1], CAMERA, DOTS, TABLE)
     six = locate("P", views, CAMERA, DOTS, TABLE)
-    assert six.std_mm < 0.7 * one.std_mm
-    assert np.linalg.norm(six.xyz_mm - truth) < 3 * six.std_mm
+    assert six.radial_std_mm < 0.7 * one.radial_std_mm
+    assert np.linalg.norm(six.xyz_mm - truth) < 3 * six.radial_std_mm
 
 
 def test_the_axes_uncertainty_enters_the_positions():
@@ -88,7 +88,7 @@ def test_the_axes_uncertainty_enters_the_positions():
     exact = locate("P", views, CAMERA, DOTS, TABLE)
     uncertain = locate("P", views, CAMERA, DOTS, CalibratedTurntable(
         TABLE.pan, TABLE.tilt, (0.01, 0.1), (0.01, 0.1), 0.003))
-    assert uncertain.std_mm > exact.std_mm + 0.05
+    assert uncertain.radial_std_mm > exact.radial_std_mm + 0.05
 
 
 def test_the_intrinsics_uncertainty_enters_the_positions():
@@ -108,8 +108,8 @@ def test_the_intrinsics_uncertainty_enters_the_positions():
     spread_out = locate("P", views, CAMERA, DOTS, TABLE, spread)
     # at 1.4 m, half a pixel of focal length is 0.4 mm of depth, 0.3 and 0.4 px of
     # principal point 0.24 and 0.32 mm across
-    expected = np.sqrt(plain.std_mm**2 + (1400 / 1763)**2 * (0.5**2 + 0.3**2 + 0.4**2))
-    assert spread_out.std_mm == pytest.approx(expected, rel=0.15)
+    expected = np.sqrt(plain.radial_std_mm**2 + (1400 / 1763)**2 * (0.5**2 + 0.3**2 + 0.4**2))
+    assert spread_out.radial_std_mm == pytest.approx(expected, rel=0.15)
 
 
 def test_the_circle_centre_bias_is_corrected():
@@ -211,7 +211,8 @@ def test_rotvis_localize_on_rendered_images(tmp_path, capsys, rendered):
     assert broken.name in printed.err and "against the reference distances" in printed.out
     assert "is outside the range the axes were calibrated over (-10 to 10 deg)" in printed.err
     rows = list(csv.DictReader(out.read_text().splitlines()))
-    assert list(rows[0]) == ["position", "x_mm", "y_mm", "z_mm", "std_mm", "frames", "rms_px"]
+    assert list(rows[0]) == ["position", "x_mm", "y_mm", "z_mm", "radial_std_mm", "frames",
+                             "rms_px"]
     assert len(rows) == 12 and sorted(int(r["frames"]) for r in rows)[:2] == [1, 2]
     errors = [np.linalg.norm([float(r[k]) - v for k, v in zip(("x_mm", "y_mm", "z_mm"),
                                                                 real[r["position"]]["xyz"],

@@ -142,7 +142,7 @@ def test_offset_on_the_twin(offset_set, tmp_path, capsys):
     assert set(offset["methods"]) == {"joint", "coordinate_transformation", "closed_form"}
     assert "closed form's assumption" in err  # azimuth 19 deg: the offset is not along z
     check = offset["verification"]
-    assert check["frames"] == 13 and len(check["std_mm"]) == 3
+    assert check["frames"] == 13 and len(check["xyz_std_mm"]) == 3
     assert check["distance_mm"] < 1.0
     assert json.loads(stdout)["offset"]["distance_mm"] == offset["distance_mm"]
 

@@ -185,7 +185,7 @@ def test_the_report_shows_the_files_numbers(calibrated, tmp_path, capsys):
         row = page.row(name)
         for cell, value, std in zip(row[1:4], p["xyz"], p["xyz_std_mm"], strict=True):
             _assert_shows(cell, value, std)
-        assert float(row[4]) == pytest.approx(p["std_mm"], abs=5e-4)
+        assert float(row[4]) == pytest.approx(p["radial_std_mm"], abs=5e-4)
     # what the report does not lay out is listed, not dropped
     assert page.row("turntable.reading_offset_deg")[1] == "[0, 0]"
 

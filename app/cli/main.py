@@ -174,7 +174,7 @@ def _localize_command(commands, step) -> None:
     p = commands.add_parser(step.name, help=step.title)
     p.add_argument("imageset", help="imageset.yaml or the folder holding it")
     p.add_argument("-o", "--output", required=True, help="positions CSV to write "
-                   "(position,x_mm,y_mm,z_mm,std_mm,frames,rms_px)")
+                   "(position,x_mm,y_mm,z_mm,radial_std_mm,frames,rms_px)")
     p.add_argument("--reference", help="CSV of reference distances (from,to,distance_mm) "
                    "to compare with")
     p.add_argument("--comparison", help="where to write the comparison (default: "

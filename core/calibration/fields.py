@@ -108,6 +108,17 @@ class Fields:
         value = self._typed(key, [], lambda v: isinstance(v, list), "a list")
         return [Fields(item, f"{self.where}.{key}[{i}]") for i, item in enumerate(value)]
 
+    def renamed(self, key: str, *older: str) -> str:
+        """The key a value is under: `key`, or else the first of `older` (what older files
+        called it) that the mapping has; the older names count as read, so that they are
+        not kept as leftovers beside the new one."""
+        self.mark_read(*older)
+        if self.mapping.get(key) is None:
+            for old in older:
+                if self.mapping.get(old) is not None:
+                    return old
+        return key
+
     def mark_read(self, *keys: str) -> None:
         """Keys another reader takes care of (they are not this section's leftovers)."""
         self._read.update(keys)

@@ -32,15 +32,16 @@ class LocatedPosition:
     circle_bias_shift_mm: float | None = None
 
     @property
-    def std_mm(self) -> float | None:
-        """The one-sigma of the position as a whole: the square root of the covariance's
-        trace."""
+    def radial_std_mm(self) -> float | None:
+        """The one-sigma of the position as a whole (mm): the square root of the
+        covariance's trace, the RMS length of the position's error in 3-D."""
         if self.covariance_mm2 is None:
             return None
         return float(np.sqrt(np.trace(self.covariance_mm2)))
 
     @property
     def xyz_std_mm(self) -> np.ndarray | None:
+        """The one-sigma along x, y and z (mm), from the covariance's diagonal."""
         if self.covariance_mm2 is None:
             return None
         return np.sqrt(np.diag(self.covariance_mm2))
@@ -48,7 +49,7 @@ class LocatedPosition:
     def to_document(self) -> dict:
         out: dict = {"xyz": self.xyz_mm}
         if self.covariance_mm2 is not None:
-            out.update(std_mm=self.std_mm, xyz_std_mm=self.xyz_std_mm,
+            out.update(radial_std_mm=self.radial_std_mm, xyz_std_mm=self.xyz_std_mm,
                        covariance_mm2=self.covariance_mm2)
         for key, value in (("frames", self.frames), ("rms_px", self.rms_px)):
             if value is not None:
@@ -62,7 +63,8 @@ class LocatedPosition:
 
     @classmethod
     def from_fields(cls, fields: Fields) -> LocatedPosition:
-        fields.mark_read("std_mm", "xyz_std_mm")  # they follow from the covariance
+        # they follow from the covariance (`std_mm`: what older files called radial_std_mm)
+        fields.mark_read("radial_std_mm", "std_mm", "xyz_std_mm")
         covariance = fields.array("covariance_mm2", (3, 3), None)
         xyz = fields.array("xyz", (3,))
         if not np.all(np.isfinite(xyz)):

@@ -80,12 +80,14 @@ class OffsetFigures:
 @dataclass(frozen=True, eq=False)
 class ClosedForm:
     """Seed 000's closed form on the two frames farthest apart, every pair of corners:
-    the mean, median and spread of the distance (mm), the turn between the frames (deg),
-    how far its model misses the second view (px), whether its assumption holds."""
+    the mean, median and spread of the distance (mm: the standard deviation of the
+    per-pair distances, not the mean's uncertainty), the turn between the frames (deg),
+    how far its model misses the second view (px), whether its assumption holds. Files
+    before `spread_mm` called the spread `std_mm`; they still load."""
 
     mean_mm: float
     median_mm: float
-    std_mm: float
+    spread_mm: float
     pairs: int
     frames: tuple[str, str]
     theta_deg: float
@@ -93,7 +95,8 @@ class ClosedForm:
     assumption_holds: bool
 
     def to_document(self) -> dict:
-        return {"mean_mm": self.mean_mm, "median_mm": self.median_mm, "std_mm": self.std_mm,
+        return {"mean_mm": self.mean_mm, "median_mm": self.median_mm,
+                "spread_mm": self.spread_mm,
                 "pairs": self.pairs, "frames": list(self.frames), "theta_deg": self.theta_deg,
                 "model_residual_px": self.model_residual_px,
                 "assumption_holds": self.assumption_holds}
@@ -101,7 +104,8 @@ class ClosedForm:
     @classmethod
     def from_fields(cls, fields: Fields) -> ClosedForm:
         return cls(fields.number("mean_mm"), fields.number("median_mm"),
-                   fields.number("std_mm"), fields.integer("pairs"),
+                   fields.number(fields.renamed("spread_mm", "std_mm")),
+                   fields.integer("pairs"),
                    fields.texts("frames"), fields.number("theta_deg"),
                    fields.number("model_residual_px"), fields.flag("assumption_holds"))
 
@@ -109,11 +113,12 @@ class ClosedForm:
 @dataclass(frozen=True, eq=False)
 class OffsetCheck:
     """The sweep after the move (seed 000's check): the optical centres' spread per axis
-    (one sigma, mm) about their centroid (in the board's frame), the farthest from it, and
-    the distance to the axis still left with the move still to make."""
+    (`xyz_std_mm`: one sigma along x, y, z, mm) about their centroid (in the board's
+    frame), the farthest from it, and the distance to the axis still left with the move
+    still to make. Files before `xyz_std_mm` called the spread `std_mm`; they still load."""
 
     frames: int
-    std_mm: np.ndarray
+    xyz_std_mm: np.ndarray
     centroid_mm: np.ndarray | None = None
     max_from_centroid_mm: float | None = None
     distance_mm: float | None = None
@@ -122,7 +127,7 @@ class OffsetCheck:
 
     def to_document(self) -> dict:
         out: dict = {"frames": self.frames}
-        for key, value in (("centroid_mm", self.centroid_mm), ("std_mm", self.std_mm),
+        for key, value in (("centroid_mm", self.centroid_mm), ("xyz_std_mm", self.xyz_std_mm),
                            ("max_from_centroid_mm", self.max_from_centroid_mm),
                            ("distance_mm", self.distance_mm),
                            ("distance_std_mm", self.distance_std_mm),
@@ -133,7 +138,8 @@ class OffsetCheck:
 
     @classmethod
     def from_fields(cls, fields: Fields) -> OffsetCheck:
-        return cls(fields.integer("frames"), fields.array("std_mm", (3,)),
+        return cls(fields.integer("frames"),
+                   fields.array(fields.renamed("xyz_std_mm", "std_mm"), (3,)),
                    fields.array("centroid_mm", (3,), None),
                    fields.number("max_from_centroid_mm", None),
                    fields.number("distance_mm", None), fields.number("distance_std_mm", None),

@@ -1,9 +1,12 @@
 """The localized positions as CSV, reference distances between them (as a laser
 rangefinder gives them), and the two compared (seed 001's Table 2).
 
-positions.csv: `position,x_mm,y_mm,z_mm,std_mm,frames,rms_px`, a row a position (main
-frame, mm); reference distances: `from,to,distance_mm`; the comparison:
-`from,to,reference_mm,measured_mm,error_mm,std_mm`.
+positions.csv: `position,x_mm,y_mm,z_mm,radial_std_mm,frames,rms_px`, a row a position
+(main frame, mm; `radial_std_mm` the position's one-sigma as a whole, the square root of
+its covariance's trace; files before it called that column `std_mm`); reference
+distances: `from,to,distance_mm`; the comparison:
+`from,to,reference_mm,measured_mm,error_mm,std_mm` (`std_mm` the measured distance's
+one-sigma).
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ import numpy as np
 from core.calibration.localization import LocatedPosition
 from core.errors import InputError
 
-POSITION_COLUMNS = ("position", "x_mm", "y_mm", "z_mm", "std_mm", "frames", "rms_px")
+POSITION_COLUMNS = ("position", "x_mm", "y_mm", "z_mm", "radial_std_mm", "frames", "rms_px")
 REFERENCE_COLUMNS = ("from", "to", "distance_mm")
 COMPARISON_COLUMNS = ("from", "to", "reference_mm", "measured_mm", "error_mm", "std_mm")
 
@@ -55,7 +58,7 @@ def positions_csv(positions: dict[str, LocatedPosition]) -> str:
     rows = [",".join(POSITION_COLUMNS)]
     for name, p in positions.items():
         x, y, z = p.xyz_mm
-        rows.append(f"{name},{x:.4f},{y:.4f},{z:.4f},{p.std_mm:.4f},{p.frames},"
+        rows.append(f"{name},{x:.4f},{y:.4f},{z:.4f},{p.radial_std_mm:.4f},{p.frames},"
                     f"{p.rms_px:.4f}")
     return "\n".join(rows) + "\n"
 

@@ -131,13 +131,13 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
             errors.append(float(np.linalg.norm(p.xyz_mm - real.xyz_mm)))
             off = f"off the truth by {number(errors[-1], 3)} mm"
         figures.append(Figure(f"localization.{name}", f"position {name}", tuple(p.xyz_mm), "mm",
-                              p.std_mm, 2, off))
+                              p.radial_std_mm, 2, off))
         stds = p.xyz_std_mm if p.xyz_std_mm is not None else (None, None, None)
         bias = ("" if p.circle_bias_px is None else
                 f"{number(p.circle_bias_px, 3)} px ({number(p.circle_bias_shift_mm, 3)} mm)")
         rows.append((name, *(Figure("", "", float(v), "", s, 2).text
                              for v, s in zip(p.xyz_mm, stds, strict=True)),
-                     "" if p.std_mm is None else number(p.std_mm, 3),
+                     "" if p.radial_std_mm is None else number(p.radial_std_mm, 3),
                      "" if p.frames is None else str(p.frames),
                      "" if p.rms_px is None else number(p.rms_px, 3), bias,
                      ", ".join(p.images)))

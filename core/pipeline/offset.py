@@ -85,7 +85,7 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     if views["offset-verify"]:
         made = verification(camera, target, views["offset-verify"], chosen.axis.direction)
         remaining = made.remaining
-        check = OffsetCheck(made.frames, made.std_mm, made.centroid_mm,
+        check = OffsetCheck(made.frames, made.xyz_std_mm, made.centroid_mm,
                             made.max_from_centroid_mm,
                             None if remaining is None else remaining.distance_mm,
                             None if remaining is None else remaining.distance_std_mm,
@@ -93,7 +93,7 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     readings = [v.reading_deg for v in sweep]
     result.sections.append(OffsetSection(
         camera=names[0], figures=figures_of(chosen), method=chosen.method, methods=methods,
-        closed_form=ClosedForm(closed.mean_mm, closed.median_mm, closed.std_mm,
+        closed_form=ClosedForm(closed.mean_mm, closed.median_mm, closed.spread_mm,
                                int(closed.per_pair_mm.size), (first.image, last.image),
                                closed.theta_deg, closed.model_residual_px,
                                closed.assumption_holds),
@@ -197,10 +197,10 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
                      "to the camera's y axis) does not hold: biased")
         if offset.closed_form_pairs_mm:
             note += f"; the first pairs: {vector(offset.closed_form_pairs_mm, 2)} mm"
-        method_rows.append(("closed form", Figure("", "", closed.mean_mm, "mm", closed.std_mm,
+        method_rows.append(("closed form", Figure("", "", closed.mean_mm, "mm", closed.spread_mm,
                                                   3).text, note))
         figures.append(Figure("offset.closed_form", "closed form (seed 000)", closed.mean_mm,
-                              "mm", closed.std_mm, 3,
+                              "mm", closed.spread_mm, 3,
                               None if closed.assumption_holds else "its assumption does not "
                               "hold: biased"))
     if "coordinate_transformation" in offset.methods:
@@ -223,7 +223,7 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
                                sorted(offset.per_frame_rms_px.items()))),)
     check = offset.verification
     if check is not None:
-        sx, sy, sz = check.std_mm
+        sx, sy, sz = check.xyz_std_mm
         notes.append(f"check after the move, {check.frames} frames: optical centres within "
                      f"x {number(sx, 3)}, y {number(sy, 3)}, z {number(sz, 3)} mm (one sigma, "
                      "PnP)")

@@ -98,8 +98,9 @@ class Position:
     images: list[str] = field(default_factory=list)
 
     @property
-    def std_mm(self) -> float:
-        """The one-sigma of the position as a whole: sqrt of the covariance's trace."""
+    def radial_std_mm(self) -> float:
+        """The one-sigma of the position as a whole (mm): sqrt of the covariance's trace,
+        the RMS length of the position's error in 3-D."""
         return float(np.sqrt(np.trace(self.covariance)))
 
 

@@ -339,6 +339,6 @@ class Verification:
 
     frames: int
     centroid_mm: np.ndarray
-    std_mm: np.ndarray
+    xyz_std_mm: np.ndarray  # one sigma along the board frame's x, y, z
     max_from_centroid_mm: float
     remaining: OffsetEstimate | None

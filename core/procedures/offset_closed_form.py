@@ -63,7 +63,7 @@ class ClosedFormResult:
     per_pair_mm: np.ndarray
     mean_mm: float  # as seed 000 reports it; noise biases it low (|ΔP| grows with noise)
     median_mm: float
-    std_mm: float
+    spread_mm: float  # the per-pair values' standard deviation (not the mean's uncertainty)
     theta_deg: float
     model_residual_px: float  # RMS miss of the model's predicted second view
     assumption_holds: bool
