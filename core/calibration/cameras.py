@@ -11,12 +11,15 @@ from pathlib import Path
 
 import numpy as np
 
+from core.calibration.covariance import NamedCovariance
 from core.calibration.fields import Fields
 from core.calibration.section import Section, read_envelope
 from core.errors import SchemaError
 from core.geometry.camera import CameraModel
 
 DISTORTION_COUNTS = (4, 5, 8, 12, 14)  # the coefficient counts OpenCV's models have
+DISTORTION_PARAMETERS = ("k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6", "s1", "s2", "s3",
+                         "s4", "tau_x", "tau_y")  # OpenCV's order, as a covariance names them
 
 
 def read_camera_model(fields: Fields) -> CameraModel:
@@ -62,7 +65,11 @@ class Coverage:
 class CameraIntrinsics(Section):
     """One camera's intrinsics with their one-sigma (px), the residuals of the
     calibration, and its views (per-view RMS, those rejected as outliers with their RMS
-    when rejected, those the operator left out)."""
+    when rejected, those the operator left out).
+
+    `covariance`, when known, is the joint one of the parameters that were fitted: fx,
+    fy, cx, cy (px; "f" instead of fx and fy when the aspect ratio was held: fy, with fx
+    in its ratio) and the distortion coefficients (`DISTORTION_PARAMETERS`)."""
 
     name: str
     model: CameraModel
@@ -77,6 +84,7 @@ class CameraIntrinsics(Section):
     rejected_views: dict[str, float] = field(default_factory=dict)
     left_out_views: tuple[str, ...] = ()
     coverage: Coverage | None = None
+    covariance: NamedCovariance | None = None
 
     @property
     def address(self) -> str:
@@ -120,6 +128,8 @@ class CameraIntrinsics(Section):
             out["rejected_views"] = dict(self.rejected_views)
         if self.left_out_views:
             out["left_out_views"] = list(self.left_out_views)
+        if self.covariance is not None:
+            out["covariance"] = self.covariance.to_document()
         if self.coverage is not None:
             out["coverage"] = {"grid": list(self.coverage.grid),
                                "covered_fraction": self.coverage.covered_fraction}
@@ -135,6 +145,7 @@ class CameraIntrinsics(Section):
         focal = fields.array("focal_std_px", (2,), None)
         centre = fields.array("principal_point_std_px", (2,), None)
         stds = fields.array("dist_coeffs_std", None, None)
+        covariance = fields.sub("covariance")
         return cls(
             name=name, model=model, distortion_model=fields.text("distortion_model", None),
             rms_px=fields.number("rms_px", None), views_used=fields.integer("views_used", None),
@@ -146,6 +157,7 @@ class CameraIntrinsics(Section):
             rejected_views=fields.numbers_by_name("rejected_views"),
             left_out_views=fields.texts("left_out_views", ()),
             coverage=None if coverage is None else _coverage(coverage),
+            covariance=None if covariance is None else NamedCovariance.from_fields(covariance),
             **read_envelope(fields, folder), extra=fields.rest())
 
 

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from core.calibration.covariance import NamedCovariance
 from core.calibration.fields import Fields
 from core.calibration.section import Section, read_envelope
 from core.errors import SchemaError
@@ -83,6 +84,7 @@ class LocalizationSection(Section):
     frame: str = "main"
     turntable: str | None = None
     positions: dict[str, LocatedPosition] = field(default_factory=dict)
+    covariance: NamedCovariance | None = None
 
     address = "localization"
     label = "the localized positions"
@@ -92,12 +94,17 @@ class LocalizationSection(Section):
         if self.turntable is not None:
             out["turntable"] = self.turntable
         out["positions"] = {name: p.to_document() for name, p in self.positions.items()}
+        if self.covariance is not None:
+            out["covariance"] = self.covariance.to_document()
         return {**out, **self.extra, **self.envelope(folder)}
 
     @classmethod
     def from_fields(cls, fields: Fields, folder: Path | None) -> LocalizationSection:
         positions = fields.required_sub("positions")
+        covariance = fields.sub("covariance")
         return cls(frame=fields.text("frame", "main"), turntable=fields.text("turntable", None),
                    positions={str(name): LocatedPosition.from_fields(
                        positions.required_sub(name)) for name in positions.mapping},
+                   covariance=None if covariance is None else NamedCovariance.from_fields(
+                       covariance),
                    **read_envelope(fields, folder), extra=fields.rest())

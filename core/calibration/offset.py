@@ -37,6 +37,7 @@ class OffsetFigures:
     reading_noise_deg: float | None = None
     reading_errors_deg: dict[str, float] = field(default_factory=dict)
     per_pair_mm: dict[str, float] = field(default_factory=dict)
+    move_camera_std_mm: np.ndarray | None = None
 
     def to_document(self) -> dict:
         out: dict = {"distance_mm": self.distance_mm, "azimuth_deg": self.azimuth_deg,
@@ -47,6 +48,8 @@ class OffsetFigures:
             out["distance_std_mm"] = self.distance_std_mm
         if self.azimuth_std_deg is not None:
             out["azimuth_std_deg"] = self.azimuth_std_deg
+        if self.move_camera_std_mm is not None:
+            out["move_camera_std_mm"] = self.move_camera_std_mm
         if self.axis_in_camera is not None:
             normal = self.axis_in_camera.normalized()
             out["axis_in_camera"] = {"direction": normal.direction, "point": normal.point_mm}
@@ -74,7 +77,8 @@ class OffsetFigures:
             rms_px=fields.number("rms_px", None),
             reading_noise_deg=fields.number("reading_noise_deg", None),
             reading_errors_deg=fields.numbers_by_name("reading_errors_deg"),
-            per_pair_mm=fields.numbers_by_name("per_pair_mm") if per_pair else {})
+            per_pair_mm=fields.numbers_by_name("per_pair_mm") if per_pair else {},
+            move_camera_std_mm=fields.array("move_camera_std_mm", (3,), None))
 
 
 @dataclass(frozen=True, eq=False)

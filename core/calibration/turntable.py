@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from core.calibration.covariance import NamedCovariance
 from core.calibration.fields import Fields
 from core.calibration.section import Section, read_envelope
 from core.errors import SchemaError
@@ -120,12 +121,15 @@ class TurntableSection(Section):
     rms_px: float | None = None
     skew_deg: float | None = None
     miss_distance_mm: float | None = None
+    skew_std_deg: float | None = None
+    miss_distance_std_mm: float | None = None
     reading_noise_deg: float | None = None
     angle_errors: tuple[AngleError, ...] = ()
     calibrated_range_deg: dict[str, tuple[float, float]] = field(default_factory=dict)
     frame_rms_px: dict[str, float] = field(default_factory=dict)
     frames_left_out: dict[str, float] = field(default_factory=dict)
     frames_used: int | None = None
+    covariance: NamedCovariance | None = None
 
     address = "turntable"
     label = "the turntable's axes"
@@ -176,6 +180,8 @@ class TurntableSection(Section):
         for key, value in (("method", self.method), ("rms_px", self.rms_px),
                            ("skew_deg", self.skew_deg),
                            ("miss_distance_mm", self.miss_distance_mm),
+                           ("skew_std_deg", self.skew_std_deg),
+                           ("miss_distance_std_mm", self.miss_distance_std_mm),
                            ("reading_noise_deg", self.reading_noise_deg)):
             if value is not None:
                 out[key] = value
@@ -197,6 +203,8 @@ class TurntableSection(Section):
             out["seed_001"] = self.seed_001.to_document()
         if self.frames_used is not None:
             out["frames_used"] = self.frames_used
+        if self.covariance is not None:
+            out["covariance"] = self.covariance.to_document()
         return {**out, **self.extra, **self.envelope(folder)}
 
     @classmethod
@@ -204,6 +212,7 @@ class TurntableSection(Section):
         axes = AxesInFrame.from_fields(fields, "main")
         in_reference, paper = fields.sub("in_reference"), fields.sub("seed_001")
         ranges = fields.sub("calibrated_range_deg")
+        covariance = fields.sub("covariance")
         return cls(
             axes=axes,
             in_reference=None if in_reference is None else AxesInFrame.from_fields(
@@ -212,6 +221,9 @@ class TurntableSection(Section):
             method=fields.text("method", None), rms_px=fields.number("rms_px", None),
             skew_deg=fields.number("skew_deg", None),
             miss_distance_mm=fields.number("miss_distance_mm", None),
+            skew_std_deg=fields.number("skew_std_deg", None),
+            miss_distance_std_mm=fields.number("miss_distance_std_mm", None),
+            covariance=None if covariance is None else NamedCovariance.from_fields(covariance),
             reading_noise_deg=fields.number("reading_noise_deg", None),
             angle_errors=tuple(AngleError(
                 e.integer("shot"), e.finite("pan_deg"), e.finite("tilt_deg"),
