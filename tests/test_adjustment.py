@@ -58,7 +58,7 @@ def test_the_analytic_jacobian_is_the_derivative():
     rng = np.random.default_rng(1)
     truth, observations, readings = _rig(rng, turns=4)
     state = _started(truth, rng, 1e-2)
-    prior = Prior("pose cam", truth["pose cam"], np.diag([50.0, 40, 30, 0.5, 0.4, 0.3]))
+    prior = Prior.of("pose cam", truth["pose cam"], np.diag([50.0, 40, 30, 0.5, 0.4, 0.3]))
     problem = JointProblem(observations, [prior], readings)
     noise = {"intrinsics cam": 0.2}
     evaluation = problem.evaluate(state, noise, 0.004, robust=False)
@@ -80,7 +80,7 @@ def test_the_analytic_jacobian_is_the_derivative():
 def test_exact_observations_give_the_truth_back():
     rng = np.random.default_rng(2)
     truth, observations, readings = _rig(rng, reading_noise_deg=0.0)
-    problem = JointProblem(observations, [Prior("pose cam", truth["pose cam"],
+    problem = JointProblem(observations, [Prior.of("pose cam", truth["pose cam"],
                                                 np.eye(6) * 1e3)], readings)
     solution = adjust(problem, _started(truth, rng), ["intrinsics cam"], 0.003)
     state = solution.state
@@ -113,7 +113,7 @@ def test_the_covariance_is_honest_over_seeded_runs():
         noisy = [Observation(o.image, o.camera, o.object_points,
                              o.points_px + rng.normal(0, 0.2, o.points_px.shape), o.links,
                              o.cluster, o.role) for o in observations]
-        problem = JointProblem(noisy, [Prior("pose cam", truth["pose cam"], np.eye(6) * 1e3)],
+        problem = JointProblem(noisy, [Prior.of("pose cam", truth["pose cam"], np.eye(6) * 1e3)],
                                readings)
         solution = adjust(problem, _started(truth, rng), ["intrinsics cam"])
         state = solution.state

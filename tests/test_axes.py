@@ -225,7 +225,7 @@ def test_batch_rig_and_axes_on_the_twin(tmp_path, capsys, rendered):
     assert len(table["frame_rms_px"]) == table["frames_used"]
     assert 0 < table["pan"]["rms_mm"] < 0.05 and 0 < table["seed_001"]["tilt"]["rms_mm"] < 0.05
     printed = capsys.readouterr().out
-    assert "turntable axes (joint fit" in printed
+    assert "turntable axes (joint adjustment" in printed
     # the turntable's angle error: one figure, the same in the command line and the report
     from core.pipeline.axes import summarize
 

@@ -131,7 +131,7 @@ def test_offset_on_the_twin(offset_set, tmp_path, capsys):
     assert code == 0
     offset = yaml.safe_load(out.read_text())["offset"]
     truth = yaml.safe_load((offset_set / "truth.yaml").read_text())["offset"]
-    assert offset["method"] == "joint"
+    assert offset["method"] == "adjustment"
     assert abs(offset["distance_mm"] - truth["distance_mm"]) < 4 * offset["distance_std_mm"]
     assert abs(offset["azimuth_deg"] - truth["azimuth_deg"]) < 4 * offset["azimuth_std_deg"]
     np.testing.assert_allclose(offset["move_camera_mm"], truth["move_camera_mm"], atol=0.5)
@@ -139,7 +139,8 @@ def test_offset_on_the_twin(offset_set, tmp_path, capsys):
                                                            abs=0.5)
     assert 0.001 < offset["reading_noise_deg"] < 0.006  # the twin's 0.003 deg, estimated
     assert len(offset["per_pair_mm"]) == 10
-    assert set(offset["methods"]) == {"joint", "coordinate_transformation", "closed_form"}
+    assert set(offset["methods"]) == {"adjustment", "joint", "coordinate_transformation",
+                                      "closed_form"}
     assert "closed form's assumption" in err  # azimuth 19 deg: the offset is not along z
     check = offset["verification"]
     assert check["frames"] == 13 and len(check["xyz_std_mm"]) == 3
@@ -190,7 +191,11 @@ def test_lost_board_and_two_frames(offset_set, tmp_path, capsys):
     code, _, err = _run(["offset", str(folder), "-o", str(out), "--calib",
                          str(folder / "truth.yaml"), "-q"], capsys)
     assert code == 0 and "frame left out" in err
-    assert yaml.safe_load(out.read_text())["offset"]["frames_used"] == 12
+    disagreeing = err.count("in the joint adjustment is over 3 times that of its kind")
+    offset = yaml.safe_load(out.read_text())["offset"]
+    assert offset["frames_used"] + sum(1 for line in err.splitlines() if "offset_main" in line
+                                       and "joint adjustment" in line) == 12
+    assert disagreeing <= 2  # the twin's frame 4 disagrees with the rest, and is named
 
     two = _spoiled(offset_set, tmp_path / "two",
                    lambda d, f: d.update(frames=[_sweep(d)[0], _sweep(d)[-1]]))

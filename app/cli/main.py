@@ -194,6 +194,8 @@ def _common_step_options(p: argparse.ArgumentParser) -> None:
                    help="keep the principal point at the image centre")
     p.add_argument("--fix-aspect-ratio", action="store_true", help="fx = fy")
     p.add_argument("--keep-outliers", action="store_true", help="do not reject outlier views")
+    p.add_argument("--sequential", action="store_true", help="keep each step's own fit, "
+                   "without the joint adjustment of every frame (for comparison)")
     p.add_argument("--workers", type=int, help="detection processes (default: every core)")
     p.add_argument("--no-cache", action="store_true", help="do not use the detection cache")
     p.add_argument("--json", action="store_true", help="print the results as one JSON object")
@@ -310,7 +312,7 @@ def _batch(args, progress, steps: list[str] | None, existing):
                                      reject_outliers=not args.keep_outliers),
         cameras=tuple(cameras) if cameras else None, workers=args.workers,
         cache_folder=None if args.no_cache else str(DetectionCache.default_folder()),
-        allow_stale=args.allow_stale, by=f"rotvis {args.command}")
+        sequential=args.sequential, allow_stale=args.allow_stale, by=f"rotvis {args.command}")
     batch = run_job(run_batch(imageset, existing.merged_with(supplied), steps, options),
                     progress)
     truth = load_truth(imageset.folder) if imageset.simulated else None

@@ -24,7 +24,16 @@ from core.jobs import Job, Progress
 from core.pipeline.context import StepContext, StepInputs
 from core.pipeline.frames import detect_frames, one_target
 from core.pipeline.step import StepResult
-from core.pipeline.summary import Figure, Point, Series, Summary, Table, number, vector
+from core.pipeline.summary import (
+    Figure,
+    Point,
+    Series,
+    Summary,
+    Table,
+    method_label,
+    number,
+    vector,
+)
 from core.twin.truth import Truth
 
 ROLES = ("axis-pan", "axis-tilt")
@@ -79,6 +88,9 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
                            f"against {np.median(joint.view_rms):.3f} px for most); left out"
                            for image, rms in left_out.items())
     fitted = [v for v in ordered if v.image not in left_out]
+    found = {d.image: (f, d) for f, d in detected.found}
+    result.used = [(found[v.image][0], replace(found[v.image][1], ids=v.ids,
+                                                points_px=v.points_px)) for v in fitted]
     circles = {name: [v for v in sweeps[name] if v.image not in left_out] for name in AXES}
     in_reference = _axes_in(reference, joint, circles, models, poses, target)
     centre = joint.board_in_reference.apply(target.object_points().mean(axis=0)[None])[0]
@@ -175,15 +187,15 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
                               "" if estimate.circles_rms_mm is None
                               else f"{number(estimate.circles_rms_mm, 4)} mm"))
     real_table = true.turntable if true is not None else None
-    for key, label, value, unit, decimals, true_value in (
-            ("skew", "tilt from perpendicular to pan", table.skew_deg, "°", 3,
-             real_table.skew_deg if real_table else None),
-            ("miss", "tilt misses pan by", table.miss_distance_mm, "mm", 3,
-             real_table.miss_distance_mm if real_table else None),
-            ("reading_noise", "the readings' noise (1σ)", table.reading_noise_deg, "°", 4,
+    for key, label, value, std, unit, decimals, true_value in (
+            ("skew", "tilt from perpendicular to pan", table.skew_deg, table.skew_std_deg,
+             "°", 3, real_table.skew_deg if real_table else None),
+            ("miss", "tilt misses pan by", table.miss_distance_mm, table.miss_distance_std_mm,
+             "mm", 3, real_table.miss_distance_mm if real_table else None),
+            ("reading_noise", "the readings' noise (1σ)", table.reading_noise_deg, None, "°", 4,
              real_table.reading_noise_deg if real_table else None)):
         if value is not None:
-            figures.append(Figure(f"turntable.{key}", label, value, unit, decimals=decimals,
+            figures.append(Figure(f"turntable.{key}", label, value, unit, std, decimals,
                                   truth=None if true_value is None else
                                   f"true {number(true_value, decimals)}"
                                   + ("°" if unit == "°" else f" {unit}")))
@@ -222,7 +234,7 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
                 notes.append(f"seed 001's {name} axis is "
                              f"{number(direction_error_deg(theirs.axis, ours.axis), 4)}° and "
                              f"{number(position_error_mm(theirs.axis, ours.axis), 3)} mm from "
-                             "the joint fit's")
+                             f"the {method_label(table.method)}'s")
     if table.frames_left_out:
         notes.append(f"{len(table.frames_left_out)} frame(s) left out as disagreeing with "
                      "the rest")
@@ -247,8 +259,7 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
         tables.append(Table("turntable.angle_errors", "the turntable's angle error per shot",
                             ("shot", "pan reading", "tilt reading", "pan error ± 1σ",
                              "tilt error ± 1σ"), angle_rows, detail=True))
-    method = ("joint fit" if table.method == "joint" else table.method or "as given")
-    title = (f"turntable axes ({method}"
+    title = (f"turntable axes ({method_label(table.method)}"
              + (f", {table.frames_used} frames" if table.frames_used is not None else "")
              + (f", RMS {number(table.rms_px, 3)} px" if table.rms_px is not None else "")
              + f"), in {table.frame}")

@@ -66,7 +66,9 @@ def run_batch(imageset: ImageSet, calibration: Calibration | None = None,
               steps: list[str] | None = None, options: RunOptions = RunOptions()
               ) -> Job[BatchReport]:
     """Run every requested step that the set has frames for (all such when `steps` is
-    None), each over the calibration so far; returns the calibration with their results.
+    None), each over the calibration so far, then (unless `options.sequential`) the
+    joint adjustment of every frame they used, whose sections replace theirs; returns
+    the calibration with the results.
     A step that reads a stale section stops with `core.errors.StaleInput` unless
     `options.allow_stale`."""
     wanted = steps or [s.name for s in STEPS if has_frames(imageset, s)]
@@ -91,8 +93,18 @@ def run_batch(imageset: ImageSet, calibration: Calibration | None = None,
         result = yield from step.run(context, inputs)
         results[step.name] = result
         current = current.with_results(result.sections)
+    notes = []
+    if not options.sequential:
+        from core.pipeline.joint import adjust_jointly
+
+        joint = yield from adjust_jointly(context, results, current)
+        adjusted = {s.address: s for s in joint.sections}
+        for result in results.values():
+            result.sections = [adjusted.get(s.address, s) for s in result.sections]
+        current = current.with_results(joint.sections)
+        notes += joint.warnings
     handled = {role for step in STEPS for role in step.roles}
     left = sorted({f.role for f in imageset.frames if f.role not in handled})
-    notes = [f"frames of role(s) {', '.join(left)} are not processed by this version"
-             ] if left else []
+    if left:
+        notes.append(f"frames of role(s) {', '.join(left)} are not processed by this version")
     return BatchReport(current, results, notes)

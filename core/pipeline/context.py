@@ -24,14 +24,16 @@ from core.procedures.intrinsics import IntrinsicsOptions
 class RunOptions:
     """How the steps run: the intrinsics' options and the cameras to calibrate (None:
     every camera with intrinsics frames), the detection processes (None: every core) and
-    cache folder (None: no cache), whether stale inputs may be used, and who runs them
-    (the command or wizard, for the provenance)."""
+    cache folder (None: no cache), whether stale inputs may be used, whether the steps'
+    results stand as they are (`sequential`) instead of being adjusted jointly, and who
+    runs them (the command or wizard, for the provenance)."""
 
     intrinsics: IntrinsicsOptions = field(default_factory=IntrinsicsOptions)
     cameras: tuple[str, ...] | None = None
     workers: int | None = None
     cache_folder: str | None = None
     allow_stale: bool = False
+    sequential: bool = False
     by: str = "rotvis"
 
 

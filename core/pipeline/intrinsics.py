@@ -51,6 +51,9 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
         result.warnings.extend(calibrated.warnings)
         result.warnings.extend(f"{image}: rejected as an outlier ({rms:.3f} px RMS)"
                                for image, rms in calibrated.rejected_views.items())
+        left_out = set(calibrated.rejected_views) | set(options.intrinsics.left_out)
+        result.used += [(f, d) for f, d in detected.found
+                        if f.camera == name and d.image not in left_out]
         std = calibrated.camera_matrix_std_px
         chosen = options.intrinsics
         result.sections.append(CameraIntrinsics(

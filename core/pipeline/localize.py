@@ -78,7 +78,7 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     detected = yield from detect_frames(imageset, frames, "detecting the targets",
                                         options.workers, options.cache_folder)
     result = StepResult(sections=[], warnings=list(detected.warnings),
-                        detections=detected.detections)
+                        detections=detected.detections, used=list(detected.found))
     for frame in frames:
         for axis in ("pan", "tilt"):
             low, high = table.ranges_deg.get(axis, (-np.inf, np.inf))

@@ -14,7 +14,16 @@ from core.jobs import Job, Progress
 from core.pipeline.context import StepContext, StepInputs
 from core.pipeline.frames import detect_frames
 from core.pipeline.step import StepResult
-from core.pipeline.summary import Figure, Point, Series, Summary, Table, number, vector
+from core.pipeline.summary import (
+    Figure,
+    Point,
+    Series,
+    Summary,
+    Table,
+    method_label,
+    number,
+    vector,
+)
 from core.twin.truth import Truth
 
 ROLES = ("offset", "offset-verify")
@@ -52,7 +61,7 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     detected = yield from detect_frames(imageset, frames, "detecting the offset board",
                                         options.workers, options.cache_folder)
     result = StepResult(sections=[], warnings=list(detected.warnings),
-                        detections=detected.detections)
+                        detections=detected.detections, used=list(detected.found))
     views = {role: [OffsetView(f.image, f.pan_deg, d.ids, d.points_px)
                     for f, d in detected.of_role(role)] for role in ROLES}
     sweep = views["offset"]
@@ -159,7 +168,8 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
                figures_.azimuth_std_deg, 2,
                None if real is None else f"true {number(real.figures.azimuth_deg, 3)}°"),
         Figure("offset.move", "move of the optical centre onto the axis (the camera's axes)",
-               tuple(figures_.move_camera_mm), "mm", decimals=3),
+               tuple(figures_.move_camera_mm), "mm", None if figures_.move_camera_std_mm is None
+               else float(np.linalg.norm(figures_.move_camera_std_mm)), 3),
         Figure("offset.move_world", "seed 000's eq. 13 (dY, dZ)",
                tuple(figures_.move_world_mm), "mm", decimals=3)]
     if figures_.rms_px is not None:
@@ -174,8 +184,8 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
         notes.append(f"pan axis in the camera's frame: direction {vector(axis.direction, 6)}, "
                      f"point {vector(axis.point_mm, 3)} mm")
     method_rows = []
-    for name, shown in (("joint", "joint fit"),
-                        ("coordinate_transformation", "coordinate transformation")):
+    for name in ("adjustment", "joint", "coordinate_transformation"):
+        shown = method_label(name)
         found = offset.methods.get(name)
         if found is None:
             continue
@@ -235,7 +245,7 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
     sweep = (f", {number(offset.sweep_deg[0])} to {number(offset.sweep_deg[1])}°"
              if offset.sweep_deg else "")
     title = (f"offset of camera {offset.camera}"
-             + (f" ({offset.method} fit, {offset.frames_used} frames{sweep})"
+             + (f" ({method_label(offset.method)}, {offset.frames_used} frames{sweep})"
                 if offset.method else ""))
     return [Summary("offset", title, offset, tuple(figures), tuple(notes), tuple(tables),
                     series)]

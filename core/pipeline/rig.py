@@ -39,7 +39,7 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     detected = yield from detect_frames(imageset, frames, "detecting the rig's boards",
                                         options.workers, options.cache_folder)
     result = StepResult(sections=[], warnings=list(detected.warnings),
-                        detections=detected.detections)
+                        detections=detected.detections, used=list(detected.found))
     yield Progress("fitting the rig", 0, 1)
 
     def views(role: str) -> list[BoardView]:

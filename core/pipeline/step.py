@@ -13,16 +13,20 @@ from dataclasses import dataclass, field
 
 from core.calibration.section import Section
 from core.detection.images import Detection
+from core.formats.imageset import Frame
 
 
 @dataclass
 class StepResult:
     """What one run of a step computed: its sections, its warnings (one sentence each,
-    naming the file or frame), and the detections it made."""
+    naming the file or frame), the detections it made, and the frames its fit used with
+    their points as it used them (corners renumbered where it renumbered them; frames it
+    left out are not there), for the joint adjustment that follows the steps."""
 
     sections: list[Section]
     warnings: list[str] = field(default_factory=list)
     detections: list[Detection] = field(default_factory=list)
+    used: list[tuple[Frame, Detection]] = field(default_factory=list)
 
     def section(self, address: str) -> Section | None:
         return next((s for s in self.sections if s.address == address), None)

@@ -61,6 +61,16 @@ def measured(value, std: float | None, unit: str = "", decimals: int | None = No
     return with_unit(text, unit)
 
 
+METHOD_LABELS = {"adjustment": "joint adjustment", "joint": "joint fit",
+                 "coordinate_transformation": "coordinate transformation"}
+
+
+def method_label(method: str | None) -> str:
+    """How a result's method reads: the joint adjustment of every frame, a step's own
+    joint fit, or as the section names it."""
+    return METHOD_LABELS.get(method, method or "as given")
+
+
 @dataclass(frozen=True)
 class Figure:
     """One result: `key` names it for good ("offset.distance"); `truth`: how it compares

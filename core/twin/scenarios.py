@@ -315,7 +315,7 @@ def simulate(name: str, folder: str | os.PathLike, seed: int = 0,
     """Write scenario `name` into `folder` (created if needed); returns the manifest path."""
     if name not in SCENARIOS:
         raise InputError(f"unknown scenario {name!r} (known: {', '.join(SCENARIOS)})")
-    rig = _adjusted(rig or default_rig(), options)
+    rig = adjusted_rig(rig or default_rig(), options)
     plan = Plan()
     SCENARIOS[name].plan(rig, options, np.random.default_rng(seed), plan)
     folder = Path(folder)
@@ -338,7 +338,7 @@ def simulate(name: str, folder: str | os.PathLike, seed: int = 0,
     return manifest
 
 
-def _adjusted(rig: Rig, options: SimulationOptions) -> Rig:
+def adjusted_rig(rig: Rig, options: SimulationOptions) -> Rig:
     """The rig with the user's reading noise and main-camera image size."""
     if options.reading_noise_deg is not None:
         if options.reading_noise_deg < 0:

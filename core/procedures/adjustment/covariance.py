@@ -105,7 +105,7 @@ def covariance(problem: JointProblem, solution: Solution) -> np.ndarray:
     robust = inverse @ meat @ inverse
     all_local = sorted(c for columns in local_columns.values() for c in columns)
     if not all_local:
-        return robust
+        return (robust + robust.T) / 2
     shared = np.setdiff1d(np.arange(state.size), all_local)
     v_gg = robust[np.ix_(shared, shared)]
     order, carry, own = [], [], []  # the local columns, their D rows, their H_ll^-1 s^2
@@ -131,7 +131,7 @@ def covariance(problem: JointProblem, solution: Solution) -> np.ndarray:
         local_local[start:start + size, start:start + size] += block
         start += size
     out[np.ix_(order, order)] = local_local
-    return out
+    return (out + out.T) / 2
 
 
 def propagated(state: State, covariance_matrix: np.ndarray, figures, keys: list[str]
@@ -140,7 +140,7 @@ def propagated(state: State, covariance_matrix: np.ndarray, figures, keys: list[
     array), differentiated numerically over the blocks `keys` it depends on."""
     value = np.asarray(figures(state), float)
     columns = np.concatenate([np.arange(*state.columns(key).indices(state.size))
-                              for key in keys])
+                              for key in keys] + [np.zeros(0, int)])
     gradient = np.zeros((value.size, state.size))
     for column in columns:
         change = np.zeros(state.size)
@@ -149,4 +149,5 @@ def propagated(state: State, covariance_matrix: np.ndarray, figures, keys: list[
         down = np.asarray(figures(state.stepped(-change)), float)
         gradient[:, column] = (up - down) / (2 * DERIVATIVE_STEP)
     picked = gradient[:, columns]
-    return value, picked @ covariance_matrix[np.ix_(columns, columns)] @ picked.T
+    spread = picked @ covariance_matrix[np.ix_(columns, columns)] @ picked.T
+    return value, (spread + spread.T) / 2

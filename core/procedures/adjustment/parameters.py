@@ -79,7 +79,7 @@ class Intrinsics:
 @dataclass(frozen=True)
 class Block:
     """A block of unknowns: `key` names it ("pose aux2", "axis pan", "readings 17"),
-    `kind` says how its value moves."""
+    `kind` says how its value moves; a block of `size` 0 is held at its value."""
 
     key: str
     kind: str
@@ -112,19 +112,20 @@ class State:
         self.size = column
 
     @classmethod
-    def of(cls, values: dict[str, object]) -> State:
+    def of(cls, values: dict[str, object], held: frozenset[str] = frozenset()) -> State:
         """A state of these values ({key: Pose, Axis, Intrinsics or readings array}), the
-        blocks in the order given."""
+        blocks in the order given; those in `held` keep their values (no unknowns)."""
         blocks = []
         for key, value in values.items():
             if isinstance(value, Pose):
-                blocks.append(Block(key, POSE, 6))
+                kind, size = POSE, 6
             elif isinstance(value, Axis):
-                blocks.append(Block(key, AXIS, 4))
+                kind, size = AXIS, 4
             elif isinstance(value, Intrinsics):
-                blocks.append(Block(key, INTRINSICS, value.size))
+                kind, size = INTRINSICS, value.size
             else:
-                blocks.append(Block(key, READINGS, len(value)))
+                kind, size = READINGS, len(value)
+            blocks.append(Block(key, kind, 0 if key in held else size))
         return cls(blocks, {key: value if not isinstance(value, list | tuple) else
                             np.asarray(value, float) for key, value in values.items()})
 
@@ -138,10 +139,18 @@ class State:
         start = self.offsets[key]
         return slice(start, start + self.sizes[key])
 
+    def started_from(self, solved: State) -> State:
+        """This state with the values of `solved` for the blocks both have (a problem
+        changed a little, started where the earlier one ended)."""
+        return State(self.blocks, {key: solved.values[key] if key in solved else value
+                                   for key, value in self.values.items()})
+
     def stepped(self, change: np.ndarray) -> State:
         """This state moved by `change` (one entry per column)."""
         values = dict(self.values)
         for block in self.blocks:
+            if not block.size:
+                continue
             start = self.offsets[block.key]
             values[block.key] = moved(values[block.key], block.kind,
                                       change[start:start + block.size])

@@ -43,12 +43,18 @@ class Observation:
 
 @dataclass(frozen=True, eq=False)
 class Prior:
-    """Block `key` known from elsewhere as `value` with the inverse covariance W^T W of
-    its change (W (size, size))."""
+    """Blocks `keys` known from elsewhere, together, as `values` with the inverse
+    covariance W^T W of their changes (W (size, size), the blocks' sizes summed in their
+    order)."""
 
-    key: str
-    value: object
+    keys: tuple[str, ...]
+    values: tuple
     whitener: np.ndarray
+
+    @classmethod
+    def of(cls, key: str, value, whitener: np.ndarray) -> Prior:
+        """One block's prior."""
+        return cls((key,), (value,), whitener)
 
 
 def prior_difference(kind: str, current, prior) -> np.ndarray:
@@ -144,6 +150,8 @@ class JointProblem:
             for k in range(len(observation.links) - 1, -1, -1):
                 link = observation.links[k]
                 for key, d_out in link.derivatives(chain[k], state):
+                    if not state.sizes[key]:  # held at its value
+                        continue
                     d_point = np.einsum("ij,njk->nik", after, d_out)
                     blocks.append((key, np.einsum("nij,njk->nik", by_point,
                                                   d_point).reshape(2 * count, -1)))
@@ -159,13 +167,16 @@ class JointProblem:
             observation_rows.append(slice(row, row + 2 * count))
             row += 2 * count
         prior_start = row
+        kinds = {b.key: b.kind for b in state.blocks}
         for prior in self.priors:
-            kind = next(b.kind for b in state.blocks if b.key == prior.key)
-            difference = prior_difference(kind, state[prior.key], prior.value)
+            difference = np.concatenate([prior_difference(kinds[key], state[key], value)
+                                         for key, value in zip(prior.keys, prior.values,
+                                                               strict=True)])
             residuals.append(prior.whitener @ difference)
             size = len(difference)
-            block_rows, block_columns = np.meshgrid(row + np.arange(size),
-                                                    state.offsets[prior.key] + np.arange(size),
+            prior_columns = np.concatenate([state.offsets[key] + np.arange(state.sizes[key])
+                                            for key in prior.keys])
+            block_rows, block_columns = np.meshgrid(row + np.arange(size), prior_columns,
                                                     indexing="ij")
             rows.append(block_rows.ravel())
             columns.append(block_columns.ravel())

@@ -16,10 +16,15 @@ import numpy as np
 from core.errors import DegenerateGeometry
 from core.procedures.adjustment.parameters import State
 from core.procedures.adjustment.problem import Evaluation, JointProblem
-from core.procedures.noise import SETTLED, ReadingNoise, noise_factor
+from core.procedures.noise import (
+    FIRST_NOISE_PX,
+    NOISE_ROUNDS,
+    SETTLED,
+    ReadingNoise,
+    determined_share,
+    noise_factor,
+)
 
-FIRST_NOISE_PX = 0.1
-NOISE_ROUNDS = 12
 MAX_STEPS = 100
 CONVERGED = 1e-10  # relative decrease of the cost below which a step changes nothing
 
@@ -124,9 +129,7 @@ def corner_noises(problem: JointProblem, evaluation: Evaluation, inverse: np.nda
         if not parts:
             raise DegenerateGeometry(f"no point of camera {camera} is left to fit")
         rows = np.concatenate(parts)
-        part = jacobian[rows]
-        determined = float(np.sum(inverse * (part.T @ part).toarray()))
         factor = noise_factor(float(residuals[rows] @ residuals[rows]), weights[camera],
-                              determined)
+                              determined_share(inverse, jacobian[rows]))
         out[camera] = max(noise_px[camera] * factor, 1e-6)
     return out

@@ -1,0 +1,142 @@
+"""The figures a calibration reports, read from the joint adjustment's solution with
+their covariance by propagation (`covariance.propagated`): each camera's intrinsics, a
+camera's pose, an axis in the world or in the main camera's frame, the tilt axis's skew
+and miss, the offset of the optical centre from the pan axis (before and after the
+move), and every localized position.
+
+An axis's covariance (4 x 4) is over its small change as `Axis.moved_across` takes it at
+the axis written with its point the foot of the perpendicular from the frame's origin:
+its direction towards e1, e2 (rad), then the line's crossing of the plane through that
+point across the axis, along e1, e2 (mm).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from core.geometry.estimates import CameraPose
+from core.geometry.kinematics import Axis, Pose, miss_distance_mm, skew_angle_deg
+from core.procedures.adjustment.assembly import (
+    MOVED_MAIN,
+    PAN,
+    REFERENCE,
+    TILT,
+    Assembled,
+    pose_key,
+)
+from core.procedures.adjustment.covariance import propagated
+from core.procedures.adjustment.parameters import AXIS, State
+from core.procedures.adjustment.problem import prior_difference
+from core.procedures.offset import azimuth_deg
+
+
+class JointFigures:
+    """The solution `state` of `assembled` with the covariance of its unknowns."""
+
+    def __init__(self, assembled: Assembled, state: State, covariance: np.ndarray):
+        self.assembled, self.state, self.covariance = assembled, state, covariance
+
+    def figure(self, function, keys: list[str]) -> tuple[np.ndarray, np.ndarray]:
+        """`function(state)` (an array) and its covariance over the blocks `keys`."""
+        keys = [k for k in keys if k in self.state and self.state.sizes[k]]
+        return propagated(self.state, self.covariance, function, keys)
+
+    def block(self, key: str) -> np.ndarray:
+        columns = self.state.columns(key)
+        return self.covariance[columns, columns]
+
+    def pose(self, key: str) -> CameraPose:
+        return CameraPose(self.state[key], self.block(key))
+
+    # --- frames ------------------------------------------------------------------------
+
+    def main_keys(self, moved: bool = False) -> list[str]:
+        """The blocks the main camera's frame (at pan = tilt = 0) in the world hangs on."""
+        if moved:
+            return [MOVED_MAIN]
+        return [pose_key("main")] if self.assembled.world == REFERENCE else []
+
+    def main_in_world(self, state: State, moved: bool = False) -> Pose:
+        if moved:
+            return state[MOVED_MAIN]
+        return state[pose_key("main")] if self.assembled.world == REFERENCE else \
+            Pose.identity()
+
+    # --- axes --------------------------------------------------------------------------
+
+    def axis(self, key: str, in_main: bool = False, moved: bool = False
+             ) -> tuple[Axis, np.ndarray]:
+        """Axis `key` in the world, or in the main camera's frame (after the move when
+        `moved`), with its covariance (see the module)."""
+
+        def written(state: State) -> Axis:
+            axis = state[key]
+            return axis.moved(self.main_in_world(state, moved).inverse()) if in_main else axis
+
+        nominal = written(self.state).normalized()
+        keys = [key] + (self.main_keys(moved) if in_main else [])
+        _, covariance = self.figure(lambda s: prior_difference(AXIS, written(s), nominal),
+                                    keys)
+        return nominal, covariance
+
+    def skew_and_miss(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """How far tilt is from perpendicular to pan (deg) and how far the axes miss each
+        other (mm), each with its one-sigma."""
+        value, covariance = self.figure(lambda s: np.array([
+            skew_angle_deg(s[PAN], s[TILT]), miss_distance_mm(s[PAN], s[TILT])]),
+            [PAN, TILT])
+        std = np.sqrt(np.diag(covariance))
+        return (float(value[0]), float(std[0])), (float(value[1]), float(std[1]))
+
+    # --- the offset --------------------------------------------------------------------
+
+    def offset(self, moved: bool = False) -> tuple[np.ndarray, np.ndarray]:
+        """(distance mm, azimuth deg, move of the optical centre onto the pan axis in the
+        camera's frame (3) mm) and their covariance (5 x 5), before the move or after
+        it."""
+
+        def figures(state: State) -> np.ndarray:
+            axis = state[PAN].moved(self.main_in_world(state, moved).inverse())
+            move = axis.foot(np.zeros(3))
+            return np.concatenate([[np.linalg.norm(move), azimuth_deg(axis)], move])
+
+        return self.figure(figures, [PAN] + self.main_keys(moved))
+
+    # --- positions ---------------------------------------------------------------------
+
+    def position(self, name: str, centroid_mm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The centroid of the target at position `name` in the main camera's frame (mm)
+        and its covariance (mm²)."""
+        key = f"target {name}"
+
+        def xyz(state: State) -> np.ndarray:
+            return self.main_in_world(state).inverse().apply(state[key].apply(centroid_mm))
+
+        return self.figure(xyz, [key] + self.main_keys())
+
+    def positions_at(self, state: State, centroids: dict[str, np.ndarray]
+                     ) -> dict[str, np.ndarray]:
+        """Every position's centroid in main at another `state` (mm)."""
+        into_main = self.main_in_world(state).inverse()
+        return {n: into_main.apply(state[f"target {n}"].apply(c)) for n, c in centroids.items()}
+
+    def positions_and_covariance(self, centroids: dict[str, np.ndarray]
+                                 ) -> tuple[dict[str, np.ndarray], np.ndarray]:
+        """Every position's centroid in main and their joint covariance (3P x 3P, in the
+        names' order), for the distances between them."""
+        names = list(centroids)
+        keys = [f"target {n}" for n in names] + self.main_keys()
+
+        def all_xyz(state: State) -> np.ndarray:
+            into_main = self.main_in_world(state).inverse()
+            return np.concatenate([into_main.apply(state[f"target {n}"].apply(centroids[n]))
+                                   for n in names])
+
+        value, covariance = self.figure(all_xyz, keys)
+        return {n: value[3 * k:3 * k + 3] for k, n in enumerate(names)}, covariance
+
+    # --- readings ----------------------------------------------------------------------
+
+    def reading_errors(self, key: str) -> tuple[np.ndarray, np.ndarray]:
+        """A shot's reading errors (deg: pan, tilt) and their one-sigma."""
+        return np.asarray(self.state[key], float), np.sqrt(np.diag(self.block(key)))

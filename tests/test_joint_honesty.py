@@ -1,0 +1,99 @@
+"""The joint adjustment of a whole rig, on the twin's `full` scenario projected (every
+role: intrinsics of five cameras, rig and register shots, pan and tilt sweeps, the offset
+sweep and its check after the move, localization), over seeded runs: every class of
+reported figure has its error over σ inside 0.8-1.25 (RMS) where it has enough values to
+tell, inside 0.5-2 where it has few, and positions' coordinates inside 2σ 90-99 % of the
+time; and a later localization through the file's axes takes their joint covariance."""
+
+from __future__ import annotations
+
+from collections import defaultdict
+
+import numpy as np
+import pytest
+
+from core.geometry.rotations import rotation_vector
+from core.procedures.adjustment.assembly import MOVED_MAIN, PAN, TILT, assemble, pose_key
+from core.procedures.adjustment.covariance import covariance
+from core.procedures.adjustment.figures import JointFigures
+from core.procedures.adjustment.parameters import AXIS
+from core.procedures.adjustment.problem import prior_difference
+from core.procedures.adjustment.solver import adjust
+from core.twin.projected import projected_set
+
+SEEDS = range(10)
+MANY = 60  # values in a class from which its RMS must be within 0.8-1.25
+
+
+def _solved(seed: int):
+    made = projected_set("full", seed)
+    truth = made.truth
+    computed = {s.address for s in truth.sections()}
+    assembled = assemble(made.imageset, made.frames, truth, computed)
+    solution = adjust(assembled.problem, assembled.start, assembled.cameras)
+    return made, JointFigures(assembled, solution.state, covariance(assembled.problem,
+                                                                     solution))
+
+
+def _ratios(made, figures) -> dict[str, list[float]]:
+    truth, state = made.truth, figures.state
+    z = defaultdict(list)
+    for name, camera in truth.cameras.items():
+        key = f"intrinsics {name}"
+        found = state[key].model.camera_matrix
+        std = np.sqrt(np.diag(figures.block(key)))
+        for k, (i, j) in enumerate(((0, 0), (1, 1), (0, 2), (1, 2))):
+            z["intrinsics"].append((found[i, j] - camera.model.camera_matrix[i, j]) / std[k])
+    placed = [(pose_key(n), p.pose) for n, p in truth.rig.cameras.items() if n != "aux1"]
+    placed.append((pose_key("main"), truth.registration.main.pose))
+    for key, real in placed:
+        found = figures.pose(key)
+        std = np.sqrt(np.diag(found.covariance))
+        z["poses' rotation"] += list(rotation_vector(found.pose.R @ real.R.T) / std[:3])
+        z["poses' translation"] += list((found.pose.t - real.t) / std[3:])
+    for key, real in ((PAN, truth.turntable.axes.pan.axis),
+                      (TILT, truth.turntable.axes.tilt.axis)):
+        for in_main, written in ((True, real), (False, real.moved(
+                truth.registration.main.pose))):
+            axis, spread = figures.axis(key, in_main=in_main)
+            gap = -prior_difference(AXIS, written, axis)
+            z["axes"] += list(gap / np.sqrt(np.diag(spread)))
+    (skew, skew_std), (miss, miss_std) = figures.skew_and_miss()
+    z["skew and miss"] += [(skew - truth.turntable.skew_deg) / skew_std,
+                           (miss - truth.turntable.miss_distance_mm) / miss_std]
+    value, spread = figures.offset()
+    real = truth.offset.figures
+    expected = np.concatenate([[real.distance_mm, real.azimuth_deg], real.move_camera_mm])
+    gap = (value - expected) / np.sqrt(np.diag(spread))
+    z["offset distance"].append(gap[0])
+    z["offset move"] += list(gap[2:])
+    if MOVED_MAIN in state:
+        value, spread = figures.offset(moved=True)
+        z["after the move"].append((value[0] - made.distance_after_move_mm)
+                                   / np.sqrt(spread[0, 0]))
+    target = made.imageset.targets["dots"]
+    centre = target.object_points().mean(axis=0)
+    names = sorted(truth.localization.positions)
+    xyz, spread = figures.positions_and_covariance({n: centre for n in names})
+    std = np.sqrt(np.diag(spread))
+    for k, name in enumerate(names):
+        z["positions"] += list((xyz[name] - truth.localization.positions[name].xyz_mm)
+                               / std[3 * k:3 * k + 3])
+    return z
+
+
+@pytest.mark.xdist_group("joint-honesty")
+def test_every_sigma_of_the_joint_adjustment_is_honest():
+    z = defaultdict(list)
+    for seed in SEEDS:
+        made, figures = _solved(seed)
+        for key, values in _ratios(made, figures).items():
+            z[key] += values
+    report = {key: (len(v), float(np.sqrt(np.mean(np.square(v)))), float(np.max(np.abs(v))))
+              for key, v in z.items()}
+    for key, (count, rms, largest) in report.items():
+        low, high = (0.8, 1.25) if count >= MANY else (0.5, 2.0)
+        assert low < rms < high, f"{key}: RMS error/σ {rms:.2f} over {count} ({report})"
+        assert largest < 4.5, f"{key}: an error of {largest:.1f}σ ({report})"
+    inside = np.mean(np.abs(z["positions"]) < 2)
+    assert 0.90 <= inside <= 0.99, f"{100 * inside:.0f} % of position coordinates in 2σ"
