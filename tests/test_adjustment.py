@@ -82,7 +82,7 @@ def test_exact_observations_give_the_truth_back():
     truth, observations, readings = _rig(rng, reading_noise_deg=0.0)
     problem = JointProblem(observations, [Prior.of("pose cam", truth["pose cam"],
                                                 np.eye(6) * 1e3)], readings)
-    solution = adjust(problem, _started(truth, rng), ["intrinsics cam"], 0.003)
+    solution = adjust(problem, _started(truth, rng), 0.003)
     state = solution.state
     assert np.abs(state["intrinsics cam"].model.camera_matrix
                   - CAMERA.camera_matrix).max() < 1e-4
@@ -115,7 +115,7 @@ def test_the_covariance_is_honest_over_seeded_runs():
                              o.cluster, o.role) for o in observations]
         problem = JointProblem(noisy, [Prior.of("pose cam", truth["pose cam"], np.eye(6) * 1e3)],
                                readings)
-        solution = adjust(problem, _started(truth, rng), ["intrinsics cam"])
+        solution = adjust(problem, _started(truth, rng))
         state = solution.state
         v = covariance(problem, solution)
         pan, tilt = state.columns("axis pan"), state.columns("axis tilt")

@@ -30,7 +30,7 @@ def _solved(seed: int):
     truth = made.truth
     computed = {s.address for s in truth.sections()}
     assembled = assemble(made.imageset, made.frames, truth, computed)
-    solution = adjust(assembled.problem, assembled.start, assembled.cameras)
+    solution = adjust(assembled.problem, assembled.start)
     return made, JointFigures(assembled, solution.state, covariance(assembled.problem,
                                                                      solution))
 
@@ -97,3 +97,64 @@ def test_every_sigma_of_the_joint_adjustment_is_honest():
         assert largest < 4.5, f"{key}: an error of {largest:.1f}σ ({report})"
     inside = np.mean(np.abs(z["positions"]) < 2)
     assert 0.90 <= inside <= 0.99, f"{100 * inside:.0f} % of position coordinates in 2σ"
+
+
+def test_a_later_localization_takes_the_axes_joint_covariance():
+    """The axes in main with the main camera's intrinsics, as calibration.yaml keeps them
+    (their joint covariance), are one prior of a later localization; its positions come
+    out as certain as in the adjustment of the whole set, where the same frames were."""
+    from core.calibration.cameras import DISTORTION_PARAMETERS, CameraIntrinsics
+    from core.calibration.covariance import NamedCovariance
+    from core.calibration.document import Calibration
+    from core.calibration.provenance import Provenance
+    from core.calibration.turntable import AxesInFrame, AxisEstimate, TurntableSection
+    from core.pipeline.joint import axes_covariance
+
+    made, whole = _solved(3)
+    stamp = {"provenance": Provenance.new("test", simulated=True)}
+    intrinsics = whole.state["intrinsics main"]
+    names = tuple(DISTORTION_PARAMETERS[int(n[1:])] if n.startswith("d") else n
+                  for n in intrinsics.free)
+    camera = CameraIntrinsics(name="main", model=intrinsics.model, covariance=NamedCovariance(
+        names, whole.block("intrinsics main")), **stamp)
+    axes = AxesInFrame("main", AxisEstimate(whole.axis(PAN, in_main=True)[0]),
+                       AxisEstimate(whole.axis(TILT, in_main=True)[0]))
+    table = TurntableSection(axes=axes, covariance=axes_covariance(whole), **stamp)
+    given = Calibration().with_results([camera, table])
+    later = [(f, d) for f, d in made.frames if f.role == "localize"]
+    assembled = assemble(made.imageset, later, given, {"localization"})
+    assert [p.keys for p in assembled.problem.priors] == [(PAN, TILT, "intrinsics main")]
+    solution = adjust(assembled.problem, assembled.start)
+    figures = JointFigures(assembled, solution.state, covariance(assembled.problem, solution))
+    centre = made.imageset.targets["dots"].object_points().mean(axis=0)
+    names = sorted(made.truth.localization.positions)
+    _, alone = figures.positions_and_covariance({n: centre for n in names})
+    _, together = whole.positions_and_covariance({n: centre for n in names})
+    ratio = np.sqrt(np.diag(alone) / np.diag(together))
+    assert 0.8 < np.sqrt(np.mean(ratio ** 2)) < 1.25, ratio
+
+
+def test_frames_that_do_not_tie_together_keep_the_steps_results():
+    """The main camera's offset sweep in a set of the auxiliary cameras' rig shots, with
+    nothing placing the main camera among them (no registration): the steps' results
+    stand as they are, with one warning that says why."""
+    from core.calibration.document import Calibration
+    from core.calibration.provenance import ImageSetRef
+    from core.jobs import run_job
+    from core.pipeline.context import RunOptions, StepContext
+    from core.pipeline.joint import adjust_jointly
+    from core.pipeline.step import StepResult
+
+    made = projected_set("full", 0)
+    truth = made.truth
+    sections = [truth.rig, truth.offset, *truth.cameras.values()]
+    used = [(f, d) for f, d in made.frames if f.role in ("rig", "offset")]
+    context = StepContext(made.imageset, ImageSetRef(made.imageset.manifest, "0" * 64),
+                          RunOptions())
+    result = run_job(adjust_jointly(context, {"steps": StepResult(sections, used=used)},
+                                    Calibration().with_results(sections)))
+    assert result.sections == sections
+    [warning] = result.warnings
+    assert warning.startswith("the joint adjustment could not be made (") and \
+        "the joint adjustment needs" in warning and \
+        warning.endswith("the steps' own fits are kept")

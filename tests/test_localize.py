@@ -3,10 +3,14 @@ truth, on projected points with known noise, and end to end on rendered images."
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
-from core.calibration.localization import LocatedPosition
+from core.calibration.covariance import NamedCovariance
+from core.calibration.localization import LocalizationSection, LocatedPosition
+from core.calibration.provenance import Provenance
 from core.errors import InputError
 from core.formats.positions import (
     ReferenceDistance,
@@ -163,11 +167,20 @@ def test_reference_distances(tmp_path):
     references = read_reference_distances(path)
     positions = {name: LocatedPosition(np.array(xyz, float), np.eye(3) * 0.01)
                  for name, xyz in (("A", [0, 0, 0]), ("B", [100.2, 0, 0]), ("C", [0, 49.9, 0]))}
-    rows = reference_comparison(positions, references)
+    located = LocalizationSection(positions=positions,
+                                  provenance=Provenance.new("test", simulated=False))
+    rows = reference_comparison(located, references)
     assert [r.error_mm for r in rows] == pytest.approx([0.2, -0.1])
-    assert rows[0].std_mm == pytest.approx(np.sqrt(0.02))
+    assert rows[0].std_mm == pytest.approx(np.sqrt(0.02))  # independent
+    # with their joint covariance: A and B share most of their error along x
+    joint = np.eye(9) * 0.01
+    joint[0, 3] = joint[3, 0] = 0.008
+    names = tuple(f"{n}.{axis}" for n in "ABC" for axis in "xyz")
+    shared = replace(located, covariance=NamedCovariance(names, joint))
+    assert reference_comparison(shared, references)[0].std_mm == pytest.approx(
+        np.sqrt(0.02 - 2 * 0.008))
     with pytest.raises(InputError, match="D of the reference file were never measured"):
-        reference_comparison(positions, references + [ReferenceDistance("A", "D", 1.0)])
+        reference_comparison(located, references + [ReferenceDistance("A", "D", 1.0)])
     path.write_text("from,to,length\nA,B,1\n")
     with pytest.raises(InputError, match="missing: distance_mm"):
         read_reference_distances(path)

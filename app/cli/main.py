@@ -337,7 +337,7 @@ def _cmd_localize(args, progress) -> dict:
     batch, _, truth = _batch(args, progress, ["localize"], Calibration())
     located = batch.steps["localize"].section("localization")
     result = _results(batch, output, batch.warnings, truth)
-    rows = (reference_comparison(located.positions, references) if references is not None
+    rows = (reference_comparison(located, references) if references is not None
             else None)  # before writing anything: a bad reference file leaves no file
     write_atomically(output, positions_csv(located.positions))
     if rows is not None:
@@ -431,7 +431,7 @@ def _cmd_report(args, progress) -> dict:
         if calibration.localization is None:
             raise InputError("holds no localized positions to compare with the reference "
                              "distances", args.calibration)
-        comparison = reference_comparison(calibration.localization.positions, references)
+        comparison = reference_comparison(calibration.localization, references)
     write_calibration_report(output, calibration, args.calibration, comparison)
     return {"output": str(output), "summary": [f"wrote {output}"]}
 

@@ -79,7 +79,8 @@ class LocatedPosition:
 @dataclass(frozen=True, kw_only=True, eq=False)
 class LocalizationSection(Section):
     """Every position located, in `frame`, through a two-axis turntable or the pan axis
-    alone (`turntable`: "two-axis" or "pan only")."""
+    alone (`turntable`: "two-axis" or "pan only"); `covariance`, when known, is the
+    positions' joint one over their coordinates ("P03.x", "P03.y", ..., mm²)."""
 
     frame: str = "main"
     turntable: str | None = None
@@ -88,6 +89,24 @@ class LocalizationSection(Section):
 
     address = "localization"
     label = "the localized positions"
+
+    def distance_between(self, start: str, end: str) -> tuple[float, float]:
+        """The distance between two positions (mm) and its one-sigma: from the positions'
+        joint covariance where the section has it (the part of their errors that the
+        axes and the intrinsics give both cancels in part), else treating the two as
+        independent (that shared part counted twice: conservative)."""
+        a, b = self.positions[start], self.positions[end]
+        gap = b.xyz_mm - a.xyz_mm
+        measured = float(np.linalg.norm(gap))
+        along = gap / measured if measured > 0 else np.zeros(3)
+        names = [f"{n}.{axis}" for n in (start, end) for axis in "xyz"]
+        if self.covariance is not None and all(n in self.covariance.parameters
+                                               for n in names):
+            both = self.covariance.block(names)
+            spread = both[:3, :3] + both[3:, 3:] - both[:3, 3:] - both[3:, :3]
+        else:
+            spread = a.covariance_mm2 + b.covariance_mm2
+        return measured, float(np.sqrt(max(along @ spread @ along, 0.0)))
 
     def to_document(self, folder: Path | None) -> dict:
         out: dict = {"frame": self.frame}

@@ -13,9 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
-from core.calibration.localization import LocatedPosition
+from core.calibration.localization import LocalizationSection, LocatedPosition
 from core.errors import InputError
 
 POSITION_COLUMNS = ("position", "x_mm", "y_mm", "z_mm", "radial_std_mm", "frames", "rms_px")
@@ -89,11 +87,11 @@ def read_reference_distances(path) -> list[ReferenceDistance]:
     return rows
 
 
-def reference_comparison(positions: dict[str, LocatedPosition],
-                         references: list[ReferenceDistance]) -> list[Comparison]:
-    """Each reference distance against the measured one. The one-sigma treats the two
-    positions as independent: the axes' part of their errors, which they share, is
-    counted twice (conservative)."""
+def reference_comparison(located: LocalizationSection, references: list[ReferenceDistance]
+                         ) -> list[Comparison]:
+    """Each reference distance against the measured one, with its one-sigma
+    (`LocalizationSection.distance_between`)."""
+    positions = located.positions
     unknown = sorted({name for r in references for name in (r.start, r.end)} - set(positions))
     if unknown:
         raise InputError(f"position(s) {', '.join(unknown)} of the reference file were never "
@@ -103,16 +101,8 @@ def reference_comparison(positions: dict[str, LocatedPosition],
     if unknown_spread:
         raise InputError(f"position(s) {', '.join(unknown_spread)} have no covariance: they "
                          "cannot be compared with an uncertainty")
-    rows = []
-    for r in references:
-        a, b = positions[r.start], positions[r.end]
-        gap = b.xyz_mm - a.xyz_mm
-        measured = float(np.linalg.norm(gap))
-        along = gap / measured if measured > 0 else np.zeros(3)
-        spread = a.covariance_mm2 + b.covariance_mm2
-        rows.append(Comparison(r.start, r.end, r.distance_mm, measured,
-                               float(np.sqrt(along @ spread @ along))))
-    return rows
+    return [Comparison(r.start, r.end, r.distance_mm, *located.distance_between(r.start, r.end))
+            for r in references]
 
 
 def comparison_csv(rows: list[Comparison]) -> str:

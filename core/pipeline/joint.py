@@ -24,6 +24,7 @@ from core.calibration.provenance import new_id
 from core.calibration.rig import Registration, RigSection
 from core.calibration.section import Section
 from core.calibration.turntable import AngleError, AxesInFrame, AxisEstimate, TurntableSection
+from core.errors import DegenerateGeometry, InputError
 from core.jobs import Job, Progress
 from core.pipeline.context import StepContext
 from core.pipeline.step import StepResult
@@ -37,40 +38,55 @@ STAGE = "the joint adjustment"
 def adjust_jointly(context: StepContext, results: dict[str, StepResult],
                    calibration: Calibration) -> Job[StepResult]:
     """The steps' sections (in `results`, over `calibration`, the calibration after the
-    steps) adjusted jointly: a StepResult with the new sections and the warnings."""
+    steps) adjusted jointly: a StepResult with the new sections and the warnings. Where
+    the frames do not tie together (a camera's frames with nothing placing it, say) or do
+    not determine every unknown together, the steps' own results stand, with a warning
+    that says so."""
+    used = [pair for result in results.values() for pair in result.used]
+    computed = {s.address for result in results.values() for s in result.sections}
+    steps_sections = [s for result in results.values() for s in result.sections]
+    if not used:
+        return StepResult(steps_sections)
+    yield Progress(STAGE, 0, 1)
+    try:
+        figures, solution, first, corrected, left_out = _solved(context, used, calibration,
+                                                                computed)
+    except (DegenerateGeometry, InputError) as exc:  # the frames do not tie together
+        return StepResult(steps_sections, [f"the joint adjustment could not be made ({exc}); "
+                                           "the steps' own fits are kept"], used=used)
+    warnings = [f"{image}: its RMS {rms:.3f} px in the joint adjustment is over "
+                f"{OUTLIER_FACTOR:g} times that of its kind; left out"
+                for image, (_, rms) in left_out.items()]
+    renamed = {s.provenance.id: new_id() for s in steps_sections}
+    sections = [_rewritten(section, figures, solution, left_out, corrected, first,
+                           _restamped(section, renamed))
+                for section in steps_sections]
+    yield Progress(STAGE, 1, 1)
+    return StepResult(sections, warnings, used=[p for p in used if p[0].image not in left_out])
+
+
+def _solved(context: StepContext, used, calibration: Calibration, computed: set[str]):
+    """The adjustment solved, again with the circle grids' bias corrected and the
+    disagreeing frames left out when there are any: (its figures, its solution, the
+    first solution's state, the corrections by image, the frames left out)."""
     from core.procedures.adjustment.assembly import assemble
     from core.procedures.adjustment.covariance import covariance
     from core.procedures.adjustment.figures import JointFigures
     from core.procedures.adjustment.solver import adjust
 
-    used = [pair for result in results.values() for pair in result.used]
-    computed = {s.address for result in results.values() for s in result.sections}
-    options = context.options
-    yield Progress(STAGE, 0, 3)
-    assembled = assemble(context.imageset, used, calibration, computed, options.intrinsics)
-    solution = adjust(assembled.problem, assembled.start, assembled.cameras)
-    warnings: list[str] = []
+    options = context.options.intrinsics
+    assembled = assemble(context.imageset, used, calibration, computed, options)
+    solution = adjust(assembled.problem, assembled.start)
     first = solution.state
     corrected = _circle_corrections(assembled, solution.state)
     left_out = _outlying_frames(assembled, solution)
     if corrected or left_out:
         kept = [(f, d) for f, d in used if f.image not in left_out]
-        assembled = assemble(context.imageset, kept, calibration, computed,
-                             options.intrinsics, corrections=corrected)
-        solution = adjust(assembled.problem, assembled.start.started_from(solution.state),
-                          assembled.cameras)
-    warnings += [f"{image}: its RMS {rms:.3f} px in the joint adjustment is over "
-                 f"{OUTLIER_FACTOR:g} times that of its kind; left out"
-                 for image, (_, rms) in left_out.items()]
-    yield Progress(STAGE, 2, 3)
+        assembled = assemble(context.imageset, kept, calibration, computed, options,
+                             corrections=corrected)
+        solution = adjust(assembled.problem, assembled.start.started_from(solution.state))
     figures = JointFigures(assembled, solution.state, covariance(assembled.problem, solution))
-    steps_sections = [s for result in results.values() for s in result.sections]
-    renamed = {s.provenance.id: new_id() for s in steps_sections}
-    sections = [_rewritten(section, figures, solution, left_out, corrected, first,
-                           _restamped(section, renamed))
-                for section in steps_sections]
-    yield Progress(STAGE, 3, 3)
-    return StepResult(sections, warnings, used=[p for p in used if p[0].image not in left_out])
+    return figures, solution, first, corrected, left_out
 
 
 def _restamped(section: Section, renamed: dict[str, str]) -> dict:

@@ -157,5 +157,15 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
                   ("position", "x ± 1σ (mm)", "y ± 1σ (mm)", "z ± 1σ (mm)", "σ (mm, √trace)",
                    "frames", "RMS (px)", "circle-centre bias corrected", "images"), tuple(rows),
                   detail=True)
-    return [Summary("localization", title, located, tuple(figures), tuple(notes), (table,))]
+    names = list(located.positions)
+    pairs = tuple((a, b, Figure("", "", *located.distance_between(a, b), 3).text)
+                  for k, a in enumerate(names) for b in names[k + 1:]
+                  if located.positions[a].covariance_mm2 is not None
+                  and located.positions[b].covariance_mm2 is not None)
+    tables = (table,) + ((Table(
+        "localization.distances", "every distance between two positions, its σ from the "
+        "positions' joint covariance" if located.covariance is not None else
+        "every distance between two positions, its σ treating them as independent",
+        ("from", "to", "distance ± 1σ (mm)"), pairs, detail=True),) if pairs else ())
+    return [Summary("localization", title, located, tuple(figures), tuple(notes), tables)]
 

@@ -360,6 +360,7 @@ class PositionsPage(QtWidgets.QWizardPage):
         layout.addWidget(reference, 0, QtCore.Qt.AlignLeft)
         layout.addWidget(self.comparison, 1)
         self.positions: dict = {}
+        self.located = None
         self.view = None
 
     def initializePage(self) -> None:
@@ -371,6 +372,7 @@ class PositionsPage(QtWidgets.QWizardPage):
         show_warnings(self.warnings, batch.warnings, self.wizard().log)
         located = batch.steps["localize"].section("localization")
         [shown] = summarize(Calibration().with_results([located]), None)
+        self.located = located
         self.positions = located.positions
         self.table.setRowCount(len(self.positions))
         for row, (name, p) in enumerate(self.positions.items()):
@@ -402,7 +404,7 @@ class PositionsPage(QtWidgets.QWizardPage):
         from core.formats.positions import read_reference_distances, reference_comparison
 
         try:
-            rows = reference_comparison(self.positions, read_reference_distances(path))
+            rows = reference_comparison(self.located, read_reference_distances(path))
         except InputError as exc:
             self.notice.setText(str(exc))
             return

@@ -59,13 +59,12 @@ MAIN_ROLES = ("offset", "offset-verify", "localize")
 @dataclass
 class Assembled:
     """The problem, its start, and what the figures are read back with: the world's
-    name, the cameras' intrinsics blocks, each observation's frame, the targets, and the
-    blocks the steps' sections did not determine in this run (`priors` named)."""
+    name, each observation's frame, the image set (its targets), whether there is a
+    tilt axis, and the blocks with a prior."""
 
     problem: JointProblem
     start: State
     world: str
-    cameras: list[str]
     frames: dict[str, Frame]
     imageset: ImageSet
     has_tilt: bool
@@ -168,11 +167,11 @@ def assemble(imageset: ImageSet, used: list[tuple[Frame, Detection]],
         cluster = clusters.setdefault(cluster_name, len(clusters))
         points = detection.points_px - (corrections or {}).get(frame.image, 0.0)
         observations.append(Observation(frame.image, intrinsics_key(frame.camera), objects,
-                                        points, tuple(links), cluster, frame.role))
+                                        points, tuple(links), cluster, frame.role,
+                                        f"{intrinsics_key(frame.camera)} {target.kind}"))
     state = State.of(values, frozenset(held))
-    return Assembled(JointProblem(observations, priors, readings), state, world,
-                     [intrinsics_key(c) for c in cameras], frames, imageset, has_tilt,
-                     [k for p in priors for k in p.keys])
+    return Assembled(JointProblem(observations, priors, readings), state, world, frames,
+                     imageset, has_tilt, [k for p in priors for k in p.keys])
 
 
 def _chain(frame: Frame, seen: Pose, values: dict, readings: list[str], has_tilt: bool,

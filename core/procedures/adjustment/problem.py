@@ -24,7 +24,10 @@ HUBER_SIGMAS = 3.0
 class Observation:
     """One image: the target's points (N, 3, mm) carried by `links` into the camera whose
     intrinsics are block `camera`, detected at `points_px` (N, 2). `cluster` numbers the
-    image (its points' errors may be correlated: see the covariance)."""
+    image (its points' errors may be correlated: see the covariance). `noise` names the
+    group whose corner noise its points have (a camera's corners of one kind of target:
+    a chessboard's corners and a circle grid's dots are not found as well); the camera's
+    block when empty."""
 
     image: str
     camera: str
@@ -33,6 +36,11 @@ class Observation:
     links: tuple
     cluster: int
     role: str = ""
+    noise: str = ""
+
+    @property
+    def noise_group(self) -> str:
+        return self.noise or self.camera
 
     def in_camera(self, state: State) -> np.ndarray:
         points = self.object_points
@@ -112,9 +120,10 @@ class JointProblem:
         self.readings = readings
 
     def evaluate(self, state: State, noise_px: dict[str, float], reading_noise_deg: float,
-                 robust: bool = True) -> Evaluation:
-        """Residuals and Jacobian at `state`, points over their camera's noise `noise_px`
-        (by intrinsics block), reading errors over `reading_noise_deg`."""
+                 robust: bool = True, with_jacobian: bool = True) -> Evaluation:
+        """Residuals and Jacobian at `state`, points over their noise `noise_px` (by
+        noise group), reading errors over `reading_noise_deg`; without the
+        Jacobian (None) when `with_jacobian` is false (a trial step's cost)."""
         import cv2
         from scipy import sparse
 
@@ -123,7 +132,7 @@ class JointProblem:
         row, loss = 0, 0.0
         for observation in self.observations:
             intrinsics = state[observation.camera]
-            sigma = noise_px[observation.camera]
+            sigma = noise_px[observation.noise_group]
             chain = [observation.object_points]
             for link in observation.links:
                 chain.append(link.apply(chain[-1], state))
@@ -144,6 +153,10 @@ class JointProblem:
             scale = np.repeat(np.sqrt(weight), 2) / sigma  # per row
             point_weights.append(weight)
             residuals.append(whitened.ravel() * np.repeat(np.sqrt(weight), 2))
+            observation_rows.append(slice(row, row + 2 * count))
+            if not with_jacobian:
+                row += 2 * count
+                continue
             by_point = jac[:, 3:6].reshape(count, 2, 3)  # d uv / d point in camera
             blocks = [(observation.camera, intrinsics.columns(jac))]
             after = np.eye(3)  # the rotation of the links after the current one
@@ -158,13 +171,10 @@ class JointProblem:
                 after = after @ link.rotation(state)
             local_rows = row + np.arange(2 * count)
             for key, block in blocks:
-                start = state.offsets[key]
-                block_rows, block_columns = np.meshgrid(local_rows, start + np.arange(
-                    block.shape[1]), indexing="ij")
-                rows.append(block_rows.ravel())
-                columns.append(block_columns.ravel())
+                width = block.shape[1]
+                rows.append(np.repeat(local_rows, width))
+                columns.append(np.tile(state.offsets[key] + np.arange(width), 2 * count))
                 values.append((block * scale[:, None]).ravel())
-            observation_rows.append(slice(row, row + 2 * count))
             row += 2 * count
         prior_start = row
         kinds = {b.key: b.kind for b in state.blocks}
@@ -190,9 +200,11 @@ class JointProblem:
             columns.append(state.offsets[key] + np.arange(len(errors)))
             values.append(np.full(len(errors), 1.0 / reading_noise_deg))
             row += len(errors)
-        jacobian = sparse.csr_matrix((np.concatenate(values), (np.concatenate(rows),
-                                                               np.concatenate(columns))),
-                                     shape=(row, state.size))
+        jacobian = None
+        if with_jacobian:
+            jacobian = sparse.csr_matrix((np.concatenate(values), (np.concatenate(rows),
+                                                                   np.concatenate(columns))),
+                                         shape=(row, state.size))
         residuals = np.concatenate(residuals)
         priors = residuals[prior_start:]
         return Evaluation(residuals, jacobian, observation_rows, point_weights,

@@ -1,6 +1,7 @@
 """Solving the joint adjustment: Levenberg-Marquardt over its sparse normal equations
 (with Huber's weights, re-weighted at every step), in rounds that estimate the corner
-noise of each camera and the turntable readings' noise from the data
+noise of each camera (of each kind of target it sees) and the turntable readings' noise
+from the data
 (`core.procedures.noise`: variance components), until they settle.
 
 The noises set the weights of the kinds of evidence (pixels of different cameras,
@@ -26,12 +27,15 @@ from core.procedures.noise import (
 )
 
 MAX_STEPS = 100
-CONVERGED = 1e-10  # relative decrease of the cost below which a step changes nothing
+FIRST_DAMPING = 1e-8  # of the information's diagonal: a Gauss-Newton step, nearly; more
+# would cut the steps short along the weakly determined directions
+CONVERGED_CHI2 = 1e-4  # a step that lowers the cost (χ²) by less moved the unknowns by
+# about 1 % of their σ or less: converged
 
 
 @dataclass
 class Solution:
-    """The adjusted state, its evaluation, the noises it ended with (px by camera, and
+    """The adjusted state, its evaluation, the noises it ended with (px by noise group, and
     the readings' in deg), and its information matrix J^T J (dense)."""
 
     state: State
@@ -48,7 +52,7 @@ def least_squares(problem: JointProblem, state: State, noise_px: dict[str, float
     from scipy.sparse.linalg import spsolve
 
     evaluation = problem.evaluate(state, noise_px, reading_noise_deg)
-    damping = 1e-4
+    damping = FIRST_DAMPING
     for _ in range(MAX_STEPS):
         jacobian = evaluation.jacobian
         information = (jacobian.T @ jacobian).tocsc()
@@ -61,25 +65,29 @@ def least_squares(problem: JointProblem, state: State, noise_px: dict[str, float
                 raise DegenerateGeometry("the joint adjustment's equations are singular: "
                                          "the images do not determine every unknown")
             candidate = state.stepped(step)
-            trial = problem.evaluate(candidate, noise_px, reading_noise_deg)
+            trial = problem.evaluate(candidate, noise_px, reading_noise_deg,
+                                     with_jacobian=False)
             if trial.robust_cost <= evaluation.robust_cost:
                 break
             damping *= 4
             if damping > 1e12:
                 return state, evaluation
         decrease = evaluation.robust_cost - trial.robust_cost
-        state, evaluation = candidate, trial
-        damping = max(damping / 3, 1e-12)
-        if decrease <= CONVERGED * max(evaluation.robust_cost, 1e-30):
+        state = candidate
+        evaluation = problem.evaluate(state, noise_px, reading_noise_deg)
+        damping = max(damping / 10, 1e-15)
+        if decrease <= CONVERGED_CHI2:
             break
     return state, evaluation
 
 
-def adjust(problem: JointProblem, state: State, cameras: list[str],
-           reading_noise_deg: float | None = None) -> Solution:
-    """The adjustment with the noises estimated: the corner noise of each camera in
-    `cameras` (intrinsics block keys), and the readings' noise unless given."""
-    noise = {camera: FIRST_NOISE_PX for camera in cameras}
+def adjust(problem: JointProblem, state: State, reading_noise_deg: float | None = None
+           ) -> Solution:
+    """The adjustment with the noises estimated: the corner noise of each noise group of
+    the observations (`Observation.noise_group`), and the readings' noise unless
+    given."""
+    groups = list(dict.fromkeys(o.noise_group for o in problem.observations))
+    noise = dict.fromkeys(groups, FIRST_NOISE_PX)
     reading = ReadingNoise(len(problem.readings), reading_noise_deg)
     for _ in range(NOISE_ROUNDS):
         state, evaluation = least_squares(problem, state, noise, reading.value)
@@ -90,8 +98,8 @@ def adjust(problem: JointProblem, state: State, cameras: list[str],
                                       for key in problem.readings])
             reading.update(np.concatenate([np.ravel(state[key]) for key in problem.readings]),
                            np.diag(inverse)[columns])
-        settled = reading.settled and all(abs(new_noise[c] / noise[c] - 1) < SETTLED
-                                          for c in cameras)
+        settled = reading.settled and all(abs(new_noise[g] / noise[g] - 1) < SETTLED
+                                          for g in groups)
         noise = new_noise
         if settled:
             break
@@ -114,20 +122,20 @@ def _inverse(information: np.ndarray) -> np.ndarray:
 
 def corner_noises(problem: JointProblem, evaluation: Evaluation, inverse: np.ndarray,
                   noise_px: dict[str, float]) -> dict[str, float]:
-    """Each camera's corner noise (px, per coordinate) re-estimated from the residuals at
-    the solution of `noise_px`, as a variance component; `inverse`: the inverse of the
-    information. Down-weighted points count by their weight."""
+    """Each noise group's corner noise (px, per coordinate) re-estimated from the
+    residuals at the solution of `noise_px`, as a variance component; `inverse`: the
+    inverse of the information. Down-weighted points count by their weight."""
     jacobian, residuals = evaluation.jacobian, evaluation.residuals
     groups: dict[str, list] = {camera: [] for camera in noise_px}
     weights: dict[str, float] = dict.fromkeys(noise_px, 0.0)
     for observation, rows, point in zip(problem.observations, evaluation.observation_rows,
                                         evaluation.point_weights, strict=True):
-        groups[observation.camera].append(np.arange(rows.start, rows.stop))
-        weights[observation.camera] += 2 * float(np.sum(point))
+        groups[observation.noise_group].append(np.arange(rows.start, rows.stop))
+        weights[observation.noise_group] += 2 * float(np.sum(point))
     out = {}
     for camera, parts in groups.items():
         if not parts:
-            raise DegenerateGeometry(f"no point of camera {camera} is left to fit")
+            raise DegenerateGeometry(f"no point of {camera} is left to fit")
         rows = np.concatenate(parts)
         factor = noise_factor(float(residuals[rows] @ residuals[rows]), weights[camera],
                               determined_share(inverse, jacobian[rows]))
