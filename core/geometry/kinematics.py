@@ -14,6 +14,7 @@ The pan axis (reading α) is fixed to the base; the tilt axis (reading β, given
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -103,6 +104,10 @@ class Axis:
         """Two unit vectors perpendicular to the axis and to each other (e1, and e2 = n ×
         e1): the directions in which every fit moves an axis, so that an axis's
         parameters and their covariances mean the same everywhere."""
+        return self._across
+
+    @functools.cached_property
+    def _across(self) -> tuple[np.ndarray, np.ndarray]:
         n = self.direction
         e1 = unit(np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0]))
         return e1, np.cross(n, e1)

@@ -84,7 +84,8 @@ def _solved(context: StepContext, used, calibration: Calibration, computed: set[
         kept = [(f, d) for f, d in used if f.image not in left_out]
         assembled = assemble(context.imageset, kept, calibration, computed, options,
                              corrections=corrected)
-        solution = adjust(assembled.problem, assembled.start.started_from(solution.state))
+        solution = adjust(assembled.problem, assembled.start.started_from(solution.state),
+                          after=solution)
     figures = JointFigures(assembled, solution.state, covariance(assembled.problem, solution))
     return figures, solution, first, corrected, left_out
 

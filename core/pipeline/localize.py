@@ -115,6 +115,11 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     return result
 
 
+def _distance_text(located, start: str, end: str) -> str:
+    distance, std = located.distance_between(start, end)
+    return Figure("", "", distance, "", std, 3).text
+
+
 def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
     """Every position's xyz ± σ (mm), its frames, RMS and circle-centre bias; the error
     against the truth where it is known."""
@@ -158,7 +163,7 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
                    "frames", "RMS (px)", "circle-centre bias corrected", "images"), tuple(rows),
                   detail=True)
     names = list(located.positions)
-    pairs = tuple((a, b, Figure("", "", *located.distance_between(a, b), 3).text)
+    pairs = tuple((f"{a}–{b}", _distance_text(located, a, b))
                   for k, a in enumerate(names) for b in names[k + 1:]
                   if located.positions[a].covariance_mm2 is not None
                   and located.positions[b].covariance_mm2 is not None)
@@ -166,6 +171,6 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
         "localization.distances", "every distance between two positions, its σ from the "
         "positions' joint covariance" if located.covariance is not None else
         "every distance between two positions, its σ treating them as independent",
-        ("from", "to", "distance ± 1σ (mm)"), pairs, detail=True),) if pairs else ())
+        ("between", "distance ± 1σ (mm)"), pairs, detail=True),) if pairs else ())
     return [Summary("localization", title, located, tuple(figures), tuple(notes), tables)]
 

@@ -62,12 +62,13 @@ def noise_factor(whitened_squares: float, rows: float, determined: float) -> flo
 class ReadingNoise:
     """The readings' noise over a fit's rounds: `value` (deg) to weigh the next round
     with, `update` after each round from the shots' fitted reading errors and their
-    posterior variances. Fixed at `given` (floored) when given, or with too few shots."""
+    posterior variances. Fixed at `given` (floored) when given, or with too few shots;
+    its estimate starts from `first` (deg: an earlier fit's, say)."""
 
-    def __init__(self, shots: int, given: float | None = None):
+    def __init__(self, shots: int, given: float | None = None,
+                 first: float = FIRST_READING_NOISE_DEG):
         self.estimating = given is None and shots >= SHOTS_TO_ESTIMATE_READING_NOISE
-        self.value = max(FIRST_READING_NOISE_DEG if given is None else given,
-                         READING_NOISE_FLOOR_DEG)
+        self.value = max(first if given is None else given, READING_NOISE_FLOOR_DEG)
         self._tried: list[tuple[float, float]] = []  # (log noise, log factor)
         self.settled = not self.estimating
 

@@ -7,8 +7,9 @@ lens), so the usual covariance (J^T J)^-1 is too small. The covariance here lets
 residuals of one image (a cluster) be correlated in any way and assumes only the images
 independent (the "sandwich"):
     V = H^-1 (sum_c g_c g_c^T + priors' information) H^-1,  H = J^T J,  g_c = J_c^T r_c,
-over the whitened residuals at the solution, each image's score scaled for the unknowns
-fitted to it alone and all by G / (G - 1) for G images. A shot's reading errors are
+over the whitened residuals at the solution, each image's residuals first widened by
+its leverage, (I - H_cc)^-1/2 r_c ("CR2": what the fit pulled towards an image that
+weighs much is given back). A shot's reading errors are
 as random as its images' errors: their prior's residuals join the score of the shot's
 cluster (the images of one shot are one cluster), where a prior from elsewhere (given
 intrinsics) enters as the information it is.
@@ -60,6 +61,27 @@ def _link_keys(link) -> list[str]:
     return keys
 
 
+LEVERAGE_CAP = 0.99  # a residual direction this much fitted by the image's own unknowns
+
+
+def _cluster_score(jacobian, residuals: np.ndarray, inverse: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """One cluster's score J_c^T (I - H_cc)^-1/2 r_c over the columns its rows touch
+    (those columns, the score), H_cc = J_c H^-1 J_c^T its leverage ("CR2", Bell and
+    McCaffrey): an image that weighs much in what it and the others share has residuals
+    that the fit pulled towards itself, and its bare score J_c^T r_c undercounts their
+    spread. Directions the cluster fits alone (its local unknowns, leverage near 1) carry
+    no residual and are left as they are."""
+    columns = np.unique(jacobian.indices)
+    part = jacobian[:, columns].toarray()
+    leverage = part @ inverse[np.ix_(columns, columns)] @ part.T
+    values, vectors = np.linalg.eigh((leverage + leverage.T) / 2)
+    stretch = np.where(values < LEVERAGE_CAP, 1 / np.sqrt(np.clip(1 - values, 1e-12, None)),
+                       1.0)
+    adjusted = vectors @ (stretch * (vectors.T @ residuals))
+    return columns, part.T @ adjusted
+
+
 def covariance(problem: JointProblem, solution: Solution) -> np.ndarray:
     """The covariance of every unknown (the blocks' changes, in their own units)."""
     state, evaluation = solution.state, solution.evaluation
@@ -87,18 +109,15 @@ def covariance(problem: JointProblem, solution: Solution) -> np.ndarray:
         else:
             external += range(row, row + size)
         row += size
-    clusters = sorted(rows_of)
-    count = len(clusters)
     meat = np.zeros_like(information)
     variance_of = {}
-    for cluster in clusters:
+    for cluster in sorted(rows_of):
         rows = np.concatenate(rows_of[cluster])
         own = len(local_columns.get(cluster, []))
         dof = max(len(rows) - own, 1)
-        score = jacobian[rows].T @ residuals[rows]
-        meat += np.outer(score, score) * (len(rows) / dof)
+        columns, score = _cluster_score(jacobian[rows], residuals[rows], inverse)
+        meat[np.ix_(columns, columns)] += np.outer(score, score)
         variance_of[cluster] = float(residuals[rows] @ residuals[rows]) / dof
-    meat *= count / max(count - 1, 1)
     if external:  # priors from elsewhere: their information as it is
         priors = jacobian[external]
         meat += (priors.T @ priors).toarray()

@@ -109,7 +109,7 @@ class Turned:
         out[:, :, 3] = sideways @ e2
         result = [(self.axis, out)]
         if self.readings is not None:
-            along = np.cross(n, turned) * (self.sign * np.pi / 180)  # per degree
+            along = turned @ skew(n).T * (self.sign * np.pi / 180)  # n × turned, per degree
             size = len(state[self.readings])
             reading = np.zeros((len(points), 3, size))
             reading[:, :, self.index] = along

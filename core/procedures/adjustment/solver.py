@@ -81,14 +81,17 @@ def least_squares(problem: JointProblem, state: State, noise_px: dict[str, float
     return state, evaluation
 
 
-def adjust(problem: JointProblem, state: State, reading_noise_deg: float | None = None
-           ) -> Solution:
+def adjust(problem: JointProblem, state: State, reading_noise_deg: float | None = None,
+           after: Solution | None = None) -> Solution:
     """The adjustment with the noises estimated: the corner noise of each noise group of
     the observations (`Observation.noise_group`), and the readings' noise unless
-    given."""
+    given; their estimates start from those of `after` (a solution of nearly the same
+    problem) when given."""
     groups = list(dict.fromkeys(o.noise_group for o in problem.observations))
-    noise = dict.fromkeys(groups, FIRST_NOISE_PX)
-    reading = ReadingNoise(len(problem.readings), reading_noise_deg)
+    earlier = after.noise_px if after is not None else {}
+    noise = {group: earlier.get(group, FIRST_NOISE_PX) for group in groups}
+    reading = ReadingNoise(len(problem.readings), reading_noise_deg, **(
+        {"first": after.reading_noise_deg} if after is not None else {}))
     for _ in range(NOISE_ROUNDS):
         state, evaluation = least_squares(problem, state, noise, reading.value)
         inverse = _inverse(_dense_information(evaluation))
