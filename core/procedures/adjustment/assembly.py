@@ -116,7 +116,6 @@ def assemble(imageset: ImageSet, used: list[tuple[Frame, Detection]],
     priors: list[Prior] = []
     held: set[str] = set()  # given without an uncertainty: known
     cameras = sorted({f.camera for f, _ in used})
-    turntable_prior = None
     if table is not None and "turntable" not in computed:
         turntable_prior = _turntable_prior(table, world, axes, calibration, cameras)
         if turntable_prior is not None:
