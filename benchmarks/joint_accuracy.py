@@ -9,7 +9,7 @@ truth. Printed side by side, per class of figure over all seeds:
   registration's rotation (per axis of the rotation vector) and translation (per axis),
   the axes' direction and position in aux1 and in main (the angle or distance over its
   total σ, sqrt of the trace), the offset's distance and move (per axis), the distance
-  left after the move, and the positions (per coordinate);
+  and the move left after the move, and the positions (per coordinate);
 - the share of position coordinates within 2σ (90 to 99 %);
 - the accuracy goals: the rig's largest rotation and translation error over the seeds
   (0.05°, 0.1 mm), the positions' mean and largest error (0.07 mm, 0.2 mm);
@@ -41,7 +41,7 @@ from core.pipeline.batch import run_batch  # noqa: E402
 from core.pipeline.context import RunOptions  # noqa: E402
 from core.procedures.axes import direction_error_deg, position_error_mm  # noqa: E402
 from core.twin.scenarios import simulate  # noqa: E402
-from core.twin.truth import load_truth  # noqa: E402
+from core.twin.truth import AFTER_MOVE_KEY, load_truth  # noqa: E402
 
 FOLDER = Path(__file__).resolve().parents[1] / "build" / "bench-joint"
 INTRINSICS = ("fx", "fy", "cx", "cy")
@@ -108,6 +108,14 @@ def ratios(calibration: Calibration, truth: Calibration, after_move_mm: float | 
     if check is not None and check.distance_std_mm and after_move_mm is not None:
         z["distance after the move"].append((check.distance_mm - after_move_mm)
                                             / check.distance_std_mm)
+    after = truth.extra.get(AFTER_MOVE_KEY)
+    if check is not None and check.move_camera_std_mm is not None and after:
+        # the operator's error put the camera off the axis by its part across the axis
+        n = real_table.axes.pan.axis.direction
+        error = np.asarray(after["alignment_error_mm"], float)
+        left = -(error - (error @ n) * n)
+        z["move left after the move"] += list((check.move_camera_mm - left)
+                                              / check.move_camera_std_mm)
     for name, p in calibration.localization.positions.items():
         gap = p.xyz_mm - truth.localization.positions[name].xyz_mm
         z["positions"] += list(gap / p.xyz_std_mm)

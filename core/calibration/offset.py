@@ -119,7 +119,9 @@ class OffsetCheck:
     """The sweep after the move (seed 000's check): the optical centres' spread per axis
     (`xyz_std_mm`: one sigma along x, y, z, mm) about their centroid (in the board's
     frame), the farthest from it, and the distance to the axis still left with the move
-    still to make. Files before `xyz_std_mm` called the spread `std_mm`; they still load."""
+    still to make (in the camera's frame, with its one-sigma per axis: near the axis, the
+    move is the figure to judge by, its length's error being far from Gaussian). Files
+    before `xyz_std_mm` called the spread `std_mm`; they still load."""
 
     frames: int
     xyz_std_mm: np.ndarray
@@ -128,6 +130,7 @@ class OffsetCheck:
     distance_mm: float | None = None
     distance_std_mm: float | None = None
     move_camera_mm: np.ndarray | None = None
+    move_camera_std_mm: np.ndarray | None = None
 
     def to_document(self) -> dict:
         out: dict = {"frames": self.frames}
@@ -135,7 +138,8 @@ class OffsetCheck:
                            ("max_from_centroid_mm", self.max_from_centroid_mm),
                            ("distance_mm", self.distance_mm),
                            ("distance_std_mm", self.distance_std_mm),
-                           ("move_camera_mm", self.move_camera_mm)):
+                           ("move_camera_mm", self.move_camera_mm),
+                           ("move_camera_std_mm", self.move_camera_std_mm)):
             if value is not None:
                 out[key] = value
         return out
@@ -147,7 +151,8 @@ class OffsetCheck:
                    fields.array("centroid_mm", (3,), None),
                    fields.number("max_from_centroid_mm", None),
                    fields.number("distance_mm", None), fields.number("distance_std_mm", None),
-                   fields.array("move_camera_mm", (3,), None))
+                   fields.array("move_camera_mm", (3,), None),
+                   fields.array("move_camera_std_mm", (3,), None))
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)

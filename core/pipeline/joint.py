@@ -343,7 +343,8 @@ def _offset(section: OffsetSection, figures, solution, stamp) -> OffsetSection:
         after, _ = _offset_figures(figures, solution, True)
         check = replace(check, distance_mm=after.distance_mm,
                         distance_std_mm=after.distance_std_mm,
-                        move_camera_mm=after.move_camera_mm)
+                        move_camera_mm=after.move_camera_mm,
+                        move_camera_std_mm=after.move_camera_std_mm)
     return replace(section, figures=made, method=METHOD,
                    methods={METHOD: made, **section.methods},
                    per_frame_rms_px=per, frames_used=len(per), verification=check, **stamp)

@@ -242,6 +242,11 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
             figures.append(Figure("offset.after_move", "distance to the axis after the move",
                                   check.distance_mm, "mm", check.distance_std_mm, 3,
                                   None if after is None else f"true {number(after, 3)} mm"))
+        if check.move_camera_std_mm is not None:
+            figures.append(Figure(
+                "offset.after_move_move", "move still to make after it (the camera's axes)",
+                tuple(check.move_camera_mm), "mm",
+                float(np.linalg.norm(check.move_camera_std_mm)), 3))
     sweep = (f", {number(offset.sweep_deg[0])} to {number(offset.sweep_deg[1])}°"
              if offset.sweep_deg else "")
     title = (f"offset of camera {offset.camera}"
