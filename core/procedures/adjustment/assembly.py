@@ -35,7 +35,7 @@ enters as a prior with its covariance; one without any uncertainty is held fixed
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -59,8 +59,8 @@ MAIN_ROLES = ("offset", "offset-verify", "localize")
 @dataclass
 class Assembled:
     """The problem, its start, and what the figures are read back with: the world's
-    name, each observation's frame, the image set (its targets), whether there is a
-    tilt axis, and the blocks with a prior."""
+    name, each observation's frame, the image set (its targets), and whether there is
+    a tilt axis."""
 
     problem: JointProblem
     start: State
@@ -68,7 +68,6 @@ class Assembled:
     frames: dict[str, Frame]
     imageset: ImageSet
     has_tilt: bool
-    prior_keys: list[str] = field(default_factory=list)
 
 
 def intrinsics_key(camera: str) -> str:
@@ -170,7 +169,7 @@ def assemble(imageset: ImageSet, used: list[tuple[Frame, Detection]],
                                         f"{intrinsics_key(frame.camera)} {target.kind}"))
     state = State.of(values, frozenset(held))
     return Assembled(JointProblem(observations, priors, readings), state, world, frames,
-                     imageset, has_tilt, [k for p in priors for k in p.keys])
+                     imageset, has_tilt)
 
 
 def _chain(frame: Frame, seen: Pose, values: dict, readings: list[str], has_tilt: bool,

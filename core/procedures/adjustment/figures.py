@@ -104,16 +104,6 @@ class JointFigures:
 
     # --- positions ---------------------------------------------------------------------
 
-    def position(self, name: str, centroid_mm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The centroid of the target at position `name` in the main camera's frame (mm)
-        and its covariance (mm²)."""
-        key = f"target {name}"
-
-        def xyz(state: State) -> np.ndarray:
-            return self.main_in_world(state).inverse().apply(state[key].apply(centroid_mm))
-
-        return self.figure(xyz, [key] + self.main_keys())
-
     def positions_at(self, state: State, centroids: dict[str, np.ndarray]
                      ) -> dict[str, np.ndarray]:
         """Every position's centroid in main at another `state` (mm)."""
