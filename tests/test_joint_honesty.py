@@ -158,3 +158,69 @@ def test_frames_that_do_not_tie_together_keep_the_steps_results():
     assert warning.startswith("the joint adjustment could not be made (") and \
         "the joint adjustment needs" in warning and \
         warning.endswith("the steps' own fits are kept")
+
+
+def test_the_adjustment_sees_only_what_the_steps_computed_or_took():
+    """An offset sweep run over a file that also holds a turntable the offset step never
+    took (stale, or from another rig): the adjustment does not lean on it."""
+    from dataclasses import replace
+
+    from core.calibration.document import Calibration
+    from core.calibration.provenance import ImageSetRef, Provenance
+    from core.calibration.turntable import AxesInFrame, AxisEstimate, TurntableSection
+    from core.geometry.kinematics import Pose
+    from core.jobs import run_job
+    from core.pipeline.context import RunOptions, StepContext
+    from core.pipeline.joint import adjust_jointly
+    from core.pipeline.step import StepResult
+    from core.twin.rig import default_rig
+
+    made = projected_set("offset", 1)
+    truth = made.truth
+    pan = default_rig().turntable.pan  # the twin's, in main
+    camera = truth.cameras["main"]
+    offset = replace(truth.offset, figures=replace(truth.offset.figures, axis_in_camera=pan),
+                     provenance=Provenance.new("test", simulated=True,
+                                               inputs=(camera.provenance.id,)))
+    elsewhere = pan.moved(Pose(np.eye(3), [5.0, 0.0, 0.0]))  # 5 mm off, and sure of it
+    other = TurntableSection(axes=AxesInFrame("main", AxisEstimate(elsewhere, 1e-4, 1e-3)),
+                             provenance=Provenance.new("another rig", simulated=True))
+    used = [(f, d) for f, d in made.frames if f.role == "offset"]
+    context = StepContext(made.imageset, ImageSetRef(made.imageset.manifest, "0" * 64),
+                          RunOptions())
+    result = run_job(adjust_jointly(context, {"offset": StepResult([offset], used=used)},
+                                    Calibration().with_results([camera, other, offset])))
+    [found] = result.sections
+    assert abs(found.figures.distance_mm - truth.offset.figures.distance_mm) < \
+        4 * found.figures.distance_std_mm < 1.0
+
+
+def test_axes_without_a_registration_stay_in_aux1():
+    """Rig and axis sweeps without register shots or a registration: the axes come out
+    in aux1 (nothing places the main camera), as the axes step gives them."""
+    from dataclasses import replace
+
+    from core.calibration.document import Calibration
+    from core.calibration.provenance import ImageSetRef
+    from core.calibration.turntable import AxesInFrame, AxisEstimate
+    from core.jobs import run_job
+    from core.pipeline.context import RunOptions, StepContext
+    from core.pipeline.joint import adjust_jointly
+    from core.pipeline.step import StepResult
+
+    made = projected_set("axes", 2)
+    truth = made.truth
+    into_aux1 = truth.registration.main.pose
+    axes = AxesInFrame("aux1", *(AxisEstimate(getattr(truth.turntable.axes, name).axis.moved(
+        into_aux1)) for name in ("pan", "tilt")))
+    table = replace(truth.turntable, axes=axes, in_reference=axes)
+    sections = [*truth.cameras.values(), truth.rig, table]
+    used = [(f, d) for f, d in made.frames if f.role in ("rig", "axis-pan", "axis-tilt")]
+    context = StepContext(made.imageset, ImageSetRef(made.imageset.manifest, "0" * 64),
+                          RunOptions())
+    result = run_job(adjust_jointly(context, {"steps": StepResult(sections, used=used)},
+                                    Calibration().with_results(sections)))
+    assert not result.warnings
+    found = next(s for s in result.sections if s.address == "turntable")
+    assert found.method == "adjustment" and found.frame == "aux1" and found.covariance is None
+    assert found.axes.pan.direction_std_deg > 0

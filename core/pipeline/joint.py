@@ -38,7 +38,9 @@ STAGE = "the joint adjustment"
 def adjust_jointly(context: StepContext, results: dict[str, StepResult],
                    calibration: Calibration) -> Job[StepResult]:
     """The steps' sections (in `results`, over `calibration`, the calibration after the
-    steps) adjusted jointly: a StepResult with the new sections and the warnings. Where
+    steps) adjusted jointly: a StepResult with the new sections and the warnings. It
+    sees only the sections the steps computed or took as inputs (never one they did not
+    check, stale, say). Where
     the frames do not tie together (a camera's frames with nothing placing it, say) or do
     not determine every unknown together, the steps' own results stand, with a warning
     that says so."""
@@ -48,8 +50,12 @@ def adjust_jointly(context: StepContext, results: dict[str, StepResult],
     if not used:
         return StepResult(steps_sections)
     yield Progress(STAGE, 0, 1)
+    taken = {i for s in steps_sections for i in s.provenance.inputs}
+    known = Calibration().with_results(  # what the steps computed or took, nothing else
+        [s for s in calibration.sections() if s.address in computed
+         or s.provenance.id in taken])
     try:
-        figures, solution, first, corrected, left_out = _solved(context, used, calibration,
+        figures, solution, first, corrected, left_out = _solved(context, used, known,
                                                                 computed)
     except (DegenerateGeometry, InputError) as exc:  # the frames do not tie together
         return StepResult(steps_sections, [f"the joint adjustment could not be made ({exc}); "
@@ -281,12 +287,13 @@ def _turntable(section: TurntableSection, figures, solution, left_out, stamp
                ) -> TurntableSection:
     from core.procedures.adjustment.assembly import TILT, shot_readings_key
 
-    in_main = _axes_in(figures, "main", section.axes if section.axes.frame == "main" else None,
-                       True) if figures.main_keys() or figures.assembled.world == "main" \
-        else None
     in_reference = None
     if figures.assembled.world != "main":
         in_reference = _axes_in(figures, figures.assembled.world, section.in_reference, False)
+    in_main = None  # the axes in main, where the main camera is placed
+    if figures.places_main:
+        in_main = _axes_in(figures, "main", section.axes if section.axes.frame == "main"
+                           else None, True)
     skew = miss = (None, None)
     if TILT in figures.state:
         skew, miss = figures.skew_and_miss()
@@ -300,11 +307,12 @@ def _turntable(section: TurntableSection, figures, solution, left_out, stamp
                                  float(value[0]), float(value[1]) if value.size > 1 else 0.0,
                                  float(std[0]), float(std[1]) if std.size > 1 else None))
     rms, per = _rms(solution, figures, lambda o: o.role in ("axis-pan", "axis-tilt"))
-    return replace(section, axes=in_main or section.axes, in_reference=in_reference,
+    return replace(section, axes=in_main or in_reference, in_reference=in_reference,
                    method=METHOD, rms_px=rms, skew_deg=skew[0], skew_std_deg=skew[1],
                    miss_distance_mm=miss[0], miss_distance_std_mm=miss[1],
                    reading_noise_deg=solution.reading_noise_deg, angle_errors=tuple(errors),
-                   frame_rms_px=per, frames_used=len(per), covariance=axes_covariance(figures),
+                   frame_rms_px=per, frames_used=len(per),
+                   covariance=axes_covariance(figures) if figures.places_main else None,
                    frames_left_out={**section.frames_left_out, **_of_roles(
                        left_out, ("axis-pan", "axis-tilt"))},
                    **stamp)

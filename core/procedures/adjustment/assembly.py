@@ -264,8 +264,9 @@ def _start_axes(calibration: Calibration, world: str, turned: bool) -> dict[str,
 
 def _start_rig(values: dict, priors: list, calibration: Calibration, computed: set[str],
                cameras: list[str]) -> set[str]:
-    """The auxiliary cameras' poses in aux1 and the main camera's mount: their starts in
-    `values`, their priors when given; returns those given without an uncertainty."""
+    """The poses in aux1 of the auxiliary cameras in `cameras` and the main camera's
+    mount (whenever there is a registration): their starts in `values`, their priors when
+    given; returns those given without an uncertainty."""
     rig = calibration.rig
     held = set()
     for name in cameras:
@@ -280,11 +281,11 @@ def _start_rig(values: dict, priors: list, calibration: Calibration, computed: s
             prior = _pose_prior(pose_key(name), placed.pose, placed.covariance)
             priors += prior
             held |= set() if prior else {pose_key(name)}
-    if "main" in cameras:
-        registration = calibration.registration
-        if registration is None:
-            raise InputError("the joint adjustment needs the main camera's pose in aux1 (the "
-                             "registration)")
+    registration = calibration.registration
+    if "main" in cameras and registration is None:
+        raise InputError("the joint adjustment needs the main camera's pose in aux1 (the "
+                         "registration)")
+    if registration is not None:  # the axes in main hang on it, frames of main or not
         values[pose_key("main")] = registration.main.pose
         if registration.address not in computed:
             prior = _pose_prior(pose_key("main"), registration.main.pose,

@@ -50,6 +50,12 @@ class JointFigures:
 
     # --- frames ------------------------------------------------------------------------
 
+    @property
+    def places_main(self) -> bool:
+        """Whether the main camera's frame is known in the world (it is the world, or its
+        pose in aux1 is a block)."""
+        return self.assembled.world != REFERENCE or pose_key("main") in self.state
+
     def main_keys(self, moved: bool = False) -> list[str]:
         """The blocks the main camera's frame (at pan = tilt = 0) in the world hangs on."""
         if moved:
