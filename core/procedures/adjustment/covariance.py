@@ -36,7 +36,7 @@ import numpy as np
 from core.errors import DegenerateGeometry
 from core.procedures.adjustment.parameters import State
 from core.procedures.adjustment.problem import JointProblem
-from core.procedures.adjustment.solver import Solution
+from core.procedures.adjustment.solver import Solution, inverse_information
 
 DERIVATIVE_STEP = 1e-6  # rad, mm, px, deg: the unknowns' changes for numeric derivatives
 
@@ -86,16 +86,12 @@ def covariance(problem: JointProblem, solution: Solution) -> np.ndarray:
     """The covariance of every unknown (the blocks' changes, in their own units)."""
     state, evaluation = solution.state, solution.evaluation
     information = solution.information
-    try:
-        inverse = np.linalg.inv(information)
-    except np.linalg.LinAlgError:
-        raise DegenerateGeometry("the joint adjustment's equations are singular: the images "
-                                 "do not determine every unknown") from None
+    inverse = inverse_information(information)
     jacobian, residuals = evaluation.jacobian, evaluation.residuals
     local = local_blocks(problem)
     local_columns = defaultdict(list)  # cluster: the columns of its local unknowns
     for key, cluster in local.items():
-        local_columns[cluster] += list(range(*state.columns(key).indices(state.size)))
+        local_columns[cluster] += list(state.column_indices([key]))
     rows_of = defaultdict(list)
     for observation, rows in zip(problem.observations, evaluation.observation_rows,
                                  strict=True):
@@ -158,8 +154,7 @@ def propagated(state: State, covariance_matrix: np.ndarray, figures, keys: list[
     """Figures derived from the unknowns and their covariance: `figures(state)` (a 1-D
     array), differentiated numerically over the blocks `keys` it depends on."""
     value = np.asarray(figures(state), float)
-    columns = np.concatenate([np.arange(*state.columns(key).indices(state.size))
-                              for key in keys] + [np.zeros(0, int)])
+    columns = state.column_indices(keys)
     gradient = np.zeros((value.size, state.size))
     for column in columns:
         change = np.zeros(state.size)

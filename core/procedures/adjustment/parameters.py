@@ -139,6 +139,11 @@ class State:
         start = self.offsets[key]
         return slice(start, start + self.sizes[key])
 
+    def column_indices(self, keys) -> np.ndarray:
+        """The columns of the blocks `keys`, in their order (an index array)."""
+        return np.concatenate([np.arange(self.offsets[k], self.offsets[k] + self.sizes[k])
+                               for k in keys] + [np.zeros(0, int)])
+
     def started_from(self, solved: State) -> State:
         """This state with the values of `solved` for the blocks both have (a problem
         changed a little, started where the earlier one ended)."""

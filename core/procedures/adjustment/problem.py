@@ -104,10 +104,6 @@ class Evaluation:
     reading_rows: slice
     robust_cost: float  # Huber's loss of the points, plus the priors' squares
 
-    @property
-    def cost(self) -> float:
-        return float(self.residuals @ self.residuals)
-
 
 class JointProblem:
     """Observations and priors over the blocks of a `State`; `readings` names the blocks

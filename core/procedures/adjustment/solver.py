@@ -19,6 +19,7 @@ from core.procedures.adjustment.parameters import State
 from core.procedures.adjustment.problem import Evaluation, JointProblem
 from core.procedures.noise import (
     FIRST_NOISE_PX,
+    FIRST_READING_NOISE_DEG,
     NOISE_ROUNDS,
     SETTLED,
     ReadingNoise,
@@ -90,15 +91,15 @@ def adjust(problem: JointProblem, state: State, reading_noise_deg: float | None 
     groups = list(dict.fromkeys(o.noise_group for o in problem.observations))
     earlier = after.noise_px if after is not None else {}
     noise = {group: earlier.get(group, FIRST_NOISE_PX) for group in groups}
-    reading = ReadingNoise(len(problem.readings), reading_noise_deg, **(
-        {"first": after.reading_noise_deg} if after is not None else {}))
+    reading = ReadingNoise(len(problem.readings), reading_noise_deg,
+                           after.reading_noise_deg if after is not None
+                           else FIRST_READING_NOISE_DEG)
     for _ in range(NOISE_ROUNDS):
         state, evaluation = least_squares(problem, state, noise, reading.value)
-        inverse = _inverse(_dense_information(evaluation))
+        inverse = inverse_information(_dense_information(evaluation))
         new_noise = corner_noises(problem, evaluation, inverse, noise)
         if problem.readings:
-            columns = np.concatenate([np.arange(*state.columns(key).indices(state.size))
-                                      for key in problem.readings])
+            columns = state.column_indices(problem.readings)
             reading.update(np.concatenate([np.ravel(state[key]) for key in problem.readings]),
                            np.diag(inverse)[columns])
         settled = reading.settled and all(abs(new_noise[g] / noise[g] - 1) < SETTLED
@@ -115,7 +116,8 @@ def _dense_information(evaluation: Evaluation) -> np.ndarray:
     return (jacobian.T @ jacobian).toarray()
 
 
-def _inverse(information: np.ndarray) -> np.ndarray:
+def inverse_information(information: np.ndarray) -> np.ndarray:
+    """H^-1 of the adjustment's information (dense); DegenerateGeometry when singular."""
     try:
         return np.linalg.inv(information)
     except np.linalg.LinAlgError:
