@@ -27,6 +27,7 @@ from core.calibration.turntable import AngleError, AxesInFrame, AxisEstimate, Tu
 from core.errors import DegenerateGeometry, InputError
 from core.jobs import Job, Progress
 from core.pipeline.context import StepContext
+from core.pipeline.frames import display_path
 from core.pipeline.step import StepResult
 
 METHOD = "adjustment"
@@ -60,7 +61,8 @@ def adjust_jointly(context: StepContext, results: dict[str, StepResult],
     except (DegenerateGeometry, InputError) as exc:  # the frames do not tie together
         return StepResult(steps_sections, [f"the joint adjustment could not be made ({exc}); "
                                            "the steps' own fits are kept"], used=used)
-    warnings = [f"{image}: its RMS {rms:.3f} px in the joint adjustment is over "
+    warnings = [f"{display_path(context.imageset.path_of(image))}: its RMS {rms:.3f} px in "
+                f"the joint adjustment is over "
                 f"{OUTLIER_FACTOR:g} times that of its kind; left out"
                 for image, (_, rms) in left_out.items()]
     renamed = {s.provenance.id: new_id() for s in steps_sections}

@@ -87,7 +87,7 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
             "the closed form's assumption (the offset along the optical axis, the axis "
             "parallel to the camera's y axis) does not hold here: its model misses the "
             f"second view by {closed.model_residual_px:.2f} px, and its "
-            f"{closed.mean_mm:.2f} mm is biased; the result is the {chosen.method} fit's")
+            f"{closed.mean_mm:.2f} mm is biased; it is not the result")
     if chosen.distance_std_mm is not None and chosen.distance_std_mm > SMALL_SWEEP_STD_MM:
         result.warnings.append(_small_sweep(camera, target, sweep, chosen, noise_px))
     check = None
