@@ -17,9 +17,13 @@ truth. Printed side by side, per class of figure over all seeds:
   problem (the inverse of its information at the solution, with the noises estimated;
   at most 1.2).
 
-Run: .venv/bin/python benchmarks/joint_accuracy.py [--seeds N] (about 3 minutes a seed
-on 2 cores, the first time: rendering and detection; the sets and detections are kept
-in build/bench-joint).
+With --true-corners SIGMA_PX every detected chessboard corner is replaced by its true
+projection (the twin's board poses and intrinsics) plus white noise of SIGMA_PX per
+coordinate, the dots kept as detected: what is left over then is not the corners'.
+
+Run: .venv/bin/python benchmarks/joint_accuracy.py [--seeds N] [--true-corners SIGMA_PX]
+(about 3 minutes a seed on 2 cores, the first time: rendering and detection; the sets
+and detections are kept in build/bench-joint).
 """
 
 from __future__ import annotations
@@ -27,6 +31,8 @@ from __future__ import annotations
 import argparse
 import sys
 from collections import defaultdict
+from contextlib import contextmanager, nullcontext
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -45,6 +51,44 @@ from core.twin.truth import AFTER_MOVE_KEY, load_truth  # noqa: E402
 
 FOLDER = Path(__file__).resolve().parents[1] / "build" / "bench-joint"
 INTRINSICS = ("fx", "fy", "cx", "cy")
+
+
+@contextmanager
+def true_corners(sigma_px: float):
+    """While inside, the steps' detections of chessboards are their corners' true
+    projections plus white noise of `sigma_px` (seeded by the image's name)."""
+    import core.pipeline.frames as frames
+    from core.geometry.kinematics import Pose
+
+    detect_files, truths = frames.detect_files, {}
+
+    def projected(tasks, **options):
+        detections = yield from detect_files(tasks, **options)
+        out = []
+        for (path, target, image), detection in zip(tasks, detections, strict=True):
+            folder = Path(path).parents[len(Path(image).parts) - 1]
+            if folder not in truths:
+                truth = load_truth(folder).calibration
+                cameras = {f.image: f.camera for f in
+                           load_imageset(folder / "imageset.yaml").frames}
+                truths[folder] = (truth, {f["image"]: f for f in truth.extra["frames"]},
+                                  cameras)
+            truth, poses, cameras = truths[folder]
+            if detection.found and target.kind == "chessboard" and image in poses:
+                pose = Pose(poses[image]["board_in_camera"]["R"],
+                            poses[image]["board_in_camera"]["t"])
+                uv = truth.cameras[cameras[image]].model.project(
+                    pose.apply(target.object_points()[detection.ids]))
+                rng = np.random.default_rng(list(image.encode()))
+                detection = replace(detection, points_px=uv + rng.normal(0, sigma_px, uv.shape))
+            out.append(detection)
+        return out
+
+    frames.detect_files = projected
+    try:
+        yield
+    finally:
+        frames.detect_files = detect_files
 
 
 def full_set(seed: int) -> Path:
@@ -197,11 +241,21 @@ def gui_path(seeds: int) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10, help="how many seeds (default 10)")
+    parser.add_argument("--true-corners", type=float, metavar="SIGMA_PX",
+                        help="chessboard corners: their true projections plus this noise")
     args = parser.parse_args()
+    with true_corners(args.true_corners) if args.true_corners else nullcontext():
+        compare(args.seeds)
+    if not args.true_corners:
+        gui_path(args.seeds)
+
+
+def compare(seeds: int) -> None:
+    """Print the tables of error over σ, accuracy and bounds over `seeds` seeds."""
     z = {mode: defaultdict(list) for mode in ("joint", "sequential")}
     errors = {mode: defaultdict(list) for mode in ("joint", "sequential")}
     bounds = defaultdict(list)
-    for seed in range(1, args.seeds + 1):
+    for seed in range(1, seeds + 1):
         folder = full_set(seed)
         truth = load_truth(folder)
         for mode in z:
@@ -218,7 +272,7 @@ def main() -> None:
         print(f"seed {seed}: positions mean {np.mean(errors['joint']['position mm'][-12:]):.3f}"
               f" mm (sequential {np.mean(errors['sequential']['position mm'][-12:]):.3f})",
               flush=True)
-    print(f"\n{args.seeds} seeds of `full`: error over reported σ, RMS (largest |z|)")
+    print(f"\n{seeds} seeds of `full`: error over reported σ, RMS (largest |z|)")
     print(f"{'figure':<28} {'joint':>16} {'sequential':>16}")
     for key in z["joint"]:
         print_ratios(key, [z[mode].get(key, []) for mode in z])
@@ -239,7 +293,6 @@ def main() -> None:
         bound = np.sqrt(np.mean(np.square(values)))
         cells = [np.sqrt(np.mean(np.square(errors[mode][key]))) / bound for mode in z]
         print(f"{key:<40} {cells[0]:6.2f} {cells[1]:10.2f}")
-    gui_path(args.seeds)
 
 
 if __name__ == "__main__":

@@ -146,3 +146,35 @@ def test_corners_numbered_the_same_however_the_board_is_turned(tmp_path, roll_de
     gray = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
     assert not _turned_over(gray, truth, CHESSBOARD)
     assert _turned_over(gray, truth[::-1], CHESSBOARD)
+
+
+def test_corners_of_a_turning_view_are_unbiased():
+    """Corners are where the board's edges cross, however obliquely the board is seen.
+
+    The camera turns -10..10 degrees before a static board (the offset sweep); on
+    noise-free renders (rounded to grey levels) the corners must match the projected truth
+    to 0.012 px RMS (0.008 px here), and the pattern must not roll with the turn: a roll
+    of 2e-5 rad per rad of pan tilts the pan axis fitted from the sweep by about its own
+    sigma. cornerSubPix gave 0.021 px and 6.8e-5 rad/rad on these renders."""
+    from core.detection.points import detect_target
+
+    board = Target("chessboard", (11, 8), 15.0)
+    renderer = Renderer(SMALL, supersample=3)
+    centre = board.object_points().mean(axis=0)
+    facing, _ = cv2.Rodrigues(np.array([0.05, 0.3, 0.02]))
+    position = np.array([30.0, -20.0, 600.0])
+    pans, rolls, squares = np.arange(-10.0, 10.5, 2.0), [], []
+    for pan in pans:
+        turn, _ = cv2.Rodrigues(np.array([0.0, np.radians(pan), 0.0]))
+        rotation = turn.T @ facing  # the camera turned by `pan` about its y axis
+        translation = turn.T @ (position + np.array([40.0, 0.0, 0.0])) - rotation @ centre
+        image = renderer.render(board, rotation, translation, blur_sigma_px=0.6)
+        truth = SMALL.project(board.object_points() @ rotation.T + translation)
+        found, ids = detect_target(image, board)
+        error = found - truth[ids]
+        squares.append(np.mean(error ** 2))
+        spread = truth[ids] - truth[ids].mean(axis=0)
+        linear, *_ = np.linalg.lstsq(spread, error - error.mean(axis=0), rcond=None)
+        rolls.append((linear[1, 0] - linear[0, 1]) / 2)
+    assert np.sqrt(np.mean(squares)) < 0.012
+    assert abs(np.polyfit(np.radians(pans), rolls, 1)[0]) < 1e-5

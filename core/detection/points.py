@@ -3,9 +3,10 @@ accuracy.
 
 Strategy: find the target on a reduced copy (large images only; detection cost grows
 with the pixel count, accuracy does not need it), then refine every point at full
-resolution (corners by `cv2.cornerSubPix`, dots by a grey-level centroid), then check
-the result (points distinct, the grid locally regular, no point dragged off by the
-refinement). If the reduced copy fails, the full image is tried before giving up.
+resolution (corners as saddle points of the smoothed image, dots by a grey-level
+centroid), then check the result (points distinct, the grid locally regular, no point
+dragged off by the refinement). If the reduced copy fails, the full image is tried
+before giving up.
 `NotFound` says why when the target is not found.
 
 Points are in pixels with the origin at the centre of the top-left pixel (OpenCV).
@@ -19,11 +20,14 @@ import numpy as np
 
 from core.geometry.targets import Target
 
-DETECTOR_VERSION = 3  # bump when a change alters detections, to invalidate caches
+DETECTOR_VERSION = 4  # bump when a change alters detections, to invalidate caches
 DETECT_LONG_SIDE_PX = 1000  # the reduced copy's long side, roughly
 LIVE_LONG_SIDE_PX = 640  # the live view's reduced copy
 MIN_CHARUCO_CORNERS = 6
 SMOOTHING_PER_SPACING = 0.06  # Gaussian sigma before corner refinement, per px of square
+SADDLE_WEIGHT_PER_HALF = 0.35  # the saddle fit's Gaussian weight: its sigma over the window's half
+SADDLE_ITERATIONS = 20  # of the corners' saddle fit; 3 to 6 are usual
+SADDLE_TOLERANCE_PX = 1e-4  # the saddle fit stops when a step is shorter
 
 
 class NotFound(Exception):
@@ -154,8 +158,6 @@ def _pixels_per_mm(points: np.ndarray, ids: np.ndarray, target: Target) -> np.nd
 
 
 def _refine(gray: np.ndarray, start: np.ndarray, ids: np.ndarray, target: Target) -> np.ndarray:
-    import cv2
-
     scale = _pixels_per_mm(start, ids, target)
     spacing = scale.min() * target.spacing_mm
     if target.kind in ("circles", "acircles"):
@@ -165,20 +167,67 @@ def _refine(gray: np.ndarray, start: np.ndarray, ids: np.ndarray, target: Target
         half = max(2, int(0.8 * clear * spacing))
     else:
         half = int(min(max(2, 0.2 * spacing), 15))
-    # cornerSubPix is biased by up to 0.1 px on sharp edges, by where the corner falls
-    # within its pixel; smoothing first removes most of it (on rendered boards with known
-    # corners: 0.058 px RMS unsmoothed, 0.019 px with sigma 1.6; on real photographs the
-    # calibration RMS drops a little too). Only the board's surroundings are smoothed.
     sigma = float(np.clip(SMOOTHING_PER_SPACING * spacing, 0.8, 2.0))
-    pad = half + int(3 * sigma) + 2
+    return _refine_saddles(gray, start, half, sigma)
+
+
+def _refine_saddles(gray: np.ndarray, start: np.ndarray, half: int,
+                    sigma: float) -> np.ndarray:
+    """Corners (N, 2) px as the saddle points of the image smoothed by a Gaussian of
+    `sigma` px, each from a weighted quadratic fit over a window of `half` px around it.
+
+    A corner of a chessboard seen in perspective is where two straight edges cross:
+    the image is symmetric under a half turn about it, and so is the smoothed image,
+    whose saddle point it therefore is exactly. The fit samples the window at points
+    symmetric about the current estimate (bilinear interpolation) and moves to the
+    saddle of the quadratic; repeated, this stops where the window is symmetric about
+    the corner. cornerSubPix, which rotvis used before, is biased on the twin's renders
+    by where the corner falls among the pixels and by the view's obliquity (0.011 px
+    RMS on noise-free renders of the offset sweep, and a roll of the pattern growing
+    with the pan angle, which tilted the fitted axis by its own sigma); the saddle fit
+    leaves 0.003 px and no roll. What is left grows with the obliquity (0.002 px face-on,
+    0.007 px at 40 degrees on the twin's sharp renders) and with where the corner falls
+    among the pixels: sampling a sharp edge aliases. NotFound when a point's fit is
+    not a saddle (never seen on the twin nor on the photographs of ../shared/data);
+    `_check` rejects a point dragged off by the refinement.
+    """
+    import cv2
+
+    pad = half + int(3 * sigma) + 3
     (u0, v0), (u1, v1) = (np.floor(start.min(axis=0)).astype(int) - pad,
                           np.ceil(start.max(axis=0)).astype(int) + pad)
     u0, v0 = max(u0, 0), max(v0, 0)
-    region = cv2.GaussianBlur(gray[v0:v1, u0:u1], (0, 0), sigma)
-    criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 50, 0.001)
-    corners = (start - [u0, v0]).astype(np.float32).reshape(-1, 1, 2)
-    cv2.cornerSubPix(region, corners, (half, half), (-1, -1), criteria)
-    return corners.reshape(-1, 2).astype(float) + [u0, v0]
+    region = cv2.GaussianBlur(gray[v0:v1, u0:u1].astype(np.float32), (0, 0), sigma)
+    height, width = region.shape
+    dy, dx = (a.ravel() for a in np.mgrid[-half:half + 1, -half:half + 1].astype(float))
+    weight = np.exp(-(dx ** 2 + dy ** 2) / (2 * (SADDLE_WEIGHT_PER_HALF * half) ** 2))
+    design = np.column_stack([dx * dx, dx * dy, dy * dy, dx, dy, np.ones_like(dx)])
+    fit = np.linalg.solve(design.T @ (design * weight[:, None]), (design * weight[:, None]).T)
+    corners = start - [u0, v0]
+    active = np.ones(len(corners), bool)
+    for _ in range(SADDLE_ITERATIONS):
+        q = corners[active]
+        base = np.floor(q).astype(int)
+        fx, fy = (q - base)[:, :1], (q - base)[:, 1:]
+        cols = np.clip(base[:, :1] + dx.astype(int), 0, width - 2)
+        rows = np.clip(base[:, 1:] + dy.astype(int), 0, height - 2)
+        samples = ((1 - fx) * (1 - fy) * region[rows, cols] + fx * (1 - fy) * region[rows, cols + 1]
+                   + (1 - fx) * fy * region[rows + 1, cols] + fx * fy * region[rows + 1, cols + 1])
+        a, b, c, d, e, _ = (samples @ fit.T).T
+        det = 4 * a * c - b * b
+        saddle = det < 0
+        step = np.column_stack([b * e - 2 * c * d, b * d - 2 * a * e]) / np.where(
+            saddle, det, -1.0)[:, None]
+        step = np.clip(step, -half, half)
+        moving = np.flatnonzero(active)
+        if not saddle.all():
+            raise NotFound(f"{np.count_nonzero(~saddle)} of the {len(start)} corners are not "
+                           "where two edges cross (glare, a smudge or a wrong grid size?)")
+        corners[moving] += step
+        active[moving[np.abs(step).max(axis=1) < SADDLE_TOLERANCE_PX]] = False
+        if not active.any():
+            break
+    return corners + [u0, v0]
 
 
 def _refine_dots(gray: np.ndarray, start: np.ndarray, diameter_px: np.ndarray) -> np.ndarray:
