@@ -45,3 +45,42 @@ def test_scenario_list(capsys):
 @pytest.mark.parametrize("missing", [["simulate", "intrinsics"], ["simulate"]])
 def test_simulate_needs_scenario_and_folder(capsys, missing):
     assert main(missing) == 2
+
+
+def test_an_image_listed_twice_counts_once(rendered, tmp_path, capsys):
+    """Every image entered twice (a copy under another name) gives what each once gives,
+    and says so: counted twice, every sigma shrank by 1/sqrt(2). One image entered 15
+    times is one view, too few."""
+    import shutil
+
+    from tests.conftest import copied
+
+    folder = copied(rendered("intrinsics", 3), tmp_path)
+    once = tmp_path / "once.yaml"
+    assert main(["intrinsics", str(folder), "-o", str(once), "-q"]) == 0
+    doc = yaml.safe_load((folder / "imageset.yaml").read_text())
+    frames = doc["frames"]
+    copies = []
+    for k, frame in enumerate(frames):
+        shutil.copy(folder / frame["image"], folder / f"copy{k}.png")
+        copies.append(dict(frame, image=f"copy{k}.png"))
+    doc["frames"] = frames + copies
+    (folder / "imageset.yaml").write_text(yaml.safe_dump(doc))
+    twice = tmp_path / "twice.yaml"
+    assert main(["intrinsics", str(folder), "-o", str(twice)]) == 0
+    err = capsys.readouterr().err
+    assert err.count("; counted once") == len(frames)
+    first = frames[0]["image"]
+    assert any("copy0.png: the same image as " in line and line.endswith(f"{first}; counted once")
+               for line in err.splitlines())
+    found, reference = (yaml.safe_load(p.read_text())["cameras"]["main"] for p in (twice, once))
+    assert found["views_used"] == reference["views_used"] == 15
+    assert found["focal_std_px"] == pytest.approx(reference["focal_std_px"], rel=1e-6)
+
+    for k in range(15):
+        shutil.copy(folder / first, folder / f"same{k}.png")
+    doc["frames"] = [dict(frames[0], image=f"same{k}.png") for k in range(15)]
+    (folder / "imageset.yaml").write_text(yaml.safe_dump(doc))
+    assert main(["intrinsics", str(folder), "-o", str(tmp_path / "one.yaml")]) == 2
+    err = capsys.readouterr().err
+    assert "camera main: 1 usable view(s)" in err

@@ -33,6 +33,7 @@ class Detection:
     points_px: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     ids: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
     cached: bool = False
+    digest: str = ""  # SHA-256 of the file's bytes (empty when it could not be read)
 
 
 def _decode(data: bytes, path: str) -> np.ndarray:
@@ -79,7 +80,7 @@ class DetectionCache:
         return Detection(image=image, found=doc["found"], reason=doc["reason"],
                          image_size=tuple(doc["image_size"]),
                          points_px=np.array(doc["points_px"], float).reshape(-1, 2),
-                         ids=np.array(doc["ids"], int), cached=True)
+                         ids=np.array(doc["ids"], int), cached=True, digest=digest)
 
     def put(self, digest: str, target: Target, detection: Detection) -> None:
         doc = {"found": detection.found, "reason": detection.reason,
@@ -109,13 +110,13 @@ def detect_file(path: str | os.PathLike, target: Target, cache_folder: str | Non
     try:
         gray = _decode(data, label)
     except NotFound as exc:
-        return Detection(label, False, str(exc))
+        return Detection(label, False, str(exc), digest=digest)
     size = (gray.shape[1], gray.shape[0])
     try:
         points, ids = detect_target(gray, target)
-        result = Detection(label, True, "", size, points, ids)
+        result = Detection(label, True, "", size, points, ids, digest=digest)
     except NotFound as exc:
-        result = Detection(label, False, str(exc), size)
+        result = Detection(label, False, str(exc), size, digest=digest)
     if cache:
         cache.put(digest, target, result)
     return result

@@ -66,7 +66,7 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     poses = {reference: Pose.identity(), **{n: placed[n].pose for n in others}}
     target = one_target(imageset, [f.target for f in frames], "axis")
     detected = yield from detect_frames(imageset, frames, "detecting the turntable's board",
-                                        options.workers, options.cache_folder)
+                                        options.workers, options.cache_folder, cameras=models)
     result = StepResult(sections=[], warnings=list(detected.warnings),
                         detections=detected.detections)
     yield Progress("fitting the axes", 0, 1)

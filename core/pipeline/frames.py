@@ -10,6 +10,7 @@ from pathlib import Path
 from core.detection.images import Detection, detect_files
 from core.errors import InputError
 from core.formats.imageset import Frame, ImageSet
+from core.geometry.camera import CameraModel
 from core.jobs import Job
 
 
@@ -28,21 +29,58 @@ class Detected:
 
 def detect_frames(imageset: ImageSet, frames: list[Frame], stage: str,
                   workers: int | None, cache_folder: str | None,
-                  missing: str = "frame left out") -> Job[Detected]:
+                  missing: str = "frame left out",
+                  cameras: dict[str, CameraModel] | None = None) -> Job[Detected]:
     """Detect the target of every frame (on a process pool, cached); a frame whose target
-    is not found is left out with a warning `path: reason; missing`."""
+    is not found is left out with a warning `path: reason; missing`, and an image that is
+    another frame's (by content) is counted once, warned: listed twice, it would weigh
+    double and shrink every sigma. With the `cameras`' intrinsics the frames are used
+    with, a frame whose image has another size than its camera's is left out too
+    (warned), and InputError when none of a camera's has it: intrinsics of another
+    camera would give a wrong result without a word."""
     tasks = [(str(imageset.path_of(f.image)), imageset.targets[f.target], f.image)
              for f in frames]
     detections = yield from detect_files(tasks, workers=workers, cache_folder=cache_folder,
                                          stage=stage)
-    found, warnings = [], []
+    found, warnings, first_of = [], [], {}
     for frame, detection in zip(frames, detections, strict=True):
-        if detection.found:
+        twin = first_of.setdefault(detection.digest, frame) if detection.digest else frame
+        if twin is not frame:
+            warnings.append(f"{display_path(imageset.path_of(frame.image))}: the same image as "
+                            f"{display_path(imageset.path_of(twin.image))}; counted once")
+        elif detection.found:
             found.append((frame, detection))
         else:
             warnings.append(f"{display_path(imageset.path_of(detection.image))}: "
                             f"{detection.reason}" + (f"; {missing}" if missing else ""))
+    if cameras:
+        found = _of_their_cameras_size(imageset, found, cameras, warnings)
     return Detected(found, detections, warnings)
+
+
+def _of_their_cameras_size(imageset: ImageSet, found: list[tuple[Frame, Detection]],
+                           cameras: dict[str, CameraModel],
+                           warnings: list[str]) -> list[tuple[Frame, Detection]]:
+    """The frames whose image size is their camera's intrinsics' (the others warned)."""
+    def size(wh) -> str:
+        return f"{wh[0]} × {wh[1]}"
+
+    kept = []
+    for frame, detection in found:
+        expected = tuple(cameras[frame.camera].image_size)
+        if tuple(detection.image_size) == expected:
+            kept.append((frame, detection))
+        else:
+            warnings.append(f"{display_path(imageset.path_of(frame.image))}: the image is "
+                            f"{size(detection.image_size)} px, camera {frame.camera}'s "
+                            f"intrinsics are for {size(expected)} px; frame left out")
+    for name in sorted({f.camera for f, _ in found} - {f.camera for f, _ in kept}):
+        shown = next(d.image_size for f, d in found if f.camera == name)
+        raise InputError(f"camera {name}: its intrinsics are for {size(cameras[name].image_size)}"
+                         f" px images, its images here are {size(shown)} px: intrinsics of "
+                         "another camera or resolution? (calibrate it on these images, or "
+                         "give its own with --calib)")
+    return kept
 
 
 def one_target(imageset: ImageSet, names, what: str):

@@ -38,13 +38,13 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     result = StepResult(sections=[], warnings=list(detected.warnings),
                         detections=detected.detections)
     for name in dict.fromkeys(f.camera for f in frames):
-        mine = [(d, imageset.targets[f.target])
-                for f, d in zip(frames, detected.detections, strict=True) if f.camera == name]
-        if not any(d.found for d, _ in mine):
+        mine = [(d, imageset.targets[f.target]) for f, d in detected.found if f.camera == name]
+        if not mine:
             targets = ", ".join(sorted({f"{f.target} ({_describe(imageset.targets[f.target])})"
                                         for f in frames if f.camera == name}))
+            images = sum(1 for f in frames if f.camera == name)
             raise TargetNotFound(f"the target {targets} was found in none of its "
-                                 f"{len(mine)} images: check the target's type and grid",
+                                 f"{images} images: check the target's type and grid",
                                  f"camera {name}")
         yield Progress(f"calibrating {name}", 0, 1, name)
         calibrated = calibrate_intrinsics(mine, options.intrinsics, camera_name=name)

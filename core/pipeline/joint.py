@@ -45,11 +45,12 @@ def adjust_jointly(context: StepContext, results: dict[str, StepResult],
     the frames do not tie together (a camera's frames with nothing placing it, say) or do
     not determine every unknown together, the steps' own results stand, with a warning
     that says so."""
-    used = [pair for result in results.values() for pair in result.used]
+    used, repeated = _each_image_once(context, [pair for result in results.values()
+                                                for pair in result.used])
     computed = {s.address for result in results.values() for s in result.sections}
     steps_sections = [s for result in results.values() for s in result.sections]
     if not used:
-        return StepResult(steps_sections)
+        return StepResult(steps_sections, repeated)
     yield Progress(STAGE, 0, 1)
     taken = {i for s in steps_sections for i in s.provenance.inputs}
     known = Calibration().with_results(  # what the steps computed or took, nothing else
@@ -59,18 +60,39 @@ def adjust_jointly(context: StepContext, results: dict[str, StepResult],
         figures, solution, first, corrected, left_out = _solved(context, used, known,
                                                                 computed)
     except (DegenerateGeometry, InputError) as exc:  # the frames do not tie together
-        return StepResult(steps_sections, [f"the joint adjustment could not be made ({exc}); "
-                                           "the steps' own fits are kept"], used=used)
-    warnings = [f"{display_path(context.imageset.path_of(image))}: its RMS {rms:.3f} px in "
-                f"the joint adjustment is over "
-                f"{OUTLIER_FACTOR:g} times that of its kind; left out"
-                for image, (_, rms) in left_out.items()]
+        return StepResult(steps_sections, repeated + [
+            f"the joint adjustment could not be made ({exc}); the steps' own fits are kept"],
+            used=used)
+    warnings = repeated + [f"{display_path(context.imageset.path_of(image))}: its RMS "
+                           f"{rms:.3f} px in the joint adjustment is over "
+                           f"{OUTLIER_FACTOR:g} times that of its kind; left out"
+                           for image, (_, rms) in left_out.items()]
     renamed = {s.provenance.id: new_id() for s in steps_sections}
     sections = [_rewritten(section, figures, solution, left_out, corrected, first,
                            _restamped(section, renamed))
                 for section in steps_sections]
     yield Progress(STAGE, 1, 1)
     return StepResult(sections, warnings, used=[p for p in used if p[0].image not in left_out])
+
+
+def _each_image_once(context: StepContext, used: list) -> tuple[list, list[str]]:
+    """The steps' frames with each image (by content) once, and a warning for each frame
+    left: where two steps used one image (an offset frame listed as an intrinsics view
+    too, say), the later step's frame, which ties it to more unknowns (its camera's
+    intrinsics are in the adjustment either way); counted twice, it would shrink every
+    sigma."""
+    last = {d.digest or f.image: f for f, d in used}
+    kept, warnings = [], []
+    for frame, detection in used:
+        chosen = last[detection.digest or frame.image]
+        if chosen is frame:
+            kept.append((frame, detection))
+        else:
+            warnings.append(f"{display_path(context.imageset.path_of(frame.image))} "
+                            f"({frame.role}): the same image as the {chosen.role} frame "
+                            f"{display_path(context.imageset.path_of(chosen.image))}; counted "
+                            "once in the joint adjustment")
+    return kept, warnings
 
 
 def _solved(context: StepContext, used, calibration: Calibration, computed: set[str]):

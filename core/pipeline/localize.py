@@ -76,7 +76,8 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
                          "only the camera on the turntable locates")
     intrinsics = inputs.camera(names[0])
     detected = yield from detect_frames(imageset, frames, "detecting the targets",
-                                        options.workers, options.cache_folder)
+                                        options.workers, options.cache_folder,
+                                        cameras={names[0]: intrinsics.model})
     result = StepResult(sections=[], warnings=list(detected.warnings),
                         detections=detected.detections, used=list(detected.found))
     for frame in frames:

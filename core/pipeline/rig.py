@@ -37,7 +37,7 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     models = {name: c.model for name, c in cameras.items()}
     spreads = {name: c.spread() for name, c in cameras.items()}
     detected = yield from detect_frames(imageset, frames, "detecting the rig's boards",
-                                        options.workers, options.cache_folder)
+                                        options.workers, options.cache_folder, cameras=models)
     result = StepResult(sections=[], warnings=list(detected.warnings),
                         detections=detected.detections, used=list(detected.found))
     yield Progress("fitting the rig", 0, 1)
