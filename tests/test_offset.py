@@ -176,6 +176,59 @@ def test_bad_sweeps_exit_2(offset_set, tmp_path, capsys, change, words):
     assert code == 2 and words in err and not out.exists()
 
 
+def test_intrinsics_of_another_resolution_are_refused(offset_set, tmp_path, capsys):
+    """Another camera's intrinsics (640 x 480, f = 600) on the set's 1224 x 1025 images:
+    one line, exit 2, nothing written (it gave 1208 mm for a true 82 mm)."""
+    doc = yaml.safe_load((offset_set / "truth.yaml").read_text())
+    doc["cameras"]["main"].update(image_size=[640, 480],
+                                  camera_matrix=[[600.0, 0, 319.5], [0, 600.0, 239.5], [0, 0, 1]])
+    other = tmp_path / "other.yaml"
+    other.write_text(yaml.safe_dump(doc))
+    out = tmp_path / "c.yaml"
+    code, _, err = _run(["offset", str(offset_set), "-o", str(out), "--calib", str(other),
+                         "-q"], capsys)
+    assert code == 2 and not out.exists()
+    assert "camera main: its intrinsics are for 640 × 480 px images, its images here are" in err
+
+
+@pytest.mark.parametrize("reading", [-500.0, 1.0e308, 4.5])
+def test_a_reading_the_images_contradict_is_left_out_and_named(offset_set, tmp_path, capsys,
+                                                               reading):
+    """One frame's pan_deg wrong (a typo, or absurd): named and left out before any fit,
+    and the result is the one without it (with it: 871 mm for a true 82 mm, or no answer
+    at all for 1e308)."""
+    def spoil(doc, folder):
+        _sweep(doc)[5]["pan_deg"] = reading
+
+    folder = _spoiled(offset_set, tmp_path, spoil)
+    out = tmp_path / "c.yaml"
+    code, _, err = _run(["offset", str(folder), "-o", str(out), "--calib",
+                         str(folder / "truth.yaml"), "-q"], capsys)
+    assert code == 0
+    bad = [line for line in err.splitlines() if "from the turn its image shows" in line]
+    assert len(bad) == 1 and f"pan_deg {reading:g} is" in bad[0] and "left out" in bad[0]
+    offset = yaml.safe_load(out.read_text())["offset"]
+    truth = yaml.safe_load((folder / "truth.yaml").read_text())["offset"]
+    assert abs(offset["distance_mm"] - truth["distance_mm"]) < 4 * offset["distance_std_mm"]
+
+
+@pytest.mark.parametrize("change, words", [
+    (lambda c: c.update(camera_matrix=[[1, 2], [3, 4]]), "'camera_matrix' must be a 3x3 matrix"),
+    (lambda c: c.update(dist_coeffs=[0.1, 0.2, 0.0]), "dist_coeffs must have 4, 5, 8, 12 or 14"),
+    (lambda c: c["camera_matrix"][0].__setitem__(0, 0.0), "with positive focal lengths"),
+    (lambda c: c["camera_matrix"][1].__setitem__(1, float("nan")), "positive focal lengths"),
+])
+def test_a_broken_camera_entry_says_what_is_wrong(offset_set, tmp_path, capsys, change, words):
+    doc = yaml.safe_load((offset_set / "truth.yaml").read_text())
+    change(doc["cameras"]["main"])
+    broken = tmp_path / "broken.yaml"
+    broken.write_text(yaml.safe_dump(doc))
+    code, _, err = _run(["offset", str(offset_set), "-o", str(tmp_path / "c.yaml"), "--calib",
+                         str(broken), "-q"], capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert "broken.yaml.cameras.main: " in err and words in err
+
+
 def test_no_intrinsics(offset_set, tmp_path, capsys):
     code, _, err = _run(["offset", str(offset_set), "-o", str(tmp_path / "c.yaml"), "-q"],
                         capsys)
