@@ -95,6 +95,10 @@ def test_what_the_procedure_refuses():
         axes_procedure(TURNTABLE, BOARD, REF, aux=())
     with pytest.raises(InputError, match="positive step"):
         angle_range(10, 0, 5)
+    with pytest.raises(InputError, match="positive step"):
+        angle_range(0, float("inf"), 5)
+    with pytest.raises(InputError, match="20000001 angles from -10 to 10 deg in steps of 1e-06"):
+        angle_range(-10, 10, 1e-6)  # it ended in "Unable to allocate 149 GiB"
 
 
 class FakeTurntable:

@@ -90,6 +90,8 @@ def test_bad_images_among_many_are_warnings(left_set, tmp_path, capsys):
     (lambda d: d.update(frames=d["frames"][:2]), "2 usable view(s)"),
     (lambda d: d["frames"][0].update(camera="aux7"), "unknown camera 'aux7'"),
     (lambda d: d.update(rotvis_imageset=2), "newer rotvis"),
+    (lambda d: d["frames"][3].update(pan_deg=float("nan")), "pan_deg must be a finite number"),
+    (lambda d: d["frames"][3].update(tilt_deg=float("-inf")), "tilt_deg must be a finite"),
     (lambda d: d.clear() or d.update(ros={"image_width": 640}), "not a rotvis image set"),
 ])
 def test_fatal_input_exits_2_and_writes_nothing(left_set, tmp_path, capsys, spoil, words):

@@ -172,13 +172,23 @@ def pan_sweep(role: str, target_name: str, target: Target, camera: str, camera_s
     return Sequence(turntable, {camera: camera_spec}, {target_name: target}, shots, settle_s)
 
 
+MOST_SHOTS = 10000  # angles in one {from, to, step}: days of acquisition, far beyond a sweep
+
+
 def _angles(spec, where: str) -> list[float]:
     if isinstance(spec, int | float) and not isinstance(spec, bool):
         return [float(spec)]
     if isinstance(spec, dict) and {"from", "to", "step"} <= set(spec):
-        start, stop, step = (float(spec[k]) for k in ("from", "to", "step"))
-        if step <= 0 or stop < start:
+        try:
+            start, stop, step = (float(spec[k]) for k in ("from", "to", "step"))
+        except (TypeError, ValueError):
+            raise InputError("from, to and step must be numbers of degrees", where) from None
+        if not all(np.isfinite([start, stop, step])) or step <= 0 or stop < start:
             raise InputError("from <= to and a positive step, please", where)
+        count = int((stop - start) / step) + 1
+        if count > MOST_SHOTS:
+            raise InputError(f"{count} angles from {start:g} to {stop:g} deg in steps of "
+                             f"{step:g}: at most {MOST_SHOTS} (a larger step?)", where)
         return [float(a) for a in np.round(np.arange(start, stop + step / 2, step), 6)]
     raise InputError("an angle is a number or {from, to, step} in degrees", where)
 

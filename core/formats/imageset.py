@@ -9,6 +9,7 @@ is a warning, not a failure.
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -174,8 +175,9 @@ def _frame(spec: object, where: str, targets: dict, cameras: dict) -> Frame:
                          where)
     for key in ("pan_deg", "tilt_deg"):
         value = spec.get(key)
-        if value is not None and (isinstance(value, bool) or not isinstance(value, int | float)):
-            raise InputError(f"{key} must be a number of degrees, got {value!r}", where)
+        if value is not None and (isinstance(value, bool) or not isinstance(value, int | float)
+                                  or not math.isfinite(value)):
+            raise InputError(f"{key} must be a finite number of degrees, got {value!r}", where)
     shot = spec.get("shot")
     if shot is not None and (isinstance(shot, bool) or not isinstance(shot, int)):
         raise InputError(f"shot must be an integer, got {shot!r}", where)
