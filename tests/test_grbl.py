@@ -96,8 +96,9 @@ def test_a_controller_that_stops_answering_or_answers_garbage(server, controller
         controller.position("X")
     server.emulator.mute = False
     server.emulator.garbage = True
-    with pytest.raises(DeviceError, match="a status report GRBL does not give"):
+    with pytest.raises(DeviceError, match="a status report GRBL does not give") as raised:
         controller.position("X")
+    assert raised.value.said == "\\x07~~grbl?\\xff\\xfe"  # escaped: printable anywhere
     server.emulator.garbage = False
     assert controller.position("X") == 0.0
 
@@ -127,3 +128,26 @@ def test_rotvis_device_on_grbl(server, capsys):
     assert main(["device", "position", *common, "--json"]) == 0
     assert capsys.readouterr().out.replace(" ", "").replace("\n", "") == \
         '{"X":0.0,"Y":-20.0,"Z":0.0}'
+
+
+def test_rotvis_device_on_a_controller_answering_noise(server, capsys):
+    """Bytes that are no text: one line, escaped, exit 1 (it was a UnicodeEncodeError)."""
+    from app.cli.main import main
+
+    common = ["--driver", "grbl", "--port", server.port]
+    assert main(["device", "home", *common]) == 0
+    capsys.readouterr()
+    server.emulator.garbage = True
+    for command in (["position"], ["move", "--axis", "X", "--to", "-5"]):
+        assert main(["device", *command, *common]) == 1
+        err = capsys.readouterr().err
+        assert len(err.strip().splitlines()) == 1 and "\\xff\\xfe" in err, err
+        err.encode("ascii")  # printable on any terminal
+
+
+def test_rotvis_device_with_an_axis_grbl_has_not_exits_2(server, capsys):
+    from app.cli.main import main
+
+    assert main(["device", "move", "--driver", "grbl", "--port", server.port, "--axis", "Q",
+                 "--to", "1"]) == 2
+    assert "no axis 'Q' (GRBL has X, Y, Z)" in capsys.readouterr().err

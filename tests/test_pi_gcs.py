@@ -110,7 +110,7 @@ def test_a_controller_that_answers_garbage(server, controller):
     server.emulator.garbage = True
     with pytest.raises(DeviceError, match="not axis=value") as raised:
         controller.position("1")
-    assert raised.value.said
+    assert raised.value.said == "\\x15#?!@\\xff"  # escaped: printable anywhere
 
 
 def test_a_disconnect_in_the_middle_of_a_move(server, controller):

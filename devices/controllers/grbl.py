@@ -14,7 +14,7 @@ import re
 import time
 
 from core.acquisition.motion import AxisLimits
-from core.errors import DeviceError
+from core.errors import DeviceError, InputError
 from devices.transport.line_transport import LineTransport
 
 # the controller's own words (GRBL 1.1 interface documentation), for the codes a
@@ -66,14 +66,20 @@ class GrblController:
         """Soft reset (Ctrl-X) and wait for the banner; returns it."""
         self._line.discard_input()
         self._line.write_bytes(b"\x18")
-        deadline = time.monotonic() + 3.0
+        deadline, heard = time.monotonic() + 3.0, []
         while time.monotonic() < deadline:
-            text = self._line.read_line().strip()
+            try:
+                text = self._line.read_line().strip()
+            except DeviceError:
+                if not heard:
+                    raise
+                break  # it answered, but not as GRBL does: say what it said
             if text.startswith("Grbl "):
                 return text
-            if text.startswith("ALARM:"):
-                continue  # a reset during a motion says so before the banner
-        raise DeviceError(self.name, "no GRBL banner after a soft reset")
+            if not text.startswith("ALARM:"):  # a reset during a motion says so first
+                heard.append(text)
+        raise DeviceError(self.name, "no GRBL banner after a soft reset",
+                          said=" / ".join(heard) or None)
 
     def _command(self, text: str, timeout_s: float | None = None) -> list[str]:
         """Send a line; the messages before its `ok`. `error:N` and `ALARM:N` raise with
@@ -130,7 +136,7 @@ class GrblController:
 
     def _index(self, axis: str) -> int:
         if axis not in AXES:
-            raise DeviceError(self.name, f"no axis {axis!r} (GRBL has {', '.join(AXES)})")
+            raise InputError(f"no axis {axis!r} (GRBL has {', '.join(AXES)})", self.name)
         return AXES.index(axis)
 
     # --- MotionController --------------------------------------------------------------

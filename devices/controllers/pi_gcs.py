@@ -13,7 +13,7 @@ from __future__ import annotations
 import time
 
 from core.acquisition.motion import AxisLimits
-from core.errors import DeviceError
+from core.errors import DeviceError, InputError
 from devices.transport.line_transport import LineTransport
 
 # the controller's own words for the error numbers it sets most (GCS 2 manuals)
@@ -100,8 +100,8 @@ class PiGcsController:
 
     def _known(self, axis: str) -> None:
         if axis not in self._axes:
-            raise DeviceError(self.name, f"no axis {axis!r} (the controller has "
-                              f"{', '.join(self._axes)})")
+            raise InputError(f"no axis {axis!r} (the controller has {', '.join(self._axes)})",
+                             self.name)
 
     # --- MotionController --------------------------------------------------------------
 

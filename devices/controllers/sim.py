@@ -12,7 +12,7 @@ from __future__ import annotations
 import time
 
 from core.acquisition.motion import AxisLimits
-from core.errors import DeviceError
+from core.errors import DeviceError, InputError
 
 TURNTABLE = {"pan": AxisLimits(-180.0, 180.0, "deg"), "tilt": AxisLimits(-90.0, 90.0, "deg")}
 STAGE = {"x": AxisLimits(-100.0, 100.0, "mm"), "z": AxisLimits(-100.0, 100.0, "mm")}
@@ -32,8 +32,7 @@ class SimController:
 
     def _check(self, axis: str) -> None:
         if axis not in self._limits:
-            raise DeviceError(self.name, f"no axis {axis!r} (it has "
-                              f"{', '.join(self._limits)})")
+            raise InputError(f"no axis {axis!r} (it has {', '.join(self._limits)})", self.name)
 
     def axes(self) -> list[str]:
         return list(self._limits)

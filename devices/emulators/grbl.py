@@ -64,7 +64,7 @@ class GrblEmulator:
         if self.mute:
             return None
         if self.garbage:
-            return "\x07~~grbl?\r\n"
+            return "\x07~~grbl?\xff\xfe\r\n"
         if line in ("?", "!", "~", "\x18"):
             return self._realtime(line)
         text = line.strip().upper().replace(" ", "")

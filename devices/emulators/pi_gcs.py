@@ -80,7 +80,7 @@ class PiGcsEmulator:
         if self.mute:
             return None
         if self.garbage:
-            return "\x15#?!@\n"
+            return "\x15#?!@\xff\n"
         words = line.strip().split()
         if not words:
             return None

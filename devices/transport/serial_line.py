@@ -82,7 +82,7 @@ class SerialLine:
             waited = timeout_s if timeout_s is not None else self.timeout_s
             raise DeviceError(self.device, f"no answer within {waited:g} s"
                               + (f" (an unfinished line: {raw!r})" if raw else ""))
-        text = raw[:-len(self.newline)].decode("ascii", errors="replace").rstrip("\r")
+        text = _readable(raw[:-len(self.newline)].rstrip(b"\r"))
         LOG.debug("%s < %s", self.device, text)
         return text
 
@@ -98,6 +98,13 @@ class SerialLine:
         """Release the port."""
         with contextlib.suppress(OSError):  # a port that went away: nothing to release
             self._port.close()
+
+
+def _readable(raw: bytes) -> str:
+    """A device's bytes as printable ASCII: anything else escaped (b"ok\\xff\\x07" reads
+    "ok\\\\xff\\\\x07"), so that a controller answering noise is shown, logged and
+    compared as what it said, on any terminal."""
+    return raw.decode("latin-1").encode("unicode_escape").decode("ascii")
 
 
 def _reason(exc: Exception) -> str:
