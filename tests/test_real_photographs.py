@@ -1,10 +1,6 @@
-"""Detection and intrinsics on real photographs (../shared/data), against plain OpenCV.
-
-The reference in every test is OpenCV used the plain way: findChessboardCorners or
-findCirclesGrid, cornerSubPix, calibrateCamera. Its cornerSubPix window is 5x5
-(half-size 5): the squares of these boards are 20 to 40 px wide, and OpenCV
-sample's 11 reaches over neighbouring corners (it drags a corner of left02.jpg by
-6 px and makes that view look like an outlier at 1.2 px RMS).
+"""Detection and intrinsics on real photographs (../shared/data), against plain OpenCV
+(`benchmarks/real_photographs.py`: findChessboardCorners or findCirclesGrid,
+cornerSubPix 5 x 5, calibrateCamera; that script prints the README's table).
 """
 
 from __future__ import annotations
@@ -15,62 +11,12 @@ import pytest
 import yaml
 
 from app.cli.main import main
+from benchmarks.real_photographs import LEFT, SETS, plain_opencv_points, reference_calibration
 from core.detection.images import detect_file
 from core.geometry.targets import Target
 from tests.conftest import write_manifest
 
 pytestmark = pytest.mark.realdata
-
-LEFT = {"type": "chessboard", "grid": [9, 6], "spacing_mm": 1.0}
-SETS = {
-    "opencv-chessboard-left": LEFT,
-    "udacity-carnd-camera-cal": LEFT,
-    "boofcv-fisheye-chessboard": {"type": "chessboard", "grid": [6, 4], "spacing_mm": 1.0},
-    "boofcv-sony-chessboard": {"type": "chessboard", "grid": [6, 4], "spacing_mm": 30.0},
-    "boofcv-bumblebee2-stereo-chessboard": {"type": "chessboard", "grid": [6, 4],
-                                            "spacing_mm": 30.0},
-    "boofcv-trinocular-ecocheck": {"type": "chessboard", "grid": [9, 13], "spacing_mm": 1.0},
-    "boofcv-sony-circlegrid-symmetric": {"type": "circles", "grid": [10, 8], "spacing_mm": 25.0,
-                                         "diameter_mm": 15.0},
-    "boofcv-sony-circlegrid-asymmetric": {"type": "acircles", "grid": [4, 5],
-                                          "spacing_mm": 30.0, "diameter_mm": 20.0},
-    "kalibr-aslam-test-images": {"type": "circles", "grid": [7, 5], "spacing_mm": 1.0},
-}
-
-
-def plain_opencv_points(path, target: Target):
-    gray = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
-    if target.kind == "chessboard":
-        ok, corners = cv2.findChessboardCorners(gray, target.pattern_size)
-        if ok:
-            corners = cv2.cornerSubPix(gray, corners, (5, 5), (-1, -1),
-                                       (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 30,
-                                        1e-3))
-    else:
-        grid = (cv2.CALIB_CB_SYMMETRIC_GRID if target.kind == "circles"
-                else cv2.CALIB_CB_ASYMMETRIC_GRID)
-        ok, corners = cv2.findCirclesGrid(gray, target.pattern_size, flags=grid)
-        if not ok:
-            ok, corners = cv2.findCirclesGrid(gray, target.pattern_size,
-                                              flags=grid | cv2.CALIB_CB_CLUSTERING)
-    return (corners.reshape(-1, 2), gray.shape[::-1]) if ok else (None, gray.shape[::-1])
-
-
-def reference_calibration(paths, target: Target, flags=0, guess=None):
-    """Plain OpenCV on the images where plain OpenCV finds the target (first image size)."""
-    object_points, image_points, size = [], [], None
-    for path in paths:
-        corners, image_size = plain_opencv_points(path, target)
-        if corners is not None and size in (None, image_size):
-            size = image_size
-            object_points.append(target.object_points().astype(np.float32))
-            image_points.append(corners.astype(np.float32))
-    k = np.eye(3) if guess is None else guess
-    if guess is not None:
-        flags |= cv2.CALIB_USE_INTRINSIC_GUESS
-    rms, k, d, *_ = cv2.calibrateCamera(object_points, image_points, size, k, None, flags=flags)
-    return rms, k, d.ravel()
-
 
 def run_intrinsics(manifest, tmp_path, *options):
     tmp_path.mkdir(exist_ok=True)
@@ -99,7 +45,7 @@ def test_opencv_left_matches_reference(shared_data, photo_set, tmp_path):
     camera = run_intrinsics(manifest, tmp_path)["main"]
     k = np.array(camera["camera_matrix"])
     target = Target.from_spec(LEFT, "left")
-    _, ref, _ = reference_calibration(sorted((shared_data / "opencv-chessboard-left")
+    _, ref, _, _ = reference_calibration(sorted((shared_data / "opencv-chessboard-left")
                                              .glob("*.jpg")), target)
     assert abs(k[0, 0] / ref[0, 0] - 1) < 0.005 and abs(k[1, 1] / ref[1, 1] - 1) < 0.005
     assert abs(k[0, 2] - ref[0, 2]) < 2 and abs(k[1, 2] - ref[1, 2]) < 2
@@ -132,7 +78,7 @@ def test_symmetric_circle_grid(shared_data, photo_set, tmp_path):
     spec = SETS["boofcv-sony-circlegrid-symmetric"]
     camera = run_intrinsics(photo_set("boofcv-sony-circlegrid-symmetric", spec), tmp_path,
                             "--fix-principal-point")["main"]
-    _, ref, _ = reference_calibration(sorted((shared_data / "boofcv-sony-circlegrid-symmetric")
+    _, ref, _, _ = reference_calibration(sorted((shared_data / "boofcv-sony-circlegrid-symmetric")
                                              .glob("*.jpg")), Target.from_spec(spec, "s"),
                                       cv2.CALIB_FIX_PRINCIPAL_POINT)
     k = np.array(camera["camera_matrix"])
@@ -144,7 +90,7 @@ def test_asymmetric_circle_grid(shared_data, photo_set, tmp_path):
     """Three views of 20 dots: fx within 0.5 %, principal point within 2 px of plain OpenCV."""
     spec = SETS["boofcv-sony-circlegrid-asymmetric"]
     camera = run_intrinsics(photo_set("boofcv-sony-circlegrid-asymmetric", spec), tmp_path)["main"]
-    _, ref, _ = reference_calibration(sorted((shared_data / "boofcv-sony-circlegrid-asymmetric")
+    _, ref, _, _ = reference_calibration(sorted((shared_data / "boofcv-sony-circlegrid-asymmetric")
                                              .glob("*.jpg")), Target.from_spec(spec, "a"))
     k = np.array(camera["camera_matrix"])
     assert abs(k[0, 0] / ref[0, 0] - 1) < 0.005
@@ -166,7 +112,9 @@ def test_fisheye_needs_the_rational_model(shared_data, photo_set, tmp_path):
     """The standard model leaves pixels of error; the rational one fits to half a pixel.
 
     Plain OpenCV's rational calibration from its default start stalls at 3.7 px on
-    these images; started from our result it agrees within 1 % in fx and fy."""
+    these images; from a start of its own (f 0.4 times the image's long side, the
+    principal point at the centre: the usual guess for a wide-angle lens, not rotvis's
+    result) it fits to half a pixel too, and agrees within 1 % in fx and fy."""
     spec = SETS["boofcv-fisheye-chessboard"]
     manifest = photo_set("boofcv-fisheye-chessboard", spec)
     standard = run_intrinsics(manifest, tmp_path / "s", "--keep-outliers")["main"]
@@ -176,9 +124,14 @@ def test_fisheye_needs_the_rational_model(shared_data, photo_set, tmp_path):
     assert rational["rms_px"] < 0.6
     assert len(rational["dist_coeffs"]) == 8
     k = np.array(rational["camera_matrix"])
-    _, ref, _ = reference_calibration(sorted((shared_data / "boofcv-fisheye-chessboard")
-                                             .glob("*.jpg")), Target.from_spec(spec, "f"),
-                                      cv2.CALIB_RATIONAL_MODEL, guess=k)
+    images = sorted((shared_data / "boofcv-fisheye-chessboard").glob("*.jpg"))
+    target = Target.from_spec(spec, "f")
+    stalled, *_ = reference_calibration(images, target, cv2.CALIB_RATIONAL_MODEL)
+    width, height = rational["image_size"]
+    f = 0.4 * max(width, height)
+    start = np.array([[f, 0, width / 2], [0, f, height / 2], [0, 0, 1]])
+    rms, ref, _, _ = reference_calibration(images, target, cv2.CALIB_RATIONAL_MODEL, start)
+    assert stalled > 1.5 and rms < 0.6
     assert abs(k[0, 0] / ref[0, 0] - 1) < 0.01 and abs(k[1, 1] / ref[1, 1] - 1) < 0.01
 
 
@@ -197,7 +150,7 @@ def test_three_cameras_in_one_set(shared_data, tmp_path):
     cameras = yaml.safe_load(out.read_text())["cameras"]
     assert sorted(cameras) == ["left", "middle", "right"]
     for name, camera in cameras.items():
-        _, ref, _ = reference_calibration(sorted((folder / name).glob("*.jpg")),
+        _, ref, _, _ = reference_calibration(sorted((folder / name).glob("*.jpg")),
                                           Target.from_spec(spec, name))
         k = np.array(camera["camera_matrix"])
         assert abs(k[0, 0] / ref[0, 0] - 1) < 0.005, name
