@@ -13,6 +13,8 @@ Run: .venv/bin/python benchmarks/real_photographs.py (about a minute).
 
 from __future__ import annotations
 
+import contextlib
+import io
 import sys
 import tempfile
 from pathlib import Path
@@ -55,6 +57,10 @@ TABLE = [
     ("fisheye (6x4), rational model", "boofcv-fisheye-chessboard", None,
      ["--model", "rational", "--keep-outliers"], cv2.CALIB_RATIONAL_MODEL),
 ]
+
+
+STALLED_PX = 1.5  # an OpenCV RMS over this: its start was too far from the lens
+WIDE_ANGLE_START = 0.4  # f over the image's long side, the usual guess for a wide angle
 
 
 def plain_opencv_points(path, target: Target):
@@ -104,7 +110,10 @@ def rotvis_calibration(images: list[Path], spec: dict, options: list[str]) -> di
         manifest.write_text(yaml.safe_dump({"rotvis_imageset": 1, "targets": {"board": spec},
                                             "cameras": {"main": {}}, "frames": frames}))
         out = Path(folder) / "calibration.yaml"
-        if main(["intrinsics", str(manifest), "-o", str(out), "-q", *options]) != 0:
+        with contextlib.redirect_stdout(io.StringIO()):
+            code = main(["intrinsics", str(manifest), "-o", str(out), "-q", "--allow-outside",
+                         *options])
+        if code != 0:
             raise SystemExit(f"rotvis intrinsics failed on {images[0].parent}")
         return yaml.safe_load(out.read_text())["cameras"]["main"]
 
@@ -118,12 +127,19 @@ def main() -> None:
         spec = SETS[folder]
         images = sorted((DATA / folder / (camera or "")).glob("*.jpg"))
         ours = rotvis_calibration(images, spec, options)
-        rms, ref, _, views = reference_calibration(images, Target.from_spec(spec, folder), flags)
+        target = Target.from_spec(spec, folder)
+        rms, ref, _, views = reference_calibration(images, target, flags)
+        stalls = ""
+        if rms > STALLED_PX:  # from OpenCV's own start: give it a wide-angle lens's guess
+            width, height = ours["image_size"]
+            f = WIDE_ANGLE_START * max(width, height)
+            start = np.array([[f, 0, width / 2], [0, f, height / 2], [0, 0, 1]])
+            restarted, ref, _, _ = reference_calibration(images, target, flags, start)
+            stalls = f" (stalls; {restarted:.3f} from f = {WIDE_ANGLE_START} x the long side)"
         k = np.array(ours["camera_matrix"])
         fx = f"{100 * (k[0, 0] / ref[0, 0] - 1):+.2f} %"
         centre = ("fixed" if flags & cv2.CALIB_FIX_PRINCIPAL_POINT else
                   f"{k[0, 2] - ref[0, 2]:+.2f}, {k[1, 2] - ref[1, 2]:+.2f} px")
-        stalls = " (stalls)" if rms > 1.5 else ""
         print(f"| {label} | {ours['views_used']} ({views}) | {ours['rms_px']:.3f} | "
               f"{rms:.3f}{stalls} | {fx} | {centre} |")
 
