@@ -1,4 +1,5 @@
-"""Reading YAML safely and writing files whole or not at all.
+"""Reading files safely (regular files only, of bounded size; YAML with the safe loader)
+and writing files whole or not at all.
 
 Every file rotvis writes goes through `write_atomically`: the content goes to a
 temporary file in the destination folder, is flushed to disk, and is renamed over
@@ -7,7 +8,9 @@ the destination, so a crash or a full disk never leaves half a file behind.
 
 from __future__ import annotations
 
+import errno
 import os
+import stat
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
@@ -53,15 +56,51 @@ def write_with(path: str | os.PathLike, writer: Callable[[str], object]) -> None
         raise
 
 
+MOST_IMAGE_BYTES = 1 << 30  # 1 GiB: far above any real image (100 megapixels of 16 bits: 200 MB)
+MOST_TEXT_BYTES = 256 << 20  # a manifest or a calibration file
+
+
+def read_regular(path: str | os.PathLike, most_bytes: int) -> bytes:
+    """The bytes of a regular file of at most `most_bytes`; OSError otherwise, whose
+    strerror says why. A device such as /dev/zero reads without end and a FIFO blocks
+    until something writes to it: neither is a file rotvis reads (opened without
+    blocking, and looked at before any read)."""
+    descriptor = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0)
+                         | getattr(os, "O_BINARY", 0))
+    with os.fdopen(descriptor, "rb") as file:
+        info = os.fstat(descriptor)
+        if not stat.S_ISREG(info.st_mode):
+            raise OSError(errno.EINVAL, f"not a regular file but {_kind(info.st_mode)}")
+        if info.st_size > most_bytes:
+            raise OSError(errno.EFBIG, f"{info.st_size / 2**20:.0f} MiB, over the "
+                                       f"{most_bytes / 2**20:.0f} MiB rotvis reads")
+        data = file.read(most_bytes + 1)
+    if len(data) > most_bytes:
+        raise OSError(errno.EFBIG, f"it grew over the {most_bytes / 2**20:.0f} MiB rotvis "
+                                   "reads while being read")
+    return data
+
+
+def _kind(mode: int) -> str:
+    for test, name in ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO"),
+                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+                       (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return name
+    return "no ordinary file"
+
+
 def read_text(path: str | os.PathLike) -> str:
     """A text file's contents (UTF-8, a byte-order mark allowed); InputError when it is
-    missing or unreadable."""
+    missing or unreadable (`read_regular`)."""
     path = Path(path)
     try:
-        return path.read_text(encoding="utf-8-sig")
+        return read_regular(path, MOST_TEXT_BYTES).decode("utf-8-sig")
     except FileNotFoundError:
         raise InputError("file not found", str(path)) from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except OSError as exc:
+        raise InputError(f"cannot read the file ({exc.strerror or exc})", str(path)) from None
+    except UnicodeDecodeError as exc:
         raise InputError(f"cannot read the file ({exc})", str(path)) from None
 
 

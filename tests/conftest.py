@@ -39,11 +39,17 @@ def photo_set(tmp_path, shared_data):
     """Factory: an intrinsics image set of photographs from one shared folder."""
 
     def make(folder: str, target: dict, pattern: str = "*.jpg", camera: str = "main") -> Path:
+        import shutil
+
         images = sorted((shared_data / folder).glob(pattern))
         assert images, f"no {pattern} in {folder}"
-        frames = [{"image": str(p), "camera": camera, "target": "board", "role": "intrinsics"}
-                  for p in images]
-        return write_manifest(tmp_path / f"set-{folder}", {"board": target}, frames)
+        into = tmp_path / f"set-{folder}"
+        (into / "img").mkdir(parents=True)
+        for image in images:  # a set holds its own images: the manifest may not name others
+            shutil.copy(image, into / "img" / image.name)
+        frames = [{"image": f"img/{p.name}", "camera": camera, "target": "board",
+                   "role": "intrinsics"} for p in images]
+        return write_manifest(into, {"board": target}, frames)
 
     return make
 

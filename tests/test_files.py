@@ -143,3 +143,57 @@ def test_written_files_get_the_usual_permissions(tmp_path):
     mask = os.umask(0)
     os.umask(mask)
     assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~mask
+
+
+@pytest.mark.parametrize("image", ["/etc/passwd", "../elsewhere.png", "link.png"])
+def test_a_manifest_names_only_its_own_files(tmp_path, image):
+    """An absolute path, a `..` or a link out of the set's folder is refused on load
+    (it read /etc/shadow through a link), unless allowed; then the set names them."""
+    (tmp_path / "elsewhere.png").write_bytes(b"x")
+    folder = tmp_path / "set"
+    folder.mkdir()
+    (folder / "link.png").symlink_to("/etc/hostname")
+    frames = _frames()
+    frames[1]["image"] = image
+    write_manifest(folder, {"board": BOARD}, frames)
+    with pytest.raises(InputError) as err:
+        load_imageset(folder)
+    assert f"frames[1]: {image} is outside the set's folder" in str(err.value)
+    assert "--allow-outside" in str(err.value)
+    assert load_imageset(folder, allow_outside=True).outside == (image,)
+
+
+def test_a_link_inside_the_folder_is_the_folders(tmp_path):
+    folder = tmp_path / "set"
+    (folder / "img").mkdir(parents=True)
+    (folder / "img" / "a.png").write_bytes(b"x")
+    (folder / "same.png").symlink_to(folder / "img" / "a.png")
+    frames = _frames()
+    frames[0]["image"] = "same.png"
+    write_manifest(folder, {"board": BOARD}, frames)
+    assert load_imageset(folder).outside == ()
+
+
+def test_only_regular_files_are_read(tmp_path):
+    """/dev/zero read without end, a FIFO blocked for ever: both are refused at once."""
+    import os
+
+    from core.detection.images import detect_file
+    from core.files import MOST_TEXT_BYTES, read_regular, read_text
+    from core.geometry.targets import Target
+
+    fifo = tmp_path / "fifo.png"
+    os.mkfifo(fifo)
+    board = Target.from_spec(BOARD, "board")
+    for path, kind in ((fifo, "a FIFO"), ("/dev/zero", "a character device"),
+                       (tmp_path, "a folder")):
+        found = detect_file(path, board)
+        assert not found.found and found.reason.startswith("cannot read the file (")
+        assert kind in found.reason or "directory" in found.reason.lower()
+    with pytest.raises(InputError, match="not a regular file but a FIFO"):
+        read_text(fifo)
+    big = tmp_path / "big.yaml"
+    with open(big, "wb") as f:
+        f.truncate(MOST_TEXT_BYTES + 1)
+    with pytest.raises(OSError, match="over the 256 MiB rotvis reads"):
+        read_regular(big, MOST_TEXT_BYTES)

@@ -11,7 +11,13 @@ import pytest
 import yaml
 
 from app.cli.main import main
-from benchmarks.real_photographs import LEFT, SETS, plain_opencv_points, reference_calibration
+from benchmarks.real_photographs import (
+    LEFT,
+    SETS,
+    WIDE_ANGLE_START,
+    plain_opencv_points,
+    reference_calibration,
+)
 from core.detection.images import detect_file
 from core.geometry.targets import Target
 from tests.conftest import write_manifest
@@ -67,10 +73,12 @@ def test_outlier_view_is_rejected_and_reported(shared_data, tmp_path, capsys):
     cv2.imwrite(str(bad), warped)
     frames.append({"image": str(bad), "camera": "main", "target": "board", "role": "intrinsics"})
     manifest = write_manifest(tmp_path / "set", {"board": LEFT}, frames)
-    camera = run_intrinsics(manifest, tmp_path)["main"]
+    camera = run_intrinsics(manifest, tmp_path, "--allow-outside")["main"]
     assert str(bad) in camera["rejected_views"]
     assert camera["rejected_views"][str(bad)] > 1.0
-    assert "rejected as an outlier" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "rejected as an outlier" in err
+    assert "14 file(s) outside the set's folder were read, as allowed (--allow-outside)" in err
 
 
 def test_symmetric_circle_grid(shared_data, photo_set, tmp_path):
@@ -128,7 +136,7 @@ def test_fisheye_needs_the_rational_model(shared_data, photo_set, tmp_path):
     target = Target.from_spec(spec, "f")
     stalled, *_ = reference_calibration(images, target, cv2.CALIB_RATIONAL_MODEL)
     width, height = rational["image_size"]
-    f = 0.4 * max(width, height)
+    f = WIDE_ANGLE_START * max(width, height)
     start = np.array([[f, 0, width / 2], [0, f, height / 2], [0, 0, 1]])
     rms, ref, _, _ = reference_calibration(images, target, cv2.CALIB_RATIONAL_MODEL, start)
     assert stalled > 1.5 and rms < 0.6
@@ -146,7 +154,7 @@ def test_three_cameras_in_one_set(shared_data, tmp_path):
               for p in sorted(folder.rglob("*.jpg"))]
     manifest = write_manifest(tmp_path / "set", {"board": spec}, frames)
     out = tmp_path / "calibration.yaml"
-    assert main(["batch", str(manifest), "-o", str(out), "-q"]) == 0
+    assert main(["batch", str(manifest), "-o", str(out), "-q", "--allow-outside"]) == 0
     cameras = yaml.safe_load(out.read_text())["cameras"]
     assert sorted(cameras) == ["left", "middle", "right"]
     for name, camera in cameras.items():

@@ -198,6 +198,9 @@ def _common_step_options(p: argparse.ArgumentParser) -> None:
                    "without the joint adjustment of every frame (for comparison)")
     p.add_argument("--workers", type=int, help="detection processes (default: every core)")
     p.add_argument("--no-cache", action="store_true", help="do not use the detection cache")
+    p.add_argument("--allow-outside", action="store_true", help="read the files the manifest "
+                   "names outside its folder (absolute paths, .., links out of it); a warning "
+                   "names them")
     p.add_argument("--json", action="store_true", help="print the results as one JSON object")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on standard error")
 
@@ -302,7 +305,7 @@ def _batch(args, progress, steps: list[str] | None, existing):
 
     if args.workers is not None and args.workers < 1:
         raise InputError("--workers must be at least 1")
-    imageset = load_imageset(args.imageset)
+    imageset = load_imageset(args.imageset, args.allow_outside)
     supplied = supplied_calibration(imageset, args.calib)
     cameras = getattr(args, "camera", None)
     options = RunOptions(

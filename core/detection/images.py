@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from core.detection.points import DETECTOR_VERSION, NotFound, detect_target
-from core.files import write_atomically
+from core.files import MOST_IMAGE_BYTES, read_regular, write_atomically
 from core.geometry.targets import Target
 from core.jobs import Job, Progress
 
@@ -98,7 +98,7 @@ def detect_file(path: str | os.PathLike, target: Target, cache_folder: str | Non
     """Detect `target` in one image file; never raises for a bad image, says why instead."""
     label = label or str(path)
     try:
-        data = Path(path).read_bytes()
+        data = read_regular(path, MOST_IMAGE_BYTES)
     except FileNotFoundError:
         return Detection(label, False, "file not found")
     except OSError as exc:

@@ -15,7 +15,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from core.errors import InputError
-from core.files import check_schema, dump_yaml, read_yaml, write_atomically
+from core.files import (
+    MOST_IMAGE_BYTES,
+    check_schema,
+    dump_yaml,
+    read_regular,
+    read_yaml,
+    write_atomically,
+)
 from core.geometry.targets import Target
 
 SCHEMA_VERSION = 1
@@ -59,6 +66,7 @@ class ImageSet:
     calibration: str | None = None
     extra: dict = field(default_factory=dict)  # keys of newer or other writers, kept on save
     manifest_name: str = "imageset.yaml"
+    outside: tuple[str, ...] = ()  # the paths it names outside its folder (allowed on load)
 
     @property
     def manifest(self) -> Path:
@@ -84,8 +92,8 @@ class ImageSet:
         for image in dict.fromkeys(f.image for f in self.frames):
             digest.update(image.encode() + b"\0")
             try:
-                with open(self.path_of(image), "rb") as f:
-                    digest.update(hashlib.file_digest(f, "sha256").digest())
+                digest.update(hashlib.sha256(read_regular(self.path_of(image),
+                                                          MOST_IMAGE_BYTES)).digest())
             except OSError:
                 digest.update(b"missing")
         return digest.hexdigest()
@@ -113,8 +121,13 @@ class ImageSet:
         return path
 
 
-def load_imageset(path: str | os.PathLike) -> ImageSet:
-    """Read and validate a manifest; `path` is the YAML file or the folder holding it."""
+def load_imageset(path: str | os.PathLike, allow_outside: bool = False) -> ImageSet:
+    """Read and validate a manifest; `path` is the YAML file or the folder holding it.
+
+    Every file it names (images, the calibration and intrinsics files) must lie inside
+    its folder once resolved (no absolute path, `..` or symbolic link out of it), unless
+    `allow_outside`; then `ImageSet.outside` lists those that do not: a manifest from
+    elsewhere cannot make rotvis read any file it likes."""
     path = Path(path)
     if path.is_dir():
         path = path / "imageset.yaml"
@@ -151,8 +164,27 @@ def load_imageset(path: str | os.PathLike) -> ImageSet:
         raise InputError("'calibration' must be a file path", where)
     known = {"rotvis_imageset", "calibration", "targets", "cameras", "frames"}
     extra = {k: v for k, v in doc.items() if k not in known}
+    named = [(f"frames[{i}]", f.image) for i, f in enumerate(frames)]
+    named += [(f"cameras.{n}", c.intrinsics) for n, c in cameras.items() if c.intrinsics]
+    named += [("calibration", calibration)] if calibration else []
+    outside = [(key, name) for key, name in named if not _inside(path.parent, name)]
+    if outside and not allow_outside:
+        key, name = outside[0]
+        raise InputError(f"{name} is outside the set's folder{_and_more(len(outside))}: rotvis "
+                         "reads only the set's own files (--allow-outside to read them "
+                         "anyway)", f"{where}: {key}")
     return ImageSet(folder=path.parent, targets=targets, cameras=cameras, frames=frames,
-                    calibration=calibration, extra=extra, manifest_name=path.name)
+                    calibration=calibration, extra=extra, manifest_name=path.name,
+                    outside=tuple(dict.fromkeys(name for _, name in outside)))
+
+
+def _inside(folder: Path, name: str) -> bool:
+    """Whether the file `name` (relative to `folder`) is inside it, links resolved."""
+    return (folder / name).resolve().is_relative_to(folder.resolve())
+
+
+def _and_more(count: int) -> str:
+    return f" (and {count - 1} more)" if count > 1 else ""
 
 
 def _frame(spec: object, where: str, targets: dict, cameras: dict) -> Frame:

@@ -94,6 +94,10 @@ def run_batch(imageset: ImageSet, calibration: Calibration | None = None,
         results[step.name] = result
         current = current.with_results(result.sections)
     notes = []
+    if imageset.outside:
+        shown = ", ".join(imageset.outside[:3]) + (", ..." if len(imageset.outside) > 3 else "")
+        notes.append(f"{len(imageset.outside)} file(s) outside the set's folder were read, as "
+                     f"allowed (--allow-outside): {shown}")
     if not options.sequential:
         from core.pipeline.joint import adjust_jointly
 
