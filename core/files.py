@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import errno
 import os
+import shutil
 import stat
 import tempfile
 from collections.abc import Callable
@@ -27,7 +28,8 @@ def write_atomically(path: str | os.PathLike, data: str | bytes) -> None:
                                                        else data))
 
 
-def _umask() -> int:
+def current_umask() -> int:
+    """The process's umask (read by setting it and back)."""
     mask = os.umask(0)
     os.umask(mask)
     return mask
@@ -43,17 +45,48 @@ def write_with(path: str | os.PathLike, writer: Callable[[str], object]) -> None
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise InputError("the folder to write into does not exist", str(folder))
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=folder)
+    remove_leftovers(folder, f".{path.name}.")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=path.suffix,
+                               dir=folder)
     os.close(fd)
     try:
         writer(tmp)
         with open(tmp, "rb+") as f:
             os.fsync(f.fileno())
-        os.chmod(tmp, 0o666 & ~_umask())  # as an ordinary new file, not mkstemp's 0600
+        os.chmod(tmp, 0o666 & ~current_umask())  # as an ordinary new file, not mkstemp's 0600
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def remove_leftovers(folder: Path, prefix: str) -> None:
+    """Remove what writers killed before they finished left in `folder`: files or folders
+    named `prefix` + the writer's process id + "." + anything, whose process is gone (a
+    live writer's are its own). POSIX only: elsewhere they stay."""
+    if os.name != "posix":
+        return
+    try:
+        entries = [e for e in folder.iterdir() if e.name.startswith(prefix)]
+    except OSError:
+        return
+    for entry in entries:
+        pid = entry.name[len(prefix):].split(".", 1)[0]
+        if pid.isdigit() and not _running(int(pid)):
+            if entry.is_dir() and not entry.is_symlink():
+                shutil.rmtree(entry, ignore_errors=True)
+            else:
+                entry.unlink(missing_ok=True)
+
+
+def _running(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
 
 
 MOST_IMAGE_BYTES = 1 << 30  # 1 GiB: far above any real image (100 megapixels of 16 bits: 200 MB)

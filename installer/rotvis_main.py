@@ -39,8 +39,8 @@ def _main() -> int:
 
 
 def _start_pools_with(method: str) -> None:
-    """Replace the pools' choice of start method (core.detection.images.process_pool_context)."""
-    import core.detection.images
+    """Replace the pools' choice of start method (core.workers.process_pool_context)."""
+    import core.workers
 
     if method not in multiprocessing.get_all_start_methods():
         sys.exit(f"rotvis: error: ROTVIS_POOL_START_METHOD={method}: this platform has "
@@ -52,7 +52,7 @@ def _start_pools_with(method: str) -> None:
             chosen.set_forkserver_preload(["core.detection.images"])
         return chosen
 
-    core.detection.images.process_pool_context = context
+    core.workers.process_pool_context = context
 
 
 if __name__ == "__main__":

@@ -8,9 +8,12 @@ object), progress and warnings to standard error.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
+import signal
 import sys
+import threading
 import traceback
 from pathlib import Path
 
@@ -213,7 +216,8 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_OK
     progress = TerminalProgress(enabled=not getattr(args, "quiet", False))
     try:
-        result = args.run(args, progress)
+        with _ended_like_ctrl_c():
+            result = args.run(args, progress)
     except InputError as exc:
         progress.end_line()
         print(f"rotvis: error: {exc}", file=sys.stderr)
@@ -241,6 +245,27 @@ def main(argv: list[str] | None = None) -> int:
         for line in result.get("summary", []):
             print(line)
     return EXIT_OK
+
+
+@contextlib.contextmanager
+def _ended_like_ctrl_c():
+    """While inside, SIGTERM and SIGHUP (a kill, a closed terminal) end the command as
+    Ctrl-C does: its pools shut down, nothing half written, one line saying so (they
+    ended it on the spot, the workers living on)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    names = [name for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name)]
+    previous = {name: signal.signal(getattr(signal, name), interrupt) for name in names}
+    try:
+        yield
+    finally:
+        for name, handler in previous.items():
+            signal.signal(getattr(signal, name), handler)
 
 
 def _finite_or_null(value):

@@ -10,7 +10,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -20,6 +20,7 @@ from core.detection.points import DETECTOR_VERSION, NotFound, detect_target
 from core.files import MOST_IMAGE_BYTES, read_regular, write_atomically
 from core.geometry.targets import Target
 from core.jobs import Job, Progress
+from core.workers import worker_pool
 
 
 @dataclass(frozen=True, eq=False)
@@ -122,24 +123,6 @@ def detect_file(path: str | os.PathLike, target: Target, cache_folder: str | Non
     return result
 
 
-def process_pool_context():
-    """How to start the pool's processes. Forking is instant (0.75 s against 1.5 s with a
-    fork server for 24 five-megapixel images) but only safe while this process runs no
-    other thread; the desktop application runs jobs on worker threads, and then a fork
-    server that has imported the detector starts them instead (spawn where there is none)."""
-    import multiprocessing
-    import threading
-
-    methods = multiprocessing.get_all_start_methods()
-    if "fork" in methods and threading.active_count() == 1:
-        return multiprocessing.get_context("fork")
-    if "forkserver" in methods:
-        context = multiprocessing.get_context("forkserver")
-        context.set_forkserver_preload(["core.detection.images"])
-        return context
-    return multiprocessing.get_context("spawn")
-
-
 def detect_files(tasks: list[tuple[str, Target, str]], *, workers: int | None = None,
                  cache_folder: str | None = None, stage: str = "detecting") -> Job[list[Detection]]:
     """Detect in many images on a process pool; yields Progress, returns Detections in order.
@@ -158,7 +141,7 @@ def detect_files(tasks: list[tuple[str, Target, str]], *, workers: int | None = 
         return results
     # No cv2.setNumThreads in the workers: in a forked child it deadlocks when the parent
     # has used OpenCV's thread pool (seen with OpenCV 5.1); OpenCV itself copes with fork.
-    with ProcessPoolExecutor(min(workers, total), mp_context=process_pool_context()) as pool:
+    with worker_pool(min(workers, total)) as pool:
         futures = {pool.submit(detect_file, path, target, cache_folder, label): k
                    for k, (path, target, label) in enumerate(tasks)}
         try:

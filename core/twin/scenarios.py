@@ -18,8 +18,10 @@ from __future__ import annotations
 
 import functools
 import os
+import shutil
+import tempfile
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -29,8 +31,14 @@ from core.calibration.document import save_calibration
 from core.calibration.offset import OffsetFigures
 from core.calibration.provenance import ImageSetRef
 from core.errors import InputError
-from core.files import dump_yaml, write_atomically, write_png
-from core.formats.imageset import CameraEntry, Frame, ImageSet
+from core.files import (
+    current_umask,
+    dump_yaml,
+    remove_leftovers,
+    write_atomically,
+    write_png,
+)
+from core.formats.imageset import CameraEntry, Frame, ImageSet, load_imageset
 from core.geometry.camera import CameraModel
 from core.geometry.kinematics import Pose, unit
 from core.geometry.targets import Target
@@ -312,30 +320,84 @@ SCENARIOS: dict[str, Scenario] = {
 def simulate(name: str, folder: str | os.PathLike, seed: int = 0,
              options: SimulationOptions = SimulationOptions(),
              rig: Rig | None = None) -> Job[Path]:
-    """Write scenario `name` into `folder` (created if needed); returns the manifest path."""
+    """Write scenario `name` into `folder`, whole or not at all; returns the manifest path.
+
+    The set is rendered into a hidden folder beside `folder` and swapped in at the end,
+    so that an interruption (a cancel, Ctrl-C, a kill) leaves `folder` as it was (an
+    interrupted run had left the images of two runs under one manifest). `folder` must
+    not exist, be empty, or hold a simulated set, which the new one replaces (other
+    files beside it are kept): a raw image set is never written over."""
     if name not in SCENARIOS:
         raise InputError(f"unknown scenario {name!r} (known: {', '.join(SCENARIOS)})")
     rig = adjusted_rig(rig or default_rig(), options)
     plan = Plan()
     SCENARIOS[name].plan(rig, options, np.random.default_rng(seed), plan)
     folder = Path(folder)
+    _check_replaceable(folder)
     try:
-        (folder / "img").mkdir(parents=True, exist_ok=True)
+        folder.parent.mkdir(parents=True, exist_ok=True)
+        remove_leftovers(folder.parent, f".{folder.name}.")
+        work = Path(tempfile.mkdtemp(prefix=f".{folder.name}.{os.getpid()}.",
+                                     dir=folder.parent))
+        os.chmod(work, 0o777 & ~current_umask())  # as an ordinary folder, not mkdtemp's 0700
     except OSError as exc:
         raise InputError(f"cannot create the folder ({exc.strerror})", str(folder)) from None
-    yield from _render_all(folder, rig, plan, seed, options)
-    cameras = list(dict.fromkeys(s.frame.camera for s in plan.shots))
-    write_atomically(folder / "rig.yaml", dump_yaml(rig.to_document()))
-    imageset = ImageSet(folder=folder, targets=plan.targets,
-                        cameras={c: CameraEntry() for c in cameras},
-                        frames=[s.frame for s in plan.shots],
-                        extra={"simulated": {"scenario": name, "seed": seed}})
-    manifest = imageset.save()
-    truth = truth_calibration(rig, cameras, plan.truth, REFERENCE,
-                              ImageSetRef(manifest.resolve(), imageset.sha256()),
-                              [s.truth for s in plan.shots], name, seed)
-    save_calibration(folder / TRUTH_FILE, truth)
-    return manifest
+    try:
+        (work / "img").mkdir()
+        yield from _render_all(work, rig, plan, seed, options)
+        cameras = list(dict.fromkeys(s.frame.camera for s in plan.shots))
+        write_atomically(work / "rig.yaml", dump_yaml(rig.to_document()))
+        imageset = ImageSet(folder=work, targets=plan.targets,
+                            cameras={c: CameraEntry() for c in cameras},
+                            frames=[s.frame for s in plan.shots],
+                            extra={"simulated": {"scenario": name, "seed": seed}})
+        manifest = imageset.save()
+        truth = truth_calibration(rig, cameras, plan.truth, REFERENCE,
+                                  ImageSetRef(manifest.resolve(), imageset.sha256()),
+                                  [s.truth for s in plan.shots], name, seed)
+        save_calibration(work / TRUTH_FILE, truth)
+        _swap_in(work, folder)
+    except BaseException:
+        shutil.rmtree(work, ignore_errors=True)
+        raise
+    return folder / manifest.name
+
+
+def _check_replaceable(folder: Path) -> None:
+    """InputError unless `folder` is absent, empty or a simulated set."""
+    if not folder.exists():
+        return
+    if not folder.is_dir():
+        raise InputError("is a file, not a folder for the image set", str(folder))
+    if not any(folder.iterdir()):
+        return
+    try:
+        simulated = load_imageset(folder).simulated
+    except InputError:
+        simulated = False
+    if not simulated:
+        raise InputError("holds files that are not a simulated image set: a new set goes "
+                         "into an empty folder or over a simulated one, never over anything "
+                         "else", str(folder))
+
+
+SET_ENTRIES = ("imageset.yaml", TRUTH_FILE, "rig.yaml", "img")  # what simulate writes
+
+
+def _swap_in(work: Path, folder: Path) -> None:
+    """Put the finished set `work` at `folder`; of the simulated set there, what it had
+    written is removed and everything else (a calibration or report made from it) is
+    kept in the new folder (its provenance then says that its images changed)."""
+    if not folder.exists():
+        os.rename(work, folder)
+        return
+    for entry in folder.iterdir():
+        if entry.name not in SET_ENTRIES and not (work / entry.name).exists():
+            os.rename(entry, work / entry.name)
+    old = folder.with_name(f".{folder.name}.{os.getpid()}.replaced")
+    os.rename(folder, old)
+    os.rename(work, folder)
+    shutil.rmtree(old, ignore_errors=True)
 
 
 def adjusted_rig(rig: Rig, options: SimulationOptions) -> Rig:
@@ -371,7 +433,7 @@ def _render_all(folder: Path, rig: Rig, plan: Plan, seed: int,
     work is even (a camera with more than its share is split between processes)."""
     from contextlib import ExitStack
 
-    from core.detection.images import process_pool_context
+    from core.workers import worker_pool
 
     by_camera = {}
     for k, s in enumerate(plan.shots):
@@ -391,8 +453,7 @@ def _render_all(folder: Path, rig: Rig, plan: Plan, seed: int,
         return
     groups = [group for group in _shared_out(list(by_camera.values()), workers) if group]
     with ExitStack() as stack:  # one single-process pool a group: its cameras stay there
-        pools = [stack.enter_context(ProcessPoolExecutor(1, mp_context=process_pool_context()))
-                 for _ in groups]
+        pools = [stack.enter_context(worker_pool(1)) for _ in groups]
         futures = [pool.submit(_render_chunk, group[start:start + CHUNK], quality)
                    for pool, group in zip(pools, groups, strict=True)
                    for start in range(0, len(group), CHUNK)]

@@ -1,0 +1,72 @@
+"""Process pools whose workers never outlive the command that started them.
+
+A worker of a plain pool lives on when its parent is killed (SIGKILL, or a crash): it
+waits on its task queue for ever, holding the parent's standard output open, so that
+`$(rotvis batch ...)` or `rotvis batch ... | tee log` never returns (seen alive after
+eight minutes). Here every worker ends with its parent: on Linux the kernel kills it
+when the process that started it ends (PR_SET_PDEATHSIG; under a fork server that is
+the server, which ends with rotvis), and on every POSIX system a watchdog thread in the
+worker ends it within a second of rotvis's end.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import sys
+import threading
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+WATCH_S = 1.0  # how often a worker looks whether rotvis is still there
+PR_SET_PDEATHSIG = 1  # prctl(2)
+
+
+def process_pool_context():
+    """How to start the pool's processes. Forking is instant (0.75 s against 1.5 s with a
+    fork server for 24 five-megapixel images) but only safe while this process runs no
+    other thread; the desktop application runs jobs on worker threads, and then a fork
+    server that has imported the detector starts them instead (spawn where there is none)."""
+    import multiprocessing
+
+    methods = multiprocessing.get_all_start_methods()
+    if "fork" in methods and threading.active_count() == 1:
+        return multiprocessing.get_context("fork")
+    if "forkserver" in methods:
+        context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload(["core.detection.images"])
+        return context
+    return multiprocessing.get_context("spawn")
+
+
+def worker_pool(workers: int) -> ProcessPoolExecutor:
+    """A pool of `workers` processes that end when this process ends, however it ends."""
+    return ProcessPoolExecutor(workers, mp_context=process_pool_context(),
+                               initializer=_die_with, initargs=(os.getpid(),))
+
+
+def _die_with(parent: int) -> None:
+    """In a new worker: end it when process `parent` ends."""
+    if os.name != "posix":
+        return  # Windows ends a job's processes with it; os.kill(pid, 0) is no probe there
+    if sys.platform.startswith("linux"):
+        import ctypes
+        import signal
+
+        with contextlib.suppress(OSError, AttributeError):  # the watchdog still ends it
+            ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+    threading.Thread(target=_watch, args=(parent, os.getppid()), name="rotvis-parent-watch",
+                     daemon=True).start()
+
+
+def _watch(parent: int, started_by: int) -> None:
+    """End this worker once `parent` (rotvis) is gone or the process that started it
+    (rotvis, or the fork server) has ended and left it to another."""
+    while True:
+        time.sleep(WATCH_S)
+        if os.getppid() != started_by:
+            os._exit(1)
+        try:
+            os.kill(parent, 0)
+        except (ProcessLookupError, PermissionError):  # gone, or its pid another user's
+            os._exit(1)

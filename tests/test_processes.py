@@ -1,0 +1,121 @@
+"""The command line's processes: its pool workers never outlive it, SIGTERM and SIGHUP end
+it as Ctrl-C does, and an interrupted `rotvis simulate` leaves its folder as it was.
+
+Real processes and real signals: each test starts `rotvis` (python -m app) in a
+subprocess, waits until its pool's workers are at work, and kills or signals it."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.skipif(not Path("/proc").is_dir(), reason="needs /proc (Linux)")
+
+RENDER = ["simulate", "offset", "--seed", "4", "--workers", "2"]
+
+
+def _children(pid: int) -> list[int]:
+    """The processes whose parent is `pid` (from /proc)."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == pid:
+                found.append(int(entry.name))
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+def _started(args: list[str], tmp_path: Path) -> tuple[subprocess.Popen, list[int]]:
+    """`rotvis ARGS` running, with at least two worker processes at work."""
+    process = subprocess.Popen([sys.executable, "-m", "app", *args], cwd=tmp_path,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        workers = [p for p in _children(process.pid) if _alive(p)]
+        if len(workers) >= 2:
+            time.sleep(1.0)  # at work: rendering
+            return process, workers
+        assert process.poll() is None, process.communicate()
+        time.sleep(0.05)
+    process.kill()
+    pytest.fail("no workers started within 60 s")
+
+
+def _all_gone(pids: list[int], within_s: float = 5.0) -> bool:
+    deadline = time.monotonic() + within_s
+    while time.monotonic() < deadline:
+        if not any(_alive(p) for p in pids):
+            return True
+        time.sleep(0.05)
+    return False
+
+
+def _digest(folder: Path) -> str:
+    digest = hashlib.sha256()
+    for path in sorted(folder.rglob("*")):
+        digest.update(str(path.relative_to(folder)).encode())
+        if path.is_file():
+            digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def test_workers_die_with_a_killed_command_and_its_output_closes(tmp_path):
+    """kill -9 of the command: its workers end, so `$(rotvis ...)` returns (they had lived
+    on for minutes holding its standard output)."""
+    process, workers = _started([*RENDER, "-o", str(tmp_path / "set")], tmp_path)
+    process.kill()
+    started = time.monotonic()
+    process.communicate(timeout=10)  # the pipe closes once no worker holds it
+    assert time.monotonic() - started < 5
+    assert _all_gone(workers)
+    assert not (tmp_path / "set").exists()  # rendered aside, never swapped in
+
+
+@pytest.mark.parametrize("signal_number", [signal.SIGTERM, signal.SIGHUP])
+def test_a_terminated_simulate_leaves_the_old_set_whole(tmp_path, signal_number):
+    from app.cli.main import main
+
+    folder = tmp_path / "set"
+    assert main(["simulate", "offset", "--seed", "3", "--sweep=-2:2:2", "-o", str(folder),
+                 "-q"]) == 0
+    before = _digest(folder)
+    process, workers = _started([*RENDER, "-o", str(folder)], tmp_path)
+    process.send_signal(signal_number)
+    _, err = process.communicate(timeout=30)
+    assert process.returncode == 1
+    assert err.strip().splitlines()[-1].startswith("rotvis: interrupted")
+    assert _all_gone(workers)
+    assert _digest(folder) == before
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".set.")] == []
+
+
+def test_what_a_killed_writer_left_is_removed_by_the_next_one(tmp_path):
+    from core.files import write_atomically
+
+    out = tmp_path / "out.yaml"
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True, check=True).stdout.strip()
+    left = tmp_path / f".out.yaml.{dead}.abc123.yaml"
+    left.write_text("half")
+    mine = tmp_path / f".out.yaml.{os.getpid()}.def456.yaml"  # a live writer's
+    mine.write_text("being written")
+    write_atomically(out, "whole")
+    assert out.read_text() == "whole" and not left.exists() and mine.exists()
