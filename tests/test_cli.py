@@ -163,3 +163,26 @@ def test_a_step_without_its_frames(left_set, tmp_path, capsys, step):
     out = tmp_path / "c.yaml"
     code, _, err = _run([step, str(left_set), "-o", str(out), "-q"], capsys)
     assert code == 2 and f"no frames for the {step} step" in err and not out.exists()
+
+
+def test_progress_in_a_log_shows_a_long_stage_working():
+    """Not a terminal: a line when a stage ends, and one every few seconds while it runs
+    (a 460 s fit had shown nothing)."""
+    import io
+    import time
+
+    from app.cli.progress import TerminalProgress
+    from core.jobs import Progress
+
+    stream = io.StringIO()
+    progress = TerminalProgress(stream, heartbeat_s=0.2)
+    progress(Progress("detecting", 3, 3))
+    progress(Progress("fitting", 0, 1))
+    time.sleep(0.7)
+    progress(Progress("fitting", 1, 1))
+    time.sleep(0.5)  # nothing runs: no more lines
+    progress.close()
+    lines = stream.getvalue().splitlines()
+    assert lines[0] == "detecting: 3/3" and lines[-1] == "fitting: 1/1"
+    beats = lines[1:-1]
+    assert 2 <= len(beats) <= 4 and all(b.startswith("fitting: 0/1 (") for b in beats)

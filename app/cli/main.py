@@ -217,7 +217,10 @@ def main(argv: list[str] | None = None) -> int:
     progress = TerminalProgress(enabled=not getattr(args, "quiet", False))
     try:
         with _ended_like_ctrl_c():
-            result = args.run(args, progress)
+            try:
+                result = args.run(args, progress)
+            finally:
+                progress.close()
     except InputError as exc:
         progress.end_line()
         print(f"rotvis: error: {exc}", file=sys.stderr)
