@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -16,11 +17,25 @@ def private_cache(tmp_path, monkeypatch):
     monkeypatch.setenv("ROTVIS_CACHE_DIR", str(tmp_path / "detection-cache"))
 
 
+REQUIRE_SHARED_DATA = "ROTVIS_REQUIRE_SHARED_DATA"  # set to 1 where the photographs must be
+
+
+def pytest_collection_modifyitems(items):
+    """Every test that reads the photographs (through any fixture) is marked realdata."""
+    for item in items:
+        if "shared_data" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.realdata)
+
+
 @pytest.fixture
 def shared_data():
-    """The folder of real calibration photographs; tests skip where it is absent."""
+    """The folder of real calibration photographs; tests skip where it is absent, and fail
+    instead where $ROTVIS_REQUIRE_SHARED_DATA is 1 (a machine meant to have them)."""
     if not SHARED_DATA.is_dir():
-        pytest.skip(f"the shared photographs are not here ({SHARED_DATA} is absent)")
+        message = f"the shared photographs are not here ({SHARED_DATA} is absent)"
+        if os.environ.get(REQUIRE_SHARED_DATA) == "1":
+            pytest.fail(f"{message}, and {REQUIRE_SHARED_DATA}=1 says they must be")
+        pytest.skip(message)
     return SHARED_DATA
 
 

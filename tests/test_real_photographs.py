@@ -22,7 +22,6 @@ from core.detection.images import detect_file
 from core.geometry.targets import Target
 from tests.conftest import write_manifest
 
-pytestmark = pytest.mark.realdata
 
 def run_intrinsics(manifest, tmp_path, *options):
     tmp_path.mkdir(exist_ok=True)
