@@ -3,12 +3,15 @@
 Renders (once, kept in build/bench-detection) 24 images of 2592 x 1944 pixels of
 an 11 x 8 chessboard with the digital twin, so every corner is known exactly, then
 prints, in one run:
-- the time just to decode the images (a plain cv2.imread loop, one core);
-- the time of rotvis's detection (decode, detect on a reduced copy, refine at full
-  resolution, check; a process pool over every core; no cache);
-- the same again from the detection cache;
-- the time of a plain loop of cv2.findChessboardCornersSB at full resolution;
+- the time just to decode the images (a plain cv2.imread loop, one process);
+- the time of rotvis's detection in one process (decode, search a copy reduced to about
+  1000 px, refine at full resolution, check; no cache), and on a process pool over
+  every core;
+- the pool again from the detection cache;
+- the time of a plain loop of cv2.findChessboardCornersSB at full resolution, one
+  process;
 - the RMS corner error of each against the truth (px).
+The ratios compare like with like: one process each.
 
 Run: `make benchmark` (or .venv/bin/python benchmarks/detection_speed.py).
 """
@@ -79,6 +82,9 @@ def main() -> None:
     decode = time.perf_counter() - start
 
     tasks = [(str(p), BOARD, p.name) for p in paths]
+    start = time.perf_counter()
+    run_job(detect_files(tasks, workers=1))
+    one_time = time.perf_counter() - start
     with tempfile.TemporaryDirectory() as cache:
         start = time.perf_counter()
         ours = run_job(detect_files(tasks))
@@ -101,13 +107,15 @@ def main() -> None:
     n = len(paths)
     print(f"{'':34s}{'total s':>9s}{'ms/image':>10s}{'found':>7s}{'RMS px':>9s}")
     print(f"{'decode only (imread loop)':34s}{decode:9.2f}{1000 * decode / n:10.1f}")
+    print(f"{'rotvis detection, one process':34s}{one_time:9.2f}{1000 * one_time / n:10.1f}")
     print(f"{'rotvis detection (pool)':34s}{ours_time:9.2f}{1000 * ours_time / n:10.1f}"
           f"{ours_found:7d}{ours_rms:9.4f}")
     print(f"{'rotvis detection, from cache':34s}{cached_time:9.2f}{1000 * cached_time / n:10.1f}")
     print(f"{'plain findChessboardCornersSB':34s}{plain_time:9.2f}{1000 * plain_time / n:10.1f}"
           f"{plain_found:7d}{plain_rms:9.4f}")
-    print(f"rotvis / decode: {ours_time / decode:.2f}x (goal <= 1.5); "
-          f"SB / rotvis: {plain_time / ours_time:.1f}x (goal >= 10)")
+    print(f"one process each: rotvis / decode {one_time / decode:.2f}x (goal <= 1.5), "
+          f"SB / rotvis {plain_time / one_time:.1f}x (goal >= 10); the pool takes "
+          f"{ours_time / one_time:.2f} of one process's time")
 
 
 if __name__ == "__main__":

@@ -178,3 +178,17 @@ def test_corners_of_a_turning_view_are_unbiased():
         rolls.append((linear[1, 0] - linear[0, 1]) / 2)
     assert np.sqrt(np.mean(squares)) < 0.012
     assert abs(np.polyfit(np.radians(pans), rolls, 1)[0]) < 1e-5
+
+
+def test_a_board_of_another_size_is_named_at_once(tmp_path):
+    """A 9x6 declared where the board is 11x8: its size said (OpenCV's adaptive finder
+    alone spent 7 s an image looking for the 9x6)."""
+    from core.detection.points import NotFound, detect_target
+
+    rng = np.random.default_rng(3)
+    pose = board_views(SMALL, CHESSBOARD, 1, rng)[0]
+    path, _ = _render(tmp_path, SMALL, CHESSBOARD, pose, "board.png", rng)
+    gray = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
+    for declared, shown in (((9, 6), "11x8"), ((9, 12), "8x11")):
+        with pytest.raises(NotFound, match=f"the one in view shows {shown} inner corners"):
+            detect_target(gray, Target("chessboard", declared, 20.0))

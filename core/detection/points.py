@@ -81,15 +81,7 @@ def _find(gray: np.ndarray, target: Target,
 
     size = target.pattern_size
     if target.kind == "chessboard":
-        flags = (cv2.CALIB_CB_ADAPTIVE_THRESH | cv2.CALIB_CB_NORMALIZE_IMAGE
-                 | cv2.CALIB_CB_FAST_CHECK)
-        ok, corners = cv2.findChessboardCorners(gray, size, flags=flags)
-        if not ok and thorough:
-            ok, corners = cv2.findChessboardCornersSB(gray, size,
-                                                      flags=cv2.CALIB_CB_NORMALIZE_IMAGE)
-        if not ok:
-            raise NotFound(f"no {size[0]}x{size[1]} chessboard found")
-        return corners.reshape(-1, 2).astype(float), np.arange(target.point_count)
+        return _find_chessboard(gray, target, thorough), np.arange(target.point_count)
     if target.kind in ("circles", "acircles"):
         grid = cv2.CALIB_CB_SYMMETRIC_GRID if target.kind == "circles" else \
             cv2.CALIB_CB_ASYMMETRIC_GRID
@@ -102,6 +94,39 @@ def _find(gray: np.ndarray, target: Target,
                 return centres.reshape(-1, 2).astype(float), np.arange(target.point_count)
         raise NotFound(f"no {size[0]}x{size[1]} {target.kind} grid found")
     return _find_charuco(gray, target)
+
+
+def _find_chessboard(gray: np.ndarray, target: Target, thorough: bool) -> np.ndarray:
+    """The chessboard's corners (N, 2) px by OpenCV's finders.
+
+    OpenCV's classic finder with adaptive thresholds (rotvis's first choice) takes 7 s
+    on a 1.2-megapixel image when a chessboard of another size is in view (its search
+    over the squares explodes; a declared 9x6 board that was 11x8 took minutes for a
+    set), and milliseconds otherwise. So it runs only once the board's size is known to
+    be right: found on plain thresholds (milliseconds), or, failing that, the chessboard
+    in view (by the sector-based finder, a tenth of a second) having the declared size,
+    or none being in view. A chessboard of another size gives NotFound saying its size.
+    """
+    import cv2
+
+    size = target.pattern_size
+    fast = cv2.CALIB_CB_FAST_CHECK
+    adaptive = fast | cv2.CALIB_CB_ADAPTIVE_THRESH | cv2.CALIB_CB_NORMALIZE_IMAGE
+    right_size, _ = cv2.findChessboardCorners(gray, size, flags=fast)
+    if not right_size and thorough:
+        seen, _, layout = cv2.findChessboardCornersSBWithMeta(
+            gray, (3, 3), flags=cv2.CALIB_CB_NORMALIZE_IMAGE | cv2.CALIB_CB_LARGER)
+        if seen and sorted(layout.shape) != sorted(size):
+            a, b = sorted(layout.shape, reverse=size[0] >= size[1])
+            raise NotFound(f"no {size[0]}x{size[1]} chessboard found: the one in view shows "
+                           f"{a}x{b} inner corners (check the target's grid, or whether the "
+                           "board is whole in view)")
+    ok, corners = cv2.findChessboardCorners(gray, size, flags=adaptive)
+    if not ok and thorough:
+        ok, corners = cv2.findChessboardCornersSB(gray, size, flags=cv2.CALIB_CB_NORMALIZE_IMAGE)
+    if not ok:
+        raise NotFound(f"no {size[0]}x{size[1]} chessboard found")
+    return corners.reshape(-1, 2).astype(float)
 
 
 def _relaxed_blob_detector(shape: tuple[int, int]):
@@ -145,15 +170,21 @@ def _pixels_per_mm(points: np.ndarray, ids: np.ndarray, target: Target) -> np.nd
     """Each point's local image scale (N,): px per mm of board to its nearest grid neighbour."""
     cols = target.pattern_size[0]
     board = target.object_points()[:, :2]
-    index = {int(i): k for k, i in enumerate(ids)}
+    position = np.full(target.point_count, -1)
+    position[ids] = np.arange(len(ids))
     scale = np.full(len(ids), np.inf)
-    for k, i in enumerate(int(i) for i in ids):
-        for j in (i + 1, i + cols):
-            if j in index and (j == i + cols or (i + 1) % cols):
-                ratio = np.linalg.norm(points[index[j]] - points[k]) / np.linalg.norm(
-                    board[j] - board[i])
-                scale[k] = min(scale[k], ratio)
-                scale[index[j]] = min(scale[index[j]], ratio)
+    for step in (1, cols):  # the next point in its row, and in its column
+        first = ids[ids + step < target.point_count]
+        if step == 1:
+            first = first[(first + 1) % cols != 0]
+        second = first + step
+        both = position[second] >= 0
+        first, second = first[both], second[both]
+        a, b = position[first], position[second]
+        ratio = (np.linalg.norm(points[b] - points[a], axis=1)
+                 / np.linalg.norm(board[second] - board[first], axis=1))
+        np.minimum.at(scale, a, ratio)
+        np.minimum.at(scale, b, ratio)
     return scale
 
 
