@@ -20,6 +20,7 @@ import numpy as np
 import yaml
 
 from core.errors import InputError, SchemaError
+from core.workers import process_running
 
 
 def write_atomically(path: str | os.PathLike, data: str | bytes) -> None:
@@ -72,21 +73,11 @@ def remove_leftovers(folder: Path, prefix: str) -> None:
         return
     for entry in entries:
         pid = entry.name[len(prefix):].split(".", 1)[0]
-        if pid.isdigit() and not _running(int(pid)):
+        if pid.isdigit() and not process_running(int(pid)):
             if entry.is_dir() and not entry.is_symlink():
                 shutil.rmtree(entry, ignore_errors=True)
             else:
                 entry.unlink(missing_ok=True)
-
-
-def _running(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:  # another user's process
-        return True
-    return True
 
 
 MOST_IMAGE_BYTES = 1 << 30  # 1 GiB: far above any real image (100 megapixels of 16 bits: 200 MB)

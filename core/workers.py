@@ -17,6 +17,7 @@ import sys
 import threading
 import time
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
 WATCH_S = 1.0  # how often a worker looks whether rotvis is still there
 PR_SET_PDEATHSIG = 1  # prctl(2)
@@ -64,9 +65,18 @@ def _watch(parent: int, started_by: int) -> None:
     (rotvis, or the fork server) has ended and left it to another."""
     while True:
         time.sleep(WATCH_S)
-        if os.getppid() != started_by:
+        if os.getppid() != started_by or not process_running(parent):
             os._exit(1)
-        try:
-            os.kill(parent, 0)
-        except (ProcessLookupError, PermissionError):  # gone, or its pid another user's
-            os._exit(1)
+
+
+def process_running(pid: int) -> bool:
+    """Whether process `pid` runs: a zombie does not (a killed rotvis stays one while
+    its caller reads its output to the end, which the workers would hold open)."""
+    try:
+        os.kill(pid, 0)
+    except (ProcessLookupError, PermissionError):  # gone, or its pid another user's
+        return False
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except (OSError, IndexError):
+        return True  # no /proc (not Linux): kill's answer stands

@@ -1,10 +1,17 @@
 """Progress of long jobs on standard error: a bar on a terminal; otherwise (a log, a pipe)
 a line when a stage ends and, while one runs, a line at least every `heartbeat_s`
 seconds with its count and how long it has run, so that a log of a long fit shows it
-working."""
+working.
+
+The heartbeat is a timer signal (SIGALRM) handled in the main thread, not a thread: a
+thread would make process pools start their workers through a fork server instead of
+forking (core.workers), slower, and with a server that outlives a killed command.
+"""
 
 from __future__ import annotations
 
+import os
+import signal
 import sys
 import threading
 import time
@@ -28,17 +35,17 @@ class TerminalProgress:
         self.tty = self.stream.isatty()
         self.heartbeat_s = heartbeat_s
         self._open_line = False
-        self._lock = threading.Lock()
         self._current: Progress | None = None
         self._stage_since = self._said_at = time.monotonic()
-        self._stopped = threading.Event()
-        self._heartbeat: threading.Thread | None = None
+        self._writing = False
+        self._previous_handler = None
 
     def __call__(self, progress: Progress) -> None:
         if not self.enabled:
             return
         finished = bool(progress.total) and progress.done >= progress.total
-        with self._lock:
+        self._writing = True
+        try:
             if self.tty:
                 self._draw(progress, finished)
             else:
@@ -47,8 +54,10 @@ class TerminalProgress:
                 self._current = None if finished else progress
                 if finished:
                     self._say(f"{progress.stage}: {progress.done}/{progress.total}")
-                self._beat()
+                self._start_heartbeat()
             self.stream.flush()
+        finally:
+            self._writing = False
 
     def _draw(self, progress: Progress, finished: bool) -> None:
         filled = int(self.WIDTH * progress.done / progress.total) if progress.total else 0
@@ -63,22 +72,25 @@ class TerminalProgress:
         self.stream.write(line + "\n")
         self._said_at = time.monotonic()
 
-    def _beat(self) -> None:
-        """Start the heartbeat thread (once)."""
-        if self._heartbeat is None:
-            self._heartbeat = threading.Thread(target=self._beating, name="rotvis-progress",
-                                               daemon=True)
-            self._heartbeat.start()
+    def _start_heartbeat(self) -> None:
+        """Arm the timer (once; only the main thread can take signals)."""
+        if (self._previous_handler is not None or not hasattr(signal, "setitimer")
+                or threading.current_thread() is not threading.main_thread()):
+            return
+        self._previous_handler = signal.signal(signal.SIGALRM, self._on_alarm)
+        signal.setitimer(signal.ITIMER_REAL, self.heartbeat_s / 4, self.heartbeat_s / 4)
 
-    def _beating(self) -> None:
-        while not self._stopped.wait(self.heartbeat_s / 4):
-            with self._lock:
-                now = time.monotonic()
-                running = self._current
-                if running is not None and now - self._said_at >= self.heartbeat_s:
-                    self._say(f"{running.stage}: {running.done}/{running.total} "
-                              f"({now - self._stage_since:.0f} s)")
-                    self.stream.flush()
+    def _on_alarm(self, signum, frame) -> None:
+        running, now = self._current, time.monotonic()
+        if running is None or self._writing or now - self._said_at < self.heartbeat_s:
+            return
+        line = (f"{running.stage}: {running.done}/{running.total} "
+                f"({now - self._stage_since:.0f} s)\n")
+        try:  # straight to the file: the handler may interrupt a write of the stream's own
+            os.write(self.stream.fileno(), line.encode())
+        except (AttributeError, OSError, ValueError):  # no file under it (a test's buffer)
+            self.stream.write(line)
+        self._said_at = now
 
     def end_line(self) -> None:
         if self._open_line:
@@ -87,9 +99,9 @@ class TerminalProgress:
 
     def close(self) -> None:
         """Stop the heartbeat and end an open line."""
-        self._stopped.set()
-        if self._heartbeat is not None:
-            self._heartbeat.join()
-        with self._lock:
-            self._current = None
-            self.end_line()
+        if self._previous_handler is not None:
+            signal.setitimer(signal.ITIMER_REAL, 0, 0)
+            signal.signal(signal.SIGALRM, self._previous_handler)
+            self._previous_handler = None
+        self._current = None
+        self.end_line()
