@@ -197,6 +197,35 @@ class _Model:
         return np.concatenate([self.pixel_residuals(p) / self.noise_px,
                                p[self.base:] / self.reading_noise_deg])
 
+    def jacobian(self, p: np.ndarray):
+        """d residuals / d p (scipy sparse), by forward differences in as few evaluations
+        as its sparsity allows: the board's pose and the axis reach every pixel residual
+        (one evaluation each), but a frame's reading error only its frame's residuals and
+        its own prior, so that all of them are stepped at once. A dense Jacobian of one
+        evaluation per unknown made the fit grow as the cube of the frames (400 frames:
+        460 s and 1.8 GB)."""
+        from scipy import sparse
+
+        at = self.residuals(p)
+        columns = []
+        for i in range(self.base):
+            q = p.copy()
+            q[i] += _step(p[i])
+            columns.append((self.residuals(q) - at) / _step(p[i]))
+        steps = np.array([_step(x) for x in p[self.base:]])
+        q = p.copy()
+        q[self.base:] += steps
+        moved = self.residuals(q) - at
+        counts = np.cumsum([0] + [2 * len(v.ids) for v in self.views])
+        rows = [np.append(np.arange(a, b), counts[-1] + k)
+                for k, (a, b) in enumerate(zip(counts[:-1], counts[1:], strict=True))]
+        frame = np.concatenate([np.full(len(r), k) for k, r in enumerate(rows)])
+        rows = np.concatenate(rows)
+        readings = sparse.csr_matrix((moved[rows] / steps[frame], (rows, frame)),
+                                     shape=(at.size, len(self.views)))
+        return sparse.hstack([sparse.csr_matrix(np.column_stack(columns)), readings],
+                             format="csr")
+
 
 def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
               start: OffsetEstimate | None = None,
@@ -226,7 +255,8 @@ def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
     reading = ReadingNoise(len(views), reading_noise_deg)
     for _ in range(NOISE_ROUNDS):
         model = _Model(camera, target, views, start.axis, noise_px, reading.value)
-        fit = least_squares(model.residuals, p, method="lm", x_scale="jac")
+        fit = least_squares(model.residuals, p, jac=model.jacobian, method="trf",
+                            x_scale="jac", tr_solver="lsmr")
         p = fit.x
         pixels = model.pixel_residuals(p)
         inverse = _covariance(fit.jac, 1.0)
@@ -241,7 +271,7 @@ def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
         if settled:
             break
     model = _Model(camera, target, views, start.axis, noise_px, reading.value)
-    covariance = _covariance(_numeric_jacobian(model.residuals, p), 1.0)
+    covariance = _covariance(model.jacobian(p), 1.0)
     _, axis, errors = model.unpack(p)
     distance_std, azimuth_std = _derived_std(model, p, covariance)
     counts = np.cumsum([0] + [2 * len(v.ids) for v in views])
@@ -254,8 +284,10 @@ def joint_fit(camera: CameraModel, target: Target, views: list[OffsetView],
                                               zip(views, errors, strict=True)})
 
 
-def _covariance(jacobian: np.ndarray, sigma2: float) -> np.ndarray:
+def _covariance(jacobian, sigma2: float) -> np.ndarray:
+    """sigma2 (J^T J)^-1 of a dense or scipy sparse Jacobian J."""
     information = jacobian.T @ jacobian
+    information = information.toarray() if hasattr(information, "toarray") else information
     try:
         return sigma2 * np.linalg.inv(information)
     except np.linalg.LinAlgError:
@@ -290,18 +322,22 @@ def cramer_rao_distance_std(camera: CameraModel, target: Target, axis: Axis, boa
                    max(reading_noise_deg, READING_NOISE_FLOOR_DEG))
     p = np.concatenate([cv2.Rodrigues(board0.R)[0].ravel(), board0.t, np.zeros(4),
                         np.zeros(len(views))])
-    covariance = _covariance(_numeric_jacobian(model.residuals, p), 1.0)
+    covariance = _covariance(model.jacobian(p), 1.0)
     return _derived_std(model, p, covariance)[0]
+
+
+def _step(value: float) -> float:
+    """The forward-difference step of an unknown at `value`."""
+    return 1e-6 * max(1.0, abs(value))
 
 
 def _numeric_jacobian(function, p: np.ndarray) -> np.ndarray:
     base = function(p)
     columns = []
     for i in range(p.size):
-        step = 1e-6 * max(1.0, abs(p[i]))
         q = p.copy()
-        q[i] += step
-        columns.append((function(q) - base) / step)
+        q[i] += _step(p[i])
+        columns.append((function(q) - base) / _step(p[i]))
     return np.column_stack(columns)
 
 
