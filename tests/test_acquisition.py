@@ -71,6 +71,26 @@ def test_an_interrupted_acquisition_resumes(tmp_path):
     assert all((folder / f.image).stat().st_size > 1000 for f in whole.frames)
 
 
+def test_a_rerun_with_another_sequence_says_so_and_keeps_the_set(tmp_path):
+    """A finished set, then the sweep edited (every 1 deg instead of 2): the rerun had
+    taken nothing and kept the old sweep without a word."""
+    turntable = sim_turntable()
+    cameras = {"main": TwinLiveCamera("main", "wall", turntable, {"pan": "pan",
+                                                                 "tilt": "tilt"})}
+    folder = tmp_path / "set"
+    run_job(acquire(load_sequence(_sequence(tmp_path)), folder, turntable, cameras))
+    before = (folder / "imageset.yaml").read_bytes()
+    edited = load_sequence(_sequence(tmp_path, shots=[
+        {"role": "offset", "target": "wall", "cameras": ["main"],
+         "pan_deg": {"from": -4, "to": 4, "step": 1}}]))
+    with pytest.raises(InputError, match=r"the sequence changed since this set was taken "
+                       r"\(img/offset_main_0001.png: pan -2 deg there, -3 now and 3 more\): "
+                       "acquire into a new folder"):
+        run_job(acquire(edited, folder, turntable, cameras))
+    assert (folder / "imageset.yaml").read_bytes() == before
+    run_job(acquire(load_sequence(_sequence(tmp_path)), folder, turntable, cameras))
+
+
 def test_a_camera_that_fails_keeps_the_frames_taken(tmp_path):
     sequence = load_sequence(_sequence(tmp_path))
     turntable = sim_turntable()

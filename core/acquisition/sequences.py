@@ -269,6 +269,7 @@ def acquire(sequence: Sequence, folder: str | os.PathLike, turntable, cameras: d
                             {name: CameraEntry() for name in sequence.cameras})
     if simulated:
         imageset.extra["simulated"] = {"acquired": "from the digital twin"}
+    _check_same_sequence(imageset, sequence, folder)
     listed = {f.image for f in imageset.frames}
     todo = [s for s in sequence.shots if not all(s.image(c) in listed for c in s.cameras)]
     axes = sequence.turntable["axes"]
@@ -292,6 +293,37 @@ def acquire(sequence: Sequence, folder: str | os.PathLike, turntable, cameras: d
         done += 1
         yield Progress("acquiring", done, len(sequence.shots), shot.image(shot.cameras[0]))
     return manifest
+
+
+SAME_READING_DEG = 0.05  # a shot taken again reads back within this of the first time
+
+
+def _check_same_sequence(imageset: ImageSet, sequence: Sequence, folder: Path) -> None:
+    """InputError when a shot the set already holds was taken otherwise than the sequence
+    now says (another angle, target, role or position): a rerun would keep the old
+    shots as if they were the new ones."""
+    frames = {f.image: f for f in imageset.frames}
+    changed = []
+    for shot in sequence.shots:
+        for camera in shot.cameras:
+            frame = frames.get(shot.image(camera))
+            if frame is None:
+                continue
+            now = (shot.role, shot.target, shot.position)
+            then = (frame.role, frame.target, frame.position)
+            moved = [f"{axis} {taken:g} deg there, {planned:g} now"
+                     for axis, taken, planned in (("pan", frame.pan_deg, shot.pan_deg),
+                                                  ("tilt", frame.tilt_deg, shot.tilt_deg))
+                     if taken is not None and abs(taken - planned) > SAME_READING_DEG]
+            if now != then or moved:
+                changed.append(f"{shot.image(camera)}: " + ("; ".join(moved) if moved else
+                               f"{'/'.join(map(str, then))} there, {'/'.join(map(str, now))}"
+                               " now"))
+    if changed:
+        more = f" and {len(changed) - 1} more" if len(changed) > 1 else ""
+        raise InputError(f"the sequence changed since this set was taken ({changed[0]}{more}):"
+                         " acquire into a new folder (the images taken stay as they are)",
+                         str(folder))
 
 
 def acquire_per_target(sequence: Sequence, folder: str | os.PathLike, turntable,
