@@ -28,7 +28,9 @@ def test_the_loop_puts_the_optical_centre_on_the_axis():
                            list(np.arange(-10.0, 10.5, 2.0)), tolerance_mm=0.3,
                            max_steps=4, settle_s=0.0))
     assert result.converged and result.distance_mm <= 0.3
-    assert result.log[0]["distance_mm"] == pytest.approx(82.02, abs=0.5)
+    first = result.log[0]
+    true_mm = camera.rig.turntable.pan.distance_to(np.zeros(3))  # before any move
+    assert abs(first["distance_mm"] - true_mm) < 4 * first["distance_std_mm"]
     assert 2 <= len(result.log) <= 4  # one move does most of it
     # the truth: how far the moved optical centre now is from the twin's pan axis
     shift = camera.shift_mm()
@@ -79,5 +81,5 @@ def test_rotvis_align_on_the_simulated_rig(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "aligned: " in out
     log = yaml.safe_load((tmp_path / "alignment_log.yaml").read_text())["measurements"]
-    assert log[0]["distance_mm"] == pytest.approx(82.02, abs=0.5)
+    assert abs(log[0]["distance_mm"] - 82.019) < 4 * log[0]["distance_std_mm"]  # the twin's
     assert log[-1]["distance_mm"] < 0.5

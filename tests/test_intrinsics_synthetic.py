@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import cv2
 import numpy as np
 import pytest
@@ -52,15 +54,21 @@ def test_known_intrinsics_are_recovered():
 
 
 def test_reported_uncertainty_is_honest():
-    """Over repeated noisy runs, the spread of fx matches its reported standard deviation."""
-    rng = np.random.default_rng(11)
-    fx, reported = [], []
-    for _ in range(12):
-        result = calibrate_intrinsics(observations(rng, views=10, noise_px=0.3))
-        fx.append(result.camera.camera_matrix[0, 0])
-        reported.append(result.camera_matrix_std_px["fx"])
-    ratio = np.std(fx, ddof=1) / np.mean(reported)
-    assert 0.5 < ratio < 2.0, ratio  # poses differ per run, so only the order of magnitude
+    """Over 40 runs of the same ten poses, each with fresh noise, the spread of fx, fy,
+    cx and cy is their reported standard deviation: 0.8 to 1.25 (the spread of 40 is
+    good to about 11 %; poses drawn anew per run had left only the order of magnitude)."""
+    exact = observations(np.random.default_rng(11), views=10, noise_px=0.0)
+    rng = np.random.default_rng(12)
+    found, reported = [], []
+    for _ in range(40):
+        noisy = [(replace(d, points_px=d.points_px + rng.normal(0, 0.3, d.points_px.shape)), t)
+                 for d, t in exact]
+        result = calibrate_intrinsics(noisy)
+        k = result.camera.camera_matrix
+        found.append([k[0, 0], k[1, 1], k[0, 2], k[1, 2]])
+        reported.append([result.camera_matrix_std_px[n] for n in ("fx", "fy", "cx", "cy")])
+    ratio = np.std(found, axis=0, ddof=1) / np.sqrt(np.mean(np.square(reported), axis=0))
+    assert np.all((ratio > 0.8) & (ratio < 1.25)), ratio
 
 
 def test_outliers_are_rejected_worst_first():

@@ -84,7 +84,9 @@ def test_closed_form_holds_only_in_its_geometry():
 
 
 def test_joint_fit_reaches_the_bound_and_is_honest():
-    """Seed 000's geometry, -12..12 deg in 1.5 deg steps: the bound is about 0.029 mm."""
+    """Seed 000's geometry, -12..12 deg in 1.5 deg steps: the bound is about 0.029 mm.
+    Over 40 seeded runs the errors' spread is the bound's (the RMS of 40 errors is
+    good to about 11 %: 0.8 to 1.25 is two of that) and the reported sigma's too."""
     axis = Axis([0, -1.0, 0], [0, 0, -50.0])
     readings = np.arange(-12, 12.01, 1.5)
     board0 = board_facing(BOARD, [0, 0, 850], [0, 0, 0])
@@ -92,13 +94,14 @@ def test_joint_fit_reaches_the_bound_and_is_honest():
     assert bound == pytest.approx(0.029, abs=0.002)
     rng = np.random.default_rng(4)
     errors, reported = [], []
-    for _ in range(12):
+    for _ in range(40):
         views, _ = _views(axis, readings, rng)
         fit = joint_fit(CAMERA, BOARD, views, reading_noise_deg=0.0)
         errors.append(fit.distance_mm - 50.0)
         reported.append(fit.distance_std_mm)
-    assert np.sqrt(np.mean(np.square(errors))) < 2.0 * bound  # 12 runs: a loose check
-    assert np.mean(reported) == pytest.approx(bound, rel=0.2)
+    spread = np.sqrt(np.mean(np.square(errors)))
+    assert 0.8 < spread / bound < 1.25  # reaches the bound
+    assert 0.8 < spread / np.mean(reported) < 1.25  # honest
 
 
 def test_methods_in_any_direction():
