@@ -252,3 +252,19 @@ def test_batch_rig_and_axes_on_the_twin(tmp_path, capsys, rendered):
     error = capsys.readouterr().err.strip()
     assert error.count("\n") == 0 and "the tilt sweep covers 10.0 deg of the circle" in error
     assert not (tmp_path / "short_calib.yaml").exists()
+    # one tilt shot's reading 6 deg off what its images show: named and left out
+    manifest = yaml.safe_load((folder / "imageset.yaml").read_text())
+    wrong = sorted({f["shot"] for f in manifest["frames"] if f["role"] == "axis-tilt"})[4]
+    for frame in manifest["frames"]:
+        if frame["shot"] == wrong:
+            frame["tilt_deg"] += 6.0
+    (folder / "wrong.yaml").write_text(yaml.safe_dump(manifest))
+    fixed = tmp_path / "wrong_calib.yaml"
+    assert main(["axes", str(folder / "wrong.yaml"), "-o", str(fixed), "--calib", str(out),
+                 "-q"]) == 0
+    said = [line for line in capsys.readouterr().err.splitlines()
+            if "from the turn its image shows" in line]
+    assert said and all(f"shot {wrong} left out" in line for line in said)
+    tilt = yaml.safe_load(fixed.read_text())["turntable"]["tilt"]
+    real = Axis(truth["turntable"]["tilt"]["direction"], truth["turntable"]["tilt"]["point"])
+    assert direction_error_deg(Axis(tilt["direction"], tilt["point"]), real) < 0.02

@@ -61,6 +61,15 @@ def test_intrinsics_from_the_simulated_rig_to_calibration_yaml(window, qtbot, tm
     assert f"fx: {results.table.item(0, 1).text()}" in shown
     assert "simulated" in results.written.text()
     assert run.result is not None
+    import yaml
+
+    saved = yaml.safe_load((tmp_path / "project" / "calibration.yaml").read_text())
+    found = saved["cameras"]["main"]
+    truth = next((tmp_path / "project" / "sets").glob("*/truth.yaml"))
+    true = yaml.safe_load(truth.read_text())["cameras"]["main"]["camera_matrix"]
+    sigmas = found["focal_std_px"] + found["principal_point_std_px"]
+    for (i, j), sigma in zip(((0, 0), (1, 1), (0, 2), (1, 2)), sigmas, strict=True):
+        assert abs(found["camera_matrix"][i][j] - true[i][j]) < 4 * sigma  # the twin's truth
     export = wizard.button(QtWidgets.QWizard.CustomButton1)
     assert export.isVisible()  # the last page offers the export dialog
     export.click()
@@ -234,7 +243,8 @@ def test_offset_sweep_result_and_alignment_on_the_simulated_rig(window, qtbot,
     result = wizard.page(2)
     assert "from the pan axis" in result.summary.text()
     written = yaml.safe_load((window.project / "calibration.yaml").read_text())
-    assert abs(written["offset"]["distance_mm"] - 82.02) < 0.5
+    offset = written["offset"]
+    assert abs(offset["distance_mm"] - 82.019) < 4 * offset["distance_std_mm"]  # the twin's
     assert not result.align_button.isHidden() and result.verify_button.isHidden()
     assert result.instructions.isHidden()  # a motorized stage: no hand moves to describe
     qtbot.mouseClick(result.align_button, QtCore.Qt.LeftButton)

@@ -22,7 +22,7 @@ from core.errors import InputError
 from core.geometry.kinematics import Axis, Pose
 from core.jobs import Job, Progress
 from core.pipeline.context import StepContext, StepInputs
-from core.pipeline.frames import detect_frames, one_target
+from core.pipeline.frames import detect_frames, one_target, readings_checked
 from core.pipeline.step import StepResult
 from core.pipeline.summary import (
     Figure,
@@ -67,7 +67,10 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     target = one_target(imageset, [f.target for f in frames], "axis")
     detected = yield from detect_frames(imageset, frames, "detecting the turntable's board",
                                         options.workers, options.cache_folder, cameras=models)
-    result = StepResult(sections=[], warnings=list(detected.warnings),
+    kept, contradicted = readings_checked(imageset, detected.found, models,
+                                          {"axis-pan": "pan", "axis-tilt": "tilt"})
+    detected = replace(detected, found=kept)
+    result = StepResult(sections=[], warnings=list(detected.warnings) + contradicted,
                         detections=detected.detections)
     yield Progress("fitting the axes", 0, 1)
     views = {role: [AxisView(f.camera, f.image, f.shot, f.pan_deg, f.tilt_deg, d.ids,

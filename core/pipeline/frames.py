@@ -98,3 +98,41 @@ def display_path(path: Path) -> str:
         return os.path.relpath(path)
     except ValueError:
         return str(path)
+
+
+def readings_checked(imageset: ImageSet, found: list[tuple[Frame, Detection]],
+                     cameras: dict[str, CameraModel], axis_of_role: dict[str, str]
+                     ) -> tuple[list[tuple[Frame, Detection]], list[str]]:
+    """The frames whose reading agrees with the turn their images show, and a warning for
+    each frame left out (`core.procedures.reading_check`): the frames of each role in
+    `axis_of_role` (a sweep about that axis, "pan" or "tilt") are checked against each
+    other, camera by camera and at each reading of the other axis; a shot one camera
+    contradicts leaves with all its frames."""
+    from core.geometry.pnp import board_pose
+    from core.procedures.reading_check import readings_off_the_images
+
+    groups: dict[tuple, list[tuple[Frame, Detection]]] = {}
+    for frame, detection in found:
+        axis = axis_of_role.get(frame.role)
+        if axis is not None and frame.camera in cameras:
+            other = frame.tilt_deg if axis == "pan" else frame.pan_deg
+            key = (frame.role, frame.camera, round(other or 0.0, 2))
+            groups.setdefault(key, []).append((frame, detection))
+    contradicted: dict = {}
+    for (role, camera, _), mine in groups.items():
+        axis = axis_of_role[role]
+        poses = [board_pose(cameras[camera], imageset.targets[f.target], d.ids, d.points_px)
+                 for f, d in mine]
+        off = readings_off_the_images(poses, [getattr(f, f"{axis}_deg") for f, _ in mine])
+        for index, disagreement in off.items():
+            frame = mine[index][0]
+            contradicted.setdefault((frame.role, frame.shot if frame.shot is not None
+                                     else frame.image), (frame, axis, disagreement))
+    warnings = [f"{display_path(imageset.path_of(frame.image))}: its reading {axis}_deg "
+                f"{getattr(frame, f'{axis}_deg'):g} is {disagreement:.1f} deg from the turn "
+                "its image shows against the other frames; "
+                + ("frame left out" if frame.shot is None else f"shot {frame.shot} left out")
+                for frame, axis, disagreement in contradicted.values()]
+    kept = [(f, d) for f, d in found
+            if (f.role, f.shot if f.shot is not None else f.image) not in contradicted]
+    return kept, warnings

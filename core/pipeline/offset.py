@@ -12,7 +12,7 @@ from core.calibration.offset import ClosedForm, OffsetCheck, OffsetFigures, Offs
 from core.errors import InputError
 from core.jobs import Job, Progress
 from core.pipeline.context import StepContext, StepInputs
-from core.pipeline.frames import detect_frames, display_path
+from core.pipeline.frames import detect_frames, readings_checked
 from core.pipeline.step import StepResult
 from core.pipeline.summary import (
     Figure,
@@ -61,7 +61,8 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     detected = yield from detect_frames(imageset, frames, "detecting the offset board",
                                         options.workers, options.cache_folder,
                                         cameras={names[0]: camera})
-    found, contradicted = _readings_checked(imageset, camera, target, detected.found)
+    found, contradicted = readings_checked(imageset, detected.found, {names[0]: camera},
+                                           dict.fromkeys(ROLES, "pan"))
     result = StepResult(sections=[], warnings=list(detected.warnings) + contradicted,
                         detections=detected.detections, used=found)
     views = {role: [OffsetView(f.image, f.pan_deg, d.ids, d.points_px)
@@ -256,23 +257,3 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
                 if offset.method else ""))
     return [Summary("offset", title, offset, tuple(figures), tuple(notes), tuple(tables),
                     series)]
-
-
-def _readings_checked(imageset, camera, target, found: list) -> tuple[list, list[str]]:
-    """The frames whose pan reading agrees with the turn their images show (each sweep,
-    before and after the move, on its own), and a warning for each left out."""
-    from core.geometry.pnp import board_pose
-    from core.procedures.reading_check import readings_off_the_images
-
-    left_out, warnings = set(), []
-    for role in ROLES:
-        mine = [(f, d) for f, d in found if f.role == role]
-        poses = [board_pose(camera, target, d.ids, d.points_px) for _, d in mine]
-        off = readings_off_the_images(poses, [f.pan_deg for f, _ in mine])
-        for index, disagreement in off.items():
-            frame = mine[index][0]
-            left_out.add(frame.image)
-            warnings.append(f"{display_path(imageset.path_of(frame.image))}: its reading "
-                            f"pan_deg {frame.pan_deg:g} is {disagreement:.1f} deg from the turn "
-                            "its image shows against the other frames; frame left out")
-    return [(f, d) for f, d in found if f.image not in left_out], warnings
