@@ -35,7 +35,8 @@ def test_the_loop_puts_the_optical_centre_on_the_axis():
     # the truth: how far the moved optical centre now is from the twin's pan axis
     shift = camera.shift_mm()
     assert camera.rig.turntable.pan.distance_to(shift) < 0.3
-    assert result.log[0]["left_for_the_operator_mm"]["y"] == pytest.approx(0.0, abs=0.5)
+    true_y = camera.rig.turntable.pan.foot(np.zeros(3))[1]  # what the x-z stage cannot move
+    assert abs(first["left_for_the_operator_mm"]["y"] - true_y) < 4 * first["distance_std_mm"]
 
 
 def test_steps_run_out_and_everything_is_logged():

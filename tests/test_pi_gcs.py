@@ -106,6 +106,16 @@ def test_a_controller_that_stops_answering(server, controller):
     assert controller.position("1") == 0.0  # and it recovers when it answers again
 
 
+def test_a_controller_answering_noise_from_the_start_is_refused_at_connect(server,
+                                                                          controller):
+    """It had been accepted, its noise taken for an axis name."""
+    controller.close()
+    server.emulator.garbage = True
+    with pytest.raises(DeviceError, match="answer to SAI. names no axes") as raised:
+        open_controller("pi-gcs", server.port)
+    assert raised.value.said == "\\x15#?!@\\xff"
+
+
 def test_a_controller_that_answers_garbage(server, controller):
     server.emulator.garbage = True
     with pytest.raises(DeviceError, match="not axis=value") as raised:

@@ -10,11 +10,14 @@ for linear ones.
 
 from __future__ import annotations
 
+import re
 import time
 
 from core.acquisition.motion import AxisLimits
 from core.errors import DeviceError, InputError
 from devices.transport.line_transport import LineTransport
+
+AXIS_NAME = re.compile(r"[A-Za-z0-9_]{1,16}")  # what GCS calls an axis identifier
 
 # the controller's own words for the error numbers it sets most (GCS 2 manuals)
 ERROR_TEXTS = {
@@ -44,9 +47,10 @@ class PiGcsController:
         except DeviceError:
             self._line.close()
             raise
-        if not self._axes:
+        if not self._axes or not all(AXIS_NAME.fullmatch(a) for a in self._axes):
             self._line.close()
-            raise DeviceError(self.name, "the controller reports no axes")
+            raise DeviceError(self.name, "the controller's answer to SAI? names no axes",
+                              said=" / ".join(self._axes) or None)
         self._limits: dict[str, AxisLimits] = {}
 
     # --- the protocol ------------------------------------------------------------------
