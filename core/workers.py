@@ -74,8 +74,10 @@ def process_running(pid: int) -> bool:
     its caller reads its output to the end, which the workers would hold open)."""
     try:
         os.kill(pid, 0)
-    except (ProcessLookupError, PermissionError):  # gone, or its pid another user's
+    except ProcessLookupError:
         return False
+    except PermissionError:  # another user's process: it runs
+        return True
     try:
         return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
     except (OSError, IndexError):
