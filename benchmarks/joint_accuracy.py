@@ -56,7 +56,8 @@ INTRINSICS = ("fx", "fy", "cx", "cy")
 @contextmanager
 def true_corners(sigma_px: float):
     """While inside, the steps' detections of chessboards are their corners' true
-    projections plus white noise of `sigma_px` (seeded by the image's name)."""
+    projections plus white noise of `sigma_px` (seeded by the set's and the image's
+    names: the seeds' sets name their images alike)."""
     import core.pipeline.frames as frames
     from core.geometry.kinematics import Pose
 
@@ -79,7 +80,7 @@ def true_corners(sigma_px: float):
                             poses[image]["board_in_camera"]["t"])
                 uv = truth.cameras[cameras[image]].model.project(
                     pose.apply(target.object_points()[detection.ids]))
-                rng = np.random.default_rng(list(image.encode()))
+                rng = np.random.default_rng(list(f"{folder.name}/{image}".encode()))
                 detection = replace(detection, points_px=uv + rng.normal(0, sigma_px, uv.shape))
             out.append(detection)
         return out
