@@ -209,3 +209,22 @@ def test_the_rig_as_it_stands_once_the_main_camera_moved():
             np.testing.assert_allclose(seen.t, board.t, atol=1e-9)
     assert moved.turntable.pan.distance_to(np.zeros(3)) == pytest.approx(
         rig.turntable.pan.distance_to(shift), abs=1e-9)
+
+
+def test_a_new_simulation_replaces_only_a_simulated_set(tmp_path):
+    """Over a simulated set: its images replaced, a calibration made from it kept, no
+    folder left beside it. Over anything else (a raw set, a photograph): refused."""
+    folder = tmp_path / "set"
+    run_job(simulate("offset", folder, seed=5, options=SMALL_SWEEP))
+    (folder / "calibration.yaml").write_text("mine")
+    first = (folder / "truth.yaml").read_bytes()
+    run_job(simulate("offset", folder, seed=6, options=SMALL_SWEEP))
+    assert (folder / "truth.yaml").read_bytes() != first
+    assert (folder / "calibration.yaml").read_text() == "mine"
+    assert [p.name for p in tmp_path.iterdir()] == ["set"]
+    raw = tmp_path / "raw"
+    raw.mkdir()
+    (raw / "photo.jpg").write_bytes(b"\xff\xd8")
+    with pytest.raises(InputError, match="holds files that are not a simulated image set"):
+        run_job(simulate("offset", raw, seed=5, options=SMALL_SWEEP))
+    assert [p.name for p in raw.iterdir()] == ["photo.jpg"]

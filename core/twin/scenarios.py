@@ -387,16 +387,18 @@ SET_ENTRIES = ("imageset.yaml", TRUTH_FILE, "rig.yaml", "img")  # what simulate 
 def _swap_in(work: Path, folder: Path) -> None:
     """Put the finished set `work` at `folder`; of the simulated set there, what it had
     written is removed and everything else (a calibration or report made from it) is
-    kept in the new folder (its provenance then says that its images changed)."""
+    kept in the new folder (its provenance then says that its images changed). The old
+    folder is put aside under a name no cleanup takes, so that an interruption part way
+    loses nothing of it."""
     if not folder.exists():
         os.rename(work, folder)
         return
-    for entry in folder.iterdir():
-        if entry.name not in SET_ENTRIES and not (work / entry.name).exists():
-            os.rename(entry, work / entry.name)
-    old = folder.with_name(f".{folder.name}.{os.getpid()}.replaced")
+    old = folder.with_name(f".{folder.name}.replaced-{os.getpid()}")
     os.rename(folder, old)
     os.rename(work, folder)
+    for entry in old.iterdir():
+        if entry.name not in SET_ENTRIES and not (folder / entry.name).exists():
+            os.rename(entry, folder / entry.name)
     shutil.rmtree(old, ignore_errors=True)
 
 
