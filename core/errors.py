@@ -49,6 +49,16 @@ class Cancelled(RotvisError):
     """A long job was cancelled by its caller between two steps."""
 
 
+class Stopped(Cancelled):
+    """The operator stopped every axis: the move under way ended where the axes halted,
+    and no axis of `device` moves again until motion is allowed again."""
+
+    def __init__(self, device: str, axis: str | None = None):
+        self.device, self.axis = device, axis
+        moved = f"axis {axis}" if axis else "the axes"
+        super().__init__(f"{device}: {moved} stopped by the operator")
+
+
 class StaleInput(InputError):
     """A step was given a section that no longer holds (its inputs changed after it was
     computed): `label` names the section, `because` and `since` say why and since when,

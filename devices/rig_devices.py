@@ -12,7 +12,7 @@ operator holding it instead.
 from __future__ import annotations
 
 from core.acquisition.hardware import HardwareConfig
-from core.errors import InputError
+from core.errors import DeviceError, InputError
 from devices.cameras.opencv import OpenCvCamera
 from devices.cameras.twin import TwinHandheldCamera, TwinLiveCamera, stage_shift_mm
 from devices.registry import open_controller
@@ -85,6 +85,28 @@ class RigDevices:
         if self.stage is None:
             return self.rig
         return self.rig.with_main_camera_moved(stage_shift_mm(self.stage, self.stage_axes))
+
+    @property
+    def controllers(self) -> list:
+        """The rig's motion controllers: the turntable's, and the stage's if it has one."""
+        return [c for c in (self.turntable, self.stage) if c is not None]
+
+    def stop_all(self) -> list[str]:
+        """Halt every axis of every controller now, from any thread (a move under way in
+        another thread raises `core.errors.Stopped`, and so does every later one until
+        `allow_motion`); the controllers that could not be told, as sentences."""
+        failed = []
+        for controller in self.controllers:
+            try:
+                controller.stop()
+            except DeviceError as exc:
+                failed.append(str(exc))
+        return failed
+
+    def allow_motion(self) -> None:
+        """The operator starts motion again after `stop_all`."""
+        for controller in self.controllers:
+            controller.allow_motion()
 
     def close(self) -> None:
         for device in [*self._opened.values(), self.turntable, self.stage]:

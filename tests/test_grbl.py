@@ -66,6 +66,7 @@ def test_stop_in_the_middle_of_a_move_keeps_the_position(controller):
     time.sleep(0.2)
     assert -300 < here < -5 and controller.position("X") == here
     assert controller.status()["state"] == "Idle"  # a feed hold first: no alarm
+    controller.allow_motion()  # nothing moves after a stop until the operator says so
     assert controller.move_to("X", -10.0) == pytest.approx(-10.0)
 
 

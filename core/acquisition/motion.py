@@ -10,10 +10,11 @@ the controller's words; a move is confirmed by reading the position back.
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 from typing import Protocol
 
-from core.errors import InputError
+from core.errors import InputError, Stopped
 
 
 @dataclass(frozen=True)
@@ -33,6 +34,31 @@ class AxisLimits:
             raise InputError(f"axis {axis}: {value:g} {self.unit} is past its limits "
                              f"({self.low:g} to {self.high:g} {self.unit}); nothing moved",
                              device)
+
+
+class StopLatch:
+    """The operator's Stop as a controller keeps it. Pressed from any thread, it makes the
+    move under way (in another thread) and every move asked for later raise
+    `core.errors.Stopped`, until the operator allows motion again (`release`): a job
+    that goes on after a Stop moves nothing."""
+
+    def __init__(self) -> None:
+        self._pressed = threading.Event()
+
+    def press(self) -> None:
+        self._pressed.set()
+
+    def release(self) -> None:
+        self._pressed.clear()
+
+    @property
+    def pressed(self) -> bool:
+        return self._pressed.is_set()
+
+    def check(self, device: str, axis: str | None) -> None:
+        """Stopped naming `device` and `axis` while pressed."""
+        if self._pressed.is_set():
+            raise Stopped(device, axis)
 
 
 class MotionController(Protocol):
@@ -59,7 +85,11 @@ class MotionController(Protocol):
         """Find the axis's reference (its home) and wait until it is done."""
 
     def stop(self) -> None:
-        """Stop every axis now."""
+        """Stop every axis now, from any thread: a move waited for in another thread
+        raises `core.errors.Stopped`, and so does every later one until `allow_motion`."""
+
+    def allow_motion(self) -> None:
+        """Let the axes move again after `stop` (the operator asked for it)."""
 
     def status(self) -> dict:
         """What the controller reports about itself and its axes, for display."""

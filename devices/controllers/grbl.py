@@ -11,10 +11,11 @@ in (`unit`: degrees for a turntable's rotary axes).
 from __future__ import annotations
 
 import re
+import threading
 import time
 
-from core.acquisition.motion import AxisLimits
-from core.errors import DeviceError, InputError
+from core.acquisition.motion import AxisLimits, StopLatch
+from core.errors import DeviceError, InputError, Stopped
 from devices.transport.line_transport import LineTransport
 
 # the controller's own words (GRBL 1.1 interface documentation), for the codes a
@@ -46,12 +47,18 @@ class GrblController:
     """A connected GRBL controller (implements `core.acquisition.motion.MotionController`)
     over `line`, which it owns from then on: `close()` closes it, and so does a failed
     connect (soft reset and banner, `$$`). `unit` is the axes' as the controller is set
-    up ("deg" for a turntable); the name in messages is the line's `device`."""
+    up ("deg" for a turntable); the name in messages is the line's `device`.
+
+    One exchange (a line and its answer, a status report) at a time: `stop` may come
+    from another thread while a move is waited for."""
 
     def __init__(self, line: LineTransport, *, unit: str = "deg"):
         self.name = line.device
         self.unit = unit
         self._line = line
+        self._exchange = threading.RLock()
+        self._stops = StopLatch()
+        self._homing = False
         try:
             self.banner = self._reset()
             self.settings = self._settings()
@@ -64,6 +71,10 @@ class GrblController:
 
     def _reset(self) -> str:
         """Soft reset (Ctrl-X) and wait for the banner; returns it."""
+        with self._exchange:
+            return self._reset_now()
+
+    def _reset_now(self) -> str:
         self._line.discard_input()
         self._line.write_bytes(b"\x18")
         deadline, heard = time.monotonic() + 3.0, []
@@ -84,6 +95,10 @@ class GrblController:
     def _command(self, text: str, timeout_s: float | None = None) -> list[str]:
         """Send a line; the messages before its `ok`. `error:N` and `ALARM:N` raise with
         the controller's words."""
+        with self._exchange:
+            return self._exchanged(text, timeout_s)
+
+    def _exchanged(self, text: str, timeout_s: float | None) -> list[str]:
         self._line.write_line(text)
         messages = []
         while True:
@@ -117,6 +132,10 @@ class GrblController:
 
     def _status(self) -> tuple[str, list[float]]:
         """(state, machine position) from a `?` status report."""
+        with self._exchange:
+            return self._status_now()
+
+    def _status_now(self) -> tuple[str, list[float]]:
         self._line.discard_input()
         self._line.write_bytes(b"?")
         for _ in range(5):  # a message or an alarm may come first
@@ -160,15 +179,20 @@ class GrblController:
 
     def move_to(self, axis: str, value: float, wait: bool = True,
                 timeout_s: float = 60.0) -> float:
+        self._stops.check(self.name, axis)
         self.limits(axis).check(self.name, axis, value)
         self._command(f"G90 G0 {axis}{value:.3f}")
         self._targets[axis] = value
         if not wait:
             return self.position(axis)
         deadline = time.monotonic() + timeout_s
-        while not self.on_target(axis):
+        while True:
+            arrived = self.on_target(axis)
+            self._stops.check(self.name, axis)
+            if arrived:
+                break
             if time.monotonic() > deadline:
-                self.stop()
+                self._halt()
                 raise DeviceError(self.name, f"axis {axis} did not reach {value:g} within "
                                   f"{timeout_s:g} s; stopped at {self.position(axis):g} "
                                   f"{self.unit}")
@@ -179,8 +203,19 @@ class GrblController:
         """GRBL homes every axis at once ($H), whichever is named."""
         if axis is not None:
             self._index(axis)
-        self._command("$H", timeout_s=timeout_s)
+        self._stops.check(self.name, axis)
+        self._homing = True
+        try:
+            self._command("$H", timeout_s=timeout_s)
+        except DeviceError:
+            if not self._stops.pressed:
+                raise
+        finally:
+            self._homing = False
         self._targets.clear()
+        if self._stops.pressed:  # the stop's reset ended the homing: in step again
+            self._reset()
+            raise Stopped(self.name, axis)
 
     def unlock(self) -> None:
         """Clear the alarm lock without homing ($X), for a turntable without limit
@@ -188,16 +223,29 @@ class GrblController:
         self._command("$X")
 
     def stop(self) -> None:
-        """Feed hold (the motion decelerates and stops, position kept), then a soft reset
-        to drop what was still planned."""
+        """Feed hold at once, from any thread (the motion decelerates and stops, position
+        kept), then, between two of the mover's exchanges, a soft reset to drop what was
+        still planned; while homing, the soft reset at once (GRBL holds no feed then).
+        No axis moves again until `allow_motion`."""
+        self._stops.press()
+        self._halt()
+
+    def allow_motion(self) -> None:
+        self._stops.release()
+
+    def _halt(self) -> None:
+        if self._homing:
+            self._line.write_bytes(b"\x18")
+            return
         self._line.write_bytes(b"!")
-        deadline = time.monotonic() + 5.0
-        while self._status()[0] not in ("Hold", "Idle", "Alarm"):
-            if time.monotonic() > deadline:
-                break  # reset regardless: it stops the motion too
-            time.sleep(POLL_S)
-        self._reset()
-        self._targets.clear()
+        with self._exchange:
+            deadline = time.monotonic() + 5.0
+            while self._status()[0] not in ("Hold", "Idle", "Alarm"):
+                if time.monotonic() > deadline:
+                    break  # reset regardless: it stops the motion too
+                time.sleep(POLL_S)
+            self._reset()
+            self._targets.clear()
 
     def status(self) -> dict:
         state, position = self._status()

@@ -11,10 +11,11 @@ for linear ones.
 from __future__ import annotations
 
 import re
+import threading
 import time
 
-from core.acquisition.motion import AxisLimits
-from core.errors import DeviceError, InputError
+from core.acquisition.motion import AxisLimits, StopLatch
+from core.errors import DeviceError, InputError, Stopped
 from devices.transport.line_transport import LineTransport
 
 AXIS_NAME = re.compile(r"[A-Za-z0-9_]{1,16}")  # what GCS calls an axis identifier
@@ -28,6 +29,7 @@ ERROR_TEXTS = {
     10: "controller was stopped by command",
     15: "invalid axis identifier",
 }
+STOPPED_BY_COMMAND = 10
 POLL_S = 0.02
 
 
@@ -35,12 +37,17 @@ class PiGcsController:
     """A connected GCS 2 controller (implements `core.acquisition.motion.MotionController`)
     over `line`, which it owns from then on: `close()` closes it, and so does a failed
     connect (`*IDN?`, `SAI?`). `unit` is the stages' ("deg" or "mm"); the name in
-    messages is the line's `device`."""
+    messages is the line's `device`.
+
+    One exchange (a query and its answer, a command and its ERR?) at a time: `stop` may
+    come from another thread while a move is waited for."""
 
     def __init__(self, line: LineTransport, *, unit: str = "deg"):
         self.name = line.device
         self.unit = unit
         self._line = line
+        self._exchange = threading.RLock()
+        self._stops = StopLatch()
         try:
             self.identity = self.query("*IDN?")[0]
             self._axes = self.query("SAI?")
@@ -59,13 +66,14 @@ class PiGcsController:
         """The lines of a query's answer, e.g. query("POS?") -> ["1=12.5", "2=0.0"]
         (whatever came unasked before it is dropped: a late answer to an earlier query
         must not pass for this one's)."""
-        self._line.discard_input()
-        self._line.write_line(query)
-        lines = [self._line.read_line()]
-        while lines[-1].endswith(" "):
-            lines[-1] = lines[-1].rstrip()
-            lines.append(self._line.read_line())
-        return lines
+        with self._exchange:
+            self._line.discard_input()
+            self._line.write_line(query)
+            lines = [self._line.read_line()]
+            while lines[-1].endswith(" "):
+                lines[-1] = lines[-1].rstrip()
+                lines.append(self._line.read_line())
+            return lines
 
     def _values(self, query: str, axis: str) -> str:
         """The value an `axis=value` query answers for `axis`."""
@@ -87,9 +95,13 @@ class PiGcsController:
                               "number", said=text) from None
 
     def _send(self, command: str) -> None:
-        """A command, then ERR?: DeviceError with the controller's words if it failed."""
-        self._line.write_line(command)
-        code = self._error_code()
+        """A command, then ERR?: DeviceError with the controller's words if it failed
+        (Stopped if the operator's stop came between the two)."""
+        with self._exchange:
+            self._line.write_line(command)
+            code = self._error_code()
+        if code == STOPPED_BY_COMMAND and self._stops.pressed:
+            raise Stopped(self.name)
         if code:
             raise DeviceError(self.name, f"{command} failed: error {code}",
                               said=ERROR_TEXTS.get(code, f"error {code}"))
@@ -126,6 +138,7 @@ class PiGcsController:
 
     def move_to(self, axis: str, value: float, wait: bool = True,
                 timeout_s: float = 60.0) -> float:
+        self._stops.check(self.name, axis)
         self.limits(axis).check(self.name, axis, value)
         if self._values("SVO?", axis) != "1":
             self._send(f"SVO {axis} 1")
@@ -137,6 +150,7 @@ class PiGcsController:
 
     def home(self, axis: str, timeout_s: float = 120.0) -> None:
         self._known(axis)
+        self._stops.check(self.name, axis)
         if self._values("SVO?", axis) != "1":
             self._send(f"SVO {axis} 1")
         self._send(f"FRF {axis}")
@@ -152,8 +166,16 @@ class PiGcsController:
         return self._number("VEL?", axis)
 
     def stop(self) -> None:
-        self._line.write_bytes(b"\x18")  # #24: stop all axes at once
-        self._error_code()  # it sets error 10 ("stopped by command"): read and clear it
+        """#24 at once, from any thread: every axis halts; the error it sets (10, "stopped
+        by command") is read and cleared between two of the mover's exchanges. No axis
+        moves again until `allow_motion`."""
+        self._stops.press()
+        self._line.write_bytes(b"\x18")
+        with self._exchange:
+            self._error_code()
+
+    def allow_motion(self) -> None:
+        self._stops.release()
 
     def status(self) -> dict:
         return {"controller": self.identity, "axes": {
@@ -169,10 +191,15 @@ class PiGcsController:
     def _wait(self, axis: str, done, timeout_s: float, goal: str) -> None:
         """Poll until `done()`; past the timeout stop the axis, where it is, and raise."""
         deadline = time.monotonic() + timeout_s
-        while not done():
+        while True:
+            finished = done()
+            self._stops.check(self.name, axis)
+            if finished:
+                return
             if time.monotonic() > deadline:
-                self._line.write_line(f"HLT {axis}")
-                self._error_code()
+                with self._exchange:
+                    self._line.write_line(f"HLT {axis}")
+                    self._error_code()
                 raise DeviceError(self.name, f"axis {axis} did not {goal} within "
                                   f"{timeout_s:g} s; stopped at {self.position(axis):g} "
                                   f"{self.unit}")

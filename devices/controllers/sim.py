@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import time
 
-from core.acquisition.motion import AxisLimits
+from core.acquisition.motion import AxisLimits, StopLatch
 from core.errors import DeviceError, InputError
 
 TURNTABLE = {"pan": AxisLimits(-180.0, 180.0, "deg"), "tilt": AxisLimits(-90.0, 90.0, "deg")}
@@ -29,6 +29,7 @@ class SimController:
         self._limits = dict(limits)
         self.velocity = velocity
         self._moves = {axis: (0.0, 0.0, 0.0) for axis in limits}  # start, target, since
+        self._stops = StopLatch()
 
     def _check(self, axis: str) -> None:
         if axis not in self._limits:
@@ -54,12 +55,17 @@ class SimController:
 
     def move_to(self, axis: str, value: float, wait: bool = True,
                 timeout_s: float = 60.0) -> float:
+        self._stops.check(self.name, axis)
         self.limits(axis).check(self.name, axis, value)
         self._moves[axis] = (self.position(axis), float(value), time.monotonic())
         deadline = time.monotonic() + timeout_s
-        while wait and not self.on_target(axis):
+        while wait:
+            arrived = self.on_target(axis)
+            self._stops.check(self.name, axis)
+            if arrived:
+                break
             if time.monotonic() > deadline:
-                self.stop()
+                self._halt()
                 raise DeviceError(self.name, f"axis {axis} did not reach {value:g} within "
                                   f"{timeout_s:g} s")
             time.sleep(0.005)
@@ -70,6 +76,15 @@ class SimController:
             self.move_to(name, 0.0, timeout_s=timeout_s)
 
     def stop(self) -> None:
+        """Every axis halts where it is, from any thread; none moves again until
+        `allow_motion`."""
+        self._stops.press()
+        self._halt()
+
+    def allow_motion(self) -> None:
+        self._stops.release()
+
+    def _halt(self) -> None:
         now = time.monotonic()
         self._moves = {axis: (self.position(axis), self.position(axis), now)
                        for axis in self._limits}

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import threading
 
 from core.errors import DeviceError
 
@@ -40,6 +41,7 @@ class SerialLine:
         self.device = device
         self.newline = newline
         self.timeout_s = timeout_s
+        self._writing = threading.Lock()
         try:
             self._port = serial.serial_for_url(url, baudrate=baudrate, timeout=timeout_s,
                                                write_timeout=timeout_s, exclusive=True)
@@ -50,21 +52,24 @@ class SerialLine:
         """`text` and the line ending."""
 
         LOG.debug("%s > %s", self.device, text)
-        try:
-            self._port.write(text.encode("ascii") + self.newline)
-            self._port.flush()
-        except _port_errors() as exc:
-            raise DeviceError(self.device, f"the connection was lost ({_reason(exc)})") from None
+        self._write(text.encode("ascii") + self.newline)
 
     def write_bytes(self, data: bytes) -> None:
         """Raw bytes without a line ending (single-character commands)."""
 
         LOG.debug("%s > %r", self.device, data)
-        try:
-            self._port.write(data)
-            self._port.flush()
-        except _port_errors() as exc:
-            raise DeviceError(self.device, f"the connection was lost ({_reason(exc)})") from None
+        self._write(data)
+
+    def _write(self, data: bytes) -> None:
+        """One write at a time: a Stop's single character, sent from another thread, goes
+        between two lines, never into one."""
+        with self._writing:
+            try:
+                self._port.write(data)
+                self._port.flush()
+            except _port_errors() as exc:
+                raise DeviceError(self.device,
+                                  f"the connection was lost ({_reason(exc)})") from None
 
     def read_line(self, timeout_s: float | None = None) -> str:
         """The next line without its ending; DeviceError when none comes in time."""
