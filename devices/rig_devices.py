@@ -25,6 +25,8 @@ class RigDevices:
         self.config, self.turntable, self.stage, self.rig = config, turntable, stage, rig
         self._opened: dict[str, object] = {}  # capture devices, open until close()
         self._twins: dict[str, object] = {}  # the twin's cameras, by camera and target
+        self.motion_stopped = False  # since the operator's stop, until motion is allowed
+        self._motion_listeners: list = []
 
     @property
     def simulated(self) -> bool:
@@ -101,12 +103,26 @@ class RigDevices:
                 controller.stop()
             except DeviceError as exc:
                 failed.append(str(exc))
+        self._motion_changed(True)
         return failed
 
     def allow_motion(self) -> None:
         """The operator starts motion again after `stop_all`."""
         for controller in self.controllers:
             controller.allow_motion()
+        self._motion_changed(False)
+
+    def on_motion_changed(self, listener) -> None:
+        """Call `listener(stopped)` (from whichever thread stopped or allowed motion)
+        whenever the rig is stopped or allowed to move again."""
+        self._motion_listeners.append(listener)
+
+    def _motion_changed(self, stopped: bool) -> None:
+        changed = stopped != self.motion_stopped
+        self.motion_stopped = stopped
+        if changed:
+            for listener in self._motion_listeners:
+                listener(stopped)
 
     def close(self) -> None:
         for device in [*self._opened.values(), self.turntable, self.stage]:

@@ -9,6 +9,7 @@ import yaml
 
 from app.cli.main import main
 from core.calibration.document import load_calibration
+from core.reporting.chain import calibration_chain, next_step
 
 
 def _run(args, capsys):
@@ -43,6 +44,17 @@ def test_stale_axes_are_refused_until_taken_again(tmp_path, capsys, rendered):
     moved = load_calibration(calibration)
     assert moved.turntable.is_stale and moved.registration.is_stale
     assert not moved.rig.is_stale and not moved.cameras["main"].is_stale
+
+    # the chain at a glance (the main window's): what is done, simulated, stale, next
+    assert next_step(calibration_chain(first, ["main"])).key == "offset"
+    chain = calibration_chain(moved, ["main"])
+    state = {(step.key, step.camera): step for step in chain}
+    assert state["intrinsics", "main"].state == "done"  # typed in, not simulated
+    assert state["rig", None].state == "simulated"
+    assert state["axes", None].state == "stale"
+    assert "moved by hand, 2 mm forward" in state["axes", None].because
+    assert state["offset", None].state == "not done"
+    assert next_step(chain).key == "registration"  # the first that no longer holds
 
     positions = tmp_path / "positions.csv"
     code, out, err = _run(["localize", str(localize), "--calib", str(calibration), "-o",

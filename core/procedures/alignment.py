@@ -50,10 +50,11 @@ def align(turntable, pan_axis: str, stage, stage_axes: dict[str, str], camera,
     signs = {c: 1.0 for c in stage_axes} | (stage_signs or {})
     log = [] if log is None else log
     total = max_steps + 1
+    frames = len(angles_deg)
     for step in range(total):
-        yield Progress("measuring the offset", step, total)
         views = []
         for k, angle in enumerate(angles_deg):
+            yield Progress("measuring the offset", step * frames + k, total * frames)
             turntable.move_to(pan_axis, angle)
             time.sleep(settle_s)
             reading = turntable.position(pan_axis)
