@@ -134,6 +134,10 @@ a = Analysis(
          "resources/translations"),
         (str(ROOT / "resources" / "icons" / "rotvis.svg"), "resources/icons"),
         (str(ROOT / "resources" / "icons" / "rotvis.png"), "resources/icons"),
+        # the Chinese font for machines without one (app/gui/fonts.py), with its licence
+        (str(ROOT / "resources" / "fonts" / "NotoSansCJKsc-Regular-Subset.otf"),
+         "resources/fonts"),
+        (str(ROOT / "resources" / "fonts" / "OFL.txt"), "resources/fonts"),
     ],
     # the pools' workers import these by name (pickled functions), not through __main__
     hiddenimports=["core.detection.images", "core.twin.scenarios"],

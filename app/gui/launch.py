@@ -18,11 +18,12 @@ def run_gui(screenshot_dir: str | None = None, simulated: bool = False,
             language: str | None = None, every_page: bool = False) -> int:
     """The application, on the configured hardware or (`simulated`, or none configured)
     on the simulated rig, in `language` (default: the saved choice, else the system's)."""
-    from app.gui import i18n
+    from app.gui import fonts, i18n
     from app.gui.main_window import MainWindow
     from app.gui.qt import QtCore, QtWidgets
 
     app = QtWidgets.QApplication.instance() or QtWidgets.QApplication(sys.argv[:1])
+    fonts.register_chinese_font(app)
     if screenshot_dir is None:
         settings = QtCore.QSettings("rotvis", "rotvis")
         i18n.install_translators(language or i18n.choose_language(settings))
