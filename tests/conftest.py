@@ -69,6 +69,17 @@ def photo_set(tmp_path, shared_data):
     return make
 
 
+@pytest.fixture(scope="session")
+def qapp(qapp):
+    """pytest-qt's application, with the Chinese font registered as `rotvis gui` does at
+    start-up (a machine without a Chinese font then shows the windows as operators see
+    them)."""
+    from app.gui.fonts import register_chinese_font
+
+    register_chinese_font(qapp)
+    return qapp
+
+
 @pytest.fixture
 def window(qtbot, tmp_path):
     """The application's main window on the simulated rig, its settings and project in
@@ -83,6 +94,30 @@ def window(qtbot, tmp_path):
     shown.show()
     yield shown
     shown.pool.waitForDone(10000)
+
+
+@pytest.fixture
+def pi_controller(window, qtbot):
+    """The window connected to a pi-gcs controller emulated on a real pseudo-terminal
+    (pan "1", tilt "2"), the twin's cameras, no stage; homed. Yields the server."""
+    from core.acquisition.hardware import hardware_from_document
+    from devices.emulators.pi_gcs import PiGcsEmulator
+    from devices.emulators.pty_server import PtyServer
+
+    with PtyServer(PiGcsEmulator()) as server:
+        config = hardware_from_document({
+            "rotvis_hardware": 1,
+            "turntable": {"driver": "pi-gcs", "port": server.port,
+                          "axes": {"pan": "1", "tilt": "2"}},
+            "cameras": {name: {"backend": "twin"} for name in ("main", "aux1")}})
+        with qtbot.waitSignal(window.connection_tried, timeout=20000) as tried:
+            window.connect_hardware(config)
+        assert tried.args == [True] and window.devices.stage is None
+        with qtbot.waitSignal(window.homed, timeout=30000) as homed:
+            window.home_turntable()
+        assert homed.args == [True]
+        yield server
+        window.pool.waitForDone(10000)
 
 
 @pytest.fixture

@@ -11,30 +11,6 @@ import pytest
 from app.gui.qt import QtCore, QtWidgets
 
 
-@pytest.fixture
-def pi_controller(window, qtbot):
-    """The window connected to a pi-gcs controller emulated on a real pseudo-terminal
-    (pan "1", tilt "2"), the twin's cameras, no stage; homed. Yields the server."""
-    from core.acquisition.hardware import hardware_from_document
-    from devices.emulators.pi_gcs import PiGcsEmulator
-    from devices.emulators.pty_server import PtyServer
-
-    with PtyServer(PiGcsEmulator()) as server:
-        config = hardware_from_document({
-            "rotvis_hardware": 1,
-            "turntable": {"driver": "pi-gcs", "port": server.port,
-                          "axes": {"pan": "1", "tilt": "2"}},
-            "cameras": {name: {"backend": "twin"} for name in ("main", "aux1")}})
-        with qtbot.waitSignal(window.connection_tried, timeout=20000) as tried:
-            window.connect_hardware(config)
-        assert tried.args == [True] and window.devices.stage is None
-        with qtbot.waitSignal(window.homed, timeout=30000) as homed:
-            window.home_turntable()
-        assert homed.args == [True]
-        yield server
-        window.pool.waitForDone(10000)
-
-
 def test_the_main_window_says_it_is_simulated(window, tmp_path):
     assert "simulated" in window.windowTitle()
     assert "Simulated rig" in window.rig_label.text()
@@ -306,10 +282,14 @@ def test_localization_capture_locate_and_compare(window, qtbot, tmp_path, twin_i
     assert set(saved["localization"]["positions"]) == {"P01", "P02"}
 
 
-def test_rig_and_axes_from_the_simulated_rig(window, qtbot):
-    """The whole of seed 001's procedure taken by the simulated rig, fitted, shown."""
+def test_rig_and_axes_from_the_simulated_rig(window, qtbot, twin_intrinsics):
+    """The whole of seed 001's procedure taken by the simulated rig, fitted, shown; the
+    main camera's intrinsics calibrated before are kept (the auxiliary cameras' come from
+    the set's own views, and the log says so)."""
     import yaml
 
+    twin_intrinsics(names=("main",))
+    given = yaml.safe_load((window.project / "calibration.yaml").read_text())["cameras"]
     wizard = window.open_axes()
     assert wizard.page(0).isComplete()  # the simulated rig by default
     wizard.next()
@@ -321,6 +301,10 @@ def test_rig_and_axes_from_the_simulated_rig(window, qtbot):
     saved = yaml.safe_load((window.project / "calibration.yaml").read_text())
     assert saved["turntable"]["frame"] == "main"
     assert abs(saved["turntable"]["skew_deg"] - 0.155) < 0.02
+    assert saved["cameras"]["main"]["camera_matrix"] == given["main"]["camera_matrix"]
+    assert set(saved["cameras"]) == {"main", "aux1", "aux2", "aux3", "aux4"}
+    assert ("the intrinsics of aux1, aux2, aux3, aux4 are calibrated from the set's own views"
+            in window.log_pane.toPlainText())
 
 
 def test_export_for_opencv_and_ros(window, twin_intrinsics):

@@ -234,7 +234,7 @@ def test_the_offset_wizard_in_chinese(chinese, qtbot, tmp_path):
     with qtbot.waitSignal(plan.planned, timeout=60000):
         plan.plan()  # a sentence with numbers, through its placeholders
     assert "预计" in plan.suggestion.text() and "{" not in plan.suggestion.text()
-    assert wizard.page(1).cancel_button.text() == "取消"
+    assert wizard.page(1).cancel_button.text() == "停止"  # the sweep's Stop
     pool.waitForDone(5000)
     devices.close()
 

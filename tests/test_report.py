@@ -168,8 +168,8 @@ def test_the_report_shows_the_files_numbers(calibrated, tmp_path, capsys):
     offset = doc["offset"]
     _assert_shows(page.row("distance of the optical centre from the pan axis")[1],
                   offset["distance_mm"], offset["distance_std_mm"], " mm")
-    _assert_shows(page.row("azimuth (seed 000's ω)")[1], offset["azimuth_deg"],
-                  offset["azimuth_std_deg"], "°")
+    _assert_shows(page.row("azimuth of the optical centre about the pan axis")[1],
+                  offset["azimuth_deg"], offset["azimuth_std_deg"], "°")
     check = offset["verification"]
     _assert_shows(page.row("distance to the axis after the move")[1], check["distance_mm"],
                   check["distance_std_mm"], " mm")

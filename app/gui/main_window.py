@@ -1,5 +1,6 @@
-"""The main window: the rig (simulated unless hardware is configured, and always saying
-which), the project folder, the wizards, the results so far, and the log.
+"""The main window: Stop all axes, the rig (simulated unless hardware is configured, and
+always saying which), the project folder, the calibration chain with its wizards, the
+results so far (and the raw file), the guide, and the log.
 
 Settings (the project folder, the hardware configuration as YAML) are kept between
 runs with QSettings. The rig's devices are opened once (`devices.rig_devices.connect`,
@@ -14,6 +15,7 @@ from pathlib import Path
 import yaml
 
 from app.gui import i18n
+from app.gui.chain_view import ChainView
 from app.gui.qt import QtCore, QtGui, QtWidgets
 from app.gui.worker import JobWorker
 from core.acquisition.hardware import HardwareConfig, hardware_from_document, simulated_hardware
@@ -50,6 +52,7 @@ class MainWindow(QtWidgets.QMainWindow):
 
     connection_tried = QtCore.Signal(bool)  # whether the hardware chosen is connected
     homed = QtCore.Signal(bool)  # whether homing the turntable succeeded
+    motion_changed = QtCore.Signal(bool)  # from any thread: the rig stopped, or allowed
 
     def __init__(self, settings: QtCore.QSettings | None = None, simulated: bool = False):
         super().__init__()
@@ -57,29 +60,62 @@ class MainWindow(QtWidgets.QMainWindow):
         self.pool = QtCore.QThreadPool()
         self.devices = None
         self.open_wizards: set = set()
-        self.resize(1000, 680)
-
+        self.not_answering: str | None = None  # why the configured hardware is not in use
+        self.resize(1100, 760)
         self.log_pane = LogPane()
         self._handler = _ToPane(self.log_pane)
         LOG.addHandler(self._handler)
         LOG.setLevel(logging.INFO)
+        self.motion_changed.connect(self._show_motion)
+        self._project = Path(self.settings.value("project",
+                                                 str(Path.home() / "rotvis-project")))
+        self._build()
+        self.set_project(self._project)
+        self._open_devices(simulated_hardware() if simulated else self.saved_hardware())
+        LOG.info("rotvis started on %s", "the simulated rig" if self.devices.simulated
+                 else self.devices.config.describe())
+
+    def _build(self) -> None:
+        """Every widget, menu and the toolbar, in the language installed now: called again
+        when the language changes (the log, the project and the rig stay)."""
+        self._built_in = self.tr("Rig")  # a word of the language the window is built in
+        self.log_pane.setParent(None)  # kept across a rebuild
+        for bar in self.findChildren(QtWidgets.QToolBar):
+            self.removeToolBar(bar)
+            bar.deleteLater()
+        self._add_toolbar()
 
         rig = QtWidgets.QGroupBox(self.tr("Rig"))
         rig_layout = QtWidgets.QVBoxLayout(rig)
         self.rig_label = QtWidgets.QLabel()
         self.rig_label.setWordWrap(True)
+        self.rig_label.setMinimumWidth(300)
         self.hardware_button = QtWidgets.QPushButton(self.tr("Hardware…"))
         self.hardware_button.clicked.connect(self.open_hardware)
+        self.retry_button = QtWidgets.QPushButton(self.tr("Retry"))
+        self.retry_button.setToolTip(self.tr("Connect the configured hardware again"))
+        self.retry_button.clicked.connect(self.retry_hardware)
+        self.retry_button.setVisible(False)
         self.rig_error = QtWidgets.QLabel()
         self.rig_error.setWordWrap(True)
         self.rig_error.setStyleSheet("color: #b00000;")
+        self.motion_label = QtWidgets.QLabel(self.tr(
+            "Every axis is stopped. Nothing moves until you allow motion again (or start "
+            "a step in a wizard)."))
+        self.motion_label.setWordWrap(True)
+        self.motion_label.setStyleSheet("color: #b00000; font-weight: bold;")
+        self.allow_button = QtWidgets.QPushButton(self.tr("Allow motion"))
+        self.allow_button.clicked.connect(self.allow_motion)
         self.home_button = QtWidgets.QPushButton(self.tr("Home the turntable"))
         self.home_button.clicked.connect(self.home_turntable)
         rig_layout.addWidget(self.rig_label)
         rig_layout.addWidget(self.rig_error)
+        rig_layout.addWidget(self.motion_label)
         buttons = QtWidgets.QHBoxLayout()
         buttons.addWidget(self.hardware_button)
+        buttons.addWidget(self.retry_button)
         buttons.addWidget(self.home_button)
+        buttons.addWidget(self.allow_button)
         buttons.addStretch(1)
         rig_layout.addLayout(buttons)
 
@@ -87,54 +123,43 @@ class MainWindow(QtWidgets.QMainWindow):
         project_layout = QtWidgets.QHBoxLayout(project)
         self.project_label = QtWidgets.QLabel()
         self.project_label.setTextInteractionFlags(QtCore.Qt.TextSelectableByMouse)
+        self.project_label.setWordWrap(True)
         change = QtWidgets.QPushButton(self.tr("Change…"))
         change.clicked.connect(self._choose_project)
         project_layout.addWidget(self.project_label, 1)
         project_layout.addWidget(change)
 
-        wizards = QtWidgets.QGroupBox(self.tr("Wizards"))
-        wizards_layout = QtWidgets.QVBoxLayout(wizards)
-        self.intrinsics_button = QtWidgets.QPushButton(self.tr("Camera intrinsics…"))
-        self.intrinsics_button.clicked.connect(self.open_intrinsics)
-        wizards_layout.addWidget(self.intrinsics_button)
-        self.axes_button = QtWidgets.QPushButton(
-            self.tr("Auxiliary cameras and axes…"))
-        self.axes_button.clicked.connect(self.open_axes)
-        wizards_layout.addWidget(self.axes_button)
-        self.offset_button = QtWidgets.QPushButton(
-            self.tr("Optical centre to pan axis…"))
-        self.offset_button.clicked.connect(self.open_offset)
-        wizards_layout.addWidget(self.offset_button)
-        self.localize_button = QtWidgets.QPushButton(
-            self.tr("Omnidirectional localization…"))
-        self.localize_button.clicked.connect(self.open_localize)
-        wizards_layout.addWidget(self.localize_button)
-        wizards_layout.addStretch(1)
+        self.chain = ChainView(self)
 
         self.results = QtWidgets.QPlainTextEdit()
         self.results.setReadOnly(True)
+        self.results.setLineWrapMode(QtWidgets.QPlainTextEdit.NoWrap)
+        self.raw_button = QtWidgets.QPushButton(self.tr("Raw file…"))
+        self.raw_button.setToolTip(self.tr("calibration.yaml as it is written"))
+        self.raw_button.clicked.connect(self.show_raw_file)
         self.export_button = QtWidgets.QPushButton(self.tr("Export…"))
         self.export_button.clicked.connect(self.open_export)
         self.report_button = QtWidgets.QPushButton(self.tr("Report…"))
         self.report_button.clicked.connect(self.write_report)
-        results_box = QtWidgets.QGroupBox(self.tr("Results so far (calibration.yaml)"))
-        self.results.setLineWrapMode(QtWidgets.QPlainTextEdit.NoWrap)
+        results_box = QtWidgets.QGroupBox(self.tr("Results so far"))
         results_layout = QtWidgets.QVBoxLayout(results_box)
         results_layout.addWidget(self.results)
         result_buttons = QtWidgets.QHBoxLayout()
         result_buttons.addStretch(1)
-        result_buttons.addWidget(self.report_button)
-        result_buttons.addWidget(self.export_button)
+        for button in (self.raw_button, self.report_button, self.export_button):
+            result_buttons.addWidget(button)
         results_layout.addLayout(result_buttons)
 
         left = QtWidgets.QWidget()
         left_layout = QtWidgets.QVBoxLayout(left)
-        for box in (rig, project, wizards):
-            left_layout.addWidget(box)
+        left_layout.addWidget(rig)
+        left_layout.addWidget(project)
+        left_layout.addWidget(self.chain, 1)
         upper = QtWidgets.QSplitter()
         upper.addWidget(left)
         upper.addWidget(results_box)
         upper.setStretchFactor(1, 1)
+        upper.setSizes([440, 660])
         log_box = QtWidgets.QGroupBox(self.tr("Log"))
         QtWidgets.QVBoxLayout(log_box).addWidget(self.log_pane)
         main = QtWidgets.QSplitter(QtCore.Qt.Vertical)
@@ -142,13 +167,51 @@ class MainWindow(QtWidgets.QMainWindow):
         main.addWidget(log_box)
         main.setStretchFactor(0, 3)
         self.setCentralWidget(main)
+        self.menuBar().clear()
         self._add_menus()
+        self.statusBar().clearMessage()
+        if self.devices is not None:
+            self._use(self.devices)
+            self._show_motion(self.devices.motion_stopped)
+        else:
+            self._show_motion(False)
 
-        default = Path.home() / "rotvis-project"
-        self.set_project(Path(self.settings.value("project", str(default))))
-        self._open_devices(simulated_hardware() if simulated else self.saved_hardware())
-        LOG.info("rotvis started on %s", "the simulated rig" if self.devices.simulated
-                 else self.devices.config.describe())
+    def changeEvent(self, event: QtCore.QEvent) -> None:
+        """A translator installed or removed: the window in the new language."""
+        if event.type() == QtCore.QEvent.LanguageChange and hasattr(self, "chain"):
+            self._speak_language()
+        super().changeEvent(event)
+
+    def _speak_language(self) -> None:
+        """Rebuild the window if the installed translation words it otherwise than it is
+        built (once however many translators came and went)."""
+        if self.tr("Rig") == self._built_in:
+            return
+        self._build()
+        self.project_label.setText(str(self.project))
+        self.show_results()
+
+    def _add_toolbar(self) -> None:
+        """Stop all axes (red, Ctrl+. in every window of the application) and Help."""
+        from app.gui.stopping import SHORTCUT
+
+        bar = self.addToolBar(self.tr("Motion"))
+        bar.setObjectName("motion")
+        bar.setMovable(False)
+        self.stop_action = QtGui.QAction(self.tr("Stop all axes"), self)
+        self.stop_action.setShortcut(QtGui.QKeySequence(SHORTCUT))
+        self.stop_action.setShortcutContext(QtCore.Qt.ApplicationShortcut)
+        self.stop_action.setToolTip(self.tr("Halt every axis of the rig now ({shortcut}, in "
+                                            "every window)").format(
+            shortcut=QtGui.QKeySequence(SHORTCUT).toString(QtGui.QKeySequence.NativeText)))
+        self.stop_action.triggered.connect(self.stop_all_axes)
+        bar.addAction(self.stop_action)
+        bar.widgetForAction(self.stop_action).setStyleSheet(
+            "QToolButton { background: #c0392b; color: white; font-weight: bold; "
+            "padding: 4px 14px; border-radius: 3px; }")
+        bar.addSeparator()
+        help_action = bar.addAction(self.tr("Guide"))
+        help_action.triggered.connect(self.show_guide)
 
     # --- the rig -----------------------------------------------------------------------
 
@@ -166,30 +229,65 @@ class MainWindow(QtWidgets.QMainWindow):
             return simulated_hardware()
 
     def _open_devices(self, config: HardwareConfig) -> None:
-        """Connect at start (the simulated rig if the configured one does not answer)."""
+        """Connect at start. Configured hardware that does not answer leaves the
+        application on the simulated rig, saying so under the rig, with Retry."""
         from devices.rig_devices import connect
 
+        self._configured = config
         try:
             self._use(connect(config))
         except RotvisError as exc:
-            LOG.warning("%s; on the simulated rig until it is connected", exc)
+            LOG.warning("the configured hardware did not answer (%s); on the simulated rig "
+                        "until it is connected", exc)
+            self.not_answering = str(exc)
             self._use(connect(simulated_hardware()))
 
     def _use(self, devices) -> None:
         if self.devices is not None and self.devices is not devices:
             self.devices.close()
+        if devices is not self.devices:
+            devices.on_motion_changed(self.motion_changed.emit)
+            LOG.info("rig: %s", devices.config.describe())
         self.devices = devices
         simulated = devices.simulated
         self.setWindowTitle(self.tr("rotvis — simulated rig") if simulated
                             else self.tr("rotvis — {rig}").format(
                                 rig=devices.config.turntable.driver))
-        self.rig_label.setText(
-            self.tr("Simulated rig: the digital twin (no hardware configured). Everything "
-                    "taken with it is marked simulated.") if simulated
-            else self.tr("Connected: {devices}").format(devices=devices.config.describe()))
+        if simulated and self.not_answering:
+            text = self.tr("The configured hardware did not answer: {reason}. On the "
+                           "simulated rig (the digital twin) until it is connected; "
+                           "everything taken with it is marked simulated.").format(
+                reason=self.not_answering)
+        elif simulated:
+            text = self.tr("Simulated rig: the digital twin (no hardware configured). "
+                           "Everything taken with it is marked simulated.")
+        else:
+            text = self.tr("Connected: {devices}").format(devices=devices.config.describe())
+        self.rig_label.setText(text)
         self.rig_label.setStyleSheet("color: #a04000; font-weight: bold;" if simulated
                                      else "color: #206020; font-weight: bold;")
-        LOG.info("rig: %s", devices.config.describe())
+        self.retry_button.setVisible(bool(simulated and self.not_answering))
+
+    def retry_hardware(self) -> None:
+        """Connect the configured hardware that did not answer at start, again."""
+        self.connect_hardware(self._configured)
+
+    def stop_all_axes(self) -> None:
+        """Halt every axis of the rig now (the toolbar's Stop, Ctrl+. in any window): the
+        move under way ends where the axes stand, the frames taken are kept, and nothing
+        moves until motion is allowed again."""
+        from app.gui.stopping import stop_rig
+
+        stop_rig(self.devices)
+        self.statusBar().showMessage(self.tr("Stop: every axis halted."))
+
+    def allow_motion(self) -> None:
+        self.devices.allow_motion()
+        LOG.info("motion allowed again by the operator")
+
+    def _show_motion(self, stopped: bool) -> None:
+        self.motion_label.setVisible(stopped)
+        self.allow_button.setVisible(stopped)
 
     def open_hardware(self):
         """The hardware dialog; the chosen rig is connected off the UI thread."""
@@ -231,6 +329,7 @@ class MainWindow(QtWidgets.QMainWindow):
             return axes
 
         self.home_button.setEnabled(False)
+        self.devices.allow_motion()  # the operator asked for this motion
         self._homing = JobWorker(job)
         self._homing.signals.finished.connect(self._homed)
         self._homing.signals.failed.connect(self._not_homed)
@@ -252,7 +351,10 @@ class MainWindow(QtWidgets.QMainWindow):
         self.hardware_button.setEnabled(True)
         self.settings.setValue("hardware", yaml.safe_dump(devices.config.to_document()))
         self.rig_error.clear()
+        self.not_answering = None
+        self._configured = devices.config
         self._use(devices)
+        self._show_motion(devices.motion_stopped)
         self.connection_tried.emit(True)
 
     def _not_connected(self, sentence: str) -> None:
@@ -286,6 +388,7 @@ class MainWindow(QtWidgets.QMainWindow):
         """Every section of the project's calibration as the command line prints it: its
         figures with their one-sigma, and its state (stale, simulated) where that asks for
         attention; or the one sentence that says why calibration.yaml does not read."""
+        from core.calibration.document import Calibration
         from core.pipeline.registry import STEPS
         from core.project import Project
         from core.reporting.text import summary_lines
@@ -297,8 +400,10 @@ class MainWindow(QtWidgets.QMainWindow):
             self.results.setPlainText(self.tr("calibration.yaml does not read: {reason}. It "
                                               "is left as it is; results are written beside "
                                               "it.").format(reason=exc))
-            self._results_written(False)
+            self.chain.show_chain(Calibration(), self._cameras(), broken=True)
+            self._results_written(False, readable=project.calibration_file.path.exists())
             return
+        self.chain.show_chain(calibration, self._cameras())
         if calibration.is_empty:
             self.results.setPlainText(self.tr("Nothing calibrated in this project yet."))
             self._results_written(False)
@@ -310,9 +415,39 @@ class MainWindow(QtWidgets.QMainWindow):
         self.results.setPlainText("\n".join(lines))
         self._results_written(True)
 
-    def _results_written(self, written: bool) -> None:
-        self.export_button.setEnabled(written)
-        self.report_button.setEnabled(written)
+    def _cameras(self) -> list[str]:
+        """The rig's cameras, the main camera first (for the chain's intrinsics)."""
+        names = list(self.devices.config.cameras) if self.devices is not None else ["main"]
+        return sorted(names, key=lambda name: (name != "main", name))
+
+    def _results_written(self, written: bool, readable: bool | None = None) -> None:
+        """The report and the export (buttons and menu entries alike) only with results;
+        the raw file whenever there is one. A failure said before is no longer news."""
+        for control in (self.export_button, self.report_button, self.export_action,
+                        self.report_action):
+            control.setEnabled(written)
+        self.raw_button.setEnabled(written if readable is None else readable)
+        if written:
+            self.statusBar().clearMessage()
+
+    def show_raw_file(self):
+        """calibration.yaml as it is written, read-only, in a window of its own."""
+        path = self.project / "calibration.yaml"
+        dialog = QtWidgets.QDialog(self)
+        dialog.setWindowTitle(str(path))
+        text = QtWidgets.QPlainTextEdit()
+        text.setReadOnly(True)
+        text.setLineWrapMode(QtWidgets.QPlainTextEdit.NoWrap)
+        text.setFont(QtGui.QFontDatabase.systemFont(QtGui.QFontDatabase.FixedFont))
+        try:
+            text.setPlainText(path.read_text(encoding="utf-8", errors="replace"))
+        except OSError as exc:
+            text.setPlainText(self.tr("{file} does not read: {reason}").format(
+                file=path, reason=exc.strerror or exc))
+        QtWidgets.QVBoxLayout(dialog).addWidget(text)
+        dialog.resize(720, 640)
+        dialog.show()
+        return dialog
 
     def camera_moved(self) -> None:
         """The operator says the main camera was moved on its stage: what depends on where
@@ -359,12 +494,16 @@ class MainWindow(QtWidgets.QMainWindow):
         bar = self.menuBar()
         project = bar.addMenu(self.tr("&Project"))
         project.addAction(self.tr("Change the folder…"), self._choose_project)
-        project.addAction(self.tr("Write the report"), self.write_report)
-        project.addAction(self.tr("Export…"), self.open_export)
+        self.report_action = project.addAction(self.tr("Write the report"), self.write_report)
+        self.export_action = project.addAction(self.tr("Export…"), self.open_export)
+        project.addAction(self.tr("The raw calibration file…"), self.show_raw_file)
         project.addAction(self.tr("The main camera was moved…"), self.camera_moved)
         project.addSeparator()
         project.addAction(self.tr("Quit"), self.close)
         rig = bar.addMenu(self.tr("&Rig"))
+        rig.addAction(self.stop_action)
+        rig.addAction(self.tr("Allow motion"), self.allow_motion)
+        rig.addSeparator()
         rig.addAction(self.tr("Hardware…"), self.open_hardware)
         rig.addAction(self.tr("Home the turntable"), self.home_turntable)
         rig.addAction(self.tr("Show a target on a screen…"), self.open_target_screen)
@@ -378,17 +517,38 @@ class MainWindow(QtWidgets.QMainWindow):
             action.setData(code)
             group.addAction(action)
         group.triggered.connect(lambda action: self.choose_language(action.data()))
+        guide = bar.addMenu(self.tr("&Help"))
+        guide.addAction(self.tr("The calibration, step by step"), self.show_guide)
+        guide.addAction(self.tr("About rotvis"), self.show_about)
 
     def choose_language(self, code: str) -> None:
-        """Keep the language chosen ("" for the system's); windows opened from now on
-        speak it, the main window from the next start."""
+        """Keep the language chosen ("" for the system's) and speak it at once: this
+        window is rebuilt in it (the log, the project and the rig stay); wizards open
+        now keep theirs, those opened from now on speak it."""
         i18n.save_language(self.settings, code or None)
         chosen = i18n.choose_language(self.settings)
         i18n.install_translators(chosen)
+        self._speak_language()
         LOG.info("language: %s", i18n.LANGUAGES[chosen])
-        self.statusBar().showMessage(self.tr(
-            "Language: {language}. Wizards opened from now on use it; the main window "
-            "after a restart.").format(language=i18n.LANGUAGES[chosen]))
+        if self.open_wizards:
+            self.statusBar().showMessage(self.tr(
+                "Language: {language}. The wizards open now keep theirs.").format(
+                language=i18n.LANGUAGES[chosen]))
+
+    def show_guide(self):
+        """The short guide of the whole calibration, in the language of the window."""
+        from app.gui.guide import GuideDialog
+
+        dialog = GuideDialog(self)
+        dialog.show()
+        return dialog
+
+    def show_about(self) -> None:
+        from core import __version__
+
+        QtWidgets.QMessageBox.about(self, self.tr("About rotvis"), self.tr(
+            "rotvis {version}: calibration of rotating vision measurement systems.").format(
+            version=__version__))
 
     def open_target_screen(self):
         """A target shown full-screen on a chosen monitor, and its manifest entry."""

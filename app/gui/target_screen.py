@@ -15,7 +15,7 @@ import numpy as np
 from app.gui.qt import QtCore, QtGui, QtWidgets
 from app.gui.widgets import number_box
 
-SEED_PITCH_MM = 0.2835  # the LCD the seed paper shows its chessboard on
+SEED_PITCH_MM = 0.2835  # mm: the LCD the published calibration shows its chessboard on
 ENTRY_NAME = "screen"  # the target's key in the manifest entry
 DICTIONARIES = ("DICT_4X4_50", "DICT_4X4_100", "DICT_4X4_250", "DICT_4X4_1000",
                 "DICT_5X5_100", "DICT_5X5_1000", "DICT_6X6_250", "DICT_6X6_1000")
@@ -160,7 +160,8 @@ class ScreenTargetDialog(QtWidgets.QDialog):
         """Prefill the pitch from what the chosen screen reports, and say how far to trust it."""
         screen = self.chosen_screen()
         pitch = reported_pitch_mm(screen) if screen is not None else None
-        seed = self.tr("The seed paper's LCD has {pitch} mm.").format(pitch=SEED_PITCH_MM)
+        seed = self.tr("For comparison: the LCD of the published calibration has {pitch} "
+                       "mm.").format(pitch=SEED_PITCH_MM)
         if pitch is None:
             self.pitch_note.setText(self.tr(
                 "This screen reports no physical size: enter its pixel pitch (from the "

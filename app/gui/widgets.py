@@ -17,19 +17,13 @@ def number_box(value: float, low: float, high: float, step: float,
 
 
 def view_3d(extent_mm: float = 3000.0, spacing_mm: float = 250.0, distance_mm: float = 4000.0):
-    """A pyqtgraph.opengl view with a floor grid of `extent_mm` in squares of
-    `spacing_mm`, seen from `distance_mm`, on a dark ground (pyqtgraph's 3D items blend
-    additively: on the 2D plots' white they vanish); only where `qt.opengl_available()`."""
-    import pyqtgraph.opengl as gl
+    """A 3D view of the rig (`app.gui.plots.RigView`: its items named, a legend) with a
+    grid of `extent_mm` in squares of `spacing_mm` (the scale, stated in the legend),
+    seen from `distance_mm`; only where `qt.opengl_available()`."""
+    from app.gui.plots import RigView
 
-    from app.gui.qt import QtGui
-
-    view = gl.GLViewWidget()
-    view.setBackgroundColor((28, 30, 36))
-    grid = gl.GLGridItem(size=QtGui.QVector3D(extent_mm, extent_mm, 1))
-    grid.setSpacing(spacing_mm, spacing_mm, 1)
-    view.addItem(grid)
-    view.setCameraPosition(distance=distance_mm)
+    view = RigView(distance_mm)
+    view.add_grid(extent_mm, spacing_mm)
     return view
 
 

@@ -13,7 +13,7 @@ import traceback
 from collections.abc import Callable
 
 from app.gui.qt import QtCore
-from core.errors import Cancelled, RotvisError, StaleInput
+from core.errors import Cancelled, RotvisError, StaleInput, Stopped
 from core.jobs import run_job
 
 LOG = logging.getLogger("rotvis.gui")
@@ -34,16 +34,32 @@ class JobWorker(QtCore.QRunnable):
         self.make_job = make_job
         self.signals = JobSignals()
         self._cancel = threading.Event()
+        self._ended = threading.Event()
         self.setAutoDelete(False)  # the window keeps it until its signals are handled
 
     def cancel(self) -> None:
         self._cancel.set()
 
+    @property
+    def active(self) -> bool:
+        """Whether the job is still to run or running (not yet ended either way)."""
+        return not self._ended.is_set()
+
     def run(self) -> None:
+        try:
+            self._run()
+        finally:
+            self._ended.set()
+
+    def _run(self) -> None:
         try:
             result = run_job(self.make_job(),
                              lambda p: self.signals.progress.emit(p.stage, p.done, p.total),
                              self._cancel.is_set)
+        except Stopped:
+            self.signals.failed.emit(QtCore.QCoreApplication.translate(
+                "JobWorker", "Stopped: every axis was halted where it stood; the frames "
+                "taken are kept."))
         except Cancelled:
             self.signals.cancelled.emit()
         except StaleInput as exc:  # what is stale, and which wizard takes it again

@@ -233,10 +233,10 @@ def axes_procedure(turntable: dict, board: Target, reference: Target,
     in the sequence; angles in degrees."""
     axes = turntable.get("axes") or {}
     if "pan" not in axes or "tilt" not in axes:
-        raise InputError("seed 001's procedure turns pan and tilt: the turntable needs both "
+        raise InputError("the axes procedure turns pan and tilt: the turntable needs both "
                          "axes (turntable.axes: pan, tilt)")
     if not aux:
-        raise InputError("seed 001's procedure needs the auxiliary cameras")
+        raise InputError("the axes procedure needs the auxiliary cameras")
     steps = {"rig pans": rig_pan_deg, "rig tilts": rig_tilt_deg, "pan sweep": pan_sweep_deg,
              "tilt sweep": tilt_sweep_deg}
     empty = [name for name, angles in steps.items() if len(angles) == 0]

@@ -167,13 +167,13 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
         Figure("offset.distance", "distance of the optical centre from the pan axis",
                figures_.distance_mm, "mm", figures_.distance_std_mm, 3,
                true(real.figures.distance_mm if real else None, 3, "mm")),
-        Figure("offset.azimuth", "azimuth (seed 000's ω)", figures_.azimuth_deg, "°",
-               figures_.azimuth_std_deg, 2,
+        Figure("offset.azimuth", "azimuth of the optical centre about the pan axis",
+               figures_.azimuth_deg, "°", figures_.azimuth_std_deg, 2,
                None if real is None else f"true {number(real.figures.azimuth_deg, 3)}°"),
         Figure("offset.move", "move of the optical centre onto the axis (the camera's axes)",
                tuple(figures_.move_camera_mm), "mm", None if figures_.move_camera_std_mm is None
                else float(np.linalg.norm(figures_.move_camera_std_mm)), 3),
-        Figure("offset.move_world", "seed 000's eq. 13 (dY, dZ)",
+        Figure("offset.move_world", "move in the turntable's frame (dY, dZ)",
                tuple(figures_.move_world_mm), "mm", decimals=3)]
     if figures_.rms_px is not None:
         figures.append(Figure("offset.rms", "RMS reprojection error", figures_.rms_px, "px",
@@ -212,8 +212,8 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
             note += f"; the first pairs: {vector(offset.closed_form_pairs_mm, 2)} mm"
         method_rows.append(("closed form", Figure("", "", closed.mean_mm, "mm", closed.spread_mm,
                                                   3).text, note))
-        figures.append(Figure("offset.closed_form", "closed form (seed 000)", closed.mean_mm,
-                              "mm", closed.spread_mm, 3,
+        figures.append(Figure("offset.closed_form", "closed form (pairs of views a turn apart)",
+                              closed.mean_mm, "mm", closed.spread_mm, 3,
                               None if closed.assumption_holds else "its assumption does not "
                               "hold: biased"))
     if "coordinate_transformation" in offset.methods:

@@ -143,6 +143,129 @@
     </message>
 </context>
 <context>
+    <name>ChainView</name>
+    <message>
+        <source>Auxiliary cameras&apos; rig</source>
+        <translation>辅助相机组</translation>
+    </message>
+    <message>
+        <source>Main camera&apos;s registration</source>
+        <translation>主相机配准</translation>
+    </message>
+    <message>
+        <source>Pan and tilt axes</source>
+        <translation>方位轴与俯仰轴</translation>
+    </message>
+    <message>
+        <source>Optical centre to pan axis</source>
+        <translation>光心到方位轴</translation>
+    </message>
+    <message>
+        <source>Alignment on the pan axis (optional)</source>
+        <translation>对准方位轴（可选）</translation>
+    </message>
+    <message>
+        <source>Positions</source>
+        <translation>点位</translation>
+    </message>
+    <message>
+        <source>Intrinsics of {camera}</source>
+        <translation>{camera} 的内参</translation>
+    </message>
+    <message>
+        <source>Needs: a chessboard shown to the camera in 15 to 20 poses, or a saved image set.</source>
+        <translation>需要：向相机展示棋盘格 15 到 20 个姿态，或一个已保存的图像集。</translation>
+    </message>
+    <message>
+        <source>Needs: the auxiliary cameras&apos; intrinsics. Taken with the axes.</source>
+        <translation>需要：各辅助相机的内参。与转轴一起标定。</translation>
+    </message>
+    <message>
+        <source>Needs: the rig and the main camera&apos;s intrinsics. Taken with the axes.</source>
+        <translation>需要：相机组和主相机的内参。与转轴一起标定。</translation>
+    </message>
+    <message>
+        <source>Needs: the intrinsics of every camera. The rig, the registration and the axes are taken together.</source>
+        <translation>需要：每台相机的内参。相机组、配准和转轴一起标定。</translation>
+    </message>
+    <message>
+        <source>Needs: the main camera&apos;s intrinsics.</source>
+        <translation>需要：主相机的内参。</translation>
+    </message>
+    <message>
+        <source>Needs: the offset. Moving the camera makes the registration, the axes and the offset stale: take the axes again afterwards.</source>
+        <translation>需要：光心偏距。移动相机会使配准、转轴和光心偏距失效：之后须重新标定转轴。</translation>
+    </message>
+    <message>
+        <source>Needs: the intrinsics and the axes, neither stale.</source>
+        <translation>需要：内参和转轴，且均未失效。</translation>
+    </message>
+    <message>
+        <source>not done</source>
+        <translation>未完成</translation>
+    </message>
+    <message>
+        <source>done</source>
+        <translation>已完成</translation>
+    </message>
+    <message>
+        <source>stale</source>
+        <translation>已失效</translation>
+    </message>
+    <message>
+        <source>done (simulated)</source>
+        <translation>已完成（仿真）</translation>
+    </message>
+    <message>
+        <source>Camera intrinsics</source>
+        <translation>相机内参</translation>
+    </message>
+    <message>
+        <source>Auxiliary cameras and axes</source>
+        <translation>辅助相机与转轴</translation>
+    </message>
+    <message>
+        <source>Omnidirectional localization</source>
+        <translation>全方位定位</translation>
+    </message>
+    <message>
+        <source>Calibration, step by step</source>
+        <translation>标定步骤</translation>
+    </message>
+    <message>
+        <source>Step</source>
+        <translation>步骤</translation>
+    </message>
+    <message>
+        <source>State</source>
+        <translation>状态</translation>
+    </message>
+    <message>
+        <source>Stale since {since}: {because}</source>
+        <translation>自 {since} 起失效：{because}</translation>
+    </message>
+    <message>
+        <source>calibration.yaml does not read: see the results.</source>
+        <translation>calibration.yaml 无法读取：见结果。</translation>
+    </message>
+    <message>
+        <source>Every step is done: the rig is calibrated.</source>
+        <translation>所有步骤均已完成：装置已标定。</translation>
+    </message>
+    <message>
+        <source>Next: take {step} again ({because}).</source>
+        <translation>下一步：重新进行{step}（{because}）。</translation>
+    </message>
+    <message>
+        <source>Next: {step}.</source>
+        <translation>下一步：{step}。</translation>
+    </message>
+    <message>
+        <source>Open {wizard}…</source>
+        <translation>打开{wizard}…</translation>
+    </message>
+</context>
+<context>
     <name>ExportDialog</name>
     <message>
         <source>Export</source>
@@ -184,16 +307,31 @@
         <translation>正在标定相机组与转轴</translation>
     </message>
     <message>
-        <source>Intrinsics, the rig (chained, then jointly), the registration, the axes (seed 001&apos;s pipeline and the joint fit).</source>
-        <translation>内参、相机组（先链式求解，再联合优化）、配准、转轴（seed 001 的流程与联合拟合）。</translation>
+        <source>Intrinsics, the rig (chained, then jointly), the registration, the axes (the circle fits and the joint fit).</source>
+        <translation>内参、相机组（先链式求解，再联合优化）、配准、转轴（圆拟合与联合拟合）。</translation>
     </message>
     <message>
         <source>axes</source>
         <translation>转轴</translation>
     </message>
     <message>
+        <source>axes: the intrinsics of {cameras} are calibrated from the set&apos;s own views; those in calibration.yaml are kept</source>
+        <translation>转轴：{cameras} 的内参由该图像集自身的视图标定；calibration.yaml 中已有的内参保留不变</translation>
+    </message>
+    <message>
         <source>The turntable turns, the cameras take the boards; then the rig (chained, then jointly), the registration and the axes on the cameras&apos; intrinsics from calibration.yaml.</source>
         <translation>转台转动，各相机拍摄标定板；随后基于 calibration.yaml 中各相机的内参，求解相机组（先链式，再联合）、配准与转轴。</translation>
+    </message>
+</context>
+<context>
+    <name>GuideDialog</name>
+    <message>
+        <source>The calibration, step by step</source>
+        <translation>标定步骤指南</translation>
+    </message>
+    <message>
+        <source>&lt;h3&gt;The calibration, step by step&lt;/h3&gt;&lt;p&gt;The main window lists every step with its state: &lt;i&gt;not done&lt;/i&gt;, &lt;i&gt;done&lt;/i&gt;, &lt;i&gt;stale&lt;/i&gt; (an input changed since: take it again) or &lt;i&gt;done (simulated)&lt;/i&gt; (from the digital twin&apos;s images). &lt;b&gt;Next&lt;/b&gt; opens the wizard of the first step still needed.&lt;/p&gt;&lt;ol&gt;&lt;li&gt;&lt;b&gt;Camera intrinsics&lt;/b&gt;, for the main camera and each auxiliary camera: show a chessboard to the camera in 15 to 20 poses (tilted, near the corners of the image), or choose a saved image set.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Auxiliary cameras and axes&lt;/b&gt;: the four auxiliary cameras watch a chessboard on the turntable while it turns. It gives the cameras&apos; rig, the main camera&apos;s registration in it, and the pan and tilt axes. Needs the intrinsics of every camera.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Optical centre to pan axis&lt;/b&gt;: a pan sweep of the main camera gives the distance of its optical centre from the pan axis and the move that puts it on the axis. Needs the main camera&apos;s intrinsics. &lt;b&gt;Aligning&lt;/b&gt; (with a motorized stage, or by hand and Verify) moves the camera: the registration, the axes and the offset become stale, so take the axes again afterwards.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Omnidirectional localization&lt;/b&gt;: aim at a circle-grid target from each position, capture, and locate it; compare with reference distances. Needs the intrinsics and the axes, neither stale.&lt;/li&gt;&lt;/ol&gt;&lt;h4&gt;Stopping&lt;/h4&gt;&lt;p&gt;&lt;b&gt;Stop all axes&lt;/b&gt; (the red button of the main window, or {shortcut} in any window) halts every axis at once. The frames taken so far are kept. Nothing moves again until you press &lt;b&gt;Allow motion&lt;/b&gt; or start a step in a wizard. Closing a wizard while it works asks first.&lt;/p&gt;&lt;h4&gt;Results&lt;/h4&gt;&lt;p&gt;The results panel summarizes each section with its one-sigma uncertainty; &lt;b&gt;Raw file&lt;/b&gt; shows calibration.yaml as written, &lt;b&gt;Report&lt;/b&gt; writes an HTML report, &lt;b&gt;Export&lt;/b&gt; writes OpenCV and ROS files. Image sets are kept in the project folder and never deleted.&lt;/p&gt;&lt;h4&gt;Without hardware&lt;/h4&gt;&lt;p&gt;The simulated rig (the digital twin) stands in for the turntable and the cameras; everything taken with it is marked simulated.&lt;/p&gt;</source>
+        <translation>&lt;h3&gt;标定步骤指南&lt;/h3&gt;&lt;p&gt;主窗口列出每个步骤及其状态：&lt;i&gt;未完成&lt;/i&gt;、&lt;i&gt;已完成&lt;/i&gt;、&lt;i&gt;已失效&lt;/i&gt;（此后某个输入已改变：须重新进行）或&lt;i&gt;已完成（仿真）&lt;/i&gt;（来自数字孪生的图像）。&lt;b&gt;下一步&lt;/b&gt;打开仍需进行的第一个步骤的向导。&lt;/p&gt;&lt;ol&gt;&lt;li&gt;&lt;b&gt;相机内参&lt;/b&gt;，主相机和每台辅助相机各一次：向相机展示棋盘格 15 到 20 个姿态（倾斜，靠近图像的角落），或选择一个已保存的图像集。&lt;/li&gt;&lt;li&gt;&lt;b&gt;辅助相机与转轴&lt;/b&gt;：四台辅助相机在转台转动时观察转台上的棋盘格。得到相机组、主相机在其中的配准，以及方位轴和俯仰轴。需要每台相机的内参。&lt;/li&gt;&lt;li&gt;&lt;b&gt;光心到方位轴&lt;/b&gt;：主相机的一次方位扫描给出其光心到方位轴的距离，以及使光心落到轴上的移动量。需要主相机的内参。&lt;b&gt;对准&lt;/b&gt;（用电动位移台，或手动移动后点“验证”）会移动相机：配准、转轴和光心偏距随之失效，之后须重新标定转轴。&lt;/li&gt;&lt;li&gt;&lt;b&gt;全方位定位&lt;/b&gt;：从每个点位瞄准圆点阵列靶标，拍摄并定位；可与参考距离比较。需要内参和转轴，且均未失效。&lt;/li&gt;&lt;/ol&gt;&lt;h4&gt;停止&lt;/h4&gt;&lt;p&gt;&lt;b&gt;停止所有轴&lt;/b&gt;（主窗口的红色按钮，或在任何窗口中按 {shortcut}）立即停止所有轴。已拍摄的帧均保留。在您按下&lt;b&gt;允许运动&lt;/b&gt;或在向导中开始一个步骤之前，任何轴都不会再运动。向导工作时关闭它会先询问。&lt;/p&gt;&lt;h4&gt;结果&lt;/h4&gt;&lt;p&gt;结果面板汇总每个部分及其 1σ 不确定度；&lt;b&gt;原始文件&lt;/b&gt;显示写入的 calibration.yaml，&lt;b&gt;报告&lt;/b&gt;写出 HTML 报告，&lt;b&gt;导出&lt;/b&gt;写出 OpenCV 和 ROS 文件。图像集保存在项目文件夹中，从不删除。&lt;/p&gt;&lt;h4&gt;没有硬件时&lt;/h4&gt;&lt;p&gt;仿真装置（数字孪生）代替转台和相机；用它拍摄的一切都标记为仿真。&lt;/p&gt;</translation>
     </message>
 </context>
 <context>
@@ -364,12 +502,16 @@
         <translation>{name}：{sentence}</translation>
     </message>
     <message>
-        <source>Cancelling after the current step…</source>
-        <translation>将在当前步骤完成后取消…</translation>
+        <source>Stopping…</source>
+        <translation>正在停止…</translation>
     </message>
 </context>
 <context>
     <name>JobWorker</name>
+    <message>
+        <source>Stopped: every axis was halted where it stood; the frames taken are kept.</source>
+        <translation>已停止：所有轴已停在当前位置；已拍摄的帧均保留。</translation>
+    </message>
     <message>
         <source>An internal error stopped the work ({error}); the log has the details.</source>
         <translation>内部错误中止了运行（{error}），详情见日志。</translation>
@@ -462,6 +604,22 @@
         <translation>硬件…</translation>
     </message>
     <message>
+        <source>Retry</source>
+        <translation>重试</translation>
+    </message>
+    <message>
+        <source>Connect the configured hardware again</source>
+        <translation>再次连接已配置的硬件</translation>
+    </message>
+    <message>
+        <source>Every axis is stopped. Nothing moves until you allow motion again (or start a step in a wizard).</source>
+        <translation>所有轴已停止。在您再次允许运动（或在向导中开始一个步骤）之前，任何轴都不会运动。</translation>
+    </message>
+    <message>
+        <source>Allow motion</source>
+        <translation>允许运动</translation>
+    </message>
+    <message>
         <source>Home the turntable</source>
         <translation>转台回零</translation>
     </message>
@@ -474,26 +632,6 @@
         <translation>更改…</translation>
     </message>
     <message>
-        <source>Wizards</source>
-        <translation>向导</translation>
-    </message>
-    <message>
-        <source>Camera intrinsics…</source>
-        <translation>相机内参…</translation>
-    </message>
-    <message>
-        <source>Auxiliary cameras and axes…</source>
-        <translation>辅助相机与转轴…</translation>
-    </message>
-    <message>
-        <source>Optical centre to pan axis…</source>
-        <translation>光心到方位轴的距离…</translation>
-    </message>
-    <message>
-        <source>Omnidirectional localization…</source>
-        <translation>全方位定位…</translation>
-    </message>
-    <message>
         <source>Export…</source>
         <translation>导出…</translation>
     </message>
@@ -502,12 +640,36 @@
         <translation>报告…</translation>
     </message>
     <message>
-        <source>Results so far (calibration.yaml)</source>
-        <translation>目前的结果（calibration.yaml）</translation>
+        <source>Raw file…</source>
+        <translation>原始文件…</translation>
+    </message>
+    <message>
+        <source>calibration.yaml as it is written</source>
+        <translation>calibration.yaml 的原始内容</translation>
+    </message>
+    <message>
+        <source>Results so far</source>
+        <translation>目前的结果</translation>
     </message>
     <message>
         <source>Log</source>
         <translation>日志</translation>
+    </message>
+    <message>
+        <source>Motion</source>
+        <translation>运动</translation>
+    </message>
+    <message>
+        <source>Stop all axes</source>
+        <translation>停止所有轴</translation>
+    </message>
+    <message>
+        <source>Halt every axis of the rig now ({shortcut}, in every window)</source>
+        <translation>立即停止装置的所有轴（{shortcut}，在任何窗口中）</translation>
+    </message>
+    <message>
+        <source>Guide</source>
+        <translation>指南</translation>
     </message>
     <message>
         <source>rotvis — simulated rig</source>
@@ -518,12 +680,20 @@
         <translation>rotvis — {rig}</translation>
     </message>
     <message>
+        <source>The configured hardware did not answer: {reason}. On the simulated rig (the digital twin) until it is connected; everything taken with it is marked simulated.</source>
+        <translation>已配置的硬件没有应答：{reason}。在连接上之前使用仿真装置（数字孪生）；用它拍摄的一切都标记为仿真。</translation>
+    </message>
+    <message>
         <source>Simulated rig: the digital twin (no hardware configured). Everything taken with it is marked simulated.</source>
         <translation>仿真装置：数字孪生（未配置硬件）。用它采集的一切数据都标记为仿真。</translation>
     </message>
     <message>
         <source>Connected: {devices}</source>
         <translation>已连接：{devices}</translation>
+    </message>
+    <message>
+        <source>Stop: every axis halted.</source>
+        <translation>停止：所有轴已停止。</translation>
     </message>
     <message>
         <source>a wizard is using the rig: close it first</source>
@@ -554,6 +724,10 @@
         <translation>本项目尚未进行任何标定。</translation>
     </message>
     <message>
+        <source>{file} does not read: {reason}</source>
+        <translation>{file} 无法读取：{reason}</translation>
+    </message>
+    <message>
         <source>Not marked: {reason}</source>
         <translation>未标记：{reason}</translation>
     </message>
@@ -576,6 +750,10 @@
     <message>
         <source>Write the report</source>
         <translation>生成报告</translation>
+    </message>
+    <message>
+        <source>The raw calibration file…</source>
+        <translation>原始标定文件…</translation>
     </message>
     <message>
         <source>The main camera was moved…</source>
@@ -602,8 +780,24 @@
         <translation>跟随系统</translation>
     </message>
     <message>
-        <source>Language: {language}. Wizards opened from now on use it; the main window after a restart.</source>
-        <translation>语言：{language}。此后打开的向导使用该语言；主窗口在重新启动后使用。</translation>
+        <source>&amp;Help</source>
+        <translation>帮助(&amp;H)</translation>
+    </message>
+    <message>
+        <source>The calibration, step by step</source>
+        <translation>标定步骤指南</translation>
+    </message>
+    <message>
+        <source>About rotvis</source>
+        <translation>关于 rotvis</translation>
+    </message>
+    <message>
+        <source>Language: {language}. The wizards open now keep theirs.</source>
+        <translation>语言：{language}。当前打开的向导保持原来的语言。</translation>
+    </message>
+    <message>
+        <source>rotvis {version}: calibration of rotating vision measurement systems.</source>
+        <translation>rotvis {version}：旋转视觉测量系统的标定。</translation>
     </message>
 </context>
 <context>
@@ -774,6 +968,14 @@
         <translation>z (mm)，前方</translation>
     </message>
     <message>
+        <source>positions</source>
+        <translation>点位</translation>
+    </message>
+    <message>
+        <source>main camera</source>
+        <translation>主相机</translation>
+    </message>
+    <message>
         <source>No OpenGL on this display: the positions are shown from above (x, z) instead of in 3D.</source>
         <translation>此显示环境不支持 OpenGL：点位以俯视图 (x, z) 显示，而非三维视图。</translation>
     </message>
@@ -928,6 +1130,14 @@
         <translation>calibration.yaml 中没有主相机的内参：请先标定（相机内参）。</translation>
     </message>
     <message>
+        <source>Stopped.</source>
+        <translation>已停止。</translation>
+    </message>
+    <message>
+        <source>{stage}: {done} of {total}</source>
+        <translation>{stage}：{done} / {total}</translation>
+    </message>
+    <message>
         <source>step {step}: {distance_mm:.3f} ± {std_mm:.3f} mm from the axis</source>
         <translation>第 {step} 步：距方位轴 {distance_mm:.3f} ± {std_mm:.3f} mm</translation>
     </message>
@@ -1004,6 +1214,10 @@
     <message>
         <source>axes: skew {skew_deg}, miss {miss_mm}</source>
         <translation>转轴：垂直度偏差 {skew_deg}，异面距离 {miss_mm}</translation>
+    </message>
+    <message>
+        <source>board</source>
+        <translation>标定板</translation>
     </message>
     <message>
         <source>x (mm), main camera at zero</source>
@@ -1083,6 +1297,52 @@
     </message>
 </context>
 <context>
+    <name>RigView</name>
+    <message>
+        <source>grid: squares of {spacing_mm:g} mm</source>
+        <translation>网格：每格 {spacing_mm:g} mm</translation>
+    </message>
+    <message>
+        <source>main camera</source>
+        <translation>主相机</translation>
+    </message>
+    <message>
+        <source>auxiliary cameras</source>
+        <translation>辅助相机</translation>
+    </message>
+    <message>
+        <source>pan axis</source>
+        <translation>方位轴</translation>
+    </message>
+    <message>
+        <source>tilt axis</source>
+        <translation>俯仰轴</translation>
+    </message>
+    <message>
+        <source>board&apos;s path about the pan axis</source>
+        <translation>标定板绕方位轴的轨迹</translation>
+    </message>
+    <message>
+        <source>board&apos;s path about the tilt axis</source>
+        <translation>标定板绕俯仰轴的轨迹</translation>
+    </message>
+    <message>
+        <source>board at zero readings</source>
+        <translation>零读数时的标定板</translation>
+    </message>
+    <message>
+        <source>positions</source>
+        <translation>点位</translation>
+    </message>
+</context>
+<context>
+    <name>RigWizard</name>
+    <message>
+        <source>This wizard is still working. Stop the work and close it? What it has taken and written so far is kept.</source>
+        <translation>此向导仍在工作。停止工作并关闭它吗？目前已拍摄和写入的内容都会保留。</translation>
+    </message>
+</context>
+<context>
     <name>RunPage</name>
     <message>
         <source>Calibrating</source>
@@ -1152,6 +1412,10 @@
         <translation>清单条目</translation>
     </message>
     <message>
+        <source>For comparison: the LCD of the published calibration has {pitch} mm.</source>
+        <translation>作为对照：已发表的标定所用 LCD 的像素间距为 {pitch} mm。</translation>
+    </message>
+    <message>
         <source>This screen reports no physical size: enter its pixel pitch (from the panel&apos;s data sheet, or its width in mm over its width in pixels).</source>
         <translation>此屏幕未报告物理尺寸：请输入其像素间距（见面板规格书，或以毫米宽度除以像素宽度）。</translation>
     </message>
@@ -1166,10 +1430,6 @@
     <message>
         <source>{name} — {width} × {height} px</source>
         <translation>{name} — {width} × {height} px</translation>
-    </message>
-    <message>
-        <source>The seed paper&apos;s LCD has {pitch} mm.</source>
-        <translation>seed 论文所用 LCD 的像素间距为 {pitch} mm。</translation>
     </message>
     <message>
         <source>Inner corners</source>
@@ -1255,12 +1515,12 @@
         <translation>配准拍摄的参考标定板</translation>
     </message>
     <message>
-        <source>The hardware configuration has no camera {cameras}: seed 001&apos;s procedure needs main and aux1 to aux4 (Rig, Hardware…).</source>
-        <translation>硬件配置中没有相机 {cameras}：seed 001 的流程需要 main 以及 aux1 至 aux4（装置，硬件…）。</translation>
+        <source>The hardware configuration has no camera {cameras}: the axes procedure needs main and aux1 to aux4 (Rig, Hardware…).</source>
+        <translation>硬件配置中没有相机 {cameras}：转轴标定流程需要 main 以及 aux1 至 aux4（装置，硬件…）。</translation>
     </message>
     <message>
-        <source>The turntable has no tilt axis: seed 001&apos;s procedure sweeps pan and tilt (Rig, Hardware…).</source>
-        <translation>转台没有俯仰轴：seed 001 的流程需要进行方位扫描和俯仰扫描（装置，硬件…）。</translation>
+        <source>The turntable has no tilt axis: the axes procedure sweeps pan and tilt (Rig, Hardware…).</source>
+        <translation>转台没有俯仰轴：转轴标定流程需要进行方位扫描和俯仰扫描（装置，硬件…）。</translation>
     </message>
     <message>
         <source>calibration.yaml has no intrinsics for {cameras}: calibrate each of them first with the camera intrinsics wizard, or take the whole procedure, intrinsics frames included, on the simulated rig (the first choice).</source>
@@ -1317,6 +1577,17 @@
     <message>
         <source>Taken: {manifest} (simulated; every result from it says so).</source>
         <translation>已拍摄：{manifest}（仿真数据；由其得出的每个结果都会注明）。</translation>
+    </message>
+</context>
+<context>
+    <name>StopButton</name>
+    <message>
+        <source>Stop</source>
+        <translation>停止</translation>
+    </message>
+    <message>
+        <source>Halt every axis now and stop this step ({shortcut} anywhere); the frames taken are kept</source>
+        <translation>立即停止所有轴并停止此步骤（任何地方按 {shortcut}）；已拍摄的帧均保留</translation>
     </message>
 </context>
 <context>

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from app.gui import plots
 from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
 from app.gui.widgets import (
     TargetRow,
@@ -31,6 +32,7 @@ from app.gui.widgets import (
     view_3d,
     warnings_label,
 )
+from app.gui.wizards.base import RigWizard
 from app.gui.wizards.job_page import JobPage
 from core.pipeline.context import RunOptions
 
@@ -141,11 +143,11 @@ class SourcePage(QtWidgets.QWizardPage):
         names = (MAIN, *AUX)
         absent = [name for name in names if name not in self.devices.config.cameras]
         if absent:
-            return self.tr("The hardware configuration has no camera {cameras}: seed 001's "
+            return self.tr("The hardware configuration has no camera {cameras}: the axes "
                            "procedure needs main and aux1 to aux4 (Rig, Hardware…)."
                            ).format(cameras=", ".join(absent))
         if "tilt" not in self.devices.turntable_axes:
-            return self.tr("The turntable has no tilt axis: seed 001's procedure sweeps pan "
+            return self.tr("The turntable has no tilt axis: the axes procedure sweeps pan "
                            "and tilt (Rig, Hardware…).")
         try:
             calibration = Project(self.project).calibration()
@@ -190,8 +192,8 @@ class FitPage(JobPage):
     def __init__(self, project: Path, pool, devices):
         super().__init__(pool, self.tr("Calibrating the rig and the axes"),
                          self.tr("Intrinsics, the rig (chained, then jointly), the "
-                                 "registration, the axes (seed 001's pipeline and the joint "
-                                 "fit)."), self.tr("axes"))
+                                 "registration, the axes (the circle fits and the joint "
+                                 "fit)."), self.tr("axes"), rig=devices)
         self.project, self.devices = project, devices
         self.views = CameraViews()
         self.view_box = QtWidgets.QWidget()
@@ -206,14 +208,18 @@ class FitPage(JobPage):
             self._on_turntable(source)
             return
         self.setSubTitle(self.tr("Intrinsics, the rig (chained, then jointly), the "
-                                 "registration, the axes (seed 001's pipeline and the joint "
+                                 "registration, the axes (the circle fits and the joint "
                                  "fit)."))
         saved = None if source.simulated.isChecked() else Path(source.path.text().strip())
         project = self.project
         # the simulated rig as it stands: its main camera where its stage put it
         rig = self.devices.rig_as_it_stands() if saved is None else None
 
+        log = self.wizard().log
+
         def job():
+            from dataclasses import replace
+
             from core.formats.imageset import load_imageset
             from core.pipeline.batch import run_batch
             from core.project import Project
@@ -225,8 +231,16 @@ class FitPage(JobPage):
                                                Project(project).new_set("axes-simulated"),
                                                rig=rig)
             imageset = load_imageset(manifest)
-            batch = yield from run_batch(imageset, None, ["intrinsics", "rig", "axes"],
-                                         RUN_OPTIONS)
+            base = Project(project).calibration()
+            missing = tuple(name for name in imageset.cameras if name not in base.cameras
+                            or base.cameras[name].is_stale)
+            if missing:  # the cameras calibrated already keep their intrinsics
+                log(self.tr("axes: the intrinsics of {cameras} are calibrated from the set's "
+                            "own views; those in calibration.yaml are kept").format(
+                    cameras=", ".join(missing)))
+            steps = (["intrinsics"] if missing else []) + ["rig", "axes"]
+            batch = yield from run_batch(imageset, base, steps,
+                                         replace(RUN_OPTIONS, cameras=missing or None))
             return imageset, batch
 
         self.start(job)
@@ -358,52 +372,53 @@ class ResultsPage(QtWidgets.QWizardPage):
             self.views.show_image(name, imageset.path_of(chosen.image) if chosen else None)
 
     def _draw(self, calibration) -> None:
-        """The cameras, the axes and the circles the board's centre traces around them, in
-        the axes' frame (main once registered, else the reference camera)."""
+        """The cameras (frustums, named), the axes, the circles the board's centre traces
+        about them and the board at zero readings, in the axes' frame (main once
+        registered, else the reference camera)."""
         from core.geometry.kinematics import Pose
 
         if self.view is not None:
             self.view.setParent(None)
         table = calibration.turntable
         registration = calibration.registration
-        # the cameras' places in the axes' frame
+        # the cameras' poses in the axes' frame (x_frame = R x_camera + t)
         reference_into = (registration.main.pose.inverse() if table.frame == "main"
                           and registration is not None else Pose.identity())
-        centres = {"aux1": reference_into.t}
+        poses = {"aux1": reference_into}
         if calibration.rig is not None:
             for name, placed in calibration.rig.cameras.items():
-                centres[name] = reference_into.apply(placed.pose.t)
+                poses[name] = placed.pose.then(reference_into)
         lines = {name: getattr(table.axes, name).axis for name in ("pan", "tilt")}
         if table.frame == "main":
-            centres["main"] = np.zeros(3)
+            poses["main"] = Pose.identity()
         elif registration is not None:
-            centres["main"] = registration.main.pose.t
-        points = np.array(list(centres.values()))
+            poses["main"] = registration.main.pose
+        points = np.array([pose.t for pose in poses.values()])
+        board = table.axes.board_centre_at_zero_mm
         circles = table.board_circles()  # in the axes' frame
         if opengl_available():
-            import pyqtgraph.opengl as gl
-
             view = view_3d()
-            up = np.array([[1, 0, 0], [0, 0, 1], [0, -1, 0]], float)  # main (y down) to z up
-            view.addItem(gl.GLScatterPlotItem(pos=points @ up.T, size=14,
-                                              color=(0.2, 0.4, 0.8, 1)))
-            for name, colour in (("pan", (0.8, 0.2, 0.1, 1)), ("tilt", (0.1, 0.6, 0.2, 1))):
-                axis = lines[name]
-                ends = np.array([axis.point_mm - 600 * axis.direction,
-                                 axis.point_mm + 600 * axis.direction]) @ up.T
-                view.addItem(gl.GLLinePlotItem(pos=ends, color=colour, width=3))
-                view.addItem(gl.GLLinePlotItem(pos=circles[name] @ up.T, color=colour,
-                                               width=1.5))
+            for name, pose in poses.items():
+                view.add_camera(name, pose, plots.MAIN_CAMERA if name == MAIN
+                                else plots.AUX_CAMERA)
+            for name, label, axis_kind, path_kind in (
+                    ("pan", self.tr("pan axis"), plots.PAN_AXIS, plots.PAN_PATH),
+                    ("tilt", self.tr("tilt axis"), plots.TILT_AXIS, plots.TILT_PATH)):
+                view.add_axis(label, lines[name], 600, axis_kind)
+                view.add_path(circles[name], path_kind)
+            if board is not None:
+                view.add_points([self.tr("board")], [board], plots.BOARD)
             self.notice.setText("")
             self.view = view
         else:
             plot = pyqtgraph.PlotWidget()
             plot.setAspectLocked(True)
             plot.addLegend()
-            plot.setLabel("bottom", self.tr("x (mm), main camera at zero"))
-            plot.setLabel("left", self.tr("z (mm), forward"))
+            plots.label_axes(plot, self.tr("x (mm), main camera at zero"),
+                             self.tr("z (mm), forward"))
             plot.plot(points[:, 0], points[:, 2], pen=None, symbol="s",
                       symbolBrush="#4a7bb7", name=self.tr("cameras"))
+            plots.name_points(plot, list(poses), points[:, 0], points[:, 2], "#4a7bb7")
             pan_axis, tilt_axis = lines["pan"], lines["tilt"]
             ends = np.array([tilt_axis.point_mm - 600 * tilt_axis.direction,
                              tilt_axis.point_mm + 600 * tilt_axis.direction])
@@ -421,26 +436,17 @@ class ResultsPage(QtWidgets.QWizardPage):
         self.holder.addWidget(self.view)
 
 
-class AxesWizard(QtWidgets.QWizard):
+class AxesWizard(RigWizard):
     """On the rig's `devices` (`devices.rig_devices.RigDevices`)."""
 
-    written = QtCore.Signal(str)
-
     def __init__(self, project: Path, pool, devices, log, parent=None):
-        super().__init__(parent)
-        self.log = log
+        super().__init__(log, devices, parent)
+        self.setWindowTitle(self.tr("Auxiliary cameras and axes"))
         # keyword arguments of core.acquisition.sequences.axes_procedure (fewer angles, say); none:
         # seed 001's
         self.procedure: dict = {}
-        self.setWindowTitle(self.tr("Auxiliary cameras and axes"))
-        self.setWizardStyle(QtWidgets.QWizard.ModernStyle)
         self.setPage(SOURCE, SourcePage(project, devices))
         self.setPage(FIT, FitPage(project, pool, devices))
         self.setPage(RESULTS, ResultsPage(project))
         self.resize(900, 720)
         offer_export(self, project / "calibration.yaml")
-
-    def reject(self) -> None:
-        if self.page(FIT).worker is not None:
-            self.page(FIT).worker.cancel()
-        super().reject()

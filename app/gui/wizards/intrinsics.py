@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from app.gui.live_view import LiveView
+from app.gui.plots import label_axes
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
 from app.gui.widgets import (
     TargetRow,
@@ -27,6 +28,7 @@ from app.gui.widgets import (
     show_warnings,
     warnings_label,
 )
+from app.gui.wizards.base import RigWizard
 from app.gui.wizards.job_page import JobPage
 from app.gui.worker import JobWorker
 
@@ -384,9 +386,8 @@ class ResultsPage(QtWidgets.QWizardPage):
         self.table.horizontalHeader().setStretchLastSection(True)
         self.table.verticalHeader().setVisible(False)
         self.plot = pyqtgraph.PlotWidget()
-        self.plot.setLabel("left", self.tr("RMS error (px)"))
-        self.plot.setLabel("bottom", self.tr("view"))
         self.plot.setMinimumHeight(120)
+        label_axes(self.plot, self.tr("view"), self.tr("RMS error (px)"))
         self.views = QtWidgets.QListWidget()
         self.views.currentRowChanged.connect(self._preview)
         self.again = QtWidgets.QPushButton(self.tr("Leave the ticked views out and calibrate "
@@ -523,14 +524,10 @@ class ResultsPage(QtWidgets.QWizardPage):
                                     levels=(0, 255))
 
 
-class IntrinsicsWizard(QtWidgets.QWizard):
-    written = QtCore.Signal(str)  # the calibration file, when it has been written
-
+class IntrinsicsWizard(RigWizard):
     def __init__(self, project: Path, pool: QtCore.QThreadPool, devices, log, parent=None):
-        super().__init__(parent)
-        self.log = log
+        super().__init__(log, None, parent)
         self.setWindowTitle(self.tr("Camera intrinsics"))
-        self.setWizardStyle(QtWidgets.QWizard.ModernStyle)
         self.setPage(SOURCE, SourcePage(project, pool, devices))
         self.setPage(LIVE, LivePage(project, devices))
         self.setPage(RUN, RunPage(pool))
@@ -545,10 +542,7 @@ class IntrinsicsWizard(QtWidgets.QWizard):
         return self.page(SOURCE).path.text().strip()
 
     def done(self, result: int) -> None:
-        """Closed either way: the live view and any running work stop."""
+        """Closed either way: the live view stops (and any running work, as in every
+        wizard)."""
         self.page(LIVE).view.stop()
-        for page in (SOURCE, RUN, RESULTS):
-            running = self.page(page).worker
-            if running is not None:
-                running.cancel()
         super().done(result)

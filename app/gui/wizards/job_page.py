@@ -1,12 +1,17 @@
-"""A wizard page that runs one `core` job: a progress bar, a status line and Cancel.
+"""A wizard page that runs one `core` job: a progress bar, a status line and Cancel (Stop
+on a page whose job moves the rig: every axis halted at once, the job cancelled, the
+frames taken kept).
 
 The page is complete once the job has returned (`result`) and then moves on; a failure
-or a cancel shows as one sentence, which the wizard's log receives too.
+or a cancel shows as one sentence, which the wizard's log receives too. It is a commit
+page: once its result is written, Back does not lead to it again (Next would compute
+and write everything again).
 """
 
 from __future__ import annotations
 
 from app.gui.qt import QtCore, QtWidgets
+from app.gui.stopping import StopButton
 from app.gui.worker import JobWorker
 
 # The stages core's jobs report (core.jobs.Progress.stage), for the translation files:
@@ -23,15 +28,23 @@ STAGES = (QtCore.QT_TRANSLATE_NOOP("Progress", "detecting"),
 
 
 class JobPage(QtWidgets.QWizardPage):
-    def __init__(self, pool: QtCore.QThreadPool, title: str, subtitle: str, log_name: str):
+    """`rig`: the rig's devices when the page's job moves them (a Stop in place of
+    Cancel; starting the job allows motion again after a Stop)."""
+
+    def __init__(self, pool: QtCore.QThreadPool, title: str, subtitle: str, log_name: str,
+                 rig=None):
         super().__init__()
-        self.pool, self.log_name = pool, log_name
+        self.pool, self.log_name, self.rig = pool, log_name, rig
         self.setTitle(title)
         self.setSubTitle(subtitle)
+        self.setCommitPage(True)
         self.bar = QtWidgets.QProgressBar()
         self.status = QtWidgets.QLabel()
         self.status.setWordWrap(True)
-        self.cancel_button = QtWidgets.QPushButton(self.tr("Cancel"))
+        if rig is None:
+            self.cancel_button = QtWidgets.QPushButton(self.tr("Cancel"))
+        else:
+            self.cancel_button = StopButton(rig)
         self.cancel_button.clicked.connect(self.cancel)
         layout = QtWidgets.QVBoxLayout(self)
         layout.addWidget(self.bar)
@@ -47,6 +60,8 @@ class JobPage(QtWidgets.QWizardPage):
         self.completeChanged.emit()
         self.status.setText(self.tr("Starting…"))
         self.cancel_button.setEnabled(True)
+        if self.rig is not None:  # the operator asked for this job: the rig may move
+            self.rig.allow_motion()
         self.worker = JobWorker(make_job)
         self.worker.signals.progress.connect(self._progress)
         self.worker.signals.finished.connect(self._finished)
@@ -74,9 +89,10 @@ class JobPage(QtWidgets.QWizardPage):
                                                                sentence=sentence))
 
     def cancel(self) -> None:
-        if self.worker is not None:
+        if self.worker is not None and self.worker.active:
             self.worker.cancel()
-            self.status.setText(self.tr("Cancelling after the current step…"))
+            self.cancel_button.setEnabled(False)
+            self.status.setText(self.tr("Stopping…"))
 
     def isComplete(self) -> bool:
         return self.result is not None

@@ -19,7 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
+from app.gui import plots
 from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
+from app.gui.stopping import StopButton
 from app.gui.widgets import (
     TargetRow,
     commit_results,
@@ -29,6 +31,7 @@ from app.gui.widgets import (
     view_3d,
     warnings_label,
 )
+from app.gui.wizards.base import RigWizard
 from app.gui.wizards.job_page import JobPage
 from app.gui.worker import JobWorker
 from core.jobs import Progress
@@ -64,6 +67,7 @@ class CapturePage(QtWidgets.QWizardPage):
         self.pan, self.tilt = number_box(0, -180, 180, 1, 2), number_box(0, -60, 60, 1, 2)
         self.turn_button = QtWidgets.QPushButton(self.tr("Turn and look"))
         self.turn_button.clicked.connect(self.turn)
+        self.stop_button = StopButton(devices)
         self.jog_step = QtWidgets.QComboBox()
         for step in JOG_STEPS_DEG:
             self.jog_step.addItem(self.tr("{step_deg:g}°").format(step_deg=step), step)
@@ -109,6 +113,7 @@ class CapturePage(QtWidgets.QWizardPage):
         aim.addWidget(QtWidgets.QLabel(self.tr("tilt (deg)")))
         aim.addWidget(self.tilt)
         aim.addWidget(self.turn_button)
+        aim.addWidget(self.stop_button)
         controls.addRow(self.tr("Turntable"), aim)
         jog = QtWidgets.QHBoxLayout()
         jog.addWidget(self.jog_step)
@@ -186,6 +191,7 @@ class CapturePage(QtWidgets.QWizardPage):
             return
         turntable, axes, camera = self.turntable, self.axes, self.camera
         self.in_view = None  # known once the image is looked at
+        self.devices.allow_motion()  # the operator asked for this move
 
         def job():
             yield Progress("turning", 0, 1)
@@ -418,52 +424,41 @@ class PositionsPage(QtWidgets.QWizardPage):
 
 def _positions_view(names: list[str], xyz: np.ndarray,
                     notice: QtWidgets.QLabel) -> QtWidgets.QWidget:
-    """The positions around the rig (main frame, mm), named: 3D with OpenGL, else from
-    above."""
+    """The positions around the rig (main frame, mm), named, and the main camera at pan =
+    tilt = 0 (the frame's origin, looking along +z): 3D with OpenGL, else from above."""
+    translate = QtCore.QCoreApplication.translate
     if opengl_available():
-        import pyqtgraph.opengl as gl
+        from core.geometry.kinematics import Pose
 
         view = view_3d()
-        # main frame (x right, y down, z forward) drawn with z up: (x, z, -y)
-        points = np.column_stack([xyz[:, 0], xyz[:, 2], -xyz[:, 1]])
-        view.addItem(gl.GLScatterPlotItem(pos=points, size=12, color=(0.8, 0.2, 0.1, 1)))
-        for name, point in zip(names, points, strict=True):
-            view.addItem(gl.GLTextItem(pos=point + [0, 0, 60], text=name,
-                                       color=(230, 230, 230, 255)))
-        view.addItem(gl.GLScatterPlotItem(pos=np.zeros((1, 3)), size=16,
-                                          color=(0.2, 0.4, 0.8, 1)))
+        view.add_camera("main", Pose.identity(), plots.MAIN_CAMERA)
+        view.add_points(names, xyz, plots.POSITION)
         notice.setText("")
         return view
     plot = pyqtgraph.PlotWidget()
     plot.setAspectLocked(True)
-    plot.setLabel("bottom", QtCore.QCoreApplication.translate("PositionsPage", "x (mm)"))
-    plot.setLabel("left", QtCore.QCoreApplication.translate("PositionsPage", "z (mm), forward"))
-    plot.plot(xyz[:, 0], xyz[:, 2], pen=None, symbol="o", symbolBrush="#c0392b")
-    plot.plot([0], [0], pen=None, symbol="s", symbolBrush="#4a7bb7")
-    notice.setText(QtCore.QCoreApplication.translate(
+    plot.addLegend()
+    plots.label_axes(plot, translate("PositionsPage", "x (mm)"),
+                     translate("PositionsPage", "z (mm), forward"))
+    plot.plot(xyz[:, 0], xyz[:, 2], pen=None, symbol="o", symbolBrush="#c0392b",
+              name=translate("PositionsPage", "positions"))
+    plots.name_points(plot, names, xyz[:, 0], xyz[:, 2], "#c0392b")
+    plot.plot([0], [0], pen=None, symbol="s", symbolBrush="#4a7bb7",
+              name=translate("PositionsPage", "main camera"))
+    notice.setText(translate(
         "PositionsPage", "No OpenGL on this display: the positions are shown from above "
         "(x, z) instead of in 3D."))
     return plot
 
 
-class LocalizeWizard(QtWidgets.QWizard):
+class LocalizeWizard(RigWizard):
     """On the rig's `devices` (`devices.rig_devices.RigDevices`)."""
 
-    written = QtCore.Signal(str)
-
     def __init__(self, project: Path, pool, devices, log, parent=None):
-        super().__init__(parent)
-        self.log = log
+        super().__init__(log, devices, parent)
         self.setWindowTitle(self.tr("Omnidirectional localization"))
-        self.setWizardStyle(QtWidgets.QWizard.ModernStyle)
         self.addPage(CapturePage(project, pool, devices))
         self.addPage(LocatePage(project, pool))
         self.addPage(PositionsPage(project))
         self.resize(900, 720)
         offer_export(self, project / "calibration.yaml")
-
-    def reject(self) -> None:
-        for page in (self.page(0), self.page(1)):
-            if page.worker is not None:
-                page.worker.cancel()
-        super().reject()

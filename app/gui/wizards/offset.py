@@ -21,7 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
+from app.gui.plots import label_axes, legend_in_corner
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
+from app.gui.stopping import StopButton
 from app.gui.widgets import (
     TargetRow,
     commit_results,
@@ -30,6 +32,7 @@ from app.gui.widgets import (
     show_warnings,
     warnings_label,
 )
+from app.gui.wizards.base import RigWizard
 from app.gui.wizards.job_page import JobPage
 from app.gui.worker import JobWorker
 from core.pipeline.context import RunOptions
@@ -221,7 +224,7 @@ class MeasurePage(JobPage):
     def __init__(self, project: Path, pool, devices):
         super().__init__(pool, self.tr("Measuring"),
                          self.tr("The turntable turns, the camera takes the board, the fit "
-                                 "finds the axis."), self.tr("offset"))
+                                 "finds the axis."), self.tr("offset"), rig=devices)
         self.project, self.devices = project, devices
         self.kept = QtWidgets.QLabel()
         self.kept.setWordWrap(True)
@@ -324,16 +327,21 @@ class ResultPage(QtWidgets.QWizardPage):
         self.plot = pyqtgraph.PlotWidget()
         self.plot.setAspectLocked(True)
         x_axis, z_axis = (devices.stage_axes.get(c) for c in "xz")
-        self.plot.setLabel("bottom", self.tr("camera x (mm), stage axis {axis}").format(
-            axis=x_axis) if x_axis else self.tr("camera x (mm)"))
-        self.plot.setLabel("left", self.tr("camera z (mm), stage axis {axis}").format(
-            axis=z_axis) if z_axis else self.tr("camera z (mm)"))
-        self.plot.addLegend()
+        label_axes(self.plot,
+                   self.tr("camera x (mm), stage axis {axis}").format(axis=x_axis)
+                   if x_axis else self.tr("camera x (mm)"),
+                   self.tr("camera z (mm), stage axis {axis}").format(axis=z_axis)
+                   if z_axis else self.tr("camera z (mm)"))
 
         self.tolerance = number_box(0.2, 0.005, 10.0, 0.05, 3)
         self.tolerance.valueChanged.connect(lambda _: self._draw_verification())
         self.align_button = QtWidgets.QPushButton(self.tr("Align with the stage"))
         self.align_button.clicked.connect(self.align)
+        self.stop_button = StopButton(devices)
+        self.stop_button.clicked.connect(self._stop)
+        self.stop_button.setEnabled(False)
+        self.progress = QtWidgets.QProgressBar()
+        self.progress.setVisible(False)
         self.instructions = QtWidgets.QLabel()
         self.instructions.setWordWrap(True)
         self.instructions.setTextFormat(QtCore.Qt.RichText)
@@ -347,10 +355,10 @@ class ResultPage(QtWidgets.QWizardPage):
         self.alignment = QtWidgets.QListWidget()
         self.alignment.setMaximumHeight(110)
         self.verification = pyqtgraph.PlotWidget()
-        self.verification.setLabel("bottom", self.tr("step"))
-        self.verification.setLabel("left", self.tr("distance from the pan axis (mm)"))
+        label_axes(self.verification, self.tr("step"),
+                   self.tr("distance from the pan axis (mm)"))
         self.verification.getAxis("bottom").setTickSpacing(1, 1)  # whole steps
-        self.verification.addLegend()
+        legend_in_corner(self.verification, right=True, top=True)  # distances fall
         self.error_bars = self.verification_points = self.tolerance_line = None
 
         controls = QtWidgets.QHBoxLayout()
@@ -358,7 +366,8 @@ class ResultPage(QtWidgets.QWizardPage):
         controls.addWidget(self.tolerance)
         controls.addWidget(self.align_button)
         controls.addWidget(self.verify_button)
-        controls.addStretch(1)
+        controls.addWidget(self.stop_button)
+        controls.addWidget(self.progress, 1)
         plots = QtWidgets.QHBoxLayout()
         plots.addWidget(self.plot, 1)
         plots.addWidget(self.verification, 1)
@@ -415,6 +424,8 @@ class ResultPage(QtWidgets.QWizardPage):
         move as one arrow along each of the stage's axes (camera x, then z)."""
         x_mm, z_mm = float(move[0]), float(move[2])
         self.plot.clear()
+        # the legend where the arrows leave room: at (0, z), the corner they do not pass
+        legend_in_corner(self.plot, right=x_mm <= 0, top=z_mm > 0)
         self.plot.plot([0], [0], symbol="o", symbolBrush="#4a7bb7", pen=None,
                        name=self.tr("optical centre"))
         self.plot.plot([x_mm], [z_mm], symbol="+", symbolSize=16, pen=None,
@@ -528,15 +539,36 @@ class ResultPage(QtWidgets.QWizardPage):
 
         self.worker = JobWorker(job)
         self.worker.signals.progress.connect(lambda *_: self._show(log))
+        self.worker.signals.progress.connect(self._progressed)
         self.worker.signals.finished.connect(self._aligned)
         self.worker.signals.failed.connect(self._failed)
+        self.worker.signals.cancelled.connect(lambda: self._failed(self.tr("Stopped.")))
         self.pool.start(self.worker)
 
     def _running(self, running: bool) -> None:
-        """While the rig moves, no second job: neither button, nor Back (a new sweep)."""
+        """While the rig moves, no second job: neither button, nor Back (a new sweep);
+        Stop and the progress instead. Starting one allows motion again after a Stop."""
+        if running:
+            self.devices.allow_motion()
         self.align_button.setEnabled(not running)
         self.verify_button.setEnabled(not running)
+        self.stop_button.setEnabled(running)
+        self.progress.setVisible(running)
+        self.progress.setValue(0)
         self.wizard().button(QtWidgets.QWizard.BackButton).setEnabled(not running)
+
+    def _progressed(self, stage: str, done: int, total: int) -> None:
+        self.progress.setMaximum(max(total, 1))
+        self.progress.setValue(done)
+        self.progress.setFormat(self.tr("{stage}: {done} of {total}").format(
+            stage=QtCore.QCoreApplication.translate("Progress", stage), done=done,
+            total=total))
+
+    def _stop(self) -> None:
+        """Stop pressed (the axes are halted by the button itself): the job ends too."""
+        if self.worker is not None:
+            self.worker.cancel()
+        self.stop_button.setEnabled(False)
 
     def _show(self, log: list[dict]) -> None:
         """The loop's measurements so far (core.procedures.alignment's log), listed and plotted."""
@@ -626,8 +658,10 @@ class ResultPage(QtWidgets.QWizardPage):
         self._running(True)
         self.alignment.addItem(self.tr("Verifying: a new sweep…"))
         self.worker = JobWorker(job)
+        self.worker.signals.progress.connect(self._progressed)
         self.worker.signals.finished.connect(lambda offset: self._verified(number, offset))
         self.worker.signals.failed.connect(self._failed)
+        self.worker.signals.cancelled.connect(lambda: self._failed(self.tr("Stopped.")))
         self.pool.start(self.worker)
 
     def _verified(self, number: int, batch) -> None:
@@ -649,24 +683,14 @@ class ResultPage(QtWidgets.QWizardPage):
                                   "axis").format(number=number, distance_mm=distance))
 
 
-class OffsetWizard(QtWidgets.QWizard):
+class OffsetWizard(RigWizard):
     """On the rig's `devices` (`devices.rig_devices.RigDevices`)."""
 
-    written = QtCore.Signal(str)
-
     def __init__(self, project: Path, pool, devices, log, parent=None):
-        super().__init__(parent)
-        self.log = log
+        super().__init__(log, devices, parent)
         self.setWindowTitle(self.tr("Optical centre to pan axis"))
-        self.setWizardStyle(QtWidgets.QWizard.ModernStyle)
         self.addPage(PlanPage(project, pool, devices))
         self.addPage(MeasurePage(project, pool, devices))
         self.addPage(ResultPage(project, pool, devices))
         self.resize(900, 720)
         offer_export(self, project / "calibration.yaml")
-
-    def reject(self) -> None:
-        for page in (self.page(0), self.page(1), self.page(2)):
-            if page.worker is not None:
-                page.worker.cancel()
-        super().reject()

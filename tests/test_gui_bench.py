@@ -1,0 +1,240 @@
+"""The operator at the bench, driven offscreen: Stop on a page that moves the rig and Stop
+all axes in the main window halt the emulated controller on its pseudo-terminal at once
+and keep the frames taken; closing a working wizard asks first; Back from a result does
+not compute it again; the chain and the guide say what to do next; hardware that does not
+answer at start says so and offers Retry."""
+
+from __future__ import annotations
+
+import time
+
+import yaml
+
+from app.gui.qt import QtCore, QtWidgets
+
+HALTED_WITHIN_S = 0.1
+
+
+def _axis_position(server) -> float:
+    emulator = server.emulator
+    return emulator.axes["1"].position(emulator.clock())
+
+
+def _frames(folder) -> int:
+    manifest = folder / "imageset.yaml"
+    return len(yaml.safe_load(manifest.read_text())["frames"]) if manifest.exists() else 0
+
+
+def _halted_within(server, press) -> float:
+    """Press (a callable) while the emulated pan axis moves; seconds from the press
+    until the axis stood still for good (sampled every 5 ms for a second)."""
+    pressed = time.monotonic()
+    press()
+    last, still_since = _axis_position(server), None
+    while time.monotonic() - pressed < 1.0:
+        QtWidgets.QApplication.processEvents()
+        time.sleep(0.005)
+        now = _axis_position(server)
+        if now != last:
+            still_since = None
+        elif still_since is None:
+            still_since = time.monotonic()
+        last = now
+    return (still_since or float("inf")) - pressed
+
+
+def _start_the_sweep(window, qtbot, server):
+    """The offset wizard's sweep under way on the slowed emulated pan axis, a few frames
+    taken and a move in progress; (wizard, measure page)."""
+    wizard = window.open_offset()
+    plan = wizard.page(0)
+    plan.accuracy.setValue(0.1)
+    with qtbot.waitSignal(plan.planned, timeout=60000):
+        plan.plan()
+    server.emulator.axes["1"].velocity = 3.0  # deg/s: every step is a move of a second
+    wizard.next()
+    measure = wizard.page(1)
+    qtbot.waitUntil(lambda: measure.folder is not None and _frames(measure.folder) >= 2,
+                    timeout=120000)
+    before = _axis_position(server)
+    qtbot.waitUntil(lambda: _axis_position(server) != before, timeout=20000)  # moving
+    return wizard, measure
+
+
+def test_stop_on_the_sweep_page_halts_the_controller_and_keeps_the_frames(
+        window, qtbot, pi_controller, twin_intrinsics):
+    twin_intrinsics()
+    wizard, measure = _start_the_sweep(window, qtbot, pi_controller)
+    assert measure.cancel_button.text() == "Stop"
+    halted_s = _halted_within(pi_controller, measure.cancel_button.click)
+    print(f"halted {1000 * halted_s:.0f} ms after Stop")
+    assert halted_s < HALTED_WITHIN_S
+    qtbot.waitUntil(lambda: "Stopped" in measure.status.text(), timeout=10000)
+    taken = _frames(measure.folder)
+    assert taken >= 2 and f"{taken} of {measure.planned} frames" in measure.kept.text()
+    here = _axis_position(pi_controller)
+    time.sleep(0.3)
+    assert _axis_position(pi_controller) == here  # nothing moves it on
+    assert not measure.cancel_button.isEnabled() and not measure.isComplete()
+    assert window.devices.motion_stopped and window.allow_button.isVisible()
+    assert "stopped by the operator" in window.log_pane.toPlainText()
+    window.allow_button.click()
+    assert not window.devices.motion_stopped and not window.allow_button.isVisible()
+    wizard.reject()
+
+
+def test_stop_all_axes_in_the_main_window_halts_what_a_wizard_moves(
+        window, qtbot, pi_controller, twin_intrinsics):
+    twin_intrinsics()
+    wizard, measure = _start_the_sweep(window, qtbot, pi_controller)
+    assert window.stop_action.shortcut().toString() == "Ctrl+."
+    assert window.stop_action.shortcutContext() == QtCore.Qt.ApplicationShortcut
+    halted_s = _halted_within(pi_controller, window.stop_action.trigger)
+    assert halted_s < HALTED_WITHIN_S
+    qtbot.waitUntil(lambda: "Stopped" in measure.status.text(), timeout=10000)
+    assert _frames(measure.folder) >= 2
+    wizard.reject()
+
+
+def test_closing_a_working_wizard_asks_first(window, qtbot, monkeypatch):
+    from app.gui.wizards.base import RigWizard
+
+    answers = []
+    monkeypatch.setattr(RigWizard, "confirm_close", lambda self: answers.pop(0))
+    wizard = window.open_offset()
+    plan = wizard.page(0)
+    with qtbot.waitSignal(plan.planned, timeout=60000):
+        plan.plan()
+    wizard.next()  # the simulated sweep: a job of a minute
+    measure = wizard.page(1)
+    qtbot.waitUntil(lambda: measure.worker is not None and measure.worker.active)
+    answers.append(False)
+    qtbot.keyClick(wizard, QtCore.Qt.Key_Escape)
+    assert wizard.isVisible() and measure.worker.active and not answers  # asked: kept on
+    answers.append(True)
+    qtbot.keyClick(wizard, QtCore.Qt.Key_Escape)
+    assert not wizard.isVisible() and not answers
+    qtbot.waitUntil(lambda: not measure.worker.active, timeout=10000)  # cancelled
+    assert window.open_wizards == set()
+
+
+def test_closing_an_idle_wizard_does_not_ask(window, monkeypatch):
+    from app.gui.wizards.base import RigWizard
+
+    monkeypatch.setattr(RigWizard, "confirm_close",
+                        lambda self: (_ for _ in ()).throw(AssertionError("asked")))
+    wizard = window.open_localize()
+    wizard.reject()
+    assert not wizard.isVisible()
+
+
+def test_back_from_a_result_does_not_compute_it_again(window, qtbot):
+    from core.jobs import run_job
+    from core.twin.scenarios import simulate
+
+    folder = window.project / "set"
+    run_job(simulate("intrinsics", folder))
+    wizard = window.open_intrinsics()
+    wizard.page(0).saved.setChecked(True)
+    wizard.page(0).path.setText(str(folder))
+    wizard.next()
+    qtbot.waitUntil(lambda: wizard.currentId() == 3, timeout=120000)
+    written = (window.project / "calibration.yaml").stat().st_mtime_ns
+    back = wizard.button(QtWidgets.QWizard.BackButton)
+    assert not back.isEnabled()  # the calibration is committed: no way back to it
+    qtbot.mouseClick(back, QtCore.Qt.LeftButton)
+    assert wizard.currentId() == 3
+    assert (window.project / "calibration.yaml").stat().st_mtime_ns == written
+
+
+def test_the_chain_says_what_to_do_next_and_opens_it(window, twin_intrinsics):
+    chain = window.chain
+    rows = [chain.table.item(row, 0).text() for row in range(chain.table.rowCount())]
+    assert rows[0] == "Intrinsics of main" and rows[-1] == "Positions"
+    assert chain.next_label.text() == "Next: Intrinsics of main."
+    twin_intrinsics(names=("main", "aux1", "aux2", "aux3", "aux4"))
+    window.show_results()
+    states = {chain.table.item(row, 0).text(): chain.table.item(row, 1).text()
+              for row in range(chain.table.rowCount())}
+    assert states["Intrinsics of main"] == "done" and states["Pan and tilt axes"] == "not done"
+    assert chain.next_label.text() == "Next: Auxiliary cameras' rig."
+    wizard = chain.next_button
+    assert wizard.text() == "Open Auxiliary cameras and axes…"
+    opened = chain.open(chain.next)
+    assert opened.windowTitle() == "Auxiliary cameras and axes"
+    opened.reject()
+
+
+def test_the_guide_and_the_raw_file(window, twin_intrinsics):
+    guide = window.show_guide()
+    text = guide.text.toPlainText()
+    assert "Camera intrinsics" in text and "Ctrl+." in text and "stale" in text
+    guide.reject()
+    assert not window.raw_button.isEnabled()
+    twin_intrinsics()
+    window.show_results()
+    assert window.raw_button.isEnabled() and window.report_action.isEnabled()
+    raw = window.show_raw_file()
+    assert "rotvis_calibration" in raw.findChild(QtWidgets.QPlainTextEdit).toPlainText()
+    raw.reject()
+
+
+def test_report_and_export_menu_entries_follow_the_buttons(window, twin_intrinsics):
+    assert not window.report_button.isEnabled() and not window.report_action.isEnabled()
+    assert not window.export_action.isEnabled()
+    twin_intrinsics()
+    window.show_results()
+    assert window.report_action.isEnabled() and window.export_action.isEnabled()
+
+
+def test_a_failure_said_before_goes_once_results_are_written(window, twin_intrinsics):
+    (window.project / "calibration.yaml").write_text("rotvis_calibration: [")
+    assert window.write_report(open_it=False) is None
+    assert "Report not written" in window.statusBar().currentMessage()
+    twin_intrinsics()
+    window.show_results()
+    assert window.statusBar().currentMessage() == ""
+
+
+def test_hardware_that_does_not_answer_at_start_says_so_and_offers_retry(qtbot, tmp_path):
+    from app.gui.main_window import MainWindow
+    from devices.emulators.pi_gcs import PiGcsEmulator
+    from devices.emulators.pty_server import PtyServer
+
+    with PtyServer(PiGcsEmulator(mute=True)) as server:  # switched on, not answering
+        settings = QtCore.QSettings(str(tmp_path / "settings.ini"),
+                                    QtCore.QSettings.IniFormat)
+        settings.setValue("project", str(tmp_path / "project"))
+        settings.setValue("hardware", yaml.safe_dump({
+            "rotvis_hardware": 1,
+            "turntable": {"driver": "pi-gcs", "port": server.port,
+                          "axes": {"pan": "1", "tilt": "2"}},
+            "cameras": {"main": {"backend": "twin"}}}))
+        window = MainWindow(settings=settings)
+        qtbot.addWidget(window)
+        text = window.rig_label.text()
+        assert text.startswith(f"The configured hardware did not answer: pi-gcs at {server.port}")
+        assert "no hardware configured" not in text and window.devices.simulated
+        assert not window.retry_button.isHidden()
+        server.emulator.mute = False  # the operator fixed it
+        with qtbot.waitSignal(window.connection_tried, timeout=20000) as tried:
+            window.retry_button.click()
+        assert tried.args == [True] and not window.devices.simulated
+        assert window.retry_button.isHidden() and "Connected" in window.rig_label.text()
+        window.close()
+
+
+def test_the_main_window_speaks_the_language_chosen_at_once(window):
+    from app.gui import i18n
+
+    try:
+        window.choose_language("zh_CN")
+        assert window.hardware_button.text() != "Hardware…"
+        assert window.chain.title() != "Calibration, step by step"
+        assert window.stop_action.text() != "Stop all axes"
+        assert "log" not in window.log_pane.parent().title().lower()
+    finally:
+        window.choose_language("en")
+        i18n.remove_translators()
+    assert window.stop_action.text() == "Stop all axes"
+    assert "started on the simulated rig" in window.log_pane.toPlainText()  # kept
