@@ -186,3 +186,28 @@ def test_progress_in_a_log_shows_a_long_stage_working():
     assert lines[0] == "detecting: 3/3" and lines[-1] == "fitting: 1/1"
     beats = lines[1:-1]
     assert 2 <= len(beats) <= 4 and all(b.startswith("fitting: 0/1 (") for b in beats)
+
+
+def test_gui_without_a_display_says_what_it_needs_in_one_line(tmp_path):
+    import os
+
+    environment = {k: v for k, v in os.environ.items()
+                   if k not in ("DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM")}
+    environment["HOME"] = str(tmp_path)  # no settings of the user's are touched
+    done = subprocess.run([sys.executable, "-m", "app", "gui", "--sim"], env=environment,
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2 and done.stdout == ""
+    assert done.stderr.count("\n") == 1 and "needs a display" in done.stderr
+    assert "xvfb-run" in done.stderr and "core dumped" not in done.stderr
+
+
+def test_a_display_is_asked_for_only_where_qt_needs_one():
+    from app.gui.launch import missing_display
+
+    assert missing_display({}, "linux")
+    assert missing_display({"DISPLAY": ":0"}, "linux") is None
+    assert missing_display({"WAYLAND_DISPLAY": "wayland-0"}, "linux") is None
+    assert missing_display({"QT_QPA_PLATFORM": "offscreen"}, "linux") is None
+    assert missing_display({"QT_QPA_PLATFORM": "xcb", "WAYLAND_DISPLAY": "w"}, "linux")
+    assert missing_display({"QT_QPA_PLATFORM": "wayland"}, "linux")
+    assert missing_display({}, "win32") is None

@@ -238,3 +238,23 @@ def test_the_main_window_speaks_the_language_chosen_at_once(window):
         i18n.remove_translators()
     assert window.stop_action.text() == "Stop all axes"
     assert "started on the simulated rig" in window.log_pane.toPlainText()  # kept
+
+
+def test_the_plan_keeps_the_board_in_view_where_the_camera_sees_it(window, qtbot,
+                                                                   twin_intrinsics):
+    """Planned from an image taken now (the twin's board stands off-centre), the sweep
+    loses none of its frames to the board leaving the view."""
+    twin_intrinsics()
+    wizard = window.open_offset()
+    plan = wizard.page(0)
+    plan.accuracy.setValue(0.05)
+    with qtbot.waitSignal(plan.planned, timeout=60000):
+        plan.plan()
+    assert "as the camera sees it now" in plan.suggestion.text()
+    wizard.next()
+    qtbot.waitUntil(lambda: wizard.currentId() == 2, timeout=300000)
+    result = wizard.page(2)
+    assert "left out" not in result.warnings.text()
+    kept = wizard.page(1).result.steps["offset"].used
+    assert len(kept) == len(plan.angles())
+    wizard.reject()

@@ -295,3 +295,26 @@ def test_a_sweep_too_small_says_what_a_wider_one_gives(offset_set, tmp_path, cap
     assert code == 0
     assert "the sweep covers only -1.5 to 1.5 deg" in err and "would give" in err
 
+
+
+def test_the_planner_proposes_only_sweeps_that_keep_the_board_in_view():
+    """A sweep that turns the board out of view takes frames that are lost: every
+    candidate keeps the whole board in every frame, and one seen off-centre (PnP from an
+    image) narrows the sweeps."""
+    import numpy as np
+
+    from core.procedures.planning import plan_offset_sweep
+    from core.twin.rig import board_facing, default_rig
+
+    rig = default_rig()
+    camera, board = rig.cameras["main"].model, rig.targets["wall"].target
+    ahead = plan_offset_sweep(camera, board, 850.0, 0.29, 0.05, 82.0, 0.003)
+    for option in ahead.options:
+        readings = np.arange(-option.range_deg, option.range_deg + option.step_deg / 2,
+                             option.step_deg)
+        assert option.frames == len(readings)
+    aside = board_facing(board, [-120.0, -60.0, 850.0], [0.0, 0.0, 0.0])
+    off_centre = plan_offset_sweep(camera, board, 850.0, 0.29, 0.05, 82.0, 0.003,
+                                   board_in_camera=aside)
+    assert max(o.range_deg for o in off_centre.options) < max(o.range_deg
+                                                              for o in ahead.options)

@@ -14,10 +14,39 @@ import time
 from pathlib import Path
 
 
+def missing_display(environment=None, platform: str | None = None) -> str | None:
+    """Why Qt cannot open a window here, as a sentence, or None. On Linux Qt's default
+    platform needs an X server (DISPLAY) or Wayland (WAYLAND_DISPLAY); without either it
+    aborts the process with a core dump, so this is asked first."""
+    import os
+
+    environment = os.environ if environment is None else environment
+    platform = sys.platform if platform is None else platform
+    if not platform.startswith("linux"):
+        return None
+    chosen = environment.get("QT_QPA_PLATFORM", "")
+    if chosen.startswith("wayland"):
+        return None if environment.get("WAYLAND_DISPLAY") else (
+            "QT_QPA_PLATFORM asks for Wayland but WAYLAND_DISPLAY is not set")
+    if chosen and not chosen.startswith("xcb"):
+        return None  # offscreen, vnc, eglfs...: Qt's own business
+    if environment.get("DISPLAY") or (not chosen and environment.get("WAYLAND_DISPLAY")):
+        return None
+    return ("the desktop application needs a display, and neither DISPLAY nor "
+            "WAYLAND_DISPLAY is set: start it in a desktop session, or under xvfb-run "
+            "(screenshots also work with QT_QPA_PLATFORM=offscreen)")
+
+
 def run_gui(screenshot_dir: str | None = None, simulated: bool = False,
             language: str | None = None, every_page: bool = False) -> int:
     """The application, on the configured hardware or (`simulated`, or none configured)
-    on the simulated rig, in `language` (default: the saved choice, else the system's)."""
+    on the simulated rig, in `language` (default: the saved choice, else the system's).
+    InputError, before Qt is started, where there is no display to open it on."""
+    from core.errors import InputError
+
+    problem = missing_display()
+    if problem:
+        raise InputError(problem)
     from app.gui import fonts, i18n
     from app.gui.main_window import MainWindow
     from app.gui.qt import QtCore, QtWidgets

@@ -885,6 +885,14 @@
         <translation>正在规划…</translation>
     </message>
     <message>
+        <source>The board as the camera sees it now.</source>
+        <translation>按相机当前看到的标定板规划。</translation>
+    </message>
+    <message>
+        <source>The camera does not see the whole board now: planned for one face-on at the distance given.</source>
+        <translation>相机当前看不到完整的标定板：按给定距离处正对相机的标定板规划。</translation>
+    </message>
+    <message>
         <source>The camera does not see the whole board in any sweep the planner tries: check the board and its distance.</source>
         <translation>在规划器尝试的任何扫描中，相机都看不到完整的标定板：请检查标定板及其距离。</translation>
     </message>

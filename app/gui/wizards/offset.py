@@ -151,11 +151,14 @@ class PlanPage(QtWidgets.QWizardPage):
         noise_px, reading_noise_deg, offset_mm = self.planning_guesses(calibration)
         target, distance, accuracy = (self.target(), self.board_distance.value(),
                                       self.accuracy.value())
+        devices = self.devices
 
         def job():
             yield Progress("planning", 0, 1)
-            return plan_offset_sweep(camera, target, distance, noise_px, accuracy, offset_mm,
-                                     reading_noise_deg)
+            seen = board_seen_now(devices, camera, target)
+            plan = plan_offset_sweep(camera, target, distance, noise_px, accuracy, offset_mm,
+                                     reading_noise_deg, board_in_camera=seen)
+            return plan, seen is not None
 
         self.plan_button.setEnabled(False)
         self.suggestion.setText(self.tr("Planning…"))
@@ -169,13 +172,19 @@ class PlanPage(QtWidgets.QWizardPage):
         self.suggestion.setText(sentence)
         self.planned.emit()
 
-    def _planned(self, result) -> None:
+    def _planned(self, planned) -> None:
+        result, looked = planned
         self.plan_button.setEnabled(True)
-        self.show_plan(result)
+        self.show_plan(result, looked)
         self.planned.emit()
 
-    def show_plan(self, result) -> None:
+    def show_plan(self, result, looked: bool = False) -> None:
+        """The plan, and where it assumed the board: where the camera sees it now
+        (`looked`), or face-on at the distance given."""
         note = f" {self.plan_note}" if self.plan_note else ""
+        note += " " + (self.tr("The board as the camera sees it now.") if looked else self.tr(
+            "The camera does not see the whole board now: planned for one face-on at the "
+            "distance given."))
         if not result.options:
             self.suggestion.setText(self.tr("The camera does not see the whole board in any "
                                             "sweep the planner tries: check the board and "
@@ -267,6 +276,22 @@ class MeasurePage(JobPage):
                 "with the same sweep takes only the rest.").format(
                 taken=taken, planned=self.planned, folder=self.folder))
         self.layout().activate()  # the wrapped sentences take their height now
+
+
+def board_seen_now(devices, model, target):
+    """The board's pose in the main camera (x_camera = R x_board + t, mm) from an image
+    taken now, by PnP with the intrinsics `model`; None when the camera does not see the
+    whole board (or cannot take an image)."""
+    from core.detection.points import NotFound, detect_target
+    from core.errors import RotvisError
+    from core.geometry.pnp import board_pose
+
+    try:
+        image = devices.camera(CAMERA, BOARD).grab().image
+        points, ids = detect_target(image, target)
+    except (NotFound, RotvisError):
+        return None
+    return board_pose(model, target, ids, points)
 
 
 def _frames_in(folder: Path) -> int:
