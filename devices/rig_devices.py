@@ -50,6 +50,11 @@ class RigDevices:
         """How long the turntable is left to settle before an image (none for the twin's)."""
         return 0.0 if self.config.turntable.driver == "sim" else SETTLE_S
 
+    def takes_simulated(self, *cameras: str) -> bool:
+        """Whether images that `cameras` take on this rig are simulated (the same rule as
+        the command line's: a twin's camera, or the twin's turntable)."""
+        return self.config.takes_simulated(cameras)
+
     def is_twin(self, camera: str) -> bool:
         """Whether the camera is the digital twin's (its images are simulated)."""
         return self.config.cameras.get(camera, {}).get("backend") == "twin"

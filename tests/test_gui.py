@@ -273,9 +273,13 @@ def test_localization_capture_locate_and_compare(window, qtbot, tmp_path, twin_i
         assert np.linalg.norm(positions.positions[name].xyz_mm - real) < 0.3
     assert "from above" in positions.notice.text()
     reference = tmp_path / "distances.csv"
+    reference.write_text("from,to,distance_mm\nP01,P09,500.0\n")
+    positions.compare(str(reference))  # a position never measured: said
+    assert "P09" in positions.comparison_note.text()
     reference.write_text(f"from,to,distance_mm\nP01,P02,"
                          f"{np.linalg.norm(truth['P01'] - truth['P02']):.3f}\n")
     positions.compare(str(reference))
+    assert positions.comparison_note.text() == ""  # no longer true, no longer said
     assert positions.comparison.rowCount() == 1
     assert abs(float(positions.comparison.item(0, 4).text().split()[0])) < 0.3
     saved = yaml.safe_load((window.project / "calibration.yaml").read_text())

@@ -66,6 +66,7 @@ def test_stop_on_the_sweep_page_halts_the_controller_and_keeps_the_frames(
     twin_intrinsics()
     wizard, measure = _start_the_sweep(window, qtbot, pi_controller)
     assert measure.cancel_button.text() == "Stop"
+    assert not measure.views.pictures["main"].pixmap().isNull()  # what the camera took
     halted_s = _halted_within(pi_controller, measure.cancel_button.click)
     print(f"halted {1000 * halted_s:.0f} ms after Stop")
     assert halted_s < HALTED_WITHIN_S
@@ -212,7 +213,7 @@ def test_hardware_that_does_not_answer_at_start_says_so_and_offers_retry(qtbot, 
             "cameras": {"main": {"backend": "twin"}}}))
         window = MainWindow(settings=settings)
         qtbot.addWidget(window)
-        text = window.rig_label.text()
+        text = window.rig_label.text().replace("\u200b", "")  # the breaks a path may take
         assert text.startswith(f"The configured hardware did not answer: pi-gcs at {server.port}")
         assert "no hardware configured" not in text and window.devices.simulated
         assert not window.retry_button.isHidden()

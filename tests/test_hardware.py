@@ -61,3 +61,22 @@ def test_an_unknown_driver_opens_nothing():
     doc["stage"]["driver"] = "no-such"
     with pytest.raises(InputError, match="unknown driver 'no-such'"):
         connect(hardware_from_document(doc))
+
+
+def test_one_rule_marks_images_simulated_in_every_front_end():
+    """The twin's turntable turned them, or a twin's camera took them: simulated; real
+    controllers and real cameras: not (the command line's acquire and the wizards ask
+    the same function)."""
+    from core.acquisition.hardware import hardware_from_document, images_simulated
+
+    def rig(driver, backend):
+        return hardware_from_document({
+            "rotvis_hardware": 1,
+            "turntable": {"driver": driver, "port": "" if driver == "sim" else "/dev/ttyUSB0",
+                          "axes": {"pan": "1", "tilt": "2"}},
+            "cameras": {"main": {"backend": backend, "source": 0}}})
+
+    assert rig("sim", "opencv").takes_simulated(["main"])  # a real camera on the twin's table
+    assert rig("pi-gcs", "twin").takes_simulated(["main"])
+    assert not rig("pi-gcs", "opencv").takes_simulated(["main"])
+    assert images_simulated("grbl", ["opencv", "twin"]) and not images_simulated("grbl", [])

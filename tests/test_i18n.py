@@ -210,7 +210,7 @@ def test_the_export_dialog_in_chinese(chinese, qtbot, tmp_path):
     labels = {w.text() for w in dialog.findChildren(QtWidgets.QLabel)}
     assert {"相机", "格式", "文件"} <= labels
     assert dialog.format.itemText(1) == "ROS（camera_info 格式）"
-    assert {b.text() for b in dialog.findChildren(QtWidgets.QPushButton)} == {"保存", "关闭"}
+    assert {b.text() for b in dialog.findChildren(QtWidgets.QPushButton)} == {"保存", "关闭", "浏览…"}
     assert dialog.export() and dialog.status.text().startswith("已写入 ")
     assert Path(dialog.path.text()).name == "main_opencv.yaml"
 

@@ -140,6 +140,7 @@ def add_acquire_command(commands) -> None:
 
 
 def _acquire(args, progress) -> dict:
+    from core.acquisition.hardware import images_simulated
     from core.acquisition.sequences import acquire, load_sequence
     from core.formats.imageset import load_imageset
     from core.jobs import run_job
@@ -152,8 +153,8 @@ def _acquire(args, progress) -> dict:
     try:
         for name, spec in sequence.cameras.items():
             cameras[name] = open_camera(name, spec, turntable, table["axes"])
-        simulated = table["driver"] == "sim" or any(
-            spec.get("backend") == "twin" for spec in sequence.cameras.values())
+        simulated = images_simulated(table["driver"], [spec.get("backend", "") for spec
+                                                       in sequence.cameras.values()])
         manifest = run_job(acquire(sequence, args.output, turntable, cameras, simulated),
                            progress)
     finally:

@@ -6,7 +6,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from app.gui.qt import QtWidgets
+from app.gui.qt import QtCore, QtWidgets
+from app.gui.widgets import breakable_path
 
 FORMATS = {"opencv": ".yaml", "ros": ".yaml"}  # core.formats.export's format: the file's suffix
 
@@ -30,8 +31,15 @@ class ExportDialog(QtWidgets.QDialog):
         for kind in FORMATS:
             self.format.addItem(names[kind], kind)
         self.path = QtWidgets.QLineEdit()
+        self.path.setMinimumWidth(420)
+        browse = QtWidgets.QPushButton(self.tr("Browse…"))
+        browse.clicked.connect(self.browse)
+        file_row = QtWidgets.QHBoxLayout()
+        file_row.addWidget(self.path, 1)
+        file_row.addWidget(browse)
         self.status = QtWidgets.QLabel()
         self.status.setWordWrap(True)
+        self.status.setTextInteractionFlags(QtCore.Qt.TextSelectableByMouse)
         self.camera.currentTextChanged.connect(self._suggest)
         self.format.currentTextChanged.connect(self._suggest)
         buttons = QtWidgets.QDialogButtonBox(QtWidgets.QDialogButtonBox.Save
@@ -41,12 +49,20 @@ class ExportDialog(QtWidgets.QDialog):
         form = QtWidgets.QFormLayout(self)
         form.addRow(self.tr("Camera"), self.camera)
         form.addRow(self.tr("Format"), self.format)
-        form.addRow(self.tr("File"), self.path)
+        form.addRow(self.tr("File"), file_row)
         form.addRow(self.status)
         form.addRow(buttons)
         self._suggest()
         if unreadable:
             self.status.setText(unreadable)
+
+    def browse(self) -> None:
+        """Choose the file to write in the system's save dialog."""
+        chosen, _ = QtWidgets.QFileDialog.getSaveFileName(
+            self, self.tr("Export to"), self.path.text(),
+            self.tr("YAML, XML or JSON (*.yaml *.yml *.xml *.json);;All files (*)"))
+        if chosen:
+            self.path.setText(chosen)
 
     def _suggest(self) -> None:
         kind = self.format.currentData()
@@ -68,5 +84,7 @@ class ExportDialog(QtWidgets.QDialog):
         except RotvisError as exc:
             self.status.setText(str(exc))
             return False
-        self.status.setText(self.tr("Written to {path}.").format(path=self.path.text()))
+        self.status.setText(self.tr("Written to {path}.").format(
+            path=breakable_path(self.path.text())))
+        self.status.setToolTip(self.path.text())
         return True

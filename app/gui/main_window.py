@@ -17,6 +17,7 @@ import yaml
 from app.gui import i18n
 from app.gui.chain_view import ChainView
 from app.gui.qt import QtCore, QtGui, QtWidgets
+from app.gui.widgets import breakable_path
 from app.gui.worker import JobWorker
 from core.acquisition.hardware import HardwareConfig, hardware_from_document, simulated_hardware
 from core.errors import InputError, RotvisError
@@ -257,7 +258,7 @@ class MainWindow(QtWidgets.QMainWindow):
             text = self.tr("The configured hardware did not answer: {reason}. On the "
                            "simulated rig (the digital twin) until it is connected; "
                            "everything taken with it is marked simulated.").format(
-                reason=self.not_answering)
+                reason=breakable_path(self.not_answering))
         elif simulated:
             text = self.tr("Simulated rig: the digital twin (no hardware configured). "
                            "Everything taken with it is marked simulated.")
@@ -343,7 +344,8 @@ class MainWindow(QtWidgets.QMainWindow):
 
     def _not_homed(self, sentence: str) -> None:
         self.home_button.setEnabled(True)
-        self.rig_error.setText(self.tr("Not homed: {reason}").format(reason=sentence))
+        self.rig_error.setText(self.tr("Not homed: {reason}").format(
+            reason=breakable_path(sentence)))
         LOG.warning("not homed: %s", sentence)
         self.homed.emit(False)
 
@@ -361,7 +363,8 @@ class MainWindow(QtWidgets.QMainWindow):
         """The rig in use stays; the reason is shown under it and logged."""
         self.hardware_button.setEnabled(True)
         self._use(self.devices)
-        self.rig_error.setText(self.tr("Not connected: {reason}").format(reason=sentence))
+        self.rig_error.setText(self.tr("Not connected: {reason}").format(
+            reason=breakable_path(sentence)))
         LOG.warning("not connected: %s", sentence)
         self.connection_tried.emit(False)
 

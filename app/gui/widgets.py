@@ -2,7 +2,21 @@
 
 from __future__ import annotations
 
-from app.gui.qt import QtCore, QtWidgets
+from pathlib import Path
+
+from app.gui.qt import QtCore, QtGui, QtWidgets
+
+
+def breakable_path(text: str) -> str:
+    """`text` with a zero-width space after every path separator, so that a label that
+    wraps its words can break a long path there instead of clipping it."""
+    return text.replace("/", "/\u200b").replace("\\", "\\\u200b")
+
+
+def chosen_path(text: str) -> Path:
+    """A path the operator typed or chose, made absolute (from the folder rotvis was
+    started in) so that every message naming a file under it names it in full."""
+    return Path(text.strip()).expanduser().absolute()
 
 
 def number_box(value: float, low: float, high: float, step: float,
@@ -160,3 +174,37 @@ def stale_sentence(error) -> str:
         what=error.label[0].upper() + error.label[1:], since=error.since,
         because=error.because,
         wizard=translate("Wizards", STEP_WIZARDS.get(error.step, error.step)))
+
+
+class CameraViews(QtWidgets.QHBoxLayout):
+    """Cameras' latest images side by side, each under its name (the sweeps show what
+    the cameras take as they take it)."""
+
+    def __init__(self, names):
+        super().__init__()
+        self.pictures = {}
+        for name in names:
+            box = QtWidgets.QGroupBox(name)
+            picture = QtWidgets.QLabel(self.tr("no image"))
+            picture.setAlignment(QtCore.Qt.AlignCenter)
+            picture.setMinimumSize(160, 128)
+            QtWidgets.QVBoxLayout(box).addWidget(picture)
+            self.addWidget(box)
+            self.pictures[name] = picture
+
+    def show_image(self, name: str, path: Path | None) -> None:
+        """Camera `name`'s image at `path` (none: "no image")."""
+        import cv2
+
+        picture = self.pictures[name]
+        grey = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE) if path is not None else None
+        if grey is None:
+            picture.clear()
+            picture.setText(self.tr("no image"))
+            picture.setToolTip("")
+            return
+        image = QtGui.QImage(grey.data, grey.shape[1], grey.shape[0], grey.strides[0],
+                             QtGui.QImage.Format_Grayscale8).copy()
+        picture.setPixmap(QtGui.QPixmap.fromImage(image).scaled(
+            200, 160, QtCore.Qt.KeepAspectRatio, QtCore.Qt.SmoothTransformation))
+        picture.setToolTip(path.name)

@@ -53,6 +53,13 @@ class HardwareConfig:
                 and (self.stage is None or self.stage.driver == "sim-stage")
                 and all(c["backend"] == "twin" for c in self.cameras.values()))
 
+    def takes_simulated(self, cameras) -> bool:
+        """Whether images taken by `cameras` (names) on this rig are simulated: a twin's
+        camera takes them, or the twin's turntable turned them (`images_simulated`)."""
+        return images_simulated(self.turntable.driver,
+                                [self.cameras.get(name, {}).get("backend", "")
+                                 for name in cameras])
+
     def describe(self) -> str:
         """One line for the main window: what is connected where."""
         def controller(entry: ControllerEntry) -> str:
@@ -74,6 +81,13 @@ class HardwareConfig:
         if self.stage is not None:
             doc["stage"] = self.stage.to_spec()
         return doc
+
+
+def images_simulated(turntable_driver: str, camera_backends) -> bool:
+    """The one rule for marking an image set simulated, in every front end: the twin's
+    turntable turned the cameras (its readings are the twin's, not a controller's), or a
+    twin's camera took an image."""
+    return turntable_driver == "sim" or any(b == "twin" for b in camera_backends)
 
 
 def simulated_hardware() -> HardwareConfig:

@@ -280,6 +280,10 @@
         <translation>ROS（camera_info 格式）</translation>
     </message>
     <message>
+        <source>Browse…</source>
+        <translation>浏览…</translation>
+    </message>
+    <message>
         <source>Camera</source>
         <translation>相机</translation>
     </message>
@@ -290,6 +294,14 @@
     <message>
         <source>File</source>
         <translation>文件</translation>
+    </message>
+    <message>
+        <source>Export to</source>
+        <translation>导出到</translation>
+    </message>
+    <message>
+        <source>YAML, XML or JSON (*.yaml *.yml *.xml *.json);;All files (*)</source>
+        <translation>YAML、XML 或 JSON (*.yaml *.yml *.xml *.json);;所有文件 (*)</translation>
     </message>
     <message>
         <source>The calibration has no camera intrinsics to export yet.</source>

@@ -23,9 +23,11 @@ from pathlib import Path
 import numpy as np
 
 from app.gui import plots
-from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
+from app.gui.qt import QtCore, QtWidgets, opengl_available, pyqtgraph
 from app.gui.widgets import (
+    CameraViews,
     TargetRow,
+    chosen_path,
     commit_results,
     offer_export,
     show_warnings,
@@ -41,39 +43,6 @@ RUN_OPTIONS = RunOptions(by="the axes wizard")
 MAIN = "main"
 AUX = ("aux1", "aux2", "aux3", "aux4")
 BOARD, REFERENCE = "board", "ref"  # on the turntable; static, for the register shot
-
-
-class CameraViews(QtWidgets.QHBoxLayout):
-    """The auxiliary cameras' images side by side, each under its name."""
-
-    def __init__(self):
-        super().__init__()
-        self.pictures = {}
-        for name in AUX:
-            box = QtWidgets.QGroupBox(name)
-            picture = QtWidgets.QLabel(self.tr("no image"))
-            picture.setAlignment(QtCore.Qt.AlignCenter)
-            picture.setMinimumSize(160, 128)
-            QtWidgets.QVBoxLayout(box).addWidget(picture)
-            self.addWidget(box)
-            self.pictures[name] = picture
-
-    def show_image(self, name: str, path: Path | None) -> None:
-        """Camera `name`'s image at `path` (none: "no image")."""
-        import cv2
-
-        picture = self.pictures[name]
-        grey = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE) if path is not None else None
-        if grey is None:
-            picture.clear()
-            picture.setText(self.tr("no image"))
-            picture.setToolTip("")
-            return
-        image = QtGui.QImage(grey.data, grey.shape[1], grey.shape[0], grey.strides[0],
-                             QtGui.QImage.Format_Grayscale8).copy()
-        picture.setPixmap(QtGui.QPixmap.fromImage(image).scaled(
-            200, 160, QtCore.Qt.KeepAspectRatio, QtCore.Qt.SmoothTransformation))
-        picture.setToolTip(path.name)
 
 
 class SourcePage(QtWidgets.QWizardPage):
@@ -182,7 +151,7 @@ class SourcePage(QtWidgets.QWizardPage):
 
     def isComplete(self) -> bool:
         if self.saved.isChecked():
-            return Path(self.path.text().strip()).exists()
+            return chosen_path(self.path.text()).exists()
         return True
 
 
@@ -195,7 +164,7 @@ class FitPage(JobPage):
                                  "registration, the axes (the circle fits and the joint "
                                  "fit)."), self.tr("axes"), rig=devices)
         self.project, self.devices = project, devices
-        self.views = CameraViews()
+        self.views = CameraViews(AUX)
         self.view_box = QtWidgets.QWidget()
         self.view_box.setLayout(self.views)
         self.layout().insertWidget(2, self.view_box)
@@ -210,7 +179,7 @@ class FitPage(JobPage):
         self.setSubTitle(self.tr("Intrinsics, the rig (chained, then jointly), the "
                                  "registration, the axes (the circle fits and the joint "
                                  "fit)."))
-        saved = None if source.simulated.isChecked() else Path(source.path.text().strip())
+        saved = None if source.simulated.isChecked() else chosen_path(source.path.text())
         project = self.project
         # the simulated rig as it stands: its main camera where its stage put it
         rig = self.devices.rig_as_it_stands() if saved is None else None
@@ -273,7 +242,7 @@ class FitPage(JobPage):
         for name in AUX:
             self.views.show_image(name, None)
         folder = self.folder
-        simulated = any(devices.is_twin(name) for name in sequence.cameras)
+        simulated = devices.takes_simulated(*sequence.cameras)
 
         def job():
             from core.formats.imageset import load_imageset
@@ -304,7 +273,7 @@ class ResultsPage(QtWidgets.QWizardPage):
         super().__init__()
         self.project = project
         self.setTitle(self.tr("The rig and the axes"))
-        self.views = CameraViews()
+        self.views = CameraViews(AUX)
         self.summary = QtWidgets.QLabel()
         self.summary.setWordWrap(True)
         self.summary.setTextInteractionFlags(QtCore.Qt.TextSelectableByMouse)

@@ -23,6 +23,7 @@ from app.gui.plots import label_axes
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
 from app.gui.widgets import (
     TargetRow,
+    chosen_path,
     commit_results,
     offer_export,
     show_warnings,
@@ -248,13 +249,13 @@ class LivePage(QtWidgets.QWizardPage):
 
     def _new_set(self):
         """The image set this capture goes into: a new folder of the project's, marked
-        simulated when the twin's camera takes it."""
+        simulated when the twin's camera takes it or the twin's turntable holds it."""
         from core.formats.imageset import CameraEntry, ImageSet
         from core.project import Project
 
         folder = Project(self.project).new_set(f"intrinsics-{self.camera_name}")
         imageset = ImageSet(folder, {BOARD: self.target}, {self.camera_name: CameraEntry()})
-        if self.devices.is_twin(self.camera_name):
+        if self.devices.takes_simulated(self.camera_name):
             imageset.extra["simulated"] = {"acquired": "from the digital twin"}
         return imageset
 
@@ -539,7 +540,7 @@ class IntrinsicsWizard(RigWizard):
         """The image set to calibrate: the one captured live, or the one chosen."""
         if self.page(SOURCE).live.isChecked():
             return str(self.page(LIVE).manifest)
-        return self.page(SOURCE).path.text().strip()
+        return str(chosen_path(self.page(SOURCE).path.text()))
 
     def done(self, result: int) -> None:
         """Closed either way: the live view stops (and any running work, as in every

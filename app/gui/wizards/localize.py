@@ -274,10 +274,11 @@ class CapturePage(QtWidgets.QWizardPage):
 
             self.folder = Project(self.project).new_set("localize")
         folder = self.folder
-        turntable, camera, twin = self.turntable, self.camera, self.twin
+        turntable, camera = self.turntable, self.camera
+        simulated = self.devices.takes_simulated("main")
         pan, tilt = self.pan.value(), self.tilt.value()
         self._run(lambda: acquire(sequence, folder, turntable, {"main": camera},
-                                  simulated=twin), lambda _: self._captured(name, pan, tilt))
+                                  simulated=simulated), lambda _: self._captured(name, pan, tilt))
 
     def _captured(self, name: str, pan: float, tilt: float) -> None:
         self._busy(False)
@@ -351,6 +352,9 @@ class PositionsPage(QtWidgets.QWizardPage):
                                                    self.tr("reference (mm)"),
                                                    self.tr("measured (mm)"),
                                                    self.tr("error (mm)")])
+        self.comparison_note = QtWidgets.QLabel()  # why the comparison could not be made
+        self.comparison_note.setWordWrap(True)
+        self.comparison_note.setStyleSheet("color: #b00000;")
         for table in (self.table, self.comparison):
             table.setMaximumHeight(150)
             table.horizontalHeader().setStretchLastSection(True)
@@ -364,6 +368,7 @@ class PositionsPage(QtWidgets.QWizardPage):
         layout.addWidget(self.notice)
         layout.addLayout(self.view_holder, 3)
         layout.addWidget(reference, 0, QtCore.Qt.AlignLeft)
+        layout.addWidget(self.comparison_note)
         layout.addWidget(self.comparison, 1)
         self.positions: dict = {}
         self.located = None
@@ -411,9 +416,11 @@ class PositionsPage(QtWidgets.QWizardPage):
 
         try:
             rows = reference_comparison(self.located, read_reference_distances(path))
-        except InputError as exc:
-            self.notice.setText(str(exc))
+        except InputError as exc:  # said until a comparison is made
+            self.comparison_note.setText(str(exc))
+            self.comparison.setRowCount(0)
             return
+        self.comparison_note.clear()
         self.comparison.setRowCount(len(rows))
         for k, r in enumerate(rows):
             for column, text in enumerate([r.start, r.end, f"{r.reference_mm:.3f}",

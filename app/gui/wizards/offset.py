@@ -25,7 +25,9 @@ from app.gui.plots import label_axes, legend_in_corner
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
 from app.gui.stopping import StopButton
 from app.gui.widgets import (
+    CameraViews,
     TargetRow,
+    chosen_path,
     commit_results,
     number_box,
     offer_export,
@@ -238,14 +240,16 @@ class MeasurePage(JobPage):
         self.kept = QtWidgets.QLabel()
         self.kept.setWordWrap(True)
         self.layout().insertWidget(2, self.kept)
-        self.folder = None
+        self.views = CameraViews([CAMERA])
+        self.layout().insertLayout(3, self.views)
+        self.folder = self.sequence = None
         self.planned = 0
 
     def initializePage(self) -> None:
         from core.project import Project
 
         plan = self.wizard().page(0)
-        saved = plan.saved.text().strip()
+        saved = plan.saved.text().strip() and str(chosen_path(plan.saved.text()))
         angles, target = plan.angles(), plan.target()
         project, devices = Project(self.project), self.devices
         # a sweep stopped part way is completed; any other sweep gets a new set
@@ -254,18 +258,29 @@ class MeasurePage(JobPage):
         folder = Path(saved) if saved else self.folder
         self.planned = len(angles)
         self.kept.clear()
+        self.views.show_image(CAMERA, None)
+        sequence = self.sequence = None if saved else sweep_sequence(angles, devices, target)
 
         def job():
             from core.formats.imageset import load_imageset
             from core.pipeline.batch import run_batch
 
             base = project.calibration()
-            if not saved:
-                yield from take_sweep(folder, angles, devices, target)
+            if sequence is not None:
+                yield from take_sweep(folder, sequence, devices)
             batch = yield from run_batch(load_imageset(folder), base, ["offset"], RUN_OPTIONS)
             return batch
 
         self.start(job)
+        self.worker.signals.progress.connect(self._shot_taken)
+
+    def _shot_taken(self, stage: str, done: int, total: int) -> None:
+        """The main camera's image of the shot just taken."""
+        if stage != "acquiring" or self.sequence is None:
+            return
+        if 0 < done <= len(self.sequence.shots):
+            shot = self.sequence.shots[done - 1]
+            self.views.show_image(CAMERA, self.folder / shot.image(CAMERA))
 
     def _stopped(self, sentence: str) -> None:
         super()._stopped(sentence)
@@ -322,18 +337,24 @@ def _stopped_part_way(folder: Path, angles_deg: list[float], target) -> bool:
                     for f in frames))
 
 
-def take_sweep(folder: Path, angles_deg: list[float], devices, target):
-    """The sweep on the rig into `folder` (a new set, or this sweep stopped part way,
-    which is completed), as `rotvis acquire`: its turntable turns (the controller's own
-    axis names), its main camera takes the board, the image set is written after every
-    frame; a job returning the manifest."""
-    from core.acquisition.sequences import acquire, pan_sweep
+def sweep_sequence(angles_deg: list[float], devices, target):
+    """The offset sweep as `rotvis acquire` takes it: the rig's turntable at each reading
+    (the controller's own axis names), its main camera taking the board."""
+    from core.acquisition.sequences import pan_sweep
+
+    return pan_sweep("offset", BOARD, target, CAMERA, devices.config.cameras[CAMERA],
+                     angles_deg, devices.sequence_turntable(), devices.settle_s)
+
+
+def take_sweep(folder: Path, sequence, devices):
+    """`sequence` on the rig into `folder` (a new set, or this sweep stopped part way,
+    which is completed), the image set written after every frame; a job returning the
+    manifest."""
+    from core.acquisition.sequences import acquire
 
     camera = devices.camera(CAMERA, BOARD)
-    sequence = pan_sweep("offset", BOARD, target, CAMERA, devices.config.cameras[CAMERA],
-                         angles_deg, devices.sequence_turntable(), devices.settle_s)
     manifest = yield from acquire(sequence, folder, devices.turntable, {CAMERA: camera},
-                                  simulated=devices.is_twin(CAMERA))
+                                  simulated=devices.takes_simulated(CAMERA))
     return manifest
 
 
@@ -676,7 +697,8 @@ class ResultPage(QtWidgets.QWizardPage):
             from core.pipeline.batch import run_batch
 
             base = project.calibration()
-            yield from take_sweep(folder, ALIGNMENT_SWEEP_DEG, devices, target)
+            yield from take_sweep(folder, sweep_sequence(ALIGNMENT_SWEEP_DEG, devices, target),
+                                  devices)
             batch = yield from run_batch(load_imageset(folder), base, ["offset"], RUN_OPTIONS)
             return batch
 
