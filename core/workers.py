@@ -7,11 +7,19 @@ eight minutes). Here every worker ends with its parent: on Linux the kernel kill
 when the process that started it ends (PR_SET_PDEATHSIG; under a fork server that is
 the server, which ends with rotvis), and on every POSIX system a watchdog thread in the
 worker ends it within a second of rotvis's end.
+
+`usable_cpus` counts the processors rotvis may use, the most workers worth starting:
+with more (os.cpu_count() counts the machine's, not a container's share of it), all of
+them work at once on the few processors there are, and every image of a detection is
+done at about the same time, late, instead of one after the other (61 workers on 2 processors:
+the first of 72 five-megapixel images done after 8 s instead of 0.5 s, the last after
+13 s instead of 7 s).
 """
 
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import sys
 import threading
@@ -21,6 +29,40 @@ from pathlib import Path
 
 WATCH_S = 1.0  # how often a worker looks whether rotvis is still there
 PR_SET_PDEATHSIG = 1  # prctl(2)
+CGROUP = Path("/sys/fs/cgroup")
+
+
+def usable_cpus(cgroup: Path = CGROUP) -> int:
+    """How many processors this process may keep busy: those it may run on (its affinity),
+    fewer under the CPU quota of the control group mounted at `cgroup` (a container's
+    share of the machine), at least one."""
+    try:
+        count = len(os.sched_getaffinity(0))
+    except AttributeError:  # not on this system (Windows, macOS)
+        count = os.cpu_count() or 1
+    quota = _cpu_quota(cgroup)
+    if quota is not None:
+        count = min(count, math.ceil(quota))
+    return max(count, 1)
+
+
+def _cpu_quota(cgroup: Path) -> float | None:
+    """The processors' worth of time a period that the control group allows (cgroup v2's
+    cpu.max, v1's cpu.cfs_quota_us over cpu.cfs_period_us); None without a limit."""
+    try:
+        quota, period = (cgroup / "cpu.max").read_text().split()
+    except (OSError, ValueError):
+        try:
+            quota = (cgroup / "cpu" / "cpu.cfs_quota_us").read_text().strip()
+            period = (cgroup / "cpu" / "cpu.cfs_period_us").read_text().strip()
+        except OSError:
+            return None
+    if quota in ("max", "-1"):
+        return None
+    try:
+        return int(quota) / int(period)
+    except (ValueError, ZeroDivisionError):
+        return None
 
 
 def process_pool_context():

@@ -20,7 +20,7 @@ from core.detection.points import DETECTOR_VERSION, NotFound, detect_target
 from core.files import MOST_IMAGE_BYTES, read_regular, write_atomically
 from core.geometry.targets import Target
 from core.jobs import Job, Progress
-from core.workers import worker_pool
+from core.workers import usable_cpus, worker_pool
 
 
 @dataclass(frozen=True, eq=False)
@@ -128,11 +128,12 @@ def detect_files(tasks: list[tuple[str, Target, str]], *, workers: int | None = 
     """Detect in many images on a process pool; yields Progress, returns Detections in order.
 
     tasks: (file path, target, label) per image; the label names it in reports.
-    workers: processes (default: every core); 1 runs in this process.
+    workers: processes (default: every processor this process may use, `usable_cpus`);
+    1 runs in this process. Progress comes as each image is done.
     """
     total = len(tasks)
     results: list[Detection | None] = [None] * total
-    workers = workers or os.cpu_count() or 1
+    workers = workers or usable_cpus()
     yield Progress(stage, 0, total)
     if workers == 1 or total <= 1:
         for k, (path, target, label) in enumerate(tasks):

@@ -1,12 +1,20 @@
 """The steps of a calibration run in order on one image set (batch mode, and every front
 end): each reads the calibration so far, adds its sections, and the next one reads
-them."""
+them.
+
+Their progress says which step of how many it is in: the stage of each `Progress` is
+`step_stage(number, count, stage)`, "step 2 of 4 · detecting the rig's boards" (the joint
+adjustment counts as the last step), which `split_step_stage` takes apart again for a
+front end that translates the stage's own words.
+"""
 
 from __future__ import annotations
 
 import os
+import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import TypeVar
 
 from core.calibration.document import Calibration, load_calibration
 from core.calibration.provenance import ImageSetRef
@@ -16,6 +24,33 @@ from core.jobs import Job
 from core.pipeline.context import RunOptions, StepContext, StepInputs
 from core.pipeline.registry import STEP_NAMES, STEPS, has_frames, step_named
 from core.pipeline.step import StepResult
+
+T = TypeVar("T")
+STEP_STAGE = re.compile(r"step (\d+) of (\d+) · (.*)", re.DOTALL)
+
+
+def step_stage(number: int, count: int, stage: str) -> str:
+    """A stage as the batch reports it: "step 2 of 4 · detecting"."""
+    return f"step {number} of {count} · {stage}"
+
+
+def split_step_stage(text: str) -> tuple[int, int, str] | None:
+    """(number, count, stage) of a stage that `step_stage` wrote; None for another."""
+    matched = STEP_STAGE.fullmatch(text)
+    return None if matched is None else (int(matched[1]), int(matched[2]), matched[3])
+
+
+def _as_step(job: Job[T], number: int, count: int) -> Job[T]:
+    """`job`, its Progress said of step `number` of `count`; closed, it closes `job`."""
+    try:
+        while True:
+            try:
+                progress = next(job)
+            except StopIteration as stop:
+                return stop.value
+            yield replace(progress, stage=step_stage(number, count, progress.stage))
+    finally:
+        job.close()
 
 
 @dataclass
@@ -86,11 +121,11 @@ def run_batch(imageset: ImageSet, calibration: Calibration | None = None,
     context = StepContext(imageset, ImageSetRef(Path(imageset.manifest).resolve(),
                                                 imageset.sha256()), options)
     results: dict[str, StepResult] = {}
-    for step in STEPS:
-        if step.name not in wanted:
-            continue
+    chosen = [step for step in STEPS if step.name in wanted]
+    count = len(chosen) + (0 if options.sequential else 1)
+    for number, step in enumerate(chosen, start=1):
         inputs = StepInputs(current, step.name, options.allow_stale)
-        result = yield from step.run(context, inputs)
+        result = yield from _as_step(step.run(context, inputs), number, count)
         results[step.name] = result
         current = current.with_results(result.sections)
     notes = []
@@ -101,7 +136,7 @@ def run_batch(imageset: ImageSet, calibration: Calibration | None = None,
     if not options.sequential:
         from core.pipeline.joint import adjust_jointly
 
-        joint = yield from adjust_jointly(context, results, current)
+        joint = yield from _as_step(adjust_jointly(context, results, current), count, count)
         adjusted = {s.address: s for s in joint.sections}
         for result in results.values():
             result.sections = [adjusted.get(s.address, s) for s in result.sections]

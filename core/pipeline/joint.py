@@ -7,6 +7,9 @@ Circle-grid dots are corrected for the bias of their ellipse centres at the firs
 solution and the problem solved again; a frame whose RMS is over `OUTLIER_FACTOR` times
 the median of its kind is left out (at most `MOST_LEFT_OUT` of the frames) with a
 warning, as the steps do.
+
+The fit reports progress at every evaluation (`core.procedures.checkpoints`), and the
+sections are written one at a time, so that a cancel is seen within one evaluation.
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ from core.jobs import Job, Progress
 from core.pipeline.context import StepContext
 from core.pipeline.frames import display_path
 from core.pipeline.step import StepResult
+from core.procedures.checkpoints import Checkpoint, fit_job
 
 METHOD = "adjustment"
 OUTLIER_FACTOR = 3.0
@@ -57,8 +61,8 @@ def adjust_jointly(context: StepContext, results: dict[str, StepResult],
         [s for s in calibration.sections() if s.address in computed
          or s.provenance.id in taken])
     try:
-        figures, solution, first, corrected, left_out = _solved(context, used, known,
-                                                                computed)
+        figures, solution, first, corrected, left_out = yield from fit_job(
+            STAGE, _solved, context, used, known, computed)
     except (DegenerateGeometry, InputError) as exc:  # the frames do not tie together
         return StepResult(steps_sections, repeated + [
             f"the joint adjustment could not be made ({exc}); the steps' own fits are kept"],
@@ -68,9 +72,11 @@ def adjust_jointly(context: StepContext, results: dict[str, StepResult],
                            f"{OUTLIER_FACTOR:g} times that of its kind; left out"
                            for image, (_, rms) in left_out.items()]
     renamed = {s.provenance.id: new_id() for s in steps_sections}
-    sections = [_rewritten(section, figures, solution, left_out, corrected, first,
-                           _restamped(section, renamed))
-                for section in steps_sections]
+    sections = []
+    for section in steps_sections:
+        sections.append(_rewritten(section, figures, solution, left_out, corrected, first,
+                                   _restamped(section, renamed)))
+        yield Progress(STAGE, 0, 1)
     yield Progress(STAGE, 1, 1)
     return StepResult(sections, warnings, used=[p for p in used if p[0].image not in left_out])
 
@@ -95,10 +101,12 @@ def _each_image_once(context: StepContext, used: list) -> tuple[list, list[str]]
     return kept, warnings
 
 
-def _solved(context: StepContext, used, calibration: Calibration, computed: set[str]):
+def _solved(context: StepContext, used, calibration: Calibration, computed: set[str],
+            checkpoint: Checkpoint):
     """The adjustment solved, again with the circle grids' bias corrected and the
     disagreeing frames left out when there are any: (its figures, its solution, the
-    first solution's state, the corrections by image, the frames left out)."""
+    first solution's state, the corrections by image, the frames left out). `checkpoint`
+    is passed before every evaluation."""
     from core.procedures.adjustment.assembly import assemble
     from core.procedures.adjustment.covariance import covariance
     from core.procedures.adjustment.figures import JointFigures
@@ -106,7 +114,7 @@ def _solved(context: StepContext, used, calibration: Calibration, computed: set[
 
     options = context.options.intrinsics
     assembled = assemble(context.imageset, used, calibration, computed, options)
-    solution = adjust(assembled.problem, assembled.start)
+    solution = adjust(assembled.problem, assembled.start, checkpoint=checkpoint)
     first = solution.state
     corrected = _circle_corrections(assembled, solution.state)
     left_out = _outlying_frames(assembled, solution)
@@ -115,8 +123,9 @@ def _solved(context: StepContext, used, calibration: Calibration, computed: set[
         assembled = assemble(context.imageset, kept, calibration, computed, options,
                              corrections=corrected)
         solution = adjust(assembled.problem, assembled.start.started_from(solution.state),
-                          after=solution)
-    figures = JointFigures(assembled, solution.state, covariance(assembled.problem, solution))
+                          after=solution, checkpoint=checkpoint)
+    figures = JointFigures(assembled, solution.state,
+                           covariance(assembled.problem, solution, checkpoint))
     return figures, solution, first, corrected, left_out
 
 

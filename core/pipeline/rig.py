@@ -16,6 +16,7 @@ from core.pipeline.context import StepContext, StepInputs
 from core.pipeline.frames import detect_frames, one_target
 from core.pipeline.step import StepResult
 from core.pipeline.summary import Figure, Summary, Table, number, vector
+from core.procedures.checkpoints import fit_job
 from core.twin.truth import Truth
 
 ROLES = ("rig", "register")
@@ -51,7 +52,8 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     poses = {reference: Pose.identity()}
     if rig_views:
         target = one_target(imageset, [f.target for f, _ in detected.of_role("rig")], "rig")
-        rig = fit_rig(rig_views, models, target, reference, spreads)
+        rig = yield from fit_job("fitting the rig", fit_rig, rig_views, models, target,
+                                 reference, spreads)
         rig_section = RigSection(reference=reference, cameras=dict(rig.cameras),
                                  chained=dict(rig.chained), rms_px=rig.rms_px,
                                  shots=rig.shots, **context.stamp(inputs))
@@ -64,7 +66,8 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     if register_views:
         target = one_target(imageset, [f.target for f, _ in detected.of_role("register")],
                             "register")
-        main = register(register_views, models, target, poses, spreads=spreads)
+        main = yield from fit_job("fitting the rig", register, register_views, models, target,
+                                  poses, spreads=spreads)
         stamp = context.stamp(inputs)
         if rig_views:  # the registration was computed through the new rig
             stamp["provenance"] = _with_input(stamp["provenance"], rig_section)

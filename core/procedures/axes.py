@@ -37,6 +37,7 @@ from core.geometry.kinematics import (
 from core.geometry.pnp import board_pose
 from core.geometry.targets import Target
 from core.procedures.axes_checks import check_sweep, circle_rms_mm
+from core.procedures.checkpoints import Checkpoint, checked
 from core.procedures.noise import (
     FIRST_NOISE_PX,
     NOISE_ROUNDS,
@@ -282,7 +283,8 @@ MAX_LEFT_OUT = 0.1  # the share of views that may be left out as disagreeing
 def joint_axes(views: list[AxisView], models: dict[str, CameraModel], rig: dict[str, Pose],
                target: Target, start: AxesEstimate,
                rig_covariance: dict[str, np.ndarray] | None = None,
-               spreads: dict[str, list[CameraModel]] | None = None) -> AxesEstimate:
+               spreads: dict[str, list[CameraModel]] | None = None,
+               checkpoint: Checkpoint | None = None) -> AxesEstimate:
     """Both axes fitted to every corner of every frame, from `start` (the paper's result).
 
     `rig_covariance` (camera: 6 x 6, as `CameraPose.covariance`) lets those cameras'
@@ -290,11 +292,13 @@ def joint_axes(views: list[AxisView], models: dict[str, CameraModel], rig: dict[
     `core.procedures.rig.fit_poses` takes them) does the same for the intrinsics. Views that
     disagree with the rest (RMS over `DISAGREEING_VIEW_FACTOR` times the median) are
     left out one at a time, the worst first, and the fit repeated (at most a tenth of the
-    views); they are listed in `disagreeing_views`."""
+    views); they are listed in `disagreeing_views`. `checkpoint` is passed before every
+    evaluation (`core.procedures.checkpoints`)."""
     disagreeing: dict[str, float] = {}
     while True:
         kept = [v for v in views if v.image not in disagreeing]
-        fit = _fit_joint(kept, models, rig, target, start, rig_covariance or {}, spreads or {})
+        fit = _fit_joint(kept, models, rig, target, start, rig_covariance or {}, spreads or {},
+                         checkpoint)
         worst = int(np.argmax(fit.view_rms))
         limit = DISAGREEING_VIEW_FACTOR * float(np.median(fit.view_rms))
         if fit.view_rms[worst] <= limit or len(disagreeing) >= MAX_LEFT_OUT * len(views):
@@ -302,7 +306,8 @@ def joint_axes(views: list[AxisView], models: dict[str, CameraModel], rig: dict[
         disagreeing[kept[worst].image] = float(fit.view_rms[worst])  # worst first: it drags
 
 
-def _fit_joint(views, models, rig, target, start, rig_covariance, spreads) -> AxesEstimate:
+def _fit_joint(views, models, rig, target, start, rig_covariance, spreads,
+               checkpoint: Checkpoint | None) -> AxesEstimate:
     from scipy.optimize import least_squares
 
     shots = sorted({v.shot for v in views})
@@ -321,8 +326,8 @@ def _fit_joint(views, models, rig, target, start, rig_covariance, spreads) -> Ax
                        reading.value)
     p = np.zeros(model.readings_at + 2 * len(shots))
     for _ in range(NOISE_ROUNDS):
-        fit = least_squares(model.residuals, p, jac_sparsity=model.sparsity(), method="trf",
-                            x_scale="jac")
+        fit = least_squares(checked(model.residuals, checkpoint), p,
+                            jac_sparsity=model.sparsity(), method="trf", x_scale="jac")
         p = fit.x
         pixels = model.pixel_residuals(p)
         covariance = robust_covariance(fit.jac, fit.fun, model.clusters())

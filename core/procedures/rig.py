@@ -27,6 +27,7 @@ from core.geometry.estimates import CameraPose
 from core.geometry.kinematics import Pose
 from core.geometry.pnp import board_pose
 from core.geometry.targets import Target
+from core.procedures.checkpoints import Checkpoint, checked
 from core.procedures.noise import redundancy
 
 
@@ -83,14 +84,14 @@ def chain(views: list[BoardView], models: dict[str, CameraModel], target: Target
 
 def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Target,
               fixed: dict[str, Pose], start: dict[str, Pose], boards: dict[int, Pose],
-              spreads: dict[str, list[CameraModel]] | None = None
-              ) -> tuple[dict[str, CameraPose], float]:
+              spreads: dict[str, list[CameraModel]] | None = None,
+              checkpoint: Checkpoint | None = None) -> tuple[dict[str, CameraPose], float]:
     """Jointly refine the poses in `start` (cameras not in `fixed`) and every shot's board
     pose, minimising the reprojection error of every corner of every view.
 
     `spreads` (camera: the camera moved by one sigma in each of its intrinsic unknowns,
     `core.calibration.cameras.CameraIntrinsics.spread`) carries the intrinsics' uncertainty into the
-    poses'."""
+    poses'. `checkpoint` is passed before every evaluation (`core.procedures.checkpoints`)."""
     from scipy.optimize import least_squares
     from scipy.sparse import lil_matrix
 
@@ -121,7 +122,8 @@ def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Ta
         return np.concatenate(out)
 
     p0 = np.zeros(6 * (len(free) + len(shots)))
-    fit = least_squares(residuals, p0, jac_sparsity=sparsity, method="trf", x_scale="jac")
+    fit = least_squares(checked(residuals, checkpoint), p0, jac_sparsity=sparsity,
+                        method="trf", x_scale="jac")
     dof = redundancy(fit.fun.size, p0.size)  # the corners alone determine every unknown
     if dof <= 0:
         raise DegenerateGeometry("too few corners to fit the poses")
@@ -147,24 +149,26 @@ def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Ta
 
 
 def fit_rig(views: list[BoardView], models: dict[str, CameraModel], target: Target,
-            reference: str, spreads: dict[str, list[CameraModel]] | None = None) -> RigPoses:
+            reference: str, spreads: dict[str, list[CameraModel]] | None = None,
+            checkpoint: Checkpoint | None = None) -> RigPoses:
     """The auxiliary cameras' poses in `reference`: the chain, then the joint fit
-    (`spreads`: as `fit_poses` takes them)."""
+    (`spreads` and `checkpoint`: as `fit_poses` takes them)."""
     if reference not in {v.camera for v in views}:
         raise InputError(f"the reference camera {reference} is in no rig shot")
     chained, boards = chain(views, models, target, reference)
     refined, rms = fit_poses(views, models, target, {reference: Pose.identity()}, chained,
-                             boards, spreads)
+                             boards, spreads, checkpoint)
     return RigPoses(reference, refined, {c: p for c, p in chained.items() if c != reference},
                     rms, len(boards))
 
 
 def register(views: list[BoardView], models: dict[str, CameraModel], target: Target,
              rig: dict[str, Pose], camera: str = "main",
-             spreads: dict[str, list[CameraModel]] | None = None) -> CameraPose:
+             spreads: dict[str, list[CameraModel]] | None = None,
+             checkpoint: Checkpoint | None = None) -> CameraPose:
     """The main camera's pose in the reference from `register` shots, the other cameras'
-    poses (`rig`, the reference's among them) held fixed (`spreads`: as `fit_poses`
-    takes them)."""
+    poses (`rig`, the reference's among them) held fixed (`spreads` and `checkpoint`: as
+    `fit_poses` takes them)."""
     shots_with = {v.shot for v in views if v.camera == camera}
     usable = [v for v in views if v.shot in shots_with and (v.camera == camera
                                                             or v.camera in rig)]
@@ -180,7 +184,7 @@ def register(views: list[BoardView], models: dict[str, CameraModel], target: Tar
     first = next(s for s in sorted(boards) if (s, camera) in in_camera)
     start = {camera: in_camera[(first, camera)].inverse().then(boards[first])}
     usable = [v for v in usable if v.shot in boards]
-    refined, _ = fit_poses(usable, models, target, rig, start, boards, spreads)
+    refined, _ = fit_poses(usable, models, target, rig, start, boards, spreads, checkpoint)
     return refined[camera]
 
 

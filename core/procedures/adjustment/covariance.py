@@ -37,6 +37,7 @@ from core.errors import DegenerateGeometry
 from core.procedures.adjustment.parameters import State
 from core.procedures.adjustment.problem import JointProblem
 from core.procedures.adjustment.solver import Solution, inverse_information
+from core.procedures.checkpoints import Checkpoint, checked
 
 DERIVATIVE_STEP = 1e-6  # rad, mm, px, deg: the unknowns' changes for numeric derivatives
 
@@ -82,8 +83,10 @@ def _cluster_score(jacobian, residuals: np.ndarray, inverse: np.ndarray
     return columns, part.T @ adjusted
 
 
-def covariance(problem: JointProblem, solution: Solution) -> np.ndarray:
-    """The covariance of every unknown (the blocks' changes, in their own units)."""
+def covariance(problem: JointProblem, solution: Solution,
+               checkpoint: Checkpoint | None = None) -> np.ndarray:
+    """The covariance of every unknown (the blocks' changes, in their own units);
+    `checkpoint` is passed before each image's score (`core.procedures.checkpoints`)."""
     state, evaluation = solution.state, solution.evaluation
     information = solution.information
     inverse = inverse_information(information)
@@ -107,11 +110,12 @@ def covariance(problem: JointProblem, solution: Solution) -> np.ndarray:
         row += size
     meat = np.zeros_like(information)
     variance_of = {}
+    cluster_score = checked(_cluster_score, checkpoint)
     for cluster in sorted(rows_of):
         rows = np.concatenate(rows_of[cluster])
         own = len(local_columns.get(cluster, []))
         dof = max(len(rows) - own, 1)
-        columns, score = _cluster_score(jacobian[rows], residuals[rows], inverse)
+        columns, score = cluster_score(jacobian[rows], residuals[rows], inverse)
         meat[np.ix_(columns, columns)] += np.outer(score, score)
         variance_of[cluster] = float(residuals[rows] @ residuals[rows]) / dof
     if external:  # priors from elsewhere: their information as it is

@@ -6,6 +6,9 @@ from the data
 
 The noises set the weights of the kinds of evidence (pixels of different cameras,
 readings); estimating them is what makes the fit the maximum-likelihood one.
+
+Every evaluation of the problem passes the caller's checkpoint first
+(`core.procedures.checkpoints`): the job running the fit may stop it there.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ import numpy as np
 from core.errors import DegenerateGeometry
 from core.procedures.adjustment.parameters import State
 from core.procedures.adjustment.problem import Evaluation, JointProblem
+from core.procedures.checkpoints import Checkpoint, checked
 from core.procedures.noise import (
     FIRST_NOISE_PX,
     FIRST_READING_NOISE_DEG,
@@ -47,12 +51,14 @@ class Solution:
 
 
 def least_squares(problem: JointProblem, state: State, noise_px: dict[str, float],
-                  reading_noise_deg: float) -> tuple[State, Evaluation]:
+                  reading_noise_deg: float, checkpoint: Checkpoint | None = None
+                  ) -> tuple[State, Evaluation]:
     """Levenberg-Marquardt from `state` at fixed noises; the state and its evaluation."""
     from scipy import sparse
     from scipy.sparse.linalg import spsolve
 
-    evaluation = problem.evaluate(state, noise_px, reading_noise_deg)
+    evaluate = checked(problem.evaluate, checkpoint)
+    evaluation = evaluate(state, noise_px, reading_noise_deg)
     damping = FIRST_DAMPING
     for _ in range(MAX_STEPS):
         jacobian = evaluation.jacobian
@@ -66,8 +72,7 @@ def least_squares(problem: JointProblem, state: State, noise_px: dict[str, float
                 raise DegenerateGeometry("the joint adjustment's equations are singular: "
                                          "the images do not determine every unknown")
             candidate = state.stepped(step)
-            trial = problem.evaluate(candidate, noise_px, reading_noise_deg,
-                                     with_jacobian=False)
+            trial = evaluate(candidate, noise_px, reading_noise_deg, with_jacobian=False)
             if trial.robust_cost <= evaluation.robust_cost:
                 break
             damping *= 4
@@ -75,7 +80,7 @@ def least_squares(problem: JointProblem, state: State, noise_px: dict[str, float
                 return state, evaluation
         decrease = evaluation.robust_cost - trial.robust_cost
         state = candidate
-        evaluation = problem.evaluate(state, noise_px, reading_noise_deg)
+        evaluation = evaluate(state, noise_px, reading_noise_deg)
         damping = max(damping / 10, 1e-15)
         if decrease <= CONVERGED_CHI2:
             break
@@ -83,11 +88,11 @@ def least_squares(problem: JointProblem, state: State, noise_px: dict[str, float
 
 
 def adjust(problem: JointProblem, state: State, reading_noise_deg: float | None = None,
-           after: Solution | None = None) -> Solution:
+           after: Solution | None = None, checkpoint: Checkpoint | None = None) -> Solution:
     """The adjustment with the noises estimated: the corner noise of each noise group of
     the observations (`Observation.noise_group`), and the readings' noise unless
     given; their estimates start from those of `after` (a solution of nearly the same
-    problem) when given."""
+    problem) when given. `checkpoint` is passed before every evaluation."""
     groups = list(dict.fromkeys(o.noise_group for o in problem.observations))
     earlier = after.noise_px if after is not None else {}
     noise = {group: earlier.get(group, FIRST_NOISE_PX) for group in groups}
@@ -95,7 +100,7 @@ def adjust(problem: JointProblem, state: State, reading_noise_deg: float | None 
                            after.reading_noise_deg if after is not None
                            else FIRST_READING_NOISE_DEG)
     for _ in range(NOISE_ROUNDS):
-        state, evaluation = least_squares(problem, state, noise, reading.value)
+        state, evaluation = least_squares(problem, state, noise, reading.value, checkpoint)
         inverse = inverse_information(_dense_information(evaluation))
         new_noise = corner_noises(problem, evaluation, inverse, noise)
         if problem.readings:
@@ -107,7 +112,7 @@ def adjust(problem: JointProblem, state: State, reading_noise_deg: float | None 
         noise = new_noise
         if settled:
             break
-    state, evaluation = least_squares(problem, state, noise, reading.value)
+    state, evaluation = least_squares(problem, state, noise, reading.value, checkpoint)
     return Solution(state, evaluation, noise, reading.value, _dense_information(evaluation))
 
 
