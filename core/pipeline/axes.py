@@ -34,6 +34,7 @@ from core.pipeline.summary import (
     number,
     vector,
 )
+from core.procedures.checkpoints import fit_job
 from core.twin.truth import Truth
 
 ROLES = ("axis-pan", "axis-tilt")
@@ -83,9 +84,9 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     pan_count = len(views["axis-pan"])  # the order is kept: pan views first
     sweeps = {"pan": ordered[:pan_count], "tilt": ordered[pan_count:]}
     paper = paper_axes(sweeps["pan"], sweeps["tilt"], models, poses, target)
-    joint = joint_axes(ordered, models, poses, target, paper,
-                       {n: placed[n].covariance for n in others},
-                       {name: c.spread() for name, c in cameras.items()})
+    joint = yield from fit_job("fitting the axes", joint_axes, ordered, models, poses, target,
+                               paper, {n: placed[n].covariance for n in others},
+                               {name: c.spread() for name, c in cameras.items()})
     left_out = joint.disagreeing_views
     result.warnings.extend(f"{image}: disagrees with the other frames ({rms:.3f} px RMS "
                            f"against {np.median(joint.view_rms):.3f} px for most); left out"
@@ -171,7 +172,7 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
     axes_rows = []
     for label, key, axes in (("result, in", "turntable", table.axes),
                              ("the same, in", "turntable.in_reference", table.in_reference),
-                             ("seed 001's pipeline, in", "turntable.seed_001", table.seed_001)):
+                             ("the circle fits, in", "turntable.seed_001", table.seed_001)):
         if axes is None or (key == "turntable.in_reference" and axes.frame == table.frame):
             continue
         for name in AXES:
@@ -179,7 +180,7 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
             if estimate is None:
                 continue
             real = to_frame(axes.frame, name)
-            by = " (seed 001's pipeline)" if key == "turntable.seed_001" else ""
+            by = " (circle fits)" if key == "turntable.seed_001" else ""
             figures += _axis_figures(f"{key}.{name}", f"{name} axis in {axes.frame}{by}",
                                      estimate, real)
             axes_rows.append((f"{label} {axes.frame}", name,
@@ -234,7 +235,7 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
         for name in AXES:
             ours, theirs = getattr(comparable, name), getattr(table.seed_001, name)
             if ours is not None and theirs is not None:
-                notes.append(f"seed 001's {name} axis is "
+                notes.append(f"the circle fits' {name} axis is "
                              f"{number(direction_error_deg(theirs.axis, ours.axis), 4)}° and "
                              f"{number(position_error_mm(theirs.axis, ours.axis), 3)} mm from "
                              f"the {method_label(table.method)}'s")
