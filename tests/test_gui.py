@@ -357,7 +357,8 @@ def test_menus_report_language_and_the_dialogs(window, qtbot, tmp_path, twin_int
         i18n.remove_translators()
     shots = tour_main_window(window, tmp_path)
     assert [p.name for p in shots] == ["main_window.png", "hardware_dialog.png",
-                                       "target_screen_dialog.png", "export_dialog.png"]
+                                       "target_screen_dialog.png", "export_dialog.png",
+                                       "guide.png"]
     export = window.open_export()  # the calibration is broken: it says so, and where
     assert "not valid YAML" in export.status.text() and "calibration.yaml" in export.status.text()
     assert all(p.stat().st_size > 3000 for p in shots)

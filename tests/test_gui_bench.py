@@ -259,3 +259,20 @@ def test_the_plan_keeps_the_board_in_view_where_the_camera_sees_it(window, qtbot
     kept = wizard.page(1).result.steps["offset"].used
     assert len(kept) == len(plan.angles())
     wizard.reject()
+
+
+def test_progress_says_the_step_of_the_whole_and_speaks_the_language(qapp):
+    from app.gui import i18n
+    from app.gui.wizards.job_page import progress_text
+    from core.pipeline.batch import step_stage
+
+    stage = step_stage(2, 4, "detecting the rig's boards")
+    assert progress_text(stage, 12, 61) == "step 2 of 4 · detecting the rig's boards: 12 of 61"
+    assert progress_text("acquiring", 3, 21) == "acquiring: 3 of 21"
+    try:
+        i18n.install_translators("zh_CN")
+        assert progress_text(stage, 12, 61) == "第 2 步，共 4 步 · 检测相机组的标定板：12 / 61"
+        assert progress_text(step_stage(1, 3, "calibrating aux2"), 0, 1).startswith(
+            "第 1 步，共 3 步 · 标定 aux2")
+    finally:
+        i18n.remove_translators()

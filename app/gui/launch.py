@@ -199,7 +199,8 @@ def tour_main_window(window, folder: Path) -> list[Path]:
     shots = [_shoot(window, folder / "main_window.png")]
     for name, open_dialog in (("hardware_dialog", window.open_hardware),
                               ("target_screen_dialog", window.open_target_screen),
-                              ("export_dialog", window.open_export)):
+                              ("export_dialog", window.open_export),
+                              ("guide", window.show_guide)):
         dialog = open_dialog()
         shots.append(_shoot(dialog, folder / f"{name}.png"))
         dialog.reject()

@@ -502,10 +502,6 @@
         <translation>已取消。</translation>
     </message>
     <message>
-        <source>{stage}: {done} of {total}</source>
-        <translation>{stage}：{done} / {total}</translation>
-    </message>
-    <message>
         <source>Done.</source>
         <translation>完成。</translation>
     </message>
@@ -1011,12 +1007,36 @@
         <translation>检测靶标</translation>
     </message>
     <message>
+        <source>detecting the targets</source>
+        <translation>检测靶标</translation>
+    </message>
+    <message>
+        <source>detecting the offset board</source>
+        <translation>检测偏距标定板</translation>
+    </message>
+    <message>
+        <source>detecting the rig&apos;s boards</source>
+        <translation>检测相机组的标定板</translation>
+    </message>
+    <message>
+        <source>detecting the turntable&apos;s board</source>
+        <translation>检测转台上的标定板</translation>
+    </message>
+    <message>
         <source>rendering</source>
         <translation>渲染</translation>
     </message>
     <message>
         <source>acquiring</source>
         <translation>采集</translation>
+    </message>
+    <message>
+        <source>planning</source>
+        <translation>规划</translation>
+    </message>
+    <message>
+        <source>turning</source>
+        <translation>转动</translation>
     </message>
     <message>
         <source>measuring the offset</source>
@@ -1035,8 +1055,24 @@
         <translation>拟合方位轴</translation>
     </message>
     <message>
+        <source>the joint adjustment</source>
+        <translation>联合平差</translation>
+    </message>
+    <message>
         <source>locating</source>
         <translation>定位</translation>
+    </message>
+    <message>
+        <source>calibrating {camera}</source>
+        <translation>标定 {camera}</translation>
+    </message>
+    <message>
+        <source>{stage}: {done} of {total}</source>
+        <translation>{stage}：{done} / {total}</translation>
+    </message>
+    <message>
+        <source>step {number} of {count} · {stage}: {done} of {total}</source>
+        <translation>第 {number} 步，共 {count} 步 · {stage}：{done} / {total}</translation>
     </message>
 </context>
 <context>
@@ -1152,10 +1188,6 @@
     <message>
         <source>Stopped.</source>
         <translation>已停止。</translation>
-    </message>
-    <message>
-        <source>{stage}: {done} of {total}</source>
-        <translation>{stage}：{done} / {total}</translation>
     </message>
     <message>
         <source>step {step}: {distance_mm:.3f} ± {std_mm:.3f} mm from the axis</source>

@@ -18,13 +18,38 @@ from app.gui.worker import JobWorker
 # a stage not listed here (or not translated) shows as core words it.
 STAGES = (QtCore.QT_TRANSLATE_NOOP("Progress", "detecting"),
           QtCore.QT_TRANSLATE_NOOP("Progress", "detecting targets"),
+          QtCore.QT_TRANSLATE_NOOP("Progress", "detecting the targets"),
+          QtCore.QT_TRANSLATE_NOOP("Progress", "detecting the offset board"),
+          QtCore.QT_TRANSLATE_NOOP("Progress", "detecting the rig's boards"),
+          QtCore.QT_TRANSLATE_NOOP("Progress", "detecting the turntable's board"),
           QtCore.QT_TRANSLATE_NOOP("Progress", "rendering"),
           QtCore.QT_TRANSLATE_NOOP("Progress", "acquiring"),
+          QtCore.QT_TRANSLATE_NOOP("Progress", "planning"),
+          QtCore.QT_TRANSLATE_NOOP("Progress", "turning"),
           QtCore.QT_TRANSLATE_NOOP("Progress", "measuring the offset"),
           QtCore.QT_TRANSLATE_NOOP("Progress", "fitting the rig"),
           QtCore.QT_TRANSLATE_NOOP("Progress", "fitting the axes"),
           QtCore.QT_TRANSLATE_NOOP("Progress", "fitting the axis"),
+          QtCore.QT_TRANSLATE_NOOP("Progress", "the joint adjustment"),
           QtCore.QT_TRANSLATE_NOOP("Progress", "locating"))
+
+
+def progress_text(stage: str, done: int, total: int) -> str:
+    """A job's progress in the window's language: "step 2 of 4 · detecting: 12 of 61"
+    for a batch's step (`core.pipeline.batch.step_stage`), else "detecting: 12 of 61"."""
+    from core.pipeline.batch import split_step_stage
+
+    translate = QtCore.QCoreApplication.translate
+    step = split_step_stage(stage)
+    words = step[2] if step else stage
+    camera = words.removeprefix("calibrating ") if words.startswith("calibrating ") else None
+    shown = (translate("Progress", "calibrating {camera}").format(camera=camera)
+             if camera is not None else translate("Progress", words))
+    if step is None:
+        return translate("Progress", "{stage}: {done} of {total}").format(
+            stage=shown, done=done, total=total)
+    return translate("Progress", "step {number} of {count} · {stage}: {done} of {total}").format(
+        number=step[0], count=step[1], stage=shown, done=done, total=total)
 
 
 class JobPage(QtWidgets.QWizardPage):
@@ -72,8 +97,7 @@ class JobPage(QtWidgets.QWizardPage):
     def _progress(self, stage: str, done: int, total: int) -> None:
         self.bar.setMaximum(max(total, 1))
         self.bar.setValue(done)
-        self.status.setText(self.tr("{stage}: {done} of {total}").format(
-            stage=QtCore.QCoreApplication.translate("Progress", stage), done=done, total=total))
+        self.status.setText(progress_text(stage, done, total))
 
     def _finished(self, result) -> None:
         self.result = result

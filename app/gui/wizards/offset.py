@@ -35,7 +35,7 @@ from app.gui.widgets import (
     warnings_label,
 )
 from app.gui.wizards.base import RigWizard
-from app.gui.wizards.job_page import JobPage
+from app.gui.wizards.job_page import JobPage, progress_text
 from app.gui.worker import JobWorker
 from core.pipeline.context import RunOptions
 
@@ -606,9 +606,7 @@ class ResultPage(QtWidgets.QWizardPage):
     def _progressed(self, stage: str, done: int, total: int) -> None:
         self.progress.setMaximum(max(total, 1))
         self.progress.setValue(done)
-        self.progress.setFormat(self.tr("{stage}: {done} of {total}").format(
-            stage=QtCore.QCoreApplication.translate("Progress", stage), done=done,
-            total=total))
+        self.progress.setFormat(progress_text(stage, done, total))
 
     def _stop(self) -> None:
         """Stop pressed (the axes are halted by the button itself): the job ends too."""
