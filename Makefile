@@ -31,10 +31,12 @@ test: $(VENV)/.installed
 benchmark: $(VENV)/.installed
 	$(BIN)/python benchmarks/detection_speed.py
 
-# The Chinese strings from app/gui/ (and its wizards/) into the .ts (translations kept, those of texts
+# The Chinese strings from app/gui/ (and its wizards/, and core's sentences listed in
+# app/gui/core_texts.py) into the .ts (translations kept, those of texts
 # gone dropped), then the .qm the application loads; both are committed.
 TS := resources/translations/rotvis_zh_CN.ts
 translations: $(VENV)/.installed
+	$(BIN)/python -m app.gui.core_catalog
 	$(BIN)/pyside6-lupdate app/gui/*.py app/gui/wizards/*.py -locations none -no-obsolete \
 		-source-language en -target-language zh_CN -ts $(TS)
 	$(BIN)/pyside6-lrelease $(TS) -qm $(TS:.ts=.qm)

@@ -276,3 +276,18 @@ def test_progress_says_the_step_of_the_whole_and_speaks_the_language(qapp):
             "第 1 步，共 3 步 · 标定 aux2")
     finally:
         i18n.remove_translators()
+
+
+def test_the_results_read_in_the_language_chosen(window, twin_intrinsics):
+    from app.gui import i18n
+
+    twin_intrinsics()
+    window.show_results()
+    assert "image size" in window.results.toPlainText()
+    try:
+        window.choose_language("zh_CN")
+        shown = window.results.toPlainText()
+        assert "相机 main" in shown and "图像尺寸" in shown and "image size" not in shown
+    finally:
+        window.choose_language("en")
+        i18n.remove_translators()

@@ -210,7 +210,8 @@ def test_the_export_dialog_in_chinese(chinese, qtbot, tmp_path):
     labels = {w.text() for w in dialog.findChildren(QtWidgets.QLabel)}
     assert {"相机", "格式", "文件"} <= labels
     assert dialog.format.itemText(1) == "ROS（camera_info 格式）"
-    assert {b.text() for b in dialog.findChildren(QtWidgets.QPushButton)} == {"保存", "关闭", "浏览…"}
+    buttons = {b.text() for b in dialog.findChildren(QtWidgets.QPushButton)}
+    assert buttons == {"保存", "关闭", "浏览…"}
     assert dialog.export() and dialog.status.text().startswith("已写入 ")
     assert Path(dialog.path.text()).name == "main_opencv.yaml"
 
@@ -295,3 +296,37 @@ def test_the_saved_setting_wins_over_the_locale(settings):
     with pytest.raises(ValueError, match="unknown language"):
         i18n.save_language(settings, "fr")
     assert set(i18n.LANGUAGES) == {"en", "zh_CN"}
+
+
+def test_the_catalog_of_cores_sentences_is_the_one_its_sources_give():
+    from app.gui.core_catalog import CATALOG, catalog_source, core_templates
+
+    assert CATALOG.read_text(encoding="utf-8") == catalog_source(), (
+        "run make translations: app/gui/core_texts.py is not the catalog of core's sources")
+    assert "{image}: rejected as an outlier ({rms_px:.3f} px RMS)" in core_templates()
+
+
+def test_cores_sentences_read_in_chinese_with_their_parameters(qapp):
+    import pickle
+
+    import yaml
+
+    from core.errors import InputError
+    from core.messages import say
+
+    outlier = say("{image}: rejected as an outlier ({rms_px:.3f} px RMS)", image="v07.png",
+                  rms_px=0.51234)
+    assert outlier == "v07.png: rejected as an outlier (0.512 px RMS)"  # English as it was
+    assert pickle.loads(pickle.dumps(outlier)).params == outlier.params
+    assert yaml.safe_load(yaml.safe_dump([outlier])) == [str(outlier)]
+    nested = say("{image}: {reason}; {missing}", image="a.png", reason="unreadable",
+                 missing=say("frame left out"))
+    try:
+        i18n.install_translators("zh_CN")
+        assert i18n.translated(outlier) == "v07.png：作为离群值剔除（RMS 0.512 px）"
+        assert i18n.translated(nested) == "a.png：unreadable；该帧已剔除"
+        assert i18n.translated("not one of core's") == "not one of core's"
+        error = InputError(say("frame left out"), "imageset.yaml")
+        assert i18n.error_sentence(error) == "imageset.yaml: 该帧已剔除"
+    finally:
+        i18n.remove_translators()

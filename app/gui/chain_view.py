@@ -77,6 +77,8 @@ class ChainView(QtWidgets.QGroupBox):
         self.table.horizontalHeader().setSectionResizeMode(
             1, QtWidgets.QHeaderView.ResizeToContents)
         self.table.verticalHeader().setVisible(False)
+        self.table.verticalHeader().setDefaultSectionSize(
+            self.table.fontMetrics().height() + 8)
         self.table.setEditTriggers(QtWidgets.QAbstractItemView.NoEditTriggers)
         self.table.setSelectionBehavior(QtWidgets.QAbstractItemView.SelectRows)
         self.table.cellDoubleClicked.connect(lambda row, _column: self.open(self.steps[row]))
@@ -103,6 +105,8 @@ class ChainView(QtWidgets.QGroupBox):
         read (every step shows as not done, and the next step says so)."""
         self.steps = calibration_chain(calibration, cameras)
         self.table.setRowCount(len(self.steps))
+        rows_height = len(self.steps) * self.table.verticalHeader().defaultSectionSize()
+        self.table.setMinimumHeight(rows_height + self.table.horizontalHeader().height() + 6)
         for row, step in enumerate(self.steps):
             title = QtWidgets.QTableWidgetItem(step_title(step))
             state = QtWidgets.QTableWidgetItem(state_text(step))

@@ -108,3 +108,31 @@ def remove_translators(app: QtCore.QCoreApplication | None = None) -> None:
     for translator in app.findChildren(QtCore.QTranslator, _TRANSLATOR_NAME):
         app.removeTranslator(translator)
         translator.setParent(None)  # back to Python, which drops it
+
+
+def translated(text: str) -> str:
+    """A sentence of core's (`core.messages.say`) in the installed language: its template
+    translated, its parameters put back (each translated in turn); any other text, and a
+    translation that lost a placeholder, as it is in English."""
+    from core.messages import Text
+
+    if not isinstance(text, Text):
+        return text
+    params = {k: translated(v) if isinstance(v, Text) else v for k, v in text.params.items()}
+    template = QtCore.QCoreApplication.translate("core", text.template)
+    try:
+        return template.format(**params)
+    except (KeyError, IndexError, ValueError):
+        return str(text)
+
+
+def error_sentence(error: Exception) -> str:
+    """An error of rotvis's as one sentence in the installed language: where it happened
+    and what, the what translated where core said it with `say`."""
+    from core.errors import InputError
+
+    if isinstance(error, InputError):
+        what = translated(error.message)
+        return f"{error.where}: {what}" if error.where else what
+    return str(error)
+

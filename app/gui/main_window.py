@@ -62,7 +62,7 @@ class MainWindow(QtWidgets.QMainWindow):
         self.devices = None
         self.open_wizards: set = set()
         self.not_answering: str | None = None  # why the configured hardware is not in use
-        self.resize(1100, 760)
+        self.resize(1100, 860)
         self.log_pane = LogPane()
         self._handler = _ToPane(self.log_pane)
         LOG.addHandler(self._handler)
@@ -167,6 +167,7 @@ class MainWindow(QtWidgets.QMainWindow):
         main.addWidget(upper)
         main.addWidget(log_box)
         main.setStretchFactor(0, 3)
+        main.setSizes([600, 160])
         self.setCentralWidget(main)
         self.menuBar().clear()
         self._add_menus()
@@ -414,7 +415,7 @@ class MainWindow(QtWidgets.QMainWindow):
         lines = []
         for step in STEPS:
             for summary in step.summarize(calibration, None):
-                lines += summary_lines(summary) + [""]
+                lines += summary_lines(summary, i18n.translated) + [""]
         self.results.setPlainText("\n".join(lines))
         self._results_written(True)
 

@@ -123,6 +123,9 @@ def warnings_label() -> QtWidgets.QLabel:
 def show_warnings(label: QtWidgets.QLabel, warnings: list[str], log) -> None:
     """A step's warnings (`core.pipeline`'s, in its words: an image that does not read, a
     view rejected, a frame left out) on its page, the first few, and each in the log."""
+    from app.gui.i18n import translated
+
+    warnings = [translated(warning) for warning in warnings]
     for warning in warnings:
         log(f"warning: {warning}")
     lines = warnings[:WARNINGS_SHOWN]

@@ -67,7 +67,9 @@ class JobWorker(QtCore.QRunnable):
 
             self.signals.failed.emit(stale_sentence(exc))
         except RotvisError as exc:  # bad input, a device, too little data: its own words
-            self.signals.failed.emit(str(exc))
+            from app.gui.i18n import error_sentence
+
+            self.signals.failed.emit(error_sentence(exc))
         except Exception as exc:  # a defect: one sentence on screen, the trace in the log
             LOG.error("internal error:\n%s", traceback.format_exc())
             self.signals.failed.emit(QtCore.QCoreApplication.translate(

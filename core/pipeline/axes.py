@@ -21,6 +21,7 @@ from core.calibration.turntable import (
 from core.errors import InputError
 from core.geometry.kinematics import Axis, Pose
 from core.jobs import Job, Progress
+from core.messages import say
 from core.pipeline.context import StepContext, StepInputs
 from core.pipeline.frames import detect_frames, one_target, readings_checked
 from core.pipeline.step import StepResult
@@ -38,6 +39,7 @@ from core.procedures.checkpoints import fit_job
 from core.twin.truth import Truth
 
 ROLES = ("axis-pan", "axis-tilt")
+AXIS_WORDS = {"pan": say("pan"), "tilt": say("tilt")}  # the axes' names, to translate
 ALL_ROUND_DEG = 330.0  # a sweep this wide calibrates every angle of its axis
 
 
@@ -180,9 +182,11 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
             if estimate is None:
                 continue
             real = to_frame(axes.frame, name)
-            by = " (circle fits)" if key == "turntable.seed_001" else ""
-            figures += _axis_figures(f"{key}.{name}", f"{name} axis in {axes.frame}{by}",
-                                     estimate, real)
+            axis_label = (say("{axis} axis in {frame} (circle fits)", axis=AXIS_WORDS[name],
+                              frame=axes.frame) if key == "turntable.seed_001"
+                          else say("{axis} axis in {frame}", axis=AXIS_WORDS[name],
+                                   frame=axes.frame))
+            figures += _axis_figures(f"{key}.{name}", axis_label, estimate, real)
             axes_rows.append((f"{label} {axes.frame}", name,
                               vector(estimate.axis.direction, 6),
                               _std_text(estimate.direction_std_deg, "°", 4),
@@ -192,11 +196,13 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
                               else f"{number(estimate.circles_rms_mm, 4)} mm"))
     real_table = true.turntable if true is not None else None
     for key, label, value, std, unit, decimals, true_value in (
-            ("skew", "tilt from perpendicular to pan", table.skew_deg, table.skew_std_deg,
-             "°", 3, real_table.skew_deg if real_table else None),
-            ("miss", "tilt misses pan by", table.miss_distance_mm, table.miss_distance_std_mm,
-             "mm", 3, real_table.miss_distance_mm if real_table else None),
-            ("reading_noise", "the readings' noise (1σ)", table.reading_noise_deg, None, "°", 4,
+            ("skew", say("tilt from perpendicular to pan"), table.skew_deg,
+             table.skew_std_deg, "°", 3, real_table.skew_deg if real_table else None),
+            ("miss", say("tilt misses pan by"), table.miss_distance_mm,
+             table.miss_distance_std_mm, "mm", 3,
+             real_table.miss_distance_mm if real_table else None),
+            ("reading_noise", say("the readings' noise (1σ)"), table.reading_noise_deg, None,
+             "°", 4,
              real_table.reading_noise_deg if real_table else None)):
         if value is not None:
             figures.append(Figure(f"turntable.{key}", label, value, unit, std, decimals,
@@ -210,7 +216,9 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
             continue
         worst = table.largest_angle_error(name)
         figures.append(Figure(f"turntable.{name}_angle_error_rms",
-                              f"{name} angle error over its sweep (RMS)", rms, "°", decimals=4))
+                              say("{axis} angle error over its sweep (RMS)",
+                                  axis=AXIS_WORDS[name]), rms,
+                              "°", decimals=4))
         other = "tilt" if name == "pan" else "pan"
         notes.append(f"{name} angle error (measured from the images minus the reading, over "
                      f"the {name} sweep at {other} 0, {len(table.angle_error_curve(name))} "
@@ -281,20 +289,24 @@ def _axis_figures(key: str, label: str, estimate: AxisEstimate, real: Axis | Non
 
     direction_truth = position_truth = None
     if real is not None:
-        direction_truth = f"off the truth by {number(direction_error_deg(estimate.axis, real), 4)}°"
-        position_truth = f"off the truth by {number(position_error_mm(estimate.axis, real), 3)} mm"
-    out = [Figure(f"{key}.direction", f"{label}: direction", tuple(estimate.axis.direction), "",
-                  decimals=5, truth=direction_truth),
-           Figure(f"{key}.point", f"{label}: point", tuple(estimate.axis.point_mm), "mm",
-                  decimals=2, truth=position_truth)]
+        direction_truth = say("off the truth by {angle}°", angle=number(
+            direction_error_deg(estimate.axis, real), 4))
+        position_truth = say("off the truth by {distance} mm", distance=number(
+            position_error_mm(estimate.axis, real), 3))
+    out = [Figure(f"{key}.direction", say("{axis}: direction", axis=label),
+                  tuple(estimate.axis.direction), "", decimals=5, truth=direction_truth),
+           Figure(f"{key}.point", say("{axis}: point", axis=label),
+                  tuple(estimate.axis.point_mm), "mm", decimals=2, truth=position_truth)]
     if estimate.direction_std_deg is not None:
-        out.append(Figure(f"{key}.direction_std", f"{label}: direction's one-sigma",
+        out.append(Figure(f"{key}.direction_std", say("{axis}: direction's one-sigma",
+                                                      axis=label),
                           estimate.direction_std_deg, "°", decimals=4))
     if estimate.point_std_mm is not None:
-        out.append(Figure(f"{key}.point_std", f"{label}: position's one-sigma",
+        out.append(Figure(f"{key}.point_std", say("{axis}: position's one-sigma", axis=label),
                           estimate.point_std_mm, "mm", decimals=3))
     if estimate.circles_rms_mm is not None:
-        out.append(Figure(f"{key}.circles_rms", f"{label}: off its circles (RMS)",
+        out.append(Figure(f"{key}.circles_rms", say("{axis}: off its circles (RMS)",
+                                                    axis=label),
                           estimate.circles_rms_mm, "mm", decimals=3))
     return out
 

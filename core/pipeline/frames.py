@@ -12,6 +12,7 @@ from core.errors import InputError
 from core.formats.imageset import Frame, ImageSet
 from core.geometry.camera import CameraModel
 from core.jobs import Job
+from core.messages import say
 
 
 @dataclass
@@ -29,7 +30,7 @@ class Detected:
 
 def detect_frames(imageset: ImageSet, frames: list[Frame], stage: str,
                   workers: int | None, cache_folder: str | None,
-                  missing: str = "frame left out",
+                  missing: str = say("frame left out"),
                   cameras: dict[str, CameraModel] | None = None) -> Job[Detected]:
     """Detect the target of every frame (on a process pool, cached); a frame whose target
     is not found is left out with a warning `path: reason; missing`, and an image that is
@@ -46,13 +47,16 @@ def detect_frames(imageset: ImageSet, frames: list[Frame], stage: str,
     for frame, detection in zip(frames, detections, strict=True):
         twin = first_of.setdefault(detection.digest, frame) if detection.digest else frame
         if twin is not frame:
-            warnings.append(f"{display_path(imageset.path_of(frame.image))}: the same image as "
-                            f"{display_path(imageset.path_of(twin.image))}; counted once")
+            warnings.append(say("{image}: the same image as {other}; counted once",
+                                image=display_path(imageset.path_of(frame.image)),
+                                other=display_path(imageset.path_of(twin.image))))
         elif detection.found:
             found.append((frame, detection))
         else:
-            warnings.append(f"{display_path(imageset.path_of(detection.image))}: "
-                            f"{detection.reason}" + (f"; {missing}" if missing else ""))
+            image = display_path(imageset.path_of(detection.image))
+            warnings.append(say("{image}: {reason}; {missing}", image=image,
+                                reason=detection.reason, missing=missing) if missing
+                            else say("{image}: {reason}", image=image, reason=detection.reason))
     if cameras:
         found = _of_their_cameras_size(imageset, found, cameras, warnings)
     return Detected(found, detections, warnings)
@@ -71,9 +75,11 @@ def _of_their_cameras_size(imageset: ImageSet, found: list[tuple[Frame, Detectio
         if tuple(detection.image_size) == expected:
             kept.append((frame, detection))
         else:
-            warnings.append(f"{display_path(imageset.path_of(frame.image))}: the image is "
-                            f"{size(detection.image_size)} px, camera {frame.camera}'s "
-                            f"intrinsics are for {size(expected)} px; frame left out")
+            warnings.append(say("{image}: the image is {size} px, camera {camera}'s intrinsics "
+                                "are for {expected} px; frame left out",
+                                image=display_path(imageset.path_of(frame.image)),
+                                size=size(detection.image_size), camera=frame.camera,
+                                expected=size(expected)))
     for name in sorted({f.camera for f, _ in found} - {f.camera for f, _ in kept}):
         shown = next(d.image_size for f, d in found if f.camera == name)
         raise InputError(f"camera {name}: its intrinsics are for {size(cameras[name].image_size)}"

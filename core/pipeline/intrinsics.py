@@ -7,6 +7,7 @@ from core.calibration.cameras import CameraIntrinsics, Coverage
 from core.calibration.document import Calibration
 from core.errors import InputError, TargetNotFound
 from core.jobs import Job, Progress
+from core.messages import say
 from core.pipeline.context import StepContext, StepInputs
 from core.pipeline.frames import detect_frames
 from core.pipeline.step import StepResult
@@ -49,7 +50,8 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
         yield Progress(f"calibrating {name}", 0, 1, name)
         calibrated = calibrate_intrinsics(mine, options.intrinsics, camera_name=name)
         result.warnings.extend(calibrated.warnings)
-        result.warnings.extend(f"{image}: rejected as an outlier ({rms:.3f} px RMS)"
+        result.warnings.extend(say("{image}: rejected as an outlier ({rms_px:.3f} px RMS)",
+                                   image=image, rms_px=rms)
                                for image, rms in calibrated.rejected_views.items())
         left_out = set(calibrated.rejected_views) | set(options.intrinsics.left_out)
         result.used += [(f, d) for f, d in detected.found
@@ -89,19 +91,19 @@ def camera_summary(camera: CameraIntrinsics, true: CameraIntrinsics | None) -> S
     stds.update(zip(("cx", "cy"), camera.principal_point_std_px or (None, None), strict=True))
     key = f"cameras.{camera.name}"
     width, height = camera.model.image_size
-    figures = [Figure(f"{key}.image_size", "image size", f"{width} × {height}", "px")]
+    figures = [Figure(f"{key}.image_size", say("image size"), f"{width} × {height}", "px")]
     for name, (i, j) in (("fx", (0, 0)), ("fy", (1, 1)), ("cx", (0, 2)), ("cy", (1, 2))):
-        truth = (f"true {number(float(true.model.camera_matrix[i, j]), 2)} px"
+        truth = (say("true {value} px", value=number(float(true.model.camera_matrix[i, j]), 2))
                  if true is not None else None)
         figures.append(Figure(f"{key}.{name}", name, float(k[i, j]), "px", stds[name], 2,
                               truth))
     if camera.rms_px is not None:
-        figures.append(Figure(f"{key}.rms", "RMS reprojection error", camera.rms_px, "px",
+        figures.append(Figure(f"{key}.rms", say("RMS reprojection error"), camera.rms_px, "px",
                               decimals=3))
     if camera.views_used is not None:
-        figures.append(Figure(f"{key}.views", "views used", camera.views_used))
+        figures.append(Figure(f"{key}.views", say("views used"), camera.views_used))
     if camera.rejected_views:
-        figures.append(Figure(f"{key}.rejected", "views rejected as outliers",
+        figures.append(Figure(f"{key}.rejected", say("views rejected as outliers"),
                               len(camera.rejected_views)))
     coefficients = camera.model.dist_coeffs
     coefficient_stds = (camera.dist_coeffs_std if camera.dist_coeffs_std is not None
@@ -111,22 +113,26 @@ def camera_summary(camera: CameraIntrinsics, true: CameraIntrinsics | None) -> S
                 for i, (v, s) in enumerate(zip(coefficients, coefficient_stds, strict=False))]
     notes = []
     if camera.distortion_model:
-        notes.append(f"distortion model {camera.distortion_model}"
-                     + (f"; held fixed: {', '.join(camera.fixed)}" if camera.fixed else ""))
+        notes.append(say("distortion model {model}; held fixed: {fixed}",
+                         model=camera.distortion_model, fixed=", ".join(camera.fixed))
+                     if camera.fixed else say("distortion model {model}",
+                                              model=camera.distortion_model))
     if camera.coverage is not None:
         cols, rows = camera.coverage.grid
-        notes.append(f"coverage: {camera.coverage.covered_fraction:.0%} of the image "
-                     f"({cols}x{rows} cells)")
+        notes.append(say("coverage: {fraction:.0%} of the image ({cols}x{rows} cells)",
+                         fraction=camera.coverage.covered_fraction, cols=cols, rows=rows))
         notes += [f"    {row}" for row in camera.coverage.map_rows()]
     if camera.left_out_views:
-        notes.append(f"{len(camera.left_out_views)} view(s) left out by the operator: "
-                     + ", ".join(camera.left_out_views))
+        notes.append(say("{count} view(s) left out by the operator: {views}",
+                         count=len(camera.left_out_views),
+                         views=", ".join(camera.left_out_views)))
     views = sorted([(image, rms, False) for image, rms in camera.per_view_rms_px.items()]
                    + [(image, rms, True) for image, rms in camera.rejected_views.items()])
     series = (Series(f"{key}.per_view_rms", f"Per-view RMS reprojection error of "
                      f"{camera.name}", "bars", "view", "RMS (px)",
                      tuple(Point(None, rms, None, image, bad) for image, rms, bad in views),
                      "rejected as an outlier"),) if views else ()
-    return Summary(key, f"camera {camera.name}: {width}x{height}", camera, tuple(figures),
+    return Summary(key, say("camera {name}: {width}x{height}", name=camera.name, width=width,
+                            height=height), camera, tuple(figures),
                    tuple(notes), (), series)
 

@@ -11,6 +11,7 @@ from core.calibration.document import Calibration
 from core.calibration.localization import LocalizationSection, LocatedPosition
 from core.errors import InputError, TargetNotFound
 from core.jobs import Job, Progress
+from core.messages import say
 from core.pipeline.context import StepContext, StepInputs
 from core.pipeline.frames import detect_frames, one_target
 from core.pipeline.step import StepResult
@@ -135,9 +136,9 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
         off = None
         if real is not None:
             errors.append(float(np.linalg.norm(p.xyz_mm - real.xyz_mm)))
-            off = f"off the truth by {number(errors[-1], 3)} mm"
-        figures.append(Figure(f"localization.{name}", f"position {name}", tuple(p.xyz_mm), "mm",
-                              p.radial_std_mm, 2, off))
+            off = say("off the truth by {distance} mm", distance=number(errors[-1], 3))
+        figures.append(Figure(f"localization.{name}", say("position {name}", name=name),
+                              tuple(p.xyz_mm), "mm", p.radial_std_mm, 2, off))
         stds = p.xyz_std_mm if p.xyz_std_mm is not None else (None, None, None)
         bias = ("" if p.circle_bias_px is None else
                 f"{number(p.circle_bias_px, 3)} px ({number(p.circle_bias_shift_mm, 3)} mm)")

@@ -11,6 +11,7 @@ from core.calibration.document import Calibration
 from core.calibration.offset import ClosedForm, OffsetCheck, OffsetFigures, OffsetSection
 from core.errors import InputError
 from core.jobs import Job, Progress
+from core.messages import say
 from core.pipeline.context import StepContext, StepInputs
 from core.pipeline.frames import detect_frames, readings_checked
 from core.pipeline.step import StepResult
@@ -164,22 +165,22 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
         return None if value is None else f"true {number(value, decimals)} {unit}"
 
     figures = [
-        Figure("offset.distance", "distance of the optical centre from the pan axis",
+        Figure("offset.distance", say("distance of the optical centre from the pan axis"),
                figures_.distance_mm, "mm", figures_.distance_std_mm, 3,
                true(real.figures.distance_mm if real else None, 3, "mm")),
-        Figure("offset.azimuth", "azimuth of the optical centre about the pan axis",
+        Figure("offset.azimuth", say("azimuth of the optical centre about the pan axis"),
                figures_.azimuth_deg, "°", figures_.azimuth_std_deg, 2,
                None if real is None else f"true {number(real.figures.azimuth_deg, 3)}°"),
-        Figure("offset.move", "move of the optical centre onto the axis (the camera's axes)",
+        Figure("offset.move", say("move of the optical centre onto the axis (the camera's axes)"),
                tuple(figures_.move_camera_mm), "mm", None if figures_.move_camera_std_mm is None
                else float(np.linalg.norm(figures_.move_camera_std_mm)), 3),
-        Figure("offset.move_world", "move in the turntable's frame (dY, dZ)",
+        Figure("offset.move_world", say("move in the turntable's frame (dY, dZ)"),
                tuple(figures_.move_world_mm), "mm", decimals=3)]
     if figures_.rms_px is not None:
-        figures.append(Figure("offset.rms", "RMS reprojection error", figures_.rms_px, "px",
+        figures.append(Figure("offset.rms", say("RMS reprojection error"), figures_.rms_px, "px",
                               decimals=3))
     if figures_.reading_noise_deg is not None:
-        figures.append(Figure("offset.reading_noise", "the readings' noise (1σ)",
+        figures.append(Figure("offset.reading_noise", say("the readings' noise (1σ)"),
                               figures_.reading_noise_deg, "°", decimals=4))
     notes = []
     if figures_.axis_in_camera is not None:
@@ -212,12 +213,13 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
             note += f"; the first pairs: {vector(offset.closed_form_pairs_mm, 2)} mm"
         method_rows.append(("closed form", Figure("", "", closed.mean_mm, "mm", closed.spread_mm,
                                                   3).text, note))
-        figures.append(Figure("offset.closed_form", "closed form (pairs of views a turn apart)",
+        figures.append(Figure("offset.closed_form",
+                              say("closed form (pairs of views a turn apart)"),
                               closed.mean_mm, "mm", closed.spread_mm, 3,
                               None if closed.assumption_holds else "its assumption does not "
                               "hold: biased"))
     if "coordinate_transformation" in offset.methods:
-        figures.append(Figure("offset.coordinate_transformation", "coordinate transformation",
+        figures.append(Figure("offset.coordinate_transformation", say("coordinate transformation"),
                               offset.methods["coordinate_transformation"].distance_mm, "mm",
                               decimals=3))
     tables = [Table("offset.methods", "the methods on the same frames",
@@ -242,7 +244,7 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
                      "PnP)")
         if check.distance_mm is not None:
             after = truth.distance_after_move_mm if truth else None
-            figures.append(Figure("offset.after_move", "distance to the axis after the move",
+            figures.append(Figure("offset.after_move", say("distance to the axis after the move"),
                                   check.distance_mm, "mm", check.distance_std_mm, 3,
                                   None if after is None else f"true {number(after, 3)} mm"))
         if check.move_camera_std_mm is not None:

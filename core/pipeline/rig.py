@@ -12,6 +12,7 @@ from core.errors import InputError
 from core.geometry.estimates import CameraPose
 from core.geometry.kinematics import Pose
 from core.jobs import Job, Progress
+from core.messages import say
 from core.pipeline.context import StepContext, StepInputs
 from core.pipeline.frames import detect_frames, one_target
 from core.pipeline.step import StepResult
@@ -131,14 +132,16 @@ def _pose_figures(key: str, name: str, placed: CameraPose, real: Pose | None) ->
     if real is not None:
         truth = (f"off the truth by {number(rotation_error_deg(placed.pose, real), 4)}°, "
                  f"{number(float(np.linalg.norm(placed.pose.t - real.t)), 3)} mm")
-    figures = [Figure(f"{key}.t", f"{name} at t", tuple(placed.pose.t), "mm", decimals=2,
-                      truth=truth),
-               Figure(f"{key}.rotation_std", f"{name}: rotation's one-sigma",
+    figures = [Figure(f"{key}.t", say("{camera} at t", camera=name), tuple(placed.pose.t),
+                      "mm", decimals=2, truth=truth),
+               Figure(f"{key}.rotation_std", say("{camera}: rotation's one-sigma", camera=name),
                       placed.rotation_std_deg, "°", decimals=4),
-               Figure(f"{key}.translation_std", f"{name}: translation's one-sigma",
+               Figure(f"{key}.translation_std",
+                      say("{camera}: translation's one-sigma", camera=name),
                       placed.translation_std_mm, "mm", decimals=3)]
     if placed.rms_px is not None:
-        figures.append(Figure(f"{key}.rms", f"{name}: RMS", placed.rms_px, "px", decimals=3))
+        figures.append(Figure(f"{key}.rms", say("{camera}: RMS", camera=name), placed.rms_px,
+                              "px", decimals=3))
     return figures
 
 

@@ -14,6 +14,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from core.calibration.section import Section
+from core.messages import say
 
 
 def std_decimals(std: float | None) -> int | None:
@@ -152,7 +153,10 @@ class Summary:
         parts = []
         validity = self.section.validity
         if validity.is_stale:
-            parts.append(f"stale since {validity.stale_since}: {validity.stale_because}")
+            parts.append(say("stale since {since}: {because}", since=validity.stale_since,
+                             because=validity.stale_because))
         if self.section.provenance.simulated:
-            parts.append("from simulated images (the digital twin)")
-        return "; ".join(parts) or None
+            parts.append(say("from simulated images (the digital twin)"))
+        if len(parts) == 2:
+            return say("{stale}; {simulated}", stale=parts[0], simulated=parts[1])
+        return parts[0] if parts else None

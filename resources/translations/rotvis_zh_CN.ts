@@ -1689,4 +1689,191 @@
         <translation>全方位定位</translation>
     </message>
 </context>
+<context>
+    <name>core</name>
+    <message>
+        <source>frame left out</source>
+        <translation>该帧已剔除</translation>
+    </message>
+    <message>
+        <source>{image}: the same image as {other}; counted once</source>
+        <translation>{image}：与 {other} 是同一幅图像；只计一次</translation>
+    </message>
+    <message>
+        <source>{image}: the image is {size} px, camera {camera}&apos;s intrinsics are for {expected} px; frame left out</source>
+        <translation>{image}：图像为 {size} px，而相机 {camera} 的内参对应 {expected} px；该帧已剔除</translation>
+    </message>
+    <message>
+        <source>{image}: {reason}; {missing}</source>
+        <translation>{image}：{reason}；{missing}</translation>
+    </message>
+    <message>
+        <source>{image}: {reason}</source>
+        <translation>{image}：{reason}</translation>
+    </message>
+    <message>
+        <source>camera {name}: {width}x{height}</source>
+        <translation>相机 {name}：{width}x{height}</translation>
+    </message>
+    <message>
+        <source>image size</source>
+        <translation>图像尺寸</translation>
+    </message>
+    <message>
+        <source>true {value} px</source>
+        <translation>真值 {value} px</translation>
+    </message>
+    <message>
+        <source>coverage: {fraction:.0%} of the image ({cols}x{rows} cells)</source>
+        <translation>覆盖：图像的 {fraction:.0%}（{cols}x{rows} 个格）</translation>
+    </message>
+    <message>
+        <source>{count} view(s) left out by the operator: {views}</source>
+        <translation>操作员剔除了 {count} 个视图：{views}</translation>
+    </message>
+    <message>
+        <source>{image}: rejected as an outlier ({rms_px:.3f} px RMS)</source>
+        <translation>{image}：作为离群值剔除（RMS {rms_px:.3f} px）</translation>
+    </message>
+    <message>
+        <source>RMS reprojection error</source>
+        <translation>重投影误差 RMS</translation>
+    </message>
+    <message>
+        <source>views used</source>
+        <translation>使用的视图</translation>
+    </message>
+    <message>
+        <source>views rejected as outliers</source>
+        <translation>作为离群值剔除的视图</translation>
+    </message>
+    <message>
+        <source>distortion model {model}; held fixed: {fixed}</source>
+        <translation>畸变模型 {model}；固定：{fixed}</translation>
+    </message>
+    <message>
+        <source>distortion model {model}</source>
+        <translation>畸变模型 {model}</translation>
+    </message>
+    <message>
+        <source>position {name}</source>
+        <translation>点位 {name}</translation>
+    </message>
+    <message>
+        <source>distance of the optical centre from the pan axis</source>
+        <translation>光心到方位轴的距离</translation>
+    </message>
+    <message>
+        <source>azimuth of the optical centre about the pan axis</source>
+        <translation>光心绕方位轴的方位角</translation>
+    </message>
+    <message>
+        <source>move of the optical centre onto the axis (the camera&apos;s axes)</source>
+        <translation>使光心落到轴上的移动量（相机坐标轴）</translation>
+    </message>
+    <message>
+        <source>move in the turntable&apos;s frame (dY, dZ)</source>
+        <translation>转台坐标系中的移动量 (dY, dZ)</translation>
+    </message>
+    <message>
+        <source>the readings&apos; noise (1σ)</source>
+        <translation>读数噪声 (1σ)</translation>
+    </message>
+    <message>
+        <source>pan</source>
+        <translation>方位</translation>
+    </message>
+    <message>
+        <source>tilt</source>
+        <translation>俯仰</translation>
+    </message>
+    <message>
+        <source>off the truth by {angle}°</source>
+        <translation>与真值相差 {angle}°</translation>
+    </message>
+    <message>
+        <source>off the truth by {distance} mm</source>
+        <translation>与真值相差 {distance} mm</translation>
+    </message>
+    <message>
+        <source>tilt from perpendicular to pan</source>
+        <translation>俯仰轴对方位轴的垂直度偏差</translation>
+    </message>
+    <message>
+        <source>tilt misses pan by</source>
+        <translation>俯仰轴与方位轴的异面距离</translation>
+    </message>
+    <message>
+        <source>{axis}: direction</source>
+        <translation>{axis}：方向</translation>
+    </message>
+    <message>
+        <source>{axis}: point</source>
+        <translation>{axis}：轴上一点</translation>
+    </message>
+    <message>
+        <source>{axis} axis in {frame} (circle fits)</source>
+        <translation>{axis}轴，在 {frame} 坐标系中（圆拟合）</translation>
+    </message>
+    <message>
+        <source>{axis} axis in {frame}</source>
+        <translation>{axis}轴，在 {frame} 坐标系中</translation>
+    </message>
+    <message>
+        <source>{axis} angle error over its sweep (RMS)</source>
+        <translation>{axis}扫描中的角度误差 (RMS)</translation>
+    </message>
+    <message>
+        <source>{axis}: direction&apos;s one-sigma</source>
+        <translation>{axis}：方向的 1σ</translation>
+    </message>
+    <message>
+        <source>{axis}: position&apos;s one-sigma</source>
+        <translation>{axis}：位置的 1σ</translation>
+    </message>
+    <message>
+        <source>{axis}: off its circles (RMS)</source>
+        <translation>{axis}：偏离其圆的距离 (RMS)</translation>
+    </message>
+    <message>
+        <source>closed form (pairs of views a turn apart)</source>
+        <translation>闭式解（相隔一次转动的视图对）</translation>
+    </message>
+    <message>
+        <source>coordinate transformation</source>
+        <translation>坐标变换</translation>
+    </message>
+    <message>
+        <source>distance to the axis after the move</source>
+        <translation>移动后到轴的距离</translation>
+    </message>
+    <message>
+        <source>{camera} at t</source>
+        <translation>{camera} 的平移 t</translation>
+    </message>
+    <message>
+        <source>{camera}: rotation&apos;s one-sigma</source>
+        <translation>{camera}：旋转的 1σ</translation>
+    </message>
+    <message>
+        <source>{camera}: translation&apos;s one-sigma</source>
+        <translation>{camera}：平移的 1σ</translation>
+    </message>
+    <message>
+        <source>{camera}: RMS</source>
+        <translation>{camera}：RMS</translation>
+    </message>
+    <message>
+        <source>{stale}; {simulated}</source>
+        <translation>{stale}；{simulated}</translation>
+    </message>
+    <message>
+        <source>stale since {since}: {because}</source>
+        <translation>自 {since} 起失效：{because}</translation>
+    </message>
+    <message>
+        <source>from simulated images (the digital twin)</source>
+        <translation>来自仿真图像（数字孪生）</translation>
+    </message>
+</context>
 </TS>

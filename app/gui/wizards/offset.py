@@ -400,6 +400,9 @@ class ResultPage(QtWidgets.QWizardPage):
         self.verify_button.setVisible(not self.motorized)
         self.alignment = QtWidgets.QListWidget()
         self.alignment.setMaximumHeight(110)
+        self.alignment.setWordWrap(True)  # a long sentence wraps instead of scrolling
+        self.alignment.setHorizontalScrollBarPolicy(QtCore.Qt.ScrollBarAlwaysOff)
+        self.alignment.setResizeMode(QtWidgets.QListView.Adjust)
         self.verification = pyqtgraph.PlotWidget()
         label_axes(self.verification, self.tr("step"),
                    self.tr("distance from the pan axis (mm)"))
@@ -414,6 +417,7 @@ class ResultPage(QtWidgets.QWizardPage):
         controls.addWidget(self.verify_button)
         controls.addWidget(self.stop_button)
         controls.addWidget(self.progress, 1)
+        controls.addStretch(1)
         plots = QtWidgets.QHBoxLayout()
         plots.addWidget(self.plot, 1)
         plots.addWidget(self.verification, 1)
