@@ -220,11 +220,13 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
                                   axis=AXIS_WORDS[name]), rms,
                               "°", decimals=4))
         other = "tilt" if name == "pan" else "pan"
-        notes.append(f"{name} angle error (measured from the images minus the reading, over "
-                     f"the {name} sweep at {other} 0, {len(table.angle_error_curve(name))} "
-                     f"shots): RMS {number(rms, 4)}°, largest "
-                     f"{number(worst.error(name)[0], 4, sign=True)}° at {name} "
-                     f"{number(worst.reading(name))}°")
+        notes.append(say("{axis} angle error (measured from the images minus the reading, "
+                         "over the {axis} sweep at {other} 0, {shots} shots): RMS {rms}°, "
+                         "largest {largest}° at {axis} {reading}°", axis=AXIS_WORDS[name],
+                         other=AXIS_WORDS[other], shots=len(table.angle_error_curve(name)),
+                         rms=number(rms, 4),
+                         largest=number(worst.error(name)[0], 4, sign=True),
+                         reading=number(worst.reading(name))))
         series.append(Series(
             f"turntable.{name}_angle_error", f"The {name} angle error over the {name} sweep "
             f"(at {other} 0), measured from the images minus the reading, ± 1σ", "curve",
@@ -234,8 +236,10 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
     for name in AXES:  # a fitted axis without a range was swept all round
         span = table.calibrated_range_deg.get(name)
         if span is not None or table.method is not None:
-            notes.append(f"{name} readings calibrated: "
-                         + (f"{number(span[0])} to {number(span[1])}°" if span else "all round"))
+            notes.append(say("{axis} readings calibrated: {start} to {end}°",
+                             axis=AXIS_WORDS[name], start=number(span[0]), end=number(span[1]))
+                         if span else say("{axis} readings calibrated: all round",
+                                          axis=AXIS_WORDS[name]))
     comparable = table.in_reference or table.axes
     if table.seed_001 is not None and comparable.frame == table.seed_001.frame:
         from core.procedures.axes import direction_error_deg, position_error_mm
@@ -243,13 +247,14 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
         for name in AXES:
             ours, theirs = getattr(comparable, name), getattr(table.seed_001, name)
             if ours is not None and theirs is not None:
-                notes.append(f"the circle fits' {name} axis is "
-                             f"{number(direction_error_deg(theirs.axis, ours.axis), 4)}° and "
-                             f"{number(position_error_mm(theirs.axis, ours.axis), 3)} mm from "
-                             f"the {method_label(table.method)}'s")
+                notes.append(say("the circle fits' {axis} axis is {angle}° and {distance} mm "
+                                 "from the {method}'s", axis=AXIS_WORDS[name],
+                                 angle=number(direction_error_deg(theirs.axis, ours.axis), 4),
+                                 distance=number(position_error_mm(theirs.axis, ours.axis), 3),
+                                 method=method_label(table.method)))
     if table.frames_left_out:
-        notes.append(f"{len(table.frames_left_out)} frame(s) left out as disagreeing with "
-                     "the rest")
+        notes.append(say("{count} frame(s) left out as disagreeing with the rest",
+                         count=len(table.frames_left_out)))
     frames = sorted([(image, rms, False) for image, rms in table.frame_rms_px.items()]
                     + [(image, rms, True) for image, rms in table.frames_left_out.items()])
     if frames:
@@ -271,10 +276,12 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
         tables.append(Table("turntable.angle_errors", "the turntable's angle error per shot",
                             ("shot", "pan reading", "tilt reading", "pan error ± 1σ",
                              "tilt error ± 1σ"), angle_rows, detail=True))
-    title = (f"turntable axes ({method_label(table.method)}"
-             + (f", {table.frames_used} frames" if table.frames_used is not None else "")
-             + (f", RMS {number(table.rms_px, 3)} px" if table.rms_px is not None else "")
-             + f"), in {table.frame}")
+    method = method_label(table.method)
+    title = (say("turntable axes ({method}, {frames} frames, RMS {rms} px), in {frame}",
+                 method=method, frames=table.frames_used, rms=number(table.rms_px, 3),
+                 frame=table.frame)
+             if table.frames_used is not None and table.rms_px is not None else
+             say("turntable axes ({method}), in {frame}", method=method, frame=table.frame))
     return [Summary("turntable", title, table, tuple(figures), tuple(notes), tuple(tables),
                     tuple(series))]
 

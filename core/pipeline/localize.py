@@ -150,15 +150,18 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
                      ", ".join(p.images)))
     notes = []
     if errors:
-        notes.append(f"off the truth: mean {number(float(np.mean(errors)), 3)} mm, largest "
-                     f"{number(float(np.max(errors)), 3)} mm")
+        notes.append(say("off the truth: mean {mean} mm, largest {largest} mm",
+                         mean=number(float(np.mean(errors)), 3),
+                         largest=number(float(np.max(errors)), 3)))
     corrected = [p for p in located.positions.values() if p.circle_bias_px is not None]
     if corrected:
         worst = max(corrected, key=lambda p: p.circle_bias_px)
-        notes.append(f"circle-centre bias corrected: up to {number(worst.circle_bias_px, 3)} px "
-                     f"({number(worst.circle_bias_shift_mm, 3)} mm)")
-    title = (f"positions in {located.frame}"
-             + (f" ({located.turntable} turntable)" if located.turntable else ""))
+        notes.append(say("circle-centre bias corrected: up to {bias_px} px ({shift_mm} mm)",
+                         bias_px=number(worst.circle_bias_px, 3),
+                         shift_mm=number(worst.circle_bias_shift_mm, 3)))
+    title = (say("positions in {frame} ({turntable} turntable)", frame=located.frame,
+                 turntable=located.turntable) if located.turntable
+             else say("positions in {frame}", frame=located.frame))
     table = Table("localization.positions", "the centroid of the target's points; the full "
                   "covariances are in the file (covariance_mm2)",
                   ("position", "x ± 1σ (mm)", "y ± 1σ (mm)", "z ± 1σ (mm)", "σ (mm, √trace)",

@@ -185,8 +185,9 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
     notes = []
     if figures_.axis_in_camera is not None:
         axis = figures_.axis_in_camera.normalized()
-        notes.append(f"pan axis in the camera's frame: direction {vector(axis.direction, 6)}, "
-                     f"point {vector(axis.point_mm, 3)} mm")
+        notes.append(say("pan axis in the camera's frame: direction {direction}, point "
+                         "{point} mm", direction=vector(axis.direction, 6),
+                         point=vector(axis.point_mm, 3)))
     method_rows = []
     for name in ("adjustment", "joint", "coordinate_transformation"):
         shown = method_label(name)
@@ -239,9 +240,9 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
     check = offset.verification
     if check is not None:
         sx, sy, sz = check.xyz_std_mm
-        notes.append(f"check after the move, {check.frames} frames: optical centres within "
-                     f"x {number(sx, 3)}, y {number(sy, 3)}, z {number(sz, 3)} mm (one sigma, "
-                     "PnP)")
+        notes.append(say("check after the move, {frames} frames: optical centres within x "
+                         "{x}, y {y}, z {z} mm (one sigma, PnP)", frames=check.frames,
+                         x=number(sx, 3), y=number(sy, 3), z=number(sz, 3)))
         if check.distance_mm is not None:
             after = truth.distance_after_move_mm if truth else None
             figures.append(Figure("offset.after_move", say("distance to the axis after the move"),
@@ -252,10 +253,16 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
                 "offset.after_move_move", "move still to make after it (the camera's axes)",
                 tuple(check.move_camera_mm), "mm",
                 float(np.linalg.norm(check.move_camera_std_mm)), 3))
-    sweep = (f", {number(offset.sweep_deg[0])} to {number(offset.sweep_deg[1])}°"
-             if offset.sweep_deg else "")
-    title = (f"offset of camera {offset.camera}"
-             + (f" ({method_label(offset.method)}, {offset.frames_used} frames{sweep})"
-                if offset.method else ""))
+    if not offset.method:
+        title = say("offset of camera {camera}", camera=offset.camera)
+    elif offset.sweep_deg:
+        title = say("offset of camera {camera} ({method}, {frames} frames, {start} to {end}°)",
+                    camera=offset.camera, method=method_label(offset.method),
+                    frames=offset.frames_used, start=number(offset.sweep_deg[0]),
+                    end=number(offset.sweep_deg[1]))
+    else:
+        title = say("offset of camera {camera} ({method}, {frames} frames)",
+                    camera=offset.camera, method=method_label(offset.method),
+                    frames=offset.frames_used)
     return [Summary("offset", title, offset, tuple(figures), tuple(notes), tuple(tables),
                     series)]

@@ -99,9 +99,10 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
             start = rig.chained.get(name)
             rows.append(_pose_row(name, placed, start))
             details.append(_pose_detail(f"rig.{name}", f"camera {name}", placed))
-        title = (f"rig, in {rig.reference}"
-                 + (f" ({rig.shots} shots, RMS {number(rig.rms_px, 3)} px)"
-                    if rig.shots is not None and rig.rms_px is not None else ""))
+        title = (say("rig, in {reference} ({shots} shots, RMS {rms} px)",
+                     reference=rig.reference, shots=rig.shots, rms=number(rig.rms_px, 3))
+                 if rig.shots is not None and rig.rms_px is not None
+                 else say("rig, in {reference}", reference=rig.reference))
         out.append(Summary("rig", title, rig, tuple(figures), (), (
             Table("rig.poses", "camera poses in the reference camera (x_ref = R x_cam + t)",
                   ("camera", "t (mm)", "rotation ± 1σ", "translation ± 1σ", "RMS", "views",
@@ -109,10 +110,11 @@ def summarize(calibration: Calibration, truth: Truth | None) -> list[Summary]:
     registration = calibration.registration
     if registration is not None:
         real = true.registration.main.pose if true and true.registration else None
-        shots = (f", from {registration.shots} register shots" if registration.shots
-                 else "")
-        out.append(Summary("registration", f"main camera at pan = tilt = 0, in "
-                           f"{registration.reference}{shots}", registration,
+        title = (say("main camera at pan = tilt = 0, in {reference}, from {shots} register "
+                     "shots", reference=registration.reference, shots=registration.shots)
+                 if registration.shots else say("main camera at pan = tilt = 0, in {reference}",
+                                                reference=registration.reference))
+        out.append(Summary("registration", title, registration,
                            tuple(_pose_figures("registration", "main", registration.main,
                                                real)), (),
                            (Table("registration.pose", "the main camera's pose in the "

@@ -62,14 +62,14 @@ def measured(value, std: float | None, unit: str = "", decimals: int | None = No
     return with_unit(text, unit)
 
 
-METHOD_LABELS = {"adjustment": "joint adjustment", "joint": "joint fit",
-                 "coordinate_transformation": "coordinate transformation"}
+METHOD_LABELS = {"adjustment": say("joint adjustment"), "joint": say("joint fit"),
+                 "coordinate_transformation": say("coordinate transformation")}
 
 
 def method_label(method: str | None) -> str:
     """How a result's method reads: the joint adjustment of every frame, a step's own
     joint fit, or as the section names it."""
-    return METHOD_LABELS.get(method, method or "as given")
+    return METHOD_LABELS.get(method, method or say("as given"))
 
 
 @dataclass(frozen=True)

@@ -1788,6 +1788,14 @@
         <translation>俯仰</translation>
     </message>
     <message>
+        <source>turntable axes ({method}, {frames} frames, RMS {rms} px), in {frame}</source>
+        <translation>转轴（{method}，{frames} 帧，RMS {rms} px），在 {frame} 坐标系中</translation>
+    </message>
+    <message>
+        <source>turntable axes ({method}), in {frame}</source>
+        <translation>转轴（{method}），在 {frame} 坐标系中</translation>
+    </message>
+    <message>
         <source>off the truth by {angle}°</source>
         <translation>与真值相差 {angle}°</translation>
     </message>
@@ -1802,6 +1810,14 @@
     <message>
         <source>tilt misses pan by</source>
         <translation>俯仰轴与方位轴的异面距离</translation>
+    </message>
+    <message>
+        <source>{axis} angle error (measured from the images minus the reading, over the {axis} sweep at {other} 0, {shots} shots): RMS {rms}°, largest {largest}° at {axis} {reading}°</source>
+        <translation>{axis}角度误差（由图像测得的角度减去读数，{other}为 0 时的{axis}扫描，{shots} 次拍摄）：RMS {rms}°，最大 {largest}°，位于{axis} {reading}°</translation>
+    </message>
+    <message>
+        <source>{count} frame(s) left out as disagreeing with the rest</source>
+        <translation>{count} 帧因与其余帧不一致而被剔除</translation>
     </message>
     <message>
         <source>{axis}: direction</source>
@@ -1836,6 +1852,54 @@
         <translation>{axis}：偏离其圆的距离 (RMS)</translation>
     </message>
     <message>
+        <source>{axis} readings calibrated: {start} to {end}°</source>
+        <translation>{axis}读数已标定：{start} 至 {end}°</translation>
+    </message>
+    <message>
+        <source>{axis} readings calibrated: all round</source>
+        <translation>{axis}读数已标定：整周</translation>
+    </message>
+    <message>
+        <source>the circle fits&apos; {axis} axis is {angle}° and {distance} mm from the {method}&apos;s</source>
+        <translation>圆拟合得到的{axis}轴与{method}的结果相差 {angle}° 和 {distance} mm</translation>
+    </message>
+    <message>
+        <source>positions in {frame} ({turntable} turntable)</source>
+        <translation>{frame} 坐标系中的点位（{turntable} 转台）</translation>
+    </message>
+    <message>
+        <source>positions in {frame}</source>
+        <translation>{frame} 坐标系中的点位</translation>
+    </message>
+    <message>
+        <source>off the truth: mean {mean} mm, largest {largest} mm</source>
+        <translation>与真值的偏差：平均 {mean} mm，最大 {largest} mm</translation>
+    </message>
+    <message>
+        <source>circle-centre bias corrected: up to {bias_px} px ({shift_mm} mm)</source>
+        <translation>已校正圆心偏差：最多 {bias_px} px（{shift_mm} mm）</translation>
+    </message>
+    <message>
+        <source>offset of camera {camera}</source>
+        <translation>相机 {camera} 的光心偏距</translation>
+    </message>
+    <message>
+        <source>pan axis in the camera&apos;s frame: direction {direction}, point {point} mm</source>
+        <translation>相机坐标系中的方位轴：方向 {direction}，轴上一点 {point} mm</translation>
+    </message>
+    <message>
+        <source>check after the move, {frames} frames: optical centres within x {x}, y {y}, z {z} mm (one sigma, PnP)</source>
+        <translation>移动后的检验，{frames} 帧：光心在 x {x}、y {y}、z {z} mm 以内（1σ，PnP）</translation>
+    </message>
+    <message>
+        <source>offset of camera {camera} ({method}, {frames} frames, {start} to {end}°)</source>
+        <translation>相机 {camera} 的光心偏距（{method}，{frames} 帧，{start} 至 {end}°）</translation>
+    </message>
+    <message>
+        <source>offset of camera {camera} ({method}, {frames} frames)</source>
+        <translation>相机 {camera} 的光心偏距（{method}，{frames} 帧）</translation>
+    </message>
+    <message>
         <source>closed form (pairs of views a turn apart)</source>
         <translation>闭式解（相隔一次转动的视图对）</translation>
     </message>
@@ -1846,6 +1910,22 @@
     <message>
         <source>distance to the axis after the move</source>
         <translation>移动后到轴的距离</translation>
+    </message>
+    <message>
+        <source>rig, in {reference} ({shots} shots, RMS {rms} px)</source>
+        <translation>相机组，在 {reference} 坐标系中（{shots} 次拍摄，RMS {rms} px）</translation>
+    </message>
+    <message>
+        <source>rig, in {reference}</source>
+        <translation>相机组，在 {reference} 坐标系中</translation>
+    </message>
+    <message>
+        <source>main camera at pan = tilt = 0, in {reference}, from {shots} register shots</source>
+        <translation>方位 = 俯仰 = 0 时的主相机，在 {reference} 坐标系中，来自 {shots} 次配准拍摄</translation>
+    </message>
+    <message>
+        <source>main camera at pan = tilt = 0, in {reference}</source>
+        <translation>方位 = 俯仰 = 0 时的主相机，在 {reference} 坐标系中</translation>
     </message>
     <message>
         <source>{camera} at t</source>
@@ -1862,6 +1942,18 @@
     <message>
         <source>{camera}: RMS</source>
         <translation>{camera}：RMS</translation>
+    </message>
+    <message>
+        <source>joint adjustment</source>
+        <translation>联合平差</translation>
+    </message>
+    <message>
+        <source>joint fit</source>
+        <translation>联合拟合</translation>
+    </message>
+    <message>
+        <source>as given</source>
+        <translation>按给定值</translation>
     </message>
     <message>
         <source>{stale}; {simulated}</source>
