@@ -62,10 +62,13 @@ def wizard_title(wizard: str) -> str:
             "localize": translate("ChainView", "Omnidirectional localization")}[wizard]
 
 
+WIZARDS = ("intrinsics", "axes", "offset", "localize")  # in the operator's order
+
+
 class ChainView(QtWidgets.QGroupBox):
     """The chain's steps in a table (double-click: the step's wizard), the next step and
-    a button that opens its wizard, and one button per wizard. `window`: the main
-    window, whose `open_<wizard>` methods open them."""
+    a button that opens its wizard. `window`: the main window, whose `open_<wizard>`
+    methods open them."""
 
     def __init__(self, window):
         super().__init__(translate("ChainView", "Calibration, step by step"))
@@ -90,14 +93,6 @@ class ChainView(QtWidgets.QGroupBox):
         layout.addWidget(self.table, 1)
         layout.addWidget(self.next_label)
         layout.addWidget(self.next_button, 0, QtCore.Qt.AlignLeft)
-        wizards = QtWidgets.QGridLayout()
-        self.wizard_buttons = {}
-        for index, wizard in enumerate(("intrinsics", "axes", "offset", "localize")):
-            button = QtWidgets.QPushButton(wizard_title(wizard) + "…")
-            button.clicked.connect(lambda _=False, w=wizard: self._open_wizard(w))
-            wizards.addWidget(button, index // 2, index % 2)
-            self.wizard_buttons[wizard] = button
-        layout.addLayout(wizards)
         self.steps, self.next = [], None
 
     def show_chain(self, calibration, cameras: list[str], broken: bool = False) -> None:

@@ -15,7 +15,7 @@ from pathlib import Path
 import yaml
 
 from app.gui import i18n
-from app.gui.chain_view import ChainView
+from app.gui.chain_view import WIZARDS, ChainView, wizard_title
 from app.gui.qt import QtCore, QtGui, QtWidgets
 from app.gui.widgets import breakable_path
 from app.gui.worker import JobWorker
@@ -62,7 +62,7 @@ class MainWindow(QtWidgets.QMainWindow):
         self.devices = None
         self.open_wizards: set = set()
         self.not_answering: str | None = None  # why the configured hardware is not in use
-        self.resize(1100, 860)
+        self.resize(1180, 900)
         self.log_pane = LogPane()
         self._handler = _ToPane(self.log_pane)
         LOG.addHandler(self._handler)
@@ -73,8 +73,9 @@ class MainWindow(QtWidgets.QMainWindow):
         self._build()
         self.set_project(self._project)
         self._open_devices(simulated_hardware() if simulated else self.saved_hardware())
-        LOG.info("rotvis started on %s", "the simulated rig" if self.devices.simulated
-                 else self.devices.config.describe())
+        LOG.info(self.tr("rotvis started on the simulated rig") if self.devices.simulated
+                 else self.tr("rotvis started on {rig}").format(
+                     rig=self.devices.config.describe()))
 
     def _build(self) -> None:
         """Every widget, menu and the toolbar, in the language installed now: called again
@@ -131,6 +132,13 @@ class MainWindow(QtWidgets.QMainWindow):
         project_layout.addWidget(change)
 
         self.chain = ChainView(self)
+        wizards = QtWidgets.QGroupBox(self.tr("Wizards"))
+        wizards_layout = QtWidgets.QVBoxLayout(wizards)
+        for wizard in WIZARDS:
+            button = QtWidgets.QPushButton(wizard_title(wizard) + "…")
+            button.clicked.connect(getattr(self, f"open_{wizard}"))
+            wizards_layout.addWidget(button)
+        wizards_layout.addStretch(1)
 
         self.results = QtWidgets.QPlainTextEdit()
         self.results.setReadOnly(True)
@@ -153,21 +161,24 @@ class MainWindow(QtWidgets.QMainWindow):
 
         left = QtWidgets.QWidget()
         left_layout = QtWidgets.QVBoxLayout(left)
-        left_layout.addWidget(rig)
-        left_layout.addWidget(project)
-        left_layout.addWidget(self.chain, 1)
+        for box in (rig, project, wizards):
+            left_layout.addWidget(box)
+        right = QtWidgets.QSplitter(QtCore.Qt.Vertical)
+        right.addWidget(self.chain)
+        right.addWidget(results_box)
+        right.setStretchFactor(1, 1)
         upper = QtWidgets.QSplitter()
         upper.addWidget(left)
-        upper.addWidget(results_box)
+        upper.addWidget(right)
         upper.setStretchFactor(1, 1)
-        upper.setSizes([440, 660])
+        upper.setSizes([400, 700])
         log_box = QtWidgets.QGroupBox(self.tr("Log"))
         QtWidgets.QVBoxLayout(log_box).addWidget(self.log_pane)
         main = QtWidgets.QSplitter(QtCore.Qt.Vertical)
         main.addWidget(upper)
         main.addWidget(log_box)
         main.setStretchFactor(0, 3)
-        main.setSizes([600, 160])
+        main.setSizes([680, 150])
         self.setCentralWidget(main)
         self.menuBar().clear()
         self._add_menus()
@@ -226,8 +237,8 @@ class MainWindow(QtWidgets.QMainWindow):
         try:
             return hardware_from_document(yaml.safe_load(text), "the saved hardware")
         except (InputError, yaml.YAMLError) as exc:
-            LOG.warning("the saved hardware configuration does not read (%s); on the "
-                        "simulated rig", exc)
+            LOG.warning(self.tr("the saved hardware configuration does not read ({reason}); "
+                                "on the simulated rig").format(reason=exc))
             return simulated_hardware()
 
     def _open_devices(self, config: HardwareConfig) -> None:
@@ -239,8 +250,8 @@ class MainWindow(QtWidgets.QMainWindow):
         try:
             self._use(connect(config))
         except RotvisError as exc:
-            LOG.warning("the configured hardware did not answer (%s); on the simulated rig "
-                        "until it is connected", exc)
+            LOG.warning(self.tr("the configured hardware did not answer ({reason}); on the "
+                                "simulated rig until it is connected").format(reason=exc))
             self.not_answering = str(exc)
             self._use(connect(simulated_hardware()))
 
@@ -249,8 +260,9 @@ class MainWindow(QtWidgets.QMainWindow):
             self.devices.close()
         if devices is not self.devices:
             devices.on_motion_changed(self.motion_changed.emit)
-            LOG.info("rig: %s", devices.config.describe())
+            LOG.info(self.tr("rig: {devices}").format(devices=devices.config.describe()))
         self.devices = devices
+        self.show_results()  # the chain lists the rig's cameras
         simulated = devices.simulated
         self.setWindowTitle(self.tr("rotvis — simulated rig") if simulated
                             else self.tr("rotvis — {rig}").format(
@@ -285,7 +297,7 @@ class MainWindow(QtWidgets.QMainWindow):
 
     def allow_motion(self) -> None:
         self.devices.allow_motion()
-        LOG.info("motion allowed again by the operator")
+        LOG.info(self.tr("motion allowed again by the operator"))
 
     def _show_motion(self, stopped: bool) -> None:
         self.motion_label.setVisible(stopped)
@@ -340,14 +352,14 @@ class MainWindow(QtWidgets.QMainWindow):
     def _homed(self, axes) -> None:
         self.home_button.setEnabled(True)
         self.rig_error.clear()
-        LOG.info("turntable homed (axes %s)", ", ".join(axes))
+        LOG.info(self.tr("turntable homed (axes {axes})").format(axes=", ".join(axes)))
         self.homed.emit(True)
 
     def _not_homed(self, sentence: str) -> None:
         self.home_button.setEnabled(True)
         self.rig_error.setText(self.tr("Not homed: {reason}").format(
             reason=breakable_path(sentence)))
-        LOG.warning("not homed: %s", sentence)
+        LOG.warning(self.tr("not homed: {reason}").format(reason=sentence))
         self.homed.emit(False)
 
     def _connected(self, devices) -> None:
@@ -366,7 +378,7 @@ class MainWindow(QtWidgets.QMainWindow):
         self._use(self.devices)
         self.rig_error.setText(self.tr("Not connected: {reason}").format(
             reason=breakable_path(sentence)))
-        LOG.warning("not connected: %s", sentence)
+        LOG.warning(self.tr("not connected: {reason}").format(reason=sentence))
         self.connection_tried.emit(False)
 
     # --- the project -------------------------------------------------------------------
@@ -467,7 +479,8 @@ class MainWindow(QtWidgets.QMainWindow):
         except RotvisError as exc:
             self.statusBar().showMessage(self.tr("Not marked: {reason}").format(reason=exc))
             return
-        LOG.info("the main camera was moved: the results that depend on its place are stale")
+        LOG.info(self.tr("the main camera was moved: the results that depend on its place "
+                         "are stale"))
         self.show_results()
 
     def write_report(self, open_it: bool = True) -> Path | None:
@@ -482,11 +495,11 @@ class MainWindow(QtWidgets.QMainWindow):
         try:
             write_calibration_report(output, project.calibration(), str(source))
         except RotvisError as exc:
-            LOG.warning("report not written: %s", exc)
+            LOG.warning(self.tr("report not written: {reason}").format(reason=exc))
             self.statusBar().showMessage(self.tr("Report not written: {reason}").format(
                 reason=exc))
             return None
-        LOG.info("report written to %s", output)
+        LOG.info(self.tr("report written to {file}").format(file=output))
         self.statusBar().showMessage(self.tr("Report written to {file}").format(file=output))
         if open_it:
             QtGui.QDesktopServices.openUrl(QtCore.QUrl.fromLocalFile(str(output)))
@@ -533,7 +546,7 @@ class MainWindow(QtWidgets.QMainWindow):
         chosen = i18n.choose_language(self.settings)
         i18n.install_translators(chosen)
         self._speak_language()
-        LOG.info("language: %s", i18n.LANGUAGES[chosen])
+        LOG.info(self.tr("language: {language}").format(language=i18n.LANGUAGES[chosen]))
         if self.open_wizards:
             self.statusBar().showMessage(self.tr(
                 "Language: {language}. The wizards open now keep theirs.").format(

@@ -22,10 +22,12 @@ def stop_rig(rig) -> None:
     thread; a controller that could not be told is named in the log."""
 
     def halt() -> None:
+        translate = QtCore.QCoreApplication.translate
         for sentence in rig.stop_all():
-            LOG.warning("not stopped: %s", sentence)
-        LOG.info("every axis stopped by the operator; nothing moves until motion is "
-                 "allowed again")
+            LOG.warning(translate("StopButton", "not stopped: {reason}").format(
+                reason=sentence))
+        LOG.info(translate("StopButton", "every axis stopped by the operator; nothing moves "
+                           "until motion is allowed again"))
 
     threading.Thread(target=halt, name="rotvis stop", daemon=True).start()
 

@@ -145,19 +145,29 @@ def commit_results(wizard: QtWidgets.QWizard, project, sections, label: QtWidget
     from core.errors import RotvisError
 
     translate = QtCore.QCoreApplication.translate
+    step = translate("Results", RESULT_NAMES.get(what, what))
     try:
         written = project.commit(sections)
     except RotvisError as exc:  # a folder gone, a disk full: said, nothing half-written
         label.setText(translate("Results", "Not written: {reason}").format(reason=exc))
-        wizard.log(f"{what}: not written: {exc}")
+        wizard.log(translate("Results", "{step}: not written: {reason}").format(
+            step=step, reason=exc))
         return
     text = translate("Results", "Written to {file}").format(file=written.path)
     if written.note:
         text = written.note
-        wizard.log(f"{what}: {written.note}")
+        wizard.log(f"{step}: {written.note}")
     label.setText(text)
-    wizard.log(f"{what}: wrote {written.path}")
+    wizard.log(translate("Results", "{step}: wrote {file}").format(step=step,
+                                                                  file=written.path))
     wizard.written.emit(str(written.path))
+
+
+# the results' names in the log, for the translation files
+RESULT_NAMES = {"intrinsics": QtCore.QT_TRANSLATE_NOOP("Results", "intrinsics"),
+                "axes": QtCore.QT_TRANSLATE_NOOP("Results", "axes"),
+                "offset": QtCore.QT_TRANSLATE_NOOP("Results", "offset"),
+                "localization": QtCore.QT_TRANSLATE_NOOP("Results", "localization")}
 
 
 STEP_WIZARDS = {"intrinsics": QtCore.QT_TRANSLATE_NOOP("Wizards", "Camera intrinsics"),

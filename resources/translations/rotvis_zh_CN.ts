@@ -652,6 +652,18 @@
         <translation>原始文件…</translation>
     </message>
     <message>
+        <source>rotvis started on the simulated rig</source>
+        <translation>rotvis 已在仿真装置上启动</translation>
+    </message>
+    <message>
+        <source>rotvis started on {rig}</source>
+        <translation>rotvis 已在 {rig} 上启动</translation>
+    </message>
+    <message>
+        <source>Wizards</source>
+        <translation>向导</translation>
+    </message>
+    <message>
         <source>calibration.yaml as it is written</source>
         <translation>calibration.yaml 的原始内容</translation>
     </message>
@@ -680,6 +692,18 @@
         <translation>指南</translation>
     </message>
     <message>
+        <source>the saved hardware configuration does not read ({reason}); on the simulated rig</source>
+        <translation>保存的硬件配置无法读取（{reason}）；使用仿真装置</translation>
+    </message>
+    <message>
+        <source>the configured hardware did not answer ({reason}); on the simulated rig until it is connected</source>
+        <translation>已配置的硬件没有应答（{reason}）；在连接上之前使用仿真装置</translation>
+    </message>
+    <message>
+        <source>rig: {devices}</source>
+        <translation>装置：{devices}</translation>
+    </message>
+    <message>
         <source>rotvis — simulated rig</source>
         <translation>rotvis — 仿真装置</translation>
     </message>
@@ -704,6 +728,10 @@
         <translation>停止：所有轴已停止。</translation>
     </message>
     <message>
+        <source>motion allowed again by the operator</source>
+        <translation>操作员已再次允许运动</translation>
+    </message>
+    <message>
         <source>a wizard is using the rig: close it first</source>
         <translation>有向导正在使用该设备：请先关闭向导</translation>
     </message>
@@ -712,11 +740,23 @@
         <translation>正在连接…</translation>
     </message>
     <message>
+        <source>turntable homed (axes {axes})</source>
+        <translation>转台已回零（轴 {axes}）</translation>
+    </message>
+    <message>
         <source>Not homed: {reason}</source>
         <translation>未回零：{reason}</translation>
     </message>
     <message>
+        <source>not homed: {reason}</source>
+        <translation>未回零：{reason}</translation>
+    </message>
+    <message>
         <source>Not connected: {reason}</source>
+        <translation>未连接：{reason}</translation>
+    </message>
+    <message>
+        <source>not connected: {reason}</source>
         <translation>未连接：{reason}</translation>
     </message>
     <message>
@@ -740,8 +780,20 @@
         <translation>未标记：{reason}</translation>
     </message>
     <message>
+        <source>the main camera was moved: the results that depend on its place are stale</source>
+        <translation>主相机已移动：依赖其位置的结果已失效</translation>
+    </message>
+    <message>
+        <source>report not written: {reason}</source>
+        <translation>报告未写入：{reason}</translation>
+    </message>
+    <message>
         <source>Report not written: {reason}</source>
         <translation>报告未写入：{reason}</translation>
+    </message>
+    <message>
+        <source>report written to {file}</source>
+        <translation>报告已写入 {file}</translation>
     </message>
     <message>
         <source>Report written to {file}</source>
@@ -798,6 +850,10 @@
     <message>
         <source>About rotvis</source>
         <translation>关于 rotvis</translation>
+    </message>
+    <message>
+        <source>language: {language}</source>
+        <translation>语言：{language}</translation>
     </message>
     <message>
         <source>Language: {language}. The wizards open now keep theirs.</source>
@@ -1241,8 +1297,32 @@
         <translation>未写入：{reason}</translation>
     </message>
     <message>
+        <source>{step}: not written: {reason}</source>
+        <translation>{step}：未写入：{reason}</translation>
+    </message>
+    <message>
         <source>Written to {file}</source>
         <translation>已写入 {file}</translation>
+    </message>
+    <message>
+        <source>{step}: wrote {file}</source>
+        <translation>{step}：已写入 {file}</translation>
+    </message>
+    <message>
+        <source>intrinsics</source>
+        <translation>内参</translation>
+    </message>
+    <message>
+        <source>axes</source>
+        <translation>转轴</translation>
+    </message>
+    <message>
+        <source>offset</source>
+        <translation>光心偏距</translation>
+    </message>
+    <message>
+        <source>localization</source>
+        <translation>定位</translation>
     </message>
     <message>
         <source>{what} cannot be used: stale since {since} ({because}). Take them again with the wizard {wizard}.</source>
@@ -1633,6 +1713,14 @@
 </context>
 <context>
     <name>StopButton</name>
+    <message>
+        <source>not stopped: {reason}</source>
+        <translation>未能停止：{reason}</translation>
+    </message>
+    <message>
+        <source>every axis stopped by the operator; nothing moves until motion is allowed again</source>
+        <translation>操作员已停止所有轴；在再次允许运动之前，任何轴都不会运动</translation>
+    </message>
     <message>
         <source>Stop</source>
         <translation>停止</translation>
