@@ -37,6 +37,7 @@ CORE_TEXTS = (
     QtCore.QT_TRANSLATE_NOOP("core", 'true {value} px'),
     QtCore.QT_TRANSLATE_NOOP("core", 'coverage: {fraction:.0%} of the image ({cols}x{rows} cells)'),
     QtCore.QT_TRANSLATE_NOOP("core", '{count} view(s) left out by the operator: {views}'),
+    QtCore.QT_TRANSLATE_NOOP("core", "the target {targets} was found in none of its {images} images: check the target's type and grid"),
     QtCore.QT_TRANSLATE_NOOP("core", '{image}: rejected as an outlier ({rms_px:.3f} px RMS)'),
     QtCore.QT_TRANSLATE_NOOP("core", 'RMS reprojection error'),
     QtCore.QT_TRANSLATE_NOOP("core", 'views used'),
@@ -45,6 +46,7 @@ CORE_TEXTS = (
     QtCore.QT_TRANSLATE_NOOP("core", 'distortion model {model}'),
     QtCore.QT_TRANSLATE_NOOP("core", 'positions in {frame} ({turntable} turntable)'),
     QtCore.QT_TRANSLATE_NOOP("core", 'positions in {frame}'),
+    QtCore.QT_TRANSLATE_NOOP("core", 'the target was found in no localize frame'),
     QtCore.QT_TRANSLATE_NOOP("core", 'off the truth: mean {mean} mm, largest {largest} mm'),
     QtCore.QT_TRANSLATE_NOOP("core", 'circle-centre bias corrected: up to {bias_px} px ({shift_mm} mm)'),
     QtCore.QT_TRANSLATE_NOOP("core", 'position {name}'),
@@ -74,4 +76,5 @@ CORE_TEXTS = (
     QtCore.QT_TRANSLATE_NOOP("core", '{stale}; {simulated}'),
     QtCore.QT_TRANSLATE_NOOP("core", 'stale since {since}: {because}'),
     QtCore.QT_TRANSLATE_NOOP("core", 'from simulated images (the digital twin)'),
+    QtCore.QT_TRANSLATE_NOOP("core", '{views} usable view(s) with {points} points: the {model} model needs at least {needed} views and twice as many coordinates as unknowns'),
 )

@@ -44,9 +44,9 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
             targets = ", ".join(sorted({f"{f.target} ({_describe(imageset.targets[f.target])})"
                                         for f in frames if f.camera == name}))
             images = sum(1 for f in frames if f.camera == name)
-            raise TargetNotFound(f"the target {targets} was found in none of its "
-                                 f"{images} images: check the target's type and grid",
-                                 f"camera {name}")
+            raise TargetNotFound(say("the target {targets} was found in none of its {images} "
+                                     "images: check the target's type and grid",
+                                     targets=targets, images=images), f"camera {name}")
         yield Progress(f"calibrating {name}", 0, 1, name)
         calibrated = calibrate_intrinsics(mine, options.intrinsics, camera_name=name)
         result.warnings.extend(calibrated.warnings)

@@ -110,7 +110,7 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
                                         else None)
     yield Progress("locating", len(positions), len(positions))
     if not located:
-        raise TargetNotFound("the target was found in no localize frame")
+        raise TargetNotFound(say("the target was found in no localize frame"))
     result.sections.append(LocalizationSection(
         frame="main", turntable="two-axis" if table.tilt is not None else "pan only",
         positions=located, **context.stamp(inputs)))

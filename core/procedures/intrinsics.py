@@ -22,6 +22,7 @@ from core.detection.images import Detection
 from core.errors import DegenerateGeometry
 from core.geometry.camera import CameraModel
 from core.geometry.targets import Target
+from core.messages import say
 
 MODELS = {"standard": 5, "rational": 8}  # distortion model -> coefficients
 DIST_NAMES = ("k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6")
@@ -149,8 +150,9 @@ def _check_enough(views, options: IntrinsicsOptions, camera_name: str) -> None:
     coordinates, unknowns = 2 * points, options.parameter_count + 6 * len(views)
     if len(views) < needed or coordinates < 2 * unknowns:
         raise DegenerateGeometry(
-            f"{len(views)} usable view(s) with {points} points: the {options.model} model "
-            f"needs at least {needed} views and twice as many coordinates as unknowns",
+            say("{views} usable view(s) with {points} points: the {model} model needs at "
+                "least {needed} views and twice as many coordinates as unknowns",
+                views=len(views), points=points, model=options.model, needed=needed),
             f"camera {camera_name}")
 
 

@@ -1952,12 +1952,20 @@
         <translation>圆拟合得到的{axis}轴与{method}的结果相差 {angle}° 和 {distance} mm</translation>
     </message>
     <message>
+        <source>the target {targets} was found in none of its {images} images: check the target&apos;s type and grid</source>
+        <translation>在其 {images} 幅图像中均未找到靶标 {targets}：请检查靶标的类型和网格</translation>
+    </message>
+    <message>
         <source>positions in {frame} ({turntable} turntable)</source>
         <translation>{frame} 坐标系中的点位（{turntable} 转台）</translation>
     </message>
     <message>
         <source>positions in {frame}</source>
         <translation>{frame} 坐标系中的点位</translation>
+    </message>
+    <message>
+        <source>the target was found in no localize frame</source>
+        <translation>在所有定位帧中均未找到靶标</translation>
     </message>
     <message>
         <source>off the truth: mean {mean} mm, largest {largest} mm</source>
@@ -2054,6 +2062,10 @@
     <message>
         <source>from simulated images (the digital twin)</source>
         <translation>来自仿真图像（数字孪生）</translation>
+    </message>
+    <message>
+        <source>{views} usable view(s) with {points} points: the {model} model needs at least {needed} views and twice as many coordinates as unknowns</source>
+        <translation>可用视图 {views} 个、点 {points} 个：{model} 模型至少需要 {needed} 个视图，且坐标数须为未知数的两倍以上</translation>
     </message>
 </context>
 </TS>
