@@ -51,6 +51,7 @@ CORE_TEXTS = (
     QtCore.QT_TRANSLATE_NOOP("core", 'circle-centre bias corrected: up to {bias_px} px ({shift_mm} mm)'),
     QtCore.QT_TRANSLATE_NOOP("core", 'position {name}'),
     QtCore.QT_TRANSLATE_NOOP("core", 'offset of camera {camera}'),
+    QtCore.QT_TRANSLATE_NOOP("core", "the closed form's assumption (the offset along the optical axis, the axis parallel to the camera's y axis) does not hold here: its model misses the second view by {residual_px:.2f} px, and its {distance_mm:.2f} mm is biased; it is not the result"),
     QtCore.QT_TRANSLATE_NOOP("core", 'distance of the optical centre from the pan axis'),
     QtCore.QT_TRANSLATE_NOOP("core", 'azimuth of the optical centre about the pan axis'),
     QtCore.QT_TRANSLATE_NOOP("core", "move of the optical centre onto the axis (the camera's axes)"),

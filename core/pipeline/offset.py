@@ -87,11 +87,12 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
                                    last.ids, last.points_px,
                                    last.reading_deg - first.reading_deg, noise_px)
     if not closed.assumption_holds:
-        result.warnings.append(
+        result.warnings.append(say(
             "the closed form's assumption (the offset along the optical axis, the axis "
             "parallel to the camera's y axis) does not hold here: its model misses the "
-            f"second view by {closed.model_residual_px:.2f} px, and its "
-            f"{closed.mean_mm:.2f} mm is biased; it is not the result")
+            "second view by {residual_px:.2f} px, and its {distance_mm:.2f} mm is biased; it "
+            "is not the result", residual_px=closed.model_residual_px,
+            distance_mm=closed.mean_mm))
     if chosen.distance_std_mm is not None and chosen.distance_std_mm > SMALL_SWEEP_STD_MM:
         result.warnings.append(_small_sweep(camera, target, sweep, chosen, noise_px))
     check = None

@@ -1980,6 +1980,10 @@
         <translation>相机 {camera} 的光心偏距</translation>
     </message>
     <message>
+        <source>the closed form&apos;s assumption (the offset along the optical axis, the axis parallel to the camera&apos;s y axis) does not hold here: its model misses the second view by {residual_px:.2f} px, and its {distance_mm:.2f} mm is biased; it is not the result</source>
+        <translation>闭式解的假设（偏距沿光轴、转轴平行于相机 y 轴）在此不成立：其模型与第二个视图相差 {residual_px:.2f} px，其 {distance_mm:.2f} mm 有偏差；不作为结果</translation>
+    </message>
+    <message>
         <source>pan axis in the camera&apos;s frame: direction {direction}, point {point} mm</source>
         <translation>相机坐标系中的方位轴：方向 {direction}，轴上一点 {point} mm</translation>
     </message>
