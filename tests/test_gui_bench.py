@@ -10,7 +10,7 @@ import time
 
 import yaml
 
-from app.gui.qt import QtCore, QtWidgets
+from app.gui.qt import QtCore, QtGui, QtWidgets
 
 HALTED_WITHIN_S = 0.1
 
@@ -239,6 +239,9 @@ def test_the_main_window_speaks_the_language_chosen_at_once(window):
         i18n.remove_translators()
     assert window.stop_action.text() == "Stop all axes"
     assert "started on the simulated rig" in window.log_pane.toPlainText()  # kept
+    stops = [a for a in window.findChildren(QtGui.QAction)
+             if a.shortcut().toString() == "Ctrl+."]
+    assert stops == [window.stop_action]  # one Ctrl+., or Qt would take none
 
 
 def test_the_plan_keeps_the_board_in_view_where_the_camera_sees_it(window, qtbot,

@@ -211,6 +211,9 @@ class MainWindow(QtWidgets.QMainWindow):
         bar = self.addToolBar(self.tr("Motion"))
         bar.setObjectName("motion")
         bar.setMovable(False)
+        if hasattr(self, "stop_action"):  # a rebuild: one Ctrl+. only, or Qt takes none
+            self.stop_action.setShortcut(QtGui.QKeySequence())
+            self.stop_action.deleteLater()
         self.stop_action = QtGui.QAction(self.tr("Stop all axes"), self)
         self.stop_action.setShortcut(QtGui.QKeySequence(SHORTCUT))
         self.stop_action.setShortcutContext(QtCore.Qt.ApplicationShortcut)
