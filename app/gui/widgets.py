@@ -127,7 +127,8 @@ def show_warnings(label: QtWidgets.QLabel, warnings: list[str], log) -> None:
 
     warnings = [translated(warning) for warning in warnings]
     for warning in warnings:
-        log(f"warning: {warning}")
+        log(QtCore.QCoreApplication.translate("Warnings", "warning: {warning}").format(
+            warning=warning))
     lines = warnings[:WARNINGS_SHOWN]
     if len(warnings) > WARNINGS_SHOWN:
         lines.append(QtCore.QCoreApplication.translate(

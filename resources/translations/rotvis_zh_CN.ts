@@ -1747,6 +1747,10 @@
 <context>
     <name>Warnings</name>
     <message>
+        <source>warning: {warning}</source>
+        <translation>警告：{warning}</translation>
+    </message>
+    <message>
         <source>… and {count} more, in the log.</source>
         <translation>… 另有 {count} 条，见日志。</translation>
     </message>
