@@ -294,3 +294,10 @@ def test_the_results_read_in_the_language_chosen(window, twin_intrinsics):
     finally:
         window.choose_language("en")
         i18n.remove_translators()
+
+
+def test_a_job_page_reads_next_not_commit(window):
+    wizard = window.open_localize()
+    assert (wizard.buttonText(QtWidgets.QWizard.CommitButton)
+            == wizard.buttonText(QtWidgets.QWizard.NextButton))
+    wizard.reject()

@@ -21,6 +21,10 @@ class RigWizard(QtWidgets.QWizard):
         super().__init__(parent)
         self.log, self.rig = log, rig
         self.setWizardStyle(QtWidgets.QWizard.ModernStyle)
+        # a job page commits what it computes, and moves on by itself: its button reads
+        # as every page's Next, not as "Commit"
+        self.setButtonText(QtWidgets.QWizard.CommitButton,
+                           self.buttonText(QtWidgets.QWizard.NextButton))
 
     def workers(self) -> list:
         """Every page's job worker (a page keeps its own as `worker`) not ended yet."""
