@@ -301,3 +301,28 @@ def test_a_job_page_reads_next_not_commit(window):
     assert (wizard.buttonText(QtWidgets.QWizard.CommitButton)
             == wizard.buttonText(QtWidgets.QWizard.NextButton))
     wizard.reject()
+
+
+def test_a_cores_error_reaches_the_window_in_its_language(qtbot):
+    """A job's failure is shown through app.gui.worker in the installed language, its
+    parameters put back."""
+    from app.gui import i18n
+    from app.gui.worker import JobWorker
+    from core.errors import InputError
+    from core.messages import say
+
+    def job():
+        raise InputError(say("no intrinsics for camera {camera}: give intrinsics frames or an "
+                             "earlier calibration (--calib)", camera="aux3"))
+        yield
+
+    pool = QtCore.QThreadPool()
+    try:
+        i18n.install_translators("zh_CN")
+        worker = JobWorker(job)
+        with qtbot.waitSignal(worker.signals.failed, timeout=10000) as failed:
+            pool.start(worker)
+        assert failed.args == ["相机 aux3 没有内参：请提供内参帧或先前的标定（--calib）"]
+    finally:
+        pool.waitForDone(5000)
+        i18n.remove_translators()

@@ -21,6 +21,7 @@ from core.calibration.provenance import ImageSetRef
 from core.errors import InputError
 from core.formats.imageset import ImageSet
 from core.jobs import Job
+from core.messages import say
 from core.pipeline.context import RunOptions, StepContext, StepInputs
 from core.pipeline.registry import STEP_NAMES, STEPS, has_frames, step_named
 from core.pipeline.step import StepResult
@@ -110,13 +111,13 @@ def run_batch(imageset: ImageSet, calibration: Calibration | None = None,
     for name in wanted:
         step_named(name)
     if not wanted:
-        raise InputError("the image set has no frames for any step this version runs "
-                         f"({', '.join(STEP_NAMES)})")
+        raise InputError(say("the image set has no frames for any step this version runs "
+                             "({steps})", steps=", ".join(STEP_NAMES)))
     for name in wanted:
         step = step_named(name)
         if not has_frames(imageset, step):
-            raise InputError(f"the image set has no frames for the {name} step (roles "
-                             f"{', '.join(step.roles)})")
+            raise InputError(say("the image set has no frames for the {step} step (roles "
+                                 "{roles})", step=name, roles=", ".join(step.roles)))
     current = calibration or Calibration()
     context = StepContext(imageset, ImageSetRef(Path(imageset.manifest).resolve(),
                                                 imageset.sha256()), options)

@@ -17,6 +17,7 @@ from core.calibration.provenance import VALID, ImageSetRef, Provenance, Validity
 from core.calibration.section import Section
 from core.errors import InputError, StaleInput
 from core.formats.imageset import ImageSet
+from core.messages import say
 from core.procedures.intrinsics import IntrinsicsOptions
 
 
@@ -58,8 +59,8 @@ class StepInputs:
         """Camera `name`'s intrinsics; InputError when the calibration has none."""
         found = self.calibration.cameras.get(name)
         if found is None:
-            raise InputError(f"no intrinsics for camera {name}: give intrinsics frames or an "
-                             "earlier calibration (--calib)")
+            raise InputError(say("no intrinsics for camera {camera}: give intrinsics frames or "
+                                 "an earlier calibration (--calib)", camera=name))
         return self.take(found)
 
     def optional(self, address: str) -> Section | None:

@@ -82,10 +82,11 @@ def _of_their_cameras_size(imageset: ImageSet, found: list[tuple[Frame, Detectio
                                 expected=size(expected)))
     for name in sorted({f.camera for f, _ in found} - {f.camera for f, _ in kept}):
         shown = next(d.image_size for f, d in found if f.camera == name)
-        raise InputError(f"camera {name}: its intrinsics are for {size(cameras[name].image_size)}"
-                         f" px images, its images here are {size(shown)} px: intrinsics of "
-                         "another camera or resolution? (calibrate it on these images, or "
-                         "give its own with --calib)")
+        raise InputError(say("camera {camera}: its intrinsics are for {expected} px images, its "
+                             "images here are {size} px: intrinsics of another camera or "
+                             "resolution? (calibrate it on these images, or give its own with "
+                             "--calib)", camera=name, expected=size(cameras[name].image_size),
+                             size=size(shown)))
     return kept
 
 

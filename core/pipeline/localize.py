@@ -31,9 +31,9 @@ def calibrated_turntable(inputs: StepInputs):
     if table is not None:
         inputs.take(table)
         if table.frame != "main":
-            raise InputError(f"the turntable's axes are in frame {table.frame}, not in the main "
-                             "camera's: register the main camera (register shots) so that "
-                             "they can be carried into it", "turntable")
+            raise InputError(say("the turntable's axes are in frame {frame}, not in the main "
+                                 "camera's: register the main camera (register shots) so that "
+                                 "they can be carried into it", frame=table.frame), "turntable")
 
         def std(estimate) -> tuple[float, float]:
             return (estimate.direction_std_deg or 0.0, estimate.point_std_mm or 0.0)
@@ -48,8 +48,8 @@ def calibrated_turntable(inputs: StepInputs):
         inputs.take(offset)
         return CalibratedTurntable(offset.figures.axis_in_camera, None,
                                    reading_noise_deg=offset.figures.reading_noise_deg or 0.0)
-    raise InputError("the calibration has no turntable axes (a turntable section, or the "
-                     "offset step's pan axis): run the axes step first or give --calib")
+    raise InputError(say("the calibration has no turntable axes (a turntable section, or the "
+                         "offset step's pan axis): run the axes step first or give --calib"))
 
 
 def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:

@@ -1956,8 +1956,28 @@
         <translation>圆拟合得到的{axis}轴与{method}的结果相差 {angle}° 和 {distance} mm</translation>
     </message>
     <message>
+        <source>the image set has no frames for any step this version runs ({steps})</source>
+        <translation>图像集中没有本版本任何步骤（{steps}）所需的帧</translation>
+    </message>
+    <message>
+        <source>the image set has no frames for the {step} step (roles {roles})</source>
+        <translation>图像集中没有 {step} 步骤所需的帧（角色 {roles}）</translation>
+    </message>
+    <message>
+        <source>no intrinsics for camera {camera}: give intrinsics frames or an earlier calibration (--calib)</source>
+        <translation>相机 {camera} 没有内参：请提供内参帧或先前的标定（--calib）</translation>
+    </message>
+    <message>
+        <source>camera {camera}: its intrinsics are for {expected} px images, its images here are {size} px: intrinsics of another camera or resolution? (calibrate it on these images, or give its own with --calib)</source>
+        <translation>相机 {camera}：其内参对应 {expected} px 的图像，而此处的图像为 {size} px：是其他相机或其他分辨率的内参吗？（请用这些图像标定，或用 --calib 给出它自己的内参）</translation>
+    </message>
+    <message>
         <source>the target {targets} was found in none of its {images} images: check the target&apos;s type and grid</source>
         <translation>在其 {images} 幅图像中均未找到靶标 {targets}：请检查靶标的类型和网格</translation>
+    </message>
+    <message>
+        <source>the calibration has no turntable axes (a turntable section, or the offset step&apos;s pan axis): run the axes step first or give --calib</source>
+        <translation>标定中没有转轴（转台部分，或光心偏距步骤的方位轴）：请先标定转轴或给出 --calib</translation>
     </message>
     <message>
         <source>positions in {frame} ({turntable} turntable)</source>
@@ -1978,6 +1998,10 @@
     <message>
         <source>circle-centre bias corrected: up to {bias_px} px ({shift_mm} mm)</source>
         <translation>已校正圆心偏差：最多 {bias_px} px（{shift_mm} mm）</translation>
+    </message>
+    <message>
+        <source>the turntable&apos;s axes are in frame {frame}, not in the main camera&apos;s: register the main camera (register shots) so that they can be carried into it</source>
+        <translation>转轴位于 {frame} 坐标系，而不在主相机坐标系中：请配准主相机（配准拍摄），以便将转轴转换到主相机坐标系</translation>
     </message>
     <message>
         <source>offset of camera {camera}</source>
