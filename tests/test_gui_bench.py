@@ -326,3 +326,20 @@ def test_a_cores_error_reaches_the_window_in_its_language(qtbot):
     finally:
         pool.waitForDone(5000)
         i18n.remove_translators()
+
+
+def test_garbage_is_collected_in_the_gui_thread_only(qapp):
+    """While the application runs, Python's collector is off and a timer of the UI
+    thread collects instead: a Qt object in a reference cycle is never destroyed from a
+    job's thread."""
+    import gc
+
+    from app.gui.launch import collected_in_the_gui_thread
+
+    try:
+        collector = collected_in_the_gui_thread()
+        assert not gc.isenabled() and collector.timer.isActive()
+        assert collector.timer.thread() is QtCore.QThread.currentThread()
+    finally:
+        collector.timer.stop()
+        gc.enable()

@@ -37,6 +37,17 @@ def missing_display(environment=None, platform: str | None = None) -> str | None
             "(screenshots also work with QT_QPA_PLATFORM=offscreen)")
 
 
+def collected_in_the_gui_thread():
+    """Python's garbage collected on a timer of the UI thread instead of wherever an
+    allocation happens to trigger it: jobs run Python on worker threads, and a Qt object
+    left in a reference cycle (pyqtgraph's items make many) destroyed from one of them
+    can crash Qt. pyqtgraph's collector, kept alive by the caller while the application
+    runs."""
+    from pyqtgraph.util.garbage_collector import GarbageCollector
+
+    return GarbageCollector(interval=1.0)
+
+
 def run_gui(screenshot_dir: str | None = None, simulated: bool = False,
             language: str | None = None, every_page: bool = False) -> int:
     """The application, on the configured hardware or (`simulated`, or none configured)
@@ -52,6 +63,7 @@ def run_gui(screenshot_dir: str | None = None, simulated: bool = False,
     from app.gui.qt import QtCore, QtWidgets
 
     app = QtWidgets.QApplication.instance() or QtWidgets.QApplication(sys.argv[:1])
+    collector = collected_in_the_gui_thread()  # noqa: F841 - it collects while it lives
     fonts.register_chinese_font(app)
     if screenshot_dir is None:
         settings = QtCore.QSettings("rotvis", "rotvis")
