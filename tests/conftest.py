@@ -120,6 +120,16 @@ def pi_controller(window, qtbot):
         window.pool.waitForDone(10000)
 
 
+def intrinsics_wizard_on(window, image_set):
+    """The window's intrinsics wizard on the saved image set `image_set` (its folder or
+    manifest), Next pressed: calibrating it."""
+    wizard = window.open_intrinsics()
+    wizard.page(0).saved.setChecked(True)
+    wizard.page(0).path.setText(str(image_set))
+    wizard.next()
+    return wizard
+
+
 @pytest.fixture
 def twin_intrinsics(window):
     """Write the project's calibration.yaml with the twin's intrinsics of the cameras

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from app.gui.qt import QtCore, QtWidgets
+from tests.conftest import intrinsics_wizard_on
 
 
 def test_the_main_window_says_it_is_simulated(window, tmp_path):
@@ -58,10 +59,7 @@ def test_cancel_in_the_middle(window, qtbot):
 
     folder = window.project / "set"
     run_job(simulate("intrinsics", folder))
-    wizard = window.open_intrinsics()
-    wizard.page(0).saved.setChecked(True)
-    wizard.page(0).path.setText(str(folder))
-    wizard.next()
+    wizard = intrinsics_wizard_on(window, folder)
     run = wizard.page(2)
     run.cancel()
     qtbot.waitUntil(lambda: "Cancelled" in run.status.text() or run.result is not None,
@@ -74,10 +72,7 @@ def test_a_bad_image_set_says_why_in_one_sentence(window, qtbot):
     broken = window.project / "broken"
     broken.mkdir()
     (broken / "imageset.yaml").write_text("rotvis_imageset: 1\nframes: [{image: a.png}]\n")
-    wizard = window.open_intrinsics()
-    wizard.page(0).saved.setChecked(True)
-    wizard.page(0).path.setText(str(broken))
-    wizard.next()
+    wizard = intrinsics_wizard_on(window, broken)
     run = wizard.page(2)
     qtbot.waitUntil(lambda: run.status.text() not in ("", "Starting…"), timeout=30000)
     text = run.status.text()
@@ -93,10 +88,7 @@ def test_an_image_set_with_missing_files_calibrates_the_rest_and_says_which(wind
     manifest = run_job(simulate("intrinsics", folder))
     missing = sorted((folder / "img").glob("*.png"))[2]
     missing.unlink()
-    wizard = window.open_intrinsics()
-    wizard.page(0).saved.setChecked(True)
-    wizard.page(0).path.setText(str(manifest))
-    wizard.next()
+    wizard = intrinsics_wizard_on(window, manifest)
     qtbot.waitUntil(lambda: wizard.currentId() == 3, timeout=120000)
     results = wizard.page(3)
     assert results.table.item(0, 6).text() == "14"  # the other views calibrated

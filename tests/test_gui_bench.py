@@ -11,6 +11,7 @@ import time
 import yaml
 
 from app.gui.qt import QtCore, QtGui, QtWidgets
+from tests.conftest import intrinsics_wizard_on
 
 HALTED_WITHIN_S = 0.1
 
@@ -135,10 +136,7 @@ def test_back_from_a_result_does_not_compute_it_again(window, qtbot):
 
     folder = window.project / "set"
     run_job(simulate("intrinsics", folder))
-    wizard = window.open_intrinsics()
-    wizard.page(0).saved.setChecked(True)
-    wizard.page(0).path.setText(str(folder))
-    wizard.next()
+    wizard = intrinsics_wizard_on(window, folder)
     qtbot.waitUntil(lambda: wizard.currentId() == 3, timeout=120000)
     written = (window.project / "calibration.yaml").stat().st_mtime_ns
     back = wizard.button(QtWidgets.QWizard.BackButton)

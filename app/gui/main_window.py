@@ -71,8 +71,8 @@ class MainWindow(QtWidgets.QMainWindow):
         self._project = Path(self.settings.value("project",
                                                  str(Path.home() / "rotvis-project")))
         self._build()
-        self.set_project(self._project)
         self._open_devices(simulated_hardware() if simulated else self.saved_hardware())
+        self.set_project(self._project)  # its results, the chain of the rig's cameras
         LOG.info(self.tr("rotvis started on the simulated rig") if self.devices.simulated
                  else self.tr("rotvis started on {rig}").format(
                      rig=self.devices.config.describe()))
@@ -265,7 +265,6 @@ class MainWindow(QtWidgets.QMainWindow):
             devices.on_motion_changed(self.motion_changed.emit)
             LOG.info(self.tr("rig: {devices}").format(devices=devices.config.describe()))
         self.devices = devices
-        self.show_results()  # the chain lists the rig's cameras
         simulated = devices.simulated
         self.setWindowTitle(self.tr("rotvis — simulated rig") if simulated
                             else self.tr("rotvis — {rig}").format(
@@ -373,6 +372,7 @@ class MainWindow(QtWidgets.QMainWindow):
         self._configured = devices.config
         self._use(devices)
         self._show_motion(devices.motion_stopped)
+        self.show_results()  # the chain of this rig's cameras
         self.connection_tried.emit(True)
 
     def _not_connected(self, sentence: str) -> None:

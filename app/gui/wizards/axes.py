@@ -203,7 +203,7 @@ class FitPage(JobPage):
             base = Project(project).calibration()
             missing = tuple(name for name in imageset.cameras if name not in base.cameras
                             or base.cameras[name].is_stale)
-            if missing:  # the cameras calibrated already keep their intrinsics
+            if missing and len(missing) < len(imageset.cameras):  # the others kept
                 log(self.tr("axes: the intrinsics of {cameras} are calibrated from the set's "
                             "own views; those in calibration.yaml are kept").format(
                     cameras=", ".join(missing)))
