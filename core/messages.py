@@ -44,7 +44,7 @@ def sentence_document(text: str) -> dict | None:
     if not isinstance(text, Text):
         return None
     return {"template": text.template,
-            "params": {k: sentence_document(v) or v if isinstance(v, Text) else v
+            "params": {k: sentence_document(v) if isinstance(v, Text) else v
                        for k, v in text.params.items()}}
 
 

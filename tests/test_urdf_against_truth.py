@@ -62,7 +62,7 @@ def test_the_urdf_puts_the_main_camera_where_the_truth_has_it(tmp_path):
         assert np.abs(at_mm - pose.t).max() < 1e-9  # the URDF is the file's own chain
         error = at_mm - main_camera_at(truth, pan_deg, tilt_deg)[0].t
         errors.append(np.linalg.norm(error))
-        whitened += list(np.linalg.solve(np.linalg.cholesky(covariance), error))
+        whitened += list(_whitened(calibrated, truth, pan_deg, tilt_deg))
         stds = np.sqrt(np.diag(covariance))
         assert np.all(np.abs(error) < 3.5 * stds), (pan_deg, tilt_deg, error, stds)
     assert 0.005 < max(errors) < 0.2  # mm: an error there is, and it is small
