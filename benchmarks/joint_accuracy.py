@@ -173,6 +173,7 @@ def cramer_rao(report, folder: Path) -> dict[str, float]:
     distance and every position coordinate, from the joint problem's information at its
     solution (noises estimated), on the frames the steps used."""
     from core.procedures.adjustment.assembly import PAN, TILT, assemble
+    from core.procedures.adjustment.covariance import JointCovariance
     from core.procedures.adjustment.figures import JointFigures
     from core.procedures.adjustment.solver import adjust
 
@@ -182,7 +183,8 @@ def cramer_rao(report, folder: Path) -> dict[str, float]:
     imageset = load_imageset(folder / "imageset.yaml")
     assembled = assemble(imageset, used, report.calibration, computed)
     solution = adjust(assembled.problem, assembled.start)
-    figures = JointFigures(assembled, solution.state, np.linalg.inv(solution.information))
+    figures = JointFigures(assembled, solution.state,
+                           JointCovariance.model_based(solution.information))
     out = {}
     for key, name in ((PAN, "pan"), (TILT, "tilt")):
         _, covariance = figures.axis(key, in_main=True)

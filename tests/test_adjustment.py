@@ -121,13 +121,13 @@ def test_the_covariance_is_honest_over_seeded_runs():
         pan, tilt = state.columns("axis pan"), state.columns("axis tilt")
         angles = prior_difference(AXIS, truth["axis pan"], state["axis pan"])[:2]
         ratios["pan direction"].append(float(np.sqrt(
-            angles @ np.linalg.solve(v[pan, pan][:2, :2], angles) / 2)))
+            angles @ np.linalg.solve(v.block(pan)[:2, :2], angles) / 2)))
         offsets = prior_difference(AXIS, truth["axis tilt"], state["axis tilt"])[2:]
         ratios["tilt point"].append(float(np.sqrt(
-            offsets @ np.linalg.solve(v[tilt, tilt][2:, 2:], offsets) / 2)))
+            offsets @ np.linalg.solve(v.block(tilt)[2:, 2:], offsets) / 2)))
         intrinsics = state.columns("intrinsics cam")
         fx_error = state["intrinsics cam"].model.camera_matrix[0, 0] - CAMERA.camera_matrix[0, 0]
-        ratios["fx"].append(fx_error / np.sqrt(v[intrinsics, intrinsics][0, 0]))
+        ratios["fx"].append(fx_error / np.sqrt(v.block(intrinsics)[0, 0]))
 
         def distance(s: State) -> np.ndarray:
             return np.array([s["axis pan"].distance_to(s["pose cam"].t)])
@@ -136,10 +136,66 @@ def test_the_covariance_is_honest_over_seeded_runs():
         ratios["distance"].append((value[0] - distance(truth)[0]) / np.sqrt(spread[0, 0]))
         reading = state.columns("readings 5")
         ratios["reading"].append((state["readings 5"][0] - truth["readings 5"][0])
-                                 / np.sqrt(v[reading, reading][0, 0]))
+                                 / np.sqrt(v.block(reading)[0, 0]))
     for name, values in ratios.items():
         rms = float(np.sqrt(np.mean(np.square(values))))
         assert 0.7 < rms < 1.4, f"{name}: error over sigma RMS {rms:.2f}"
+
+
+def _shifted_run(seed: int, turns: int = 8, shift_px: float = 0.3):
+    """One run of the rig whose images each have their corners shifted together (by
+    `shift_px` per coordinate, over 0.1 px of their own): the axes hang on `turns`
+    clusters only. The pan axis's errors (its change as `prior_difference` takes it,
+    4) and the covariance."""
+    rng = np.random.default_rng(seed)
+    truth, observations, readings = _rig(rng, turns=turns, reading_noise_deg=0.02)
+    noisy = [Observation(o.image, o.camera, o.object_points,
+                         o.points_px + rng.normal(0, 0.1, o.points_px.shape)
+                         + rng.normal(0, shift_px, 2), o.links, o.cluster, o.role)
+             for o in observations]
+    problem = JointProblem(noisy, [Prior.of("pose cam", truth["pose cam"], np.eye(6) * 1e3)],
+                           readings)
+    solution = adjust(problem, _started(truth, rng))
+    errors = prior_difference(AXIS, truth["axis pan"], solution.state["axis pan"])
+    return errors, covariance(problem, solution), solution.state.columns("axis pan")
+
+
+def test_a_sigma_from_few_clusters_is_widened_for_its_own_noise():
+    """A sandwich estimated from eight images' scores is itself noisy: an error over it
+    spreads like Student's t of few degrees of freedom, whose RMS is over 1 (1.25 over
+    these 48 runs without the widening). Widened by sqrt(ν / (ν - 2)), the axis's errors
+    over their σ have an RMS inside 0.8-1.15 (0.96 measured), and the widening is what
+    brings it there."""
+    widened, plain = [], []
+    for seed in range(48):
+        errors, joint, columns = _shifted_run(300 + seed)
+        widened += list(errors / np.sqrt(np.diag(joint.block(columns))))
+        plain += list(errors / np.sqrt(np.diag(joint.matrix[columns, columns])))
+    rms = float(np.sqrt(np.mean(np.square(widened))))
+    unwidened = float(np.sqrt(np.mean(np.square(plain))))
+    assert 0.8 < rms < 1.15, f"error over the widened sigma RMS {rms:.2f}"
+    assert unwidened > rms * 1.1, f"the widening does little: {unwidened:.2f} against {rms:.2f}"
+
+
+def test_the_degrees_of_freedom_over_the_shared_unknowns_are_the_full_ones():
+    """The Gram matrix of the clusters' scores, K = diag(h_c^T C_c h_c) - Q^T H^-1 Q, is
+    taken over the shared unknowns alone (the local ones eliminated); its ν equals the
+    one over every unknown, here where a shot's reading errors are local to its image."""
+    _, joint, _ = _shifted_run(7)
+    scores, inverse = joint._scores, joint._inverse
+    rng = np.random.default_rng(8)
+    through = inverse @ rng.normal(size=(len(inverse), 3))
+    _, dof = scores.robust_part(through)
+    picked = through[scores.columns]
+    own = np.add.reduceat(picked * (scores.stretched_twice @ picked), scores.starts)
+    weighted = scores.stretched @ picked
+    for figure in range(3):
+        q = np.zeros((len(inverse), scores.count))
+        np.add.at(q, (scores.columns, scores.cluster), weighted[:, figure])
+        gram = np.diag(own[:, figure]) - q.T @ inverse @ q
+        assert dof[figure] == pytest.approx(np.trace(gram) ** 2 / np.sum(gram ** 2),
+                                            rel=1e-6)
+    assert len(joint._local.order) > 0  # the reading errors: the elimination is exercised
 
 
 @pytest.mark.parametrize("fixed", [("principal",), ("aspect",)])

@@ -333,12 +333,12 @@ def _turntable(section: TurntableSection, figures, solution, left_out, stamp
     skew = miss = (None, None)
     if TILT in figures.state:
         skew, miss = figures.skew_and_miss()
+    asked = [(e, shot_readings_key(e.shot)) for e in section.angle_errors]
+    asked = [(e, key) for e, key in asked if key in figures.state]
+    found = figures.reading_errors([key for _, key in asked])
     errors = []
-    for shot_error in section.angle_errors:
-        key = shot_readings_key(shot_error.shot)
-        if key not in figures.state:
-            continue
-        value, std = figures.reading_errors(key)
+    for shot_error, key in asked:
+        value, std = found[key]
         errors.append(AngleError(shot_error.shot, shot_error.pan_deg, shot_error.tilt_deg,
                                  float(value[0]), float(value[1]) if value.size > 1 else 0.0,
                                  float(std[0]), float(std[1]) if std.size > 1 else None))

@@ -22,14 +22,24 @@ scaled by its image's own residual variance, plus what the shared unknowns' unce
 carries into them:
     V_ll = H_ll^-1 s_c^2 + D V_gg D^T,  V_lg = D V_gg,  D = -H_ll^-1 H_lg.
 
+The sandwich is an estimate from the clusters' scores, and a noisy one where few
+clusters carry a figure: the pan axis's position in the main camera's frame hangs on
+the main camera's views of a few sweeps. Its variance then spreads like a chi-square of
+few degrees of freedom ν, and an error over such a σ spreads like Student's t: its RMS
+is sqrt(ν / (ν - 2)), not 1. Each figure's σ is therefore widened by that factor, with
+ν its own (Satterthwaite's, as Bell and McCaffrey give it for CR2, combined over the
+robust, the local and the priors' parts as Welch and Satterthwaite do): the σ a figure
+reports is the spread of its error, as a one-sigma promises.
+
 Derived figures (a distance, an axis in another frame, a position) take their
 covariance by propagation: the numeric Jacobian of the figure with respect to the
-unknowns it depends on, G V G^T.
+unknowns it depends on, G V G^T, each row then widened for its ν.
 """
 
 from __future__ import annotations
 
 from collections import defaultdict
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -40,6 +50,10 @@ from core.procedures.adjustment.solver import Solution, inverse_information
 from core.procedures.checkpoints import Checkpoint, checked
 
 DERIVATIVE_STEP = 1e-6  # rad, mm, px, deg: the unknowns' changes for numeric derivatives
+FIGURES_AT_ONCE = 64  # figures whose degrees of freedom are found together (memory:
+# this many times the clusters' columns, and times the unknowns)
+LEAST_DEGREES_OF_FREEDOM = 3.0  # a figure carried by fewer effective clusters reports
+# the σ of three (its variance widened threefold) rather than an unbounded one
 
 
 def local_blocks(problem: JointProblem) -> dict[str, int]:
@@ -65,27 +79,195 @@ def _link_keys(link) -> list[str]:
 LEVERAGE_CAP = 0.99  # a residual direction this much fitted by the image's own unknowns
 
 
-def _cluster_score(jacobian, residuals: np.ndarray, inverse: np.ndarray
-                   ) -> tuple[np.ndarray, np.ndarray]:
+@dataclass
+class _ClusterSpread:
+    """What one cluster's score makes of a figure's variance and of its noise: over the
+    columns its rows touch, its score g_c, B = J_c^T A_c J_c and C = J_c^T A_c^2 J_c, A_c its CR2
+    stretch (I - H_cc)^-1/2."""
+
+    columns: np.ndarray
+    score: np.ndarray  # g_c = J_c^T A_c r_c
+    stretched: np.ndarray  # B
+    stretched_twice: np.ndarray  # C
+
+
+def _cluster_score(jacobian, residuals: np.ndarray, inverse: np.ndarray) -> _ClusterSpread:
     """One cluster's score J_c^T (I - H_cc)^-1/2 r_c over the columns its rows touch
-    (those columns, the score), H_cc = J_c H^-1 J_c^T its leverage ("CR2", Bell and
-    McCaffrey): an image that weighs much in what it and the others share has residuals
-    that the fit pulled towards itself, and its bare score J_c^T r_c undercounts their
-    spread. Directions the cluster fits alone (its local unknowns, leverage near 1) carry
-    no residual and are left as they are."""
+    (in its `_ClusterSpread`), H_cc = J_c H^-1 J_c^T its leverage
+    ("CR2", Bell and McCaffrey): an image that weighs much in what it and the others
+    share has residuals that the fit pulled towards itself, and its bare score J_c^T r_c
+    undercounts their spread. Directions the cluster fits alone (its local unknowns,
+    leverage near 1) carry no residual and are left as they are."""
     columns = np.unique(jacobian.indices)
     part = jacobian[:, columns].toarray()
     leverage = part @ inverse[np.ix_(columns, columns)] @ part.T
     values, vectors = np.linalg.eigh((leverage + leverage.T) / 2)
     stretch = np.where(values < LEVERAGE_CAP, 1 / np.sqrt(np.clip(1 - values, 1e-12, None)),
                        1.0)
-    adjusted = vectors @ (stretch * (vectors.T @ residuals))
-    return columns, part.T @ adjusted
+    turned = vectors.T @ part
+    return _ClusterSpread(columns, turned.T @ (stretch * (vectors.T @ residuals)),
+                          turned.T @ (stretch[:, None] * turned),
+                          turned.T @ (stretch[:, None] ** 2 * turned))
+
+
+@dataclass
+class _LocalPart:
+    """The shared unknowns (`shared`, their columns) and the local ones (`order`), the
+    local ones' dependence on the shared D (rows in `order`'s order, columns in
+    `shared`'s), and per cluster with local unknowns: its index among the clusters, its
+    local columns' places in `order`, H_ll^-1, s_c^2 and the degrees of freedom of s_c^2."""
+
+    shared: np.ndarray
+    order: np.ndarray
+    carry: np.ndarray
+    blocks: list[tuple[int, slice, np.ndarray, float, int]]
+
+
+class _Scores:
+    """Every cluster's `_ClusterSpread`, stacked: their columns one after another
+    (`columns`, `cluster` the cluster of each, `starts` where each cluster's begin),
+    their scores, and their B and C as block-diagonal matrices over those entries; with
+    what it takes to write H^-1 over the shared unknowns alone (`robust_part`)."""
+
+    def __init__(self, spreads: list[_ClusterSpread], local: _LocalPart, inverse: np.ndarray):
+        from scipy import sparse
+
+        self.count = len(spreads)
+        self.columns = np.concatenate([s.columns for s in spreads])
+        self.cluster = np.concatenate([np.full(len(s.columns), k) for k, s in
+                                       enumerate(spreads)])
+        self.starts = np.cumsum([0] + [len(s.columns) for s in spreads[:-1]])
+        self.score = np.concatenate([s.score for s in spreads])
+        self.stretched = sparse.block_diag([s.stretched for s in spreads], format="csr")
+        self.stretched_twice = sparse.block_diag([s.stretched_twice for s in spreads],
+                                                 format="csr")
+        place = np.full(len(inverse), -1)
+        place[local.shared] = np.arange(len(local.shared))
+        self.shared_entries = np.flatnonzero(place[self.columns] >= 0)
+        self.shared_places = place[self.columns[self.shared_entries]]
+        place[:] = -1
+        place[local.order] = np.arange(len(local.order))
+        self.local_entries = np.flatnonzero(place[self.columns] >= 0)
+        self.local_places = place[self.columns[self.local_entries]]
+        self.local_cluster = np.zeros(len(local.order), int)
+        for index, places, _, _, _ in local.blocks:
+            self.local_cluster[places] = index
+        self.local_inverse = sparse.block_diag([b for _, _, b, _, _ in local.blocks] or
+                                               [np.zeros((0, 0))], format="csr")
+        self.carry, self.shared_size = local.carry, len(local.shared)
+        try:  # S^-1 = H^-1 over the shared unknowns, as L L^T
+            self.shared_factor = np.linalg.cholesky(inverse[np.ix_(local.shared,
+                                                                   local.shared)])
+        except np.linalg.LinAlgError:
+            raise DegenerateGeometry("the joint adjustment's equations are singular: the "
+                                     "images do not determine every unknown") from None
+
+    def robust_part(self, through: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The sandwich's variance of figures whose scores weigh the columns of `through`
+        (h = H^-1 g, unknowns x figures), sum_c (h_c^T g_c)^2, and its degrees of
+        freedom: under independent errors it is a quadratic form of the residuals with
+        the eigenvalues of the clusters' Gram matrix
+            K = diag(h_c^T C_c h_c) - X,  X_cd = q_c^T H^-1 q_d,  q_c = B_c h_c,
+        so ν = tr(K)^2 / tr(K^2). H^-1 is taken over the shared unknowns, where it is
+        small: with q_c split into its shared and local parts,
+            X_cd = (q_cs + D^T q_cl)^T S^-1 (q_ds + D^T q_dl) + δ_cd q_cl^T H_ll^-1 q_cl,
+        S^-1 = L L^T, and the first term's squares summed as |F F^T|^2, F = L^T Q."""
+        from scipy import sparse
+
+        picked = through[self.columns]
+        variance = np.sum(np.add.reduceat(self.score[:, None] * picked, self.starts) ** 2,
+                          axis=0)
+        own = np.add.reduceat(picked * (self.stretched_twice @ picked), self.starts)
+        weighted = self.stretched @ picked  # q_c = B_c h_c, every cluster's, every figure's
+        on_local = np.zeros((len(self.local_cluster), picked.shape[1]))
+        on_local[self.local_places] = weighted[self.local_entries]
+        local_terms = np.zeros((self.count, picked.shape[1]))
+        np.add.at(local_terms, self.local_cluster, on_local * (self.local_inverse @ on_local))
+        dof = np.full(picked.shape[1], np.inf)
+        shape = (self.shared_size, self.count)
+        for figure in range(picked.shape[1]):
+            shared = sparse.csr_matrix((weighted[self.shared_entries, figure],
+                                        (self.shared_places, self.cluster[self.shared_entries])),
+                                       shape=shape).toarray()
+            carried = sparse.csr_matrix((weighted[self.local_entries, figure],
+                                         (self.local_places, self.cluster[self.local_entries])),
+                                        shape=(len(self.local_cluster), self.count))
+            factor = self.shared_factor.T @ (shared + (carried.T @ self.carry).T)  # F
+            across = np.sum(factor * factor, axis=0)  # the shared term's diagonal
+            diagonal = across + local_terms[:, figure]  # X_cc
+            squares_x = (float(np.sum((factor @ factor.T) ** 2))
+                         + 2 * float(local_terms[:, figure] @ across)
+                         + float(local_terms[:, figure] @ local_terms[:, figure]))
+            expected = float(np.sum(own[:, figure] - diagonal))
+            squares = float(np.sum((own[:, figure] - diagonal) ** 2)
+                            + squares_x - diagonal @ diagonal)
+            if expected > 0 and squares > 0:
+                dof[figure] = expected ** 2 / squares
+        return variance, dof
+
+
+class JointCovariance:
+    """The covariance of every unknown (`matrix`: the blocks' changes, in their own
+    units) and what it takes to give a figure its σ with the robust estimate's noise in
+    (`of`)."""
+
+    def __init__(self, matrix: np.ndarray, inverse: np.ndarray | None = None,
+                 scores: _Scores | None = None,
+                 prior_information: np.ndarray | None = None,
+                 local: _LocalPart | None = None):
+        self.matrix = matrix
+        self._inverse, self._scores = inverse, scores
+        self._prior_information, self._local = prior_information, local
+
+    @classmethod
+    def model_based(cls, information: np.ndarray) -> JointCovariance:
+        """The usual covariance H^-1, which knows its noise (the Cramér–Rao bound, when
+        the noises are the true ones): no figure's σ is widened."""
+        return cls(inverse_information(information))
+
+    def block(self, columns) -> np.ndarray:
+        """The covariance of the unknowns in `columns` (a slice or index array)."""
+        picked = np.arange(len(self.matrix))[columns]
+        rows = np.zeros((len(picked), len(self.matrix)))
+        rows[np.arange(len(picked)), picked] = 1.0
+        return self.of(rows)
+
+    def of(self, gradient: np.ndarray) -> np.ndarray:
+        """The covariance of figures whose derivatives with respect to every unknown are
+        the rows of `gradient` (figures, unknowns): G V G^T, each figure's row and column
+        widened by sqrt(ν / (ν - 2)) for its effective degrees of freedom ν."""
+        spread = gradient @ self.matrix @ gradient.T
+        spread = (spread + spread.T) / 2
+        if self._scores is None or not len(gradient):
+            return spread
+        widen = np.sqrt(np.concatenate([self._widening(gradient[start:start + FIGURES_AT_ONCE])
+                                        for start in range(0, len(gradient), FIGURES_AT_ONCE)]))
+        return widen[:, None] * spread * widen[None, :]
+
+    def _widening(self, gradient: np.ndarray) -> np.ndarray:
+        """ν / (ν - 2) for each figure (a row of `gradient`): its variance is the sum of a
+        sandwich part, each local cluster's own part (with that cluster's residual
+        degrees of freedom) and the priors' part (known), and its ν is Welch and
+        Satterthwaite's over them."""
+        local = self._local
+        on_local = gradient[:, local.order]
+        shared_rows = np.zeros_like(gradient)
+        shared_rows[:, local.shared] = gradient[:, local.shared] + on_local @ local.carry
+        own_parts = [(np.sum((on_local[:, places] @ block) * on_local[:, places], axis=1)
+                      * variance, dof) for _, places, block, variance, dof in local.blocks]
+        through = self._inverse @ shared_rows.T  # h: each figure's weights on the scores
+        robust, robust_dof = self._scores.robust_part(through)
+        total = robust + sum(part for part, _ in own_parts)
+        if self._prior_information is not None:
+            total = total + np.sum(through * (self._prior_information @ through), axis=0)
+        noise = robust ** 2 / robust_dof + sum(part ** 2 / dof for part, dof in own_parts)
+        dof = np.where(noise > 0, total ** 2 / np.where(noise > 0, noise, 1.0), np.inf)
+        return 1 + 2 / (np.maximum(dof, LEAST_DEGREES_OF_FREEDOM) - 2)  # ν / (ν - 2)
 
 
 def covariance(problem: JointProblem, solution: Solution,
-               checkpoint: Checkpoint | None = None) -> np.ndarray:
-    """The covariance of every unknown (the blocks' changes, in their own units);
+               checkpoint: Checkpoint | None = None) -> JointCovariance:
+    """The covariance of every unknown and of the figures derived from them;
     `checkpoint` is passed before each image's score (`core.procedures.checkpoints`)."""
     state, evaluation = solution.state, solution.evaluation
     information = solution.information
@@ -109,25 +291,28 @@ def covariance(problem: JointProblem, solution: Solution,
             external += range(row, row + size)
         row += size
     meat = np.zeros_like(information)
-    variance_of = {}
+    spreads, variance_of, dof_of = [], {}, {}
     cluster_score = checked(_cluster_score, checkpoint)
     for cluster in sorted(rows_of):
         rows = np.concatenate(rows_of[cluster])
         own = len(local_columns.get(cluster, []))
-        dof = max(len(rows) - own, 1)
-        columns, score = cluster_score(jacobian[rows], residuals[rows], inverse)
-        meat[np.ix_(columns, columns)] += np.outer(score, score)
-        variance_of[cluster] = float(residuals[rows] @ residuals[rows]) / dof
+        dof_of[cluster] = max(len(rows) - own, 1)
+        spread = cluster_score(jacobian[rows], residuals[rows], inverse)
+        meat[np.ix_(spread.columns, spread.columns)] += np.outer(spread.score, spread.score)
+        spreads.append(spread)
+        variance_of[cluster] = float(residuals[rows] @ residuals[rows]) / dof_of[cluster]
+    prior_information = None
     if external:  # priors from elsewhere: their information as it is
         priors = jacobian[external]
-        meat += (priors.T @ priors).toarray()
+        prior_information = (priors.T @ priors).toarray()
+        meat += prior_information
     robust = inverse @ meat @ inverse
-    all_local = sorted(c for columns in local_columns.values() for c in columns)
-    if not all_local:
-        return (robust + robust.T) / 2
+    index_of = {cluster: index for index, cluster in enumerate(sorted(rows_of))}
+    all_local = [c for columns in local_columns.values() for c in columns]
     shared = np.setdiff1d(np.arange(state.size), all_local)
     v_gg = robust[np.ix_(shared, shared)]
-    order, carry, own = [], [], []  # the local columns, their D rows, their H_ll^-1 s^2
+    order, carry, blocks = [], [], []  # the local columns, their D rows, their blocks
+    start = 0
     for cluster, columns in local_columns.items():
         columns = np.asarray(columns)
         try:
@@ -136,36 +321,35 @@ def covariance(problem: JointProblem, solution: Solution,
             raise DegenerateGeometry("an image does not determine its own unknowns") from None
         order.append(columns)
         carry.append(-h_ll_inverse @ information[np.ix_(columns, shared)])
-        own.append(h_ll_inverse * variance_of[cluster])
-    order = np.concatenate(order)
-    carry = np.vstack(carry)  # D, every local unknown's dependence on the shared ones
+        blocks.append((index_of[cluster], slice(start, start + len(columns)), h_ll_inverse,
+                       variance_of[cluster], dof_of[cluster]))
+        start += len(columns)
+    order = np.concatenate(order + [np.zeros(0, int)])
+    carry = np.vstack(carry + [np.zeros((0, len(shared)))])  # D: the local unknowns'
+    # dependence on the shared ones
     out = np.zeros_like(robust)
     out[np.ix_(shared, shared)] = v_gg
     out[np.ix_(order, shared)] = carry @ v_gg
     out[np.ix_(shared, order)] = (carry @ v_gg).T
     local_local = carry @ v_gg @ carry.T  # correlated through the shared unknowns
-    start = 0
-    for block in own:
-        size = len(block)
-        local_local[start:start + size, start:start + size] += block
-        start += size
+    for _, places, block, variance, _ in blocks:
+        local_local[places, places] += block * variance
     out[np.ix_(order, order)] = local_local
-    return (out + out.T) / 2
+    local = _LocalPart(shared, order, carry, blocks)
+    return JointCovariance((out + out.T) / 2, inverse, _Scores(spreads, local, inverse),
+                           prior_information, local)
 
 
-def propagated(state: State, covariance_matrix: np.ndarray, figures, keys: list[str]
+def propagated(state: State, joint: JointCovariance, figures, keys: list[str]
                ) -> tuple[np.ndarray, np.ndarray]:
     """Figures derived from the unknowns and their covariance: `figures(state)` (a 1-D
     array), differentiated numerically over the blocks `keys` it depends on."""
     value = np.asarray(figures(state), float)
-    columns = state.column_indices(keys)
     gradient = np.zeros((value.size, state.size))
-    for column in columns:
+    for column in state.column_indices(keys):
         change = np.zeros(state.size)
         change[column] = DERIVATIVE_STEP
         up = np.asarray(figures(state.stepped(change)), float)
         down = np.asarray(figures(state.stepped(-change)), float)
         gradient[:, column] = (up - down) / (2 * DERIVATIVE_STEP)
-    picked = gradient[:, columns]
-    spread = picked @ covariance_matrix[np.ix_(columns, columns)] @ picked.T
-    return value, (spread + spread.T) / 2
+    return value, joint.of(gradient)

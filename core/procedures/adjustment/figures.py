@@ -24,7 +24,7 @@ from core.procedures.adjustment.assembly import (
     Assembled,
     pose_key,
 )
-from core.procedures.adjustment.covariance import propagated
+from core.procedures.adjustment.covariance import JointCovariance, propagated
 from core.procedures.adjustment.parameters import AXIS, State
 from core.procedures.adjustment.problem import prior_difference
 from core.procedures.offset import azimuth_deg
@@ -33,7 +33,7 @@ from core.procedures.offset import azimuth_deg
 class JointFigures:
     """The solution `state` of `assembled` with the covariance of its unknowns."""
 
-    def __init__(self, assembled: Assembled, state: State, covariance: np.ndarray):
+    def __init__(self, assembled: Assembled, state: State, covariance: JointCovariance):
         self.assembled, self.state, self.covariance = assembled, state, covariance
 
     def figure(self, function, keys: list[str]) -> tuple[np.ndarray, np.ndarray]:
@@ -42,8 +42,7 @@ class JointFigures:
         return propagated(self.state, self.covariance, function, keys)
 
     def block(self, key: str) -> np.ndarray:
-        columns = self.state.columns(key)
-        return self.covariance[columns, columns]
+        return self.covariance.block(self.state.columns(key))
 
     def pose(self, key: str) -> CameraPose:
         return CameraPose(self.state[key], self.block(key))
@@ -133,6 +132,12 @@ class JointFigures:
 
     # --- readings ----------------------------------------------------------------------
 
-    def reading_errors(self, key: str) -> tuple[np.ndarray, np.ndarray]:
-        """A shot's reading errors (deg: pan, tilt) and their one-sigma."""
-        return np.asarray(self.state[key], float), np.sqrt(np.diag(self.block(key)))
+    def reading_errors(self, keys: list[str]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """Shots' reading errors (deg: pan, tilt) and their one-sigma, {key: (errors,
+        sigma)}, from one propagation over them all."""
+        if not keys:
+            return {}
+        std = np.sqrt(np.diag(self.covariance.block(self.state.column_indices(keys))))
+        ends = np.cumsum([self.state.sizes[key] for key in keys])
+        return {key: (np.asarray(self.state[key], float), part)
+                for key, part in zip(keys, np.split(std, ends[:-1]), strict=True)}
