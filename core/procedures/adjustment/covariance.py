@@ -46,7 +46,11 @@ import numpy as np
 from core.errors import DegenerateGeometry
 from core.procedures.adjustment.parameters import State
 from core.procedures.adjustment.problem import JointProblem
-from core.procedures.adjustment.solver import Solution, inverse_information
+from core.procedures.adjustment.solver import (
+    Solution,
+    inverse_information,
+    singular_equations,
+)
 from core.procedures.checkpoints import Checkpoint, checked
 
 DERIVATIVE_STEP = 1e-6  # rad, mm, px, deg: the unknowns' changes for numeric derivatives
@@ -159,8 +163,7 @@ class _Scores:
             self.shared_factor = np.linalg.cholesky(inverse[np.ix_(local.shared,
                                                                    local.shared)])
         except np.linalg.LinAlgError:
-            raise DegenerateGeometry("the joint adjustment's equations are singular: the "
-                                     "images do not determine every unknown") from None
+            raise singular_equations() from None
 
     def robust_part(self, through: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The sandwich's variance of figures whose scores weigh the columns of `through`
@@ -236,7 +239,8 @@ class JointCovariance:
         """The covariance of figures whose derivatives with respect to every unknown are
         the rows of `gradient` (figures, unknowns): G V G^T, each figure's row and column
         widened by sqrt(ν / (ν - 2)) for its effective degrees of freedom ν."""
-        spread = gradient @ self.matrix @ gradient.T
+        used = np.flatnonzero(np.any(gradient != 0, axis=0))  # the unknowns it depends on
+        spread = gradient[:, used] @ self.matrix[np.ix_(used, used)] @ gradient[:, used].T
         spread = (spread + spread.T) / 2
         if self._scores is None or not len(gradient):
             return spread
@@ -291,9 +295,10 @@ def covariance(problem: JointProblem, solution: Solution,
             external += range(row, row + size)
         row += size
     meat = np.zeros_like(information)
-    spreads, variance_of, dof_of = [], {}, {}
+    spreads, variance_of, dof_of, index_of = [], {}, {}, {}
     cluster_score = checked(_cluster_score, checkpoint)
     for cluster in sorted(rows_of):
+        index_of[cluster] = len(spreads)
         rows = np.concatenate(rows_of[cluster])
         own = len(local_columns.get(cluster, []))
         dof_of[cluster] = max(len(rows) - own, 1)
@@ -307,7 +312,6 @@ def covariance(problem: JointProblem, solution: Solution,
         prior_information = (priors.T @ priors).toarray()
         meat += prior_information
     robust = inverse @ meat @ inverse
-    index_of = {cluster: index for index, cluster in enumerate(sorted(rows_of))}
     all_local = [c for columns in local_columns.values() for c in columns]
     shared = np.setdiff1d(np.arange(state.size), all_local)
     v_gg = robust[np.ix_(shared, shared)]

@@ -69,8 +69,7 @@ def least_squares(problem: JointProblem, state: State, noise_px: dict[str, float
             system = information + sparse.diags(damping * scale)
             step = -spsolve(system, gradient)
             if not np.all(np.isfinite(step)):
-                raise DegenerateGeometry("the joint adjustment's equations are singular: "
-                                         "the images do not determine every unknown")
+                raise singular_equations()
             candidate = state.stepped(step)
             trial = evaluate(candidate, noise_px, reading_noise_deg, with_jacobian=False)
             if trial.robust_cost <= evaluation.robust_cost:
@@ -121,13 +120,18 @@ def _dense_information(evaluation: Evaluation) -> np.ndarray:
     return (jacobian.T @ jacobian).toarray()
 
 
+def singular_equations() -> DegenerateGeometry:
+    """The error of an adjustment whose equations do not determine every unknown."""
+    return DegenerateGeometry("the joint adjustment's equations are singular: the images "
+                              "do not determine every unknown")
+
+
 def inverse_information(information: np.ndarray) -> np.ndarray:
     """H^-1 of the adjustment's information (dense); DegenerateGeometry when singular."""
     try:
         return np.linalg.inv(information)
     except np.linalg.LinAlgError:
-        raise DegenerateGeometry("the joint adjustment's equations are singular: the images "
-                                 "do not determine every unknown") from None
+        raise singular_equations() from None
 
 
 def corner_noises(problem: JointProblem, evaluation: Evaluation, inverse: np.ndarray,
