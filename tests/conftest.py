@@ -130,6 +130,24 @@ def intrinsics_wizard_on(window, image_set):
     return wizard
 
 
+SIMULATED_SHOTS_WAIT_MS = 300_000  # rendering a set: seconds alone, far longer when
+# the other test workers' pools share the two processors
+
+
+def simulated_intrinsics_source(wizard, qtbot):
+    """Take the intrinsics wizard's images from the simulated rig (its first page's
+    button) and wait until they are saved; on a timeout, say what the page showed."""
+    from app.gui.qt import QtCore
+
+    source = wizard.page(0)
+    qtbot.mouseClick(source.simulate_button, QtCore.Qt.LeftButton)
+    try:
+        qtbot.waitUntil(source.isComplete, timeout=SIMULATED_SHOTS_WAIT_MS)
+    except qtbot.TimeoutError:
+        pytest.fail(f"the simulated rig's images never came: {source.status.text()!r}")
+    return source
+
+
 @pytest.fixture
 def twin_intrinsics(window):
     """Write the project's calibration.yaml with the twin's intrinsics of the cameras

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from app.gui.qt import QtCore, QtWidgets
-from tests.conftest import intrinsics_wizard_on
+from tests.conftest import intrinsics_wizard_on, simulated_intrinsics_source
 
 
 def test_the_main_window_says_it_is_simulated(window, tmp_path):
@@ -22,9 +22,7 @@ def test_the_main_window_says_it_is_simulated(window, tmp_path):
 
 def test_intrinsics_from_the_simulated_rig_to_calibration_yaml(window, qtbot, tmp_path):
     wizard = window.open_intrinsics()
-    source = wizard.page(0)
-    qtbot.mouseClick(source.simulate_button, QtCore.Qt.LeftButton)
-    qtbot.waitUntil(source.isComplete, timeout=60000)
+    source = simulated_intrinsics_source(wizard, qtbot)
     assert "simulated" in source.status.text() and source.saved.isChecked()
     wizard.next()
     run = wizard.page(2)

@@ -12,6 +12,7 @@ import yaml
 
 from app.gui.qt import QtCore
 from core.calibration.document import load_calibration
+from tests.conftest import simulated_intrinsics_source
 from tests.test_axes_wizard import CAMERAS, procedure_on_the_turntable
 
 
@@ -141,9 +142,7 @@ def test_a_foreign_calibration_yaml_never_crashes_and_is_left_as_it_was(window, 
     assert "does not read" in window.results.toPlainText()
     before = path.read_bytes()
     wizard = window.open_intrinsics()
-    source = wizard.page(0)
-    qtbot.mouseClick(source.simulate_button, QtCore.Qt.LeftButton)
-    qtbot.waitUntil(source.isComplete, timeout=60000)
+    simulated_intrinsics_source(wizard, qtbot)
     wizard.next()
     qtbot.waitUntil(lambda: wizard.currentId() == 3, timeout=120000)
     results = wizard.page(3)
