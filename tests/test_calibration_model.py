@@ -78,8 +78,9 @@ def test_a_round_trip_keeps_every_section_and_every_key_of_other_writers(tmp_pat
     assert plainly["rotvis_calibration"] == "2" and plainly["cameras"]["main"]["state"] == "valid"
     read = load_calibration(path)
     assert read.file_created.endswith("Z") and read.file_software.startswith("rotvis ")
-    assert plain(calibration_document(read, tmp_path)) == plain(
-        calibration_document(written, tmp_path)) | {"created": plainly["created"]}
+    now = {"created": plainly["created"]}  # a document is created when it is written
+    assert plain(calibration_document(read, tmp_path)) | now == plain(
+        calibration_document(written, tmp_path)) | now
     assert read.turntable.extra == {"made_with": "a newer rotvis"}
     assert read.extra == {"notes": {"lens": "12 mm"}}
     assert read.rig.cameras["aux2"].pose.t.tolist() == [1.0, 2.0, 3.0]
