@@ -104,6 +104,31 @@ class Evaluation:
     reading_rows: slice
     robust_cost: float  # Huber's loss of the points, plus the priors' squares
 
+    def information(self):
+        """J^T J (scipy.sparse CSR), an observation at a time: the rows of one
+        observation share their columns, so its part is one small dense product (about five
+        times quicker than the sparse product on a thousand images), and the priors'
+        and readings' rows after them are few."""
+        from scipy import sparse
+
+        jacobian = self.jacobian
+        starts, indices, data = jacobian.indptr, jacobian.indices, jacobian.data
+        rows, columns, values = [], [], []
+        for span in self.observation_rows:
+            first, last = starts[span.start], starts[span.stop]
+            width = starts[span.start + 1] - first
+            observed = indices[first:first + width]
+            block = data[first:last].reshape(-1, width)
+            rows.append(np.repeat(observed, width))
+            columns.append(np.tile(observed, width))
+            values.append((block.T @ block).ravel())
+        tail = jacobian[self.prior_rows.start:]
+        tail = (tail.T @ tail).tocoo()
+        size = jacobian.shape[1]
+        return sparse.csr_matrix((np.concatenate(values + [tail.data]),
+                                  (np.concatenate(rows + [tail.row]),
+                                   np.concatenate(columns + [tail.col]))), shape=(size, size))
+
 
 class JointProblem:
     """Observations and priors over the blocks of a `State`; `readings` names the blocks
@@ -123,7 +148,7 @@ class JointProblem:
         import cv2
         from scipy import sparse
 
-        rows, columns, values, residuals = [], [], [], []
+        widths, columns, values, residuals = [], [], [], []  # the Jacobian's rows, as CSR
         observation_rows, point_weights, pixel_residuals = [], [], []
         row, loss = 0, 0.0
         for observation in self.observations:
@@ -153,24 +178,22 @@ class JointProblem:
             if not with_jacobian:
                 row += 2 * count
                 continue
-            by_point = jac[:, 3:6].reshape(count, 2, 3)  # d uv / d point in camera
+            facing = jac[:, 3:6].reshape(count, 2, 3)  # d uv / d the current link's output
             blocks = [(observation.camera, intrinsics.columns(jac))]
-            after = np.eye(3)  # the rotation of the links after the current one
             for k in range(len(observation.links) - 1, -1, -1):
                 link = observation.links[k]
                 for key, d_out in link.derivatives(chain[k], state):
-                    if not state.sizes[key]:  # held at its value
-                        continue
-                    d_point = np.einsum("ij,njk->nik", after, d_out)
-                    blocks.append((key, np.einsum("nij,njk->nik", by_point,
-                                                  d_point).reshape(2 * count, -1)))
-                after = after @ link.rotation(state)
-            local_rows = row + np.arange(2 * count)
+                    if state.sizes[key]:  # not held at its value
+                        blocks.append((key, (facing @ d_out).reshape(2 * count, -1)))
+                facing = facing @ link.rotation(state)
+            merged = {}  # a block that two links move is one block of columns
             for key, block in blocks:
-                width = block.shape[1]
-                rows.append(np.repeat(local_rows, width))
-                columns.append(np.tile(state.offsets[key] + np.arange(width), 2 * count))
-                values.append((block * scale[:, None]).ravel())
+                merged[key] = merged[key] + block if key in merged else block
+            observed = np.concatenate([state.offsets[key] + np.arange(block.shape[1])
+                                       for key, block in merged.items()])
+            widths.append(np.full(2 * count, len(observed)))
+            columns.append(np.tile(observed, 2 * count))
+            values.append((np.hstack(list(merged.values())) * scale[:, None]).ravel())
             row += 2 * count
         prior_start = row
         kinds = {b.key: b.kind for b in state.blocks}
@@ -182,25 +205,23 @@ class JointProblem:
             size = len(difference)
             prior_columns = np.concatenate([state.offsets[key] + np.arange(state.sizes[key])
                                             for key in prior.keys])
-            block_rows, block_columns = np.meshgrid(row + np.arange(size), prior_columns,
-                                                    indexing="ij")
-            rows.append(block_rows.ravel())
-            columns.append(block_columns.ravel())
+            widths.append(np.full(size, len(prior_columns)))
+            columns.append(np.tile(prior_columns, size))
             values.append(prior.whitener.ravel())
             row += size
         reading_start = row
         for key in self.readings:
             errors = np.asarray(state[key], float)
             residuals.append(errors / reading_noise_deg)
-            rows.append(row + np.arange(len(errors)))
+            widths.append(np.ones(len(errors), int))
             columns.append(state.offsets[key] + np.arange(len(errors)))
             values.append(np.full(len(errors), 1.0 / reading_noise_deg))
             row += len(errors)
         jacobian = None
         if with_jacobian:
-            jacobian = sparse.csr_matrix((np.concatenate(values), (np.concatenate(rows),
-                                                                   np.concatenate(columns))),
-                                         shape=(row, state.size))
+            starts = np.concatenate([[0], np.cumsum(np.concatenate(widths))])
+            jacobian = sparse.csr_matrix((np.concatenate(values), np.concatenate(columns),
+                                          starts), shape=(row, state.size))
         residuals = np.concatenate(residuals)
         priors = residuals[prior_start:]
         return Evaluation(residuals, jacobian, observation_rows, point_weights,

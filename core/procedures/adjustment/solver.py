@@ -62,7 +62,7 @@ def least_squares(problem: JointProblem, state: State, noise_px: dict[str, float
     damping = FIRST_DAMPING
     for _ in range(MAX_STEPS):
         jacobian = evaluation.jacobian
-        information = (jacobian.T @ jacobian).tocsc()
+        information = evaluation.information().tocsc()
         gradient = jacobian.T @ evaluation.residuals
         scale = np.maximum(information.diagonal(), 1e-12)
         while True:
@@ -116,8 +116,7 @@ def adjust(problem: JointProblem, state: State, reading_noise_deg: float | None 
 
 
 def _dense_information(evaluation: Evaluation) -> np.ndarray:
-    jacobian = evaluation.jacobian
-    return (jacobian.T @ jacobian).toarray()
+    return evaluation.information().toarray()
 
 
 def singular_equations() -> DegenerateGeometry:
