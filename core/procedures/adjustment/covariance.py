@@ -101,17 +101,26 @@ def _cluster_score(jacobian, residuals: np.ndarray, inverse: np.ndarray) -> _Clu
     ("CR2", Bell and McCaffrey): an image that weighs much in what it and the others
     share has residuals that the fit pulled towards itself, and its bare score J_c^T r_c
     undercounts their spread. Directions the cluster fits alone (its local unknowns,
-    leverage near 1) carry no residual and are left as they are."""
+    leverage near 1) carry no residual and are left as they are.
+
+    H_cc has the rank of the few columns, not of the many rows: with H^-1 = L L^T over
+    those columns and J_c L = U S W^T (thin), H_cc = U S^2 U^T, and a function of it that
+    is 1 at 0 is I + U (f(S^2) - 1) U^T, so that everything is done in the columns'
+    dimension."""
     columns = np.unique(jacobian.indices)
     part = jacobian[:, columns].toarray()
-    leverage = part @ inverse[np.ix_(columns, columns)] @ part.T
-    values, vectors = np.linalg.eigh((leverage + leverage.T) / 2)
-    stretch = np.where(values < LEVERAGE_CAP, 1 / np.sqrt(np.clip(1 - values, 1e-12, None)),
-                       1.0)
-    turned = vectors.T @ part
-    return _ClusterSpread(columns, turned.T @ (stretch * (vectors.T @ residuals)),
-                          turned.T @ (stretch[:, None] * turned),
-                          turned.T @ (stretch[:, None] ** 2 * turned))
+    values, vectors = np.linalg.eigh(inverse[np.ix_(columns, columns)])
+    root = vectors * np.sqrt(np.clip(values, 0, None))  # L
+    turned, singular, _ = np.linalg.svd(part @ root, full_matrices=False)  # U, S
+    leverage = singular ** 2
+    stretch = np.where(leverage < LEVERAGE_CAP,
+                       1 / np.sqrt(np.clip(1 - leverage, 1e-12, None)), 1.0)
+    along = part.T @ turned  # J_c^T U
+    bare = part.T @ part
+    return _ClusterSpread(columns,
+                          part.T @ residuals + along @ ((stretch - 1) * (turned.T @ residuals)),
+                          bare + (along * (stretch - 1)) @ along.T,
+                          bare + (along * (stretch ** 2 - 1)) @ along.T)
 
 
 @dataclass
