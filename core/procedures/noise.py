@@ -46,8 +46,10 @@ def determined_share(inverse_information: np.ndarray, group_jacobian) -> float:
     scipy sparse). Over all groups it sums to the count of the unknowns; a prior's rows
     take their part of it, so that the corners are not charged for what a prior fixes."""
     gram = group_jacobian.T @ group_jacobian
-    gram = gram.toarray() if hasattr(gram, "toarray") else np.asarray(gram)
-    return float(np.sum(inverse_information * gram))
+    if hasattr(gram, "tocoo"):  # sparse: over its entries, never the dense square
+        gram = gram.tocoo()
+        return float(inverse_information[gram.row, gram.col] @ gram.data)
+    return float(np.sum(inverse_information * np.asarray(gram)))
 
 
 def noise_factor(whitened_squares: float, rows: float, determined: float) -> float:
