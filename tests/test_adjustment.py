@@ -75,6 +75,9 @@ def test_the_analytic_jacobian_is_the_derivative():
     worst = np.abs(analytic - numeric).max(axis=0) / scale
     keys = [b.key for b in state.blocks for _ in range(b.size)]
     assert worst.max() < 1e-4, f"{keys[int(np.argmax(worst))]}: {worst.max():.2e}"
+    gram = analytic.T @ analytic  # the information, built an observation at a time
+    assert np.allclose(evaluation.information().toarray(), gram, rtol=1e-12,
+                       atol=1e-12 * np.abs(gram).max())
 
 
 def test_exact_observations_give_the_truth_back():

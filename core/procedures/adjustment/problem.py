@@ -105,10 +105,11 @@ class Evaluation:
     robust_cost: float  # Huber's loss of the points, plus the priors' squares
 
     def information(self):
-        """J^T J (scipy.sparse CSR), an observation at a time: the rows of one
-        observation share their columns, so its part is one small dense product (about five
-        times quicker than the sparse product on a thousand images), and the priors'
-        and readings' rows after them are few."""
+        """J^T J (scipy.sparse CSR), an observation at a time: in the Jacobian as
+        `JointProblem.evaluate` builds it, the rows of one observation share their
+        columns, so its part is one small dense product (about five times quicker than
+        the sparse product on a thousand images); the priors' and readings' rows after
+        them are few."""
         from scipy import sparse
 
         jacobian = self.jacobian
