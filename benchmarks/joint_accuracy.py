@@ -15,7 +15,15 @@ truth. Printed side by side, per class of figure over all seeds:
   (0.05°, 0.1 mm), the positions' mean and largest error (0.07 mm, 0.2 mm);
 - the RMS error of the axes, offset and positions over the Cramér–Rao bound of the joint
   problem (the inverse of its information at the solution, with the noises estimated;
-  at most 1.2).
+  at most 1.2);
+- the errors that repeat on every seed: the seeds share the rig's nominal geometry, so
+  an error that the detector makes alike on every seed is a bias of the estimate, which
+  no bound and no σ of one set can see. Per group of signed figures (each camera's
+  intrinsics, the rig's and the registration's translation, the axes' direction and
+  position in main across each axis, the offset, the positions' coordinates): the share
+  of the figures' mean square error that their biases make (the mean over the seeds,
+  squared, less its own noise), and the figure whose mean is the most standard errors
+  from zero (t).
 
 With --true-corners SIGMA_PX every detected chessboard corner is replaced by its true
 projection (the twin's board poses and intrinsics) plus white noise of SIGMA_PX per
@@ -168,6 +176,68 @@ def ratios(calibration: Calibration, truth: Calibration, after_move_mm: float | 
     return z, errors
 
 
+def signed_errors(calibration: Calibration, truth: Calibration) -> dict[tuple[str, str], float]:
+    """{(group, figure): signed error} of one calibration: the same figures on every seed,
+    so that their means over the seeds show what repeats (intrinsics px, translations and
+    positions mm, directions deg across the true axis)."""
+    out = {}
+    for name, camera in calibration.cameras.items():
+        error = (camera.model.camera_matrix - truth.cameras[name].model.camera_matrix)
+        for label, (i, j) in zip(INTRINSICS, ((0, 0), (1, 1), (0, 2), (1, 2)), strict=True):
+            out["intrinsics px", f"{label} of {name}"] = float(error[i, j])
+    placed = [(f"rig {n}", p, truth.rig.cameras[n]) for n, p in calibration.rig.cameras.items()]
+    placed.append(("registration", calibration.registration.main, truth.registration.main))
+    for label, found, real in placed:
+        group = "rig translation mm" if label.startswith("rig") else "registration mm"
+        for axis, value in zip("xyz", found.pose.t - real.pose.t, strict=True):
+            out[group, f"{label} {axis}"] = float(value)
+    for name in ("pan", "tilt"):
+        found = getattr(calibration.turntable.axes, name).axis
+        real = getattr(truth.turntable.axes, name).axis
+        across = real.across()
+        sign = np.sign(found.direction @ real.direction)
+        foot = found.foot(real.point_mm) - real.point_mm
+        for k, e in enumerate(across, start=1):
+            out["axes' direction in main deg", f"{name} across {k}"] = float(
+                np.degrees(sign * found.direction @ e))
+            out["axes' position in main mm", f"{name} across {k}"] = float(foot @ e)
+    offset, real_offset = calibration.offset.figures, truth.offset.figures
+    out["offset mm", "distance"] = offset.distance_mm - real_offset.distance_mm
+    if offset.move_camera_std_mm is not None:
+        for axis, value in zip("xyz", offset.move_camera_mm - real_offset.move_camera_mm,
+                               strict=True):
+            out["offset mm", f"move {axis}"] = float(value)
+    for name, p in calibration.localization.positions.items():
+        gap = p.xyz_mm - truth.localization.positions[name].xyz_mm
+        for axis, value in zip("xyz", gap, strict=True):
+            out["positions mm", f"{name} {axis}"] = float(value)
+    return out
+
+
+def print_repeating(by_mode: dict[str, dict[tuple[str, str], list[float]]]) -> None:
+    """Per group: the share of its mean square error that the figures' biases make (their
+    means' squares over the seeds, less those means' own noise), and its figure whose
+    mean is the most standard errors from zero (|t|)."""
+    print(f"\n{'what repeats on every seed':<32} {'joint':>30} {'sequential':>30}")
+    groups = list(dict.fromkeys(group for group, _ in by_mode["joint"]))
+    for group in groups:
+        cells = []
+        for errors in by_mode.values():
+            figures = {f: np.array(v) for (g, f), v in errors.items() if g == group}
+            if not figures:
+                cells.append("—")
+                continue
+            means = {f: v.mean() for f, v in figures.items()}
+            square = np.mean([np.mean(v ** 2) for v in figures.values()])
+            bias = [max(means[f] ** 2 - v.var(ddof=1) / v.size, 0.0)  # the mean's own
+                    for f, v in figures.items()]  # noise taken off its square
+            share = np.mean(bias) / square
+            t = {f: means[f] / (v.std(ddof=1) / np.sqrt(v.size)) for f, v in figures.items()}
+            worst = max(t, key=lambda f: abs(t[f]))
+            cells.append(f"{100 * share:3.0f} %, {worst} t {t[worst]:+.1f}")
+        print(f"{group:<32} {cells[0]:>30} {cells[1]:>30}")
+
+
 def cramer_rao(report, folder: Path) -> dict[str, float]:
     """The Cramér–Rao one-sigma of the axes' direction and position in main, the offset's
     distance and every position coordinate, from the joint problem's information at its
@@ -258,6 +328,7 @@ def compare(seeds: int) -> None:
     z = {mode: defaultdict(list) for mode in ("joint", "sequential")}
     errors = {mode: defaultdict(list) for mode in ("joint", "sequential")}
     bounds = defaultdict(list)
+    signed = {mode: defaultdict(list) for mode in z}
     for seed in range(1, seeds + 1):
         folder = full_set(seed)
         truth = load_truth(folder)
@@ -269,6 +340,8 @@ def compare(seeds: int) -> None:
                 z[mode][key] += values
             for key, values in seed_errors.items():
                 errors[mode][key] += values
+            for key, value in signed_errors(report.calibration, truth.calibration).items():
+                signed[mode][key].append(value)
             if mode == "joint":
                 for key, value in cramer_rao(report, folder).items():
                     bounds[key].append(value)
@@ -296,6 +369,8 @@ def compare(seeds: int) -> None:
         bound = np.sqrt(np.mean(np.square(values)))
         cells = [np.sqrt(np.mean(np.square(errors[mode][key]))) / bound for mode in z]
         print(f"{key:<40} {cells[0]:6.2f} {cells[1]:10.2f}")
+    if seeds > 2:
+        print_repeating(signed)
 
 
 if __name__ == "__main__":

@@ -16,10 +16,13 @@ twin's renderer at 3 x 3 samples per pixel. Prints three tables:
    centres, the exact perspective bias (centre of the dot's projected ellipse minus the
    projected centre, `core.geometry.circle_bias`), and what is left of the error once the bias
    is taken off (the detector's own error).
+4. Whether the corners' errors are the renderer's sampling or the detector's: rotvis's
+   corner errors on the poses of table 2 (blur 0.6 px, as the scenarios render) at 3 x 3
+   and 6 x 6 samples per pixel, and how much the two differ corner by corner.
 
 Errors are image distances in pixels (origin at the centre of the top-left pixel);
 poses map board to camera (mm), x_cam = R @ x_board + t, board frame of `core.geometry.targets`.
-Everything runs on one core; the whole run takes about 20 s.
+Everything runs on one core; the whole run takes about 40 s.
 
 Run: .venv/bin/python benchmarks/twin_fidelity.py
 """
@@ -66,6 +69,8 @@ SUBPIX_CRITERIA = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 30, 0.001
 BIAS_DISTANCES_MM = (400.0, 800.0, 1500.0)
 BIAS_TILTS_DEG = (0.0, 20.0, 40.0, 60.0)
 BIAS_BLUR_PX = 0.6
+SAMPLINGS = (SUPERSAMPLE, 2 * SUPERSAMPLE)  # samples per pixel (per side) in table 4
+SAMPLING_BLUR_PX = 0.6
 
 
 def pin_to_one_core() -> str:
@@ -152,6 +157,32 @@ def corner_accuracy(renderer: Renderer) -> None:
                   f"  < {ACCURACY_GOAL_PX}: {verdict}")
 
 
+def corner_sampling() -> None:
+    """Table 4: rotvis's corner errors at each of SAMPLINGS, and their difference."""
+    poses = board_views(CAMERA, CHESSBOARD, ACCURACY_POSES, np.random.default_rng(2))
+    found = {samples: [rotvis_corners(renderer.render(CHESSBOARD, R, t,
+                                                      blur_sigma_px=SAMPLING_BLUR_PX))
+                       for R, t in poses]
+             for samples, renderer in ((s, Renderer(CAMERA, s)) for s in SAMPLINGS)}
+    kept = [k for k in range(len(poses)) if all(found[s][k] is not None for s in SAMPLINGS)]
+    errors = {samples: np.concatenate([_corner_vectors(found[samples][k],
+                                                       truth(CAMERA, CHESSBOARD, *poses[k]))
+                                       for k in kept]) for samples in SAMPLINGS}
+    for samples in SAMPLINGS:
+        print(f"{samples} x {samples} samples per pixel: RMS and largest error "
+              f"{rms_max(errors[samples])} px ({len(kept)} poses)")
+    first, second = SAMPLINGS
+    print(f"corner by corner, {second} x {second} less {first} x {first}:"
+          f"{rms_max(errors[second] - errors[first])} px")
+
+
+def _corner_vectors(found: np.ndarray, expected: np.ndarray) -> np.ndarray:
+    """found - expected (N, 2) px, the expected corners in the order that fits (see
+    `corner_errors`)."""
+    return min((found - e for e in (expected, expected[::-1])),
+               key=lambda error: np.linalg.norm(error, axis=1).mean())
+
+
 def centred_pose(target: Target, tilt_deg: float, distance_mm: float):
     """The board tilted about its x axis, its centre on the optical axis at distance_mm."""
     R = cv2.Rodrigues(np.array([np.radians(tilt_deg), 0.0, 0.0]))[0]
@@ -223,6 +254,10 @@ def main() -> None:
           "camera with the same K;\n"
           f"   dot px: the dots' diameter face-on; errors px over the {CIRCLES.point_count} dots")
     circle_bias(Renderer(PINHOLE, SUPERSAMPLE))
+
+    print(f"\n4. Chessboard corners at {' and '.join(f'{s} x {s}' for s in SAMPLINGS)} samples "
+          f"per pixel, blur {SAMPLING_BLUR_PX} px, noise-free, the poses of table 2")
+    corner_sampling()
 
 
 if __name__ == "__main__":
