@@ -131,6 +131,38 @@ def test_a_disconnect_in_the_middle_of_a_move(server, controller):
         controller.move_to("1", 120.0, timeout_s=5.0)
 
 
+def test_a_hang_up_from_two_threads_closes_each_descriptor_once(monkeypatch):
+    """A timer's disconnect and the fixture's close at once (as in the test above) once
+    closed the pseudo-terminal's descriptors twice: the second close hit a pipe the next
+    test had just opened under the same number."""
+    import os
+
+    real_close, closed = os.close, []
+
+    def recorded(fd):
+        closed.append(fd)
+        time.sleep(0.01)  # widen the window between two closers
+        real_close(fd)
+
+    for _ in range(20):
+        server = PtyServer(PiGcsEmulator())
+        closed.clear()
+        start = threading.Barrier(2)
+
+        def hang_up(server=server, start=start):
+            start.wait()
+            server.close()
+
+        hang_ups = [threading.Thread(target=hang_up) for _ in range(2)]
+        monkeypatch.setattr(os, "close", recorded)
+        for thread in hang_ups:
+            thread.start()
+        for thread in hang_ups:
+            thread.join()
+        monkeypatch.setattr(os, "close", real_close)
+        assert len(closed) == len(set(closed)) == 2, closed
+
+
 def test_the_device_commands_against_rotvis_device_emulate(capsys):
     """`rotvis device emulate pi-gcs` in its own process, driven by the other commands."""
     from app.cli.main import main

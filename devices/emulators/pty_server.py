@@ -21,6 +21,7 @@ class PtyServer:
     def __init__(self, emulator):
         self.emulator = emulator
         self._master, self._slave = os.openpty()
+        self._closing = threading.Lock()  # each descriptor closed once, by one thread
         tty.setraw(self._slave)  # no echo, no line editing: bytes pass as they are
         self.port = os.ttyname(self._slave)
         self._running = True
@@ -36,8 +37,8 @@ class PtyServer:
                 if not ready:
                     continue
                 data = os.read(self._master, 4096)
-            except OSError:
-                return  # hung up
+            except (OSError, ValueError):
+                return  # hung up (ValueError: select on the -1 a hang-up leaves)
             for byte in data:
                 char = bytes([byte])
                 if char in self.emulator.realtime:
@@ -56,17 +57,23 @@ class PtyServer:
                 self._running = False
 
     def disconnect(self) -> None:
-        """Hang up: the driver's next read or write fails, as with a pulled cable."""
+        """Hang up: the driver's next read or write fails, as with a pulled cable. From
+        any thread, any number of times: the descriptors are taken out under a lock
+        before they are closed, so that none is closed twice (a second close of a number
+        the system has given out again closes someone else's file)."""
         self._running = False
-        self._thread.join(timeout=1.0)
-        for fd in (self._master, self._slave):
-            with contextlib.suppress(OSError):  # already closed
-                os.close(fd)
-        self._master = self._slave = -1
+        if threading.current_thread() is not self._thread:
+            self._thread.join(timeout=1.0)
+        with self._closing:
+            descriptors = (self._master, self._slave)
+            self._master = self._slave = -1
+        for fd in descriptors:
+            if fd != -1:
+                with contextlib.suppress(OSError):
+                    os.close(fd)
 
     def close(self) -> None:
-        if self._master != -1:
-            self.disconnect()
+        self.disconnect()
 
     def __enter__(self) -> PtyServer:
         return self
