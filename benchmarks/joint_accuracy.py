@@ -19,8 +19,8 @@ truth. Printed side by side, per class of figure over all seeds:
 - the errors that repeat on every seed: the seeds share the rig's nominal geometry, so
   an error that the detector makes alike on every seed is a bias of the estimate, which
   no bound and no σ of one set can see. Per group of signed figures (each camera's
-  intrinsics, the rig's and the registration's translation, the axes' direction and
-  position in main across each axis, the offset, the positions' coordinates): the share
+  intrinsics, the rig's and the registration's translation, each axis's direction and
+  position in main across it, the offset, the positions' coordinates): the share
   of the figures' mean square error that their biases make (the mean over the seeds,
   squared, less its own noise), and the figure whose mean is the most standard errors
   from zero (t).
@@ -198,9 +198,9 @@ def signed_errors(calibration: Calibration, truth: Calibration) -> dict[tuple[st
         sign = np.sign(found.direction @ real.direction)
         foot = found.foot(real.point_mm) - real.point_mm
         for k, e in enumerate(across, start=1):
-            out["axes' direction in main deg", f"{name} across {k}"] = float(
+            out[f"{name} direction in main deg", f"across {k}"] = float(
                 np.degrees(sign * found.direction @ e))
-            out["axes' position in main mm", f"{name} across {k}"] = float(foot @ e)
+            out[f"{name} position in main mm", f"across {k}"] = float(foot @ e)
     offset, real_offset = calibration.offset.figures, truth.offset.figures
     out["offset mm", "distance"] = offset.distance_mm - real_offset.distance_mm
     if offset.move_camera_std_mm is not None:

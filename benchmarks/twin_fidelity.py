@@ -1,7 +1,7 @@
 """Fidelity of the digital twin: how fast it renders, and how true its images are.
 
 A 1280 x 1024 camera (1.3 megapixels, f = 1700 px, mild distortion) and the digital
-twin's renderer at 3 x 3 samples per pixel. Prints three tables:
+twin's renderer at 3 x 3 samples per pixel. Prints four tables:
 1. Render speed on one core (cv2.setNumThreads(1), the process pinned to core 0):
    the Renderer's constructor, then the first and the median time of render() over
    several board poses, for a chessboard, a symmetric circle grid and a ChArUco board,
