@@ -113,6 +113,14 @@ def calibrated(folder: Path, sequential: bool):
     return run_job(run_batch(load_imageset(folder / "imageset.yaml"), options=options))
 
 
+def _placed(calibration: Calibration, truth: Calibration) -> list[tuple[str, object, object]]:
+    """(label, found pose, true pose) of every rig camera ("rig aux2") and of the
+    registration ("registration")."""
+    placed = [(f"rig {n}", p, truth.rig.cameras[n]) for n, p in calibration.rig.cameras.items()]
+    placed.append(("registration", calibration.registration.main, truth.registration.main))
+    return placed
+
+
 def ratios(calibration: Calibration, truth: Calibration, after_move_mm: float | None
            ) -> tuple[dict[str, list[float]], dict[str, list[float]]]:
     """{class: [error / σ]} and {goal: [error]} of one calibration against the truth."""
@@ -124,9 +132,7 @@ def ratios(calibration: Calibration, truth: Calibration, after_move_mm: float | 
         for label, (i, j), std in zip(INTRINSICS, ((0, 0), (1, 1), (0, 2), (1, 2)), stds,
                                       strict=True):
             z[f"intrinsics {label}"].append((k[i, j] - true[i, j]) / std)
-    placed = [(f"rig {n}", p, truth.rig.cameras[n]) for n, p in calibration.rig.cameras.items()]
-    placed.append(("registration", calibration.registration.main, truth.registration.main))
-    for label, found, real in placed:
+    for label, found, real in _placed(calibration, truth):
         turn = rotation_vector(found.pose.R @ real.pose.R.T)
         shift = found.pose.t - real.pose.t
         std = np.sqrt(np.diag(found.covariance))
@@ -185,9 +191,7 @@ def signed_errors(calibration: Calibration, truth: Calibration) -> dict[tuple[st
         error = (camera.model.camera_matrix - truth.cameras[name].model.camera_matrix)
         for label, (i, j) in zip(INTRINSICS, ((0, 0), (1, 1), (0, 2), (1, 2)), strict=True):
             out["intrinsics px", f"{label} of {name}"] = float(error[i, j])
-    placed = [(f"rig {n}", p, truth.rig.cameras[n]) for n, p in calibration.rig.cameras.items()]
-    placed.append(("registration", calibration.registration.main, truth.registration.main))
-    for label, found, real in placed:
+    for label, found, real in _placed(calibration, truth):
         group = "rig translation mm" if label.startswith("rig") else "registration mm"
         for axis, value in zip("xyz", found.pose.t - real.pose.t, strict=True):
             out[group, f"{label} {axis}"] = float(value)

@@ -125,10 +125,8 @@ def rotvis_corners(image: np.ndarray) -> np.ndarray | None:
 
 
 def corner_errors(found: np.ndarray, expected: np.ndarray) -> np.ndarray:
-    """Corner errors (N,) px; the 11 x 8 board looks alike turned by 180 degrees, so a
-    detector may number its corners from either end: the better order counts."""
-    return min((np.linalg.norm(found - e, axis=1) for e in (expected, expected[::-1])),
-               key=lambda errors: errors.mean())
+    """Corner errors (N,) px, in the order of the corners that fits (`_corner_vectors`)."""
+    return np.linalg.norm(_corner_vectors(found, expected), axis=1)
 
 
 def corner_accuracy(renderer: Renderer) -> None:
@@ -177,8 +175,9 @@ def corner_sampling() -> None:
 
 
 def _corner_vectors(found: np.ndarray, expected: np.ndarray) -> np.ndarray:
-    """found - expected (N, 2) px, the expected corners in the order that fits (see
-    `corner_errors`)."""
+    """found - expected (N, 2) px, the expected corners in the order that fits: the 11 x 8
+    board looks alike turned by 180 degrees, so a detector may number its corners from
+    either end."""
     return min((found - e for e in (expected, expected[::-1])),
                key=lambda error: np.linalg.norm(error, axis=1).mean())
 
