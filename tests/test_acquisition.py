@@ -142,7 +142,10 @@ def test_rotvis_acquire_interrupted_then_resumed(tmp_path):
     import signal
     import time
 
-    sequence = _sequence(tmp_path, settle_s=0.4)
+    # Settling 1 s a shot leaves 4 s between the first shot's manifest and the end: a
+    # test worker starved by a busy machine once sent its Ctrl-C after 0.4 s shots had
+    # all been taken.
+    sequence = _sequence(tmp_path, settle_s=1.0)
     out = tmp_path / "sweep"
     command = [sys.executable, "-m", "app", "acquire", str(sequence), "-o", str(out), "-q"]
     running = subprocess.Popen(command, stderr=subprocess.PIPE, text=True)

@@ -194,12 +194,13 @@ def test_default_output_and_reference_distances(calibrated, tmp_path, capsys):
     positions = load_calibration(calibrated).localization.positions
     reference = tmp_path / "distances.csv"
     measured = float(np.linalg.norm(positions["P04"].xyz_mm - positions["P01"].xyz_mm))
-    reference.write_text(f"from,to,distance_mm\nP01,P04,{measured + 0.25:.4f}\n")
+    written = f"{measured + 0.25:.4f}"
+    reference.write_text(f"from,to,distance_mm\nP01,P04,{written}\n")
     default = calibrated.with_name("report.html")
     code, _, _ = _run(["report", str(calibrated), "--reference", str(reference)], capsys)
     assert code == 0 and default.exists()
     [row] = [r for r in _read(default).rows if r[:2] == ["P01", "P04"]]
-    assert float(row[2]) == pytest.approx(measured + 0.25, abs=5e-4)
+    assert row[2] == f"{float(written):.3f}"  # the reference as written, to 3 decimals
     assert float(row[4]) == pytest.approx(-0.25, abs=1e-3)
     reference.write_text("from,to,distance_mm\nP01,P99,100\n")
     code, _, err = _run(["report", str(calibrated), "-o", str(tmp_path / "r.html"),
