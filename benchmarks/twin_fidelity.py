@@ -19,10 +19,14 @@ twin's renderer at 3 x 3 samples per pixel. Prints four tables:
 4. Whether the corners' errors are the renderer's sampling or the detector's: rotvis's
    corner errors on the poses of table 2 (blur 0.6 px, as the scenarios render) at 3 x 3
    and 6 x 6 samples per pixel, and how much the two differ corner by corner.
+5. Why the blur comes before the pixels: rotvis's corner errors on the poses of table 2
+   when the blur (0.6 px) acts on the image the lens forms, as the renderer does, and
+   when it acts on the pixels of a sharp render instead (the twin's order before): the
+   pixels alias the sharp edges they integrate, and no later blur takes that back.
 
 Errors are image distances in pixels (origin at the centre of the top-left pixel);
 poses map board to camera (mm), x_cam = R @ x_board + t, board frame of `core.geometry.targets`.
-Everything runs on one core; the whole run takes about 40 s.
+Everything runs on one core; the whole run takes about 50 s.
 
 Run: .venv/bin/python benchmarks/twin_fidelity.py
 """
@@ -174,6 +178,22 @@ def corner_sampling() -> None:
           f"{rms_max(errors[second] - errors[first])} px")
 
 
+def blur_order(renderer: Renderer) -> None:
+    """Table 5: corner errors with the blur before and after the pixels' integration."""
+    poses = board_views(CAMERA, CHESSBOARD, ACCURACY_POSES, np.random.default_rng(2))
+    orders = {"before the pixels (the renderer)":
+              lambda R, t: renderer.render(CHESSBOARD, R, t, blur_sigma_px=SAMPLING_BLUR_PX),
+              "on the pixels of a sharp render":
+              lambda R, t: np.rint(cv2.GaussianBlur(
+                  renderer.render(CHESSBOARD, R, t).astype(np.float32), (0, 0),
+                  SAMPLING_BLUR_PX)).astype(np.uint8)}
+    for name, image in orders.items():
+        errors = [_corner_vectors(found, truth(CAMERA, CHESSBOARD, R, t))
+                  for R, t in poses if (found := rotvis_corners(image(R, t))) is not None]
+        print(f"blur {name:34s} RMS and largest error {rms_max(np.concatenate(errors))} px "
+              f"({len(errors)} poses)")
+
+
 def _corner_vectors(found: np.ndarray, expected: np.ndarray) -> np.ndarray:
     """found - expected (N, 2) px, the expected corners in the order that fits: the 11 x 8
     board looks alike turned by 180 degrees, so a detector may number its corners from
@@ -257,6 +277,10 @@ def main() -> None:
     print(f"\n4. Chessboard corners at {' and '.join(f'{s} x {s}' for s in SAMPLINGS)} samples "
           f"per pixel, blur {SAMPLING_BLUR_PX} px, noise-free, the poses of table 2")
     corner_sampling()
+
+    print(f"\n5. Chessboard corners with the blur ({SAMPLING_BLUR_PX} px) before or after the "
+          "pixels' integration, noise-free, the poses of table 2")
+    blur_order(renderer)
 
 
 if __name__ == "__main__":

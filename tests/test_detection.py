@@ -153,7 +153,8 @@ def test_corners_of_a_turning_view_are_unbiased():
 
     The camera turns -10..10 degrees before a static board (the offset sweep); on
     noise-free renders (rounded to grey levels) the corners must match the projected truth
-    to 0.012 px RMS (0.008 px here), and the pattern must not roll with the turn: a roll
+    to 0.012 px RMS (0.0034 px here, 0.008 px when the twin blurred the pixels rather than
+    the image before them), and the pattern must not roll with the turn: a roll
     of 2e-5 rad per rad of pan tilts the pan axis fitted from the sweep by about its own
     sigma. cornerSubPix gave 0.021 px and 6.8e-5 rad/rad on these renders."""
     from core.detection.points import detect_target

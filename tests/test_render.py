@@ -56,6 +56,42 @@ def test_chessboard_corners_match_projected_truth(camera, renderer):
     assert rms(errors) < 0.05
 
 
+@pytest.mark.parametrize("blur_px", [0.6, 1.0])
+def test_the_blur_acts_before_the_pixels_integrate_the_image(blur_px):
+    """An edge's grey levels are the lens's blurred image integrated over each pixel.
+
+    A face-on chessboard on a pinhole camera puts a square's edge along a pixel column,
+    at seven sub-pixel places. Across it, a pixel u sees the step blurred by a Gaussian
+    of sigma s and integrated over [u - 1/2, u + 1/2]: the level on the left plus the
+    contrast times s (psi((u + 1/2 - e) / s) - psi((u - 1/2 - e) / s)), with e the
+    edge and psi(x) = x Phi(x) + phi(x). Blurring the pixels of a sharp render instead
+    (the twin's order before) is 12.6 grey levels off at 0.6 px and 3.3 at 1 px; the
+    renderer, with 3 x 3 samples per pixel and rounding, 1.2 and 0.9.
+    """
+    from scipy.stats import norm
+
+    camera = CameraModel(np.array([[800.0, 0.0, 160.0], [0.0, 800.0, 120.0], [0.0, 0.0, 1.0]]),
+                         np.zeros(5), (320, 240))
+    board = Target("chessboard", (5, 4), 20.0)  # squares of 40 px at 400 mm
+    renderer = Renderer(camera, supersample=3)
+
+    def psi(x):
+        return x * norm.cdf(x) + norm.pdf(x)
+
+    worst = 0.0
+    for shift_px in np.linspace(0.0, 1.0, 7):
+        t = np.array([-40.0 + shift_px / 2, -30.0, 400.0])  # 2 px per mm
+        image = renderer.render(board, np.eye(3), t, blur_sigma_px=blur_px).astype(float)
+        edge = 160 + 2 * t[0]  # the column of board x = 0
+        row = image[round(120 + 2 * (10 + t[1]))]  # board y = 10: the middle of a square
+        u = np.arange(int(edge) - 4, int(edge) + 6)
+        left, right = row[u[0] - 3], row[u[-1] + 3]
+        exact = left + (right - left) * blur_px * (psi((u + 0.5 - edge) / blur_px)
+                                                   - psi((u - 0.5 - edge) / blur_px))
+        worst = max(worst, float(np.abs(row[u] - exact).max()))
+    assert worst < 1.5
+
+
 @pytest.mark.parametrize("kind, grid, flag", [
     # Clustering would find more symmetric grids, but in the reverse (equally valid) order.
     ("circles", (7, 6), cv2.CALIB_CB_SYMMETRIC_GRID),

@@ -12,7 +12,8 @@ samples of each pixel.
 Anti-aliasing works at two levels. Each sample stands for its sub-pixel cell: it
 evaluates the pattern box-filtered over the cell's footprint on the board, i.e. a
 linear ramp across every edge, the footprint being measured from the board
-coordinates of the neighbouring samples. The samples of a pixel are then averaged.
+coordinates of the neighbouring samples. The samples, blurred by the optics where
+asked, are then averaged over each pixel.
 A pixel's grey level is thus a continuous function of where edges pass through it, and
 detected corners and edges do not snap to the sample grid.
 
@@ -51,8 +52,9 @@ class Renderer:
     sub-pixel cells. The ideal normalized ray of every sample is precomputed once
     and kept in `rays`: 16 bytes per sample (725 MB for 5 megapixels at s = 3), a few
     seconds per megapixel at s = 3. Rendering then shades blocks of sample rows small
-    enough for their temporaries to stay in cache, so it needs little more memory than
-    the image and takes about 0.2 s per megapixel at s = 3 on one core.
+    enough for their temporaries to stay in cache, into one float32 image of the
+    samples (4 bytes per sample, a quarter of the rays), and takes about 0.2 s per
+    megapixel at s = 3 on one core.
     """
 
     camera: CameraModel
@@ -103,12 +105,15 @@ class Renderer:
         White paper with black print; everything off the paper, and every ray that
         misses the board plane (parallel to it, or meeting it behind the camera), sees
         `background`. Seen from behind, the board is blank paper. Then, in this order:
-        the light times `exposure` (above 1, bright paper saturates) and times the
-        lens's fall-off, 1 - `vignetting` (r / r_corner)^2 with r the distance from the
-        principal point (0.3: the corners get 30 % less light); a Gaussian blur of
-        `blur_sigma_px` px (optics, focus); additive Gaussian noise of `noise_std` grey
-        levels drawn from `rng` (required when noise_std > 0); rounding and clipping
-        to 0..255.
+        a Gaussian blur of `blur_sigma_px` px (optics, focus), on the samples before
+        they are averaged into pixels, as a lens blurs the image that the pixels then
+        integrate (blurring the pixels instead would keep the aliasing of the sharp
+        edges they sampled, which moves detected corners by up to 0.01 px depending on
+        where they fall among the pixels); the light times `exposure` (above 1, bright
+        paper saturates) and times the lens's fall-off, 1 - `vignetting`
+        (r / r_corner)^2 with r the distance from the principal point (0.3: the corners
+        get 30 % less light); additive Gaussian noise of `noise_std` grey levels drawn
+        from `rng` (required when noise_std > 0); rounding and clipping to 0..255.
         """
         if exposure <= 0 or not 0 <= vignetting < 1:
             raise ValueError("exposure must be positive and vignetting in [0, 1)")
@@ -125,15 +130,16 @@ class Renderer:
             homography = pattern.from_board @ homography
             levels = (np.float32(background), np.float32(white - background),
                       np.float32(white - black))
+            samples = np.empty((height * s, width * s), np.float32)
             for y0 in range(0, height, self._block_rows):
                 y1 = min(height, y0 + self._block_rows)
-                samples = self._shade(pattern, homography, front, y0 * s, y1 * s, levels)
-                image[y0:y1] = cv2.resize(samples, (width, y1 - y0),
-                                          interpolation=cv2.INTER_AREA)
+                samples[y0 * s:y1 * s] = self._shade(pattern, homography, front, y0 * s,
+                                                     y1 * s, levels)
+            if blur_sigma_px > 0:
+                samples = cv2.GaussianBlur(samples, (0, 0), blur_sigma_px * s)
+            image = cv2.resize(samples, (width, height), interpolation=cv2.INTER_AREA)
         if exposure != 1 or vignetting:
             image *= self._light(exposure, vignetting)
-        if blur_sigma_px > 0:
-            image = cv2.GaussianBlur(image, (0, 0), blur_sigma_px)
         if noise_std > 0:
             image += rng.normal(0.0, noise_std, image.shape).astype(np.float32)
         return np.clip(np.rint(image), 0, 255).astype(np.uint8)
