@@ -227,8 +227,10 @@ def _refine_saddles(gray: np.ndarray, start: np.ndarray, half: int,
     with the pan angle, which tilted the fitted axis by its own sigma); the saddle fit
     leaves 0.003 px and no roll. What is left grows with the obliquity (0.002 px face-on,
     0.007 px at 40 degrees on the twin's sharp renders) and with where the corner falls
-    among the pixels: sampling a sharp edge aliases. NotFound when a point's fit is
-    not a saddle (never seen on the twin nor on the photographs of ../shared/data);
+    among the pixels: sampling a sharp edge aliases (on renders blurred by 0.6 px before
+    the pixels, as the twin's are, 0.002 px RMS). NotFound when a point's fit is
+    not a saddle (once in 3261 twin images, a start 3 px off at the board's outer corner,
+    and never on the photographs of ../shared/data);
     `_check` rejects a point dragged off by the refinement.
     """
     import cv2
