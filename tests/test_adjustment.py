@@ -183,21 +183,27 @@ def test_a_sigma_from_few_clusters_is_widened_for_its_own_noise():
 def test_the_degrees_of_freedom_over_the_shared_unknowns_are_the_full_ones():
     """The Gram matrix of the clusters' scores, K = diag(h_c^T C_c h_c) - Q^T H^-1 Q, is
     taken over the shared unknowns alone (the local ones eliminated); its ν equals the
-    one over every unknown, here where a shot's reading errors are local to its image."""
+    one over every unknown, here where a shot's reading errors are local to its image,
+    and so does the ν of a sum of figures' variances (its K the sum of theirs)."""
     _, joint, _ = _shifted_run(7)
     scores, inverse = joint._scores, joint._inverse
     rng = np.random.default_rng(8)
     through = inverse @ rng.normal(size=(len(inverse), 3))
-    _, dof = scores.robust_part(through)
+    groups = [[0], [1], [2], [0, 2]]
+    variance, dof = scores.robust_part(through, groups)
     picked = through[scores.columns]
     own = np.add.reduceat(picked * (scores.stretched_twice @ picked), scores.starts)
     weighted = scores.stretched @ picked
+    grams = []
     for figure in range(3):
         q = np.zeros((len(inverse), scores.count))
         np.add.at(q, (scores.columns, scores.cluster), weighted[:, figure])
-        gram = np.diag(own[:, figure]) - q.T @ inverse @ q
-        assert dof[figure] == pytest.approx(np.trace(gram) ** 2 / np.sum(gram ** 2),
-                                            rel=1e-6)
+        grams.append(np.diag(own[:, figure]) - q.T @ inverse @ q)
+    for k, group in enumerate(groups):
+        gram = sum(grams[figure] for figure in group)
+        assert dof[k] == pytest.approx(np.trace(gram) ** 2 / np.sum(gram ** 2), rel=1e-6)
+    assert variance[3] == pytest.approx(variance[0] + variance[2], rel=1e-12)
+    assert dof[3] >= min(dof[0], dof[2])  # a sum of Gram matrices (PSD): never fewer
     assert len(joint._local.order) > 0  # the reading errors: the elimination is exercised
 
 

@@ -19,6 +19,7 @@ from core.procedures.adjustment.figures import JointFigures
 from core.procedures.adjustment.parameters import AXIS
 from core.procedures.adjustment.problem import prior_difference
 from core.procedures.adjustment.solver import adjust
+from core.procedures.axes import direction_error_deg, position_error_mm
 from core.twin.projected import projected_set
 
 SEEDS = range(10)
@@ -58,6 +59,9 @@ def _ratios(made, figures) -> dict[str, list[float]]:
             axis, spread = figures.axis(key, in_main=in_main)
             gap = -prior_difference(AXIS, written, axis)
             z["axes"] += list(gap / np.sqrt(np.diag(spread)))
+            direction_std, point_std = figures.axis_std(key, in_main=in_main)
+            z["axes' angle and distance"] += [direction_error_deg(axis, written) / direction_std,
+                                              position_error_mm(axis, written) / point_std]
     (skew, skew_std), (miss, miss_std) = figures.skew_and_miss()
     z["skew and miss"] += [(skew - truth.turntable.skew_deg) / skew_std,
                            (miss - truth.turntable.miss_distance_mm) / miss_std]

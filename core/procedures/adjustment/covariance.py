@@ -29,7 +29,10 @@ few degrees of freedom ν, and an error over such a σ spreads like Student's t:
 is sqrt(ν / (ν - 2)), not 1. Each figure's σ is therefore widened by that factor, with
 ν its own (Satterthwaite's, as Bell and McCaffrey give it for CR2, combined over the
 robust, the local and the priors' parts as Welch and Satterthwaite do): the σ a figure
-reports is the spread of its error, as a one-sigma promises.
+reports is the spread of its error, as a one-sigma promises. A σ of an error vector's
+length (an axis's direction across it: two coordinates) is the root of a sum of
+variances, and is widened for the ν of that sum (`JointCovariance.totals`), which is
+larger than each coordinate's when they are not carried by the same few clusters.
 
 Derived figures (a distance, an axis in another frame, a position) take their
 covariance by propagation: the numeric Jacobian of the figure with respect to the
@@ -174,16 +177,21 @@ class _Scores:
         except np.linalg.LinAlgError:
             raise singular_equations() from None
 
-    def robust_part(self, through: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The sandwich's variance of figures whose scores weigh the columns of `through`
-        (h = H^-1 g, unknowns x figures), sum_c (h_c^T g_c)^2, and its degrees of
-        freedom: under independent errors it is a quadratic form of the residuals with
-        the eigenvalues of the clusters' Gram matrix
-            K = diag(h_c^T C_c h_c) - X,  X_cd = q_c^T H^-1 q_d,  q_c = B_c h_c,
+    def robust_part(self, through: np.ndarray, groups: list[np.ndarray]
+                    ) -> tuple[np.ndarray, np.ndarray]:
+        """The sandwich's variance of each group's total over figures whose scores weigh
+        the columns of `through` (h = H^-1 g, unknowns x figures; a group: the indices
+        of the figures whose variances it sums), sum over its figures of
+        sum_c (h_c^T g_c)^2, and the degrees of freedom of that total: under
+        independent errors it is a quadratic form of the residuals whose matrix, summed
+        over the group's figures, has the eigenvalues of the clusters' Gram matrix
+            K = sum over the figures of (diag(h_c^T C_c h_c) - X),
+            X_cd = q_c^T H^-1 q_d,  q_c = B_c h_c,
         so ν = tr(K)^2 / tr(K^2). H^-1 is taken over the shared unknowns, where it is
         small: with q_c split into its shared and local parts,
             X_cd = (q_cs + D^T q_cl)^T S^-1 (q_ds + D^T q_dl) + δ_cd q_cl^T H_ll^-1 q_cl,
-        S^-1 = L L^T, and the first term's squares summed as |F F^T|^2, F = L^T Q."""
+        S^-1 = L L^T, and the first term's squares summed as |F^T F|^2, F = L^T Q, the
+        group's figures' F stacked."""
         from scipy import sparse
 
         picked = through[self.columns]
@@ -195,27 +203,33 @@ class _Scores:
         on_local[self.local_places] = weighted[self.local_entries]
         local_terms = np.zeros((self.count, picked.shape[1]))
         np.add.at(local_terms, self.local_cluster, on_local * (self.local_inverse @ on_local))
-        dof = np.full(picked.shape[1], np.inf)
+        dof = np.full(len(groups), np.inf)
         shape = (self.shared_size, self.count)
-        for figure in range(picked.shape[1]):
-            shared = sparse.csr_matrix((weighted[self.shared_entries, figure],
-                                        (self.shared_places, self.cluster[self.shared_entries])),
-                                       shape=shape).toarray()
-            carried = sparse.csr_matrix((weighted[self.local_entries, figure],
-                                         (self.local_places, self.cluster[self.local_entries])),
-                                        shape=(len(self.local_cluster), self.count))
-            factor = self.shared_factor.T @ (shared + (carried.T @ self.carry).T)  # F
+        for index, group in enumerate(groups):
+            factors = []
+            for figure in group:
+                shared = sparse.csr_matrix((weighted[self.shared_entries, figure],
+                                            (self.shared_places,
+                                             self.cluster[self.shared_entries])),
+                                           shape=shape).toarray()
+                carried = sparse.csr_matrix((weighted[self.local_entries, figure],
+                                             (self.local_places,
+                                              self.cluster[self.local_entries])),
+                                            shape=(len(self.local_cluster), self.count))
+                factors.append(self.shared_factor.T @ (shared + (carried.T @ self.carry).T))
+            factor = np.vstack(factors)  # F
+            local = local_terms[:, group].sum(axis=1)
             across = np.sum(factor * factor, axis=0)  # the shared term's diagonal
-            diagonal = across + local_terms[:, figure]  # X_cc
-            squares_x = (float(np.sum((factor @ factor.T) ** 2))
-                         + 2 * float(local_terms[:, figure] @ across)
-                         + float(local_terms[:, figure] @ local_terms[:, figure]))
-            expected = float(np.sum(own[:, figure] - diagonal))
-            squares = float(np.sum((own[:, figure] - diagonal) ** 2)
-                            + squares_x - diagonal @ diagonal)
+            diagonal = across + local  # X_cc
+            gram = factor.T @ factor if factor.shape[0] > factor.shape[1] else \
+                factor @ factor.T  # the same squares either way: the smaller
+            squares_x = float(np.sum(gram ** 2)) + 2 * float(local @ across) + float(local @ local)
+            kept = own[:, group].sum(axis=1) - diagonal  # K_cc
+            expected = float(np.sum(kept))
+            squares = float(kept @ kept + squares_x - diagonal @ diagonal)
             if expected > 0 and squares > 0:
-                dof[figure] = expected ** 2 / squares
-        return variance, dof
+                dof[index] = expected ** 2 / squares
+        return np.array([variance[group].sum() for group in groups]), dof
 
 
 class JointCovariance:
@@ -248,20 +262,51 @@ class JointCovariance:
         """The covariance of figures whose derivatives with respect to every unknown are
         the rows of `gradient` (figures, unknowns): G V G^T, each figure's row and column
         widened by sqrt(ν / (ν - 2)) for its effective degrees of freedom ν."""
-        used = np.flatnonzero(np.any(gradient != 0, axis=0))  # the unknowns it depends on
-        spread = gradient[:, used] @ self.matrix[np.ix_(used, used)] @ gradient[:, used].T
-        spread = (spread + spread.T) / 2
+        spread = self._spread(gradient)
         if self._scores is None or not len(gradient):
             return spread
-        widen = np.sqrt(np.concatenate([self._widening(gradient[start:start + FIGURES_AT_ONCE])
-                                        for start in range(0, len(gradient), FIGURES_AT_ONCE)]))
+        widen = np.sqrt(self._widening(gradient, [[k] for k in range(len(gradient))]))
         return widen[:, None] * spread * widen[None, :]
 
-    def _widening(self, gradient: np.ndarray) -> np.ndarray:
-        """ν / (ν - 2) for each figure (a row of `gradient`): its variance is the sum of a
-        sandwich part, each local cluster's own part (with that cluster's residual
-        degrees of freedom) and the priors' part (known), and its ν is Welch and
-        Satterthwaite's over them."""
+    def totals(self, gradient: np.ndarray, groups: list[list[int]]) -> np.ndarray:
+        """The variance of each group's total: the sum of the variances of its figures
+        (rows of `gradient`), the mean square length of an error vector, such as an
+        axis's change of direction across it (two coordinates). It is widened for the
+        degrees of freedom of that sum, not of each figure: the sum of two estimated
+        variances is less noisy than either, and a figure of few degrees of freedom
+        widened on its own would widen the total too much."""
+        spread = np.diag(self._spread(gradient))
+        variance = np.array([spread[group].sum() for group in groups])
+        if self._scores is None:
+            return variance
+        return variance * self._widening(gradient, groups)
+
+    def _spread(self, gradient: np.ndarray) -> np.ndarray:
+        """G V G^T, not widened."""
+        used = np.flatnonzero(np.any(gradient != 0, axis=0))  # the unknowns it depends on
+        spread = gradient[:, used] @ self.matrix[np.ix_(used, used)] @ gradient[:, used].T
+        return (spread + spread.T) / 2
+
+    def _widening(self, gradient: np.ndarray, groups: list[list[int]]) -> np.ndarray:
+        """ν / (ν - 2) for the total of each group of figures (disjoint groups of rows of
+        `gradient`), about FIGURES_AT_ONCE rows at a time."""
+        out, chunk, size = [], [], 0
+        for group in groups + [None]:
+            if chunk and (group is None or size + len(group) > FIGURES_AT_ONCE):
+                rows = np.concatenate(chunk)
+                places = np.split(np.arange(len(rows)), np.cumsum([len(g) for g in chunk])[:-1])
+                out.append(self._widening_of(gradient[rows], places))
+                chunk, size = [], 0
+            if group is not None:
+                chunk.append(np.asarray(group, int))
+                size += len(group)
+        return np.concatenate(out) if out else np.zeros(0)
+
+    def _widening_of(self, gradient: np.ndarray, groups: list[list[int]]) -> np.ndarray:
+        """ν / (ν - 2) for each group's total: its variance is the sum of a sandwich part,
+        each local cluster's own part (with that cluster's residual degrees of freedom)
+        and the priors' part (known), and its ν is Welch and Satterthwaite's over
+        them."""
         local = self._local
         on_local = gradient[:, local.order]
         shared_rows = np.zeros_like(gradient)
@@ -269,10 +314,13 @@ class JointCovariance:
         own_parts = [(np.sum((on_local[:, places] @ block) * on_local[:, places], axis=1)
                       * variance, dof) for _, places, block, variance, dof in local.blocks]
         through = self._inverse @ shared_rows.T  # h: each figure's weights on the scores
-        robust, robust_dof = self._scores.robust_part(through)
+        robust, robust_dof = self._scores.robust_part(through, groups)
+        own_parts = [(np.array([part[group].sum() for group in groups]), dof)
+                     for part, dof in own_parts]
         total = robust + sum(part for part, _ in own_parts)
         if self._prior_information is not None:
-            total = total + np.sum(through * (self._prior_information @ through), axis=0)
+            prior = np.sum(through * (self._prior_information @ through), axis=0)
+            total = total + np.array([prior[group].sum() for group in groups])
         noise = robust ** 2 / robust_dof + sum(part ** 2 / dof for part, dof in own_parts)
         dof = np.where(noise > 0, total ** 2 / np.where(noise > 0, noise, 1.0), np.inf)
         return 1 + 2 / (np.maximum(dof, LEAST_DEGREES_OF_FREEDOM) - 2)  # ν / (ν - 2)
@@ -357,6 +405,13 @@ def propagated(state: State, joint: JointCovariance, figures, keys: list[str]
                ) -> tuple[np.ndarray, np.ndarray]:
     """Figures derived from the unknowns and their covariance: `figures(state)` (a 1-D
     array), differentiated numerically over the blocks `keys` it depends on."""
+    value, gradient = derivatives(state, figures, keys)
+    return value, joint.of(gradient)
+
+
+def derivatives(state: State, figures, keys: list[str]) -> tuple[np.ndarray, np.ndarray]:
+    """`figures(state)` (a 1-D array) and its numeric derivatives with respect to every
+    unknown (figures, unknowns), over the blocks `keys` it depends on (zero elsewhere)."""
     value = np.asarray(figures(state), float)
     gradient = np.zeros((value.size, state.size))
     for column in state.column_indices(keys):
@@ -365,4 +420,4 @@ def propagated(state: State, joint: JointCovariance, figures, keys: list[str]
         up = np.asarray(figures(state.stepped(change)), float)
         down = np.asarray(figures(state.stepped(-change)), float)
         gradient[:, column] = (up - down) / (2 * DERIVATIVE_STEP)
-    return value, joint.of(gradient)
+    return value, gradient

@@ -24,7 +24,7 @@ from core.procedures.adjustment.assembly import (
     Assembled,
     pose_key,
 )
-from core.procedures.adjustment.covariance import JointCovariance, propagated
+from core.procedures.adjustment.covariance import JointCovariance, derivatives, propagated
 from core.procedures.adjustment.parameters import AXIS, State
 from core.procedures.adjustment.problem import prior_difference
 from core.procedures.offset import azimuth_deg
@@ -38,8 +38,11 @@ class JointFigures:
 
     def figure(self, function, keys: list[str]) -> tuple[np.ndarray, np.ndarray]:
         """`function(state)` (an array) and its covariance over the blocks `keys`."""
-        keys = [k for k in keys if k in self.state and self.state.sizes[k]]
-        return propagated(self.state, self.covariance, function, keys)
+        return propagated(self.state, self.covariance, function, self._present(keys))
+
+    def _present(self, keys: list[str]) -> list[str]:
+        """The blocks of `keys` that the state has and does not hold at their values."""
+        return [k for k in keys if k in self.state and self.state.sizes[k]]
 
     def block(self, key: str) -> np.ndarray:
         return self.covariance.block(self.state.columns(key))
@@ -73,6 +76,23 @@ class JointFigures:
              ) -> tuple[Axis, np.ndarray]:
         """Axis `key` in the world, or in the main camera's frame (after the move when
         `moved`), with its covariance (see the module)."""
+        nominal, change, keys = self._axis_change(key, in_main, moved)
+        _, covariance = self.figure(change, keys)
+        return nominal, covariance
+
+    def axis_std(self, key: str, in_main: bool = False) -> tuple[float, float]:
+        """Axis `key`'s one-sigma in the world or in the main camera's frame: of its
+        direction (deg) and of its position (mm), each the root mean square length of
+        its error across the axis (the sum of two coordinates' variances, widened for
+        that sum's degrees of freedom: `JointCovariance.totals`)."""
+        _, change, keys = self._axis_change(key, in_main)
+        _, gradient = derivatives(self.state, change, self._present(keys))
+        direction, position = self.covariance.totals(gradient, [[0, 1], [2, 3]])
+        return float(np.degrees(np.sqrt(direction))), float(np.sqrt(position))
+
+    def _axis_change(self, key: str, in_main: bool, moved: bool = False):
+        """Axis `key` as written (see `axis`), the function of a state that gives its
+        change from it (the module's four coordinates), and the blocks it depends on."""
 
         def written(state: State) -> Axis:
             axis = state[key]
@@ -80,9 +100,7 @@ class JointFigures:
 
         nominal = written(self.state).normalized()
         keys = [key] + (self.main_keys(moved) if in_main else [])
-        _, covariance = self.figure(lambda s: prior_difference(AXIS, written(s), nominal),
-                                    keys)
-        return nominal, covariance
+        return nominal, (lambda s: prior_difference(AXIS, written(s), nominal)), keys
 
     def skew_and_miss(self) -> tuple[tuple[float, float], tuple[float, float]]:
         """How far tilt is from perpendicular to pan (deg) and how far the axes miss each
