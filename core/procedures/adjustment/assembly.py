@@ -166,9 +166,9 @@ def assemble(imageset: ImageSet, used: list[tuple[Frame, Detection]],
                                      world)
         cluster = clusters.setdefault(cluster_name, len(clusters))
         points = detection.points_px - (corrections or {}).get(frame.image, 0.0)
+        noise = f"{intrinsics_key(frame.camera)} {target.kind} {frame.role}"
         observations.append(Observation(frame.image, intrinsics_key(frame.camera), objects,
-                                        points, tuple(links), cluster, frame.role,
-                                        f"{intrinsics_key(frame.camera)} {target.kind}"))
+                                        points, tuple(links), cluster, frame.role, noise))
     state = State.of(values, frozenset(held))
     return Assembled(JointProblem(observations, priors, readings), state, world, frames,
                      imageset, has_tilt)

@@ -25,9 +25,11 @@ class Observation:
     """One image: the target's points (N, 3, mm) carried by `links` into the camera whose
     intrinsics are block `camera`, detected at `points_px` (N, 2). `cluster` numbers the
     image (its points' errors may be correlated: see the covariance). `noise` names the
-    group whose corner noise its points have (a camera's corners of one kind of target:
-    a chessboard's corners and a circle grid's dots are not found as well); the camera's
-    block when empty."""
+    group whose corner noise its points have (a camera's corners of one kind of target in
+    one role: a chessboard's corners and a circle grid's dots are not found as well, and
+    a camera sees its boards of different roles at different distances and angles: on
+    the twin the auxiliary cameras' rig views have corners 1.25 times as noisy as their
+    intrinsics views); the camera's block when empty."""
 
     image: str
     camera: str

@@ -1,8 +1,8 @@
 """Solving the joint adjustment: Levenberg-Marquardt over its sparse normal equations
 (with Huber's weights, re-weighted at every step), in rounds that estimate the corner
-noise of each camera (of each kind of target it sees) and the turntable readings' noise
-from the data
-(`core.procedures.noise`: variance components), until they settle.
+noise of each camera (of each kind of target it sees, in each role) and the turntable
+readings' noise from the data (`core.procedures.noise`: variance components), until
+they settle.
 
 The noises set the weights of the kinds of evidence (pixels of different cameras,
 readings); estimating them is what makes the fit the maximum-likelihood one.
