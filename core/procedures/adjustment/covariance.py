@@ -235,7 +235,7 @@ class _Scores:
 class JointCovariance:
     """The covariance of every unknown (`matrix`: the blocks' changes, in their own
     units) and what it takes to give a figure its σ with the robust estimate's noise in
-    (`of`)."""
+    (`of`), or the σ of an error vector's length (`totals`)."""
 
     def __init__(self, matrix: np.ndarray, inverse: np.ndarray | None = None,
                  scores: _Scores | None = None,
