@@ -59,7 +59,7 @@ def _ratios(made, figures) -> dict[str, list[float]]:
             axis, spread = figures.axis(key, in_main=in_main)
             gap = -prior_difference(AXIS, written, axis)
             z["axes"] += list(gap / np.sqrt(np.diag(spread)))
-            direction_std, point_std = figures.axis_std(key, in_main=in_main)
+            _, direction_std, point_std = figures.axis_and_std(key, in_main=in_main)
             z["axes' angle and distance"] += [direction_error_deg(axis, written) / direction_std,
                                               position_error_mm(axis, written) / point_std]
     (skew, skew_std), (miss, miss_std) = figures.skew_and_miss()

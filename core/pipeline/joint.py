@@ -263,8 +263,7 @@ def _rig(section: RigSection, figures, solution, stamp) -> RigSection:
 
 def _axis_estimate(figures, key: str, in_main: bool, before: AxisEstimate | None
                    ) -> AxisEstimate:
-    axis, _ = figures.axis(key, in_main=in_main)
-    direction_std_deg, point_std_mm = figures.axis_std(key, in_main=in_main)
+    axis, direction_std_deg, point_std_mm = figures.axis_and_std(key, in_main=in_main)
     return AxisEstimate(axis, direction_std_deg, point_std_mm,
                         before.circles_rms_mm if before is not None else None)
 

@@ -80,15 +80,15 @@ class JointFigures:
         _, covariance = self.figure(change, keys)
         return nominal, covariance
 
-    def axis_std(self, key: str, in_main: bool = False) -> tuple[float, float]:
-        """Axis `key`'s one-sigma in the world or in the main camera's frame: of its
-        direction (deg) and of its position (mm), each the root mean square length of
-        its error across the axis (the sum of two coordinates' variances, widened for
-        that sum's degrees of freedom: `JointCovariance.totals`)."""
-        _, change, keys = self._axis_change(key, in_main)
+    def axis_and_std(self, key: str, in_main: bool = False) -> tuple[Axis, float, float]:
+        """Axis `key` in the world or in the main camera's frame (as `axis` writes it),
+        with its one-sigma of direction (deg) and of position (mm), each the root mean
+        square length of its error across the axis (the sum of two coordinates'
+        variances, widened for that sum's degrees of freedom: `JointCovariance.totals`)."""
+        nominal, change, keys = self._axis_change(key, in_main)
         _, gradient = derivatives(self.state, change, self._present(keys))
         direction, position = self.covariance.totals(gradient, [[0, 1], [2, 3]])
-        return float(np.degrees(np.sqrt(direction))), float(np.sqrt(position))
+        return nominal, float(np.degrees(np.sqrt(direction))), float(np.sqrt(position))
 
     def _axis_change(self, key: str, in_main: bool, moved: bool = False):
         """Axis `key` as written (see `axis`), the function of a state that gives its
