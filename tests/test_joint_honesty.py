@@ -103,6 +103,36 @@ def test_every_sigma_of_the_joint_adjustment_is_honest():
     assert 0.90 <= inside <= 0.99, f"{100 * inside:.0f} % of position coordinates in 2σ"
 
 
+def test_the_offset_sweep_alone_is_honest_though_the_held_tilt_stage_moves():
+    """The offset as the application's wizard makes it: the sweep and its check after the
+    move with the main camera's intrinsics given (true here, held), and no tilt axis. The
+    twin's tilt stage, held at 0 and not read, moves by the readings' noise at every shot
+    (0.003°, about 0.08 px in the image), and this adjustment has no unknown for it: here
+    the model-based σ of the move along the pan axis is about 8 times too small, and of
+    its x 3 times too large (that motion raises the corner noise it estimates). The
+    cluster-robust σ takes the motion in: over 60 seeds the distance's, the move's and
+    the distance left after the move's error over σ have an RMS within 0.8-1.25."""
+    z = defaultdict(list)
+    for seed in range(60):
+        made = projected_set("offset", seed)
+        assembled = assemble(made.imageset, made.frames, made.truth, {"offset"})
+        assert not assembled.has_tilt and not assembled.problem.priors
+        solution = adjust(assembled.problem, assembled.start)
+        figures = JointFigures(assembled, solution.state,
+                               covariance(assembled.problem, solution))
+        real = made.truth.offset.figures
+        value, spread = figures.offset()
+        gap = (value - np.concatenate([[real.distance_mm, real.azimuth_deg],
+                                       real.move_camera_mm])) / np.sqrt(np.diag(spread))
+        z["distance"].append(gap[0])
+        z["move"] += list(gap[2:])
+        value, spread = figures.offset(moved=True)
+        z["after the move"].append((value[0] - made.distance_after_move_mm)
+                                   / np.sqrt(spread[0, 0]))
+    report = {key: round(float(np.sqrt(np.mean(np.square(v)))), 2) for key, v in z.items()}
+    assert all(0.8 < rms < 1.25 for rms in report.values()), report
+
+
 def test_a_later_localization_takes_the_axes_joint_covariance():
     """The axes in main with the main camera's intrinsics, as calibration.yaml keeps them
     (their joint covariance), are one prior of a later localization; its positions come
@@ -177,15 +207,13 @@ def test_the_adjustment_sees_only_what_the_steps_computed_or_took():
     from core.pipeline.context import RunOptions, StepContext
     from core.pipeline.joint import adjust_jointly
     from core.pipeline.step import StepResult
-    from core.twin.rig import default_rig
 
     made = projected_set("offset", 1)
     truth = made.truth
-    pan = default_rig().turntable.pan  # the twin's, in main
     camera = truth.cameras["main"]
-    offset = replace(truth.offset, figures=replace(truth.offset.figures, axis_in_camera=pan),
-                     provenance=Provenance.new("test", simulated=True,
-                                               inputs=(camera.provenance.id,)))
+    offset = replace(truth.offset, provenance=Provenance.new("test", simulated=True,
+                                                             inputs=(camera.provenance.id,)))
+    pan = truth.offset.figures.axis_in_camera  # the twin's, in main
     elsewhere = pan.moved(Pose(np.eye(3), [5.0, 0.0, 0.0]))  # 5 mm off, and sure of it
     other = TurntableSection(axes=AxesInFrame("main", AxisEstimate(elsewhere, 1e-4, 1e-3)),
                              provenance=Provenance.new("another rig", simulated=True))

@@ -173,7 +173,8 @@ def _plan_offset(rig: Rig, options, rng, plan: Plan) -> None:
     azimuth = float(np.degrees(np.arctan2(centre @ x_perp, centre @ z_perp)))
     plan.truth.offset = OffsetFigures(
         distance, azimuth, foot, (abs(distance * np.sin(np.radians(azimuth))),
-                                  abs(distance * np.cos(np.radians(azimuth)))))
+                                  abs(distance * np.cos(np.radians(azimuth)))),
+        axis_in_camera=rig.turntable.pan)  # the camera at zero is the world
 
 
 ALIGNMENT_ERROR_MM = 0.05  # one sigma per axis: how well an operator follows the move
