@@ -21,8 +21,8 @@ Where the repeating part is a large share of S1 and a small one of its sum, the
 detector's deterministic error changes with the board's pose and cancels over the
 sweep: the cluster-robust σ counts it shot by shot, the estimate does not have it.
 
-Run: .venv/bin/python benchmarks/corner_error_pattern.py [--seeds N] (about 40 s a seed
-once joint_accuracy.py has rendered and detected the sets; three minutes a seed before).
+Run: .venv/bin/python benchmarks/corner_error_pattern.py [--seeds N] (about a minute a
+seed once joint_accuracy.py has rendered and detected the sets; three minutes before).
 """
 
 from __future__ import annotations
