@@ -21,7 +21,7 @@ Where the repeating part is a large share of S1 and a small one of its sum, the
 detector's deterministic error changes with the board's pose and cancels over the
 sweep: the cluster-robust σ counts it shot by shot, the estimate does not have it.
 
-Run: .venv/bin/python benchmarks/corner_error_pattern.py [--seeds N] (about a minute a
+Run: .venv/bin/python benchmarks/corner_error_pattern.py [--seeds N] (about 30 s a
 seed once joint_accuracy.py has rendered and detected the sets; three minutes before).
 """
 
@@ -38,51 +38,38 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from joint_accuracy import calibrated, full_set  # noqa: E402
+from joint_accuracy import calibrated, full_set, true_pixels  # noqa: E402
 
 from core.formats.imageset import load_imageset  # noqa: E402
-from core.geometry.kinematics import Pose  # noqa: E402
 from core.procedures.adjustment.assembly import PAN, TILT, assemble  # noqa: E402
-from core.procedures.adjustment.covariance import JointCovariance, derivatives  # noqa: E402
+from core.procedures.adjustment.covariance import JointCovariance  # noqa: E402
 from core.procedures.adjustment.figures import JointFigures  # noqa: E402
-from core.procedures.adjustment.parameters import AXIS  # noqa: E402
-from core.procedures.adjustment.problem import JointProblem, prior_difference  # noqa: E402
+from core.procedures.adjustment.problem import JointProblem  # noqa: E402
 from core.procedures.adjustment.solver import adjust, inverse_information  # noqa: E402
 from core.twin.truth import load_truth  # noqa: E402
 
 
-def figure_functions(figures: JointFigures) -> list[tuple[str, object, list[str]]]:
+def figure_functions(figures: JointFigures) -> list[tuple[list[str], object, list[str]]]:
     """(label of each coordinate, function of a state, the blocks it depends on) of the
     axes' directions across them (in aux1 and in main) and of the offset."""
     out = []
     for key, name in ((PAN, "pan"), (TILT, "tilt")):
         for in_main in (False, True):
-            def written(state, key=key, in_main=in_main):
-                axis = state[key]
-                return axis.moved(figures.main_in_world(state).inverse()) if in_main else axis
-
-            nominal = written(figures.state).normalized()
-            keys = [key] + (figures.main_keys() if in_main else [])
+            _, change, keys = figures.axis_change(key, in_main)
             where = "main" if in_main else "aux1"
             out.append(([f"{name} direction in {where} ({k})" for k in (1, 2)],
-                        lambda s, w=written, n=nominal: prior_difference(AXIS, w(s), n)[:2],
-                        keys))
-    for moved in (False, True):
-        def offset(state, moved=moved):
-            move = state[PAN].moved(figures.main_in_world(state, moved).inverse()).foot(
-                np.zeros(3))
-            return np.concatenate([[np.linalg.norm(move)], move])[:1 if moved else 4]
-
-        labels = ["distance after the move"] if moved else \
-            ["offset distance"] + [f"offset move {a}" for a in "xyz"]
-        out.append((labels, offset, [PAN] + figures.main_keys(moved)))
+                        lambda s, change=change: change(s)[:2], keys))
+    out.append((["offset distance"] + [f"offset move {a}" for a in "xyz"],
+                lambda s: figures.offset_at(s)[[0, 2, 3, 4]], figures.offset_keys()))
+    out.append((["distance after the move"], lambda s: figures.offset_at(s, moved=True)[:1],
+                figures.offset_keys(moved=True)))
     return out
 
 
 def shot_contributions(folder: Path) -> dict[str, dict[str, float]]:
     """{figure coordinate: {shot (its first image): u_c}} for one seed's set."""
     truth = load_truth(folder).calibration
-    poses = {f["image"]: f["board_in_camera"] for f in truth.extra["frames"]}
+    frames = {f["image"]: f for f in truth.extra["frames"]}
     report = calibrated(folder, sequential=False)
     used = [pair for result in report.steps.values() for pair in result.used]
     computed = {s.address for result in report.steps.values() for s in result.sections}
@@ -93,11 +80,10 @@ def shot_contributions(folder: Path) -> dict[str, dict[str, float]]:
     state = solution.state
     true_points = []
     for observation in problem.observations:
-        if "chessboard" in observation.noise_group and observation.image in poses:
-            pose = poses[observation.image]
-            model = truth.cameras[observation.camera.split(" ", 1)[1]].model
-            observation = replace(observation, points_px=model.project(
-                Pose(pose["R"], pose["t"]).apply(observation.object_points)))
+        if "chessboard" in observation.noise_group and observation.image in frames:
+            observation = replace(observation, points_px=true_pixels(
+                truth, frames[observation.image], observation.camera.split(" ", 1)[1],
+                observation.object_points))
         true_points.append(observation)
     exact = JointProblem(true_points, problem.priors, problem.readings)
     noise = solution.noise_px, solution.reading_noise_deg
@@ -114,8 +100,7 @@ def shot_contributions(folder: Path) -> dict[str, dict[str, float]]:
     figures = JointFigures(assembled, state, JointCovariance.model_based(solution.information))
     out = {}
     for labels, function, keys in figure_functions(figures):
-        _, gradient = derivatives(state, function, [k for k in keys if k in state])
-        for label, row in zip(labels, gradient, strict=True):
+        for label, row in zip(labels, figures.gradient(function, keys), strict=True):
             carried = (found.jacobian @ (inverse @ row)) * errors
             per = np.bincount(cluster[on], weights=carried[on], minlength=max(first_image) + 1)
             out[label] = {first_image[c]: per[c] for c in first_image}
@@ -126,6 +111,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10, help="how many seeds (default 10)")
     args = parser.parse_args()
+    if args.seeds < 2:
+        parser.error("--seeds: at least 2 (the part that repeats is found across seeds)")
     by_figure = defaultdict(list)
     for seed in range(1, args.seeds + 1):
         for label, shots in shot_contributions(full_set(seed)).items():

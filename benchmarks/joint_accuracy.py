@@ -49,6 +49,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from core.calibration.document import Calibration  # noqa: E402
 from core.formats.imageset import load_imageset  # noqa: E402
+from core.geometry.kinematics import Pose  # noqa: E402
 from core.geometry.rotations import rotation_vector  # noqa: E402
 from core.jobs import run_job  # noqa: E402
 from core.pipeline.batch import run_batch  # noqa: E402
@@ -67,7 +68,6 @@ def true_corners(sigma_px: float):
     projections plus white noise of `sigma_px` (seeded by the set's and the image's
     names: the seeds' sets name their images alike)."""
     import core.pipeline.frames as frames
-    from core.geometry.kinematics import Pose
 
     detect_files, truths = frames.detect_files, {}
 
@@ -84,10 +84,8 @@ def true_corners(sigma_px: float):
                                   cameras)
             truth, poses, cameras = truths[folder]
             if detection.found and target.kind == "chessboard" and image in poses:
-                pose = Pose(poses[image]["board_in_camera"]["R"],
-                            poses[image]["board_in_camera"]["t"])
-                uv = truth.cameras[cameras[image]].model.project(
-                    pose.apply(target.object_points()[detection.ids]))
+                uv = true_pixels(truth, poses[image], cameras[image],
+                                 target.object_points()[detection.ids])
                 rng = np.random.default_rng(list(f"{folder.name}/{image}".encode()))
                 detection = replace(detection, points_px=uv + rng.normal(0, sigma_px, uv.shape))
             out.append(detection)
@@ -98,6 +96,15 @@ def true_corners(sigma_px: float):
         yield
     finally:
         frames.detect_files = detect_files
+
+
+def true_pixels(truth: Calibration, frame: dict, camera: str, points: np.ndarray
+                ) -> np.ndarray:
+    """The true projections (N, 2, px) of a target's `points` (N, 3, mm) in one image:
+    `frame` its entry of the twin's truth (the board's pose in the camera), through
+    camera `camera`'s true intrinsics."""
+    pose = frame["board_in_camera"]
+    return truth.cameras[camera].model.project(Pose(pose["R"], pose["t"]).apply(points))
 
 
 def full_set(seed: int) -> Path:

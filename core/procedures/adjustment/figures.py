@@ -40,6 +40,11 @@ class JointFigures:
         """`function(state)` (an array) and its covariance over the blocks `keys`."""
         return propagated(self.state, self.covariance, function, self._present(keys))
 
+    def gradient(self, function, keys: list[str]) -> np.ndarray:
+        """`function(state)`'s derivatives with respect to every unknown (figures,
+        unknowns), over the blocks `keys` it depends on."""
+        return derivatives(self.state, function, self._present(keys))[1]
+
     def _present(self, keys: list[str]) -> list[str]:
         """The blocks of `keys` that the state has and does not hold at their values."""
         return [k for k in keys if k in self.state and self.state.sizes[k]]
@@ -76,7 +81,7 @@ class JointFigures:
              ) -> tuple[Axis, np.ndarray]:
         """Axis `key` in the world, or in the main camera's frame (after the move when
         `moved`), with its covariance (see the module)."""
-        nominal, change, keys = self._axis_change(key, in_main, moved)
+        nominal, change, keys = self.axis_change(key, in_main, moved)
         _, covariance = self.figure(change, keys)
         return nominal, covariance
 
@@ -85,12 +90,12 @@ class JointFigures:
         with its one-sigma of direction (deg) and of position (mm), each the root mean
         square length of its error across the axis (the sum of two coordinates'
         variances, widened for that sum's degrees of freedom: `JointCovariance.totals`)."""
-        nominal, change, keys = self._axis_change(key, in_main)
-        _, gradient = derivatives(self.state, change, self._present(keys))
-        direction, position = self.covariance.totals(gradient, [[0, 1], [2, 3]])
+        nominal, change, keys = self.axis_change(key, in_main)
+        direction, position = self.covariance.totals(self.gradient(change, keys),
+                                                     [[0, 1], [2, 3]])
         return nominal, float(np.degrees(np.sqrt(direction))), float(np.sqrt(position))
 
-    def _axis_change(self, key: str, in_main: bool, moved: bool = False):
+    def axis_change(self, key: str, in_main: bool, moved: bool = False):
         """Axis `key` as written (see `axis`), the function of a state that gives its
         change from it (the module's four coordinates), and the blocks it depends on."""
 
@@ -117,13 +122,17 @@ class JointFigures:
         """(distance mm, azimuth deg, move of the optical centre onto the pan axis in the
         camera's frame (3) mm) and their covariance (5 x 5), before the move or after
         it."""
+        return self.figure(lambda state: self.offset_at(state, moved), self.offset_keys(moved))
 
-        def figures(state: State) -> np.ndarray:
-            axis = state[PAN].moved(self.main_in_world(state, moved).inverse())
-            move = axis.foot(np.zeros(3))
-            return np.concatenate([[np.linalg.norm(move), azimuth_deg(axis)], move])
+    def offset_at(self, state: State, moved: bool = False) -> np.ndarray:
+        """The offset's figures (as `offset` gives them) at `state`."""
+        axis = state[PAN].moved(self.main_in_world(state, moved).inverse())
+        move = axis.foot(np.zeros(3))
+        return np.concatenate([[np.linalg.norm(move), azimuth_deg(axis)], move])
 
-        return self.figure(figures, [PAN] + self.main_keys(moved))
+    def offset_keys(self, moved: bool = False) -> list[str]:
+        """The blocks the offset's figures depend on."""
+        return [PAN] + self.main_keys(moved)
 
     # --- positions ---------------------------------------------------------------------
 
