@@ -122,7 +122,7 @@ def plain_opencv_corners(image: np.ndarray) -> np.ndarray | None:
 
 def rotvis_corners(image: np.ndarray) -> np.ndarray | None:
     try:
-        points, _ = detect_target(image, CHESSBOARD)
+        points, _, _ = detect_target(image, CHESSBOARD)
     except NotFound:
         return None
     return points
@@ -239,7 +239,7 @@ def circle_bias(renderer: Renderer) -> None:
             row = f"{distance:11.0f}{tilt:7.0f}{dot_px:8.1f}"
             image = renderer.render(CIRCLES, R, t, blur_sigma_px=BIAS_BLUR_PX)
             try:
-                found, _ = detect_target(image, CIRCLES)
+                found, _, _ = detect_target(image, CIRCLES)
             except NotFound:
                 print(f"{row}{'not found':>16s}{rms_max(bias)}")
                 continue

@@ -62,7 +62,7 @@ def test_live_points_are_near_the_measured_ones():
     camera = TwinHandheldCamera("aux1", "board")
     image = camera.grab().image
     rough, ids = detect_live(image, camera.target)
-    fine, fine_ids = detect_target(image, camera.target)
+    fine, fine_ids, _ = detect_target(image, camera.target)
     assert np.array_equal(ids, fine_ids)
     assert np.max(np.linalg.norm(rough - fine, axis=1)) < 2.0
     with pytest.raises(NotFound):

@@ -171,7 +171,7 @@ def test_corners_of_a_turning_view_are_unbiased():
         translation = turn.T @ (position + np.array([40.0, 0.0, 0.0])) - rotation @ centre
         image = renderer.render(board, rotation, translation, blur_sigma_px=0.6)
         truth = SMALL.project(board.object_points() @ rotation.T + translation)
-        found, ids = detect_target(image, board)
+        found, ids, _ = detect_target(image, board)
         error = found - truth[ids]
         squares.append(np.mean(error ** 2))
         spread = truth[ids] - truth[ids].mean(axis=0)
@@ -193,3 +193,30 @@ def test_a_board_of_another_size_is_named_at_once(tmp_path):
     for declared, shown in (((9, 6), "11x8"), ((9, 12), "8x11")):
         with pytest.raises(NotFound, match=f"the one in view shows {shown} inner corners"):
             detect_target(gray, Target("chessboard", declared, 20.0))
+
+
+def test_a_corner_under_glare_is_kept_and_marked_as_found_less_well():
+    """A highlight saturating one corner (its saddle fit is no saddle there) neither loses
+    the view nor moves the other corners: that corner is refined by the fallbacks and its
+    sigma scale says it was found less well; the clean corners' is 1. Before the
+    fallbacks the view was lost ("1 of the 54 corners are not where two edges cross")."""
+    from core.detection.points import detect_target
+
+    board = Target("chessboard", (9, 6), 20.0)
+    rng = np.random.default_rng(5)
+    rotation, _ = cv2.Rodrigues(np.array([0.25, -0.2, 0.05]))
+    translation = np.array([0.0, 0.0, 600.0]) - rotation @ board.object_points().mean(axis=0)
+    image = Renderer(SMALL, supersample=2).render(board, rotation, translation,
+                                                  blur_sigma_px=0.8, noise_std=1.0, rng=rng)
+    truth = SMALL.project(board.object_points() @ rotation.T + translation)
+    clean = detect_target(image, board)
+    assert np.all(clean.sigma_scale == 1.0)
+    glared = 20
+    v, u = np.mgrid[0:image.shape[0], 0:image.shape[1]]
+    spot = 600 * np.exp(-((u - truth[glared, 0]) ** 2 + (v - truth[glared, 1]) ** 2) / 18)
+    found = detect_target(np.clip(image + spot, 0, 255).astype(np.uint8), board)
+    assert np.array_equal(found.ids, clean.ids)
+    error = np.linalg.norm(found.points_px - truth[found.ids], axis=1)
+    others = found.ids != glared
+    assert found.sigma_scale[~others][0] > 2.0 and error[~others][0] < 1.0
+    assert np.all(found.sigma_scale[others] == 1.0) and error[others].max() < 0.05

@@ -43,7 +43,7 @@ def _rendered(text: str, width_mm: float, height_mm: float) -> np.ndarray:
 def test_the_printed_sheet_is_detected_at_its_scale(target):
     page = sheet(target)
     gray = _rendered(svg(page), page.width_mm, page.height_mm)
-    points, ids = detect_target(gray, target)
+    points, ids, _ = detect_target(gray, target)
     assert len(ids) == target.point_count
     first, second = points[list(ids).index(0)], points[list(ids).index(1)]
     spacing_px = np.linalg.norm(second - first)
@@ -97,7 +97,7 @@ def test_the_pdf_drawing_is_detected_at_its_scale():
     painter.end()
     gray = np.frombuffer(image.constBits(), np.uint8).reshape(
         image.height(), image.bytesPerLine())[:, :image.width()].copy()
-    points, ids = detect_target(gray, target)
+    points, ids, _ = detect_target(gray, target)
     assert len(ids) == 49
     spacing = np.linalg.norm(points[list(ids).index(1)] - points[list(ids).index(0)])
     assert spacing == pytest.approx(15.0 * PIXELS_PER_MM, rel=0.01)

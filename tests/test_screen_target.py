@@ -24,7 +24,7 @@ def test_the_drawn_target_is_detected_at_its_whole_pixels(kind, grid):
     shown = fit_to_screen(kind, grid, FULL_HD, SEED_PITCH_MM)
     image = shown.image()
     assert image.shape == (1080, 1920) and image.dtype == np.uint8
-    points, ids = detect_target(image, shown.target)
+    points, ids, _ = detect_target(image, shown.target)
     assert len(ids) == shown.target.point_count
     assert np.abs(points - shown.points_px()[ids]).max() < 0.05  # where the layout says
     first, second = points[list(ids).index(0)], points[list(ids).index(1)]
@@ -156,7 +156,7 @@ def test_the_dialog_gives_the_entry_and_shows_it_full_screen(dialog, qtbot):
     grabbed = _grey(window)
     assert grabbed.shape == (height, width)
     assert np.array_equal(grabbed, expected.image())  # 1:1, nothing scaled
-    points, ids = detect_target(grabbed, target)
+    points, ids, _ = detect_target(grabbed, target)
     assert len(ids) == 88
     spacing = np.linalg.norm(points[1] - points[0])
     assert spacing == pytest.approx(expected.spacing_px, abs=0.02)

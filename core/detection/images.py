@@ -27,7 +27,11 @@ from core.workers import usable_cpus, worker_pool
 
 @dataclass(frozen=True, eq=False)
 class Detection:
-    """What one image gave. `points_px` (N, 2) and `ids` (N,) index target.object_points()."""
+    """What one image gave. `points_px` (N, 2) and `ids` (N,) index target.object_points();
+    `sigma_scale` (N,): each point's position error over that of a cleanly found point of
+    its image (1 for those, more for the corners the refinement found less well:
+    core.detection.refinement), None where every point counts as clean (a Detection made
+    without it)."""
 
     image: str
     found: bool
@@ -38,6 +42,11 @@ class Detection:
     cached: bool = False
     digest: str = ""  # SHA-256 of the file's bytes (empty when it could not be read)
     cache_note: str = ""  # why its cache entry was not taken, when it was there but wrong
+    sigma_scale: np.ndarray | None = None
+
+    def point_sigma_scale(self) -> np.ndarray:
+        """`sigma_scale`, with 1 for every point where it is None (N,)."""
+        return np.ones(len(self.ids)) if self.sigma_scale is None else self.sigma_scale
 
 
 # Pillow's names of the formats OpenCV decodes whose header Pillow reads (the others,
@@ -178,7 +187,9 @@ class DetectionCache:
             return Detection(image=image, found=bool(doc["found"]), reason=reason,
                              image_size=tuple(doc["image_size"]),
                              points_px=np.array(doc["points_px"], float).reshape(-1, 2),
-                             ids=np.array(doc["ids"], int), cached=True, digest=digest)
+                             ids=np.array(doc["ids"], int), cached=True, digest=digest,
+                             sigma_scale=np.array(doc["sigma_scale"], float)
+                             if doc.get("sigma_scale") is not None else None)
         except (ValueError, KeyError, TypeError, AttributeError):
             raise BadCacheEntry(path) from None
 
@@ -187,7 +198,9 @@ class DetectionCache:
         doc = {"found": detection.found, "reason": detection.reason,
                **({"reason_says": says} if says else {}),
                "image_size": list(detection.image_size),
-               "points_px": detection.points_px.tolist(), "ids": detection.ids.tolist()}
+               "points_px": detection.points_px.tolist(), "ids": detection.ids.tolist(),
+               "sigma_scale": None if detection.sigma_scale is None
+               else detection.sigma_scale.tolist()}
         doc["checksum"] = self._checksum(json.loads(json.dumps(doc)), digest, target)
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
@@ -241,8 +254,9 @@ def detect_file(path: str | os.PathLike, target: Target, cache_folder: str | Non
         return Detection(label, False, exc.reason, digest=digest, cache_note=note)
     size = (gray.shape[1], gray.shape[0])
     try:
-        points, ids = detect_target(gray, target)
-        result = Detection(label, True, "", size, points, ids, digest=digest, cache_note=note)
+        points, ids, scale = detect_target(gray, target)
+        result = Detection(label, True, "", size, points, ids, digest=digest, cache_note=note,
+                           sigma_scale=scale)
     except NotFound as exc:
         result = Detection(label, False, exc.reason, size, digest=digest, cache_note=note)
     if cache:

@@ -3,10 +3,10 @@ accuracy.
 
 Strategy: find the target on a reduced copy (large images only; detection cost grows
 with the pixel count, accuracy does not need it), then refine every point at full
-resolution (corners as saddle points of the smoothed image, dots by a grey-level
-centroid), then check the result (points distinct, the grid locally regular, no point
-dragged off by the refinement). If the reduced copy fails, the full image is tried
-before giving up.
+resolution (corners as saddle points of the smoothed image, with fallbacks where that
+is not clean, each corner with how well it was found: core.detection.refinement; dots
+by a grey-level centroid), then check the result (points distinct, the grid locally
+regular). If the reduced copy fails, the full image is tried before giving up.
 `NotFound` says why when the target is not found.
 
 Points are in pixels with the origin at the centre of the top-left pixel (OpenCV).
@@ -15,20 +15,19 @@ Points are in pixels with the origin at the centre of the top-left pixel (OpenCV
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
+from core.detection.refinement import refine_corners
 from core.geometry.targets import Target
 from core.messages import say
 
-DETECTOR_VERSION = 4  # bump when a change alters detections, to invalidate caches
+DETECTOR_VERSION = 5  # bump when a change alters detections, to invalidate caches
 DETECT_LONG_SIDE_PX = 1000  # the reduced copy's long side, roughly
 LIVE_LONG_SIDE_PX = 640  # the live view's reduced copy
 MIN_CHARUCO_CORNERS = 6
 SMOOTHING_PER_SPACING = 0.06  # Gaussian sigma before corner refinement, per px of square
-SADDLE_WEIGHT_PER_HALF = 0.35  # the saddle fit's Gaussian weight: its sigma over the window's half
-SADDLE_ITERATIONS = 20  # of the corners' saddle fit; 3 to 6 are usual
-SADDLE_TOLERANCE_PX = 1e-4  # the saddle fit stops when a step is shorter
 # A circle grid is searched among at most this many blobs a dot, and this many more: the
 # photographs of ../shared/data give at most 1.4 a dot (the relaxed detector on the sony
 # asymmetric grid), a noise image 10439 on 1224 x 1025 px, over which OpenCV's grid search
@@ -51,8 +50,19 @@ class NotFound(Exception):
         return self.args[0] if self.args else ""
 
 
-def detect_target(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndarray]:
-    """Points (N, 2) px and their ids (N,) of `target` in a greyscale image; raise NotFound."""
+class FoundPoints(NamedTuple):
+    """A target's points in one image: `points_px` (N, 2), their `ids` (N,) into
+    target.object_points(), and `sigma_scale` (N,): each point's position error over
+    that of a cleanly found point of its image (1 for those, more for a corner the
+    refinement found less well: core.detection.refinement)."""
+
+    points_px: np.ndarray
+    ids: np.ndarray
+    sigma_scale: np.ndarray
+
+
+def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
+    """`target`'s points in a greyscale image; raise NotFound."""
     import cv2
 
     height, width = gray.shape
@@ -68,11 +78,12 @@ def detect_target(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndar
             failure = exc.reason
             continue
         start = (points + 0.5) * f - 0.5  # pixel centres of the reduced copy, in full pixels
-        refined = _refine(gray, start, ids, target)
-        _check(start, refined, ids, target, f)
+        refined, scale = _refine(gray, start, ids, target, f)
+        _check(refined, ids, target)
         if target.kind == "chessboard" and _turned_over(gray, refined, target):
-            refined = refined[::-1].copy()  # the same corners, numbered from the other end
-        return refined, ids
+            # the same corners, numbered from the other end
+            refined, scale = refined[::-1].copy(), scale[::-1].copy()
+        return FoundPoints(refined, ids, scale)
     raise NotFound(failure)
 
 
@@ -239,80 +250,23 @@ def _pixels_per_mm(points: np.ndarray, ids: np.ndarray, target: Target) -> np.nd
     return scale
 
 
-def _refine(gray: np.ndarray, start: np.ndarray, ids: np.ndarray, target: Target) -> np.ndarray:
+def _refine(gray: np.ndarray, start: np.ndarray, ids: np.ndarray, target: Target,
+            factor: int) -> tuple[np.ndarray, np.ndarray]:
+    """The points refined at full resolution from `start` (N, 2) px, found on a copy
+    reduced `factor` times, and each one's sigma scale (N,) (`FoundPoints`)."""
     scale = _pixels_per_mm(start, ids, target)
     spacing = scale.min() * target.spacing_mm
     if target.kind in ("circles", "acircles"):
-        return _refine_dots(gray, start, scale * target.dot_diameter_mm)
+        return _refine_dots(gray, start, scale * target.dot_diameter_mm), np.ones(len(start))
     if target.kind == "charuco":
         clear = 0.5 * (target.spacing_mm - target.marker_mm) / target.spacing_mm
         half = max(2, int(0.8 * clear * spacing))
     else:
         half = int(min(max(2, 0.2 * spacing), 15))
     sigma = float(np.clip(SMOOTHING_PER_SPACING * spacing, 0.8, 2.0))
-    return _refine_saddles(gray, start, half, sigma)
-
-
-def _refine_saddles(gray: np.ndarray, start: np.ndarray, half: int,
-                    sigma: float) -> np.ndarray:
-    """Corners (N, 2) px as the saddle points of the image smoothed by a Gaussian of
-    `sigma` px, each from a weighted quadratic fit over a window of `half` px around it.
-
-    A corner of a chessboard seen in perspective is where two straight edges cross:
-    the image is symmetric under a half turn about it, and so is the smoothed image,
-    whose saddle point it therefore is exactly. The fit samples the window at points
-    symmetric about the current estimate (bilinear interpolation) and moves to the
-    saddle of the quadratic; repeated, this stops where the window is symmetric about
-    the corner. cornerSubPix, which rotvis used before, is biased on the twin's renders
-    by where the corner falls among the pixels and by the view's obliquity (0.011 px
-    RMS on noise-free renders of the offset sweep, and a roll of the pattern growing
-    with the pan angle, which tilted the fitted axis by its own sigma); the saddle fit
-    leaves 0.003 px and no roll. What is left grows with the obliquity (0.002 px face-on,
-    0.007 px at 40 degrees on the twin's sharp renders) and with where the corner falls
-    among the pixels: sampling a sharp edge aliases (on renders blurred by 0.6 px before
-    the pixels, as the twin's are, 0.002 px RMS). NotFound when a point's fit is
-    not a saddle (once in 3261 twin images, a start 3 px off at the board's outer corner,
-    and never on the photographs of ../shared/data);
-    `_check` rejects a point dragged off by the refinement.
-    """
-    import cv2
-
-    pad = half + int(3 * sigma) + 3
-    (u0, v0), (u1, v1) = (np.floor(start.min(axis=0)).astype(int) - pad,
-                          np.ceil(start.max(axis=0)).astype(int) + pad)
-    u0, v0 = max(u0, 0), max(v0, 0)
-    region = cv2.GaussianBlur(gray[v0:v1, u0:u1].astype(np.float32), (0, 0), sigma)
-    height, width = region.shape
-    dy, dx = (a.ravel() for a in np.mgrid[-half:half + 1, -half:half + 1].astype(float))
-    weight = np.exp(-(dx ** 2 + dy ** 2) / (2 * (SADDLE_WEIGHT_PER_HALF * half) ** 2))
-    design = np.column_stack([dx * dx, dx * dy, dy * dy, dx, dy, np.ones_like(dx)])
-    fit = np.linalg.solve(design.T @ (design * weight[:, None]), (design * weight[:, None]).T)
-    corners = start - [u0, v0]
-    active = np.ones(len(corners), bool)
-    for _ in range(SADDLE_ITERATIONS):
-        q = corners[active]
-        base = np.floor(q).astype(int)
-        fx, fy = (q - base)[:, :1], (q - base)[:, 1:]
-        cols = np.clip(base[:, :1] + dx.astype(int), 0, width - 2)
-        rows = np.clip(base[:, 1:] + dy.astype(int), 0, height - 2)
-        samples = ((1 - fx) * (1 - fy) * region[rows, cols] + fx * (1 - fy) * region[rows, cols + 1]
-                   + (1 - fx) * fy * region[rows + 1, cols] + fx * fy * region[rows + 1, cols + 1])
-        a, b, c, d, e, _ = (samples @ fit.T).T
-        det = 4 * a * c - b * b
-        saddle = det < 0
-        step = np.column_stack([b * e - 2 * c * d, b * d - 2 * a * e]) / np.where(
-            saddle, det, -1.0)[:, None]
-        step = np.clip(step, -half, half)
-        moving = np.flatnonzero(active)
-        if not saddle.all():
-            raise NotFound(say("{count} of the {total} corners are not where two edges cross "
-                               "(glare, a smudge or a wrong grid size?)",
-                               count=int(np.count_nonzero(~saddle)), total=len(start)))
-        corners[moving] += step
-        active[moving[np.abs(step).max(axis=1) < SADDLE_TOLERANCE_PX]] = False
-        if not active.any():
-            break
-    return corners + [u0, v0]
+    most_move = max(2.0 * factor, 0.3 * spacing)  # how far the finder's corners can be off
+    refined = refine_corners(gray, start, half, sigma, spacing, most_move)
+    return refined.points_px, refined.sigma_scale
 
 
 def _refine_dots(gray: np.ndarray, start: np.ndarray, diameter_px: np.ndarray) -> np.ndarray:
@@ -354,17 +308,13 @@ def _refine_dots(gray: np.ndarray, start: np.ndarray, diameter_px: np.ndarray) -
     return refined
 
 
-def _check(start: np.ndarray, refined: np.ndarray, ids: np.ndarray, target: Target,
-           factor: int) -> None:
-    """Reject results that a wrong refinement or a wrong grid would give."""
+def _check(refined: np.ndarray, ids: np.ndarray, target: Target) -> None:
+    """Reject results that a wrong grid would give (the refinement moves no corner
+    further than the finder can be off: core.detection.refinement)."""
     spacing = _pixels_per_mm(refined, ids, target).min() * target.spacing_mm
     if spacing < 2.0:
         raise NotFound(say("points closer than 2 px ({spacing_px:.1f} px): the target is too "
                            "small", spacing_px=float(spacing)))
-    moved = np.linalg.norm(refined - start, axis=1)
-    if moved.max() > max(2.0 * factor, 0.3 * spacing):
-        raise NotFound(say("refinement moved a point by {moved_px:.1f} px: unstable detection",
-                           moved_px=float(moved.max())))
     if target.kind == "charuco":
         return
     cols, rows = target.pattern_size

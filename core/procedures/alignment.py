@@ -61,7 +61,7 @@ def align(turntable, pan_axis: str, stage, stage_axes: dict[str, str], camera,
             time.sleep(settle_s)
             reading = turntable.position(pan_axis)
             try:
-                points, ids = detect_target(camera.grab().image, target)
+                points, ids, _ = detect_target(camera.grab().image, target)
             except NotFound:
                 continue  # out of view at this angle: the other frames still measure
             views.append(OffsetView(f"step {step} frame {k}", reading, ids, points))

@@ -229,7 +229,7 @@ class CapturePage(QtWidgets.QWizardPage):
                              QtGui.QImage.Format_Grayscale8).copy()
         self.in_view = False
         try:
-            points, _ = detect_target(image, self.target())
+            points, _, _ = detect_target(image, self.target())
             self.in_view = True
             found = self.tr("the target is in view ({dots} dots)").format(dots=len(points))
             rgb = shown.convertToFormat(QtGui.QImage.Format_RGB32)

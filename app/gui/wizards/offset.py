@@ -305,7 +305,7 @@ def board_seen_now(devices, model, target):
 
     try:
         image = devices.camera(CAMERA, BOARD).grab().image
-        points, ids = detect_target(image, target)
+        points, ids, _ = detect_target(image, target)
     except (NotFound, RotvisError):
         return None
     return board_pose(model, target, ids, points)
