@@ -220,3 +220,49 @@ def test_a_corner_under_glare_is_kept_and_marked_as_found_less_well():
     others = found.ids != glared
     assert found.sigma_scale[~others][0] > 2.0 and error[~others][0] < 1.0
     assert np.all(found.sigma_scale[others] == 1.0) and error[others].max() < 0.05
+
+
+@pytest.mark.parametrize("sequential", [False, True], ids=["joint", "sequential"])
+def test_glare_on_corners_loses_no_view_and_moves_no_intrinsics(rendered, tmp_path,
+                                                                 sequential):
+    """The twin's 15 intrinsics views with highlights on 4 random corners of each: every
+    view is kept, and the intrinsics are as good as on the clean set (within 0.1 px in
+    fx, fy and 0.3 px in cx, cy of the truth; the clean set: 0.009, 0.007, 0.014, 0.079):
+    the intrinsics step leaves the poorly found corners out of its fit, the joint
+    adjustment weighs them by their sigma scale. Seen on this set before: 8 views kept
+    (the others lost, "N of the 88 corners are not where two edges cross"); every corner
+    kept at full weight: 0.84 px off in fx, 1.85 px in cx (joint), 4.6 and 9.2 px
+    (intrinsics step alone)."""
+    import yaml
+
+    from app.cli.main import main
+    from core.geometry.camera import CameraModel
+    from tests.conftest import copied
+
+    folder = copied(rendered("intrinsics", 2), tmp_path)
+    truth = yaml.safe_load((folder / "truth.yaml").read_text())
+    true = truth["cameras"]["main"]
+    model = CameraModel(np.array(true["camera_matrix"]), np.array(true["dist_coeffs"]),
+                        tuple(true["image_size"]))
+    board = Target("chessboard", (11, 8), 15.0)
+    rng = np.random.default_rng(1)
+    for frame in truth["frames"]:
+        pose = frame["board_in_camera"]
+        uv = model.project(board.object_points() @ np.array(pose["R"]).T + pose["t"])
+        gray = cv2.imread(str(folder / frame["image"]), cv2.IMREAD_GRAYSCALE).astype(float)
+        v, u = np.mgrid[0:gray.shape[0], 0:gray.shape[1]]
+        for k in rng.choice(len(uv), 4, replace=False):
+            off, size = rng.uniform(-2.5, 2.5, 2), rng.uniform(2, 3.5)
+            height = rng.uniform(300, 800)
+            gray += height * np.exp(-((u - uv[k, 0] - off[0]) ** 2
+                                      + (v - uv[k, 1] - off[1]) ** 2) / (2 * size ** 2))
+        cv2.imwrite(str(folder / frame["image"]), np.clip(gray, 0, 255).astype(np.uint8))
+    out = tmp_path / "calibration.yaml"
+    options = ["--sequential"] if sequential else []
+    assert main(["intrinsics", str(folder / "imageset.yaml"), "-o", str(out), "-q",
+                 "--no-cache", *options]) == 0
+    camera = yaml.safe_load(out.read_text())["cameras"]["main"]
+    assert camera["views_used"] == 15
+    k, k_true = np.array(camera["camera_matrix"]), np.array(true["camera_matrix"])
+    assert abs(k[0, 0] - k_true[0, 0]) < 0.1 and abs(k[1, 1] - k_true[1, 1]) < 0.1
+    assert abs(k[0, 2] - k_true[0, 2]) < 0.3 and abs(k[1, 2] - k_true[1, 2]) < 0.3

@@ -9,12 +9,19 @@ with their errors, and a coverage map of where in the image the points fell.
 Outliers are removed one at a time, worst first, while a view's RMS exceeds both
 `reject_factor` times the median view RMS and `reject_floor_px`; one bad view
 inflates every other view's error, so it is never judged by a single pass.
+
+OpenCV's solver weighs every point alike. A corner that the detector found less well
+than its view's clean corners (`Detection.sigma_scale` over POOR_POINT_SCALE: glare,
+a code dot, a blurred or cut square) is left out of this fit on its own, rather than
+given full weight or losing its view: at a scale s it would carry 1/s^2 of a clean
+corner's weight in a weighted fit, so little is lost, and the joint adjustment, which
+has per-point weights, takes it back weighed.
 """
 
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -25,6 +32,8 @@ from core.geometry.targets import Target
 from core.messages import say
 
 MODELS = {"standard": 5, "rational": 8}  # distortion model -> coefficients
+POOR_POINT_SCALE = 2.0  # a corner's sigma scale over which it is left out of this fit
+LEAST_POINTS_KEPT = 6  # a view keeps all its points rather than fewer than this many
 DIST_NAMES = ("k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6")
 
 
@@ -89,6 +98,14 @@ def calibrate_intrinsics(detections: list[tuple[Detection, Target]],
     if not views:
         raise DegenerateGeometry("the target was found in none of the images",
                                  f"camera {camera_name}")
+    trusted = [_trusted_points(d) for d, _ in views]
+    poor = [(len(d.ids) - len(k.ids)) for (d, _), k in zip(views, trusted, strict=True)]
+    if sum(poor):
+        warnings.append(say("{count} corner(s) in {views} view(s) found less well than "
+                            "their view's others (glare, a code dot, blur?) are left out "
+                            "of the intrinsics fit, their views kept", count=sum(poor),
+                            views=sum(1 for n in poor if n)))
+    views = [(k, t) for k, (_, t) in zip(trusted, views, strict=True)]
     sizes = Counter(d.image_size for d, _ in views)
     image_size = sizes.most_common(1)[0][0]
     if len(sizes) > 1:
@@ -136,6 +153,17 @@ def calibrate_intrinsics(detections: list[tuple[Detection, Target]],
         coverage=coverage([v.points_px for v, _ in views], image_size, options.coverage_grid),
         warnings=warnings,
     )
+
+
+def _trusted_points(detection: Detection) -> Detection:
+    """`detection` without its points of a sigma scale over POOR_POINT_SCALE, unless
+    fewer than LEAST_POINTS_KEPT would be left (then whole: the outlier rejection
+    judges the view)."""
+    keep = detection.point_sigma_scale() <= POOR_POINT_SCALE
+    if keep.all() or np.count_nonzero(keep) < LEAST_POINTS_KEPT:
+        return detection
+    return replace(detection, points_px=detection.points_px[keep], ids=detection.ids[keep],
+                   sigma_scale=detection.point_sigma_scale()[keep])
 
 
 def _minimum_views(options: IntrinsicsOptions) -> int:

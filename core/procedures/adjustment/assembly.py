@@ -168,7 +168,8 @@ def assemble(imageset: ImageSet, used: list[tuple[Frame, Detection]],
         points = detection.points_px - (corrections or {}).get(frame.image, 0.0)
         noise = f"{intrinsics_key(frame.camera)} {target.kind} {frame.role}"
         observations.append(Observation(frame.image, intrinsics_key(frame.camera), objects,
-                                        points, tuple(links), cluster, frame.role, noise))
+                                        points, tuple(links), cluster, frame.role, noise,
+                                        detection.sigma_scale))
     state = State.of(values, frozenset(held))
     return Assembled(JointProblem(observations, priors, readings), state, world, frames,
                      imageset, has_tilt)

@@ -2,10 +2,12 @@
 the priors, as whitened residuals with their sparse analytic Jacobian.
 
 A point's residual is its projection minus its detection, over the corner noise of its
-camera (px); each shot's reading errors have a prior of the readings' noise (deg); a
-block known from elsewhere (a camera's intrinsics given with the set, say) has a prior
-of its covariance. Points far from their projection weigh less (Huber's loss, from
-`HUBER_SIGMAS` corner noises on), so that a stray corner does not drag the fit.
+camera (px) times the point's own sigma scale (1 for a cleanly found corner, more for one
+the detector found less well: `Detection.sigma_scale`); each shot's reading errors have
+a prior of the readings' noise (deg); a block known from elsewhere (a camera's
+intrinsics given with the set, say) has a prior of its covariance. Points far from
+their projection weigh less (Huber's loss, from `HUBER_SIGMAS` corner noises on), so
+that a stray corner does not drag the fit.
 """
 
 from __future__ import annotations
@@ -29,7 +31,8 @@ class Observation:
     one role: a chessboard's corners and a circle grid's dots are not found as well, and
     a camera sees its boards of different roles at different distances and angles: on
     the twin the auxiliary cameras' rig views have corners 1.25 times as noisy as their
-    intrinsics views); the camera's block when empty."""
+    intrinsics views); the camera's block when empty. `sigma_scale` (N,): each point's
+    noise over its group's (the detection's `sigma_scale`); None: 1 for every point."""
 
     image: str
     camera: str
@@ -39,6 +42,7 @@ class Observation:
     cluster: int
     role: str = ""
     noise: str = ""
+    sigma_scale: np.ndarray | None = None
 
     @property
     def noise_group(self) -> str:
@@ -157,6 +161,8 @@ class JointProblem:
         for observation in self.observations:
             intrinsics = state[observation.camera]
             sigma = noise_px[observation.noise_group]
+            if observation.sigma_scale is not None:
+                sigma = sigma * observation.sigma_scale[:, None]  # (N, 1) px
             chain = [observation.object_points]
             for link in observation.links:
                 chain.append(link.apply(chain[-1], state))
@@ -174,7 +180,7 @@ class JointProblem:
             weight[far] = HUBER_SIGMAS / size[far]
             loss += float(np.sum(size[~far] ** 2)
                           + np.sum(2 * HUBER_SIGMAS * size[far] - HUBER_SIGMAS ** 2))
-            scale = np.repeat(np.sqrt(weight), 2) / sigma  # per row
+            scale = (np.sqrt(weight)[:, None] / sigma * np.ones((1, 2))).ravel()  # per row
             point_weights.append(weight)
             residuals.append(whitened.ravel() * np.repeat(np.sqrt(weight), 2))
             observation_rows.append(slice(row, row + 2 * count))
