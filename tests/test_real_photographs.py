@@ -1,6 +1,8 @@
 """Detection and intrinsics on real photographs (../shared/data), against plain OpenCV
 (`benchmarks/real_photographs.py`: findChessboardCorners or findCirclesGrid,
-cornerSubPix 5 x 5, calibrateCamera; that script prints the README's table).
+cornerSubPix 5 x 5, calibrateCamera, and OpenCV's other pipelines, SB with and without
+its accuracy flag, circle grids with and without clustering; that script prints the
+README's table).
 """
 
 from __future__ import annotations
@@ -14,7 +16,12 @@ from app.cli.main import main
 from benchmarks.real_photographs import (
     LEFT,
     SETS,
+    TABLE,
     WIDE_ANGLE_START,
+    best_reference,
+    comparison,
+    measure,
+    pipelines,
     plain_opencv_points,
     reference_calibration,
 )
@@ -32,17 +39,55 @@ def run_intrinsics(manifest, tmp_path, *options):
 
 @pytest.mark.parametrize("folder", sorted(SETS))
 def test_detects_wherever_plain_opencv_does(shared_data, folder):
+    """Every image that any of plain OpenCV's pipelines finds the target in, rotvis finds
+    it in too, and every corner with a sigma scale (1 for a clean saddle, at least 1)."""
     target = Target.from_spec(SETS[folder], folder)
     images = sorted((shared_data / folder).rglob("*.jpg"))
+    assert images
     for path in images:
         reference, _ = plain_opencv_points(path, target)
         ours = detect_file(path, target)
+        others = [name for name, finder in pipelines(target).items()
+                  if plain_opencv_points(path, target, finder)[0] is not None]
+        if reference is not None or others:
+            assert ours.found, f"{path.name} (found by {others}): {ours.reason}"
         if reference is not None:
-            assert ours.found, f"{path.name}: {ours.reason}"
             # same points in the same order: within a pixel of plain OpenCV's
             assert np.median(np.linalg.norm(ours.points_px - reference, axis=1)) < 0.5
-        if not ours.found:
+        if ours.found:
+            assert ours.sigma_scale.shape == ours.ids.shape and ours.sigma_scale.min() >= 1
+        else:
             assert ours.reason, "a failure must say why"
+
+
+# Where rotvis is measured further from the best plain OpenCV pipeline than its sigma:
+# not reached, and said so (the test fails the day it is)
+APART = {
+    "opencv-chessboard-left (9x6)": "fx and fy 1.23 and 1.10 of rotvis's sigma (0.54, 0.59 "
+    "px) above findChessboardCorners + cornerSubPix 5x5's (+0.12 %); 1.30 and 1.16 before "
+    "the refinement's fallbacks (6 corners of 5 views take them); rotvis's RMS 0.163 px, "
+    "OpenCV's 0.195: which detector's corners are biased is not known without the truth",
+    "boofcv-bumblebee2 left (6x4)": "fy 1.02 of rotvis's sigma (6.4 px) below "
+    "findChessboardCorners + cornerSubPix 5x5's, fx 0.94, the same before the fallbacks "
+    "(no corner of these 3 views takes them); rotvis's RMS 0.076 px, OpenCV's 0.084",
+}
+
+
+@pytest.mark.parametrize("row", [
+    pytest.param(row, id=row.label, marks=[pytest.mark.xfail(strict=True,
+                                                             reason=APART[row.label])]
+                 if row.label in APART else []) for row in TABLE])
+def test_keeps_as_many_views_as_the_best_opencv_and_agrees_within_sigma(shared_data, row):
+    """rotvis keeps at least as many views as the best of plain OpenCV's pipelines (most
+    views, then lowest RMS) and its fx, fy, cx, cy are within the sigma rotvis prints of
+    that pipeline's."""
+    images = sorted((shared_data / row.folder).glob(row.pattern))
+    assert images, f"no {row.pattern} in {row.folder}"
+    camera, references = measure(images, SETS[row.folder], row.options, row.flags)
+    best = best_reference(references)
+    assert camera["views_used"] >= best.views, best.name
+    apart = comparison(camera, best, bool(row.flags & cv2.CALIB_FIX_PRINCIPAL_POINT))
+    assert all(abs(v) <= 1.0 for v in apart.values()), (best.name, apart)
 
 
 def test_opencv_left_matches_reference(shared_data, photo_set, tmp_path):
