@@ -171,10 +171,13 @@ def symmetry_error(region: np.ndarray, points: np.ndarray, half: int) -> np.ndar
     covariance s^2 / 4 (sum w G G^T)^-1 (sum w^2 G G^T) (sum w G G^T)^-1. The error is
     sqrt(|delta|^2 / 2 + trace / 2): the corner's offset and its spread, per coordinate.
     """
-    dx, dy, weight = _window(half)  # the window's offsets: offset K-1-k is -(offset k)
-    values = _sample(region, points, dx, dy)
-    gx = _sample(region, points, dx + 0.5, dy) - _sample(region, points, dx - 0.5, dy)
-    gy = _sample(region, points, dx, dy + 0.5) - _sample(region, points, dx, dy - 0.5)
+    _, _, weight = _window(half)
+    dx, dy, _ = _window(half + 1)
+    side = 2 * half + 3
+    grid = _sample(region, points, dx, dy).reshape(-1, side, side)  # rows dy, columns dx
+    values = grid[:, 1:-1, 1:-1].reshape(len(points), -1)  # offset K-1-k is -(offset k)
+    gx = 0.5 * (grid[:, 1:-1, 2:] - grid[:, 1:-1, :-2]).reshape(len(points), -1)
+    gy = 0.5 * (grid[:, 2:, 1:-1] - grid[:, :-2, 1:-1]).reshape(len(points), -1)
     r = values - values[:, ::-1]
     gx, gy = 0.5 * (gx - gx[:, ::-1]), 0.5 * (gy - gy[:, ::-1])
     sxx, sxy, syy = ((weight * gx * gx).sum(1), (weight * gx * gy).sum(1),
