@@ -118,6 +118,23 @@ def test_cache_is_keyed_by_content_and_target(four_images, tmp_path):
     assert len(list(DetectionCache(cache).folder.glob("*.json"))) == 3
 
 
+def test_cache_keeps_each_points_sigma_scale(tmp_path):
+    """A detection's sigma scales come back from the cache as they were, and one made
+    without them (None: every point clean) comes back without them."""
+    from core.detection.images import Detection
+
+    cache = DetectionCache(tmp_path / "cache")
+    board = Target("chessboard", (3, 2), 10.0)
+    points = np.arange(12.0).reshape(6, 2)
+    for scale, digest in ((np.array([1.0, 1.0, 4.5, 1.0, 1.0, 2.25]), "a" * 64), (None, "b" * 64)):
+        cache.put(digest, board, Detection("x.png", True, "", (64, 48), points, np.arange(6),
+                                           sigma_scale=scale))
+        back = cache.get(digest, board, "x.png")
+        assert back.cached and (back.sigma_scale is None) == (scale is None)
+        np.testing.assert_array_equal(back.point_sigma_scale(),
+                                      np.ones(6) if scale is None else scale)
+
+
 def test_cancel_between_images(four_images):
     tasks = [(str(p), CHESSBOARD, p.name) for p in four_images]
     job = detect_files(tasks, workers=1)
