@@ -118,6 +118,23 @@ def test_cache_is_keyed_by_content_and_target(four_images, tmp_path):
     assert len(list(DetectionCache(cache).folder.glob("*.json"))) == 3
 
 
+def test_cache_keeps_each_points_sigma_scale(tmp_path):
+    """A detection's sigma scales come back from the cache as they were, and one made
+    without them (None: every point clean) comes back without them."""
+    from core.detection.images import Detection
+
+    cache = DetectionCache(tmp_path / "cache")
+    board = Target("chessboard", (3, 2), 10.0)
+    points = np.arange(12.0).reshape(6, 2)
+    for scale, digest in ((np.array([1.0, 1.0, 4.5, 1.0, 1.0, 2.25]), "a" * 64), (None, "b" * 64)):
+        cache.put(digest, board, Detection("x.png", True, "", (64, 48), points, np.arange(6),
+                                           sigma_scale=scale))
+        back = cache.get(digest, board, "x.png")
+        assert back.cached and (back.sigma_scale is None) == (scale is None)
+        np.testing.assert_array_equal(back.point_sigma_scale(),
+                                      np.ones(6) if scale is None else scale)
+
+
 def test_cancel_between_images(four_images):
     tasks = [(str(p), CHESSBOARD, p.name) for p in four_images]
     job = detect_files(tasks, workers=1)
@@ -171,7 +188,7 @@ def test_corners_of_a_turning_view_are_unbiased():
         translation = turn.T @ (position + np.array([40.0, 0.0, 0.0])) - rotation @ centre
         image = renderer.render(board, rotation, translation, blur_sigma_px=0.6)
         truth = SMALL.project(board.object_points() @ rotation.T + translation)
-        found, ids = detect_target(image, board)
+        found, ids, _ = detect_target(image, board)
         error = found - truth[ids]
         squares.append(np.mean(error ** 2))
         spread = truth[ids] - truth[ids].mean(axis=0)
@@ -193,3 +210,76 @@ def test_a_board_of_another_size_is_named_at_once(tmp_path):
     for declared, shown in (((9, 6), "11x8"), ((9, 12), "8x11")):
         with pytest.raises(NotFound, match=f"the one in view shows {shown} inner corners"):
             detect_target(gray, Target("chessboard", declared, 20.0))
+
+
+def test_a_corner_under_glare_is_kept_and_marked_as_found_less_well():
+    """A highlight saturating one corner (its saddle fit is no saddle there) neither loses
+    the view nor moves the other corners: that corner is refined by the fallbacks and its
+    sigma scale says it was found less well; the clean corners' is 1. Before the
+    fallbacks the view was lost ("1 of the 54 corners are not where two edges cross")."""
+    from core.detection.points import detect_target
+
+    board = Target("chessboard", (9, 6), 20.0)
+    rng = np.random.default_rng(5)
+    rotation, _ = cv2.Rodrigues(np.array([0.25, -0.2, 0.05]))
+    translation = np.array([0.0, 0.0, 600.0]) - rotation @ board.object_points().mean(axis=0)
+    image = Renderer(SMALL, supersample=2).render(board, rotation, translation,
+                                                  blur_sigma_px=0.8, noise_std=1.0, rng=rng)
+    truth = SMALL.project(board.object_points() @ rotation.T + translation)
+    clean = detect_target(image, board)
+    assert np.all(clean.sigma_scale == 1.0)
+    glared = 20
+    v, u = np.mgrid[0:image.shape[0], 0:image.shape[1]]
+    spot = 600 * np.exp(-((u - truth[glared, 0]) ** 2 + (v - truth[glared, 1]) ** 2) / 18)
+    found = detect_target(np.clip(image + spot, 0, 255).astype(np.uint8), board)
+    assert np.array_equal(found.ids, clean.ids)
+    error = np.linalg.norm(found.points_px - truth[found.ids], axis=1)
+    others = found.ids != glared
+    assert found.sigma_scale[~others][0] > 2.0 and error[~others][0] < 1.0
+    assert np.all(found.sigma_scale[others] == 1.0) and error[others].max() < 0.05
+
+
+@pytest.mark.parametrize("sequential", [False, True], ids=["joint", "sequential"])
+def test_glare_on_corners_loses_no_view_and_moves_no_intrinsics(rendered, tmp_path,
+                                                                 sequential):
+    """The twin's 15 intrinsics views with highlights on 4 random corners of each: every
+    view is kept, and the intrinsics are as good as on the clean set (within 0.1 px in
+    fx, fy and 0.3 px in cx, cy of the truth; the clean set: 0.009, 0.007, 0.014, 0.079):
+    the intrinsics step leaves the poorly found corners out of its fit, the joint
+    adjustment weighs them by their sigma scale. Seen on this set before: 8 views kept
+    (the others lost, "N of the 88 corners are not where two edges cross"); every corner
+    kept at full weight: 0.84 px off in fx, 1.85 px in cx (joint), 4.6 and 9.2 px
+    (intrinsics step alone)."""
+    import yaml
+
+    from app.cli.main import main
+    from core.geometry.camera import CameraModel
+    from tests.conftest import copied
+
+    folder = copied(rendered("intrinsics", 2), tmp_path)
+    truth = yaml.safe_load((folder / "truth.yaml").read_text())
+    true = truth["cameras"]["main"]
+    model = CameraModel(np.array(true["camera_matrix"]), np.array(true["dist_coeffs"]),
+                        tuple(true["image_size"]))
+    board = Target("chessboard", (11, 8), 15.0)
+    rng = np.random.default_rng(1)
+    for frame in truth["frames"]:
+        pose = frame["board_in_camera"]
+        uv = model.project(board.object_points() @ np.array(pose["R"]).T + pose["t"])
+        gray = cv2.imread(str(folder / frame["image"]), cv2.IMREAD_GRAYSCALE).astype(float)
+        v, u = np.mgrid[0:gray.shape[0], 0:gray.shape[1]]
+        for k in rng.choice(len(uv), 4, replace=False):
+            off, size = rng.uniform(-2.5, 2.5, 2), rng.uniform(2, 3.5)
+            height = rng.uniform(300, 800)
+            gray += height * np.exp(-((u - uv[k, 0] - off[0]) ** 2
+                                      + (v - uv[k, 1] - off[1]) ** 2) / (2 * size ** 2))
+        cv2.imwrite(str(folder / frame["image"]), np.clip(gray, 0, 255).astype(np.uint8))
+    out = tmp_path / "calibration.yaml"
+    options = ["--sequential"] if sequential else []
+    assert main(["intrinsics", str(folder / "imageset.yaml"), "-o", str(out), "-q",
+                 "--no-cache", *options]) == 0
+    camera = yaml.safe_load(out.read_text())["cameras"]["main"]
+    assert camera["views_used"] == 15
+    k, k_true = np.array(camera["camera_matrix"]), np.array(true["camera_matrix"])
+    assert abs(k[0, 0] - k_true[0, 0]) < 0.1 and abs(k[1, 1] - k_true[1, 1]) < 0.1
+    assert abs(k[0, 2] - k_true[0, 2]) < 0.3 and abs(k[1, 2] - k_true[1, 2]) < 0.3
