@@ -34,6 +34,15 @@ import numpy as np
 
 from core.geometry.camera import CameraModel
 from core.geometry.targets import Target
+from core.twin.photographic import (
+    NO_EFFECTS,
+    Effects,
+    RoughPrint,
+    add_glare,
+    disc_kernel,
+    glare_points,
+    segment_kernel,
+)
 
 # Samples per block when back-projecting rays in the constructor (bounds temporary memory).
 _RAY_BLOCK = 1 << 16
@@ -99,32 +108,43 @@ class Renderer:
         background: float = 110,
         exposure: float = 1.0,
         vignetting: float = 0.0,
+        effects: Effects = NO_EFFECTS,
     ) -> np.ndarray:
         """The uint8 greyscale image (H, W) of `target` in the pose (R, t) (board to camera, mm).
 
         White paper with black print; everything off the paper, and every ray that
         misses the board plane (parallel to it, or meeting it behind the camera), sees
-        `background`. Seen from behind, the board is blank paper. Then, in this order:
-        a Gaussian blur of `blur_sigma_px` px (optics, focus), on the samples before
-        they are averaged into pixels, as a lens blurs the image that the pixels then
-        integrate (blurring the pixels instead would keep the aliasing of the sharp
-        edges they sampled, which moves detected corners by up to 0.01 px depending on
-        where they fall among the pixels); the light times `exposure` (above 1, bright
-        paper saturates) and times the lens's fall-off, 1 - `vignetting`
-        (r / r_corner)^2 with r the distance from the principal point (0.3: the corners
-        get 30 % less light); additive Gaussian noise of `noise_std` grey levels drawn
-        from `rng` (required when noise_std > 0); rounding and clipping to 0..255.
+        `background`. Seen from behind, the board is blank paper. The print has the
+        rough edges of `effects` (`core.twin.photographic`), and its glare adds light.
+        Then, in this order, on the samples before they are averaged into pixels, as a
+        lens blurs the image that the pixels then integrate: the defocus disc of
+        `effects`, a Gaussian blur of `blur_sigma_px` px (optics, focus) and the motion
+        blur of `effects` (blurring the pixels instead would keep the aliasing of the
+        sharp edges they sampled, which moves detected corners by up to 0.01 px
+        depending on where they fall among the pixels); the light times `exposure`
+        (above 1, bright paper saturates) and times the lens's fall-off, 1 -
+        `vignetting` (r / r_corner)^2 with r the distance from the principal point
+        (0.3: the corners get 30 % less light); additive Gaussian noise of `noise_std`
+        grey levels drawn from `rng` (required when noise_std > 0 or there is glare,
+        whose places are drawn from it after the noise); rounding and clipping to
+        0..255. The file's format (PNG, or JPEG: `core.twin.photographic.encode_jpeg`)
+        is the writer's.
         """
         if exposure <= 0 or not 0 <= vignetting < 1:
             raise ValueError("exposure must be positive and vignetting in [0, 1)")
-        if noise_std > 0 and rng is None:
-            raise ValueError("noise_std > 0 needs a random generator (rng)")
+        if (noise_std > 0 or effects.glare_count) and rng is None:
+            raise ValueError("noise_std > 0 and glare need a random generator (rng)")
         pattern = _pattern(target)
         width, height = self.camera.image_size
         s = self.supersample
         image = np.full((height, width), background, np.float32)
-        to_board = _rays_to_board(np.asarray(R_board_in_camera, float).reshape(3, 3),
-                                  np.asarray(t_board_in_camera_mm, float).reshape(3))
+        noise = (rng.normal(0.0, noise_std, image.shape).astype(np.float32) if noise_std > 0
+                 else None)
+        R = np.asarray(R_board_in_camera, float).reshape(3, 3)
+        t = np.asarray(t_board_in_camera_mm, float).reshape(3)
+        to_board = _rays_to_board(R, t)
+        rough = (_rough_print(target, effects.roughness_mm, effects.roughness_scale_mm,
+                              effects.print_seed) if effects.roughness_mm else None)
         if to_board is not None:
             homography, front = to_board
             homography = pattern.from_board @ homography
@@ -134,14 +154,24 @@ class Renderer:
             for y0 in range(0, height, self._block_rows):
                 y1 = min(height, y0 + self._block_rows)
                 samples[y0 * s:y1 * s] = self._shade(pattern, homography, front, y0 * s,
-                                                     y1 * s, levels)
+                                                     y1 * s, levels, rough)
+            if effects.glare_count:
+                places = glare_points(rng, effects.glare_count, target.object_points()) @ R.T + t
+                places = places[places[:, 2] > 0]
+                add_glare(samples, self.camera.project(places), effects.glare_px,
+                          effects.glare_peak, s)
+            if effects.defocus_px > 0:
+                samples = cv2.filter2D(samples, -1, disc_kernel(effects.defocus_px * s))
             if blur_sigma_px > 0:
                 samples = cv2.GaussianBlur(samples, (0, 0), blur_sigma_px * s)
+            if effects.motion_px > 0:
+                samples = cv2.filter2D(samples, -1, segment_kernel(effects.motion_px * s,
+                                                                   effects.motion_deg))
             image = cv2.resize(samples, (width, height), interpolation=cv2.INTER_AREA)
         if exposure != 1 or vignetting:
             image *= self._light(exposure, vignetting)
-        if noise_std > 0:
-            image += rng.normal(0.0, noise_std, image.shape).astype(np.float32)
+        if noise is not None:
+            image += noise
         return np.clip(np.rint(image), 0, 255).astype(np.uint8)
 
     def _light(self, exposure: float, vignetting: float) -> np.ndarray:
@@ -156,8 +186,10 @@ class Renderer:
         return np.float32(exposure) * (np.float32(1) - np.float32(vignetting) * r2)
 
     def _shade(self, pattern: _Pattern, homography: np.ndarray, front: bool, r0: int, r1: int,
-               levels: tuple[np.float32, np.float32, np.float32]) -> np.ndarray:
-        """Grey levels (float32) of the samples in sample rows r0..r1."""
+               levels: tuple[np.float32, np.float32, np.float32],
+               rough: RoughPrint | None) -> np.ndarray:
+        """Grey levels (float32) of the samples in sample rows r0..r1, the print's ink
+        displaced by `rough` where given."""
         # float32 from here on: 1e-4 px of ray precision is plenty to shade, and much faster.
         x = self.rays[0, r0:r1].astype(np.float32)
         y = self.rays[1, r0:r1].astype(np.float32)
@@ -181,6 +213,8 @@ class Renderer:
         paper *= _coverage(qy, y0, y1, wy)
         background, paper_step, ink_step = levels
         if front:
+            if rough is not None:
+                qx, qy = rough.displaced(qx, qy)
             shade = pattern.ink(qx, qy, wx, wy)
             shade *= -ink_step
             shade += paper_step
@@ -436,6 +470,15 @@ def _texels_per_square(marker_ratio: float, cells: int, most: int = 256) -> int:
         if abs(cell - round(cell)) < 1e-6 and abs(inset - round(inset)) < 1e-6 and cell >= 1:
             return n
     return most
+
+
+@lru_cache(maxsize=4)
+def _rough_print(target: Target, amplitude_mm: float, scale_mm: float, seed: int) -> RoughPrint:
+    """The rough print of a target over its paper, in its pattern's units (cached: the
+    same print in every image of it)."""
+    pattern = _pattern(target)
+    units_per_mm = float(pattern.from_board[0, 0])
+    return RoughPrint(pattern.paper, amplitude_mm * units_per_mm, scale_mm * units_per_mm, seed)
 
 
 @lru_cache(maxsize=16)
