@@ -30,6 +30,8 @@ from core.numbers import checked_number
 EXIT_OK, EXIT_FAILURE, EXIT_BAD_INPUT = 0, 1, 2
 MOST_WORKERS = 256  # processes of a pool: far above the cores of any machine rotvis runs on
 MOST_BLUR_PX = 50.0  # a twin image blurred more than this shows no target
+MOST_GLARE, MOST_GLARE_PX = 100, 500.0  # highlights an image, a highlight's core (px)
+MOST_ROUGHNESS_MM = 5.0  # a print's edges off by more than this are no longer a board's
 
 EXPORT_FORMATS = """formats (lengths in mm, except urdf, tf and kalibr: metres):
   opencv      one camera's intrinsics as an OpenCV FileStorage (.yaml, .xml or .json)
@@ -187,6 +189,31 @@ def build_parser() -> argparse.ArgumentParser:
                    "the image corners, 0 to 0.99 (default 0)")
     p.add_argument("--reading-noise", type=number(0, 180), help="turntable reading noise, degrees "
                    "(default: the rig's)")
+    p.add_argument("--jpeg", type=number(1, 100, whole=True), metavar="QUALITY",
+                   help="write the images as JPEG at this quality, 1 to 100 (default: PNG, "
+                   "lossless)")
+    p.add_argument("--defocus", type=number(0, MOST_BLUR_PX), default=0.0, metavar="PX",
+                   help="defocus: radius of the blur disc, px (default 0)")
+    p.add_argument("--motion-blur", type=number(0, MOST_BLUR_PX), default=0.0, metavar="PX",
+                   help="how far the image moves during the exposure, px (default 0); the "
+                   "truth is where the board is at mid-exposure")
+    p.add_argument("--motion-direction", type=number(-360, 360), default=0.0, metavar="DEG",
+                   help="its direction in the image, degrees from right towards down "
+                   "(default 0)")
+    p.add_argument("--glare", type=number(0, MOST_GLARE, whole=True), default=0, metavar="N",
+                   help="specular highlights on the board in each image (default 0)")
+    p.add_argument("--glare-size", type=number(above=0, high=MOST_GLARE_PX), default=12.0,
+                   metavar="PX", help="radius of a highlight's core, px (default 12; a soft "
+                   "halo beyond)")
+    p.add_argument("--glare-peak", type=number(above=0, high=255), default=255.0,
+                   metavar="GREY", help="light a highlight adds at its core, grey levels "
+                   "(default 255: white)")
+    p.add_argument("--roughness", type=number(0, MOST_ROUGHNESS_MM), default=0.0, metavar="MM",
+                   help="the printed board's edges off by this much, RMS, mm (default 0)")
+    p.add_argument("--roughness-scale", type=number(above=MOST_ROUGHNESS_MM / 100,
+                                                    high=MOST_ROUGHNESS_MM * 10),
+                   default=0.5, metavar="MM", help="the length along an edge over which its "
+                   "roughness changes (correlation length), mm (default 0.5)")
     p.add_argument("--sweep", help="the pan sweep START:STOP:STEP in degrees")
     p.add_argument("--image-size", help="the main camera's image size WIDTHxHEIGHT (its "
                    "focal length and principal point scale with it)")
@@ -553,6 +580,7 @@ def _cmd_simulate(args, progress) -> dict:
     if not args.scenario or not args.output:
         raise InputError("give a scenario and -o DIR (or --list)")
     from core.jobs import run_job
+    from core.twin.photographic import Effects
     from core.twin.rig import load_rig
     from core.twin.scenarios import SimulationOptions
 
@@ -562,7 +590,15 @@ def _cmd_simulate(args, progress) -> dict:
                                 sweep_deg=_numbers(args.sweep, ":", 3, "--sweep"),
                                 image_size=_numbers(args.image_size, "x", 2, "--image-size",
                                                     int),
-                                workers=args.workers)
+                                workers=args.workers, jpeg_quality=args.jpeg,
+                                effects=Effects(defocus_px=args.defocus,
+                                                motion_px=args.motion_blur,
+                                                motion_deg=args.motion_direction,
+                                                glare_count=args.glare,
+                                                glare_px=args.glare_size,
+                                                glare_peak=args.glare_peak,
+                                                roughness_mm=args.roughness,
+                                                roughness_scale_mm=args.roughness_scale))
     rig = load_rig(args.rig) if args.rig else None
     written = run_job(simulate(args.scenario, args.output, args.seed, options, rig), progress)
     return {"output": str(written), "scenario": args.scenario, "seed": args.seed,

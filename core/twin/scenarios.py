@@ -20,6 +20,7 @@ import functools
 import os
 import shutil
 import tempfile
+import zlib
 from collections.abc import Callable
 from concurrent.futures import as_completed
 from dataclasses import dataclass, field, replace
@@ -44,6 +45,7 @@ from core.geometry.kinematics import Pose, unit
 from core.geometry.targets import Target
 from core.jobs import Job, Progress
 from core.numbers import sweep_angles
+from core.twin.photographic import NO_EFFECTS, Effects, encode_jpeg
 from core.twin.rig import Rig, TwinCamera, board_facing, check_image_size, default_rig, sees
 from core.twin.truth import TRUTH_FILE, TruthParts, truth_calibration
 
@@ -67,7 +69,11 @@ REGISTER_PLACES = (((0, 0, -250), (0, 0, 0)), ((60, -30, -200), (-400, 150, 0)),
 
 @dataclass(frozen=True)
 class SimulationOptions:
-    """What the user may change: image quality, the main sweep, the main camera's size."""
+    """What the user may change: image quality, the main sweep, the main camera's size.
+
+    `effects`: the photographic effects of every render (`core.twin.photographic`; their
+    print seed is the set's, one print a target); `jpeg_quality`: the images are JPEG
+    files (.jpg) at this quality (1 to 100), else PNG (lossless)."""
 
     noise_std: float = 1.5  # grey levels (of 255)
     blur_sigma_px: float = 0.6
@@ -77,6 +83,24 @@ class SimulationOptions:
     sweep_deg: tuple[float, float, float] | None = None  # start, stop, step of the pan sweep
     image_size: tuple[int, int] | None = None  # of the main camera; None: the rig's
     workers: int | None = None
+    effects: Effects = NO_EFFECTS
+    jpeg_quality: int | None = None
+
+    def __post_init__(self):
+        quality = self.jpeg_quality
+        if quality is not None and (isinstance(quality, bool) or not isinstance(quality, int)
+                                    or not 1 <= quality <= 100):
+            raise ValueError(f"JPEG quality must be a whole number from 1 to 100, got "
+                             f"{quality!r}")
+
+    @property
+    def record(self) -> dict:
+        """How the images were made beyond the scenario and seed, for the image set's
+        `simulated` record: the photographic effects that are on (empty when none)."""
+        record = dict(self.effects.on)
+        if self.jpeg_quality is not None:
+            record["jpeg_quality"] = self.jpeg_quality
+        return record
 
 
 @dataclass
@@ -95,6 +119,7 @@ class Plan:
     targets: dict[str, Target] = field(default_factory=dict)
     counts: dict[tuple[str, str], int] = field(default_factory=dict)  # frames per camera, role
     next_shot: int = 0
+    image_suffix: str = ".png"  # of the images' files: ".jpg" for JPEG
 
     def new_shot(self) -> int:
         self.next_shot += 1
@@ -121,7 +146,7 @@ def _add(plan: Plan, rig: Rig, camera: str, target: str, board_in_world: Pose, r
     if not sees(rig.cameras[camera].model, board, pose):
         return False
     index = plan.counts[(camera, role)] = plan.counts.get((camera, role), -1) + 1
-    name = f"img/{role}_{camera}_{index:03d}.png"
+    name = f"img/{role}_{camera}_{index:03d}{plan.image_suffix}"
     pan, tilt = readings if readings else (None, None)
     frame = Frame(image=name, camera=camera, target=target, role=role, shot=shot,
                   pan_deg=pan, tilt_deg=tilt if tilt_in_frame else None,
@@ -335,7 +360,7 @@ def simulate(name: str, folder: str | os.PathLike, seed: int = 0,
     if name not in SCENARIOS:
         raise InputError(f"unknown scenario {name!r} (known: {', '.join(SCENARIOS)})")
     rig = adjusted_rig(rig or default_rig(), options)
-    plan = Plan()
+    plan = Plan(image_suffix=".png" if options.jpeg_quality is None else ".jpg")
     SCENARIOS[name].plan(rig, options, np.random.default_rng(seed), plan)
     folder = Path(folder)
     _check_replaceable(folder, {s.frame.image for s in plan.shots})
@@ -355,7 +380,8 @@ def simulate(name: str, folder: str | os.PathLike, seed: int = 0,
         imageset = ImageSet(folder=work, targets=plan.targets,
                             cameras={c: CameraEntry() for c in cameras},
                             frames=[s.frame for s in plan.shots],
-                            extra={"simulated": {"scenario": name, "seed": seed}})
+                            extra={"simulated": {"scenario": name, "seed": seed,
+                                                 **_effects_record(options)}})
         manifest = imageset.save()
         truth = truth_calibration(rig, cameras, plan.truth, REFERENCE,
                                   ImageSetRef(manifest.resolve(), imageset.sha256()),
@@ -372,6 +398,11 @@ def simulate(name: str, folder: str | os.PathLike, seed: int = 0,
         shutil.rmtree(work, ignore_errors=True)
         raise
     return folder / manifest.name
+
+
+def _effects_record(options: SimulationOptions) -> dict:
+    """The `simulated` record's `effects` entry: the effects that are on, if any."""
+    return {"effects": options.record} if options.record else {}
 
 
 def _check_replaceable(folder: Path, images: set[str]) -> None:
@@ -472,12 +503,13 @@ def _render_all(folder: Path, rig: Rig, plan: Plan, seed: int,
     for k, s in enumerate(plan.shots):
         by_camera.setdefault(s.frame.camera, []).append(
             (k, rig.cameras[s.frame.camera].model, plan.targets[s.frame.target],
-             s.board_in_camera, str(folder / s.frame.image)))
+             zlib.crc32(f"{seed}:{s.frame.target}".encode()), s.board_in_camera,
+             str(folder / s.frame.image)))
     total, done = len(plan.shots), 0
     yield Progress("rendering", 0, total)
     workers = options.workers or os.cpu_count() or 1
     quality = (options.blur_sigma_px, options.noise_std, options.exposure, options.vignetting,
-               seed)
+               seed, options.effects, options.jpeg_quality)
     if workers == 1 or total <= CHUNK:
         for shots in by_camera.values():
             for start in range(0, len(shots), CHUNK):
@@ -526,13 +558,20 @@ def _renderer(matrix: bytes, distortion: bytes, size: tuple[int, int]):
     return Renderer(model, supersample=3)
 
 
-def _render_chunk(task: list, quality: tuple[float, float, float, float, int]) -> int:
-    blur, noise, exposure, vignetting, seed = quality
-    for index, camera, target, pose, path in task:
+def _render_chunk(task: list, quality: tuple) -> int:
+    """Render and write a task's shots; `quality`: blur, noise, exposure, vignetting, the
+    set's seed, the effects and the JPEG quality (None: PNG). Each target's print seed
+    comes with its shot (one print a target of the set)."""
+    blur, noise, exposure, vignetting, seed, effects, jpeg_quality = quality
+    for index, camera, target, print_seed, pose, path in task:
         rng = np.random.default_rng([seed, index])  # per image: the same in any order
         renderer = _renderer(camera.camera_matrix.tobytes(), camera.dist_coeffs.tobytes(),
                              tuple(camera.image_size))
-        write_png(path, renderer.render(target, pose.R, pose.t, blur_sigma_px=blur,
-                                        noise_std=noise, rng=rng, exposure=exposure,
-                                        vignetting=vignetting))
+        image = renderer.render(target, pose.R, pose.t, blur_sigma_px=blur, noise_std=noise,
+                                rng=rng, exposure=exposure, vignetting=vignetting,
+                                effects=replace(effects, print_seed=print_seed))
+        if jpeg_quality is None:
+            write_png(path, image)
+        else:
+            write_atomically(path, encode_jpeg(image, jpeg_quality))
     return len(task)
