@@ -16,7 +16,8 @@ this module. Each acts where it acts in a camera:
   motion (a segment: the image moves uniformly along it during the exposure) on that
   light before the pixels integrate it, as the optical blur is (`render`'s docstring);
   the motion's segment is centred, so that the corners' truth is where they are at
-  mid-exposure;
+  mid-exposure; within their reach of the image's border they see the image mirrored
+  beyond it, as the optical blur does (a simulated set keeps its targets off the border);
 - JPEG on the finished 8-bit image.
 
 Units: px of the image (origin at the centre of the top-left pixel), degrees in the
