@@ -380,8 +380,8 @@ def simulate(name: str, folder: str | os.PathLike, seed: int = 0,
         imageset = ImageSet(folder=work, targets=plan.targets,
                             cameras={c: CameraEntry() for c in cameras},
                             frames=[s.frame for s in plan.shots],
-                            extra={"simulated": {"scenario": name, "seed": seed,
-                                                 **_effects_record(options)}})
+                            extra={"simulated": {"scenario": name, "seed": seed, **(
+                                {"effects": options.record} if options.record else {})}})
         manifest = imageset.save()
         truth = truth_calibration(rig, cameras, plan.truth, REFERENCE,
                                   ImageSetRef(manifest.resolve(), imageset.sha256()),
@@ -398,11 +398,6 @@ def simulate(name: str, folder: str | os.PathLike, seed: int = 0,
         shutil.rmtree(work, ignore_errors=True)
         raise
     return folder / manifest.name
-
-
-def _effects_record(options: SimulationOptions) -> dict:
-    """The `simulated` record's `effects` entry: the effects that are on, if any."""
-    return {"effects": options.record} if options.record else {}
 
 
 def _check_replaceable(folder: Path, images: set[str]) -> None:
