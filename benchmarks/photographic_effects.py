@@ -13,12 +13,13 @@ twin renders its `intrinsics` set (the main camera, 1224 x 1025 px, an 11x8 ches
 A view is kept when the pipeline gives every corner; a corner's error is its distance
 from the truth, the true pose projected through the true camera (with motion blur: the
 pose at mid-exposure). Printed per row: views kept, and the RMS and 95th percentile (px)
-of the kept views' corner errors, for each pipeline. With edge roughness, the print's own
-corners are off by the roughness (RMS per board axis, times the board's 2.5 to 4.5 px a
-mm here): no detector can do better than that.
+of the kept views' corner errors, for each pipeline. With edge roughness the print itself
+is off the design (the truth) by a smooth field: a detector that fits the edges over a
+wider window around a corner averages more of it away.
 
-Run: .venv/bin/python benchmarks/photographic_effects.py [--seeds N] (about 5 minutes a
-seed on one core).
+Run: .venv/bin/python benchmarks/photographic_effects.py [--seeds N] (13 minutes of CPU a
+seed, on one core; the glare cases take half of it, OpenCV's classic finder and both SB
+finders searching long where a highlight breaks the board).
 """
 
 from __future__ import annotations
