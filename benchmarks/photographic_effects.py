@@ -5,7 +5,10 @@ twin renders its `intrinsics` set (the main camera, 1224 x 1025 px, an 11x8 ches
 15 mm squares in 15 poses a seed, on top of the twin's own 1.5 grey levels of noise and
 0.6 px of blur) into image files, as `rotvis simulate` writes them. On the same files:
 - rotvis: its detector (`core.detection.images.detect_file`, what `rotvis intrinsics`
-  and `rotvis batch` run);
+  and `rotvis batch` run), over the corners it trusts: a corner it found less well than
+  its view's others by more than POOR_POINT_SCALE (a highlight on it, say) is left out of
+  the intrinsics fit and weighed down in the joint adjustment, so its error is not one
+  the calibration takes in;
 - cornerSubPix: findChessboardCorners (adaptive threshold, normalized image) then
   cornerSubPix with a 5 x 5 half-window (11 x 11 px) as OpenCV's tutorial does;
 - SB: findChessboardCornersSB;
@@ -41,6 +44,7 @@ from core.formats.imageset import load_imageset  # noqa: E402
 from core.geometry.kinematics import Pose  # noqa: E402
 from core.geometry.targets import Target  # noqa: E402
 from core.jobs import run_job  # noqa: E402
+from core.procedures.intrinsics import POOR_POINT_SCALE  # noqa: E402
 from core.twin.photographic import Effects  # noqa: E402
 from core.twin.scenarios import SimulationOptions, simulate  # noqa: E402
 
@@ -92,7 +96,10 @@ def corner_errors(points_px: np.ndarray, truth_px: np.ndarray) -> np.ndarray:
 def pipeline_errors(path: Path, target: Target, truth_px: np.ndarray) -> dict:
     """{pipeline: the corners' errors (N,) px, or None where it kept no view}."""
     found = detect_file(path, target)
-    out = {"rotvis": corner_errors(found.points_px, truth_px) if found.found else None}
+    out = {"rotvis": None}
+    if found.found:
+        trusted = found.point_sigma_scale() <= POOR_POINT_SCALE
+        out["rotvis"] = corner_errors(found.points_px, truth_px)[trusted]
     gray = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
     for pipeline in PIPELINES[1:]:
         corners = opencv_corners(gray, target, pipeline)

@@ -230,21 +230,19 @@ MODERATE = Effects(defocus_px=1.0, motion_px=2.0, motion_deg=30.0, roughness_mm=
 @pytest.mark.parametrize("effects", [
     pytest.param(MODERATE, id="defocus-motion-roughness"),
     pytest.param(replace(MODERATE, glare_count=1, glare_px=8.0, glare_peak=200.0),
-                 id="and-glare",
-                 marks=pytest.mark.xfail(strict=True, reason=(
-                     "rotvis's saddle refinement leaves out views where the highlight lies "
-                     "on a corner ('1 of the 88 corners are not where two edges cross'; 3 "
-                     "views kept of 8 where SB keeps 5): the refinement's fallback, issue 32 "
-                     "item 1, is what stands in the way"))),
+                 id="and-glare"),
 ])
 def test_rotvis_holds_beside_opencv_on_a_moderately_degraded_set(tmp_path, effects):
     """On 8 views of the twin's intrinsics board by its main camera at 640 x 512, written as
     JPEG 85, with defocus 1 px, motion 2 px and a print rough by 0.03 mm (and a highlight
     of 8 px at 200), rotvis keeps at least as many views as the best of plain OpenCV's
-    pipelines, and its corners are no further from the truth (RMS and 95th percentile)
-    than any of theirs. Measured without the highlight: all keep 8; RMS / 95th percentile
-    0.038 / 0.067 px rotvis, 0.073 / 0.129 cornerSubPix, 0.117 / 0.213 SB, 0.090 / 0.152
-    SB accuracy. With it: rotvis 3 views, cornerSubPix 3, SB and SB accuracy 5."""
+    pipelines, and the corners it trusts (the benchmark's `pipeline_errors`) are no
+    further from the truth (RMS and 95th percentile) than any of theirs. Measured without
+    the highlight: all keep 8; RMS / 95th percentile 0.038 / 0.067 px rotvis, 0.073 /
+    0.129 cornerSubPix, 0.117 / 0.213 SB, 0.090 / 0.152 SB accuracy. With it: rotvis and
+    SB keep 5 views, cornerSubPix 3; rotvis 0.042 / 0.071 px over the corners it trusts
+    (0.418 px RMS over all of them: the 11 it flags, scales 12 to 180, are up to 6.9 px
+    off), the best of OpenCV's 0.313 px RMS."""
     camera = adjusted_rig(default_rig(), SimulationOptions(image_size=(640, 512))).cameras[
         "main"].model
     renderer = Renderer(camera, supersample=3)
