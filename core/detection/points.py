@@ -15,13 +15,14 @@ Points are in pixels with the origin at the centre of the top-left pixel (OpenCV
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 
 import numpy as np
 
 from core.geometry.targets import Target
 from core.messages import say
 
-DETECTOR_VERSION = 4  # bump when a change alters detections, to invalidate caches
+DETECTOR_VERSION = 5  # bump when a change alters detections, to invalidate caches
 DETECT_LONG_SIDE_PX = 1000  # the reduced copy's long side, roughly
 LIVE_LONG_SIDE_PX = 640  # the live view's reduced copy
 MIN_CHARUCO_CORNERS = 6
@@ -52,7 +53,12 @@ class NotFound(Exception):
 
 
 def detect_target(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndarray]:
-    """Points (N, 2) px and their ids (N,) of `target` in a greyscale image; raise NotFound."""
+    """Points (N, 2) px and their ids (N,) of `target` in a greyscale image; raise NotFound.
+
+    A chessboard's finders are tried the quickest first (`_chessboard_corners`); where the
+    refinement or the check refuses one's corners (a start too far off for the saddle
+    fit: one corner of a fisheye photograph of ../shared/data on plain thresholds), the
+    next one's are refined instead."""
     import cv2
 
     height, width = gray.shape
@@ -62,14 +68,23 @@ def detect_target(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndar
     for f in attempts:
         small = gray if f == 1 else cv2.resize(gray, (width // f, height // f),
                                                interpolation=cv2.INTER_AREA)
+        found = _found(small, target)
         try:
-            points, ids = _find(small, target)
+            points, ids = next(found)
         except NotFound as exc:
             failure = exc.reason
             continue
-        start = (points + 0.5) * f - 0.5  # pixel centres of the reduced copy, in full pixels
-        refined = _refine(gray, start, ids, target)
-        _check(start, refined, ids, target, f)
+        while True:
+            start = (points + 0.5) * f - 0.5  # pixel centres of the reduced copy, in full px
+            try:
+                refined = _refine(gray, start, ids, target)
+                _check(start, refined, ids, target, f)
+                break
+            except NotFound as refused:
+                try:
+                    points, ids = next(found)
+                except (StopIteration, NotFound):
+                    raise refused from None
         if target.kind == "chessboard" and _turned_over(gray, refined, target):
             refined = refined[::-1].copy()  # the same corners, numbered from the other end
         return refined, ids
@@ -98,7 +113,7 @@ def _find(gray: np.ndarray, target: Target,
 
     size = target.pattern_size
     if target.kind == "chessboard":
-        return _find_chessboard(gray, target, thorough), np.arange(target.point_count)
+        return next(_chessboard_corners(gray, target, thorough)), np.arange(target.point_count)
     if target.kind in ("circles", "acircles"):
         grid = cv2.CALIB_CB_SYMMETRIC_GRID if target.kind == "circles" else \
             cv2.CALIB_CB_ASYMMETRIC_GRID
@@ -119,30 +134,55 @@ def _find(gray: np.ndarray, target: Target,
     return _find_charuco(gray, target)
 
 
-def _find_chessboard(gray: np.ndarray, target: Target, thorough: bool) -> np.ndarray:
-    """The chessboard's corners (N, 2) px by OpenCV's finders.
+def _found(gray: np.ndarray, target: Target) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """The points and ids on `gray` by each of OpenCV's finders that finds them, the
+    quickest first (a chessboard's: `_chessboard_corners`; another target's one finder,
+    `_find`); NotFound when none does."""
+    if target.kind == "chessboard":
+        ids = np.arange(target.point_count)
+        for corners in _chessboard_corners(gray, target, thorough=True):
+            yield corners, ids
+    else:
+        yield _find(gray, target)
 
-    OpenCV's classic finder with adaptive thresholds (rotvis's first choice) takes 7 s
-    on a 1.2-megapixel image when a chessboard of another size is in view (its search
-    over the squares explodes; a declared 9x6 board that was 11x8 took minutes for a
-    set), and milliseconds otherwise. So it runs only once the board's size is known to
-    be right: found on plain thresholds (milliseconds), or, failing that, the chessboard
-    in view (by the sector-based finder, a tenth of a second) having the declared size.
-    A chessboard of another size gives NotFound saying its size. On noise or clutter
-    without a board both classic searches explode too (42 s on a 1224 x 1025 noise image;
-    their FAST_CHECK lets noise through): they run only where OpenCV's quick test
-    (checkChessboard, which passes on every photograph of ../shared/data that rotvis
-    finds) or the sector-based finder sees a chessboard, and NotFound comes at once
-    otherwise.
+
+def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
+                        ) -> Iterator[np.ndarray]:
+    """The chessboard's corners (N, 2) px by OpenCV's finders, the quickest first, each
+    finder's in turn as the caller asks for more; NotFound when none finds them.
+
+    OpenCV's classic finder on plain thresholds, behind its quick test (FAST_CHECK, the
+    test checkChessboard makes), decides most images: it finds the board, or its quick
+    test sees none, in milliseconds (on the twin's 1280 x 1024 renders 15 ms, where its
+    adaptive thresholds took 19 ms more to find the same corners again, which the
+    refinement then moves to the same saddles). Only when it fails on an image where a
+    chessboard may be, or its corners are refused (`detect_target`), do the slower ones
+    run. Its corners are not taken for a board that looks the same turned over, whose
+    corners are numbered as found (`_turned_over`): on plain thresholds OpenCV may
+    start from the other end than with the adaptive ones its users take (the ECoCheck
+    photographs of ../shared/data, 9x13), and rotvis numbers them as those users do; it
+    then only says that the board has the declared size.
+    The classic finder with adaptive thresholds takes 7 s on a 1.2-megapixel image when
+    a chessboard of another size is in view (its search over the squares explodes; a
+    declared 9x6 board that was 11x8 took minutes for a set), so it runs only once the
+    chessboard in view (by the sector-based finder, a tenth of a second) has the
+    declared size; a chessboard of another size gives NotFound saying its size. On noise
+    or clutter without a board both classic searches explode too (42 s on a 1224 x 1025
+    noise image; their FAST_CHECK lets noise through): the adaptive one runs only where
+    OpenCV's quick test (which passes on every photograph of ../shared/data that rotvis
+    finds) or the sector-based finder sees a chessboard, and NotFound comes otherwise.
     """
     import cv2
 
     size = target.pattern_size
-    fast = cv2.CALIB_CB_FAST_CHECK
-    adaptive = fast | cv2.CALIB_CB_ADAPTIVE_THRESH | cv2.CALIB_CB_NORMALIZE_IMAGE
     in_view = cv2.checkChessboard(gray, size)
-    right_size = in_view and cv2.findChessboardCorners(gray, size, flags=fast)[0]
-    if not right_size and thorough:
+    plain = offered = False
+    if in_view:  # FAST_CHECK would pass: it falls back on this test when its own fails
+        plain, corners = cv2.findChessboardCorners(gray, size, flags=0)
+        offered = plain and _told_apart_turned_over(target)
+        if offered:
+            yield corners.reshape(-1, 2).astype(float)
+    if thorough and not plain:
         seen, _, layout = cv2.findChessboardCornersSBWithMeta(
             gray, (3, 3), flags=cv2.CALIB_CB_NORMALIZE_IMAGE | cv2.CALIB_CB_LARGER)
         if seen and sorted(layout.shape) != sorted(size):
@@ -154,12 +194,15 @@ def _find_chessboard(gray: np.ndarray, target: Target, thorough: bool) -> np.nda
         in_view = in_view or seen
     if not in_view:
         raise NotFound(say("no {size} chessboard found", size=f"{size[0]}x{size[1]}"))
+    adaptive = cv2.CALIB_CB_FAST_CHECK | cv2.CALIB_CB_ADAPTIVE_THRESH | \
+        cv2.CALIB_CB_NORMALIZE_IMAGE
     ok, corners = cv2.findChessboardCorners(gray, size, flags=adaptive)
     if not ok and thorough:
         ok, corners = cv2.findChessboardCornersSB(gray, size, flags=cv2.CALIB_CB_NORMALIZE_IMAGE)
-    if not ok:
+    if ok:
+        yield corners.reshape(-1, 2).astype(float)
+    elif not offered:
         raise NotFound(say("no {size} chessboard found", size=f"{size[0]}x{size[1]}"))
-    return corners.reshape(-1, 2).astype(float)
 
 
 def _dark_specks(gray: np.ndarray) -> int:
@@ -395,9 +438,9 @@ def _turned_over(gray: np.ndarray, points: np.ndarray, target: Target) -> bool:
     """
     import cv2
 
-    cols, rows = target.pattern_size
-    if (cols + rows) % 2 == 0:
+    if not _told_apart_turned_over(target):
         return False
+    cols, rows = target.pattern_size
     board = target.object_points()[:, :2] / target.spacing_mm
     homography, _ = cv2.findHomography(board, points)
     if homography is None:
@@ -410,3 +453,11 @@ def _turned_over(gray: np.ndarray, points: np.ndarray, target: Target) -> bool:
     values = gray[v, u].astype(float)
     black = (i.ravel() + j.ravel()) % 2 == 0
     return bool(values[black].mean() > values[~black].mean())
+
+
+def _told_apart_turned_over(target: Target) -> bool:
+    """Whether the chessboard looks different turned by 180 degrees: (columns + 1) x
+    (rows + 1) squares with an odd sum of the two, that is an odd sum of its inner
+    corners' columns and rows."""
+    cols, rows = target.pattern_size
+    return (cols + rows) % 2 == 1
