@@ -12,9 +12,12 @@ prints, in one run:
   process;
 - the RMS corner error of each against the truth (px).
 The ratios compare like with like: one process each.
-Then the time to decide that an image holds no board (`no_board`): noise and a black
-image (a lens cap) at 1224 x 1025 and 4000 x 3000 px, for each kind of target, one
-process.
+Then the CPU time to decide that an image holds no board (`no_board`), at 1224 x 1025
+and 4000 x 3000 px, for each kind of target, one process: noise, black, a lens cap (flat
+dark with sensor noise), a cluttered photograph of ../shared/data with its board painted
+over, and a chessboard of another size; beside the time to find the target in an image
+that holds it (rendered by the twin). "!" marks a wrong answer, "> 30" a search stopped
+after 30 CPU seconds.
 
 Run: `make benchmark` (or .venv/bin/python benchmarks/detection_speed.py; `--no-board`:
 that part alone).
@@ -22,7 +25,6 @@ that part alone).
 
 from __future__ import annotations
 
-import contextlib
 import os
 import sys
 import tempfile
@@ -130,25 +132,86 @@ NO_BOARD_TARGETS = {
     "charuco 8x6": Target(kind="charuco", grid=(8, 6), spacing_mm=30.0, marker_mm=22.0,
                           dictionary="DICT_5X5_100"),
 }
+OTHER_BOARD = Target(kind="chessboard", grid=(11, 8), spacing_mm=20.0)  # no target's size
+CLUTTER_PHOTO = Path("/work/shared/data/udacity-carnd-camera-cal/calibration2.jpg")
+
+
+def no_board_scenes(width: int, height: int, target: Target, rng) -> dict[str, np.ndarray]:
+    """Images of `width` x `height` px without `target`: noise, black, a lens cap (flat
+    dark with sensor noise), a cluttered photograph with its board painted over (where
+    ../shared/data is here), a chessboard of another size; and, for comparison, one with
+    `target` in view (rendered by the twin)."""
+    scenes = {"noise": rng.integers(0, 256, (height, width), dtype=np.uint8),
+              "black": np.zeros((height, width), np.uint8),
+              "lens cap": np.clip(rng.normal(6, 2, (height, width)), 0, 255).astype(np.uint8)}
+    if CLUTTER_PHOTO.exists():
+        photo = cv2.imread(str(CLUTTER_PHOTO), cv2.IMREAD_GRAYSCALE)
+        ok, corners = cv2.findChessboardCorners(photo, (9, 6))
+        if ok:  # the board's hull, grown by a square and a half, painted mid-grey
+            hull = cv2.convexHull(corners.reshape(-1, 2))
+            centre = hull.reshape(-1, 2).mean(axis=0)
+            grown = centre + 1.6 * (hull.reshape(-1, 2) - centre)
+            cv2.fillConvexPoly(photo, grown.astype(np.int32), int(np.median(photo)))
+            scenes["clutter"] = cv2.resize(photo, (width, height), interpolation=cv2.INTER_AREA)
+    camera = CameraModel(np.array([[1.2 * width, 0, width / 2 - 0.5],
+                                   [0, 1.2 * width, height / 2 - 0.5], [0, 0, 1]]),
+                         np.zeros(5), (width, height))
+    renderer = Renderer(camera, supersample=1)
+    for name, board in (("other chessboard", OTHER_BOARD), ("with its board", target)):
+        rotation, translation = board_views(camera, board, 1, rng)[0]
+        scenes[name] = renderer.render(board, rotation, translation, blur_sigma_px=0.6,
+                                       noise_std=1.5, rng=rng)
+    return scenes
+
+
+MOST_CPU_S = 30  # a search still going after this is stopped and shown as "> 30"
+
+
+def _timed(gray: np.ndarray, target: Target, answer) -> None:
+    """In a child process: the CPU seconds of detect_target on `gray` and whether it
+    found the target, sent on `answer`; the process is stopped at MOST_CPU_S."""
+    import resource
+
+    from core.detection.points import NotFound, detect_target
+
+    resource.setrlimit(resource.RLIMIT_CPU, (MOST_CPU_S, MOST_CPU_S + 1))
+    start = time.process_time()
+    try:
+        detect_target(gray, target)
+        found = True
+    except NotFound:
+        found = False
+    answer.send((time.process_time() - start, found))
 
 
 def no_board() -> None:
-    """Seconds to find no board in noise and in black, per image size and target."""
-    from core.detection.points import NotFound, detect_target
+    """CPU seconds to find no board, per image size, target and scene, beside one with
+    the board in view; each in a child process (one at a time), stopped at MOST_CPU_S."""
+    import multiprocessing
 
+    context = multiprocessing.get_context("fork")
     rng = np.random.default_rng(31)
-    print(f"{'no board':34s}{'noise s':>9s}{'black s':>9s}")
     for width, height in ((1224, 1025), (4000, 3000)):
-        images = (rng.integers(0, 256, (height, width), dtype=np.uint8),
-                  np.zeros((height, width), np.uint8))
         for name, target in NO_BOARD_TARGETS.items():
-            times = []
-            for gray in images:
-                start = time.perf_counter()
-                with contextlib.suppress(NotFound):
-                    detect_target(gray, target)
-                times.append(time.perf_counter() - start)
-            print(f"{f'{width}x{height} {name}':34s}{times[0]:9.2f}{times[1]:9.2f}", flush=True)
+            scenes = no_board_scenes(width, height, target, rng)
+            if name == next(iter(NO_BOARD_TARGETS)) and width == 1224:
+                print(f"{'CPU s, no board':26s}" + "".join(f"{s:>17s}" for s in scenes))
+            cells = []
+            for scene, gray in scenes.items():
+                receiving, sending = context.Pipe(duplex=False)
+                child = context.Process(target=_timed, args=(gray, target, sending))
+                child.start()
+                child.join()
+                if not receiving.poll():
+                    cells.append(f"> {MOST_CPU_S}")
+                    continue
+                seconds, found = receiving.recv()
+                mark = "found" if found else "-"
+                if found != (scene == "with its board"):
+                    mark += "!"  # a board where there is none, or none found where it is
+                cells.append(f"{seconds:.2f} {mark:6s}")
+            print(f"{f'{width}x{height} {name}':26s}" + "".join(f"{c:>17s}" for c in cells),
+                  flush=True)
 
 
 if __name__ == "__main__":
