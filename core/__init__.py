@@ -15,3 +15,11 @@ __version__ = "0.1.0"
 # read from the header (core.detection.images.header_size).
 MOST_IMAGE_PIXELS = 100_000_000
 os.environ.setdefault("OPENCV_IO_MAX_IMAGE_PIXELS", str(MOST_IMAGE_PIXELS))
+
+# One BLAS thread: rotvis's matrices are small (a few hundred columns at most), and
+# OpenBLAS's threads, spinning while they wait for work, cost more than they share
+# (on 2 cores: an SVD of 176 x 60 took 64 ms of CPU with its threads, 1.8 ms without;
+# a cached batch of the twin's rig-and-axes set 38.9 s against 17.6 s). Detection's
+# parallelism is its process pool. Read when numpy is first imported: set here, before
+# any of rotvis's modules imports it.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
