@@ -46,6 +46,7 @@ from core.procedures.noise import (
     determined_share,
     noise_factor,
 )
+from core.procedures.trust_region import SPARSE_STEP_TOLERANCES
 
 
 @dataclass(frozen=True, eq=False)
@@ -327,7 +328,8 @@ def _fit_joint(views, models, rig, target, start, rig_covariance, spreads,
     p = np.zeros(model.readings_at + 2 * len(shots))
     for _ in range(NOISE_ROUNDS):
         fit = least_squares(checked(model.residuals, checkpoint), p,
-                            jac_sparsity=model.sparsity(), method="trf", x_scale="jac")
+                            jac_sparsity=model.sparsity(), method="trf", x_scale="jac",
+                            tr_options=SPARSE_STEP_TOLERANCES)
         p = fit.x
         pixels = model.pixel_residuals(p)
         covariance = robust_covariance(fit.jac, fit.fun, model.clusters())

@@ -30,6 +30,7 @@ from core.geometry.targets import Target
 from core.messages import say
 from core.procedures.checkpoints import Checkpoint, checked
 from core.procedures.noise import redundancy
+from core.procedures.trust_region import SPARSE_STEP_TOLERANCES
 
 
 @dataclass(frozen=True, eq=False)
@@ -125,7 +126,7 @@ def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Ta
 
     p0 = np.zeros(6 * (len(free) + len(shots)))
     fit = least_squares(checked(residuals, checkpoint), p0, jac_sparsity=sparsity,
-                        method="trf", x_scale="jac")
+                        method="trf", x_scale="jac", tr_options=SPARSE_STEP_TOLERANCES)
     dof = redundancy(fit.fun.size, p0.size)  # the corners alone determine every unknown
     if dof <= 0:
         raise DegenerateGeometry("too few corners to fit the poses")
