@@ -214,6 +214,14 @@ def rendered():
     return render
 
 
+@pytest.fixture(scope="session")
+def small_intrinsics(rendered):
+    """The twin's intrinsics scenario (seed 2) at 640 x 512 px: 15 views, a quarter of
+    the full size's pixels to render and detect, for the tests whose checks do not depend
+    on the image size (read it; `copied` to change it)."""
+    return rendered("intrinsics", 2, image_size=(640, 512))
+
+
 def copied(folder: Path, into: Path) -> Path:
     """A copy of a rendered set in `into`, to change."""
     import shutil

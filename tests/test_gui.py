@@ -51,13 +51,8 @@ def test_intrinsics_from_the_simulated_rig_to_calibration_yaml(window, qtbot, tm
     assert wizard.export_dialog.camera.currentText() == "main"
 
 
-def test_cancel_in_the_middle(window, qtbot):
-    from core.jobs import run_job
-    from core.twin.scenarios import simulate
-
-    folder = window.project / "set"
-    run_job(simulate("intrinsics", folder))
-    wizard = intrinsics_wizard_on(window, folder)
+def test_cancel_in_the_middle(window, qtbot, small_intrinsics):
+    wizard = intrinsics_wizard_on(window, small_intrinsics)
     run = wizard.page(2)
     run.cancel()
     qtbot.waitUntil(lambda: "Cancelled" in run.status.text() or run.result is not None,
@@ -78,15 +73,14 @@ def test_a_bad_image_set_says_why_in_one_sentence(window, qtbot):
     assert "intrinsics:" in window.log_pane.toPlainText()
 
 
-def test_an_image_set_with_missing_files_calibrates_the_rest_and_says_which(window, qtbot):
-    from core.jobs import run_job
-    from core.twin.scenarios import simulate
+def test_an_image_set_with_missing_files_calibrates_the_rest_and_says_which(window, qtbot,
+                                                                            small_intrinsics):
+    from tests.conftest import copied
 
-    folder = window.project / "set"
-    manifest = run_job(simulate("intrinsics", folder))
+    folder = copied(small_intrinsics, window.project)
     missing = sorted((folder / "img").glob("*.png"))[2]
     missing.unlink()
-    wizard = intrinsics_wizard_on(window, manifest)
+    wizard = intrinsics_wizard_on(window, folder / "imageset.yaml")
     qtbot.waitUntil(lambda: wizard.currentId() == 3, timeout=120000)
     results = wizard.page(3)
     assert results.table.item(0, 6).text() == "14"  # the other views calibrated

@@ -130,13 +130,8 @@ def test_closing_an_idle_wizard_does_not_ask(window, monkeypatch):
     assert not wizard.isVisible()
 
 
-def test_back_from_a_result_does_not_compute_it_again(window, qtbot):
-    from core.jobs import run_job
-    from core.twin.scenarios import simulate
-
-    folder = window.project / "set"
-    run_job(simulate("intrinsics", folder))
-    wizard = intrinsics_wizard_on(window, folder)
+def test_back_from_a_result_does_not_compute_it_again(window, qtbot, small_intrinsics):
+    wizard = intrinsics_wizard_on(window, small_intrinsics)
     qtbot.waitUntil(lambda: wizard.currentId() == 3, timeout=120000)
     written = (window.project / "calibration.yaml").stat().st_mtime_ns
     back = wizard.button(QtWidgets.QWizard.BackButton)

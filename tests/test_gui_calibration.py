@@ -12,7 +12,7 @@ import yaml
 
 from app.gui.qt import QtCore
 from core.calibration.document import load_calibration
-from tests.conftest import simulated_intrinsics_source
+from tests.conftest import intrinsics_wizard_on
 from tests.test_axes_wizard import CAMERAS, procedure_on_the_turntable
 
 
@@ -135,15 +135,14 @@ def test_no_wizard_deletes_or_overwrites_a_raw_image_set(window, qtbot, twin_int
     "   rows: 3\n   cols: 3\n   dt: d\n   data: [1763., 0., 630., 0., 1764., 489., 0., 0., 1.]\n",
 ])
 def test_a_foreign_calibration_yaml_never_crashes_and_is_left_as_it_was(window, qtbot,
+                                                                        small_intrinsics,
                                                                         foreign):
     path = window.project / "calibration.yaml"
     path.write_text(foreign)
     window.show_results()
     assert "does not read" in window.results.toPlainText()
     before = path.read_bytes()
-    wizard = window.open_intrinsics()
-    simulated_intrinsics_source(wizard, qtbot)
-    wizard.next()
+    wizard = intrinsics_wizard_on(window, small_intrinsics)  # a simulated set, saved
     qtbot.waitUntil(lambda: wizard.currentId() == 3, timeout=120000)
     results = wizard.page(3)
     beside = window.project / "calibration-1.yaml"

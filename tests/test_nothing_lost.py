@@ -93,12 +93,6 @@ def test_simulate_refuses_to_write_over_a_file_its_set_does_not_name(tmp_path):
 # --- a calibration file: what is not one is left alone; rewriting one loses nothing -----
 
 @pytest.fixture(scope="module")
-def small_intrinsics(rendered):
-    """A simulated intrinsics set of small images (quick to detect)."""
-    return rendered("intrinsics", 2, image_size=(640, 512))
-
-
-@pytest.fixture(scope="module")
 def main_intrinsics(small_intrinsics, tmp_path_factory):
     """calibration.yaml with the main camera's intrinsics, by `rotvis intrinsics`."""
     calibration = tmp_path_factory.mktemp("calibrated") / "calibration.yaml"

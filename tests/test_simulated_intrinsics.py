@@ -9,9 +9,12 @@ import yaml
 from app.cli.main import main
 
 
-def test_simulate_then_batch_recovers_the_truth(tmp_path, capsys):
-    folder = tmp_path / "sim"
-    assert main(["simulate", "intrinsics", "-o", str(folder), "--seed", "3"]) == 0
+def test_simulate_then_batch_recovers_the_truth(rendered, tmp_path, capsys):
+    """The set `rotvis simulate intrinsics --seed 3` writes (rendered once, shared with
+    the test below), calibrated beside its manifest by `rotvis batch`."""
+    from tests.conftest import copied
+
+    folder = copied(rendered("intrinsics", 3), tmp_path)
     out = folder / "calibration.yaml"
     assert main(["batch", str(folder), "-o", str(out), "-q"]) == 0
     truth = yaml.safe_load((folder / "truth.yaml").read_text())["cameras"]["main"]
