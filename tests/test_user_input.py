@@ -195,11 +195,11 @@ def test_a_calibration_whose_cameras_are_named_otherwise_says_which_it_has(tmp_p
 
 @pytest.mark.parametrize("reading, words", [
     (lambda deg: 0.0, "all read pan_deg 0, and their images show the board turning by up "
-     "to 20.0 deg: the readings are all one angle"),
+     "to 18.0 deg: the readings are all one angle"),
     (lambda deg: math.radians(deg), "the readings look like radians"),
 ])
 def test_sweep_readings_all_one_angle_or_in_radians_say_so(rendered, tmp_path, reading, words):
-    folder = copied(rendered("offset"), tmp_path)
+    folder = copied(rendered("offset", 3, sweep_deg=(-9.0, 9.0, 1.5)), tmp_path)  # shared
     manifest = folder / "imageset.yaml"
     doc = yaml.safe_load(manifest.read_text())
     for frame in doc["frames"]:
@@ -208,13 +208,14 @@ def test_sweep_readings_all_one_angle_or_in_radians_say_so(rendered, tmp_path, r
     line = refused(rotvis("offset", folder, "-o", tmp_path / "c.yaml", "--calib",
                           folder / "truth.yaml", "-q", cwd=folder, timeout=600),
                    "the offset frames of camera main (img/offset_main_000.png, "
-                   "img/offset_main_001.png, img/offset_main_002.png and 18 more)", words)
+                   "img/offset_main_001.png, img/offset_main_002.png and 10 more)", words)
     assert "covers" not in line and not (tmp_path / "c.yaml").exists()
 
 
 def test_a_rig_description_with_a_reading_noise_that_is_not_finite_is_refused(rendered,
                                                                              tmp_path):
-    rig = yaml.safe_load((rendered("offset") / "rig.yaml").read_text())
+    rig = yaml.safe_load((rendered("offset", 3, sweep_deg=(-9.0, 9.0, 1.5)) / "rig.yaml")
+                         .read_text())
     rig["turntable"]["reading_noise_deg"] = float("nan")
     (tmp_path / "rig.yaml").write_text(yaml.safe_dump(rig))
     refused(rotvis("simulate", "offset", "-o", tmp_path / "set", "--rig", tmp_path / "rig.yaml"),
