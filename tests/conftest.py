@@ -20,11 +20,38 @@ def private_cache(tmp_path, monkeypatch):
 REQUIRE_SHARED_DATA = "ROTVIS_REQUIRE_SHARED_DATA"  # set to 1 where the photographs must be
 
 
+# The tests that take longest (a minute or more of a worker on 2 cores, by --durations),
+# longest first. `make test` hands the tests out in collection order: started first, they
+# run beside the many short ones, not alone on one worker at the end while the other idles.
+LONG_FIRST = (
+    "tests/test_gui.py::test_rig_and_axes_from_the_simulated_rig",
+    "tests/test_gui_calibration.py::test_alignment_then_localization_refuses_stale_axes",
+    "tests/test_report.py::",  # one xdist group: its module fixture runs three batches
+    "tests/test_adjustment.py::test_the_covariance_is_honest_over_seeded_runs",
+    "tests/test_joint_honesty.py::test_every_sigma_of_the_joint_adjustment_is_honest",
+    "tests/test_alignment.py::test_the_loop_puts_the_optical_centre_on_the_axis",
+    "tests/test_nothing_lost.py::test_a_merge_and_moved_keep_every_key_rotvis_wrote",
+    "tests/test_gui.py::test_offset_on_a_pi_controller_with_a_manual_stage",
+    "tests/test_gui.py::test_offset_sweep_result_and_alignment_on_the_simulated_rig",
+    "tests/test_axes.py::test_a_disagreeing_frame_is_left_out",
+    "tests/test_gui.py::test_the_controller_stops_answering_in_the_middle_of_the_sweep",
+    "tests/test_gui.py::test_live_intrinsics_with_guidance_outliers_and_undistortion",
+)
+
+
+def _long_rank(nodeid: str) -> int:
+    """The place of a test in LONG_FIRST; after all of them when it is not there."""
+    return next((k for k, prefix in enumerate(LONG_FIRST) if nodeid.startswith(prefix)),
+                len(LONG_FIRST))
+
+
 def pytest_collection_modifyitems(items):
-    """Every test that reads the photographs (through any fixture) is marked realdata."""
+    """Every test that reads the photographs (through any fixture) is marked realdata;
+    the long tests are put first (LONG_FIRST), the others keep their order."""
     for item in items:
         if "shared_data" in getattr(item, "fixturenames", ()):
             item.add_marker(pytest.mark.realdata)
+    items.sort(key=lambda item: _long_rank(item.nodeid))
 
 
 @pytest.fixture
