@@ -35,11 +35,15 @@ def test_which_way_the_board_is_turned(rotvec_deg, direction):
 
 
 def test_the_hint_goes_from_the_empty_corners_to_tilts_to_enough():
-    camera = TwinHandheldCamera("main", "board")
+    """The simulated operator's 20 poses, each held for 3 grabs (steady from the second,
+    then the same pose again) and left in 2 moving ones, then the first pose once more:
+    each pose is taken once. (Held 12 grabs and moved over 8, as the application's
+    camera does, the same walk took 420 grabs: 5 1/2 minutes on the loaded machine.)"""
+    camera = TwinHandheldCamera("main", "board", hold_frames=3, move_frames=2)
     guide = CaptureGuide(camera.image_size(), camera.target.pattern_size)
     assert guide.hint().kind == "region" and guide.coverage().covered_fraction == 0
     kinds, previous = [], None
-    for _ in range(420):
+    for _ in range(21 * (3 + 2)):
         try:
             points, _ = detect_live(camera.grab().image, camera.target)
         except NotFound:
