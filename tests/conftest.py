@@ -10,6 +10,13 @@ import yaml
 
 SHARED_DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
 
+# One OpenBLAS thread a process (set before numpy loads; a value the caller set is kept):
+# the test workers, and the pools of the code they test, already keep the cores busy, and
+# OpenBLAS's own threads beside them spin for their share (the axes' joint fit of 63
+# views took 4.8-5.5 s of CPU and 27-29 s with them on the loaded 2-core machine, 2.2-2.4 s
+# and 11-15 s with one thread).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 
 @pytest.fixture(autouse=True)
 def private_cache(tmp_path, monkeypatch):
@@ -20,20 +27,26 @@ def private_cache(tmp_path, monkeypatch):
 REQUIRE_SHARED_DATA = "ROTVIS_REQUIRE_SHARED_DATA"  # set to 1 where the photographs must be
 
 
-# The tests that take longest (a minute or more of a worker on 2 cores, by --durations),
-# longest first. `make test` hands the tests out in collection order: started first, they
-# run beside the many short ones, not alone on one worker at the end while the other idles.
+# The tests that take longest, longest first: those measured by --durations (seconds of a
+# worker in a run of -n 2 on the 2-core machine shared with other work) and those that
+# render or detect hundreds of the twin's images. `make test` hands the tests out in
+# collection order: started first, they run beside the many short ones, not alone on one
+# worker at the end while the other idles.
 LONG_FIRST = (
-    "tests/test_gui.py::test_rig_and_axes_from_the_simulated_rig",
+    "tests/test_gui.py::test_rig_and_axes_from_the_simulated_rig",  # ~190 images rendered
     "tests/test_gui_calibration.py::test_alignment_then_localization_refuses_stale_axes",
-    "tests/test_report.py::",  # one xdist group: its module fixture runs three batches
-    "tests/test_adjustment.py::test_the_covariance_is_honest_over_seeded_runs",
+    "tests/test_adjustment.py::test_a_sigma_from_few_clusters_is_widened",  # 301 s
+    "tests/test_axes.py::test_batch_rig_and_axes_on_the_twin",  # 208 s
+    "tests/test_adjustment.py::test_the_covariance_is_honest_over_seeded_runs",  # 129 s
     "tests/test_joint_honesty.py::test_every_sigma_of_the_joint_adjustment_is_honest",
-    "tests/test_alignment.py::test_the_loop_puts_the_optical_centre_on_the_axis",
+    "tests/test_axes.py::test_rig_uncertainty_enters_the_axes",  # 90 s
+    "tests/test_report.py::",  # 86 s, one xdist group: its module fixture runs three batches
+    "tests/test_cancel_progress.py::",  # 212 s in all, most in its module's first batch
+    "tests/test_alignment.py::test_the_loop_puts_the_optical_centre_on_the_axis",  # 82 s
     "tests/test_nothing_lost.py::test_a_merge_and_moved_keep_every_key_rotvis_wrote",
     "tests/test_gui.py::test_offset_on_a_pi_controller_with_a_manual_stage",
     "tests/test_gui.py::test_offset_sweep_result_and_alignment_on_the_simulated_rig",
-    "tests/test_axes.py::test_a_disagreeing_frame_is_left_out",
+    "tests/test_axes.py::test_a_disagreeing_frame_is_left_out",  # 57 s
     "tests/test_gui.py::test_the_controller_stops_answering_in_the_middle_of_the_sweep",
     "tests/test_gui.py::test_live_intrinsics_with_guidance_outliers_and_undistortion",
 )
