@@ -262,6 +262,24 @@ def small_intrinsics(rendered):
     return rendered("intrinsics", 2, image_size=(640, 512))
 
 
+@pytest.fixture(scope="session")
+def _twin_detections(tmp_path_factory) -> Path:
+    return tmp_path_factory.mktemp("twin-detections")
+
+
+@pytest.fixture
+def shared_detections(_twin_detections, monkeypatch):
+    """One detection cache, in place of the test's own, for the tests of what comes after
+    detection on the `rendered` sets (or copies of them: an entry is of an image's bytes):
+    the first of them in a test worker detects a set's images, the others take its
+    detections, as a rerun does (the axes set's 118 images cost a minute and a half of
+    CPU a time). Detection on these images, and the cache itself, are checked by tests
+    of their own (test_render, test_cancel_progress, test_cli's rerun, test_nothing_lost's
+    edited entries). Kept for the session only: the entries name a detector version
+    that a change to the detector need not raise."""
+    monkeypatch.setenv("ROTVIS_CACHE_DIR", str(_twin_detections))
+
+
 def copied(folder: Path, into: Path) -> Path:
     """A copy of a rendered set in `into`, to change."""
     import shutil

@@ -184,7 +184,7 @@ def test_right_handed_direction_over_a_whole_turn():
     assert paper.pan.direction @ RIG.turntable.pan.moved(TO_REFERENCE).direction > 0.999
 
 
-def test_batch_rig_and_axes_on_the_twin(tmp_path, capsys, rendered):
+def test_batch_rig_and_axes_on_the_twin(tmp_path, capsys, rendered, shared_detections):
     """The rendered axes scenario through rotvis batch: rig, registration, axes in main."""
     import yaml
 

@@ -297,7 +297,8 @@ def test_a_file_naming_no_camera_goes_to_the_camera_the_set_says(tmp_path):
         == ["aux3"]
 
 
-def test_a_step_runs_on_imported_intrinsics_from_the_command_line(rendered, tmp_path, capsys):
+def test_a_step_runs_on_imported_intrinsics_from_the_command_line(rendered, shared_detections,
+                                                                  tmp_path, capsys):
     """`rotvis rig SET --calib camchain.yaml`: the rig and the registration computed on
     Kalibr's (true) intrinsics, near the truth; the intrinsics written as imported, and
     the results computed from them."""
@@ -323,7 +324,8 @@ def test_a_step_runs_on_imported_intrinsics_from_the_command_line(rendered, tmp_
         5 * registration.main.translation_std_mm + 0.05
 
 
-def test_the_axes_are_measured_in_an_imported_rig(rendered, tmp_path, capsys):
+def test_the_axes_are_measured_in_an_imported_rig(rendered, shared_detections, tmp_path,
+                                                   capsys):
     """`rotvis batch SET --steps axes --calib camchain.yaml`: the joint adjustment holds
     Kalibr's rig and intrinsics, which carry no uncertainty, as given; the axes come out
     at the truth, computed from the imported sections."""

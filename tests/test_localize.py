@@ -191,7 +191,7 @@ def test_reference_distances(tmp_path):
         read_reference_distances(tmp_path / "missing.csv")
 
 
-def test_rotvis_localize_on_rendered_images(tmp_path, capsys, rendered):
+def test_rotvis_localize_on_rendered_images(tmp_path, capsys, rendered, shared_detections):
     """The twin's localize scenario through `rotvis localize` and `rotvis batch`: the
     positions CSV, the reference table, a corrupt frame skipped, no axes refused."""
     import csv

@@ -117,7 +117,7 @@ def test_methods_in_any_direction():
 
 
 @pytest.fixture
-def offset_set(rendered):
+def offset_set(rendered, shared_detections):
     return rendered("offset", 3, sweep_deg=(-9.0, 9.0, 1.5))
 
 

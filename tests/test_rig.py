@@ -100,7 +100,7 @@ def axes_set(rendered):
     return rendered("axes", 5)
 
 
-def test_rig_command_on_the_twin(axes_set, tmp_path, capsys):
+def test_rig_command_on_the_twin(axes_set, shared_detections, tmp_path, capsys):
     out = tmp_path / "calibration.yaml"
     assert main(["rig", str(axes_set), "-o", str(out), "--calib",
                  str(axes_set / "truth.yaml"), "-q"]) == 0

@@ -18,7 +18,8 @@ def _run(args, capsys):
     return code, out, err
 
 
-def test_stale_axes_are_refused_until_taken_again(tmp_path, capsys, rendered):
+def test_stale_axes_are_refused_until_taken_again(tmp_path, capsys, rendered,
+                                                   shared_detections):
     axes, localize = rendered("axes", 5), rendered("localize", 3)
     intrinsics = tmp_path / "intrinsics.yaml"  # the cameras' true intrinsics, given by hand
     truth = yaml.safe_load((axes / "truth.yaml").read_text())
@@ -102,7 +103,8 @@ def test_stale_axes_are_refused_until_taken_again(tmp_path, capsys, rendered):
     assert positions.exists()
 
 
-def test_every_command_says_simulated_and_names_its_images(tmp_path, capsys, rendered):
+def test_every_command_says_simulated_and_names_its_images(tmp_path, capsys, rendered,
+                                                            shared_detections):
     """intrinsics, offset (and batch): each section of the twin's images is marked
     simulated, made by that command from that set; a result given in by hand is not."""
     offset = rendered("offset", 3, sweep_deg=(-9.0, 9.0, 1.5))

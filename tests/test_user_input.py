@@ -198,7 +198,8 @@ def test_a_calibration_whose_cameras_are_named_otherwise_says_which_it_has(tmp_p
      "to 18.0 deg: the readings are all one angle"),
     (lambda deg: math.radians(deg), "the readings look like radians"),
 ])
-def test_sweep_readings_all_one_angle_or_in_radians_say_so(rendered, tmp_path, reading, words):
+def test_sweep_readings_all_one_angle_or_in_radians_say_so(rendered, shared_detections, tmp_path,
+                                                         reading, words):
     folder = copied(rendered("offset", 3, sweep_deg=(-9.0, 9.0, 1.5)), tmp_path)  # shared
     manifest = folder / "imageset.yaml"
     doc = yaml.safe_load(manifest.read_text())
