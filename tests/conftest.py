@@ -36,16 +36,24 @@ LONG_FIRST = (
     "tests/test_gui.py::test_rig_and_axes_from_the_simulated_rig",  # ~190 images rendered
     "tests/test_gui_calibration.py::test_alignment_then_localization_refuses_stale_axes",
     "tests/test_adjustment.py::test_a_sigma_from_few_clusters_is_widened",  # 301 s
+    "tests/test_stale_and_provenance.py::test_stale_axes_are_refused_until_taken_again",  # 316
+    "tests/test_offset.py::test_joint_fit_reaches_the_bound_and_is_honest",  # 280 s
     "tests/test_axes.py::test_batch_rig_and_axes_on_the_twin",  # 208 s
+    "tests/test_localize.py::test_rotvis_localize_on_rendered_images",  # 136 s
     "tests/test_adjustment.py::test_the_covariance_is_honest_over_seeded_runs",  # 129 s
+    "tests/test_gui.py::test_intrinsics_from_the_simulated_rig_to_calibration_yaml",  # 122 s
     "tests/test_joint_honesty.py::test_every_sigma_of_the_joint_adjustment_is_honest",
+    "tests/test_detection.py::test_large_image_corners_to_hundredths_of_a_pixel",  # 94 s
     "tests/test_axes.py::test_rig_uncertainty_enters_the_axes",  # 90 s
     "tests/test_report.py::",  # 86 s, one xdist group: its module fixture runs three batches
     "tests/test_cancel_progress.py::",  # 212 s in all, most in its module's first batch
+    "tests/test_rig.py::test_rig_command_on_the_twin",  # 85 s
     "tests/test_alignment.py::test_the_loop_puts_the_optical_centre_on_the_axis",  # 82 s
+    "tests/test_capture_guide.py::test_the_hint_goes_from_the_empty_corners_to_tilts",  # 76 s
     "tests/test_nothing_lost.py::test_a_merge_and_moved_keep_every_key_rotvis_wrote",
     "tests/test_gui.py::test_offset_on_a_pi_controller_with_a_manual_stage",
     "tests/test_gui.py::test_offset_sweep_result_and_alignment_on_the_simulated_rig",
+    "tests/test_export_rig.py::test_export_command_writes_each_rig_format",  # 58 s
     "tests/test_axes.py::test_a_disagreeing_frame_is_left_out",  # 57 s
     "tests/test_gui.py::test_the_controller_stops_answering_in_the_middle_of_the_sweep",
     "tests/test_gui.py::test_live_intrinsics_with_guidance_outliers_and_undistortion",
