@@ -18,7 +18,10 @@ import numpy as np
 import pytest
 import yaml
 
-QUICK_SET = ["offset", "--sweep=-2:2:2", "-q"]  # a simulated set of a few seconds
+# a simulated set of a few seconds: 15 images of 320 x 256 px render in 2.8 s on the loaded
+# machine, where the offset scenario's shortest sweep (3 frames and its 13 of the check)
+# took 28 s
+QUICK_SET = ["intrinsics", "--image-size", "320x256", "-q"]
 
 
 def rotvis(*args, env: dict | None = None) -> subprocess.CompletedProcess:
