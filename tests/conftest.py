@@ -39,6 +39,7 @@ LONG_FIRST = (
     "tests/test_stale_and_provenance.py::test_stale_axes_are_refused_until_taken_again",  # 316
     "tests/test_offset.py::test_joint_fit_reaches_the_bound_and_is_honest",  # 280 s
     "tests/test_axes.py::test_batch_rig_and_axes_on_the_twin",  # 208 s
+    "tests/test_gui_bench.py::test_the_plan_keeps_the_board_in_view_where_the_camera",  # 180
     "tests/test_localize.py::test_rotvis_localize_on_rendered_images",  # 136 s
     "tests/test_adjustment.py::test_the_covariance_is_honest_over_seeded_runs",  # 129 s
     "tests/test_gui.py::test_intrinsics_from_the_simulated_rig_to_calibration_yaml",  # 122 s
