@@ -10,6 +10,13 @@ import yaml
 
 SHARED_DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
 
+# One OpenBLAS thread a process (set before numpy loads; a value the caller set is kept):
+# the test workers, and the pools of the code they test, already keep the cores busy, and
+# OpenBLAS's own threads beside them spin for their share (the axes' joint fit of 63
+# views took 4.8-5.5 s of CPU and 27-29 s with them on the loaded 2-core machine, 2.2-2.4 s
+# and 11-15 s with one thread).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 
 @pytest.fixture(autouse=True)
 def private_cache(tmp_path, monkeypatch):
@@ -20,11 +27,53 @@ def private_cache(tmp_path, monkeypatch):
 REQUIRE_SHARED_DATA = "ROTVIS_REQUIRE_SHARED_DATA"  # set to 1 where the photographs must be
 
 
+# The tests that take longest, longest first: those measured by --durations (seconds of a
+# worker in a run of -n 2 on the 2-core machine shared with other work) and those that
+# render or detect hundreds of the twin's images. `make test` hands the tests out in
+# collection order: started first, they run beside the many short ones, not alone on one
+# worker at the end while the other idles.
+LONG_FIRST = (
+    "tests/test_gui.py::test_rig_and_axes_from_the_simulated_rig",  # ~190 images rendered
+    "tests/test_gui_calibration.py::test_alignment_then_localization_refuses_stale_axes",
+    "tests/test_adjustment.py::test_a_sigma_from_few_clusters_is_widened",  # 301 s
+    "tests/test_stale_and_provenance.py::test_stale_axes_are_refused_until_taken_again",  # 316
+    "tests/test_offset.py::test_joint_fit_reaches_the_bound_and_is_honest",  # 280 s
+    "tests/test_axes.py::test_batch_rig_and_axes_on_the_twin",  # 208 s
+    "tests/test_gui_bench.py::test_the_plan_keeps_the_board_in_view_where_the_camera",  # 180
+    "tests/test_localize.py::test_rotvis_localize_on_rendered_images",  # 136 s
+    "tests/test_adjustment.py::test_the_covariance_is_honest_over_seeded_runs",  # 129 s
+    "tests/test_gui.py::test_intrinsics_from_the_simulated_rig_to_calibration_yaml",  # 122 s
+    "tests/test_joint_honesty.py::test_every_sigma_of_the_joint_adjustment_is_honest",
+    "tests/test_detection.py::test_large_image_corners_to_hundredths_of_a_pixel",  # 94 s
+    "tests/test_axes.py::test_rig_uncertainty_enters_the_axes",  # 90 s
+    "tests/test_report.py::",  # 86 s, one xdist group: its module fixture runs three batches
+    "tests/test_cancel_progress.py::",  # 212 s in all, most in its module's first batch
+    "tests/test_rig.py::test_rig_command_on_the_twin",  # 85 s
+    "tests/test_alignment.py::test_the_loop_puts_the_optical_centre_on_the_axis",  # 82 s
+    "tests/test_capture_guide.py::test_the_hint_goes_from_the_empty_corners_to_tilts",  # 76 s
+    "tests/test_nothing_lost.py::test_a_merge_and_moved_keep_every_key_rotvis_wrote",
+    "tests/test_gui.py::test_offset_on_a_pi_controller_with_a_manual_stage",
+    "tests/test_gui.py::test_offset_sweep_result_and_alignment_on_the_simulated_rig",
+    "tests/test_export_rig.py::test_export_command_writes_each_rig_format",  # 58 s
+    "tests/test_axes.py::test_a_disagreeing_frame_is_left_out",  # 57 s
+    "tests/test_gui.py::test_the_controller_stops_answering_in_the_middle_of_the_sweep",
+    "tests/test_gui.py::test_live_intrinsics_with_guidance_outliers_and_undistortion",
+)
+
+
+def _long_rank(nodeid: str) -> int:
+    """The place of a test in LONG_FIRST; after all of them when it is not there."""
+    return next((k for k, prefix in enumerate(LONG_FIRST) if nodeid.startswith(prefix)),
+                len(LONG_FIRST))
+
+
 def pytest_collection_modifyitems(items):
-    """Every test that reads the photographs (through any fixture) is marked realdata."""
+    """Every test that reads the photographs (through any fixture) is marked realdata;
+    the long tests are put first (LONG_FIRST), the others keep their order."""
     for item in items:
         if "shared_data" in getattr(item, "fixturenames", ()):
             item.add_marker(pytest.mark.realdata)
+    items.sort(key=lambda item: _long_rank(item.nodeid))
 
 
 @pytest.fixture
@@ -212,6 +261,32 @@ def rendered():
         return folder
 
     return render
+
+
+@pytest.fixture(scope="session")
+def small_intrinsics(rendered):
+    """The twin's intrinsics scenario (seed 2) at 640 x 512 px: 15 views, a quarter of
+    the full size's pixels to render and detect, for the tests whose checks do not depend
+    on the image size (read it; `copied` to change it)."""
+    return rendered("intrinsics", 2, image_size=(640, 512))
+
+
+@pytest.fixture(scope="session")
+def _twin_detections(tmp_path_factory) -> Path:
+    return tmp_path_factory.mktemp("twin-detections")
+
+
+@pytest.fixture
+def shared_detections(_twin_detections, monkeypatch):
+    """One detection cache, in place of the test's own, for the tests of what comes after
+    detection on the `rendered` sets (or copies of them: an entry is of an image's bytes):
+    the first of them in a test worker detects a set's images, the others take its
+    detections, as a rerun does (the axes set's 118 images cost a minute and a half of
+    CPU a time). Detection on these images, and the cache itself, are checked by tests
+    of their own (test_render, test_cancel_progress, test_cli's rerun, test_nothing_lost's
+    edited entries). Kept for the session only: the entries name a detector version
+    that a change to the detector need not raise."""
+    monkeypatch.setenv("ROTVIS_CACHE_DIR", str(_twin_detections))
 
 
 def copied(folder: Path, into: Path) -> Path:
