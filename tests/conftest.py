@@ -10,12 +10,10 @@ import yaml
 
 SHARED_DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
 
-# One OpenBLAS thread a process (set before numpy loads; a value the caller set is kept):
-# the test workers, and the pools of the code they test, already keep the cores busy, and
-# OpenBLAS's own threads beside them spin for their share (the axes' joint fit of 63
-# views took 4.8-5.5 s of CPU and 27-29 s with them on the loaded 2-core machine, 2.2-2.4 s
-# and 11-15 s with one thread).
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+# rotvis's settings of the libraries it loads (one OpenBLAS thread a process, OpenCV's
+# pixel limit: core/__init__.py) take effect only before numpy loads, and the test
+# modules import numpy before core
+import core  # noqa: E402, F401
 
 
 @pytest.fixture(autouse=True)
