@@ -2320,16 +2320,8 @@
         <translation>点间距小于 2 px（{spacing_px:.1f} px）：靶标太小</translation>
     </message>
     <message>
-        <source>refinement moved a point by {moved_px:.1f} px: unstable detection</source>
-        <translation>精化使一个点移动了 {moved_px:.1f} px：检测不稳定</translation>
-    </message>
-    <message>
         <source>no {size} chessboard found: the one in view shows {seen} inner corners (check the target&apos;s grid, or whether the board is whole in view)</source>
         <translation>未找到 {size} 的棋盘格：视野中的棋盘格有 {seen} 个内角点（请检查靶标的网格，或标定板是否完整在视野中）</translation>
-    </message>
-    <message>
-        <source>{count} of the {total} corners are not where two edges cross (glare, a smudge or a wrong grid size?)</source>
-        <translation>{total} 个角点中有 {count} 个不在两条边的交点处（反光、污迹，还是网格尺寸不对？）</translation>
     </message>
     <message>
         <source>the grid found is irregular (a point is off its row): rejected</source>
@@ -3066,6 +3058,10 @@
     <message>
         <source>the joint adjustment needs camera {camera}&apos;s pose in aux1 (the rig)</source>
         <translation>联合平差需要相机 {camera} 在 aux1 中的位姿（相机组）</translation>
+    </message>
+    <message>
+        <source>{count} corner(s) in {views} view(s) found less well than their view&apos;s others (glare, a code dot, blur?) are left out of the intrinsics fit, their views kept</source>
+        <translation>{views} 幅视图中有 {count} 个角点的定位不如同一视图中的其他角点（眩光、编码点或模糊？），已从内参拟合中剔除，其视图仍保留</translation>
     </message>
     <message>
         <source>{views} usable view(s) with {points} points: the {model} model needs at least {needed} views and twice as many coordinates as unknowns</source>
