@@ -239,10 +239,10 @@ def test_rotvis_holds_beside_opencv_on_a_moderately_degraded_set(tmp_path, effec
     pipelines, and the corners it trusts (the benchmark's `pipeline_errors`) are no
     further from the truth (RMS and 95th percentile) than any of theirs. Measured without
     the highlight: all keep 8; RMS / 95th percentile 0.038 / 0.067 px rotvis, 0.073 /
-    0.129 cornerSubPix, 0.117 / 0.213 SB, 0.090 / 0.152 SB accuracy. With it: rotvis and
-    SB keep 5 views, cornerSubPix 3; rotvis 0.042 / 0.071 px over the corners it trusts
-    (0.418 px RMS over all of them: the 11 it flags, scales 12 to 180, are up to 6.9 px
-    off), the best of OpenCV's 0.313 px RMS."""
+    0.129 cornerSubPix, 0.117 / 0.213 SB, 0.090 / 0.152 SB accuracy. With it: rotvis 6
+    views, SB 5, cornerSubPix 3; rotvis 0.042 / 0.070 px over the corners it trusts
+    (0.382 px RMS over all of them: the 12 it flags, sigma scales 11 to 180, are up to
+    6.9 px off), the best of OpenCV's 0.313 px RMS."""
     camera = adjusted_rig(default_rig(), SimulationOptions(image_size=(640, 512))).cameras[
         "main"].model
     renderer = Renderer(camera, supersample=3)

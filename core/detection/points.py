@@ -176,7 +176,10 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
     a chessboard of another size is in view (its search over the squares explodes; a
     declared 9x6 board that was 11x8 took minutes for a set), so it runs only once the
     chessboard in view (by the sector-based finder, a tenth of a second) has the
-    declared size; a chessboard of another size gives NotFound saying its size. On noise
+    declared size or fewer corners: a part of the board, broken up by glare or code dots,
+    which the classic finder then often finds whole in a tenth of a second (11 of the 22
+    such frames of the 90 of a trinocular ECoCheck set); a chessboard of more corners
+    gives NotFound saying its size. On noise
     or clutter without a board both classic searches explode too (42 s on a 1224 x 1025
     noise image; their FAST_CHECK lets noise through): the adaptive one runs only where
     OpenCV's quick test (which passes on every photograph of ../shared/data that rotvis
@@ -192,18 +195,21 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
         offered = plain and _told_apart_turned_over(target)
         if offered:
             yield corners.reshape(-1, 2).astype(float)
+    missing = say("no {size} chessboard found", size=f"{size[0]}x{size[1]}")
     if thorough and not plain:
         seen, _, layout = cv2.findChessboardCornersSBWithMeta(
             gray, (3, 3), flags=cv2.CALIB_CB_NORMALIZE_IMAGE | cv2.CALIB_CB_LARGER)
         if seen and sorted(layout.shape) != sorted(size):
             a, b = sorted(layout.shape, reverse=size[0] >= size[1])
-            raise NotFound(say("no {size} chessboard found: the one in view shows {seen} "
-                               "inner corners (check the target's grid, or whether the "
-                               "board is whole in view)", size=f"{size[0]}x{size[1]}",
-                               seen=f"{a}x{b}"))
+            missing = say("no {size} chessboard found: the one in view shows {seen} "
+                          "inner corners (check the target's grid, or whether the "
+                          "board is whole in view)", size=f"{size[0]}x{size[1]}",
+                          seen=f"{a}x{b}")
+            if any(np.greater(sorted(layout.shape), sorted(size))):
+                raise NotFound(missing)  # another board: the classic search would explode
         in_view = in_view or seen
     if not in_view:
-        raise NotFound(say("no {size} chessboard found", size=f"{size[0]}x{size[1]}"))
+        raise NotFound(missing)
     adaptive = cv2.CALIB_CB_FAST_CHECK | cv2.CALIB_CB_ADAPTIVE_THRESH | \
         cv2.CALIB_CB_NORMALIZE_IMAGE
     ok, corners = cv2.findChessboardCorners(gray, size, flags=adaptive)
@@ -212,7 +218,7 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
     if ok:
         yield corners.reshape(-1, 2).astype(float)
     elif not offered:
-        raise NotFound(say("no {size} chessboard found", size=f"{size[0]}x{size[1]}"))
+        raise NotFound(missing)
 
 
 def _dark_specks(gray: np.ndarray) -> int:
