@@ -68,12 +68,16 @@ def _cpu_quota(cgroup: Path) -> float | None:
 def process_pool_context():
     """How to start the pool's processes. Forking is instant (0.75 s against 1.5 s with a
     fork server for 24 five-megapixel images) but only safe while this process runs no
-    other thread; the desktop application runs jobs on worker threads, and then a fork
-    server that has imported the detector starts them instead (spawn where there is none)."""
+    other thread, OpenCV's own pool of native threads included (which threading does not
+    count: a forked worker waited for ever in checkChessboard on a mutex that one of the
+    parent's OpenCV threads had held, in a test worker that had detected in-process
+    before), so only before this process has loaded OpenCV. Otherwise (the desktop
+    application runs jobs on worker threads; a process that has used OpenCV) a fork
+    server that has imported the detector starts them (spawn where there is none)."""
     import multiprocessing
 
     methods = multiprocessing.get_all_start_methods()
-    if "fork" in methods and threading.active_count() == 1:
+    if "fork" in methods and threading.active_count() == 1 and "cv2" not in sys.modules:
         return multiprocessing.get_context("fork")
     if "forkserver" in methods:
         context = multiprocessing.get_context("forkserver")
