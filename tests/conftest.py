@@ -86,6 +86,18 @@ def shared_data():
     return SHARED_DATA
 
 
+def interruptible_by_ctrl_c() -> None:
+    """For subprocess.Popen's preexec_fn: the child starts with SIGINT at its default and
+    unblocked, as from a terminal, whatever disposition the test worker has come to
+    (a child started with SIGINT ignored never raises KeyboardInterrupt: in one whole
+    `make test`, after the long GUI tests had moved first, `rotvis device move` and
+    `rotvis acquire` ran on to their ends through a Ctrl-C, where alone they stopped)."""
+    import signal
+
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def write_manifest(folder: Path, targets: dict, frames: list[dict], cameras=None) -> Path:
     """Write an imageset.yaml into `folder` and return its path."""
     cameras = cameras or {name: {} for name in dict.fromkeys(f["camera"] for f in frames)}

@@ -18,6 +18,7 @@ from core.twin.rig import default_rig
 from devices.cameras.replay import ReplayCamera
 from devices.cameras.twin import TwinLiveCamera
 from devices.controllers.sim import sim_turntable
+from tests.conftest import interruptible_by_ctrl_c
 
 SEQUENCE = {
     "rotvis_sequence": 1,
@@ -148,7 +149,8 @@ def test_rotvis_acquire_interrupted_then_resumed(tmp_path):
     sequence = _sequence(tmp_path, settle_s=1.0)
     out = tmp_path / "sweep"
     command = [sys.executable, "-m", "app", "acquire", str(sequence), "-o", str(out), "-q"]
-    running = subprocess.Popen(command, stderr=subprocess.PIPE, text=True)
+    running = subprocess.Popen(command, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=interruptible_by_ctrl_c)
     deadline = time.monotonic() + 60
     while not (out / "imageset.yaml").exists() and time.monotonic() < deadline:
         time.sleep(0.05)

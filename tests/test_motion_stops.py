@@ -25,6 +25,7 @@ from devices.emulators.grbl import AXES as GRBL_AXES
 from devices.emulators.grbl import GrblEmulator
 from devices.emulators.pi_gcs import PiGcsEmulator
 from devices.emulators.pty_server import PtyServer
+from tests.conftest import interruptible_by_ctrl_c
 
 STOPPED_WITHIN_S = 0.1  # the bound: every axis still this soon after the ending
 STILL_FOR_S = 0.5  # the axis is read twice this far apart after rotvis has exited
@@ -77,7 +78,8 @@ def emulated(request):
 
 def _rotvis(*args: str) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, "-m", "app", *args], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True,
+                            preexec_fn=interruptible_by_ctrl_c)
 
 
 def _move(emulated: Emulated) -> subprocess.Popen:
