@@ -260,3 +260,29 @@ def test_rotvis_holds_beside_opencv_on_a_moderately_degraded_set(tmp_path, effec
     theirs = [summary(errors[p]) for p in PIPELINES[1:]]
     assert kept >= max(k for k, _, _ in theirs)
     assert rms <= min(r for _, r, _ in theirs) and p95 <= min(p for _, _, p in theirs)
+
+
+def test_the_sigma_under_glare_is_honest_over_seeded_sets(tmp_path, capsys):
+    """The corners the glare spoils are weighed by their sigma scale: over 10 seeded
+    intrinsics sets at 640 x 512 with 2 highlights of 5 px at 200 in every image, the
+    intrinsics' errors from the truth over the sigma rotvis prints have an RMS within a
+    factor of two of 1 (measured: 1.04, the clean sets 1.24), and the highlights did
+    spoil corners (the step says how many it left out of its fit)."""
+    ratios, spoiled = [], 0
+    for seed in range(10):
+        folder, out = tmp_path / f"set{seed}", tmp_path / f"calibration{seed}.yaml"
+        assert main(["simulate", "intrinsics", "-o", str(folder), "--seed", str(seed),
+                     "--image-size", "640x512", "--glare", "2", "--glare-size", "5",
+                     "--glare-peak", "200", "-q"]) == 0
+        assert main(["intrinsics", str(folder / "imageset.yaml"), "-o", str(out), "-q",
+                     "--no-cache"]) == 0
+        spoiled += "found less well than their view's others" in capsys.readouterr().err
+        camera = yaml.safe_load(out.read_text())["cameras"]["main"]
+        true = yaml.safe_load((folder / "truth.yaml").read_text())["cameras"]["main"]
+        k, k_true = np.array(camera["camera_matrix"]), np.array(true["camera_matrix"])
+        error = [k[0, 0] - k_true[0, 0], k[1, 1] - k_true[1, 1], k[0, 2] - k_true[0, 2],
+                 k[1, 2] - k_true[1, 2]]
+        ratios.append(np.array(error) / (camera["focal_std_px"]
+                                         + camera["principal_point_std_px"]))
+    assert spoiled >= 5
+    assert 0.5 <= np.sqrt(np.mean(np.square(ratios))) <= 2.0
