@@ -212,6 +212,53 @@ def test_a_board_of_another_size_is_named_at_once(tmp_path):
             detect_target(gray, Target("chessboard", declared, 20.0))
 
 
+def test_a_board_of_fewer_corners_than_declared_is_searched_then_named(tmp_path):
+    """A 12x9 or 11x9 declared where the board is 11x8: the sector finder's smaller board
+    does not end the search at once (it may be a part of the declared board, broken up
+    by glare or code dots, which the classic finder then finds whole); when the classic
+    finder does not find the declared board either, the size in view is said."""
+    from core.detection.points import NotFound, detect_target
+
+    rng = np.random.default_rng(3)
+    pose = board_views(SMALL, CHESSBOARD, 1, rng)[0]
+    path, _ = _render(tmp_path, SMALL, CHESSBOARD, pose, "board.png", rng)
+    gray = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
+    for declared in ((12, 9), (11, 9)):
+        with pytest.raises(NotFound, match="the one in view shows 11x8 inner corners"):
+            detect_target(gray, Target("chessboard", declared, 20.0))
+
+
+def test_a_board_broken_up_for_the_sector_finder_is_found_whole(tmp_path):
+    """Shading (the light falling from 1.4 to 0.2 across the image) and three highlights
+    on corners: plain thresholds find no board and the sector finder sees only a 10x8
+    part of it; the classic finder with adaptive thresholds, which that part does not
+    stop, finds the whole 11x8 (before the partial-board change: "no 11x8 chessboard
+    found: the one in view shows 10x8 inner corners")."""
+    from core.detection.points import detect_target
+
+    rng = np.random.default_rng(3)
+    pose = board_views(SMALL, CHESSBOARD, 1, rng)[0]
+    image = Renderer(SMALL, supersample=2).render(CHESSBOARD, *pose, blur_sigma_px=0.8,
+                                                  noise_std=1.0, rng=rng)
+    truth = SMALL.project(CHESSBOARD.object_points() @ pose[0].T + pose[1])
+    v, u = np.mgrid[0:image.shape[0], 0:image.shape[1]]
+    lit = image * (0.2 + 1.2 * u / image.shape[1])
+    highlights = {62: 7.16, 54: 6.94, 51: 4.2}  # corner: radius px
+    for corner, radius in highlights.items():
+        du, dv = u - truth[corner, 0], v - truth[corner, 1]
+        lit = lit + 300 * np.exp(-(du**2 + dv**2) / (2 * radius**2))
+    gray = np.clip(lit, 0, 255).astype(np.uint8)
+    assert not cv2.findChessboardCorners(gray, CHESSBOARD.pattern_size, flags=0)[0]
+    seen, _, layout = cv2.findChessboardCornersSBWithMeta(
+        gray, (3, 3), flags=cv2.CALIB_CB_NORMALIZE_IMAGE | cv2.CALIB_CB_LARGER)
+    assert seen and layout.size < CHESSBOARD.point_count  # only a part, for this finder
+    found = detect_target(gray, CHESSBOARD)
+    assert np.array_equal(found.ids, np.arange(CHESSBOARD.point_count))
+    clean = ~np.isin(found.ids, list(highlights))
+    error = np.linalg.norm(found.points_px - truth, axis=1)
+    assert error[clean].max() < 0.1
+
+
 def test_a_corner_under_glare_is_kept_and_marked_as_found_less_well():
     """A highlight saturating one corner (its saddle fit is no saddle there) neither loses
     the view nor moves the other corners: that corner is refined by the fallbacks and its
