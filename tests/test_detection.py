@@ -228,7 +228,7 @@ def test_a_board_of_fewer_corners_than_declared_is_searched_then_named(tmp_path)
             detect_target(gray, Target("chessboard", declared, 20.0))
 
 
-def test_a_board_broken_up_for_the_sector_finder_is_found_whole(tmp_path):
+def test_a_board_broken_up_for_the_sector_finder_is_found_whole():
     """Shading (the light falling from 1.4 to 0.2 across the image) and three highlights
     on corners: plain thresholds find no board and the sector finder sees only a 10x8
     part of it; the classic finder with adaptive thresholds, which that part does not
