@@ -3,8 +3,8 @@
 `InputError` and its subclasses are the user's to fix (bad file, bad argument,
 too little data): the command line turns them into one line and exit status 2.
 `DeviceError` is the hardware's (a port, a controller, a camera): one line and exit
-status 1. Anything else is a defect or an environment failure (exit status 1, with
-the trace).
+status 1; `WorkerLost`, a worker process gone, likewise. Anything else is a defect or
+an environment failure (exit status 1, with the trace).
 """
 
 from core.messages import say
@@ -47,6 +47,10 @@ class DeviceError(RotvisError):
         self.sentence = (say("{message} (it said: {said})", message=message, said=said)
                          if said else message)
         super().__init__(f"{device}: {self.sentence}")
+
+
+class WorkerLost(RotvisError):
+    """A worker process of a pool (`core.workers`) ended before its task was done."""
 
 
 class Cancelled(RotvisError):

@@ -25,7 +25,11 @@ import sys
 import threading
 import time
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
+
+from core.errors import WorkerLost
+from core.messages import say
 
 WATCH_S = 1.0  # how often a worker looks whether rotvis is still there
 PR_SET_PDEATHSIG = 1  # prctl(2)
@@ -91,13 +95,19 @@ class WorkerPool(ProcessPoolExecutor):
     cancelled job's GeneratorExit, an error) at once: its workers are killed where they
     are instead of waited for (a chunk of renders under way took more than 30 s on 2
     cores), its queued tasks cancelled. Left normally, it ends as any pool, its tasks
-    done."""
+    done. A worker that ended on its own (killed, or unable to start) is WorkerLost,
+    saying what may have done it, instead of concurrent.futures' BrokenProcessPool."""
 
     def __exit__(self, kind, error, trace):
         if kind is None:
             self.shutdown(wait=True)
-        else:
-            self.stop()
+            return False
+        self.stop()
+        if issubclass(kind, BrokenProcessPool):
+            raise WorkerLost(say(
+                "a worker process ended before its task was done: it was killed (out of "
+                "memory, or by a signal) or could not start (a script that runs rotvis's "
+                "workers keeps its own work under if __name__ == \"__main__\":)")) from error
         return False
 
     def stop(self) -> None:

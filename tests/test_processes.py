@@ -18,6 +18,7 @@ import pytest
 
 pytestmark = pytest.mark.skipif(not Path("/proc").is_dir(), reason="needs /proc (Linux)")
 
+ROOT = Path(__file__).resolve().parents[1]
 RENDER = ["simulate", "offset", "--seed", "4", "--workers", "2"]
 SIGNAL_ENDS_WITHIN_S = 1.0  # issue 31: a signal ends every command within a second
 
@@ -126,3 +127,47 @@ def test_what_a_killed_writer_left_is_removed_by_the_next_one(tmp_path):
     mine.write_text("being written")
     write_atomically(out, "whole")
     assert out.read_text() == "whole" and not left.exists() and mine.exists()
+
+
+def test_a_killed_worker_is_said_in_one_line_and_nothing_is_written(tmp_path):
+    """A render worker killed (as the kernel's out-of-memory killer would): the command
+    ends with one line saying a worker process ended and what may have done it, not
+    concurrent.futures' BrokenProcessPool trace; the set is not swapped in."""
+    process, _ = _started([*RENDER, "-o", str(tmp_path / "set")], tmp_path)
+    workers = [w for child in _children(process.pid) for w in _children(child) if _alive(w)]
+    assert workers, "the pool's workers run under a fork server, children of its children"
+    os.kill(workers[0], signal.SIGKILL)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 1
+    assert err.strip().splitlines()[-1].startswith(
+        "rotvis: error: a worker process ended before its task was done"), err
+    assert "Traceback" not in err
+    assert not (tmp_path / "set").exists()
+
+
+def test_a_script_without_a_main_guard_is_told_to_add_one(tmp_path):
+    """A script of the user's that starts rotvis's detection workers (after loading
+    OpenCV, so by a fork server, which imports the script again in each worker) without
+    `if __name__ == "__main__":` gets rotvis's sentence saying so."""
+    import cv2
+    import numpy as np
+
+    from core.twin.poses import board_views
+    from core.twin.render import Renderer
+    from tests.test_detection import CHESSBOARD, SMALL
+
+    rng = np.random.default_rng(1)
+    for k, pose in enumerate(board_views(SMALL, CHESSBOARD, 2, rng)):
+        cv2.imwrite(str(tmp_path / f"v{k}.png"), Renderer(SMALL).render(CHESSBOARD, *pose))
+    script = tmp_path / "unguarded.py"
+    script.write_text(
+        "import cv2\n"
+        "from core.detection.images import detect_files\n"
+        "from core.geometry.targets import Target\n"
+        "from core.jobs import run_job\n"
+        "board = Target('chessboard', (11, 8), 20.0)\n"
+        "run_job(detect_files([(p, board, p) for p in ('v0.png', 'v1.png')], workers=2))\n")
+    done = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=120, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert done.returncode != 0
+    assert 'keeps its own work under if __name__ == "__main__":' in done.stderr, done.stderr

@@ -22,7 +22,7 @@ from app.cli.devices import add_acquire_command, add_align_command, add_device_c
 from app.cli.patterns import add_pattern_command
 from app.cli.progress import TerminalProgress
 from core import __version__
-from core.errors import DeviceError, InputError
+from core.errors import DeviceError, InputError, WorkerLost
 from core.files import plain
 from core.messages import summarised
 from core.numbers import checked_number
@@ -298,6 +298,10 @@ def main(argv: list[str] | None = None) -> int:
         progress.end_line()
         print(f"rotvis: device error: {exc}", file=sys.stderr)
         _print_notes(exc)
+        return EXIT_FAILURE
+    except WorkerLost as exc:
+        progress.end_line()
+        print(f"rotvis: error: {exc}", file=sys.stderr)
         return EXIT_FAILURE
     except KeyboardInterrupt as exc:
         progress.end_line()

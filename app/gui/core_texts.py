@@ -321,6 +321,7 @@ CORE_TEXTS = (
     QtCore.QT_TRANSLATE_NOOP("core", 'holds no camera {camera} (its cameras: {cameras})'),
     QtCore.QT_TRANSLATE_NOOP("core", '{name} is not a rotvis calibration file ({reason}): it was left as it is, and these results were written to {beside}'),
     QtCore.QT_TRANSLATE_NOOP("core", 'rig description'),
+    QtCore.QT_TRANSLATE_NOOP("core", 'a worker process ended before its task was done: it was killed (out of memory, or by a signal) or could not start (a script that runs rotvis\'s workers keeps its own work under if __name__ == "__main__":)'),
     QtCore.QT_TRANSLATE_NOOP("core", 'exposure'),
     QtCore.QT_TRANSLATE_NOOP("core", 'gain'),
     QtCore.QT_TRANSLATE_NOOP("core", 'cannot open it (no such device, stream or file)'),

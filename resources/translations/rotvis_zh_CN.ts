@@ -3120,6 +3120,10 @@
         <translation>装置描述</translation>
     </message>
     <message>
+        <source>a worker process ended before its task was done: it was killed (out of memory, or by a signal) or could not start (a script that runs rotvis&apos;s workers keeps its own work under if __name__ == &quot;__main__&quot;:)</source>
+        <translation>一个工作进程在任务完成前结束：它被终止（内存不足或收到信号），或无法启动（调用 rotvis 工作进程的脚本须把自己的工作放在 if __name__ == "__main__": 之下）</translation>
+    </message>
+    <message>
         <source>exposure</source>
         <translation>曝光</translation>
     </message>
