@@ -40,11 +40,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from core.calibration.document import load_calibration  # noqa: E402
 from core.detection.images import detect_file  # noqa: E402
+from core.detection.refinement import POOR_POINT_SCALE  # noqa: E402
 from core.formats.imageset import load_imageset  # noqa: E402
 from core.geometry.kinematics import Pose  # noqa: E402
 from core.geometry.targets import Target  # noqa: E402
 from core.jobs import run_job  # noqa: E402
-from core.procedures.intrinsics import POOR_POINT_SCALE  # noqa: E402
 from core.twin.photographic import Effects  # noqa: E402
 from core.twin.scenarios import SimulationOptions, simulate  # noqa: E402
 

@@ -228,6 +228,26 @@ def test_a_board_of_fewer_corners_than_declared_is_searched_then_named(tmp_path)
             detect_target(gray, Target("chessboard", declared, 20.0))
 
 
+HIGHLIGHTS = {62: 7.16, 54: 6.94, 51: 4.2}  # corner: radius px, of the shaded board's
+
+
+def _shaded_board_with_highlights(darkest: float, widened: float = 1.0):
+    """The 11x8 board lit from `darkest` (left) to 1.4 (right) times, and highlights on
+    three of its corners (HIGHLIGHTS, their radii `widened` times): the image and the
+    true corners px."""
+    rng = np.random.default_rng(3)
+    pose = board_views(SMALL, CHESSBOARD, 1, rng)[0]
+    image = Renderer(SMALL, supersample=2).render(CHESSBOARD, *pose, blur_sigma_px=0.8,
+                                                  noise_std=1.0, rng=rng)
+    truth = SMALL.project(CHESSBOARD.object_points() @ pose[0].T + pose[1])
+    v, u = np.mgrid[0:image.shape[0], 0:image.shape[1]]
+    lit = image * (darkest + (1.4 - darkest) * u / image.shape[1])
+    for corner, radius in HIGHLIGHTS.items():
+        du, dv = u - truth[corner, 0], v - truth[corner, 1]
+        lit = lit + 300 * np.exp(-(du**2 + dv**2) / (2 * (widened * radius) ** 2))
+    return np.clip(lit, 0, 255).astype(np.uint8), truth
+
+
 def test_a_board_broken_up_for_the_sector_finder_is_found_whole():
     """Shading (the light falling from 1.4 to 0.2 across the image) and three highlights
     on corners: plain thresholds find no board and the sector finder sees only a 10x8
@@ -236,27 +256,34 @@ def test_a_board_broken_up_for_the_sector_finder_is_found_whole():
     found: the one in view shows 10x8 inner corners")."""
     from core.detection.points import detect_target
 
-    rng = np.random.default_rng(3)
-    pose = board_views(SMALL, CHESSBOARD, 1, rng)[0]
-    image = Renderer(SMALL, supersample=2).render(CHESSBOARD, *pose, blur_sigma_px=0.8,
-                                                  noise_std=1.0, rng=rng)
-    truth = SMALL.project(CHESSBOARD.object_points() @ pose[0].T + pose[1])
-    v, u = np.mgrid[0:image.shape[0], 0:image.shape[1]]
-    lit = image * (0.2 + 1.2 * u / image.shape[1])
-    highlights = {62: 7.16, 54: 6.94, 51: 4.2}  # corner: radius px
-    for corner, radius in highlights.items():
-        du, dv = u - truth[corner, 0], v - truth[corner, 1]
-        lit = lit + 300 * np.exp(-(du**2 + dv**2) / (2 * radius**2))
-    gray = np.clip(lit, 0, 255).astype(np.uint8)
+    gray, truth = _shaded_board_with_highlights(darkest=0.2)
     assert not cv2.findChessboardCorners(gray, CHESSBOARD.pattern_size, flags=0)[0]
     seen, _, layout = cv2.findChessboardCornersSBWithMeta(
         gray, (3, 3), flags=cv2.CALIB_CB_NORMALIZE_IMAGE | cv2.CALIB_CB_LARGER)
     assert seen and layout.size < CHESSBOARD.point_count  # only a part, for this finder
     found = detect_target(gray, CHESSBOARD)
     assert np.array_equal(found.ids, np.arange(CHESSBOARD.point_count))
-    clean = ~np.isin(found.ids, list(highlights))
+    clean = ~np.isin(found.ids, list(HIGHLIGHTS))
     error = np.linalg.norm(found.points_px - truth, axis=1)
     assert error[clean].max() < 0.1
+
+
+def test_corners_a_highlight_moves_off_their_rows_do_not_cost_the_view():
+    """Wider highlights (1.3 times) on the darker shaded board move two corners pixels
+    off their rows; their sigma scales say so, and the grid check judges the rows by the
+    well found corners (before: "the grid found is irregular (a point is off its row):
+    rejected", the view lost)."""
+    from core.detection.points import detect_target
+    from core.detection.refinement import POOR_POINT_SCALE
+
+    gray, truth = _shaded_board_with_highlights(darkest=0.1, widened=1.3)
+    found = detect_target(gray, CHESSBOARD)
+    error = np.linalg.norm(found.points_px - truth[found.ids], axis=1)
+    poor = found.sigma_scale > POOR_POINT_SCALE
+    assert error[poor].max() > 1.0  # the case: corners off their rows by pixels
+    assert set(found.ids[poor]) <= set(HIGHLIGHTS)
+    assert np.all(poor | (error < 0.2))  # the third highlight's corner: 0.12 px, not marked
+    assert error[~np.isin(found.ids, list(HIGHLIGHTS))].max() < 0.1
 
 
 def test_a_corner_under_glare_is_kept_and_marked_as_found_less_well():

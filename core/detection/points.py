@@ -20,11 +20,11 @@ from typing import NamedTuple
 
 import numpy as np
 
-from core.detection.refinement import refine_corners
+from core.detection.refinement import POOR_POINT_SCALE, refine_corners
 from core.geometry.targets import Target
 from core.messages import say
 
-DETECTOR_VERSION = 6  # bump when a change alters detections, to invalidate caches
+DETECTOR_VERSION = 7  # bump when a change alters detections, to invalidate caches
 DETECT_LONG_SIDE_PX = 1000  # the reduced copy's long side, roughly
 LIVE_LONG_SIDE_PX = 640  # the live view's reduced copy
 MIN_CHARUCO_CORNERS = 6
@@ -87,7 +87,7 @@ def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
             start = (points + 0.5) * f - 0.5  # pixel centres of the reduced copy, in full px
             try:
                 refined, scale = _refine(gray, start, ids, target, f)
-                _check(refined, ids, target)
+                _check(refined, ids, target, scale)
                 break
             except NotFound as refused:
                 try:
@@ -356,9 +356,12 @@ def _refine_dots(gray: np.ndarray, start: np.ndarray, diameter_px: np.ndarray) -
     return refined
 
 
-def _check(refined: np.ndarray, ids: np.ndarray, target: Target) -> None:
+def _check(refined: np.ndarray, ids: np.ndarray, target: Target,
+           sigma_scale: np.ndarray) -> None:
     """Reject results that a wrong grid would give (the refinement moves no corner
-    further than the finder can be off: core.detection.refinement)."""
+    further than the finder can be off: core.detection.refinement). A row is judged
+    straight by its well found corners: one under a highlight may be off its row by
+    pixels, and its sigma scale says so (the solvers trust it that much less)."""
     spacing = _pixels_per_mm(refined, ids, target).min() * target.spacing_mm
     if spacing < 2.0:
         raise NotFound(say("points closer than 2 px ({spacing_px:.1f} px): the target is too "
@@ -367,16 +370,18 @@ def _check(refined: np.ndarray, ids: np.ndarray, target: Target) -> None:
         return
     cols, rows = target.pattern_size
     grid = refined.reshape(rows, cols, 2)
+    well = (sigma_scale <= POOR_POINT_SCALE).reshape(rows, cols)
     if target.kind == "acircles":
         return
     for axis in (0, 1):
-        g = grid if axis == 1 else grid.transpose(1, 0, 2)
+        g, w = (grid, well) if axis == 1 else (grid.transpose(1, 0, 2), well.T)
         if g.shape[1] < 3:
             continue
         second = g[:, 2:] - 2 * g[:, 1:-1] + g[:, :-2]
         span = np.linalg.norm(g[:, 2:] - g[:, :-2], axis=2)
         bend = np.linalg.norm(second, axis=2) / np.maximum(span, 1e-9)
-        if bend.max() > 0.3:
+        judged = w[:, 2:] & w[:, 1:-1] & w[:, :-2]
+        if np.any(bend[judged] > 0.3):
             raise NotFound(say("the grid found is irregular (a point is off its row): rejected"))
 
 

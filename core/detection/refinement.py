@@ -39,6 +39,9 @@ SMALLER_WINDOW, LARGER_WINDOW = 0.6, 1.6  # the fallback saddle fits' windows, t
 LARGEST_WINDOW_PER_SQUARE = 0.45  # a window's half never reaches the next corner
 SUBPIX_WINDOW_PER_SQUARE = 0.25  # cornerSubPix's half window, per px of square
 SUBPIX_CRITERIA = (3, 40, 1e-3)  # cv2.TERM_CRITERIA_EPS + MAX_ITER, 40 steps, 0.001 px
+# A corner of a sigma scale over this was found poorly (a highlight on it, say): the grid
+# check does not judge the view by it, the intrinsics step leaves it out of its fit.
+POOR_POINT_SCALE = 2.0
 
 
 @dataclass(frozen=True, eq=False)

@@ -26,13 +26,13 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from core.detection.images import Detection
+from core.detection.refinement import POOR_POINT_SCALE
 from core.errors import DegenerateGeometry
 from core.geometry.camera import CameraModel
 from core.geometry.targets import Target
 from core.messages import say
 
 MODELS = {"standard": 5, "rational": 8}  # distortion model -> coefficients
-POOR_POINT_SCALE = 2.0  # a corner's sigma scale over which it is left out of this fit
 LEAST_POINTS_KEPT = 6  # a view keeps all its points rather than fewer than this many
 DIST_NAMES = ("k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6")
 
