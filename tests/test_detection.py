@@ -213,9 +213,9 @@ def test_a_board_of_another_size_is_named_at_once(tmp_path):
 
 
 def test_a_board_of_fewer_corners_than_declared_is_searched_then_named(tmp_path):
-    """A 12x9 or 11x9 declared where the board is 11x8: the sector finder's smaller board
-    does not end the search at once (it may be a part of the declared board, broken up
-    by glare or code dots, which the classic finder then finds whole); when the classic
+    """A 12x9, 11x9 or 12x8 declared where the board is 11x8: the sector finder's smaller
+    board does not end the search at once (it may be a part of the declared board, broken
+    up by glare or code dots, which the classic finder then finds whole); when the classic
     finder does not find the declared board either, the size in view is said."""
     from core.detection.points import NotFound, detect_target
 
@@ -226,6 +226,11 @@ def test_a_board_of_fewer_corners_than_declared_is_searched_then_named(tmp_path)
     for declared in ((12, 9), (11, 9)):
         with pytest.raises(NotFound, match="the one in view shows 11x8 inner corners"):
             detect_target(gray, Target("chessboard", declared, 20.0))
+    # Declared a column larger, the classic finder takes the board's border for its last
+    # column; every corner there is found poorly (not where two edges cross), and said.
+    with pytest.raises(NotFound, match="edge of the grid found are where the board's border "
+                       "meets its squares; the board in view has 11x8 inner corners"):
+        detect_target(gray, Target("chessboard", (12, 8), 20.0))
 
 
 HIGHLIGHTS = {62: 7.16, 54: 6.94, 51: 4.2}  # corner: radius px, of the shaded board's

@@ -361,7 +361,14 @@ def _check(refined: np.ndarray, ids: np.ndarray, target: Target,
     """Reject results that a wrong grid would give (the refinement moves no corner
     further than the finder can be off: core.detection.refinement). A row is judged
     straight by its well found corners: one under a highlight may be off its row by
-    pixels, and its sigma scale says so (the solvers trust it that much less)."""
+    pixels, and its sigma scale says so (the solvers trust it that much less).
+
+    A chessboard declared a row or column larger than it is can be found all the same:
+    OpenCV's classic finder then takes the board's border for its last row, whose
+    "corners" are where a black square meets the white margin, not where two edges
+    cross; when every corner of an outer row of the grid is found poorly so, the size
+    in view is said (a board of 11x8 inner corners declared 12x8 was kept, one column of
+    its corners of sigma scales 590 to 730)."""
     spacing = _pixels_per_mm(refined, ids, target).min() * target.spacing_mm
     if spacing < 2.0:
         raise NotFound(say("points closer than 2 px ({spacing_px:.1f} px): the target is too "
@@ -373,6 +380,15 @@ def _check(refined: np.ndarray, ids: np.ndarray, target: Target,
     well = (sigma_scale <= POOR_POINT_SCALE).reshape(rows, cols)
     if target.kind == "acircles":
         return
+    if target.kind == "chessboard":
+        for edge, smaller in ((well[0], (cols, rows - 1)), (well[-1], (cols, rows - 1)),
+                              (well[:, 0], (cols - 1, rows)), (well[:, -1], (cols - 1, rows))):
+            if not edge.any():
+                raise NotFound(say(
+                    "no {size} chessboard found: the corners along one edge of the grid "
+                    "found are where the board's border meets its squares; the board in "
+                    "view has {seen} inner corners (check the target's grid)",
+                    size=f"{cols}x{rows}", seen=f"{smaller[0]}x{smaller[1]}"))
     for axis in (0, 1):
         g, w = (grid, well) if axis == 1 else (grid.transpose(1, 0, 2), well.T)
         if g.shape[1] < 3:

@@ -2328,6 +2328,10 @@
         <translation>找到的网格不规则（有点偏离所在行）：已拒绝</translation>
     </message>
     <message>
+        <source>no {size} chessboard found: the corners along one edge of the grid found are where the board&apos;s border meets its squares; the board in view has {seen} inner corners (check the target&apos;s grid)</source>
+        <translation>未找到 {size} 棋盘格：所找到网格一条边上的角点位于棋盘边框与方格相接之处；视野中的棋盘有 {seen} 个内角点（请检查标定板的网格）</translation>
+    </message>
+    <message>
         <source>{section}: stale since {since} ({because}); run the {step} step again, or give --allow-stale to use what is stale anyway</source>
         <translation>{section}：自 {since} 起已过期（{because}）；请重新运行 {step} 步骤，或给出 --allow-stale 以仍然使用过期的结果</translation>
     </message>
@@ -3121,7 +3125,7 @@
     </message>
     <message>
         <source>a worker process ended before its task was done: it was killed (out of memory, or by a signal) or could not start (a script that runs rotvis&apos;s workers keeps its own work under if __name__ == &quot;__main__&quot;:)</source>
-        <translation>一个工作进程在任务完成前结束：它被终止（内存不足或收到信号），或无法启动（调用 rotvis 工作进程的脚本须把自己的工作放在 if __name__ == "__main__": 之下）</translation>
+        <translation>一个工作进程在任务完成前结束：它被终止（内存不足或收到信号），或无法启动（调用 rotvis 工作进程的脚本须把自己的工作放在 if __name__ == &quot;__main__&quot;: 之下）</translation>
     </message>
     <message>
         <source>exposure</source>
