@@ -311,7 +311,7 @@ def test_cores_sentences_read_in_chinese_with_their_parameters(qapp):
 
     import yaml
 
-    from core.errors import InputError
+    from core.errors import InputError, WorkerLost
     from core.messages import say
 
     outlier = say("{image}: rejected as an outlier ({rms_px:.3f} px RMS)", image="v07.png",
@@ -328,6 +328,7 @@ def test_cores_sentences_read_in_chinese_with_their_parameters(qapp):
         assert i18n.translated("not one of core's") == "not one of core's"
         error = InputError(say("frame left out"), "imageset.yaml")
         assert i18n.error_sentence(error) == "imageset.yaml: 该帧已剔除"
+        assert i18n.error_sentence(WorkerLost(say("frame left out"))) == "该帧已剔除"
     finally:
         i18n.remove_translators()
 

@@ -137,5 +137,6 @@ def error_sentence(error: Exception) -> str:
         return f"{error.where}: {what}" if error.where else what
     if isinstance(error, DeviceError):
         return f"{error.device}: {translated(error.sentence)}"
-    return str(error)
+    sentence = error.args[0] if len(error.args) == 1 else None  # another error's one sentence
+    return translated(sentence) if isinstance(sentence, str) else str(error)
 
