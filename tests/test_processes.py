@@ -45,13 +45,31 @@ def _alive(pid: int) -> bool:
     return state != "Z"
 
 
+def _pool_workers(pid: int) -> list[int]:
+    """The live pool workers of process `pid`: its descendants with none of their own
+    (the fork server that starts them is their parent where there is one), but for
+    multiprocessing's resource tracker."""
+    found, below = [], _children(pid)
+    while below:
+        child = below.pop()
+        grandchildren = _children(child)
+        below.extend(grandchildren)
+        try:
+            command = Path(f"/proc/{child}/cmdline").read_bytes()
+        except OSError:
+            continue
+        if not grandchildren and b"resource_tracker" not in command and _alive(child):
+            found.append(child)
+    return found
+
+
 def _started(args: list[str], tmp_path: Path) -> tuple[subprocess.Popen, list[int]]:
-    """`rotvis ARGS` running, with at least two worker processes at work."""
+    """`rotvis ARGS` running, with at least two pool workers at work."""
     process = subprocess.Popen([sys.executable, "-m", "app", *args], cwd=tmp_path,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
-        workers = [p for p in _children(process.pid) if _alive(p)]
+        workers = _pool_workers(process.pid)
         if len(workers) >= 2:
             time.sleep(1.0)  # at work: rendering
             return process, workers
@@ -133,9 +151,7 @@ def test_a_killed_worker_is_said_in_one_line_and_nothing_is_written(tmp_path):
     """A render worker killed (as the kernel's out-of-memory killer would): the command
     ends with one line saying a worker process ended and what may have done it, not
     concurrent.futures' BrokenProcessPool trace; the set is not swapped in."""
-    process, _ = _started([*RENDER, "-o", str(tmp_path / "set")], tmp_path)
-    workers = [w for child in _children(process.pid) for w in _children(child) if _alive(w)]
-    assert workers, "the pool's workers run under a fork server, children of its children"
+    process, workers = _started([*RENDER, "-o", str(tmp_path / "set")], tmp_path)
     os.kill(workers[0], signal.SIGKILL)
     _, err = process.communicate(timeout=60)
     assert process.returncode == 1
