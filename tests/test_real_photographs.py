@@ -66,7 +66,9 @@ APART = {
     "opencv-chessboard-left (9x6)": "fx and fy 1.23 and 1.10 of rotvis's sigma (0.54, 0.59 "
     "px) above findChessboardCorners + cornerSubPix 5x5's (+0.12 %); 1.30 and 1.16 before "
     "the refinement's fallbacks (6 corners of 5 views take them); rotvis's RMS 0.163 px, "
-    "OpenCV's 0.195: which detector's corners are biased is not known without the truth",
+    "OpenCV's 0.195; on 20 seeded twins of this set (benchmarks/opencv_agreement.py) "
+    "rotvis is 0.55 of its sigma from the truth (RMS), every OpenCV pipeline 2.0 to 2.4, "
+    "and rotvis over one sigma from the best one in 65 % of them",
     "boofcv-bumblebee2 left (6x4)": "fy 1.02 of rotvis's sigma (6.4 px) below "
     "findChessboardCorners + cornerSubPix 5x5's, fx 0.94, the same before the fallbacks "
     "(no corner of these 3 views takes them); rotvis's RMS 0.076 px, OpenCV's 0.084",
