@@ -122,6 +122,10 @@ def remove_leftovers(folder: Path, prefix: str) -> None:
                 entry.unlink(missing_ok=True)
 
 
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser where PyYAML
+# was built with it (the same documents, 5 times quicker: the twin's truth.yaml of 76 kB
+# 0.24-0.36 s of CPU with PyYAML's own, 0.04-0.07 s with libyaml's), PyYAML's own otherwise
+
 MOST_IMAGE_BYTES = 1 << 30  # 1 GiB: far above any real image (100 megapixels of 16 bits: 200 MB)
 MOST_TEXT_BYTES = 256 << 20  # a manifest or a calibration file
 
@@ -184,12 +188,12 @@ def read_text(path: str | os.PathLike, kind: str | None = None) -> str:
 
 
 def read_yaml(path: str | os.PathLike, kind: str | None = None) -> object:
-    """Load a YAML file with the safe loader; missing or malformed files raise InputError
-    (`read_text`, of `kind`)."""
+    """Load a YAML file with the safe loader (`SAFE_LOADER`); missing or malformed files
+    raise InputError (`read_text`, of `kind`)."""
     path = Path(path)
     text = read_text(path, kind)
     try:
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=SAFE_LOADER)
     except yaml.YAMLError as exc:
         raise yaml_error(exc, path) from None
 

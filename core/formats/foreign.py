@@ -41,7 +41,7 @@ from core.calibration.fields import Fields
 from core.calibration.provenance import SOFTWARE, ImportedFrom, Provenance, utc_text
 from core.calibration.rig import DEFAULT_REFERENCE, Registration, RigSection
 from core.errors import InputError, SchemaError
-from core.files import read_bytes, yaml_error
+from core.files import SAFE_LOADER, read_bytes, yaml_error
 from core.geometry.camera import CameraModel
 from core.geometry.estimates import CameraPose
 from core.geometry.kinematics import Pose
@@ -147,7 +147,7 @@ def _parsed(data: bytes, where: str) -> tuple[str | None, object]:
     SchemaError naming the line YAML stopped at (a broken calibration.yaml, say)."""
     broken = None
     try:
-        document = yaml.safe_load(data.decode("utf-8-sig"))
+        document = yaml.load(data.decode("utf-8-sig"), Loader=SAFE_LOADER)
     except yaml.YAMLError as exc:
         document, broken = None, yaml_error(exc, where)
     except UnicodeDecodeError:
