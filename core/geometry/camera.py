@@ -29,12 +29,19 @@ class CameraModel:
 
     def project(self, points_cam_mm: np.ndarray) -> np.ndarray:
         """Pixels (N, 2) of points (N, 3) given in the camera frame (mm)."""
+        return self.project_with_derivative(points_cam_mm)[0]
+
+    def project_with_derivative(self, points_cam_mm: np.ndarray
+                                ) -> tuple[np.ndarray, np.ndarray]:
+        """Pixels (N, 2) of points (N, 3) given in the camera frame (mm), and their
+        derivative with respect to the points (N, 2, 3, px/mm): OpenCV's (it computes it
+        with every projection), which the fits' analytic Jacobians chain through."""
         import cv2
 
         pts = np.asarray(points_cam_mm, float).reshape(-1, 1, 3)
-        uv, _ = cv2.projectPoints(pts, np.zeros(3), np.zeros(3), self.camera_matrix,
-                                  self.dist_coeffs)
-        return uv.reshape(-1, 2)
+        uv, jacobian = cv2.projectPoints(pts, np.zeros(3), np.zeros(3), self.camera_matrix,
+                                         self.dist_coeffs)
+        return uv.reshape(-1, 2), jacobian[:, 3:6].reshape(-1, 2, 3)  # d/d tvec = d/d point
 
     def distort_normalized(self, xy: np.ndarray) -> np.ndarray:
         """Distorted normalized coordinates (N, 2) of ideal normalized coordinates (N, 2)."""

@@ -35,6 +35,7 @@ from core.geometry.kinematics import (
     turntable_motion,
 )
 from core.geometry.pnp import board_pose
+from core.geometry.rotations import left_jacobian, skew
 from core.geometry.targets import Target
 from core.procedures.axes_checks import check_sweep, circle_rms_mm
 from core.procedures.checkpoints import Checkpoint, checked
@@ -239,28 +240,78 @@ class _AxesModel:
         return np.concatenate([self.pixel_residuals(p) / self.noise_px, *priors,
                                p[self.readings_at:] / self.reading_noise_deg])
 
-    def sparsity(self):
-        from scipy.sparse import lil_matrix
+    def jacobian(self, p: np.ndarray):
+        """d `residuals` / d p (scipy.sparse CSR), analytic: each point's projection
+        derivative (OpenCV's) chained through the camera's pose, the pan turn, the tilt
+        turn and the board's pose, the composition `pixel_residuals` evaluates, with the
+        changes of p as `unpack` applies them (rotation vectors through SO(3)'s left
+        Jacobian, an axis's direction through its normalization)."""
+        from scipy import sparse
 
-        index = {s: k for k, s in enumerate(self.shots)}
-        camera_at = {name: self.BASE + 6 * k for k, name in enumerate(self.free_cameras)}
-        rows = np.cumsum([0] + [2 * len(v.ids) for v in self.views])
-        readings = 2 * len(self.shots)
-        pattern = lil_matrix((rows[-1] + 6 * len(camera_at) + readings,
-                              self.readings_at + readings), dtype=int)
-        for v, r0, r1 in zip(self.views, rows[:-1], rows[1:], strict=True):
-            pattern[r0:r1, :self.BASE] = 1
-            if v.camera in camera_at:
-                pattern[r0:r1, camera_at[v.camera]:camera_at[v.camera] + 6] = 1
-            k = self.readings_at + 2 * index[v.shot]
-            pattern[r0:r1, k:k + 2] = 1
-        row = rows[-1]
-        for column in camera_at.values():
-            pattern[row:row + 6, column:column + 6] = 1
+        pan, tilt, board, cameras, errors = self.unpack(p)
+        layout = self._layout
+        k = layout["view_of_point"]
+        angles = np.radians(layout["readings"] + errors[layout["shot_of_view"]])  # (V, 2)
+        tilt_r, _ = _turns(tilt, angles[:, 1])
+        pan_r, _ = _turns(pan, angles[:, 0])
+        placed = layout["board_points"] @ board.R.T + board.t  # at zero readings
+        tilted = np.einsum("pij,pj->pi", tilt_r[k], placed - tilt.point_mm) + tilt.point_mm
+        panned = np.einsum("pij,pj->pi", pan_r[k], tilted - pan.point_mm) + pan.point_mm
+        rotation_of = {c: cameras[c].R for c in layout["points_of_camera"]}
+        facing = np.empty((len(k), 2, 3))  # d uv / d panned, px/mm
+        blocks = np.zeros((len(k), 2, self.readings_at + 2))  # shared, cameras, readings
+        for camera, points in layout["points_of_camera"].items():
+            r, t = rotation_of[camera], cameras[camera].t
+            _, d_uv = self.models[camera].project_with_derivative((panned[points] - t) @ r)
+            facing[points] = d_uv @ r.T
+            if camera in self.whiteners:  # Seen: R^T (x - t), R = Rod(r) R0, t = t0 + d
+                at = self.BASE + 6 * self.free_cameras.index(camera)
+                turn = left_jacobian(self.camera_change(p, self.free_cameras.index(camera))[:3])
+                blocks[points, :, at:at + 3] = d_uv @ r.T @ skew(panned[points] - t) @ turn
+                blocks[points, :, at + 3:at + 6] = -d_uv @ r.T
+        per_degree = np.pi / 180
+        pan_columns, pan_reading = _turn_derivatives(
+            self.start.pan, p[0:4], pan_r, angles[:, 0], k, tilted - pan.point_mm, pan)
+        blocks[:, :, 0:4] = facing @ pan_columns
+        blocks[:, :, -2] = np.einsum("pij,pj->pi", facing, pan_reading) * per_degree
+        facing = facing @ pan_r[k]  # d uv / d tilted
+        tilt_columns, tilt_reading = _turn_derivatives(
+            self.start.tilt, p[4:8], tilt_r, angles[:, 1], k, placed - tilt.point_mm, tilt)
+        blocks[:, :, 4:8] = facing @ tilt_columns
+        blocks[:, :, -1] = np.einsum("pij,pj->pi", facing, tilt_reading) * per_degree
+        facing = facing @ tilt_r[k]  # d uv / d placed
+        blocks[:, :, 8:11] = -facing @ skew(placed - board.t) @ left_jacobian(p[8:11])
+        blocks[:, :, 11:14] = facing
+        blocks /= self.noise_px
+        # the pixel rows' columns: the shared ones, the camera's if free, the shot's readings
+        reading_column = self.readings_at + 2 * layout["shot_of_view"][k]
+        columns = np.broadcast_to(np.arange(blocks.shape[2]), blocks.shape).copy()
+        columns[:, :, -2:] = reading_column[:, None, None] + np.arange(2)
+        used = np.ones(blocks.shape[2], bool)
+        used[self.BASE:self.readings_at] = False
+        kept = np.broadcast_to(used, blocks.shape).copy()
+        for camera, points in layout["points_of_camera"].items():
+            if camera in self.whiteners:
+                at = self.BASE + 6 * self.free_cameras.index(camera)
+                kept[points, :, at:at + 6] = True
+        rows = np.broadcast_to(np.arange(2 * len(k)).reshape(-1, 2, 1), blocks.shape)
+        row_parts, column_parts, value_parts = [rows[kept]], [columns[kept]], [blocks[kept]]
+        row = 2 * len(k)
+        for index, name in enumerate(self.free_cameras):  # the priors: W (change)
+            at = self.BASE + 6 * index
+            grid = np.mgrid[0:6, 0:6]
+            row_parts.append((row + grid[0]).ravel())
+            column_parts.append((at + grid[1]).ravel())
+            value_parts.append(self.whiteners[name].ravel())
             row += 6
-        for k in range(readings):
-            pattern[row + k, self.readings_at + k] = 1
-        return pattern
+        readings = np.arange(2 * len(self.shots))
+        row_parts.append(row + readings)
+        column_parts.append(self.readings_at + readings)
+        value_parts.append(np.full(readings.size, 1 / self.reading_noise_deg))
+        shape = (row + readings.size, self.readings_at + readings.size)
+        return sparse.csr_matrix((np.concatenate(value_parts), (np.concatenate(row_parts),
+                                                                 np.concatenate(column_parts))),
+                                 shape=shape)
 
     def clusters(self) -> np.ndarray:
         """Each residual's view (its errors shared with the view's other points), -1 for
@@ -328,8 +379,8 @@ def _fit_joint(views, models, rig, target, start, rig_covariance, spreads,
     p = np.zeros(model.readings_at + 2 * len(shots))
     for _ in range(NOISE_ROUNDS):
         fit = least_squares(checked(model.residuals, checkpoint), p,
-                            jac_sparsity=model.sparsity(), method="trf", x_scale="jac",
-                            tr_options=SPARSE_STEP_TOLERANCES)
+                            jac=checked(model.jacobian, checkpoint), method="trf",
+                            x_scale="jac", tr_options=SPARSE_STEP_TOLERANCES)
         p = fit.x
         pixels = model.pixel_residuals(p)
         covariance = robust_covariance(fit.jac, fit.fun, model.clusters())
@@ -415,6 +466,30 @@ def _turns(axis: Axis, angles_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     rotation = (np.eye(3) + np.sin(angles_rad)[:, None, None] * cross
                 + (1 - np.cos(angles_rad))[:, None, None] * (cross @ cross))
     return rotation, axis.point_mm - rotation @ axis.point_mm
+
+
+def _turn_derivatives(start: Axis, change: np.ndarray, rotations: np.ndarray,
+                      angles_rad: np.ndarray, view_of_point: np.ndarray, arms: np.ndarray,
+                      axis: Axis) -> tuple[np.ndarray, np.ndarray]:
+    """For points turned about `axis` (= `start.moved_across(change)`) as their view is:
+    x' = R (x - o) + o, R (V, 3, 3) by `angles_rad` (V,) per view, `arms` = x - o (P, 3)
+    of the views `view_of_point` (P,). Returns d x' / d change (P, 3, 4) and
+    d x' / d angle (P, 3, per rad)."""
+    e1, e2 = start.across()
+    unnormalized = start.direction + change[0] * e1 + change[1] * e2
+    n = axis.direction
+    normalizing = (np.eye(3) - np.outer(n, n)) / np.linalg.norm(unnormalized)  # d n / d n~
+    turned = np.einsum("pij,pj->pi", rotations[view_of_point], arms)  # R (x - o)
+    # the rotation vector w = angle n moves R v by -[R v]x J_l(w) dw, dw = angle dn
+    spins = np.stack([left_jacobian(a * n) @ normalizing * a for a in angles_rad])
+    towards = -skew(turned) @ spins[view_of_point]
+    out = np.empty((len(arms), 3, 4))
+    out[:, :, 0] = towards @ e1
+    out[:, :, 1] = towards @ e2
+    sideways = np.eye(3) - rotations[view_of_point]  # the point o
+    out[:, :, 2] = sideways @ e1
+    out[:, :, 3] = sideways @ e2
+    return out, np.cross(n, turned)
 
 
 def direction_error_deg(a: Axis, b: Axis) -> float:

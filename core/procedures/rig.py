@@ -26,6 +26,7 @@ from core.geometry.covariance import held_covariance, robust_covariance
 from core.geometry.estimates import CameraPose
 from core.geometry.kinematics import Pose
 from core.geometry.pnp import board_pose
+from core.geometry.rotations import left_jacobian, skew
 from core.geometry.targets import Target
 from core.messages import say
 from core.procedures.checkpoints import Checkpoint, checked
@@ -95,37 +96,57 @@ def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Ta
     `spreads` (camera: the camera moved by one sigma in each of its intrinsic unknowns,
     `core.calibration.cameras.CameraIntrinsics.spread`) carries the intrinsics' uncertainty into the
     poses'. `checkpoint` is passed before every evaluation (`core.procedures.checkpoints`)."""
+    from scipy import sparse
     from scipy.optimize import least_squares
-    from scipy.sparse import lil_matrix
 
     free = sorted(c for c in start if c not in fixed)
     shots = sorted(boards)
     column = {("camera", c): 6 * k for k, c in enumerate(free)}
     column.update({("board", s): 6 * (len(free) + k) for k, s in enumerate(shots)})
     rows = np.cumsum([0] + [2 * len(v.ids) for v in views])
-    sparsity = lil_matrix((rows[-1], 6 * (len(free) + len(shots))), dtype=int)
-    for v, r0, r1 in zip(views, rows[:-1], rows[1:], strict=True):
-        sparsity[r0:r1, column[("board", v.shot)]:column[("board", v.shot)] + 6] = 1
-        if ("camera", v.camera) in column:
-            c = column[("camera", v.camera)]
-            sparsity[r0:r1, c:c + 6] = 1
 
-    def pose_of(p, key, base: Pose) -> Pose:
-        return base.perturbed(p[column[key]:column[key] + 6])
+    def poses(p, v) -> tuple[Pose, Pose]:
+        """The view's camera and board poses in the reference at p."""
+        board = boards[v.shot].perturbed(p[column[("board", v.shot)]:][:6])
+        if ("camera", v.camera) not in column:
+            return fixed[v.camera], board
+        return start[v.camera].perturbed(p[column[("camera", v.camera)]:][:6]), board
 
     def residuals(p, models=models):
         out = []
         for v in views:
-            camera = (pose_of(p, ("camera", v.camera), start[v.camera])
-                      if ("camera", v.camera) in column else fixed[v.camera])
-            board = pose_of(p, ("board", v.shot), boards[v.shot])
+            camera, board = poses(p, v)
             in_camera = board.then(camera.inverse())
             uv = models[v.camera].project(in_camera.apply(target.object_points()[v.ids]))
             out.append((uv - v.points_px).ravel())
         return np.concatenate(out)
 
+    def jacobian(p):
+        """d residuals / d p (scipy.sparse CSR), analytic: x_camera = Rc^T (Rb X + tb - tc),
+        each pose R = Rod(r) R0, t = t0 + d, through SO(3)'s left Jacobian."""
+        parts, indices = [], []
+        for v in views:
+            camera, board = poses(p, v)
+            placed = board.apply(target.object_points()[v.ids])  # in the reference
+            _, d_uv = models[v.camera].project_with_derivative((placed - camera.t) @ camera.R)
+            facing = d_uv @ camera.R.T  # d uv / d placed (N, 2, 3)
+            at = column[("board", v.shot)]
+            blocks = [-facing @ skew(placed - board.t) @ left_jacobian(p[at:at + 3]), facing]
+            columns = [np.arange(at, at + 6)]
+            if ("camera", v.camera) in column:
+                at = column[("camera", v.camera)]
+                blocks += [facing @ skew(placed - camera.t) @ left_jacobian(p[at:at + 3]),
+                           -facing]
+                columns.append(np.arange(at, at + 6))
+            parts.append(np.concatenate(blocks, axis=2).reshape(2 * len(v.ids), -1))
+            indices.append(np.tile(np.concatenate(columns), 2 * len(v.ids)))
+        widths = np.repeat([part.shape[1] for part in parts], [part.shape[0] for part in parts])
+        return sparse.csr_matrix((np.concatenate([part.ravel() for part in parts]),
+                                  np.concatenate(indices), np.concatenate([[0], np.cumsum(widths)])),
+                                 shape=(rows[-1], p0.size))
+
     p0 = np.zeros(6 * (len(free) + len(shots)))
-    fit = least_squares(checked(residuals, checkpoint), p0, jac_sparsity=sparsity,
+    fit = least_squares(checked(residuals, checkpoint), p0, jac=checked(jacobian, checkpoint),
                         method="trf", x_scale="jac", tr_options=SPARSE_STEP_TOLERANCES)
     dof = redundancy(fit.fun.size, p0.size)  # the corners alone determine every unknown
     if dof <= 0:
@@ -146,7 +167,7 @@ def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Ta
                                zip(views, rows[:-1], rows[1:], strict=True)
                                if v.camera == camera])
         result[camera] = CameraPose(
-            pose_of(fit.x, ("camera", camera), start[camera]), covariance[k:k + 6, k:k + 6],
+            start[camera].perturbed(fit.x[k:k + 6]), covariance[k:k + 6, k:k + 6],
             float(np.sqrt(np.mean(mine**2) * 2)), sum(v.camera == camera for v in views))
     return result, float(np.sqrt(np.mean(fit.fun**2) * 2))
 
