@@ -141,9 +141,9 @@ def fit_poses(views: list[BoardView], models: dict[str, CameraModel], target: Ta
             parts.append(np.concatenate(blocks, axis=2).reshape(2 * len(v.ids), -1))
             indices.append(np.tile(np.concatenate(columns), 2 * len(v.ids)))
         widths = np.repeat([part.shape[1] for part in parts], [part.shape[0] for part in parts])
+        starts = np.concatenate([[0], np.cumsum(widths)])
         return sparse.csr_matrix((np.concatenate([part.ravel() for part in parts]),
-                                  np.concatenate(indices), np.concatenate([[0], np.cumsum(widths)])),
-                                 shape=(rows[-1], p0.size))
+                                  np.concatenate(indices), starts), shape=(rows[-1], p0.size))
 
     p0 = np.zeros(6 * (len(free) + len(shots)))
     fit = least_squares(checked(residuals, checkpoint), p0, jac=checked(jacobian, checkpoint),

@@ -110,6 +110,7 @@ class State:
             self.offsets[block.key] = column
             column += block.size
         self.size = column
+        self._block_of_column = np.repeat(np.arange(len(blocks)), [b.size for b in blocks])
 
     @classmethod
     def of(cls, values: dict[str, object], held: frozenset[str] = frozenset()) -> State:
@@ -151,11 +152,12 @@ class State:
                                    for key, value in self.values.items()})
 
     def stepped(self, change: np.ndarray) -> State:
-        """This state moved by `change` (one entry per column)."""
+        """This state moved by `change` (one entry per column); a block whose change is
+        zero keeps its value (a figure's numerical derivative moves one column of
+        hundreds of blocks)."""
         values = dict(self.values)
-        for block in self.blocks:
-            if not block.size:
-                continue
+        for index in np.unique(self._block_of_column[np.flatnonzero(change)]):
+            block = self.blocks[index]
             start = self.offsets[block.key]
             values[block.key] = moved(values[block.key], block.kind,
                                       change[start:start + block.size])

@@ -71,15 +71,15 @@ def least_squares(problem: JointProblem, state: State, noise_px: dict[str, float
             if not np.all(np.isfinite(step)):
                 raise singular_equations()
             candidate = state.stepped(step)
-            trial = evaluate(candidate, noise_px, reading_noise_deg, with_jacobian=False)
+            trial = evaluate(candidate, noise_px, reading_noise_deg)  # with its Jacobian:
+            # nearly every step is taken, and then it is the next step's
             if trial.robust_cost <= evaluation.robust_cost:
                 break
             damping *= 4
             if damping > 1e12:
                 return state, evaluation
         decrease = evaluation.robust_cost - trial.robust_cost
-        state = candidate
-        evaluation = evaluate(state, noise_px, reading_noise_deg)
+        state, evaluation = candidate, trial
         damping = max(damping / 10, 1e-15)
         if decrease <= CONVERGED_CHI2:
             break
