@@ -383,7 +383,6 @@ def _fit_joint(views, models, rig, target, start, rig_covariance, spreads,
                             x_scale="jac", tr_options=SPARSE_STEP_TOLERANCES)
         p = fit.x
         pixels = model.pixel_residuals(p)
-        covariance = robust_covariance(fit.jac, fit.fun, model.clusters())
         inverse = _inverse_information(fit.jac)
         by_pixels = determined_share(inverse, fit.jac[:pixels.size])
         noise_px = model.noise_px * noise_factor(float(pixels @ pixels) / model.noise_px**2,
@@ -394,6 +393,7 @@ def _fit_joint(views, models, rig, target, start, rig_covariance, spreads,
                                        reading_noise_deg=reading.value)
         if settled:  # another round would move nothing that matters
             break
+    covariance = robust_covariance(fit.jac, fit.fun, model.clusters())  # of the last round
     changes = [replace(fitted, models={**models, name: moved}).residuals(p) - fit.fun
                for name, variants in spreads.items() if name in used for moved in variants]
     if changes:  # the intrinsics' uncertainty, which the fit holds fixed
