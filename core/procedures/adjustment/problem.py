@@ -151,7 +151,7 @@ class JointProblem:
                  robust: bool = True, with_jacobian: bool = True) -> Evaluation:
         """Residuals and Jacobian at `state`, points over their noise `noise_px` (by
         noise group), reading errors over `reading_noise_deg`; without the
-        Jacobian (None) when `with_jacobian` is false (a trial step's cost)."""
+        Jacobian (None) when `with_jacobian` is false (where only the residuals matter)."""
         import cv2
         from scipy import sparse
 
