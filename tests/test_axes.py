@@ -12,7 +12,9 @@ from core.errors import DegenerateGeometry
 from core.geometry.kinematics import Axis, Pose
 from core.geometry.targets import Target
 from core.procedures.axes import (
+    AxesEstimate,
     AxisView,
+    _AxesModel,
     carried_into,
     direction_error_deg,
     joint_axes,
@@ -73,6 +75,29 @@ def test_joint_fit_meets_the_figures_and_beats_the_paper():
     assert joint.miss_mm == pytest.approx(2.08, abs=0.1)
     assert joint.pan_std[0] > 0 and joint.tilt_std[1] > 0
     assert len(joint.reading_errors) == len({v.shot for vs in views.values() for v in vs})
+
+
+def test_the_joint_fits_jacobian_is_the_derivative_of_its_residuals():
+    """The analytic Jacobian against central differences, away from the start (every
+    change non-zero) and with the cameras free under a prior: a wrong term would be off
+    by a share of its entry, the differences agree to about 1e-10 of the largest."""
+    rng = np.random.default_rng(8)
+    views = _sweeps(rng)
+    every = views["pan"][::3] + views["tilt"][::2]
+    paper = paper_axes(views["pan"], views["tilt"], MODELS, POSES, BOARD)
+    start = AxesEstimate("start", paper.pan, paper.tilt,
+                         board_in_reference=RIG.board_in_world("board", 0.0, 0.0).then(
+                             TO_REFERENCE))
+    whitener = np.linalg.inv(np.linalg.cholesky(np.diag([1e-5] * 3 + [1e-2] * 3)))
+    shots = sorted({v.shot for v in every})
+    model = _AxesModel(every, MODELS, POSES, {c: whitener for c in AUX[1:]}, BOARD, start,
+                       shots, 0.1, 0.01)
+    p = rng.normal(0, 1e-3, model.readings_at + 2 * len(shots))
+    analytic = model.jacobian(p).toarray()
+    step = 1e-6
+    numeric = np.stack([(model.residuals(p + step * e) - model.residuals(p - step * e))
+                        / (2 * step) for e in np.eye(p.size)], axis=1)
+    assert np.abs(analytic - numeric).max() < 1e-8 * np.abs(numeric).max()
 
 
 def test_a_sweep_that_covers_too_little_says_how_much():
