@@ -213,8 +213,13 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
     adaptive = cv2.CALIB_CB_FAST_CHECK | cv2.CALIB_CB_ADAPTIVE_THRESH | \
         cv2.CALIB_CB_NORMALIZE_IMAGE
     ok, corners = cv2.findChessboardCorners(gray, size, flags=adaptive)
-    if not ok and thorough:
-        ok, corners = cv2.findChessboardCornersSB(gray, size, flags=cv2.CALIB_CB_NORMALIZE_IMAGE)
+    # The sector-based finder on the image normalized (its histogram equalized), then as
+    # it is, where a highlight spoils the normalization (2 of 15 twin views with one
+    # highlight of 12 px at 200 grey levels are found only so, by no classic search)
+    for flags in (cv2.CALIB_CB_NORMALIZE_IMAGE, 0) if thorough else ():
+        if ok:
+            break
+        ok, corners = cv2.findChessboardCornersSB(gray, size, flags=flags)
     if ok:
         yield corners.reshape(-1, 2).astype(float)
     elif not offered:
