@@ -24,7 +24,7 @@ from core.detection.refinement import refine_corners
 from core.geometry.targets import Target
 from core.messages import say
 
-DETECTOR_VERSION = 6  # bump when a change alters detections, to invalidate caches
+DETECTOR_VERSION = 7  # bump when a change alters detections, to invalidate caches
 DETECT_LONG_SIDE_PX = 1000  # the reduced copy's long side, roughly
 LIVE_LONG_SIDE_PX = 640  # the live view's reduced copy
 MIN_CHARUCO_CORNERS = 6

@@ -103,16 +103,24 @@ def _window(half: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return dx, dy, weight
 
 
-def _sample(region: np.ndarray, points: np.ndarray, dx: np.ndarray,
-            dy: np.ndarray) -> np.ndarray:
-    """The region at every point (M, 2) px plus every offset (K,) px, bilinearly: (M, K)."""
-    u, v = points[:, :1] + dx, points[:, 1:] + dy
-    cols, rows = np.floor(u).astype(int), np.floor(v).astype(int)
-    fx, fy = u - cols, v - rows
+def _sample(region: np.ndarray, points: np.ndarray, half: int) -> np.ndarray:
+    """The region bilinearly at every point (M, 2) px plus every whole-pixel offset of a
+    window of `half` px: (M, 2 * half + 1, 2 * half + 1), rows dy, columns dx.
+
+    The offsets are whole pixels, so every sample of a point has the point's own
+    fractional position and weights: each point's window is one block of whole pixels
+    one larger than the window, combined by those four weights. A block that would
+    leave the region is moved into it: a window reaching past the image's edge (or a
+    corner that wandered off) is then sampled beside its point, where no fit is right."""
+    side = 2 * half + 2
+    whole = np.floor(points)
+    fx, fy = (points - whole).T[:, :, None, None]
     height, width = region.shape
-    cols, rows = np.clip(cols, 0, width - 2), np.clip(rows, 0, height - 2)
-    return ((1 - fx) * (1 - fy) * region[rows, cols] + fx * (1 - fy) * region[rows, cols + 1]
-            + (1 - fx) * fy * region[rows + 1, cols] + fx * fy * region[rows + 1, cols + 1])
+    cols = np.clip(whole[:, 0].astype(int) - half, 0, width - side)
+    rows = np.clip(whole[:, 1].astype(int) - half, 0, height - side)
+    blocks = np.lib.stride_tricks.sliding_window_view(region, (side, side))[rows, cols]
+    return ((1 - fy) * ((1 - fx) * blocks[:, :-1, :-1] + fx * blocks[:, :-1, 1:])
+            + fy * ((1 - fx) * blocks[:, 1:, :-1] + fx * blocks[:, 1:, 1:]))
 
 
 def saddle_fit(region: np.ndarray, start: np.ndarray, half: int
@@ -143,7 +151,8 @@ def saddle_fit(region: np.ndarray, start: np.ndarray, half: int
     saddle = np.ones(len(corners), bool)
     for _ in range(SADDLE_ITERATIONS):
         moving = np.flatnonzero(active)
-        a, b, c, d, e, _ = (_sample(region, corners[moving], dx, dy) @ fit.T).T
+        samples = _sample(region, corners[moving], half).reshape(len(moving), -1)
+        a, b, c, d, e, _ = (samples @ fit.T).T
         det = 4 * a * c - b * b
         not_saddle = det >= 0
         saddle[moving[not_saddle]] = False
@@ -172,24 +181,22 @@ def symmetry_error(region: np.ndarray, points: np.ndarray, half: int) -> np.ndar
     sqrt(|delta|^2 / 2 + trace / 2): the corner's offset and its spread, per coordinate.
     """
     _, _, weight = _window(half)
-    dx, dy, _ = _window(half + 1)
-    side = 2 * half + 3
-    grid = _sample(region, points, dx, dy).reshape(-1, side, side)  # rows dy, columns dx
+    grid = _sample(region, points, half + 1)  # rows dy, columns dx
     values = grid[:, 1:-1, 1:-1].reshape(len(points), -1)  # offset K-1-k is -(offset k)
     gx = 0.5 * (grid[:, 1:-1, 2:] - grid[:, 1:-1, :-2]).reshape(len(points), -1)
     gy = 0.5 * (grid[:, 2:, 1:-1] - grid[:, :-2, 1:-1]).reshape(len(points), -1)
     r = values - values[:, ::-1]
     gx, gy = 0.5 * (gx - gx[:, ::-1]), 0.5 * (gy - gy[:, ::-1])
-    sxx, sxy, syy = ((weight * gx * gx).sum(1), (weight * gx * gy).sum(1),
-                     (weight * gy * gy).sum(1))
-    bx, by = (weight * gx * r).sum(1), (weight * gy * r).sum(1)
+    weights = np.column_stack([weight, weight ** 2])
+    # sum w G G^T and sum w^2 G G^T, each entry for every point
+    (sxx, qxx), (sxy, qxy), (syy, qyy) = np.moveaxis(
+        np.stack([gx * gx, gx * gy, gy * gy]) @ weights, 2, 1)
+    bx, by = (gx * r) @ weight, (gy * r) @ weight
     det = np.maximum(sxx * syy - sxy * sxy, 1e-12)
     delta_x = -0.5 * (syy * bx - sxy * by) / det
     delta_y = -0.5 * (sxx * by - sxy * bx) / det
     residual = r + 2 * (gx * delta_x[:, None] + gy * delta_y[:, None])
-    s2 = (weight * residual ** 2).sum(1) / weight.sum()
-    w2 = weight ** 2
-    qxx, qxy, qyy = (w2 * gx * gx).sum(1), (w2 * gx * gy).sum(1), (w2 * gy * gy).sum(1)
+    s2 = residual ** 2 @ weight / weight.sum()
     ixx, ixy, iyy = syy / det, -sxy / det, sxx / det  # (sum w G G^T)^-1
     # trace of inverse @ q @ inverse, written out for the symmetric 2 x 2 matrices
     cxx = ixx * (qxx * ixx + qxy * ixy) + ixy * (qxy * ixx + qyy * ixy)
