@@ -188,7 +188,7 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
     import cv2
 
     size = target.pattern_size
-    in_view = cv2.checkChessboard(gray, size)
+    in_view = _quick_test(gray, size)
     plain = offered = False
     if in_view:  # FAST_CHECK would pass: it falls back on this test when its own fails
         plain, corners = cv2.findChessboardCorners(gray, size, flags=0)
@@ -219,6 +219,27 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
         yield corners.reshape(-1, 2).astype(float)
     elif not offered:
         raise NotFound(missing)
+
+
+def _quick_test(gray: np.ndarray, size: tuple[int, int]) -> bool:
+    """Whether OpenCV's quick test (checkChessboard, the test FAST_CHECK falls back on)
+    sees a chessboard of `size` inner corners, on a copy of `gray` reduced by half first
+    and on `gray` itself only where it sees none there.
+
+    The test costs as much as the classic finder after it, and a quarter of that on the
+    half copy (on the twin's 1224 x 1025 renders 9.5 ms against 2.4 ms). Where it passes
+    on the half copy it passes on the full one too (every image measured: the 47
+    chessboard photographs of ../shared/data, the 194 of the twin's rig-and-axes set and
+    the no-board scenes of benchmarks/detection_speed.py); it fails there on small
+    squares (12 of those 194), which the test on `gray` then decides as before."""
+    import cv2
+
+    height, width = gray.shape
+    if min(height, width) >= 2:
+        half = cv2.resize(gray, (width // 2, height // 2), interpolation=cv2.INTER_AREA)
+        if cv2.checkChessboard(half, size):
+            return True
+    return bool(cv2.checkChessboard(gray, size))
 
 
 def _dark_specks(gray: np.ndarray) -> int:
