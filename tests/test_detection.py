@@ -212,6 +212,31 @@ def test_a_board_of_another_size_is_named_at_once(tmp_path):
             detect_target(gray, Target("chessboard", declared, 20.0))
 
 
+def test_a_board_of_another_size_in_a_large_image_is_named_from_its_reduced_copy(
+        tmp_path, monkeypatch):
+    """A 9x6 declared where an 11x8 board is in a 2400 x 1800 image: its size said from
+    the reduced copy, without the search at full resolution, which would see the same
+    board (3.5 s of the sector-based finder alone on 4000 x 3000 px, over 30 s in all on
+    one such image)."""
+    from core.detection import points
+
+    rng = np.random.default_rng(3)
+    pose = board_views(SMALL, CHESSBOARD, 1, rng)[0]
+    path, _ = _render(tmp_path, SMALL, CHESSBOARD, pose, "board.png", rng)
+    gray = cv2.resize(cv2.imread(str(path), cv2.IMREAD_GRAYSCALE), (2400, 1800))
+    searched = []
+    finders = points._found
+
+    def recorded(image, target):
+        searched.append(image.shape)
+        return finders(image, target)
+
+    monkeypatch.setattr(points, "_found", recorded)
+    with pytest.raises(points.NotFound, match="the one in view shows 11x8 inner corners"):
+        points.detect_target(gray, Target("chessboard", (9, 6), 20.0))
+    assert searched == [(900, 1200)]
+
+
 def test_a_corner_under_glare_is_kept_and_marked_as_found_less_well():
     """A highlight saturating one corner (its saddle fit is no saddle there) neither loses
     the view nor moves the other corners: that corner is refined by the fallbacks and its

@@ -6,7 +6,8 @@ with the pixel count, accuracy does not need it), then refine every point at ful
 resolution (corners as saddle points of the smoothed image, with fallbacks where that
 is not clean, each corner with how well it was found: core.detection.refinement; dots
 by a grey-level centroid), then check the result (points distinct, the grid locally
-regular). If the reduced copy fails, the full image is tried before giving up.
+regular). If the reduced copy fails, the full image is tried before giving up, unless
+a chessboard of another size is in view there.
 `NotFound` says why when the target is not found.
 
 Points are in pixels with the origin at the centre of the top-left pixel (OpenCV).
@@ -51,6 +52,12 @@ class NotFound(Exception):
         return self.args[0] if self.args else ""
 
 
+class OtherBoard(NotFound):
+    """A chessboard of more corners than the target's is in view, seen on the reduced
+    copy: the search at full resolution would see it too (in seconds: 3.5 s for the
+    sector-based finder alone on 4000 x 3000 px), so it is not made."""
+
+
 class FoundPoints(NamedTuple):
     """A target's points in one image: `points_px` (N, 2), their `ids` (N,) into
     target.object_points(), and `sigma_scale` (N,): each point's position error over
@@ -65,9 +72,11 @@ class FoundPoints(NamedTuple):
 def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
     """`target`'s points in a greyscale image; raise NotFound.
 
-    A chessboard's finders are tried the quickest first (`_chessboard_corners`); where the
-    check refuses one's corners (a grid found irregular after refinement), the next
-    one's are refined instead."""
+    Where the reduced copy shows no target, the full image is searched, unless it shows
+    a chessboard of more corners than the target's (`OtherBoard`). A chessboard's
+    finders are tried the quickest first (`_chessboard_corners`); where the check
+    refuses one's corners (a grid found irregular after refinement), the next one's are
+    refined instead."""
     import cv2
 
     height, width = gray.shape
@@ -80,6 +89,8 @@ def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
         found = _found(small, target)
         try:
             points, ids = next(found)
+        except OtherBoard:
+            raise
         except NotFound as exc:
             failure = exc.reason
             continue
@@ -206,7 +217,7 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
                           "board is whole in view)", size=f"{size[0]}x{size[1]}",
                           seen=f"{a}x{b}")
             if any(np.greater(sorted(layout.shape), sorted(size))):
-                raise NotFound(missing)  # another board: the classic search would explode
+                raise OtherBoard(missing)  # the classic search would explode
         in_view = in_view or seen
     if not in_view:
         raise NotFound(missing)
