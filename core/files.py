@@ -109,12 +109,13 @@ def remove_leftovers(folder: Path, prefix: str) -> None:
     live writer's are its own). POSIX only: elsewhere they stay."""
     if os.name != "posix":
         return
-    try:
-        entries = [e for e in folder.iterdir() if e.name.startswith(prefix)]
+    try:  # names, not Paths: a detection cache of 5000 entries took 10.5 ms a write
+        names = [name for name in os.listdir(folder) if name.startswith(prefix)]
     except OSError:
         return
-    for entry in entries:
-        pid = entry.name[len(prefix):].split(".", 1)[0]
+    for name in names:
+        entry = folder / name
+        pid = name[len(prefix):].split(".", 1)[0]
         if pid.isdigit() and not process_running(int(pid)):
             if entry.is_dir() and not entry.is_symlink():
                 shutil.rmtree(entry, ignore_errors=True)
