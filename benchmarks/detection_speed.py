@@ -11,7 +11,8 @@ prints, in one run:
 - the time of a plain loop of cv2.findChessboardCornersSB at full resolution, one
   process;
 - the RMS corner error of each against the truth (px).
-The ratios compare like with like: one process each.
+The ratios compare like with like: one process each; the last line gives decoding and
+detection in one process in CPU seconds too (wall time says little on a shared machine).
 Then the CPU time to decide that an image holds no board (`no_board`), at 1224 x 1025
 and 4000 x 3000 px, for each kind of target, one process: noise, black, a lens cap (flat
 dark with sensor noise), a cluttered photograph of ../shared/data with its board painted
@@ -83,15 +84,15 @@ def main() -> None:
     print(f"{len(paths)} images of {CAMERA.image_size[0]}x{CAMERA.image_size[1]}, "
           f"{BOARD.grid[0]}x{BOARD.grid[1]} chessboard, {os.cpu_count()} cores")
 
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     for path in paths:
         cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
-    decode = time.perf_counter() - start
+    decode, decode_cpu = time.perf_counter() - start, time.process_time() - cpu_start
 
     tasks = [(str(p), BOARD, p.name) for p in paths]
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     run_job(detect_files(tasks, workers=1))
-    one_time = time.perf_counter() - start
+    one_time, one_cpu = time.perf_counter() - start, time.process_time() - cpu_start
     with tempfile.TemporaryDirectory() as cache:
         start = time.perf_counter()
         ours = run_job(detect_files(tasks))
@@ -123,6 +124,9 @@ def main() -> None:
     print(f"one process each: rotvis / decode {one_time / decode:.2f}x (goal <= 1.5), "
           f"SB / rotvis {plain_time / one_time:.1f}x (goal >= 10); the pool takes "
           f"{ours_time / one_time:.2f} of one process's time")
+    print(f"in CPU seconds (the machine may be shared): decode {1000 * decode_cpu / n:.1f} "
+          f"ms/image, rotvis detection, one process {1000 * one_cpu / n:.1f} ms/image, "
+          f"{one_cpu / decode_cpu:.2f}x decode")
 
 
 NO_BOARD_TARGETS = {
