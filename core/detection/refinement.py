@@ -189,8 +189,7 @@ def symmetry_error(region: np.ndarray, points: np.ndarray, half: int) -> np.ndar
     gx, gy = 0.5 * (gx - gx[:, ::-1]), 0.5 * (gy - gy[:, ::-1])
     weights = np.column_stack([weight, weight ** 2])
     # sum w G G^T and sum w^2 G G^T, each entry for every point
-    (sxx, qxx), (sxy, qxy), (syy, qyy) = np.moveaxis(
-        np.stack([gx * gx, gx * gy, gy * gy]) @ weights, 2, 1)
+    (sxx, qxx), (sxy, qxy), (syy, qyy) = ((g @ weights).T for g in (gx * gx, gx * gy, gy * gy))
     bx, by = (gx * r) @ weight, (gy * r) @ weight
     det = np.maximum(sxx * syy - sxy * sxy, 1e-12)
     delta_x = -0.5 * (syy * bx - sxy * by) / det
