@@ -6,7 +6,8 @@ with the pixel count, accuracy does not need it), then refine every point at ful
 resolution (corners as saddle points of the smoothed image, with fallbacks where that
 is not clean, each corner with how well it was found: core.detection.refinement; dots
 by a grey-level centroid), then check the result (points distinct, the grid locally
-regular). If the reduced copy fails, the full image is tried before giving up.
+regular). If the reduced copy fails, the full image is tried before giving up, unless
+a chessboard of another size is in view there.
 `NotFound` says why when the target is not found.
 
 Points are in pixels with the origin at the centre of the top-left pixel (OpenCV).
@@ -24,7 +25,7 @@ from core.detection.refinement import POOR_POINT_SCALE, refine_corners
 from core.geometry.targets import Target
 from core.messages import say
 
-DETECTOR_VERSION = 7  # bump when a change alters detections, to invalidate caches
+DETECTOR_VERSION = 8  # bump when a change alters detections, to invalidate caches
 DETECT_LONG_SIDE_PX = 1000  # the reduced copy's long side, roughly
 LIVE_LONG_SIDE_PX = 640  # the live view's reduced copy
 MIN_CHARUCO_CORNERS = 6
@@ -51,6 +52,12 @@ class NotFound(Exception):
         return self.args[0] if self.args else ""
 
 
+class OtherBoard(NotFound):
+    """A chessboard of more corners than the target's is in view, seen on the reduced
+    copy: the search at full resolution would see it too (in seconds: 3.5 s for the
+    sector-based finder alone on 4000 x 3000 px), so it is not made."""
+
+
 class FoundPoints(NamedTuple):
     """A target's points in one image: `points_px` (N, 2), their `ids` (N,) into
     target.object_points(), and `sigma_scale` (N,): each point's position error over
@@ -65,9 +72,11 @@ class FoundPoints(NamedTuple):
 def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
     """`target`'s points in a greyscale image; raise NotFound.
 
-    A chessboard's finders are tried the quickest first (`_chessboard_corners`); where the
-    check refuses one's corners (a grid found irregular after refinement), the next
-    one's are refined instead."""
+    Where the reduced copy shows no target, the full image is searched, unless it shows
+    a chessboard of more corners than the target's (`OtherBoard`). A chessboard's
+    finders are tried the quickest first (`_chessboard_corners`); where the check
+    refuses one's corners (a grid found irregular after refinement), the next one's are
+    refined instead."""
     import cv2
 
     height, width = gray.shape
@@ -80,6 +89,8 @@ def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
         found = _found(small, target)
         try:
             points, ids = next(found)
+        except OtherBoard:
+            raise
         except NotFound as exc:
             failure = exc.reason
             continue
@@ -188,7 +199,7 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
     import cv2
 
     size = target.pattern_size
-    in_view = cv2.checkChessboard(gray, size)
+    in_view = _quick_test(gray, size)
     plain = offered = False
     if in_view:  # FAST_CHECK would pass: it falls back on this test when its own fails
         plain, corners = cv2.findChessboardCorners(gray, size, flags=0)
@@ -206,7 +217,7 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
                           "board is whole in view)", size=f"{size[0]}x{size[1]}",
                           seen=f"{a}x{b}")
             if any(np.greater(sorted(layout.shape), sorted(size))):
-                raise NotFound(missing)  # another board: the classic search would explode
+                raise OtherBoard(missing)  # the classic search would explode
         in_view = in_view or seen
     if not in_view:
         raise NotFound(missing)
@@ -224,6 +235,27 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
         yield corners.reshape(-1, 2).astype(float)
     elif not offered:
         raise NotFound(missing)
+
+
+def _quick_test(gray: np.ndarray, size: tuple[int, int]) -> bool:
+    """Whether OpenCV's quick test (checkChessboard, the test FAST_CHECK falls back on)
+    sees a chessboard of `size` inner corners, on a copy of `gray` reduced by half first
+    and on `gray` itself only where it sees none there.
+
+    The test costs as much as the classic finder after it, and a quarter of that on the
+    half copy (on the twin's 1224 x 1025 renders 9.5 ms against 2.4 ms). Where it passes
+    on the half copy it passes on the full one too (every image measured: the 47
+    chessboard photographs of ../shared/data, the 194 of the twin's rig-and-axes set and
+    the no-board scenes of benchmarks/detection_speed.py); it fails there on small
+    squares (12 of those 194), which the test on `gray` then decides as before."""
+    import cv2
+
+    height, width = gray.shape
+    if min(height, width) >= 2:
+        half = cv2.resize(gray, (width // 2, height // 2), interpolation=cv2.INTER_AREA)
+        if cv2.checkChessboard(half, size):
+            return True
+    return bool(cv2.checkChessboard(gray, size))
 
 
 def _dark_specks(gray: np.ndarray) -> int:
