@@ -293,3 +293,34 @@ def test_batch_rig_and_axes_on_the_twin(tmp_path, capsys, rendered, shared_detec
     tilt = yaml.safe_load(fixed.read_text())["turntable"]["tilt"]
     real = Axis(truth["turntable"]["tilt"]["direction"], truth["turntable"]["tilt"]["point"])
     assert direction_error_deg(Axis(tilt["direction"], tilt["point"]), real) < 0.02
+
+
+def test_circles_fitted_together_are_each_circle_exactly():
+    """fit_circles: points on circles of different planes, radii and arcs (a quarter turn
+    to a whole one) give back each circle to 1e-9 of its radius; with noise, each set
+    fitted with others is the set fitted alone."""
+    from core.geometry.circle_fit import fit_circles
+
+    rng = np.random.default_rng(12)
+    truths, sets = [], []
+    for arc in (np.pi / 2, np.pi, 2 * np.pi):
+        normal = rng.normal(size=3)
+        normal /= np.linalg.norm(normal)
+        e1 = np.cross(normal, rng.normal(size=3))
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(normal, e1)
+        centre, radius = rng.normal(size=3) * 300, rng.uniform(50, 400)
+        turn = np.linspace(0, arc, 25, endpoint=arc < 2 * np.pi)
+        sets.append(centre + radius * (np.cos(turn)[:, None] * e1 + np.sin(turn)[:, None] * e2))
+        truths.append((centre, normal, radius))
+    for circle, (centre, normal, radius) in zip(fit_circles(np.array(sets)), truths,
+                                                 strict=True):
+        assert np.linalg.norm(circle.centre - centre) < 1e-9 * radius
+        assert abs(circle.radius_mm - radius) < 1e-9 * radius
+        assert abs(abs(circle.normal @ normal) - 1) < 1e-12 and circle.rms_mm < 1e-9
+    noisy = np.array(sets) + rng.normal(size=np.shape(sets)) * 0.2
+    together = fit_circles(noisy)
+    for k, circle in enumerate(together):
+        alone = fit_circles(noisy[k:k + 1])[0]
+        assert np.allclose(circle.centre, alone.centre, rtol=0, atol=1e-9)
+        assert abs(circle.radius_mm - alone.radius_mm) < 1e-9

@@ -25,7 +25,7 @@ import numpy as np
 
 from core.errors import DegenerateGeometry
 from core.geometry.camera import CameraModel
-from core.geometry.circle_fit import fit_circle
+from core.geometry.circle_fit import fit_circles
 from core.geometry.covariance import held_covariance, robust_covariance
 from core.geometry.kinematics import (
     Axis,
@@ -113,8 +113,7 @@ def _fit_one_axis(points_by_frame: list[np.ndarray], readings: np.ndarray) -> Ax
     stack = np.stack(points_by_frame)  # (frames, points, 3)
     order = np.argsort(readings)
     normals, centres = [], []
-    for k in range(stack.shape[1]):
-        circle = fit_circle(stack[:, k])
+    for k, circle in enumerate(fit_circles(stack.transpose(1, 0, 2))):
         normal = circle.normal
         arm = stack[order, k] - circle.centre  # step by step: a sweep may go all round
         swept = np.cross(arm[:-1], arm[1:]).sum(axis=0)
