@@ -28,16 +28,6 @@ class Circle3D:
     rms_mm: float
 
 
-def fit_plane(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(centroid (3,), unit normal (3,)) of points (N, 3) by PCA; the sign is arbitrary."""
-    points = np.asarray(points, float)
-    centroid = points.mean(axis=0)
-    _, s, vt = np.linalg.svd(points - centroid)
-    if s.size < 2 or s[1] < 1e-9 * max(s[0], 1e-300):
-        raise DegenerateGeometry("the points lie on a line: no plane through them is defined")
-    return centroid, vt[2]
-
-
 CIRCLE_ITERATIONS = 50  # of the geometric fit; from the algebraic start 3 to 6 are usual
 CIRCLE_TOLERANCE = 1e-9  # it stops when no step is longer, relative to the circle's size
 
