@@ -82,17 +82,10 @@ class Renderer:
             raise ValueError(f"image size {camera.image_size} is too small to render")
         self.camera = camera
         self.supersample = s
-        cols, rows = width * s, height * s
-        u = (np.arange(cols) + 0.5) / s - 0.5
-        v = (np.arange(rows) + 0.5) / s - 0.5
-        self.rays = np.empty((2, rows, cols))
-        step = max(1, _RAY_BLOCK // cols)
-        for r0 in range(0, rows, step):
-            vs = v[r0 : r0 + step]
-            pixels = np.column_stack([np.tile(u, vs.size), np.repeat(vs, cols)])
-            self.rays[:, r0 : r0 + vs.size] = camera.normalized(pixels).T.reshape(2, vs.size, cols)
+        self.rays = _ray_map(camera.camera_matrix.tobytes(), camera.dist_coeffs.tobytes(),
+                             tuple(camera.image_size), s)
         # Whole pixel rows per shading block, at least two sample rows (finite differences).
-        self._block_rows = max(1, _SHADE_BLOCK // (cols * s), -(-2 // s))
+        self._block_rows = max(1, _SHADE_BLOCK // (width * s * s), -(-2 // s))
 
     def render(
         self,
@@ -223,6 +216,29 @@ class Renderer:
         shade *= paper
         shade += background
         return shade
+
+
+@lru_cache(maxsize=6)
+def _ray_map(matrix: bytes, distortion: bytes, size: tuple[int, int], s: int) -> np.ndarray:
+    """`Renderer.rays` of the camera of these values (its float64 camera matrix and
+    distortion coefficients as bytes, its (width, height) px) at `s` x `s` samples a
+    pixel, read-only. Cached in the process: the map costs seconds a camera (3 s at
+    1280 x 1024 px and s = 3), and every renderer of one camera (a simulated rig's
+    cameras, made again for each window, wizard or set) takes the same; six of them
+    hold up to 1.1 GB."""
+    camera = CameraModel(np.frombuffer(matrix).reshape(3, 3), np.frombuffer(distortion), size)
+    width, height = size
+    cols, rows = width * s, height * s
+    u = (np.arange(cols) + 0.5) / s - 0.5
+    v = (np.arange(rows) + 0.5) / s - 0.5
+    rays = np.empty((2, rows, cols))
+    step = max(1, _RAY_BLOCK // cols)
+    for r0 in range(0, rows, step):
+        vs = v[r0 : r0 + step]
+        pixels = np.column_stack([np.tile(u, vs.size), np.repeat(vs, cols)])
+        rays[:, r0 : r0 + vs.size] = camera.normalized(pixels).T.reshape(2, vs.size, cols)
+    rays.flags.writeable = False
+    return rays
 
 
 def _rays_to_board(R: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, bool] | None:

@@ -16,7 +16,6 @@ frames for every camera); full (all of them in one set).
 
 from __future__ import annotations
 
-import functools
 import os
 import shutil
 import tempfile
@@ -543,25 +542,18 @@ def _shared_out(cameras: list[list], workers: int) -> list[list]:
     return groups
 
 
-@functools.lru_cache(maxsize=2)
-def _renderer(matrix: bytes, distortion: bytes, size: tuple[int, int]):
-    """One renderer per camera and process (building its ray map is the costly part),
-    keyed by the camera's values: a pool's task brings a fresh copy of the camera."""
-    from core.twin.render import Renderer
-
-    model = CameraModel(np.frombuffer(matrix).reshape(3, 3), np.frombuffer(distortion), size)
-    return Renderer(model, supersample=3)
-
-
 def _render_chunk(task: list, quality: tuple) -> int:
     """Render and write a task's shots; `quality`: blur, noise, exposure, vignetting, the
     set's seed, the effects and the JPEG quality (None: PNG). Each target's print seed
     comes with its shot (one print a target of the set)."""
+    from core.twin.render import Renderer
+
     blur, noise, exposure, vignetting, seed, effects, jpeg_quality = quality
     for index, camera, target, print_seed, pose, path in task:
         rng = np.random.default_rng([seed, index])  # per image: the same in any order
-        renderer = _renderer(camera.camera_matrix.tobytes(), camera.dist_coeffs.tobytes(),
-                             tuple(camera.image_size))
+        # a pool's task brings a fresh copy of the camera: its ray map is the process's
+        # cached one (`core.twin.render._ray_map`, the costly part) for the same values
+        renderer = Renderer(camera, supersample=3)
         image = renderer.render(target, pose.R, pose.t, blur_sigma_px=blur, noise_std=noise,
                                 rng=rng, exposure=exposure, vignetting=vignetting,
                                 effects=replace(effects, print_seed=print_seed))
