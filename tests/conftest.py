@@ -282,21 +282,31 @@ def small_intrinsics(rendered):
 
 
 @pytest.fixture(scope="session")
-def _twin_detections(tmp_path_factory) -> Path:
-    return tmp_path_factory.mktemp("twin-detections")
+def twin_detections(tmp_path_factory) -> Path:
+    """The folder of the detection cache that `shared_detections` gives: one for the whole
+    run, shared by its test workers (pytest-xdist gives each worker a folder of its own
+    inside the run's, whose parent is the run's), so that a set's images are detected
+    once in a run and not once a worker (writes are atomic: `write_atomically`). Kept for
+    the run only: the entries name a detector version that a change to the detector
+    need not raise."""
+    run = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        run = run.parent
+    folder = run / "twin-detections"
+    folder.mkdir(exist_ok=True)
+    return folder
 
 
 @pytest.fixture
-def shared_detections(_twin_detections, monkeypatch):
+def shared_detections(twin_detections, monkeypatch):
     """One detection cache, in place of the test's own, for the tests of what comes after
     detection on the `rendered` sets (or copies of them: an entry is of an image's bytes):
-    the first of them in a test worker detects a set's images, the others take its
-    detections, as a rerun does (the axes set's 118 images cost a minute and a half of
-    CPU a time). Detection on these images, and the cache itself, are checked by tests
-    of their own (test_render, test_cancel_progress, test_cli's rerun, test_nothing_lost's
-    edited entries). Kept for the session only: the entries name a detector version
-    that a change to the detector need not raise."""
-    monkeypatch.setenv("ROTVIS_CACHE_DIR", str(_twin_detections))
+    the first of them in a run detects a set's images, the others take its detections,
+    as a rerun does (the axes set's 118 images cost a minute and a half of CPU a time).
+    Detection on these images, and the cache itself, are checked by tests of their own
+    (test_render, test_cancel_progress, test_cli's rerun, test_nothing_lost's edited
+    entries)."""
+    monkeypatch.setenv("ROTVIS_CACHE_DIR", str(twin_detections))
 
 
 def copied(folder: Path, into: Path) -> Path:

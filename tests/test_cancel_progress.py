@@ -36,9 +36,10 @@ def axes_set(rendered):
 
 
 @pytest.fixture(scope="module")
-def detections(tmp_path_factory):
-    """A detection cache shared by this module's runs of the set."""
-    return str(tmp_path_factory.mktemp("detections"))
+def detections(twin_detections):
+    """The run's detection cache (`shared_detections`), for this module's batches of the
+    set: what they check comes after detection."""
+    return str(twin_detections)
 
 
 def _evaluations_cancelling_at(monkeypatch, owner, name: str, cancel_at: int):

@@ -96,10 +96,12 @@ def test_simulate_refuses_to_write_over_a_file_its_set_does_not_name(tmp_path):
 # --- a calibration file: what is not one is left alone; rewriting one loses nothing -----
 
 @pytest.fixture(scope="module")
-def main_intrinsics(small_intrinsics, tmp_path_factory):
-    """calibration.yaml with the main camera's intrinsics, by `rotvis intrinsics`."""
+def main_intrinsics(small_intrinsics, tmp_path_factory, twin_detections):
+    """calibration.yaml with the main camera's intrinsics, by `rotvis intrinsics` (its
+    detections from the run's shared cache, `shared_detections`)."""
     calibration = tmp_path_factory.mktemp("calibrated") / "calibration.yaml"
-    result = rotvis("intrinsics", small_intrinsics, "-o", calibration, "--no-cache", "-q")
+    result = rotvis("intrinsics", small_intrinsics, "-o", calibration, "-q",
+                    env={"ROTVIS_CACHE_DIR": str(twin_detections)})
     assert result.returncode == 0, result.stderr
     return calibration
 
@@ -174,11 +176,12 @@ def key_tree(path: Path) -> set[str]:
 
 
 @pytest.mark.xdist_group("every-section")
-def test_a_merge_and_moved_keep_every_key_rotvis_wrote(rendered, tmp_path):
+def test_a_merge_and_moved_keep_every_key_rotvis_wrote(rendered, twin_detections, tmp_path):
     """A calibration file with every section rotvis writes, made by `rotvis batch` on
-    three twin sets (the cameras' true intrinsics given): the rig, the registration and
-    the axes, then the offset, then the positions, each merged into the file; neither
-    that merge nor `rotvis moved` drops a key that was there (they only add the state)."""
+    three twin sets (the cameras' true intrinsics given, the detections from the run's
+    shared cache, `shared_detections`): the rig, the registration and the axes, then the
+    offset, then the positions, each merged into the file; neither that merge nor
+    `rotvis moved` drops a key that was there (they only add the state)."""
     axes, offset = rendered("axes", 5), rendered("offset", 3, sweep_deg=(-9.0, 9.0, 1.5))
     localize = rendered("localize", 3)
     truth = yaml.safe_load((axes / "truth.yaml").read_text())
@@ -188,7 +191,8 @@ def test_a_merge_and_moved_keep_every_key_rotvis_wrote(rendered, tmp_path):
         for name, entry in truth["cameras"].items()}}))
     calibration = tmp_path / "calibration.yaml"
     for folder, extra in ((axes, ["--calib", intrinsics]), (offset, []), (localize, [])):
-        result = rotvis("batch", folder, "-o", calibration, "--no-cache", "-q", *extra)
+        result = rotvis("batch", folder, "-o", calibration, "-q", *extra,
+                        env={"ROTVIS_CACHE_DIR": str(twin_detections)})
         assert result.returncode == 0, result.stderr
         if folder == offset:
             before_merge = key_tree(calibration)

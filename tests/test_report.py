@@ -20,11 +20,12 @@ pytestmark = pytest.mark.xdist_group("report")  # one worker makes `calibrated`,
 
 
 @pytest.fixture(scope="module")
-def calibrated(tmp_path_factory, rendered):
+def calibrated(tmp_path_factory, rendered, twin_detections):
     """calibration.yaml from `rotvis batch` on three twin sets: the main camera's
     intrinsics, then the offset (seed 000), then the localization (seed 001) through the
     twin's true axes, given with σ (an axes set takes some 45 s to render: too long here).
-    Detections are not cached: this fixture outlives the per-test private cache."""
+    Detections come from the run's shared cache (`shared_detections`: this fixture
+    outlives the per-test private one), as the other tests of these sets take theirs."""
     root = tmp_path_factory.mktemp("report")
     calibration = root / "calibration.yaml"
     intrinsics = rendered("intrinsics", 2)
@@ -36,9 +37,11 @@ def calibrated(tmp_path_factory, rendered):
     table["calibrated_range_deg"] = {"tilt": [-40.0, 40.0]}
     axes = root / "axes.yaml"
     axes.write_text(yaml.safe_dump({"rotvis_calibration": 1, "turntable": table}))
-    for folder, extra in ((intrinsics, []), (offset, []), (localize, ["--calib", str(axes)])):
-        assert main(["batch", str(folder), "-o", str(calibration), "--no-cache", "-q",
-                     *extra]) == 0
+    with pytest.MonkeyPatch.context() as environment:
+        environment.setenv("ROTVIS_CACHE_DIR", str(twin_detections))
+        for folder, extra in ((intrinsics, []), (offset, []),
+                              (localize, ["--calib", str(axes)])):
+            assert main(["batch", str(folder), "-o", str(calibration), "-q", *extra]) == 0
     return calibration
 
 

@@ -9,9 +9,9 @@ import yaml
 from app.cli.main import main
 
 
-def test_simulate_then_batch_recovers_the_truth(rendered, tmp_path, capsys):
-    """The set `rotvis simulate intrinsics --seed 3` writes (rendered once, shared with
-    the test below), calibrated beside its manifest by `rotvis batch`."""
+def test_simulate_then_batch_recovers_the_truth(rendered, shared_detections, tmp_path, capsys):
+    """The set `rotvis simulate intrinsics --seed 3` writes (rendered and detected once,
+    shared with the test below), calibrated beside its manifest by `rotvis batch`."""
     from tests.conftest import copied
 
     folder = copied(rendered("intrinsics", 3), tmp_path)
@@ -50,7 +50,7 @@ def test_simulate_needs_scenario_and_folder(capsys, missing):
     assert main(missing) == 2
 
 
-def test_an_image_listed_twice_counts_once(rendered, tmp_path, capsys):
+def test_an_image_listed_twice_counts_once(rendered, shared_detections, tmp_path, capsys):
     """Every image entered twice (a copy under another name) gives what each once gives,
     and says so: counted twice, every sigma shrank by 1/sqrt(2). One image entered 15
     times is one view, too few."""
