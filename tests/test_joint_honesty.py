@@ -36,6 +36,13 @@ def _solved(seed: int):
                                                                      solution))
 
 
+@pytest.fixture(scope="module")
+def solved():
+    """The `full` scenario projected and adjusted for each of SEEDS (some 6 s of CPU a
+    seed), once for the tests that read them (`joint-honesty`: one worker has them)."""
+    return {seed: _solved(seed) for seed in SEEDS}
+
+
 def _ratios(made, figures) -> dict[str, list[float]]:
     truth, state = made.truth, figures.state
     z = defaultdict(list)
@@ -87,10 +94,9 @@ def _ratios(made, figures) -> dict[str, list[float]]:
 
 
 @pytest.mark.xdist_group("joint-honesty")
-def test_every_sigma_of_the_joint_adjustment_is_honest():
+def test_every_sigma_of_the_joint_adjustment_is_honest(solved):
     z = defaultdict(list)
-    for seed in SEEDS:
-        made, figures = _solved(seed)
+    for made, figures in solved.values():
         for key, values in _ratios(made, figures).items():
             z[key] += values
     report = {key: (len(v), float(np.sqrt(np.mean(np.square(v)))), float(np.max(np.abs(v))))
@@ -133,7 +139,8 @@ def test_the_offset_sweep_alone_is_honest_though_the_held_tilt_stage_moves():
     assert all(0.8 < rms < 1.25 for rms in report.values()), report
 
 
-def test_a_later_localization_takes_the_axes_joint_covariance():
+@pytest.mark.xdist_group("joint-honesty")
+def test_a_later_localization_takes_the_axes_joint_covariance(solved):
     """The axes in main with the main camera's intrinsics, as calibration.yaml keeps them
     (their joint covariance), are one prior of a later localization; its positions come
     out as certain as in the adjustment of the whole set, where the same frames were."""
@@ -144,7 +151,7 @@ def test_a_later_localization_takes_the_axes_joint_covariance():
     from core.calibration.turntable import AxesInFrame, AxisEstimate, TurntableSection
     from core.pipeline.joint import axes_covariance
 
-    made, whole = _solved(3)
+    made, whole = solved[3]
     stamp = {"provenance": Provenance.new("test", simulated=True)}
     intrinsics = whole.state["intrinsics main"]
     names = tuple(DISTORTION_PARAMETERS[int(n[1:])] if n.startswith("d") else n
