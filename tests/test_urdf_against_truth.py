@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from core.calibration.document import Calibration
 from core.calibration.placement import main_camera_at
@@ -32,6 +33,16 @@ def _calibrated(seed: int) -> tuple[Calibration, Calibration]:
     return Calibration().with_results(result.sections), made.truth
 
 
+SEEDS = range(5)
+
+
+@pytest.fixture(scope="module")
+def calibrated_seeds() -> dict[int, tuple[Calibration, Calibration]]:
+    """`_calibrated` of each of SEEDS (some 10 s of CPU a seed), once for the tests that
+    read them (`urdf-truth`: one worker has them)."""
+    return {seed: _calibrated(seed) for seed in SEEDS}
+
+
 def _readings(count: int = 20):
     rng = np.random.default_rng(2026)
     return list(zip(rng.uniform(-170, 170, count), rng.uniform(-40, 40, count), strict=True))
@@ -45,10 +56,11 @@ def _whitened(calibrated: Calibration, truth: Calibration, pan_deg: float, tilt_
     return np.linalg.solve(np.linalg.cholesky(covariance), error)
 
 
-def test_the_urdf_puts_the_main_camera_where_the_truth_has_it(tmp_path):
+@pytest.mark.xdist_group("urdf-truth")
+def test_the_urdf_puts_the_main_camera_where_the_truth_has_it(calibrated_seeds, tmp_path):
     import yourdfpy
 
-    calibrated, truth = _calibrated(0)
+    calibrated, truth = calibrated_seeds[0]
     assert calibrated.turntable.covariance is not None
     path = tmp_path / "rig.urdf"
     export(calibrated, "urdf", path)
@@ -69,12 +81,13 @@ def test_the_urdf_puts_the_main_camera_where_the_truth_has_it(tmp_path):
     assert np.sqrt(np.mean(np.square(whitened))) < 2.0  # the σ is not 2x too small
 
 
-def test_the_main_cameras_sigma_at_readings_is_honest_over_seeds():
+@pytest.mark.xdist_group("urdf-truth")
+def test_the_main_cameras_sigma_at_readings_is_honest_over_seeds(calibrated_seeds):
     """Over five seeds, the whitened error of the optical centre at 20 readings each has
     an RMS a σ twice too small (about 2) or twice too large (about 0.5) would leave."""
     whitened = []
-    for seed in range(5):
-        calibrated, truth = _calibrated(seed)
+    for seed in SEEDS:
+        calibrated, truth = calibrated_seeds[seed]
         for pan_deg, tilt_deg in _readings():
             whitened += list(_whitened(calibrated, truth, pan_deg, tilt_deg))
     assert 0.65 < np.sqrt(np.mean(np.square(whitened))) < 1.5
