@@ -271,9 +271,11 @@ def test_the_sigma_under_glare_is_honest_over_seeded_sets(tmp_path, capsys):
     ratios, spoiled = [], 0
     for seed in range(10):
         folder, out = tmp_path / f"set{seed}", tmp_path / f"calibration{seed}.yaml"
+        # rendered in this process: the ten sets' one camera builds its ray map once
+        # (a pool's fresh processes would build it again for every set)
         assert main(["simulate", "intrinsics", "-o", str(folder), "--seed", str(seed),
                      "--image-size", "640x512", "--glare", "2", "--glare-size", "5",
-                     "--glare-peak", "200", "-q"]) == 0
+                     "--glare-peak", "200", "--workers", "1", "-q"]) == 0
         assert main(["intrinsics", str(folder / "imageset.yaml"), "-o", str(out), "-q",
                      "--no-cache"]) == 0
         spoiled += "found less well than their view's others" in capsys.readouterr().err
