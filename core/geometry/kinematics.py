@@ -26,11 +26,17 @@ def unit(v) -> np.ndarray:
     return v / np.linalg.norm(v)
 
 
-def rotation_about(direction: np.ndarray, angle_rad: float) -> np.ndarray:
-    """The (3, 3) right-handed rotation by `angle_rad` about the unit vector `direction`."""
+def rotation_about(direction: np.ndarray, angle_rad) -> np.ndarray:
+    """The (3, 3) right-handed rotation by `angle_rad` about the unit vector `direction`;
+    (..., 3, 3) for directions (..., 3) and angles (...) stacked (the joint adjustment
+    turns every image of a sweep at once)."""
     n = np.asarray(direction, float)
-    k = np.array([[0, -n[2], n[1]], [n[2], 0, -n[0]], [-n[1], n[0], 0]])
-    return np.eye(3) + np.sin(angle_rad) * k + (1 - np.cos(angle_rad)) * (k @ k)
+    k = np.zeros(n.shape[:-1] + (3, 3))
+    k[..., 0, 1], k[..., 0, 2] = -n[..., 2], n[..., 1]
+    k[..., 1, 0], k[..., 1, 2] = n[..., 2], -n[..., 0]
+    k[..., 2, 0], k[..., 2, 1] = -n[..., 1], n[..., 0]
+    angle = np.asarray(angle_rad, float)[..., None, None]
+    return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
 
 
 @dataclass(frozen=True, eq=False)

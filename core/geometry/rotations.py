@@ -25,14 +25,15 @@ SMALL_ANGLE = 1e-8
 
 
 def left_jacobian(w) -> np.ndarray:
-    """J_l(w) (3, 3) of the rotation vector `w` (rad)."""
+    """J_l(w) (3, 3) of the rotation vector `w` (rad); (..., 3, 3) for w (..., 3)."""
     w = np.asarray(w, float)
-    angle = float(np.linalg.norm(w))
+    angle = np.linalg.norm(w, axis=-1)[..., None, None]
     k = skew(w)
-    if angle < SMALL_ANGLE:
-        return np.eye(3) + 0.5 * k
-    return (np.eye(3) + (1 - np.cos(angle)) / angle ** 2 * k
-            + (angle - np.sin(angle)) / angle ** 3 * (k @ k))
+    small = angle < SMALL_ANGLE
+    safe = np.where(small, 1.0, angle)
+    first = np.where(small, 0.5, (1 - np.cos(safe)) / safe ** 2)
+    second = np.where(small, 0.0, (safe - np.sin(safe)) / safe ** 3)
+    return np.eye(3) + first * k + second * (k @ k)
 
 
 def rotation_vector(rotation: np.ndarray) -> np.ndarray:
