@@ -110,29 +110,37 @@ class Evaluation:
     reading_rows: slice
     robust_cost: float  # Huber's loss of the points, plus the priors' squares
 
+    def __post_init__(self):
+        self._grams: list[tuple[np.ndarray, np.ndarray]] | None = None
+
+    def grams(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """Each observation's columns and J_o^T J_o over them (dense), computed once: in
+        the Jacobian as `JointProblem.evaluate` builds it, the rows of one observation
+        share their columns, so its part is one small dense product (about five times
+        quicker than the sparse product on a thousand images)."""
+        if self._grams is None:
+            jacobian = self.jacobian
+            starts, indices, data = jacobian.indptr, jacobian.indices, jacobian.data
+            self._grams = []
+            for span in self.observation_rows:
+                first, last = starts[span.start], starts[span.stop]
+                width = starts[span.start + 1] - first
+                block = data[first:last].reshape(-1, width)
+                self._grams.append((indices[first:first + width], block.T @ block))
+        return self._grams
+
     def information(self):
-        """J^T J (scipy.sparse CSR), an observation at a time: in the Jacobian as
-        `JointProblem.evaluate` builds it, the rows of one observation share their
-        columns, so its part is one small dense product (about five times quicker than
-        the sparse product on a thousand images); the priors' and readings' rows after
-        them are few."""
+        """J^T J (scipy.sparse CSR): the observations' `grams`, then the priors' and
+        readings' rows after them, which are few."""
         from scipy import sparse
 
-        jacobian = self.jacobian
-        starts, indices, data = jacobian.indptr, jacobian.indices, jacobian.data
-        rows, columns, values = [], [], []
-        for span in self.observation_rows:
-            first, last = starts[span.start], starts[span.stop]
-            width = starts[span.start + 1] - first
-            observed = indices[first:first + width]
-            block = data[first:last].reshape(-1, width)
-            rows.append(np.repeat(observed, width))
-            columns.append(np.tile(observed, width))
-            values.append((block.T @ block).ravel())
-        tail = jacobian[self.prior_rows.start:]
+        grams = self.grams()
+        rows = [np.repeat(columns, len(columns)) for columns, _ in grams]
+        columns = [np.tile(columns, len(columns)) for columns, _ in grams]
+        tail = self.jacobian[self.prior_rows.start:]
         tail = (tail.T @ tail).tocoo()
-        size = jacobian.shape[1]
-        return sparse.csr_matrix((np.concatenate(values + [tail.data]),
+        size = self.jacobian.shape[1]
+        return sparse.csr_matrix((np.concatenate([g.ravel() for _, g in grams] + [tail.data]),
                                   (np.concatenate(rows + [tail.row]),
                                    np.concatenate(columns + [tail.col]))), shape=(size, size))
 

@@ -27,7 +27,6 @@ from core.procedures.noise import (
     NOISE_ROUNDS,
     SETTLED,
     ReadingNoise,
-    determined_share,
     noise_factor,
 )
 
@@ -138,19 +137,24 @@ def corner_noises(problem: JointProblem, evaluation: Evaluation, inverse: np.nda
     """Each noise group's corner noise (px, per coordinate) re-estimated from the
     residuals at the solution of `noise_px`, as a variance component; `inverse`: the
     inverse of the information. Down-weighted points count by their weight."""
-    jacobian, residuals = evaluation.jacobian, evaluation.residuals
+    residuals = evaluation.residuals
     groups: dict[str, list] = {camera: [] for camera in noise_px}
     weights: dict[str, float] = dict.fromkeys(noise_px, 0.0)
-    for observation, rows, point in zip(problem.observations, evaluation.observation_rows,
-                                        evaluation.point_weights, strict=True):
-        groups[observation.noise_group].append(np.arange(rows.start, rows.stop))
-        weights[observation.noise_group] += 2 * float(np.sum(point))
+    determined: dict[str, float] = dict.fromkeys(noise_px, 0.0)
+    for observation, rows, point, (columns, gram) in zip(
+            problem.observations, evaluation.observation_rows, evaluation.point_weights,
+            evaluation.grams(), strict=True):
+        group = observation.noise_group
+        groups[group].append(np.arange(rows.start, rows.stop))
+        weights[group] += 2 * float(np.sum(point))
+        # tr(H^-1 J_o^T J_o), the observation's part of `determined_share` of its group
+        determined[group] += float(np.sum(inverse[np.ix_(columns, columns)] * gram))
     out = {}
     for camera, parts in groups.items():
         if not parts:
             raise DegenerateGeometry(f"no point of {camera} is left to fit")
         rows = np.concatenate(parts)
         factor = noise_factor(float(residuals[rows] @ residuals[rows]), weights[camera],
-                              determined_share(inverse, jacobian[rows]))
+                              determined[camera])
         out[camera] = max(noise_px[camera] * factor, 1e-6)
     return out
