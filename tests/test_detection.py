@@ -237,6 +237,62 @@ def test_a_board_of_another_size_in_a_large_image_is_named_from_its_reduced_copy
     assert searched == [(900, 1200)]
 
 
+def test_a_large_image_without_saddles_is_decided_on_its_reduced_copy(monkeypatch):
+    """A lens cap (flat dark, sensor noise of 2 grey levels), a black image and white
+    noise of 0 to 255 grey levels, of 4000 x 3000 px: no board, said from the reduced
+    copy alone, as the full image shows no saddle points standing out from its noise
+    (the search at full resolution took 3 to 4.5 s on such images)."""
+    from core.detection import points
+
+    rng = np.random.default_rng(31)
+    searched = []
+    finders = points._found
+
+    def recorded(image, target):
+        searched.append(image.shape)
+        return finders(image, target)
+
+    monkeypatch.setattr(points, "_found", recorded)
+    for gray in (np.clip(rng.normal(6, 2, (3000, 4000)), 0, 255).astype(np.uint8),
+                 np.zeros((3000, 4000), np.uint8),
+                 rng.integers(0, 256, (3000, 4000), dtype=np.uint8)):
+        searched.clear()
+        with pytest.raises(points.NotFound, match="no 9x6 chessboard found"):
+            points.detect_target(gray, Target("chessboard", (9, 6), 25.0))
+        assert searched == [(750, 1000)]
+
+
+def test_a_board_too_small_for_the_reduced_copy_is_found_at_full_resolution(monkeypatch):
+    """A 9x6 board of squares of 11.5 px in a 4000 x 3000 image (under 3 px in the
+    reduced copy, where no finder sees it), and one of 14.3 px at an exposure of 0.3 (a
+    contrast of about 60 grey levels): their corners are saddles enough for the search
+    at full resolution, which finds them to 0.2 px."""
+    from core.detection import points
+
+    board = Target("chessboard", (9, 6), 25.0)
+    camera = CameraModel(np.array([[4800.0, 0, 1999.5], [0, 4800.0, 1499.5], [0, 0, 1]]),
+                         np.zeros(5), (4000, 3000))
+    rng = np.random.default_rng(5)
+    searched = []
+    finders = points._found
+
+    def recorded(image, target):
+        searched.append(image.shape)
+        return finders(image, target)
+
+    monkeypatch.setattr(points, "_found", recorded)
+    for exposure in (1.0, 0.3):
+        pose = board_views(camera, board, 1, rng, fill=(0.03, 0.03))[0]
+        gray = Renderer(camera, supersample=1).render(board, *pose, blur_sigma_px=0.6,
+                                                      noise_std=1.5, rng=rng,
+                                                      exposure=exposure)
+        truth = camera.project(board.object_points() @ pose[0].T + pose[1])
+        searched.clear()
+        found = points.detect_target(gray, board)
+        assert searched == [(750, 1000), (3000, 4000)]
+        assert np.linalg.norm(found.points_px - truth, axis=1).max() < 0.2
+
+
 def test_a_board_of_fewer_corners_than_declared_is_searched_then_named(tmp_path):
     """A 12x9, 11x9 or 12x8 declared where the board is 11x8: the sector finder's smaller
     board does not end the search at once (it may be a part of the declared board, broken

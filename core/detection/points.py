@@ -7,7 +7,8 @@ resolution (corners as saddle points of the smoothed image, with fallbacks where
 is not clean, each corner with how well it was found: core.detection.refinement; dots
 by a grey-level centroid), then check the result (points distinct, the grid locally
 regular). If the reduced copy fails, the full image is tried before giving up, unless
-a chessboard of another size is in view there.
+a chessboard of another size is in view there, or, for a chessboard, the full image
+shows too few saddle points for the board's corners (`_saddles_for_corners`).
 `NotFound` says why when the target is not found.
 
 Points are in pixels with the origin at the centre of the top-left pixel (OpenCV).
@@ -25,7 +26,7 @@ from core.detection.refinement import POOR_POINT_SCALE, refine_corners
 from core.geometry.targets import Target
 from core.messages import say
 
-DETECTOR_VERSION = 8  # bump when a change alters detections, to invalidate caches
+DETECTOR_VERSION = 9  # bump when a change alters detections, to invalidate caches
 DETECT_LONG_SIDE_PX = 1000  # the reduced copy's long side, roughly
 LIVE_LONG_SIDE_PX = 640  # the live view's reduced copy
 MIN_CHARUCO_CORNERS = 6
@@ -42,6 +43,21 @@ MOST_BLOBS_PER_POINT, MOST_BLOBS_BESIDE = 10, 100
 # photographs and the twin's circle grids: 290 at most, half of it)
 MOST_SPECKS_PER_BLOB_ALLOWED = 4
 SPECK_THRESHOLDS = (60, 100, 140, 180)  # grey levels, within the blob detectors' 50 to 220
+# A chessboard's full-resolution search needs, in the full image, at least this fraction
+# of its inner corners as saddle points standing out from the image's noise
+# (`_saddles_for_corners`): every corner must be in view for OpenCV's finders, and a
+# highlight can wash out a few of them
+LEAST_SADDLES_PER_CORNER = 0.5
+SADDLE_SIGMA_PX = 1.0  # the Gaussian scale of the saddle strength, full-resolution px
+# A saddle stands out when its strength is above this many grey levels (a black image's
+# is 0) and this many times the image's median strength: on white noise of any level
+# (noise of 0 to 255, a lens cap of 2 or 8 grey levels, at 1224 x 1025 to 4000 x 3000
+# px) the half-way one of 54 or 88 strongest saddles is 8.8 to 10.0 times the median;
+# on the twin's 9x6 boards spanning 2.5 % and 3.5 % of a 4000 x 3000 image, which the
+# reduced copy misses and the full image shows, 15.5 times and more (sensor noise of 20 grey
+# levels on a contrast of 100, as PNG and JPEG of quality 80) and 1.58 grey levels and
+# more (a contrast of 10)
+SADDLE_FLOOR, SADDLE_OVER_MEDIAN = 0.5, 12.0
 
 
 class NotFound(Exception):
@@ -73,7 +89,10 @@ def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
     """`target`'s points in a greyscale image; raise NotFound.
 
     Where the reduced copy shows no target, the full image is searched, unless it shows
-    a chessboard of more corners than the target's (`OtherBoard`). A chessboard's
+    a chessboard of more corners than the target's (`OtherBoard`) or, for a chessboard,
+    the full image has too few saddle points for its corners (`_saddles_for_corners`:
+    the search there, for a board whose squares are too small in the reduced copy,
+    takes 3 to 4.5 CPU s at 4000 x 3000 px on an image without one). A chessboard's
     finders are tried the quickest first (`_chessboard_corners`); where the check
     refuses one's corners (a grid found irregular after refinement), the next one's are
     refined instead."""
@@ -84,6 +103,9 @@ def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
     attempts = [factor, 1] if factor > 1 else [1]
     failure = ""
     for f in attempts:
+        if f == 1 < factor and target.kind == "chessboard" and \
+                not _saddles_for_corners(gray, target.point_count):
+            break  # nothing at full resolution that could be the board's corners
         small = gray if f == 1 else cv2.resize(gray, (width // f, height // f),
                                                interpolation=cv2.INTER_AREA)
         found = _found(small, target)
@@ -110,6 +132,33 @@ def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
             refined, scale = refined[::-1].copy(), scale[::-1].copy()
         return FoundPoints(refined, ids, scale)
     raise NotFound(failure)
+
+
+def _saddles_for_corners(gray: np.ndarray, corners: int) -> bool:
+    """Whether `gray` shows at least LEAST_SADDLES_PER_CORNER x `corners` saddle points
+    that stand out from its noise: the least a chessboard of `corners` inner corners in
+    view gives, so that where the test fails no finder can find one (at 4000 x 3000 px
+    the test takes about 0.3 CPU s, the full-resolution search 3 to 4 s on a black
+    image or a lens cap).
+
+    A saddle's strength is sigma^2 sqrt(-det H) of the image smoothed by a Gaussian of
+    SADDLE_SIGMA_PX (H its Hessian, px^-2): grey levels, 1/pi of the contrast for an
+    ideal chessboard corner whatever sigma; a saddle point is a local maximum of it over
+    5 x 5 px. The median strength is taken over every 4th pixel of every 4th row."""
+    import cv2
+
+    smooth = cv2.GaussianBlur(gray.astype(np.float32), (0, 0), SADDLE_SIGMA_PX)
+    gxx = cv2.Sobel(smooth, cv2.CV_32F, 2, 0, ksize=3, scale=0.25)
+    gyy = cv2.Sobel(smooth, cv2.CV_32F, 0, 2, ksize=3, scale=0.25)
+    gxy = cv2.Sobel(smooth, cv2.CV_32F, 1, 1, ksize=3, scale=0.25)
+    # -det H, (strength / sigma^2)^2: compared squared, with no square root to take
+    squared = cv2.max(cv2.subtract(cv2.multiply(gxy, gxy), cv2.multiply(gxx, gyy)), 0.0)
+    noise = math.sqrt(float(np.median(squared[::4, ::4])))  # a 16th of the pixels
+    least = max(SADDLE_FLOOR, SADDLE_OVER_MEDIAN * noise * SADDLE_SIGMA_PX ** 2)
+    least_squared = (least / SADDLE_SIGMA_PX ** 2) ** 2
+    peaks = (squared >= least_squared) & (squared == cv2.dilate(squared, np.ones((5, 5),
+                                                                                 np.uint8)))
+    return np.count_nonzero(peaks) >= LEAST_SADDLES_PER_CORNER * corners
 
 
 def detect_live(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndarray]:
