@@ -198,46 +198,56 @@ def test_corners_of_a_turning_view_are_unbiased():
     assert abs(np.polyfit(np.radians(pans), rolls, 1)[0]) < 1e-5
 
 
+def _board_image(tmp_path) -> np.ndarray:
+    """The 11x8 board of the size tests, rendered to a file and read back in grey."""
+    rng = np.random.default_rng(3)
+    pose = board_views(SMALL, CHESSBOARD, 1, rng)[0]
+    path, _ = _render(tmp_path, SMALL, CHESSBOARD, pose, "board.png", rng)
+    return cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
+
+
+@pytest.fixture
+def searched(monkeypatch) -> list[tuple[int, int]]:
+    """The shapes of the copies detect_target searches, in order, as it searches them."""
+    from core.detection import points
+
+    shapes = []
+    finders = points._found
+
+    def recorded(image, target):
+        shapes.append(image.shape)
+        return finders(image, target)
+
+    monkeypatch.setattr(points, "_found", recorded)
+    return shapes
+
+
 def test_a_board_of_another_size_is_named_at_once(tmp_path):
     """A 9x6 declared where the board is 11x8: its size said (OpenCV's adaptive finder
     alone spent 7 s an image looking for the 9x6)."""
     from core.detection.points import NotFound, detect_target
 
-    rng = np.random.default_rng(3)
-    pose = board_views(SMALL, CHESSBOARD, 1, rng)[0]
-    path, _ = _render(tmp_path, SMALL, CHESSBOARD, pose, "board.png", rng)
-    gray = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
+    gray = _board_image(tmp_path)
     for declared, shown in (((9, 6), "11x8"), ((9, 12), "8x11")):
         with pytest.raises(NotFound, match=f"the one in view shows {shown} inner corners"):
             detect_target(gray, Target("chessboard", declared, 20.0))
 
 
 def test_a_board_of_another_size_in_a_large_image_is_named_from_its_reduced_copy(
-        tmp_path, monkeypatch):
+        tmp_path, searched):
     """A 9x6 declared where an 11x8 board is in a 2400 x 1800 image: its size said from
     the reduced copy, without the search at full resolution, which would see the same
     board (3.5 s of the sector-based finder alone on 4000 x 3000 px, over 30 s in all on
     one such image)."""
     from core.detection import points
 
-    rng = np.random.default_rng(3)
-    pose = board_views(SMALL, CHESSBOARD, 1, rng)[0]
-    path, _ = _render(tmp_path, SMALL, CHESSBOARD, pose, "board.png", rng)
-    gray = cv2.resize(cv2.imread(str(path), cv2.IMREAD_GRAYSCALE), (2400, 1800))
-    searched = []
-    finders = points._found
-
-    def recorded(image, target):
-        searched.append(image.shape)
-        return finders(image, target)
-
-    monkeypatch.setattr(points, "_found", recorded)
+    gray = cv2.resize(_board_image(tmp_path), (2400, 1800))
     with pytest.raises(points.NotFound, match="the one in view shows 11x8 inner corners"):
         points.detect_target(gray, Target("chessboard", (9, 6), 20.0))
     assert searched == [(900, 1200)]
 
 
-def test_a_large_image_without_saddles_is_decided_on_its_reduced_copy(monkeypatch):
+def test_a_large_image_without_saddles_is_decided_on_its_reduced_copy(searched):
     """A lens cap (flat dark, sensor noise of 2 grey levels), a black image and white
     noise of 0 to 255 grey levels, of 4000 x 3000 px: no board, said from the reduced
     copy alone, as the full image shows no saddle points standing out from its noise
@@ -245,14 +255,6 @@ def test_a_large_image_without_saddles_is_decided_on_its_reduced_copy(monkeypatc
     from core.detection import points
 
     rng = np.random.default_rng(31)
-    searched = []
-    finders = points._found
-
-    def recorded(image, target):
-        searched.append(image.shape)
-        return finders(image, target)
-
-    monkeypatch.setattr(points, "_found", recorded)
     for gray in (np.clip(rng.normal(6, 2, (3000, 4000)), 0, 255).astype(np.uint8),
                  np.zeros((3000, 4000), np.uint8),
                  rng.integers(0, 256, (3000, 4000), dtype=np.uint8)):
@@ -262,7 +264,7 @@ def test_a_large_image_without_saddles_is_decided_on_its_reduced_copy(monkeypatc
         assert searched == [(750, 1000)]
 
 
-def test_a_board_too_small_for_the_reduced_copy_is_found_at_full_resolution(monkeypatch):
+def test_a_board_too_small_for_the_reduced_copy_is_found_at_full_resolution(searched):
     """A 9x6 board of squares of 11.5 px in a 4000 x 3000 image (under 3 px in the
     reduced copy, where no finder sees it), and one of 14.3 px at an exposure of 0.3 (a
     contrast of about 60 grey levels): their corners are saddles enough for the search
@@ -273,14 +275,6 @@ def test_a_board_too_small_for_the_reduced_copy_is_found_at_full_resolution(monk
     camera = CameraModel(np.array([[4800.0, 0, 1999.5], [0, 4800.0, 1499.5], [0, 0, 1]]),
                          np.zeros(5), (4000, 3000))
     rng = np.random.default_rng(5)
-    searched = []
-    finders = points._found
-
-    def recorded(image, target):
-        searched.append(image.shape)
-        return finders(image, target)
-
-    monkeypatch.setattr(points, "_found", recorded)
     for exposure in (1.0, 0.3):
         pose = board_views(camera, board, 1, rng, fill=(0.03, 0.03))[0]
         gray = Renderer(camera, supersample=1).render(board, *pose, blur_sigma_px=0.6,
@@ -300,10 +294,7 @@ def test_a_board_of_fewer_corners_than_declared_is_searched_then_named(tmp_path)
     finder does not find the declared board either, the size in view is said."""
     from core.detection.points import NotFound, detect_target
 
-    rng = np.random.default_rng(3)
-    pose = board_views(SMALL, CHESSBOARD, 1, rng)[0]
-    path, _ = _render(tmp_path, SMALL, CHESSBOARD, pose, "board.png", rng)
-    gray = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
+    gray = _board_image(tmp_path)
     for declared in ((12, 9), (11, 9)):
         with pytest.raises(NotFound, match="the one in view shows 11x8 inner corners"):
             detect_target(gray, Target("chessboard", declared, 20.0))
