@@ -1,11 +1,13 @@
 """What acquisition needs from a camera: the protocol every camera backend in `devices`
 implements (OpenCV capture devices, replay of a saved image set, the twin's live
-cameras), so that `core.acquisition.sequences` drives any of them.
+cameras, GenICam cameras through pylon or a GenTL producer), so that
+`core.acquisition.sequences` drives any of them, and `take_shot`: every camera of a
+shot at one instant.
 
-An industrial (GenICam) camera joins as one more backend: a class with these methods
-over the vendor's or Harvester's acquirer (`harvesters` opens any GenTL producer's
-.cti file; grab = fetch a buffer, copy it out as a greyscale uint8 array, requeue
-it), added to `devices.registry.open_camera` under its name.
+A camera that waits for a trigger (an industrial camera in software- or
+hardware-trigger mode) has `trigger()` as well: `take_shot` triggers every such camera
+of the shot first, then collects each one's frame with `grab()`, so that all of them
+expose at the same turntable reading.
 """
 
 from __future__ import annotations
@@ -15,13 +17,21 @@ from typing import Protocol
 
 import numpy as np
 
+from core.errors import DeviceError
+from core.messages import say
+
 
 @dataclass(frozen=True, eq=False)
 class Grab:
-    """One image (H, W) uint8 greyscale and when it was taken (s, `time.time()`)."""
+    """One greyscale image (H, W), uint8, or uint16 for a camera of 10 to 16 bits (its
+    values scaled to the whole 16-bit range), and when it was taken: `timestamp_s` on
+    this computer's clock (s, `time.time()`), `camera_timestamp_ns` and `frame_counter`
+    the camera's own (its clock's ticks in ns, its count of frames), when it has them."""
 
     image: np.ndarray
     timestamp_s: float
+    camera_timestamp_ns: int | None = None
+    frame_counter: int | None = None
 
 
 class Camera(Protocol):
@@ -40,3 +50,33 @@ class Camera(Protocol):
         """DeviceError when the backend has no gain control."""
 
     def close(self) -> None: ...
+
+
+class MissedFrame(DeviceError):
+    """A triggered camera's frame did not come within its timeout, or came broken (an
+    incomplete buffer): worth one more trigger."""
+
+
+def take_shot(cameras: dict[str, Camera]) -> dict[str, Grab]:
+    """One frame of every camera, at one instant: each camera that has `trigger()` is
+    triggered first, all of them, then every camera's frame is collected (a camera
+    without a trigger grabs its next frame then). A frame missed (`MissedFrame`) is
+    triggered for once more; missed again, DeviceError naming the camera."""
+    triggered = [name for name, camera in cameras.items() if hasattr(camera, "trigger")]
+    for name in triggered:
+        cameras[name].trigger()
+    grabs = {}
+    for name, camera in cameras.items():
+        try:
+            grabs[name] = camera.grab()
+        except MissedFrame as first:
+            if name not in triggered:
+                raise
+            camera.trigger()
+            try:
+                grabs[name] = camera.grab()
+            except MissedFrame as again:
+                raise DeviceError(again.device, say(
+                    "no frame twice in a row, the second time: {reason} (the first: "
+                    "{first})", reason=again.sentence, first=first.sentence)) from again
+    return grabs

@@ -24,8 +24,10 @@ The file is the rig's configuration too: which controller axes are pan and tilt,
 stage axes move the camera along its own x and z.
 
 Every shot's readings are the turntable's read back after the move, not the ones
-asked for. Images are `img/<role>_<camera>_<shot>.png`; a rerun skips every shot
-whose images the manifest already lists.
+asked for; every camera of a shot is triggered at that reading (`take_shot`), and the
+camera's own timestamp and frame counter, where it has them, go into the frame. Images
+are `img/<role>_<camera>_<shot>.png`; a rerun skips every shot whose images the
+manifest already lists.
 
 `axes_procedure` builds seed 001's procedure on the turntable (rig shots, the register
 shot, pan and tilt sweeps) as a sequence; `acquire_per_target` takes a sequence whose
@@ -41,7 +43,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from core.acquisition.capture import Camera
+from core.acquisition.capture import Camera, take_shot
 from core.acquisition.motion import check_within_limits
 from core.errors import InputError
 from core.files import check_schema, read_yaml, write_png
@@ -289,13 +291,14 @@ def acquire(sequence: Sequence, folder: str | os.PathLike, turntable, cameras: d
         time.sleep(sequence.settle_s)
         pan = turntable.position(axes["pan"])
         tilt = turntable.position(axes["tilt"]) if "tilt" in axes else 0.0
-        for name in shot.cameras:
-            grab = cameras[name].grab()
+        grabs = take_shot({name: cameras[name] for name in shot.cameras})
+        for name, grab in grabs.items():
             write_png(folder / shot.image(name), grab.image)
             imageset.frames = [f for f in imageset.frames if f.image != shot.image(name)]
             imageset.frames.append(Frame(shot.image(name), name, shot.target, shot.role,
                                          shot.index, round(pan, 6), round(tilt, 6),
-                                         shot.position))
+                                         shot.position, grab.camera_timestamp_ns,
+                                         grab.frame_counter))
         imageset.save()  # whole or not at all, after every shot
         done += 1
         yield Progress("acquiring", done, len(sequence.shots), shot.image(shot.cameras[0]))

@@ -29,7 +29,8 @@ from core.messages import say
 SCHEMA_VERSION = 1
 ROLES = ("intrinsics", "rig", "register", "axis-pan", "axis-tilt", "offset", "offset-verify",
          "localize")
-_FRAME_KEYS = {"image", "camera", "target", "role", "shot", "pan_deg", "tilt_deg", "position"}
+_FRAME_KEYS = {"image", "camera", "target", "role", "shot", "pan_deg", "tilt_deg", "position",
+               "camera_timestamp_ns", "frame_counter"}
 
 
 @dataclass(frozen=True)
@@ -44,6 +45,8 @@ class Frame:
     pan_deg: float | None = None
     tilt_deg: float | None = None
     position: str | None = None
+    camera_timestamp_ns: int | None = None  # the camera's clock when it took the image
+    frame_counter: int | None = None  # the camera's count of its frames
 
     def to_spec(self) -> dict:
         return {k: v for k, v in self.__dict__.items() if v is not None}
@@ -223,9 +226,12 @@ def _frame(spec: object, where: str, targets: dict, cameras: dict) -> Frame:
                                   or not math.isfinite(value)):
             raise InputError(say("{key} must be a finite number of degrees, got {value!r}", key=key,
                                  value=value), where)
+    for key in ("shot", "camera_timestamp_ns", "frame_counter"):
+        value = spec.get(key)
+        if value is not None and (isinstance(value, bool) or not isinstance(value, int)):
+            raise InputError(say("{key} must be an integer, got {value!r}", key=key,
+                                 value=value), where)
     shot = spec.get("shot")
-    if shot is not None and (isinstance(shot, bool) or not isinstance(shot, int)):
-        raise InputError(say("shot must be an integer, got {shot!r}", shot=shot), where)
     position = spec.get("position")
     return Frame(
         image=image, camera=spec["camera"], target=spec["target"], role=spec["role"],
@@ -233,4 +239,6 @@ def _frame(spec: object, where: str, targets: dict, cameras: dict) -> Frame:
         pan_deg=None if spec.get("pan_deg") is None else float(spec["pan_deg"]),
         tilt_deg=None if spec.get("tilt_deg") is None else float(spec["tilt_deg"]),
         position=None if position is None else str(position),
+        camera_timestamp_ns=spec.get("camera_timestamp_ns"),
+        frame_counter=spec.get("frame_counter"),
     )
