@@ -11,9 +11,10 @@ $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 
-# Installed (editable) when pyproject.toml changes.
+# Installed (editable) when pyproject.toml changes, with both camera extras: their tests
+# run on pylon's camera emulator and the genicam wheel's emulated devices.
 $(VENV)/.installed: pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e '.[test]'
+	$(BIN)/python -m pip install --quiet -e '.[test,basler,genicam]'
 	touch $@
 
 run: $(VENV)/.installed
