@@ -125,7 +125,10 @@ def remove_leftovers(folder: Path, prefix: str) -> None:
 
 SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser where PyYAML
 # was built with it (the same documents, 5 times quicker: the twin's truth.yaml of 76 kB
-# 0.24-0.36 s of CPU with PyYAML's own, 0.04-0.07 s with libyaml's), PyYAML's own otherwise
+# 0.24-0.36 s of CPU with PyYAML's own, 0.04-0.07 s with libyaml's), PyYAML's own otherwise;
+# and its emitter, which writes the same text (every YAML file of a test run's build/
+# compared) 5 times quicker: an acquisition writes its manifest after every shot
+SAFE_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
 
 MOST_IMAGE_BYTES = 1 << 30  # 1 GiB: far above any real image (100 megapixels of 16 bits: 200 MB)
 MOST_TEXT_BYTES = 256 << 20  # a manifest or a calibration file
@@ -244,8 +247,8 @@ def plain(value: object) -> object:
 
 def dump_yaml(document: dict) -> str:
     """YAML text of a plain document: mappings in block style, number lists inline."""
-    return yaml.safe_dump(plain(document), sort_keys=False, default_flow_style=None,
-                          allow_unicode=True, width=100)
+    return yaml.dump(plain(document), Dumper=SAFE_DUMPER, sort_keys=False,
+                     default_flow_style=None, allow_unicode=True, width=100)
 
 
 def write_png(path: str | os.PathLike, image) -> None:

@@ -87,9 +87,19 @@ def new_emulator(driver: str, axes: int | None = None):
 def open_camera(name: str, spec: dict, turntable, axes: dict[str, str], stage=None,
                 stage_axes: dict[str, str] | None = None):
     """A camera from a sequence file's entry: backend opencv (source), replay
-    (imageset, camera) or twin (target, camera: the rig's camera, default `name`; riding
-    `stage` when given)."""
+    (imageset, camera), pylon (`core.acquisition.hardware`'s keys; with ``twin_feed``,
+    the emulator shown the twin's camera and target as for twin) or twin (target,
+    camera: the rig's camera, default `name`; riding `stage` when given)."""
     backend = spec.get("backend")
+    if backend == "pylon" and spec.get("twin_feed"):
+        from devices.cameras.emulated_pylon import TwinFedPylonCamera
+        from devices.cameras.twin import TwinLiveCamera
+
+        twin = TwinLiveCamera(spec.get("camera", name), spec["target"], turntable, axes,
+                              stage=stage, stage_axes=stage_axes)
+        return TwinFedPylonCamera(pylon_camera(spec, twin.image_size()), twin, owned=True)
+    if backend == "pylon":
+        return pylon_camera(spec)
     if backend == "opencv":
         from devices.cameras.opencv import OpenCvCamera
 
@@ -104,4 +114,59 @@ def open_camera(name: str, spec: dict, turntable, axes: dict[str, str], stage=No
         return TwinLiveCamera(spec.get("camera", name), spec["target"], turntable, axes,
                               stage=stage, stage_axes=stage_axes)
     raise InputError(say("camera {camera}: backend {backend!r} is not one of opencv, replay, "
-                         "twin", camera=name, backend=backend))
+                         "pylon, twin", camera=name, backend=backend))
+
+
+def pylon_camera(spec: dict, image_size: tuple[int, int] | None = None):
+    """The Basler camera of a configuration entry (`core.acquisition.hardware`'s keys),
+    open; with `image_size` (width, height px) and no roi, it takes images of that size."""
+    from devices.cameras.pylon import PylonCamera
+
+    roi = spec.get("roi") or (None if image_size is None else (0, 0, *image_size))
+    return PylonCamera(serial=spec.get("serial"), user_name=spec.get("user_name"),
+                       ip=spec.get("ip"), network=spec.get("network", False),
+                       pixel_format=spec.get("pixel_format"),
+                       exposure_us=spec.get("exposure_us"), gain_db=spec.get("gain_db"),
+                       roi=roi, trigger=spec.get("trigger", "software"),
+                       timeout_s=spec.get("timeout_s", 2.0))
+
+
+class SequenceCameras:
+    """The cameras of a sequence (`specs`: name to entry) as
+    `core.acquisition.sequences.acquire_per_target` asks for them, by camera and target:
+    each capture device opened once; a twin's camera, and the twin's feed of pylon's
+    emulator (``twin_feed``), once for each target it renders (the entry's ``target``,
+    or the shot's). `close()` closes them all."""
+
+    def __init__(self, specs: dict[str, dict], turntable, axes: dict[str, str]):
+        self.specs, self.turntable, self.axes = specs, turntable, axes
+        self._devices: dict[str, object] = {}
+        self._feeds: dict[tuple[str, str], object] = {}
+
+    def __call__(self, name: str, target: str):
+        spec = self.specs[name]
+        target = spec.get("target", target)
+        if spec.get("backend") == "twin" or spec.get("twin_feed"):
+            if (name, target) not in self._feeds:
+                self._feeds[(name, target)] = self._twin(name, spec, target)
+            return self._feeds[(name, target)]
+        if name not in self._devices:
+            self._devices[name] = open_camera(name, spec, self.turntable, self.axes)
+        return self._devices[name]
+
+    def _twin(self, name: str, spec: dict, target: str):
+        from devices.cameras.emulated_pylon import TwinFedPylonCamera
+        from devices.cameras.twin import TwinLiveCamera
+
+        twin = TwinLiveCamera(spec.get("camera", name), target, self.turntable, self.axes)
+        if spec.get("backend") == "twin":
+            return twin
+        if name not in self._devices:
+            self._devices[name] = pylon_camera(spec, twin.image_size())
+        return TwinFedPylonCamera(self._devices[name], twin)
+
+    def close(self) -> None:
+        for camera in [*self._feeds.values(), *self._devices.values()]:
+            camera.close()
+        self._feeds.clear()
+        self._devices.clear()

@@ -10,6 +10,11 @@ import yaml
 
 SHARED_DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
 
+# pylon's camera emulator: five Basler cameras (a main camera and four auxiliary ones),
+# read when pylon first loads; the emulator needs no network, and rotvis looks for network
+# cameras only when asked
+os.environ.setdefault("PYLON_CAMEMU", "5")
+
 # rotvis's settings of the libraries it loads (one OpenBLAS thread a process, OpenCV's
 # pixel limit: core/__init__.py) take effect only before numpy loads, and the test
 # modules import numpy before core

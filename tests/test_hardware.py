@@ -108,4 +108,8 @@ def test_one_rule_marks_images_simulated_in_every_front_end():
     assert rig("sim", "opencv").takes_simulated(["main"])  # a real camera on the twin's table
     assert rig("pi-gcs", "twin").takes_simulated(["main"])
     assert not rig("pi-gcs", "opencv").takes_simulated(["main"])
-    assert images_simulated("grbl", ["opencv", "twin"]) and not images_simulated("grbl", [])
+    assert images_simulated("grbl", [{"backend": "opencv"}, {"backend": "twin"}])
+    assert not images_simulated("grbl", [])
+    assert images_simulated("grbl", [{"backend": "pylon", "serial": "0815-0000",
+                                      "twin_feed": True}])  # the emulator shown the twin
+    assert not images_simulated("grbl", [{"backend": "pylon", "serial": "0815-0000"}])

@@ -150,27 +150,23 @@ def add_acquire_command(commands) -> None:
 
 def _acquire(args, progress) -> dict:
     from core.acquisition.hardware import images_simulated
-    from core.acquisition.sequences import acquire, load_sequence
+    from core.acquisition.sequences import acquire_per_target, load_sequence
     from core.files import check_folder_writable
     from core.formats.imageset import load_imageset
     from core.jobs import run_job
-    from devices.registry import open_camera, open_controller
+    from devices.registry import SequenceCameras, open_controller
 
     sequence = load_sequence(args.sequence)
     check_folder_writable(args.output)
     table = sequence.turntable
     turntable = open_controller(table["driver"], args.port or table.get("port", ""))
-    cameras = {}
+    cameras = SequenceCameras(sequence.cameras, turntable, table["axes"])
     try:
-        for name, spec in sequence.cameras.items():
-            cameras[name] = open_camera(name, spec, turntable, table["axes"])
-        simulated = images_simulated(table["driver"], [spec.get("backend", "") for spec
-                                                       in sequence.cameras.values()])
-        manifest = run_job(acquire(sequence, args.output, turntable, cameras, simulated),
-                           progress)
+        simulated = images_simulated(table["driver"], sequence.cameras.values())
+        manifest = run_job(acquire_per_target(sequence, args.output, turntable, cameras,
+                                              simulated), progress)
     finally:
-        for camera in cameras.values():
-            camera.close()
+        cameras.close()
         turntable.close()
     frames = len(load_imageset(manifest).frames)
     return {"imageset": str(manifest), "frames": frames,

@@ -4,10 +4,10 @@ cameras, GenICam cameras through pylon or a GenTL producer), so that
 `core.acquisition.sequences` drives any of them, and `take_shot`: every camera of a
 shot at one instant.
 
-A camera that waits for a trigger (an industrial camera in software- or
-hardware-trigger mode) has `trigger()` as well: `take_shot` triggers every such camera
-of the shot first, then collects each one's frame with `grab()`, so that all of them
-expose at the same turntable reading.
+A camera that can be triggered (an industrial camera) has `trigger()` and `collect()`
+as well as `grab()` (which is the two of them): `take_shot` triggers every such camera
+of the shot first, then collects each one's frame, so that all of them expose at the
+same turntable reading.
 """
 
 from __future__ import annotations
@@ -67,16 +67,16 @@ def take_shot(cameras: dict[str, Camera]) -> dict[str, Grab]:
         cameras[name].trigger()
     grabs = {}
     for name, camera in cameras.items():
-        try:
+        if name not in triggered:
             grabs[name] = camera.grab()
+            continue
+        try:
+            grabs[name] = camera.collect()
         except MissedFrame as first:
-            if name not in triggered:
-                raise
             camera.trigger()
             try:
-                grabs[name] = camera.grab()
+                grabs[name] = camera.collect()
             except MissedFrame as again:
-                raise DeviceError(again.device, say(
-                    "no frame twice in a row, the second time: {reason} (the first: "
-                    "{first})", reason=again.sentence, first=first.sentence)) from again
+                raise DeviceError(again.device, say("no frame twice in a row: {reason}",
+                                                    reason=again.sentence)) from first
     return grabs

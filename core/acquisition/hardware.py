@@ -1,15 +1,22 @@
 """The rig's hardware configuration: which controller turns pan and tilt (its driver,
 port and the controller's names of the two axes), the translation stage under the main
 camera if there is one (its axes from the camera's own x, y, z), and the cameras (each
-a backend: ``opencv`` with a device index, stream or file as ``source``, or ``twin``,
-the digital twin's camera of that name).
+a backend: ``opencv`` with a device index, stream or file as ``source``; ``pylon``, a
+Basler camera by ``serial``, ``user_name`` or ``ip``, with ``pixel_format``,
+``exposure_us``, ``gain_db``, ``roi`` [x, y, width, height], ``trigger`` (TRIGGERS) and
+``timeout_s``; or ``twin``, the digital twin's camera of that name). A pylon camera with
+``twin_feed: true`` is pylon's camera emulator shown the twin's renders (its images are
+simulated).
 
 The application keeps it between runs as a YAML document:
 
     rotvis_hardware: 1
     turntable: {driver: pi-gcs, port: /dev/ttyUSB0, axes: {pan: "1", tilt: "2"}}
     stage: {driver: grbl, port: /dev/ttyACM0, axes: {x: X, z: Z}}     # optional
-    cameras: {main: {backend: opencv, source: "0"}}
+    cameras:
+      main: {backend: pylon, serial: "40012345", pixel_format: Mono12, exposure_us: 8000,
+             gain_db: 0, trigger: software}
+      aux1: {backend: opencv, source: "0"}
 
 `simulated_hardware()` is the digital twin's, used when nothing is configured; the
 drivers themselves are opened by `devices.rig_devices.connect`.
@@ -22,9 +29,12 @@ from dataclasses import dataclass, field
 from core.errors import InputError
 from core.files import check_schema
 from core.messages import say
+from core.numbers import checked_number
 
 SCHEMA_VERSION = 1
-CAMERA_BACKENDS = ("opencv", "twin")
+CAMERA_BACKENDS = ("opencv", "twin", "pylon")
+PIXEL_FORMATS = {"Mono8": 8, "Mono10": 10, "Mono12": 12, "Mono16": 16}  # and their bits
+TRIGGERS = ("free-run", "software", "line1", "line2", "line3", "line4")
 
 
 @dataclass(frozen=True)
@@ -52,14 +62,13 @@ class HardwareConfig:
         """Whether nothing of it is real hardware (every result then says simulated)."""
         return (self.turntable.driver == "sim"
                 and (self.stage is None or self.stage.driver == "sim-stage")
-                and all(c["backend"] == "twin" for c in self.cameras.values()))
+                and all(camera_simulated(c) for c in self.cameras.values()))
 
     def takes_simulated(self, cameras) -> bool:
         """Whether images taken by `cameras` (names) on this rig are simulated: a twin's
         camera takes them, or the twin's turntable turned them (`images_simulated`)."""
         return images_simulated(self.turntable.driver,
-                                [self.cameras.get(name, {}).get("backend", "")
-                                 for name in cameras])
+                                [self.cameras.get(name, {}) for name in cameras])
 
     def describe(self) -> str:
         """One line for the main window: what is connected where."""
@@ -84,11 +93,58 @@ class HardwareConfig:
         return doc
 
 
-def images_simulated(turntable_driver: str, camera_backends) -> bool:
+def camera_simulated(spec: dict) -> bool:
+    """Whether a camera entry's images are the twin's: its own camera, or pylon's
+    emulator shown the twin's renders."""
+    return spec.get("backend") == "twin" or bool(spec.get("twin_feed"))
+
+
+def images_simulated(turntable_driver: str, camera_specs) -> bool:
     """The one rule for marking an image set simulated, in every front end: the twin's
     turntable turned the cameras (its readings are the twin's, not a controller's), or a
-    twin's camera took an image."""
-    return turntable_driver == "sim" or any(b == "twin" for b in camera_backends)
+    camera of the twin's (`camera_simulated`, of the entries `camera_specs`) took an
+    image."""
+    return turntable_driver == "sim" or any(camera_simulated(c) for c in camera_specs)
+
+
+def check_camera(spec: object, where: str, backends: tuple[str, ...] = CAMERA_BACKENDS) -> dict:
+    """A camera entry of the configuration (or, with its `backends`, of a sequence file),
+    checked: its backend and the settings that backend takes; InputError at `where`
+    naming the first mistake."""
+    if not isinstance(spec, dict) or spec.get("backend") not in backends:
+        raise InputError(say("backend must be one of {backends}",
+                             backends=", ".join(backends)), where)
+    if spec["backend"] == "opencv" and not str(spec.get("source", "")).strip():
+        raise InputError(say("an opencv camera needs a source (device index, stream URL "
+                             "or video file)"), where)
+    checked = {k: str(v) if k in ("source", "serial", "user_name", "ip") else v
+               for k, v in spec.items()}
+    if spec["backend"] == "pylon":
+        _check_pylon(checked, where)
+    return checked
+
+
+def _check_pylon(spec: dict, where: str) -> None:
+    if not any(spec.get(key) for key in ("serial", "user_name", "ip")):
+        raise InputError(say("a pylon camera needs its serial, user_name or ip"), where)
+    if spec.get("pixel_format") not in (None, *PIXEL_FORMATS):
+        raise InputError(say("pixel_format must be one of {formats}",
+                             formats=", ".join(PIXEL_FORMATS)), where)
+    if spec.get("trigger", "software") not in TRIGGERS:
+        raise InputError(say("trigger must be one of {triggers}", triggers=", ".join(TRIGGERS)),
+                         where)
+    for key, bounds in (("exposure_us", {"above": 0.0}), ("gain_db", {}),
+                        ("timeout_s", {"above": 0.0, "high": 3600.0})):
+        if key in spec:
+            spec[key] = checked_number(spec[key], f"{where}.{key}", **bounds)
+    roi = spec.get("roi")
+    if roi is not None:
+        if not isinstance(roi, list | tuple) or len(roi) != 4:
+            raise InputError(say("roi is [x, y, width, height] in pixels"), f"{where}.roi")
+        spec["roi"] = [checked_number(v, f"{where}.roi", low=0, whole=True) for v in roi]
+    for key in ("network", "twin_feed"):
+        if not isinstance(spec.get(key, False), bool):
+            raise InputError(say("{key} is true or false", key=key), f"{where}.{key}")
 
 
 def simulated_hardware() -> HardwareConfig:
@@ -112,16 +168,8 @@ def hardware_from_document(doc: object, where: str = "hardware") -> HardwareConf
     cameras = doc.get("cameras")
     if not isinstance(cameras, dict) or not cameras:
         raise InputError(say("cameras: name at least one camera and its backend"), where)
-    checked = {}
-    for name, spec in cameras.items():
-        place = f"{where}: cameras.{name}"
-        if not isinstance(spec, dict) or spec.get("backend") not in CAMERA_BACKENDS:
-            raise InputError(say("backend must be one of {backends}",
-                                 backends=", ".join(CAMERA_BACKENDS)), place)
-        if spec["backend"] == "opencv" and not str(spec.get("source", "")).strip():
-            raise InputError(say("an opencv camera needs a source (device index, stream URL "
-                                 "or video file)"), place)
-        checked[str(name)] = {k: str(v) if k == "source" else v for k, v in spec.items()}
+    checked = {str(name): check_camera(spec, f"{where}: cameras.{name}")
+               for name, spec in cameras.items()}
     return HardwareConfig(turntable, checked, stage)
 
 

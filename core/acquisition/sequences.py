@@ -8,8 +8,8 @@ A sequence file (YAML):
     turntable: {driver: pi-gcs, port: /dev/ttyUSB0, axes: {pan: "1", tilt: "2"}}
     settle_s: 0.2                       # after on-target, before the images
     targets: {wall: {type: chessboard, grid: [11, 8], spacing_mm: 15}}
-    cameras:                            # backend: opencv (source), replay, twin (target)
-      main: {backend: twin, target: wall}
+    cameras:                            # backend: opencv (source), replay, pylon, twin
+      main: {backend: twin, target: wall}  # (core.acquisition.hardware: each one's keys)
     shots:                              # angles: a number or {from, to, step} (deg)
       - {role: offset, target: wall, cameras: [main], pan_deg: {from: -10, to: 10, step: 1}}
     alignment:                          # for rotvis align (core.procedures.alignment), optional
@@ -44,6 +44,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from core.acquisition.capture import Camera, take_shot
+from core.acquisition.hardware import CAMERA_BACKENDS, check_camera
 from core.acquisition.motion import check_within_limits
 from core.errors import InputError
 from core.files import check_schema, read_yaml, write_png
@@ -54,6 +55,7 @@ from core.messages import say
 from core.numbers import checked_number, sweep_angles
 
 SCHEMA_VERSION = 1
+SEQUENCE_BACKENDS = (*CAMERA_BACKENDS, "replay")  # and the cameras of a saved image set
 
 
 @dataclass(frozen=True)
@@ -111,6 +113,8 @@ def load_sequence(path: str | os.PathLike) -> Sequence:
     cameras = doc.get("cameras")
     if not isinstance(cameras, dict) or not cameras:
         raise InputError(say("cameras: name at least one camera and its backend"), where)
+    cameras = {str(name): check_camera(spec, f"{where}: cameras.{name}", SEQUENCE_BACKENDS)
+               for name, spec in cameras.items()}
     targets = {name: Target.from_spec(spec, f"{where}: targets.{name}")
                for name, spec in (doc.get("targets") or {}).items()}
     shots: list[PlannedShot] = []
