@@ -22,9 +22,10 @@ from dataclasses import dataclass, field
 from core.errors import InputError
 from core.files import check_schema
 from core.messages import say
+from core.numbers import checked_number
 
 SCHEMA_VERSION = 1
-CAMERA_BACKENDS = ("opencv", "twin")
+CAMERA_BACKENDS = ("opencv", "twin", "genicam")
 
 
 @dataclass(frozen=True)
@@ -121,8 +122,51 @@ def hardware_from_document(doc: object, where: str = "hardware") -> HardwareConf
         if spec["backend"] == "opencv" and not str(spec.get("source", "")).strip():
             raise InputError(say("an opencv camera needs a source (device index, stream URL "
                                  "or video file)"), place)
+        if spec["backend"] == "genicam":
+            spec = {"backend": "genicam", **genicam_options(spec, place)}
         checked[str(name)] = {k: str(v) if k == "source" else v for k, v in spec.items()}
     return HardwareConfig(turntable, checked, stage)
+
+
+GENICAM_TRIGGERS = ("free-run", "software", "line1", "line2", "line3", "line4")
+GENICAM_KEYS = ("producer", "serial", "index", "pixel_format", "exposure_us", "gain_db",
+                "trigger", "timeout_s")
+MOST_TIMEOUT_S = 3600.0
+
+
+def genicam_options(spec: dict, where: str) -> dict:
+    """A genicam camera's entry (backend genicam; producer: its .cti, serial or index,
+    pixel_format, exposure_us, gain_db, trigger, timeout_s; each optional) checked, as
+    the options of `devices.cameras.genicam.GenicamCamera`; InputError at `where`."""
+    unknown = sorted(str(k) for k in spec if k != "backend" and k not in GENICAM_KEYS)
+    if unknown:
+        raise InputError(say("a genicam camera has no {keys} (it takes {known})",
+                             keys=", ".join(unknown), known=", ".join(GENICAM_KEYS)), where)
+    options = {}
+    for key in ("producer", "serial", "pixel_format"):
+        if spec.get(key) is not None:
+            if not str(spec[key]).strip():
+                raise InputError(say("{key} must not be empty", key=key), where)
+            options[key] = str(spec[key]).strip()
+    if spec.get("index") is not None:
+        if "serial" in options:
+            raise InputError(say("name the camera by its serial or by its index, not both"),
+                             where)
+        options["index"] = checked_number(spec["index"], f"{where}.index", 0, 1000,
+                                          whole=True)
+    if spec.get("exposure_us") is not None:
+        options["exposure_us"] = checked_number(spec["exposure_us"], f"{where}.exposure_us",
+                                                above=0.0)
+    if spec.get("gain_db") is not None:
+        options["gain_db"] = checked_number(spec["gain_db"], f"{where}.gain_db")
+    trigger = spec.get("trigger", "free-run")
+    if trigger not in GENICAM_TRIGGERS:
+        raise InputError(say("trigger must be one of {triggers}, not {trigger!r}",
+                             triggers=", ".join(GENICAM_TRIGGERS), trigger=trigger), where)
+    options["trigger"] = trigger
+    options["timeout_s"] = checked_number(spec.get("timeout_s", 2.0), f"{where}.timeout_s",
+                                          above=0.0, high=MOST_TIMEOUT_S)
+    return options
 
 
 def _controller(spec: object, names: tuple[str, ...], where: str) -> ControllerEntry:
