@@ -103,5 +103,10 @@ def open_camera(name: str, spec: dict, turntable, axes: dict[str, str], stage=No
 
         return TwinLiveCamera(spec.get("camera", name), spec["target"], turntable, axes,
                               stage=stage, stage_axes=stage_axes)
+    if backend == "genicam":
+        from core.acquisition.hardware import genicam_options
+        from devices.cameras.genicam import GenicamCamera
+
+        return GenicamCamera(**genicam_options(spec, f"camera {name}"))
     raise InputError(say("camera {camera}: backend {backend!r} is not one of opencv, replay, "
                          "twin", camera=name, backend=backend))
