@@ -168,13 +168,14 @@ def _acquire(args, progress) -> dict:
                                                        in sequence.cameras.values()])
         manifest = run_job(acquire(sequence, args.output, turntable, cameras, simulated),
                            progress)
+        warnings = [w for camera in cameras.values() for w in getattr(camera, "warnings", [])]
     finally:
         for camera in cameras.values():
             camera.close()
         turntable.close()
     frames = len(load_imageset(manifest).frames)
     return {"imageset": str(manifest), "frames": frames,
-            "summary": [f"{frames} frames in {manifest}"]}
+            "summary": [f"{frames} frames in {manifest}"], "warnings": warnings}
 
 
 def add_align_command(commands) -> None:
