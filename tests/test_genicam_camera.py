@@ -211,3 +211,15 @@ def test_rotvis_acquire_with_a_genicam_camera(tmp_path, capsys):
     for frame in frames:
         image = cv2.imread(str(out / frame.image), cv2.IMREAD_UNCHANGED)
         assert image.shape == (400, 400) and image.dtype == np.uint8
+
+
+def test_without_the_extra_one_sentence_naming_it(monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "harvesters.core", None)  # as if not installed
+    for attempt in (lambda: GenicamCamera(VIKY), lambda: find_genicam_cameras(VIKY),
+                    lambda: open_camera("main", {"backend": "genicam", "producer": VIKY},
+                                        None, {})):
+        with pytest.raises(InputError, match=r"the genicam backend needs the extra: "
+                           r"pip install 'rotvis\[genicam\]'"):
+            attempt()
