@@ -88,8 +88,9 @@ def open_camera(name: str, spec: dict, turntable, axes: dict[str, str], stage=No
                 stage_axes: dict[str, str] | None = None):
     """A camera from a sequence file's entry: backend opencv (source), replay
     (imageset, camera), pylon (`core.acquisition.hardware`'s keys; with ``twin_feed``,
-    the emulator shown the twin's camera and target as for twin) or twin (target,
-    camera: the rig's camera, default `name`; riding `stage` when given)."""
+    the emulator shown the twin's camera and target as for twin), genicam
+    (`core.acquisition.hardware.genicam_options`) or twin (target, camera: the rig's
+    camera, default `name`; riding `stage` when given)."""
     backend = spec.get("backend")
     if backend == "pylon" and spec.get("twin_feed"):
         from devices.cameras.emulated_pylon import TwinFedPylonCamera
@@ -113,8 +114,13 @@ def open_camera(name: str, spec: dict, turntable, axes: dict[str, str], stage=No
 
         return TwinLiveCamera(spec.get("camera", name), spec["target"], turntable, axes,
                               stage=stage, stage_axes=stage_axes)
+    if backend == "genicam":
+        from core.acquisition.hardware import genicam_options
+        from devices.cameras.genicam import GenicamCamera
+
+        return GenicamCamera(**genicam_options(spec, f"camera {name}"))
     raise InputError(say("camera {camera}: backend {backend!r} is not one of opencv, replay, "
-                         "pylon, twin", camera=name, backend=backend))
+                         "pylon, genicam, twin", camera=name, backend=backend))
 
 
 def pylon_camera(spec: dict, image_size: tuple[int, int] | None = None):
@@ -164,6 +170,11 @@ class SequenceCameras:
         if name not in self._devices:
             self._devices[name] = pylon_camera(spec, twin.image_size())
         return TwinFedPylonCamera(self._devices[name], twin)
+
+    def warnings(self) -> list[str]:
+        """What the opened cameras could not do as their entries ask (a feature a GenICam
+        device lacks), one sentence each."""
+        return [w for camera in self._devices.values() for w in getattr(camera, "warnings", [])]
 
     def close(self) -> None:
         for camera in [*self._feeds.values(), *self._devices.values()]:

@@ -165,12 +165,13 @@ def _acquire(args, progress) -> dict:
         simulated = images_simulated(table["driver"], sequence.cameras.values())
         manifest = run_job(acquire_per_target(sequence, args.output, turntable, cameras,
                                               simulated), progress)
+        warnings = cameras.warnings()
     finally:
         cameras.close()
         turntable.close()
     frames = len(load_imageset(manifest).frames)
     return {"imageset": str(manifest), "frames": frames,
-            "summary": [f"{frames} frames in {manifest}"]}
+            "summary": [f"{frames} frames in {manifest}"], "warnings": warnings}
 
 
 def add_align_command(commands) -> None:

@@ -32,7 +32,7 @@ from core.messages import say
 from core.numbers import checked_number
 
 SCHEMA_VERSION = 1
-CAMERA_BACKENDS = ("opencv", "twin", "pylon")
+CAMERA_BACKENDS = ("opencv", "twin", "pylon", "genicam")
 PIXEL_FORMATS = {"Mono8": 8, "Mono10": 10, "Mono12": 12, "Mono16": 16}  # and their bits
 TRIGGERS = ("free-run", "software", "line1", "line2", "line3", "line4")
 
@@ -121,6 +121,8 @@ def check_camera(spec: object, where: str, backends: tuple[str, ...] = CAMERA_BA
                for k, v in spec.items()}
     if spec["backend"] == "pylon":
         _check_pylon(checked, where)
+    if spec["backend"] == "genicam":
+        checked = {"backend": "genicam", **genicam_options(spec, where)}
     return checked
 
 
@@ -171,6 +173,46 @@ def hardware_from_document(doc: object, where: str = "hardware") -> HardwareConf
     checked = {str(name): check_camera(spec, f"{where}: cameras.{name}")
                for name, spec in cameras.items()}
     return HardwareConfig(turntable, checked, stage)
+
+
+GENICAM_KEYS = ("producer", "serial", "index", "pixel_format", "exposure_us", "gain_db",
+                "trigger", "timeout_s")
+MOST_TIMEOUT_S = 3600.0
+
+
+def genicam_options(spec: dict, where: str) -> dict:
+    """A genicam camera's entry (backend genicam; producer: its .cti, serial or index,
+    pixel_format, exposure_us, gain_db, trigger, timeout_s; each optional) checked, as
+    the options of `devices.cameras.genicam.GenicamCamera`; InputError at `where`."""
+    unknown = sorted(str(k) for k in spec if k != "backend" and k not in GENICAM_KEYS)
+    if unknown:
+        raise InputError(say("a genicam camera has no {keys} (it takes {known})",
+                             keys=", ".join(unknown), known=", ".join(GENICAM_KEYS)), where)
+    options = {}
+    for key in ("producer", "serial", "pixel_format"):
+        if spec.get(key) is not None:
+            if not str(spec[key]).strip():
+                raise InputError(say("{key} must not be empty", key=key), where)
+            options[key] = str(spec[key]).strip()
+    if spec.get("index") is not None:
+        if "serial" in options:
+            raise InputError(say("name the camera by its serial or by its index, not both"),
+                             where)
+        options["index"] = checked_number(spec["index"], f"{where}.index", 0, 1000,
+                                          whole=True)
+    if spec.get("exposure_us") is not None:
+        options["exposure_us"] = checked_number(spec["exposure_us"], f"{where}.exposure_us",
+                                                above=0.0)
+    if spec.get("gain_db") is not None:
+        options["gain_db"] = checked_number(spec["gain_db"], f"{where}.gain_db")
+    trigger = spec.get("trigger", "free-run")
+    if trigger not in TRIGGERS:
+        raise InputError(say("trigger must be one of {triggers}, not {trigger!r}",
+                             triggers=", ".join(TRIGGERS), trigger=trigger), where)
+    options["trigger"] = trigger
+    options["timeout_s"] = checked_number(spec.get("timeout_s", 2.0), f"{where}.timeout_s",
+                                          above=0.0, high=MOST_TIMEOUT_S)
+    return options
 
 
 def _controller(spec: object, names: tuple[str, ...], where: str) -> ControllerEntry:
