@@ -148,6 +148,13 @@ def test_a_camera_closed_mid_sequence_stops_it_in_one_line_and_the_set_stays_val
     taken = load_imageset(tmp_path / "set")
     assert [f.shot for f in taken.frames] == [0, 1]
     assert all(f.frame_counter is not None for f in taken.frames)
+    cameras = SequenceCameras(sequence.cameras, turntable, sequence.turntable["axes"])
+    try:  # plugged in again: the same sequence takes the shots the set lacks
+        for _ in acquire_per_target(sequence, tmp_path / "set", turntable, cameras):
+            pass
+    finally:
+        cameras.close()
+    assert [f.shot for f in load_imageset(tmp_path / "set").frames] == [0, 1, 2, 3, 4]
 
 
 def test_the_simulated_rig_through_five_emulated_cameras_calibrates_to_the_truth(tmp_path):
