@@ -112,6 +112,8 @@ def sentence_from_document(document: object, english: str) -> str:
         return english
 
 
-# written into a YAML file (a warning in a report), a sentence is the English it reads
-yaml.SafeDumper.add_representer(Text, lambda dumper, text: dumper.represent_str(str(text)))
+# written into a YAML file (a warning in a report), a sentence is the English it reads,
+# with PyYAML's emitter and with libyaml's (`core.files.SAFE_DUMPER`)
+for _dumper in {yaml.SafeDumper, getattr(yaml, "CSafeDumper", yaml.SafeDumper)}:
+    _dumper.add_representer(Text, lambda dumper, text: dumper.represent_str(str(text)))
 

@@ -132,9 +132,10 @@ def _check_pylon(spec: dict, where: str) -> None:
     if spec.get("pixel_format") not in (None, *PIXEL_FORMATS):
         raise InputError(say("pixel_format must be one of {formats}",
                              formats=", ".join(PIXEL_FORMATS)), where)
-    if spec.get("trigger", "software") not in TRIGGERS:
-        raise InputError(say("trigger must be one of {triggers}", triggers=", ".join(TRIGGERS)),
-                         where)
+    trigger = spec.get("trigger", "software")
+    if trigger not in TRIGGERS:
+        raise InputError(say("trigger must be one of {triggers}, not {trigger!r}",
+                             triggers=", ".join(TRIGGERS), trigger=trigger), where)
     for key, bounds in (("exposure_us", {"above": 0.0}), ("gain_db", {}),
                         ("timeout_s", {"above": 0.0, "high": 3600.0})):
         if key in spec:

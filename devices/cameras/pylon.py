@@ -26,7 +26,6 @@ from core.acquisition.hardware import PIXEL_FORMATS, TRIGGERS
 from core.errors import DeviceError, InputError
 from core.messages import say
 
-NEEDS_EXTRA = "the pylon backend needs Basler's pypylon: pip install 'rotvis[basler]'"
 LOCAL_CLASSES = ("BaslerUsb", "BaslerCamEmu")  # transport layers that need no network
 NETWORK_CLASSES = ("BaslerGigE",)
 
@@ -36,7 +35,8 @@ def _pylon():
     try:
         from pypylon import genicam, pylon
     except ImportError:
-        raise InputError(say(NEEDS_EXTRA)) from None
+        raise InputError(say("the pylon backend needs Basler's pypylon: pip install "
+                             "'rotvis[basler]'")) from None
     return pylon, genicam
 
 
@@ -98,12 +98,11 @@ class PylonCamera:
             raise InputError(say("a pylon camera needs its serial, user_name or ip"))
         self.name = f"pylon camera {which}"
         if trigger not in TRIGGERS:
-            raise InputError(say("trigger {trigger!r} is not one of {triggers}",
-                                 trigger=trigger, triggers=", ".join(TRIGGERS)), self.name)
+            raise InputError(say("trigger must be one of {triggers}, not {trigger!r}",
+                                 triggers=", ".join(TRIGGERS), trigger=trigger), self.name)
         if pixel_format is not None and pixel_format not in PIXEL_FORMATS:
-            raise InputError(say("pixel format {format!r} is not one of {formats}",
-                                 format=pixel_format, formats=", ".join(PIXEL_FORMATS)),
-                             self.name)
+            raise InputError(say("pixel_format must be one of {formats}",
+                                 formats=", ".join(PIXEL_FORMATS)), self.name)
         self.trigger_mode, self.timeout_s = trigger, timeout_s
         device = self._create(serial, user_name, ip, network)
         self._camera = pylon.InstantCamera(device)
@@ -156,7 +155,7 @@ class PylonCamera:
     def _node(self, feature: str):
         node = self._camera.GetNodeMap().GetNode(feature)
         if node is None or not self._genicam.IsWritable(node):
-            raise DeviceError(self.name, say("it has no {feature} to set", feature=feature))
+            raise DeviceError(self.name, say("it has no {feature} it lets be set", feature=feature))
         return node
 
     def _set(self, feature: str, value) -> None:
@@ -164,7 +163,7 @@ class PylonCamera:
         try:
             node.FromString(value) if isinstance(value, str) else node.SetValue(value)
         except self._genicam.GenericException as exc:
-            raise DeviceError(self.name, say("it refused {feature} = {value}", feature=feature,
+            raise DeviceError(self.name, say("it refused {feature} {value}", feature=feature,
                                              value=value), _first_line(exc)) from None
 
     def _set_roi(self, roi) -> None:
@@ -249,8 +248,8 @@ class PylonCamera:
             if self._camera.IsCameraDeviceRemoved():
                 raise DeviceError(self.name, say("the camera is gone (unplugged, or its "
                                                  "connection lost)"))
-            raise MissedFrame(self.name, say("no frame within {seconds:g} s",
-                                             seconds=self.timeout_s))
+            raise MissedFrame(self.name, say("no frame within {timeout_s:g} s",
+                                             timeout_s=self.timeout_s))
         try:
             if not result.GrabSucceeded():
                 code = result.GetErrorCode()

@@ -2536,10 +2536,6 @@
         <translation>未知角色 {role!r}（已知：{roles}）</translation>
     </message>
     <message>
-        <source>shot must be an integer, got {shot!r}</source>
-        <translation>shot 必须是整数，实为 {shot!r}</translation>
-    </message>
-    <message>
         <source>a camera entry must be a mapping</source>
         <translation>相机条目必须是映射</translation>
     </message>
@@ -2936,6 +2932,46 @@
         <translation>{role} 帧需要其拍摄编号：{image}</translation>
     </message>
     <message>
+        <source>no frame twice in a row: {reason}</source>
+        <translation>连续两次没有帧：{reason}</translation>
+    </message>
+    <message>
+        <source>a pylon camera needs its serial, user_name or ip</source>
+        <translation>pylon 相机需要其序列号（serial）、用户定义名称（user_name）或 IP 地址（ip）</translation>
+    </message>
+    <message>
+        <source>pixel_format must be one of {formats}</source>
+        <translation>pixel_format 必须是 {formats} 之一</translation>
+    </message>
+    <message>
+        <source>a genicam camera has no {keys} (it takes {known})</source>
+        <translation>genicam 相机没有 {keys}（它接受 {known}）</translation>
+    </message>
+    <message>
+        <source>trigger must be one of {triggers}, not {trigger!r}</source>
+        <translation>trigger 必须是 {triggers} 之一，而不是 {trigger!r}</translation>
+    </message>
+    <message>
+        <source>roi is [x, y, width, height] in pixels</source>
+        <translation>roi 是以像素为单位的 [x, y, 宽, 高]</translation>
+    </message>
+    <message>
+        <source>{key} is true or false</source>
+        <translation>{key} 须为 true 或 false</translation>
+    </message>
+    <message>
+        <source>name the camera by its serial or by its index, not both</source>
+        <translation>请用序列号或序号指定相机，不要两者同时使用</translation>
+    </message>
+    <message>
+        <source>{key} must not be empty</source>
+        <translation>{key} 不能为空</translation>
+    </message>
+    <message>
+        <source>{key} must be an integer, got {value!r}</source>
+        <translation>{key} 必须是整数，得到的是 {value!r}</translation>
+    </message>
+    <message>
         <source>grid {grid} is too large: a target has at most {most} points a side</source>
         <translation>网格 {grid} 过大：标定板每边最多 {most} 个点</translation>
     </message>
@@ -3128,6 +3164,90 @@
         <translation>一个工作进程在任务完成前结束：它被终止（内存不足或收到信号），或无法启动（调用 rotvis 工作进程的脚本须把自己的工作放在 if __name__ == &quot;__main__&quot;: 之下）</translation>
     </message>
     <message>
+        <source>cannot write the emulator&apos;s image file {path}</source>
+        <translation>无法写入模拟器的图像文件 {path}</translation>
+    </message>
+    <message>
+        <source>it runs free (each grab takes its next frame)</source>
+        <translation>它自由运行（每次采集取其下一帧）</translation>
+    </message>
+    <message>
+        <source>its pixel format {format} is not one rotvis reads (Mono8 to Mono16, RGB8, BGR8, RGBa8, BGRa8, Bayer 8 to 16 bits)</source>
+        <translation>其像素格式 {format} 不是 rotvis 能读取的格式（Mono8 至 Mono16、RGB8、BGR8、RGBa8、BGRa8、8 至 16 位 Bayer）</translation>
+    </message>
+    <message>
+        <source>no GenTL producer: name the producer&apos;s .cti (producer) or set GENICAM_GENTL64_PATH to its folder</source>
+        <translation>没有 GenTL 生产者：请指定生产者的 .cti 文件（producer），或将 GENICAM_GENTL64_PATH 设为其所在文件夹</translation>
+    </message>
+    <message>
+        <source>no frame within {timeout_s:g} s</source>
+        <translation>{timeout_s:g} 秒内没有帧</translation>
+    </message>
+    <message>
+        <source>the genicam backend needs the extra: pip install &apos;rotvis[genicam]&apos;</source>
+        <translation>genicam 后端需要附加组件：pip install 'rotvis[genicam]'</translation>
+    </message>
+    <message>
+        <source>no GenTL producer at {path} (name the producer&apos;s .cti file)</source>
+        <translation>{path} 处没有 GenTL 生产者（请指定生产者的 .cti 文件）</translation>
+    </message>
+    <message>
+        <source>the GenTL producer {paths} cannot be loaded</source>
+        <translation>无法加载 GenTL 生产者 {paths}</translation>
+    </message>
+    <message>
+        <source>the pixel format stays {current}</source>
+        <translation>像素格式保持为 {current}</translation>
+    </message>
+    <message>
+        <source>the exposure stays as the camera has it</source>
+        <translation>曝光保持相机当前的设置</translation>
+    </message>
+    <message>
+        <source>the gain stays as the camera has it</source>
+        <translation>增益保持相机当前的设置</translation>
+    </message>
+    <message>
+        <source>it has no {feature} it lets be set</source>
+        <translation>它没有可设置的 {feature}</translation>
+    </message>
+    <message>
+        <source>no device has the serial number {serial} (the producer has: {serials})</source>
+        <translation>没有序列号为 {serial} 的设备（该生产者有：{serials}）</translation>
+    </message>
+    <message>
+        <source>no device {index}: the producer has {count} (serial numbers: {serials})</source>
+        <translation>没有第 {index} 号设备：该生产者有 {count} 台（序列号：{serials}）</translation>
+    </message>
+    <message>
+        <source>cannot open it (another program may have it)</source>
+        <translation>无法打开（可能被其他程序占用）</translation>
+    </message>
+    <message>
+        <source>{camera}: it has no {feature}: {consequence}</source>
+        <translation>{camera}：它没有 {feature}：{consequence}</translation>
+    </message>
+    <message>
+        <source>{camera}: its {feature} cannot be written: {consequence}</source>
+        <translation>{camera}：其 {feature} 无法写入：{consequence}</translation>
+    </message>
+    <message>
+        <source>it refused {feature} {value}</source>
+        <translation>它拒绝了 {feature} {value}</translation>
+    </message>
+    <message>
+        <source>{camera}: its {feature} has no {entry} (it has {entries}): {consequence}</source>
+        <translation>{camera}：其 {feature} 没有 {entry}（它有 {entries}）：{consequence}</translation>
+    </message>
+    <message>
+        <source>the software trigger failed</source>
+        <translation>软件触发失败</translation>
+    </message>
+    <message>
+        <source>the frame came incomplete</source>
+        <translation>帧不完整</translation>
+    </message>
+    <message>
         <source>exposure</source>
         <translation>曝光</translation>
     </message>
@@ -3146,6 +3266,46 @@
     <message>
         <source>it does not let its {setting} be set</source>
         <translation>不允许设置{setting}</translation>
+    </message>
+    <message>
+        <source>among the USB, network and emulated cameras</source>
+        <translation>在 USB、网络和模拟相机中</translation>
+    </message>
+    <message>
+        <source>among the USB and emulated cameras (network ones not looked for)</source>
+        <translation>在 USB 和模拟相机中（未查找网络相机）</translation>
+    </message>
+    <message>
+        <source>no such camera {where}; seen: {seen}</source>
+        <translation>{where}没有这台相机；看到的：{seen}</translation>
+    </message>
+    <message>
+        <source>pylon failed</source>
+        <translation>pylon 出错</translation>
+    </message>
+    <message>
+        <source>only pylon&apos;s camera emulator takes images from a file</source>
+        <translation>只有 pylon 的相机模拟器能从文件取图像</translation>
+    </message>
+    <message>
+        <source>the camera is gone (unplugged, or its connection lost)</source>
+        <translation>相机已断开（被拔出，或连接丢失）</translation>
+    </message>
+    <message>
+        <source>pylon could not set it up</source>
+        <translation>pylon 无法设置该相机</translation>
+    </message>
+    <message>
+        <source>the emulator did not take the image file</source>
+        <translation>模拟器未接受该图像文件</translation>
+    </message>
+    <message>
+        <source>not ready for a trigger within {seconds:g} s</source>
+        <translation>{seconds:g} 秒内未准备好接受触发</translation>
+    </message>
+    <message>
+        <source>no camera answers at that address</source>
+        <translation>该地址没有相机应答</translation>
     </message>
     <message>
         <source>a replay has no exposure to set</source>
@@ -3212,6 +3372,10 @@
         <translation>对 {query} {axis} 的回答不是 轴=值 的形式</translation>
     </message>
     <message>
+        <source>camera {camera}: backend {backend!r} is not one of opencv, replay, pylon, genicam, twin</source>
+        <translation>相机 {camera}：后端 {backend!r} 不是 opencv、replay、pylon、genicam、twin 之一</translation>
+    </message>
+    <message>
         <source>reach {value:g}</source>
         <translation>到达 {value:g}</translation>
     </message>
@@ -3244,12 +3408,12 @@
         <translation>轴 {axis} 未能在 {seconds:g} 秒内{goal}；已停在 {position:g} {unit}</translation>
     </message>
     <message>
-        <source>axis {axis} did not reach {value:g} within {seconds:g} s</source>
-        <translation>轴 {axis} 未能在 {seconds:g} 秒内到达 {value:g}</translation>
+        <source>the pylon backend needs Basler&apos;s pypylon: pip install &apos;rotvis[basler]&apos;</source>
+        <translation>pylon 后端需要 Basler 的 pypylon：pip install 'rotvis[basler]'</translation>
     </message>
     <message>
-        <source>camera {camera}: backend {backend!r} is not one of opencv, replay, twin</source>
-        <translation>相机 {camera}：后端 {backend!r} 不是 opencv、replay、twin 之一</translation>
+        <source>axis {axis} did not reach {value:g} within {seconds:g} s</source>
+        <translation>轴 {axis} 未能在 {seconds:g} 秒内到达 {value:g}</translation>
     </message>
     <message>
         <source>the pi-gcs emulator has axes of its own; only grbl&apos;s takes a number of them</source>
