@@ -11,6 +11,11 @@ a chessboard of another size is in view there, or, for a chessboard, the full im
 shows too few saddle points for the board's corners (`_saddles_for_corners`).
 `NotFound` says why when the target is not found.
 
+Images are uint8, or uint16 at a camera's full depth (core.detection.depth): OpenCV's
+finders search its 8-bit copy (`finder_copy`), the refinement, the checks and the
+no-board gates measure the full-depth image in 8-bit grey levels (`grey_levels`), so
+that their thresholds mean the same at any depth.
+
 Points are in pixels with the origin at the centre of the top-left pixel (OpenCV).
 """
 
@@ -22,6 +27,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from core.detection.depth import finder_copy, grey_levels
 from core.detection.refinement import POOR_POINT_SCALE, refine_corners
 from core.geometry.targets import Target
 from core.messages import say
@@ -86,7 +92,7 @@ class FoundPoints(NamedTuple):
 
 
 def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
-    """`target`'s points in a greyscale image; raise NotFound.
+    """`target`'s points in a greyscale image (uint8 or uint16); raise NotFound.
 
     Where the reduced copy shows no target, the full image is searched, unless it shows
     a chessboard of more corners than the target's (`OtherBoard`) or, for a chessboard,
@@ -106,8 +112,8 @@ def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
         if f == 1 < factor and target.kind == "chessboard" and \
                 not _saddles_for_corners(gray, target.point_count):
             break  # nothing at full resolution that could be the board's corners
-        small = gray if f == 1 else cv2.resize(gray, (width // f, height // f),
-                                               interpolation=cv2.INTER_AREA)
+        small = finder_copy(gray if f == 1 else cv2.resize(
+            gray, (width // f, height // f), interpolation=cv2.INTER_AREA))
         found = _found(small, target)
         try:
             points, ids = next(found)
@@ -147,7 +153,7 @@ def _saddles_for_corners(gray: np.ndarray, corners: int) -> bool:
     5 x 5 px. The median strength is taken over every 4th pixel of every 4th row."""
     import cv2
 
-    smooth = cv2.GaussianBlur(gray.astype(np.float32), (0, 0), SADDLE_SIGMA_PX)
+    smooth = cv2.GaussianBlur(grey_levels(gray), (0, 0), SADDLE_SIGMA_PX)
     gxx = cv2.Sobel(smooth, cv2.CV_32F, 2, 0, ksize=3, scale=0.25)
     gyy = cv2.Sobel(smooth, cv2.CV_32F, 0, 2, ksize=3, scale=0.25)
     gxy = cv2.Sobel(smooth, cv2.CV_32F, 1, 1, ksize=3, scale=0.25)
@@ -162,23 +168,24 @@ def _saddles_for_corners(gray: np.ndarray, corners: int) -> bool:
 
 
 def detect_live(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndarray]:
-    """Where `target`'s points roughly are (N, 2) px in the full image, and their ids, for
-    a live view: on a copy reduced to about LIVE_LONG_SIDE_PX with the quick searches
-    only and no refinement, so a frame without the target costs little; raise NotFound.
-    The points are good to a pixel or two: detect_target measures."""
+    """Where `target`'s points roughly are (N, 2) px in the full image (uint8 or uint16),
+    and their ids, for a live view: on a copy reduced to about LIVE_LONG_SIDE_PX with the
+    quick searches only and no refinement, so a frame without the target costs little;
+    raise NotFound. The points are good to a pixel or two: detect_target measures."""
     import cv2
 
     height, width = gray.shape
     factor = max(1, round(max(width, height) / LIVE_LONG_SIDE_PX))
-    small = gray if factor == 1 else cv2.resize(gray, (width // factor, height // factor),
-                                                interpolation=cv2.INTER_AREA)
+    small = finder_copy(gray if factor == 1 else cv2.resize(
+        gray, (width // factor, height // factor), interpolation=cv2.INTER_AREA))
     points, ids = _find(small, target, thorough=False)
     return (points + 0.5) * factor - 0.5, ids
 
 
 def _find(gray: np.ndarray, target: Target,
           thorough: bool = True) -> tuple[np.ndarray, np.ndarray]:
-    """The points on `gray` by OpenCV's finders; `thorough` tries the slower ones too."""
+    """The points on `gray` (8 bits: `finder_copy`) by OpenCV's finders; `thorough` tries
+    the slower ones too."""
     import cv2
 
     size = target.pattern_size
@@ -421,7 +428,7 @@ def _refine_dots(gray: np.ndarray, start: np.ndarray, diameter_px: np.ndarray) -
         u0, v0 = cu - radius, cv - radius
         if u0 < 0 or v0 < 0 or cu + radius >= width or cv + radius >= height:
             continue
-        window = gray[v0:cv + radius + 1, u0:cu + radius + 1]
+        window = grey_levels(gray[v0:cv + radius + 1, u0:cu + radius + 1], float)
         dark, light = np.percentile(window, 1), np.percentile(window, 99)
         if light - dark < 10:
             continue
@@ -435,7 +442,7 @@ def _refine_dots(gray: np.ndarray, start: np.ndarray, diameter_px: np.ndarray) -
         if blob[0].any() or blob[-1].any() or blob[:, 0].any() or blob[:, -1].any():
             continue
         blob = cv2.dilate(blob.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
-        weight = np.clip((light - window.astype(float)) / (light - dark), 0, 1) * blob
+        weight = np.clip((light - window) / (light - dark), 0, 1) * blob
         yy, xx = np.mgrid[v0:cv + radius + 1, u0:cu + radius + 1]
         total = weight.sum()
         refined[k] = ((weight * xx).sum() / total, (weight * yy).sum() / total)

@@ -16,6 +16,9 @@ result's `sigma_scale` is each corner's error so measured over the median error 
 view's clean saddles, and 1 for those: the solvers' noise model holds for the clean
 corners, and a corner found less well is trusted less by that factor.
 
+Images are uint8 or uint16 (core.detection.depth); every fit and error is computed in
+8-bit grey levels (`grey_levels`), whatever the depth.
+
 Points are in pixels with the origin at the centre of the top-left pixel (OpenCV).
 """
 
@@ -24,6 +27,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from core.detection.depth import grey_levels
 
 SADDLE_WEIGHT_PER_HALF = 0.35  # the fits' Gaussian weight: its sigma over the window's half
 SADDLE_ITERATIONS = 20  # of the corners' saddle fit; 3 to 6 are usual
@@ -55,10 +60,11 @@ class RefinedCorners:
 
 def refine_corners(gray: np.ndarray, start: np.ndarray, half: int, sigma: float,
                    square_px: float, most_move_px: float) -> RefinedCorners:
-    """Corners near `start` (N, 2) px of a grey image, by the saddle fit over a window of
-    `half` px of the image smoothed by a Gaussian of `sigma` px, with the fallbacks (see
-    the module) where the saddle is not clean. `square_px`: the board's smallest square
-    in the image; `most_move_px`: how far the finder's estimate can be off."""
+    """Corners near `start` (N, 2) px of a grey image (uint8 or uint16), by the saddle
+    fit over a window of `half` px of the image smoothed by a Gaussian of `sigma` px,
+    with the fallbacks (see the module) where the saddle is not clean. `square_px`: the
+    board's smallest square in the image; `most_move_px`: how far the finder's estimate
+    can be off."""
     import cv2
 
     larger = int(min(max(half + 1, round(LARGER_WINDOW * half)),
@@ -67,7 +73,7 @@ def refine_corners(gray: np.ndarray, start: np.ndarray, half: int, sigma: float,
     (u0, v0), (u1, v1) = (np.floor(start.min(axis=0)).astype(int) - pad,
                           np.ceil(start.max(axis=0)).astype(int) + pad)
     u0, v0 = max(u0, 0), max(v0, 0)
-    region = cv2.GaussianBlur(gray[v0:v1, u0:u1].astype(np.float32), (0, 0), sigma)
+    region = cv2.GaussianBlur(grey_levels(gray[v0:v1, u0:u1]), (0, 0), sigma)
     origin = np.array([u0, v0], float)
     first = start - origin
     corners, good = saddle_fit(region, first, half)
@@ -83,9 +89,10 @@ def refine_corners(gray: np.ndarray, start: np.ndarray, half: int, sigma: float,
             moved, converged = saddle_fit(region, first[poor], window)
             candidates.append((moved, converged))
         subpix_half = int(np.clip(round(SUBPIX_WINDOW_PER_SQUARE * square_px), 2, 15))
-        subpix = cv2.cornerSubPix(gray, start[poor].astype(np.float32).reshape(-1, 1, 2),
-                                  (subpix_half, subpix_half), (-1, -1),
-                                  SUBPIX_CRITERIA).reshape(-1, 2).astype(float) - origin
+        source, offset = _subpix_source(gray, start[poor], subpix_half)
+        subpix = cv2.cornerSubPix(source, (start[poor] - offset).astype(np.float32).reshape(
+            -1, 1, 2), (subpix_half, subpix_half), (-1, -1), SUBPIX_CRITERIA
+        ).reshape(-1, 2).astype(float) + offset - origin
         candidates.append((subpix, np.ones(len(poor), bool)))
         candidates.append((first[poor], np.ones(len(poor), bool)))  # the finder's own
         best, best_error = first[poor].copy(), np.full(len(poor), np.inf)
@@ -97,6 +104,23 @@ def refine_corners(gray: np.ndarray, start: np.ndarray, half: int, sigma: float,
         corners[poor] = best
         scale[poor] = np.maximum(1.0, best_error / typical)
     return RefinedCorners(corners + origin, scale)
+
+
+def _subpix_source(gray: np.ndarray, start: np.ndarray, half: int
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """The image cornerSubPix refines `start` (M, 2) px on, with `half` px windows, and
+    its top-left pixel's position (2,) px in `gray`: an 8-bit image itself (cornerSubPix
+    takes it), a deeper one's grey levels (float32, which it takes too) over the points
+    and four windows beyond them (cornerSubPix keeps a corner's start where it ends more
+    than a window from it; where the image ends, the part ends there too)."""
+    if gray.dtype == np.uint8:
+        return gray, np.zeros(2)
+    reach = 4 * (half + 1)
+    height, width = gray.shape
+    (u0, v0), (u1, v1) = (np.floor(start.min(axis=0)).astype(int) - reach,
+                          np.ceil(start.max(axis=0)).astype(int) + reach + 1)
+    u0, v0, u1, v1 = max(u0, 0), max(v0, 0), min(u1, width), min(v1, height)
+    return grey_levels(gray[v0:v1, u0:u1]), np.array([u0, v0], float)
 
 
 def _window(half: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
