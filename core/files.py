@@ -250,7 +250,8 @@ def dump_yaml(document: dict) -> str:
 
 def write_png(path: str | os.PathLike, image) -> None:
     """Write an image (numpy array) as PNG, whole or not at all (encoded in memory, so
-    that a full disk is an OSError naming the file, which OpenCV's own writing hides)."""
+    that a full disk is an OSError naming the file, which OpenCV's own writing hides):
+    uint8 as an 8-bit PNG, uint16 (a camera of 10 to 16 bits) as a 16-bit one, losslessly."""
     import cv2
 
     encoded, data = cv2.imencode(".png", image)

@@ -75,9 +75,11 @@ def header_size(data: bytes) -> tuple[int, int] | None:
 
 
 def _decode(data: bytes, largest: tuple[int, int] | None = None) -> np.ndarray:
-    """The grey image of a file's bytes; NotFound saying why when there is none. An image
-    larger than `largest` (width, height) px, its camera's size, or without it of more
-    than MOST_IMAGE_PIXELS, is refused by its header's size before it is decoded."""
+    """The grey image of a file's bytes at its depth: uint8, or uint16 for a 16-bit file
+    (a camera of 10 to 16 bits: core.detection.depth); a file of another depth (a float
+    TIFF, say) in 8 bits, as OpenCV reduces it. NotFound saying why when there is none.
+    An image larger than `largest` (width, height) px, its camera's size, or without it
+    of more than MOST_IMAGE_PIXELS, is refused by its header's size before it is decoded."""
     import cv2
 
     if not data:
@@ -90,8 +92,11 @@ def _decode(data: bytes, largest: tuple[int, int] | None = None) -> np.ndarray:
     size = header_size(data)
     if size is not None:
         _check_not_too_large(size, largest)
+    buffer = np.frombuffer(data, np.uint8)
     try:
-        image = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_GRAYSCALE)
+        image = cv2.imdecode(buffer, cv2.IMREAD_GRAYSCALE | cv2.IMREAD_ANYDEPTH)
+        if image is not None and image.dtype not in (np.uint8, np.uint16):
+            image = cv2.imdecode(buffer, cv2.IMREAD_GRAYSCALE)
     except cv2.error:  # over OpenCV's own limit (MOST_IMAGE_PIXELS), or broken
         image = None
     if image is None:
@@ -207,6 +212,14 @@ class DetectionCache:
             write_atomically(self._file(digest, target), json.dumps(doc))
         except OSError:
             pass  # a cache that cannot be written only costs time
+
+
+def read_image(path: str | os.PathLike, largest: tuple[int, int] | None = None
+               ) -> np.ndarray:
+    """The grey image in the file at `path` at its depth, as detection reads it (`_decode`:
+    uint8, or uint16 for a 16-bit file); OSError when it cannot be read, NotFound saying
+    why when it is no image rotvis decodes (`largest`: as `_decode`'s)."""
+    return _decode(read_regular(path, MOST_IMAGE_BYTES), largest)
 
 
 def image_size(path: str | os.PathLike) -> tuple[int, int] | None:
