@@ -102,8 +102,11 @@ class Renderer:
         exposure: float = 1.0,
         vignetting: float = 0.0,
         effects: Effects = NO_EFFECTS,
+        bits: int = 8,
     ) -> np.ndarray:
-        """The uint8 greyscale image (H, W) of `target` in the pose (R, t) (board to camera, mm).
+        """The greyscale image (H, W) of `target` in the pose (R, t) (board to camera, mm):
+        uint8, or for `bits` of 9 to 16 uint16 as such a camera gives it (its values scaled
+        to the whole 16-bit range: a 12-bit value v is v << 4, core.acquisition.capture).
 
         White paper with black print; everything off the paper, and every ray that
         misses the board plane (parallel to it, or meeting it behind the camera), sees
@@ -120,11 +123,14 @@ class Renderer:
         (0.3: the corners get 30 % less light); additive Gaussian noise of `noise_std`
         grey levels drawn from `rng` (required when noise_std > 0 or there is glare,
         whose places are drawn from it after the noise); rounding and clipping to
-        0..255. The file's format (PNG, or JPEG: `core.twin.photographic.encode_jpeg`)
-        is the writer's.
+        0..255, or to the 2^bits - 1 steps of a deeper camera over those 255 grey levels
+        (the same light and the same noise quantised more finely). The file's format
+        (PNG, or JPEG: `core.twin.photographic.encode_jpeg`) is the writer's.
         """
         if exposure <= 0 or not 0 <= vignetting < 1:
             raise ValueError("exposure must be positive and vignetting in [0, 1)")
+        if not 8 <= bits <= 16:
+            raise ValueError("bits must be 8 to 16")
         if (noise_std > 0 or effects.glare_count) and rng is None:
             raise ValueError("noise_std > 0 and glare need a random generator (rng)")
         pattern = _pattern(target)
@@ -165,7 +171,11 @@ class Renderer:
             image *= self._light(exposure, vignetting)
         if noise is not None:
             image += noise
-        return np.clip(np.rint(image), 0, 255).astype(np.uint8)
+        if bits == 8:
+            return np.clip(np.rint(image), 0, 255).astype(np.uint8)
+        most = 2 ** bits - 1
+        steps = np.clip(np.rint(image * np.float32(most / 255.0)), 0, most).astype(np.uint16)
+        return steps << np.uint16(16 - bits)
 
     def _light(self, exposure: float, vignetting: float) -> np.ndarray:
         """Gain per pixel (H, W): exposure times the radial fall-off of the lens."""
