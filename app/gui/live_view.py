@@ -3,8 +3,10 @@
 `LiveFeed` grabs and detects on its own thread (`core.detection.points.detect_live`, a few
 milliseconds at 1.3 megapixels) and hands the UI thread only the newest frame: while
 the view is still drawing one, newer frames replace it rather than queue up, so a slow
-display lowers the frame rate but never the responsiveness. `LiveView` draws the image,
-the points, and optionally a coverage map over it (cells no view has reached yet).
+display lowers the frame rate but never the responsiveness. `LiveView` draws the image
+(a camera of 10 to 16 bits' in 8 bits: core.detection.depth.display_copy; the frame at
+its depth stays `frame`), the points, and optionally a coverage map over it (cells no
+view has reached yet).
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ import numpy as np
 
 from app.gui.i18n import error_sentence
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
+from core.detection.depth import display_copy
 from core.errors import RotvisError
 
 LOG = logging.getLogger("rotvis.gui")
@@ -94,6 +97,7 @@ class LiveView(QtWidgets.QWidget):
         layout.addWidget(self.canvas, 1)
         layout.addWidget(self.rate)
         self.feed: LiveFeed | None = None
+        self.frame: np.ndarray | None = None  # the frame drawn, at its depth (uint8, uint16)
         self._times: list[float] = []
         self.longest_draw_s = 0.0
 
@@ -136,7 +140,8 @@ class LiveView(QtWidgets.QWidget):
             return
         started = time.perf_counter()
         image, points, detect_s = latest
-        self.image.setImage(image, autoLevels=False, levels=(0, 255))
+        self.frame = image
+        self.image.setImage(display_copy(image), autoLevels=False, levels=(0, 255))
         if points is None:
             self.points.clear()
         else:

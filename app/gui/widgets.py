@@ -212,10 +212,15 @@ class CameraViews(QtWidgets.QHBoxLayout):
 
     def show_image(self, name: str, path: Path | None) -> None:
         """Camera `name`'s image at `path` (none: "no image")."""
-        import cv2
+        from core.detection.depth import display_copy
+        from core.detection.images import read_image
+        from core.detection.points import NotFound
 
         picture = self.pictures[name]
-        grey = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE) if path is not None else None
+        try:
+            grey = display_copy(read_image(path)) if path is not None else None
+        except (OSError, NotFound):
+            grey = None
         if grey is None:
             picture.clear()
             picture.setText(self.tr("no image"))

@@ -30,12 +30,14 @@ class ReplayCamera:
         return width, height
 
     def _read(self, image: str) -> np.ndarray:
-        import cv2
+        """The image as it was saved: uint8, or uint16 from a camera of 10 to 16 bits."""
+        from core.detection.images import read_image
+        from core.detection.points import NotFound
 
-        grey = cv2.imread(str(self._set.path_of(image)), cv2.IMREAD_GRAYSCALE)
-        if grey is None:
-            raise DeviceError(self.name, say("cannot read {image}", image=str(image)))
-        return grey
+        try:
+            return read_image(self._set.path_of(image))
+        except (OSError, NotFound):
+            raise DeviceError(self.name, say("cannot read {image}", image=str(image))) from None
 
     def grab(self) -> Grab:
         if self._next >= len(self._images):

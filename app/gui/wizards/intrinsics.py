@@ -259,7 +259,7 @@ class LivePage(QtWidgets.QWizardPage):
         self.view.stop()
 
     def _frame(self, points) -> None:
-        self._image = self.view.image.image
+        self._image = self.view.frame  # at the camera's depth: saved as it is
         self._previous, self._points = self._points, points
         from core.procedures.capture_guide import is_steady
 
@@ -551,19 +551,22 @@ class ResultsPage(QtWidgets.QWizardPage):
 
     def _preview(self, row: int) -> None:
         """The view's image as taken, or undistorted by the calibration."""
-        import cv2
+        from core.detection.depth import display_copy
+        from core.detection.images import read_image
+        from core.detection.points import NotFound
 
         if row < 0 or self.imageset is None:
             return
-        image = cv2.imread(str(self.imageset.path_of(self.views.item(row).data(
-            QtCore.Qt.UserRole))), cv2.IMREAD_GRAYSCALE)
-        if image is None:
+        try:
+            image = read_image(self.imageset.path_of(self.views.item(row).data(
+                QtCore.Qt.UserRole)))
+        except (OSError, NotFound):
             self.preview_image.clear()
             return
         if self.undistorted.isChecked():
             image = self.camera.undistort_image(image)
-        self.preview_image.setImage(np.ascontiguousarray(image), autoLevels=False,
-                                    levels=(0, 255))
+        self.preview_image.setImage(np.ascontiguousarray(display_copy(image)),
+                                    autoLevels=False, levels=(0, 255))
 
 
 class IntrinsicsWizard(RigWizard):

@@ -218,6 +218,7 @@ class CapturePage(QtWidgets.QWizardPage):
         self._look(lambda reading: {name: reading(name) + step})
 
     def _show(self, looked) -> None:
+        from core.detection.depth import display_copy
         from core.detection.points import NotFound, detect_target
         from core.errors import InputError
 
@@ -225,7 +226,8 @@ class CapturePage(QtWidgets.QWizardPage):
         image, readings = looked
         self.pan.setValue(readings["pan"])  # a capture takes it where it is now
         self.tilt.setValue(readings["tilt"])
-        shown = QtGui.QImage(image.data, image.shape[1], image.shape[0], image.strides[0],
+        eight = np.ascontiguousarray(display_copy(image))
+        shown = QtGui.QImage(eight.data, eight.shape[1], eight.shape[0], eight.strides[0],
                              QtGui.QImage.Format_Grayscale8).copy()
         self.in_view = False
         try:
