@@ -3,6 +3,8 @@ losslessly, read at their depth, detected at full depth, replayed and shown."""
 
 from __future__ import annotations
 
+import hashlib
+
 import cv2
 import numpy as np
 import pytest
@@ -14,7 +16,14 @@ from core.detection.depth import (
     finder_gain,
     grey_levels,
 )
-from core.detection.images import detect_file, read_image
+from core.detection.images import (
+    DEEP_ENTRY,
+    Detection,
+    DetectionCache,
+    detect_file,
+    is_deep,
+    read_image,
+)
 from core.detection.points import NotFound, detect_live, detect_target
 from core.files import write_png
 from core.geometry.camera import CameraModel
@@ -56,6 +65,20 @@ def test_write_png_keeps_16_bits_exactly(tmp_path):
         assert path.read_bytes()[24] == 16  # the IHDR's bit depth
         for back in (read_image(path), cv2.imread(str(path), cv2.IMREAD_UNCHANGED)):
             assert back.dtype == np.uint16 and np.array_equal(back, original)
+
+
+@pytest.mark.parametrize("ext", ["png", "tiff", "pgm"])
+@pytest.mark.parametrize("channels", [1, 3])
+def test_16_bit_files_are_told_by_their_header(tmp_path, ext, channels):
+    """is_deep says which files `_decode` keeps at 16 bits (their cache entries apart)."""
+    grey = np.random.default_rng(4).integers(0, 65536, (20, 30), dtype=np.uint16)
+    for image in (grey, (grey >> 8).astype(np.uint8)):
+        if ext == "pgm" and channels == 3:
+            continue
+        path = tmp_path / f"a.{ext}"
+        cv2.imwrite(str(path), image if channels == 1 else np.dstack([image] * 3))
+        assert is_deep(path.read_bytes()) is (image.dtype == np.uint16)
+        assert read_image(path).dtype == image.dtype
 
 
 def test_eight_bit_files_read_as_before(tmp_path):
@@ -154,19 +177,31 @@ def test_an_underexposed_twelve_bit_frame_is_searched_brightened(renderer):
 
 def test_a_16_bit_png_detects_as_the_array_did(renderer, tmp_path):
     """write_png, then detect_file (read at full depth) gives the in-memory array's
-    corners exactly, detected and from the cache."""
+    corners exactly, detected and from the cache, whose entry for a 16-bit file is
+    apart from those of the 8-bit detection earlier rotvis made of it (an entry under
+    that name is not taken)."""
     pose = board_views(CAMERA, CHESSBOARD, 1, np.random.default_rng(9))[0]
     image = _pair(renderer, CHESSBOARD, pose, 10, noise_std=0.3, **DIM)[1]
     expected = detect_target(image, CHESSBOARD)
     path = tmp_path / "deep.png"
     write_png(path, image)
     cache = tmp_path / "cache"
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    assert is_deep(path.read_bytes())
+    stale = Detection("deep.png", False, "detected in 8 bits", (800, 600))
+    DetectionCache(cache).put(digest, CHESSBOARD, stale)  # as rotvis 8-bit detection put it
     for cached in (False, True):
         result = detect_file(path, CHESSBOARD, str(cache))
         assert result.found and result.cached is cached and result.image_size == (800, 600)
         assert np.array_equal(result.points_px, expected.points_px)
         assert np.array_equal(result.ids, expected.ids)
         assert np.array_equal(result.sigma_scale, expected.sigma_scale)
+    names = sorted(p.name for p in cache.iterdir())
+    assert len(names) == 2 and sum(DEEP_ENTRY in name for name in names) == 1
+    cv2.imwrite(str(tmp_path / "eight.png"), display_copy(image))
+    assert not is_deep((tmp_path / "eight.png").read_bytes())
+    detect_file(tmp_path / "eight.png", CHESSBOARD, str(cache))
+    assert sum(DEEP_ENTRY in p.name for p in cache.iterdir()) == 1
 
 
 def test_a_16_bit_set_calibrates_as_its_8_bit_self(rendered, shared_detections, tmp_path):

@@ -74,6 +74,33 @@ def header_size(data: bytes) -> tuple[int, int] | None:
             return None
 
 
+DEEP_ENTRY = "-d16"  # in the cache entries' names of files of more than 8 bits
+
+
+def is_deep(data: bytes) -> bool:
+    """Whether an image file's header says 16 bits a sample, which `_decode` keeps
+    (uint16): a PNG's IHDR bit depth; for the other formats, Pillow's raw mode of the
+    file's data (TIFF's I;16N and RGB;16N, PNM's I;16B, ...)."""
+    import io
+    import warnings
+
+    from PIL import Image, UnidentifiedImageError
+
+    if data[:8] == b"\x89PNG\r\n\x1a\n" and data[12:16] == b"IHDR" and len(data) > 24:
+        return data[24] == 16
+    Image.MAX_IMAGE_PIXELS = None
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            with Image.open(io.BytesIO(data), formats=HEADER_FORMATS) as image:
+                args = image.tile[0].args if image.tile else ""
+                raw = args if isinstance(args, str) else next(
+                    (a for a in args or () if isinstance(a, str)), "")
+                return image.mode.startswith("I;16") or ";16" in raw
+        except (UnidentifiedImageError, OSError, SyntaxError, ValueError, EOFError):
+            return False
+
+
 def _decode(data: bytes, largest: tuple[int, int] | None = None) -> np.ndarray:
     """The grey image of a file's bytes at its depth: uint8, or uint16 for a 16-bit file
     (a camera of 10 to 16 bits: core.detection.depth); a file of another depth (a float
@@ -162,23 +189,27 @@ class DetectionCache:
         base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
         return Path(base) / "rotvis" / "detections"
 
-    def _file(self, digest: str, target: Target) -> Path:
-        """The entry of the image whose bytes have SHA-256 `digest`, for `target`."""
+    def _file(self, digest: str, target: Target, deep: bool = False) -> Path:
+        """The entry of the image whose bytes have SHA-256 `digest`, for `target`; `deep`:
+        a file of more than 8 bits (`is_deep`), whose entries are apart (before rotvis
+        detected at full depth, such a file was detected in 8 bits under the same
+        detector version)."""
         return self.folder / (f"{digest}-{target.key()}-v{DETECTOR_VERSION}"
-                              f"-c{self.FORMAT}.json")
+                              f"{DEEP_ENTRY if deep else ''}-c{self.FORMAT}.json")
 
     @staticmethod
-    def _checksum(content: dict, digest: str, target: Target) -> str:
+    def _checksum(content: dict, digest: str, target: Target, deep: bool = False) -> str:
         """The SHA-256 of an entry's content and of what it is computed from."""
         text = json.dumps({"content": content, "image_sha256": digest,
-                           "target": target.key(), "detector_version": DETECTOR_VERSION},
-                          sort_keys=True)
+                           "target": target.key(), "detector_version": DETECTOR_VERSION,
+                           **({"depth": DEEP_ENTRY} if deep else {})}, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()
 
-    def get(self, digest: str, target: Target, image: str) -> Detection | None:
+    def get(self, digest: str, target: Target, image: str, deep: bool = False
+            ) -> Detection | None:
         """The cached detection, None when there is none; BadCacheEntry when the entry
         does not parse or does not match its checksum."""
-        path = self._file(digest, target)
+        path = self._file(digest, target, deep)
         try:
             text = path.read_text()
         except OSError:
@@ -186,7 +217,7 @@ class DetectionCache:
         try:
             doc = json.loads(text)
             checksum = doc.pop("checksum")
-            if checksum != self._checksum(doc, digest, target):
+            if checksum != self._checksum(doc, digest, target, deep):
                 raise BadCacheEntry(path)
             reason = sentence_from_document(doc.get("reason_says"), doc["reason"])
             return Detection(image=image, found=bool(doc["found"]), reason=reason,
@@ -198,7 +229,8 @@ class DetectionCache:
         except (ValueError, KeyError, TypeError, AttributeError):
             raise BadCacheEntry(path) from None
 
-    def put(self, digest: str, target: Target, detection: Detection) -> None:
+    def put(self, digest: str, target: Target, detection: Detection, deep: bool = False
+            ) -> None:
         says = sentence_document(detection.reason)
         doc = {"found": detection.found, "reason": detection.reason,
                **({"reason_says": says} if says else {}),
@@ -206,10 +238,10 @@ class DetectionCache:
                "points_px": detection.points_px.tolist(), "ids": detection.ids.tolist(),
                "sigma_scale": None if detection.sigma_scale is None
                else detection.sigma_scale.tolist()}
-        doc["checksum"] = self._checksum(json.loads(json.dumps(doc)), digest, target)
+        doc["checksum"] = self._checksum(json.loads(json.dumps(doc)), digest, target, deep)
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
-            write_atomically(self._file(digest, target), json.dumps(doc))
+            write_atomically(self._file(digest, target, deep), json.dumps(doc))
         except OSError:
             pass  # a cache that cannot be written only costs time
 
@@ -252,9 +284,10 @@ def detect_file(path: str | os.PathLike, target: Target, cache_folder: str | Non
                                              reason=exc.strerror or str(exc)))
     cache = DetectionCache(cache_folder) if cache_folder else None
     digest = hashlib.sha256(data).hexdigest()
+    deep = is_deep(data) if cache else False
     note = ""
     try:
-        if cache and (hit := cache.get(digest, target, label)):
+        if cache and (hit := cache.get(digest, target, label, deep)):
             return hit
     except BadCacheEntry as exc:
         note = say("its cached detection {entry} does not match its checksum (edited or "
@@ -273,7 +306,7 @@ def detect_file(path: str | os.PathLike, target: Target, cache_folder: str | Non
     except NotFound as exc:
         result = Detection(label, False, exc.reason, size, digest=digest, cache_note=note)
     if cache:
-        cache.put(digest, target, result)
+        cache.put(digest, target, result, deep)
     return result
 
 
