@@ -234,23 +234,58 @@ def test_a_16_bit_set_calibrates_as_its_8_bit_self(rendered, shared_detections, 
     assert abs(deep["rms_px"] - eight["rms_px"]) < 0.01
 
 
+def _deep_set(renderer, folder, count: int) -> list[np.ndarray]:
+    """An image set in `folder` of `count` 12-bit views of camera "cam" (16-bit PNGs)."""
+    from core.formats.imageset import CameraEntry, Frame, ImageSet
+
+    (folder / "img").mkdir(parents=True)
+    imageset = ImageSet(folder, {"board": CHESSBOARD}, {"cam": CameraEntry()})
+    saved = []
+    for k, pose in enumerate(board_views(CAMERA, CHESSBOARD, count, np.random.default_rng(11))):
+        image = _pair(renderer, CHESSBOARD, pose, k, noise_std=0.5)[1]
+        write_png(folder / f"img/{k}.png", image)
+        imageset.frames.append(Frame(f"img/{k}.png", "cam", "board", "intrinsics", shot=k))
+        saved.append(image)
+    imageset.save()
+    return saved
+
+
+def test_an_acquisition_saves_16_bit_frames_as_grabbed(renderer, tmp_path):
+    """A sequence run with a 16-bit camera (a replay of a 16-bit set) writes each frame
+    as the camera gave it, 16 bits losslessly."""
+    import yaml
+
+    from core.acquisition.sequences import acquire, load_sequence
+    from core.formats.imageset import load_imageset
+    from core.jobs import run_job
+    from devices.cameras.replay import ReplayCamera
+    from devices.controllers.sim import sim_turntable
+
+    saved = _deep_set(renderer, tmp_path / "source", 2)
+    sequence = tmp_path / "sequence.yaml"
+    sequence.write_text(yaml.safe_dump({
+        "rotvis_sequence": 1, "settle_s": 0.0,
+        "turntable": {"driver": "sim", "axes": {"pan": "pan"}},
+        "targets": {"board": {"type": "chessboard", "grid": [9, 6], "spacing_mm": 20}},
+        "cameras": {"cam": {"backend": "replay", "target": "board"}},
+        "shots": [{"role": "offset", "target": "board", "cameras": ["cam"],
+                   "pan_deg": {"from": 0, "to": 1, "step": 1}}]}))
+    run_job(acquire(load_sequence(sequence), tmp_path / "set", sim_turntable(),
+                    {"cam": ReplayCamera(str(tmp_path / "source"), "cam")}))
+    written = load_imageset(tmp_path / "set")
+    assert len(written.frames) == 2
+    for frame, image in zip(written.frames, saved, strict=True):
+        back = read_image(written.path_of(frame.image))
+        assert back.dtype == np.uint16 and np.array_equal(back, image)
+
+
 def test_a_replay_of_a_16_bit_set_in_the_live_view(renderer, tmp_path, qtbot):
     """A replay camera over a 16-bit set gives its frames as saved; the live feed detects
     on them, the live view draws their 8-bit display copy and keeps the frame as it is."""
     from app.gui.live_view import LiveView
-    from core.formats.imageset import CameraEntry, Frame, ImageSet
     from devices.cameras.replay import ReplayCamera
 
-    poses = board_views(CAMERA, CHESSBOARD, 2, np.random.default_rng(11))
-    (tmp_path / "img").mkdir()
-    imageset = ImageSet(tmp_path, {"board": CHESSBOARD}, {"cam": CameraEntry()})
-    saved = []
-    for k, pose in enumerate(poses):
-        image = _pair(renderer, CHESSBOARD, pose, k, noise_std=0.5)[1]
-        write_png(tmp_path / f"img/{k}.png", image)
-        imageset.frames.append(Frame(f"img/{k}.png", "cam", "board", "intrinsics", shot=k))
-        saved.append(image)
-    imageset.save()
+    saved = _deep_set(renderer, tmp_path, 2)
     camera = ReplayCamera(str(tmp_path), "cam")
     assert camera.image_size() == (800, 600)
     grab = camera.grab()
@@ -271,3 +306,40 @@ def test_a_replay_of_a_16_bit_set_in_the_live_view(renderer, tmp_path, qtbot):
     assert any(np.array_equal(view.frame, image) for image in saved)
     shown = view.image.image
     assert shown.dtype == np.uint8 and np.array_equal(shown, display_copy(view.frame))
+
+
+def test_the_intrinsics_wizard_takes_a_16_bit_view_at_its_depth(window, qtbot, monkeypatch,
+                                                                  tmp_path):
+    """The live intrinsics capture with a 16-bit camera (a replay of a 16-bit set of the
+    wizard's board) saves the view as the camera gave it: a 16-bit PNG, bit for bit."""
+    from core.formats.imageset import CameraEntry, Frame, ImageSet
+    from devices.cameras.replay import ReplayCamera
+
+    wizard = window.open_intrinsics()
+    target = wizard.page(0).target()
+    model = window.devices.rig.cameras["main"].model
+    folder = tmp_path / "deep"
+    (folder / "img").mkdir(parents=True)
+    imageset = ImageSet(folder, {"board": target}, {"main": CameraEntry()})
+    renderer = Renderer(model, supersample=2)
+    saved = []
+    for k, pose in enumerate(board_views(model, target, 2, np.random.default_rng(13))):
+        saved.append(renderer.render(target, *pose, blur_sigma_px=0.8, noise_std=0.5,
+                                     rng=np.random.default_rng(k), bits=12))
+        write_png(folder / f"img/{k}.png", saved[-1])
+        imageset.frames.append(Frame(f"img/{k}.png", "main", "board", "intrinsics", shot=k))
+    imageset.save()
+    monkeypatch.setattr(window.devices, "camera",
+                        lambda *args, **kwargs: ReplayCamera(str(folder), "main"))
+    wizard.next()
+    live = wizard.page(1)
+    # the replay's two frames drawn, then it has no more: the last one stays on screen
+    qtbot.waitUntil(lambda: "no more images" in live.status.text(), timeout=60000)
+    assert live._points is not None and live.view.frame.dtype == np.uint16
+    live.automatic.setChecked(False)
+    before = len(live.imageset.frames) if live.imageset is not None else 0
+    live.capture()
+    live.writer.waitForDone()
+    assert len(live.imageset.frames) == before + 1
+    written = read_image(live.imageset.path_of(live.imageset.frames[-1].image))
+    assert written.dtype == np.uint16 and np.array_equal(written, saved[-1])
