@@ -343,3 +343,50 @@ def test_the_intrinsics_wizard_takes_a_16_bit_view_at_its_depth(window, qtbot, m
     assert len(live.imageset.frames) == before + 1
     written = read_image(live.imageset.path_of(live.imageset.frames[-1].image))
     assert written.dtype == np.uint16 and np.array_equal(written, saved[-1])
+
+
+def test_the_image_views_show_a_16_bit_file(qtbot, tmp_path):
+    """The wizards' image views read a 16-bit file at its depth and show its display
+    copy: the picture's grey is the file's grey levels."""
+    from app.gui.qt import QtGui, QtWidgets
+    from app.gui.widgets import CameraViews
+
+    image = np.full((60, 80), 200 * 257, np.uint16)
+    image[:, 40:] = 50 * 257
+    write_png(tmp_path / "deep.png", image)
+    holder = QtWidgets.QWidget()
+    qtbot.addWidget(holder)
+    views = CameraViews(["cam"])
+    holder.setLayout(views)
+    views.show_image("cam", tmp_path / "deep.png")
+    picture = views.pictures["cam"].pixmap().toImage().convertToFormat(
+        QtGui.QImage.Format_Grayscale8)
+    assert picture.width() > 0
+    left, right = (QtGui.qGray(picture.pixel(x, picture.height() // 2))
+                   for x in (5, picture.width() - 5))
+    assert abs(left - 200) <= 1 and abs(right - 50) <= 1
+    views.show_image("cam", tmp_path / "missing.png")
+    assert views.pictures["cam"].text() == "no image"
+
+
+def test_the_intrinsics_preview_of_a_16_bit_view(renderer, qtbot, tmp_path):
+    """The intrinsics results' preview reads a 16-bit view at its depth, undistorts it
+    there and draws its display copy."""
+    from app.gui.qt import QtCore, QtWidgets
+    from app.gui.wizards.intrinsics import ResultsPage
+    from core.formats.imageset import load_imageset
+
+    saved = _deep_set(renderer, tmp_path, 1)[0]
+    page = ResultsPage(tmp_path, QtCore.QThreadPool())
+    qtbot.addWidget(page)
+    page.imageset, page.camera = load_imageset(tmp_path), CAMERA
+    item = QtWidgets.QListWidgetItem("0")
+    item.setData(QtCore.Qt.UserRole, "img/0.png")
+    page.views.addItem(item)
+    page.undistorted.setChecked(False)
+    page.views.setCurrentRow(0)  # drawn as taken
+    assert np.array_equal(page.preview_image.image, display_copy(saved))
+    page.undistorted.setChecked(True)  # drawn again, undistorted
+    shown = page.preview_image.image
+    assert shown.dtype == np.uint8
+    assert np.array_equal(shown, display_copy(CAMERA.undistort_image(saved)))
