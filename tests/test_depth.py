@@ -390,3 +390,40 @@ def test_the_intrinsics_preview_of_a_16_bit_view(renderer, qtbot, tmp_path):
     shown = page.preview_image.image
     assert shown.dtype == np.uint8
     assert np.array_equal(shown, display_copy(CAMERA.undistort_image(saved)))
+
+
+def test_a_12_bit_pylon_camera_in_the_live_view(tmp_path, qtbot):
+    """pylon's emulator as a Mono12 camera (where the pylon backend is there: main's),
+    shown a dim 12-bit board: its grabs are the 16-bit image as served, the live feed
+    finds the board on them and the view draws their display copy."""
+    pytest.importorskip("pypylon", reason="the basler extra (pypylon) is not installed")
+    pylon = pytest.importorskip("devices.cameras.pylon", reason="no pylon backend here")
+    from app.gui.live_view import LiveView
+    from core.twin.rig import default_rig
+
+    rig = default_rig()
+    model, board = rig.cameras["main"].model, rig.targets["ref"].target
+    t = np.array([-board.object_points()[:, 0].mean(), -board.object_points()[:, 1].mean(),
+                  600.0])
+    image = Renderer(model).render(board, np.eye(3), t, blur_sigma_px=0.6, noise_std=0.3,
+                                   rng=np.random.default_rng(1), bits=12, black=4.0,
+                                   white=16.0, background=10.0)
+    write_png(tmp_path / "served.png", image)
+    camera = pylon.PylonCamera(serial="0815-0000", pixel_format="Mono12",
+                               roi=(0, 0, *model.image_size))
+    view = LiveView()
+    qtbot.addWidget(view)
+    drawn = []
+    view.drawn.connect(drawn.append)
+    try:
+        camera.serve_image_file(tmp_path / "served.png")
+        grab = camera.grab()
+        assert grab.image.dtype == np.uint16 and np.array_equal(grab.image, image)
+        view.start(camera, board, lambda sentence: None)
+        qtbot.waitUntil(lambda: any(points is not None for points in drawn), timeout=30000)
+        view.stop()
+    finally:
+        view.stop()
+        camera.close()
+    assert view.frame.dtype == np.uint16 and np.array_equal(view.frame, image)
+    assert np.array_equal(view.image.image, display_copy(image))
