@@ -105,6 +105,26 @@ def test_a_serial_no_camera_has_is_one_line():
     assert "network ones not looked for" in message
 
 
+def test_twelve_bit_frames_are_kept_whole_and_detected(served, tmp_path):
+    """Mono12 from the emulator fed a 16-bit file: saved as a 16-bit PNG, read back as it
+    was, and the board found in it where it is in the 8-bit image."""
+    import cv2
+
+    from core.detection.points import detect_target
+    from core.files import write_png
+
+    camera, image, board = served(bits=12)
+    grab = camera.grab()
+    assert grab.image.dtype == np.uint16
+    assert np.array_equal(grab.image >> 4, (image.astype(np.uint16) * 257) >> 4)
+    path = tmp_path / "frame.png"
+    write_png(path, grab.image)
+    assert np.array_equal(cv2.imread(str(path), cv2.IMREAD_UNCHANGED), grab.image)
+    found, _, _ = detect_target(grab.image, board)
+    expected, _, _ = detect_target(image, board)
+    assert np.abs(found - expected).max() < 0.05
+
+
 def _sequence(folder, serials, shots):
     """A sequence file of `shots` on the twin's turntable, the emulated cameras of
     `serials` (name: serial) shown the twin."""

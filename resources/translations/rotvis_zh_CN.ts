@@ -3185,7 +3185,7 @@
     </message>
     <message>
         <source>the genicam backend needs the extra: pip install &apos;rotvis[genicam]&apos;</source>
-        <translation>genicam 后端需要附加组件：pip install 'rotvis[genicam]'</translation>
+        <translation>genicam 后端需要附加组件：pip install &apos;rotvis[genicam]&apos;</translation>
     </message>
     <message>
         <source>no GenTL producer at {path} (name the producer&apos;s .cti file)</source>
@@ -3409,7 +3409,7 @@
     </message>
     <message>
         <source>the pylon backend needs Basler&apos;s pypylon: pip install &apos;rotvis[basler]&apos;</source>
-        <translation>pylon 后端需要 Basler 的 pypylon：pip install 'rotvis[basler]'</translation>
+        <translation>pylon 后端需要 Basler 的 pypylon：pip install &apos;rotvis[basler]&apos;</translation>
     </message>
     <message>
         <source>axis {axis} did not reach {value:g} within {seconds:g} s</source>
