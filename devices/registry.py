@@ -138,21 +138,38 @@ def pylon_camera(spec: dict, image_size: tuple[int, int] | None = None):
 
 
 class SequenceCameras:
-    """The cameras of a sequence (`specs`: name to entry) as
-    `core.acquisition.sequences.acquire_per_target` asks for them, by camera and target:
-    each capture device opened once; a twin's camera, and the twin's feed of pylon's
-    emulator (``twin_feed``), once for each target it renders (the entry's ``target``,
-    or the shot's). `close()` closes them all."""
+    """The cameras of a sequence or of the rig (`specs`: name to entry) as
+    `core.acquisition.sequences.acquire_per_target` and the wizards ask for them, by
+    camera and target: each capture device (opencv, replay, pylon, genicam) opened once;
+    a twin's camera, and the twin's feed of pylon's emulator (``twin_feed``: a
+    `devices.cameras.emulated_pylon.TwinFedPylonCamera` over the one pylon device), once
+    for each target it renders (the entry's ``target``, or the one asked for). The twin
+    renders `rig` (its default when None); the camera called `stage_camera` rides
+    `stage` (a motion controller whose axes `stage_axes` maps from the camera's x, y, z).
+    Asked for a board held by hand, a twin's camera (or the twin's feed) shows the twin's
+    simulated operator holding it instead, starting again at every ask; a real camera is
+    itself. `close()` closes them all."""
 
-    def __init__(self, specs: dict[str, dict], turntable, axes: dict[str, str]):
+    def __init__(self, specs: dict[str, dict], turntable, axes: dict[str, str], stage=None,
+                 stage_axes: dict[str, str] | None = None, rig=None,
+                 stage_camera: str = "main"):
         self.specs, self.turntable, self.axes = specs, turntable, axes
+        self.stage, self.stage_axes, self.rig = stage, stage_axes or {}, rig
+        self.stage_camera = stage_camera
         self._devices: dict[str, object] = {}
         self._feeds: dict[tuple[str, str], object] = {}
+        self._handheld: list = []  # the held-by-hand views handed out, closed with the rest
 
-    def __call__(self, name: str, target: str):
-        spec = self.specs[name]
+    def __call__(self, name: str, target: str, held_by_hand: bool = False):
+        spec = self.specs.get(name)
+        if spec is None:
+            raise InputError(say("the hardware configuration has no camera {name!r} (it has "
+                                 "{cameras})", name=name, cameras=", ".join(self.specs)))
         target = spec.get("target", target)
         if spec.get("backend") == "twin" or spec.get("twin_feed"):
+            if held_by_hand:
+                self._handheld.append(self._twin(name, spec, target, held_by_hand=True))
+                return self._handheld[-1]
             if (name, target) not in self._feeds:
                 self._feeds[(name, target)] = self._twin(name, spec, target)
             return self._feeds[(name, target)]
@@ -160,11 +177,18 @@ class SequenceCameras:
             self._devices[name] = open_camera(name, spec, self.turntable, self.axes)
         return self._devices[name]
 
-    def _twin(self, name: str, spec: dict, target: str):
+    def _twin(self, name: str, spec: dict, target: str, held_by_hand: bool = False):
         from devices.cameras.emulated_pylon import TwinFedPylonCamera
-        from devices.cameras.twin import TwinLiveCamera
+        from devices.cameras.twin import TwinHandheldCamera, TwinLiveCamera
 
-        twin = TwinLiveCamera(spec.get("camera", name), target, self.turntable, self.axes)
+        camera = spec.get("camera", name)
+        if held_by_hand:
+            twin = TwinHandheldCamera(camera, target, self.rig)
+        else:
+            on_stage = self.stage is not None and name == self.stage_camera
+            twin = TwinLiveCamera(camera, target, self.turntable, self.axes, rig=self.rig,
+                                  stage=self.stage if on_stage else None,
+                                  stage_axes=self.stage_axes if on_stage else None)
         if spec.get("backend") == "twin":
             return twin
         if name not in self._devices:
@@ -177,7 +201,8 @@ class SequenceCameras:
         return [w for camera in self._devices.values() for w in getattr(camera, "warnings", [])]
 
     def close(self) -> None:
-        for camera in [*self._feeds.values(), *self._devices.values()]:
+        for camera in [*self._handheld, *self._feeds.values(), *self._devices.values()]:
             camera.close()
+        self._handheld.clear()
         self._feeds.clear()
         self._devices.clear()

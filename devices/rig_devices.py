@@ -2,24 +2,26 @@
 stage (if any) and the cameras, built once by the application and handed to every
 wizard (no globals), closed together.
 
-Cameras are opened when first asked for (a capture device can be open only once, so
-the same object is handed out again). A ``twin`` camera renders the digital twin at
-the turntable's read-back angles, riding the stage if it is the main camera; asked
-for a board "held by hand" (the intrinsics wizard), it shows the twin's simulated
-operator holding it instead.
+Cameras are opened when first asked for, by `devices.registry.SequenceCameras` (the
+one way to open a sequence's or the rig's cameras): a capture device (opencv, pylon,
+genicam) can be open only once, so the same object is handed out to every wizard
+again. A ``twin`` camera, and a pylon camera with ``twin_feed`` (pylon's emulator shown
+the twin's renders through the one pylon device), render the digital twin at the
+turntable's read-back angles, riding the stage if it is the main camera; asked for a
+board "held by hand" (the intrinsics wizard), they show the twin's simulated operator
+holding it instead.
 """
 
 from __future__ import annotations
 
 import contextlib
 
-from core.acquisition.hardware import ControllerEntry, HardwareConfig
+from core.acquisition.hardware import ControllerEntry, HardwareConfig, camera_simulated
 from core.acquisition.motion import halted
 from core.errors import DeviceError, InputError
 from core.messages import say
-from devices.cameras.opencv import OpenCvCamera
-from devices.cameras.twin import TwinHandheldCamera, TwinLiveCamera, stage_shift_mm
-from devices.registry import open_controller
+from devices.cameras.twin import stage_shift_mm
+from devices.registry import SequenceCameras, open_controller
 
 SETTLE_S = 0.2  # a real turntable, after on-target and before the image (s)
 
@@ -27,8 +29,9 @@ SETTLE_S = 0.2  # a real turntable, after on-target and before the image (s)
 class RigDevices:
     def __init__(self, config: HardwareConfig, turntable, stage, rig):
         self.config, self.turntable, self.stage, self.rig = config, turntable, stage, rig
-        self._opened: dict[str, object] = {}  # capture devices, open until close()
-        self._twins: dict[str, object] = {}  # the twin's cameras, by camera and target
+        self.cameras = SequenceCameras(  # opened when asked for, until close()
+            config.cameras, turntable, dict(config.turntable.axes), stage=stage,
+            stage_axes={} if config.stage is None else dict(config.stage.axes), rig=rig)
         self.motion_stopped = False  # since the operator's stop, until motion is allowed
         self._motion_listeners: list = []
 
@@ -60,8 +63,9 @@ class RigDevices:
         return self.config.takes_simulated(cameras)
 
     def is_twin(self, camera: str) -> bool:
-        """Whether the camera is the digital twin's (its images are simulated)."""
-        return self.config.cameras.get(camera, {}).get("backend") == "twin"
+        """Whether the camera shows the digital twin (its own camera, or pylon's emulator
+        fed by it): its images are simulated, of the twin's targets and camera model."""
+        return camera_simulated(self.config.cameras.get(camera, {}))
 
     def sequence_turntable(self) -> dict:
         """The turntable entry of a `core.acquisition.sequences.Sequence` (driver, port, the
@@ -69,27 +73,10 @@ class RigDevices:
         return self.config.turntable.to_spec()
 
     def camera(self, name: str, target: str, held_by_hand: bool = False):
-        """The `core.acquisition.capture.Camera` called `name`, watching `target` (for the twin: the
-        rig's target of that name)."""
-        spec = self.config.cameras.get(name)
-        if spec is None:
-            raise InputError(say("the hardware configuration has no camera {name!r} (it has "
-                                 "{cameras})", name=name,
-                                 cameras=", ".join(self.config.cameras)))
-        if spec["backend"] == "opencv":
-            if name not in self._opened:
-                self._opened[name] = OpenCvCamera(spec["source"])
-            return self._opened[name]
-        if held_by_hand:
-            return TwinHandheldCamera(name, target, self.rig)
-        key = f"{name} {target}"  # a twin camera's renderer takes seconds to prepare
-        if key not in self._twins:
-            on_stage = self.stage is not None and name == "main"
-            self._twins[key] = TwinLiveCamera(
-                name, target, self.turntable, self.turntable_axes, rig=self.rig,
-                stage=self.stage if on_stage else None,
-                stage_axes=self.stage_axes if on_stage else None)
-        return self._twins[key]
+        """The `core.acquisition.capture.Camera` called `name`, watching `target` (for the
+        twin: the rig's target of that name; `held_by_hand`: the twin's operator holding
+        it up); the same device for every wizard, open until `close()`."""
+        return self.cameras(name, target, held_by_hand)
 
     def rig_as_it_stands(self):
         """The twin's rig with the main camera where the stage has put it, as the twin's
@@ -151,11 +138,10 @@ class RigDevices:
                 listener(stopped)
 
     def close(self) -> None:
-        for device in [*self._opened.values(), self.turntable, self.stage]:
+        self.cameras.close()
+        for device in (self.turntable, self.stage):
             if device is not None:
                 device.close()
-        self._opened.clear()
-        self._twins.clear()
 
 
 def connect(config: HardwareConfig, rig=None) -> RigDevices:

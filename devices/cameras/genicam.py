@@ -119,7 +119,9 @@ def _info(device, key: str) -> str:
 
 def find_genicam_cameras(producer: str | None = None) -> list[dict]:
     """Every device the producer (or those on GENICAM_GENTL64_PATH) offers, as the
-    hardware dialog lists them: {backend, producer, serial, model, vendor, label}."""
+    hardware dialog lists them: {backend, producer, serial, model, vendor, label};
+    InputError naming the extra without it (before any producer is looked for)."""
+    _harvester_class(BACKEND)
     cameras = []
     for path in producer_files(producer):
         harvester = _acquire_harvester([path], BACKEND)
