@@ -16,6 +16,7 @@ UI thread.
 
 from __future__ import annotations
 
+import contextlib
 import threading
 
 import numpy as np
@@ -55,17 +56,12 @@ def found_entry(found: dict) -> dict:
     return entry
 
 
-def eight_bits(image: np.ndarray) -> np.ndarray:
-    """A frame as 8 bits to show: a 16-bit one's high byte (rotvis's frames of more than
-    8 bits fill the whole 16-bit range)."""
-    if image.dtype == np.uint16:
-        return (image >> 8).astype(np.uint8)
-    return image.astype(np.uint8, copy=False)
-
-
 def frame_pixmap(image: np.ndarray, side: int = FRAME_SIDE) -> QtGui.QPixmap:
-    """A grey or BGR frame as a pixmap, its longer side `side` px."""
-    shown = np.ascontiguousarray(eight_bits(image))
+    """A grey or BGR frame as a pixmap, its longer side `side` px: a frame of 10 to 16
+    bits in 8, as every view shows it (`core.detection.depth.display_copy`)."""
+    from core.detection.depth import display_copy
+
+    shown = np.ascontiguousarray(display_copy(image))
     height, width = shown.shape[:2]
     if shown.ndim == 3:
         shown = np.ascontiguousarray(shown[..., 2::-1][..., :3])  # BGR(A) -> RGB
@@ -80,10 +76,8 @@ def frame_pixmap(image: np.ndarray, side: int = FRAME_SIDE) -> QtGui.QPixmap:
 
 def emitted(signal, *args) -> None:
     """Emit `signal` from a worker thread; nothing when its dialog is gone meanwhile."""
-    try:
+    with contextlib.suppress(RuntimeError):  # the dialog's C++ object was deleted
         signal.emit(*args)
-    except RuntimeError:  # the dialog's C++ object was deleted
-        pass
 
 
 def find_local_cameras() -> tuple[list[dict], list[str]]:
