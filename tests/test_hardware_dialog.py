@@ -169,16 +169,15 @@ def test_a_frame_of_the_selected_camera_is_shown(qtbot, tmp_path):
     dialog.pixel_formats["aux4"].setCurrentText("Mono12")  # the role's settings are used
     show_frame(dialog, qtbot)
     pixmap = dialog.frame.pixmap()
-    assert not pixmap.isNull() and max(pixmap.width(), pixmap.height()) == 320
+    assert not pixmap.isNull() and max(pixmap.width(), pixmap.height()) == 304
     assert dialog.frame_caption.text().endswith("16 bits (shown as 8)")
     dialog.exposures["aux4"].setText("-1")
     show_frame(dialog, qtbot)  # a wrong setting: its sentence in place of the frame
     assert "exposure_us" in dialog.frame_caption.text() and dialog.frame.pixmap().isNull()
     dialog.exposures["aux4"].setText("")
     show_frame(dialog, qtbot)
-    dialog.grab().save(str(tmp_path / "hardware_dialog.png"))
-    if os.environ.get("ROTVIS_SCREENSHOTS"):  # where to keep the dialog's picture
-        dialog.grab().save(os.environ["ROTVIS_SCREENSHOTS"])
+    assert not dialog.frame.pixmap().isNull()
+    assert dialog.grab().save(str(tmp_path / "hardware_dialog.png"))
 
 
 def test_the_configuration_reads_back_through_the_dialog(qtbot):

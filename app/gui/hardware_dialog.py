@@ -208,6 +208,8 @@ class HardwareDialog(QtWidgets.QDialog):
             trigger = QtWidgets.QComboBox()
             trigger.addItems(["", *TRIGGERS])
             trigger.setCurrentText(str(spec.get("trigger", "")) if spec else "")
+            for widget in (pixel_format, exposure, gain, trigger):
+                widget.setMinimumWidth(100)
             grid.addWidget(QtWidgets.QLabel(name), row, 0)
             for column, widget in enumerate((choice, source, pixel_format, exposure, gain,
                                              trigger), start=1):
@@ -235,7 +237,7 @@ class HardwareDialog(QtWidgets.QDialog):
         self.frame_button.clicked.connect(self.show_frame)
         self.frame = QtWidgets.QLabel()
         self.frame.setAlignment(QtCore.Qt.AlignCenter)
-        self.frame.setMinimumSize(FRAME_SIDE, FRAME_SIDE * 3 // 4)
+        self.frame.setMinimumSize(FRAME_SIDE, FRAME_SIDE)
         self.frame_caption = QtWidgets.QLabel()
         self.frame_caption.setWordWrap(True)
         for button in (self.assign_button, self.frame_button):
@@ -446,7 +448,7 @@ class HardwareDialog(QtWidgets.QDialog):
             self.frame.clear()
             self.frame_caption.setText(said)
         else:
-            self.frame.setPixmap(frame_pixmap(image))
+            self.frame.setPixmap(frame_pixmap(image, FRAME_SIDE - 16))
             height, width = image.shape[:2]
             bits = 16 if image.dtype == np.uint16 else 8
             self.frame_caption.setText(
