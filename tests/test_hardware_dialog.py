@@ -124,6 +124,9 @@ def test_an_emulated_camera_given_to_aux2_is_the_rigs_and_grabs_12_bits(qtbot):
     assert dialog.exposures["aux2"].isEnabled() and not dialog.sources["aux2"].isEnabled()
     dialog.pixel_formats["aux2"].setCurrentText("Mono12")
     dialog.exposures["aux2"].setText("8000")
+    assert dialog.emulated_twin.isChecked()  # by default the emulator shows the twin
+    assert dialog.chosen().cameras["aux2"]["twin_feed"] is True
+    dialog.emulated_twin.setChecked(False)  # here its own test pattern
     dialog.accept()
     assert dialog.result() == QtWidgets.QDialog.Accepted and not dialog.error.text()
     assert dialog.config.cameras["aux2"] == {"backend": "pylon", "serial": "0815-0002",

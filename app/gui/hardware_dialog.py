@@ -242,6 +242,13 @@ class HardwareDialog(QtWidgets.QDialog):
         self.frame_caption.setWordWrap(True)
         for button in (self.assign_button, self.frame_button):
             button.setEnabled(False)
+        # pylon's emulated cameras send a test pattern of their own: shown the twin, they
+        # are the simulated rig through the real pylon API (their images simulated)
+        self.emulated_twin = QtWidgets.QCheckBox(self.tr(
+            "Emulated Basler cameras show the digital twin at the turntable's reading"))
+        self.emulated_twin.setChecked(not any(  # unless a pylon camera is set without it
+            spec.get("backend") == "pylon" and not spec.get("twin_feed")
+            for spec in config.cameras.values()))
         self.found.currentRowChanged.connect(self._found_selected)
         actions = QtWidgets.QHBoxLayout()
         for widget in (self.assign_button, self.assign_role, self.frame_button):
@@ -249,7 +256,7 @@ class HardwareDialog(QtWidgets.QDialog):
         actions.addStretch(1)
         actions.addWidget(self.network_button)
         left = QtWidgets.QVBoxLayout()
-        for widget in (self.found, self.found_status):
+        for widget in (self.found, self.found_status, self.emulated_twin):
             left.addWidget(widget)
         left.addLayout(actions)
         right = QtWidgets.QVBoxLayout()
@@ -259,6 +266,7 @@ class HardwareDialog(QtWidgets.QDialog):
         found_layout.addLayout(left, 2)
         found_layout.addLayout(right, 1)
         self.found_cameras: list[dict] = []  # as found, each with its label
+        self._emulated: set[tuple] = set()  # the identities of pylon's emulated cameras
         self._searches = 0  # searches under way
         self.found_signal.connect(self._found)
         self.frame_signal.connect(self._framed)
@@ -314,6 +322,10 @@ class HardwareDialog(QtWidgets.QDialog):
         entry = dict(entry)
         if entry["backend"] == "opencv":
             entry["source"] = self.sources[name].text().strip()
+        if identity(entry) in self._emulated:
+            entry.pop("twin_feed", None)
+            if self.emulated_twin.isChecked():
+                entry["twin_feed"] = True
         if entry["backend"] in ("pylon", "genicam"):
             for key, text in (("pixel_format", self.pixel_formats[name].currentText()),
                               ("exposure_us", self.exposures[name].text()),
@@ -367,6 +379,8 @@ class HardwareDialog(QtWidgets.QDialog):
             if identity(entry) in known:
                 continue
             known.add(identity(entry))
+            if camera.get("device_class") == "BaslerCamEmu":
+                self._emulated.add(identity(entry))
             self.found_cameras.append(camera)
             item = QtWidgets.QListWidgetItem(camera["label"])
             item.setData(QtCore.Qt.UserRole, camera)

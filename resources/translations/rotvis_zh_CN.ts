@@ -441,12 +441,72 @@
         <translation>相机</translation>
     </message>
     <message>
-        <source>Backend</source>
-        <translation>后端</translation>
-    </message>
-    <message>
         <source>Source (device index, stream URL or video file)</source>
         <translation>来源（设备编号、视频流 URL 或视频文件）</translation>
+    </message>
+    <message>
+        <source>Camera</source>
+        <translation type="unfinished">相机</translation>
+    </message>
+    <message>
+        <source>Pixel format</source>
+        <translation>像素格式</translation>
+    </message>
+    <message>
+        <source>Exposure (µs)</source>
+        <translation>曝光（µs）</translation>
+    </message>
+    <message>
+        <source>Gain (dB)</source>
+        <translation>增益（dB）</translation>
+    </message>
+    <message>
+        <source>Trigger</source>
+        <translation>触发</translation>
+    </message>
+    <message>
+        <source>the digital twin&apos;s camera</source>
+        <translation>数字孪生的相机</translation>
+    </message>
+    <message>
+        <source>OpenCV (index, stream or file)</source>
+        <translation>OpenCV（序号、视频流或文件）</translation>
+    </message>
+    <message>
+        <source>{camera} (as configured)</source>
+        <translation>{camera}（按配置）</translation>
+    </message>
+    <message>
+        <source>the camera&apos;s</source>
+        <translation>相机自身的</translation>
+    </message>
+    <message>
+        <source>Cameras found</source>
+        <translation>找到的相机</translation>
+    </message>
+    <message>
+        <source>Looking for USB and emulated cameras…</source>
+        <translation>正在查找 USB 和模拟相机…</translation>
+    </message>
+    <message>
+        <source>Look for network cameras</source>
+        <translation>查找网络相机</translation>
+    </message>
+    <message>
+        <source>Asks every network card for GigE cameras (a broadcast)</source>
+        <translation>在每块网卡上查找 GigE 相机（广播）</translation>
+    </message>
+    <message>
+        <source>Use as</source>
+        <translation>用作</translation>
+    </message>
+    <message>
+        <source>Show a frame</source>
+        <translation>显示一帧</translation>
+    </message>
+    <message>
+        <source>Emulated Basler cameras show the digital twin at the turntable&apos;s reading</source>
+        <translation>模拟的 Basler 相机显示转台当前读数下的数字孪生</translation>
     </message>
     <message>
         <source>The simulated rig</source>
@@ -455,6 +515,34 @@
     <message>
         <source>hardware</source>
         <translation>硬件配置</translation>
+    </message>
+    <message>
+        <source>Looking for cameras on the network too…</source>
+        <translation>也在网络上查找相机…</translation>
+    </message>
+    <message>
+        <source>{count} cameras found{where}.</source>
+        <translation>找到 {count} 台相机{where}。</translation>
+    </message>
+    <message>
+        <source> (network ones too)</source>
+        <translation>（包括网络相机）</translation>
+    </message>
+    <message>
+        <source> (USB and emulated; network ones not looked for)</source>
+        <translation>（USB 和模拟相机；未查找网络相机）</translation>
+    </message>
+    <message>
+        <source>Grabbing a frame of {camera}…</source>
+        <translation>正在采集 {camera} 的一帧…</translation>
+    </message>
+    <message>
+        <source>{camera}: {width} × {height} px, {bits} bits{shown}</source>
+        <translation>{camera}：{width} × {height} 像素，{bits} 位{shown}</translation>
+    </message>
+    <message>
+        <source> (shown as 8)</source>
+        <translation>（按 8 位显示）</translation>
     </message>
 </context>
 <context>
