@@ -103,3 +103,32 @@ def test_a_missing_intrinsics_says_so_and_starts_nothing(window, qtbot, twin_int
     twin_intrinsics(CAMERAS)
     source.turntable.setChecked(True)
     assert source.note.text() == "" and source.validatePage()
+
+
+def test_the_procedure_through_five_emulated_basler_cameras(window, qtbot, twin_intrinsics):
+    """The operator gives the five emulated Basler cameras (pylon's emulator, shown the
+    twin) their roles in the hardware dialog, then takes seed 001's procedure in the
+    wizard through the real pylon API: the axes where the twin has them, within their
+    sigma."""
+    pytest.importorskip("pypylon", reason="the basler extra (pypylon) is not installed")
+    from core.procedures.axes import direction_error_deg, position_error_mm
+    from tests.test_hardware_dialog import select
+
+    dialog = window.open_hardware()
+    qtbot.waitUntil(lambda: dialog._searches == 0, timeout=20000)
+    for k, name in enumerate(CAMERAS):
+        select(dialog, f"0815-000{k}")
+        dialog.assign(name)
+    with qtbot.waitSignal(window.connection_tried, timeout=20000):
+        dialog.accept()
+    assert all(spec == {"backend": "pylon", "serial": f"0815-000{k}", "twin_feed": True}
+               for k, spec in enumerate(window.devices.config.cameras.values()))
+    assert window.devices.camera("aux1", "board").pylon.device_class == "BaslerCamEmu"
+    twin_intrinsics(CAMERAS)
+    procedure_on_the_turntable(window, qtbot)
+    found = load_calibration(window.project / "calibration.yaml").turntable
+    table = window.devices.rig.turntable
+    for name in ("pan", "tilt"):
+        axis, real = getattr(found.axes, name), getattr(table, name)
+        assert direction_error_deg(axis.axis, real) < 3 * axis.direction_std_deg
+        assert position_error_mm(axis.axis, real) < 3 * axis.point_std_mm
