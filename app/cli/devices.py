@@ -1,8 +1,8 @@
 """`rotvis device ...`: the motion controllers from the command line (FORMATS section 1).
 
 list (ports and drivers), position, move, home, stop, and emulate (serve an emulated
-controller on a pseudo-terminal until stopped). Each command returns the result dict
-that `app.cli.main.main` prints.
+controller on a pseudo-terminal until stopped); cameras (the pylon and genicam cameras
+this computer sees). Each command returns the result dict that `app.cli.main.main` prints.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ MOST_TIMEOUT_S = 86400.0  # a day: no move or homing takes longer
 
 def add_device_commands(commands) -> None:
     device = commands.add_parser("device", help="motion controllers: list, position, move, "
-                                 "home, stop, emulate")
+                                 "home, stop, emulate; and the cameras this computer sees")
     actions = device.add_subparsers(dest="action", metavar="ACTION", required=True,
                                     parser_class=type(device))
     p = actions.add_parser("list", help="the serial ports this machine has, and the drivers")
@@ -49,6 +49,14 @@ def add_device_commands(commands) -> None:
     p.add_argument("--axes", type=number(3, 6, whole=True), help="grbl only: the board's "
                    "number of axes, X, Y, Z then A, B, C (default 3; 4 to 6 as grblHAL's)")
     p.set_defaults(run=_emulate)
+    p = actions.add_parser("cameras", help="the pylon and genicam cameras this computer sees "
+                           "(USB and emulated; GigE only with --network)")
+    p.add_argument("--network", action="store_true", help="also look for GigE cameras (a "
+                   "broadcast out of every network card)")
+    p.add_argument("--producer", help="genicam: the GenTL producer (.cti) to ask (default: "
+                   "those in the folders of GENICAM_GENTL64_PATH)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.set_defaults(run=_cameras)
 
 
 def _list(args: argparse.Namespace, progress) -> dict:
@@ -61,6 +69,30 @@ def _list(args: argparse.Namespace, progress) -> dict:
                                    or ["  none"])
     summary += ["drivers:"] + [f"  {name}: {text}" for name, (_, text) in DRIVERS.items()]
     return {"ports": ports, "drivers": list(DRIVERS), "summary": summary}
+
+
+def _cameras(args: argparse.Namespace, progress) -> dict:
+    """Every backend's cameras; a backend that cannot look (its extra missing, no GenTL
+    producer) is a line saying why, not a failure."""
+    from core.errors import DeviceError, InputError
+    from devices.cameras.genicam import find_genicam_cameras
+    from devices.cameras.pylon import find_pylon_cameras
+
+    cameras, unavailable, summary = [], {}, []
+    for backend, find in (("pylon", lambda: find_pylon_cameras(network=args.network)),
+                          ("genicam", lambda: find_genicam_cameras(args.producer))):
+        try:
+            found = find()
+        except (InputError, DeviceError) as exc:
+            unavailable[backend] = str(exc)
+            summary.append(f"{backend}: not looked for: {exc}")
+            continue
+        cameras += found
+        summary.append(f"{backend}: {len(found)} camera{'s' * (len(found) != 1)}")
+        summary += [f"  {c['serial']}: {c['label']}" for c in found]
+    if not args.network:
+        summary.append("(GigE cameras not looked for: --network broadcasts for them)")
+    return {"cameras": cameras, "unavailable": unavailable, "summary": summary}
 
 
 def _connected(args):
