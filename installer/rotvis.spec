@@ -11,6 +11,7 @@
 # EXCLUDES and _unused), so that the bundle stays small.
 # ruff: noqa: F821  (PyInstaller runs this with Analysis, PYZ, EXE, COLLECT, SPECPATH defined)
 
+import importlib.util
 import sys
 from pathlib import Path
 
@@ -54,7 +55,47 @@ EXCLUDES = [
     "PySide6.QtPositioning", "PySide6.QtLocation", "PySide6.QtSerialPort",
     "PySide6.QtWebSockets", "PySide6.QtRemoteObjects", "PySide6.QtScxml",
     "PySide6.QtStateMachine", "PySide6.QtTextToSpeech", "PySide6.QtSpatialAudio",
+    # pylon's Data Processing add-on (vTools): rotvis uses pylon's cameras only
+    "pypylon.pylondataprocessing",
 ]
+
+
+def _package_folder(name: str) -> Path | None:
+    """Where an installed package is (None when it is not installed)."""
+    spec = importlib.util.find_spec(name)
+    return Path(spec.origin).parent if spec is not None and spec.origin else None
+
+
+# pypylon (the basler extra), when it is installed, is carried as its wheel lays it out,
+# in _internal/pypylon/ and only there. pylon looks for its transport layers
+# (libpylon_TL_usb, _gige, _camemu, _gtc) beside the libpylonbase it runs from, and
+# PyInstaller's binary dependency analysis would also put a link to each of pylon's
+# libraries in the top folder, on the library search path: the libpylonbase loaded
+# through that link looks for them there, finds none ("globbing failed") and no camera.
+# Those top-level entries are left out (pylon's modules and libraries find each other
+# through their RUNPATH, $ORIGIN), and so is pylon's Data Processing add-on (its
+# libraries, plugin folders and module: some 185 MiB that rotvis does not use) with the
+# README's images. The genicam extra's package carries its libraries beside its modules
+# the same way, and the producer of emulated devices it ships (viky.cti, 1 MiB) is
+# added (a binary: the datas stay a plain list): the smoke test lists its devices.
+PYLON = _package_folder("pypylon")
+PYLON_FILES = {p.name for p in PYLON.iterdir() if p.is_file()} if PYLON else set()
+GENICAM = _package_folder("genicam")
+GENICAM_PRODUCER = ([(str(GENICAM / "viky.cti"), "genicam")]
+                    if GENICAM and (GENICAM / "viky.cti").is_file() else [])
+
+
+def _pylon_unused(parts: tuple[str, ...]) -> bool:
+    """Whether a file of the pypylon package is one rotvis does not need: the Data
+    Processing add-on's and the README's images."""
+    return len(parts) > 1 and (parts[1] == "docs" or
+                               any("dataprocessing" in part.lower() for part in parts))
+
+
+def _pylon_duplicate(dest: str) -> bool:
+    """Whether a collected file is a top-level copy of (or link to) one of pylon's."""
+    return len(Path(dest).parts) == 1 and Path(dest).name in PYLON_FILES
+
 
 # The Qt plugins that stay are the desktop's (xcb, Wayland; windows on Windows), offscreen
 # and minimal, the image formats rotvis's icons and screenshots use, the input methods
@@ -78,6 +119,8 @@ QT_TRANSLATIONS = {"qtbase_zh_CN.qm"}
 def _unused(dest: str) -> bool:
     """Whether a collected file (its path in the bundle) is one rotvis does not need."""
     parts = Path(dest).parts
+    if parts[0] == "pypylon":
+        return _pylon_unused(parts)
     if "plugins" in parts[:-2]:
         folder = parts[parts.index("plugins") + 1]
         stem = parts[-1].split(".")[0]
@@ -139,6 +182,7 @@ a = Analysis(
          "resources/fonts"),
         (str(ROOT / "resources" / "fonts" / "OFL.txt"), "resources/fonts"),
     ],
+    binaries=GENICAM_PRODUCER,
     # the pools' workers import these by name (pickled functions), not through __main__
     hiddenimports=["core.detection.images", "core.twin.scenarios"],
     excludes=EXCLUDES,
@@ -146,6 +190,13 @@ a = Analysis(
 )
 a.binaries = _without_unused(a.binaries)
 a.datas = [entry for entry in a.datas if not _unused(entry[0])]
+if PYLON:
+    duplicates = sorted({entry[0] for entry in a.binaries + a.datas
+                         if _pylon_duplicate(entry[0])})
+    a.binaries = [entry for entry in a.binaries if not _pylon_duplicate(entry[0])]
+    a.datas = [entry for entry in a.datas if not _pylon_duplicate(entry[0])]
+    print(f"rotvis.spec: pypylon in pypylon/ only: left out {len(duplicates)} top-level "
+          f"copies of its libraries: {' '.join(duplicates)}")
 
 pyz = PYZ(a.pure)
 
