@@ -66,10 +66,78 @@ def strip_interpreter() -> None:
         subprocess.run([strip, "--strip-debug", *map(str, targets)], check=True)
 
 
+# The licence notices of the camera extras the bundle carries, as their wheels ship them:
+# {package in _internal/: [(distribution, where its notices are: in its dist-info, or a
+# folder of the package)]}.
+NOTICES = {
+    "pypylon": [("pypylon", "dist-info")],
+    "genicam": [("genicam", "dist-info"), ("genicam", "genicam/licenses")],
+    "harvesters": [("harvesters", "dist-info")],
+}
+NOTICES_README = """\
+The licence notices of the camera libraries this bundle carries, as their packages ship
+them, one folder each:
+
+- pypylon/: Basler's pypylon (BSD-3-Clause). pypylon carries the pylon runtime (pylon's
+  libraries and transport layers, and Basler's builds of GenICam's GenApi, log4cpp and
+  libusb), but its package ships only its own licence: the notices of the pylon runtime,
+  GenICam, log4cpp and libusb are not in it (Basler's pylon Software Suite has them).
+- genicam/: the EMVA's genicam package: GenICam's licence (LICENSE.txt,
+  GenICam_License.pdf), the notices of what its libraries contain, and the viky
+  producer's licence.
+- harvesters/: harvesters (Apache License 2.0).
+"""
+
+
+def _notice_files(distribution: str, where: str) -> list[Path]:
+    from importlib import metadata
+
+    try:
+        dist = metadata.distribution(distribution)
+    except metadata.PackageNotFoundError:
+        return []
+    if where == "dist-info":
+        return [Path(dist.locate_file(f)) for f in dist.files or ()
+                if ".dist-info/" in f.as_posix() and re.search(
+                    r"(LICEN[CS]E|COPYING|NOTICE)", f.name, re.IGNORECASE)]
+    folder = Path(dist.locate_file(where))
+    return sorted(p for p in folder.iterdir() if p.is_file()) if folder.is_dir() else []
+
+
+def add_licenses() -> list[str]:
+    """licenses/ at the bundle's top: the notices of the camera extras it carries (those
+    collected under _internal/). Returns the folders written."""
+    target = BUNDLE / "licenses"
+    written = []
+    for package, sources in NOTICES.items():
+        if not (BUNDLE / "_internal" / package).is_dir() and not _in_archive(package):
+            continue
+        files = [f for source in sources for f in _notice_files(*source)]
+        if not files:
+            continue
+        (target / package).mkdir(parents=True, exist_ok=True)
+        for f in files:
+            shutil.copy2(f, target / package / f.name)
+        written.append(package)
+    if written:
+        (target / "README.txt").write_text(NOTICES_README, encoding="utf-8")
+    return written
+
+
+def _in_archive(package: str) -> bool:
+    """Whether a pure-Python package went into the bundle's module archive (harvesters
+    has no folder under _internal/): the archive's table of contents lists it."""
+    toc = OUT / "work" / "rotvis" / "PYZ-00.toc"
+    return toc.is_file() and f"('{package}'," in toc.read_text(errors="replace")
+
+
 def add_files() -> None:
     """The bundle's top level: how to install it; on Linux the menu entry and its
-    installer."""
+    installer; the camera libraries' licence notices."""
     shutil.copy2(HERE / "bundle-readme.txt", BUNDLE / "README.txt")
+    carried = add_licenses()
+    if carried:
+        print(f"build: licenses/: the notices of {', '.join(carried)}")
     if not WINDOWS:
         shutil.copy2(HERE / "rotvis.desktop", BUNDLE / "rotvis.desktop")
         shutil.copy2(HERE / "install.sh", BUNDLE / "install.sh")
