@@ -13,7 +13,13 @@ on a lab machine that has no Python of the project:
 - `rotvis gui --sim --screenshot DIR` (under Xvfb on Linux), in English and in Chinese:
   a PNG per window, not blank, the Chinese ones different and no translation missing;
 - on Linux, install.sh into the temporary HOME: the link on the PATH runs, the menu
-  entry points into the bundle (and passes desktop-file-validate where it is installed).
+  entry points into the bundle (and passes desktop-file-validate where it is installed);
+- where the bundle carries pypylon (built with the basler extra), `rotvis device cameras`
+  with PYLON_CAMEMU=2 (pylon's emulator) and nothing else of the environment: both
+  emulated cameras listed, then `rotvis acquire` of a one-shot sequence with one of them
+  on the `sim` turntable: one frame, from the camera (its frame counter); where it
+  carries the genicam extra's viky.cti, its emulated devices listed through
+  GENICAM_GENTL64_PATH. Skipped, saying why, in a bundle built without pypylon.
 
 The pools of simulate and batch run with two workers, each with a start method of its
 own (on Linux fork, the command line's; forkserver, the desktop application's; spawn,
@@ -219,6 +225,56 @@ def check_install(b: Bundle) -> str:
     return f"~/.local/bin/rotvis runs ({out}); {exec_line}{validated}"
 
 
+PYLON_SERIALS = ("0815-0000", "0815-0001")  # PYLON_CAMEMU=2: the emulator's cameras
+
+
+def _cameras(b: Bundle, **extra: str) -> list[dict]:
+    done = b.run(["device", "cameras", "--json"], env=b.environment(**extra))
+    return json.loads(done.stdout)["cameras"]
+
+
+def check_cameras(b: Bundle) -> str:
+    internal = b.folder / "_internal"
+    if not (internal / "pypylon").is_dir():
+        return ("skipped: the bundle carries no pypylon (built without the basler extra: "
+                "pip install -e '.[basler]' before make installer)")
+    found = _cameras(b, PYLON_CAMEMU=str(len(PYLON_SERIALS)))
+    emulated = [c["serial"] for c in found
+                if c["backend"] == "pylon" and c.get("device_class") == "BaslerCamEmu"]
+    if sorted(emulated) != list(PYLON_SERIALS):
+        raise Failed(f"rotvis device cameras with PYLON_CAMEMU=2 listed {found}, not the "
+                     f"emulated {', '.join(PYLON_SERIALS)}")
+    # one frame from the second emulated camera, on the simulated turntable (JSON is YAML)
+    sequence = b.scratch / "sequence.yaml"
+    sequence.write_text(json.dumps({
+        "rotvis_sequence": 1, "settle_s": 0.0,
+        "turntable": {"driver": "sim", "port": "", "axes": {"pan": "pan", "tilt": "tilt"}},
+        "targets": {"wall": {"type": "chessboard", "grid": [11, 8], "spacing_mm": 15}},
+        "cameras": {"main": {"backend": "pylon", "serial": PYLON_SERIALS[1],
+                             "pixel_format": "Mono8", "trigger": "software"}},
+        "shots": [{"role": "offset", "target": "wall", "cameras": ["main"], "pan_deg": 0}],
+    }), encoding="utf-8")
+    folder = b.scratch / "acquired"
+    result = json.loads(b.run(["acquire", str(sequence), "-o", str(folder), "--json", "-q"],
+                              env=b.environment(PYLON_CAMEMU="2")).stdout)
+    manifest = (folder / "imageset.yaml").read_text(encoding="utf-8")
+    counter = re.search(r"frame_counter: (\d+)", manifest)
+    if result["frames"] != 1 or not counter:
+        raise Failed(f"rotvis acquire: {result['frames']} frames, frame counter "
+                     f"{counter and counter.group(1)}:\n{manifest}")
+    size = check_png(folder / "img" / "offset_main_0000.png")
+    said = (f"pylon: {', '.join(emulated)} listed (BaslerCamEmu); rotvis acquire: one "
+            f"{size} frame from {PYLON_SERIALS[1]} (frame counter {counter.group(1)})")
+    viky = internal / "genicam" / "viky.cti"
+    if viky.is_file():
+        devices = [c for c in _cameras(b, GENICAM_GENTL64_PATH=str(viky.parent))
+                   if c["backend"] == "genicam"]
+        if not devices:
+            raise Failed(f"rotvis device cameras: no device of the bundle's {viky.name}")
+        said += f"; genicam: {len(devices)} devices of the bundle's viky.cti"
+    return said
+
+
 def size_mib(folder: Path) -> float:
     return sum(p.lstat().st_size for p in folder.rglob("*")
                if p.is_symlink() or p.is_file()) / 2**20
@@ -249,7 +305,7 @@ def main() -> int:
               f"working directory {bundle.cwd}", flush=True)
         for name, check in (("version", check_version), ("offset", check_offset),
                             ("intrinsics", check_intrinsics), ("gui", check_gui),
-                            ("install", check_install)):
+                            ("install", check_install), ("cameras", check_cameras)):
             started = time.monotonic()
             try:
                 said = check(bundle)
@@ -264,7 +320,7 @@ def main() -> int:
             print(f"smoke test: kept {scratch}")
         else:
             shutil.rmtree(scratch, ignore_errors=True)
-    checks = 5
+    checks = 6
     print(f"smoke test: {checks - failures} passed, {failures} failed")
     return 1 if failures else 0
 
