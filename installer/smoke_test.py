@@ -115,8 +115,9 @@ def _true_value(truth: Path, pattern: str) -> float:
     return float(match.group(1))
 
 
-def check_png(path: Path) -> str:
-    """A PNG of a window: at least 200 x 150 px and not one colour."""
+def check_png(path: Path, distinct: int = 16) -> str:
+    """A PNG of a window: at least 200 x 150 px and not one colour (at least `distinct`
+    byte values among those sampled)."""
     if not path.is_file():
         raise Failed(f"{path.name} was not written")
     data = path.read_bytes()
@@ -130,7 +131,7 @@ def check_png(path: Path) -> str:
             chunks.append(data[k + 8:k + 8 + length])
         k += 12 + length
     pixels = zlib.decompress(b"".join(chunks))
-    if width < 200 or height < 150 or len(set(pixels[::97])) < 16:
+    if width < 200 or height < 150 or len(set(pixels[::97])) < distinct:
         raise Failed(f"{path.name}: {width} x {height} px, {len(set(pixels[::97]))} "
                      "distinct byte values: blank or too small")
     return f"{width}x{height}"
@@ -262,7 +263,8 @@ def check_cameras(b: Bundle) -> str:
     if result["frames"] != 1 or not counter:
         raise Failed(f"rotvis acquire: {result['frames']} frames, frame counter "
                      f"{counter and counter.group(1)}:\n{manifest}")
-    size = check_png(folder / "img" / "offset_main_0000.png")
+    # the emulator's test pattern, a diagonal ramp: its filtered rows take few byte values
+    size = check_png(folder / "img" / "offset_main_0000.png", distinct=4)
     said = (f"pylon: {', '.join(emulated)} listed (BaslerCamEmu); rotvis acquire: one "
             f"{size} frame from {PYLON_SERIALS[1]} (frame counter {counter.group(1)})")
     viky = internal / "genicam" / "viky.cti"
