@@ -46,7 +46,7 @@ translations: $(VENV)/.installed
 # (the `installer` extra) builds build/installer/rotvis/ and its archive, prints the size,
 # then the bundle's smoke test runs it with an empty environment (needs xvfb-run).
 $(VENV)/.installer: pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e '.[installer]'
+	$(BIN)/python -m pip install --quiet -e '.[installer,basler,genicam]'
 	touch $@
 
 installer: $(VENV)/.installer

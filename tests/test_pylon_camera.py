@@ -221,3 +221,23 @@ def test_the_simulated_rig_through_five_emulated_cameras_calibrates_to_the_truth
         real = getattr(rig.turntable, name)
         assert direction_error_deg(found, real) < 3 * table[name]["direction_std_deg"]
         assert position_error_mm(found, real) < 3 * table[name]["point_std_mm"]
+
+
+def test_rotvis_device_cameras_lists_both_backends_without_the_network(capsys):
+    import json
+    import os
+
+    from app.cli.main import main
+
+    genicam = pytest.importorskip("genicam", reason="the genicam extra is not installed")
+    viky = os.path.join(os.path.dirname(genicam.__file__), "viky.cti")
+    assert main(["device", "cameras", "--json", "--producer", viky]) == 0
+    listed = json.loads(capsys.readouterr().out)
+    assert [c["serial"] for c in listed["cameras"] if c["backend"] == "pylon"] == SERIALS
+    assert [c["serial"] for c in listed["cameras"] if c["backend"] == "genicam"] == ["0", "1",
+                                                                                     "2"]
+    assert all(c.get("device_class") != "BaslerGigE" for c in listed["cameras"])
+    assert main(["device", "cameras", "--producer", str(viky) + ".missing"]) == 0
+    printed = capsys.readouterr().out
+    assert "genicam: not looked for: no GenTL producer at" in printed
+    assert "GigE cameras not looked for" in printed

@@ -84,8 +84,9 @@ def _cameras(args: argparse.Namespace, progress) -> dict:
         try:
             found = find()
         except (InputError, DeviceError) as exc:
-            unavailable[backend] = str(exc)
-            summary.append(f"{backend}: not looked for: {exc}")
+            why = getattr(exc, "sentence", str(exc))  # a DeviceError's is without its device
+            unavailable[backend] = why
+            summary.append(f"{backend}: not looked for: {why}")
             continue
         cameras += found
         summary.append(f"{backend}: {len(found)} camera{'s' * (len(found) != 1)}")
