@@ -116,6 +116,7 @@ class PylonCamera:
             if pixel_format is not None:
                 self._set("PixelFormat", pixel_format)
             self.bits = PIXEL_FORMATS.get(self._camera.PixelFormat.Value, 8)
+            self._ns_per_tick = self._tick_ns()
             if exposure_us is not None:
                 self.set_exposure_us(exposure_us)
             if gain_db is not None:
@@ -151,6 +152,15 @@ class PylonCamera:
         raise DeviceError(self.name, say("no such camera {where}; seen: {seen}", where=where,
                                          seen=", ".join(i.GetSerialNumber() for i in seen)
                                          or say("none")))
+
+    def _tick_ns(self) -> float:
+        """Nanoseconds per tick of the camera's clock: a GigE camera says its clock's
+        frequency (GevTimestampTickFrequency, 125 MHz on many); a USB3 Vision camera's
+        ticks are nanoseconds."""
+        node = self._camera.GetNodeMap().GetNode("GevTimestampTickFrequency")
+        if node is None or not self._genicam.IsReadable(node) or not node.GetValue():
+            return 1.0
+        return 1e9 / node.GetValue()
 
     def _node(self, feature: str):
         node = self._camera.GetNodeMap().GetNode(feature)
@@ -257,7 +267,8 @@ class PylonCamera:
                                   result.GetErrorDescription() + (f" (0x{code:x})" if code
                                                                   else ""))
             image = np.array(result.Array)  # a copy: the buffer goes back to pylon
-            stamp, counter = int(result.GetTimeStamp()), int(result.GetImageNumber())
+            stamp = round(result.GetTimeStamp() * self._ns_per_tick)
+            counter = int(result.GetImageNumber())
         finally:
             result.Release()
         if image.dtype == np.uint16 and self.bits < 16:
