@@ -84,21 +84,12 @@ def new_emulator(driver: str, axes: int | None = None):
     return EMULATORS[driver](axes)
 
 
-def open_camera(name: str, spec: dict, turntable, axes: dict[str, str], stage=None,
-                stage_axes: dict[str, str] | None = None):
-    """A camera from a sequence file's entry: backend opencv (source), replay
-    (imageset, camera), pylon (`core.acquisition.hardware`'s keys; with ``twin_feed``,
-    the emulator shown the twin's camera and target as for twin), genicam
-    (`core.acquisition.hardware.genicam_options`) or twin (target, camera: the rig's
-    camera, default `name`; riding `stage` when given)."""
+def open_camera(name: str, spec: dict):
+    """A capture device from a sequence file's or the hardware configuration's entry:
+    backend opencv (source), replay (imageset, camera), pylon (`core.acquisition.hardware`'s
+    keys) or genicam (`core.acquisition.hardware.genicam_options`). The twin's cameras,
+    which render one target each, come from `SequenceCameras`."""
     backend = spec.get("backend")
-    if backend == "pylon" and spec.get("twin_feed"):
-        from devices.cameras.emulated_pylon import TwinFedPylonCamera
-        from devices.cameras.twin import TwinLiveCamera
-
-        twin = TwinLiveCamera(spec.get("camera", name), spec["target"], turntable, axes,
-                              stage=stage, stage_axes=stage_axes)
-        return TwinFedPylonCamera(pylon_camera(spec, twin.image_size()), twin, owned=True)
     if backend == "pylon":
         return pylon_camera(spec)
     if backend == "opencv":
@@ -109,18 +100,13 @@ def open_camera(name: str, spec: dict, turntable, axes: dict[str, str], stage=No
         from devices.cameras.replay import ReplayCamera
 
         return ReplayCamera(spec["imageset"], spec.get("camera", name))
-    if backend == "twin":
-        from devices.cameras.twin import TwinLiveCamera
-
-        return TwinLiveCamera(spec.get("camera", name), spec["target"], turntable, axes,
-                              stage=stage, stage_axes=stage_axes)
     if backend == "genicam":
         from core.acquisition.hardware import genicam_options
         from devices.cameras.genicam import GenicamCamera
 
         return GenicamCamera(**genicam_options(spec, f"camera {name}"))
     raise InputError(say("camera {camera}: backend {backend!r} is not one of opencv, replay, "
-                         "pylon, genicam, twin", camera=name, backend=backend))
+                         "pylon, genicam", camera=name, backend=backend))
 
 
 def pylon_camera(spec: dict, image_size: tuple[int, int] | None = None):
@@ -174,7 +160,7 @@ class SequenceCameras:
                 self._feeds[(name, target)] = self._twin(name, spec, target)
             return self._feeds[(name, target)]
         if name not in self._devices:
-            self._devices[name] = open_camera(name, spec, self.turntable, self.axes)
+            self._devices[name] = open_camera(name, spec)
         return self._devices[name]
 
     def _twin(self, name: str, spec: dict, target: str, held_by_hand: bool = False):

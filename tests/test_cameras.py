@@ -21,7 +21,7 @@ def test_a_video_file_through_opencv(tmp_path):
         frame = np.full((120, 160, 3), 40 * (k + 1), np.uint8)
         writer.write(frame)
     writer.release()
-    camera = open_camera("main", {"backend": "opencv", "source": str(path)}, None, {})
+    camera = open_camera("main", {"backend": "opencv", "source": str(path)})
     assert camera.image_size() == (160, 120)
     grabs = [camera.grab() for _ in range(3)]
     assert [g.image.ndim for g in grabs] == [2, 2, 2]  # greyscale

@@ -167,7 +167,7 @@ def test_the_pixel_formats_read_as_grey():
 def test_open_through_the_registry_and_the_hardware_configuration(camera):
     spec = {"backend": "genicam", "producer": VIKY, "serial": 1, "pixel_format": "Mono8",
             "trigger": "free-run", "timeout_s": 1.5}
-    opened = open_camera("main", spec, None, {})
+    opened = open_camera("main", spec)
     try:
         assert opened.name == "genicam camera 1 (Viky)" and opened.timeout_s == 1.5
         assert opened.grab().image.shape == (400, 400)
@@ -183,7 +183,7 @@ def test_open_through_the_registry_and_the_hardware_configuration(camera):
         with pytest.raises(InputError, match=message):
             hardware_from_document({**doc, "cameras": {"main": {**spec, **bad}}})
         with pytest.raises(InputError, match=message):
-            open_camera("main", {**spec, **bad}, None, {})
+            open_camera("main", {**spec, **bad})
 
 
 def test_rotvis_acquire_with_a_genicam_camera(tmp_path, capsys):
@@ -218,8 +218,7 @@ def test_without_the_extra_one_sentence_naming_it(monkeypatch):
 
     monkeypatch.setitem(sys.modules, "harvesters.core", None)  # as if not installed
     for attempt in (lambda: GenicamCamera(VIKY), lambda: find_genicam_cameras(VIKY),
-                    lambda: open_camera("main", {"backend": "genicam", "producer": VIKY},
-                                        None, {})):
+                    lambda: open_camera("main", {"backend": "genicam", "producer": VIKY})):
         with pytest.raises(InputError, match=r"the genicam backend needs the extra: "
                            r"pip install 'rotvis\[genicam\]'"):
             attempt()

@@ -231,7 +231,7 @@ def _align(args, progress) -> dict:
     from core.jobs import run_job
     from core.procedures.alignment import align
     from core.project import CalibrationFile, moved_by_the_alignment
-    from devices.registry import open_camera, open_controller
+    from devices.registry import SequenceCameras, open_controller
 
     sequence = load_sequence(args.sequence)
     plan = sequence.alignment
@@ -251,12 +251,13 @@ def _align(args, progress) -> dict:
     check_writable(log_path.parent)  # before the first move, not after the last
     table, stage_spec = sequence.turntable, plan.stage
     turntable = open_controller(table["driver"], table.get("port", ""))
-    stage = camera = None
+    stage = cameras = None
     log: list[dict] = []
     try:
         stage = open_controller(stage_spec["driver"], stage_spec.get("port", ""))
-        camera = open_camera(plan.camera, sequence.cameras[plan.camera], turntable,
-                             table["axes"], stage, stage_spec["axes"])
+        cameras = SequenceCameras(sequence.cameras, turntable, table["axes"], stage=stage,
+                                  stage_axes=stage_spec["axes"], stage_camera=plan.camera)
+        camera = cameras(plan.camera, plan.target)
         result = run_job(align(turntable, table["axes"]["pan"], stage, stage_spec["axes"],
                                camera, model, sequence.targets[plan.target], plan.angles_deg,
                                plan.tolerance_mm, plan.max_steps, sequence.settle_s,
@@ -270,7 +271,7 @@ def _align(args, progress) -> dict:
             if moved and calibration is not None:
                 calibration.record_camera_moved(plan.camera,
                                                 moved_by_the_alignment(plan.camera))
-        for device in (camera, stage, turntable):
+        for device in (cameras, stage, turntable):
             if device is not None:
                 device.close()
     lines = [f"step {e['step']}: {e['distance_mm']:.3f} ± {e['distance_std_mm']:.3f} mm from "

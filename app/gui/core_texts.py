@@ -394,7 +394,7 @@ CORE_TEXTS = (
     QtCore.QT_TRANSLATE_NOOP("core", '{query} {axis} answered something that is not a number'),
     QtCore.QT_TRANSLATE_NOOP("core", 'ERR? answered something that is not an error number'),
     QtCore.QT_TRANSLATE_NOOP("core", 'axis {axis} did not reach {value:g} within {seconds:g} s'),
-    QtCore.QT_TRANSLATE_NOOP("core", 'camera {camera}: backend {backend!r} is not one of opencv, replay, pylon, genicam, twin'),
+    QtCore.QT_TRANSLATE_NOOP("core", 'camera {camera}: backend {backend!r} is not one of opencv, replay, pylon, genicam'),
     QtCore.QT_TRANSLATE_NOOP("core", "the pi-gcs emulator has axes of its own; only grbl's takes a number of them"),
     QtCore.QT_TRANSLATE_NOOP("core", 'unknown driver {driver!r} (this version has: {drivers})'),
     QtCore.QT_TRANSLATE_NOOP("core", 'no emulator for {driver!r} (this version emulates: {drivers})'),

@@ -111,7 +111,7 @@ def grab_one(name: str, entry: dict):
     from devices.registry import open_camera
 
     spec = {k: v for k, v in entry.items() if k != "twin_feed"}  # the emulator's own image
-    camera = open_camera(name, check_camera(spec, name), None, {})
+    camera = open_camera(name, check_camera(spec, name))
     try:
         return camera.grab().image
     finally:

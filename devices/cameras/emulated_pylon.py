@@ -17,11 +17,11 @@ from core.messages import say
 
 class TwinFedPylonCamera:
     """`pylon_camera` (a `devices.cameras.pylon.PylonCamera` on the emulator, shared by the
-    feeds of its targets unless `owned`) shown what `twin_camera` (a
-    `devices.cameras.twin.TwinLiveCamera` of one target) renders."""
+    feeds of its targets) shown what `twin_camera` (a `devices.cameras.twin.TwinLiveCamera`
+    of one target, or the twin's operator holding a board up) renders."""
 
-    def __init__(self, pylon_camera, twin_camera, owned: bool = False):
-        self.pylon, self.twin, self.owned = pylon_camera, twin_camera, owned
+    def __init__(self, pylon_camera, twin_camera):
+        self.pylon, self.twin = pylon_camera, twin_camera
         self.name = f"{pylon_camera.name} fed by the {twin_camera.name}"
         self._folder = tempfile.TemporaryDirectory(prefix="rotvis-camemu-")
         self._file = Path(self._folder.name) / "frame.tiff"
@@ -57,8 +57,6 @@ class TwinFedPylonCamera:
         self.pylon.set_gain(value)
 
     def close(self) -> None:
-        """The feed's file goes; the pylon camera too when it is this feed's own (the
-        others' stays open for them)."""
+        """The feed's file goes; the pylon camera stays open for its other feeds (its
+        owner, `devices.registry.SequenceCameras`, closes it)."""
         self._folder.cleanup()
-        if self.owned:
-            self.pylon.close()

@@ -3460,10 +3460,6 @@
         <translation>对 {query} {axis} 的回答不是 轴=值 的形式</translation>
     </message>
     <message>
-        <source>camera {camera}: backend {backend!r} is not one of opencv, replay, pylon, genicam, twin</source>
-        <translation>相机 {camera}：后端 {backend!r} 不是 opencv、replay、pylon、genicam、twin 之一</translation>
-    </message>
-    <message>
         <source>reach {value:g}</source>
         <translation>到达 {value:g}</translation>
     </message>
@@ -3502,6 +3498,10 @@
     <message>
         <source>axis {axis} did not reach {value:g} within {seconds:g} s</source>
         <translation>轴 {axis} 未能在 {seconds:g} 秒内到达 {value:g}</translation>
+    </message>
+    <message>
+        <source>camera {camera}: backend {backend!r} is not one of opencv, replay, pylon, genicam</source>
+        <translation>相机 {camera}：后端 {backend!r} 不是 opencv、replay、pylon、genicam 之一</translation>
     </message>
     <message>
         <source>the pi-gcs emulator has axes of its own; only grbl&apos;s takes a number of them</source>
