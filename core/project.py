@@ -94,6 +94,30 @@ class CalibrationFile:
             save_calibration(self.path, calibration)
         return Written(self.path, calibration)
 
+    def staled_by_commit(self, sections: Iterable[Section]) -> list[str]:
+        """The labels of the sections that `commit(sections)` would mark stale (as
+        `Calibration.with_results` does), the file untouched; none when there is no file
+        or it is not a rotvis calibration (a commit then writes beside it)."""
+        try:
+            current = self.read()
+        except SchemaError:
+            return []
+        return current.newly_stale(current.with_results(list(sections)))
+
+    def staled_by_camera_moved(self, camera: str, because: str) -> list[str]:
+        """The labels of the sections that `record_camera_moved(camera, because)` would
+        mark stale (as `Calibration.after_camera_moved` does), the file untouched; none
+        when it would refuse (no file, not a rotvis calibration, no such camera)."""
+        if not self.path.is_file():
+            return []
+        try:
+            current = self.read()
+        except SchemaError:
+            return []
+        if current.is_empty or camera not in current.camera_names():
+            return []
+        return current.newly_stale(current.after_camera_moved(camera, because))
+
     def _free_name(self) -> Path:
         for number in range(1, 10000):
             candidate = self.path.with_name(f"{self.path.stem}-{number}{self.path.suffix}")

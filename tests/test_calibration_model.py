@@ -248,3 +248,23 @@ def test_the_older_names_of_three_spreads_still_load_and_the_new_ones_are_writte
     assert old.rest() == {} and position.radial_std_mm == pytest.approx(np.sqrt(3))
     written = position.to_document()
     assert written["radial_std_mm"] == pytest.approx(np.sqrt(3)) and "std_mm" not in written
+
+
+def test_what_a_change_would_make_stale_is_told_without_writing(tmp_path):
+    path = tmp_path / "calibration.yaml"
+    save_calibration(path, _schema_1())
+    before = path.read_bytes()
+    calibration_file = CalibrationFile(path)
+    new = CameraIntrinsics(name="main", model=_schema_1().cameras["main"].model,
+                           provenance=Provenance.new("intrinsics", simulated=False))
+    told = calibration_file.staled_by_commit([new])
+    moved = calibration_file.staled_by_camera_moved("main", "moved")
+    assert path.read_bytes() == before  # told, nothing written
+    labels = ["the main camera's registration", "the turntable's axes",
+              "the optical centre's offset from the pan axis", "the localized positions"]
+    assert told == moved == labels
+    assert calibration_file.staled_by_commit([_schema_1().cameras["main"]]) == []  # the same
+    marked = calibration_file.record_camera_moved("main", "moved").calibration
+    assert [s.label for s in marked.sections() if s.is_stale] == labels
+    assert calibration_file.staled_by_camera_moved("main", "moved") == []  # stale already
+    assert CalibrationFile(tmp_path / "none.yaml").staled_by_camera_moved("main", "x") == []

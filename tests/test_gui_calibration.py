@@ -183,3 +183,102 @@ def test_a_figure_reads_the_same_in_the_wizard_the_window_and_the_report(
     assert f"<td>{distance}</td>" in report.read_text()
     written = yaml.safe_load((window.project / "calibration.yaml").read_text())["offset"]
     assert written["provenance"]["simulated"] is True
+
+
+# --- what would go stale is asked first -----------------------------------------------------
+
+class Answering:
+    """Answers the next question box (a QMessageBox the window or a wizard shows, modal)
+    with `button`, keeping its text in `asked`; gives up after `patience_ms`."""
+
+    def __init__(self, button, patience_ms: int = 5000):
+        from app.gui.qt import QtWidgets
+
+        self.button, self.asked, self.tries = button, [], patience_ms // 20
+        self.timer = QtCore.QTimer()
+        self.timer.setInterval(20)
+        self.timer.timeout.connect(self._answer)
+        self._widgets = QtWidgets
+        self.timer.start()
+
+    def _answer(self) -> None:
+        box = self._widgets.QApplication.activeModalWidget()
+        self.tries -= 1
+        if isinstance(box, self._widgets.QMessageBox):
+            self.asked.append(box.text())
+            box.button(self.button).click()
+            self.timer.stop()
+        elif self.tries <= 0:
+            self.timer.stop()
+
+
+def _calibrated_project(window) -> None:
+    """The project's calibration.yaml: every section, taken before (schema 1)."""
+    from tests.test_calibration_model import SCHEMA_1
+
+    (window.project / "calibration.yaml").write_text(yaml.safe_dump(SCHEMA_1))
+
+
+DEPENDING_ON_MAIN = ("the main camera's registration", "the turntable's axes",
+                     "the optical centre's offset from the pan axis",
+                     "the localized positions")
+
+
+def test_importing_intrinsics_over_calibrated_ones_asks_first_naming_what_goes_stale(
+        window, qtbot, tmp_path):
+    from app.gui.qt import QtWidgets
+
+    _calibrated_project(window)
+    path = window.project / "calibration.yaml"
+    before = path.read_bytes()
+    model = window.devices.rig.cameras["main"].model
+    source = tmp_path / "elsewhere.yaml"
+    source.write_text(yaml.safe_dump({"rotvis_calibration": 1, "cameras": {"main": {
+        "image_size": list(model.image_size), "camera_matrix": model.camera_matrix.tolist(),
+        "dist_coeffs": model.dist_coeffs.tolist()}}}))
+    page = window.open_intrinsics().page(0)
+
+    no = Answering(QtWidgets.QMessageBox.No)
+    page.import_file(str(source))
+    assert len(no.asked) == 1 and all(name in no.asked[0] for name in DEPENDING_ON_MAIN)
+    assert path.read_bytes() == before  # byte for byte
+    assert page.status.text().startswith("Not imported: ")
+
+    yes = Answering(QtWidgets.QMessageBox.Yes)
+    page.import_file(str(source))
+    assert yes.asked == no.asked
+    written = load_calibration(path)
+    assert {s.address for s in written.sections() if s.is_stale} == {
+        "registration", "turntable", "offset", "localization"}
+
+    again = Answering(QtWidgets.QMessageBox.Yes, patience_ms=500)  # the same intrinsics
+    page.import_file(str(source))  # again: nothing more goes stale, nothing is asked
+    qtbot.wait(600)
+    assert again.asked == [] and "calibration.yaml" in page.status.text()
+
+
+def test_the_main_camera_was_moved_asks_first_naming_what_goes_stale(window, qtbot,
+                                                                      twin_intrinsics):
+    from app.gui.qt import QtWidgets
+
+    _calibrated_project(window)
+    path = window.project / "calibration.yaml"
+    before = path.read_bytes()
+
+    no = Answering(QtWidgets.QMessageBox.No)
+    window.camera_moved()
+    assert len(no.asked) == 1 and all(name in no.asked[0] for name in DEPENDING_ON_MAIN)
+    assert path.read_bytes() == before  # byte for byte
+
+    yes = Answering(QtWidgets.QMessageBox.Yes)
+    window.camera_moved()
+    assert yes.asked == no.asked
+    assert {s.address for s in load_calibration(path).sections() if s.is_stale} == {
+        "registration", "turntable", "offset", "localization"}
+
+    twin_intrinsics(names=("main",))  # nothing depends on where main stands: no question
+    unasked = Answering(QtWidgets.QMessageBox.Yes, patience_ms=300)
+    window.camera_moved()
+    qtbot.wait(400)
+    assert unasked.asked == []
+    assert not any(s.is_stale for s in load_calibration(path).sections())

@@ -474,12 +474,17 @@ class MainWindow(QtWidgets.QMainWindow):
     def camera_moved(self) -> None:
         """The operator says the main camera was moved on its stage: what depends on where
         it stands (the registration, the axes in its frame, the offset, the positions)
-        becomes stale in calibration.yaml."""
+        becomes stale in calibration.yaml, once the operator has said Yes to the question
+        that names it (no question when nothing would become stale)."""
+        from app.gui.widgets import ask_to_make_stale
         from core.project import Project, moved_as_said
 
+        calibration_file, because = Project(self.project).calibration_file, moved_as_said("main")
+        if not ask_to_make_stale(self, calibration_file.staled_by_camera_moved("main",
+                                                                               because)):
+            return
         try:
-            Project(self.project).calibration_file.record_camera_moved(
-                "main", moved_as_said("main"))
+            calibration_file.record_camera_moved("main", because)
         except RotvisError as exc:
             self.statusBar().showMessage(self.tr("Not marked: {reason}").format(
                 reason=error_sentence(exc)))

@@ -141,6 +141,22 @@ def show_warnings(label: QtWidgets.QLabel, warnings: list[str], log) -> None:
     label.setVisible(bool(lines))
 
 
+def ask_to_make_stale(parent: QtWidgets.QWidget, sections: list[str]) -> bool:
+    """Whether to go on with a change that marks `sections` (their labels, core's
+    sentences) stale in calibration.yaml: a question that names them, No by default;
+    True at once, without a question, when there are none."""
+    if not sections:
+        return True
+    translate = QtCore.QCoreApplication.translate
+    names = "\n".join(f"\N{BULLET} {translated(section)}" for section in sections)
+    answer = QtWidgets.QMessageBox.question(
+        parent, translate("Results", "Results that will be stale"),
+        translate("Results", "This marks stale in calibration.yaml:\n{sections}\n\nThey "
+                  "will have to be taken again. Go on?").format(sections=names),
+        QtWidgets.QMessageBox.Yes | QtWidgets.QMessageBox.No, QtWidgets.QMessageBox.No)
+    return answer == QtWidgets.QMessageBox.Yes
+
+
 def commit_results(wizard: QtWidgets.QWizard, project, sections, label: QtWidgets.QLabel,
                    what: str) -> None:
     """Write `sections` into the project's calibration (`core.project.Project.commit`),

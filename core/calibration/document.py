@@ -140,6 +140,15 @@ class Calibration:
                                                      section=section.label, because=because)
         return out._stale_dependents(changed, since)
 
+    def newly_stale(self, after: Calibration) -> list[str]:
+        """The labels of the sections that are usable here and stale in `after` (this
+        calibration as `with_results` or `after_camera_moved` would make it), in the order
+        of the file: what a change would mark stale. A section `after` replaces (another
+        identity at its place) is not among them."""
+        return [section.label for section in after.sections() if section.is_stale
+                and (old := self.by_id(section.provenance.id)) is not None
+                and not old.is_stale]
+
     def _stale_dependents(self, changed: dict[str, str], since: str) -> Calibration:
         """Every section whose inputs include a changed identity made stale, until none is
         left (what was computed from a stale section is stale too). `changed`: identity ->

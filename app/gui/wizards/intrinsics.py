@@ -26,6 +26,7 @@ from app.gui.plots import label_axes
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
 from app.gui.widgets import (
     TargetRow,
+    ask_to_make_stale,
     chosen_path,
     commit_results,
     offer_export,
@@ -146,7 +147,9 @@ class SourcePage(QtWidgets.QWizardPage):
     def import_file(self, path: str) -> None:
         """Read the calibration at `path` (`core.formats.given`, as `--calib` reads one),
         check it against the rig's cameras (and the twin's image sizes), and write it
-        into the project's calibration.yaml; a bad file is said in one line."""
+        into the project's calibration.yaml; a bad file is said in one line. What the import
+        would mark stale (what was computed from the intrinsics it replaces) is asked
+        first: No leaves calibration.yaml as it was."""
         from core.errors import RotvisError
         from core.formats.given import THE_RIG, check_cameras, read_given_calibration
         from core.project import Project
@@ -163,8 +166,13 @@ class SourcePage(QtWidgets.QWizardPage):
             self.status.setText(said)
             self.wizard().log(said)
             return
-        commit_results(self.wizard(), Project(self.project), list(given.sections()),
-                       self.status, "intrinsics")
+        project, sections = Project(self.project), list(given.sections())
+        if not ask_to_make_stale(self, project.calibration_file.staled_by_commit(sections)):
+            said = self.tr("Not imported: calibration.yaml is left as it was.")
+            self.status.setText(said)
+            self.wizard().log(said)
+            return
+        commit_results(self.wizard(), project, sections, self.status, "intrinsics")
 
     def _simulated(self, manifest) -> None:
         self.simulate_button.setEnabled(True)
