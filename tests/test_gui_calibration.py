@@ -282,3 +282,18 @@ def test_the_main_camera_was_moved_asks_first_naming_what_goes_stale(window, qtb
     qtbot.wait(400)
     assert unasked.asked == []
     assert not any(s.is_stale for s in load_calibration(path).sections())
+
+
+def test_the_chains_next_intrinsics_open_on_the_camera_of_the_step(window, qtbot,
+                                                                   twin_intrinsics):
+    twin_intrinsics(names=("main",))  # the rig's cameras: main and aux1 to aux4
+    window.show_results()
+    chain = window.chain
+    assert (chain.next.key, chain.next.camera) == ("intrinsics", "aux1")
+    assert "aux1" in chain.next_label.text()
+    qtbot.mouseClick(chain.next_button, QtCore.Qt.LeftButton)
+    wizard = next(iter(window.open_wizards))
+    assert wizard.page(0).camera.currentText() == "aux1"
+    row = next(k for k, step in enumerate(chain.steps) if step.camera == "aux2")
+    chain.table.cellDoubleClicked.emit(row, 0)  # a step of the table: its camera too
+    assert {w.page(0).camera.currentText() for w in window.open_wizards} == {"aux1", "aux2"}

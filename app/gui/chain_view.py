@@ -132,8 +132,10 @@ class ChainView(QtWidgets.QGroupBox):
                 wizard=wizard_title(self.next.wizard)))
 
     def open(self, step):
-        """The wizard that takes `step`."""
-        return None if step is None else self._open_wizard(step.wizard)
+        """The wizard that takes `step`, on the step's camera where it is of one (the
+        intrinsics of aux1: the intrinsics wizard with aux1 chosen)."""
+        return None if step is None else self._open_wizard(step.wizard, step.camera)
 
-    def _open_wizard(self, wizard: str):
-        return getattr(self.window, f"open_{wizard}")()
+    def _open_wizard(self, wizard: str, camera: str | None = None):
+        opening = getattr(self.window, f"open_{wizard}")
+        return opening() if camera is None else opening(camera=camera)

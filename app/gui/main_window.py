@@ -604,11 +604,12 @@ class MainWindow(QtWidgets.QMainWindow):
         wizard.show()
         return wizard
 
-    def open_intrinsics(self):
+    def open_intrinsics(self, *, camera: str | None = None):
+        """The intrinsics wizard, on `camera` (one of the rig's) when given."""
         from app.gui.wizards.intrinsics import IntrinsicsWizard
 
         return self._shown(IntrinsicsWizard(self.project, self.pool, self.devices, LOG.info,
-                                            self))
+                                            self, camera=camera))
 
     def open_axes(self):
         from app.gui.wizards.axes import AxesWizard

@@ -46,7 +46,8 @@ class SourcePage(QtWidgets.QWizardPage):
     """Where the views come from: a live camera of the rig, a saved image set, or a set
     the simulated rig renders."""
 
-    def __init__(self, project: Path, pool: QtCore.QThreadPool, devices):
+    def __init__(self, project: Path, pool: QtCore.QThreadPool, devices,
+                 camera: str | None = None):
         super().__init__()
         self.project, self.pool, self.devices = project, pool, devices
         self.setTitle(self.tr("The images"))
@@ -57,6 +58,8 @@ class SourcePage(QtWidgets.QWizardPage):
         self.live.setChecked(True)
         self.camera = QtWidgets.QComboBox()
         self.camera.addItems(list(devices.config.cameras))
+        if camera is not None and camera in devices.config.cameras:
+            self.camera.setCurrentText(camera)
         self.camera.currentTextChanged.connect(self._camera_chosen)
         self.board = TargetRow()
         self.board_note = QtWidgets.QLabel()
@@ -578,10 +581,12 @@ class ResultsPage(QtWidgets.QWizardPage):
 
 
 class IntrinsicsWizard(RigWizard):
-    def __init__(self, project: Path, pool: QtCore.QThreadPool, devices, log, parent=None):
+    def __init__(self, project: Path, pool: QtCore.QThreadPool, devices, log, parent=None,
+                 camera: str | None = None):
+        """`camera`: the one chosen at first (the rig's first when None)."""
         super().__init__(log, None, parent)
         self.setWindowTitle(self.tr("Camera intrinsics"))
-        self.setPage(SOURCE, SourcePage(project, pool, devices))
+        self.setPage(SOURCE, SourcePage(project, pool, devices, camera))
         self.setPage(LIVE, LivePage(project, devices))
         self.setPage(RUN, RunPage(pool))
         self.setPage(RESULTS, ResultsPage(project, pool))
