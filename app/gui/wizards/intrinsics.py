@@ -26,6 +26,7 @@ from app.gui.plots import label_axes
 from app.gui.qt import QtCore, QtWidgets, pyqtgraph
 from app.gui.widgets import (
     TargetRow,
+    ask_to_make_stale,
     chosen_path,
     commit_results,
     offer_export,
@@ -45,7 +46,8 @@ class SourcePage(QtWidgets.QWizardPage):
     """Where the views come from: a live camera of the rig, a saved image set, or a set
     the simulated rig renders."""
 
-    def __init__(self, project: Path, pool: QtCore.QThreadPool, devices):
+    def __init__(self, project: Path, pool: QtCore.QThreadPool, devices,
+                 camera: str | None = None):
         super().__init__()
         self.project, self.pool, self.devices = project, pool, devices
         self.setTitle(self.tr("The images"))
@@ -56,6 +58,8 @@ class SourcePage(QtWidgets.QWizardPage):
         self.live.setChecked(True)
         self.camera = QtWidgets.QComboBox()
         self.camera.addItems(list(devices.config.cameras))
+        if camera is not None and camera in devices.config.cameras:
+            self.camera.setCurrentText(camera)
         self.camera.currentTextChanged.connect(self._camera_chosen)
         self.board = TargetRow()
         self.board_note = QtWidgets.QLabel()
@@ -146,7 +150,9 @@ class SourcePage(QtWidgets.QWizardPage):
     def import_file(self, path: str) -> None:
         """Read the calibration at `path` (`core.formats.given`, as `--calib` reads one),
         check it against the rig's cameras (and the twin's image sizes), and write it
-        into the project's calibration.yaml; a bad file is said in one line."""
+        into the project's calibration.yaml; a bad file is said in one line. What the import
+        would mark stale (what was computed from the intrinsics it replaces) is asked
+        first: No leaves calibration.yaml as it was."""
         from core.errors import RotvisError
         from core.formats.given import THE_RIG, check_cameras, read_given_calibration
         from core.project import Project
@@ -163,8 +169,13 @@ class SourcePage(QtWidgets.QWizardPage):
             self.status.setText(said)
             self.wizard().log(said)
             return
-        commit_results(self.wizard(), Project(self.project), list(given.sections()),
-                       self.status, "intrinsics")
+        project, sections = Project(self.project), list(given.sections())
+        if not ask_to_make_stale(self, project.calibration_file.staled_by_commit(sections)):
+            said = self.tr("Not imported: calibration.yaml is left as it was.")
+            self.status.setText(said)
+            self.wizard().log(said)
+            return
+        commit_results(self.wizard(), project, sections, self.status, "intrinsics")
 
     def _simulated(self, manifest) -> None:
         self.simulate_button.setEnabled(True)
@@ -570,10 +581,12 @@ class ResultsPage(QtWidgets.QWizardPage):
 
 
 class IntrinsicsWizard(RigWizard):
-    def __init__(self, project: Path, pool: QtCore.QThreadPool, devices, log, parent=None):
+    def __init__(self, project: Path, pool: QtCore.QThreadPool, devices, log, parent=None,
+                 camera: str | None = None):
+        """`camera`: the one chosen at first (the rig's first when None)."""
         super().__init__(log, None, parent)
         self.setWindowTitle(self.tr("Camera intrinsics"))
-        self.setPage(SOURCE, SourcePage(project, pool, devices))
+        self.setPage(SOURCE, SourcePage(project, pool, devices, camera))
         self.setPage(LIVE, LivePage(project, devices))
         self.setPage(RUN, RunPage(pool))
         self.setPage(RESULTS, ResultsPage(project, pool))
