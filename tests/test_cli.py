@@ -211,3 +211,30 @@ def test_a_display_is_asked_for_only_where_qt_needs_one():
     assert missing_display({"QT_QPA_PLATFORM": "xcb", "WAYLAND_DISPLAY": "w"}, "linux")
     assert missing_display({"QT_QPA_PLATFORM": "wayland"}, "linux")
     assert missing_display({}, "win32") is None
+
+
+def test_missing_images_are_named_when_no_image_gives_the_target(tmp_path, capsys,
+                                                                  monkeypatch):
+    """Defect 10: a manifest naming two files that are not there said only "the target was
+    found in none of its 2 images"; the one-line error names both, by their reason, and
+    several reasons are joined in that line."""
+    monkeypatch.chdir(tmp_path)  # images are named from the working folder
+    folder = tmp_path / "set"
+    frames = [{"image": f"img/{name}", "camera": "main", "target": "board",
+               "role": "intrinsics"} for name in ("a.png", "b.png")]
+    write_manifest(folder, {"board": LEFT}, frames)
+    out = tmp_path / "c.yaml"
+    code, _, err = _run(["batch", str(folder), "-o", str(out), "-q"], capsys)
+    assert code == 2 and not out.exists()
+    [line] = err.splitlines()
+    assert line.startswith("rotvis: error: camera main: none of its 2 images could be read: ")
+    assert "file not found (2: set/img/a.png, set/img/b.png)" in line
+    assert "check the target's type and grid" not in line
+    (folder / "img").mkdir()
+    (folder / "img" / "b.png").write_bytes(b"")
+    code, _, err = _run(["batch", str(folder), "-o", str(out), "-q"], capsys)
+    assert code == 2 and not out.exists()
+    [line] = err.splitlines()
+    assert line.startswith("rotvis: error: camera main: none of its 2 images could be read: ")
+    assert "file not found (1: set/img/a.png)" in line
+    assert "empty file (1: set/img/b.png)" in line
