@@ -381,6 +381,88 @@ def test_export_dialog_refuses_stale_results_unless_asked(truth, tmp_path, qtbot
         in dialog.status.text()
 
 
+def _shown_whole(dialog, label) -> bool:
+    """`label`'s text is all visible: its wrapped text's height fits in the label, and the
+    label lies inside the dialog above its buttons."""
+    from app.gui.qt import QtWidgets
+
+    buttons = dialog.findChild(QtWidgets.QDialogButtonBox)
+    box = label.geometry()
+    return (label.height() >= label.heightForWidth(label.width())
+            and dialog.rect().contains(box) and box.bottom() < buttons.geometry().top())
+
+
+def test_export_dialog_shows_a_long_refusal_whole(truth, tmp_path, qtbot):
+    """Defect 12: a long refusal was clipped under the dialog's buttons; the dialog grows
+    to show it whole, wrapped."""
+    from app.gui.export_dialog import CHOICES, ExportDialog
+
+    calib = tmp_path / "calibration.yaml"
+    save_calibration(calib, truth.after_camera_moved("main", "aligned on the stage, " * 8))
+    dialog = ExportDialog(calib)
+    qtbot.addWidget(dialog)
+    dialog.show()
+    qtbot.waitExposed(dialog)
+    dialog.format.setCurrentIndex(list(CHOICES).index("urdf"))
+    assert not dialog.export() and "stale since" in dialog.status.text()
+    assert len(dialog.status.text()) > 200
+    qtbot.wait(50)
+    assert dialog.status.wordWrap() and _shown_whole(dialog, dialog.status)
+
+
+def test_export_dialog_forgets_a_refusal_when_the_choice_changes(truth, tmp_path, qtbot):
+    """Defect 12: a refusal stayed after the format (or the file) changed."""
+    from app.gui.export_dialog import CHOICES, ExportDialog
+
+    calib = tmp_path / "calibration.yaml"
+    save_calibration(calib, truth)
+    dialog = ExportDialog(calib)
+    qtbot.addWidget(dialog)
+    dialog.format.setCurrentIndex(list(CHOICES).index("kalibr"))
+    dialog.path.setText(str(tmp_path / "no" / "such" / "camchain.yaml"))
+    assert not dialog.export() and "does not exist" in dialog.status.text()
+    dialog.format.setCurrentIndex(list(CHOICES).index("urdf"))
+    assert dialog.status.text() == ""
+    dialog.path.setText(str(tmp_path / "no" / "such" / "rig.urdf"))
+    assert not dialog.export() and "does not exist" in dialog.status.text()
+    dialog.path.setText(str(tmp_path / "rig.urdf"))
+    assert dialog.status.text() == ""
+
+
+@pytest.mark.parametrize("choice", ["opencv-rig", "opencv"])
+def test_export_dialog_refuses_an_opencv_file_named_as_another_format(truth, tmp_path, qtbot,
+                                                                     choice):
+    """Defect 12: the OpenCV formats wrote YAML into rig_stale.urdf; a file name whose
+    extension is not one OpenCV writes by is refused in one sentence, nothing written."""
+    from app.gui.export_dialog import CHOICES, ExportDialog
+
+    calib = tmp_path / "calibration.yaml"
+    save_calibration(calib, truth)
+    dialog = ExportDialog(calib)
+    qtbot.addWidget(dialog)
+    dialog.format.setCurrentIndex(list(CHOICES).index(choice))
+    dialog.path.setText(str(tmp_path / "rig_stale.urdf"))
+    assert not dialog.export() and not (tmp_path / "rig_stale.urdf").exists()
+    said = dialog.status.text()
+    assert "OpenCV cannot write this file (use .yaml, .yml, .xml or .json)" in said
+    assert "rig_stale.urdf" in said and len(said.splitlines()) == 1
+    dialog.path.setText(str(tmp_path / "rig.XML"))
+    assert dialog.export() and (tmp_path / "rig.XML").is_file()
+
+
+def test_export_refuses_an_opencv_file_of_another_extension(truth, tmp_path, capsys):
+    """The command line as the dialog: `--format opencv-rig -o rig.urdf` is refused."""
+    calib = tmp_path / "calibration.yaml"
+    save_calibration(calib, truth)
+    code = main(["export", str(calib), "--format", "opencv-rig", "-o", str(tmp_path / "r.urdf")])
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.splitlines()) == 1 and "OpenCV cannot write this file" in err
+    assert not (tmp_path / "r.urdf").exists()
+    for name in ("r.yaml", "r.json.gz"):
+        assert main(["export", str(calib), "--format", "opencv-rig",
+                     "-o", str(tmp_path / name)]) == 0
+
+
 # --- and back in ----------------------------------------------------------------------------
 
 @pytest.mark.parametrize("fmt, name, camera", [

@@ -77,6 +77,7 @@ class ExportDialog(QtWidgets.QDialog):
         self.status.setTextInteractionFlags(QtCore.Qt.TextSelectableByMouse)
         self.camera.currentTextChanged.connect(self._suggest)
         self.format.currentTextChanged.connect(self._suggest)
+        self.path.textChanged.connect(self._forget_outcome)  # a refusal of another choice
         buttons = QtWidgets.QDialogButtonBox(QtWidgets.QDialogButtonBox.Save
                                              | QtWidgets.QDialogButtonBox.Close)
         buttons.accepted.connect(self.export)
@@ -91,7 +92,23 @@ class ExportDialog(QtWidgets.QDialog):
         form.addRow(buttons)
         self._suggest()
         if unreadable:
-            self.status.setText(unreadable)
+            self._say(unreadable)
+
+    def _say(self, text: str) -> None:
+        """`text` in the status line, wrapped, the dialog grown to show it whole (a long
+        refusal was clipped under the buttons)."""
+        self.status.setText(text)
+        self.status.setToolTip("")
+        layout = self.layout()
+        layout.activate()
+        needed = layout.totalHeightForWidth(self.width()) if layout.hasHeightForWidth() \
+            else layout.totalSizeHint().height()
+        if needed > self.height():
+            self.resize(self.width(), needed)
+
+    def _forget_outcome(self) -> None:
+        self.status.clear()
+        self.status.setToolTip("")
 
     @property
     def choice(self) -> Choice:
@@ -134,15 +151,14 @@ class ExportDialog(QtWidgets.QDialog):
         choice = self.choice
         camera = {ONE: self.camera.currentText(), ALL: ALL_CAMERAS, RIG: None}[choice.cameras]
         if choice.cameras == ONE and not camera:
-            self.status.setText(self.tr("The calibration has no camera intrinsics to export "
-                                        "yet."))
+            self._say(self.tr("The calibration has no camera intrinsics to export yet."))
             return False
         try:
             written, stale = export_checked(self.calibration, choice.fmt, self.path.text(),
                                             camera, where=str(self.calibration_file),
                                             allow_stale=self.allow_stale.isChecked())
         except RotvisError as exc:
-            self.status.setText(error_sentence(exc))
+            self._say(error_sentence(exc))
             return False
         if choice.folder:
             said = self.tr("Written into {path}: {files}.").format(
@@ -152,6 +168,6 @@ class ExportDialog(QtWidgets.QDialog):
         if stale:
             said += " " + self.tr("Stale, written as asked: {sections}.").format(
                 sections="; ".join(translated(s.label) for s in stale))
-        self.status.setText(said)
+        self._say(said)
         self.status.setToolTip(self.path.text())
         return True

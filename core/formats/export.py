@@ -26,7 +26,7 @@ from core.calibration.document import Calibration
 from core.errors import InputError
 from core.files import dump_yaml, write_atomically, write_with
 from core.formats.kalibr import write_camchain
-from core.formats.opencv_rig import write_opencv_rig
+from core.formats.opencv_rig import check_filestorage_name, write_opencv_rig
 from core.formats.ros_tf import write_tf_launch
 from core.formats.urdf import write_urdf
 from core.messages import say
@@ -120,6 +120,7 @@ def export_camera(calibration: Calibration, camera: str, fmt: str, path: str | o
                              or say("none")), str(where))
     model = found.model
     if fmt == "opencv":
+        check_filestorage_name(path)
         write_with(path, lambda tmp: _write_opencv(tmp, model))
     elif fmt == "ros":
         write_atomically(path, dump_yaml(ros_camera_info(model, camera)))

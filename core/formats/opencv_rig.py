@@ -13,6 +13,7 @@ the file's extension.
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 from core.calibration.document import Calibration
 from core.calibration.placement import MAIN, cameras_in_main
@@ -20,9 +21,23 @@ from core.errors import InputError
 from core.files import write_with
 from core.messages import say
 
+FILESTORAGE_SUFFIXES = (".yaml", ".yml", ".xml", ".json")  # OpenCV's, maybe then .gz
+
+
+def check_filestorage_name(path: str | os.PathLike) -> None:
+    """InputError unless `path`'s extension is one OpenCV's FileStorage writes by: given
+    another (rig.urdf), it writes YAML under that name without a word."""
+    suffixes = [s.lower() for s in Path(path).suffixes]
+    if suffixes[-1:] == [".gz"]:
+        suffixes.pop()
+    if not suffixes or suffixes[-1] not in FILESTORAGE_SUFFIXES:
+        raise InputError(say("OpenCV cannot write this file (use .yaml, .yml, .xml or .json)"),
+                         str(path))
+
 
 def write_opencv_rig(calibration: Calibration, path: str | os.PathLike,
                      where: str = "calibration") -> None:
+    check_filestorage_name(path)
     reference = rig_reference(calibration)
     poses = cameras_in_main(calibration, where)
     names = [name for name in poses if name in calibration.cameras]
