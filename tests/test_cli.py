@@ -201,6 +201,51 @@ def test_gui_without_a_display_says_what_it_needs_in_one_line(tmp_path):
     assert "xvfb-run" in done.stderr and "core dumped" not in done.stderr
 
 
+def test_gui_on_a_display_that_no_server_answers_says_so_in_one_line(tmp_path):
+    """Defect 17: DISPLAY=:99 with no X server behind it aborted `rotvis gui` (rc 134, a
+    core dump) with Qt's hint about xcb-cursor0; it says in one line that no server
+    answers on that display."""
+    import os
+    import shutil
+    from pathlib import Path
+
+    if Path("/tmp/.X11-unix/X99").exists():
+        pytest.skip("an X server may listen on :99 here")
+    environment = {k: v for k, v in os.environ.items()
+                   if k not in ("DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM")}
+    environment.update(HOME=str(tmp_path), DISPLAY=":99")
+    rotvis = shutil.which("rotvis", path=str(Path(sys.executable).parent))
+    command = [rotvis] if rotvis else [sys.executable, "-m", "app"]
+    done = subprocess.run([*command, "gui", "--sim"], env=environment, capture_output=True,
+                          text=True, timeout=60)
+    assert done.returncode in (1, 2) and done.stdout == ""
+    [line] = done.stderr.splitlines()
+    assert line.startswith("rotvis: error: no X server answers on DISPLAY=:99 "), line
+    assert "xcb-cursor" not in line and "xvfb-run" in line
+
+
+def test_a_display_is_asked_whether_its_server_answers_only_where_qt_uses_it(tmp_path):
+    import socket
+
+    from app.gui.launch import silent_display
+
+    folder = tmp_path / "x11"
+    folder.mkdir()
+    assert "DISPLAY=:7 " in silent_display({"DISPLAY": ":7"}, "linux", str(folder))
+    assert "DISPLAY=:7.0 " in silent_display({"DISPLAY": ":7.0", "QT_QPA_PLATFORM": "xcb"},
+                                             "linux", str(folder))
+    assert "names no display" in silent_display({"DISPLAY": "seven"}, "linux", str(folder))
+    with socket.socket(socket.AF_UNIX) as server:
+        server.bind(str(folder / "X7"))
+        server.listen()
+        assert silent_display({"DISPLAY": ":7"}, "linux", str(folder)) is None
+        assert silent_display({"DISPLAY": "unix:7.0"}, "linux", str(folder)) is None
+    for environment in ({"DISPLAY": ":7", "QT_QPA_PLATFORM": "offscreen"},
+                        {"DISPLAY": ":7", "WAYLAND_DISPLAY": "wayland-0"}, {}):
+        assert silent_display(environment, "linux", str(folder)) is None
+    assert silent_display({"DISPLAY": ":7"}, "win32", str(folder)) is None
+
+
 def test_a_display_is_asked_for_only_where_qt_needs_one():
     from app.gui.launch import missing_display
 

@@ -40,6 +40,51 @@ def missing_display(environment=None, platform: str | None = None) -> str | None
             "(screenshots also work with QT_QPA_PLATFORM=offscreen)")
 
 
+X11_SOCKETS = "/tmp/.X11-unix"  # where an X server listens for display :N, as XN
+X11_TCP_PORT = 6000  # and on the network, display host:N at port 6000 + N
+ANSWER_S = 2.0  # how long a display's server is waited for
+
+
+def silent_display(environment=None, platform: str | None = None,
+                   sockets: str = X11_SOCKETS) -> str | None:
+    """Why the X server of DISPLAY does not answer, as one sentence, where Qt would open
+    its windows on it (QT_QPA_PLATFORM xcb, or unset without WAYLAND_DISPLAY); else None.
+    Qt's xcb plugin that cannot connect aborts the process with a core dump and a hint
+    about libxcb-cursor0 (DISPLAY=:99 and no server behind it), so this is asked first:
+    a connection to the server's socket (`sockets`/XN, or port 6000 + N of its host)."""
+    import os
+    import re
+
+    environment = os.environ if environment is None else environment
+    platform = sys.platform if platform is None else platform
+    chosen = environment.get("QT_QPA_PLATFORM", "")
+    display = environment.get("DISPLAY", "")
+    if (not platform.startswith("linux") or not display
+            or (chosen and not chosen.startswith("xcb"))
+            or (not chosen and environment.get("WAYLAND_DISPLAY"))):
+        return None
+    advice = ("start the application in a desktop session, or under xvfb-run (screenshots "
+              "also work with QT_QPA_PLATFORM=offscreen)")
+    named = re.fullmatch(r"(?P<host>[^:]*):(?P<number>\d+)(?:\.\d+)?", display)
+    if named is None:
+        return f"DISPLAY={display} names no display (as :0 or host:0 would): {advice}"
+    host, number = named["host"], int(named["number"])
+    if host in ("", "unix"):
+        said = f"{sockets}/X{number}"
+        for address in (said, "\0" + said):  # its file, or Linux's abstract name
+            with contextlib.suppress(OSError), socket.socket(socket.AF_UNIX) as probe:
+                probe.settimeout(ANSWER_S)
+                probe.connect(address)
+                return None
+    else:
+        said = f"{host} port {X11_TCP_PORT + number}"
+        with contextlib.suppress(OSError), socket.create_connection(
+                (host, X11_TCP_PORT + number), timeout=ANSWER_S):
+            return None
+    return (f"no X server answers on DISPLAY={display} (nothing listens at {said}): "
+            f"{advice}")
+
+
 def collected_in_the_gui_thread():
     """Python's garbage collected on a timer of the UI thread instead of wherever an
     allocation happens to trigger it: jobs run Python on worker threads, and a Qt object
@@ -104,7 +149,7 @@ def run_gui(screenshot_dir: str | None = None, simulated: bool = False,
     it stopped."""
     from core.errors import InputError
 
-    problem = missing_display()
+    problem = missing_display() or silent_display()
     if problem:
         raise InputError(problem)
     from app.gui import fonts, i18n
