@@ -201,6 +201,51 @@ def test_gui_without_a_display_says_what_it_needs_in_one_line(tmp_path):
     assert "xvfb-run" in done.stderr and "core dumped" not in done.stderr
 
 
+def test_gui_on_a_display_that_no_server_answers_says_so_in_one_line(tmp_path):
+    """Defect 17: DISPLAY=:99 with no X server behind it aborted `rotvis gui` (rc 134, a
+    core dump) with Qt's hint about xcb-cursor0; it says in one line that no server
+    answers on that display."""
+    import os
+    import shutil
+    from pathlib import Path
+
+    if Path("/tmp/.X11-unix/X99").exists():
+        pytest.skip("an X server may listen on :99 here")
+    environment = {k: v for k, v in os.environ.items()
+                   if k not in ("DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM")}
+    environment.update(HOME=str(tmp_path), DISPLAY=":99")
+    rotvis = shutil.which("rotvis", path=str(Path(sys.executable).parent))
+    command = [rotvis] if rotvis else [sys.executable, "-m", "app"]
+    done = subprocess.run([*command, "gui", "--sim"], env=environment, capture_output=True,
+                          text=True, timeout=60)
+    assert done.returncode in (1, 2) and done.stdout == ""
+    [line] = done.stderr.splitlines()
+    assert line.startswith("rotvis: error: no X server answers on DISPLAY=:99 "), line
+    assert "xcb-cursor" not in line and "xvfb-run" in line
+
+
+def test_a_display_is_asked_whether_its_server_answers_only_where_qt_uses_it(tmp_path):
+    import socket
+
+    from app.gui.launch import silent_display
+
+    folder = tmp_path / "x11"
+    folder.mkdir()
+    assert "DISPLAY=:7 " in silent_display({"DISPLAY": ":7"}, "linux", str(folder))
+    assert "DISPLAY=:7.0 " in silent_display({"DISPLAY": ":7.0", "QT_QPA_PLATFORM": "xcb"},
+                                             "linux", str(folder))
+    assert "names no display" in silent_display({"DISPLAY": "seven"}, "linux", str(folder))
+    with socket.socket(socket.AF_UNIX) as server:
+        server.bind(str(folder / "X7"))
+        server.listen()
+        assert silent_display({"DISPLAY": ":7"}, "linux", str(folder)) is None
+        assert silent_display({"DISPLAY": "unix:7.0"}, "linux", str(folder)) is None
+    for environment in ({"DISPLAY": ":7", "QT_QPA_PLATFORM": "offscreen"},
+                        {"DISPLAY": ":7", "WAYLAND_DISPLAY": "wayland-0"}, {}):
+        assert silent_display(environment, "linux", str(folder)) is None
+    assert silent_display({"DISPLAY": ":7"}, "win32", str(folder)) is None
+
+
 def test_a_display_is_asked_for_only_where_qt_needs_one():
     from app.gui.launch import missing_display
 
@@ -211,3 +256,30 @@ def test_a_display_is_asked_for_only_where_qt_needs_one():
     assert missing_display({"QT_QPA_PLATFORM": "xcb", "WAYLAND_DISPLAY": "w"}, "linux")
     assert missing_display({"QT_QPA_PLATFORM": "wayland"}, "linux")
     assert missing_display({}, "win32") is None
+
+
+def test_missing_images_are_named_when_no_image_gives_the_target(tmp_path, capsys,
+                                                                  monkeypatch):
+    """Defect 10: a manifest naming two files that are not there said only "the target was
+    found in none of its 2 images"; the one-line error names both, by their reason, and
+    several reasons are joined in that line."""
+    monkeypatch.chdir(tmp_path)  # images are named from the working folder
+    folder = tmp_path / "set"
+    frames = [{"image": f"img/{name}", "camera": "main", "target": "board",
+               "role": "intrinsics"} for name in ("a.png", "b.png")]
+    write_manifest(folder, {"board": LEFT}, frames)
+    out = tmp_path / "c.yaml"
+    code, _, err = _run(["batch", str(folder), "-o", str(out), "-q"], capsys)
+    assert code == 2 and not out.exists()
+    [line] = err.splitlines()
+    assert line.startswith("rotvis: error: camera main: none of its 2 images could be read: ")
+    assert "file not found (2: set/img/a.png, set/img/b.png)" in line
+    assert "check the target's type and grid" not in line
+    (folder / "img").mkdir()
+    (folder / "img" / "b.png").write_bytes(b"")
+    code, _, err = _run(["batch", str(folder), "-o", str(out), "-q"], capsys)
+    assert code == 2 and not out.exists()
+    [line] = err.splitlines()
+    assert line.startswith("rotvis: error: camera main: none of its 2 images could be read: ")
+    assert "file not found (1: set/img/a.png)" in line
+    assert "empty file (1: set/img/b.png)" in line
