@@ -305,7 +305,7 @@
     </message>
     <message>
         <source>Export results that are stale (their inputs changed since)</source>
-        <translation>导出已过期的结果（其输入在此后已改变）</translation>
+        <translation>导出已失效的结果（其输入在此后已改变）</translation>
     </message>
     <message>
         <source>Camera</source>
@@ -333,7 +333,7 @@
     </message>
     <message>
         <source>Stale, written as asked: {sections}.</source>
-        <translation>已过期，按要求写出：{sections}。</translation>
+        <translation>已失效，按要求写出：{sections}。</translation>
     </message>
     <message>
         <source>Export to</source>
@@ -1429,6 +1429,20 @@
 <context>
     <name>Results</name>
     <message>
+        <source>Results that will be stale</source>
+        <translation>将失效的结果</translation>
+    </message>
+    <message>
+        <source>This marks stale in calibration.yaml:
+{sections}
+
+They will have to be taken again. Go on?</source>
+        <translation>这会在 calibration.yaml 中将以下结果标记为已失效：
+{sections}
+
+它们需要重新获取。继续吗？</translation>
+    </message>
+    <message>
         <source>Not written: {reason}</source>
         <translation>未写入：{reason}</translation>
     </message>
@@ -1867,6 +1881,10 @@
         <translation>未导入：{reason}</translation>
     </message>
     <message>
+        <source>Not imported: calibration.yaml is left as it was.</source>
+        <translation>未导入：calibration.yaml 保持原样。</translation>
+    </message>
+    <message>
         <source>Taken: {manifest} (simulated; every result from it says so).</source>
         <translation>已拍摄：{manifest}（仿真数据；由其得出的每个结果都会注明）。</translation>
     </message>
@@ -2301,7 +2319,7 @@
     </message>
     <message>
         <source>{section} (stale: {because})</source>
-        <translation>{section}（已过期：{because}）</translation>
+        <translation>{section}（已失效：{because}）</translation>
     </message>
     <message>
         <source>it was computed from {what}</source>
@@ -2421,7 +2439,7 @@
     </message>
     <message>
         <source>{section}: stale since {since} ({because}); run the {step} step again, or give --allow-stale to use what is stale anyway</source>
-        <translation>{section}：自 {since} 起已过期（{because}）；请重新运行 {step} 步骤，或给出 --allow-stale 以仍然使用过期的结果</translation>
+        <translation>{section}：自 {since} 起已失效（{because}）；请重新运行 {step} 步骤，或给出 --allow-stale 以仍然使用已失效的结果</translation>
     </message>
     <message>
         <source>cannot be written ({reason})</source>
