@@ -61,7 +61,9 @@ def test_alignment_then_localization_refuses_stale_axes_until_taken_again(
     assert "marked stale" in result.alignment.item(result.alignment.count() - 1).text()
     offset.accept()
     stale = load_calibration(project / "calibration.yaml")
-    assert stale.turntable.is_stale and stale.offset.is_stale
+    assert stale.turntable.is_stale
+    # the offset of the camera's new place, from the loop's last sweep, checked by it
+    assert not stale.offset.is_stale and stale.offset.verification is not None
     assert "moved by the alignment" in stale.turntable.validity.stale_because
     assert "stale since" in window.results.toPlainText()  # the main window shows it
 
@@ -183,3 +185,27 @@ def test_a_figure_reads_the_same_in_the_wizard_the_window_and_the_report(
     assert f"<td>{distance}</td>" in report.read_text()
     written = yaml.safe_load((window.project / "calibration.yaml").read_text())["offset"]
     assert written["provenance"]["simulated"] is True
+
+
+def _measured(window, qtbot, twin_intrinsics):
+    """The offset wizard on its result page, the sweep taken and fitted."""
+    twin_intrinsics()
+    offset = window.open_offset()
+    return offset, _sweep(qtbot, offset)
+
+
+def _chain_row(window, key: str) -> str:
+    [row] = [i for i, s in enumerate(window.chain.steps) if s.key == key]
+    return window.chain.table.item(row, 1).text()
+
+
+def test_a_converged_alignment_shows_done_in_the_chain(window, qtbot, twin_intrinsics):
+    offset, result = _measured(window, qtbot, twin_intrinsics)
+    qtbot.mouseClick(result.align_button, QtCore.Qt.LeftButton)
+    qtbot.waitUntil(lambda: result.aligned is not None, timeout=180000)
+    assert result.aligned.converged
+    offset.accept()
+    written = load_calibration(window.project / "calibration.yaml")
+    assert written.offset.verification is not None and not written.offset.is_stale
+    assert _chain_row(window, "alignment") == "done (simulated)"
+

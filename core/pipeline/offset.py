@@ -97,13 +97,8 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
         result.warnings.append(_small_sweep(camera, target, sweep, chosen, noise_px))
     check = None
     if views["offset-verify"]:
-        made = verification(camera, target, views["offset-verify"], chosen.axis.direction)
-        remaining = made.remaining
-        check = OffsetCheck(made.frames, made.xyz_std_mm, made.centroid_mm,
-                            made.max_from_centroid_mm,
-                            None if remaining is None else remaining.distance_mm,
-                            None if remaining is None else remaining.distance_std_mm,
-                            None if remaining is None else remaining.move_camera_mm)
+        check = check_of(verification(camera, target, views["offset-verify"],
+                                      chosen.axis.direction))
     readings = [v.reading_deg for v in sweep]
     result.sections.append(OffsetSection(
         camera=names[0], figures=figures_of(chosen), method=chosen.method, methods=methods,
@@ -117,6 +112,37 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
         **context.stamp(inputs)))
     yield Progress("fitting the axis", 1, 1)
     return result
+
+
+def check_of(made) -> OffsetCheck:
+    """A `core.procedures.offset.Verification` as the section keeps it."""
+    remaining = made.remaining
+    return OffsetCheck(made.frames, made.xyz_std_mm, made.centroid_mm,
+                       made.max_from_centroid_mm,
+                       None if remaining is None else remaining.distance_mm,
+                       None if remaining is None else remaining.distance_std_mm,
+                       None if remaining is None else remaining.move_camera_mm)
+
+
+def aligned_offset(measured: OffsetSection, camera, target, result, by: str) -> OffsetSection:
+    """The offset where a converged alignment (`core.procedures.alignment.AlignmentResult`)
+    left the camera: its last sweep's fit, checked by the same sweep (the verification
+    the chain counts as the alignment done). `measured`: the offset the alignment started
+    from (its camera, its inputs, simulated or not); `camera`: the camera's model."""
+    from core.calibration.provenance import VALID, Provenance
+    from core.procedures.offset import verification
+
+    estimate, views = result.estimate, list(result.views)
+    readings = [v.reading_deg for v in views]
+    provenance = Provenance.new(by, simulated=measured.provenance.simulated,
+                                inputs=measured.provenance.inputs)
+    return OffsetSection(
+        camera=measured.camera, figures=figures_of(estimate), method=estimate.method,
+        methods={"joint": figures_of(estimate)},
+        per_frame_rms_px=dict(estimate.per_view_rms_px), frames_used=len(views),
+        sweep_deg=(min(readings), max(readings)),
+        verification=check_of(verification(camera, target, views, estimate.axis.direction)),
+        provenance=provenance, validity=VALID)
 
 
 def figures_of(estimate) -> OffsetFigures:

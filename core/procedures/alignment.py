@@ -28,11 +28,14 @@ from core.jobs import Job, Progress
 class AlignmentResult:
     """`converged` when the last measured distance is inside the tolerance; `log`: one
     entry per measurement (distance and its sigma, the move asked for, the stage's
-    positions before it)."""
+    positions before it); `estimate` and `views`: the last measurement's fit and frames
+    (`core.procedures.offset`'s), the camera where the loop left it."""
 
     converged: bool
     distance_mm: float
     log: list[dict] = field(default_factory=list)
+    estimate: object | None = None
+    views: tuple = ()
 
 
 def align(turntable, pan_axis: str, stage, stage_axes: dict[str, str], camera,
@@ -79,10 +82,10 @@ def align(turntable, pan_axis: str, stage, stage_axes: dict[str, str], camera,
                                               for c in "xyz" if c not in stage_axes}}
         log.append(entry)
         if estimate.distance_mm <= tolerance_mm:
-            return AlignmentResult(True, estimate.distance_mm, log)
+            return AlignmentResult(True, estimate.distance_mm, log, estimate, tuple(views))
         if step == max_steps:
             break
         for component, axis in stage_axes.items():
             here = stage.position(axis)
             stage.move_to(axis, here + signs[component] * move["xyz".index(component)])
-    return AlignmentResult(False, log[-1]["distance_mm"], log)
+    return AlignmentResult(False, log[-1]["distance_mm"], log, estimate, tuple(views))

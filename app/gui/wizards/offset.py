@@ -651,6 +651,28 @@ class ResultPage(QtWidgets.QWizardPage):
             distance_mm=result.distance_mm, moves=len(result.log) - 1))
         if len(result.log) > 1:  # the stage moved the camera
             self._camera_moved(moved_by_the_alignment(CAMERA))
+        if result.converged:  # the offset where it now stands, checked by the last sweep
+            self._commit_aligned(result)
+
+    def _commit_aligned(self, result) -> None:
+        """The converged loop's last sweep as the offset of the camera's new place, with
+        its verification: the chain's alignment done."""
+        from core.errors import RotvisError
+        from core.pipeline.offset import aligned_offset
+        from core.project import Project
+
+        project = Project(self.project)
+        try:
+            calibration = project.calibration()
+            measured = calibration.offset
+            model = calibration.cameras[CAMERA].model
+            section = aligned_offset(measured, model, self.wizard().page(0).target(), result,
+                                     RUN_OPTIONS.by)
+        except (RotvisError, KeyError, AttributeError) as exc:
+            self.wizard().log(self.tr("alignment: the move is not recorded: {reason}").format(
+                reason=error_sentence(exc) if isinstance(exc, RotvisError) else str(exc)))
+            return
+        commit_results(self.wizard(), project, [section], self.written, "offset")
 
     def _camera_moved(self, because: str) -> None:
         """The main camera moved (`because`: a reason of `core.project`'s): what depended on
