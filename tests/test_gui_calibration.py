@@ -209,3 +209,29 @@ def test_a_converged_alignment_shows_done_in_the_chain(window, qtbot, twin_intri
     assert written.offset.verification is not None and not written.offset.is_stale
     assert _chain_row(window, "alignment") == "done (simulated)"
 
+
+def test_a_stop_before_any_move_marks_nothing_moved(window, qtbot, twin_intrinsics):
+    offset, result = _measured(window, qtbot, twin_intrinsics)
+    stage = window.devices.stage
+    before = [stage.position(a) for a in ("x", "z")]
+    qtbot.mouseClick(result.align_button, QtCore.Qt.LeftButton)
+    from app.gui.wizards.offset import ALIGNMENT_SWEEP_DEG
+
+    # the first sweep's last frame: the stop comes as it is taken or fitted, before a move
+    last = len(ALIGNMENT_SWEEP_DEG) - 1
+    qtbot.waitUntil(lambda: result.progress.value() >= last, timeout=30000)
+    qtbot.wait(100)
+    qtbot.mouseClick(result.stop_button, QtCore.Qt.LeftButton)
+    qtbot.waitUntil(lambda: result.stop_button.isEnabled() is False
+                    and result.align_button.isEnabled(), timeout=30000)
+    assert [stage.position(a) for a in ("x", "z")] == before
+    written = load_calibration(window.project / "calibration.yaml")
+    assert not written.offset.is_stale
+    texts = [result.alignment.item(i).text() for i in range(result.alignment.count())]
+    assert not any("marked stale" in t for t in texts)
+    # a later alignment that succeeds replaces what the chain says
+    qtbot.mouseClick(result.align_button, QtCore.Qt.LeftButton)
+    qtbot.waitUntil(lambda: result.aligned is not None, timeout=180000)
+    offset.accept()
+    assert "stopped part way" not in window.chain.next_label.text()
+
