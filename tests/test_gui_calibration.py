@@ -235,3 +235,24 @@ def test_a_stop_before_any_move_marks_nothing_moved(window, qtbot, twin_intrinsi
     offset.accept()
     assert "stopped part way" not in window.chain.next_label.text()
 
+
+def test_stop_in_the_alignment_says_so_at_once_and_ends_quickly(window, qtbot,
+                                                                twin_intrinsics):
+    import time
+
+    offset, result = _measured(window, qtbot, twin_intrinsics)
+    qtbot.mouseClick(result.align_button, QtCore.Qt.LeftButton)
+    from app.gui.wizards.offset import ALIGNMENT_SWEEP_DEG
+
+    # the first sweep's last frame: the fit of the sweep follows
+    last = len(ALIGNMENT_SWEEP_DEG) - 1
+    qtbot.waitUntil(lambda: result.progress.value() >= last, timeout=30000)
+    qtbot.wait(50)
+    qtbot.mouseClick(result.stop_button, QtCore.Qt.LeftButton)
+    texts = [result.alignment.item(i).text() for i in range(result.alignment.count())]
+    assert "Stopping…" in texts
+    started = time.monotonic()
+    qtbot.waitUntil(lambda: result.align_button.isEnabled(), timeout=30000)
+    assert time.monotonic() - started < 1.5  # the issue asks for a second
+    offset.reject()
+

@@ -71,8 +71,12 @@ def align(turntable, pan_axis: str, stage, stage_axes: dict[str, str], camera,
         if len(views) < 3:
             raise DegenerateGeometry(f"step {step}: the target was found in {len(views)} of "
                                      f"{len(angles_deg)} frames; the fit needs 3")
-        estimate = joint_fit(model, target, views,
-                             start=coordinate_transformation(model, target, views))
+        done = (step + 1) * frames - 1
+        estimate = yield from _stoppable(
+            lambda views=views: joint_fit(model, target, views,
+                                          start=coordinate_transformation(model, target,
+                                                                          views)),
+            Progress("measuring the offset", done, total * frames))
         move = np.asarray(estimate.move_camera_mm, float)
         entry = {"step": step, "distance_mm": estimate.distance_mm,
                  "distance_std_mm": estimate.distance_std_mm,
@@ -85,7 +89,29 @@ def align(turntable, pan_axis: str, stage, stage_axes: dict[str, str], camera,
             return AlignmentResult(True, estimate.distance_mm, log, estimate, tuple(views))
         if step == max_steps:
             break
+        yield Progress("measuring the offset", done, total * frames)  # a stop: no move
         for component, axis in stage_axes.items():
             here = stage.position(axis)
             stage.move_to(axis, here + signs[component] * move["xyz".index(component)])
     return AlignmentResult(False, log[-1]["distance_mm"], log, estimate, tuple(views))
+
+
+POLL_S = 0.1  # how often a fit in progress lets the job be stopped (s)
+
+
+def _stoppable(compute, progress: Progress):
+    """`compute()` (a fit: it touches no device) in a thread of its own, the job yielding
+    `progress` every POLL_S meanwhile: a job stopped during it ends at once, the fit left
+    to finish unseen; a job returning what it returns."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    pool = ThreadPoolExecutor(1, thread_name_prefix="rotvis alignment fit")
+    try:
+        future = pool.submit(compute)
+        while True:
+            try:
+                return future.result(timeout=POLL_S)
+            except TimeoutError:
+                yield progress
+    finally:
+        pool.shutdown(wait=False)

@@ -619,6 +619,8 @@ class ResultPage(QtWidgets.QWizardPage):
         if self.worker is not None:
             self.worker.cancel()
         self.stop_button.setEnabled(False)
+        self.alignment.addItem(self.tr("Stopping…"))
+        self.progress.setFormat(self.tr("Stopping…"))
 
     def _show(self, log: list[dict]) -> None:
         """The loop's measurements so far (core.procedures.alignment's log), listed and plotted."""
