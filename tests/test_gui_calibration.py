@@ -256,3 +256,14 @@ def test_stop_in_the_alignment_says_so_at_once_and_ends_quickly(window, qtbot,
     assert time.monotonic() - started < 1.5  # the issue asks for a second
     offset.reject()
 
+
+def test_finish_and_back_are_disabled_while_the_alignment_runs(window, qtbot,
+                                                               twin_intrinsics):
+    from app.gui.qt import QtWidgets
+
+    offset, result = _measured(window, qtbot, twin_intrinsics)
+    qtbot.mouseClick(result.align_button, QtCore.Qt.LeftButton)
+    assert not offset.button(QtWidgets.QWizard.FinishButton).isEnabled()
+    assert not offset.button(QtWidgets.QWizard.BackButton).isEnabled()
+    qtbot.waitUntil(lambda: result.aligned is not None, timeout=180000)
+    assert offset.button(QtWidgets.QWizard.FinishButton).isEnabled()

@@ -439,6 +439,7 @@ class ResultPage(QtWidgets.QWizardPage):
         self.aligned = None  # the loop's AlignmentResult
         self.history: list[tuple[int, float, float]] = []  # step, distance, sigma (mm)
         self.verifications = 0
+        self._busy = False  # an alignment or a check runs
 
     def initializePage(self) -> None:
         from core.calibration.document import Calibration
@@ -598,16 +599,23 @@ class ResultPage(QtWidgets.QWizardPage):
         self.pool.start(self.worker)
 
     def _running(self, running: bool) -> None:
-        """While the rig moves, no second job: neither button, nor Back (a new sweep);
-        Stop and the progress instead. Starting one allows motion again after a Stop."""
+        """While the rig moves, no second job: neither button, nor Back (a new sweep), nor
+        Finish (it would close the wizard and stop the rig); Stop and the progress
+        instead. Starting one allows motion again after a Stop."""
         if running:
             self.devices.allow_motion()
+        self._busy = running
+        self.completeChanged.emit()  # no Finish while it runs (the wizard asks isComplete)
         self.align_button.setEnabled(not running)
         self.verify_button.setEnabled(not running)
         self.stop_button.setEnabled(running)
         self.progress.setVisible(running)
         self.progress.setValue(0)
         self.wizard().button(QtWidgets.QWizard.BackButton).setEnabled(not running)
+        self.wizard().button(QtWidgets.QWizard.FinishButton).setEnabled(not running)
+
+    def isComplete(self) -> bool:
+        return not self._busy
 
     def _progressed(self, stage: str, done: int, total: int) -> None:
         self.progress.setMaximum(max(total, 1))
