@@ -627,8 +627,9 @@ class ResultPage(QtWidgets.QWizardPage):
         if self.worker is not None:
             self.worker.cancel()
         self.stop_button.setEnabled(False)
-        self.alignment.addItem(self.tr("Stopping…"))
-        self.progress.setFormat(self.tr("Stopping…"))
+        stopping = QtCore.QCoreApplication.translate("JobPage", "Stopping…")  # its words
+        self.alignment.addItem(stopping)
+        self.progress.setFormat(stopping)
 
     def _show(self, log: list[dict]) -> None:
         """The loop's measurements so far (core.procedures.alignment's log), listed and plotted."""
