@@ -61,7 +61,9 @@ def test_alignment_then_localization_refuses_stale_axes_until_taken_again(
     assert "marked stale" in result.alignment.item(result.alignment.count() - 1).text()
     offset.accept()
     stale = load_calibration(project / "calibration.yaml")
-    assert stale.turntable.is_stale and stale.offset.is_stale
+    assert stale.turntable.is_stale
+    # the offset of the camera's new place, from the loop's last sweep, checked by it
+    assert not stale.offset.is_stale and stale.offset.verification is not None
     assert "moved by the alignment" in stale.turntable.validity.stale_because
     assert "stale since" in window.results.toPlainText()  # the main window shows it
 
@@ -297,3 +299,85 @@ def test_the_chains_next_intrinsics_open_on_the_camera_of_the_step(window, qtbot
     row = next(k for k, step in enumerate(chain.steps) if step.camera == "aux2")
     chain.table.cellDoubleClicked.emit(row, 0)  # a step of the table: its camera too
     assert {w.page(0).camera.currentText() for w in window.open_wizards} == {"aux1", "aux2"}
+
+
+def _measured(window, qtbot, twin_intrinsics):
+    """The offset wizard on its result page, the sweep taken and fitted."""
+    twin_intrinsics()
+    offset = window.open_offset()
+    return offset, _sweep(qtbot, offset)
+
+
+def _chain_row(window, key: str) -> str:
+    [row] = [i for i, s in enumerate(window.chain.steps) if s.key == key]
+    return window.chain.table.item(row, 1).text()
+
+
+def test_a_converged_alignment_shows_done_in_the_chain(window, qtbot, twin_intrinsics):
+    offset, result = _measured(window, qtbot, twin_intrinsics)
+    qtbot.mouseClick(result.align_button, QtCore.Qt.LeftButton)
+    qtbot.waitUntil(lambda: result.aligned is not None, timeout=180000)
+    assert result.aligned.converged
+    offset.accept()
+    written = load_calibration(window.project / "calibration.yaml")
+    assert written.offset.verification is not None and not written.offset.is_stale
+    assert _chain_row(window, "alignment") == "done (simulated)"
+
+
+def test_a_stop_before_any_move_marks_nothing_moved(window, qtbot, twin_intrinsics):
+    offset, result = _measured(window, qtbot, twin_intrinsics)
+    stage = window.devices.stage
+    before = [stage.position(a) for a in ("x", "z")]
+    qtbot.mouseClick(result.align_button, QtCore.Qt.LeftButton)
+    from app.gui.wizards.offset import ALIGNMENT_SWEEP_DEG
+
+    # the first sweep's last frame: the stop comes as it is taken or fitted, before a move
+    last = len(ALIGNMENT_SWEEP_DEG) - 1
+    qtbot.waitUntil(lambda: result.progress.value() >= last, timeout=30000)
+    qtbot.wait(100)
+    qtbot.mouseClick(result.stop_button, QtCore.Qt.LeftButton)
+    qtbot.waitUntil(lambda: result.stop_button.isEnabled() is False
+                    and result.align_button.isEnabled(), timeout=30000)
+    assert [stage.position(a) for a in ("x", "z")] == before
+    written = load_calibration(window.project / "calibration.yaml")
+    assert not written.offset.is_stale
+    texts = [result.alignment.item(i).text() for i in range(result.alignment.count())]
+    assert not any("marked stale" in t for t in texts)
+    # a later alignment that succeeds replaces what the chain says
+    qtbot.mouseClick(result.align_button, QtCore.Qt.LeftButton)
+    qtbot.waitUntil(lambda: result.aligned is not None, timeout=180000)
+    offset.accept()
+    assert "stopped part way" not in window.chain.next_label.text()
+
+
+def test_stop_in_the_alignment_says_so_at_once_and_ends_quickly(window, qtbot,
+                                                                twin_intrinsics):
+    import time
+
+    offset, result = _measured(window, qtbot, twin_intrinsics)
+    qtbot.mouseClick(result.align_button, QtCore.Qt.LeftButton)
+    from app.gui.wizards.offset import ALIGNMENT_SWEEP_DEG
+
+    # the first sweep's last frame: the fit of the sweep follows
+    last = len(ALIGNMENT_SWEEP_DEG) - 1
+    qtbot.waitUntil(lambda: result.progress.value() >= last, timeout=30000)
+    qtbot.wait(50)
+    qtbot.mouseClick(result.stop_button, QtCore.Qt.LeftButton)
+    texts = [result.alignment.item(i).text() for i in range(result.alignment.count())]
+    assert "Stopping…" in texts
+    started = time.monotonic()
+    qtbot.waitUntil(lambda: result.align_button.isEnabled(), timeout=30000)
+    assert time.monotonic() - started < 1.0  # the issue asks for a second (0.35 s seen)
+    offset.reject()
+
+
+def test_finish_and_back_are_disabled_while_the_alignment_runs(window, qtbot,
+                                                               twin_intrinsics):
+    from app.gui.qt import QtWidgets
+
+    offset, result = _measured(window, qtbot, twin_intrinsics)
+    qtbot.mouseClick(result.align_button, QtCore.Qt.LeftButton)
+    assert not offset.button(QtWidgets.QWizard.FinishButton).isEnabled()
+    assert not offset.button(QtWidgets.QWizard.BackButton).isEnabled()
+    qtbot.waitUntil(lambda: result.aligned is not None, timeout=180000)
+    assert offset.button(QtWidgets.QWizard.FinishButton).isEnabled()

@@ -439,6 +439,7 @@ class ResultPage(QtWidgets.QWizardPage):
         self.aligned = None  # the loop's AlignmentResult
         self.history: list[tuple[int, float, float]] = []  # step, distance, sigma (mm)
         self.verifications = 0
+        self._busy = False  # an alignment or a check runs
 
     def initializePage(self) -> None:
         from core.calibration.document import Calibration
@@ -598,16 +599,23 @@ class ResultPage(QtWidgets.QWizardPage):
         self.pool.start(self.worker)
 
     def _running(self, running: bool) -> None:
-        """While the rig moves, no second job: neither button, nor Back (a new sweep);
-        Stop and the progress instead. Starting one allows motion again after a Stop."""
+        """While the rig moves, no second job: neither button, nor Back (a new sweep), nor
+        Finish (it would close the wizard and stop the rig); Stop and the progress
+        instead. Starting one allows motion again after a Stop."""
         if running:
             self.devices.allow_motion()
+        self._busy = running
+        self.completeChanged.emit()  # no Finish while it runs (the wizard asks isComplete)
         self.align_button.setEnabled(not running)
         self.verify_button.setEnabled(not running)
         self.stop_button.setEnabled(running)
         self.progress.setVisible(running)
         self.progress.setValue(0)
         self.wizard().button(QtWidgets.QWizard.BackButton).setEnabled(not running)
+        self.wizard().button(QtWidgets.QWizard.FinishButton).setEnabled(not running)
+
+    def isComplete(self) -> bool:
+        return not self._busy
 
     def _progressed(self, stage: str, done: int, total: int) -> None:
         self.progress.setMaximum(max(total, 1))
@@ -619,6 +627,9 @@ class ResultPage(QtWidgets.QWizardPage):
         if self.worker is not None:
             self.worker.cancel()
         self.stop_button.setEnabled(False)
+        stopping = QtCore.QCoreApplication.translate("JobPage", "Stopping…")  # its words
+        self.alignment.addItem(stopping)
+        self.progress.setFormat(stopping)
 
     def _show(self, log: list[dict]) -> None:
         """The loop's measurements so far (core.procedures.alignment's log), listed and plotted."""
@@ -651,6 +662,28 @@ class ResultPage(QtWidgets.QWizardPage):
             distance_mm=result.distance_mm, moves=len(result.log) - 1))
         if len(result.log) > 1:  # the stage moved the camera
             self._camera_moved(moved_by_the_alignment(CAMERA))
+        if result.converged:  # the offset where it now stands, checked by the last sweep
+            self._commit_aligned(result)
+
+    def _commit_aligned(self, result) -> None:
+        """The converged loop's last sweep as the offset of the camera's new place, with
+        its verification: the chain's alignment done."""
+        from core.errors import RotvisError
+        from core.pipeline.offset import aligned_offset
+        from core.project import Project
+
+        project = Project(self.project)
+        try:
+            calibration = project.calibration()
+            measured = calibration.offset
+            model = calibration.cameras[CAMERA].model
+            section = aligned_offset(measured, model, self.wizard().page(0).target(), result,
+                                     RUN_OPTIONS.by)
+        except (RotvisError, KeyError, AttributeError) as exc:
+            self.wizard().log(self.tr("alignment: the move is not recorded: {reason}").format(
+                reason=error_sentence(exc) if isinstance(exc, RotvisError) else str(exc)))
+            return
+        commit_results(self.wizard(), project, [section], self.written, "offset")
 
     def _camera_moved(self, because: str) -> None:
         """The main camera moved (`because`: a reason of `core.project`'s): what depended on
@@ -672,16 +705,31 @@ class ResultPage(QtWidgets.QWizardPage):
         self.wizard().log(warning)
         self.wizard().written.emit(str(self.project / "calibration.yaml"))
 
+    def _stage_moved(self, log: list[dict]) -> bool:
+        """Whether the loop moved the stage: a second measurement follows a move, and
+        else the stage stands elsewhere than at the first (a stop before any move, or in
+        the first one's fit, leaves it where it was)."""
+        if not log:
+            return False
+        if len(log) > 1:
+            return True
+        stage, axes = self.devices.stage, self.devices.stage_axes
+        try:
+            return any(abs(stage.position(axes[c]) - at) > 1e-6
+                       for c, at in log[0]["stage_mm"].items())
+        except Exception:  # the stage does not answer: it may have moved, say so
+            return True
+
     def _failed(self, sentence: str) -> None:
-        moved = self.motorized and bool(self._log)
+        moved = self.motorized and self._stage_moved(self._log)
         if self.motorized and self._log:
             self._show(self._log)  # what was measured before the failure
         self._running(False)
         self.alignment.addItem(sentence)
         self.wizard().log(self.tr("alignment: {sentence}").format(sentence=sentence))
-        if moved:  # a move follows every measurement that is not yet inside the tolerance
+        if moved:
             self._camera_moved(moved_by_the_alignment(CAMERA, stopped=True))
-            self._log = []
+        self._log = []
 
     # --- manual: moved by hand, then verified ------------------------------------------
 
