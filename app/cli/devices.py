@@ -229,7 +229,7 @@ def _align(args, progress) -> dict:
     from core.files import check_writable, dump_yaml, write_atomically
     from core.formats.given import is_imported, read_given_calibration
     from core.jobs import run_job
-    from core.procedures.alignment import align
+    from core.procedures.alignment import align, stage_moved
     from core.project import CalibrationFile, moved_by_the_alignment
     from devices.registry import SequenceCameras, open_controller
 
@@ -266,9 +266,7 @@ def _align(args, progress) -> dict:
         if log:  # every measurement made, also when a device failed half way
             write_atomically(log_path, dump_yaml({"rotvis_alignment_log": 1,
                                                   "measurements": log}))
-            # a move follows every measurement but one inside the tolerance or the last
-            moved = len(log) > 1 or log[-1]["distance_mm"] > plan.tolerance_mm
-            if moved and calibration is not None:
+            if stage_moved(log, stage, stage_spec["axes"]) and calibration is not None:
                 calibration.record_camera_moved(plan.camera,
                                                 moved_by_the_alignment(plan.camera))
         for device in (cameras, stage, turntable):

@@ -99,6 +99,22 @@ def align(turntable, pan_axis: str, stage, stage_axes: dict[str, str], camera,
 POLL_S = 0.1  # how often a fit in progress lets the job be stopped (s)
 
 
+def stage_moved(log: list[dict], stage, stage_axes: dict[str, str]) -> bool:
+    """Whether an alignment that ended with `log` (`align`'s, as far as it got) moved the
+    stage: a second measurement follows a move; with one, the stage stands elsewhere than
+    at it (a stop before any move, or in the first measurement's fit, leaves it where it
+    was). A stage that does not answer may have moved: True."""
+    if not log:
+        return False
+    if len(log) > 1:
+        return True
+    try:
+        return any(abs(stage.position(stage_axes[c]) - at) > 1e-6
+                   for c, at in log[0]["stage_mm"].items())
+    except Exception:  # DeviceError, or a controller gone half way: it may have moved
+        return True
+
+
 def _stoppable(compute, progress: Progress):
     """`compute()` (a fit: it touches no device) in a thread of its own, the job yielding
     `progress` every POLL_S meanwhile: a job stopped during it ends at once, the fit left

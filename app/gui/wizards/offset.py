@@ -39,6 +39,7 @@ from app.gui.wizards.base import RigWizard
 from app.gui.wizards.job_page import JobPage, progress_text
 from app.gui.worker import JobWorker
 from core.pipeline.context import RunOptions
+from core.procedures.alignment import stage_moved
 from core.project import moved_by_hand, moved_by_the_alignment
 
 BOARD = "wall"  # the twin's static board before the main camera
@@ -705,23 +706,9 @@ class ResultPage(QtWidgets.QWizardPage):
         self.wizard().log(warning)
         self.wizard().written.emit(str(self.project / "calibration.yaml"))
 
-    def _stage_moved(self, log: list[dict]) -> bool:
-        """Whether the loop moved the stage: a second measurement follows a move, and
-        else the stage stands elsewhere than at the first (a stop before any move, or in
-        the first one's fit, leaves it where it was)."""
-        if not log:
-            return False
-        if len(log) > 1:
-            return True
-        stage, axes = self.devices.stage, self.devices.stage_axes
-        try:
-            return any(abs(stage.position(axes[c]) - at) > 1e-6
-                       for c, at in log[0]["stage_mm"].items())
-        except Exception:  # the stage does not answer: it may have moved, say so
-            return True
-
     def _failed(self, sentence: str) -> None:
-        moved = self.motorized and self._stage_moved(self._log)
+        moved = self.motorized and stage_moved(self._log, self.devices.stage,
+                                               self.devices.stage_axes)
         if self.motorized and self._log:
             self._show(self._log)  # what was measured before the failure
         self._running(False)
