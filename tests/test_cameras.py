@@ -50,3 +50,15 @@ def test_the_twin_camera_follows_the_turntable():
     assert camera.grab().image.mean() > after.mean()
     with pytest.raises(DeviceError, match="no gain"):
         camera.set_gain(2.0)
+
+
+def test_every_camera_that_can_be_triggered_can_be_collected_from():
+    """`take_shot` triggers each camera that has `trigger()`, then calls its `collect()`:
+    every backend that can be triggered has both, beside `grab()`."""
+    from devices.cameras.emulated_pylon import TwinFedPylonCamera
+    from devices.cameras.genicam import GenicamCamera
+    from devices.cameras.pylon import PylonCamera
+
+    for backend in (PylonCamera, TwinFedPylonCamera, GenicamCamera):
+        assert callable(getattr(backend, "collect", None)), backend.__name__
+        assert callable(getattr(backend, "grab", None)), backend.__name__

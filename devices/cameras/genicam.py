@@ -306,8 +306,18 @@ class GenicamCamera:
                               str(error)) from error
 
     def grab(self) -> Grab:
-        if self.trigger_mode == "free-run":
+        """A frame taken now: triggered by software where the camera is (`trigger`), the
+        next one otherwise (free run: the frames already waiting dropped first; a line:
+        the line's next)."""
+        if self.trigger_mode == "software":
+            self.trigger()
+        elif self.trigger_mode == "free-run":
             self._drop_waiting()
+        return self.collect()
+
+    def collect(self) -> Grab:
+        """The next frame to come (`take_shot` calls it after `trigger`); MissedFrame when
+        none comes within the timeout or it comes incomplete."""
         incomplete = []
         events = self._acquirer.Events.INCOMPLETE_BUFFER
         self._acquirer.add_callback(events, _Count(incomplete))
