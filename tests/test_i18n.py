@@ -427,3 +427,53 @@ def test_why_a_result_is_stale_reads_in_chinese_from_the_file(qapp, tmp_path):
     from core.messages import sentence_from_document
 
     assert sentence_from_document(written["stale_because_says"], "as written") == "as written"
+
+
+def test_a_stale_project_reads_in_chinese_in_the_chain_and_the_export(chinese, qtbot,
+                                                                     tmp_path):
+    """The main camera moved: the chain's next step gives the reason in Chinese, and the
+    export's refusal names the wizard and the dialog's own box, not the command line's
+    step and option (--allow-stale)."""
+    import re
+
+    from app.gui.chain_view import ChainView
+    from app.gui.export_dialog import ExportDialog
+    from core.calibration.document import save_calibration
+    from core.project import CalibrationFile, moved_as_said
+    from core.twin.projected import projected_set
+
+    path = tmp_path / "calibration.yaml"
+    save_calibration(path, projected_set("full", 0).truth)
+    written = CalibrationFile(path).record_camera_moved("main", moved_as_said("main"))
+    chain = ChainView(None)
+    qtbot.addWidget(chain)
+    chain.show_chain(written.calibration, ["main"])
+    said = chain.next_label.text()
+    assert said.startswith("下一步：重新进行主相机配准") and "相机已在其位移台上移动" in said
+    assert set(re.findall(r"[A-Za-z]{3,}", said)) == {"main"}
+    dialog = ExportDialog(path)
+    qtbot.addWidget(dialog)
+    dialog.format.setCurrentIndex(dialog.format.findData("urdf"))
+    assert not dialog.export()
+    refusal = dialog.status.text()
+    assert "辅助相机与转轴" in refusal and f"“{dialog.allow_stale.text()}”" in refusal
+    assert set(re.findall(r"[A-Za-z]{3,}", refusal)) == {"main"}
+
+
+def test_why_rotvis_moved_made_a_result_stale_reads_in_chinese(qapp, tmp_path, capsys):
+    """`rotvis moved` without --because writes its reason with its template, so that the
+    application reads it in Chinese (the operator's own words stay as they are)."""
+    from app.cli.main import main
+    from core.calibration.document import load_calibration, save_calibration
+    from core.twin.projected import projected_set
+
+    path = tmp_path / "calibration.yaml"
+    save_calibration(path, projected_set("full", 0).truth)
+    assert main(["moved", str(path)]) == 0
+    because = load_calibration(path).turntable.validity.stale_because
+    assert because.startswith("the main camera was moved on its stage, as the operator said")
+    try:
+        i18n.install_translators("zh_CN")
+        assert i18n.translated(because).startswith("操作员在 20")
+    finally:
+        i18n.remove_translators()

@@ -514,11 +514,9 @@ def _reference_summary(rows) -> list[str]:
 
 def _cmd_moved(args, progress) -> dict:
     """`rotvis moved`: a camera moved on its stage; what depends on its place is stale."""
-    from core.calibration.provenance import now_utc
-    from core.project import CalibrationFile
+    from core.project import CalibrationFile, moved_as_said
 
-    because = (args.because.strip() or
-               f"the {args.camera} camera was moved (rotvis moved, {now_utc()})")
+    because = args.because.strip() or moved_as_said(args.camera)
     written = CalibrationFile(args.calibration).record_camera_moved(args.camera, because)
     stale = [s.label for s in written.calibration.sections() if s.is_stale]
     return {"output": str(written.path), "stale": stale,

@@ -5,6 +5,7 @@ wizard of the first step the chain still needs."""
 
 from __future__ import annotations
 
+from app.gui.i18n import translated
 from app.gui.qt import QtCore, QtGui, QtWidgets
 from core.reporting.chain import DONE, NOT_DONE, SIMULATED, STALE, calibration_chain, next_step
 
@@ -109,7 +110,7 @@ class ChainView(QtWidgets.QGroupBox):
             tip = step_needs(step)
             if step.state == STALE:
                 tip += "\n" + translate("ChainView", "Stale since {since}: {because}").format(
-                    since=step.since or "?", because=step.because)
+                    since=step.since or "?", because=translated(step.because))
             for item in (title, state):
                 item.setToolTip(tip)
             self.table.setItem(row, 0, title)
@@ -125,7 +126,7 @@ class ChainView(QtWidgets.QGroupBox):
             verb = (translate("ChainView", "Next: take {step} again ({because}).")
                     if self.next.state == STALE else translate("ChainView", "Next: {step}."))
             self.next_label.setText(verb.format(step=step_title(self.next),
-                                                because=self.next.because))
+                                                because=translated(self.next.because)))
         self.next_button.setVisible(self.next is not None)
         if self.next is not None:
             self.next_button.setText(translate("ChainView", "Open {wizard}…").format(

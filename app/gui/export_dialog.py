@@ -11,7 +11,7 @@ from pathlib import Path
 
 from app.gui.i18n import error_sentence, translated
 from app.gui.qt import QtCore, QtWidgets
-from app.gui.widgets import breakable_path
+from app.gui.widgets import breakable_path, stale_sentence
 
 
 @dataclass(frozen=True)
@@ -144,7 +144,7 @@ class ExportDialog(QtWidgets.QDialog):
     def export(self) -> bool:
         """Write the file (or the folder's files); the outcome as one sentence in the
         dialog."""
-        from core.errors import RotvisError
+        from core.errors import RotvisError, StaleInput
         from core.formats.export import ALL_CAMERAS
         from core.pipeline.exporting import export_checked
 
@@ -157,6 +157,9 @@ class ExportDialog(QtWidgets.QDialog):
             written, stale = export_checked(self.calibration, choice.fmt, self.path.text(),
                                             camera, where=str(self.calibration_file),
                                             allow_stale=self.allow_stale.isChecked())
+        except StaleInput as exc:  # the box that exports it anyway, not --allow-stale
+            self._say(stale_sentence(exc, box=self.allow_stale.text()))
+            return False
         except RotvisError as exc:
             self._say(error_sentence(exc))
             return False

@@ -199,15 +199,22 @@ STEP_WIZARDS = {"intrinsics": QtCore.QT_TRANSLATE_NOOP("Wizards", "Camera intrin
                                                      "Omnidirectional localization")}
 
 
-def stale_sentence(error) -> str:
+def stale_sentence(error, box: str | None = None) -> str:
     """A `core.errors.StaleInput` as the application says it: what is stale, since when,
-    why, and which wizard computes it again."""
+    why, and which wizard computes it again; `box` names the check box that uses what is
+    stale anyway, where the window has one (the command line's --allow-stale)."""
     translate = QtCore.QCoreApplication.translate
-    return translate("Results", "{what} cannot be used: stale since {since} ({because}). "
-                     "Take them again with the wizard {wizard}.").format(
-        what=error.label[0].upper() + error.label[1:], since=error.since,
-        because=error.because,
-        wizard=translate("Wizards", STEP_WIZARDS.get(error.step, error.step)))
+    what = translated(error.label)
+    wizard = translate("Wizards", STEP_WIZARDS.get(error.step, error.step))
+    if box is None:
+        template = translate("Results", "{what} cannot be used: stale since {since} "
+                             "({because}). Take them again with the wizard {wizard}.")
+    else:
+        template = translate("Results", "{what} cannot be used: stale since {since} "
+                             "({because}). Take them again with the wizard {wizard}, or tick "
+                             "“{box}” to use them anyway.")
+    return template.format(what=what[:1].upper() + what[1:], since=error.since,
+                           because=translated(error.because), wizard=wizard, box=box)
 
 
 class CameraViews(QtWidgets.QHBoxLayout):

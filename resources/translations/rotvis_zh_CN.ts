@@ -1478,6 +1478,10 @@ They will have to be taken again. Go on?</source>
         <source>{what} cannot be used: stale since {since} ({because}). Take them again with the wizard {wizard}.</source>
         <translation>{what}不能使用：自 {since} 起已失效（{because}）。请用向导“{wizard}”重新标定。</translation>
     </message>
+    <message>
+        <source>{what} cannot be used: stale since {since} ({because}). Take them again with the wizard {wizard}, or tick “{box}” to use them anyway.</source>
+        <translation>{what}不能使用：自 {since} 起已失效（{because}）。请用向导“{wizard}”重新标定，或勾选“{box}”以仍然使用它们。</translation>
+    </message>
 </context>
 <context>
     <name>ResultsPage</name>
