@@ -298,7 +298,7 @@ def test_a_job_page_reads_next_not_commit(window):
 
 def test_a_cores_error_reaches_the_window_in_its_language(qtbot):
     """A job's failure is shown through app.gui.worker in the installed language, its
-    parameters put back."""
+    parameters put back, in the application's words (its wizard, not --calib)."""
     from app.gui import i18n
     from app.gui.worker import JobWorker
     from core.errors import InputError
@@ -315,7 +315,7 @@ def test_a_cores_error_reaches_the_window_in_its_language(qtbot):
         worker = JobWorker(job)
         with qtbot.waitSignal(worker.signals.failed, timeout=10000) as failed:
             pool.start(worker)
-        assert failed.args == ["相机 aux3 没有内参：请提供内参帧或先前的标定（--calib）"]
+        assert failed.args == ["没有相机 aux3 的内参：请先用向导“相机内参”标定"]
     finally:
         pool.waitForDone(5000)
         i18n.remove_translators()

@@ -477,3 +477,40 @@ def test_why_rotvis_moved_made_a_result_stale_reads_in_chinese(qapp, tmp_path, c
         assert i18n.translated(because).startswith("操作员在 20")
     finally:
         i18n.remove_translators()
+
+
+COMMAND_LINE_WORDS = re.compile(r" --[a-z]|\(rotvis [a-z]+|\bthe [a-z]+ step (first|again)")
+
+
+def test_cores_sentences_that_name_the_command_line_have_the_applications_words():
+    """Every template of core's that tells the operator of an option, a command or a step
+    as the command line calls it has the application's words, with no placeholder of its
+    own, and those name no option."""
+    from app.gui.application_words import APPLICATION_WORDS
+    from app.gui.core_catalog import core_templates
+
+    templates = core_templates()
+    naming = {t for t in templates if COMMAND_LINE_WORDS.search(t)}
+    assert naming and naming <= set(APPLICATION_WORDS), sorted(naming - set(APPLICATION_WORDS))
+    assert set(APPLICATION_WORDS) <= set(templates)  # none left of a sentence gone
+    for template, words in APPLICATION_WORDS.items():
+        assert _placeholders(words) <= _placeholders(template), words
+        assert not COMMAND_LINE_WORDS.search(words), words
+
+
+@pytest.mark.parametrize("language", ["en", "zh_CN"])
+def test_the_application_names_its_wizard_where_the_command_line_names_an_option(
+        qapp, language):
+    from core.errors import InputError
+    from core.messages import say
+
+    error = InputError(say("no intrinsics for camera {camera}: give intrinsics frames or an "
+                           "earlier calibration (--calib)", camera="aux2"), "imageset.yaml")
+    assert "--calib" in str(error)  # the command line's words stay
+    try:
+        i18n.install_translators(language)
+        said = i18n.error_sentence(error)
+    finally:
+        i18n.remove_translators()
+    assert "--calib" not in said and said.startswith("imageset.yaml: ")
+    assert ("Camera intrinsics" if language == "en" else "相机内参") in said

@@ -112,14 +112,20 @@ def remove_translators(app: QtCore.QCoreApplication | None = None) -> None:
 
 def translated(text: str) -> str:
     """A sentence of core's (`core.messages.say`) in the installed language: its template
-    translated, its parameters put back (each translated in turn); any other text, and a
-    translation that lost a placeholder, as it is in English."""
+    translated (in the application's words where core's name the command line:
+    `app.gui.application_words`), its parameters put back (each translated in turn); any
+    other text, and a translation that lost a placeholder, as it is in English."""
+    from app.gui.application_words import APPLICATION_WORDS
     from core.messages import Text
 
     if not isinstance(text, Text):
         return text
     params = {k: translated(v) if isinstance(v, Text) else v for k, v in text.params.items()}
-    template = QtCore.QCoreApplication.translate("core", text.template)
+    if text.template in APPLICATION_WORDS:  # the command line's words: the window's own
+        template = QtCore.QCoreApplication.translate("Application",
+                                                     APPLICATION_WORDS[text.template])
+    else:
+        template = QtCore.QCoreApplication.translate("core", text.template)
     try:
         return template.format(**params)
     except (KeyError, IndexError, ValueError):

@@ -2,6 +2,49 @@
 <!DOCTYPE TS>
 <TS version="2.1" language="zh_CN" sourcelanguage="en">
 <context>
+    <name>Application</name>
+    <message>
+        <source>the calibration has no turntable axes: take them first with the wizard Auxiliary cameras and axes</source>
+        <translation>标定中没有转轴：请先用向导“辅助相机与转轴”标定</translation>
+    </message>
+    <message>
+        <source>{section}: stale since {since} ({because}); take it again with its wizard</source>
+        <translation>{section}：自 {since} 起已失效（{because}）；请用其向导重新标定</translation>
+    </message>
+    <message>
+        <source>the {format} format holds the whole rig: it takes no camera</source>
+        <translation>{format} 格式包含整个装置：不针对单台相机</translation>
+    </message>
+    <message>
+        <source>camera {camera}: its intrinsics are for {expected} px images, its images here are {size} px: intrinsics of another camera or resolution? (calibrate it on these images with the wizard Camera intrinsics)</source>
+        <translation>相机 {camera}：其内参对应 {expected} px 的图像，而此处的图像为 {size} px：是其他相机或其他分辨率的内参吗？（请用向导“相机内参”在这些图像上标定）</translation>
+    </message>
+    <message>
+        <source>{name} is outside the set&apos;s folder{more}: rotvis reads only the set&apos;s own files (copy them into the set&apos;s folder)</source>
+        <translation>{name} 在图像集文件夹之外{more}：rotvis 只读取图像集自己的文件（请将它们复制到图像集文件夹中）</translation>
+    </message>
+    <message>
+        <source>camera {camera} has no pose in {reference}: take the rig shots with the wizard Auxiliary cameras and axes</source>
+        <translation>相机 {camera} 在 {reference} 中没有位姿：请用向导“辅助相机与转轴”拍摄相机组图像</translation>
+    </message>
+    <message>
+        <source>{count} file(s) outside the set&apos;s folder were read: {files}</source>
+        <translation>读取了图像集文件夹之外的 {count} 个文件：{files}</translation>
+    </message>
+    <message>
+        <source>no intrinsics for camera {camera}: calibration.yaml has those of {cameras} only; calibrate {camera} first with the wizard Camera intrinsics</source>
+        <translation>没有相机 {camera} 的内参：calibration.yaml 只有 {cameras} 的内参；请先用向导“相机内参”标定 {camera}</translation>
+    </message>
+    <message>
+        <source>no intrinsics for camera {camera}: calibrate it first with the wizard Camera intrinsics</source>
+        <translation>没有相机 {camera} 的内参：请先用向导“相机内参”标定</translation>
+    </message>
+    <message>
+        <source>the sweep covers only {low:g} to {high:g} deg: the distance is uncertain to ±{std_mm:.2f} mm; {wider_low:g} to {wider_high:g} deg in steps of {step:g} would give ±{better_mm:.3f} mm if the board stays in view (the offset wizard&apos;s planner)</source>
+        <translation>扫描仅覆盖 {low:g} 到 {high:g}°：距离的不确定度为 ±{std_mm:.2f} mm；若标定板始终在视野内，{wider_low:g} 到 {wider_high:g}°、步长 {step:g}° 的扫描可达 ±{better_mm:.3f} mm（见光心偏距向导的规划器）</translation>
+    </message>
+</context>
+<context>
     <name>AxesWizard</name>
     <message>
         <source>Auxiliary cameras and axes</source>
