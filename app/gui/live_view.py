@@ -66,7 +66,8 @@ class LiveFeed(QtCore.QThread):
                 return
             except Exception as exc:  # a defect: one sentence on screen, the trace logged
                 LOG.error("live view:\n%s", traceback.format_exc())
-                self.failed.emit(f"The live view stopped ({exc}); the log has the details.")
+                self.failed.emit(self.tr("The live view stopped ({error}); the log has the "
+                                         "details.").format(error=exc))
                 return
             with self._lock:
                 fresh = self._latest is None

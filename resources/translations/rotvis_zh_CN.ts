@@ -705,6 +705,13 @@
     </message>
 </context>
 <context>
+    <name>LiveFeed</name>
+    <message>
+        <source>The live view stopped ({error}); the log has the details.</source>
+        <translation>实时画面已停止（{error}）；详情见日志。</translation>
+    </message>
+</context>
+<context>
     <name>LivePage</name>
     <message>
         <source>Show the board to the camera</source>
