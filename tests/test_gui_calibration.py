@@ -381,3 +381,28 @@ def test_finish_and_back_are_disabled_while_the_alignment_runs(window, qtbot,
     assert not offset.button(QtWidgets.QWizard.BackButton).isEnabled()
     qtbot.waitUntil(lambda: result.aligned is not None, timeout=180000)
     assert offset.button(QtWidgets.QWizard.FinishButton).isEnabled()
+
+
+def test_an_alignment_whose_offset_is_gone_from_the_file_says_what_is_not_written(
+        window, qtbot, twin_intrinsics, caplog):
+    """calibration.yaml lost the offset while the alignment ran: the log says that the
+    offset where the alignment left the camera could not be written, and why (not that
+    the move was not recorded), and nothing is written in its place."""
+    import logging
+
+    import yaml
+
+    offset, result = _measured(window, qtbot, twin_intrinsics)
+    path = window.project / "calibration.yaml"
+    written = yaml.safe_load(path.read_text())
+    qtbot.mouseClick(result.align_button, QtCore.Qt.LeftButton)
+    del written["offset"]
+    path.write_text(yaml.safe_dump(written))
+    with caplog.at_level(logging.INFO, logger="rotvis"):
+        qtbot.waitUntil(lambda: result.aligned is not None, timeout=180000)
+    offset.accept()
+    said = [r.getMessage() for r in caplog.records]
+    assert ("alignment: the offset where it left the camera is not written: calibration.yaml "
+            "no longer holds the main camera's intrinsics and offset") in said
+    assert not any("the move is not recorded" in line for line in said)
+    assert "offset" not in yaml.safe_load(path.read_text())

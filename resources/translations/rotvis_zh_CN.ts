@@ -1452,6 +1452,14 @@
         <translation>对准：移动 {moves} 次后距方位轴 {distance_mm:.3f} mm</translation>
     </message>
     <message>
+        <source>calibration.yaml no longer holds the main camera&apos;s intrinsics and offset</source>
+        <translation>calibration.yaml 中已不再有主相机的内参和光心偏距</translation>
+    </message>
+    <message>
+        <source>alignment: the offset where it left the camera is not written: {reason}</source>
+        <translation>对准：相机停留位置处的光心偏距未写入：{reason}</translation>
+    </message>
+    <message>
         <source>alignment: the move is not recorded: {reason}</source>
         <translation>对准：未记录此次移动：{reason}</translation>
     </message>

@@ -676,14 +676,18 @@ class ResultPage(QtWidgets.QWizardPage):
         project = Project(self.project)
         try:
             calibration = project.calibration()
-            measured = calibration.offset
-            model = calibration.cameras[CAMERA].model
-            section = aligned_offset(measured, model, self.wizard().page(0).target(), result,
-                                     RUN_OPTIONS.by)
-        except (RotvisError, KeyError, AttributeError) as exc:
-            self.wizard().log(self.tr("alignment: the move is not recorded: {reason}").format(
-                reason=error_sentence(exc) if isinstance(exc, RotvisError) else str(exc)))
+        except RotvisError as exc:
+            reason = error_sentence(exc)
+        else:
+            measured, camera = calibration.offset, calibration.cameras.get(CAMERA)
+            reason = None if measured is not None and camera is not None else self.tr(
+                "calibration.yaml no longer holds the main camera's intrinsics and offset")
+        if reason is not None:
+            self.wizard().log(self.tr("alignment: the offset where it left the camera is not "
+                                      "written: {reason}").format(reason=reason))
             return
+        section = aligned_offset(measured, camera.model, self.wizard().page(0).target(),
+                                 result, RUN_OPTIONS.by)
         commit_results(self.wizard(), project, [section], self.written, "offset")
 
     def _camera_moved(self, because: str) -> None:
