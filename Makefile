@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 DEMO := build/demo
 
-.PHONY: run demo test lint benchmark translations installer clean
+.PHONY: run demo test lint benchmark translations installer docs screenshots clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -51,6 +51,25 @@ $(VENV)/.installer: pyproject.toml | $(BIN)/python
 
 installer: $(VENV)/.installer
 	$(BIN)/python installer/build.py
+
+# The operator's manual (docs/, Sphinx with myst-parser and sphinx-argparse) into
+# build/docs/, warnings as errors; it needs no display and no network.
+$(VENV)/.docs: pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e '.[docs]'
+	touch $@
+
+docs: $(VENV)/.docs
+	$(BIN)/sphinx-build -W --keep-going -b html docs build/docs
+
+# The manual's screenshots, made by the application itself: every page of every wizard
+# on the simulated rig, in English and in Chinese (a few minutes each; needs xvfb-run),
+# then made small (docs/shrink_screenshots.py) into docs/_static/screenshots/.
+SHOTS := docs/_static/screenshots
+screenshots: $(VENV)/.installed
+	rm -rf build/screenshots
+	xvfb-run -a -s "-screen 0 1600x1200x24" $(BIN)/rotvis gui --sim --screenshot build/screenshots/en --every-page --language en
+	xvfb-run -a -s "-screen 0 1600x1200x24" $(BIN)/rotvis gui --sim --screenshot build/screenshots/zh_CN --every-page --language zh_CN
+	$(BIN)/python docs/shrink_screenshots.py build/screenshots $(SHOTS)
 
 clean:
 	rm -rf build $(VENV)
