@@ -1,5 +1,6 @@
 # rotvis: make run (the application on the simulated rig), make demo (the whole batch
-# pipeline on a simulated image set), make test (the whole suite, headless).
+# pipeline on a simulated image set), make test (the whole suite, headless, and the
+# manual built), make docs (the manual alone).
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -11,10 +12,11 @@ $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 
-# Installed (editable) when pyproject.toml changes, with both camera extras: their tests
-# run on pylon's camera emulator and the genicam wheel's emulated devices.
+# Installed (editable) when pyproject.toml changes, with both camera extras (their tests
+# run on pylon's camera emulator and the genicam wheel's emulated devices) and the docs
+# extra (make test builds the manual, so that it cannot rot).
 $(VENV)/.installed: pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e '.[test,basler,genicam]'
+	$(BIN)/python -m pip install --quiet -e '.[test,basler,genicam,docs]'
 	touch $@
 
 run: $(VENV)/.installed
@@ -25,8 +27,9 @@ demo: $(VENV)/.installed
 	$(BIN)/rotvis batch $(DEMO)/imageset.yaml -o $(DEMO)/calibration.yaml
 
 test: $(VENV)/.installed
-	$(BIN)/ruff check app core devices tests benchmarks
+	$(BIN)/ruff check app core devices tests benchmarks docs
 	$(BIN)/lint-imports
+	$(BIN)/sphinx-build -W --keep-going -q -b html docs build/docs
 	QT_QPA_PLATFORM=offscreen $(BIN)/python -m pytest -n auto --maxprocesses 4 --dist loadgroup --no-loadscope-reorder
 
 benchmark: $(VENV)/.installed
@@ -54,11 +57,7 @@ installer: $(VENV)/.installer
 
 # The operator's manual (docs/, Sphinx with myst-parser and sphinx-argparse) into
 # build/docs/, warnings as errors; it needs no display and no network.
-$(VENV)/.docs: pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e '.[docs]'
-	touch $@
-
-docs: $(VENV)/.docs
+docs: $(VENV)/.installed
 	$(BIN)/sphinx-build -W --keep-going -b html docs build/docs
 
 # The manual's screenshots, made by the application itself: every page of every wizard
