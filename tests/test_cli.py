@@ -283,3 +283,86 @@ def test_missing_images_are_named_when_no_image_gives_the_target(tmp_path, capsy
     assert line.startswith("rotvis: error: camera main: none of its 2 images could be read: ")
     assert "file not found (1: set/img/a.png)" in line
     assert "empty file (1: set/img/b.png)" in line
+
+
+@pytest.fixture
+def guarded_x_server(tmp_path):
+    """A real X server (Xvfb) that lets in only the clients with its cookie: yields its
+    display and the authority file that holds the cookie."""
+    import secrets
+    import shutil
+    import time
+    from pathlib import Path
+
+    if not (shutil.which("Xvfb") and shutil.which("xauth")):
+        pytest.skip("needs Xvfb and xauth (Debian's xvfb and xauth packages)")
+    number = next(n for n in range(140, 200) if not Path(f"/tmp/.X11-unix/X{n}").exists()
+                  and not Path(f"/tmp/.X{n}-lock").exists())
+    authority = tmp_path / "Xauthority"
+    subprocess.run(["xauth", "-f", str(authority), "add", f":{number}", ".",
+                    secrets.token_hex(16)], check=True, capture_output=True)
+    server = subprocess.Popen(["Xvfb", f":{number}", "-auth", str(authority), "-nolisten",
+                               "tcp"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 20
+        while not Path(f"/tmp/.X11-unix/X{number}").exists():
+            assert server.poll() is None and time.monotonic() < deadline, "Xvfb did not start"
+            time.sleep(0.05)
+        yield f":{number}", authority
+    finally:
+        server.terminate()
+        server.wait(10)
+
+
+def test_a_display_whose_server_refuses_the_client_is_said_in_one_line(guarded_x_server,
+                                                                       tmp_path):
+    """An X server that listens but refuses rotvis (no cookie for it in XAUTHORITY) made
+    Qt abort the process (rc 134) with its hint about xcb-cursor0, as with no server at
+    all: one line says that the server refuses the connection; with the cookie the
+    application starts."""
+    import os
+
+    from app.gui.launch import refused_display
+
+    display, authority = guarded_x_server
+    empty = tmp_path / "no-cookie"
+    empty.write_bytes(b"")
+    environment = {k: v for k, v in os.environ.items()
+                   if k not in ("DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM")}
+    environment.update(HOME=str(tmp_path), DISPLAY=display, XAUTHORITY=str(empty))
+    done = subprocess.run([sys.executable, "-m", "app", "gui", "--sim", "--screenshot",
+                           str(tmp_path / "shots")], env=environment, capture_output=True,
+                          text=True, timeout=120)
+    assert done.returncode == 2 and done.stdout == ""
+    [line] = done.stderr.splitlines()
+    assert line.startswith(f"rotvis: error: the X server of DISPLAY={display} refuses the "
+                           "connection"), line
+    assert "xcb-cursor" not in line and str(empty) in line and "uthoriz" in line
+    environment["XAUTHORITY"] = str(authority)
+    done = subprocess.run([sys.executable, "-m", "app", "gui", "--sim", "--screenshot",
+                           str(tmp_path / "shots")], env=environment, capture_output=True,
+                          text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "shots" / "main_window.png").is_file()
+    os.environ["XAUTHORITY"], previous = str(authority), os.environ.get("XAUTHORITY")
+    try:
+        assert refused_display(display) is None
+    finally:
+        os.environ.pop("XAUTHORITY") if previous is None else os.environ.update(
+            XAUTHORITY=previous)
+
+
+def test_a_listener_that_never_answers_as_an_x_server_is_said_in_bounded_time():
+    import socket
+
+    from app.gui.launch import refused_display
+
+    with socket.socket() as listener:
+        listener.bind(("127.0.0.1", 0))
+        listener.listen()
+        port = listener.getsockname()[1]
+        if port < 6000:
+            pytest.skip("the free port is below X11's 6000 + N")
+        said = refused_display(f"127.0.0.1:{port - 6000}", timeout_s=0.5)
+    assert said.startswith(f"the X server of DISPLAY=127.0.0.1:{port - 6000} does not "
+                           "answer within 0.5 s")

@@ -9,6 +9,7 @@ it renders and calibrates for real), for the documentation in both languages.
 from __future__ import annotations
 
 import contextlib
+import os
 import signal
 import socket
 import sys
@@ -21,8 +22,6 @@ def missing_display(environment=None, platform: str | None = None) -> str | None
     """Why Qt cannot open a window here, as a sentence, or None. On Linux Qt's default
     platform needs an X server (DISPLAY) or Wayland (WAYLAND_DISPLAY); without either it
     aborts the process with a core dump, so this is asked first."""
-    import os
-
     environment = os.environ if environment is None else environment
     platform = sys.platform if platform is None else platform
     if not platform.startswith("linux"):
@@ -43,18 +42,13 @@ def missing_display(environment=None, platform: str | None = None) -> str | None
 X11_SOCKETS = "/tmp/.X11-unix"  # where an X server listens for display :N, as XN
 X11_TCP_PORT = 6000  # and on the network, display host:N at port 6000 + N
 ANSWER_S = 2.0  # how long a display's server is waited for
+DISPLAY_ADVICE = ("start the application in a desktop session, or under xvfb-run "
+                  "(screenshots also work with QT_QPA_PLATFORM=offscreen)")
 
 
-def silent_display(environment=None, platform: str | None = None,
-                   sockets: str = X11_SOCKETS) -> str | None:
-    """Why the X server of DISPLAY does not answer, as one sentence, where Qt would open
-    its windows on it (QT_QPA_PLATFORM xcb, or unset without WAYLAND_DISPLAY); else None.
-    Qt's xcb plugin that cannot connect aborts the process with a core dump and a hint
-    about libxcb-cursor0 (DISPLAY=:99 and no server behind it), so this is asked first:
-    a connection to the server's socket (`sockets`/XN, or port 6000 + N of its host)."""
-    import os
-    import re
-
+def x11_display(environment=None, platform: str | None = None) -> str | None:
+    """The X display that Qt would open its windows on (DISPLAY, where QT_QPA_PLATFORM is
+    xcb, or unset without WAYLAND_DISPLAY, on Linux), or None."""
     environment = os.environ if environment is None else environment
     platform = sys.platform if platform is None else platform
     chosen = environment.get("QT_QPA_PLATFORM", "")
@@ -63,11 +57,25 @@ def silent_display(environment=None, platform: str | None = None,
             or (chosen and not chosen.startswith("xcb"))
             or (not chosen and environment.get("WAYLAND_DISPLAY"))):
         return None
-    advice = ("start the application in a desktop session, or under xvfb-run (screenshots "
-              "also work with QT_QPA_PLATFORM=offscreen)")
+    return display
+
+
+def silent_display(environment=None, platform: str | None = None,
+                   sockets: str = X11_SOCKETS) -> str | None:
+    """Why the X server of DISPLAY does not answer, as one sentence, where Qt would open
+    its windows on it (QT_QPA_PLATFORM xcb, or unset without WAYLAND_DISPLAY); else None.
+    Qt's xcb plugin that cannot connect aborts the process with a core dump and a hint
+    about libxcb-cursor0 (DISPLAY=:99 and no server behind it), so this is asked first:
+    a connection to the server's socket (`sockets`/XN, or port 6000 + N of its host);
+    whether the server lets Qt in is `refused_display`'s question."""
+    import re
+
+    display = x11_display(environment, platform)
+    if display is None:
+        return None
     named = re.fullmatch(r"(?P<host>[^:]*):(?P<number>\d+)(?:\.\d+)?", display)
     if named is None:
-        return f"DISPLAY={display} names no display (as :0 or host:0 would): {advice}"
+        return f"DISPLAY={display} names no display (as :0 or host:0 would): {DISPLAY_ADVICE}"
     host, number = named["host"], int(named["number"])
     if host in ("", "unix"):
         said = f"{sockets}/X{number}"
@@ -82,7 +90,58 @@ def silent_display(environment=None, platform: str | None = None,
                 (host, X11_TCP_PORT + number), timeout=ANSWER_S):
             return None
     return (f"no X server answers on DISPLAY={display} (nothing listens at {said}): "
-            f"{advice}")
+            f"{DISPLAY_ADVICE}")
+
+
+def refused_display(display: str, timeout_s: float = ANSWER_S) -> str | None:
+    """Why the X server of `display` does not let Qt in, as one sentence, or None: a
+    connection made as Qt's xcb plugin makes it (libxcb's xcb_connect, with the
+    authorization of XAUTHORITY), which an X server that listens but refuses the client
+    fails (Qt then aborts the process, as it does with no server at all), and which a
+    listener that never answers leaves waiting past `timeout_s`. libxcb writes the
+    server's reason for a refusal to standard error: it is caught and said in the
+    sentence. None too where libxcb cannot be loaded: Qt's own message about its
+    libraries is then the right one."""
+    import ctypes
+    import ctypes.util
+    import threading
+
+    try:
+        xcb = ctypes.CDLL(ctypes.util.find_library("xcb") or "libxcb.so.1")
+    except OSError:
+        return None
+    xcb.xcb_connect.restype = ctypes.c_void_p
+    xcb.xcb_connect.argtypes = [ctypes.c_char_p, ctypes.c_void_p]
+    xcb.xcb_connection_has_error.argtypes = [ctypes.c_void_p]
+    xcb.xcb_disconnect.argtypes = [ctypes.c_void_p]
+    outcome: list[int] = []
+
+    def connect() -> None:
+        connection = xcb.xcb_connect(display.encode(), None)
+        outcome.append(xcb.xcb_connection_has_error(connection))
+        xcb.xcb_disconnect(connection)
+
+    sys.stderr.flush()
+    kept_stderr = os.dup(2)
+    with tempfile.TemporaryFile() as said_by_xcb:
+        os.dup2(said_by_xcb.fileno(), 2)
+        try:
+            attempt = threading.Thread(target=connect, name="rotvis-x11-probe", daemon=True)
+            attempt.start()
+            attempt.join(timeout_s)
+        finally:
+            os.dup2(kept_stderr, 2)
+            os.close(kept_stderr)
+        said_by_xcb.seek(0)
+        reason = " ".join(said_by_xcb.read().decode(errors="replace").split())
+    if not outcome:
+        return (f"the X server of DISPLAY={display} does not answer within "
+                f"{timeout_s:g} s: {DISPLAY_ADVICE}")
+    if outcome[0]:
+        authority = os.environ.get("XAUTHORITY", "~/.Xauthority")
+        return (f"the X server of DISPLAY={display} refuses the connection "
+                f"({reason or 'no reason given'}; XAUTHORITY={authority}): {DISPLAY_ADVICE}")
+    return None
 
 
 def collected_in_the_gui_thread():
@@ -149,7 +208,9 @@ def run_gui(screenshot_dir: str | None = None, simulated: bool = False,
     it stopped."""
     from core.errors import InputError
 
-    problem = missing_display() or silent_display()
+    display = x11_display()
+    problem = missing_display() or silent_display() or (
+        refused_display(display) if display else None)
     if problem:
         raise InputError(problem)
     from app.gui import fonts, i18n
