@@ -5,8 +5,9 @@ Every result reaches a calibration file through `CalibrationFile.commit`: under 
 (so that two writers at once never lose each other's sections) the file is read again,
 the results are put in their places (what was computed from the sections they replace
 becomes stale) and the file is written whole. A file that is not a rotvis calibration
-(another program's, broken YAML) is never touched: the results go into a new file
-beside it, which the returned `Written` names.
+(another program's, broken YAML) is never touched: its results are read from and
+written to the rotvis calibration beside it (`CalibrationFile.in_use`), made by the first
+commit, which says so once; the later ones write into it too.
 
 A project keeps every acquisition in a new folder under `sets/` (`new_set`): raw image
 sets are never deleted or written over; only a set that no result names and that was
@@ -24,12 +25,24 @@ from pathlib import Path
 from core.calibration.document import Calibration, load_calibration, save_calibration
 from core.calibration.provenance import now_utc
 from core.calibration.section import Section
-from core.errors import InputError, SchemaError
+from core.errors import InputError
 from core.files import check_writable
 from core.messages import say
 
 CALIBRATION_FILE = "calibration.yaml"
 SETS_FOLDER = "sets"
+
+
+@dataclass(frozen=True)
+class InUse:
+    """The file a calibration file's results are read from and written to: `path`, the
+    file itself, or while that is not a rotvis calibration the one beside it;
+    `calibration`, what it holds (empty before it is written); `refused`: then why the
+    file itself is not one (None when it is used)."""
+
+    path: Path
+    calibration: Calibration
+    refused: InputError | None = None
 
 
 @dataclass(frozen=True)
@@ -56,74 +69,80 @@ class CalibrationFile:
             return Calibration()
         return load_calibration(self.path)
 
+    def in_use(self) -> InUse:
+        """Where the results are, and the calibration there: this file when it is absent
+        or a rotvis calibration; else (another program's, broken, unreadable), the file
+        left as it is, the first of STEM-1.SUFFIX, STEM-2.SUFFIX, ... beside it that is a
+        rotvis calibration (an earlier commit wrote it) or, before any, the first free
+        name."""
+        try:
+            return InUse(self.path, self.read())
+        except InputError as exc:  # not one, or not readable
+            refused = exc
+        for number in range(1, 10000):
+            beside = CalibrationFile(self.path.with_name(
+                f"{self.path.stem}-{number}{self.path.suffix}"))
+            try:
+                return InUse(beside.path, beside.read(), refused)
+            except InputError:  # another program's too, or unreadable: not ours to write
+                continue
+        raise InputError(say("no free name beside it for the results"), str(self.path))
+
     def commit(self, sections: Iterable[Section]) -> Written:
-        """Put `sections` into the file, in order, and write it; a foreign or broken file
-        is left as it is, the results going into a new file beside it."""
+        """Put `sections` into the file in use (`in_use`), in order, and write it; a
+        foreign or broken file is left as it is, and the commit that makes the file
+        beside it says so."""
         sections = list(sections)
         with self._locked():
-            try:
-                current = self.read()
-            except SchemaError as exc:
-                beside = self._free_name()
-                calibration = Calibration().with_results(sections)
-                save_calibration(beside, calibration)
-                return Written(beside, calibration, say(
-                    "{name} is not a rotvis calibration file ({reason}): it was left as it "
-                    "is, and these results were written to {beside}", name=self.path.name,
-                    reason=exc.message, beside=str(beside)))
-            calibration = current.with_results(sections)
-            save_calibration(self.path, calibration)
-        return Written(self.path, calibration)
+            in_use = self.in_use()
+            created = not in_use.path.exists()
+            calibration = in_use.calibration.with_results(sections)
+            save_calibration(in_use.path, calibration)
+        if in_use.refused is None or not created:
+            return Written(in_use.path, calibration)
+        return Written(in_use.path, calibration, say(
+            "{name} is not a rotvis calibration file ({reason}): it was left as it is, and "
+            "these results were written to {beside}", name=self.path.name,
+            reason=in_use.refused.message, beside=str(in_use.path)))
 
     def record_camera_moved(self, camera: str, because: str) -> Written:
         """Mark stale what depends on where `camera` stands (`because` says what moved
-        it), and write the file; InputError, the file untouched, when there is no file,
-        it holds no calibration to mark, or nothing in it of that camera."""
+        it) in the file in use (`in_use`), and write it; InputError, the file untouched,
+        when there is no file, it holds no calibration to mark, or nothing in it of that
+        camera."""
         if not self.path.is_file():
             raise InputError(say("file not found"), str(self.path))
         with self._locked():
-            current = self.read()
+            in_use = self.in_use()
+            current = in_use.calibration
+            if not in_use.path.is_file():
+                raise InputError(say("file not found"), str(in_use.path))
             if current.is_empty:
-                raise InputError(say("holds no results to mark"), str(self.path))
+                raise InputError(say("holds no results to mark"), str(in_use.path))
             if camera not in current.camera_names():
                 raise InputError(say("holds no camera {camera} (its cameras: {cameras})",
                                      camera=camera,
                                      cameras=", ".join(current.camera_names())),
-                                 str(self.path))
+                                 str(in_use.path))
             calibration = current.after_camera_moved(camera, because)
-            save_calibration(self.path, calibration)
-        return Written(self.path, calibration)
+            save_calibration(in_use.path, calibration)
+        return Written(in_use.path, calibration)
 
     def staled_by_commit(self, sections: Iterable[Section]) -> list[str]:
         """The labels of the sections that `commit(sections)` would mark stale (as
-        `Calibration.with_results` does), the file untouched; none when there is no file
-        or it is not a rotvis calibration (a commit then writes beside it)."""
-        try:
-            current = self.read()
-        except SchemaError:
-            return []
+        `Calibration.with_results` does), the files untouched; none when there is no
+        file in use yet."""
+        current = self.in_use().calibration
         return current.newly_stale(current.with_results(list(sections)))
 
     def staled_by_camera_moved(self, camera: str, because: str) -> list[str]:
         """The labels of the sections that `record_camera_moved(camera, because)` would
-        mark stale (as `Calibration.after_camera_moved` does), the file untouched; none
-        when it would refuse (no file, not a rotvis calibration, no such camera)."""
-        if not self.path.is_file():
-            return []
-        try:
-            current = self.read()
-        except SchemaError:
-            return []
+        mark stale (as `Calibration.after_camera_moved` does), the files untouched; none
+        when it would refuse (no file in use, no such camera)."""
+        current = self.in_use().calibration
         if current.is_empty or camera not in current.camera_names():
             return []
         return current.newly_stale(current.after_camera_moved(camera, because))
-
-    def _free_name(self) -> Path:
-        for number in range(1, 10000):
-            candidate = self.path.with_name(f"{self.path.stem}-{number}{self.path.suffix}")
-            if not candidate.exists():
-                return candidate
-        raise InputError(say("no free name beside it for the results"), str(self.path))
 
     @contextlib.contextmanager
     def _locked(self) -> Iterator[None]:
@@ -175,9 +194,9 @@ class Project:
         self.calibration_file = CalibrationFile(self.folder / CALIBRATION_FILE)
 
     def calibration(self) -> Calibration:
-        """The project's calibration so far (SchemaError when calibration.yaml is not a
-        rotvis calibration)."""
-        return self.calibration_file.read()
+        """The project's calibration so far, from the file in use (calibration.yaml, or
+        beside it while that is not a rotvis calibration: `CalibrationFile.in_use`)."""
+        return self.calibration_file.in_use().calibration
 
     def commit(self, sections: Iterable[Section]) -> Written:
         return self.calibration_file.commit(sections)
@@ -208,11 +227,11 @@ class Project:
         return self.new_set(kind)
 
     def is_used(self, folder: Path) -> bool:
-        """Whether a result in calibration.yaml came from the image set in `folder` (a
-        calibration.yaml that does not read counts as naming every set)."""
+        """Whether a result in the project's calibration came from the image set in
+        `folder` (a calibration that does not read counts as naming every set)."""
         try:
             calibration = self.calibration()
-        except SchemaError:
+        except InputError:
             return True
         manifests = {s.provenance.image_set.manifest.parent.resolve()
                      for s in calibration.sections() if s.provenance.image_set is not None}

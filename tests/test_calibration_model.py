@@ -185,11 +185,21 @@ def test_a_foreign_file_is_left_as_it_is_and_the_results_go_beside_it(tmp_path, 
     assert written.path == tmp_path / "calibration-1.yaml" and written.path.name in written.note
     assert "calibration.yaml is not a rotvis calibration file" in written.note
     assert load_calibration(written.path).cameras["main"].provenance.id == camera.provenance.id
-    again = CalibrationFile(path).commit([camera])
-    assert again.path == tmp_path / "calibration-2.yaml" and path.read_bytes() == before
-    with pytest.raises(SchemaError):
-        CalibrationFile(path).record_camera_moved("main", "moved")
+    again = CalibrationFile(path).commit([camera])  # into the same file, said once
+    assert again.path == written.path and again.note is None and path.read_bytes() == before
+    assert not (tmp_path / "calibration-2.yaml").exists()
+    assert CalibrationFile(path).in_use().path == written.path
+    assert CalibrationFile(path).record_camera_moved("main", "moved").path == written.path
     assert path.read_bytes() == before
+
+
+def test_beside_a_foreign_file_another_program_s_file_is_not_written_either(tmp_path):
+    path, taken = tmp_path / "calibration.yaml", tmp_path / "calibration-1.yaml"
+    path.write_text("image_width: 640\ncamera_name: left\n")
+    taken.write_text("cameras: [oops\n")
+    written = CalibrationFile(path).commit([_schema_1().cameras["main"]])
+    assert written.path == tmp_path / "calibration-2.yaml"
+    assert taken.read_text() == "cameras: [oops\n"
 
 
 def test_the_project_never_reuses_a_set_folder(tmp_path):

@@ -12,6 +12,7 @@ import yaml
 
 from app.gui.qt import QtCore
 from core.calibration.document import load_calibration
+from core.reporting.chain import SIMULATED
 from tests.conftest import intrinsics_wizard_on
 from tests.test_axes_wizard import CAMERAS, procedure_on_the_turntable
 
@@ -142,7 +143,7 @@ def test_a_foreign_calibration_yaml_never_crashes_and_is_left_as_it_was(window, 
     path = window.project / "calibration.yaml"
     path.write_text(foreign)
     window.show_results()
-    assert "does not read" in window.results.toPlainText()
+    assert "is not a rotvis calibration file" in window.results.toPlainText()
     before = path.read_bytes()
     wizard = intrinsics_wizard_on(window, small_intrinsics)  # a simulated set, saved
     qtbot.waitUntil(lambda: wizard.currentId() == 3, timeout=120000)
@@ -154,13 +155,71 @@ def test_a_foreign_calibration_yaml_never_crashes_and_is_left_as_it_was(window, 
     kept = load_calibration(beside).cameras["main"]
     assert kept.provenance.simulated and kept.provenance.by == "the intrinsics wizard"
     wizard.accept()
-    offset = window.open_offset()  # says why it cannot plan, uses nothing silently
-    offset.page(0).plan()
-    assert "calibration.yaml" in offset.page(0).suggestion.text()
-    axes = window.open_axes()
+    assert [s.state for s in window.chain.steps if s.camera == "main"] == [SIMULATED]
+    axes = window.open_axes()  # it uses the intrinsics written beside
     axes.page(0).turntable.setChecked(True)
-    assert "calibration.yaml" in axes.page(0).note.text()
+    missing = axes.page(0).note.text()
+    assert "no intrinsics for aux1, aux2, aux3, aux4:" in missing and "main" not in missing
     assert path.read_bytes() == before
+
+
+def _import_twin_intrinsics(window, names, folder):
+    """Import the twin's intrinsics of `names` through the intrinsics wizard's import, as
+    a rotvis file calibrated elsewhere (written in `folder`); the wizard's first page."""
+    cameras = {}
+    for name in names:
+        model = window.devices.rig.cameras[name].model
+        cameras[name] = {"image_size": list(model.image_size),
+                         "camera_matrix": model.camera_matrix.tolist(),
+                         "dist_coeffs": model.dist_coeffs.tolist()}
+    source = folder / f"elsewhere-{'-'.join(names)}.yaml"
+    source.write_text(yaml.safe_dump({"rotvis_calibration": 1, "cameras": cameras}))
+    page = window.open_intrinsics().page(0)
+    page.import_file(str(source))
+    return page
+
+
+@pytest.mark.parametrize("foreign", [
+    "rotvis_calibration: [\n",  # broken YAML
+    "%YAML:1.0\n---\nimage_width: 1224\nimage_height: 1025\ncamera_matrix: !!opencv-matrix\n"
+    "   rows: 3\n   cols: 3\n   dt: d\n   data: [1763., 0., 630., 0., 1764., 489., 0., 0., 1.]\n",
+])
+def test_beside_a_foreign_calibration_yaml_the_application_works_on_with_the_file_it_wrote(
+        window, qtbot, tmp_path, foreign):
+    from core.reporting.chain import DONE
+
+    path = window.project / "calibration.yaml"
+    path.write_text(foreign)
+    before = path.read_bytes()
+    window.show_results()
+    beside = window.project / "calibration-1.yaml"
+    note = "calibration.yaml is not a rotvis calibration file"
+
+    page = _import_twin_intrinsics(window, ["main"], tmp_path)
+    assert str(beside) in page.status.text() and note in page.status.text()
+    states = {step.camera: step.state for step in window.chain.steps
+              if step.key == "intrinsics"}
+    assert states["main"] == DONE and window.chain.table.item(0, 1).text() == "done"
+    assert window.export_button.isEnabled() and window.report_button.isEnabled()
+    assert "calibration-1.yaml" in window.results.toPlainText()
+    assert "does not read" not in window.results.toPlainText()
+    log = window.log_pane.toPlainText()
+    assert log.count(note) == 1 and log.count(str(beside)) == 1  # said once
+
+    page = _import_twin_intrinsics(window, ["aux1"], tmp_path)  # a second step: same file
+    assert not (window.project / "calibration-2.yaml").exists()
+    assert set(load_calibration(beside).cameras) == {"main", "aux1"}
+    states = {step.camera: step.state for step in window.chain.steps
+              if step.key == "intrinsics"}
+    assert states["main"] == states["aux1"] == DONE
+    assert window.log_pane.toPlainText().count(note) == 1  # not said again
+    assert page.status.text() == f"Written to {beside}"
+    assert window.open_export().calibration_file == beside
+    plan = window.open_offset().page(0)  # the planner plans from the file in use
+    plan.plan()
+    assert plan.suggestion.text() == "Planning…"
+    qtbot.waitUntil(plan.plan_button.isEnabled, timeout=120000)
+    assert path.read_bytes() == before  # the foreign file untouched, byte for byte
 
 
 def test_a_figure_reads_the_same_in_the_wizard_the_window_and_the_report(

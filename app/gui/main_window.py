@@ -409,7 +409,9 @@ class MainWindow(QtWidgets.QMainWindow):
     def show_results(self) -> None:
         """Every section of the project's calibration as the command line prints it: its
         figures with their one-sigma, and its state (stale, simulated) where that asks for
-        attention; or the one sentence that says why calibration.yaml does not read."""
+        attention; or the one sentence that says why it does not read. While
+        calibration.yaml is not a rotvis calibration, the results are those of the file
+        beside it (`core.project.CalibrationFile.in_use`), and the first line says so."""
         from core.calibration.document import Calibration
         from core.pipeline.registry import STEPS
         from core.project import Project
@@ -417,20 +419,26 @@ class MainWindow(QtWidgets.QMainWindow):
 
         project = Project(self.project)
         try:
-            calibration = project.calibration()
+            in_use = project.calibration_file.in_use()
         except RotvisError as exc:
             self.results.setPlainText(self.tr("calibration.yaml does not read: {reason}. It "
-                                              "is left as it is; results are written beside "
-                                              "it.").format(reason=error_sentence(exc)))
+                                              "is left as it is.").format(
+                reason=error_sentence(exc)))
             self.chain.show_chain(Calibration(), self._cameras(), broken=True)
             self._results_written(False, readable=project.calibration_file.path.exists())
             return
+        calibration, lines = in_use.calibration, []
+        if in_use.refused is not None:
+            lines += [self.tr("calibration.yaml is not a rotvis calibration file ({reason}): "
+                              "it is left as it is, and the results are read from and "
+                              "written to {file}.").format(
+                reason=error_sentence(in_use.refused), file=in_use.path.name), ""]
         self.chain.show_chain(calibration, self._cameras())
         if calibration.is_empty:
-            self.results.setPlainText(self.tr("Nothing calibrated in this project yet."))
+            lines.append(self.tr("Nothing calibrated in this project yet."))
+            self.results.setPlainText("\n".join(lines))
             self._results_written(False)
             return
-        lines = []
         for step in STEPS:
             for summary in step.summarize(calibration, None):
                 lines += summary_lines(summary, i18n.translated) + [""]
@@ -452,9 +460,21 @@ class MainWindow(QtWidgets.QMainWindow):
         if written:
             self.statusBar().clearMessage()
 
+    def _calibration_source(self) -> Path:
+        """The file the project's results are read from (`core.project.CalibrationFile.
+        in_use`: calibration.yaml, or the file beside it while that is not a rotvis
+        calibration); calibration.yaml itself while nothing was written beside it, so that
+        what reads it says why it does not read."""
+        from core.project import Project
+
+        calibration_file = Project(self.project).calibration_file
+        in_use = calibration_file.in_use().path
+        return in_use if in_use.exists() else calibration_file.path
+
     def show_raw_file(self):
-        """calibration.yaml as it is written, read-only, in a window of its own."""
-        path = self.project / "calibration.yaml"
+        """The project's calibration file as it is written (calibration.yaml, or the file
+        in use beside it), read-only, in a window of its own."""
+        path = self._calibration_source()
         dialog = QtWidgets.QDialog(self)
         dialog.setWindowTitle(str(path))
         text = QtWidgets.QPlainTextEdit()
@@ -496,14 +516,13 @@ class MainWindow(QtWidgets.QMainWindow):
     def write_report(self, open_it: bool = True) -> Path | None:
         """The project's calibration as an HTML report (as `rotvis report`), beside it;
         shown in the browser unless `open_it` is False. None if it could not be written."""
-        from core.project import Project
+        from core.calibration.document import load_calibration
         from core.reporting.report import write_calibration_report
 
-        project = Project(self.project)
-        source = project.calibration_file.path
         output = self.project / "report.html"
+        source = self._calibration_source()
         try:
-            write_calibration_report(output, project.calibration(), str(source))
+            write_calibration_report(output, load_calibration(source), str(source))
         except RotvisError as exc:
             LOG.warning(self.tr("report not written: {reason}").format(reason=error_sentence(exc)))
             self.statusBar().showMessage(self.tr("Report not written: {reason}").format(
@@ -589,7 +608,7 @@ class MainWindow(QtWidgets.QMainWindow):
         """The export dialog for the project's calibration (OpenCV, ROS, URDF, Kalibr)."""
         from app.gui.export_dialog import ExportDialog
 
-        dialog = ExportDialog(self.project / "calibration.yaml", self)
+        dialog = ExportDialog(self._calibration_source(), self)
         dialog.show()
         return dialog
 

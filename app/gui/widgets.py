@@ -84,10 +84,15 @@ class TargetRow(QtWidgets.QWidget):
                                  "spacing_mm": self.spacing.value()}, where)
 
 
-def offer_export(wizard: QtWidgets.QWizard, calibration_file) -> None:
-    """An "Export…" button on the wizard's last page, once `calibration_file` exists: the
-    export dialog (OpenCV, ROS) for what the wizard wrote."""
+def offer_export(wizard: QtWidgets.QWizard, project) -> None:
+    """An "Export…" button on the wizard's last page, once the calibration file of the
+    project folder `project` exists (the file in use: `core.project.CalibrationFile.
+    in_use`): the export dialog for what the wizard wrote."""
     from app.gui.export_dialog import ExportDialog
+    from core.project import Project
+
+    def calibration_file():
+        return Project(project).calibration_file.in_use().path
 
     wizard.setButtonText(QtWidgets.QWizard.CustomButton1,
                          QtCore.QCoreApplication.translate("Wizard", "Export…"))
@@ -98,10 +103,10 @@ def offer_export(wizard: QtWidgets.QWizard, calibration_file) -> None:
     def follow(_page_id: int) -> None:
         page = wizard.currentPage()
         button.setVisible(page is not None and page.isFinalPage()
-                          and calibration_file.exists())
+                          and calibration_file().exists())
 
     def export() -> None:
-        wizard.export_dialog = ExportDialog(calibration_file, wizard)
+        wizard.export_dialog = ExportDialog(calibration_file(), wizard)
         wizard.export_dialog.show()
 
     wizard.currentIdChanged.connect(follow)
@@ -160,8 +165,9 @@ def ask_to_make_stale(parent: QtWidgets.QWidget, sections: list[str]) -> bool:
 def commit_results(wizard: QtWidgets.QWizard, project, sections, label: QtWidgets.QLabel,
                    what: str) -> None:
     """Write `sections` into the project's calibration (`core.project.Project.commit`),
-    say where on `label` and in the log (what the user must know, such as results written
-    beside a calibration.yaml that is not rotvis's, first), and tell the main window."""
+    say where on `label` and in the log, once (what the user must know in its place, such
+    as the results written beside a calibration.yaml that is not rotvis's), and tell the
+    main window."""
     from core.errors import RotvisError
 
     translate = QtCore.QCoreApplication.translate
@@ -174,13 +180,13 @@ def commit_results(wizard: QtWidgets.QWizard, project, sections, label: QtWidget
         wizard.log(translate("Results", "{step}: not written: {reason}").format(
             step=step, reason=reason))
         return
-    text = translate("Results", "Written to {file}").format(file=written.path)
-    if written.note:
-        text = translated(written.note)
-        wizard.log(f"{step}: {text}")
-    label.setText(text)
-    wizard.log(translate("Results", "{step}: wrote {file}").format(step=step,
-                                                                  file=written.path))
+    if written.note:  # it names the file: said once
+        label.setText(translated(written.note))
+        wizard.log(f"{step}: {label.text()}")
+    else:
+        label.setText(translate("Results", "Written to {file}").format(file=written.path))
+        wizard.log(translate("Results", "{step}: wrote {file}").format(step=step,
+                                                                      file=written.path))
     wizard.written.emit(str(written.path))
 
 

@@ -419,4 +419,4 @@ class AxesWizard(RigWizard):
         self.setPage(FIT, FitPage(project, pool, devices))
         self.setPage(RESULTS, ResultsPage(project))
         self.resize(900, 720)
-        offer_export(self, project / "calibration.yaml")
+        offer_export(self, project)

@@ -591,7 +591,7 @@ class IntrinsicsWizard(RigWizard):
         self.setPage(RUN, RunPage(pool))
         self.setPage(RESULTS, ResultsPage(project, pool))
         self.resize(900, 700)
-        offer_export(self, project / "calibration.yaml")
+        offer_export(self, project)
 
     def manifest(self) -> str:
         """The image set to calibrate: the one captured live, or the one chosen."""

@@ -471,4 +471,4 @@ class LocalizeWizard(RigWizard):
         self.addPage(LocatePage(project, pool))
         self.addPage(PositionsPage(project))
         self.resize(900, 720)
-        offer_export(self, project / "calibration.yaml")
+        offer_export(self, project)

@@ -694,7 +694,8 @@ class ResultPage(QtWidgets.QWizardPage):
         from core.project import Project
 
         try:
-            Project(self.project).calibration_file.record_camera_moved(CAMERA, because)
+            written = Project(self.project).calibration_file.record_camera_moved(CAMERA,
+                                                                                 because)
         except RotvisError as exc:
             self.wizard().log(self.tr("alignment: the move is not recorded: {reason}").format(
                 reason=error_sentence(exc)))
@@ -704,7 +705,7 @@ class ResultPage(QtWidgets.QWizardPage):
                           "stale; take the axes again before localizing.")
         self.alignment.addItem(warning)
         self.wizard().log(warning)
-        self.wizard().written.emit(str(self.project / "calibration.yaml"))
+        self.wizard().written.emit(str(written.path))
 
     def _failed(self, sentence: str) -> None:
         moved = self.motorized and stage_moved(self._log, self.devices.stage,
@@ -778,4 +779,4 @@ class OffsetWizard(RigWizard):
         self.addPage(MeasurePage(project, pool, devices))
         self.addPage(ResultPage(project, pool, devices))
         self.resize(900, 720)
-        offer_export(self, project / "calibration.yaml")
+        offer_export(self, project)
