@@ -148,6 +148,21 @@ def test_export_both_formats(left_set, tmp_path, capsys):
     assert code == 2 and "aux3" in err
 
 
+def test_kalibr_takes_the_intrinsics_of_the_model_its_refusal_names(left_set, tmp_path,
+                                                                     capsys):
+    calib, camchain = tmp_path / "calibration.yaml", tmp_path / "camchain.yaml"
+    assert _run(["intrinsics", str(left_set), "-o", str(calib), "-q"], capsys)[0] == 0
+    code, _, err = _run(["export", str(calib), "--format", "kalibr", "-o", str(camchain)],
+                        capsys)
+    assert code == 2 and "no k3" in err and "--model radtan" in err
+    assert _run(["intrinsics", str(left_set), "-o", str(calib), "--model", "radtan", "-q"],
+                capsys)[0] == 0
+    assert _run(["export", str(calib), "--format", "kalibr", "-o", str(camchain)],
+                capsys)[0] == 0
+    cam0 = yaml.safe_load(camchain.read_text())["cam0"]
+    assert cam0["distortion_model"] == "radtan" and len(cam0["distortion_coeffs"]) == 4
+
+
 def test_bad_arguments_exit_2(capsys):
     with pytest.raises(SystemExit) as exit_info:
         main(["intrinsics"])

@@ -315,6 +315,44 @@ def test_export_for_opencv_and_ros(window, twin_intrinsics):
     assert not dialog.export() and "does not exist" in dialog.status.text()
 
 
+def test_kalibr_export_after_intrinsics_of_the_model_without_k3_in_the_wizard(
+        window, qtbot, small_intrinsics):
+    """The intrinsics wizard offers the command line's distortion models; with the default
+    (k3 free) the Kalibr export is refused, naming the wizard and the model to choose;
+    with the model without k3 it is written, four radtan coefficients."""
+    import yaml
+
+    def calibrated(model: str):
+        wizard = window.open_intrinsics()
+        source = wizard.page(0)
+        assert [source.model.itemData(i) for i in range(source.model.count())] == [
+            "standard", "radtan", "rational"]  # those of rotvis intrinsics --model
+        source.model.setCurrentIndex(source.model.findData(model))
+        source.saved.setChecked(True)
+        source.path.setText(str(small_intrinsics))
+        wizard.next()
+        qtbot.waitUntil(lambda: wizard.currentId() == 3, timeout=120000)
+        wizard.accept()
+        dialog = window.open_export()
+        dialog.format.setCurrentIndex(dialog.format.findData("kalibr"))
+        return dialog
+
+    refused = calibrated("standard")
+    assert not refused.export()
+    said = refused.status.text()
+    assert "has no k3" in said and "Camera intrinsics wizard" in said
+    assert "Without k3: k1, k2, p1, p2" in said and "--model" not in said
+    assert not Path(refused.path.text()).exists()
+
+    dialog = calibrated("radtan")
+    assert dialog.export(), dialog.status.text()
+    camchain = yaml.safe_load(Path(dialog.path.text()).read_text())
+    assert camchain["cam0"]["distortion_model"] == "radtan"
+    assert len(camchain["cam0"]["distortion_coeffs"]) == 4
+    written = yaml.safe_load((window.project / "calibration.yaml").read_text())
+    assert written["cameras"]["main"]["distortion_model"] == "radtan"
+
+
 def test_menus_report_language_and_the_dialogs(window, qtbot, tmp_path, twin_intrinsics):
     """The report beside the calibration, the language kept for the next start, and the
     main window's dialogs photographed as the documentation tour does."""

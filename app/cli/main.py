@@ -258,8 +258,10 @@ def _common_step_options(p: argparse.ArgumentParser) -> None:
                    "OpenCV's, ROS's or Kalibr's intrinsics and rig); wins over the manifest's")
     p.add_argument("--allow-stale", action="store_true", help="use earlier results that are "
                    "stale (their inputs changed since); the new results then say so")
-    p.add_argument("--model", choices=("standard", "rational"), default="standard",
-                   help="distortion model: standard = k1 k2 p1 p2 k3 (default), rational = 8")
+    p.add_argument("--model", choices=("standard", "radtan", "rational"), default="standard",
+                   help="distortion model: standard = k1 k2 p1 p2 k3 (default), radtan = "
+                   "k1 k2 p1 p2 with k3 held at 0 (what a Kalibr camchain takes), "
+                   "rational = 8")
     p.add_argument("--fix-principal-point", action="store_true",
                    help="keep the principal point at the image centre")
     p.add_argument("--fix-aspect-ratio", action="store_true", help="fx = fy")

@@ -144,8 +144,10 @@ class ExportDialog(QtWidgets.QDialog):
     def export(self) -> bool:
         """Write the file (or the folder's files); the outcome as one sentence in the
         dialog."""
+        from app.gui.wizards.intrinsics import distortion_model_names
         from core.errors import RotvisError
         from core.formats.export import ALL_CAMERAS
+        from core.formats.kalibr import BeyondRadtan
         from core.pipeline.exporting import export_checked
 
         choice = self.choice
@@ -157,6 +159,15 @@ class ExportDialog(QtWidgets.QDialog):
             written, stale = export_checked(self.calibration, choice.fmt, self.path.text(),
                                             camera, where=str(self.calibration_file),
                                             allow_stale=self.allow_stale.isChecked())
+        except BeyondRadtan as exc:  # the way to a camchain, in the application's words
+            self._say(self.tr(
+                "Camera {camera}: Kalibr's radtan distortion has no {coefficient} (it is "
+                "{value} here). For a file Kalibr takes, calibrate this camera again in the "
+                "Camera intrinsics wizard with the distortion model “{model}”, then "
+                "export.").format(camera=exc.camera, coefficient=exc.coefficient,
+                                  value=f"{exc.value:.6g}",
+                                  model=distortion_model_names()["radtan"]))
+            return False
         except RotvisError as exc:
             self._say(error_sentence(exc))
             return False

@@ -32,7 +32,9 @@ from core.geometry.camera import CameraModel
 from core.geometry.targets import Target
 from core.messages import say
 
-MODELS = {"standard": 5, "rational": 8}  # distortion model -> coefficients
+# distortion model -> coefficients: standard k1 k2 p1 p2 k3; radtan k1 k2 p1 p2 (k3 held
+# at 0: what Kalibr's radtan holds); rational k1 k2 p1 p2 k3 k4 k5 k6
+MODELS = {"standard": 5, "radtan": 4, "rational": 8}
 LEAST_POINTS_KEPT = 6  # a view keeps all its points rather than fewer than this many
 DIST_NAMES = ("k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6")
 
@@ -118,7 +120,8 @@ def calibrate_intrinsics(detections: list[tuple[Detection, Target]],
         views = [(d, t) for d, t in views if d.image_size == image_size]
     _check_enough(views, options, camera_name)
 
-    flags = {"standard": 0, "rational": cv2.CALIB_RATIONAL_MODEL}[options.model]
+    flags = {"standard": 0, "radtan": cv2.CALIB_FIX_K3,
+             "rational": cv2.CALIB_RATIONAL_MODEL}[options.model]
     if options.fix_principal_point:
         flags |= cv2.CALIB_FIX_PRINCIPAL_POINT
     if options.fix_aspect_ratio:

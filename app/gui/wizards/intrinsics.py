@@ -41,6 +41,19 @@ SOURCE, LIVE, RUN, RESULTS = range(4)
 BOARD = "board"  # the rig's chessboard, as the twin renders it
 MIN_VIEWS = 6  # fewer do not determine the standard model well
 
+translate = QtCore.QCoreApplication.translate
+
+
+def distortion_model_names() -> dict[str, str]:
+    """The distortion models the wizard offers (those of `rotvis intrinsics --model`,
+    `core.procedures.intrinsics.MODELS`), each as the operator reads it, the default
+    first."""
+    return {"standard": translate("Intrinsics", "Standard: k1, k2, p1, p2, k3"),
+            "radtan": translate("Intrinsics", "Without k3: k1, k2, p1, p2 (what Kalibr's "
+                                "radtan takes)"),
+            "rational": translate("Intrinsics", "Rational: 8 coefficients (wide-angle "
+                                  "lenses)")}
+
 
 class SourcePage(QtWidgets.QWizardPage):
     """Where the views come from: a live camera of the rig, a saved image set, or a set
@@ -82,6 +95,14 @@ class SourcePage(QtWidgets.QWizardPage):
             "FileStorage, a ROS camera_info, a Kalibr camchain or a rotvis calibration. A "
             "file that names no camera gives the camera chosen above."))
         self.import_button.clicked.connect(self._choose_import)
+        self.model = QtWidgets.QComboBox()
+        for model, name in distortion_model_names().items():
+            self.model.addItem(name, model)
+        self.model.setToolTip(self.tr(
+            "The lens distortion to calibrate. A Kalibr camchain takes k1, k2, p1, p2 only: "
+            "choose the model without k3 for intrinsics to export to Kalibr."))
+        model_form = QtWidgets.QFormLayout()
+        model_form.addRow(self.tr("Distortion model"), self.model)
         self.status = QtWidgets.QLabel()
         self.status.setWordWrap(True)
         row = QtWidgets.QHBoxLayout()
@@ -95,6 +116,8 @@ class SourcePage(QtWidgets.QWizardPage):
         layout.addWidget(self.saved)
         layout.addLayout(row)
         layout.addWidget(self.simulate_button, 0, QtCore.Qt.AlignLeft)
+        layout.addSpacing(12)
+        layout.addLayout(model_form)
         layout.addSpacing(12)
         layout.addWidget(self.import_button, 0, QtCore.Qt.AlignLeft)
         layout.addWidget(self.status)
@@ -404,17 +427,19 @@ class RunPage(JobPage):
             "outlier rejection."), "intrinsics")
 
     def initializePage(self) -> None:
-        self.start(_calibration(self.wizard().manifest(), ()))
+        self.start(_calibration(self.wizard().manifest(), self.wizard().distortion_model(),
+                                ()))
 
 
-def _calibration(manifest, left_out: tuple[str, ...]):
-    """The job that calibrates the set's intrinsics frames, leaving out `left_out`."""
+def _calibration(manifest, model: str, left_out: tuple[str, ...]):
+    """The job that calibrates the set's intrinsics frames with the distortion `model`
+    (of `core.procedures.intrinsics.MODELS`), leaving out `left_out`."""
     from core.formats.imageset import load_imageset
     from core.pipeline.batch import run_batch
     from core.pipeline.context import RunOptions
     from core.procedures.intrinsics import IntrinsicsOptions
 
-    options = RunOptions(intrinsics=IntrinsicsOptions(left_out=left_out),
+    options = RunOptions(intrinsics=IntrinsicsOptions(model=model, left_out=left_out),
                          by="the intrinsics wizard")
 
     def job():
@@ -546,7 +571,8 @@ class ResultsPage(QtWidgets.QWizardPage):
         self.again.setEnabled(False)
         self.written.setText(self.tr("Calibrating again without {count} views…").format(
             count=len(self.ticked())))
-        self.worker = JobWorker(_calibration(self.wizard().manifest(), self.ticked()))
+        self.worker = JobWorker(_calibration(self.wizard().manifest(),
+                                             self.wizard().distortion_model(), self.ticked()))
         self.worker.signals.finished.connect(self._recalibrated)
         self.worker.signals.failed.connect(self._failed)
         self.pool.start(self.worker)
@@ -592,6 +618,10 @@ class IntrinsicsWizard(RigWizard):
         self.setPage(RESULTS, ResultsPage(project, pool))
         self.resize(900, 700)
         offer_export(self, project)
+
+    def distortion_model(self) -> str:
+        """The distortion model chosen on the first page ("standard", "radtan", ...)."""
+        return self.page(SOURCE).model.currentData()
 
     def manifest(self) -> str:
         """The image set to calibrate: the one captured live, or the one chosen."""
