@@ -41,7 +41,7 @@ def _ndc(matrix: QtGui.QMatrix4x4, x: float, y: float, z: float = 0.0) -> np.nda
 def _painted(view: plots.RigView) -> plots.RigView:
     """`view` sized and with the projection and camera of a paint, as painting sets them
     (no OpenGL needed)."""
-    view.resize(400, 300)
+    view.resize(640, 480)
     view.setProjection(view.getViewport(), view.getViewport())
     view.setModelview()
     return view
@@ -143,15 +143,15 @@ def test_a_billboard_faces_the_viewer_one_texel_a_pixel_beside_its_point(qapp):
 
 
 def test_the_legend_sits_in_the_bottom_left_corner_one_texel_a_pixel(qapp):
-    view = _painted(plots.RigView(4000.0))  # 400 x 300 pixels
+    view = _painted(plots.RigView(4000.0))  # 640 x 480 pixels
     view.add_grid(3000.0, 250.0)
     overlay = view.legend_overlay
     mvp = overlay.mvpMatrix()
     width, height = overlay.data.shape[:2]
     margin = plots.OVERLAY_MARGIN_PX
-    assert np.allclose(_ndc(mvp, 0.0, 0.0), [-1 + 2 * margin / 400, -1 + 2 * margin / 300])
-    assert np.allclose(_ndc(mvp, width, height), [-1 + 2 * (margin + width) / 400,
-                                                  -1 + 2 * (margin + height) / 300])
+    assert np.allclose(_ndc(mvp, 0.0, 0.0), [-1 + 2 * margin / 640, -1 + 2 * margin / 480])
+    assert np.allclose(_ndc(mvp, width, height), [-1 + 2 * (margin + width) / 640,
+                                                  -1 + 2 * (margin + height) / 480])
 
 
 # --- the legend ------------------------------------------------------------------------
@@ -163,25 +163,54 @@ def _kinds_drawn(view: plots.RigView) -> set:
 def test_the_legend_lists_every_kind_of_item_drawn(qapp):
     from app.gui.widgets import view_3d
 
-    view = view_3d(extent_mm=3000.0, spacing_mm=250.0)
-    assert list(view.legend.values()) == ["grid: squares of 250 mm"]  # the scale
+    view = view_3d("main", extent_mm=3000.0, spacing_mm=250.0)
+    assert list(view.legend.values()) == [  # the scale
+        "grid: squares of 250 mm", "frame main: X, Y, Z, 800 mm, a dot every 100 mm"]
     view.add_camera("main", Pose.identity(), plots.MAIN_CAMERA)
     view.add_camera("aux1", Pose(np.eye(3), [0, -250, -1000]), plots.AUX_CAMERA)
     view.add_camera("aux2", Pose(np.eye(3), [1000, -250, 0]), plots.AUX_CAMERA)
     view.add_axis("pan axis", Axis([0, -1, 0], [0, 0, -80]), 600.0, plots.PAN_AXIS)
     view.add_points(["P01", "P02"], [[0, 0, 2000], [500, 0, 2000]], plots.POSITION)
     assert set(view.legend) == _kinds_drawn(view) == {
-        plots.GRID, plots.MAIN_CAMERA, plots.AUX_CAMERA, plots.PAN_AXIS, plots.POSITION}
-    assert list(view.legend.values()) == ["grid: squares of 250 mm", "main camera",
-                                          "auxiliary cameras", "pan axis", "positions"]
+        plots.GRID, plots.FRAME, plots.MAIN_CAMERA, plots.AUX_CAMERA, plots.PAN_AXIS,
+        plots.POSITION}
+    assert list(view.legend.values()) == ["grid: squares of 250 mm",
+                                          "frame main: X, Y, Z, 800 mm, a dot every 100 mm",
+                                          "main camera", "auxiliary cameras", "pan axis",
+                                          "positions"]
     # one row each in the overlay, and the overlay is the one in the view
     assert view.legend_overlay in view.items
     assert sum(isinstance(item, plots.Overlay) for item in view.items) == 1
     one_row = plots.legend_image([(plots.GRID, "grid")], 1.0).height()
-    five_rows = view.legend_overlay.image.height()
-    assert five_rows > 4 * (one_row - 2 * plots.LABEL_PADDING_PX)
+    six_rows = view.legend_overlay.image.height()
+    assert six_rows > 5 * (one_row - 2 * plots.LABEL_PADDING_PX)
     names = [item for item in view.drawn if isinstance(item, plots.Billboard)]
-    assert len(names) == 6  # main, aux1, aux2, the pan axis, P01, P02
+    assert len(names) == 9  # X, Y, Z, main, aux1, aux2, the pan axis, P01, P02
+
+
+def test_a_3d_view_draws_its_frame_s_axes_named_with_ticks_in_mm(qapp):
+    from app.gui.widgets import view_3d
+
+    view = view_3d("aux1")
+    lines = [item for item in view.drawn if item.kind is plots.FRAME
+             and isinstance(item, pyqtgraph.opengl.GLLinePlotItem)]
+    [line] = lines
+    ends = 800.0 * np.eye(3)  # X right, Y down, Z forward of aux1, mm
+    assert np.allclose(line.pos, plots.to_display([p for end in ends for p in (np.zeros(3),
+                                                                                end)]))
+    [ticks] = [item for item in view.drawn if item.kind is plots.FRAME
+               and isinstance(item, pyqtgraph.opengl.GLScatterPlotItem)]
+    steps = np.arange(100.0, 800.0, 100.0)
+    assert np.allclose(ticks.pos, plots.to_display([s * a for a in np.eye(3) for s in steps]))
+    names = {tuple(item.position): item for item in view.drawn
+             if isinstance(item, plots.Billboard) and item.kind is plots.FRAME}
+    assert set(names) == {tuple(plots.to_display(end)) for end in ends}
+    for letter, end in zip("XYZ", ends, strict=True):  # each end named by its letter
+        expected = plots.texture_data(plots.text_image(letter, plots.FRAME.colour,
+                                                       view.devicePixelRatioF()))
+        assert np.array_equal(names[tuple(plots.to_display(end))].data, expected)
+    assert view.legend[plots.FRAME] == "frame aux1: X, Y, Z, 800 mm, a dot every 100 mm"
+    assert (view.minimumWidth(), view.minimumHeight()) == plots.VIEW_MINIMUM_PX
 
 
 def test_the_legend_draws_each_kind_in_its_colour(qapp):
@@ -243,22 +272,99 @@ def test_the_axes_wizard_draws_every_camera_where_it_stands(qapp, devices, tmp_p
              if isinstance(item, plots.Billboard) and item.kind is plots.AUX_CAMERA]
     assert len(names) == 4
     assert set(view.legend) == _kinds_drawn(view) == {
-        plots.GRID, plots.MAIN_CAMERA, plots.AUX_CAMERA, plots.PAN_AXIS, plots.TILT_AXIS,
-        plots.PAN_PATH, plots.TILT_PATH, plots.BOARD}
+        plots.GRID, plots.FRAME, plots.MAIN_CAMERA, plots.AUX_CAMERA, plots.PAN_AXIS,
+        plots.TILT_AXIS, plots.PAN_PATH, plots.TILT_PATH, plots.BOARD}
+    assert view.legend[plots.FRAME].startswith("frame main: ")
     assert page.notice.text() == ""
 
 
-def test_the_localization_view_names_the_positions_and_the_main_camera(qapp, monkeypatch):
-    from app.gui.qt import QtWidgets
-    from app.gui.wizards import localize
+def _axis_lines(view) -> dict:
+    """The turntable axes' lines a view draws, by kind: each its two ends (display)."""
+    return {item.kind: item.pos for item in view.drawn
+            if item.kind in (plots.PAN_AXIS, plots.TILT_AXIS)
+            and not isinstance(item, plots.Billboard)}
+
+
+def test_the_localization_view_names_the_positions_the_main_camera_and_the_axes(
+        qapp, devices, tmp_path, monkeypatch):
+    """The positions page's view, of the project's calibration: the turntable's axes that
+    located the positions drawn as the axes wizard draws them."""
+    from app.gui.wizards import axes, localize
+    from core.calibration.document import save_calibration
 
     monkeypatch.setattr(localize, "opengl_available", lambda: True)
+    monkeypatch.setattr(axes, "opengl_available", lambda: True)
+    calibration = _twin_axes_calibration(devices.rig)
+    save_calibration(tmp_path / "calibration.yaml", calibration)
+    page = localize.PositionsPage(tmp_path)
     xyz = np.array([[400.0, -50.0, 1500.0], [-700.0, 20.0, -900.0]])
-    view = localize._positions_view(["P01", "P02"], xyz, QtWidgets.QLabel())
-    assert set(view.legend) == _kinds_drawn(view) == {plots.GRID, plots.MAIN_CAMERA,
-                                                      plots.POSITION}
-    labels = {tuple(item.position) for item in view.drawn if isinstance(item, plots.Billboard)}
+    page.positions = {"P01": None, "P02": None}  # their names: all the view reads of them
+    page._draw(xyz)
+    view = page.view
+    assert set(view.legend) == _kinds_drawn(view) == {
+        plots.GRID, plots.FRAME, plots.MAIN_CAMERA, plots.POSITION, plots.PAN_AXIS,
+        plots.TILT_AXIS}
+    labels = {tuple(item.position) for item in view.drawn
+              if isinstance(item, plots.Billboard) and item.kind in (plots.MAIN_CAMERA,
+                                                                     plots.POSITION)}
     assert labels == {tuple(plots.to_display(p)) for p in [np.zeros(3), *xyz]}
+    table = calibration.turntable.axes
+    lines = _axis_lines(view)
+    for kind, axis in ((plots.PAN_AXIS, table.pan.axis), (plots.TILT_AXIS, table.tilt.axis)):
+        ends = plots.to_display([axis.point_mm - 600.0 * axis.direction,
+                                 axis.point_mm + 600.0 * axis.direction])
+        assert np.allclose(lines[kind], ends, atol=1e-3)  # float32 in the view
+    wizard_page = axes.ResultsPage(tmp_path)  # the axes wizard draws the same lines
+    wizard_page._draw(calibration)
+    assert all(np.allclose(_axis_lines(wizard_page.view)[kind], line)
+               for kind, line in lines.items())
+
+
+def test_the_axes_result_view_keeps_its_height_with_every_name_whole(window, qtbot, devices,
+                                                                     tmp_path, monkeypatch):
+    """The axes wizard's results as they first come, with the four cameras' images, a
+    long summary and warnings: the 3D view at least VIEW_MINIMUM_PX, in the wizard's own
+    size, and the legend and every name inside it."""
+    import cv2
+
+    from app.gui.widgets import show_warnings
+    from app.gui.wizards import axes
+
+    monkeypatch.setattr(axes, "opengl_available", lambda: True)
+    wizard = window.open_axes()
+    page = wizard.page(2)
+    image = tmp_path / "aux.png"
+    cv2.imwrite(str(image), np.full((1025, 1224), 128, np.uint8))
+
+    def shown() -> None:  # what initializePage shows, of the twin's true axes
+        for name in axes.AUX:
+            page.views.show_image(name, image)
+        page.summary.setText(" ".join(["Pan axis ± 0.0031° and ± 0.012 mm, tilt axis ± "
+                                       "0.0040° and ± 0.018 mm (in main)."] * 4))
+        show_warnings(page.warnings, [f"aux2/pan-{k:03d}.png: the target was not found"
+                                      for k in range(5)], lambda _: None)
+        page._draw(_twin_axes_calibration(devices.rig))
+        page.written.setText("Written to calibration.yaml")
+
+    monkeypatch.setattr(page, "initializePage", shown)
+    size = wizard.size()
+    wizard.setStartId(2)
+    wizard.restart()
+    qtbot.waitUntil(lambda: page.view is not None and page.view.isVisible())
+    QtCore.QCoreApplication.processEvents()
+    view = page.view
+    assert view.height() >= plots.VIEW_MINIMUM_PX[1] and view.width() >= plots.VIEW_MINIMUM_PX[0]
+    assert wizard.size() == size  # in the wizard as it opens
+    view.setProjection(view.getViewport(), view.getViewport())
+    view.setModelview()
+    for label in [item for item in view.drawn if isinstance(item, plots.Billboard)]:
+        width, height = label.data.shape[:2]
+        corners = [_ndc(label.mvpMatrix(), x, y) for x in (0, width) for y in (0, height)]
+        assert np.all(np.abs(corners) <= 1.0), label.kind  # whole, inside the view
+    legend = view.legend_overlay
+    top = _ndc(legend.mvpMatrix(), 0.0, legend.data.shape[1])[1]
+    assert top <= 1.0
+    wizard.done(0)
 
 
 # --- the charts ------------------------------------------------------------------------

@@ -1,9 +1,12 @@
 """What the wizards' 3D views and 2D charts share.
 
 The 3D view (`RigView`) shows the rig in one camera's frame (main, or the reference
-camera: x right, y down, z forward, mm), drawn with z up (`to_display`): cameras as
-frustums, the turntable's axes as lines, the board's paths, named boards and positions,
-and a legend naming every kind of item drawn, the grid's spacing in mm giving the scale.
+camera: x right, y down, z forward, mm), drawn with z up (`to_display`): that frame's
+axes X, Y, Z from its origin with a tick every so many mm, cameras as frustums, the
+turntable's axes as lines, the board's paths, named boards and positions, and a legend
+naming every kind of item drawn, the grid's spacing and the ticks' in mm giving the
+scale. It is never smaller than VIEW_MINIMUM_PX, in which the legend and the names of the
+rig's items are whole.
 Its text is drawn by QPainter into an image shown as a texture, facing the viewer at a
 point (`Billboard`) or fixed in a corner of the view (`Overlay`): pyqtgraph's GLTextItem
 paints with QPainter over the GL widget, which some OpenGL drivers never show.
@@ -44,6 +47,10 @@ TEXT_GL_OPTIONS = {
     "glBlendFuncSeparate": (GL.GL_SRC_ALPHA, GL.GL_ONE_MINUS_SRC_ALPHA, GL.GL_ONE,
                             GL.GL_ONE_MINUS_SRC_ALPHA),
 }
+VIEW_MINIMUM_PX = (480, 400)  # width, height: the legend's rows and the rig's names whole
+FRAME_AXIS_MM, FRAME_TICK_MM = 800.0, 100.0  # the frame's axes: their length (beyond the
+# turntable axes, whose names would hide theirs), a tick's step
+TURNTABLE_AXIS_HALF_MM = 600.0  # a turntable axis drawn this far either side of its foot
 AXIS_LABEL_ROOM_PX = 16  # beyond a chart axis label's length, so that it is never cut
 CHART_LEGEND_MARGIN_PX = 10  # a chart legend's distance from its corner
 CHART_LEGEND_GROUND = (255, 255, 255, 220)  # readable where it lies over a curve
@@ -69,6 +76,7 @@ TILT_PATH = Kind("board's path about tilt", (0.62, 0.92, 0.62, 0.8), "line")
 BOARD = Kind("board", (0.92, 0.92, 0.92, 1.0), "dot")
 POSITION = Kind("position", (1.0, 0.5, 0.2, 1.0), "dot")
 GRID = Kind("grid", (1.0, 1.0, 1.0, 0.3), "line")
+FRAME = Kind("frame's axes", (0.85, 0.55, 1.0, 1.0), "line")
 
 
 def to_display(points_mm) -> np.ndarray:
@@ -244,6 +252,7 @@ class RigView(gl.GLViewWidget):
 
     def __init__(self, distance_mm: float):
         super().__init__()
+        self.setMinimumSize(*VIEW_MINIMUM_PX)
         self.setBackgroundColor(BACKGROUND)
         self.setCameraPosition(distance=distance_mm)
         self.legend: dict[Kind, str] = {}  # every kind drawn, its text, in drawing order
@@ -258,6 +267,33 @@ class RigView(gl.GLViewWidget):
         grid.setSpacing(spacing_mm, spacing_mm, 1)
         self._add(grid, GRID, self.tr("grid: squares of {spacing_mm:g} mm").format(
             spacing_mm=spacing_mm))
+
+    def add_frame(self, frame: str, length_mm: float = FRAME_AXIS_MM,
+                  tick_mm: float = FRAME_TICK_MM) -> None:
+        """The axes of the view's frame (camera `frame`'s: X right, Y down, Z forward)
+        from its origin, `length_mm` long, named X, Y, Z at their ends, with a dot every
+        `tick_mm`: the scale, stated in the legend."""
+        ends = length_mm * np.eye(3)
+        origin = np.zeros(3)
+        self._add(gl.GLLinePlotItem(pos=to_display([p for end in ends for p in (origin, end)]),
+                                    mode="lines", color=FRAME.colour, width=2,
+                                    antialias=True), FRAME,
+                  self.tr("frame {frame}: X, Y, Z, {length_mm:g} mm, a dot every {tick_mm:g} "
+                          "mm").format(frame=frame, length_mm=length_mm, tick_mm=tick_mm))
+        steps = np.arange(tick_mm, length_mm, tick_mm)
+        ticks = np.array([step * axis for axis in np.eye(3) for step in steps])
+        self._add(gl.GLScatterPlotItem(pos=to_display(ticks), size=5, color=FRAME.colour),
+                  FRAME)
+        for name, end in zip("XYZ", ends, strict=True):
+            self._name(name, end, FRAME)
+
+    def add_turntable_axes(self, pan: Axis, tilt: Axis | None,
+                           half_length_mm: float = TURNTABLE_AXIS_HALF_MM) -> None:
+        """The turntable's pan axis and its tilt axis (None: a turntable without one) as
+        calibrated in the view's frame (mm), each a named line (`add_axis`)."""
+        self.add_axis(self.tr("pan axis"), pan, half_length_mm, PAN_AXIS)
+        if tilt is not None:
+            self.add_axis(self.tr("tilt axis"), tilt, half_length_mm, TILT_AXIS)
 
     def add_camera(self, name: str, pose: Pose, kind: Kind) -> None:
         """A camera at `pose` (x_frame = R x_camera + t, mm) as a frustum, named at its

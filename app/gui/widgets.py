@@ -31,14 +31,17 @@ def number_box(value: float, low: float, high: float, step: float,
     return box
 
 
-def view_3d(extent_mm: float = 3000.0, spacing_mm: float = 250.0, distance_mm: float = 4000.0):
-    """A 3D view of the rig (`app.gui.plots.RigView`: its items named, a legend) with a
-    grid of `extent_mm` in squares of `spacing_mm` (the scale, stated in the legend),
-    seen from `distance_mm`; only where `qt.opengl_available()`."""
+def view_3d(frame: str, extent_mm: float = 3000.0, spacing_mm: float = 250.0,
+            distance_mm: float = 4000.0):
+    """A 3D view of the rig in camera `frame`'s frame (`app.gui.plots.RigView`: its items
+    named, a legend) with that frame's axes and a grid of `extent_mm` in squares of
+    `spacing_mm` (the scale, stated in the legend), seen from `distance_mm`; only where
+    `qt.opengl_available()`."""
     from app.gui.plots import RigView
 
     view = RigView(distance_mm)
     view.add_grid(extent_mm, spacing_mm)
+    view.add_frame(frame)
     return view
 
 
@@ -216,20 +219,23 @@ def stale_sentence(error) -> str:
         wizard=translate("Wizards", STEP_WIZARDS.get(error.step, error.step)))
 
 
-class CameraViews(QtWidgets.QHBoxLayout):
-    """Cameras' latest images side by side, each under its name (the sweeps show what
-    the cameras take as they take it)."""
+class CameraViews(QtWidgets.QGridLayout):
+    """Cameras' latest images side by side (`columns` of them a row: all by default),
+    each under its name, at most `picture_px` (width, height) and at least four fifths
+    of it (the sweeps show what the cameras take as they take it)."""
 
-    def __init__(self, names):
+    def __init__(self, names, columns: int | None = None,
+                 picture_px: tuple[int, int] = (200, 160)):
         super().__init__()
-        self.pictures = {}
-        for name in names:
+        self.pictures, self.picture_px = {}, picture_px
+        columns = columns or len(names)
+        for k, name in enumerate(names):
             box = QtWidgets.QGroupBox(name)
             picture = QtWidgets.QLabel(self.tr("no image"))
             picture.setAlignment(QtCore.Qt.AlignCenter)
-            picture.setMinimumSize(160, 128)
+            picture.setMinimumSize(*(round(0.8 * side) for side in picture_px))
             QtWidgets.QVBoxLayout(box).addWidget(picture)
-            self.addWidget(box)
+            self.addWidget(box, k // columns, k % columns)
             self.pictures[name] = picture
 
     def show_image(self, name: str, path: Path | None) -> None:
@@ -251,5 +257,5 @@ class CameraViews(QtWidgets.QHBoxLayout):
         image = QtGui.QImage(grey.data, grey.shape[1], grey.shape[0], grey.strides[0],
                              QtGui.QImage.Format_Grayscale8).copy()
         picture.setPixmap(QtGui.QPixmap.fromImage(image).scaled(
-            200, 160, QtCore.Qt.KeepAspectRatio, QtCore.Qt.SmoothTransformation))
+            *self.picture_px, QtCore.Qt.KeepAspectRatio, QtCore.Qt.SmoothTransformation))
         picture.setToolTip(path.name)

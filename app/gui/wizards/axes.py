@@ -274,19 +274,22 @@ class ResultsPage(QtWidgets.QWizardPage):
         super().__init__()
         self.project = project
         self.setTitle(self.tr("The rig and the axes"))
-        self.views = CameraViews(AUX)
+        # the images small, two by two beside the 3D view: the view keeps its height
+        self.views = CameraViews(AUX, columns=2, picture_px=(130, 104))
         self.summary = QtWidgets.QLabel()
         self.summary.setWordWrap(True)
         self.summary.setTextInteractionFlags(QtCore.Qt.TextSelectableByMouse)
         self.notice = QtWidgets.QLabel()
         self.holder = QtWidgets.QVBoxLayout()
         layout = QtWidgets.QVBoxLayout(self)
-        layout.addLayout(self.views)
         layout.addWidget(self.summary)
         layout.addWidget(self.notice)
         self.warnings = warnings_label()
         layout.addWidget(self.warnings)
-        layout.addLayout(self.holder, 1)
+        pictures = QtWidgets.QHBoxLayout()
+        pictures.addLayout(self.views)
+        pictures.addLayout(self.holder, 1)
+        layout.addLayout(pictures, 1)
         self.written = QtWidgets.QLabel()
         self.written.setWordWrap(True)
         layout.addWidget(self.written)
@@ -367,15 +370,13 @@ class ResultsPage(QtWidgets.QWizardPage):
         board = table.axes.board_centre_at_zero_mm
         circles = table.board_circles()  # in the axes' frame
         if opengl_available():
-            view = view_3d()
+            view = view_3d(table.frame)
             for name, pose in poses.items():
                 view.add_camera(name, pose, plots.MAIN_CAMERA if name == MAIN
                                 else plots.AUX_CAMERA)
-            for name, label, axis_kind, path_kind in (
-                    ("pan", self.tr("pan axis"), plots.PAN_AXIS, plots.PAN_PATH),
-                    ("tilt", self.tr("tilt axis"), plots.TILT_AXIS, plots.TILT_PATH)):
-                view.add_axis(label, lines[name], 600, axis_kind)
-                view.add_path(circles[name], path_kind)
+            view.add_turntable_axes(lines["pan"], lines["tilt"])
+            for name, kind in (("pan", plots.PAN_PATH), ("tilt", plots.TILT_PATH)):
+                view.add_path(circles[name], kind)
             if board is not None:
                 view.add_points([self.tr("board")], [board], plots.BOARD)
             self.notice.setText("")

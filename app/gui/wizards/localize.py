@@ -401,9 +401,14 @@ class PositionsPage(QtWidgets.QWizardPage):
                        "localization")
 
     def _draw(self, xyz: np.ndarray) -> None:
+        """The positions `xyz` (main frame, mm) with the turntable's axes of the project's
+        calibration, which located them."""
+        from core.project import Project
+
         if self.view is not None:
             self.view.setParent(None)
-        self.view = _positions_view(list(self.positions), xyz, self.notice)
+        self.view = _positions_view(list(self.positions), xyz, self.notice,
+                                    Project(self.project).calibration().turntable)
         self.view_holder.addWidget(self.view)
 
     def _choose_reference(self) -> None:
@@ -432,16 +437,22 @@ class PositionsPage(QtWidgets.QWizardPage):
                 self.comparison.setItem(k, column, QtWidgets.QTableWidgetItem(text))
 
 
-def _positions_view(names: list[str], xyz: np.ndarray,
-                    notice: QtWidgets.QLabel) -> QtWidgets.QWidget:
-    """The positions around the rig (main frame, mm), named, and the main camera at pan =
-    tilt = 0 (the frame's origin, looking along +z): 3D with OpenGL, else from above."""
+def _positions_view(names: list[str], xyz: np.ndarray, notice: QtWidgets.QLabel,
+                    turntable=None) -> QtWidgets.QWidget:
+    """The positions around the rig (main frame, mm), named, the main camera at pan =
+    tilt = 0 (the frame's origin, looking along +z) and the turntable's axes they were
+    located with (`turntable`, a `TurntableSection` in frame main): 3D with OpenGL, else
+    from above."""
     translate = QtCore.QCoreApplication.translate
     if opengl_available():
         from core.geometry.kinematics import Pose
 
-        view = view_3d()
+        view = view_3d("main")
         view.add_camera("main", Pose.identity(), plots.MAIN_CAMERA)
+        if turntable is not None and turntable.frame == "main":
+            tilt = turntable.axes.tilt
+            view.add_turntable_axes(turntable.axes.pan.axis,
+                                    None if tilt is None else tilt.axis)
         view.add_points(names, xyz, plots.POSITION)
         notice.setText("")
         return view
