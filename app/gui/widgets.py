@@ -31,14 +31,17 @@ def number_box(value: float, low: float, high: float, step: float,
     return box
 
 
-def view_3d(extent_mm: float = 3000.0, spacing_mm: float = 250.0, distance_mm: float = 4000.0):
-    """A 3D view of the rig (`app.gui.plots.RigView`: its items named, a legend) with a
-    grid of `extent_mm` in squares of `spacing_mm` (the scale, stated in the legend),
-    seen from `distance_mm`; only where `qt.opengl_available()`."""
+def view_3d(frame: str, extent_mm: float = 3000.0, spacing_mm: float = 250.0,
+            distance_mm: float = 4000.0):
+    """A 3D view of the rig in camera `frame`'s frame (`app.gui.plots.RigView`: its items
+    named, a legend) with that frame's axes and a grid of `extent_mm` in squares of
+    `spacing_mm` (the scale, stated in the legend), seen from `distance_mm`; only where
+    `qt.opengl_available()`."""
     from app.gui.plots import RigView
 
     view = RigView(distance_mm)
     view.add_grid(extent_mm, spacing_mm)
+    view.add_frame(frame)
     return view
 
 
@@ -84,10 +87,15 @@ class TargetRow(QtWidgets.QWidget):
                                  "spacing_mm": self.spacing.value()}, where)
 
 
-def offer_export(wizard: QtWidgets.QWizard, calibration_file) -> None:
-    """An "Export…" button on the wizard's last page, once `calibration_file` exists: the
-    export dialog (OpenCV, ROS) for what the wizard wrote."""
+def offer_export(wizard: QtWidgets.QWizard, project) -> None:
+    """An "Export…" button on the wizard's last page, once the calibration file of the
+    project folder `project` exists (the file in use: `core.project.CalibrationFile.
+    in_use`): the export dialog for what the wizard wrote."""
     from app.gui.export_dialog import ExportDialog
+    from core.project import Project
+
+    def calibration_file():
+        return Project(project).calibration_file.in_use().path
 
     wizard.setButtonText(QtWidgets.QWizard.CustomButton1,
                          QtCore.QCoreApplication.translate("Wizard", "Export…"))
@@ -98,10 +106,10 @@ def offer_export(wizard: QtWidgets.QWizard, calibration_file) -> None:
     def follow(_page_id: int) -> None:
         page = wizard.currentPage()
         button.setVisible(page is not None and page.isFinalPage()
-                          and calibration_file.exists())
+                          and calibration_file().exists())
 
     def export() -> None:
-        wizard.export_dialog = ExportDialog(calibration_file, wizard)
+        wizard.export_dialog = ExportDialog(calibration_file(), wizard)
         wizard.export_dialog.show()
 
     wizard.currentIdChanged.connect(follow)
@@ -160,8 +168,9 @@ def ask_to_make_stale(parent: QtWidgets.QWidget, sections: list[str]) -> bool:
 def commit_results(wizard: QtWidgets.QWizard, project, sections, label: QtWidgets.QLabel,
                    what: str) -> None:
     """Write `sections` into the project's calibration (`core.project.Project.commit`),
-    say where on `label` and in the log (what the user must know, such as results written
-    beside a calibration.yaml that is not rotvis's, first), and tell the main window."""
+    say where on `label` and in the log, once (what the user must know in its place, such
+    as the results written beside a calibration.yaml that is not rotvis's), and tell the
+    main window."""
     from core.errors import RotvisError
 
     translate = QtCore.QCoreApplication.translate
@@ -174,13 +183,13 @@ def commit_results(wizard: QtWidgets.QWizard, project, sections, label: QtWidget
         wizard.log(translate("Results", "{step}: not written: {reason}").format(
             step=step, reason=reason))
         return
-    text = translate("Results", "Written to {file}").format(file=written.path)
-    if written.note:
-        text = translated(written.note)
-        wizard.log(f"{step}: {text}")
-    label.setText(text)
-    wizard.log(translate("Results", "{step}: wrote {file}").format(step=step,
-                                                                  file=written.path))
+    if written.note:  # it names the file: said once
+        label.setText(translated(written.note))
+        wizard.log(f"{step}: {label.text()}")
+    else:
+        label.setText(translate("Results", "Written to {file}").format(file=written.path))
+        wizard.log(translate("Results", "{step}: wrote {file}").format(step=step,
+                                                                      file=written.path))
     wizard.written.emit(str(written.path))
 
 
@@ -217,20 +226,23 @@ def stale_sentence(error, box: str | None = None) -> str:
                            because=translated(error.because), wizard=wizard, box=box)
 
 
-class CameraViews(QtWidgets.QHBoxLayout):
-    """Cameras' latest images side by side, each under its name (the sweeps show what
-    the cameras take as they take it)."""
+class CameraViews(QtWidgets.QGridLayout):
+    """Cameras' latest images side by side (`columns` of them a row: all by default),
+    each under its name, at most `picture_px` (width, height) and at least four fifths
+    of it (the sweeps show what the cameras take as they take it)."""
 
-    def __init__(self, names):
+    def __init__(self, names, columns: int | None = None,
+                 picture_px: tuple[int, int] = (200, 160)):
         super().__init__()
-        self.pictures = {}
-        for name in names:
+        self.pictures, self.picture_px = {}, picture_px
+        columns = columns or len(names)
+        for k, name in enumerate(names):
             box = QtWidgets.QGroupBox(name)
             picture = QtWidgets.QLabel(self.tr("no image"))
             picture.setAlignment(QtCore.Qt.AlignCenter)
-            picture.setMinimumSize(160, 128)
+            picture.setMinimumSize(*(round(0.8 * side) for side in picture_px))
             QtWidgets.QVBoxLayout(box).addWidget(picture)
-            self.addWidget(box)
+            self.addWidget(box, k // columns, k % columns)
             self.pictures[name] = picture
 
     def show_image(self, name: str, path: Path | None) -> None:
@@ -252,5 +264,5 @@ class CameraViews(QtWidgets.QHBoxLayout):
         image = QtGui.QImage(grey.data, grey.shape[1], grey.shape[0], grey.strides[0],
                              QtGui.QImage.Format_Grayscale8).copy()
         picture.setPixmap(QtGui.QPixmap.fromImage(image).scaled(
-            200, 160, QtCore.Qt.KeepAspectRatio, QtCore.Qt.SmoothTransformation))
+            *self.picture_px, QtCore.Qt.KeepAspectRatio, QtCore.Qt.SmoothTransformation))
         picture.setToolTip(path.name)
