@@ -414,7 +414,12 @@ def test_the_controller_stops_answering_in_the_middle_of_the_sweep(window, qtbot
     plan.step.setValue(1)
     wizard.next()
     measure = wizard.page(1)
-    qtbot.waitUntil(lambda: measure.bar.value() >= 4, timeout=60000)
+    from app.gui.wizards.job_page import BAR_STEPS
+    from core.jobs import ACQUIRING
+
+    # 4 of the 21 frames taken (the bar: the whole job's, the sweep its first share)
+    qtbot.waitUntil(lambda: measure.bar.value() >= round(4 / 21 * ACQUIRING * BAR_STEPS),
+                    timeout=60000)
     pi_controller.disconnect()
     port = pi_controller.port
     qtbot.waitUntil(lambda: f"pi-gcs at {port}" in measure.status.text(), timeout=30000)

@@ -308,6 +308,15 @@ def _measured(window, qtbot, twin_intrinsics):
     return offset, _sweep(qtbot, offset)
 
 
+def _first_sweeps_last_frame(frames: int) -> int:
+    """The alignment's bar as the first sweep's last frame is taken: the bar is the whole
+    loop's (core.jobs.Progress.fraction), ALIGNMENT_MOVES + 1 sweeps of `frames`."""
+    from app.gui.wizards.job_page import BAR_STEPS
+    from app.gui.wizards.offset import ALIGNMENT_MOVES
+
+    return round((frames - 1) / ((ALIGNMENT_MOVES + 1) * frames) * BAR_STEPS)
+
+
 def _chain_row(window, key: str) -> str:
     [row] = [i for i, s in enumerate(window.chain.steps) if s.key == key]
     return window.chain.table.item(row, 1).text()
@@ -332,7 +341,7 @@ def test_a_stop_before_any_move_marks_nothing_moved(window, qtbot, twin_intrinsi
     from app.gui.wizards.offset import ALIGNMENT_SWEEP_DEG
 
     # the first sweep's last frame: the stop comes as it is taken or fitted, before a move
-    last = len(ALIGNMENT_SWEEP_DEG) - 1
+    last = _first_sweeps_last_frame(len(ALIGNMENT_SWEEP_DEG))
     qtbot.waitUntil(lambda: result.progress.value() >= last, timeout=30000)
     qtbot.wait(100)
     qtbot.mouseClick(result.stop_button, QtCore.Qt.LeftButton)
@@ -359,7 +368,7 @@ def test_stop_in_the_alignment_says_so_at_once_and_ends_quickly(window, qtbot,
     from app.gui.wizards.offset import ALIGNMENT_SWEEP_DEG
 
     # the first sweep's last frame: the fit of the sweep follows
-    last = len(ALIGNMENT_SWEEP_DEG) - 1
+    last = _first_sweeps_last_frame(len(ALIGNMENT_SWEEP_DEG))
     qtbot.waitUntil(lambda: result.progress.value() >= last, timeout=30000)
     qtbot.wait(50)
     qtbot.mouseClick(result.stop_button, QtCore.Qt.LeftButton)

@@ -1,7 +1,8 @@
-"""Progress of long jobs on standard error: a bar on a terminal; otherwise (a log, a pipe)
-a line when a stage ends and, while one runs, a line at least every `heartbeat_s`
-seconds with its count and how long it has run, so that a log of a long fit shows it
-working.
+"""Progress of long jobs on standard error: on a terminal, a bar of the whole job (its
+`core.jobs.Progress.fraction`, which runs once from 0 to 1 across the stages) with the
+stage's own count beside it; otherwise (a log, a pipe) a line when a stage ends and,
+while one runs, a line at least every `heartbeat_s` seconds with its count and how long
+it has run, so that a log of a long fit shows it working.
 
 The heartbeat is a timer signal (SIGALRM) handled in the main thread, not a thread: a
 thread would make process pools start their workers through a fork server instead of
@@ -60,10 +61,10 @@ class TerminalProgress:
             self._writing = False
 
     def _draw(self, progress: Progress, finished: bool) -> None:
-        filled = int(self.WIDTH * progress.done / progress.total) if progress.total else 0
+        filled = int(self.WIDTH * progress.fraction)
         bar = "#" * filled + "." * (self.WIDTH - filled)
-        self.stream.write(f"\r{progress.stage} [{bar}] {progress.done}/{progress.total} "
-                          f"{progress.item[-40:]}\033[K")
+        self.stream.write(f"\r[{bar}] {progress.fraction:4.0%} {progress.stage}: "
+                          f"{progress.done}/{progress.total} {progress.item[-40:]}\033[K")
         self._open_line = True
         if finished:
             self.end_line()

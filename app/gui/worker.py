@@ -20,7 +20,7 @@ LOG = logging.getLogger("rotvis.gui")
 
 
 class JobSignals(QtCore.QObject):
-    progress = QtCore.Signal(str, int, int)  # stage, done, total
+    progress = QtCore.Signal(object)  # core.jobs.Progress
     finished = QtCore.Signal(object)
     failed = QtCore.Signal(str)
     cancelled = QtCore.Signal()
@@ -53,9 +53,7 @@ class JobWorker(QtCore.QRunnable):
 
     def _run(self) -> None:
         try:
-            result = run_job(self.make_job(),
-                             lambda p: self.signals.progress.emit(p.stage, p.done, p.total),
-                             self._cancel.is_set)
+            result = run_job(self.make_job(), self.signals.progress.emit, self._cancel.is_set)
         except Stopped:
             self.signals.failed.emit(QtCore.QCoreApplication.translate(
                 "JobWorker", "Stopped: every axis was halted where it stood; the frames "

@@ -20,7 +20,7 @@ from core.calibration.turntable import (
 )
 from core.errors import InputError
 from core.geometry.kinematics import Axis, Pose
-from core.jobs import Job, Progress
+from core.jobs import DETECTING, FITTING, Job, Progress, share
 from core.messages import say
 from core.pipeline.context import StepContext, StepInputs
 from core.pipeline.frames import detect_frames, one_target, readings_checked
@@ -69,14 +69,15 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
                                  reference=reference))
     poses = {reference: Pose.identity(), **{n: placed[n].pose for n in others}}
     target = one_target(imageset, [f.target for f in frames], "axis")
-    detected = yield from detect_frames(imageset, frames, "detecting the turntable's board",
-                                        options.workers, options.cache_folder, cameras=models)
+    detected = yield from share(detect_frames(
+        imageset, frames, "detecting the turntable's board", options.workers,
+        options.cache_folder, cameras=models), *DETECTING)
     kept, contradicted = readings_checked(imageset, detected.found, models,
                                           {"axis-pan": "pan", "axis-tilt": "tilt"})
     detected = replace(detected, found=kept)
     result = StepResult(sections=[], warnings=list(detected.warnings) + contradicted,
                         detections=detected.detections)
-    yield Progress("fitting the axes", 0, 1)
+    yield Progress("fitting the axes", 0, 1, span=FITTING)
     views = {role: [AxisView(f.camera, f.image, f.shot, f.pan_deg, f.tilt_deg, d.ids,
                              d.points_px) for f, d in detected.of_role(role)]
              for role in ROLES}
@@ -87,10 +88,10 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     pan_count = len(views["axis-pan"])  # the order is kept: pan views first
     sweeps = {"pan": ordered[:pan_count], "tilt": ordered[pan_count:]}
     paper = paper_axes(sweeps["pan"], sweeps["tilt"], models, poses, target)
-    joint = yield from fit_job("fitting the axes", joint_axes, ordered, models, poses, target,
-                               paper, {n: placed[n].covariance for n in others
-                                      if placed[n].covariance is not None},
-                               {name: c.spread() for name, c in cameras.items()})
+    joint = yield from share(fit_job("fitting the axes", joint_axes, ordered, models, poses, target,
+                                     paper, {n: placed[n].covariance for n in others
+                                            if placed[n].covariance is not None},
+                                     {name: c.spread() for name, c in cameras.items()}), *FITTING)
     left_out = joint.disagreeing_views
     result.warnings.extend(f"{image}: disagrees with the other frames ({rms:.3f} px RMS "
                            f"against {np.median(joint.view_rms):.3f} px for most); left out"
@@ -130,7 +131,7 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
         calibrated_range_deg=_calibrated_ranges(sweeps),
         frame_rms_px={v.image: float(r) for v, r in zip(fitted, joint.view_rms, strict=True)},
         frames_left_out=dict(left_out), frames_used=len(fitted), **context.stamp(inputs)))
-    yield Progress("fitting the axes", 1, 1)
+    yield Progress("fitting the axes", 1, 1, span=FITTING)
     return result
 
 

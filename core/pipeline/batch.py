@@ -21,7 +21,7 @@ from core.calibration.provenance import ImageSetRef
 from core.errors import InputError
 from core.formats.given import check_for_imageset, read_given_calibration
 from core.formats.imageset import ImageSet
-from core.jobs import Job
+from core.jobs import Job, share
 from core.messages import say
 from core.pipeline.context import RunOptions, StepContext, StepInputs
 from core.pipeline.registry import STEP_NAMES, STEPS, has_frames, step_named
@@ -43,16 +43,18 @@ def split_step_stage(text: str) -> tuple[int, int, str] | None:
 
 
 def _as_step(job: Job[T], number: int, count: int) -> Job[T]:
-    """`job`, its Progress said of step `number` of `count`; closed, it closes `job`."""
+    """`job`, its Progress said of step `number` of `count` and placed in that step's
+    equal share of the batch's bar (`core.jobs.share`); closed, it closes `job`."""
+    placed = share(job, (number - 1) / count, number / count)
     try:
         while True:
             try:
-                progress = next(job)
+                progress = next(placed)
             except StopIteration as stop:
                 return stop.value
             yield replace(progress, stage=step_stage(number, count, progress.stage))
     finally:
-        job.close()
+        placed.close()
 
 
 @dataclass

@@ -6,7 +6,7 @@ from __future__ import annotations
 from core.calibration.cameras import CameraIntrinsics, Coverage
 from core.calibration.document import Calibration
 from core.errors import DegenerateGeometry, InputError, TargetNotFound
-from core.jobs import Job, Progress
+from core.jobs import DETECTING, FITTING, Job, Progress, share
 from core.messages import say
 from core.pipeline.context import StepContext, StepInputs
 from core.pipeline.frames import detect_frames
@@ -35,15 +35,16 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
         raise InputError(say("the image set has no intrinsics frames for {cameras}",
                              cameras=", ".join(options.cameras)) if options.cameras
                          else say("the image set has no intrinsics frames"))
-    detected = yield from detect_frames(imageset, frames, "detecting targets",
-                                        options.workers, options.cache_folder, missing="")
+    detected = yield from share(detect_frames(
+        imageset, frames, "detecting targets", options.workers, options.cache_folder,
+        missing=""), *DETECTING)
     result = StepResult(sections=[], warnings=list(detected.warnings),
                         detections=detected.detections)
     for name in dict.fromkeys(f.camera for f in frames):
         mine = [(d, imageset.targets[f.target]) for f, d in detected.found if f.camera == name]
         if not mine:
             raise _found_in_none(imageset, frames, detected, name)
-        yield Progress(f"calibrating {name}", 0, 1, name)
+        yield Progress(f"calibrating {name}", 0, 1, name, span=FITTING)
         try:
             calibrated = calibrate_intrinsics(mine, options.intrinsics, camera_name=name)
         except DegenerateGeometry as exc:  # too few views: say which frames were copies

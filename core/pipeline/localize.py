@@ -10,7 +10,7 @@ import numpy as np
 from core.calibration.document import Calibration
 from core.calibration.localization import LocalizationSection, LocatedPosition
 from core.errors import InputError, TargetNotFound
-from core.jobs import Job, Progress
+from core.jobs import DETECTING, FITTING, Job, Progress, share
 from core.messages import say
 from core.pipeline.context import StepContext, StepInputs
 from core.pipeline.frames import detect_frames, one_target
@@ -78,9 +78,9 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
         raise InputError(say("localize frames come from several cameras ({cameras}): only the "
                              "camera on the turntable locates", cameras=", ".join(names)))
     intrinsics = inputs.camera(names[0])
-    detected = yield from detect_frames(imageset, frames, "detecting the targets",
-                                        options.workers, options.cache_folder,
-                                        cameras={names[0]: intrinsics.model})
+    detected = yield from share(detect_frames(imageset, frames, "detecting the targets",
+                                              options.workers, options.cache_folder,
+                                              cameras={names[0]: intrinsics.model}), *DETECTING)
     result = StepResult(sections=[], warnings=list(detected.warnings),
                         detections=detected.detections, used=list(detected.found))
     for frame in frames:
@@ -95,7 +95,7 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     positions = list(dict.fromkeys(f.position for f in frames))
     located = {}
     for k, name in enumerate(positions):
-        yield Progress("locating", k, len(positions), name)
+        yield Progress("locating", k, len(positions), name, span=FITTING)
         mine = [(f, d) for f, d in detected.found if f.position == name]
         if not mine:
             count = sum(f.position == name for f in frames)
@@ -112,7 +112,7 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
                                         found.circle_bias_px or None,
                                         found.circle_bias_shift_mm if found.circle_bias_px
                                         else None)
-    yield Progress("locating", len(positions), len(positions))
+    yield Progress("locating", len(positions), len(positions), span=FITTING)
     if not located:
         raise TargetNotFound(say("the target was found in no localize frame"))
     result.sections.append(LocalizationSection(

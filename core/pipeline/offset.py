@@ -10,7 +10,7 @@ import numpy as np
 from core.calibration.document import Calibration
 from core.calibration.offset import ClosedForm, OffsetCheck, OffsetFigures, OffsetSection
 from core.errors import InputError
-from core.jobs import Job, Progress
+from core.jobs import DETECTING, FITTING, Job, Progress, share
 from core.messages import say
 from core.pipeline.context import StepContext, StepInputs
 from core.pipeline.frames import detect_frames, readings_checked
@@ -59,9 +59,9 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
                              "stay the same", targets=", ".join(targets)))
     camera = inputs.camera(names[0]).model
     target = imageset.targets[targets[0]]
-    detected = yield from detect_frames(imageset, frames, "detecting the offset board",
-                                        options.workers, options.cache_folder,
-                                        cameras={names[0]: camera})
+    detected = yield from share(detect_frames(imageset, frames, "detecting the offset board",
+                                              options.workers, options.cache_folder,
+                                              cameras={names[0]: camera}), *DETECTING)
     found, contradicted = readings_checked(imageset, detected.found, {names[0]: camera},
                                            dict.fromkeys(ROLES, "pan"))
     result = StepResult(sections=[], warnings=list(detected.warnings) + contradicted,
@@ -69,7 +69,7 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     views = {role: [OffsetView(f.image, f.pan_deg, d.ids, d.points_px)
                     for f, d in found if f.role == role] for role in ROLES}
     sweep = views["offset"]
-    yield Progress("fitting the axis", 0, 1)
+    yield Progress("fitting the axis", 0, 1, span=FITTING)
     transform = coordinate_transformation(camera, target, sweep)
     methods = {"coordinate_transformation": figures_of(transform)}
     if len(sweep) >= 3:
@@ -110,7 +110,7 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
         per_frame_rms_px=dict(chosen.per_view_rms_px), frames_used=len(sweep),
         sweep_deg=(min(readings), max(readings)), verification=check,
         **context.stamp(inputs)))
-    yield Progress("fitting the axis", 1, 1)
+    yield Progress("fitting the axis", 1, 1, span=FITTING)
     return result
 
 

@@ -11,7 +11,7 @@ from core.calibration.rig import DEFAULT_REFERENCE, Registration, RigSection
 from core.errors import InputError
 from core.geometry.estimates import CameraPose
 from core.geometry.kinematics import Pose
-from core.jobs import Job, Progress
+from core.jobs import DETECTING, FITTING, Job, Progress, share
 from core.messages import say
 from core.pipeline.context import StepContext, StepInputs
 from core.pipeline.frames import detect_frames, one_target
@@ -39,11 +39,12 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     cameras = {name: inputs.camera(name) for name in sorted({f.camera for f in frames})}
     models = {name: c.model for name, c in cameras.items()}
     spreads = {name: c.spread() for name, c in cameras.items()}
-    detected = yield from detect_frames(imageset, frames, "detecting the rig's boards",
-                                        options.workers, options.cache_folder, cameras=models)
+    detected = yield from share(detect_frames(
+        imageset, frames, "detecting the rig's boards", options.workers, options.cache_folder,
+        cameras=models), *DETECTING)
     result = StepResult(sections=[], warnings=list(detected.warnings),
                         detections=detected.detections, used=list(detected.found))
-    yield Progress("fitting the rig", 0, 1)
+    yield Progress("fitting the rig", 0, 1, span=FITTING)
 
     def views(role: str) -> list[BoardView]:
         return [BoardView(f.shot, f.camera, f.image, d.ids, d.points_px)
@@ -54,8 +55,8 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     poses = {reference: Pose.identity()}
     if rig_views:
         target = one_target(imageset, [f.target for f, _ in detected.of_role("rig")], "rig")
-        rig = yield from fit_job("fitting the rig", fit_rig, rig_views, models, target,
-                                 reference, spreads)
+        rig = yield from share(fit_job("fitting the rig", fit_rig, rig_views, models, target,
+                                       reference, spreads), *FITTING)
         rig_section = RigSection(reference=reference, cameras=dict(rig.cameras),
                                  chained=dict(rig.chained), rms_px=rig.rms_px,
                                  shots=rig.shots, **context.stamp(inputs))
@@ -68,15 +69,15 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     if register_views:
         target = one_target(imageset, [f.target for f, _ in detected.of_role("register")],
                             "register")
-        main = yield from fit_job("fitting the rig", register, register_views, models, target,
-                                  poses, spreads=spreads)
+        main = yield from share(fit_job("fitting the rig", register, register_views, models, target,
+                                        poses, spreads=spreads), *FITTING)
         stamp = context.stamp(inputs)
         if rig_views:  # the registration was computed through the new rig
             stamp["provenance"] = _with_input(stamp["provenance"], rig_section)
         result.sections.append(Registration(
             reference=reference, main=main, shots=len({v.shot for v in register_views}),
             **stamp))
-    yield Progress("fitting the rig", 1, 1)
+    yield Progress("fitting the rig", 1, 1, span=FITTING)
     return result
 
 

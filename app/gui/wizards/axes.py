@@ -37,6 +37,7 @@ from app.gui.widgets import (
 )
 from app.gui.wizards.base import RigWizard
 from app.gui.wizards.job_page import JobPage
+from core.jobs import ACQUIRING, Progress, share
 from core.pipeline.context import RunOptions
 
 SOURCE, FIT, RESULTS = range(3)
@@ -197,9 +198,9 @@ class FitPage(JobPage):
 
             manifest = saved
             if manifest is None:
-                manifest = yield from simulate("rig-and-axes",
-                                               Project(project).new_set("axes-simulated"),
-                                               rig=rig)
+                manifest = yield from share(simulate(
+                    "rig-and-axes", Project(project).new_set("axes-simulated"), rig=rig),
+                    0.0, ACQUIRING)
             imageset = load_imageset(manifest)
             base = Project(project).calibration()
             missing = tuple(name for name in imageset.cameras if name not in base.cameras
@@ -209,8 +210,8 @@ class FitPage(JobPage):
                             "own views; those in calibration.yaml are kept").format(
                     cameras=", ".join(missing)))
             steps = (["intrinsics"] if missing else []) + ["rig", "axes"]
-            batch = yield from run_batch(imageset, base, steps,
-                                         replace(RUN_OPTIONS, cameras=missing or None))
+            batch = yield from share(run_batch(imageset, base, steps, replace(
+                RUN_OPTIONS, cameras=missing or None)), 0.0 if saved else ACQUIRING, 1.0)
             return imageset, batch
 
         self.start(job)
@@ -250,20 +251,22 @@ class FitPage(JobPage):
             from core.pipeline.batch import run_batch
 
             base = project.calibration()
-            manifest = yield from acquire_per_target(sequence, folder, devices.turntable,
-                                                     devices.camera, simulated=simulated)
+            manifest = yield from share(acquire_per_target(
+                sequence, folder, devices.turntable, devices.camera, simulated=simulated),
+                0.0, ACQUIRING)
             imageset = load_imageset(manifest)
-            batch = yield from run_batch(imageset, base, ["rig", "axes"], RUN_OPTIONS)
+            batch = yield from share(run_batch(imageset, base, ["rig", "axes"], RUN_OPTIONS),
+                                     ACQUIRING, 1.0)
             return imageset, batch
 
         self.start(job)
         self.worker.signals.progress.connect(self._shot_taken)
 
-    def _shot_taken(self, stage: str, done: int, total: int) -> None:
+    def _shot_taken(self, progress: Progress) -> None:
         """The auxiliary cameras' images of the shot just taken."""
-        if stage != "acquiring" or not 0 < done <= len(self.sequence.shots):
+        if progress.stage != "acquiring" or not 0 < progress.done <= len(self.sequence.shots):
             return
-        shot = self.sequence.shots[done - 1]
+        shot = self.sequence.shots[progress.done - 1]
         for name in AUX:
             if name in shot.cameras:
                 self.views.show_image(name, self.folder / shot.image(name))

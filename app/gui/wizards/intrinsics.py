@@ -132,10 +132,9 @@ class SourcePage(QtWidgets.QWizardPage):
         self.status.setText(self.tr("The simulated rig is taking the images…"))
         self.worker = JobWorker(lambda: simulate("intrinsics", folder))
         self.worker.signals.progress.connect(
-            lambda stage, done, total: self.status.setText(
-                self.tr("{stage}: {done} of {total}").format(
-                    stage=QtCore.QCoreApplication.translate("Progress", stage), done=done,
-                    total=total)))
+            lambda progress: self.status.setText(self.tr("{stage}: {done} of {total}").format(
+                stage=QtCore.QCoreApplication.translate("Progress", progress.stage),
+                done=progress.done, total=progress.total)))
         self.worker.signals.finished.connect(self._simulated)
         self.worker.signals.failed.connect(self._failed)
         self.pool.start(self.worker)

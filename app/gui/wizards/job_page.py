@@ -1,6 +1,7 @@
-"""A wizard page that runs one `core` job: a progress bar, a status line and Cancel (Stop
-on a page whose job moves the rig: every axis halted at once, the job cancelled, the
-frames taken kept).
+"""A wizard page that runs one `core` job: one progress bar for the whole job (from 0 to
+100 % once, across its stages: `core.jobs.Progress.fraction`), a status line naming the
+stage, and Cancel (Stop on a page whose job moves the rig: every axis halted at once, the
+job cancelled, the frames taken kept).
 
 The page is complete once the job has returned (`result`) and then moves on; a failure
 or a cancel shows as one sentence, which the wizard's log receives too. It is a commit
@@ -13,6 +14,9 @@ from __future__ import annotations
 from app.gui.qt import QtCore, QtWidgets
 from app.gui.stopping import StopButton
 from app.gui.worker import JobWorker
+from core.jobs import Progress
+
+BAR_STEPS = 1000  # a job's bar counts its fraction done in thousandths
 
 # The stages core's jobs report (core.jobs.Progress.stage), for the translation files:
 # a stage not listed here (or not translated) shows as core words it.
@@ -64,6 +68,7 @@ class JobPage(QtWidgets.QWizardPage):
         self.setSubTitle(subtitle)
         self.setCommitPage(True)
         self.bar = QtWidgets.QProgressBar()
+        self.bar.setRange(0, BAR_STEPS)
         self.status = QtWidgets.QLabel()
         self.status.setWordWrap(True)
         if rig is None:
@@ -83,6 +88,7 @@ class JobPage(QtWidgets.QWizardPage):
         """Run `make_job()` (a generator function's call) on the pool."""
         self.result = None
         self.completeChanged.emit()
+        self.bar.setValue(0)
         self.status.setText(self.tr("Starting…"))
         self.cancel_button.setEnabled(True)
         if self.rig is not None:  # the operator asked for this job: the rig may move
@@ -94,13 +100,14 @@ class JobPage(QtWidgets.QWizardPage):
         self.worker.signals.cancelled.connect(lambda: self._stopped(self.tr("Cancelled.")))
         self.pool.start(self.worker)
 
-    def _progress(self, stage: str, done: int, total: int) -> None:
-        self.bar.setMaximum(max(total, 1))
-        self.bar.setValue(done)
-        self.status.setText(progress_text(stage, done, total))
+    def _progress(self, progress: Progress) -> None:
+        """The whole job's fraction on the bar, the stage's own count beside it."""
+        self.bar.setValue(round(progress.fraction * BAR_STEPS))
+        self.status.setText(progress_text(progress.stage, progress.done, progress.total))
 
     def _finished(self, result) -> None:
         self.result = result
+        self.bar.setValue(BAR_STEPS)  # done, whether or not its last stage said so
         self.cancel_button.setEnabled(False)
         self.status.setText(self.tr("Done."))
         self.completeChanged.emit()

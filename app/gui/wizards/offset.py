@@ -36,8 +36,9 @@ from app.gui.widgets import (
     warnings_label,
 )
 from app.gui.wizards.base import RigWizard
-from app.gui.wizards.job_page import JobPage, progress_text
+from app.gui.wizards.job_page import BAR_STEPS, JobPage, progress_text
 from app.gui.worker import JobWorker
+from core.jobs import ACQUIRING, Progress, share
 from core.pipeline.context import RunOptions
 from core.procedures.alignment import stage_moved
 from core.project import moved_by_hand, moved_by_the_alignment
@@ -48,6 +49,7 @@ RUN_OPTIONS = RunOptions(by="the offset wizard")
 # each measurement of the alignment loop (and each check of a hand move): near the axis
 # a short sweep cannot tell the direction across it (core.procedures.alignment)
 ALIGNMENT_SWEEP_DEG = [float(a) for a in np.arange(-10.0, 10.5, 2.0)]
+ALIGNMENT_MOVES = 4  # the most moves of the stage an alignment makes
 ZERO_MM = 0.0005  # a component of the move that rounds to 0.000 mm
 # what the plan assumes where the project does not know better (rotvis plan's defaults)
 PLAN_NOISE_PX, PLAN_READING_NOISE_DEG, PLAN_OFFSET_MM = 0.29, 0.003, 50.0
@@ -139,7 +141,6 @@ class PlanPage(QtWidgets.QWizardPage):
         """The planner's sweep for the accuracy asked, worked out off the UI thread (it
         weighs some fifty sweeps: seconds); `planned` is emitted once it is shown."""
         from core.errors import RotvisError
-        from core.jobs import Progress
         from core.procedures.planning import plan_offset_sweep
         from core.project import Project
 
@@ -270,19 +271,21 @@ class MeasurePage(JobPage):
 
             base = project.calibration()
             if sequence is not None:
-                yield from take_sweep(folder, sequence, devices)
-            batch = yield from run_batch(load_imageset(folder), base, ["offset"], RUN_OPTIONS)
+                yield from share(take_sweep(folder, sequence, devices), 0.0, ACQUIRING)
+            batch = yield from share(run_batch(load_imageset(folder), base, ["offset"],
+                                               RUN_OPTIONS),
+                                     0.0 if sequence is None else ACQUIRING, 1.0)
             return batch
 
         self.start(job)
         self.worker.signals.progress.connect(self._shot_taken)
 
-    def _shot_taken(self, stage: str, done: int, total: int) -> None:
+    def _shot_taken(self, progress: Progress) -> None:
         """The main camera's image of the shot just taken."""
-        if stage != "acquiring" or self.sequence is None:
+        if progress.stage != "acquiring" or self.sequence is None:
             return
-        if 0 < done <= len(self.sequence.shots):
-            shot = self.sequence.shots[done - 1]
+        if 0 < progress.done <= len(self.sequence.shots):
+            shot = self.sequence.shots[progress.done - 1]
             self.views.show_image(CAMERA, self.folder / shot.image(CAMERA))
 
     def _stopped(self, sentence: str) -> None:
@@ -390,6 +393,7 @@ class ResultPage(QtWidgets.QWizardPage):
         self.stop_button.clicked.connect(self._stop)
         self.stop_button.setEnabled(False)
         self.progress = QtWidgets.QProgressBar()
+        self.progress.setRange(0, BAR_STEPS)
         self.progress.setVisible(False)
         self.instructions = QtWidgets.QLabel()
         self.instructions.setWordWrap(True)
@@ -588,7 +592,7 @@ class ResultPage(QtWidgets.QWizardPage):
             result = yield from align(devices.turntable, devices.pan_axis, devices.stage,
                                       devices.stage_axes, camera, model, target,
                                       ALIGNMENT_SWEEP_DEG, tolerance_mm=tolerance,
-                                      max_steps=4, settle_s=devices.settle_s, log=log)
+                                      max_steps=ALIGNMENT_MOVES, settle_s=devices.settle_s, log=log)
             return result
 
         self.worker = JobWorker(job)
@@ -618,10 +622,10 @@ class ResultPage(QtWidgets.QWizardPage):
     def isComplete(self) -> bool:
         return not self._busy
 
-    def _progressed(self, stage: str, done: int, total: int) -> None:
-        self.progress.setMaximum(max(total, 1))
-        self.progress.setValue(done)
-        self.progress.setFormat(progress_text(stage, done, total))
+    def _progressed(self, progress: Progress) -> None:
+        """The whole job's fraction on the bar, the stage's own count on it."""
+        self.progress.setValue(round(progress.fraction * BAR_STEPS))
+        self.progress.setFormat(progress_text(progress.stage, progress.done, progress.total))
 
     def _stop(self) -> None:
         """Stop pressed (the axes are halted by the button itself): the job ends too."""
@@ -735,9 +739,11 @@ class ResultPage(QtWidgets.QWizardPage):
             from core.pipeline.batch import run_batch
 
             base = project.calibration()
-            yield from take_sweep(folder, sweep_sequence(ALIGNMENT_SWEEP_DEG, devices, target),
-                                  devices)
-            batch = yield from run_batch(load_imageset(folder), base, ["offset"], RUN_OPTIONS)
+            yield from share(take_sweep(folder, sweep_sequence(ALIGNMENT_SWEEP_DEG, devices,
+                                                               target), devices),
+                             0.0, ACQUIRING)
+            batch = yield from share(run_batch(load_imageset(folder), base, ["offset"],
+                                               RUN_OPTIONS), ACQUIRING, 1.0)
             return batch
 
         self._running(True)
