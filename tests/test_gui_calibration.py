@@ -67,16 +67,17 @@ def test_alignment_then_localization_refuses_stale_axes_until_taken_again(
     assert "moved by the alignment" in stale.turntable.validity.stale_because
     assert "stale since" in window.results.toPlainText()  # the main window shows it
 
-    # localization: refused, saying what is stale, since when, and what to take again
+    # localization: refused as it opens, before a frame is taken, saying what is stale,
+    # since when, and what to take again; Capture refuses too
     localize = window.open_localize()
-    _capture(qtbot, localize, "P01", 40.0)
-    localize.next()
-    locate = localize.page(1)
-    qtbot.waitUntil(lambda: "cannot be used" in locate.status.text(), timeout=60000)
-    text = locate.status.text()
+    capture = localize.page(0)
+    text = capture.refusal.text()
     assert text.startswith("The turntable's axes cannot be used: stale since ")
     assert "moved by the alignment" in text and "Auxiliary cameras and axes" in text
-    assert localize.currentId() == 1 and locate.result is None
+    capture.position.setText("P01")
+    qtbot.mouseClick(capture.capture_button, QtCore.Qt.LeftButton)
+    assert capture.status.text() == text and capture.frames == 0 and capture.folder is None
+    assert not capture.isComplete()
     assert load_calibration(project / "calibration.yaml").localization is None
     localize.reject()
 

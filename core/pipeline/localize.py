@@ -52,6 +52,16 @@ def calibrated_turntable(inputs: StepInputs):
                          "offset step's pan axis): run the axes step first or give --calib"))
 
 
+def check_inputs(calibration: Calibration, camera: str = "main") -> None:
+    """What the step will read of `calibration` (the axes, `camera`'s intrinsics), checked
+    now as the step checks them: `core.errors.StaleInput` for a stale one, InputError for
+    one missing; so that a front end says it before frames are taken that the step would
+    refuse to locate."""
+    inputs = StepInputs(calibration, "localize", allow_stale=False)
+    calibrated_turntable(inputs)
+    inputs.camera(camera)
+
+
 def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     from core.procedures.localize import LocalizeView, locate
 

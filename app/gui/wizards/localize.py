@@ -7,14 +7,17 @@ It works on the rig's devices (`devices.rig_devices.RigDevices`: any configured
 controller, turned to a reading or jogged in steps, the twin's camera or a real one).
 The work is `core.acquisition.sequences.acquire` (one shot at a time, into a new set of
 the project's from the first capture on) and `core.pipeline.batch.run_batch(...,
-["localize"])`, as `rotvis acquire` and `rotvis localize` do; stale axes are refused with
-what to take again. The positions go into calibration.yaml through
+["localize"])`, as `rotvis acquire` and `rotvis localize` do; stale or missing axes or
+intrinsics are said on the capture page as it opens, with the wizard that takes them
+again, and Capture refuses them (Locate would). The boxes show where the axes stand
+after every move, a stopped one too. The positions go into calibration.yaml through
 `core.project.Project.commit`. When the main camera is the twin's, the operator also
 places the simulated target (distance, azimuth, elevation).
 """
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 
 import numpy as np
@@ -29,6 +32,7 @@ from app.gui.widgets import (
     number_box,
     offer_export,
     show_warnings,
+    stale_sentence,
     view_3d,
     warnings_label,
 )
@@ -92,6 +96,9 @@ class CapturePage(QtWidgets.QWizardPage):
         self.captured = QtWidgets.QListWidget()
         self.status = QtWidgets.QLabel()
         self.status.setWordWrap(True)
+        self.refusal = QtWidgets.QLabel()  # why Locate would refuse the axes or intrinsics
+        self.refusal.setWordWrap(True)
+        self.refusal.setStyleSheet("color: #b00000;")
 
         self.simulated_target = QtWidgets.QGroupBox(self.tr("Simulated target"))
         target_row = QtWidgets.QHBoxLayout(self.simulated_target)
@@ -133,6 +140,7 @@ class CapturePage(QtWidgets.QWizardPage):
         body.addWidget(self.view, 2)
         body.addLayout(side, 1)
         layout = QtWidgets.QVBoxLayout(self)
+        layout.addWidget(self.refusal)
         layout.addWidget(self.simulated_target)
         layout.addWidget(self.board)
         layout.addLayout(controls)
@@ -190,20 +198,38 @@ class CapturePage(QtWidgets.QWizardPage):
         if self.camera is None:
             self.status.setText(self.tr("No camera: {reason}").format(reason=self._no_camera))
             return
+        from core.errors import RotvisError, Stopped
+
         turntable, axes, camera = self.turntable, self.axes, self.camera
         self.in_view = None  # known once the image is looked at
         self.devices.allow_motion()  # the operator asked for this move
+        stopped_at: dict[str, float] = {}  # the readings where a Stop left the axes
+
+        def readings() -> dict[str, float]:
+            return {n: turntable.position(axes[n]) if n in axes else 0.0
+                    for n in ("pan", "tilt")}
 
         def job():
             yield Progress("turning", 0, 1)
-            for name, value in goals(lambda n: turntable.position(axes[n])).items():
-                turntable.move_to(axes[name], value)
-            readings = {n: turntable.position(axes[n]) if n in axes else 0.0
-                        for n in ("pan", "tilt")}
-            return camera.grab().image, readings
+            try:
+                for name, value in goals(lambda n: turntable.position(axes[n])).items():
+                    turntable.move_to(axes[name], value)
+            except Stopped:
+                with contextlib.suppress(RotvisError):  # no answer: the boxes stay as they are
+                    stopped_at.update(readings())
+                raise
+            return camera.grab().image, readings()
 
         self.status.setText(self.tr("Turning…"))
         self._run(job, self._show)
+        self.worker.signals.failed.connect(lambda _: self._read_back(stopped_at))
+
+    def _read_back(self, readings: dict[str, float]) -> None:
+        """The boxes at the axes' `readings` (deg; none when not read): a capture after a
+        Stop takes the frame where the axes stopped, not where they were going."""
+        if readings:
+            self.pan.setValue(readings["pan"])
+            self.tilt.setValue(readings["tilt"])
 
     def turn(self) -> None:
         """To the readings in the boxes."""
@@ -251,10 +277,32 @@ class CapturePage(QtWidgets.QWizardPage):
                                     "{found}.").format(
             pan_deg=readings["pan"], tilt_deg=readings["tilt"], found=found))
 
+    def _refused(self) -> str:
+        """Why Locate would refuse calibration.yaml's axes or main camera's intrinsics
+        now (stale, or missing: `core.pipeline.localize.check_inputs`), in the words of the
+        rest of the application, naming the wizard that takes them again; "" when it
+        would take them. Shown above the page, and in place of a capture."""
+        from core.errors import RotvisError, StaleInput
+        from core.pipeline.localize import check_inputs
+        from core.project import Project
+
+        try:
+            check_inputs(Project(self.project).calibration())
+        except StaleInput as exc:
+            return stale_sentence(exc)
+        except RotvisError as exc:
+            return error_sentence(exc)
+        return ""
+
     def capture(self) -> None:
         from core.acquisition.sequences import PlannedShot, Sequence, acquire
         from core.errors import InputError
 
+        refused = self._refused()  # read again: another wizard may have taken them since
+        self.refusal.setText(refused)
+        if refused:
+            self.status.setText(refused)
+            return
         name = self.position.text().strip()
         if not name:
             self.status.setText(self.tr("Name the position first."))
@@ -286,8 +334,10 @@ class CapturePage(QtWidgets.QWizardPage):
     def _captured(self, name: str, pan: float, tilt: float) -> None:
         self._busy(False)
         self.frames += 1
-        self.captured.addItem(self.tr("{name} at pan {pan_deg:.2f}, tilt {tilt_deg:.2f}").format(
-            name=name, pan_deg=pan, tilt_deg=tilt))
+        taken = self.tr("{name} at pan {pan_deg:.2f}, tilt {tilt_deg:.2f}").format(
+            name=name, pan_deg=pan, tilt_deg=tilt)
+        self.captured.addItem(taken)
+        self.status.setText(taken)  # in place of what it said before (a refusal, say)
         self.completeChanged.emit()
 
     def _failed(self, sentence: str) -> None:
@@ -301,6 +351,7 @@ class CapturePage(QtWidgets.QWizardPage):
         self.folder = None  # a new session: a new set at its first capture
         self.frames = 0
         self.captured.clear()
+        self.refusal.setText(self._refused())
         try:
             self.camera = self.devices.camera("main", TARGET)
         except RotvisError as exc:  # the device's own words: one sentence
