@@ -130,6 +130,19 @@ class ChainView(QtWidgets.QGroupBox):
         if self.next is not None:
             self.next_button.setText(translate("ChainView", "Open {wizard}…").format(
                 wizard=wizard_title(self.next.wizard)))
+        self._fit_next_label()
+
+    def resizeEvent(self, event: QtGui.QResizeEvent) -> None:
+        super().resizeEvent(event)
+        self._fit_next_label()
+
+    def _fit_next_label(self) -> None:
+        """The next step's label as tall as its wrapped lines at its width: the splitter
+        around the chain keeps to the box's minimum height, which a wrapped label's
+        own minimum leaves one line short (its second line was drawn over the table's
+        last row)."""
+        label = self.next_label
+        label.setMinimumHeight(label.heightForWidth(label.width()))
 
     def open(self, step):
         """The wizard that takes `step`, on the step's camera where it is of one (the

@@ -144,7 +144,9 @@ class MainWindow(QtWidgets.QMainWindow):
 
         self.results = QtWidgets.QPlainTextEdit()
         self.results.setReadOnly(True)
-        self.results.setLineWrapMode(QtWidgets.QPlainTextEdit.NoWrap)
+        # wrapped at the pane's width: a stale section's line (its reason and date) ran
+        # some 300 px past it, cut off
+        self.results.setLineWrapMode(QtWidgets.QPlainTextEdit.WidgetWidth)
         self.raw_button = QtWidgets.QPushButton(self.tr("Raw file…"))
         self.raw_button.setToolTip(self.tr("calibration.yaml as it is written"))
         self.raw_button.clicked.connect(self.show_raw_file)

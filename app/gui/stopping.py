@@ -34,15 +34,18 @@ def stop_rig(rig) -> None:
 
 class StopButton(QtWidgets.QPushButton):
     """A red Stop on a page whose job moves the rig: it halts every axis at once
-    (`stop_rig`); the page connects `clicked` to cancel its job."""
+    (`stop_rig`); the page connects `clicked` to cancel its job. `keeps_frames`: whether
+    the page's job keeps the frames it takes (its tooltip says so only then)."""
 
-    def __init__(self, rig, parent=None):
+    def __init__(self, rig, parent=None, keeps_frames: bool = True):
         super().__init__(QtCore.QCoreApplication.translate("StopButton", "Stop"), parent)
-        self.setToolTip(QtCore.QCoreApplication.translate(
-            "StopButton", "Halt every axis now and stop this step ({shortcut} anywhere); "
-            "the frames taken are kept").format(
-            shortcut=QtGui.QKeySequence(SHORTCUT).toString(
-                QtGui.QKeySequence.NativeText)))
+        translate = QtCore.QCoreApplication.translate
+        tip = (translate("StopButton", "Halt every axis now and stop this step ({shortcut} "
+                         "anywhere); the frames taken are kept") if keeps_frames else
+               translate("StopButton", "Halt every axis now and stop this step ({shortcut} "
+                         "anywhere)"))
+        self.setToolTip(tip.format(shortcut=QtGui.QKeySequence(SHORTCUT).toString(
+            QtGui.QKeySequence.NativeText)))
         self.setStyleSheet("QPushButton { background: #c0392b; color: white; "
                            "font-weight: bold; padding: 4px 18px; }"
                            "QPushButton:disabled { background: #d9a19b; }")

@@ -111,6 +111,15 @@ def offer_export(wizard: QtWidgets.QWizard, calibration_file) -> None:
 WARNINGS_SHOWN = 4  # the first few on the page; all of them in the log
 
 
+def fit_rows(table: QtWidgets.QTableWidget, most: int = 10) -> None:
+    """`table` exactly as tall as its header and every row it has (its first `most` rows,
+    the rest scrolled to): a layout that squeezes it (a plot beside it that stretches)
+    would otherwise show some of its rows only (2 of 3 reference distances)."""
+    rows = sum(table.rowHeight(r) for r in range(min(table.rowCount(), most)))
+    table.setFixedHeight(table.horizontalHeader().sizeHint().height() + rows
+                         + 2 * table.frameWidth())
+
+
 def warnings_label() -> QtWidgets.QLabel:
     """Where a results page says what the step left out or could not read."""
     label = QtWidgets.QLabel()

@@ -27,11 +27,12 @@ class JobSignals(QtCore.QObject):
 
 
 class JobWorker(QtCore.QRunnable):
-    """`make_job()` builds the generator in the worker thread and runs it there."""
+    """`make_job()` builds the generator in the worker thread and runs it there.
+    `keeps_frames`: whether the job keeps the frames it takes (a Stop says so then)."""
 
-    def __init__(self, make_job: Callable):
+    def __init__(self, make_job: Callable, keeps_frames: bool = True):
         super().__init__()
-        self.make_job = make_job
+        self.make_job, self.keeps_frames = make_job, keeps_frames
         self.signals = JobSignals()
         self._cancel = threading.Event()
         self._ended = threading.Event()
@@ -55,9 +56,7 @@ class JobWorker(QtCore.QRunnable):
         try:
             result = run_job(self.make_job(), self.signals.progress.emit, self._cancel.is_set)
         except Stopped:
-            self.signals.failed.emit(QtCore.QCoreApplication.translate(
-                "JobWorker", "Stopped: every axis was halted where it stood; the frames "
-                "taken are kept."))
+            self.signals.failed.emit(stopped_sentence(self.keeps_frames))
         except Cancelled:
             self.signals.cancelled.emit()
         except StaleInput as exc:  # what is stale, and which wizard takes it again
@@ -77,6 +76,16 @@ class JobWorker(QtCore.QRunnable):
                 "details.").format(error=exc))
         else:
             self.signals.finished.emit(result)
+
+
+def stopped_sentence(keeps_frames: bool = True) -> str:
+    """What a job that moves the rig says when the operator's Stop ended it; that the
+    frames taken are kept only of a job that keeps them (`keeps_frames`)."""
+    translate = QtCore.QCoreApplication.translate
+    if not keeps_frames:  # the alignment measures its frames as it takes them
+        return translate("JobWorker", "Stopped: every axis was halted where it stood.")
+    return translate("JobWorker", "Stopped: every axis was halted where it stood; the frames "
+                     "taken are kept.")
 
 
 def _log_notes(error: BaseException) -> None:

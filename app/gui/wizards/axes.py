@@ -170,7 +170,8 @@ class FitPage(JobPage):
         self.view_box = QtWidgets.QWidget()
         self.view_box.setLayout(self.views)
         self.layout().insertWidget(2, self.view_box)
-        self.sequence = self.folder = None  # of the turntable's procedure
+        # the turntable's procedure and its set (kept: one stopped part way is completed)
+        self.sequence = self.procedure_set = None
 
     def initializePage(self) -> None:
         source = self.wizard().page(SOURCE)
@@ -183,6 +184,7 @@ class FitPage(JobPage):
                                  "fit)."))
         saved = None if source.simulated.isChecked() else chosen_path(source.path.text())
         project = self.project
+        self.folder = None  # no frames of the rig's to count as kept
         # the simulated rig as it stands: its main camera where its stage put it
         rig = self.devices.rig_as_it_stands() if saved is None else None
 
@@ -238,9 +240,11 @@ class FitPage(JobPage):
         from core.project import Project
 
         project = Project(self.project)
-        if sequence != self.sequence or self.result is not None or self.folder is None:
-            self.folder = project.new_set("axes")  # else: the one stopped part way
-        self.sequence = sequence
+        if (sequence != self.sequence or self.result is not None
+                or self.procedure_set is None):
+            self.procedure_set = project.new_set("axes")  # else: the one stopped part way
+        self.folder, self.sequence = self.procedure_set, sequence
+        self.planned = sum(len(shot.cameras) for shot in sequence.shots)
         for name in AUX:
             self.views.show_image(name, None)
         folder = self.folder

@@ -29,6 +29,7 @@ from app.gui.widgets import (
     ask_to_make_stale,
     chosen_path,
     commit_results,
+    fit_rows,
     offer_export,
     show_warnings,
     warnings_label,
@@ -500,8 +501,7 @@ class ResultsPage(QtWidgets.QWizardPage):
             if row == 0:
                 self._show_views(camera)
         self.table.resizeColumnsToContents()
-        self.table.setFixedHeight(self.table.horizontalHeader().height() + 4
-                                  + sum(self.table.rowHeight(r) for r in range(len(results))))
+        fit_rows(self.table)
         commit_results(self.wizard(), Project(self.project), batch.sections, self.written,
                        "intrinsics")
         if imageset.simulated:

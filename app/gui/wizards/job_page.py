@@ -1,7 +1,7 @@
 """A wizard page that runs one `core` job: one progress bar for the whole job (from 0 to
 100 % once, across its stages: `core.jobs.Progress.fraction`), a status line naming the
 stage, and Cancel (Stop on a page whose job moves the rig: every axis halted at once, the
-job cancelled, the frames taken kept).
+job cancelled, the frames taken kept, and how many said).
 
 The page is complete once the job has returned (`result`) and then moves on; a failure
 or a cancel shows as one sentence, which the wizard's log receives too. It is a commit
@@ -11,9 +11,11 @@ and write everything again).
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from app.gui.qt import QtCore, QtWidgets
 from app.gui.stopping import StopButton
-from app.gui.worker import JobWorker
+from app.gui.worker import JobWorker, stopped_sentence
 from core.jobs import Progress
 
 BAR_STEPS = 1000  # a job's bar counts its fraction done in thousandths
@@ -56,9 +58,22 @@ def progress_text(stage: str, done: int, total: int) -> str:
         number=step[0], count=step[1], stage=shown, done=done, total=total)
 
 
+def frames_in(folder: Path) -> int:
+    """How many frames the image set in `folder` lists (0 when there is none)."""
+    from core.errors import RotvisError
+    from core.formats.imageset import load_imageset
+
+    try:
+        return len(load_imageset(folder / "imageset.yaml").frames)
+    except (RotvisError, OSError):
+        return 0
+
+
 class JobPage(QtWidgets.QWizardPage):
     """`rig`: the rig's devices when the page's job moves them (a Stop in place of
-    Cancel; starting the job allows motion again after a Stop)."""
+    Cancel; starting the job allows motion again after a Stop). A page whose job takes
+    images sets `folder`, the image set it takes them into, and `planned`, how many it
+    plans there: a job that ends before its end says how many are kept where."""
 
     def __init__(self, pool: QtCore.QThreadPool, title: str, subtitle: str, log_name: str,
                  rig=None):
@@ -71,6 +86,8 @@ class JobPage(QtWidgets.QWizardPage):
         self.bar.setRange(0, BAR_STEPS)
         self.status = QtWidgets.QLabel()
         self.status.setWordWrap(True)
+        self.kept = QtWidgets.QLabel()  # the frames a job ended part way leaves
+        self.kept.setWordWrap(True)
         if rig is None:
             self.cancel_button = QtWidgets.QPushButton(self.tr("Cancel"))
         else:
@@ -79,16 +96,20 @@ class JobPage(QtWidgets.QWizardPage):
         layout = QtWidgets.QVBoxLayout(self)
         layout.addWidget(self.bar)
         layout.addWidget(self.status)
+        layout.addWidget(self.kept)
         layout.addWidget(self.cancel_button, 0, QtCore.Qt.AlignLeft)
         layout.addStretch(1)
         self.worker = None
         self.result = None
+        self.folder: Path | None = None
+        self.planned = 0
 
     def start(self, make_job) -> None:
         """Run `make_job()` (a generator function's call) on the pool."""
         self.result = None
         self.completeChanged.emit()
         self.bar.setValue(0)
+        self.kept.clear()
         self.status.setText(self.tr("Starting…"))
         self.cancel_button.setEnabled(True)
         if self.rig is not None:  # the operator asked for this job: the rig may move
@@ -97,7 +118,8 @@ class JobPage(QtWidgets.QWizardPage):
         self.worker.signals.progress.connect(self._progress)
         self.worker.signals.finished.connect(self._finished)
         self.worker.signals.failed.connect(self._stopped)
-        self.worker.signals.cancelled.connect(lambda: self._stopped(self.tr("Cancelled.")))
+        self.worker.signals.cancelled.connect(lambda: self._stopped(
+            self.tr("Cancelled.") if self.rig is None else stopped_sentence()))
         self.pool.start(self.worker)
 
     def _progress(self, progress: Progress) -> None:
@@ -118,6 +140,13 @@ class JobPage(QtWidgets.QWizardPage):
         self.status.setText(sentence)
         self.wizard().log(self.tr("{name}: {sentence}").format(name=self.log_name,
                                                                sentence=sentence))
+        taken = frames_in(self.folder) if self.folder is not None else 0
+        if taken:
+            self.kept.setText(self.tr(
+                "{taken} of {planned} frames taken are kept in {folder}; the same procedure "
+                "started again takes only the rest.").format(
+                taken=taken, planned=self.planned, folder=self.folder))
+        self.layout().activate()  # the wrapped sentences take their height now
 
     def cancel(self) -> None:
         if self.worker is not None and self.worker.active:

@@ -29,6 +29,7 @@ from app.gui.stopping import StopButton
 from app.gui.widgets import (
     TargetRow,
     commit_results,
+    fit_rows,
     number_box,
     offer_export,
     show_warnings,
@@ -410,8 +411,8 @@ class PositionsPage(QtWidgets.QWizardPage):
         self.comparison_note.setWordWrap(True)
         self.comparison_note.setStyleSheet("color: #b00000;")
         for table in (self.table, self.comparison):
-            table.setMaximumHeight(150)
             table.horizontalHeader().setStretchLastSection(True)
+            fit_rows(table)
         self.warnings = warnings_label()
         self.written = QtWidgets.QLabel()
         self.written.setWordWrap(True)
@@ -423,7 +424,7 @@ class PositionsPage(QtWidgets.QWizardPage):
         layout.addLayout(self.view_holder, 3)
         layout.addWidget(reference, 0, QtCore.Qt.AlignLeft)
         layout.addWidget(self.comparison_note)
-        layout.addWidget(self.comparison, 1)
+        layout.addWidget(self.comparison)
         self.positions: dict = {}
         self.located = None
         self.view = None
@@ -445,6 +446,7 @@ class PositionsPage(QtWidgets.QWizardPage):
             for column, text in enumerate([name, *(f"{v:.2f}" for v in p.xyz_mm),
                                            xyz.text.rsplit("± ", 1)[-1], str(p.frames)]):
                 self.table.setItem(row, column, QtWidgets.QTableWidgetItem(text))
+        fit_rows(self.table)
         self._draw(np.array([p.xyz_mm for p in self.positions.values()]))
         self.wizard().log(self.tr("localization: {count} position(s)").format(
             count=len(self.positions)))
@@ -473,6 +475,7 @@ class PositionsPage(QtWidgets.QWizardPage):
         except InputError as exc:  # said until a comparison is made
             self.comparison_note.setText(error_sentence(exc))
             self.comparison.setRowCount(0)
+            fit_rows(self.comparison)
             return
         self.comparison_note.clear()
         self.comparison.setRowCount(len(rows))
@@ -481,6 +484,7 @@ class PositionsPage(QtWidgets.QWizardPage):
                                            f"{r.measured_mm:.3f}",
                                            f"{r.error_mm:+.3f} ± {r.std_mm:.3f}"]):
                 self.comparison.setItem(k, column, QtWidgets.QTableWidgetItem(text))
+        fit_rows(self.comparison)
 
 
 def _positions_view(names: list[str], xyz: np.ndarray,

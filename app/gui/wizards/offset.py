@@ -37,7 +37,7 @@ from app.gui.widgets import (
 )
 from app.gui.wizards.base import RigWizard
 from app.gui.wizards.job_page import BAR_STEPS, JobPage, progress_text
-from app.gui.worker import JobWorker
+from app.gui.worker import JobWorker, stopped_sentence
 from core.jobs import ACQUIRING, Progress, share
 from core.pipeline.context import RunOptions
 from core.procedures.alignment import stage_moved
@@ -241,13 +241,9 @@ class MeasurePage(JobPage):
                          self.tr("The turntable turns, the camera takes the board, the fit "
                                  "finds the axis."), self.tr("offset"), rig=devices)
         self.project, self.devices = project, devices
-        self.kept = QtWidgets.QLabel()
-        self.kept.setWordWrap(True)
-        self.layout().insertWidget(2, self.kept)
         self.views = CameraViews([CAMERA])
         self.layout().insertLayout(3, self.views)
-        self.folder = self.sequence = None
-        self.planned = 0
+        self.sequence = None
 
     def initializePage(self) -> None:
         from core.project import Project
@@ -261,7 +257,6 @@ class MeasurePage(JobPage):
             "offset", lambda folder: _stopped_part_way(folder, angles, target))
         folder = Path(saved) if saved else self.folder
         self.planned = len(angles)
-        self.kept.clear()
         self.views.show_image(CAMERA, None)
         sequence = self.sequence = None if saved else sweep_sequence(angles, devices, target)
 
@@ -288,16 +283,6 @@ class MeasurePage(JobPage):
             shot = self.sequence.shots[progress.done - 1]
             self.views.show_image(CAMERA, self.folder / shot.image(CAMERA))
 
-    def _stopped(self, sentence: str) -> None:
-        super()._stopped(sentence)
-        taken = _frames_in(self.folder) if self.folder is not None else 0
-        if taken:
-            self.kept.setText(self.tr(
-                "{taken} of {planned} frames taken are kept in {folder}; measuring again "
-                "with the same sweep takes only the rest.").format(
-                taken=taken, planned=self.planned, folder=self.folder))
-        self.layout().activate()  # the wrapped sentences take their height now
-
 
 def board_seen_now(devices, model, target):
     """The board's pose in the main camera (x_camera = R x_board + t, mm) from an image
@@ -313,17 +298,6 @@ def board_seen_now(devices, model, target):
     except (NotFound, RotvisError):
         return None
     return board_pose(model, target, ids, points)
-
-
-def _frames_in(folder: Path) -> int:
-    """How many frames the image set in `folder` lists (0 when there is none)."""
-    from core.errors import RotvisError
-    from core.formats.imageset import load_imageset
-
-    try:
-        return len(load_imageset(folder / "imageset.yaml").frames)
-    except (RotvisError, OSError):
-        return 0
 
 
 def _stopped_part_way(folder: Path, angles_deg: list[float], target) -> bool:
@@ -389,12 +363,16 @@ class ResultPage(QtWidgets.QWizardPage):
         self.tolerance.valueChanged.connect(lambda _: self._draw_verification())
         self.align_button = QtWidgets.QPushButton(self.tr("Align with the stage"))
         self.align_button.clicked.connect(self.align)
-        self.stop_button = StopButton(devices)
+        # the alignment (a motorized stage) keeps no frames; a check's sweep (by hand) does
+        self.stop_button = StopButton(devices, keeps_frames=not self.motorized)
         self.stop_button.clicked.connect(self._stop)
         self.stop_button.setEnabled(False)
         self.progress = QtWidgets.QProgressBar()
         self.progress.setRange(0, BAR_STEPS)
+        self.progress.setTextVisible(False)  # its chunk drew over the stage's words
         self.progress.setVisible(False)
+        self.stage = QtWidgets.QLabel()  # the stage under way, beside the bar
+        self.stage.setVisible(False)
         self.instructions = QtWidgets.QLabel()
         self.instructions.setWordWrap(True)
         self.instructions.setTextFormat(QtCore.Qt.RichText)
@@ -424,6 +402,7 @@ class ResultPage(QtWidgets.QWizardPage):
         controls.addWidget(self.verify_button)
         controls.addWidget(self.stop_button)
         controls.addWidget(self.progress, 1)
+        controls.addWidget(self.stage, 1)
         controls.addStretch(1)
         plots = QtWidgets.QHBoxLayout()
         plots.addWidget(self.plot, 1)
@@ -595,12 +574,12 @@ class ResultPage(QtWidgets.QWizardPage):
                                       max_steps=ALIGNMENT_MOVES, settle_s=devices.settle_s, log=log)
             return result
 
-        self.worker = JobWorker(job)
+        self.worker = JobWorker(job, keeps_frames=False)
         self.worker.signals.progress.connect(lambda *_: self._show(log))
         self.worker.signals.progress.connect(self._progressed)
         self.worker.signals.finished.connect(self._aligned)
         self.worker.signals.failed.connect(self._failed)
-        self.worker.signals.cancelled.connect(lambda: self._failed(self.tr("Stopped.")))
+        self.worker.signals.cancelled.connect(lambda: self._failed(stopped_sentence(False)))
         self.pool.start(self.worker)
 
     def _running(self, running: bool) -> None:
@@ -616,6 +595,8 @@ class ResultPage(QtWidgets.QWizardPage):
         self.stop_button.setEnabled(running)
         self.progress.setVisible(running)
         self.progress.setValue(0)
+        self.stage.setVisible(running)
+        self.stage.clear()
         self.wizard().button(QtWidgets.QWizard.BackButton).setEnabled(not running)
         self.wizard().button(QtWidgets.QWizard.FinishButton).setEnabled(not running)
 
@@ -623,9 +604,9 @@ class ResultPage(QtWidgets.QWizardPage):
         return not self._busy
 
     def _progressed(self, progress: Progress) -> None:
-        """The whole job's fraction on the bar, the stage's own count on it."""
+        """The whole job's fraction on the bar, the stage's own count beside it."""
         self.progress.setValue(round(progress.fraction * BAR_STEPS))
-        self.progress.setFormat(progress_text(progress.stage, progress.done, progress.total))
+        self.stage.setText(progress_text(progress.stage, progress.done, progress.total))
 
     def _stop(self) -> None:
         """Stop pressed (the axes are halted by the button itself): the job ends too."""
@@ -634,7 +615,7 @@ class ResultPage(QtWidgets.QWizardPage):
         self.stop_button.setEnabled(False)
         stopping = QtCore.QCoreApplication.translate("JobPage", "Stopping…")  # its words
         self.alignment.addItem(stopping)
-        self.progress.setFormat(stopping)
+        self.stage.setText(stopping)
 
     def _show(self, log: list[dict]) -> None:
         """The loop's measurements so far (core.procedures.alignment's log), listed and plotted."""
@@ -752,7 +733,7 @@ class ResultPage(QtWidgets.QWizardPage):
         self.worker.signals.progress.connect(self._progressed)
         self.worker.signals.finished.connect(lambda offset: self._verified(number, offset))
         self.worker.signals.failed.connect(self._failed)
-        self.worker.signals.cancelled.connect(lambda: self._failed(self.tr("Stopped.")))
+        self.worker.signals.cancelled.connect(lambda: self._failed(stopped_sentence()))
         self.pool.start(self.worker)
 
     def _verified(self, number: int, batch) -> None:
