@@ -68,16 +68,17 @@ def test_alignment_then_localization_refuses_stale_axes_until_taken_again(
     assert "moved by the alignment" in stale.turntable.validity.stale_because
     assert "stale since" in window.results.toPlainText()  # the main window shows it
 
-    # localization: refused, saying what is stale, since when, and what to take again
+    # localization: refused as it opens, before a frame is taken, saying what is stale,
+    # since when, and what to take again; Capture refuses too
     localize = window.open_localize()
-    _capture(qtbot, localize, "P01", 40.0)
-    localize.next()
-    locate = localize.page(1)
-    qtbot.waitUntil(lambda: "cannot be used" in locate.status.text(), timeout=60000)
-    text = locate.status.text()
+    capture = localize.page(0)
+    text = capture.refusal.text()
     assert text.startswith("The turntable's axes cannot be used: stale since ")
     assert "moved by the alignment" in text and "Auxiliary cameras and axes" in text
-    assert localize.currentId() == 1 and locate.result is None
+    capture.position.setText("P01")
+    qtbot.mouseClick(capture.capture_button, QtCore.Qt.LeftButton)
+    assert capture.status.text() == text and capture.frames == 0 and capture.folder is None
+    assert not capture.isComplete()
     assert load_calibration(project / "calibration.yaml").localization is None
     localize.reject()
 
@@ -367,6 +368,15 @@ def _measured(window, qtbot, twin_intrinsics):
     return offset, _sweep(qtbot, offset)
 
 
+def _first_sweeps_last_frame(frames: int) -> int:
+    """The alignment's bar as the first sweep's last frame is taken: the bar is the whole
+    loop's (core.jobs.Progress.fraction), ALIGNMENT_MOVES + 1 sweeps of `frames`."""
+    from app.gui.wizards.job_page import BAR_STEPS
+    from app.gui.wizards.offset import ALIGNMENT_MOVES
+
+    return round((frames - 1) / ((ALIGNMENT_MOVES + 1) * frames) * BAR_STEPS)
+
+
 def _chain_row(window, key: str) -> str:
     [row] = [i for i, s in enumerate(window.chain.steps) if s.key == key]
     return window.chain.table.item(row, 1).text()
@@ -391,7 +401,7 @@ def test_a_stop_before_any_move_marks_nothing_moved(window, qtbot, twin_intrinsi
     from app.gui.wizards.offset import ALIGNMENT_SWEEP_DEG
 
     # the first sweep's last frame: the stop comes as it is taken or fitted, before a move
-    last = len(ALIGNMENT_SWEEP_DEG) - 1
+    last = _first_sweeps_last_frame(len(ALIGNMENT_SWEEP_DEG))
     qtbot.waitUntil(lambda: result.progress.value() >= last, timeout=30000)
     qtbot.wait(100)
     qtbot.mouseClick(result.stop_button, QtCore.Qt.LeftButton)
@@ -418,7 +428,7 @@ def test_stop_in_the_alignment_says_so_at_once_and_ends_quickly(window, qtbot,
     from app.gui.wizards.offset import ALIGNMENT_SWEEP_DEG
 
     # the first sweep's last frame: the fit of the sweep follows
-    last = len(ALIGNMENT_SWEEP_DEG) - 1
+    last = _first_sweeps_last_frame(len(ALIGNMENT_SWEEP_DEG))
     qtbot.waitUntil(lambda: result.progress.value() >= last, timeout=30000)
     qtbot.wait(50)
     qtbot.mouseClick(result.stop_button, QtCore.Qt.LeftButton)

@@ -10,7 +10,7 @@ import numpy as np
 from core.calibration.document import Calibration
 from core.calibration.localization import LocalizationSection, LocatedPosition
 from core.errors import InputError, TargetNotFound
-from core.jobs import Job, Progress
+from core.jobs import DETECTING, FITTING, Job, Progress, share
 from core.messages import say
 from core.pipeline.context import StepContext, StepInputs
 from core.pipeline.frames import detect_frames, one_target
@@ -52,6 +52,16 @@ def calibrated_turntable(inputs: StepInputs):
                          "offset step's pan axis): run the axes step first or give --calib"))
 
 
+def check_inputs(calibration: Calibration, camera: str = "main") -> None:
+    """What the step will read of `calibration` (the axes, `camera`'s intrinsics), checked
+    now as the step checks them: `core.errors.StaleInput` for a stale one, InputError for
+    one missing; so that a front end says it before frames are taken that the step would
+    refuse to locate."""
+    inputs = StepInputs(calibration, "localize", allow_stale=False)
+    calibrated_turntable(inputs)
+    inputs.camera(camera)
+
+
 def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     from core.procedures.localize import LocalizeView, locate
 
@@ -78,9 +88,9 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
         raise InputError(say("localize frames come from several cameras ({cameras}): only the "
                              "camera on the turntable locates", cameras=", ".join(names)))
     intrinsics = inputs.camera(names[0])
-    detected = yield from detect_frames(imageset, frames, "detecting the targets",
-                                        options.workers, options.cache_folder,
-                                        cameras={names[0]: intrinsics.model})
+    detected = yield from share(detect_frames(imageset, frames, "detecting the targets",
+                                              options.workers, options.cache_folder,
+                                              cameras={names[0]: intrinsics.model}), *DETECTING)
     result = StepResult(sections=[], warnings=list(detected.warnings),
                         detections=detected.detections, used=list(detected.found))
     for frame in frames:
@@ -95,7 +105,7 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     positions = list(dict.fromkeys(f.position for f in frames))
     located = {}
     for k, name in enumerate(positions):
-        yield Progress("locating", k, len(positions), name)
+        yield Progress("locating", k, len(positions), name, span=FITTING)
         mine = [(f, d) for f, d in detected.found if f.position == name]
         if not mine:
             count = sum(f.position == name for f in frames)
@@ -112,7 +122,7 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
                                         found.circle_bias_px or None,
                                         found.circle_bias_shift_mm if found.circle_bias_px
                                         else None)
-    yield Progress("locating", len(positions), len(positions))
+    yield Progress("locating", len(positions), len(positions), span=FITTING)
     if not located:
         raise TargetNotFound(say("the target was found in no localize frame"))
     result.sections.append(LocalizationSection(

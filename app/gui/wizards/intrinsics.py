@@ -29,6 +29,7 @@ from app.gui.widgets import (
     ask_to_make_stale,
     chosen_path,
     commit_results,
+    fit_rows,
     offer_export,
     show_warnings,
     warnings_label,
@@ -155,10 +156,9 @@ class SourcePage(QtWidgets.QWizardPage):
         self.status.setText(self.tr("The simulated rig is taking the images…"))
         self.worker = JobWorker(lambda: simulate("intrinsics", folder))
         self.worker.signals.progress.connect(
-            lambda stage, done, total: self.status.setText(
-                self.tr("{stage}: {done} of {total}").format(
-                    stage=QtCore.QCoreApplication.translate("Progress", stage), done=done,
-                    total=total)))
+            lambda progress: self.status.setText(self.tr("{stage}: {done} of {total}").format(
+                stage=QtCore.QCoreApplication.translate("Progress", progress.stage),
+                done=progress.done, total=progress.total)))
         self.worker.signals.finished.connect(self._simulated)
         self.worker.signals.failed.connect(self._failed)
         self.pool.start(self.worker)
@@ -526,8 +526,7 @@ class ResultsPage(QtWidgets.QWizardPage):
             if row == 0:
                 self._show_views(camera)
         self.table.resizeColumnsToContents()
-        self.table.setFixedHeight(self.table.horizontalHeader().height() + 4
-                                  + sum(self.table.rowHeight(r) for r in range(len(results))))
+        fit_rows(self.table)
         commit_results(self.wizard(), Project(self.project), batch.sections, self.written,
                        "intrinsics")
         if imageset.simulated:

@@ -36,8 +36,9 @@ from app.gui.widgets import (
     warnings_label,
 )
 from app.gui.wizards.base import RigWizard
-from app.gui.wizards.job_page import JobPage, progress_text
-from app.gui.worker import JobWorker
+from app.gui.wizards.job_page import BAR_STEPS, JobPage, progress_text
+from app.gui.worker import JobWorker, stopped_sentence
+from core.jobs import ACQUIRING, Progress, share
 from core.pipeline.context import RunOptions
 from core.procedures.alignment import stage_moved
 from core.project import moved_by_hand, moved_by_the_alignment
@@ -48,6 +49,7 @@ RUN_OPTIONS = RunOptions(by="the offset wizard")
 # each measurement of the alignment loop (and each check of a hand move): near the axis
 # a short sweep cannot tell the direction across it (core.procedures.alignment)
 ALIGNMENT_SWEEP_DEG = [float(a) for a in np.arange(-10.0, 10.5, 2.0)]
+ALIGNMENT_MOVES = 4  # the most moves of the stage an alignment makes
 ZERO_MM = 0.0005  # a component of the move that rounds to 0.000 mm
 # what the plan assumes where the project does not know better (rotvis plan's defaults)
 PLAN_NOISE_PX, PLAN_READING_NOISE_DEG, PLAN_OFFSET_MM = 0.29, 0.003, 50.0
@@ -139,7 +141,6 @@ class PlanPage(QtWidgets.QWizardPage):
         """The planner's sweep for the accuracy asked, worked out off the UI thread (it
         weighs some fifty sweeps: seconds); `planned` is emitted once it is shown."""
         from core.errors import RotvisError
-        from core.jobs import Progress
         from core.procedures.planning import plan_offset_sweep
         from core.project import Project
 
@@ -240,13 +241,9 @@ class MeasurePage(JobPage):
                          self.tr("The turntable turns, the camera takes the board, the fit "
                                  "finds the axis."), self.tr("offset"), rig=devices)
         self.project, self.devices = project, devices
-        self.kept = QtWidgets.QLabel()
-        self.kept.setWordWrap(True)
-        self.layout().insertWidget(2, self.kept)
         self.views = CameraViews([CAMERA])
         self.layout().insertLayout(3, self.views)
-        self.folder = self.sequence = None
-        self.planned = 0
+        self.sequence = None
 
     def initializePage(self) -> None:
         from core.project import Project
@@ -260,7 +257,6 @@ class MeasurePage(JobPage):
             "offset", lambda folder: _stopped_part_way(folder, angles, target))
         folder = Path(saved) if saved else self.folder
         self.planned = len(angles)
-        self.kept.clear()
         self.views.show_image(CAMERA, None)
         sequence = self.sequence = None if saved else sweep_sequence(angles, devices, target)
 
@@ -270,30 +266,22 @@ class MeasurePage(JobPage):
 
             base = project.calibration()
             if sequence is not None:
-                yield from take_sweep(folder, sequence, devices)
-            batch = yield from run_batch(load_imageset(folder), base, ["offset"], RUN_OPTIONS)
+                yield from share(take_sweep(folder, sequence, devices), 0.0, ACQUIRING)
+            batch = yield from share(run_batch(load_imageset(folder), base, ["offset"],
+                                               RUN_OPTIONS),
+                                     0.0 if sequence is None else ACQUIRING, 1.0)
             return batch
 
         self.start(job)
         self.worker.signals.progress.connect(self._shot_taken)
 
-    def _shot_taken(self, stage: str, done: int, total: int) -> None:
+    def _shot_taken(self, progress: Progress) -> None:
         """The main camera's image of the shot just taken."""
-        if stage != "acquiring" or self.sequence is None:
+        if progress.stage != "acquiring" or self.sequence is None:
             return
-        if 0 < done <= len(self.sequence.shots):
-            shot = self.sequence.shots[done - 1]
+        if 0 < progress.done <= len(self.sequence.shots):
+            shot = self.sequence.shots[progress.done - 1]
             self.views.show_image(CAMERA, self.folder / shot.image(CAMERA))
-
-    def _stopped(self, sentence: str) -> None:
-        super()._stopped(sentence)
-        taken = _frames_in(self.folder) if self.folder is not None else 0
-        if taken:
-            self.kept.setText(self.tr(
-                "{taken} of {planned} frames taken are kept in {folder}; measuring again "
-                "with the same sweep takes only the rest.").format(
-                taken=taken, planned=self.planned, folder=self.folder))
-        self.layout().activate()  # the wrapped sentences take their height now
 
 
 def board_seen_now(devices, model, target):
@@ -310,17 +298,6 @@ def board_seen_now(devices, model, target):
     except (NotFound, RotvisError):
         return None
     return board_pose(model, target, ids, points)
-
-
-def _frames_in(folder: Path) -> int:
-    """How many frames the image set in `folder` lists (0 when there is none)."""
-    from core.errors import RotvisError
-    from core.formats.imageset import load_imageset
-
-    try:
-        return len(load_imageset(folder / "imageset.yaml").frames)
-    except (RotvisError, OSError):
-        return 0
 
 
 def _stopped_part_way(folder: Path, angles_deg: list[float], target) -> bool:
@@ -386,11 +363,16 @@ class ResultPage(QtWidgets.QWizardPage):
         self.tolerance.valueChanged.connect(lambda _: self._draw_verification())
         self.align_button = QtWidgets.QPushButton(self.tr("Align with the stage"))
         self.align_button.clicked.connect(self.align)
-        self.stop_button = StopButton(devices)
+        # the alignment (a motorized stage) keeps no frames; a check's sweep (by hand) does
+        self.stop_button = StopButton(devices, keeps_frames=not self.motorized)
         self.stop_button.clicked.connect(self._stop)
         self.stop_button.setEnabled(False)
         self.progress = QtWidgets.QProgressBar()
+        self.progress.setRange(0, BAR_STEPS)
+        self.progress.setTextVisible(False)  # its chunk drew over the stage's words
         self.progress.setVisible(False)
+        self.stage = QtWidgets.QLabel()  # the stage under way, beside the bar
+        self.stage.setVisible(False)
         self.instructions = QtWidgets.QLabel()
         self.instructions.setWordWrap(True)
         self.instructions.setTextFormat(QtCore.Qt.RichText)
@@ -420,6 +402,7 @@ class ResultPage(QtWidgets.QWizardPage):
         controls.addWidget(self.verify_button)
         controls.addWidget(self.stop_button)
         controls.addWidget(self.progress, 1)
+        controls.addWidget(self.stage, 1)
         controls.addStretch(1)
         plots = QtWidgets.QHBoxLayout()
         plots.addWidget(self.plot, 1)
@@ -588,15 +571,15 @@ class ResultPage(QtWidgets.QWizardPage):
             result = yield from align(devices.turntable, devices.pan_axis, devices.stage,
                                       devices.stage_axes, camera, model, target,
                                       ALIGNMENT_SWEEP_DEG, tolerance_mm=tolerance,
-                                      max_steps=4, settle_s=devices.settle_s, log=log)
+                                      max_steps=ALIGNMENT_MOVES, settle_s=devices.settle_s, log=log)
             return result
 
-        self.worker = JobWorker(job)
+        self.worker = JobWorker(job, keeps_frames=False)
         self.worker.signals.progress.connect(lambda *_: self._show(log))
         self.worker.signals.progress.connect(self._progressed)
         self.worker.signals.finished.connect(self._aligned)
         self.worker.signals.failed.connect(self._failed)
-        self.worker.signals.cancelled.connect(lambda: self._failed(self.tr("Stopped.")))
+        self.worker.signals.cancelled.connect(lambda: self._failed(stopped_sentence(False)))
         self.pool.start(self.worker)
 
     def _running(self, running: bool) -> None:
@@ -612,16 +595,18 @@ class ResultPage(QtWidgets.QWizardPage):
         self.stop_button.setEnabled(running)
         self.progress.setVisible(running)
         self.progress.setValue(0)
+        self.stage.setVisible(running)
+        self.stage.clear()
         self.wizard().button(QtWidgets.QWizard.BackButton).setEnabled(not running)
         self.wizard().button(QtWidgets.QWizard.FinishButton).setEnabled(not running)
 
     def isComplete(self) -> bool:
         return not self._busy
 
-    def _progressed(self, stage: str, done: int, total: int) -> None:
-        self.progress.setMaximum(max(total, 1))
-        self.progress.setValue(done)
-        self.progress.setFormat(progress_text(stage, done, total))
+    def _progressed(self, progress: Progress) -> None:
+        """The whole job's fraction on the bar, the stage's own count beside it."""
+        self.progress.setValue(round(progress.fraction * BAR_STEPS))
+        self.stage.setText(progress_text(progress.stage, progress.done, progress.total))
 
     def _stop(self) -> None:
         """Stop pressed (the axes are halted by the button itself): the job ends too."""
@@ -630,7 +615,7 @@ class ResultPage(QtWidgets.QWizardPage):
         self.stop_button.setEnabled(False)
         stopping = QtCore.QCoreApplication.translate("JobPage", "Stopping…")  # its words
         self.alignment.addItem(stopping)
-        self.progress.setFormat(stopping)
+        self.stage.setText(stopping)
 
     def _show(self, log: list[dict]) -> None:
         """The loop's measurements so far (core.procedures.alignment's log), listed and plotted."""
@@ -740,9 +725,11 @@ class ResultPage(QtWidgets.QWizardPage):
             from core.pipeline.batch import run_batch
 
             base = project.calibration()
-            yield from take_sweep(folder, sweep_sequence(ALIGNMENT_SWEEP_DEG, devices, target),
-                                  devices)
-            batch = yield from run_batch(load_imageset(folder), base, ["offset"], RUN_OPTIONS)
+            yield from share(take_sweep(folder, sweep_sequence(ALIGNMENT_SWEEP_DEG, devices,
+                                                               target), devices),
+                             0.0, ACQUIRING)
+            batch = yield from share(run_batch(load_imageset(folder), base, ["offset"],
+                                               RUN_OPTIONS), ACQUIRING, 1.0)
             return batch
 
         self._running(True)
@@ -751,7 +738,7 @@ class ResultPage(QtWidgets.QWizardPage):
         self.worker.signals.progress.connect(self._progressed)
         self.worker.signals.finished.connect(lambda offset: self._verified(number, offset))
         self.worker.signals.failed.connect(self._failed)
-        self.worker.signals.cancelled.connect(lambda: self._failed(self.tr("Stopped.")))
+        self.worker.signals.cancelled.connect(lambda: self._failed(stopped_sentence()))
         self.pool.start(self.worker)
 
     def _verified(self, number: int, batch) -> None:
