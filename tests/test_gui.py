@@ -341,7 +341,7 @@ def test_kalibr_export_after_intrinsics_of_the_model_without_k3_in_the_wizard(
     assert not refused.export()
     said = refused.status.text()
     assert "has no k3" in said and "Camera intrinsics wizard" in said
-    assert "Without k3: k1, k2, p1, p2" in said and "--model" not in said
+    assert "the distortion model without k3" in said and "--model" not in said
     assert not Path(refused.path.text()).exists()
 
     dialog = calibrated("radtan")

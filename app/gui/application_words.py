@@ -60,4 +60,10 @@ APPLICATION_WORDS = {
         "uncertain to ±{std_mm:.2f} mm; {wider_low:g} to {wider_high:g} deg in steps of "
         "{step:g} would give ±{better_mm:.3f} mm if the board stays in view (the offset "
         "wizard's planner)"),
+    "camera {camera}: Kalibr's radtan distortion has no {coefficient} (it is {value:.6g} "
+    "here): radtan holds k1, k2, p1, p2 only; calibrate the camera's intrinsics with "
+    "--model radtan (k3 held at 0) for a file Kalibr takes": QtCore.QT_TRANSLATE_NOOP(
+        "Application", "camera {camera}: Kalibr's radtan distortion has no {coefficient} (it "
+        "is {value:.6g} here): for a file Kalibr takes, calibrate this camera again in the "
+        "Camera intrinsics wizard with the distortion model without k3, then export"),
 }

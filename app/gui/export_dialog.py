@@ -144,10 +144,8 @@ class ExportDialog(QtWidgets.QDialog):
     def export(self) -> bool:
         """Write the file (or the folder's files); the outcome as one sentence in the
         dialog."""
-        from app.gui.wizards.intrinsics import distortion_model_names
         from core.errors import RotvisError, StaleInput
         from core.formats.export import ALL_CAMERAS
-        from core.formats.kalibr import BeyondRadtan
         from core.pipeline.exporting import export_checked
 
         choice = self.choice
@@ -161,14 +159,6 @@ class ExportDialog(QtWidgets.QDialog):
                                             allow_stale=self.allow_stale.isChecked())
         except StaleInput as exc:  # the box that exports it anyway, not --allow-stale
             self._say(stale_sentence(exc, box=self.allow_stale.text()))
-        except BeyondRadtan as exc:  # the way to a camchain, in the application's words
-            self._say(self.tr(
-                "Camera {camera}: Kalibr's radtan distortion has no {coefficient} (it is "
-                "{value} here). For a file Kalibr takes, calibrate this camera again in the "
-                "Camera intrinsics wizard with the distortion model “{model}”, then "
-                "export.").format(camera=exc.camera, coefficient=exc.coefficient,
-                                  value=f"{exc.value:.6g}",
-                                  model=distortion_model_names()["radtan"]))
             return False
         except RotvisError as exc:
             self._say(error_sentence(exc))

@@ -5,7 +5,7 @@ each is a pinhole camera with Kalibr's radtan distortion ([k1, k2, r1, r2], Open
 k1, k2, p1, p2) and the topic `/NAME/image_raw`, from which the camera's name is read
 back. `T_cn_cnm1` of cam1... maps a point in the previous camera's frame to this camera's
 (4 x 4, metres). A camera whose distortion radtan cannot express (k3 or any later
-coefficient of OpenCV's not zero) is refused (`BeyondRadtan`), naming the coefficient
+coefficient of OpenCV's not zero) is refused (InputError), naming the coefficient
 and the way to a file Kalibr takes: intrinsics of the radtan model (k3 held at 0).
 """
 
@@ -25,20 +25,6 @@ from core.geometry.kinematics import Pose
 from core.messages import say
 
 RADTAN = 4  # k1, k2, p1, p2
-
-
-class BeyondRadtan(InputError):
-    """Camera `camera`'s distortion has `coefficient` (its name; `value`, not zero), which
-    Kalibr's radtan cannot hold: its intrinsics are to be calibrated with the radtan
-    model (`core.procedures.intrinsics.MODELS`) for a camchain Kalibr takes."""
-
-    def __init__(self, camera: str, coefficient: str, value: float, where: str):
-        self.camera, self.coefficient, self.value = camera, coefficient, value
-        super().__init__(say("camera {camera}: Kalibr's radtan distortion has no {coefficient} "
-                             "(it is {value:.6g} here): radtan holds k1, k2, p1, p2 only; "
-                             "calibrate the camera's intrinsics with --model radtan (k3 held "
-                             "at 0) for a file Kalibr takes", camera=camera,
-                             coefficient=coefficient, value=value), where)
 
 
 def write_camchain(calibration: Calibration, path: str | os.PathLike,
@@ -64,13 +50,17 @@ def camchain(calibration: Calibration, where: str = "calibration") -> dict:
 
 
 def radtan_camera(model: CameraModel, name: str, where: str) -> dict:
-    """Camera `name`'s entry without its place; BeyondRadtan when its distortion has a
-    non-zero coefficient beyond radtan's four."""
+    """Camera `name`'s entry without its place; InputError when its distortion has a
+    non-zero coefficient beyond radtan's four, naming the way to a file Kalibr takes."""
     d = np.pad(model.dist_coeffs, (0, max(0, RADTAN - model.dist_coeffs.size)))
     beyond = np.flatnonzero(d[RADTAN:])
     if beyond.size:
         k = RADTAN + int(beyond[0])
-        raise BeyondRadtan(name, DISTORTION_PARAMETERS[k], float(d[k]), where)
+        raise InputError(say("camera {camera}: Kalibr's radtan distortion has no {coefficient} "
+                             "(it is {value:.6g} here): radtan holds k1, k2, p1, p2 only; "
+                             "calibrate the camera's intrinsics with --model radtan (k3 held "
+                             "at 0) for a file Kalibr takes", camera=name,
+                             coefficient=DISTORTION_PARAMETERS[k], value=float(d[k])), where)
     k = model.camera_matrix
     return {"camera_model": "pinhole",
             "intrinsics": [float(k[0, 0]), float(k[1, 1]), float(k[0, 2]), float(k[1, 2])],

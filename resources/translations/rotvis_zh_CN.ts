@@ -43,6 +43,10 @@
         <source>the sweep covers only {low:g} to {high:g} deg: the distance is uncertain to ±{std_mm:.2f} mm; {wider_low:g} to {wider_high:g} deg in steps of {step:g} would give ±{better_mm:.3f} mm if the board stays in view (the offset wizard&apos;s planner)</source>
         <translation>扫描仅覆盖 {low:g} 到 {high:g}°：距离的不确定度为 ±{std_mm:.2f} mm；若标定板始终在视野内，{wider_low:g} 到 {wider_high:g}°、步长 {step:g}° 的扫描可达 ±{better_mm:.3f} mm（见光心偏距向导的规划器）</translation>
     </message>
+    <message>
+        <source>camera {camera}: Kalibr&apos;s radtan distortion has no {coefficient} (it is {value:.6g} here): for a file Kalibr takes, calibrate this camera again in the Camera intrinsics wizard with the distortion model without k3, then export</source>
+        <translation>相机 {camera}：Kalibr 的 radtan 畸变模型没有 {coefficient}（此处为 {value:.6g}）：要得到 Kalibr 可用的文件，请在“相机内参”向导中选择不含 k3 的畸变模型重新标定该相机，然后再导出</translation>
+    </message>
 </context>
 <context>
     <name>AxesWizard</name>
@@ -660,6 +664,21 @@
     </message>
 </context>
 <context>
+    <name>Intrinsics</name>
+    <message>
+        <source>Standard: k1, k2, p1, p2, k3</source>
+        <translation>标准：k1、k2、p1、p2、k3</translation>
+    </message>
+    <message>
+        <source>Without k3: k1, k2, p1, p2 (what Kalibr&apos;s radtan takes)</source>
+        <translation>不含 k3：k1、k2、p1、p2（Kalibr 的 radtan 所用）</translation>
+    </message>
+    <message>
+        <source>Rational: 8 coefficients (wide-angle lenses)</source>
+        <translation>有理模型：8 个系数（广角镜头）</translation>
+    </message>
+</context>
+<context>
     <name>IntrinsicsWizard</name>
     <message>
         <source>Camera intrinsics</source>
@@ -689,12 +708,20 @@
         <translation>{name}：{sentence}</translation>
     </message>
     <message>
+        <source>{taken} of {planned} frames taken are kept in {folder}; the same procedure started again takes only the rest.</source>
+        <translation>已拍摄的 {taken}/{planned} 帧保存在 {folder} 中；再次启动同一流程时只拍摄其余的帧。</translation>
+    </message>
+    <message>
         <source>Stopping…</source>
         <translation>正在停止…</translation>
     </message>
 </context>
 <context>
     <name>JobWorker</name>
+    <message>
+        <source>Stopped: every axis was halted where it stood.</source>
+        <translation>已停止：所有轴均已在原地停住。</translation>
+    </message>
     <message>
         <source>Stopped: every axis was halted where it stood; the frames taken are kept.</source>
         <translation>已停止：所有轴已停在当前位置；已拍摄的帧均保留。</translation>
@@ -950,8 +977,12 @@
         <translation>项目文件夹</translation>
     </message>
     <message>
-        <source>calibration.yaml does not read: {reason}. It is left as it is; results are written beside it.</source>
-        <translation>无法读取 calibration.yaml：{reason}。该文件保持原样；结果写入其旁边的新文件。</translation>
+        <source>calibration.yaml does not read: {reason}. It is left as it is.</source>
+        <translation>calibration.yaml 无法读取：{reason}。该文件保持原样。</translation>
+    </message>
+    <message>
+        <source>calibration.yaml is not a rotvis calibration file ({reason}): it is left as it is, and the results are read from and written to {file}.</source>
+        <translation>calibration.yaml 不是 rotvis 标定文件（{reason}）：该文件保持原样，结果从 {file} 读取并写入其中。</translation>
     </message>
     <message>
         <source>Nothing calibrated in this project yet.</source>
@@ -1063,10 +1094,6 @@
     <message>
         <source>offset</source>
         <translation>光心偏距</translation>
-    </message>
-    <message>
-        <source>{taken} of {planned} frames taken are kept in {folder}; measuring again with the same sweep takes only the rest.</source>
-        <translation>计划的 {planned} 帧中已采集的 {taken} 帧保存在 {folder}；以相同的扫描再次测量时只采集其余的帧。</translation>
     </message>
 </context>
 <context>
@@ -1428,10 +1455,6 @@
         <translation>calibration.yaml 中没有主相机的内参：请先标定（相机内参）。</translation>
     </message>
     <message>
-        <source>Stopped.</source>
-        <translation>已停止。</translation>
-    </message>
-    <message>
         <source>step {step}: {distance_mm:.3f} ± {std_mm:.3f} mm from the axis</source>
         <translation>第 {step} 步：距方位轴 {distance_mm:.3f} ± {std_mm:.3f} mm</translation>
     </message>
@@ -1661,6 +1684,10 @@ They will have to be taken again. Go on?</source>
     <message>
         <source>pan axis</source>
         <translation>方位轴</translation>
+    </message>
+    <message>
+        <source>frame {frame}: X, Y, Z, {length_mm:g} mm, a dot every {tick_mm:g} mm</source>
+        <translation>坐标系 {frame}：X、Y、Z，长 {length_mm:g} mm，每 {tick_mm:g} mm 一个点</translation>
     </message>
     <message>
         <source>tilt axis</source>
@@ -1915,6 +1942,14 @@ They will have to be taken again. Go on?</source>
         <translation>在别处标定的内参（文件中有相机组时也包括相机组）：OpenCV FileStorage、ROS camera_info、Kalibr camchain 或 rotvis 标定文件。未指明相机的文件用于上面所选的相机。</translation>
     </message>
     <message>
+        <source>The lens distortion to calibrate. A Kalibr camchain takes k1, k2, p1, p2 only: choose the model without k3 for intrinsics to export to Kalibr.</source>
+        <translation>要标定的镜头畸变。Kalibr camchain 只接受 k1、k2、p1、p2：若内参要导出到 Kalibr，请选择不含 k3 的模型。</translation>
+    </message>
+    <message>
+        <source>Distortion model</source>
+        <translation>畸变模型</translation>
+    </message>
+    <message>
         <source>The simulated operator holds the rig&apos;s chessboard.</source>
         <translation>仿真操作员手持装置的棋盘格标定板。</translation>
     </message>
@@ -1968,6 +2003,10 @@ They will have to be taken again. Go on?</source>
     <message>
         <source>Halt every axis now and stop this step ({shortcut} anywhere); the frames taken are kept</source>
         <translation>立即停止所有轴并停止此步骤（任何地方按 {shortcut}）；已拍摄的帧均保留</translation>
+    </message>
+    <message>
+        <source>Halt every axis now and stop this step ({shortcut} anywhere)</source>
+        <translation>立即停住所有轴并停止此步骤（任何窗口中按 {shortcut}）</translation>
     </message>
 </context>
 <context>
@@ -2720,12 +2759,12 @@ They will have to be taken again. Go on?</source>
         <translation>{key} 必须是以度为单位的有限数，实为 {value!r}</translation>
     </message>
     <message>
-        <source>a Kalibr camchain starts with the main camera, and the calibration has no intrinsics of it</source>
-        <translation>Kalibr camchain 以主相机开头，而标定中没有它的内参</translation>
+        <source>camera {camera}: Kalibr&apos;s radtan distortion has no {coefficient} (it is {value:.6g} here): radtan holds k1, k2, p1, p2 only; calibrate the camera&apos;s intrinsics with --model radtan (k3 held at 0) for a file Kalibr takes</source>
+        <translation>相机 {camera}：Kalibr 的 radtan 畸变模型没有 {coefficient}（此处为 {value:.6g}）：radtan 只有 k1、k2、p1、p2；要得到 Kalibr 可用的文件，请用 --model radtan（k3 固定为 0）标定该相机的内参</translation>
     </message>
     <message>
-        <source>camera {camera}: Kalibr&apos;s radtan distortion has no {coefficient} (it is {value:.6g} here): radtan holds k1, k2, p1, p2 only</source>
-        <translation>相机 {camera}：Kalibr 的 radtan 畸变模型没有 {coefficient}（此处为 {value:.6g}）：radtan 只有 k1、k2、p1、p2</translation>
+        <source>a Kalibr camchain starts with the main camera, and the calibration has no intrinsics of it</source>
+        <translation>Kalibr camchain 以主相机开头，而标定中没有它的内参</translation>
     </message>
     <message>
         <source>the calibration holds no camera intrinsics</source>
