@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import yaml
 
-from app.gui.qt import QtCore
+from app.gui.qt import QtCore, QtWidgets
 
 IDENTITY = {"R": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "t": [0, 0, 0]}
 
@@ -90,6 +90,17 @@ def test_the_reference_table_shows_every_row(window, qtbot, tmp_path, twin_intri
         assert shown.rowCount() == 3
         rows = sum(shown.rowHeight(r) for r in range(shown.rowCount()))
         assert shown.viewport().height() >= rows  # 2 of 3 rows were shown (71 of 90 px)
+    # nothing under the view, however small the wizard (the 3D view, never smaller than
+    # its minimum, covered the Compare button at the wizard's own size)
+    wizard.resize(900, 420)
+    qtbot.wait(100)
+    view = positions.view.geometry()
+    [button] = [b for b in positions.findChildren(QtWidgets.QPushButton)
+                if b.text().startswith("Compare with reference distances")]
+    for widget in (button, positions.table, positions.comparison):
+        assert widget.parentWidget() is positions.view.parentWidget()
+        assert not widget.geometry().intersects(view), widget
+    assert view.height() >= positions.view.minimumHeight() > 0
 
 
 def test_the_alignments_words_beside_its_bar_and_its_stop_promises_no_frames(

@@ -416,7 +416,11 @@ class PositionsPage(QtWidgets.QWizardPage):
         self.warnings = warnings_label()
         self.written = QtWidgets.QLabel()
         self.written.setWordWrap(True)
-        layout = QtWidgets.QVBoxLayout(self)
+        # scrolled where the page is taller than the wizard: the view, never smaller than
+        # plots.VIEW_MINIMUM_PX, and the tables as tall as their rows would otherwise be
+        # squeezed over one another (the view covered the Compare button)
+        content = QtWidgets.QWidget()
+        layout = QtWidgets.QVBoxLayout(content)
         layout.addWidget(self.table)
         layout.addWidget(self.warnings)
         layout.addWidget(self.written)
@@ -425,6 +429,11 @@ class PositionsPage(QtWidgets.QWizardPage):
         layout.addWidget(reference, 0, QtCore.Qt.AlignLeft)
         layout.addWidget(self.comparison_note)
         layout.addWidget(self.comparison)
+        scrolled = QtWidgets.QScrollArea()
+        scrolled.setWidgetResizable(True)
+        scrolled.setFrameShape(QtWidgets.QFrame.NoFrame)
+        scrolled.setWidget(content)
+        QtWidgets.QVBoxLayout(self).addWidget(scrolled)
         self.positions: dict = {}
         self.located = None
         self.view = None
