@@ -46,7 +46,7 @@ def test_the_next_label_stays_clear_of_the_chains_last_row(window, qtbot):
     qtbot.wait(100)
     chain = window.chain
     label, table = chain.next_label, chain.table
-    assert label.text().startswith("Next: take Main camera's registration again")
+    assert label.text().startswith("Next: take main camera's registration again")
     lines = label.heightForWidth(label.width()) // label.fontMetrics().lineSpacing()
     assert lines >= 2  # the case of the issue: it wraps
     last = table.visualRect(table.model().index(table.rowCount() - 1, 0))

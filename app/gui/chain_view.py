@@ -123,10 +123,13 @@ class ChainView(QtWidgets.QGroupBox):
             self.next_label.setText(translate("ChainView", "Every step is done: the rig is "
                                               "calibrated."))
         else:
-            verb = (translate("ChainView", "Next: take {step} again ({because}).")
-                    if self.next.state == STALE else translate("ChainView", "Next: {step}."))
-            self.next_label.setText(verb.format(step=step_title(self.next),
-                                                because=translated(self.next.because)))
+            title = step_title(self.next)
+            if self.next.state == STALE:  # mid-sentence: "take main camera's registration"
+                said = translate("ChainView", "Next: take {step} again ({because}).").format(
+                    step=title[:1].lower() + title[1:], because=translated(self.next.because))
+            else:
+                said = translate("ChainView", "Next: {step}.").format(step=title)
+            self.next_label.setText(said)
         self.next_button.setVisible(self.next is not None)
         if self.next is not None:
             self.next_button.setText(translate("ChainView", "Open {wizard}…").format(
