@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
+import pytest
 import yaml
 
 from app.gui.qt import QtCore, QtGui, QtWidgets
@@ -254,6 +256,58 @@ def test_the_plan_keeps_the_board_in_view_where_the_camera_sees_it(window, qtbot
     assert "left out" not in result.warnings.text()
     kept = wizard.page(1).result.steps["offset"].used
     assert len(kept) == len(plan.angles())
+    wizard.reject()
+
+
+def test_the_plan_is_the_sweeps_geometry_or_refused_in_one_sentence(window, qtbot,
+                                                                   twin_intrinsics):
+    """The plan is made from the board as the camera sees it now, the sweep about the pan
+    reading there at tilt 0, or refused in one sentence (the tilt turned away, the board
+    out of view); the sweep then gives the sigma the plan said, and the twin's offset
+    within 3 of it. (It planned for a face-on board where the camera saw none, and
+    promised 0.033 mm for a sweep that gave 80.4 ± 1.4 mm, true 82.02.)"""
+    import re
+
+    twin_intrinsics()
+    path = window.project / "calibration.yaml"
+    written = yaml.safe_load(path.read_text())
+    written["cameras"]["main"]["rms_px"] = 0.03  # as the intrinsics wizard finds the twin's
+    path.write_text(yaml.safe_dump(written))
+    table = window.devices.turntable
+    wizard = window.open_offset()
+    plan = wizard.page(0)
+    plan.accuracy.setValue(0.1)
+
+    def planned() -> str:
+        with qtbot.waitSignal(plan.planned, timeout=60000):
+            plan.plan()
+        return plan.suggestion.text()
+
+    table.move_to("tilt", 40.0)  # where the axes wizard's tilt sweep leaves it
+    text = planned()
+    assert text == ("The sweep turns pan at tilt 0 and the tilt reads 40.00°: turn it to 0 "
+                    "(Rig, Home the turntable), then plan again.")
+    assert (plan.start.value(), plan.stop.value()) == (-10.0, 10.0)  # nothing planned
+    table.move_to("tilt", 0.0)
+    table.move_to("pan", 25.0)  # the wall board out of view
+    text = planned()
+    assert text == ("The main camera does not see the whole board at pan 25.00°: turn the "
+                    "turntable or move the board until it does, then plan again.")
+    assert (plan.start.value(), plan.stop.value()) == (-10.0, 10.0)
+    table.move_to("pan", 4.0)
+    text = planned()
+    assert "as the camera sees it now" in text and "face-on" not in text
+    assert plan.start.value() + plan.stop.value() == pytest.approx(8.0)  # about pan 4
+    expected_mm = float(re.search(r"([0-9.]+) mm expected", text).group(1))
+    wizard.next()
+    qtbot.waitUntil(lambda: wizard.currentId() == 2, timeout=300000)
+    assert len(wizard.page(1).result.steps["offset"].used) == len(plan.angles())
+    offset = yaml.safe_load(path.read_text())["offset"]
+    print(f"planned {plan.angles()[0]:g} to {plan.angles()[-1]:g} deg: {expected_mm} mm; "
+          f"measured {offset['distance_mm']:.3f} ± {offset['distance_std_mm']:.3f} mm")
+    assert 0.5 < offset["distance_std_mm"] / expected_mm < 2.0
+    true_mm = window.devices.rig.turntable.pan.distance_to(np.zeros(3))
+    assert abs(offset["distance_mm"] - true_mm) < 3 * offset["distance_std_mm"]
     wizard.reject()
 
 

@@ -272,19 +272,63 @@ def test_plan_offset(capsys):
 def test_the_turntables_reading_noise_enters_the_plan():
     """0.003 deg a reading (the twin's turntable) widens a short sweep's bound several
     times: planned without it, the wizard promised 0.044 mm and measured 0.6 mm."""
-    from core.procedures.planning import plan_offset_sweep
+    from core.procedures.planning import face_on, plan_offset_sweep
     from core.twin.rig import default_rig
 
     rig = default_rig()
     camera, board = rig.cameras["main"].model, rig.targets["wall"].target
-    exact = plan_offset_sweep(camera, board, 850.0, 0.29, 0.05, 82.0)
-    noisy = plan_offset_sweep(camera, board, 850.0, 0.29, 0.05, 82.0, 0.003)
+    from core.procedures.noise import SHOTS_TO_ESTIMATE_READING_NOISE
+
+    exact = plan_offset_sweep(camera, board, face_on(board, 850.0), 0.29, 0.05, 82.0)
+    noisy = plan_offset_sweep(camera, board, face_on(board, 850.0), 0.29, 0.05, 82.0, 0.003)
     short = {(o.range_deg, o.step_deg): o.distance_std_mm for o in exact.options}
-    for option in noisy.options:
-        assert option.distance_std_mm > short[(option.range_deg, option.step_deg)]
+    for option in noisy.options:  # a sweep too short to estimate the noise: the fit's
+        if option.frames >= SHOTS_TO_ESTIMATE_READING_NOISE:  # own weight, either way
+            assert option.distance_std_mm > short[(option.range_deg, option.step_deg)]
+        else:
+            assert option.distance_std_mm == short[(option.range_deg, option.step_deg)]
     assert noisy.options[0].distance_std_mm > 3 * short[(noisy.options[0].range_deg,
                                                           noisy.options[0].step_deg)]
     assert noisy.chosen is None or noisy.chosen.frames > exact.chosen.frames
+
+
+def test_the_plans_sigma_is_what_the_planned_sweep_gives():
+    """The plan's bound is the sweep's: on the twin (its turntable finer than the fit's
+    first guess of the readings' noise), the planned sweep's fits over seeds spread as
+    the plan said, print the sigma it said, and hold the true distance within 3 of it.
+    Planned at the turntable's own noise, a sweep of five frames was promised 0.099 mm;
+    too short for the fit to estimate the readings' noise, it printed 0.46 mm."""
+    from core.procedures.planning import plan_offset_sweep
+    from core.twin.projected import projected_set
+    from core.twin.rig import default_rig
+    from core.twin.scenarios import SimulationOptions
+
+    rig, noise_px, reading_noise_deg = default_rig(), 0.02, 0.001
+    camera, wall = rig.cameras["main"].model, rig.targets["wall"]
+    board = rig.board_in_camera("main", wall.pose_in_world)  # as an image at pan 0 shows it
+    plan = plan_offset_sweep(camera, wall.target, board, noise_px, 0.1, 82.0, reading_noise_deg)
+    chosen = plan.chosen
+    sweep = (-chosen.range_deg, chosen.range_deg, chosen.step_deg)
+    true_mm = rig.turntable.pan.distance_to(np.zeros(3))
+    errors, printed = [], []
+    for seed in range(12):
+        made = projected_set("offset", seed, noise_px, SimulationOptions(
+            sweep_deg=sweep, reading_noise_deg=reading_noise_deg))
+        views = [OffsetView(f.image, f.pan_deg, d.ids, d.points_px)
+                 for f, d in made.frames if f.role == "offset"]
+        assert len(views) == chosen.frames
+        fit = joint_fit(camera, wall.target, views,
+                        start=coordinate_transformation(camera, wall.target, views))
+        errors.append(fit.distance_mm - true_mm)
+        printed.append(fit.distance_std_mm)
+    errors, printed = np.array(errors), np.array(printed)
+    spread = float(np.sqrt(np.mean(errors**2)))
+    print(f"planned ±{chosen.range_deg:g} in {chosen.step_deg:g}: {chosen.frames} frames, "
+          f"{chosen.distance_std_mm:.4f} mm; spread {spread:.4f}, printed "
+          f"{printed.mean():.4f} mm")
+    assert 0.5 < spread / chosen.distance_std_mm < 2.0
+    assert 0.5 < printed.mean() / chosen.distance_std_mm < 2.0
+    assert np.all(np.abs(errors) < 3 * printed)
 
 
 def test_a_sweep_too_small_says_what_a_wider_one_gives(offset_set, tmp_path, capsys):
@@ -303,18 +347,17 @@ def test_the_planner_proposes_only_sweeps_that_keep_the_board_in_view():
     image) narrows the sweeps."""
     import numpy as np
 
-    from core.procedures.planning import plan_offset_sweep
+    from core.procedures.planning import face_on, plan_offset_sweep
     from core.twin.rig import board_facing, default_rig
 
     rig = default_rig()
     camera, board = rig.cameras["main"].model, rig.targets["wall"].target
-    ahead = plan_offset_sweep(camera, board, 850.0, 0.29, 0.05, 82.0, 0.003)
+    ahead = plan_offset_sweep(camera, board, face_on(board, 850.0), 0.29, 0.05, 82.0, 0.003)
     for option in ahead.options:
         readings = np.arange(-option.range_deg, option.range_deg + option.step_deg / 2,
                              option.step_deg)
         assert option.frames == len(readings)
     aside = board_facing(board, [-120.0, -60.0, 850.0], [0.0, 0.0, 0.0])
-    off_centre = plan_offset_sweep(camera, board, 850.0, 0.29, 0.05, 82.0, 0.003,
-                                   board_in_camera=aside)
+    off_centre = plan_offset_sweep(camera, board, aside, 0.29, 0.05, 82.0, 0.003)
     assert max(o.range_deg for o in off_centre.options) < max(o.range_deg
                                                               for o in ahead.options)

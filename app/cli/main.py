@@ -672,7 +672,7 @@ def _cmd_plan_offset(args, progress) -> dict:
     from core.formats.given import read_given_calibration
     from core.geometry.camera import CameraModel
     from core.geometry.targets import Target
-    from core.procedures.planning import plan_offset_sweep
+    from core.procedures.planning import face_on, plan_offset_sweep
 
     if args.calib:
         found = read_given_calibration(args.calib, args.camera).cameras.get(args.camera)
@@ -687,8 +687,8 @@ def _cmd_plan_offset(args, progress) -> dict:
     cols, rows = _numbers(args.board, "x", 2, "--board", int)
     board = Target.from_spec({"type": "chessboard", "grid": [cols, rows],
                               "spacing_mm": args.spacing_mm}, "--board")
-    plan = plan_offset_sweep(camera, board, args.distance_mm, args.noise_px, args.accuracy_mm,
-                             args.offset_mm, args.reading_noise_deg)
+    plan = plan_offset_sweep(camera, board, face_on(board, args.distance_mm), args.noise_px,
+                             args.accuracy_mm, args.offset_mm, args.reading_noise_deg)
     if not plan.options:
         raise InputError(f"the board ({cols}x{rows} of {args.spacing_mm:g} mm at "
                          f"{args.distance_mm:g} mm) does not fit in the image")

@@ -17,6 +17,7 @@ stage, or by hand before Verify) marks stale what depended on its place.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -53,6 +54,7 @@ ALIGNMENT_MOVES = 4  # the most moves of the stage an alignment makes
 ZERO_MM = 0.0005  # a component of the move that rounds to 0.000 mm
 # what the plan assumes where the project does not know better (rotvis plan's defaults)
 PLAN_NOISE_PX, PLAN_READING_NOISE_DEG, PLAN_OFFSET_MM = 0.29, 0.003, 50.0
+TILT_AT_ZERO_DEG = 0.05  # a tilt reading within this of 0 is the sweep's tilt
 
 
 class PlanPage(QtWidgets.QWizardPage):
@@ -74,35 +76,26 @@ class PlanPage(QtWidgets.QWizardPage):
         plan.clicked.connect(self.plan)
         self.suggestion = QtWidgets.QLabel()
         self.suggestion.setWordWrap(True)
-        self.start = number_box(-10, -60, 60, 1, 2)
-        self.stop = number_box(10, -60, 60, 1, 2)
+        self.start = number_box(-10, -180, 180, 1, 2)
+        self.stop = number_box(10, -180, 180, 1, 2)
         self.step = number_box(1, 0.1, 10, 0.5, 2)
         self.saved = QtWidgets.QLineEdit()
         self.saved.setPlaceholderText(self.tr("optional: a saved image set with offset "
                                               "frames instead of the rig"))
         self.board = TargetRow()
-        self.board_distance = number_box(850, 100, 10000, 50, 0)
-        board = QtWidgets.QHBoxLayout()
-        board.addWidget(self.board)
-        board.addWidget(QtWidgets.QLabel(self.tr("at (mm)")))
-        board.addWidget(self.board_distance)
         form = QtWidgets.QFormLayout(self)
         row = QtWidgets.QHBoxLayout()
         row.addWidget(self.accuracy)
         row.addWidget(plan)
         form.addRow(self.tr("Accuracy (mm, one sigma)"), row)
         form.addRow("", self.suggestion)
-        form.addRow(self.tr("Board"), board)
+        form.addRow(self.tr("Board"), self.board)
         form.addRow(self.tr("From (deg)"), self.start)
         form.addRow(self.tr("To (deg)"), self.stop)
         form.addRow(self.tr("Step (deg)"), self.step)
         form.addRow(self.tr("Or the images of"), self.saved)
-        if devices.is_twin(CAMERA):  # the twin's wall board, where it stands
-            placed = devices.rig.targets[BOARD]
-            self.board.show_target(placed.target, editable=False)
-            self.board_distance.setEnabled(False)
-            self.board_distance.setValue(float(np.linalg.norm(placed.pose_in_world.apply(
-                placed.target.object_points().mean(axis=0)))))
+        if devices.is_twin(CAMERA):  # the twin's wall board, as it is
+            self.board.show_target(devices.rig.targets[BOARD].target, editable=False)
 
     def target(self):
         """The board the camera sees: the twin's, or the one described here."""
@@ -138,14 +131,18 @@ class PlanPage(QtWidgets.QWizardPage):
         return None, ""
 
     def plan(self) -> None:
-        """The planner's sweep for the accuracy asked, worked out off the UI thread (it
-        weighs some fifty sweeps: seconds); `planned` is emitted once it is shown."""
+        """The planner's sweep for the accuracy asked, from the geometry that will be shot:
+        the board as the main camera sees it now, in the middle of a sweep about the pan
+        reading now, at tilt 0 (the sweep's); refused, in one sentence, where the camera
+        does not see the whole board or the tilt is not at 0. Worked out off the UI thread
+        (it weighs some fifty sweeps: seconds); `planned` is emitted once it is shown."""
         from core.errors import RotvisError
         from core.procedures.planning import plan_offset_sweep
         from core.project import Project
 
         try:
             calibration = Project(self.project).calibration()
+            target = self.target()
         except RotvisError as exc:  # said; the twin's true camera is not used silently
             self.suggestion.setText(error_sentence(exc))
             return
@@ -155,16 +152,19 @@ class PlanPage(QtWidgets.QWizardPage):
                                             "calibrate them first (Camera intrinsics)."))
             return
         noise_px, reading_noise_deg, offset_mm = self.planning_guesses(calibration)
-        target, distance, accuracy = (self.target(), self.board_distance.value(),
-                                      self.accuracy.value())
-        devices = self.devices
+        accuracy, devices = self.accuracy.value(), self.devices
 
         def job():
             yield Progress("planning", 0, 1)
+            pan, tilt = readings_now(devices)
+            if abs(tilt) > TILT_AT_ZERO_DEG:
+                return Refused(pan, tilt, board_seen=True)
             seen = board_seen_now(devices, camera, target)
-            plan = plan_offset_sweep(camera, target, distance, noise_px, accuracy, offset_mm,
-                                     reading_noise_deg, board_in_camera=seen)
-            return plan, seen is not None
+            if seen is None:
+                return Refused(pan, tilt, board_seen=False)
+            plan = plan_offset_sweep(camera, target, seen, noise_px, accuracy, offset_mm,
+                                     reading_noise_deg)
+            return plan, round(pan, 2)
 
         self.plan_button.setEnabled(False)
         self.suggestion.setText(self.tr("Planning…"))
@@ -179,18 +179,28 @@ class PlanPage(QtWidgets.QWizardPage):
         self.planned.emit()
 
     def _planned(self, planned) -> None:
-        result, looked = planned
         self.plan_button.setEnabled(True)
-        self.show_plan(result, looked)
+        if isinstance(planned, Refused):
+            self.suggestion.setText(self.refusal(planned))
+        else:
+            self.show_plan(*planned)
         self.planned.emit()
 
-    def show_plan(self, result, looked: bool = False) -> None:
-        """The plan, and where it assumed the board: where the camera sees it now
-        (`looked`), or face-on at the distance given."""
+    def refusal(self, refused: Refused) -> str:
+        """Why no plan is made from the geometry now, and what to do, in one sentence."""
+        if refused.board_seen:
+            return self.tr("The sweep turns pan at tilt 0 and the tilt reads {tilt_deg:.2f}°: "
+                           "turn it to 0 (Rig, Home the turntable), then plan again.").format(
+                tilt_deg=refused.tilt_deg)
+        return self.tr("The main camera does not see the whole board at pan {pan_deg:.2f}°: "
+                       "turn the turntable or move the board until it does, then plan "
+                       "again.").format(pan_deg=refused.pan_deg)
+
+    def show_plan(self, result, centre_deg: float) -> None:
+        """The plan, a sweep about the pan reading `centre_deg` (deg) where the camera sees
+        the board now."""
         note = f" {self.plan_note}" if self.plan_note else ""
-        note += " " + (self.tr("The board as the camera sees it now.") if looked else self.tr(
-            "The camera does not see the whole board now: planned for one face-on at the "
-            "distance given."))
+        note += " " + self.tr("The board as the camera sees it now.")
         if not result.options:
             self.suggestion.setText(self.tr("The camera does not see the whole board in any "
                                             "sweep the planner tries: check the board and "
@@ -211,8 +221,8 @@ class PlanPage(QtWidgets.QWizardPage):
                 "expected (one sigma).").format(
                 range_deg=chosen.range_deg, step_deg=chosen.step_deg, frames=chosen.frames,
                 std_mm=chosen.distance_std_mm) + note)
-        self.start.setValue(-chosen.range_deg)
-        self.stop.setValue(chosen.range_deg)
+        self.start.setValue(centre_deg - chosen.range_deg)
+        self.stop.setValue(centre_deg + chosen.range_deg)
         self.step.setValue(chosen.step_deg)
 
     def validatePage(self) -> bool:
@@ -284,18 +294,34 @@ class MeasurePage(JobPage):
             self.views.show_image(CAMERA, self.folder / shot.image(CAMERA))
 
 
+@dataclass(frozen=True)
+class Refused:
+    """No plan from the geometry now: the turntable's readings (deg), and whether the
+    camera saw the whole board (else the tilt was not at 0)."""
+
+    pan_deg: float
+    tilt_deg: float
+    board_seen: bool
+
+
+def readings_now(devices) -> tuple[float, float]:
+    """The turntable's pan and tilt readings now (deg; tilt 0 without a tilt axis)."""
+    axes = devices.turntable_axes
+    return (devices.turntable.position(axes["pan"]),
+            devices.turntable.position(axes["tilt"]) if "tilt" in axes else 0.0)
+
+
 def board_seen_now(devices, model, target):
     """The board's pose in the main camera (x_camera = R x_board + t, mm) from an image
     taken now, by PnP with the intrinsics `model`; None when the camera does not see the
-    whole board (or cannot take an image)."""
+    whole board (a camera that takes no image raises its DeviceError)."""
     from core.detection.points import NotFound, detect_target
-    from core.errors import RotvisError
     from core.geometry.pnp import board_pose
 
+    image = devices.camera(CAMERA, BOARD).grab().image
     try:
-        image = devices.camera(CAMERA, BOARD).grab().image
         points, ids, _ = detect_target(image, target)
-    except (NotFound, RotvisError):
+    except NotFound:
         return None
     return board_pose(model, target, ids, points)
 
