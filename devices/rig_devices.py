@@ -85,6 +85,17 @@ class RigDevices:
             return self.rig
         return self.rig.with_main_camera_moved(stage_shift_mm(self.stage, self.stage_axes))
 
+    def sees(self, camera: str, target: str, pan_deg: float, tilt_deg: float) -> bool:
+        """Whether `camera`'s image at these turntable readings (deg) will show the whole
+        `target`: for a camera showing the twin, predicted on the rig as it stands
+        (`rig_as_it_stands`, `core.twin.rig.Rig.detects`: no render); True for any other,
+        whose view nothing tells before its image."""
+        if not self.is_twin(camera):
+            return True
+        spec = self.config.cameras[camera]  # the twin's camera and target it shows
+        return self.rig_as_it_stands().detects(spec.get("camera", camera),
+                                               spec.get("target", target), pan_deg, tilt_deg)
+
     @property
     def controllers(self) -> list:
         """The rig's motion controllers: the turntable's, and the stage's if it has one."""

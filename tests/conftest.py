@@ -42,6 +42,7 @@ LONG_FIRST = (
     "tests/test_gui_calibration.py::test_alignment_then_localization_refuses_stale_axes",  # 87
     "tests/test_pylon_camera.py::test_the_simulated_rig_through_five_emulated_cameras",  # 78
     "tests/test_axes_wizard.py::test_the_procedure_through_five_emulated_basler_cameras",  # 74
+    "tests/test_axes_wizard.py::test_the_whole_procedure_on_the_simulated_rig",  # 52 s, 97 images
     "tests/test_joint_honesty.py::test_every_sigma_of_the_joint_adjustment_is_honest",  # 65
     "tests/test_joint_honesty.py::test_a_later_localization",  # next: its module's `solved`
     "tests/test_urdf_against_truth.py::",  # 70 s, one xdist group: its 5 seeds solved once

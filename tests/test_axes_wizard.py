@@ -49,7 +49,7 @@ def procedure_on_the_turntable(window, qtbot):
     assert folder.parent == window.project / "sets" and folder.name.startswith("axes-")
     imageset = load_imageset(folder / "imageset.yaml")
     assert "simulated" in imageset.extra
-    assert len(imageset.frames) == sum(len(s.cameras) for s in sequence.shots) == 102
+    assert len(imageset.frames) == sum(len(s.cameras) for s in sequence.shots) == 39
     assert all(imageset.path_of(f.image).stat().st_size > 1000 for f in imageset.frames)
     planned = {s.image(c): s for s in sequence.shots for c in s.cameras}
     for frame in imageset.frames:
@@ -64,7 +64,7 @@ def procedure_on_the_turntable(window, qtbot):
 
     results = wizard.page(2)
     assert "from perpendicular to pan" in results.summary.text()
-    assert "The board was not found in" in results.summary.text()  # cameras looking away
+    assert "The board was not found in" not in results.summary.text()  # all in view
     assert results.views.count() == 4
     assert all(not p.pixmap().isNull() for p in results.views.pictures.values())
     saved = yaml.safe_load((window.project / "calibration.yaml").read_text())
@@ -82,6 +82,94 @@ def procedure_on_the_turntable(window, qtbot):
                                         if "pose_in_reference" in c}
     assert "axes: skew" in window.log_pane.toPlainText()
     return wizard
+
+
+def _in_view(rig, shot, camera: str) -> bool:
+    """Whether every point of the shot's board projects into `camera`'s image, in front
+    of it, at the shot's readings on the twin `rig`."""
+    import numpy as np
+
+    placed = rig.targets[shot.target]
+    pose = rig.board_in_camera(camera, rig.board_in_world(shot.target, shot.pan_deg,
+                                                          shot.tilt_deg),
+                               shot.pan_deg, shot.tilt_deg)
+    points = pose.apply(placed.target.object_points())
+    model = rig.cameras[camera].model
+    uv = model.project(points)
+    width, height = model.image_size
+    return bool(np.all(points[:, 2] > 0) and np.all(uv >= 0)
+                and np.all(uv <= [width - 1, height - 1]))
+
+
+def test_the_procedure_on_the_simulated_rig_plans_frames_that_see_the_board(
+        window, twin_intrinsics):
+    """Seed 001's procedure as the wizard plans it on the simulated rig: each camera
+    takes the shots at which it sees the whole board, projected (the main camera where
+    its stage put it); every auxiliary camera takes part in the rig shots and the
+    sweeps. (Every camera took every shot: the board was lost in 255 of 406 images.)"""
+    twin_intrinsics(CAMERAS)
+    window.devices.stage.move_to("x", -20.0)  # the main camera off its place
+    wizard = window.open_axes()
+    source = wizard.page(0)
+    source.turntable.setChecked(True)
+    sequence = wizard.page(1).procedure(source)
+    rig = window.devices.rig_as_it_stands()
+    frames = [(shot, camera) for shot in sequence.shots for camera in shot.cameras]
+    lost = [(shot.role, shot.pan_deg, shot.tilt_deg, camera) for shot, camera in frames
+            if not _in_view(rig, shot, camera)]
+    assert not lost, f"{len(lost)} of {len(frames)} planned frames without the board: {lost[:5]}"
+    assert len(frames) == 120  # of 406 had every camera taken every shot
+    takers = {role: {c for s in sequence.shots if s.role == role for c in s.cameras}
+              for role in ("rig", "axis-pan", "axis-tilt")}
+    assert takers == {"rig": set(CAMERAS[1:]), "axis-pan": set(CAMERAS[1:]),
+                      "axis-tilt": {"aux1"}}  # the board faces aux1 at pan 0
+    assert all(len(s.cameras) >= 2 for s in sequence.shots if s.role == "rig")
+    assert len([s for s in sequence.shots if s.role == "axis-tilt"]) == 17  # none lost
+    (register,) = [s for s in sequence.shots if s.role == "register"]
+    assert register.cameras == ("main", "aux1")
+    wizard.reject()
+
+
+def test_the_whole_procedure_on_the_simulated_rig_finds_the_board_in_its_images(
+        window, qtbot, twin_intrinsics):
+    """Seed 001's whole procedure taken by the wizard on the simulated rig: the board is
+    found in (nearly) every image it takes (it was lost in 255 of 406), and the axes
+    come out where the twin has them: in the reference camera, as certain as the
+    batch's; in the main camera, within the single register shot's registration."""
+    from core.procedures.axes import direction_error_deg, position_error_mm
+
+    twin_intrinsics(CAMERAS)
+    wizard = window.open_axes()
+    wizard.page(0).turntable.setChecked(True)
+    started = time.monotonic()
+    wizard.next()
+    fit = wizard.page(1)
+    qtbot.waitUntil(lambda: wizard.currentId() == 2 or not fit.cancel_button.isEnabled(),
+                    timeout=900000)
+    assert wizard.currentId() == 2, fit.status.text()
+    _, batch = fit.result
+    detections = [d for step in ("rig", "axes") for d in batch.steps[step].detections]
+    found = sum(d.found for d in detections)
+    print(f"the procedure on the simulated rig: {time.monotonic() - started:.0f} s, the "
+          f"board found in {found} of {len(detections)} images")
+    assert found >= 0.95 * len(detections)
+    assert "The board was not found in" not in wizard.page(2).summary.text()
+    calibration = load_calibration(window.project / "calibration.yaml")
+    table, rig = calibration.turntable, window.devices.rig
+    into_reference = rig.camera_in_world("aux1").inverse()  # the world is main at zero
+    for axes, into, within in ((table.in_reference, into_reference, 0.005),
+                               (table.axes, None, None)):
+        for name in ("pan", "tilt"):
+            axis, real = getattr(axes, name), getattr(rig.turntable, name)
+            real = real if into is None else real.moved(into)
+            off_deg, off_mm = direction_error_deg(axis.axis, real), position_error_mm(
+                axis.axis, real)
+            print(f"  {name} in {axes.frame}: ± {axis.direction_std_deg:.4f} deg (off by "
+                  f"{off_deg:.4f}), ± {axis.point_std_mm:.3f} mm (off by {off_mm:.3f})")
+            assert off_deg < 3 * axis.direction_std_deg and off_mm < 3 * axis.point_std_mm
+            if within is not None:  # the batch's: 0.003 deg and 0.01 mm
+                assert axis.direction_std_deg < within and axis.point_std_mm < 10 * within
+    wizard.reject()
 
 
 def test_a_missing_intrinsics_says_so_and_starts_nothing(window, qtbot, twin_intrinsics):

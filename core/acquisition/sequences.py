@@ -224,7 +224,8 @@ def axes_procedure(turntable: dict, board: Target, reference: Target,
                    pan_sweep_deg=PAN_SWEEP_DEG, tilt_sweep_deg=TILT_SWEEP_DEG,
                    register_deg: tuple[float, float] = (0.0, 0.0),
                    cameras: dict[str, dict] | None = None, aux=AUX_CAMERAS,
-                   main: str = "main", settle_s: float = 0.2) -> Sequence:
+                   main: str = "main", settle_s: float = 0.2,
+                   sees: Callable[[str, str, float, float], bool] | None = None) -> Sequence:
     """Seed 001's procedure on the turntable as one sequence, in this order:
 
     - rig shots (role ``rig``, target ``board``, the board on the turntable): every pan
@@ -235,12 +236,17 @@ def axes_procedure(turntable: dict, board: Target, reference: Target,
     - the pan sweep (``axis-pan``) at tilt 0 and the tilt sweep (``axis-tilt``) at pan 0,
       all auxiliary cameras.
 
-    Every camera takes every shot of its step: which of them sees the whole board at an
-    angle is not known before (the twin's scenario knows it, a real rig does not). The
-    steps leave out, with a warning each, the frames in which the board is not found
-    (`core.pipeline`). `turntable`: the hardware configuration's entry (driver, port,
-    axes {pan, tilt: the controller's names}); `cameras`: backend options by name, kept
-    in the sequence; angles in degrees."""
+    Without `sees`, every camera takes every shot of its step: which of them sees the
+    whole board at an angle is not known before on a real rig, and the steps leave out,
+    with a warning each, the frames in which the board is not found (`core.pipeline`).
+    `sees(camera, target, pan_deg, tilt_deg)` tells it where it is known (the twin's
+    projection: `devices.rig_devices.RigDevices.sees`): a shot is then taken by the
+    cameras that see its board only, a rig shot where two or more do (it links them), a
+    sweep's where one does; the register shot's two cameras must both see the reference
+    board. On the twin, every camera at every shot lost the board in 255 of 406 images.
+    `turntable`: the hardware configuration's entry (driver, port, axes {pan, tilt: the
+    controller's names}); `cameras`: backend options by name, kept in the sequence;
+    angles in degrees."""
     axes = turntable.get("axes") or {}
     if "pan" not in axes or "tilt" not in axes:
         raise InputError(say("the axes procedure turns pan and tilt: the turntable needs both "
@@ -253,12 +259,22 @@ def axes_procedure(turntable: dict, board: Target, reference: Target,
     if empty:
         raise InputError(say("no angles for the {steps}", steps=", ".join(empty)))
     aux = tuple(aux)
-    planned = ([("rig", "board", aux, pan, tilt) for pan in rig_pan_deg for tilt in rig_tilt_deg]
-               + [("register", "ref", (main, aux[0]), *register_deg)]
-               + [("axis-pan", "board", aux, pan, 0.0) for pan in pan_sweep_deg]
-               + [("axis-tilt", "board", aux, 0.0, tilt) for tilt in tilt_sweep_deg])
-    shots = [PlannedShot(k, role, target, names, float(pan), float(tilt))
-             for k, (role, target, names, pan, tilt) in enumerate(planned)]
+    register = (main, aux[0])
+    if sees is not None and not all(sees(c, "ref", *register_deg) for c in register):
+        raise InputError(say("{main} and {reference} do not both see the whole reference "
+                             "board at the register shot's readings: move the board until "
+                             "they do", main=main, reference=aux[0]))
+    planned = ([("rig", "board", aux, pan, tilt, 2) for pan in rig_pan_deg
+                for tilt in rig_tilt_deg]
+               + [("register", "ref", register, *register_deg, 2)]
+               + [("axis-pan", "board", aux, pan, 0.0, 1) for pan in pan_sweep_deg]
+               + [("axis-tilt", "board", aux, 0.0, tilt, 1) for tilt in tilt_sweep_deg])
+    shots = []
+    for role, target, names, pan, tilt, fewest in planned:
+        if sees is not None:
+            names = tuple(c for c in names if sees(c, target, float(pan), float(tilt)))
+        if len(names) >= fewest:
+            shots.append(PlannedShot(len(shots), role, target, names, float(pan), float(tilt)))
     specs = cameras or {}
     return Sequence(dict(turntable), {name: dict(specs.get(name, {})) for name in (main, *aux)},
                     {"board": board, "ref": reference}, shots, settle_s)

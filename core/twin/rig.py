@@ -37,6 +37,9 @@ WORLD_UP = np.array([0.0, -1.0, 0.0])  # OpenCV's y points down
 MOUNTS = ("room", "turntable")
 MAX_IMAGE_SIDE_PX = 20000
 MIN_POINT_SPACING_PX = 6.0  # neighbouring points closer than this in an image: not detectable
+# the detector finds the whole of the twin's chessboard up to about 72 deg from face-on (in
+# seed 001's procedure: 151 boards found where 144 are within 70 deg, 159 within 75)
+DETECTED_OBLIQUITY_DEG = 70.0
 
 
 def look_at(position, target, up=WORLD_UP) -> Pose:
@@ -130,6 +133,16 @@ class Rig:
                         tilt_deg: float = 0.0) -> Pose:
         """The board in the camera: x_camera = R @ x_board + t."""
         return board_in_world.then(self.camera_in_world(camera, pan_deg, tilt_deg).inverse())
+
+    def detects(self, camera: str, target: str, pan_deg: float = 0.0,
+                tilt_deg: float = 0.0) -> bool:
+        """Whether the detector will find the whole `target` in `camera`'s render at the
+        turntable's angles (deg), predicted by projection without rendering (`sees`, up
+        to DETECTED_OBLIQUITY_DEG from face-on)."""
+        pose = self.board_in_camera(camera, self.board_in_world(target, pan_deg, tilt_deg),
+                                    pan_deg, tilt_deg)
+        return sees(self.cameras[camera].model, self.targets[target].target, pose,
+                    max_obliquity_deg=DETECTED_OBLIQUITY_DEG)
 
     def to_document(self) -> dict:
         cameras = {}

@@ -220,9 +220,10 @@ class FitPage(JobPage):
 
     def _on_turntable(self, source: SourcePage) -> None:
         """Seed 001's procedure on the rig's turntable and cameras, then the rig and the
-        axes fitted on the cameras' intrinsics in calibration.yaml. A procedure stopped
-        part way and started again unchanged takes only the shots it lacks."""
-        from core.acquisition.sequences import acquire_per_target, axes_procedure
+        axes fitted on the cameras' intrinsics in calibration.yaml (`procedure`). A
+        procedure stopped part way and started again unchanged takes only the shots it
+        lacks."""
+        from core.acquisition.sequences import acquire_per_target
         from core.errors import InputError
 
         self.setSubTitle(self.tr("The turntable turns, the cameras take the boards; then the "
@@ -230,10 +231,7 @@ class FitPage(JobPage):
                                  "on the cameras' intrinsics from calibration.yaml."))
         devices = self.devices
         try:
-            sequence = axes_procedure(devices.sequence_turntable(), source.target(BOARD),
-                                      source.target(REFERENCE),
-                                      cameras=dict(devices.config.cameras),
-                                      settle_s=devices.settle_s, **self.wizard().procedure)
+            sequence = self.procedure(source)
         except InputError as exc:
             self._stopped(error_sentence(exc))
             return
@@ -265,6 +263,19 @@ class FitPage(JobPage):
 
         self.start(job)
         self.worker.signals.progress.connect(self._shot_taken)
+
+    def procedure(self, source: SourcePage):
+        """Seed 001's procedure on the rig's turntable as a sequence
+        (`core.acquisition.sequences.axes_procedure`, the wizard's `procedure` options):
+        a camera of the twin's takes only the shots at which it sees the board; an
+        InputError says why there is none."""
+        from core.acquisition.sequences import axes_procedure
+
+        devices = self.devices
+        return axes_procedure(devices.sequence_turntable(), source.target(BOARD),
+                              source.target(REFERENCE), cameras=dict(devices.config.cameras),
+                              settle_s=devices.settle_s, sees=devices.sees,
+                              **self.wizard().procedure)
 
     def _shot_taken(self, progress: Progress) -> None:
         """The auxiliary cameras' images of the shot just taken."""
