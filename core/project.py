@@ -263,3 +263,10 @@ def moved_as_said(camera: str) -> str:
     """Why they are stale after the operator said `camera` was moved on its stage, now."""
     return say("the {camera} camera was moved on its stage, as the operator said on {time}",
                camera=camera, time=now_utc())
+
+
+def place_not_restored(camera: str, reason: str) -> str:
+    """Why they are stale when the simulated rig's stage under `camera` could not be put
+    back where it was left (`reason`: what was wrong with the file that keeps it), now."""
+    return say("the {camera} camera's place on the simulated rig's stage could not be "
+               "restored on {time} ({reason})", camera=camera, time=now_utc(), reason=reason)

@@ -15,15 +15,21 @@ holding it instead.
 from __future__ import annotations
 
 import contextlib
+import threading
+from pathlib import Path
 
 from core.acquisition.hardware import ControllerEntry, HardwareConfig, camera_simulated
 from core.acquisition.motion import halted
-from core.errors import DeviceError, InputError
+from core.errors import DeviceError, InputError, RotvisError
+from core.files import check_schema, dump_yaml, read_yaml, write_atomically
 from core.messages import say
+from core.numbers import checked_number
 from devices.cameras.twin import stage_shift_mm
 from devices.registry import SequenceCameras, open_controller
 
 SETTLE_S = 0.2  # a real turntable, after on-target and before the image (s)
+STATE_FILE = "simulated-rig.yaml"  # in a project folder: where the twin's axes were left
+STATE_SCHEMA = 1
 
 
 class RigDevices:
@@ -34,6 +40,10 @@ class RigDevices:
             stage_axes={} if config.stage is None else dict(config.stage.axes), rig=rig)
         self.motion_stopped = False  # since the operator's stop, until motion is allowed
         self._motion_listeners: list = []
+        self._state_file: Path | None = None  # where the simulated axes are kept
+        self._state_lock = threading.Lock()
+        for controller in self._simulated_controllers().values():
+            controller.on_moved(self._keep_state)
 
     @property
     def simulated(self) -> bool:
@@ -95,6 +105,48 @@ class RigDevices:
         spec = self.config.cameras[camera]  # the twin's camera and target it shows
         return self.rig_as_it_stands().detects(spec.get("camera", camera),
                                                spec.get("target", target), pan_deg, tilt_deg)
+
+    def _simulated_controllers(self) -> dict:
+        """The twin's controllers among the rig's, by role ("turntable", "stage")."""
+        return {role: controller for role, controller in (("turntable", self.turntable),
+                                                          ("stage", self.stage))
+                if getattr(controller, "simulated", False)}
+
+    def keep_state_in(self, folder: Path) -> RotvisError | None:
+        """Keep the twin's axes (its turntable's and its stage's) with the project in
+        `folder`: stand them where its STATE_FILE says they were left, and write that
+        file, whole, after every move from now on; a project without the file starts at
+        every axis's 0. Returns None, or why the file could not be restored (the axes
+        then stay where they are). The twin's stage carries the main camera:
+        forgotten on restart, the camera was back off the axis while the registration
+        and the axes taken where the alignment had put it stayed valid."""
+        controllers = self._simulated_controllers()
+        if not controllers or self._state_file == folder / STATE_FILE:
+            return None
+        path = folder / STATE_FILE
+        with self._state_lock:
+            self._state_file = None  # nothing is written while the axes are placed
+            try:
+                positions = _read_state(path, controllers) if path.exists() else {
+                    role: dict.fromkeys(c.axes(), 0.0) for role, c in controllers.items()}
+                for role, axes in positions.items():
+                    for axis, value in axes.items():
+                        controllers[role].place(axis, value)
+                problem = None
+            except RotvisError as exc:
+                problem = exc
+            self._state_file = path
+        return problem
+
+    def _keep_state(self) -> None:
+        """Write where the twin's axes stand into the project's STATE_FILE (after a move)."""
+        with self._state_lock:
+            if self._state_file is None:
+                return
+            document = {"rotvis_simulated_rig": STATE_SCHEMA, **{
+                role: {axis: round(float(c.position(axis)), 6) for axis in c.axes()}
+                for role, c in self._simulated_controllers().items()}}
+            write_atomically(self._state_file, dump_yaml(document))
 
     @property
     def controllers(self) -> list:
@@ -170,6 +222,28 @@ def connect(config: HardwareConfig, rig=None) -> RigDevices:
         turntable.close()
         raise
     return RigDevices(config, turntable, stage, rig or default_rig())
+
+
+def _read_state(path: Path, controllers: dict) -> dict[str, dict[str, float]]:
+    """The axes' positions in a STATE_FILE, by role and axis, each a number within its
+    axis's travel; SchemaError or InputError naming the file otherwise."""
+    document = check_schema(read_yaml(path), "rotvis_simulated_rig", STATE_SCHEMA, path,
+                            say("simulated rig's state"))
+    positions = {}
+    for role, controller in controllers.items():
+        axes = document.get(role, {})
+        if not isinstance(axes, dict) or not set(axes) <= set(controller.axes()):
+            raise InputError(say("{role}: must map axes of the {name} to where they stand",
+                                 role=role, name=controller.name), str(path))
+        positions[role] = {str(axis): checked_number(value, f"{path}: {role}.{axis}",
+                                                     *_travel(controller, axis))
+                           for axis, value in axes.items()}
+    return positions
+
+
+def _travel(controller, axis: str) -> tuple[float, float]:
+    limits = controller.limits(axis)
+    return limits.low, limits.high
 
 
 def _opened(entry: ControllerEntry, of_stage: bool):

@@ -9,6 +9,7 @@ off the UI thread when the operator changes them) and handed to every wizard.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 from pathlib import Path
 
@@ -266,10 +267,13 @@ class MainWindow(QtWidgets.QMainWindow):
     def _use(self, devices) -> None:
         if self.devices is not None and self.devices is not devices:
             self.devices.close()
-        if devices is not self.devices:
+        new = devices is not self.devices
+        if new:
             devices.on_motion_changed(self.motion_changed.emit)
             LOG.info(self.tr("rig: {devices}").format(devices=devices.config.describe()))
         self.devices = devices
+        if new:
+            self._keep_rig_state()
         simulated = devices.simulated
         self.setWindowTitle(self.tr("rotvis — simulated rig") if simulated
                             else self.tr("rotvis — {rig}").format(
@@ -400,7 +404,24 @@ class MainWindow(QtWidgets.QMainWindow):
         self._project = folder
         self.settings.setValue("project", str(folder))
         self.project_label.setText(str(folder))
+        self._keep_rig_state()
         self.show_results()
+
+    def _keep_rig_state(self) -> None:
+        """The simulated rig's axes kept with the project (`RigDevices.keep_state_in`):
+        put back where they were left in it. Where they cannot be, what depends on the
+        main camera's place (on the twin's stage) is marked stale, saying why."""
+        from core.project import Project, place_not_restored
+
+        self._project.mkdir(parents=True, exist_ok=True)
+        problem = self.devices.keep_state_in(self._project)
+        if problem is None:
+            return
+        LOG.warning(self.tr("the simulated rig's axes could not be restored: "
+                            "{reason}").format(reason=error_sentence(problem)))
+        with contextlib.suppress(RotvisError):  # nothing of the main camera to mark
+            Project(self._project).calibration_file.record_camera_moved(
+                "main", place_not_restored("main", str(problem)))
 
     def _choose_project(self) -> None:
         folder = QtWidgets.QFileDialog.getExistingDirectory(self, self.tr("Project folder"),

@@ -31,6 +31,7 @@ class SimController:
         self.velocity = velocity
         self._moves = {axis: (0.0, 0.0, 0.0) for axis in limits}  # start, target, since
         self._stops = StopLatch()
+        self._moved: list = []  # called after every move, arrived or not
 
     def _check(self, axis: str) -> None:
         if axis not in self._limits:
@@ -55,10 +56,29 @@ class SimController:
     def on_target(self, axis: str) -> bool:
         return self.position(axis) == self._moves[axis][1]
 
+    def place(self, axis: str, value: float) -> None:
+        """Stand `axis` at `value` at once, no motion (where the twin's axes were left: a
+        restored state); a DeviceError when it is beyond the axis's travel."""
+        self.limits(axis).check(self.name, axis, value)
+        self._moves[axis] = (float(value), float(value), time.monotonic())
+
+    def on_moved(self, listener) -> None:
+        """Call `listener()` (in the moving thread) after every `move_to`, once it returns
+        or raises: the axis standing where it arrived, stopped or timed out (unless the
+        move was not waited for)."""
+        self._moved.append(listener)
+
     def move_to(self, axis: str, value: float, wait: bool = True,
                 timeout_s: float = 60.0) -> float:
         self._stops.check(self.name, axis)
         self.limits(axis).check(self.name, axis, value)
+        try:
+            return self._move(axis, value, wait, timeout_s)
+        finally:
+            for listener in self._moved:
+                listener()
+
+    def _move(self, axis: str, value: float, wait: bool, timeout_s: float) -> float:
         with halted_if_left(self):
             self._moves[axis] = (self.position(axis), float(value), time.monotonic())
             deadline = time.monotonic() + timeout_s
