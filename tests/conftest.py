@@ -52,6 +52,7 @@ LONG_FIRST = (
     "tests/test_cancel_progress.py::",  # 33 s in all, most in its module's first batch
     "tests/test_adjustment.py::test_a_sigma_from_few_clusters_is_widened",  # 28 s
     "tests/test_twin.py::test_offset_scenario_truth_and_determinism",  # 26 s
+    "tests/test_gui_bench.py::test_the_plan_is_the_sweeps_geometry_or_refused",  # 60 s
     "tests/test_gui_bench.py::test_the_plan_keeps_the_board_in_view_where_the_camera",  # 22
     "tests/test_gui.py::test_live_intrinsics_with_guidance_outliers_and_undistortion",  # 21
     "tests/test_gui.py::test_offset_on_a_pi_controller_with_a_manual_stage",  # 21 s
