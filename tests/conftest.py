@@ -42,6 +42,7 @@ LONG_FIRST = (
     "tests/test_gui_calibration.py::test_alignment_then_localization_refuses_stale_axes",  # 87
     "tests/test_pylon_camera.py::test_the_simulated_rig_through_five_emulated_cameras",  # 78
     "tests/test_axes_wizard.py::test_the_procedure_through_five_emulated_basler_cameras",  # 74
+    "tests/test_axes_wizard.py::test_the_whole_procedure_on_the_simulated_rig",  # 52 s, 97 images
     "tests/test_joint_honesty.py::test_every_sigma_of_the_joint_adjustment_is_honest",  # 65
     "tests/test_joint_honesty.py::test_a_later_localization",  # next: its module's `solved`
     "tests/test_urdf_against_truth.py::",  # 70 s, one xdist group: its 5 seeds solved once
@@ -51,6 +52,7 @@ LONG_FIRST = (
     "tests/test_cancel_progress.py::",  # 33 s in all, most in its module's first batch
     "tests/test_adjustment.py::test_a_sigma_from_few_clusters_is_widened",  # 28 s
     "tests/test_twin.py::test_offset_scenario_truth_and_determinism",  # 26 s
+    "tests/test_gui_bench.py::test_the_plan_is_the_sweeps_geometry_or_refused",  # 60 s
     "tests/test_gui_bench.py::test_the_plan_keeps_the_board_in_view_where_the_camera",  # 22
     "tests/test_gui.py::test_live_intrinsics_with_guidance_outliers_and_undistortion",  # 21
     "tests/test_gui.py::test_offset_on_a_pi_controller_with_a_manual_stage",  # 21 s
