@@ -973,6 +973,10 @@
         <translation>未连接：{reason}</translation>
     </message>
     <message>
+        <source>the simulated rig&apos;s axes could not be restored: {reason}</source>
+        <translation>无法恢复仿真装置各轴的位置：{reason}</translation>
+    </message>
+    <message>
         <source>Project folder</source>
         <translation>项目文件夹</translation>
     </message>
@@ -1122,10 +1126,6 @@
         <translation>可选：用含光心偏距帧的已保存图像集代替装置</translation>
     </message>
     <message>
-        <source>at (mm)</source>
-        <translation>距离 (mm)</translation>
-    </message>
-    <message>
         <source>Accuracy (mm, one sigma)</source>
         <translation>精度（mm，1σ）</translation>
     </message>
@@ -1162,12 +1162,16 @@
         <translation>正在规划…</translation>
     </message>
     <message>
-        <source>The board as the camera sees it now.</source>
-        <translation>按相机当前看到的标定板规划。</translation>
+        <source>The sweep turns pan at tilt 0 and the tilt reads {tilt_deg:.2f}°: turn it to 0 (Rig, Home the turntable), then plan again.</source>
+        <translation>扫描在俯仰为 0 时转动方位轴，而俯仰读数为 {tilt_deg:.2f}°：请将其转到 0（装置 → 转台回零），然后重新规划。</translation>
     </message>
     <message>
-        <source>The camera does not see the whole board now: planned for one face-on at the distance given.</source>
-        <translation>相机当前看不到完整的标定板：按给定距离处正对相机的标定板规划。</translation>
+        <source>The main camera does not see the whole board at pan {pan_deg:.2f}°: turn the turntable or move the board until it does, then plan again.</source>
+        <translation>在方位 {pan_deg:.2f}° 处主相机看不到完整的标定板：请转动转台或移动标定板直到能看到，然后重新规划。</translation>
+    </message>
+    <message>
+        <source>The board as the camera sees it now.</source>
+        <translation>按相机当前看到的标定板规划。</translation>
     </message>
     <message>
         <source>The camera does not see the whole board in any sweep the planner tries: check the board and its distance.</source>
@@ -2531,6 +2535,10 @@ They will have to be taken again. Go on?</source>
         <translation>未找到 {size} 的棋盘格：视野中的棋盘格有 {seen} 个内角点（请检查靶标的网格，或标定板是否完整在视野中）</translation>
     </message>
     <message>
+        <source>{main} and {reference} do not both see the whole reference board at the register shot&apos;s readings: move the board until they do</source>
+        <translation>在配准拍摄的读数下，{main} 和 {reference} 未能同时看到完整的参考标定板：请移动标定板直到二者都能看到</translation>
+    </message>
+    <message>
         <source>the grid found is irregular (a point is off its row): rejected</source>
         <translation>找到的网格不规则（有点偏离所在行）：已拒绝</translation>
     </message>
@@ -3343,6 +3351,10 @@ They will have to be taken again. Go on?</source>
         <translation>操作员在 {time} 表示 {camera} 相机已在其位移台上移动</translation>
     </message>
     <message>
+        <source>the {camera} camera&apos;s place on the simulated rig&apos;s stage could not be restored on {time} ({reason})</source>
+        <translation>{time} 时未能恢复 {camera} 相机在仿真装置位移台上的位置（{reason}）</translation>
+    </message>
+    <message>
         <source>the {camera} camera was moved by the alignment of {time}, stopped part way</source>
         <translation>{camera} 相机已在 {time} 的对准中被移动，对准中途停止</translation>
     </message>
@@ -3637,6 +3649,14 @@ They will have to be taken again. Go on?</source>
     <message>
         <source>the hardware configuration has no camera {name!r} (it has {cameras})</source>
         <translation>硬件配置中没有相机 {name!r}（其中有：{cameras}）</translation>
+    </message>
+    <message>
+        <source>simulated rig&apos;s state</source>
+        <translation>仿真装置的状态</translation>
+    </message>
+    <message>
+        <source>{role}: must map axes of the {name} to where they stand</source>
+        <translation>{role}：必须给出 {name} 各轴到其所在位置的映射</translation>
     </message>
     <message>
         <source>the stage&apos;s {role} axis {axis!r} is none of its axes (it reports {axes})</source>
