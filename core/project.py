@@ -109,14 +109,14 @@ class CalibrationFile:
         """Mark stale what depends on where `camera` stands (`because` says what moved
         it) in the file in use (`in_use`), and write it; InputError, the file untouched,
         when there is no file, it holds no calibration to mark, or nothing in it of that
-        camera."""
+        camera, or it is not a rotvis calibration and none is beside it (why it is not)."""
         if not self.path.is_file():
             raise InputError(say("file not found"), str(self.path))
         with self._locked():
             in_use = self.in_use()
             current = in_use.calibration
-            if not in_use.path.is_file():
-                raise InputError(say("file not found"), str(in_use.path))
+            if not in_use.path.is_file():  # nothing of rotvis's beside a foreign file
+                raise in_use.refused or InputError(say("file not found"), str(in_use.path))
             if current.is_empty:
                 raise InputError(say("holds no results to mark"), str(in_use.path))
             if camera not in current.camera_names():

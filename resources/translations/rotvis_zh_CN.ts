@@ -1163,7 +1163,7 @@
     </message>
     <message>
         <source>The sweep turns pan at tilt 0 and the tilt reads {tilt_deg:.2f}°: turn it to 0 (Rig, Home the turntable), then plan again.</source>
-        <translation>扫描在俯仰为 0 时转动方位轴，而俯仰读数为 {tilt_deg:.2f}°：请将其转到 0（装置 → 转台回零），然后重新规划。</translation>
+        <translation>扫描在俯仰为 0 时转动方位轴，而俯仰读数为 {tilt_deg:.2f}°：请将其转到 0（装置，转台回零），然后重新规划。</translation>
     </message>
     <message>
         <source>The main camera does not see the whole board at pan {pan_deg:.2f}°: turn the turntable or move the board until it does, then plan again.</source>
