@@ -317,7 +317,14 @@ def tour_axes(window, folder: Path) -> list[Path]:
 
 
 def tour_offset(window, folder: Path) -> list[Path]:
-    """The planned sweep, measured, the move drawn, aligned with the stage, verified."""
+    """The turntable homed (the sweep turns pan at tilt 0), the planned sweep, measured,
+    the move drawn, aligned with the stage, verified."""
+    homed = []
+    window.homed.connect(homed.append)
+    window.home_turntable()
+    wait_until(lambda: homed, 120, "homing the turntable")
+    if not homed[0]:
+        raise RuntimeError("screenshots: the simulated turntable did not home")
     wizard = window.open_offset()
     plan = wizard.page(0)
     plan.accuracy.setValue(0.1)
