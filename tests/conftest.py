@@ -226,19 +226,26 @@ def simulated_intrinsics_source(wizard, qtbot):
     return source
 
 
+def twin_camera_entries(window, names) -> dict:
+    """The simulated rig's true intrinsics of the cameras `names`, as a rotvis
+    calibration file's `cameras` holds them."""
+    cameras = {}
+    for name in names:
+        model = window.devices.rig.cameras[name].model
+        cameras[name] = {"image_size": list(model.image_size),
+                         "camera_matrix": model.camera_matrix.tolist(),
+                         "dist_coeffs": model.dist_coeffs.tolist()}
+    return cameras
+
+
 @pytest.fixture
 def twin_intrinsics(window):
     """Write the project's calibration.yaml with the twin's intrinsics of the cameras
     named (as if the intrinsics wizard had run for each) and any further `sections`."""
     def write(names=("main",), **sections) -> None:
-        cameras = {}
-        for name in names:
-            model = window.devices.rig.cameras[name].model
-            cameras[name] = {"image_size": list(model.image_size),
-                             "camera_matrix": model.camera_matrix.tolist(),
-                             "dist_coeffs": model.dist_coeffs.tolist()}
         (window.project / "calibration.yaml").write_text(yaml.safe_dump({
-            "rotvis_calibration": 1, "cameras": cameras, **sections}))
+            "rotvis_calibration": 1, "cameras": twin_camera_entries(window, names),
+            **sections}))
 
     return write
 

@@ -167,14 +167,11 @@ def test_a_foreign_calibration_yaml_never_crashes_and_is_left_as_it_was(window, 
 def _import_twin_intrinsics(window, names, folder):
     """Import the twin's intrinsics of `names` through the intrinsics wizard's import, as
     a rotvis file calibrated elsewhere (written in `folder`); the wizard's first page."""
-    cameras = {}
-    for name in names:
-        model = window.devices.rig.cameras[name].model
-        cameras[name] = {"image_size": list(model.image_size),
-                         "camera_matrix": model.camera_matrix.tolist(),
-                         "dist_coeffs": model.dist_coeffs.tolist()}
+    from tests.conftest import twin_camera_entries
+
     source = folder / f"elsewhere-{'-'.join(names)}.yaml"
-    source.write_text(yaml.safe_dump({"rotvis_calibration": 1, "cameras": cameras}))
+    source.write_text(yaml.safe_dump({"rotvis_calibration": 1,
+                                      "cameras": twin_camera_entries(window, names)}))
     page = window.open_intrinsics().page(0)
     page.import_file(str(source))
     return page
