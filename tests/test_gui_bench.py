@@ -298,6 +298,7 @@ def test_the_plan_is_the_sweeps_geometry_or_refused_in_one_sentence(window, qtbo
     text = planned()
     assert "as the camera sees it now" in text and "face-on" not in text
     assert plan.start.value() + plan.stop.value() == pytest.approx(8.0)  # about pan 4
+    assert " about pan 4.00° in " in text  # the sentence says so, as the boxes do
     expected_mm = float(re.search(r"([0-9.]+) mm expected", text).group(1))
     wizard.next()
     qtbot.waitUntil(lambda: wizard.currentId() == 2, timeout=300000)

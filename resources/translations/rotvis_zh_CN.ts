@@ -1178,12 +1178,12 @@
         <translation>在规划器尝试的任何扫描中，相机都看不到完整的标定板：请检查标定板及其距离。</translation>
     </message>
     <message>
-        <source>No sweep reaches {accuracy_mm:g} mm; the best is ±{range_deg:g}° in {step_deg:g}° steps ({std_mm:.3f} mm).</source>
-        <translation>没有扫描能达到 {accuracy_mm:g} mm；最佳为 ±{range_deg:g}°、步长 {step_deg:g}°（{std_mm:.3f} mm）。</translation>
+        <source>No sweep reaches {accuracy_mm:g} mm; the best is ±{range_deg:g}° about pan {centre_deg:.2f}° in {step_deg:g}° steps ({std_mm:.3f} mm).</source>
+        <translation>没有扫描能达到 {accuracy_mm:g} mm；最佳为以方位 {centre_deg:.2f}° 为中心 ±{range_deg:g}°、步长 {step_deg:g}°（{std_mm:.3f} mm）。</translation>
     </message>
     <message>
-        <source>±{range_deg:g}° in {step_deg:g}° steps: {frames} frames, {std_mm:.3f} mm expected (one sigma).</source>
-        <translation>±{range_deg:g}°，步长 {step_deg:g}°：{frames} 帧，预计 {std_mm:.3f} mm（1σ）。</translation>
+        <source>±{range_deg:g}° about pan {centre_deg:.2f}° in {step_deg:g}° steps: {frames} frames, {std_mm:.3f} mm expected (one sigma).</source>
+        <translation>以方位 {centre_deg:.2f}° 为中心 ±{range_deg:g}°，步长 {step_deg:g}°：{frames} 帧，预计 {std_mm:.3f} mm（1σ）。</translation>
     </message>
 </context>
 <context>

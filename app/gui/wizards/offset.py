@@ -209,18 +209,19 @@ class PlanPage(QtWidgets.QWizardPage):
         if result.chosen is None:
             best = min(result.options, key=lambda o: o.distance_std_mm)
             self.suggestion.setText(self.tr(
-                "No sweep reaches {accuracy_mm:g} mm; the best is ±{range_deg:g}° in "
-                "{step_deg:g}° steps ({std_mm:.3f} mm).").format(
+                "No sweep reaches {accuracy_mm:g} mm; the best is ±{range_deg:g}° about pan "
+                "{centre_deg:.2f}° in {step_deg:g}° steps ({std_mm:.3f} mm).").format(
                 accuracy_mm=self.accuracy.value(), range_deg=best.range_deg,
-                step_deg=best.step_deg, std_mm=best.distance_std_mm) + note)
+                centre_deg=centre_deg, step_deg=best.step_deg,
+                std_mm=best.distance_std_mm) + note)
             chosen = best
         else:
             chosen = result.chosen
             self.suggestion.setText(self.tr(
-                "±{range_deg:g}° in {step_deg:g}° steps: {frames} frames, {std_mm:.3f} mm "
-                "expected (one sigma).").format(
-                range_deg=chosen.range_deg, step_deg=chosen.step_deg, frames=chosen.frames,
-                std_mm=chosen.distance_std_mm) + note)
+                "±{range_deg:g}° about pan {centre_deg:.2f}° in {step_deg:g}° steps: "
+                "{frames} frames, {std_mm:.3f} mm expected (one sigma).").format(
+                range_deg=chosen.range_deg, centre_deg=centre_deg, step_deg=chosen.step_deg,
+                frames=chosen.frames, std_mm=chosen.distance_std_mm) + note)
         self.start.setValue(centre_deg - chosen.range_deg)
         self.stop.setValue(centre_deg + chosen.range_deg)
         self.step.setValue(chosen.step_deg)
