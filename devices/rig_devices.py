@@ -15,6 +15,7 @@ holding it instead.
 from __future__ import annotations
 
 import contextlib
+import logging
 import threading
 from pathlib import Path
 
@@ -27,6 +28,7 @@ from core.numbers import checked_number
 from devices.cameras.twin import stage_shift_mm
 from devices.registry import SequenceCameras, open_controller
 
+LOG = logging.getLogger("rotvis.devices")
 SETTLE_S = 0.2  # a real turntable, after on-target and before the image (s)
 STATE_FILE = "simulated-rig.yaml"  # in a project folder: where the twin's axes were left
 STATE_SCHEMA = 1
@@ -146,7 +148,11 @@ class RigDevices:
             document = {"rotvis_simulated_rig": STATE_SCHEMA, **{
                 role: {axis: round(float(c.position(axis)), 6) for axis in c.axes()}
                 for role, c in self._simulated_controllers().items()}}
-            write_atomically(self._state_file, dump_yaml(document))
+            try:
+                write_atomically(self._state_file, dump_yaml(document))
+            except (OSError, InputError) as exc:  # the move stands: its record is missing
+                LOG.warning("%s not written (%s): the simulated axes' place is not kept",
+                            self._state_file, exc)
 
     @property
     def controllers(self) -> list:

@@ -78,3 +78,16 @@ def test_an_unreadable_state_says_why(window, qtbot, tmp_path, text):
     again = _reopened(qtbot, tmp_path, window)
     assert "the simulated rig's axes could not be restored" in again.log_pane.toPlainText()
     assert again.devices.stage.position("x") == 0.0
+
+
+def test_a_move_stands_when_its_record_cannot_be_written(window, qtbot, caplog):
+    """The project's folder gone: the simulated axis still moves and says where it is,
+    the record of it missing is a warning, not the move's failure."""
+    import logging
+    import shutil
+
+    shutil.rmtree(window.project)
+    with caplog.at_level(logging.WARNING, logger="rotvis.devices"):
+        assert window.devices.turntable.move_to("pan", 5.0) == pytest.approx(5.0)
+    assert window.devices.turntable.position("pan") == pytest.approx(5.0)
+    assert any(STATE_FILE in r.getMessage() for r in caplog.records)

@@ -66,18 +66,17 @@ def plan_offset_sweep(camera: CameraModel, target: Target, board_in_camera: Pose
     `reading_noise_deg`: the turntable's (deg, one sigma), raised to the fit's
     FIRST_READING_NOISE_DEG for a sweep too short to estimate it."""
     axis = Axis([0.0, -1.0, 0.0], [0.0, 0.0, -offset_mm])
-    board0 = board_in_camera
     options = []
     for range_deg in RANGES_DEG:
         for step in STEPS_DEG:
             readings = np.arange(-range_deg, range_deg + step / 2, step)
             seen = [r for r in readings
-                    if sees(camera, target, board0.then(axis.motion(r).inverse()))]
+                    if sees(camera, target, board_in_camera.then(axis.motion(r).inverse()))]
             if len(seen) < max(3, len(readings)):
                 continue
             weighed = (reading_noise_deg if len(seen) >= SHOTS_TO_ESTIMATE_READING_NOISE
                        else max(reading_noise_deg, FIRST_READING_NOISE_DEG))
-            std = cramer_rao_distance_std(camera, target, axis, board0, np.array(seen),
+            std = cramer_rao_distance_std(camera, target, axis, board_in_camera, np.array(seen),
                                           noise_px, weighed)
             options.append(SweepOption(range_deg, step, len(seen), std))
     good = [o for o in options if o.distance_std_mm <= accuracy_mm]

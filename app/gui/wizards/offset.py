@@ -158,10 +158,10 @@ class PlanPage(QtWidgets.QWizardPage):
             yield Progress("planning", 0, 1)
             pan, tilt = readings_now(devices)
             if abs(tilt) > TILT_AT_ZERO_DEG:
-                return Refused(pan, tilt, board_seen=True)
+                return Refused(pan, tilt)
             seen = board_seen_now(devices, camera, target)
             if seen is None:
-                return Refused(pan, tilt, board_seen=False)
+                return Refused(pan, tilt)
             plan = plan_offset_sweep(camera, target, seen, noise_px, accuracy, offset_mm,
                                      reading_noise_deg)
             return plan, round(pan, 2)
@@ -188,7 +188,7 @@ class PlanPage(QtWidgets.QWizardPage):
 
     def refusal(self, refused: Refused) -> str:
         """Why no plan is made from the geometry now, and what to do, in one sentence."""
-        if refused.board_seen:
+        if abs(refused.tilt_deg) > TILT_AT_ZERO_DEG:
             return self.tr("The sweep turns pan at tilt 0 and the tilt reads {tilt_deg:.2f}°: "
                            "turn it to 0 (Rig, Home the turntable), then plan again.").format(
                 tilt_deg=refused.tilt_deg)
@@ -297,12 +297,11 @@ class MeasurePage(JobPage):
 
 @dataclass(frozen=True)
 class Refused:
-    """No plan from the geometry now: the turntable's readings (deg), and whether the
-    camera saw the whole board (else the tilt was not at 0)."""
+    """No plan from the geometry now: the turntable's readings (deg). The tilt not at 0,
+    or else the main camera not seeing the whole board there."""
 
     pan_deg: float
     tilt_deg: float
-    board_seen: bool
 
 
 def readings_now(devices) -> tuple[float, float]:
