@@ -3,6 +3,8 @@ and their emulators for `rotvis device emulate`."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from core.errors import InputError
 from core.messages import say
 
@@ -145,6 +147,7 @@ class SequenceCameras:
         self._devices: dict[str, object] = {}
         self._feeds: dict[tuple[str, str], object] = {}
         self._handheld: list = []  # the held-by-hand views handed out, closed with the rest
+        self.places: dict[str, int] = {}  # the twin's static targets moved: register places
 
     def __call__(self, name: str, target: str, held_by_hand: bool = False):
         spec = self.specs.get(name)
@@ -163,6 +166,24 @@ class SequenceCameras:
             self._devices[name] = open_camera(name, spec)
         return self._devices[name]
 
+    def places_itself(self, cameras) -> bool:
+        """Whether every one of `cameras` shows the twin, whose static boards `place`
+        moves (no one need move them by hand)."""
+        return all(self.specs[name].get("backend") == "twin" or self.specs[name].get(
+            "twin_feed") for name in cameras)
+
+    def placer(self, ask: Callable):
+        """The `core.acquisition.sequences.acquire` `place_target` of these cameras: a
+        shot whose cameras all show the twin has the twin's target moved to its place
+        for their next images; any other shot is `ask(shot)`'s (the operator's, who
+        moves the board and answers)."""
+        def place(shot) -> None:
+            if self.places_itself(shot.cameras):
+                self.places[shot.target] = shot.place
+            else:
+                ask(shot)
+        return place
+
     def _twin(self, name: str, spec: dict, target: str, held_by_hand: bool = False):
         from devices.cameras.emulated_pylon import TwinFedPylonCamera
         from devices.cameras.twin import TwinHandheldCamera, TwinLiveCamera
@@ -174,7 +195,8 @@ class SequenceCameras:
             on_stage = self.stage is not None and name == self.stage_camera
             twin = TwinLiveCamera(camera, target, self.turntable, self.axes, rig=self.rig,
                                   stage=self.stage if on_stage else None,
-                                  stage_axes=self.stage_axes if on_stage else None)
+                                  stage_axes=self.stage_axes if on_stage else None,
+                                  places=self.places)
         if spec.get("backend") == "twin":
             return twin
         if name not in self._devices:

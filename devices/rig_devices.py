@@ -25,7 +25,7 @@ from core.errors import DeviceError, InputError, RotvisError
 from core.files import check_schema, dump_yaml, read_yaml, write_atomically
 from core.messages import say
 from core.numbers import checked_number
-from devices.cameras.twin import stage_shift_mm
+from devices.cameras.twin import placed, stage_shift_mm
 from devices.registry import SequenceCameras, open_controller
 
 LOG = logging.getLogger("rotvis.devices")
@@ -90,23 +90,28 @@ class RigDevices:
         it up); the same device for every wizard, open until `close()`."""
         return self.cameras(name, target, held_by_hand)
 
-    def rig_as_it_stands(self):
-        """The twin's rig with the main camera where the stage has put it, as the twin's
-        cameras render it: what a scenario of the simulated rig is to show."""
+    def rig_as_it_stands(self, places: dict[str, int] | None = None):
+        """The twin's rig with the main camera where the stage has put it (and the static
+        targets of `places` at those register places), as the twin's cameras render it:
+        what a scenario of the simulated rig is to show."""
+        rig = placed(self.rig, places or {})
         if self.stage is None:
-            return self.rig
-        return self.rig.with_main_camera_moved(stage_shift_mm(self.stage, self.stage_axes))
+            return rig
+        return rig.with_main_camera_moved(stage_shift_mm(self.stage, self.stage_axes))
 
-    def sees(self, camera: str, target: str, pan_deg: float, tilt_deg: float) -> bool:
-        """Whether `camera`'s image at these turntable readings (deg) will show the whole
+    def sees(self, camera: str, target: str, pan_deg: float, tilt_deg: float,
+             place: int | None = None) -> bool:
+        """Whether `camera`'s image at these turntable readings (deg), with a static
+        `target` at its register `place` (None: where it stands), will show the whole
         `target`: for a camera showing the twin, predicted on the rig as it stands
         (`rig_as_it_stands`, `core.twin.rig.Rig.detects`: no render); True for any other,
         whose view nothing tells before its image."""
         if not self.is_twin(camera):
             return True
         spec = self.config.cameras[camera]  # the twin's camera and target it shows
-        return self.rig_as_it_stands().detects(spec.get("camera", camera),
-                                               spec.get("target", target), pan_deg, tilt_deg)
+        target = spec.get("target", target)
+        rig = self.rig_as_it_stands({} if place is None else {target: place})
+        return rig.detects(spec.get("camera", camera), target, pan_deg, tilt_deg)
 
     def _simulated_controllers(self) -> dict:
         """The twin's controllers among the rig's, by role ("turntable", "stage")."""

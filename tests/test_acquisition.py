@@ -162,3 +162,60 @@ def test_rotvis_acquire_interrupted_then_resumed(tmp_path):
     finished = subprocess.run(command, capture_output=True, text=True, timeout=120)
     assert finished.returncode == 0, finished.stderr
     assert [f.pan_deg for f in load_imageset(out).frames] == pytest.approx([-4, -2, 0, 2, 4])
+
+
+REGISTER = {"targets": {"ref": {"type": "chessboard", "grid": [11, 8], "spacing_mm": 25}},
+            "shots": [{"role": "register", "target": "ref", "cameras": ["main", "aux1"],
+                       "place": place} for place in (1, 2)]}
+
+
+def test_the_twin_moves_its_board_to_each_place_of_a_sequence(tmp_path):
+    """A sequence whose register shots take the reference board at places 1 and 2, taken
+    by the twin's cameras with `rotvis acquire`: the twin moves its board itself, so
+    each shot shows it elsewhere, where the rig description's register places put it."""
+    import numpy as np
+
+    from app.cli.main import main
+    from core.detection.images import read_image
+    from core.detection.points import detect_target
+
+    sequence = load_sequence(_sequence(tmp_path, cameras={
+        "main": {"backend": "twin"}, "aux1": {"backend": "twin"}}, **REGISTER))
+    assert [s.place for s in sequence.shots] == [1, 2]
+    out = tmp_path / "register"
+    assert main(["acquire", str(tmp_path / "sequence.yaml"), "-o", str(out), "-q"]) == 0
+    imageset = load_imageset(out)
+    rig, target = default_rig(), sequence.targets["ref"]
+    for frame in imageset.frames:
+        found = detect_target(read_image(imageset.path_of(frame.image)), target)
+        pose = rig.board_in_camera(frame.camera, rig.register_place("ref", frame.shot + 1))
+        model = rig.cameras[frame.camera].model
+        expected = model.project(pose.apply(target.object_points()[found.ids]))
+        assert np.abs(found.points_px - expected).max() < 1.0  # there, not elsewhere
+
+
+def test_rotvis_acquire_asks_the_operator_to_move_the_board(tmp_path):
+    """Cameras that are not the twin's: `rotvis acquire` asks on the terminal for each
+    place of the board before its shot and waits for Enter; with nobody to answer, one
+    line and the shots taken kept."""
+    source = tmp_path / "source"
+    run_job(acquire(load_sequence(_sequence(tmp_path)), source, sim_turntable(), {
+        "main": TwinLiveCamera("main", "wall", sim_turntable(), {"pan": "pan"})}))
+    replay = {"backend": "replay", "imageset": str(source), "camera": "main"}
+    sequence = _sequence(tmp_path, cameras={"main": replay, "aux1": replay}, **REGISTER)
+    command = [sys.executable, "-m", "app", "acquire", str(sequence), "-q"]
+    answered = subprocess.run([*command, "-o", str(tmp_path / "a")], input="\n\n",
+                              capture_output=True, text=True, timeout=120)
+    assert answered.returncode == 0, answered.stderr
+    asked = [line for line in answered.stderr.splitlines() if line.startswith("Move")]
+    assert asked == [f"Move the board 'ref' to its place {k} of 2: wholly in view of main, "
+                     "aux1, at another distance and tilt than before, and leave it still; "
+                     "then press Enter." for k in (1, 2)]
+    assert len(load_imageset(tmp_path / "a").frames) == 4
+    silent = subprocess.run([*command, "-o", str(tmp_path / "b")], input="\n",
+                            capture_output=True, text=True, timeout=120)
+    assert silent.returncode == 2
+    assert silent.stderr.strip().splitlines()[-1].endswith(
+        "no answer to the move of the board 'ref' to its place 2 (standard input closed): "
+        "run rotvis acquire at a terminal")
+    assert len(load_imageset(tmp_path / "b").frames) == 2  # the first shot kept

@@ -10,8 +10,7 @@ from app.cli.main import main
 from core.errors import InputError
 from core.geometry.kinematics import Pose
 from core.procedures.rig import BoardView, fit_rig, register, rotation_error_deg
-from core.twin.rig import board_facing, default_rig, sees
-from core.twin.scenarios import REGISTER_PLACES
+from core.twin.rig import REGISTER_PLACES, board_facing, default_rig, sees
 
 RIG = default_rig()
 MODELS = {name: camera.model for name, camera in RIG.cameras.items()}

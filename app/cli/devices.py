@@ -8,6 +8,7 @@ this computer sees). Each command returns the result dict that `app.cli.main.mai
 from __future__ import annotations
 
 import argparse
+import sys
 
 from app.cli.arguments import number
 
@@ -183,10 +184,12 @@ def add_acquire_command(commands) -> None:
 
 def _acquire(args, progress) -> dict:
     from core.acquisition.hardware import images_simulated
-    from core.acquisition.sequences import acquire_per_target, load_sequence
+    from core.acquisition.sequences import acquire_per_target, load_sequence, place_request
+    from core.errors import InputError
     from core.files import check_folder_writable
     from core.formats.imageset import load_imageset
     from core.jobs import run_job
+    from core.messages import say
     from devices.registry import SequenceCameras, open_controller
 
     sequence = load_sequence(args.sequence)
@@ -194,10 +197,21 @@ def _acquire(args, progress) -> dict:
     table = sequence.turntable
     turntable = open_controller(table["driver"], args.port or table.get("port", ""))
     cameras = SequenceCameras(sequence.cameras, turntable, table["axes"])
+
+    def ask(shot) -> None:  # the operator at the terminal moves the board, then answers
+        print(f"{place_request(shot, sequence)}; then press Enter.", file=sys.stderr)
+        try:
+            input()
+        except EOFError:
+            raise InputError(say("no answer to the move of the board {target!r} to its place "
+                                 "{place} (standard input closed): run rotvis acquire at a "
+                                 "terminal", target=shot.target, place=shot.place),
+                             args.sequence) from None
+
     try:
         simulated = images_simulated(table["driver"], sequence.cameras.values())
         manifest = run_job(acquire_per_target(sequence, args.output, turntable, cameras,
-                                              simulated), progress)
+                                              simulated, cameras.placer(ask)), progress)
         warnings = cameras.warnings()
     finally:
         cameras.close()

@@ -60,7 +60,10 @@ SEQUENCE_BACKENDS = (*CAMERA_BACKENDS, "replay")  # and the cameras of a saved i
 
 @dataclass(frozen=True)
 class PlannedShot:
-    """One instant: every camera of `cameras` takes an image at these readings (deg)."""
+    """One instant: every camera of `cameras` takes an image at these readings (deg).
+    `place`: for a target that stands in the room and is moved by hand between shots
+    (the register shots' reference board), which of its places (1, 2, ...) this shot
+    takes it at; None where it stays put."""
 
     index: int
     role: str
@@ -69,6 +72,7 @@ class PlannedShot:
     pan_deg: float
     tilt_deg: float
     position: str | None = None
+    place: int | None = None
 
     def image(self, camera: str) -> str:
         return f"img/{self.role}_{camera}_{self.index:04d}.png"
@@ -142,9 +146,11 @@ def load_sequence(path: str | os.PathLike) -> Sequence:
         if len(shots) + len(pans) * len(tilts) > MOST_SHOTS:
             raise InputError(say("more than {most} shots in the sequence: days of acquisition "
                                  "(larger steps?)", most=MOST_SHOTS), place)
+        board_place = (None if spec.get("place") is None else checked_number(
+            spec["place"], f"{place}.place", 1, MOST_SHOTS, whole=True))
         for pan, tilt in itertools.product(pans, tilts):
             shots.append(PlannedShot(len(shots), role, target, names, pan, tilt,
-                                     spec.get("position")))
+                                     spec.get("position"), board_place))
     alignment = _alignment(doc.get("alignment"), cameras, targets, f"{where}: alignment")
     if not shots and alignment is None:
         raise InputError(say("shots: the sequence takes no images"), where)
@@ -217,21 +223,25 @@ RIG_PAN_DEG = tuple(angle_range(-180.0, 165.0, 15.0))
 RIG_TILT_DEG = (-10.0, 10.0)
 PAN_SWEEP_DEG = tuple(angle_range(-180.0, 170.0, 10.0))  # at tilt 0
 TILT_SWEEP_DEG = tuple(angle_range(-40.0, 40.0, 5.0))  # at pan 0
+REGISTER_SHOTS = 12  # the reference board at as many places (MATH.md 3.6: several, tilted)
 
 
 def axes_procedure(turntable: dict, board: Target, reference: Target,
                    rig_pan_deg=RIG_PAN_DEG, rig_tilt_deg=RIG_TILT_DEG,
                    pan_sweep_deg=PAN_SWEEP_DEG, tilt_sweep_deg=TILT_SWEEP_DEG,
                    register_deg: tuple[float, float] = (0.0, 0.0),
+                   register_shots: int = REGISTER_SHOTS,
                    cameras: dict[str, dict] | None = None, aux=AUX_CAMERAS,
                    main: str = "main", settle_s: float = 0.2,
-                   sees: Callable[[str, str, float, float], bool] | None = None) -> Sequence:
+                   sees: Callable[[str, str, float, float, int | None], bool] | None = None
+                   ) -> Sequence:
     """Seed 001's procedure on the turntable as one sequence, in this order:
 
     - rig shots (role ``rig``, target ``board``, the board on the turntable): every pan
       of `rig_pan_deg` at every tilt of `rig_tilt_deg`, all auxiliary cameras `aux`;
-    - one register shot (``register``, target ``ref``, the static reference board) by
-      `main` and the reference camera ``aux[0]``, at `register_deg` (pan, tilt; the
+    - `register_shots` register shots (``register``, target ``ref``, the static reference
+      board, moved by hand to its next place before each: places 1, 2, ...) by `main`
+      and the reference camera ``aux[0]``, at `register_deg` (pan, tilt; the
       registration's frame is the main camera there, so pan = tilt = 0);
     - the pan sweep (``axis-pan``) at tilt 0 and the tilt sweep (``axis-tilt``) at pan 0,
       all auxiliary cameras.
@@ -239,11 +249,14 @@ def axes_procedure(turntable: dict, board: Target, reference: Target,
     Without `sees`, every camera takes every shot of its step: which of them sees the
     whole board at an angle is not known before on a real rig, and the steps leave out,
     with a warning each, the frames in which the board is not found (`core.pipeline`).
-    `sees(camera, target, pan_deg, tilt_deg)` tells it where it is known (the twin's
+    `sees(camera, target, pan_deg, tilt_deg, place)` tells it where it is known (the twin's
     projection: `devices.rig_devices.RigDevices.sees`): a shot is then taken by the
     cameras that see its board only, a rig shot where two or more do (it links them), a
     sweep's where one does; the register shot's two cameras must both see the reference
-    board. On the twin, every camera at every shot lost the board in 255 of 406 images.
+    board at the shot's place (a place where they do not is left out). On the twin,
+    every camera at every shot lost the board in 255 of 406 images; one register shot
+    left the axes in the main camera's frame at ±0.016 deg and ±0.19 mm, the twin's
+    twelve places at ±0.0003 deg and ±0.006 mm.
     `turntable`: the hardware configuration's entry (driver, port, axes {pan, tilt: the
     controller's names}); `cameras`: backend options by name, kept in the sequence;
     angles in degrees."""
@@ -258,33 +271,54 @@ def axes_procedure(turntable: dict, board: Target, reference: Target,
     empty = [name for name, angles in steps.items() if len(angles) == 0]
     if empty:
         raise InputError(say("no angles for the {steps}", steps=", ".join(empty)))
+    if register_shots < 1:
+        raise InputError(say("the axes procedure takes at least one register shot"))
     aux = tuple(aux)
     register = (main, aux[0])
-    if sees is not None and not all(sees(c, "ref", *register_deg) for c in register):
-        raise InputError(say("{main} and {reference} do not both see the whole reference "
-                             "board at the register shot's readings: move the board until "
-                             "they do", main=main, reference=aux[0]))
-    planned = ([("rig", "board", aux, pan, tilt, 2) for pan in rig_pan_deg
+    planned = ([("rig", "board", aux, pan, tilt, None, 2) for pan in rig_pan_deg
                 for tilt in rig_tilt_deg]
-               + [("register", "ref", register, *register_deg, 2)]
-               + [("axis-pan", "board", aux, pan, 0.0, 1) for pan in pan_sweep_deg]
-               + [("axis-tilt", "board", aux, 0.0, tilt, 1) for tilt in tilt_sweep_deg])
+               + [("register", "ref", register, *register_deg, place, 2)
+                  for place in range(1, register_shots + 1)]
+               + [("axis-pan", "board", aux, pan, 0.0, None, 1) for pan in pan_sweep_deg]
+               + [("axis-tilt", "board", aux, 0.0, tilt, None, 1) for tilt in tilt_sweep_deg])
     shots = []
-    for role, target, names, pan, tilt, fewest in planned:
+    for role, target, names, pan, tilt, place, fewest in planned:
         if sees is not None:
-            names = tuple(c for c in names if sees(c, target, float(pan), float(tilt)))
+            names = tuple(c for c in names if sees(c, target, float(pan), float(tilt), place))
         if len(names) >= fewest:
-            shots.append(PlannedShot(len(shots), role, target, names, float(pan), float(tilt)))
+            shots.append(PlannedShot(len(shots), role, target, names, float(pan), float(tilt),
+                                     place=place))
+    if not any(shot.role == "register" for shot in shots):
+        raise InputError(say("{main} and {reference} do not both see the whole reference "
+                             "board at any of its places of the register shots: move the "
+                             "board until they do", main=main, reference=aux[0]))
     specs = cameras or {}
     return Sequence(dict(turntable), {name: dict(specs.get(name, {})) for name in (main, *aux)},
                     {"board": board, "ref": reference}, shots, settle_s)
 
 
+PlaceTarget = Callable[[PlannedShot], None]
+
+
+def place_request(shot: PlannedShot, sequence: Sequence) -> str:
+    """What the operator is asked before `shot`: to move its static target to its next
+    place, and how that place should differ (MATH.md 3.6: the registration averages
+    the corners' pose-dependent bias away over poses of many kinds)."""
+    places = max(s.place or 0 for s in sequence.shots if s.target == shot.target)
+    return say("Move the board {target!r} to its place {place} of {places}: wholly in view "
+               "of {cameras}, at another distance and tilt than before, and leave it still",
+               target=shot.target, place=shot.place, places=places,
+               cameras=", ".join(shot.cameras))
+
+
 def acquire(sequence: Sequence, folder: str | os.PathLike, turntable, cameras: dict,
-            simulated: bool = False) -> Job[Path]:
+            simulated: bool = False, place_target: PlaceTarget | None = None) -> Job[Path]:
     """Take the sequence's shots into the image set in `folder` (resuming it); returns the
     manifest's path. `turntable`: a `core.acquisition.motion.MotionController`; `cameras`: name to
-    `core.acquisition.capture.Camera`."""
+    `core.acquisition.capture.Camera`. Before the first shot of each `PlannedShot.place`
+    of a target, and before the turntable turns, `place_target(shot)` has the target put
+    there (asks the operator and waits, or moves the twin's board); a sequence with
+    places and no `place_target` is refused before anything moves."""
     folder = Path(folder)
     (folder / "img").mkdir(parents=True, exist_ok=True)
     manifest = folder / "imageset.yaml"
@@ -302,9 +336,14 @@ def acquire(sequence: Sequence, folder: str | os.PathLike, turntable, cameras: d
     for name in ("pan", "tilt"):
         if name in axes:
             check_within_limits(turntable, axes[name], [getattr(s, f"{name}_deg") for s in todo])
+    _check_someone_places(todo, place_target, folder)
     done = len(sequence.shots) - len(todo)
     yield Progress("acquiring", done, len(sequence.shots))
+    where: dict[str, int] = {}  # target: the place it was put at
     for shot in todo:
+        if shot.place is not None and where.get(shot.target) != shot.place:
+            place_target(shot)
+            where[shot.target] = shot.place
         turntable.move_to(axes["pan"], shot.pan_deg)
         if "tilt" in axes:
             turntable.move_to(axes["tilt"], shot.tilt_deg)
@@ -323,6 +362,16 @@ def acquire(sequence: Sequence, folder: str | os.PathLike, turntable, cameras: d
         done += 1
         yield Progress("acquiring", done, len(sequence.shots), shot.image(shot.cameras[0]))
     return manifest
+
+
+def _check_someone_places(shots: list[PlannedShot], place_target: PlaceTarget | None,
+                          folder: Path) -> None:
+    """InputError when a shot takes a target at a place and nobody is there to put it."""
+    placed = [s for s in shots if s.place is not None]
+    if placed and place_target is None:
+        raise InputError(say("shot {shot} takes the target {target!r} at its place {place}, "
+                             "and nobody is there to move it", shot=placed[0].index,
+                             target=placed[0].target, place=placed[0].place), str(folder))
 
 
 SAME_READING_DEG = 0.05  # a shot taken again reads back within this of the first time
@@ -358,12 +407,15 @@ def _check_same_sequence(imageset: ImageSet, sequence: Sequence, folder: Path) -
 
 def acquire_per_target(sequence: Sequence, folder: str | os.PathLike, turntable,
                        camera_for: Callable[[str, str], Camera],
-                       simulated: bool = False) -> Job[Path]:
+                       simulated: bool = False,
+                       place_target: PlaceTarget | None = None) -> Job[Path]:
     """`acquire` for cameras that depend on the target they watch (the twin's render one
     target each): each run of consecutive shots of one target is acquired with
     `camera_for(name, target)` (asked once per camera and target), into the one image
-    set, resuming as `acquire` does; progress counts the whole sequence's shots."""
+    set, resuming as `acquire` does (`place_target` as there); progress counts the whole
+    sequence's shots."""
     folder = Path(folder)
+    _check_someone_places(sequence.shots, place_target, folder)
     manifest = folder / "imageset.yaml"
     opened: dict[tuple[str, str], Camera] = {}
     total, before = len(sequence.shots), 0
@@ -374,7 +426,8 @@ def acquire_per_target(sequence: Sequence, folder: str | os.PathLike, turntable,
             if (name, target) not in opened:
                 opened[(name, target)] = camera_for(name, target)
             cameras[name] = opened[(name, target)]
-        job = acquire(replace(sequence, shots=run), folder, turntable, cameras, simulated)
+        job = acquire(replace(sequence, shots=run), folder, turntable, cameras, simulated,
+                      place_target)
         try:
             while True:
                 try:

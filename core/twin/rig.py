@@ -40,6 +40,19 @@ MIN_POINT_SPACING_PX = 6.0  # neighbouring points closer than this in an image: 
 # the detector finds the whole of the twin's chessboard up to about 72 deg from face-on (in
 # seed 001's procedure: 151 boards found where 144 are within 70 deg, 159 within 75)
 DETECTED_OBLIQUITY_DEG = 70.0
+# The register shots' places of the static reference board (MATH.md 3.6: several, the
+# board near both cameras and tilted): where it goes (mm, from its place in the rig) and
+# where it faces (mm, from the point midway between the main camera and the reference
+# camera). On the twin, the registration's error came to 0.10 mm and 0.0035 deg with
+# three shots 0.7-0.9 m from main, 0.06 mm and 0.0018 deg with the first six of these,
+# 0.01-0.035 mm and 0.0005-0.001 deg with all twelve: the detector's corners carry a
+# small bias that changes with the board's pose, so poses of many kinds average it away.
+REGISTER_PLACES = (((0, 0, -250), (0, 0, 0)), ((60, -30, -200), (-400, 150, 0)),
+                   ((-40, -20, -100), (250, 250, 0)), ((0, -60, -150), (300, 0, 0)),
+                   ((0, -60, -150), (-300, 0, 0)), ((0, -60, -100), (0, 300, 0)),
+                   ((30, -40, -200), (0, -250, 0)), ((-50, -50, -180), (-200, 200, 0)),
+                   ((50, 0, -150), (300, 250, 0)), ((-30, 10, -50), (-250, -250, 0)),
+                   ((0, -30, -220), (350, -150, 0)), ((20, -40, -120), (-150, 350, 0)))
 
 
 def look_at(position, target, up=WORLD_UP) -> Pose:
@@ -122,6 +135,26 @@ class Rig:
         targets = {name: replace(placed, pose_in_world=placed.pose_in_world.then(to_new))
                    for name, placed in self.targets.items()}
         return Rig(cameras, table, targets)
+
+    def register_place(self, target: str, place: int, reference: str = "aux1") -> Pose:
+        """Where in the world the static `target` stands at register place `place` (1 to
+        len(REGISTER_PLACES)): moved from its place in the rig by that place's offset,
+        facing the point midway between the main camera (at zero readings: the world's
+        origin) and `reference`, leant by that place's lean."""
+        if not 1 <= place <= len(REGISTER_PLACES):
+            raise InputError(f"the twin has register places 1 to {len(REGISTER_PLACES)}, "
+                             f"not {place}")
+        placed = self.targets[target]
+        offset, lean = REGISTER_PLACES[place - 1]
+        centre = placed.pose_in_world.apply(placed.target.object_points().mean(axis=0))
+        viewer = 0.5 * self.camera_in_world(reference).t
+        return board_facing(placed.target, centre + offset, viewer + lean)
+
+    def with_target_at(self, target: str, pose_in_world: Pose) -> Rig:
+        """The rig with the static `target` moved to `pose_in_world` (as a person moves a
+        board between two shots)."""
+        return replace(self, targets={**self.targets, target: replace(
+            self.targets[target], pose_in_world=pose_in_world)})
 
     def board_in_world(self, target: str, pan_deg: float = 0.0, tilt_deg: float = 0.0) -> Pose:
         placed = self.targets[target]

@@ -45,25 +45,21 @@ from core.geometry.targets import Target
 from core.jobs import Job, Progress
 from core.numbers import sweep_angles
 from core.twin.photographic import NO_EFFECTS, Effects, encode_jpeg
-from core.twin.rig import Rig, TwinCamera, board_facing, check_image_size, default_rig, sees
+from core.twin.rig import (
+    REGISTER_PLACES,
+    Rig,
+    TwinCamera,
+    board_facing,
+    check_image_size,
+    default_rig,
+    sees,
+)
 from core.twin.truth import TRUTH_FILE, TruthParts, truth_calibration
 
 CALIBRATION_BOARD = Target("chessboard", (11, 8), 15.0)  # held by hand for intrinsics
 INTRINSICS_VIEWS = 15
 REFERENCE = "aux1"
-# register shots (MATH.md 3.6: several, the board near both cameras and tilted): where
-# the reference board goes (mm, from its place in the rig) and where it faces (mm, from
-# the point midway between main and aux1). On the twin, the registration's error came
-# to 0.10 mm and 0.0035 deg with three shots 0.7-0.9 m from main, 0.06 mm and 0.0018
-# deg with the first six of these, 0.01-0.035 mm and 0.0005-0.001 deg with all twelve:
-# the detector's corners carry a small bias that changes with the board's pose, so
-# poses of many kinds average it away.
-REGISTER_PLACES = (((0, 0, -250), (0, 0, 0)), ((60, -30, -200), (-400, 150, 0)),
-                   ((-40, -20, -100), (250, 250, 0)), ((0, -60, -150), (300, 0, 0)),
-                   ((0, -60, -150), (-300, 0, 0)), ((0, -60, -100), (0, 300, 0)),
-                   ((30, -40, -200), (0, -250, 0)), ((-50, -50, -180), (-200, 200, 0)),
-                   ((50, 0, -150), (300, 250, 0)), ((-30, 10, -50), (-250, -250, 0)),
-                   ((0, -30, -220), (350, -150, 0)), ((20, -40, -120), (-150, 350, 0)))
+
 
 
 @dataclass(frozen=True)
@@ -241,11 +237,8 @@ def _plan_axes(rig: Rig, options, rng, plan: Plan) -> None:
                 for c in visible:
                     _add(plan, rig, c, "board", board, "rig", None, true, shot)
     # register shots: the reference board moved to places that main and aux1 both see
-    ref = rig.targets["ref"]
-    centre = ref.pose_in_world.apply(ref.target.object_points().mean(axis=0))
-    viewer = 0.5 * rig.camera_in_world(REFERENCE).t
-    for offset, lean in REGISTER_PLACES:
-        placed = board_facing(ref.target, centre + offset, viewer + lean)
+    for place in range(1, len(REGISTER_PLACES) + 1):
+        placed = rig.register_place("ref", place, REFERENCE)
         shot = plan.new_shot()
         for c in ("main", REFERENCE):
             if not _add(plan, rig, c, "ref", placed, "register", None, (0.0, 0.0), shot):

@@ -22,16 +22,26 @@ def stage_shift_mm(stage, stage_axes: dict[str, str]) -> np.ndarray:
                      for c in "xyz"])
 
 
+def placed(rig, places: dict[str, int]):
+    """The twin's `rig` with each static target of `places` at its register place."""
+    for target, place in places.items():
+        rig = rig.with_target_at(target, rig.register_place(target, place))
+    return rig
+
+
 class TwinLiveCamera:
     """One of the twin's cameras, rendering `target` as it stands at the turntable's
     current angles (read from `turntable`, any motion controller, and its `axes`
     mapping of pan and tilt to the controller's axis names). With a `stage` (a motion
     controller whose axes `stage_axes` maps from the camera's own "x", "y", "z", mm)
-    the camera sits moved by the stage's positions along its own axes."""
+    the camera sits moved by the stage's positions along its own axes. `places` (target
+    name to register place, `core.twin.rig.Rig.register_place`; shared with the other
+    twin cameras, changed between grabs) says where a static target has been moved."""
 
     def __init__(self, camera: str, target: str, turntable, axes: dict[str, str],
                  rig=None, noise_std: float = 1.5, blur_sigma_px: float = 0.6, seed: int = 0,
-                 stage=None, stage_axes: dict[str, str] | None = None):
+                 stage=None, stage_axes: dict[str, str] | None = None,
+                 places: dict[str, int] | None = None):
         from core.twin.rig import default_rig
 
         self.rig = rig or default_rig()
@@ -45,6 +55,7 @@ class TwinLiveCamera:
         self.camera, self.target = camera, target
         self.turntable, self.axes = turntable, axes
         self.stage, self.stage_axes = stage, stage_axes or {}
+        self.places = {} if places is None else places
         self.noise_std, self.blur_sigma_px = noise_std, blur_sigma_px
         self._rng = np.random.default_rng(seed)
         self._renderer = None  # prepared at the first grab (seconds), on the grabbing thread
@@ -66,8 +77,9 @@ class TwinLiveCamera:
         from core.twin.render import Renderer
 
         pan, tilt = self.angles()
-        board = self.rig.board_in_world(self.target, pan, tilt)
-        seat = self.rig.camera_in_world(self.camera, pan, tilt)
+        rig = placed(self.rig, self.places)
+        board = rig.board_in_world(self.target, pan, tilt)
+        seat = rig.camera_in_world(self.camera, pan, tilt)
         seat = Pose(seat.R, seat.t + seat.R @ self.shift_mm())  # x_world = R (x + d) + t
         pose = board.then(seat.inverse())
         if self._renderer is None:
