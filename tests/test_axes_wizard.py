@@ -1,5 +1,5 @@
 """The axes wizard taking seed 001's procedure on the rig's turntable (the simulated rig,
-offscreen): rig shots, the register shot, the pan and tilt sweeps turned and taken by
+offscreen): rig shots, the register shots, the pan and tilt sweeps turned and taken by
 the rig's cameras, the four views shown as they come, the rig and the axes fitted on the
 cameras' intrinsics from calibration.yaml (`procedure_on_the_turntable`, which the
 operator's whole chain in tests/test_gui_calibration.py takes after the main camera has
@@ -49,7 +49,7 @@ def procedure_on_the_turntable(window, qtbot):
     assert folder.parent == window.project / "sets" and folder.name.startswith("axes-")
     imageset = load_imageset(folder / "imageset.yaml")
     assert "simulated" in imageset.extra
-    assert len(imageset.frames) == sum(len(s.cameras) for s in sequence.shots) == 39
+    assert len(imageset.frames) == sum(len(s.cameras) for s in sequence.shots) == 61
     assert all(imageset.path_of(f.image).stat().st_size > 1000 for f in imageset.frames)
     planned = {s.image(c): s for s in sequence.shots for c in s.cameras}
     for frame in imageset.frames:
@@ -75,7 +75,7 @@ def procedure_on_the_turntable(window, qtbot):
     assert written.turntable.provenance.by == "the axes wizard"
     assert abs(written.turntable.skew_deg - skew_angle_deg(table.pan, table.tilt)) < 0.02
     assert abs(written.turntable.miss_distance_mm - miss_distance_mm(table.pan, table.tilt)) < 0.5
-    assert saved["main_in_reference"]["shots"] == 1
+    assert saved["main_in_reference"]["shots"] == 12  # the reference board's places
     for name in CAMERAS:  # the intrinsics given are kept, the poses added
         assert saved["cameras"][name]["camera_matrix"]
     assert {"aux2", "aux3", "aux4"} <= {n for n, c in saved["cameras"].items()
@@ -118,24 +118,29 @@ def test_the_procedure_on_the_simulated_rig_plans_frames_that_see_the_board(
     lost = [(shot.role, shot.pan_deg, shot.tilt_deg, camera) for shot, camera in frames
             if not _in_view(rig, shot, camera)]
     assert not lost, f"{len(lost)} of {len(frames)} planned frames without the board: {lost[:5]}"
-    assert len(frames) == 120  # of 406 had every camera taken every shot
+    # of 406 had every camera taken every shot (and one register shot, not twelve); with
+    # the camera moved 20 mm, one of the reference board's twelve places is out of its view
+    assert len(frames) == 140
     takers = {role: {c for s in sequence.shots if s.role == role for c in s.cameras}
               for role in ("rig", "axis-pan", "axis-tilt")}
     assert takers == {"rig": set(CAMERAS[1:]), "axis-pan": set(CAMERAS[1:]),
                       "axis-tilt": {"aux1"}}  # the board faces aux1 at pan 0
     assert all(len(s.cameras) >= 2 for s in sequence.shots if s.role == "rig")
     assert len([s for s in sequence.shots if s.role == "axis-tilt"]) == 17  # none lost
-    (register,) = [s for s in sequence.shots if s.role == "register"]
-    assert register.cameras == ("main", "aux1")
+    register = [s for s in sequence.shots if s.role == "register"]
+    assert all(s.cameras == ("main", "aux1") for s in register)
+    assert len({s.place for s in register}) == len(register) == 11
     wizard.reject()
 
 
 def test_the_whole_procedure_on_the_simulated_rig_finds_the_board_in_its_images(
         window, qtbot, twin_intrinsics):
     """Seed 001's whole procedure taken by the wizard on the simulated rig: the board is
-    found in (nearly) every image it takes (it was lost in 255 of 406), and the axes
-    come out where the twin has them: in the reference camera, as certain as the
-    batch's; in the main camera, within the single register shot's registration."""
+    found in (nearly) every image it takes (it was lost in 255 of 406), the reference
+    board is moved to each of its twelve places for the register shots, and the axes
+    come out where the twin has them, in the reference camera and in the main camera
+    as certain as the batch's on a good plan (0.003 deg, 0.01 mm; with one register
+    shot, 0.016 deg and 0.19 mm in the main camera)."""
     from core.procedures.axes import direction_error_deg, position_error_mm
 
     twin_intrinsics(CAMERAS)
@@ -154,11 +159,14 @@ def test_the_whole_procedure_on_the_simulated_rig_finds_the_board_in_its_images(
           f"board found in {found} of {len(detections)} images")
     assert found >= 0.95 * len(detections)
     assert "The board was not found in" not in wizard.page(2).summary.text()
+    register = [s for s in fit.sequence.shots if s.role == "register"]
+    assert [s.place for s in register] == list(range(1, 13))
+    saved = yaml.safe_load((window.project / "calibration.yaml").read_text())
+    assert saved["main_in_reference"]["shots"] == 12
     calibration = load_calibration(window.project / "calibration.yaml")
     table, rig = calibration.turntable, window.devices.rig
     into_reference = rig.camera_in_world("aux1").inverse()  # the world is main at zero
-    for axes, into, within in ((table.in_reference, into_reference, 0.005),
-                               (table.axes, None, None)):
+    for axes, into in ((table.in_reference, into_reference), (table.axes, None)):
         for name in ("pan", "tilt"):
             axis, real = getattr(axes, name), getattr(rig.turntable, name)
             real = real if into is None else real.moved(into)
@@ -167,8 +175,7 @@ def test_the_whole_procedure_on_the_simulated_rig_finds_the_board_in_its_images(
             print(f"  {name} in {axes.frame}: ± {axis.direction_std_deg:.4f} deg (off by "
                   f"{off_deg:.4f}), ± {axis.point_std_mm:.3f} mm (off by {off_mm:.3f})")
             assert off_deg < 3 * axis.direction_std_deg and off_mm < 3 * axis.point_std_mm
-            if within is not None:  # the batch's: 0.003 deg and 0.01 mm
-                assert axis.direction_std_deg < within and axis.point_std_mm < 10 * within
+            assert axis.direction_std_deg < 0.003 and axis.point_std_mm < 0.01
     wizard.reject()
 
 

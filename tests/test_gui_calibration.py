@@ -95,10 +95,10 @@ def test_alignment_then_localization_refuses_stale_axes_until_taken_again(
     moved = np.array([stage.position("x"), 0.0, stage.position("z")])  # the camera's move
     located = localize.page(2).positions["P01"]
     error = np.linalg.norm(located.xyz_mm - (centre - moved))  # in main, where it now is
-    # stale, it was 82 mm off; now as good as the procedure's one register shot allows
-    # (its registration comes out 1 to 2 mm and 0.14 deg off, far beyond the sigma it
-    # reports: a single shot's covariance is underestimated)
-    assert error < 5.0
+    # stale, it was 82 mm off; with the procedure's one register shot, 1 to 2 mm off
+    # (beyond the sigma it reported); with the reference board at twelve places, 0.004 mm
+    # off with a sigma of 0.14 mm
+    assert error < 3 * located.radial_std_mm
     assert load_calibration(project / "calibration.yaml").localization.provenance.simulated
 
 

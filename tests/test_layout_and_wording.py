@@ -144,7 +144,7 @@ def test_a_stop_on_the_axes_page_says_stopped_and_how_many_frames_are_kept(
     assert fit.status.text() == ("Stopped: every axis was halted where it stood; the frames "
                                  "taken are kept.")  # not "Cancelled."
     taken = len(load_imageset(fit.folder / "imageset.yaml").frames)
-    planned = 39  # the quick procedure's frames that the simulated cameras see (QUICK)
+    planned = 61  # the quick procedure's frames that the simulated cameras see (QUICK)
     assert 0 < taken < planned
     assert fit.kept.text().startswith(f"{taken} of {planned} frames taken are kept in "
                                       f"{fit.folder}")

@@ -42,6 +42,11 @@ class JobWorker(QtCore.QRunnable):
         self._cancel.set()
 
     @property
+    def cancelled(self) -> bool:
+        """Whether `cancel` was called (the job ends at its next step)."""
+        return self._cancel.is_set()
+
+    @property
     def active(self) -> bool:
         """Whether the job is still to run or running (not yet ended either way)."""
         return not self._ended.is_set()
@@ -54,7 +59,7 @@ class JobWorker(QtCore.QRunnable):
 
     def _run(self) -> None:
         try:
-            result = run_job(self.make_job(), self.signals.progress.emit, self._cancel.is_set)
+            result = run_job(self.make_job(), self.signals.progress.emit, lambda: self.cancelled)
         except Stopped:
             self.signals.failed.emit(stopped_sentence(self.keeps_frames))
         except Cancelled:

@@ -1108,6 +1108,21 @@
     </message>
 </context>
 <context>
+    <name>OperatorPrompt</name>
+    <message>
+        <source>At the rig</source>
+        <translation>在装置旁</translation>
+    </message>
+    <message>
+        <source>Continue</source>
+        <translation>继续</translation>
+    </message>
+    <message>
+        <source>Stop</source>
+        <translation>停止</translation>
+    </message>
+</context>
+<context>
     <name>PlanPage</name>
     <message>
         <source>The sweep</source>
@@ -1874,10 +1889,6 @@ They will have to be taken again. Go on?</source>
         <translation>在仿真装置上拍摄（约 200 幅图像，约一分钟）</translation>
     </message>
     <message>
-        <source>Take them on the rig&apos;s turntable (rig shots, register shot, sweeps)</source>
-        <translation>在装置的转台上拍摄（相机组拍摄、配准拍摄、扫描）</translation>
-    </message>
-    <message>
         <source>A saved image set:</source>
         <translation>已保存的图像集：</translation>
     </message>
@@ -1890,8 +1901,20 @@ They will have to be taken again. Go on?</source>
         <translation>转台上的标定板（网格，间距 mm）</translation>
     </message>
     <message>
-        <source>Reference board of the register shot</source>
+        <source>Take them on the rig&apos;s turntable (rig shots, register shots, sweeps)</source>
+        <translation>在装置的转台上拍摄（相机组拍摄、配准拍摄、扫描）</translation>
+    </message>
+    <message>
+        <source>Reference board of the register shots</source>
         <translation>配准拍摄的参考标定板</translation>
+    </message>
+    <message>
+        <source>Before each register shot the reference board goes to another place, wholly in view of main and aux1, at another distance and tilt (on the simulated rig it moves itself): one shot leaves the axes in the main camera&apos;s frame several times less sure.</source>
+        <translation>每次配准拍摄之前，参考标定板移到另一个位置：main 和 aux1 都能完整看到它，距离和倾角与之前不同（在模拟装置上它会自己移动）：只拍一次时，主相机坐标系中的转轴不确定度要大好几倍。</translation>
+    </message>
+    <message>
+        <source>Register shots (the board moved between them)</source>
+        <translation>配准拍摄次数（每次之间移动标定板）</translation>
     </message>
     <message>
         <source>The hardware configuration has no camera {cameras}: the axes procedure needs main and aux1 to aux4 (Rig, Hardware…).</source>
@@ -2533,10 +2556,6 @@ They will have to be taken again. Go on?</source>
     <message>
         <source>no {size} chessboard found: the one in view shows {seen} inner corners (check the target&apos;s grid, or whether the board is whole in view)</source>
         <translation>未找到 {size} 的棋盘格：视野中的棋盘格有 {seen} 个内角点（请检查靶标的网格，或标定板是否完整在视野中）</translation>
-    </message>
-    <message>
-        <source>{main} and {reference} do not both see the whole reference board at the register shot&apos;s readings: move the board until they do</source>
-        <translation>在配准拍摄的读数下，{main} 和 {reference} 未能同时看到完整的参考标定板：请移动标定板直到二者都能看到</translation>
     </message>
     <message>
         <source>the grid found is irregular (a point is off its row): rejected</source>
@@ -3181,6 +3200,22 @@ They will have to be taken again. Go on?</source>
     <message>
         <source>{key} must not be empty</source>
         <translation>{key} 不能为空</translation>
+    </message>
+    <message>
+        <source>Move the board {target!r} to its place {place} of {places}: wholly in view of {cameras}, at another distance and tilt than before, and leave it still</source>
+        <translation>请把标定板 {target!r} 移到第 {place} 个位置（共 {places} 个）：让 {cameras} 都能完整看到它，距离和倾角与之前不同，然后保持不动</translation>
+    </message>
+    <message>
+        <source>the axes procedure takes at least one register shot</source>
+        <translation>转轴流程至少需要一次配准拍摄</translation>
+    </message>
+    <message>
+        <source>{main} and {reference} do not both see the whole reference board at any of its places of the register shots: move the board until they do</source>
+        <translation>在配准拍摄的任何一个位置上，{main} 和 {reference} 都不能同时完整看到参考标定板：请移动标定板，直到它们都能看到</translation>
+    </message>
+    <message>
+        <source>shot {shot} takes the target {target!r} at its place {place}, and nobody is there to move it</source>
+        <translation>第 {shot} 次拍摄要求标靶 {target!r} 位于第 {place} 个位置，但没有人可以移动它</translation>
     </message>
     <message>
         <source>{key} must be an integer, got {value!r}</source>

@@ -1,5 +1,5 @@
 """The auxiliary-cameras-and-axes wizard (seed 001): the image set of the procedure,
-taken on the rig's turntable with the rig's cameras (rig shots, the register shot, pan
+taken on the rig's turntable with the rig's cameras (rig shots, the register shots, pan
 and tilt sweeps; the four auxiliary cameras' views side by side as they come), or
 rendered whole by the simulated rig (intrinsics frames of every camera too), or a saved
 set; the rig and the axes fitted, and a view of the cameras, the board's circles and
@@ -8,7 +8,7 @@ operator acts on.
 
 On the turntable the procedure is `core.acquisition.sequences.axes_procedure`, taken by
 `core.acquisition.sequences.acquire_per_target` (the twin's cameras render one target
-each: the turntable's board, or the reference board for the register shot) into a new
+each: the turntable's board, or the reference board for the register shots) into a new
 set of the project's, then `core.pipeline.batch.run_batch(..., ["rig", "axes"])` on the
 cameras' intrinsics in the project's calibration.yaml (the intrinsics wizard writes
 them, one camera at a time); the other sources run `run_batch(..., ["intrinsics",
@@ -24,6 +24,7 @@ import numpy as np
 
 from app.gui import plots
 from app.gui.i18n import error_sentence
+from app.gui.operator_prompt import OperatorPrompt
 from app.gui.qt import QtCore, QtWidgets, opengl_available, pyqtgraph
 from app.gui.widgets import (
     CameraViews,
@@ -37,14 +38,16 @@ from app.gui.widgets import (
 )
 from app.gui.wizards.base import RigWizard
 from app.gui.wizards.job_page import JobPage
+from core.acquisition.sequences import REGISTER_SHOTS
 from core.jobs import ACQUIRING, Progress, share
 from core.pipeline.context import RunOptions
+from core.twin.rig import REGISTER_PLACES
 
 SOURCE, FIT, RESULTS = range(3)
 RUN_OPTIONS = RunOptions(by="the axes wizard")
 MAIN = "main"
 AUX = ("aux1", "aux2", "aux3", "aux4")
-BOARD, REFERENCE = "board", "ref"  # on the turntable; static, for the register shot
+BOARD, REFERENCE = "board", "ref"  # on the turntable; static, for the register shots
 
 
 class SourcePage(QtWidgets.QWizardPage):
@@ -61,7 +64,7 @@ class SourcePage(QtWidgets.QWizardPage):
         self.simulated = QtWidgets.QRadioButton(self.tr("Take them on the simulated rig "
                                                         "(about 200 images, a minute)"))
         self.turntable = QtWidgets.QRadioButton(self.tr(
-            "Take them on the rig's turntable (rig shots, register shot, sweeps)"))
+            "Take them on the rig's turntable (rig shots, register shots, sweeps)"))
         self.saved = QtWidgets.QRadioButton(self.tr("A saved image set:"))
         # the twin's whole scenario on the simulated rig, the real turntable otherwise
         (self.simulated if devices.simulated else self.turntable).setChecked(True)
@@ -81,7 +84,17 @@ class SourcePage(QtWidgets.QWizardPage):
         form = QtWidgets.QFormLayout(self.boards)
         form.setContentsMargins(24, 0, 0, 0)
         form.addRow(self.tr("Board on the turntable (grid, spacing mm)"), self.board)
-        form.addRow(self.tr("Reference board of the register shot"), self.reference)
+        form.addRow(self.tr("Reference board of the register shots"), self.reference)
+        self.register_shots = QtWidgets.QSpinBox()
+        self.register_shots.setRange(1, len(REGISTER_PLACES))
+        self.register_shots.setValue(REGISTER_SHOTS)
+        self.register_shots.setToolTip(self.tr(
+            "Before each register shot the reference board goes to another place, wholly in "
+            "view of main and aux1, at another distance and tilt (on the simulated rig it "
+            "moves itself): one shot leaves the axes in the main camera's frame several times "
+            "less sure."))
+        form.addRow(self.tr("Register shots (the board moved between them)"),
+                    self.register_shots)
         self.note = QtWidgets.QLabel()
         self.note.setWordWrap(True)
         self.note.setStyleSheet("color: #b00000;")
@@ -172,6 +185,9 @@ class FitPage(JobPage):
         self.layout().insertWidget(2, self.view_box)
         # the turntable's procedure and its set (kept: one stopped part way is completed)
         self.sequence = self.procedure_set = None
+        # the operator moves the reference board between the register shots
+        self.ask = OperatorPrompt(self, lambda: (self.worker is not None and self.worker.cancelled)
+                                  or devices.motion_stopped)
 
     def initializePage(self) -> None:
         source = self.wizard().page(SOURCE)
@@ -223,7 +239,7 @@ class FitPage(JobPage):
         axes fitted on the cameras' intrinsics in calibration.yaml (`procedure`). A
         procedure stopped part way and started again unchanged takes only the shots it
         lacks."""
-        from core.acquisition.sequences import acquire_per_target
+        from core.acquisition.sequences import acquire_per_target, place_request
         from core.errors import InputError
 
         self.setSubTitle(self.tr("The turntable turns, the cameras take the boards; then the "
@@ -253,8 +269,9 @@ class FitPage(JobPage):
             from core.pipeline.batch import run_batch
 
             base = project.calibration()
+            place = devices.cameras.placer(lambda shot: self.ask(place_request(shot, sequence)))
             manifest = yield from share(acquire_per_target(
-                sequence, folder, devices.turntable, devices.camera, simulated=simulated),
+                sequence, folder, devices.turntable, devices.camera, simulated, place),
                 0.0, ACQUIRING)
             imageset = load_imageset(manifest)
             batch = yield from share(run_batch(imageset, base, ["rig", "axes"], RUN_OPTIONS),
@@ -272,10 +289,10 @@ class FitPage(JobPage):
         from core.acquisition.sequences import axes_procedure
 
         devices = self.devices
+        options = {"register_shots": source.register_shots.value(), **self.wizard().procedure}
         return axes_procedure(devices.sequence_turntable(), source.target(BOARD),
                               source.target(REFERENCE), cameras=dict(devices.config.cameras),
-                              settle_s=devices.settle_s, sees=devices.sees,
-                              **self.wizard().procedure)
+                              settle_s=devices.settle_s, sees=devices.sees, **options)
 
     def _shot_taken(self, progress: Progress) -> None:
         """The auxiliary cameras' images of the shot just taken."""
