@@ -47,7 +47,7 @@ class OperatorPrompt(QtCore.QObject):
         self.dialog = box = QtWidgets.QMessageBox(self.parent_widget)
         box.setIcon(QtWidgets.QMessageBox.Information)
         box.setWindowTitle(self.tr("At the rig"))
-        box.setText(translated(sentence) + ".")
+        box.setText(self.tr("{request}.").format(request=translated(sentence)))
         go_on = box.addButton(self.tr("Continue"), QtWidgets.QMessageBox.AcceptRole)
         box.addButton(self.tr("Stop"), QtWidgets.QMessageBox.RejectRole)
         box.setDefaultButton(go_on)

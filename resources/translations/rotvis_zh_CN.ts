@@ -1114,6 +1114,10 @@
         <translation>在装置旁</translation>
     </message>
     <message>
+        <source>{request}.</source>
+        <translation>{request}。</translation>
+    </message>
+    <message>
         <source>Continue</source>
         <translation>继续</translation>
     </message>
