@@ -434,3 +434,42 @@ def test_glare_on_corners_loses_no_view_and_moves_no_intrinsics(rendered, tmp_pa
     k, k_true = np.array(camera["camera_matrix"]), np.array(true["camera_matrix"])
     assert abs(k[0, 0] - k_true[0, 0]) < 0.1 and abs(k[1, 1] - k_true[1, 1]) < 0.1
     assert abs(k[0, 2] - k_true[0, 2]) < 0.3 and abs(k[1, 2] - k_true[1, 2]) < 0.3
+
+
+def _refusing(name: str):
+    def refuse(*args, **kwargs):
+        raise AssertionError(f"{name} ran")
+    return refuse
+
+
+@pytest.mark.parametrize("scene", ["noise", "black", "lens cap"])
+def test_an_image_without_saddle_points_is_decided_by_the_quick_tests(monkeypatch, scene):
+    """Noise, black or a lens cap (1224 x 1025 px): too few saddle points for a chessboard
+    of any size, so neither the sector-based nor the classic finder looks (they took
+    0.2-0.3 s of the 0.2-0.4 s such an image cost); NotFound says there is no board."""
+    import cv2
+
+    from core.detection.points import NotFound, detect_target
+
+    rng = np.random.default_rng(5)
+    image = {"noise": rng.integers(0, 256, (1025, 1224), dtype=np.uint8),
+             "black": np.full((1025, 1224), 3, np.uint8),
+             "lens cap": rng.normal(20, 2, (1025, 1224)).clip(0, 255).astype(np.uint8)}[scene]
+    for finder in ("findChessboardCornersSBWithMeta", "findChessboardCornersSB",
+                   "findChessboardCorners"):
+        monkeypatch.setattr(cv2, finder, _refusing(finder))
+    with pytest.raises(NotFound, match="no 9x6 chessboard found"):
+        detect_target(image, Target("chessboard", (9, 6), 25.0))
+
+
+def test_a_circle_grid_is_not_searched_among_fewer_blobs_than_its_dots(monkeypatch):
+    """A black 4000 x 3000 image: the blob detectors find nothing, and the grid search over
+    nothing (1.4 of its 2.5 s) is not made."""
+    import cv2
+
+    from core.detection.points import NotFound, detect_target
+
+    monkeypatch.setattr(cv2, "findCirclesGrid", _refusing("findCirclesGrid"))
+    with pytest.raises(NotFound, match="no 7x7 circles grid found"):
+        detect_target(np.full((3000, 4000), 3, np.uint8),
+                      Target("circles", (7, 7), 15.0, diameter_mm=7.5))

@@ -54,6 +54,7 @@ SPECK_THRESHOLDS = (60, 100, 140, 180)  # grey levels, within the blob detectors
 # (`_saddles_for_corners`): every corner must be in view for OpenCV's finders, and a
 # highlight can wash out a few of them
 LEAST_SADDLES_PER_CORNER = 0.5
+SMALLEST_CHESSBOARD_CORNERS = 9  # 3 x 3, the least the sector-based finder looks for
 SADDLE_SIGMA_PX = 1.0  # the Gaussian scale of the saddle strength, full-resolution px
 # A saddle stands out when its strength is above this many grey levels (a black image's
 # is 0) and this many times the image's median strength: on white noise of any level
@@ -202,6 +203,8 @@ def _find(gray: np.ndarray, target: Target,
             blobs = len(detector.detect(gray))
             if blobs > most_blobs:
                 continue  # noise or clutter: the grid search over them would take minutes
+            if blobs < target.point_count:
+                continue  # the grid search looks among these blobs: fewer than its dots
             for flags in (grid, grid | cv2.CALIB_CB_CLUSTERING) if thorough else (grid,):
                 ok, centres = cv2.findCirclesGrid(gray, size, flags=flags, blobDetector=detector)
                 if ok:
@@ -255,14 +258,16 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
     import cv2
 
     size = target.pattern_size
+    missing = say("no {size} chessboard found", size=f"{size[0]}x{size[1]}")
     in_view = _quick_test(gray, size)
+    if in_view is None:
+        raise NotFound(missing)
     plain = offered = False
     if in_view:  # FAST_CHECK would pass: it falls back on this test when its own fails
         plain, corners = cv2.findChessboardCorners(gray, size, flags=0)
         offered = plain and _told_apart_turned_over(target)
         if offered:
             yield corners.reshape(-1, 2).astype(float)
-    missing = say("no {size} chessboard found", size=f"{size[0]}x{size[1]}")
     if thorough and not plain:
         seen, _, layout = cv2.findChessboardCornersSBWithMeta(
             gray, (3, 3), flags=cv2.CALIB_CB_NORMALIZE_IMAGE | cv2.CALIB_CB_LARGER)
@@ -293,17 +298,22 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
         raise NotFound(missing)
 
 
-def _quick_test(gray: np.ndarray, size: tuple[int, int]) -> bool:
+def _quick_test(gray: np.ndarray, size: tuple[int, int]) -> bool | None:
     """Whether OpenCV's quick test (checkChessboard, the test FAST_CHECK falls back on)
     sees a chessboard of `size` inner corners, on a copy of `gray` reduced by half first
-    and on `gray` itself only where it sees none there.
+    and on `gray` itself only where it sees none there; None where `gray` has too few
+    saddle points for a chessboard of any size (`_saddles_for_corners`, 3 x 3 corners):
+    then no finder can find one, and none need look.
 
     The test costs as much as the classic finder after it, and a quarter of that on the
     half copy (on the twin's 1224 x 1025 renders 9.5 ms against 2.4 ms). Where it passes
     on the half copy it passes on the full one too (every image measured: the 47
     chessboard photographs of ../shared/data, the 194 of the twin's rig-and-axes set and
     the no-board scenes of benchmarks/detection_speed.py); it fails there on small
-    squares (12 of those 194), which the test on `gray` then decides as before."""
+    squares (12 of those 194), which the test on `gray` then decides as before. The
+    saddle count (30 ms at 1224 x 1025) before that test and the sector-based finder's
+    look for a chessboard of any size (together 0.2 s there) decides noise, a black
+    image or a lens cap."""
     import cv2
 
     height, width = gray.shape
@@ -311,6 +321,8 @@ def _quick_test(gray: np.ndarray, size: tuple[int, int]) -> bool:
         half = cv2.resize(gray, (width // 2, height // 2), interpolation=cv2.INTER_AREA)
         if cv2.checkChessboard(half, size):
             return True
+    if not _saddles_for_corners(gray, SMALLEST_CHESSBOARD_CORNERS):
+        return None
     return bool(cv2.checkChessboard(gray, size))
 
 
