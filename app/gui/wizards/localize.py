@@ -185,11 +185,16 @@ class CapturePage(QtWidgets.QWizardPage):
         for (name, _), button in self.jog_buttons.items():
             button.setEnabled(not busy and name in self.axes)
 
-    def _run(self, make_job, done) -> None:
+    def _run(self, make_job, done, failed=None) -> None:
+        """Run the job off the UI thread: `done(result)` when it ends, `failed(sentence)`
+        (if given) as well as the page's own report when it fails or is stopped; both
+        connected before the job starts."""
         self._busy(True)
         self.worker = JobWorker(make_job)
         self.worker.signals.finished.connect(done)
         self.worker.signals.failed.connect(self._failed)
+        if failed is not None:
+            self.worker.signals.failed.connect(failed)
         self.pool.start(self.worker)
 
     def _look(self, goals) -> None:
@@ -222,8 +227,7 @@ class CapturePage(QtWidgets.QWizardPage):
             return camera.grab().image, readings()
 
         self.status.setText(self.tr("Turning…"))
-        self._run(job, self._show)
-        self.worker.signals.failed.connect(lambda _: self._read_back(stopped_at))
+        self._run(job, self._show, lambda _: self._read_back(stopped_at))
 
     def _read_back(self, readings: dict[str, float]) -> None:
         """The boxes at the axes' `readings` (deg; none when not read): a capture after a
