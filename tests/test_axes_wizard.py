@@ -200,6 +200,19 @@ def test_a_missing_intrinsics_says_so_and_starts_nothing(window, qtbot, twin_int
     assert source.note.text() == "" and source.validatePage()
 
 
+def test_beside_a_foreign_calibration_yaml_the_note_names_the_file_in_use(window):
+    """calibration.yaml is another program's: the results go to calibration-1.yaml beside
+    it, and the missing intrinsics are said of that file (the note named
+    calibration.yaml, which the application does not read)."""
+    (window.project / "calibration.yaml").write_text("%YAML:1.0\ncamera_matrix: []\n")
+    wizard = window.open_axes()
+    source = wizard.page(0)
+    source.turntable.setChecked(True)
+    assert source.note.text().startswith("calibration-1.yaml has no intrinsics for main, "
+                                         "aux1, aux2, aux3, aux4:")
+    wizard.reject()
+
+
 def test_the_procedure_through_five_emulated_basler_cameras(window, qtbot, twin_intrinsics):
     """The operator gives the five emulated Basler cameras (pylon's emulator, shown the
     twin) their roles in the hardware dialog, then takes seed 001's procedure in the

@@ -1422,6 +1422,10 @@
         <translation>方位轴</translation>
     </message>
     <message>
+        <source>{file} has no intrinsics of the main camera: calibrate them first (Camera intrinsics).</source>
+        <translation>{file} 中没有主相机的内参：请先标定（相机内参）。</translation>
+    </message>
+    <message>
         <source>The optical centre is {distance} from the pan axis, at azimuth {azimuth}. Move the camera by x {x_mm:+.3f}, y {y_mm:+.3f}, z {z_mm:+.3f} mm (its own axes) to put it on the axis.</source>
         <translation>光心距方位轴 {distance}，方位角 {azimuth}。将相机沿其自身坐标轴移动 x {x_mm:+.3f}、y {y_mm:+.3f}、z {z_mm:+.3f} mm，即可使光心位于轴上。</translation>
     </message>
@@ -1472,10 +1476,6 @@
     <message>
         <source>distance ± 1σ</source>
         <translation>距离 ± 1σ</translation>
-    </message>
-    <message>
-        <source>calibration.yaml has no intrinsics of the main camera: calibrate them first (Camera intrinsics).</source>
-        <translation>calibration.yaml 中没有主相机的内参：请先标定（相机内参）。</translation>
     </message>
     <message>
         <source>step {step}: {distance_mm:.3f} ± {std_mm:.3f} mm from the axis</source>
@@ -1905,6 +1905,14 @@ They will have to be taken again. Go on?</source>
         <translation>转台上的标定板（网格，间距 mm）</translation>
     </message>
     <message>
+        <source>{file} has no intrinsics for {cameras}: calibrate each of them first with the camera intrinsics wizard, or take the whole procedure, intrinsics frames included, on the simulated rig (the first choice).</source>
+        <translation>{file} 中没有 {cameras} 的内参：请先用相机内参向导逐一标定，或在仿真装置上完成包括内参帧在内的整个流程（第一个选项）。</translation>
+    </message>
+    <message>
+        <source>{file} has no intrinsics for {cameras}: calibrate each of them first with the camera intrinsics wizard.</source>
+        <translation>{file} 中没有 {cameras} 的内参：请先用相机内参向导逐一标定。</translation>
+    </message>
+    <message>
         <source>Take them on the rig&apos;s turntable (rig shots, register shots, sweeps)</source>
         <translation>在装置的转台上拍摄（相机组拍摄、配准拍摄、扫描）</translation>
     </message>
@@ -1927,14 +1935,6 @@ They will have to be taken again. Go on?</source>
     <message>
         <source>The turntable has no tilt axis: the axes procedure sweeps pan and tilt (Rig, Hardware…).</source>
         <translation>转台没有俯仰轴：转轴标定流程需要进行方位扫描和俯仰扫描（装置，硬件…）。</translation>
-    </message>
-    <message>
-        <source>calibration.yaml has no intrinsics for {cameras}: calibrate each of them first with the camera intrinsics wizard, or take the whole procedure, intrinsics frames included, on the simulated rig (the first choice).</source>
-        <translation>calibration.yaml 中没有 {cameras} 的内参：请先用相机内参向导逐一标定，或在仿真装置上完成包括内参帧在内的整个流程（第一个选项）。</translation>
-    </message>
-    <message>
-        <source>calibration.yaml has no intrinsics for {cameras}: calibrate each of them first with the camera intrinsics wizard.</source>
-        <translation>calibration.yaml 中没有 {cameras} 的内参：请先用相机内参向导逐一标定。</translation>
     </message>
     <message>
         <source>Hold a board before one of the rig&apos;s cameras, or take an image set with intrinsics frames (imageset.yaml).</source>

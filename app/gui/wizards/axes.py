@@ -134,20 +134,20 @@ class SourcePage(QtWidgets.QWizardPage):
             return self.tr("The turntable has no tilt axis: the axes procedure sweeps pan "
                            "and tilt (Rig, Hardware…).")
         try:
-            calibration = Project(self.project).calibration()
+            in_use = Project(self.project).calibration_file.in_use()
         except RotvisError as exc:
             return error_sentence(exc)
-        missing = [name for name in names if name not in calibration.cameras]
+        missing = [name for name in names if name not in in_use.calibration.cameras]
         if not missing:
             return None
+        file, cameras = in_use.path.name, ", ".join(missing)
         if self.devices.simulated:
-            return self.tr("calibration.yaml has no intrinsics for {cameras}: calibrate each "
-                           "of them first with the camera intrinsics wizard, or take the "
-                           "whole procedure, intrinsics frames included, on the simulated "
-                           "rig (the first choice).").format(cameras=", ".join(missing))
-        return self.tr("calibration.yaml has no intrinsics for {cameras}: calibrate each of "
-                       "them first with the camera intrinsics wizard.").format(
-            cameras=", ".join(missing))
+            return self.tr("{file} has no intrinsics for {cameras}: calibrate each of them "
+                           "first with the camera intrinsics wizard, or take the whole "
+                           "procedure, intrinsics frames included, on the simulated rig (the "
+                           "first choice).").format(file=file, cameras=cameras)
+        return self.tr("{file} has no intrinsics for {cameras}: calibrate each of them first "
+                       "with the camera intrinsics wizard.").format(file=file, cameras=cameras)
 
     def check_turntable(self) -> bool:
         """Say why the turntable cannot be used (when it is chosen); whether it can."""

@@ -573,13 +573,14 @@ class ResultPage(QtWidgets.QWizardPage):
         from core.project import Project
 
         try:
-            model = Project(self.project).calibration().cameras.get(CAMERA)
+            in_use = Project(self.project).calibration_file.in_use()
         except RotvisError as exc:
             self._failed(error_sentence(exc))
             return
+        model = in_use.calibration.cameras.get(CAMERA)
         if model is None:
-            self._failed(self.tr("calibration.yaml has no intrinsics of the main camera: "
-                                 "calibrate them first (Camera intrinsics)."))
+            self._failed(self.tr("{file} has no intrinsics of the main camera: calibrate them "
+                                 "first (Camera intrinsics).").format(file=in_use.path.name))
             return
         model = model.model
         devices, target = self.devices, self.wizard().page(0).target()
