@@ -199,6 +199,7 @@ def _acquire(args, progress) -> dict:
     cameras = SequenceCameras(sequence.cameras, turntable, table["axes"])
 
     def ask(shot) -> None:  # the operator at the terminal moves the board, then answers
+        progress.end_line()  # the bar's line ends before the question
         print(f"{place_request(shot, sequence)}; then press Enter.", file=sys.stderr)
         try:
             input()
