@@ -320,6 +320,40 @@ def test_the_localization_view_names_the_positions_the_main_camera_and_the_axes(
                for kind, line in lines.items())
 
 
+def _chart_curves(plot) -> dict:
+    """A chart's curves with a legend entry, by name: their points (x, z in mm)."""
+    return {item.name(): np.column_stack(item.getData()) for item in plot.plotItem.listDataItems()
+            if item.name()}
+
+
+def test_without_opengl_the_localization_chart_shows_the_axes_as_the_axes_wizard_does(
+        qapp, devices, tmp_path, monkeypatch):
+    """From above (no OpenGL): the positions, the main camera and the turntable's axes
+    that located them (the tilt axis a line, the pan axis a cross at its foot), where
+    the axes wizard's chart has them; the localization chart had no axes."""
+    from app.gui.wizards import axes, localize
+    from core.calibration.document import save_calibration
+
+    monkeypatch.setattr(localize, "opengl_available", lambda: False)
+    monkeypatch.setattr(axes, "opengl_available", lambda: False)
+    calibration = _twin_axes_calibration(devices.rig)
+    save_calibration(tmp_path / "calibration.yaml", calibration)
+    page = localize.PositionsPage(tmp_path)
+    page.positions = {"P01": None, "P02": None}
+    page._draw(np.array([[400.0, -50.0, 1500.0], [-700.0, 20.0, -900.0]]))
+    curves = _chart_curves(page.view)
+    assert set(curves) == {"positions", "main camera", "pan axis", "tilt axis"}
+    table = calibration.turntable.axes
+    assert np.allclose(curves["pan axis"], table.pan.axis.foot(np.zeros(3))[[0, 2]])
+    tilt = table.tilt.axis
+    assert np.allclose(curves["tilt axis"], [(tilt.point_mm - 600 * tilt.direction)[[0, 2]],
+                                             (tilt.point_mm + 600 * tilt.direction)[[0, 2]]])
+    wizard_page = axes.ResultsPage(tmp_path)
+    wizard_page._draw(calibration)
+    drawn = _chart_curves(wizard_page.view)
+    assert all(np.allclose(drawn[name], curves[name]) for name in ("pan axis", "tilt axis"))
+
+
 def test_the_axes_result_view_keeps_its_height_with_every_name_whole(window, qtbot, devices,
                                                                      tmp_path, monkeypatch):
     """The axes wizard's results as they first come, with the four cameras' images, a

@@ -388,6 +388,22 @@ def legend_in_corner(plot: pyqtgraph.PlotWidget, right: bool, top: bool) -> None
                       CHART_LEGEND_MARGIN_PX if top else -CHART_LEGEND_MARGIN_PX))
 
 
+def turntable_axes_from_above(plot: pyqtgraph.PlotWidget, pan: Axis, tilt: Axis | None,
+                              pan_name: str, tilt_name: str) -> None:
+    """The turntable's axes on a chart of the frame's x, z plane (mm, seen from above):
+    the tilt axis as a line TURNTABLE_AXIS_HALF_MM either side of its foot, the pan axis,
+    which stands up out of the view, as a cross at its foot nearest the frame's origin;
+    named in the chart's legend."""
+    if tilt is not None:
+        ends = np.array([tilt.point_mm - TURNTABLE_AXIS_HALF_MM * tilt.direction,
+                         tilt.point_mm + TURNTABLE_AXIS_HALF_MM * tilt.direction])
+        plot.plot(ends[:, 0], ends[:, 2], pen=pyqtgraph.mkPen("#27ae60", width=3),
+                  name=tilt_name)
+    foot = pan.foot(np.zeros(3))
+    plot.plot([foot[0]], [foot[2]], pen=None, symbol="+", symbolSize=18,
+              symbolPen=pyqtgraph.mkPen("#c0392b", width=3), name=pan_name)
+
+
 def name_points(plot: pyqtgraph.PlotWidget, names: list[str], x, y, colour: str) -> None:
     """Each point (x, y) of a chart named beside it, in `colour`."""
     for name, px, py in zip(names, x, y, strict=True):

@@ -1284,6 +1284,14 @@
         <translation>主相机</translation>
     </message>
     <message>
+        <source>pan axis</source>
+        <translation>方位轴</translation>
+    </message>
+    <message>
+        <source>tilt axis</source>
+        <translation>俯仰轴</translation>
+    </message>
+    <message>
         <source>No OpenGL on this display: the positions are shown from above (x, z) instead of in 3D.</source>
         <translation>此显示环境不支持 OpenGL：点位以俯视图 (x, z) 显示，而非三维视图。</translation>
     </message>

@@ -425,17 +425,11 @@ class ResultsPage(QtWidgets.QWizardPage):
             plot.plot(points[:, 0], points[:, 2], pen=None, symbol="s",
                       symbolBrush="#4a7bb7", name=self.tr("cameras"))
             plots.name_points(plot, list(poses), points[:, 0], points[:, 2], "#4a7bb7")
-            pan_axis, tilt_axis = lines["pan"], lines["tilt"]
-            ends = np.array([tilt_axis.point_mm - 600 * tilt_axis.direction,
-                             tilt_axis.point_mm + 600 * tilt_axis.direction])
-            plot.plot(ends[:, 0], ends[:, 2], pen=pyqtgraph.mkPen("#27ae60", width=3),
-                      name=self.tr("tilt axis"))
             for name, colour in (("pan", "#c0392b"), ("tilt", "#27ae60")):
                 plot.plot(circles[name][:, 0], circles[name][:, 2],
                           pen=pyqtgraph.mkPen(colour, width=1, style=QtCore.Qt.DashLine))
-            foot = pan_axis.foot(np.zeros(3))  # the pan axis stands up out of this view
-            plot.plot([foot[0]], [foot[2]], pen=None, symbol="+", symbolSize=18,
-                      symbolPen=pyqtgraph.mkPen("#c0392b", width=3), name=self.tr("pan axis"))
+            plots.turntable_axes_from_above(plot, lines["pan"], lines["tilt"],
+                                            self.tr("pan axis"), self.tr("tilt axis"))
             self.notice.setText(self.tr("No OpenGL on this display: the rig is shown from "
                                         "above (x, z) instead of in 3D."))
             self.view = plot

@@ -534,6 +534,12 @@ def _positions_view(names: list[str], xyz: np.ndarray, notice: QtWidgets.QLabel,
     plots.name_points(plot, names, xyz[:, 0], xyz[:, 2], "#c0392b")
     plot.plot([0], [0], pen=None, symbol="s", symbolBrush="#4a7bb7",
               name=translate("PositionsPage", "main camera"))
+    if turntable is not None and turntable.frame == "main":
+        tilt = turntable.axes.tilt
+        plots.turntable_axes_from_above(plot, turntable.axes.pan.axis,
+                                        None if tilt is None else tilt.axis,
+                                        translate("PositionsPage", "pan axis"),
+                                        translate("PositionsPage", "tilt axis"))
     notice.setText(translate(
         "PositionsPage", "No OpenGL on this display: the positions are shown from above "
         "(x, z) instead of in 3D."))
