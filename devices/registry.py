@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from core.acquisition.hardware import camera_simulated
 from core.errors import InputError
 from core.messages import say
 
@@ -155,7 +156,7 @@ class SequenceCameras:
             raise InputError(say("the hardware configuration has no camera {name!r} (it has "
                                  "{cameras})", name=name, cameras=", ".join(self.specs)))
         target = spec.get("target", target)
-        if spec.get("backend") == "twin" or spec.get("twin_feed"):
+        if camera_simulated(spec):
             if held_by_hand:
                 self._handheld.append(self._twin(name, spec, target, held_by_hand=True))
                 return self._handheld[-1]
@@ -169,8 +170,7 @@ class SequenceCameras:
     def places_itself(self, cameras) -> bool:
         """Whether every one of `cameras` shows the twin, whose static boards `place`
         moves (no one need move them by hand)."""
-        return all(self.specs[name].get("backend") == "twin" or self.specs[name].get(
-            "twin_feed") for name in cameras)
+        return all(camera_simulated(self.specs[name]) for name in cameras)
 
     def placer(self, ask: Callable):
         """The `core.acquisition.sequences.acquire` `place_target` of these cameras: a

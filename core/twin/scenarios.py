@@ -61,7 +61,6 @@ INTRINSICS_VIEWS = 15
 REFERENCE = "aux1"
 
 
-
 @dataclass(frozen=True)
 class SimulationOptions:
     """What the user may change: image quality, the main sweep, the main camera's size.
