@@ -55,18 +55,29 @@ class CameraModel:
         yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y + s3 * r2 + s4 * r2 * r2
         return np.column_stack([xd, yd])
 
-    def normalized(self, pixels: np.ndarray, iterations: int = 20) -> np.ndarray:
+    def normalized(self, pixels: np.ndarray, iterations: int = 20,
+                   start: np.ndarray | None = None) -> np.ndarray:
         """Ideal (undistorted) normalized coordinates (N, 2) of pixels (N, 2).
 
         OpenCV's undistortPoints stops after a few fixed-point steps, which leaves
         errors of 1e-3 px under strong distortion; this finishes with Newton steps
-        on the forward model until the reprojection error is below 1e-9 px.
+        on the forward model until the reprojection error is below 1e-9 px. `start`
+        (N, 2), where given, are guesses to begin from instead of undistortPoints's (a
+        guess already within 1e-9 px costs one evaluation of the model); undistortPoints
+        stands in for those that are not finite.
         """
         import cv2
 
         uv = np.asarray(pixels, float).reshape(-1, 2)
         k = self.camera_matrix
-        xy = cv2.undistortPoints(uv.reshape(-1, 1, 2), k, self.dist_coeffs).reshape(-1, 2)
+        if start is None:
+            xy = cv2.undistortPoints(uv.reshape(-1, 1, 2), k, self.dist_coeffs).reshape(-1, 2)
+        else:
+            xy = np.array(start, float).reshape(-1, 2)
+            lost = ~np.isfinite(xy).all(axis=1)
+            if lost.any():
+                xy[lost] = cv2.undistortPoints(uv[lost].reshape(-1, 1, 2), k,
+                                               self.dist_coeffs).reshape(-1, 2)
         target = np.column_stack([(uv[:, 0] - k[0, 2]) / k[0, 0],
                                   (uv[:, 1] - k[1, 2]) / k[1, 1]])
         h = 1e-7

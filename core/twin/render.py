@@ -59,11 +59,12 @@ class Renderer:
 
     `supersample` s gives s x s samples per pixel, at the centres of an s x s grid of
     sub-pixel cells. The ideal normalized ray of every sample is precomputed once
-    and kept in `rays`: 16 bytes per sample (725 MB for 5 megapixels at s = 3), a few
-    seconds per megapixel at s = 3. Rendering then shades blocks of sample rows small
-    enough for their temporaries to stay in cache, into one float32 image of the
-    samples (4 bytes per sample, a quarter of the rays), and takes about 0.2 s per
-    megapixel at s = 3 on one core.
+    and kept in `rays`: 16 bytes per sample (725 MB for 5 megapixels at s = 3), about
+    1 s per megapixel at s = 3 (`_ray_map`). Rendering then shades blocks of sample rows
+    small enough for their temporaries to stay in cache, into one float32 image of the
+    samples (4 bytes per sample, a quarter of the rays), and only the samples that can
+    see the board's paper (`_paper_rays`, `_near_paper`); it takes 0.1 to 0.2 s per
+    megapixel at s = 3 on one core, as the board fills less or more of the image.
     """
 
     camera: CameraModel
@@ -82,8 +83,10 @@ class Renderer:
             raise ValueError(f"image size {camera.image_size} is too small to render")
         self.camera = camera
         self.supersample = s
-        self.rays = _ray_map(camera.camera_matrix.tobytes(), camera.dist_coeffs.tobytes(),
-                             tuple(camera.image_size), s)
+        key = (camera.camera_matrix.tobytes(), camera.dist_coeffs.tobytes(),
+               tuple(camera.image_size), s)
+        self.rays = _ray_map(*key)
+        self._row_extents = _row_extents(*key)
         # Whole pixel rows per shading block, at least two sample rows (finite differences).
         self._block_rows = max(1, _SHADE_BLOCK // (width * s * s), -(-2 // s))
 
@@ -149,23 +152,30 @@ class Renderer:
             homography = pattern.from_board @ homography
             levels = (np.float32(background), np.float32(white - background),
                       np.float32(white - black))
-            samples = np.empty((height * s, width * s), np.float32)
+            samples = np.full((height * s, width * s), levels[0], np.float32)
+            paper = _paper_rays(pattern, R, t)
+            shaded = []  # (first row, end row, columns) of each block that sees the paper
             for y0 in range(0, height, self._block_rows):
-                y1 = min(height, y0 + self._block_rows)
-                samples[y0 * s:y1 * s] = self._shade(pattern, homography, front, y0 * s,
-                                                     y1 * s, levels, rough)
+                r0, r1 = y0 * s, min(height, y0 + self._block_rows) * s
+                if paper is not None and not _overlap(self._row_extents[r0:r1], paper):
+                    continue
+                columns = self._shade(pattern, homography, front, r0, r1, levels, rough,
+                                      samples[r0:r1])
+                if columns is not None:
+                    shaded.append((r0, r1, columns))
+            lens = _lens_blurs(effects, blur_sigma_px, s)
             if effects.glare_count:
                 places = glare_points(rng, effects.glare_count, target.object_points()) @ R.T + t
                 places = places[places[:, 2] > 0]
                 add_glare(samples, self.camera.project(places), effects.glare_px,
                           effects.glare_peak, s)
-            if effects.defocus_px > 0:
-                samples = cv2.filter2D(samples, -1, disc_kernel(effects.defocus_px * s))
-            if blur_sigma_px > 0:
-                samples = cv2.GaussianBlur(samples, (0, 0), blur_sigma_px * s)
-            if effects.motion_px > 0:
-                samples = cv2.filter2D(samples, -1, segment_kernel(effects.motion_px * s,
-                                                                   effects.motion_deg))
+                shaded = [(0, samples.shape[0], slice(0, samples.shape[1]))]
+            window = _blurred_window(shaded, sum(reach for reach, _ in lens), samples.shape)
+            if window is not None and lens:
+                part = samples[window]
+                for _, blur in lens:
+                    part = blur(part)
+                samples[window] = part
             image = cv2.resize(samples, (width, height), interpolation=cv2.INTER_AREA)
         if exposure != 1 or vignetting:
             image *= self._light(exposure, vignetting)
@@ -189,10 +199,11 @@ class Renderer:
         return np.float32(exposure) * (np.float32(1) - np.float32(vignetting) * r2)
 
     def _shade(self, pattern: _Pattern, homography: np.ndarray, front: bool, r0: int, r1: int,
-               levels: tuple[np.float32, np.float32, np.float32],
-               rough: RoughPrint | None) -> np.ndarray:
-        """Grey levels (float32) of the samples in sample rows r0..r1, the print's ink
-        displaced by `rough` where given."""
+               levels: tuple[np.float32, np.float32, np.float32], rough: RoughPrint | None,
+               out: np.ndarray) -> slice | None:
+        """Shade the samples of sample rows r0..r1 that see the paper into `out` (those
+        rows of the samples, holding the background), the print's ink displaced by
+        `rough` where given; returns the columns shaded (`_near_paper`), None if none."""
         # float32 from here on: 1e-4 px of ray precision is plenty to shade, and much faster.
         x = self.rays[0, r0:r1].astype(np.float32)
         y = self.rays[1, r0:r1].astype(np.float32)
@@ -209,6 +220,10 @@ class Renderer:
         if miss is not None:
             qx[miss] = _FAR
             qy[miss] = _FAR
+        near = _near_paper(qx, qy, pattern.paper)
+        if near is None:
+            return None
+        qx, qy = qx[:, near], qy[:, near]
         wx = _footprint(qx)
         wy = _footprint(qy)
         x0, x1, y0, y1 = pattern.paper
@@ -218,37 +233,175 @@ class Renderer:
         if front:
             if rough is not None:
                 qx, qy = rough.displaced(qx, qy)
-            shade = pattern.ink(qx, qy, wx, wy)
-            shade *= -ink_step
-            shade += paper_step
+            face = pattern.ink(qx, qy, wx, wy)
+            face *= -ink_step
+            face += paper_step
         else:
-            shade = np.full_like(paper, paper_step)
-        shade *= paper
-        shade += background
-        return shade
+            face = np.full_like(paper, paper_step)
+        face *= paper
+        face += background
+        out[:, near] = face
+        return near
+
+
+def _paper_rays(pattern: _Pattern, R: np.ndarray, t: np.ndarray
+                ) -> tuple[float, float, float, float] | None:
+    """The extent (x min, x max, y min, y max) of the ideal normalized rays that can see
+    the paper of a board in the pose (R, t): those that meet it, or pass within one
+    pattern unit of it (a sample's footprint, `_near_paper`). None when the paper so
+    grown is not wholly in front of the camera (then it bounds no rays)."""
+    x0, x1, y0, y1 = pattern.paper
+    corners = np.array([[x0 - 1, y0 - 1, 1], [x1 + 1, y0 - 1, 1], [x1 + 1, y1 + 1, 1],
+                        [x0 - 1, y1 + 1, 1]], float) @ np.linalg.inv(pattern.from_board).T
+    corners[:, 2] = 0.0  # board coordinates (mm) in the board's plane
+    points = corners @ R.T + t
+    if not (points[:, 2] > 0).all():
+        return None
+    x, y = points[:, 0] / points[:, 2], points[:, 1] / points[:, 2]
+    return float(x.min()), float(x.max()), float(y.min()), float(y.max())
+
+
+def _overlap(row_extents: np.ndarray, rays: tuple[float, float, float, float]) -> bool:
+    """Whether the rays of sample rows of these extents (rows, 4: `_row_extents`) may
+    fall among `rays` (x min, x max, y min, y max)."""
+    x0, x1, y0, y1 = rays
+    return bool(row_extents[:, 1].max() >= x0 and row_extents[:, 0].min() <= x1
+                and row_extents[:, 3].max() >= y0 and row_extents[:, 2].min() <= y1)
+
+
+def _lens_blurs(effects: Effects, blur_sigma_px: float, s: int) -> list[tuple[int, object]]:
+    """The blurs of the samples, in their order (defocus, optics, motion): each its reach
+    (samples from a sample to the farthest that it takes light from) and its filter."""
+    blurs = []
+    if effects.defocus_px > 0:
+        disc = disc_kernel(effects.defocus_px * s)
+        blurs.append((disc.shape[0] // 2, lambda a: cv2.filter2D(a, -1, disc)))
+    if blur_sigma_px > 0:
+        sigma = blur_sigma_px * s
+        size = int(round(sigma * 8 + 1)) | 1  # OpenCV's kernel for a float image: 4 sigma
+        blurs.append((size // 2, lambda a: cv2.GaussianBlur(a, (0, 0), sigma)))
+    if effects.motion_px > 0:
+        segment = segment_kernel(effects.motion_px * s, effects.motion_deg)
+        blurs.append((max(segment.shape) // 2, lambda a: cv2.filter2D(a, -1, segment)))
+    return blurs
+
+
+def _blurred_window(shaded: list[tuple[int, int, slice]], reach: int, shape: tuple[int, int]
+                    ) -> tuple[slice, slice] | None:
+    """The samples that the lens's blurs can change: those within `reach` of the blocks
+    shaded (first row, end row, columns); None if none were. Beyond them every sample
+    and all it takes light from is background, which a blur leaves as it is (to a
+    rounding of the blur's weights: 1e-5 grey levels), so the blurs run on this window
+    alone."""
+    if not shaded:
+        return None
+    rows = max(0, shaded[0][0] - reach), min(shape[0], shaded[-1][1] + reach)
+    cols = (max(0, min(c.start for _, _, c in shaded) - reach),
+            min(shape[1], max(c.stop for _, _, c in shaded) + reach))
+    return slice(*rows), slice(*cols)
+
+
+def _near_paper(qx: np.ndarray, qy: np.ndarray, paper: tuple[float, float, float, float]
+                ) -> slice | None:
+    """The columns of a block of samples (pattern coordinates qx, qy) that can see the
+    paper, with two to spare on either side; None when none can.
+
+    A sample sees the paper only within half its footprint (at most one unit,
+    `_footprint`) of it, and its footprint is measured to the next column: outside these
+    columns every sample sees the background alone, as `_shade` would compute it (its
+    paper coverage is exactly 0), so shading them can be skipped. Most of an image does
+    not see the board."""
+    x0, x1, y0, y1 = paper
+    inside = qx > np.float32(x0 - 1)
+    inside &= qx < np.float32(x1 + 1)
+    inside &= qy > np.float32(y0 - 1)
+    inside &= qy < np.float32(y1 + 1)
+    columns = np.flatnonzero(inside.any(axis=0))
+    if columns.size == 0:
+        return None
+    return slice(max(0, columns[0] - 2), min(qx.shape[1], columns[-1] + 3))
 
 
 @lru_cache(maxsize=6)
 def _ray_map(matrix: bytes, distortion: bytes, size: tuple[int, int], s: int) -> np.ndarray:
     """`Renderer.rays` of the camera of these values (its float64 camera matrix and
     distortion coefficients as bytes, its (width, height) px) at `s` x `s` samples a
-    pixel, read-only. Cached in the process: the map costs seconds a camera (3 s at
-    1280 x 1024 px and s = 3), and every renderer of one camera (a simulated rig's
-    cameras, made again for each window, wizard or set) takes the same; six of them
-    hold up to 1.1 GB."""
+    pixel, read-only.
+
+    Each sample's ray is first interpolated from the exact rays of the pixel centres
+    around it (`_INTERPOLATION_STENCIL`: the map is smooth, so the guess is within about
+    1e-12 of the ray), then checked against the lens model and finished by
+    `CameraModel.normalized` to its 1e-9 px (one evaluation of the model where the
+    guess holds): a ninth of the samples is inverted, where inverting them all took 4 s
+    at 1280 x 1024 px and s = 3. Cached in the process: every renderer of one camera (a
+    simulated rig's cameras, made again for each window, wizard or set) takes the same;
+    six of them hold up to 1.1 GB."""
     camera = CameraModel(np.frombuffer(matrix).reshape(3, 3), np.frombuffer(distortion), size)
     width, height = size
+    margin = int(_INTERPOLATION_STENCIL.max())
+    centres = _exact_rays(camera, np.arange(-margin, width + margin, dtype=float),
+                          np.arange(-margin, height + margin, dtype=float))
+    offsets = [(b + 0.5) / s - 0.5 for b in range(s)]  # of the samples from their pixel's centre
+    along_u = np.empty((2, height + 2 * margin, width * s))
+    for b, offset in enumerate(offsets):
+        along_u[:, :, b::s] = _interpolated(centres, offset, width, axis=2)
+    rays = np.empty((2, height * s, width * s))
+    for a, offset in enumerate(offsets):
+        rays[:, a::s] = _interpolated(along_u, offset, height, axis=1)
     cols, rows = width * s, height * s
     u = (np.arange(cols) + 0.5) / s - 0.5
     v = (np.arange(rows) + 0.5) / s - 0.5
-    rays = np.empty((2, rows, cols))
     step = max(1, _RAY_BLOCK // cols)
     for r0 in range(0, rows, step):
         vs = v[r0 : r0 + step]
         pixels = np.column_stack([np.tile(u, vs.size), np.repeat(vs, cols)])
-        rays[:, r0 : r0 + vs.size] = camera.normalized(pixels).T.reshape(2, vs.size, cols)
+        guess = rays[:, r0 : r0 + vs.size].reshape(2, -1).T
+        rays[:, r0 : r0 + vs.size] = camera.normalized(pixels, start=guess).T.reshape(
+            2, vs.size, cols)
     rays.flags.writeable = False
     return rays
+
+
+@lru_cache(maxsize=6)
+def _row_extents(matrix: bytes, distortion: bytes, size: tuple[int, int], s: int) -> np.ndarray:
+    """The extent of each sample row's rays of `_ray_map` (rows, 4: x min, x max, y min,
+    y max), by which `Renderer.render` passes over the rows that cannot see the paper."""
+    rays = _ray_map(matrix, distortion, size, s)
+    return np.column_stack([rays[0].min(axis=1), rays[0].max(axis=1), rays[1].min(axis=1),
+                            rays[1].max(axis=1)])
+
+
+# Pixel centres, from a sample's own, whose rays interpolate the sample's: five, exact
+# for a map that is a polynomial of degree 4 over them.
+_INTERPOLATION_STENCIL = np.arange(-2, 3)
+
+
+def _exact_rays(camera: CameraModel, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The ideal normalized rays (2, v.size, u.size) of the pixels at columns u and rows v."""
+    rays = np.empty((2, v.size, u.size))
+    step = max(1, _RAY_BLOCK // u.size)
+    for r0 in range(0, v.size, step):
+        vs = v[r0 : r0 + step]
+        pixels = np.column_stack([np.tile(u, vs.size), np.repeat(vs, u.size)])
+        rays[:, r0 : r0 + vs.size] = camera.normalized(pixels).T.reshape(2, vs.size, u.size)
+    return rays
+
+
+def _interpolated(values: np.ndarray, offset: float, count: int, axis: int) -> np.ndarray:
+    """Lagrange interpolation along `axis` of values given at whole steps (with the
+    stencil's margin on either side) at `count` points `offset` steps (|offset| < 1/2)
+    from the steps 0..count-1."""
+    nodes = _INTERPOLATION_STENCIL.astype(float)
+    margin = int(nodes.max())
+    result = None
+    for k, node in enumerate(nodes):
+        others = np.delete(nodes, k)
+        weight = np.prod((offset - others) / (node - others))
+        index = [slice(None)] * values.ndim
+        index[axis] = slice(margin + int(node), margin + int(node) + count)
+        term = weight * values[tuple(index)]
+        result = term if result is None else np.add(result, term, out=result)
+    return result
 
 
 def _rays_to_board(R: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, bool] | None:

@@ -471,7 +471,7 @@ def adjusted_rig(rig: Rig, options: SimulationOptions) -> Rig:
     return rig
 
 
-RENDERER_SETUP_S, RENDER_S = 2.7, 0.22  # a camera's ray map, then each image (1.3 MP)
+RENDERER_SETUP_S, RENDER_S = 1.3, 0.16  # a camera's ray map, then each image (1.3 MP)
 CHUNK = 8  # shots a task: progress after each
 
 
