@@ -244,3 +244,28 @@ def test_back_of_board_and_missed_rays_see_no_pattern():
     image = renderer.render(target, floor, [-80.0, 10.0, 100.0], black=25, background=110)
     assert np.all(image[:59] == 110)  # above the horizon (row 59.5) and beyond the paper
     assert image[85:].min() == 25  # the print, up to the image's bottom
+
+
+@pytest.mark.parametrize("kind", ["chessboard", "acircles"])
+def test_samples_passed_over_are_those_that_cannot_see_the_paper(camera, renderer, kind,
+                                                                 monkeypatch):
+    """The rows and columns of samples that the renderer does not shade (they cannot see
+    the paper) are exactly those a shading of every sample leaves as background: the
+    same image, pixel for pixel, for boards in view, cut by the frame's edge, seen
+    edge-on and reaching behind the camera (unblurred: a blur runs on the window near
+    what was shaded, `render._blurred_window`)."""
+    from core.twin import render
+
+    target = (Target("chessboard", (11, 8), 15.0) if kind == "chessboard" else
+              Target.from_spec({"type": "acircles", "grid": [4, 11], "spacing_mm": 15.0,
+                                "diameter_mm": 9.0}, "test"))
+    poses = [(np.eye(3), [-60.0, -40.0, 700.0]),  # in view
+             (cv2.Rodrigues(np.array([0.4, -0.5, 0.2]))[0], [380.0, 150.0, 900.0]),  # cut
+             (cv2.Rodrigues(np.array([0.0, 1.52, 0.0]))[0], [0.0, -40.0, 600.0]),  # edge-on
+             (np.array([[1.0, 0, 0], [0, 0, 1.0], [0, -1.0, 0]]), [-80.0, 60.0, 50.0])]  # floor
+    found = [renderer.render(target, R, t) for R, t in poses]
+    assert any(np.any(image != 110) for image in found)
+    monkeypatch.setattr(render, "_paper_rays", lambda pattern, R, t: None)
+    monkeypatch.setattr(render, "_near_paper", lambda qx, qy, paper: slice(0, qx.shape[1]))
+    for (R, t), image in zip(poses, found, strict=True):
+        assert np.array_equal(renderer.render(target, R, t), image)
