@@ -23,3 +23,9 @@ os.environ.setdefault("OPENCV_IO_MAX_IMAGE_PIXELS", str(MOST_IMAGE_PIXELS))
 # parallelism is its process pool. Read when numpy is first imported: set here, before
 # any of rotvis's modules imports it.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+# One OpenCV thread, for the same reason: its parallel loops over rotvis's images spin
+# more than they share (the twin's 194 rig-and-axes images at 1224 x 1025, on 2 cores:
+# detection took 4.6 s of CPU and 2.9 s of wall time with OpenCV's two threads, 2.3 s
+# of both with one). Read when cv2 is first imported.
+os.environ.setdefault("OPENCV_FOR_THREADS_NUM", "1")

@@ -187,3 +187,19 @@ def test_a_script_without_a_main_guard_is_told_to_add_one(tmp_path):
                           text=True, timeout=120, env={**os.environ, "PYTHONPATH": str(ROOT)})
     assert done.returncode != 0
     assert 'keeps its own work under if __name__ == "__main__":' in done.stderr, done.stderr
+
+
+@pytest.mark.parametrize("asked, threads", [(None, 1), ("2", 2)])
+def test_opencv_and_blas_run_on_one_thread_unless_the_user_asks_otherwise(asked, threads):
+    """rotvis's processes (and the pool workers they start) run OpenCV and OpenBLAS on
+    one thread each, set by `core` before either loads: their threads spin more than they
+    share on rotvis's images and matrices; a user's own setting is kept."""
+    environment = {k: v for k, v in os.environ.items()
+                   if k not in ("OPENCV_FOR_THREADS_NUM", "OPENBLAS_NUM_THREADS")}
+    if asked:
+        environment["OPENCV_FOR_THREADS_NUM"] = asked
+    shown = subprocess.run(
+        [sys.executable, "-c", "import core, cv2, os; "
+         "print(cv2.getNumThreads(), os.environ['OPENBLAS_NUM_THREADS'])"],
+        cwd=ROOT, env=environment, capture_output=True, text=True, check=True).stdout.split()
+    assert shown == [str(threads), "1"]
