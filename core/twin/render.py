@@ -44,8 +44,12 @@ from core.twin.photographic import (
     segment_kernel,
 )
 
-# Samples per block when back-projecting rays in the constructor (bounds temporary memory).
+# Samples per block when back-projecting rays in the constructor, and per band of rows
+# when interpolating them from the pixel centres' (both bound temporary memory: the bands
+# add a third of the rays' size at most, where interpolating the whole map at once
+# doubled it; 2000 x 1500 px at s = 3, 432 MB of rays: 570 MB at the peak against 1033).
 _RAY_BLOCK = 1 << 16
+_RAY_BAND = 1 << 20
 # Samples per block when shading: small enough for the temporaries to stay in cache.
 _SHADE_BLOCK = 1 << 16
 # Rays closer than this to the board plane's horizon (n · d, with d = (x, y, 1)) miss it.
@@ -342,22 +346,23 @@ def _ray_map(matrix: bytes, distortion: bytes, size: tuple[int, int], s: int) ->
     centres = _exact_rays(camera, np.arange(-margin, width + margin, dtype=float),
                           np.arange(-margin, height + margin, dtype=float))
     offsets = [(b + 0.5) / s - 0.5 for b in range(s)]  # of the samples from their pixel's centre
-    along_u = np.empty((2, height + 2 * margin, width * s))
-    for b, offset in enumerate(offsets):
-        along_u[:, :, b::s] = _interpolated(centres, offset, width, axis=2)
-    rays = np.empty((2, height * s, width * s))
-    for a, offset in enumerate(offsets):
-        rays[:, a::s] = _interpolated(along_u, offset, height, axis=1)
-    cols, rows = width * s, height * s
+    cols = width * s
     u = (np.arange(cols) + 0.5) / s - 0.5
-    v = (np.arange(rows) + 0.5) / s - 0.5
-    step = max(1, _RAY_BLOCK // cols)
-    for r0 in range(0, rows, step):
-        vs = v[r0 : r0 + step]
-        pixels = np.column_stack([np.tile(u, vs.size), np.repeat(vs, cols)])
-        guess = rays[:, r0 : r0 + vs.size].reshape(2, -1).T
-        rays[:, r0 : r0 + vs.size] = camera.normalized(pixels, start=guess).T.reshape(
-            2, vs.size, cols)
+    rays = np.empty((2, height * s, cols))
+    band_rows = max(1, _RAY_BAND // (cols * s))  # pixel rows a band: bounds temporary memory
+    for p0 in range(0, height, band_rows):
+        p1 = min(height, p0 + band_rows)
+        centred = centres[:, p0 : p1 + 2 * margin]  # the band's pixel rows and the margin's
+        along_u = np.empty((2, centred.shape[1], cols))
+        for b, offset in enumerate(offsets):
+            along_u[:, :, b::s] = _interpolated(centred, offset, width, axis=2)
+        guess = np.empty((2, (p1 - p0) * s, cols))
+        for a, offset in enumerate(offsets):
+            guess[:, a::s] = _interpolated(along_u, offset, p1 - p0, axis=1)
+        v = (np.arange(p0 * s, p1 * s) + 0.5) / s - 0.5
+        pixels = np.column_stack([np.tile(u, v.size), np.repeat(v, cols)])
+        rays[:, p0 * s : p1 * s] = camera.normalized(
+            pixels, start=guess.reshape(2, -1).T).T.reshape(2, v.size, cols)
     rays.flags.writeable = False
     return rays
 
