@@ -24,10 +24,11 @@ from core.messages import say
 from core.workers import process_running
 
 
-def write_atomically(path: str | os.PathLike, data: str | bytes) -> None:
-    """Write `data` to `path` whole or not at all."""
+def write_atomically(path: str | os.PathLike, data: str | bytes, durable: bool = True) -> None:
+    """Write `data` to `path` whole or not at all; `durable`: on the disk before it takes
+    the name (`write_with`)."""
     write_with(path, lambda tmp: Path(tmp).write_bytes(data.encode() if isinstance(data, str)
-                                                       else data))
+                                                       else data), durable)
 
 
 def current_umask() -> int:
@@ -37,8 +38,12 @@ def current_umask() -> int:
     return mask
 
 
-def write_with(path: str | os.PathLike, writer: Callable[[str], object]) -> None:
-    """Call `writer(temporary_path)` and rename the result to `path` if it succeeds.
+def write_with(path: str | os.PathLike, writer: Callable[[str], object],
+               durable: bool = True) -> None:
+    """Call `writer(temporary_path)` and rename the result to `path` if it succeeds;
+    `durable`: synced to the disk first, so that a power cut leaves the old file or the
+    new one (not for what can be made again, such as the detection cache, whose entries
+    a checksum guards: a sync costs a detection a millisecond of CPU and the disk's wait).
 
     The temporary file keeps `path`'s extension, for writers (such as OpenCV's
     FileStorage) that choose the format by it.
@@ -59,8 +64,9 @@ def write_with(path: str | os.PathLike, writer: Callable[[str], object]) -> None
     os.close(fd)
     try:
         writer(tmp)
-        with open(tmp, "rb+") as f:
-            os.fsync(f.fileno())
+        if durable:
+            with open(tmp, "rb+") as f:
+                os.fsync(f.fileno())
         os.chmod(tmp, 0o666 & ~current_umask())  # as an ordinary new file, not mkstemp's 0600
         os.replace(tmp, path)
     except OSError as exc:

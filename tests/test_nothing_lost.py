@@ -163,6 +163,30 @@ def test_cache_entries_edited_so_that_they_still_parse_are_detected_again(small_
     assert "checksum" not in warnings and np.allclose(third, honest, rtol=1e-9)
 
 
+def test_a_calibration_file_is_synced_before_it_takes_its_name_a_cache_entry_is_not(
+        small_intrinsics, tmp_path, monkeypatch):
+    """A calibration file reaches the disk before it replaces the old one (a power cut
+    leaves one or the other); a detection cache entry does not wait for the disk: a
+    detection makes it again, and its checksum refuses a damaged one (the test above)."""
+    from core.calibration.document import load_calibration, save_calibration
+    from core.detection.images import detect_files
+    from core.formats.imageset import load_imageset
+    from core.jobs import run_job
+
+    synced = []
+    real_fsync = os.fsync
+    monkeypatch.setattr(os, "fsync", lambda fd: (synced.append(os.readlink(
+        f"/proc/self/fd/{fd}")), real_fsync(fd))[1])
+    imageset = load_imageset(small_intrinsics / "imageset.yaml")
+    tasks = [(str(imageset.folder / f.image), imageset.targets[f.target], f.image)
+             for f in imageset.frames[:3]]
+    run_job(detect_files(tasks, workers=1, cache_folder=str(tmp_path / "cache")))
+    assert len(list((tmp_path / "cache").glob("*.json"))) == 3 and synced == []
+    save_calibration(tmp_path / "calibration.yaml",
+                     load_calibration(small_intrinsics / "truth.yaml"))
+    assert len(synced) == 1 and ".calibration.yaml." in synced[0]
+
+
 def key_tree(path: Path) -> set[str]:
     """Every key of a YAML file, by dotted path."""
 

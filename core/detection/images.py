@@ -241,7 +241,7 @@ class DetectionCache:
         doc["checksum"] = self._checksum(json.loads(json.dumps(doc)), digest, target, deep)
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
-            write_atomically(self._file(digest, target, deep), json.dumps(doc))
+            write_atomically(self._file(digest, target, deep), json.dumps(doc), durable=False)
         except OSError:
             pass  # a cache that cannot be written only costs time
 
