@@ -293,10 +293,10 @@ def _lens_blurs(effects: Effects, blur_sigma_px: float, s: int) -> list[tuple[in
 def _blurred_window(shaded: list[tuple[int, int, slice]], reach: int, shape: tuple[int, int]
                     ) -> tuple[slice, slice] | None:
     """The samples that the lens's blurs can change: those within `reach` of the blocks
-    shaded (first row, end row, columns); None if none were. Beyond them every sample
-    and all it takes light from is background, which a blur leaves as it is (to a
-    rounding of the blur's weights: 1e-5 grey levels), so the blurs run on this window
-    alone."""
+    shaded (first row, end row, columns; in the order of their rows); None if none were.
+    Beyond them every sample and all it takes light from is background, which a blur
+    leaves as it is (to a rounding of the blur's weights: 1e-5 grey levels), so the
+    blurs run on this window alone."""
     if not shaded:
         return None
     rows = max(0, shaded[0][0] - reach), min(shape[0], shaded[-1][1] + reach)
@@ -336,8 +336,9 @@ def _ray_map(matrix: bytes, distortion: bytes, size: tuple[int, int], s: int) ->
     around it (`_INTERPOLATION_STENCIL`: the map is smooth, so the guess is within about
     1e-12 of the ray), then checked against the lens model and finished by
     `CameraModel.normalized` to its 1e-9 px (one evaluation of the model where the
-    guess holds): a ninth of the samples is inverted, where inverting them all took 4 s
-    at 1280 x 1024 px and s = 3. Cached in the process: every renderer of one camera (a
+    guess holds): only the pixel centres (a ninth of the samples at s = 3) are inverted
+    from OpenCV's first guess, where inverting every sample so took 4 s at 1280 x 1024
+    px and s = 3 (now 1.4 s). Cached in the process: every renderer of one camera (a
     simulated rig's cameras, made again for each window, wizard or set) takes the same;
     six of them hold up to 1.1 GB."""
     camera = CameraModel(np.frombuffer(matrix).reshape(3, 3), np.frombuffer(distortion), size)
