@@ -250,6 +250,31 @@ def test_batch_rig_and_axes_on_the_twin(tmp_path, capsys, rendered, shared_detec
     assert {e["shot"] for e in table["angle_errors"]} == shots  # the curve: every shot
     assert len(table["frame_rms_px"]) == table["frames_used"]
     assert 0 < table["pan"]["rms_mm"] < 0.05 and 0 < table["seed_001"]["tilt"]["rms_mm"] < 0.05
+    # "off its circles" is of the axes written: the sweep's board points (PnP with the
+    # written intrinsics and rig) about the written axis, not about the axes step's own
+    import os
+
+    from core.detection.images import detect_files
+    from core.formats.imageset import load_imageset
+    from core.geometry.kinematics import Pose
+    from core.jobs import run_job
+    from core.procedures.axes import AxisView, sweep_rms_mm
+
+    calibration, imageset = load_calibration(out), load_imageset(folder / "imageset.yaml")
+    for name in ("pan", "tilt"):
+        frames = [f for f in imageset.frames
+                  if f.role == f"axis-{name}" and f.image in table["frame_rms_px"]]
+        found = run_job(detect_files([(str(imageset.folder / f.image), imageset.targets[f.target],
+                                       f.image) for f in frames], workers=1,
+                                     cache_folder=os.environ["ROTVIS_CACHE_DIR"]))
+        views = [AxisView(f.camera, f.image, f.shot, f.pan_deg, f.tilt_deg, d.ids, d.points_px)
+                 for f, d in zip(frames, found, strict=True)]
+        models = {f.camera: calibration.cameras[f.camera].model for f in frames}
+        poses = {c: calibration.rig.cameras[c].pose if c in calibration.rig.cameras
+                 else Pose.identity() for c in models}
+        axis = getattr(calibration.turntable.in_reference, name).axis
+        assert table["in_reference"][name]["rms_mm"] == pytest.approx(
+            sweep_rms_mm(views, models, poses, board.target, axis), rel=1e-3)
     printed = capsys.readouterr().out
     assert "turntable axes (joint adjustment" in printed
     # the turntable's angle error: one figure, the same in the command line and the report

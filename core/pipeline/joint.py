@@ -28,6 +28,7 @@ from core.calibration.rig import Registration, RigSection
 from core.calibration.section import Section
 from core.calibration.turntable import AngleError, AxesInFrame, AxisEstimate, TurntableSection
 from core.errors import DegenerateGeometry, InputError
+from core.geometry.kinematics import Pose
 from core.jobs import Job, Progress
 from core.messages import say
 from core.pipeline.context import StepContext
@@ -75,8 +76,8 @@ def adjust_jointly(context: StepContext, results: dict[str, StepResult],
     renamed = {s.provenance.id: new_id() for s in steps_sections}
     sections = []
     for section in steps_sections:
-        sections.append(_rewritten(section, figures, solution, left_out, corrected, first,
-                                   _restamped(section, renamed)))
+        sections.append(_rewritten(section, figures, solution, used, left_out, corrected,
+                                   first, _restamped(section, renamed)))
         yield Progress(STAGE, 0, 1)
     yield Progress(STAGE, 1, 1)
     return StepResult(sections, warnings, used=[p for p in used if p[0].image not in left_out])
@@ -186,7 +187,7 @@ def _outlying_frames(assembled, solution) -> dict[str, tuple[str, float]]:
 
 # --- the sections, written again -------------------------------------------------------------
 
-def _rewritten(section: Section, figures, solution, left_out, corrected, first, stamp
+def _rewritten(section: Section, figures, solution, used, left_out, corrected, first, stamp
                ) -> Section:
     if isinstance(section, CameraIntrinsics):
         return _camera(section, figures, solution, stamp)
@@ -196,7 +197,7 @@ def _rewritten(section: Section, figures, solution, left_out, corrected, first, 
         return replace(section, main=_placed(figures, solution, "pose main", "register"),
                        **stamp)
     if isinstance(section, TurntableSection):
-        return _turntable(section, figures, solution, left_out, stamp)
+        return _turntable(section, figures, solution, used, left_out, stamp)
     if isinstance(section, OffsetSection):
         return _offset(section, figures, solution, stamp)
     if isinstance(section, LocalizationSection):
@@ -261,19 +262,41 @@ def _rig(section: RigSection, figures, solution, stamp) -> RigSection:
     return replace(section, cameras={**section.cameras, **cameras}, rms_px=rms, **stamp)
 
 
-def _axis_estimate(figures, key: str, in_main: bool, before: AxisEstimate | None
+def _axis_estimate(figures, key: str, in_main: bool, circles_rms_mm: float | None
                    ) -> AxisEstimate:
     axis, direction_std_deg, point_std_mm = figures.axis_and_std(key, in_main=in_main)
-    return AxisEstimate(axis, direction_std_deg, point_std_mm,
-                        before.circles_rms_mm if before is not None else None)
+    return AxisEstimate(axis, direction_std_deg, point_std_mm, circles_rms_mm)
 
 
-def _axes_in(figures, frame: str, before: AxesInFrame | None, in_main: bool) -> AxesInFrame:
+def _circles_rms_mm(figures, used, left_out, key: str) -> float | None:
+    """How far the board points of axis `key`'s sweep (PnP in each of its frames the
+    adjustment kept, with the adjusted intrinsics and camera poses) lie from circles about
+    the adjusted axis (mm; `core.procedures.axes.sweep_rms_mm`, as the axes step measures
+    it about its own fit); None where the adjustment has no such frames."""
+    from core.procedures.adjustment.assembly import PAN, intrinsics_key, pose_key
+    from core.procedures.axes import AxisView, sweep_rms_mm
+
+    role = "axis-pan" if key == PAN else "axis-tilt"
+    swept = [(f, d) for f, d in used if f.role == role and f.image not in left_out]
+    if not swept or key not in figures.state:
+        return None
+    state = figures.state
+    models = {f.camera: state[intrinsics_key(f.camera)].model for f, _ in swept}
+    poses = {name: state[pose_key(name)] if pose_key(name) in state else Pose.identity()
+             for name in models}  # in the world; its own camera at the identity
+    views = [AxisView(f.camera, f.image, f.shot, f.pan_deg, f.tilt_deg, d.ids, d.points_px)
+             for f, d in swept]
+    target = figures.assembled.imageset.targets[swept[0][0].target]
+    return sweep_rms_mm(views, models, poses, target, state[key].normalized())
+
+
+def _axes_in(figures, frame: str, before: AxesInFrame | None, in_main: bool,
+             circles_rms_mm: dict[str, float | None]) -> AxesInFrame:
     from core.procedures.adjustment.assembly import PAN, TILT, TURNTABLE_BOARD
 
     tilt = None
     if TILT in figures.state:
-        tilt = _axis_estimate(figures, TILT, in_main, before.tilt if before else None)
+        tilt = _axis_estimate(figures, TILT, in_main, circles_rms_mm[TILT])
     centre = None
     if before is not None and before.board_centre_at_zero_mm is not None and \
             TURNTABLE_BOARD in figures.state:
@@ -283,8 +306,8 @@ def _axes_in(figures, frame: str, before: AxesInFrame | None, in_main: bool) -> 
             f.target for f in figures.assembled.frames.values() if f.role.startswith("axis"))]
         centre = board.apply(target.object_points().mean(axis=0))
         centre = into.apply(centre) if into is not None else centre
-    return AxesInFrame(frame, _axis_estimate(figures, PAN, in_main, before.pan if before
-                                             else None), tilt, centre)
+    return AxesInFrame(frame, _axis_estimate(figures, PAN, in_main, circles_rms_mm[PAN]),
+                       tilt, centre)
 
 
 def axes_covariance(figures) -> NamedCovariance:
@@ -318,17 +341,19 @@ def axes_covariance(figures) -> NamedCovariance:
     return NamedCovariance(tuple(names), covariance)
 
 
-def _turntable(section: TurntableSection, figures, solution, left_out, stamp
+def _turntable(section: TurntableSection, figures, solution, used, left_out, stamp
                ) -> TurntableSection:
-    from core.procedures.adjustment.assembly import TILT, shot_readings_key
+    from core.procedures.adjustment.assembly import PAN, TILT, shot_readings_key
 
+    circles = {key: _circles_rms_mm(figures, used, left_out, key) for key in (PAN, TILT)}
     in_reference = None
     if figures.assembled.world != "main":
-        in_reference = _axes_in(figures, figures.assembled.world, section.in_reference, False)
+        in_reference = _axes_in(figures, figures.assembled.world, section.in_reference, False,
+                                circles)
     in_main = None  # the axes in main, where the main camera is placed
     if figures.places_main:
         in_main = _axes_in(figures, "main", section.axes if section.axes.frame == "main"
-                           else None, True)
+                           else None, True, circles)
     skew = miss = (None, None)
     if TILT in figures.state:
         skew, miss = figures.skew_and_miss()
