@@ -36,6 +36,7 @@ from core.pipeline.summary import (
     vector,
 )
 from core.procedures.checkpoints import fit_job
+from core.procedures.noise import NOISE_ROUNDS
 from core.twin.truth import Truth
 
 ROLES = ("axis-pan", "axis-tilt")
@@ -91,7 +92,9 @@ def run(context: StepContext, inputs: StepInputs) -> Job[StepResult]:
     joint = yield from share(fit_job("fitting the axes", joint_axes, ordered, models, poses, target,
                                      paper, {n: placed[n].covariance for n in others
                                             if placed[n].covariance is not None},
-                                     {name: c.spread() for name, c in cameras.items()}), *FITTING)
+                                     {name: c.spread() for name, c in cameras.items()},
+                                     noise_rounds=NOISE_ROUNDS if options.sequential else 1),
+                             *FITTING)  # without --sequential the joint adjustment follows
     left_out = joint.disagreeing_views
     result.warnings.extend(f"{image}: disagrees with the other frames ({rms:.3f} px RMS "
                            f"against {np.median(joint.view_rms):.3f} px for most); left out"

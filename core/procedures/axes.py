@@ -335,7 +335,8 @@ def joint_axes(views: list[AxisView], models: dict[str, CameraModel], rig: dict[
                target: Target, start: AxesEstimate,
                rig_covariance: dict[str, np.ndarray] | None = None,
                spreads: dict[str, list[CameraModel]] | None = None,
-               checkpoint: Checkpoint | None = None) -> AxesEstimate:
+               checkpoint: Checkpoint | None = None,
+               noise_rounds: int = NOISE_ROUNDS) -> AxesEstimate:
     """Both axes fitted to every corner of every frame, from `start` (the paper's result).
 
     `rig_covariance` (camera: 6 x 6, as `CameraPose.covariance`) lets those cameras'
@@ -344,12 +345,16 @@ def joint_axes(views: list[AxisView], models: dict[str, CameraModel], rig: dict[
     disagree with the rest (RMS over `DISAGREEING_VIEW_FACTOR` times the median) are
     left out one at a time, the worst first, and the fit repeated (at most a tenth of the
     views); they are listed in `disagreeing_views`. `checkpoint` is passed before every
-    evaluation (`core.procedures.checkpoints`)."""
+    evaluation (`core.procedures.checkpoints`). The corner and reading noises that weigh
+    the fit are estimated over up to `noise_rounds` fits, each weighed with the noises
+    of the one before; one round weighs it with the first guesses, enough to start the
+    joint adjustment, which estimates them again and whose figures replace these (on the
+    twin's 194 rig-and-axes frames it saves three fits, 1.82 to 0.88 CPU s)."""
     disagreeing: dict[str, float] = {}
     while True:
         kept = [v for v in views if v.image not in disagreeing]
         fit = _fit_joint(kept, models, rig, target, start, rig_covariance or {}, spreads or {},
-                         checkpoint)
+                         checkpoint, noise_rounds)
         worst = int(np.argmax(fit.view_rms))
         limit = DISAGREEING_VIEW_FACTOR * float(np.median(fit.view_rms))
         if fit.view_rms[worst] <= limit or len(disagreeing) >= MAX_LEFT_OUT * len(views):
@@ -358,7 +363,7 @@ def joint_axes(views: list[AxisView], models: dict[str, CameraModel], rig: dict[
 
 
 def _fit_joint(views, models, rig, target, start, rig_covariance, spreads,
-               checkpoint: Checkpoint | None) -> AxesEstimate:
+               checkpoint: Checkpoint | None, noise_rounds: int) -> AxesEstimate:
     from scipy.optimize import least_squares
 
     shots = sorted({v.shot for v in views})
@@ -376,7 +381,7 @@ def _fit_joint(views, models, rig, target, start, rig_covariance, spreads,
     model = _AxesModel(views, models, rig, whiteners, target, start, shots, FIRST_NOISE_PX,
                        reading.value)
     p = np.zeros(model.readings_at + 2 * len(shots))
-    for _ in range(NOISE_ROUNDS):
+    for _ in range(noise_rounds):
         fit = least_squares(checked(model.residuals, checkpoint), p,
                             jac=checked(model.jacobian, checkpoint), method="trf",
                             x_scale="jac", tr_options=SPARSE_STEP_TOLERANCES)
