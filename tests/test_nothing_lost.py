@@ -175,8 +175,8 @@ def test_a_calibration_file_is_synced_before_it_takes_its_name_a_cache_entry_is_
 
     synced = []
     real_fsync = os.fsync
-    monkeypatch.setattr(os, "fsync", lambda fd: (synced.append(os.readlink(
-        f"/proc/self/fd/{fd}")), real_fsync(fd))[1])
+    monkeypatch.setattr(os, "fsync", lambda fd: (synced.append(os.fstat(fd).st_ino),
+                                                 real_fsync(fd))[1])  # the file, renamed or not
     imageset = load_imageset(small_intrinsics / "imageset.yaml")
     tasks = [(str(imageset.folder / f.image), imageset.targets[f.target], f.image)
              for f in imageset.frames[:3]]
@@ -184,7 +184,7 @@ def test_a_calibration_file_is_synced_before_it_takes_its_name_a_cache_entry_is_
     assert len(list((tmp_path / "cache").glob("*.json"))) == 3 and synced == []
     save_calibration(tmp_path / "calibration.yaml",
                      load_calibration(small_intrinsics / "truth.yaml"))
-    assert len(synced) == 1 and ".calibration.yaml." in synced[0]
+    assert synced == [(tmp_path / "calibration.yaml").stat().st_ino]
 
 
 def key_tree(path: Path) -> set[str]:
