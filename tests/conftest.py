@@ -20,6 +20,31 @@ os.environ.setdefault("PYLON_CAMEMU", "5")
 # modules import numpy before core
 import core  # noqa: E402, F401
 
+RAY_MAPS = pytest.StashKey[str]()
+
+
+def pytest_configure(config):
+    """The twin's ray maps kept for the whole run ($ROTVIS_RAY_CACHE_DIR,
+    core.twin.render), in a folder of its own made by the process that starts the test
+    workers (they and every process a test starts inherit it): a camera's rays are
+    traced once, not once in every pool worker that renders it (70 times in a run,
+    98 CPU s). A value of the caller's is kept, and its folder too."""
+    import tempfile
+
+    from core.twin.render import RAY_CACHE_ENV
+
+    if not hasattr(config, "workerinput") and RAY_CACHE_ENV not in os.environ:
+        config.stash[RAY_MAPS] = os.environ[RAY_CACHE_ENV] = tempfile.mkdtemp(
+            prefix="rotvis-ray-maps-")
+
+
+def pytest_unconfigure(config):
+    """The run's ray maps (gigabytes) are removed when it ends."""
+    import shutil
+
+    if RAY_MAPS in config.stash:
+        shutil.rmtree(config.stash[RAY_MAPS], ignore_errors=True)
+
 
 @pytest.fixture(autouse=True)
 def private_cache(tmp_path, monkeypatch):

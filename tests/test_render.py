@@ -269,3 +269,40 @@ def test_samples_passed_over_are_those_that_cannot_see_the_paper(camera, rendere
     monkeypatch.setattr(render, "_near_paper", lambda qx, qy, paper: slice(0, qx.shape[1]))
     for (R, t), image in zip(poses, found, strict=True):
         assert np.array_equal(renderer.render(target, R, t), image)
+
+
+def test_a_ray_map_kept_on_disk_is_the_traced_one_and_a_damaged_one_is_traced_again(
+        tmp_path, monkeypatch):
+    """Where $ROTVIS_RAY_CACHE_DIR is set, a camera's rays are traced once, kept there and
+    memory-mapped by every later process, the same to the last bit; a file that does not
+    load, or of another size, is traced again and replaced; another camera has its own."""
+    import core.twin.render as render
+
+    camera = CameraModel([[300.0, 0, 80.2], [0, 301.0, 59.7], [0, 0, 1]],
+                         [-0.1, 0.05, 1e-3, 0.0, 0.0], (160, 120))
+    key = (camera.camera_matrix.tobytes(), camera.dist_coeffs.tobytes(), (160, 120), 2)
+    traced = render._traced_rays(*key)
+    monkeypatch.setenv(render.RAY_CACHE_ENV, str(tmp_path / "rays"))
+
+    def in_a_new_process():
+        render._ray_map.cache_clear()  # as a process that has not traced it
+        render._row_extents.cache_clear()
+        return Renderer(camera, supersample=2).rays
+
+    first = in_a_new_process()
+    [kept] = (tmp_path / "rays").glob("rays-*.npy")
+    assert np.array_equal(first, traced)
+    later = in_a_new_process()
+    assert isinstance(later, np.memmap) and np.array_equal(later, traced)
+    assert not later.flags.writeable
+
+    kept.write_bytes(kept.read_bytes()[:1000])  # cut short
+    assert np.array_equal(in_a_new_process(), traced)
+    assert np.array_equal(np.load(kept), traced)  # replaced whole
+    np.save(kept, traced[:, :10])  # a map of another size under its name
+    assert np.array_equal(in_a_new_process(), traced)
+
+    other = CameraModel(camera.camera_matrix * [[1.01], [1.0], [1.0]], camera.dist_coeffs,
+                        (160, 120))
+    Renderer(other, supersample=2)
+    assert len(list((tmp_path / "rays").glob("rays-*.npy"))) == 2

@@ -26,12 +26,17 @@ at the centre of the top-left pixel (OpenCV), so pixel (u, v) covers
 
 from __future__ import annotations
 
+import hashlib
+import os
 from functools import lru_cache
+from pathlib import Path
 from typing import Protocol
 
 import cv2
 import numpy as np
 
+import core.geometry.camera
+from core.files import write_with
 from core.geometry.camera import CameraModel
 from core.geometry.targets import Target
 from core.twin.photographic import (
@@ -50,6 +55,9 @@ from core.twin.photographic import (
 # doubled it; 2000 x 1500 px at s = 3, 432 MB of rays: 570 MB at the peak against 1033).
 _RAY_BLOCK = 1 << 16
 _RAY_BAND = 1 << 20
+# Where ray maps are kept between processes, when set (`_ray_map`): a test run's or a
+# benchmark's renders in many pool workers then trace each camera's rays once.
+RAY_CACHE_ENV = "ROTVIS_RAY_CACHE_DIR"
 # Samples per block when shading: small enough for the temporaries to stay in cache.
 _SHADE_BLOCK = 1 << 16
 # Rays closer than this to the board plane's horizon (n · d, with d = (x, y, 1)) miss it.
@@ -330,7 +338,46 @@ def _near_paper(qx: np.ndarray, qy: np.ndarray, paper: tuple[float, float, float
 def _ray_map(matrix: bytes, distortion: bytes, size: tuple[int, int], s: int) -> np.ndarray:
     """`Renderer.rays` of the camera of these values (its float64 camera matrix and
     distortion coefficients as bytes, its (width, height) px) at `s` x `s` samples a
-    pixel, read-only.
+    pixel, read-only: traced (`_traced_rays`, seconds), or where $ROTVIS_RAY_CACHE_DIR
+    names a folder, taken from the map traced there before by any process, memory-mapped
+    (a file of another size, or one that does not load, is traced again and replaced).
+    Cached in the process too: every renderer of one camera (a simulated rig's cameras,
+    made again for each window, wizard or set) takes the same; six of them hold up to
+    1.1 GB."""
+    folder = os.environ.get(RAY_CACHE_ENV)
+    path = Path(folder) / f"rays-{_ray_map_key(matrix, distortion, size, s)}.npy" \
+        if folder else None
+    width, height = size
+    if path is not None and path.is_file():
+        try:
+            kept = np.load(path, mmap_mode="r")
+            if kept.shape == (2, height * s, width * s) and kept.dtype == np.float64:
+                return kept
+        except (OSError, ValueError, EOFError):
+            pass  # traced again, below
+    rays = _traced_rays(matrix, distortion, size, s)
+    if path is not None:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            write_with(path, lambda tmp: np.save(tmp, rays), durable=False)
+        except OSError:
+            pass  # a map that cannot be kept is traced again where needed
+    return rays
+
+
+def _ray_map_key(matrix: bytes, distortion: bytes, size: tuple[int, int], s: int) -> str:
+    """A digest of what a ray map is traced from: the camera's values and the code that
+    traces them (this module and the lens model's), so that a change to either never
+    takes a map traced before it."""
+    digest = hashlib.sha256(matrix + distortion + repr((tuple(size), s)).encode())
+    for module in (__file__, core.geometry.camera.__file__):
+        digest.update(Path(module).read_bytes())
+    return digest.hexdigest()[:32]
+
+
+def _traced_rays(matrix: bytes, distortion: bytes, size: tuple[int, int], s: int
+                 ) -> np.ndarray:
+    """The ray map of `_ray_map`, traced.
 
     Each sample's ray is first interpolated from the exact rays of the pixel centres
     around it (`_INTERPOLATION_STENCIL`: the map is smooth, so the guess is within about
@@ -338,9 +385,7 @@ def _ray_map(matrix: bytes, distortion: bytes, size: tuple[int, int], s: int) ->
     `CameraModel.normalized` to its 1e-9 px (one evaluation of the model where the
     guess holds): only the pixel centres (a ninth of the samples at s = 3) are inverted
     from OpenCV's first guess, where inverting every sample so took 4 s at 1280 x 1024
-    px and s = 3 (now 1.4 s). Cached in the process: every renderer of one camera (a
-    simulated rig's cameras, made again for each window, wizard or set) takes the same;
-    six of them hold up to 1.1 GB."""
+    px and s = 3 (now 1.4 s)."""
     camera = CameraModel(np.frombuffer(matrix).reshape(3, 3), np.frombuffer(distortion), size)
     width, height = size
     margin = int(_INTERPOLATION_STENCIL.max())
