@@ -16,9 +16,11 @@ detection in one process in CPU seconds too (wall time says little on a shared m
 Then the CPU time to decide that an image holds no board (`no_board`), at 1224 x 1025
 and 4000 x 3000 px, for each kind of target, one process: noise, black, a lens cap (flat
 dark with sensor noise), a cluttered photograph of ../shared/data with its board painted
-over, and a chessboard of another size; beside the time to find the target in an image
-that holds it (rendered by the twin). "!" marks a wrong answer, "> 30" a search stopped
-after 30 CPU seconds.
+over, a chessboard of another size, and the target turned nearly edge-on and turned to
+show its back (a camera of the rig at a turntable reading where it cannot see the
+board's face: most images of an axes sweep that find no board); beside the time to find
+the target in an image that holds it (rendered by the twin). "!" marks a wrong answer,
+"> 30" a search stopped after 30 CPU seconds.
 
 Run: `make benchmark` (or .venv/bin/python benchmarks/detection_speed.py; `--no-board`:
 that part alone).
@@ -143,8 +145,9 @@ CLUTTER_PHOTO = Path("/work/shared/data/udacity-carnd-camera-cal/calibration2.jp
 def no_board_scenes(width: int, height: int, target: Target, rng) -> dict[str, np.ndarray]:
     """Images of `width` x `height` px without `target`: noise, black, a lens cap (flat
     dark with sensor noise), a cluttered photograph with its board painted over (where
-    ../shared/data is here), a chessboard of another size; and, for comparison, one with
-    `target` in view (rendered by the twin)."""
+    ../shared/data is here), a chessboard of another size, `target` nearly edge-on and
+    from behind (`turned_away`); and, for comparison, one with `target` in view (rendered by
+    the twin)."""
     scenes = {"noise": rng.integers(0, 256, (height, width), dtype=np.uint8),
               "black": np.zeros((height, width), np.uint8),
               "lens cap": np.clip(rng.normal(6, 2, (height, width)), 0, 255).astype(np.uint8)}
@@ -165,7 +168,26 @@ def no_board_scenes(width: int, height: int, target: Target, rng) -> dict[str, n
         rotation, translation = board_views(camera, board, 1, rng)[0]
         scenes[name] = renderer.render(board, rotation, translation, blur_sigma_px=0.6,
                                        noise_std=1.5, rng=rng)
+    for name, degrees in (("edge-on", 89.5), ("from behind", 180.0)):
+        scenes[name] = renderer.render(target, *turned_away(camera, target, degrees),
+                                       blur_sigma_px=0.6, noise_std=1.5, rng=rng)
     return scenes
+
+
+def turned_away(camera: CameraModel, board: Target, degrees: float
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """A pose (board to camera, mm) of `board` centred on the optical axis, at the distance
+    where it would span half the image's width face-on, turned by `degrees` about its own
+    y axis from facing the camera: as a camera of a rig sees it at a turntable reading
+    where it cannot see the board's face (89.5 degrees: nearly edge-on; 180: its back,
+    blank paper)."""
+    points = board.object_points()
+    centre = points.mean(axis=0)
+    width_mm = np.ptp(points[:, 0]) + 2 * board.spacing_mm
+    distance = camera.camera_matrix[0, 0] * width_mm / (0.5 * camera.image_size[0])
+    a = np.radians(degrees)
+    rotation = np.array([[np.cos(a), 0, np.sin(a)], [0, 1, 0], [-np.sin(a), 0, np.cos(a)]])
+    return rotation, np.array([0.0, 0.0, distance]) - rotation @ centre
 
 
 MOST_CPU_S = 30  # a search still going after this is stopped and shown as "> 30"

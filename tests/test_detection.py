@@ -233,6 +233,43 @@ def test_a_board_of_another_size_is_named_at_once(tmp_path):
             detect_target(gray, Target("chessboard", declared, 20.0))
 
 
+def test_a_board_turned_away_is_looked_for_at_half_size(monkeypatch):
+    """The twin's board nearly edge-on and from behind, as an auxiliary camera sees it at
+    most readings of an axes sweep (1280 x 1024 px): not found, and the sector-based
+    finder's look for a chessboard of any size made on the copy at half size (on the
+    full image it took 0.26 s of the 0.3 s of each such image, 30 s of the detection of
+    an axes sequence); a board of another size in such an image is still named from it."""
+    from core.detection.points import NotFound, detect_target
+    from core.twin.rig import default_rig
+
+    camera = default_rig().cameras["aux1"].model
+    looked_at = []
+    look = cv2.findChessboardCornersSBWithMeta
+
+    def recorded(image, *args, **kwargs):
+        looked_at.append(image.shape)
+        return look(image, *args, **kwargs)
+
+    monkeypatch.setattr(cv2, "findChessboardCornersSBWithMeta", recorded)
+    rng = np.random.default_rng(5)
+    rotation, translation = board_views(camera, CHESSBOARD, 1, rng)[0]
+    centre = CHESSBOARD.object_points().mean(axis=0)
+    renderer = Renderer(camera, supersample=1)
+    for degrees in (87.0, 180.0):
+        a = np.radians(degrees)
+        turned = rotation @ np.array([[np.cos(a), 0, np.sin(a)], [0, 1, 0],
+                                      [-np.sin(a), 0, np.cos(a)]])
+        gray = renderer.render(CHESSBOARD, turned, translation + rotation @ centre
+                               - turned @ centre, blur_sigma_px=0.6, noise_std=1.5, rng=rng)
+        with pytest.raises(NotFound, match="no 11x8 chessboard found"):
+            detect_target(gray, CHESSBOARD)
+    gray = renderer.render(CHESSBOARD, rotation, translation, blur_sigma_px=0.6,
+                           noise_std=1.5, rng=rng)
+    with pytest.raises(NotFound, match="the one in view shows 11x8 inner corners"):
+        detect_target(gray, Target("chessboard", (9, 6), 20.0))
+    assert looked_at and set(looked_at) == {(512, 640)}
+
+
 def test_a_board_of_another_size_in_a_large_image_is_named_from_its_reduced_copy(
         tmp_path, searched):
     """A 9x6 declared where an 11x8 board is in a 2400 x 1800 image: its size said from

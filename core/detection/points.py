@@ -32,7 +32,7 @@ from core.detection.refinement import POOR_POINT_SCALE, refine_corners
 from core.geometry.targets import Target
 from core.messages import say
 
-DETECTOR_VERSION = 9  # bump when a change alters detections, to invalidate caches
+DETECTOR_VERSION = 10  # bump when a change alters detections, to invalidate caches
 DETECT_LONG_SIDE_PX = 1000  # the reduced copy's long side, roughly
 LIVE_LONG_SIDE_PX = 640  # the live view's reduced copy
 MIN_CHARUCO_CORNERS = 6
@@ -245,15 +245,19 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
     The classic finder with adaptive thresholds takes 7 s on a 1.2-megapixel image when
     a chessboard of another size is in view (its search over the squares explodes; a
     declared 9x6 board that was 11x8 took minutes for a set), so it runs only once the
-    chessboard in view (by the sector-based finder, a tenth of a second) has the
-    declared size or fewer corners: a part of the board, broken up by glare or code dots,
-    which the classic finder then often finds whole in a tenth of a second (11 of the 22
-    such frames of the 90 of a trinocular ECoCheck set); a chessboard of more corners
-    gives NotFound saying its size. On noise
-    or clutter without a board both classic searches explode too (42 s on a 1224 x 1025
-    noise image; their FAST_CHECK lets noise through): the adaptive one runs only where
-    OpenCV's quick test (which passes on every photograph of ../shared/data that rotvis
-    finds) or the sector-based finder sees a chessboard, and NotFound comes otherwise.
+    chessboard in view has the declared size or fewer corners: a part of the board,
+    broken up by glare or code dots, which the classic finder then often finds whole in
+    a tenth of a second (11 of the 22 such frames of the 90 of a trinocular ECoCheck
+    set). The sector-based finder's look for a chessboard of any size says so
+    (`_chessboard_in_view`, at half size first): at 1280 x 1024 px 70 ms, against 0.26 s
+    on the whole image, on the images of an axes sweep whose camera sees the board from
+    behind or nearly edge-on (79 of the 134 of a sequence, 30 s of its detection). A
+    chessboard of more corners gives NotFound saying
+    its size. On noise or clutter without a board both classic searches explode too
+    (42 s on a 1224 x 1025 noise image; their FAST_CHECK lets noise through): the
+    adaptive one runs only where OpenCV's quick test (which passes on every photograph
+    of ../shared/data that rotvis finds) or the sector-based finder sees a chessboard,
+    and NotFound comes otherwise.
     """
     import cv2
 
@@ -269,15 +273,15 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
         if offered:
             yield corners.reshape(-1, 2).astype(float)
     if thorough and not plain:
-        seen, _, layout = cv2.findChessboardCornersSBWithMeta(
-            gray, (3, 3), flags=cv2.CALIB_CB_NORMALIZE_IMAGE | cv2.CALIB_CB_LARGER)
-        if seen and sorted(layout.shape) != sorted(size):
-            a, b = sorted(layout.shape, reverse=size[0] >= size[1])
+        layout = _chessboard_in_view(gray, size)
+        seen = layout is not None
+        if seen and sorted(layout) != sorted(size):
+            a, b = sorted(layout, reverse=size[0] >= size[1])
             missing = say("no {size} chessboard found: the one in view shows {seen} "
                           "inner corners (check the target's grid, or whether the "
                           "board is whole in view)", size=f"{size[0]}x{size[1]}",
                           seen=f"{a}x{b}")
-            if any(np.greater(sorted(layout.shape), sorted(size))):
+            if _more_corners(layout, size):
                 raise OtherBoard(missing)  # the classic search would explode
         in_view = in_view or seen
     if not in_view:
@@ -312,18 +316,52 @@ def _quick_test(gray: np.ndarray, size: tuple[int, int]) -> bool | None:
     the no-board scenes of benchmarks/detection_speed.py); it fails there on small
     squares (12 of those 194), which the test on `gray` then decides as before. The
     saddle count (30 ms at 1224 x 1025) before that test and the sector-based finder's
-    look for a chessboard of any size (together 0.2 s there) decides noise, a black
+    look for a chessboard of any size (together 0.1 s there) decides noise, a black
     image or a lens cap."""
     import cv2
 
-    height, width = gray.shape
-    if min(height, width) >= 2:
-        half = cv2.resize(gray, (width // 2, height // 2), interpolation=cv2.INTER_AREA)
+    if min(gray.shape) >= 2:
+        half = _half_size(gray)
         if cv2.checkChessboard(half, size):
             return True
     if not _saddles_for_corners(gray, SMALLEST_CHESSBOARD_CORNERS):
         return None
     return bool(cv2.checkChessboard(gray, size))
+
+
+def _chessboard_in_view(gray: np.ndarray, size: tuple[int, int]) -> tuple[int, int] | None:
+    """The rows and columns of inner corners of a chessboard of any size in view, by the
+    sector-based finder's look for one (of 3 x 3 corners and more), None where it sees
+    none: on a copy at half size where `gray` is larger than DETECT_LONG_SIDE_PX, and
+    there on `gray` again where the copy shows one of fewer corners than `size` (a
+    sliver of a board seen nearly edge-on shows a 3 x 3 one at half size that the whole
+    image does not: the slower finders would then run on it for half a second)."""
+    import cv2
+
+    def look(image: np.ndarray) -> tuple[int, int] | None:
+        seen, _, layout = cv2.findChessboardCornersSBWithMeta(
+            image, (3, 3), flags=cv2.CALIB_CB_NORMALIZE_IMAGE | cv2.CALIB_CB_LARGER)
+        return layout.shape if seen else None
+
+    if max(gray.shape) > DETECT_LONG_SIDE_PX:
+        layout = look(_half_size(gray))
+        if layout is None or sorted(layout) == sorted(size) or _more_corners(layout, size):
+            return layout
+    return look(gray)
+
+
+def _more_corners(layout: tuple[int, int], size: tuple[int, int]) -> bool:
+    """Whether a chessboard of `layout` inner corners has more along either side than one
+    of `size`, however the two are turned."""
+    return any(np.greater(sorted(layout), sorted(size)))
+
+
+def _half_size(gray: np.ndarray) -> np.ndarray:
+    """`gray` (at least 2 x 2 px) reduced to half its width and height, by pixel area."""
+    import cv2
+
+    height, width = gray.shape
+    return cv2.resize(gray, (width // 2, height // 2), interpolation=cv2.INTER_AREA)
 
 
 def _dark_specks(gray: np.ndarray) -> int:
