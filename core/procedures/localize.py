@@ -106,9 +106,14 @@ class Position:
 
 def _fit_position(views: list[LocalizeView], camera: CameraModel, target: Target,
                   table: CalibratedTurntable, start: Pose,
-                  corrections: list[np.ndarray] | None = None):
+                  corrections: list[np.ndarray] | None = None,
+                  noise_px: float | None = None):
     """(target pose in main, covariance of its centroid (pixel and reading noise), RMS px,
-    pixel noise): the frames of one position fitted together."""
+    the pixel noise its pixels are weighed by): the frames of one position fitted
+    together. Without `noise_px` the noise is estimated, by a first fit weighing the
+    pixels at 0.1 px and a second at the noise the first one found; with it, the frames
+    are fitted once, weighed by it (the refits of `_held_covariance`: the same weights
+    as the fit they move from, in half the time)."""
     from scipy.optimize import least_squares
 
     objects = target.object_points()
@@ -130,18 +135,21 @@ def _fit_position(views: list[LocalizeView], camera: CameraModel, target: Target
         return np.concatenate([pixel_residuals(p) / noise_px, p[6:] / reading_noise])
 
     p = np.zeros(6 + 2 * len(views))
-    noise_px = 0.1
-    for _ in range(2):  # the second pass with the pixel noise the first one found
+    estimated = noise_px is None
+    noise_px = 0.1 if estimated else noise_px
+    for round_ in range(2 if estimated else 1):
         fit = least_squares(residuals, p, args=(noise_px,), method="lm", x_scale="jac")
         p = fit.x
         pixels = pixel_residuals(p)
-        try:
-            inverse = np.linalg.inv(fit.jac.T @ fit.jac)
-        except np.linalg.LinAlgError:
-            raise DegenerateGeometry("the frames do not determine the target's pose") from None
-        factor = noise_factor(float(pixels @ pixels) / noise_px**2, pixels.size,
-                              determined_share(inverse, fit.jac[:pixels.size]))
-        noise_px = max(noise_px * factor, 1e-6)
+        if round_ == 0 and estimated:  # the second pass at the pixel noise this one found
+            try:
+                inverse = np.linalg.inv(fit.jac.T @ fit.jac)
+            except np.linalg.LinAlgError:
+                raise DegenerateGeometry("the frames do not determine the target's pose"
+                                         ) from None
+            factor = noise_factor(float(pixels @ pixels) / noise_px**2, pixels.size,
+                                  determined_share(inverse, fit.jac[:pixels.size]))
+            noise_px = max(noise_px * factor, 1e-6)
     jac = fit.jac
     try:
         covariance = np.linalg.inv(jac.T @ jac)
@@ -166,7 +174,7 @@ def locate(name: str, views: list[LocalizeView], camera: CameraModel, target: Ta
     first = views[0]
     seen = board_pose(camera, target, first.ids, first.points_px)
     start = seen.then(table.motion(first.pan_deg, first.tilt_deg))
-    pose, covariance, rms, _ = _fit_position(views, camera, target, table, start)
+    pose, covariance, rms, noise_px = _fit_position(views, camera, target, table, start)
     bias_px = shift_mm = 0.0
     centre = target.object_points().mean(axis=0)
     if target.kind in ("circles", "acircles"):
@@ -177,27 +185,28 @@ def locate(name: str, views: list[LocalizeView], camera: CameraModel, target: Ta
             corrections.append(ellipse_centre_bias_px(
                 camera.camera_matrix, in_camera.R, in_camera.t,
                 target.object_points()[v.ids, :2], target.dot_diameter_mm / 2))
-        pose, covariance, rms, _ = _fit_position(views, camera, target, table, pose,
-                                                 corrections)
+        pose, covariance, rms, noise_px = _fit_position(views, camera, target, table, pose,
+                                                        corrections)
         bias_px = float(max(np.abs(c).max() for c in corrections))
         shift_mm = float(np.linalg.norm(pose.apply(centre) - uncorrected))
     xyz = pose.apply(centre)
     variants = [(camera, table.shifted(k, std)) for k, std in
                 enumerate(table.parameter_std()) if std > 0]
     variants += [(moved, table) for moved in camera_spread]
-    covariance = covariance + _held_covariance(views, target, pose, xyz, variants)
+    covariance = covariance + _held_covariance(views, target, pose, xyz, variants, noise_px)
     return Position(name, xyz, covariance, len(views), rms, pose, bias_px, shift_mm,
                     [v.image for v in views])
 
 
-def _held_covariance(views, target, pose, xyz, variants) -> np.ndarray:
+def _held_covariance(views, target, pose, xyz, variants, noise_px: float) -> np.ndarray:
     """The position's covariance from unknowns the fit holds at their estimates (the axes,
     the camera's intrinsics): each variant (camera, turntable) is the calibration moved
     by one sigma in one of them, independent of the others; the frames are refitted with
-    it (without the bias correction's small change)."""
+    it, weighed by the fit's pixel noise `noise_px` (without the bias correction's small
+    change)."""
     out = np.zeros((3, 3))
     for camera, table in variants:
-        moved, *_ = _fit_position(views, camera, target, table, pose)
+        moved, *_ = _fit_position(views, camera, target, table, pose, noise_px=noise_px)
         change = moved.apply(target.object_points().mean(axis=0)) - xyz
         out += np.outer(change, change)
     return out
