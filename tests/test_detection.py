@@ -510,3 +510,29 @@ def test_a_circle_grid_is_not_searched_among_fewer_blobs_than_its_dots(monkeypat
     with pytest.raises(NotFound, match="no 7x7 circles grid found"):
         detect_target(np.full((3000, 4000), 3, np.uint8),
                       Target("circles", (7, 7), 15.0, diameter_mm=7.5))
+
+
+# The state of benchmarks/detection_speed.py's random generator (seed 31) as it draws the
+# 4000 x 3000 scenes of the asymmetric grid: its chessboard of another size there was
+# taken for the grid
+ACIRCLES_SCENES_STATE = {"bit_generator": "PCG64", "state": {
+    "state": 130880847562859188548587178685121642573,
+    "inc": 107090353359002252723118071224206516545}, "has_uint32": 1, "uinteger": 498795170}
+
+
+def test_a_chessboard_is_not_taken_for_an_asymmetric_circle_grid():
+    """A chessboard's black squares lie as an asymmetric grid's dots do: the 11x8 board
+    of the no-board benchmark (4000 x 3000 px, cut by the frame), where a 4x11
+    asymmetric grid is declared, is refused, saying that the dots touch (OpenCV's grid
+    search had found the grid among its squares); the grid itself, in the same scenes,
+    is found."""
+    from benchmarks.detection_speed import NO_BOARD_TARGETS, no_board_scenes
+    from core.detection.points import NotFound, detect_target
+
+    declared = NO_BOARD_TARGETS["acircles 4x11"]
+    rng = np.random.default_rng()
+    rng.bit_generator.state = ACIRCLES_SCENES_STATE
+    scenes = no_board_scenes(4000, 3000, declared, rng)
+    with pytest.raises(NotFound, match="touch their neighbours"):
+        detect_target(scenes["other chessboard"], declared)
+    assert len(detect_target(scenes["with its board"], declared).points_px) == 44

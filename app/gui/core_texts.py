@@ -106,6 +106,7 @@ CORE_TEXTS = (
     QtCore.QT_TRANSLATE_NOOP("core", 'charuco board: {markers} markers and {count} corners found, at least {least} corners needed'),
     QtCore.QT_TRANSLATE_NOOP("core", 'charuco board: the {count} corners found lie on one line'),
     QtCore.QT_TRANSLATE_NOOP("core", 'points closer than 2 px ({spacing_px:.1f} px): the target is too small'),
+    QtCore.QT_TRANSLATE_NOOP("core", "the dots found touch their neighbours, as a chessboard's squares do: rejected"),
     QtCore.QT_TRANSLATE_NOOP("core", 'the grid found is irregular (a point is off its row): rejected'),
     QtCore.QT_TRANSLATE_NOOP("core", "no {size} chessboard found: the corners along one edge of the grid found are where the board's border meets its squares; the board in view has {seen} inner corners (check the target's grid)"),
     QtCore.QT_TRANSLATE_NOOP("core", '{message} (it said: {said})'),

@@ -32,7 +32,7 @@ from core.detection.refinement import POOR_POINT_SCALE, refine_corners
 from core.geometry.targets import Target
 from core.messages import say
 
-DETECTOR_VERSION = 10  # bump when a change alters detections, to invalidate caches
+DETECTOR_VERSION = 11  # bump when a change alters detections, to invalidate caches
 DETECT_LONG_SIDE_PX = 1000  # the reduced copy's long side, roughly
 LIVE_LONG_SIDE_PX = 640  # the live view's reduced copy
 MIN_CHARUCO_CORNERS = 6
@@ -65,6 +65,10 @@ SADDLE_SIGMA_PX = 1.0  # the Gaussian scale of the saddle strength, full-resolut
 # levels on a contrast of 100, as PNG and JPEG of quality 80) and 1.58 grey levels and
 # more (a contrast of 10)
 SADDLE_FLOOR, SADDLE_OVER_MEDIAN = 0.5, 12.0
+# Half-way between an asymmetric grid's neighbouring dots the image is paper, at least
+# this far from the dots' grey to the paper's (`_paper_between_dots`); a chessboard's
+# squares, which lie as such dots, give a half there
+PAPER_BETWEEN_DOTS = 0.75
 
 
 class NotFound(Exception):
@@ -127,7 +131,7 @@ def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
             start = (points + 0.5) * f - 0.5  # pixel centres of the reduced copy, in full px
             try:
                 refined, scale = _refine(gray, start, ids, target, f)
-                _check(refined, ids, target, scale)
+                _check(gray, refined, ids, target, scale)
                 break
             except NotFound as refused:
                 try:
@@ -499,7 +503,7 @@ def _refine_dots(gray: np.ndarray, start: np.ndarray, diameter_px: np.ndarray) -
     return refined
 
 
-def _check(refined: np.ndarray, ids: np.ndarray, target: Target,
+def _check(gray: np.ndarray, refined: np.ndarray, ids: np.ndarray, target: Target,
            sigma_scale: np.ndarray) -> None:
     """Reject results that a wrong grid would give (the refinement moves no corner
     further than the finder can be off: core.detection.refinement). A row is judged
@@ -522,6 +526,9 @@ def _check(refined: np.ndarray, ids: np.ndarray, target: Target,
     grid = refined.reshape(rows, cols, 2)
     well = (sigma_scale <= POOR_POINT_SCALE).reshape(rows, cols)
     if target.kind == "acircles":
+        if not _paper_between_dots(gray, refined, target):
+            raise NotFound(say("the dots found touch their neighbours, as a chessboard's "
+                               "squares do: rejected"))
         return
     if target.kind == "chessboard":
         for edge, smaller in ((well[0], (cols, rows - 1)), (well[-1], (cols, rows - 1)),
@@ -542,6 +549,36 @@ def _check(refined: np.ndarray, ids: np.ndarray, target: Target,
         judged = w[:, 2:] & w[:, 1:-1] & w[:, :-2]
         if np.any(bend[judged] > 0.3):
             raise NotFound(say("the grid found is irregular (a point is off its row): rejected"))
+
+
+def _paper_between_dots(gray: np.ndarray, points: np.ndarray, target: Target) -> bool:
+    """Whether the image half-way between neighbouring dots of an asymmetric grid is
+    paper: in the median over the neighbours, at least PAPER_BETWEEN_DOTS of the way
+    from the dots' grey to the paper's (the 95th percentile about the grid). A
+    chessboard's black squares lie as such a grid's dots do, but touch their diagonal
+    neighbours at a corner, half-way between their centres, where the grey is half-way
+    too (an 11x8 chessboard at 4000 x 3000 px was found as a 4x11 asymmetric grid);
+    between a printed grid's dots (of a diameter up to the spacing) there is paper."""
+    board = target.object_points()[:, :2]
+    apart = np.linalg.norm(board[:, None] - board[None], axis=2)
+    np.fill_diagonal(apart, np.inf)
+    first, second = np.nonzero(np.triu(apart <= 1.01 * apart.min()))
+    image = grey_levels(gray)
+    height, width = image.shape
+
+    def grey_at(uv: np.ndarray) -> np.ndarray:
+        u = np.clip(np.rint(uv[:, 0]).astype(int), 0, width - 1)
+        v = np.clip(np.rint(uv[:, 1]).astype(int), 0, height - 1)
+        return image[v, u]
+
+    (u0, v0), (u1, v1) = (np.floor(points.min(axis=0)).astype(int),
+                          np.ceil(points.max(axis=0)).astype(int) + 1)
+    about = image[max(v0, 0):max(v1, 1), max(u0, 0):max(u1, 1)]
+    dark, paper = float(np.median(grey_at(points))), float(np.percentile(about, 95))
+    if paper - dark <= 0:
+        return False
+    between = grey_at(0.5 * (points[first] + points[second]))
+    return float(np.median((between - dark) / (paper - dark))) >= PAPER_BETWEEN_DOTS
 
 
 def _turned_over(gray: np.ndarray, points: np.ndarray, target: Target) -> bool:

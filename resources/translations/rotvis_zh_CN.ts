@@ -2570,6 +2570,10 @@ They will have to be taken again. Go on?</source>
         <translation>未找到 {size} 的棋盘格：视野中的棋盘格有 {seen} 个内角点（请检查靶标的网格，或标定板是否完整在视野中）</translation>
     </message>
     <message>
+        <source>the dots found touch their neighbours, as a chessboard&apos;s squares do: rejected</source>
+        <translation>找到的圆点与相邻圆点相接，如同棋盘格的方格：已拒绝</translation>
+    </message>
+    <message>
         <source>the grid found is irregular (a point is off its row): rejected</source>
         <translation>找到的网格不规则（有点偏离所在行）：已拒绝</translation>
     </message>
