@@ -563,17 +563,16 @@ def _paper_between_dots(gray: np.ndarray, points: np.ndarray, target: Target) ->
     apart = np.linalg.norm(board[:, None] - board[None], axis=2)
     np.fill_diagonal(apart, np.inf)
     first, second = np.nonzero(np.triu(apart <= 1.01 * apart.min()))
-    image = grey_levels(gray)
-    height, width = image.shape
+    height, width = gray.shape
 
     def grey_at(uv: np.ndarray) -> np.ndarray:
         u = np.clip(np.rint(uv[:, 0]).astype(int), 0, width - 1)
         v = np.clip(np.rint(uv[:, 1]).astype(int), 0, height - 1)
-        return image[v, u]
+        return grey_levels(gray[v, u])
 
     (u0, v0), (u1, v1) = (np.floor(points.min(axis=0)).astype(int),
                           np.ceil(points.max(axis=0)).astype(int) + 1)
-    about = image[max(v0, 0):max(v1, 1), max(u0, 0):max(u1, 1)]
+    about = grey_levels(gray[max(v0, 0):max(v1, 1), max(u0, 0):max(u1, 1)])
     dark, paper = float(np.median(grey_at(points))), float(np.percentile(about, 95))
     if paper - dark <= 0:
         return False
