@@ -239,6 +239,7 @@ def test_a_board_turned_away_is_looked_for_at_half_size(monkeypatch):
     finder's look for a chessboard of any size made on the copy at half size (on the
     full image it took 0.26 s of the 0.3 s of each such image, 30 s of the detection of
     an axes sequence); a board of another size in such an image is still named from it."""
+    from benchmarks.detection_speed import turned_away
     from core.detection.points import NotFound, detect_target
     from core.twin.rig import default_rig
 
@@ -252,19 +253,14 @@ def test_a_board_turned_away_is_looked_for_at_half_size(monkeypatch):
 
     monkeypatch.setattr(cv2, "findChessboardCornersSBWithMeta", recorded)
     rng = np.random.default_rng(5)
-    rotation, translation = board_views(camera, CHESSBOARD, 1, rng)[0]
-    centre = CHESSBOARD.object_points().mean(axis=0)
     renderer = Renderer(camera, supersample=1)
     for degrees in (87.0, 180.0):
-        a = np.radians(degrees)
-        turned = rotation @ np.array([[np.cos(a), 0, np.sin(a)], [0, 1, 0],
-                                      [-np.sin(a), 0, np.cos(a)]])
-        gray = renderer.render(CHESSBOARD, turned, translation + rotation @ centre
-                               - turned @ centre, blur_sigma_px=0.6, noise_std=1.5, rng=rng)
+        gray = renderer.render(CHESSBOARD, *turned_away(camera, CHESSBOARD, degrees),
+                               blur_sigma_px=0.6, noise_std=1.5, rng=rng)
         with pytest.raises(NotFound, match="no 11x8 chessboard found"):
             detect_target(gray, CHESSBOARD)
-    gray = renderer.render(CHESSBOARD, rotation, translation, blur_sigma_px=0.6,
-                           noise_std=1.5, rng=rng)
+    gray = renderer.render(CHESSBOARD, *board_views(camera, CHESSBOARD, 1, rng)[0],
+                           blur_sigma_px=0.6, noise_std=1.5, rng=rng)
     with pytest.raises(NotFound, match="the one in view shows 11x8 inner corners"):
         detect_target(gray, Target("chessboard", (9, 6), 20.0))
     assert looked_at and set(looked_at) == {(512, 640)}

@@ -256,12 +256,11 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
     (`_chessboard_in_view`, at half size first): at 1280 x 1024 px 70 ms, against 0.26 s
     on the whole image, on the images of an axes sweep whose camera sees the board from
     behind or nearly edge-on (79 of the 134 of a sequence, 30 s of its detection). A
-    chessboard of more corners gives NotFound saying
-    its size. On noise or clutter without a board both classic searches explode too
-    (42 s on a 1224 x 1025 noise image; their FAST_CHECK lets noise through): the
-    adaptive one runs only where OpenCV's quick test (which passes on every photograph
-    of ../shared/data that rotvis finds) or the sector-based finder sees a chessboard,
-    and NotFound comes otherwise.
+    chessboard of more corners gives NotFound saying its size. On noise or clutter
+    without a board both classic searches explode too (42 s on a 1224 x 1025 noise
+    image; their FAST_CHECK lets noise through): the adaptive one runs only where
+    OpenCV's quick test (which passes on every photograph of ../shared/data that rotvis
+    finds) or the sector-based finder sees a chessboard, and NotFound comes otherwise.
     """
     import cv2
 
@@ -515,7 +514,8 @@ def _check(gray: np.ndarray, refined: np.ndarray, ids: np.ndarray, target: Targe
     "corners" are where a black square meets the white margin, not where two edges
     cross; when every corner of an outer row of the grid is found poorly so, the size
     in view is said (a board of 11x8 inner corners declared 12x8 was kept, one column of
-    its corners of sigma scales 590 to 730)."""
+    its corners of sigma scales 590 to 730). An asymmetric circle grid is refused where
+    its dots touch their neighbours (`_paper_between_dots`): a chessboard's squares."""
     spacing = _pixels_per_mm(refined, ids, target).min() * target.spacing_mm
     if spacing < 2.0:
         raise NotFound(say("points closer than 2 px ({spacing_px:.1f} px): the target is too "
