@@ -62,7 +62,9 @@ def _evaluations_cancelling_at(monkeypatch, owner, name: str, cancel_at: int):
 
 
 @pytest.mark.parametrize(("stage", "owner", "name", "cancel_at"), [
-    ("fitting the axes", "core.procedures.axes._AxesModel", "residuals", 10),  # of 19
+    # early in each fit (9 and 15 evaluations on this set; the count moves with the
+    # machine's floating point, so the cancel is asked well before the last)
+    ("fitting the axes", "core.procedures.axes._AxesModel", "residuals", 3),
     ("the joint adjustment", "core.procedures.adjustment.problem.JointProblem", "evaluate", 3),
 ])
 def test_a_cancel_in_the_middle_of_a_fit_stops_it_before_its_next_evaluation(
