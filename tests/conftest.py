@@ -183,16 +183,33 @@ def qapp(qapp):
     return qapp
 
 
+def half_resolution_rig():
+    """The built-in rig with every camera at half its resolution in each direction: the
+    same lenses, poses and views, a quarter of the pixels to render and detect. For the
+    tests of a workflow whose checks hold at any resolution (`small_rig` marker); the
+    figures tied to the built-in rig's accuracy are checked on the built-in rig itself."""
+    from dataclasses import replace
+
+    from core.twin.rig import default_rig
+
+    rig = default_rig()
+    return replace(rig, cameras={
+        name: replace(camera, model=camera.model.resized(
+            tuple(side // 2 for side in camera.model.image_size)))
+        for name, camera in rig.cameras.items()})
+
+
 @pytest.fixture
-def window(qtbot, tmp_path):
+def window(qtbot, tmp_path, request):
     """The application's main window on the simulated rig, its settings and project in
-    `tmp_path`, driven offscreen."""
+    `tmp_path`, driven offscreen; with the `small_rig` marker, on `half_resolution_rig`."""
     from app.gui.main_window import MainWindow
     from app.gui.qt import QtCore
 
     settings = QtCore.QSettings(str(tmp_path / "settings.ini"), QtCore.QSettings.IniFormat)
     settings.setValue("project", str(tmp_path / "project"))
-    shown = MainWindow(settings=settings)
+    small = request.node.get_closest_marker("small_rig") is not None
+    shown = MainWindow(settings=settings, rig=half_resolution_rig() if small else None)
     qtbot.addWidget(shown)
     shown.show()
     yield shown

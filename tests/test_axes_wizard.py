@@ -213,6 +213,7 @@ def test_beside_a_foreign_calibration_yaml_the_note_names_the_file_in_use(window
     wizard.reject()
 
 
+@pytest.mark.small_rig
 def test_the_procedure_through_five_emulated_basler_cameras(window, qtbot, twin_intrinsics):
     """The operator gives the five emulated Basler cameras (pylon's emulator, shown the
     twin) their roles in the hardware dialog, then takes seed 001's procedure in the

@@ -216,6 +216,19 @@ def test_gui_without_a_display_says_what_it_needs_in_one_line(tmp_path):
     assert "xvfb-run" in done.stderr and "core dumped" not in done.stderr
 
 
+def test_gui_on_a_rig_description_that_does_not_read_says_so_before_qt_starts(tmp_path,
+                                                                             capsys):
+    """`rotvis gui --rig` reads the rig the simulated rig is to show before the window
+    opens: a file that is not there, or not a rig, is one line naming it (exit 2)."""
+    broken = tmp_path / "rig.yaml"
+    broken.write_text("rotvis_rig: 1\ncameras: {}\n")
+    for path in (tmp_path / "no-rig.yaml", broken):
+        assert main(["gui", "--sim", "--rig", str(path)]) == 2
+        out, err = capsys.readouterr()
+        assert out == "" and err.count("\n") == 1 and err.startswith("rotvis: error: ")
+        assert str(path) in err
+
+
 def test_gui_on_a_display_that_no_server_answers_says_so_in_one_line(tmp_path):
     """Defect 17: DISPLAY=:99 with no X server behind it aborted `rotvis gui` (rc 134, a
     core dump) with Qt's hint about xcb-cursor0; it says in one line that no server

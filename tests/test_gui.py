@@ -89,6 +89,25 @@ def test_an_image_set_with_missing_files_calibrates_the_rest_and_says_which(wind
                for line in window.log_pane.toPlainText().splitlines())
 
 
+@pytest.mark.small_rig
+def test_the_simulated_rig_is_the_rig_the_window_was_given(window, qtbot):
+    """A window given a rig of its own (as `rotvis gui --rig` gives it; here the built-in
+    rig at half its resolution) simulates that rig: the intrinsics wizard's rendered set is
+    of its main camera, and carries it as its rig.yaml."""
+    import cv2
+    import yaml
+
+    assert window.devices.rig.cameras["main"].model.image_size == (612, 512)
+    simulated_intrinsics_source(window.open_intrinsics(), qtbot)
+    [folder] = (window.project / "sets").iterdir()
+    manifest = yaml.safe_load((folder / "imageset.yaml").read_text())
+    image = cv2.imread(str(folder / manifest["frames"][0]["image"]), cv2.IMREAD_UNCHANGED)
+    assert image.shape == (512, 612)
+    carried = yaml.safe_load((folder / "rig.yaml").read_text())["cameras"]["main"]
+    assert carried["image_size"] == [612, 512]
+
+
+@pytest.mark.small_rig
 def test_live_intrinsics_with_guidance_outliers_and_undistortion(window, qtbot):
     """The simulated operator holds the board; new poses held still are taken
     automatically, the coverage and the hint follow; a view left out is left out."""
@@ -270,6 +289,7 @@ def test_localization_capture_locate_and_compare(window, qtbot, tmp_path, twin_i
     assert set(saved["localization"]["positions"]) == {"P01", "P02"}
 
 
+@pytest.mark.small_rig
 def test_rig_and_axes_from_the_simulated_rig(window, qtbot, twin_intrinsics):
     """The whole of seed 001's procedure taken by the simulated rig, fitted, shown; the
     main camera's intrinsics calibrated before are kept (the auxiliary cameras' come from
@@ -386,6 +406,7 @@ def test_menus_report_language_and_the_dialogs(window, qtbot, tmp_path, twin_int
     assert all(p.stat().st_size > 3000 for p in shots)
 
 
+@pytest.mark.small_rig
 def test_offset_on_a_pi_controller_with_a_manual_stage(window, qtbot, pi_controller,
                                                        twin_intrinsics):
     """The sweep turns the pi-gcs controller (its axis "1") on a real serial port; the
@@ -436,6 +457,7 @@ def test_offset_on_a_pi_controller_with_a_manual_stage(window, qtbot, pi_control
     assert "check 1" in result.alignment.item(result.alignment.count() - 1).text()
 
 
+@pytest.mark.small_rig
 def test_the_controller_stops_answering_in_the_middle_of_the_sweep(window, qtbot,
                                                                   pi_controller, twin_intrinsics):
     """The cable pulled after a few frames: one sentence naming the device, no trace;

@@ -46,6 +46,7 @@ def _sweep(qtbot, wizard):
     return wizard.page(2)
 
 
+@pytest.mark.small_rig
 def test_alignment_then_localization_refuses_stale_axes_until_taken_again(
         window, qtbot, twin_intrinsics):
     table = window.devices.rig.turntable
@@ -102,6 +103,7 @@ def test_alignment_then_localization_refuses_stale_axes_until_taken_again(
     assert load_calibration(project / "calibration.yaml").localization.provenance.simulated
 
 
+@pytest.mark.small_rig
 def test_no_wizard_deletes_or_overwrites_a_raw_image_set(window, qtbot, twin_intrinsics):
     table = window.devices.rig.turntable
     twin_intrinsics(turntable={"frame": "main", "pan": table.pan.to_spec(),
@@ -220,6 +222,7 @@ def test_beside_a_foreign_calibration_yaml_the_application_works_on_with_the_fil
     assert path.read_bytes() == before  # the foreign file untouched, byte for byte
 
 
+@pytest.mark.small_rig
 def test_a_figure_reads_the_same_in_the_wizard_the_window_and_the_report(
         window, qtbot, twin_intrinsics, tmp_path):
     """The offset's distance: the wizard's sentence, the main window's results (the
@@ -390,6 +393,7 @@ def test_a_converged_alignment_shows_done_in_the_chain(window, qtbot, twin_intri
     assert _chain_row(window, "alignment") == "done (simulated)"
 
 
+@pytest.mark.small_rig
 def test_a_stop_before_any_move_marks_nothing_moved(window, qtbot, twin_intrinsics):
     offset, result = _measured(window, qtbot, twin_intrinsics)
     stage = window.devices.stage
@@ -416,6 +420,7 @@ def test_a_stop_before_any_move_marks_nothing_moved(window, qtbot, twin_intrinsi
     assert "stopped part way" not in window.chain.next_label.text()
 
 
+@pytest.mark.small_rig
 def test_stop_in_the_alignment_says_so_at_once_and_ends_quickly(window, qtbot,
                                                                 twin_intrinsics):
     import time
@@ -437,6 +442,7 @@ def test_stop_in_the_alignment_says_so_at_once_and_ends_quickly(window, qtbot,
     offset.reject()
 
 
+@pytest.mark.small_rig
 def test_finish_and_back_are_disabled_while_the_alignment_runs(window, qtbot,
                                                                twin_intrinsics):
     from app.gui.qt import QtWidgets

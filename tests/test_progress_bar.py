@@ -62,6 +62,7 @@ def test_the_terminal_bar_is_the_whole_jobs():
     progress.close()
 
 
+@pytest.mark.small_rig
 def test_a_wizards_bar_runs_once_from_0_to_100(window, qtbot, twin_intrinsics):
     """The offset's sweep taken on the simulated turntable, its board detected, the axis
     fitted and adjusted jointly: the page's one bar never goes down and ends full, the

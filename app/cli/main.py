@@ -132,6 +132,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = commands.add_parser("gui", help="the desktop application")
     p.add_argument("--sim", action="store_true", help="on the simulated rig (also the "
                    "default while no hardware is configured)")
+    p.add_argument("--rig", help="the rig that the simulated rig shows (a rig description, "
+                   "rig.yaml, as rotvis simulate --rig takes; default: the built-in rig)")
     p.add_argument("--screenshot", metavar="DIR", help="save PNGs of the main window and "
                    "of each wizard's first page into DIR, and exit")
     p.add_argument("--every-page", action="store_true", help="with --screenshot: walk every "
@@ -381,9 +383,11 @@ def _finite_or_null(value):
 
 def _cmd_gui(args, progress) -> dict:
     from app.gui.launch import run_gui
+    from core.twin.rig import load_rig
 
+    rig = load_rig(args.rig) if args.rig else None  # a bad file is said before Qt starts
     status = run_gui(screenshot_dir=args.screenshot, simulated=args.sim,
-                     language=args.language, every_page=args.every_page)
+                     language=args.language, every_page=args.every_page, rig=rig)
     summary = [f"screenshots in {args.screenshot}"] if args.screenshot else []
     if status:
         raise InputError(f"the application ended with status {status}")

@@ -199,9 +199,10 @@ def closed_on_signals(window):
 
 
 def run_gui(screenshot_dir: str | None = None, simulated: bool = False,
-            language: str | None = None, every_page: bool = False) -> int:
+            language: str | None = None, every_page: bool = False, rig=None) -> int:
     """The application, on the configured hardware or (`simulated`, or none configured)
-    on the simulated rig, in `language` (default: the saved choice, else the system's).
+    on the simulated rig, in `language` (default: the saved choice, else the system's);
+    the simulated rig shows `rig` (a `core.twin.rig.Rig`; default: the built-in one).
     InputError, before Qt is started, where there is no display to open it on. Ended
     by Ctrl-C, SIGTERM or SIGHUP, it closes as its window does and then raises
     KeyboardInterrupt, noting what it stopped; closed, it says on standard error what
@@ -223,7 +224,7 @@ def run_gui(screenshot_dir: str | None = None, simulated: bool = False,
     if screenshot_dir is None:
         settings = QtCore.QSettings("rotvis", "rotvis")
         i18n.install_translators(language or i18n.choose_language(settings))
-        window = MainWindow(settings, simulated=simulated)
+        window = MainWindow(settings, simulated=simulated, rig=rig)
         window.show()
         with closed_on_signals(window) as received:
             status = app.exec()
@@ -242,7 +243,7 @@ def run_gui(screenshot_dir: str | None = None, simulated: bool = False,
         settings = QtCore.QSettings(str(Path(scratch) / "settings.ini"),
                                     QtCore.QSettings.IniFormat)
         settings.setValue("project", str(Path(scratch) / "project"))
-        window = MainWindow(settings, simulated=True)
+        window = MainWindow(settings, simulated=True, rig=rig)
         window.show()
         if every_page:
             save_every_page(window, folder)

@@ -51,14 +51,18 @@ class _ToPane(logging.Handler):
 
 
 class MainWindow(QtWidgets.QMainWindow):
-    """`simulated`: start on the simulated rig whatever the settings say."""
+    """`simulated`: start on the simulated rig whatever the settings say. `rig`: the
+    digital twin (`core.twin.rig.Rig`) that the simulated rig and the twin's cameras
+    show (default: the built-in one)."""
 
     connection_tried = QtCore.Signal(bool)  # whether the hardware chosen is connected
     homed = QtCore.Signal(bool)  # whether homing the turntable succeeded
     motion_changed = QtCore.Signal(bool)  # from any thread: the rig stopped, or allowed
 
-    def __init__(self, settings: QtCore.QSettings | None = None, simulated: bool = False):
+    def __init__(self, settings: QtCore.QSettings | None = None, simulated: bool = False,
+                 rig=None):
         super().__init__()
+        self.twin = rig
         self.settings = settings or QtCore.QSettings("rotvis", "rotvis")
         self.pool = QtCore.QThreadPool()
         self.devices = None
@@ -256,13 +260,13 @@ class MainWindow(QtWidgets.QMainWindow):
 
         self._configured = config
         try:
-            self._use(connect(config))
+            self._use(connect(config, self.twin))
         except RotvisError as exc:
             LOG.warning(self.tr("the configured hardware did not answer ({reason}); on the "
                                 "simulated rig until it is connected").format(
                                     reason=error_sentence(exc)))
             self.not_answering = error_sentence(exc)
-            self._use(connect(simulated_hardware()))
+            self._use(connect(simulated_hardware(), self.twin))
 
     def _use(self, devices) -> None:
         if self.devices is not None and self.devices is not devices:
@@ -333,7 +337,7 @@ class MainWindow(QtWidgets.QMainWindow):
 
         def job():
             yield Progress("connecting", 0, 1)
-            return connect(config)
+            return connect(config, self.twin)
 
         self.hardware_button.setEnabled(False)
         self.rig_label.setText(self.tr("Connecting…"))

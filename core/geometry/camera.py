@@ -99,3 +99,15 @@ class CameraModel:
         import cv2
 
         return cv2.undistort(image, self.camera_matrix, self.dist_coeffs)
+
+    def resized(self, image_size: tuple[int, int]) -> CameraModel:
+        """The same lens and view on a sensor of `image_size` (width, height) pixels: the
+        focal lengths and principal point scaled with the image, each axis by its own
+        ratio (pixel centres at integer positions: c' = (c + 0.5) s - 0.5), the
+        distortion, which acts on normalized coordinates, unchanged."""
+        width, height = image_size
+        sx, sy = width / self.image_size[0], height / self.image_size[1]
+        k = self.camera_matrix.copy()
+        k[0, 0], k[0, 2] = k[0, 0] * sx, (k[0, 2] + 0.5) * sx - 0.5
+        k[1, 1], k[1, 2] = k[1, 1] * sy, (k[1, 2] + 0.5) * sy - 0.5
+        return CameraModel(k, self.dist_coeffs, (width, height))

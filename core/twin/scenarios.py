@@ -39,7 +39,6 @@ from core.files import (
     write_png,
 )
 from core.formats.imageset import CameraEntry, Frame, ImageSet, load_imageset
-from core.geometry.camera import CameraModel
 from core.geometry.kinematics import Pose, unit
 from core.geometry.targets import Target
 from core.jobs import Job, Progress
@@ -458,15 +457,9 @@ def adjusted_rig(rig: Rig, options: SimulationOptions) -> Rig:
         rig = replace(rig, turntable=replace(rig.turntable,
                                              reading_noise_deg=options.reading_noise_deg))
     if options.image_size:
-        width, height = options.image_size
         check_image_size(list(options.image_size), "--image-size")
-        model = rig.cameras["main"].model
-        sx, sy = width / model.image_size[0], height / model.image_size[1]
-        k = model.camera_matrix.copy()
-        k[0, 0], k[0, 2] = k[0, 0] * sx, (k[0, 2] + 0.5) * sx - 0.5
-        k[1, 1], k[1, 2] = k[1, 1] * sy, (k[1, 2] + 0.5) * sy - 0.5
         cameras = dict(rig.cameras)
-        cameras["main"] = TwinCamera(CameraModel(k, model.dist_coeffs, (width, height)))
+        cameras["main"] = TwinCamera(rig.cameras["main"].model.resized(options.image_size))
         rig = replace(rig, cameras=cameras)
     return rig
 

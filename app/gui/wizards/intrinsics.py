@@ -154,7 +154,7 @@ class SourcePage(QtWidgets.QWizardPage):
         self.saved.setChecked(True)
         self.simulate_button.setEnabled(False)
         self.status.setText(self.tr("The simulated rig is taking the images…"))
-        self.worker = JobWorker(lambda: simulate("intrinsics", folder))
+        self.worker = JobWorker(lambda: simulate("intrinsics", folder, rig=self.devices.rig))
         self.worker.signals.progress.connect(
             lambda progress: self.status.setText(self.tr("{stage}: {done} of {total}").format(
                 stage=QtCore.QCoreApplication.translate("Progress", progress.stage),
