@@ -266,7 +266,7 @@ def test_the_sigma_under_glare_is_honest_over_seeded_sets(tmp_path, capsys):
     """The corners the glare spoils are weighed by their sigma scale: over 10 seeded
     intrinsics sets at 640 x 512 with 2 highlights of 5 px at 200 in every image, the
     intrinsics' errors from the truth over the sigma rotvis prints have an RMS within a
-    factor of two of 1 (measured: 1.04, the clean sets 1.24), and the highlights did
+    factor of two of 1 (measured: 1.07, the clean sets 1.24), and the highlights did
     spoil corners (the step says how many it left out of its fit)."""
     ratios, spoiled = [], 0
     for seed in range(10):

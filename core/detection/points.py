@@ -32,7 +32,7 @@ from core.detection.refinement import POOR_POINT_SCALE, refine_corners
 from core.geometry.targets import Target
 from core.messages import say
 
-DETECTOR_VERSION = 11  # bump when a change alters detections, to invalidate caches
+DETECTOR_VERSION = 12  # bump when a change alters detections, to invalidate caches
 DETECT_LONG_SIDE_PX = 1000  # the reduced copy's long side, roughly
 LIVE_LONG_SIDE_PX = 640  # the live view's reduced copy
 MIN_CHARUCO_CORNERS = 6
@@ -289,16 +289,26 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
         in_view = in_view or seen
     if not in_view:
         raise NotFound(missing)
-    adaptive = cv2.CALIB_CB_FAST_CHECK | cv2.CALIB_CB_ADAPTIVE_THRESH | \
-        cv2.CALIB_CB_NORMALIZE_IMAGE
-    ok, corners = cv2.findChessboardCorners(gray, size, flags=adaptive)
-    # The sector-based finder on the image normalized (its histogram equalized), then as
-    # it is, where a highlight spoils the normalization (2 of 15 twin views with one
-    # highlight of 12 px at 200 grey levels are found only so, by no classic search)
-    for flags in (cv2.CALIB_CB_NORMALIZE_IMAGE, 0) if thorough else ():
+    # The adaptive classic search; where thorough, the sector-based finder on the image
+    # normalized (its histogram equalized), then as it is, where a highlight spoils the
+    # normalization (2 of 15 twin views with one highlight of 12 px at 200 grey levels are
+    # found only so, by no classic search). Where the plain search failed, the
+    # sector-based finder goes first: it finds every board there that the adaptive one
+    # finds (the photographs of ../shared/data: 2 of the 4 the plain search misses,
+    # against 1), and costs less where that one fails (twin views at 640 x 512 with
+    # glare: 0.03 to 0.12 s against 0.3 to 0.4 s); where the plain search found a board
+    # that looks the same turned over, the adaptive one numbers its corners first.
+    adaptive = (cv2.findChessboardCorners, cv2.CALIB_CB_FAST_CHECK
+                | cv2.CALIB_CB_ADAPTIVE_THRESH | cv2.CALIB_CB_NORMALIZE_IMAGE)
+    normalized = (cv2.findChessboardCornersSB, cv2.CALIB_CB_NORMALIZE_IMAGE)
+    searches = [adaptive]
+    if thorough:
+        searches = [*([adaptive, normalized] if plain else [normalized, adaptive]),
+                    (cv2.findChessboardCornersSB, 0)]
+    for search, flags in searches:
+        ok, corners = search(gray, size, flags=flags)
         if ok:
             break
-        ok, corners = cv2.findChessboardCornersSB(gray, size, flags=flags)
     if ok:
         yield corners.reshape(-1, 2).astype(float)
     elif not offered:
