@@ -14,9 +14,11 @@ $(BIN)/python:
 
 # Installed (editable) when pyproject.toml changes, with both camera extras (their tests
 # run on pylon's camera emulator and the genicam wheel's emulated devices) and the docs
-# extra (make test builds the manual, so that it cannot rot).
+# extra (make test builds the manual, so that it cannot rot). Without compiling every
+# installed module first (--no-compile): Python compiles the ones it imports when it
+# first does, and the install takes 19 s in place of 31.
 $(VENV)/.installed: pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e '.[test,basler,genicam,docs]'
+	$(BIN)/python -m pip install --quiet --no-compile -e '.[test,basler,genicam,docs]'
 	touch $@
 
 run: $(VENV)/.installed
