@@ -202,18 +202,37 @@ def half_resolution_rig():
 @pytest.fixture
 def window(qtbot, tmp_path, request):
     """The application's main window on the simulated rig, its settings and project in
-    `tmp_path`, driven offscreen; with the `small_rig` marker, on `half_resolution_rig`."""
+    `tmp_path`, driven offscreen; with the `small_rig` marker, on `half_resolution_rig`.
+
+    Python's garbage is collected as in the application (`collected_in_the_gui_thread`):
+    on a timer of the UI thread, never by an automatic collection that an allocation
+    starts in a job's thread or in the middle of a paint (one such ended a test worker
+    in a segmentation fault, in a pyqtgraph paint while a job fitted). Afterwards the
+    test's garbage is collected at once, from the fixture, and only then is automatic
+    collection on again: turned on with all of it pending, the next allocation collects
+    it wherever that is, and inside a Qt disconnect (the collector's timer destroyed)
+    that deadlocked on Qt's own lock."""
+    import gc
+
+    from app.gui.launch import collected_in_the_gui_thread
     from app.gui.main_window import MainWindow
     from app.gui.qt import QtCore
 
     settings = QtCore.QSettings(str(tmp_path / "settings.ini"), QtCore.QSettings.IniFormat)
     settings.setValue("project", str(tmp_path / "project"))
     small = request.node.get_closest_marker("small_rig") is not None
-    shown = MainWindow(settings=settings, rig=half_resolution_rig() if small else None)
-    qtbot.addWidget(shown)
-    shown.show()
-    yield shown
-    shown.pool.waitForDone(10000)
+    collector = collected_in_the_gui_thread()
+    try:
+        shown = MainWindow(settings=settings, rig=half_resolution_rig() if small else None)
+        qtbot.addWidget(shown)
+        shown.show()
+        yield shown
+        shown.pool.waitForDone(10000)
+    finally:  # the window is closed: pytest-qt closes it before the fixtures' teardown
+        collector.timer.stop()
+        del collector
+        gc.collect()
+        gc.enable()
 
 
 @pytest.fixture
