@@ -23,6 +23,17 @@ import core  # noqa: E402, F401
 RAY_MAPS = pytest.StashKey[str]()
 
 
+def pytest_xdist_auto_num_workers(config):
+    """`-n auto` (make test's): one test worker more than the processors there are to use
+    (`core.workers.usable_cpus`). A fifth of the suite's time a worker waits without
+    working (on emulated controllers and cameras at their own pace, on Qt's event loop,
+    on its pools): with a worker a processor, one processor then idles. On 2 processors
+    the whole suite took 5 min 38-52 s with 3 workers, 6 min 20-28 s with 2."""
+    from core.workers import usable_cpus
+
+    return usable_cpus() + 1
+
+
 def pytest_configure(config):
     """The twin's ray maps kept for the whole run ($ROTVIS_RAY_CACHE_DIR,
     core.twin.render), in a folder of its own made by the process that starts the test
