@@ -164,13 +164,16 @@ class Renderer:
             homography = pattern.from_board @ homography
             levels = (np.float32(background), np.float32(white - background),
                       np.float32(white - black))
-            samples = np.full((height * s, width * s), levels[0], np.float32)
+            # Only the sample rows shaded or averaged into pixels are set (`_BackgroundRows`)
+            samples = np.empty((height * s, width * s), np.float32)
+            rows = _BackgroundRows(samples, levels[0])
             paper = _paper_rays(pattern, R, t)
             shaded = []  # (first row, end row, columns) of each block that sees the paper
             for y0 in range(0, height, self._block_rows):
                 r0, r1 = y0 * s, min(height, y0 + self._block_rows) * s
                 if paper is not None and not _overlap(self._row_extents[r0:r1], paper):
                     continue
+                rows.fill(r0, r1)
                 columns = self._shade(pattern, homography, front, r0, r1, levels, rough,
                                       samples[r0:r1])
                 if columns is not None:
@@ -179,16 +182,25 @@ class Renderer:
             if effects.glare_count:
                 places = glare_points(rng, effects.glare_count, target.object_points()) @ R.T + t
                 places = places[places[:, 2] > 0]
+                rows.fill(0, samples.shape[0])
                 add_glare(samples, self.camera.project(places), effects.glare_px,
                           effects.glare_peak, s)
                 shaded = [(0, samples.shape[0], slice(0, samples.shape[1]))]
             window = _blurred_window(shaded, sum(reach for reach, _ in lens), samples.shape)
-            if window is not None and lens:
-                part = samples[window]
-                for _, blur in lens:
-                    part = blur(part)
-                samples[window] = part
-            image = cv2.resize(samples, (width, height), interpolation=cv2.INTER_AREA)
+            if window is not None:
+                # the pixels whose samples the window holds; every other pixel averages
+                # background samples alone, and stays the background it was made
+                pixels = tuple(slice(w.start // s, -(-w.stop // s)) for w in window)
+                rows.fill(pixels[0].start * s, pixels[0].stop * s)
+                if lens:
+                    part = samples[window]
+                    for _, blur in lens:
+                        part = blur(part)
+                    samples[window] = part
+                part = samples[pixels[0].start * s:pixels[0].stop * s,
+                               pixels[1].start * s:pixels[1].stop * s]
+                image[pixels] = cv2.resize(part, (part.shape[1] // s, part.shape[0] // s),
+                                           interpolation=cv2.INTER_AREA)
         if exposure != 1 or vignetting:
             image *= self._light(exposure, vignetting)
         if noise is not None:
@@ -254,6 +266,26 @@ class Renderer:
         face += background
         out[:, near] = face
         return near
+
+
+class _BackgroundRows:
+    """Which rows of a render's samples (H·s, W·s, float32, made empty) hold a value: each
+    is set to the background when first asked for (`fill`), so that a render sets only
+    the rows that it shades or averages into pixels (where the board fills a small part
+    of the image, filling and averaging every sample took up to a quarter of a render)."""
+
+    def __init__(self, samples: np.ndarray, background: np.float32):
+        self.samples, self.background = samples, background
+        self.filled = np.zeros(samples.shape[0], bool)
+
+    def fill(self, r0: int, r1: int) -> None:
+        """Set rows r0..r1 that hold no value yet to the background."""
+        if self.filled[r0:r1].all():
+            return
+        empty = r0 + np.flatnonzero(~self.filled[r0:r1])
+        for run in np.split(empty, np.flatnonzero(np.diff(empty) > 1) + 1):
+            self.samples[run[0]:run[-1] + 1] = self.background
+        self.filled[r0:r1] = True
 
 
 def _paper_rays(pattern: _Pattern, R: np.ndarray, t: np.ndarray
