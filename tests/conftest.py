@@ -66,51 +66,52 @@ def private_cache(tmp_path, monkeypatch):
 REQUIRE_SHARED_DATA = "ROTVIS_REQUIRE_SHARED_DATA"  # set to 1 where the photographs must be
 
 
-# The tests that take longest, longest first: CPU seconds of each (setup, call, teardown;
-# its process pools and subprocesses included) in one process (-n 0) of the whole suite
-# from a clean build/, where the first test of a `rendered` set also pays its render. The
-# test workers take the tests in collection order: started first, these run beside the
-# many short ones, not alone on one worker at the end while the other idles.
+# The tests that take longest, longest first: the seconds each took (a module's or a
+# group's together; setup, call, teardown) in a whole run with three test workers on 2
+# processors (issue 32's sixth pass, build/test-sets kept; the first test of a `rendered`
+# set waits for its render). The test workers take the tests in collection order:
+# started first, these run beside the many short ones, not alone on one worker at the end
+# while the others idle (in that run the three workers ended within 2 s of each other).
 LONG_FIRST = (
-    "tests/test_gui.py::test_rig_and_axes_from_the_simulated_rig",  # 131 s, 194 images
-    "tests/test_stale_and_provenance.py::test_stale_axes_are_refused_until_taken_again",  # 114
-    "tests/test_photographic_effects.py::test_the_sigma_under_glare_is_honest_over_seeded",  # 109
-    "tests/test_gui_calibration.py::test_alignment_then_localization_refuses_stale_axes",  # 87
-    "tests/test_pylon_camera.py::test_the_simulated_rig_through_five_emulated_cameras",  # 78
-    "tests/test_axes_wizard.py::test_the_procedure_through_five_emulated_basler_cameras",  # 74
-    "tests/test_axes_wizard.py::test_the_whole_procedure_on_the_simulated_rig",  # 52 s, 97 images
-    "tests/test_joint_honesty.py::test_every_sigma_of_the_joint_adjustment_is_honest",  # 65
+    "tests/test_stale_and_provenance.py::test_stale_axes_are_refused_until_taken_again",  # 57
+    "tests/test_photographic_effects.py::test_the_sigma_under_glare_is_honest_over_seeded",  # 56
+    "tests/test_pylon_camera.py::test_the_simulated_rig_through_five_emulated_cameras",  # 47
+    "tests/test_axes_wizard.py::test_the_whole_procedure_on_the_simulated_rig",  # 42
+    "tests/test_gui_calibration.py::test_alignment_then_localization_refuses_stale_axes",  # 34
+    "tests/test_joint_honesty.py::test_every_sigma_of_the_joint_adjustment_is_honest",  # 34
     "tests/test_joint_honesty.py::test_a_later_localization",  # next: its module's `solved`
-    "tests/test_urdf_against_truth.py::",  # 70 s, one xdist group: its 5 seeds solved once
-    "tests/test_report.py::",  # 49 s, one xdist group: its module fixture runs three batches
-    "tests/test_nothing_lost.py::test_a_merge_and_moved_keep_every_key_rotvis_wrote",  # 39
-    "tests/test_joint_honesty.py::test_the_offset_sweep_alone_is_honest",  # 36 s
-    "tests/test_cancel_progress.py::",  # 33 s in all, most in its module's first batch
-    "tests/test_adjustment.py::test_a_sigma_from_few_clusters_is_widened",  # 28 s
-    "tests/test_twin.py::test_offset_scenario_truth_and_determinism",  # 26 s
-    "tests/test_gui_bench.py::test_the_plan_is_the_sweeps_geometry_or_refused",  # 60 s
-    "tests/test_gui_bench.py::test_the_plan_keeps_the_board_in_view_where_the_camera",  # 22
-    "tests/test_gui.py::test_live_intrinsics_with_guidance_outliers_and_undistortion",  # 21
-    "tests/test_gui.py::test_offset_on_a_pi_controller_with_a_manual_stage",  # 21 s
-    "tests/test_twin.py::test_every_frame_holds_the_whole_target",  # 20 s
-    "tests/test_image_inputs.py::test_images_without_the_board_are_decided_about_quickly",
-    "tests/test_gui.py::test_offset_sweep_result_and_alignment_on_the_simulated_rig",  # 18 s
-    "tests/test_processes.py::test_a_terminated_simulate_leaves_the_old_set_whole",  # 34 s
-    "tests/test_gui_calibration.py::test_no_wizard_deletes_or_overwrites_a_raw_image_set",
-    "tests/test_gui.py::test_intrinsics_from_the_simulated_rig_to_calibration_yaml",  # 16 s
-    "tests/test_axes.py::test_batch_rig_and_axes_on_the_twin",  # 16 s
-    "tests/test_offset.py::test_joint_fit_reaches_the_bound_and_is_honest",  # 15 s
-    "tests/test_twin.py::test_a_new_simulation_replaces_only_a_simulated_set",  # 15 s
-    "tests/test_adjustment.py::test_the_covariance_is_honest_over_seeded_runs",  # 12 s
-    "tests/test_gui.py::test_the_controller_stops_answering_in_the_middle_of_the_sweep",
-    "tests/test_localize.py::test_rotvis_localize_on_rendered_images",  # 10 s
-    "tests/test_axes.py::test_rig_uncertainty_enters_the_axes",  # 8 s
-    "tests/test_alignment.py::test_the_loop_puts_the_optical_centre_on_the_axis",  # 8 s
-    "tests/test_capture_guide.py::test_the_hint_goes_from_the_empty_corners_to_tilts",  # 7
-    "tests/test_detection.py::test_large_image_corners_to_hundredths_of_a_pixel",  # 7 s
-    "tests/test_axes.py::test_a_disagreeing_frame_is_left_out",  # 5 s
-    "tests/test_rig.py::test_rig_command_on_the_twin",  # 4 s
-    "tests/test_export_rig.py::test_export_command_writes_each_rig_format",  # 4 s
+    "tests/test_gui.py::test_rig_and_axes_from_the_simulated_rig",  # 30
+    "tests/test_urdf_against_truth.py::",  # 26
+    "tests/test_nothing_lost.py::test_a_merge_and_moved_keep_every_key_rotvis_wrote",  # 19
+    "tests/test_gui.py::test_offset_on_a_pi_controller_with_a_manual_stage",  # 17
+    "tests/test_axes_wizard.py::test_the_procedure_through_five_emulated_basler_cameras",  # 17
+    "tests/test_gui.py::test_offset_sweep_result_and_alignment_on_the_simulated_rig",  # 15
+    "tests/test_adjustment.py::test_a_sigma_from_few_clusters_is_widened",  # 14
+    "tests/test_report.py::",  # 12
+    "tests/test_gui_bench.py::test_the_plan_keeps_the_board_in_view_where_the_camera",  # 12
+    "tests/test_joint_honesty.py::test_the_offset_sweep_alone_is_honest",  # 11
+    "tests/test_offset.py::test_joint_fit_reaches_the_bound_and_is_honest",  # 10
+    "tests/test_gui_bench.py::test_the_plan_is_the_sweeps_geometry_or_refused",  # 10
+    "tests/test_processes.py::test_a_terminated_simulate_leaves_the_old_set_whole",  # 9
+    "tests/test_gui.py::test_the_controller_stops_answering_in_the_middle_of_the_sweep",  # 8
+    "tests/test_cancel_progress.py::",  # 8
+    "tests/test_twin.py::test_offset_scenario_truth_and_determinism",  # 7
+    "tests/test_axes.py::test_batch_rig_and_axes_on_the_twin",  # 7
+    "tests/test_alignment.py::test_the_loop_puts_the_optical_centre_on_the_axis",  # 6
+    "tests/test_capture_guide.py::test_the_hint_goes_from_the_empty_corners_to_tilts",  # 6
+    "tests/test_gui.py::test_live_intrinsics_with_guidance_outliers_and_undistortion",  # 5
+    "tests/test_twin.py::test_a_new_simulation_replaces_only_a_simulated_set",  # 5
+    "tests/test_adjustment.py::test_the_covariance_is_honest_over_seeded_runs",  # 5
+    "tests/test_detection.py::test_large_image_corners_to_hundredths_of_a_pixel",  # 5
+    "tests/test_gui.py::test_intrinsics_from_the_simulated_rig_to_calibration_yaml",  # 4
+    "tests/test_gui_calibration.py::test_no_wizard_deletes_or_overwrites_a_raw_image_set",  # 4
+    "tests/test_localize.py::test_rotvis_localize_on_rendered_images",  # 4
+    "tests/test_image_inputs.py::test_images_without_the_board_are_decided_about_quickly",  # 3
+    "tests/test_axes.py::test_rig_uncertainty_enters_the_axes",  # 2
+    "tests/test_axes.py::test_a_disagreeing_frame_is_left_out",  # 2
+    "tests/test_twin.py::test_every_frame_holds_the_whole_target",  # 2
+    "tests/test_export_rig.py::test_export_command_writes_each_rig_format",  # 1
+    "tests/test_rig.py::test_rig_command_on_the_twin",  # 1
 )
 
 
