@@ -12,9 +12,11 @@ cold (an empty detection cache) and cached (the same run again):
 each in CPU seconds (`time.process_time`, `resource.getrusage` of the children: the
 machine is shared, so wall time says little) and as a ratio to decoding. The goal of
 issue 32: the whole batch from cold at most 2x decoding, detection at most 1.5x.
+Then the CPU time of writing one detection into a cache folder that already holds 0,
+5,000 and 20,000 entries (a lab's cache grows with every set it detects).
 
 Run: .venv/bin/python benchmarks/batch_speed.py [--sets rig-and-axes,full] [--seed N]
-(the first run renders the sets: minutes on 2 cores).
+(the first run renders the sets: minutes on 2 cores); `--cache-writes`: that part alone.
 """
 
 from __future__ import annotations
@@ -96,11 +98,39 @@ def command(folder: Path, cache: str, output: Path) -> float:
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
+def cache_writes() -> None:
+    """Print the CPU ms of a detection cache write beside 0, 5,000 and 20,000 entries."""
+    import numpy as np
+
+    from core.detection.images import Detection, DetectionCache
+    from core.geometry.targets import Target
+
+    target = Target("chessboard", (11, 8), 15.0)
+    rng = np.random.default_rng(0)
+    detection = Detection("view.png", True, "", (1224, 1025), rng.uniform(0, 1000, (88, 2)),
+                          np.arange(88), sigma_scale=np.ones(88))
+    print("\ndetection cache write, CPU ms (one entry, 100 written)")
+    with tempfile.TemporaryDirectory() as folder:
+        cache = DetectionCache(folder)
+        for entries in (0, 5000, 20000):
+            for k in range(len(os.listdir(folder)), entries):
+                Path(folder, f"{k:064x}-{target.key()}-other.json").touch()
+            start = time.process_time()
+            for k in range(100):
+                cache.put(f"{entries + k:064x}", target, detection)
+            print(f"  beside {entries:6d} entries: {10 * (time.process_time() - start):.2f}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sets", default="rig-and-axes,full")
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--cache-writes", action="store_true",
+                        help="the cache writes alone, without a batch")
     args = parser.parse_args()
+    if args.cache_writes:
+        cache_writes()
+        return
     for scenario in args.sets.split(","):
         folder = image_set(scenario, args.seed)
         decode, count = decode_seconds(folder)
@@ -126,6 +156,7 @@ def main() -> None:
         print(f"goal: the command from cold at most 2x decode (now "
               f"{rows['rotvis batch (command)']['cold'] / decode:.2f}x), detection at most "
               f"1.5x (now {rows['detection']['cold'] / decode:.2f}x)", flush=True)
+    cache_writes()
 
 
 if __name__ == "__main__":

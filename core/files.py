@@ -24,11 +24,12 @@ from core.messages import say
 from core.workers import process_running
 
 
-def write_atomically(path: str | os.PathLike, data: str | bytes, durable: bool = True) -> None:
+def write_atomically(path: str | os.PathLike, data: str | bytes, durable: bool = True,
+                     tidy: bool = True) -> None:
     """Write `data` to `path` whole or not at all; `durable`: on the disk before it takes
-    the name (`write_with`)."""
+    the name; `tidy`: what killed writers of `path` left removed first (`write_with`)."""
     write_with(path, lambda tmp: Path(tmp).write_bytes(data.encode() if isinstance(data, str)
-                                                       else data), durable)
+                                                       else data), durable, tidy)
 
 
 def current_umask() -> int:
@@ -39,11 +40,15 @@ def current_umask() -> int:
 
 
 def write_with(path: str | os.PathLike, writer: Callable[[str], object],
-               durable: bool = True) -> None:
+               durable: bool = True, tidy: bool = True) -> None:
     """Call `writer(temporary_path)` and rename the result to `path` if it succeeds;
     `durable`: synced to the disk first, so that a power cut leaves the old file or the
     new one (not for what can be made again, such as the detection cache, whose entries
     a checksum guards: a sync costs a detection a millisecond of CPU and the disk's wait).
+    `tidy`: first remove the temporary files that killed writers of `path` left
+    (`remove_leftovers`, which lists the folder); a folder of many files, such as the
+    detection cache, sweeps itself once instead (`remove_leftover_files`): listing
+    20,000 cache entries at every write took 17 ms a write, more than a detection.
 
     The temporary file keeps `path`'s extension, for writers (such as OpenCV's
     FileStorage) that choose the format by it.
@@ -55,7 +60,8 @@ def write_with(path: str | os.PathLike, writer: Callable[[str], object],
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise InputError(say("the folder to write into does not exist"), str(folder))
-    remove_leftovers(folder, f".{path.name}.")
+    if tidy:
+        remove_leftovers(folder, f".{path.name}.")
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=path.suffix,
                                    dir=folder)
@@ -120,13 +126,35 @@ def remove_leftovers(folder: Path, prefix: str) -> None:
     except OSError:
         return
     for name in names:
-        entry = folder / name
-        pid = name[len(prefix):].split(".", 1)[0]
-        if pid.isdigit() and not process_running(int(pid)):
-            if entry.is_dir() and not entry.is_symlink():
-                shutil.rmtree(entry, ignore_errors=True)
-            else:
-                entry.unlink(missing_ok=True)
+        _remove_if_its_writer_is_gone(folder / name, name[len(prefix):].split(".", 1)[0])
+
+
+def remove_leftover_files(folder: Path, suffix: str) -> None:
+    """`remove_leftovers` for the temporary files of every file that `write_with` writes
+    into `folder` with the extension `suffix`, at one listing of the folder: named "." +
+    the file's name + "." + the writer's process id + "." + a random part without dots +
+    `suffix`."""
+    if os.name != "posix":
+        return
+    try:
+        names = [name for name in os.listdir(folder)
+                 if name.startswith(".") and name.endswith(suffix)]
+    except OSError:
+        return
+    for name in names:
+        parts = name[:len(name) - len(suffix)].rsplit(".", 2)
+        if len(parts) == 3:
+            _remove_if_its_writer_is_gone(folder / name, parts[1])
+
+
+def _remove_if_its_writer_is_gone(entry: Path, pid: str) -> None:
+    """Remove `entry` (a file or a folder) where `pid` is a process id and that process is
+    gone."""
+    if pid.isdigit() and not process_running(int(pid)):
+        if entry.is_dir() and not entry.is_symlink():
+            shutil.rmtree(entry, ignore_errors=True)
+        else:
+            entry.unlink(missing_ok=True)
 
 
 SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser where PyYAML

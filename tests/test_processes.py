@@ -147,6 +147,32 @@ def test_what_a_killed_writer_left_is_removed_by_the_next_one(tmp_path):
     assert out.read_text() == "whole" and not left.exists() and mine.exists()
 
 
+def test_what_killed_writers_left_in_the_detection_cache_is_removed_by_its_next_write(
+        tmp_path):
+    """The cache does not look for a write's own leftovers at every write (that listed the
+    whole cache each time): its first write in a process removes those of every entry."""
+    import numpy as np
+
+    from core.detection.images import Detection, DetectionCache
+    from core.geometry.targets import Target
+
+    cache_folder = tmp_path / "cache"
+    cache_folder.mkdir()
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True, check=True).stdout.strip()
+    entry = f"{'1' * 64}-abc-v12-c2.json"
+    left = [cache_folder / f".{entry}.{dead}.abc123.json",
+            cache_folder / f".{'2' * 64}-abc-v12-c2.json.{dead}.def_45.json"]
+    mine = cache_folder / f".{entry}.{os.getpid()}.ghi789.json"  # a live writer's
+    for path in [*left, mine]:
+        path.write_text("half")
+    board = Target("chessboard", (3, 2), 10.0)
+    DetectionCache(cache_folder).put("3" * 64, board, Detection(
+        "view.png", True, "", (64, 48), np.zeros((6, 2)), np.arange(6)))
+    assert not any(path.exists() for path in left) and mine.exists()
+    assert DetectionCache(cache_folder).get("3" * 64, board, "view.png").found
+
+
 def test_a_killed_worker_is_said_in_one_line_and_nothing_is_written(tmp_path):
     """A render worker killed (as the kernel's out-of-memory killer would): the command
     ends with one line saying a worker process ended and what may have done it, not

@@ -13,12 +13,13 @@ import os
 from concurrent.futures import as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 
 from core import MOST_IMAGE_PIXELS
 from core.detection.points import DETECTOR_VERSION, NotFound, detect_target
-from core.files import MOST_IMAGE_BYTES, read_regular, write_atomically
+from core.files import MOST_IMAGE_BYTES, read_regular, remove_leftover_files, write_atomically
 from core.geometry.targets import Target
 from core.jobs import Job, Progress
 from core.messages import say, sentence_document, sentence_from_document
@@ -177,6 +178,10 @@ class DetectionCache:
     """
 
     FORMAT = 2  # entries of format 1 had no checksum: they are not looked at
+    # The folders whose leftover temporary entries (of writers killed before they were
+    # done) this process removed, at its first write there: a write does not look for its
+    # own (`write_with`'s `tidy`), which costs a listing of the whole cache a write.
+    _swept: ClassVar[set[Path]] = set()
 
     def __init__(self, folder: str | os.PathLike):
         self.folder = Path(folder)
@@ -241,7 +246,11 @@ class DetectionCache:
         doc["checksum"] = self._checksum(json.loads(json.dumps(doc)), digest, target, deep)
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
-            write_atomically(self._file(digest, target, deep), json.dumps(doc), durable=False)
+            if self.folder not in DetectionCache._swept:
+                remove_leftover_files(self.folder, ".json")
+                DetectionCache._swept.add(self.folder)
+            write_atomically(self._file(digest, target, deep), json.dumps(doc), durable=False,
+                             tidy=False)
         except OSError:
             pass  # a cache that cannot be written only costs time
 
