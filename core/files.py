@@ -48,7 +48,7 @@ def write_with(path: str | os.PathLike, writer: Callable[[str], object],
     `tidy`: first remove the temporary files that killed writers of `path` left
     (`remove_leftovers`, which lists the folder); a folder of many files, such as the
     detection cache, sweeps itself once instead (`remove_leftover_files`): listing
-    20,000 cache entries at every write took 17 ms a write, more than a detection.
+    20,000 cache entries at every write took 18.7 ms a write, more than a decoding.
 
     The temporary file keeps `path`'s extension, for writers (such as OpenCV's
     FileStorage) that choose the format by it.

@@ -28,7 +28,9 @@ def pytest_xdist_auto_num_workers(config):
     (`core.workers.usable_cpus`). A fifth of the suite's time a worker waits without
     working (on emulated controllers and cameras at their own pace, on Qt's event loop,
     on its pools): with a worker a processor, one processor then idles. On 2 processors
-    the whole suite took 5 min 38-52 s with 3 workers, 6 min 20-28 s with 2."""
+    the whole suite took 5 min 38-52 s with 3 workers, 6 min 20-28 s with 2 (issue 32's
+    fifth pass); 5 min 08 s to 6 min 10 s in seven runs with 3 at its sixth. Safe since
+    the tests' window collects garbage as the application does (`window`)."""
     from core.workers import usable_cpus
 
     return usable_cpus() + 1
