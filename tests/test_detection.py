@@ -214,9 +214,9 @@ def searched(monkeypatch) -> list[tuple[int, int]]:
     shapes = []
     finders = points._found
 
-    def recorded(image, target):
+    def recorded(image, target, *rest):
         shapes.append(image.shape)
-        return finders(image, target)
+        return finders(image, target, *rest)
 
     monkeypatch.setattr(points, "_found", recorded)
     return shapes

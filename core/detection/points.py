@@ -114,12 +114,12 @@ def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
     attempts = [factor, 1] if factor > 1 else [1]
     failure = ""
     for f in attempts:
-        if f == 1 < factor and target.kind == "chessboard" and \
-                not _saddles_for_corners(gray, target.point_count):
+        saddles_shown = f == 1 < factor and target.kind == "chessboard"
+        if saddles_shown and not _saddles_for_corners(gray, target.point_count):
             break  # nothing at full resolution that could be the board's corners
         small = finder_copy(gray if f == 1 else cv2.resize(
             gray, (width // f, height // f), interpolation=cv2.INTER_AREA))
-        found = _found(small, target)
+        found = _found(small, target, saddles_shown)
         try:
             points, ids = next(found)
         except OtherBoard:
@@ -149,8 +149,10 @@ def _saddles_for_corners(gray: np.ndarray, corners: int) -> bool:
     """Whether `gray` shows at least LEAST_SADDLES_PER_CORNER x `corners` saddle points
     that stand out from its noise: the least a chessboard of `corners` inner corners in
     view gives, so that where the test fails no finder can find one (at 4000 x 3000 px
-    the test takes about 0.3 CPU s, the full-resolution search 3 to 4 s on a black
-    image or a lens cap).
+    the test takes 0.07 to 0.09 CPU s, the full-resolution search 3 to 4 s on a black
+    image or a lens cap). Its steps work in place and it stops where too few points are
+    strong enough to count (at 4000 x 3000 px it took 0.11 to 0.35 s when each step made
+    a new array of 48 MB).
 
     A saddle's strength is sigma^2 sqrt(-det H) of the image smoothed by a Gaussian of
     SADDLE_SIGMA_PX (H its Hessian, px^-2): grey levels, 1/pi of the contrast for an
@@ -158,18 +160,25 @@ def _saddles_for_corners(gray: np.ndarray, corners: int) -> bool:
     5 x 5 px. The median strength is taken over every 4th pixel of every 4th row."""
     import cv2
 
-    smooth = cv2.GaussianBlur(grey_levels(gray), (0, 0), SADDLE_SIGMA_PX)
+    smooth = grey_levels(gray)
+    cv2.GaussianBlur(smooth, (0, 0), SADDLE_SIGMA_PX, dst=smooth)
     gxx = cv2.Sobel(smooth, cv2.CV_32F, 2, 0, ksize=3, scale=0.25)
     gyy = cv2.Sobel(smooth, cv2.CV_32F, 0, 2, ksize=3, scale=0.25)
-    gxy = cv2.Sobel(smooth, cv2.CV_32F, 1, 1, ksize=3, scale=0.25)
-    # -det H, (strength / sigma^2)^2: compared squared, with no square root to take
-    squared = cv2.max(cv2.subtract(cv2.multiply(gxy, gxy), cv2.multiply(gxx, gyy)), 0.0)
+    squared = cv2.Sobel(smooth, cv2.CV_32F, 1, 1, ksize=3, scale=0.25)  # gxy, to begin
+    # -det H, (strength / sigma^2)^2: compared squared, with no square root to take; in
+    # place (at 4000 x 3000 px each new array is 48 MB of memory to fault in)
+    cv2.multiply(squared, squared, dst=squared)
+    cv2.subtract(squared, cv2.multiply(gxx, gyy, dst=gxx), dst=squared)
+    cv2.max(squared, 0.0, dst=squared)
     noise = math.sqrt(float(np.median(squared[::4, ::4])))  # a 16th of the pixels
     least = max(SADDLE_FLOOR, SADDLE_OVER_MEDIAN * noise * SADDLE_SIGMA_PX ** 2)
     least_squared = (least / SADDLE_SIGMA_PX ** 2) ** 2
-    peaks = (squared >= least_squared) & (squared == cv2.dilate(squared, np.ones((5, 5),
-                                                                                 np.uint8)))
-    return np.count_nonzero(peaks) >= LEAST_SADDLES_PER_CORNER * corners
+    strong = squared >= least_squared
+    least_count = LEAST_SADDLES_PER_CORNER * corners
+    if np.count_nonzero(strong) < least_count:
+        return False  # too few strong points, so too few saddle points among them
+    peaks = strong & (squared == cv2.dilate(squared, np.ones((5, 5), np.uint8)))
+    return np.count_nonzero(peaks) >= least_count
 
 
 def detect_live(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndarray]:
@@ -218,22 +227,26 @@ def _find(gray: np.ndarray, target: Target,
     return _find_charuco(gray, target)
 
 
-def _found(gray: np.ndarray, target: Target) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+def _found(gray: np.ndarray, target: Target, saddles_shown: bool = False
+           ) -> Iterator[tuple[np.ndarray, np.ndarray]]:
     """The points and ids on `gray` by each of OpenCV's finders that finds them, the
-    quickest first (a chessboard's: `_chessboard_corners`; another target's one finder,
-    `_find`); NotFound when none does."""
+    quickest first (a chessboard's: `_chessboard_corners`, `saddles_shown` as there;
+    another target's one finder, `_find`); NotFound when none does."""
     if target.kind == "chessboard":
         ids = np.arange(target.point_count)
-        for corners in _chessboard_corners(gray, target, thorough=True):
+        for corners in _chessboard_corners(gray, target, True, saddles_shown):
             yield corners, ids
     else:
         yield _find(gray, target)
 
 
-def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
-                        ) -> Iterator[np.ndarray]:
+def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool,
+                        saddles_shown: bool = False) -> Iterator[np.ndarray]:
     """The chessboard's corners (N, 2) px by OpenCV's finders, the quickest first, each
     finder's in turn as the caller asks for more; NotFound when none finds them.
+    `saddles_shown`: `gray` is known to show enough saddle points for the board's
+    corners (`_saddles_for_corners`, which the quick test then does not count again:
+    at 4000 x 3000 px 0.07 to 0.09 CPU s an image).
 
     OpenCV's classic finder on plain thresholds, behind its quick test (FAST_CHECK, the
     test checkChessboard makes), decides most images: it finds the board, or its quick
@@ -266,7 +279,7 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
 
     size = target.pattern_size
     missing = say("no {size} chessboard found", size=f"{size[0]}x{size[1]}")
-    in_view = _quick_test(gray, size)
+    in_view = _quick_test(gray, size, saddles_shown)
     if in_view is None:
         raise NotFound(missing)
     plain = offered = False
@@ -315,12 +328,13 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool
         raise NotFound(missing)
 
 
-def _quick_test(gray: np.ndarray, size: tuple[int, int]) -> bool | None:
+def _quick_test(gray: np.ndarray, size: tuple[int, int], saddles_shown: bool = False
+                ) -> bool | None:
     """Whether OpenCV's quick test (checkChessboard, the test FAST_CHECK falls back on)
     sees a chessboard of `size` inner corners, on a copy of `gray` reduced by half first
     and on `gray` itself only where it sees none there; None where `gray` has too few
     saddle points for a chessboard of any size (`_saddles_for_corners`, 3 x 3 corners):
-    then no finder can find one, and none need look.
+    then no finder can find one, and none need look (not counted where `saddles_shown`).
 
     The test costs as much as the classic finder after it, and a quarter of that on the
     half copy (on the twin's 1224 x 1025 renders 9.5 ms against 2.4 ms). Where it passes
@@ -328,7 +342,7 @@ def _quick_test(gray: np.ndarray, size: tuple[int, int]) -> bool | None:
     chessboard photographs of ../shared/data, the 194 of the twin's rig-and-axes set and
     the no-board scenes of benchmarks/detection_speed.py); it fails there on small
     squares (12 of those 194), which the test on `gray` then decides as before. The
-    saddle count (30 ms at 1224 x 1025) before that test and the sector-based finder's
+    saddle count (7 to 19 ms at 1224 x 1025) before that test and the sector-based finder's
     look for a chessboard of any size (together 0.1 s there) decides noise, a black
     image or a lens cap."""
     import cv2
@@ -337,7 +351,7 @@ def _quick_test(gray: np.ndarray, size: tuple[int, int]) -> bool | None:
         half = _half_size(gray)
         if cv2.checkChessboard(half, size):
             return True
-    if not _saddles_for_corners(gray, SMALLEST_CHESSBOARD_CORNERS):
+    if not saddles_shown and not _saddles_for_corners(gray, SMALLEST_CHESSBOARD_CORNERS):
         return None
     return bool(cv2.checkChessboard(gray, size))
 
