@@ -182,7 +182,11 @@ def read_regular(path: str | os.PathLike, most_bytes: int) -> bytes:
         if info.st_size > most_bytes:
             raise OSError(errno.EFBIG, f"{info.st_size / 2**20:.0f} MiB, over the "
                                        f"{most_bytes / 2**20:.0f} MiB rotvis reads")
-        data = file.read(most_bytes + 1)
+        # its size and a byte more, then the rest if it grew: a read of `most_bytes` would
+        # set aside that much memory first (0.5 ms for an image of 0.5 MB, against 0.2 ms)
+        data = file.read(info.st_size + 1)
+        if len(data) > info.st_size:
+            data += file.read(most_bytes + 1 - len(data))
     if len(data) > most_bytes:
         raise OSError(errno.EFBIG, f"it grew over the {most_bytes / 2**20:.0f} MiB rotvis "
                                    "reads while being read")

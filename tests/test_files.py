@@ -1,5 +1,7 @@
 """Image-set manifests, calibration files and exports: round trips and bad input."""
 
+from pathlib import Path
+
 import cv2
 import numpy as np
 import pytest
@@ -197,3 +199,16 @@ def test_only_regular_files_are_read(tmp_path):
         f.truncate(MOST_TEXT_BYTES + 1)
     with pytest.raises(OSError, match="over the 256 MiB rotvis reads"):
         read_regular(big, MOST_TEXT_BYTES)
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").is_file(), reason="needs Linux's /proc")
+def test_a_file_larger_than_its_size_said_is_read_whole():
+    """A file that grew after its size was looked at is read to its end, up to the limit:
+    /proc's files say they hold nothing and give their content when read."""
+    from core.files import read_regular
+
+    assert Path("/proc/self/status").stat().st_size == 0
+    data = read_regular("/proc/self/status", 1 << 20)
+    assert data.startswith(b"Name:") and data.endswith(b"\n") and len(data) > 200
+    with pytest.raises(OSError, match="grew over the 0 MiB rotvis reads while being read"):
+        read_regular("/proc/self/status", 100)
