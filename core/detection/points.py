@@ -210,7 +210,7 @@ def _find(gray: np.ndarray, target: Target,
             cv2.CALIB_CB_ASYMMETRIC_GRID
         most_blobs = MOST_BLOBS_PER_POINT * target.point_count + MOST_BLOBS_BESIDE
         detectors = (cv2.SimpleBlobDetector_create(), _relaxed_blob_detector(gray.shape))
-        if _dark_specks(gray) > MOST_SPECKS_PER_BLOB_ALLOWED * most_blobs:
+        if _more_dark_specks(gray, MOST_SPECKS_PER_BLOB_ALLOWED * most_blobs):
             detectors = ()  # noise: even the blob detectors would take seconds
         for detector in detectors if thorough else detectors[:1]:
             blobs = len(detector.detect(gray))
@@ -391,20 +391,24 @@ def _half_size(gray: np.ndarray) -> np.ndarray:
     return cv2.resize(gray, (width // 2, height // 2), interpolation=cv2.INTER_AREA)
 
 
-def _dark_specks(gray: np.ndarray) -> int:
-    """The most dark specks (connected regions of 8 px or more, up to a twentieth of the
-    image, as the relaxed blob detector allows) at any of SPECK_THRESHOLDS: a quick
-    stand-in for how many blobs the detectors would weigh (they keep the specks that
-    repeat over their thresholds)."""
+def _more_dark_specks(gray: np.ndarray, bound: int) -> bool:
+    """Whether there are more than `bound` dark specks (connected regions of 8 px or
+    more, up to a twentieth of the image, as the relaxed blob detector allows) at any of
+    SPECK_THRESHOLDS: a quick stand-in for how many blobs the detectors would weigh (they
+    keep the specks that repeat over their thresholds). The first threshold that shows
+    more decides (on noise the first: a labelling of 4000 x 3000 px costs 0.1 s), and a
+    threshold under which nothing or everything is dark (a black image) shows none."""
     import cv2
 
-    most = 0
     for level in SPECK_THRESHOLDS:
         _, dark = cv2.threshold(gray, level, 255, cv2.THRESH_BINARY_INV)
+        if not 8 <= cv2.countNonZero(dark) < gray.size:
+            continue  # too little dark for a speck, or all of it dark: no speck to label
         areas = cv2.connectedComponentsWithStats(dark, connectivity=8)[2][1:,
                                                                           cv2.CC_STAT_AREA]
-        most = max(most, int(np.count_nonzero((areas >= 8) & (areas <= 0.05 * gray.size))))
-    return most
+        if np.count_nonzero((areas >= 8) & (areas <= 0.05 * gray.size)) > bound:
+            return True
+    return False
 
 
 def _relaxed_blob_detector(shape: tuple[int, int]):
