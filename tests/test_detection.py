@@ -320,6 +320,36 @@ def test_a_board_too_small_for_the_reduced_copy_is_found_at_full_resolution(sear
         assert np.linalg.norm(found.points_px - truth, axis=1).max() < 0.2
 
 
+def test_a_board_seen_from_behind_is_decided_by_its_saddle_points(searched, monkeypatch):
+    """Blank paper on a grey background (a rig's camera at a turntable reading where it
+    sees the board's back), at 1224 x 1025 and 4000 x 3000 px: the paper's edges make
+    hundreds of points stand out as strongly as a corner would, but only its four corners
+    are saddles as a chessboard's are, so no finder looks (before: the sector-based
+    finder looked on every copy, and at 4000 x 3000 the full image was searched too)."""
+    from core.detection import points
+
+    def looked(*_):
+        raise AssertionError("a finder looked for a chessboard on blank paper")
+
+    monkeypatch.setattr(points, "_chessboard_in_view", looked)
+    board = Target("chessboard", (9, 6), 25.0)
+    behind = np.diag([-1.0, 1.0, -1.0])  # turned half round about its own y axis
+    for width, height in ((1224, 1025), (4000, 3000)):
+        camera = CameraModel(np.array([[1.2 * width, 0, width / 2 - 0.5],
+                                       [0, 1.2 * width, height / 2 - 0.5], [0, 0, 1]]),
+                             np.zeros(5), (width, height))
+        centre = board.object_points().mean(axis=0)
+        translation = np.array([0.0, 0.0, 900.0]) - behind @ centre
+        gray = Renderer(camera, supersample=1).render(
+            board, behind, translation, blur_sigma_px=0.6, noise_std=1.5,
+            rng=np.random.default_rng(3))
+        assert np.ptp(gray) > 100  # the paper is in view
+        searched.clear()
+        with pytest.raises(points.NotFound, match="no 9x6 chessboard found"):
+            points.detect_target(gray, board)
+        assert searched == ([(1025, 1224)] if width == 1224 else [(750, 1000)])
+
+
 def test_a_board_of_fewer_corners_than_declared_is_searched_then_named(tmp_path):
     """A 12x9, 11x9 or 12x8 declared where the board is 11x8: the sector finder's smaller
     board does not end the search at once (it may be a part of the declared board, broken

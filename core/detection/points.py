@@ -32,7 +32,7 @@ from core.detection.refinement import POOR_POINT_SCALE, refine_corners
 from core.geometry.targets import Target
 from core.messages import say
 
-DETECTOR_VERSION = 12  # bump when a change alters detections, to invalidate caches
+DETECTOR_VERSION = 13  # bump when a change alters detections, to invalidate caches
 DETECT_LONG_SIDE_PX = 1000  # the reduced copy's long side, roughly
 LIVE_LONG_SIDE_PX = 640  # the live view's reduced copy
 MIN_CHARUCO_CORNERS = 6
@@ -65,6 +65,18 @@ SADDLE_SIGMA_PX = 1.0  # the Gaussian scale of the saddle strength, full-resolut
 # levels on a contrast of 100, as PNG and JPEG of quality 80) and 1.58 grey levels and
 # more (a contrast of 10)
 SADDLE_FLOOR, SADDLE_OVER_MEDIAN = 0.5, 12.0
+# A saddle point counts when it is a saddle as a chessboard's corner is, not a point on
+# a strong edge (where one curvature of the image is nearly 0): its saddleness
+# -2 l1 l2 / (l1^2 + l2^2) (l1, l2 the Hessian's eigenvalues; 1 where they are opposite,
+# as at a corner of square angles, 0 on a straight edge) at least this, the smaller
+# curvature at least 0.15 times the larger. At the corners of 124 photographs (those of
+# ../shared/data and the 90 of BoofCV-Data's trinocular ECoCheck set) a tenth of each
+# view's corners are under 0.61 at most (one corner of 117 at 0.14); on the twin's
+# renders (with glare, JPEG, defocus, motion blur, rough edges) 98 % of a view's corners
+# and more are over it. A board seen from behind, blank paper, shows 4 (its corners) of
+# the 778 to 2386 points that its edges made stand out, nearly edge-on 7 to 20 of 301 to
+# 1925, at 1224 x 1025 and 4000 x 3000 px
+SADDLENESS = 0.3
 # Half-way between an asymmetric grid's neighbouring dots the image is paper, at least
 # this far from the dots' grey to the paper's (`_paper_between_dots`); a chessboard's
 # squares, which lie as such dots, give a half there
@@ -157,7 +169,9 @@ def _saddles_for_corners(gray: np.ndarray, corners: int) -> bool:
     A saddle's strength is sigma^2 sqrt(-det H) of the image smoothed by a Gaussian of
     SADDLE_SIGMA_PX (H its Hessian, px^-2): grey levels, 1/pi of the contrast for an
     ideal chessboard corner whatever sigma; a saddle point is a local maximum of it over
-    5 x 5 px. The median strength is taken over every 4th pixel of every 4th row."""
+    5 x 5 px whose saddleness is at least SADDLENESS (the strong edges of a board seen
+    from behind or edge-on made many stand out). The median strength is taken over every
+    4th pixel of every 4th row."""
     import cv2
 
     smooth = grey_levels(gray)
@@ -168,7 +182,7 @@ def _saddles_for_corners(gray: np.ndarray, corners: int) -> bool:
     # -det H, (strength / sigma^2)^2: compared squared, with no square root to take; in
     # place (at 4000 x 3000 px each new array is 48 MB of memory to fault in)
     cv2.multiply(squared, squared, dst=squared)
-    cv2.subtract(squared, cv2.multiply(gxx, gyy, dst=gxx), dst=squared)
+    cv2.subtract(squared, cv2.multiply(gxx, gyy, dst=smooth), dst=squared)
     cv2.max(squared, 0.0, dst=squared)
     noise = math.sqrt(float(np.median(squared[::4, ::4])))  # a 16th of the pixels
     least = max(SADDLE_FLOOR, SADDLE_OVER_MEDIAN * noise * SADDLE_SIGMA_PX ** 2)
@@ -177,8 +191,12 @@ def _saddles_for_corners(gray: np.ndarray, corners: int) -> bool:
     least_count = LEAST_SADDLES_PER_CORNER * corners
     if np.count_nonzero(strong) < least_count:
         return False  # too few strong points, so too few saddle points among them
-    peaks = strong & (squared == cv2.dilate(squared, np.ones((5, 5), np.uint8)))
-    return np.count_nonzero(peaks) >= least_count
+    rows, columns = np.nonzero(strong & (squared == cv2.dilate(squared, np.ones((5, 5),
+                                                                                np.uint8))))
+    # -2 l1 l2 / (l1^2 + l2^2) = 2 (-det H) / (trace H^2 + 2 (-det H)), in px^-4
+    minus_det, trace = squared[rows, columns], gxx[rows, columns] + gyy[rows, columns]
+    saddleness = 2 * minus_det / (trace * trace + 2 * minus_det)
+    return np.count_nonzero(saddleness >= SADDLENESS) >= least_count
 
 
 def detect_live(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndarray]:
@@ -344,7 +362,8 @@ def _quick_test(gray: np.ndarray, size: tuple[int, int], saddles_shown: bool = F
     squares (12 of those 194), which the test on `gray` then decides as before. The
     saddle count (7 to 19 ms at 1224 x 1025) before that test and the sector-based finder's
     look for a chessboard of any size (together 0.1 s there) decides noise, a black
-    image or a lens cap."""
+    image or a lens cap; the saddle count alone a board seen from behind (blank paper,
+    whose edges' points are not saddles)."""
     import cv2
 
     if min(gray.shape) >= 2:
