@@ -301,7 +301,8 @@ def test_a_board_too_small_for_the_reduced_copy_is_found_at_full_resolution(sear
     """A 9x6 board of squares of 11.5 px in a 4000 x 3000 image (under 3 px in the
     reduced copy, where no finder sees it), and one of 14.3 px at an exposure of 0.3 (a
     contrast of about 60 grey levels): their corners are saddles enough for the search
-    at full resolution, which finds them to 0.2 px."""
+    at full resolution, which finds them to 0.2 px in the part of the image around them
+    (the whole image was searched before: 3.3 CPU s for the dimmer board, 0.55 s now)."""
     from core.detection import points
 
     board = Target("chessboard", (9, 6), 25.0)
@@ -316,7 +317,8 @@ def test_a_board_too_small_for_the_reduced_copy_is_found_at_full_resolution(sear
         truth = camera.project(board.object_points() @ pose[0].T + pose[1])
         searched.clear()
         found = points.detect_target(gray, board)
-        assert searched == [(750, 1000), (3000, 4000)]
+        assert searched[0] == (750, 1000) and len(searched) == 2
+        assert searched[1][0] * searched[1][1] < 0.02 * 3000 * 4000  # the board's part
         assert np.linalg.norm(found.points_px - truth, axis=1).max() < 0.2
 
 

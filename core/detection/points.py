@@ -113,9 +113,12 @@ def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
 
     Where the reduced copy shows no target, the full image is searched, unless it shows
     a chessboard of more corners than the target's (`OtherBoard`) or, for a chessboard,
-    the full image has too few saddle points for its corners (`_saddles_for_corners`:
-    the search there, for a board whose squares are too small in the reduced copy,
-    takes 3 to 4.5 CPU s at 4000 x 3000 px on an image without one). A chessboard's
+    the full image has too few saddle points for its corners (`_saddle_points`: the
+    search there, for a board whose squares are too small in the reduced copy, takes 3
+    to 4.5 CPU s at 4000 x 3000 px on an image without one); a chessboard is then
+    searched for in the part of the image that holds those saddle points where that is
+    small (`_part_around`: a board of squares of 14 px, 0.2 % of a 4000 x 3000 image,
+    was searched for 3.3 s, over the whole image). A chessboard's
     finders are tried the quickest first (`_chessboard_corners`); where the check
     refuses one's corners (a grid found irregular after refinement), the next one's are
     refined instead."""
@@ -127,10 +130,15 @@ def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
     failure = ""
     for f in attempts:
         saddles_shown = f == 1 < factor and target.kind == "chessboard"
-        if saddles_shown and not _saddles_for_corners(gray, target.point_count):
-            break  # nothing at full resolution that could be the board's corners
-        small = finder_copy(gray if f == 1 else cv2.resize(
+        part = (slice(0, height), slice(0, width))
+        if saddles_shown:
+            saddles = _saddle_points(gray, target.point_count)
+            if len(saddles) < LEAST_SADDLES_PER_CORNER * target.point_count:
+                break  # nothing at full resolution that could be the board's corners
+            part = _part_around(saddles, target, gray.shape)
+        small = finder_copy(gray[part] if f == 1 else cv2.resize(
             gray, (width // f, height // f), interpolation=cv2.INTER_AREA))
+        offset = np.array([part[1].start, part[0].start], float)
         found = _found(small, target, saddles_shown)
         try:
             points, ids = next(found)
@@ -140,7 +148,8 @@ def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
             failure = exc.reason
             continue
         while True:
-            start = (points + 0.5) * f - 0.5  # pixel centres of the reduced copy, in full px
+            # pixel centres of the reduced copy (or of the part searched), in full px
+            start = (points + 0.5) * f - 0.5 + offset
             try:
                 refined, scale = _refine(gray, start, ids, target, f)
                 _check(gray, refined, ids, target, scale)
@@ -159,12 +168,36 @@ def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
 
 def _saddles_for_corners(gray: np.ndarray, corners: int) -> bool:
     """Whether `gray` shows at least LEAST_SADDLES_PER_CORNER x `corners` saddle points
-    that stand out from its noise: the least a chessboard of `corners` inner corners in
-    view gives, so that where the test fails no finder can find one (at 4000 x 3000 px
-    the test takes 0.07 to 0.09 CPU s, the full-resolution search 3 to 4 s on a black
-    image or a lens cap). Its steps work in place and it stops where too few points are
-    strong enough to count (at 4000 x 3000 px it took 0.11 to 0.35 s when each step made
-    a new array of 48 MB).
+    that stand out from its noise (`_saddle_points`)."""
+    return len(_saddle_points(gray, corners)) >= LEAST_SADDLES_PER_CORNER * corners
+
+
+def _part_around(points: np.ndarray, target: Target, shape: tuple[int, int]
+                 ) -> tuple[slice, slice]:
+    """The part (rows, columns) of an image of `shape` that holds the saddle points
+    `points` (K, 2) px, with a margin of three times the longer side of their box over
+    the board's fewer corners along a side, less one (at least three of the board's
+    largest squares there: its corners' grid, the squares and paper beyond, and a row or
+    column of corners that a highlight spoils); the whole image where that part would be
+    more than a quarter of it (saddle points all over: clutter, a scene)."""
+    height, width = shape
+    (u0, v0), (u1, v1) = points.min(axis=0), points.max(axis=0)
+    margin = 3 * max(u1 - u0, v1 - v0) / max(1, min(target.pattern_size) - 1)
+    columns = slice(max(0, int(u0 - margin)), min(width, int(np.ceil(u1 + margin)) + 1))
+    rows = slice(max(0, int(v0 - margin)), min(height, int(np.ceil(v1 + margin)) + 1))
+    if (rows.stop - rows.start) * (columns.stop - columns.start) > 0.25 * height * width:
+        return slice(0, height), slice(0, width)
+    return rows, columns
+
+
+def _saddle_points(gray: np.ndarray, corners: int) -> np.ndarray:
+    """The saddle points (K, 2) px (x, y) of `gray` that stand out from its noise; none
+    where fewer points are strong enough to be one than LEAST_SADDLES_PER_CORNER x
+    `corners`, the least a chessboard of `corners` inner corners in view gives: where
+    there are fewer, no finder can find one (at 4000 x 3000 px this takes 0.07 to 0.09
+    CPU s, the full-resolution search 3 to 4 s on a black image or a lens cap). Its
+    steps work in place and it stops where too few points are strong enough (at 4000 x
+    3000 px it took 0.11 to 0.35 s when each step made a new array of 48 MB).
 
     A saddle's strength is sigma^2 sqrt(-det H) of the image smoothed by a Gaussian of
     SADDLE_SIGMA_PX (H its Hessian, px^-2): grey levels, 1/pi of the contrast for an
@@ -190,13 +223,13 @@ def _saddles_for_corners(gray: np.ndarray, corners: int) -> bool:
     strong = squared >= least_squared
     least_count = LEAST_SADDLES_PER_CORNER * corners
     if np.count_nonzero(strong) < least_count:
-        return False  # too few strong points, so too few saddle points among them
+        return np.zeros((0, 2))  # too few strong points, so too few saddle points
     rows, columns = np.nonzero(strong & (squared == cv2.dilate(squared, np.ones((5, 5),
                                                                                 np.uint8))))
     # -2 l1 l2 / (l1^2 + l2^2) = 2 (-det H) / (trace H^2 + 2 (-det H)), in px^-4
     minus_det, trace = squared[rows, columns], gxx[rows, columns] + gyy[rows, columns]
-    saddleness = 2 * minus_det / (trace * trace + 2 * minus_det)
-    return np.count_nonzero(saddleness >= SADDLENESS) >= least_count
+    saddle = 2 * minus_det >= SADDLENESS * (trace * trace + 2 * minus_det)
+    return np.column_stack([columns[saddle], rows[saddle]]).astype(float)
 
 
 def detect_live(gray: np.ndarray, target: Target) -> tuple[np.ndarray, np.ndarray]:
