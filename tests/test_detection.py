@@ -352,6 +352,44 @@ def test_a_board_seen_from_behind_is_decided_by_its_saddle_points(searched, monk
         assert searched == ([(1025, 1224)] if width == 1224 else [(750, 1000)])
 
 
+def test_a_false_board_beside_one_seen_edge_on_is_not_looked_at_again(monkeypatch):
+    """A 9x6 board turned 89.5 degrees from facing a 1224 x 1025 camera (a sliver): the
+    sector-based finder's look at half size may show a 3 x 3 board spread over the grey
+    beside it (it did in 2 of 5 looks at one such image: OpenCV's threads), none of whose
+    corners is a saddle point of the image; it is not taken for a part of the board, and
+    the whole image is not looked at again (0.18 s of the 0.2 s the image cost)."""
+    from core.detection import points
+
+    looked = []
+    false_board = np.array([[103.5, 290.7], [305.7, 226.9], [367.8, 189.4], [306.0, 378.6],
+                            [385.8, 302.1], [412.3, 260.2], [440.5, 424.8], [436.8, 362.0],
+                            [468.1, 304.5]], np.float32).reshape(-1, 1, 2)  # as it showed
+
+    def seen(image, *_, **__):
+        looked.append(image.shape)
+        return True, false_board, np.zeros((3, 3), np.int32)
+
+    monkeypatch.setattr(cv2, "findChessboardCornersSBWithMeta", seen)
+    board = Target("chessboard", (9, 6), 25.0)
+    width, height = 1224, 1025
+    camera = CameraModel(np.array([[1.2 * width, 0, width / 2 - 0.5],
+                                   [0, 1.2 * width, height / 2 - 0.5], [0, 0, 1]]),
+                         np.zeros(5), (width, height))
+    points_mm = board.object_points()
+    width_mm = np.ptp(points_mm[:, 0]) + 2 * board.spacing_mm
+    turn = np.radians(89.5)
+    rotation = np.array([[np.cos(turn), 0, np.sin(turn)], [0, 1, 0],
+                         [-np.sin(turn), 0, np.cos(turn)]])
+    distance = camera.camera_matrix[0, 0] * width_mm / (0.5 * width)
+    translation = np.array([0.0, 0.0, distance]) - rotation @ points_mm.mean(axis=0)
+    gray = Renderer(camera, supersample=1).render(board, rotation, translation,
+                                                  blur_sigma_px=0.6, noise_std=1.5,
+                                                  rng=np.random.default_rng(7))
+    with pytest.raises(points.NotFound, match="no 9x6 chessboard found"):
+        points.detect_target(gray, board)
+    assert looked == [(512, 612)]
+
+
 def test_a_board_of_fewer_corners_than_declared_is_searched_then_named(tmp_path):
     """A 12x9, 11x9 or 12x8 declared where the board is 11x8: the sector finder's smaller
     board does not end the search at once (it may be a part of the declared board, broken

@@ -77,6 +77,9 @@ SADDLE_FLOOR, SADDLE_OVER_MEDIAN = 0.5, 12.0
 # the 778 to 2386 points that its edges made stand out, nearly edge-on 7 to 20 of 301 to
 # 1925, at 1224 x 1025 and 4000 x 3000 px
 SADDLENESS = 0.3
+# A corner the sector-based finder's look shows is at a saddle point within this (the
+# look's corners on a copy at half size, the saddle points' own pixel)
+CORNER_AT_SADDLE_PX = 3.0
 # Half-way between an asymmetric grid's neighbouring dots the image is paper, at least
 # this far from the dots' grey to the paper's (`_paper_between_dots`); a chessboard's
 # squares, which lie as such dots, give a half there
@@ -412,21 +415,38 @@ def _chessboard_in_view(gray: np.ndarray, size: tuple[int, int]) -> tuple[int, i
     """The rows and columns of inner corners of a chessboard of any size in view, by the
     sector-based finder's look for one (of 3 x 3 corners and more), None where it sees
     none: on a copy at half size where `gray` is larger than DETECT_LONG_SIDE_PX, and
-    there on `gray` again where the copy shows one of fewer corners than `size` (a
-    sliver of a board seen nearly edge-on shows a 3 x 3 one at half size that the whole
-    image does not: the slower finders would then run on it for half a second)."""
+    there on `gray` again where the copy shows one of fewer corners than `size`. A board
+    the look shows is taken only where at least half its corners are saddle points of
+    `gray` (`_at_saddle_points`): on a board seen nearly edge-on the look at half size
+    showed a 3 x 3 one spread over the grey background beside the sliver, none of whose
+    corners is a saddle point, and then the look at the whole image took 0.18 s (before
+    it, the slower finders had run on it for half a second); on 96 photographs where the
+    look shows a board, 78 % of its corners and more are saddle points."""
     import cv2
 
-    def look(image: np.ndarray) -> tuple[int, int] | None:
-        seen, _, layout = cv2.findChessboardCornersSBWithMeta(
+    def look(image: np.ndarray, scale: int) -> tuple[int, int] | None:
+        seen, corners, layout = cv2.findChessboardCornersSBWithMeta(
             image, (3, 3), flags=cv2.CALIB_CB_NORMALIZE_IMAGE | cv2.CALIB_CB_LARGER)
-        return layout.shape if seen else None
+        if not seen or not _at_saddle_points(gray, (corners.reshape(-1, 2) + 0.5) * scale
+                                             - 0.5):
+            return None
+        return layout.shape
 
     if max(gray.shape) > DETECT_LONG_SIDE_PX:
-        layout = look(_half_size(gray))
+        layout = look(_half_size(gray), 2)
         if layout is None or sorted(layout) == sorted(size) or _more_corners(layout, size):
             return layout
-    return look(gray)
+    return look(gray, 1)
+
+
+def _at_saddle_points(gray: np.ndarray, corners: np.ndarray) -> bool:
+    """Whether at least half of `corners` (K, 2) px lie within CORNER_AT_SADDLE_PX of a
+    saddle point of `gray` (`_saddle_points`)."""
+    saddles = _saddle_points(gray, SMALLEST_CHESSBOARD_CORNERS)
+    if not len(saddles):
+        return False
+    nearest = np.min(np.linalg.norm(corners[:, None, :] - saddles[None, :, :], axis=2), axis=1)
+    return bool(np.mean(nearest <= CORNER_AT_SADDLE_PX) >= 0.5)
 
 
 def _more_corners(layout: tuple[int, int], size: tuple[int, int]) -> bool:
