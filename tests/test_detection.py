@@ -602,3 +602,28 @@ def test_a_chessboard_is_not_taken_for_an_asymmetric_circle_grid():
     with pytest.raises(NotFound, match="touch their neighbours"):
         detect_target(scenes["other chessboard"], declared)
     assert len(detect_target(scenes["with its board"], declared).points_px) == 44
+
+
+def test_a_detection_does_not_depend_on_what_opencv_drew_before(rendered):
+    """A view of the twin's board with a highlight that only OpenCV's sector-based
+    finder finds, whose search draws from OpenCV's random generator: detected after the
+    generator was left in different states (as by the images a process detected before),
+    it gives the same corners every time (before, it was not found after the first of
+    these two states and found after the second). Each detection of it takes 4 s."""
+    from core.detection.points import NotFound, detect_target
+    from core.formats.imageset import load_imageset
+    from core.twin.photographic import Effects
+
+    folder = rendered("intrinsics", 21, effects=Effects(glare_count=1, glare_peak=200.0))
+    board = next(iter(load_imageset(folder).targets.values()))
+    gray = cv2.imread(str(folder / "img" / "intrinsics_main_006.png"), cv2.IMREAD_GRAYSCALE)
+    assert not cv2.findChessboardCorners(gray, board.pattern_size)[0]
+    results = []
+    for state in (0, 1):
+        cv2.setRNGSeed(state)
+        try:
+            results.append(detect_target(gray, board).points_px)
+        except NotFound as exc:
+            results.append(str(exc))
+    assert all(isinstance(r, np.ndarray) for r in results)
+    assert all(np.array_equal(r, results[0]) for r in results)

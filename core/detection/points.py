@@ -33,6 +33,16 @@ from core.geometry.targets import Target
 from core.messages import say
 
 DETECTOR_VERSION = 13  # bump when a change alters detections, to invalidate caches
+# OpenCV's sector-based chessboard finder (and the circle grid's clustering) draws from
+# OpenCV's random generator, whose state every earlier draw in the thread moved: the same
+# image gave a board in 2 of 5 looks one after the other, and a symmetric board of the
+# trinocular ECoCheck photographs its corners numbered from either end, by what the
+# process had detected before. detect_target seeds it with this for every image. Which
+# hard view a seed finds is luck, the same every time: seeds 1 and 2 find the 320 views
+# of 364 images (BoofCV-Data's 90 trinocular photographs, 17 sets of the twin with glare
+# and the other photographic effects, 24 photographs of ../shared/data) that runs
+# without a seed found, seed 0 one fewer
+OPENCV_SEED = 1
 DETECT_LONG_SIDE_PX = 1000  # the reduced copy's long side, roughly
 LIVE_LONG_SIDE_PX = 640  # the live view's reduced copy
 MIN_CHARUCO_CORNERS = 6
@@ -124,9 +134,11 @@ def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
     was searched for 3.3 s, over the whole image). A chessboard's
     finders are tried the quickest first (`_chessboard_corners`); where the check
     refuses one's corners (a grid found irregular after refinement), the next one's are
-    refined instead."""
+    refined instead. OpenCV's random generator is seeded first (`OPENCV_SEED`), so that
+    the result depends on the image alone."""
     import cv2
 
+    cv2.setRNGSeed(OPENCV_SEED)
     height, width = gray.shape
     factor = max(1, round(max(width, height) / DETECT_LONG_SIDE_PX))
     attempts = [factor, 1] if factor > 1 else [1]
