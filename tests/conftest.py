@@ -93,7 +93,6 @@ LONG_FIRST = (
     "tests/test_gui_bench.py::test_the_plan_keeps_the_board_in_view_where_the_camera",  # 12
     "tests/test_joint_honesty.py::test_the_offset_sweep_alone_is_honest",  # 11
     "tests/test_offset.py::test_joint_fit_reaches_the_bound_and_is_honest",  # 10
-    "tests/test_detection.py::test_a_detection_does_not_depend_on_what_opencv_drew",  # 9
     "tests/test_gui_bench.py::test_the_plan_is_the_sweeps_geometry_or_refused",  # 10
     "tests/test_processes.py::test_a_terminated_simulate_leaves_the_old_set_whole",  # 9
     "tests/test_gui.py::test_the_controller_stops_answering_in_the_middle_of_the_sweep",  # 8

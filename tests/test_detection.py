@@ -609,7 +609,7 @@ def test_a_detection_does_not_depend_on_what_opencv_drew_before(rendered):
     finder finds, whose search draws from OpenCV's random generator: detected after the
     generator was left in different states (as by the images a process detected before),
     it gives the same corners every time (before, it was not found after the first of
-    these two states and found after the second). Each detection of it takes 4 s."""
+    these two states and found after the second)."""
     from core.detection.points import NotFound, detect_target
     from core.formats.imageset import load_imageset
     from core.twin.photographic import Effects

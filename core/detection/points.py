@@ -371,19 +371,24 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool,
     # The adaptive classic search; where thorough, the sector-based finder on the image
     # normalized (its histogram equalized), then as it is, where a highlight spoils the
     # normalization (2 of 15 twin views with one highlight of 12 px at 200 grey levels are
-    # found only so, by no classic search). Where the plain search failed, the
-    # sector-based finder goes first: it finds every board there that the adaptive one
-    # finds (the photographs of ../shared/data: 2 of the 4 the plain search misses,
-    # against 1), and costs less where that one fails (twin views at 640 x 512 with
-    # glare: 0.03 to 0.12 s against 0.3 to 0.4 s); where the plain search found a board
-    # that looks the same turned over, the adaptive one numbers its corners first.
+    # found only so, by no classic search). Where the plain search failed, both
+    # sector-based searches go before the adaptive one: they find every board there that
+    # it finds (of 364 images, BoofCV-Data's 90 trinocular photographs, 17 twin sets with
+    # glare and other effects and 24 photographs of ../shared/data, the plain search
+    # misses 104: the adaptive one finds 11 of them, the sector-based ones those and 49
+    # more), and cost less where it fails or explodes (twin views at 640 x 512 with glare:
+    # 0.03 to 0.12 s against 0.3 to 0.4 s; a view at 1224 x 1025 whose highlight breaks
+    # the board up, 0.9 s in all, where the adaptive search before the plain sector-based
+    # one made it 4.0 s). It is kept for the boards only it finds (shading and highlights
+    # together: tests/test_detection.py). Where the plain search found a board that
+    # looks the same turned over, the adaptive one numbers its corners first.
     adaptive = (cv2.findChessboardCorners, cv2.CALIB_CB_FAST_CHECK
                 | cv2.CALIB_CB_ADAPTIVE_THRESH | cv2.CALIB_CB_NORMALIZE_IMAGE)
     normalized = (cv2.findChessboardCornersSB, cv2.CALIB_CB_NORMALIZE_IMAGE)
     searches = [adaptive]
     if thorough:
-        searches = [*([adaptive, normalized] if plain else [normalized, adaptive]),
-                    (cv2.findChessboardCornersSB, 0)]
+        searches = ([adaptive, normalized, (cv2.findChessboardCornersSB, 0)] if plain else
+                    [normalized, (cv2.findChessboardCornersSB, 0), adaptive])
     for search, flags in searches:
         ok, corners = search(gray, size, flags=flags)
         if ok:
