@@ -329,12 +329,13 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool,
     a chessboard of another size is in view (its search over the squares explodes; a
     declared 9x6 board that was 11x8 took minutes for a set), so it runs only once the
     chessboard in view has the declared size or fewer corners: a part of the board,
-    broken up by glare or code dots, which the classic finder then often finds whole in
-    a tenth of a second (11 of the 22 such frames of the 90 of a trinocular ECoCheck
-    set). The sector-based finder's look for a chessboard of any size says so
-    (`_chessboard_in_view`, at half size first): at 1280 x 1024 px 70 ms, against 0.26 s
-    on the whole image, on the images of an axes sweep whose camera sees the board from
-    behind or nearly edge-on (79 of the 134 of a sequence, 30 s of its detection). A
+    broken up by glare or code dots, which the searches after the plain one then often
+    find whole (11 of the 22 such frames of the 90 of a trinocular ECoCheck set), the
+    sector-based ones first (see the searches below). The sector-based finder's look
+    for a chessboard of any size says so (`_chessboard_in_view`, at half size first: at
+    1280 x 1024 px 70 ms, against 0.26 s on the whole image, on the images of an axes
+    sweep whose camera sees the board from behind or nearly edge-on, 79 of the 134 of a
+    sequence, 30 s of its detection before the saddle count decided most of them). A
     chessboard of more corners gives NotFound saying its size. On noise or clutter
     without a board both classic searches explode too (42 s on a 1224 x 1025 noise
     image; their FAST_CHECK lets noise through): the adaptive one runs only where
