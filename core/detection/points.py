@@ -335,7 +335,8 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool,
     for a chessboard of any size says so (`_chessboard_in_view`, at half size first: at
     1280 x 1024 px 70 ms, against 0.26 s on the whole image, on the images of an axes
     sweep whose camera sees the board from behind or nearly edge-on, 79 of the 134 of a
-    sequence, 30 s of its detection before the saddle count decided most of them). A
+    sequence, 30 s of its detection then; the board's blank back is now decided by the
+    saddle count alone). A
     chessboard of more corners gives NotFound saying its size. On noise or clutter
     without a board both classic searches explode too (42 s on a 1224 x 1025 noise
     image; their FAST_CHECK lets noise through): the adaptive one runs only where
