@@ -8,7 +8,7 @@ is not clean, each corner with how well it was found: core.detection.refinement;
 by a grey-level centroid), then check the result (points distinct, the grid locally
 regular). If the reduced copy fails, the full image is tried before giving up, unless
 a chessboard of another size is in view there, or, for a chessboard, the full image
-shows too few saddle points for the board's corners (`_saddles_for_corners`).
+shows too few saddle points for the board's corners (`_saddle_points`).
 `NotFound` says why when the target is not found.
 
 Images are uint8, or uint16 at a camera's full depth (core.detection.depth): OpenCV's
@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator
+from functools import cached_property
 from typing import NamedTuple
 
 import numpy as np
@@ -61,7 +62,7 @@ MOST_SPECKS_PER_BLOB_ALLOWED = 4
 SPECK_THRESHOLDS = (60, 100, 140, 180)  # grey levels, within the blob detectors' 50 to 220
 # A chessboard's full-resolution search needs, in the full image, at least this fraction
 # of its inner corners as saddle points standing out from the image's noise
-# (`_saddles_for_corners`): every corner must be in view for OpenCV's finders, and a
+# (`_saddle_points`): every corner must be in view for OpenCV's finders, and a
 # highlight can wash out a few of them
 LEAST_SADDLES_PER_CORNER = 0.5
 SMALLEST_CHESSBOARD_CORNERS = 9  # 3 x 3, the least the sector-based finder looks for
@@ -179,12 +180,6 @@ def detect_target(gray: np.ndarray, target: Target) -> FoundPoints:
             refined, scale = refined[::-1].copy(), scale[::-1].copy()
         return FoundPoints(refined, ids, scale)
     raise NotFound(failure)
-
-
-def _saddles_for_corners(gray: np.ndarray, corners: int) -> bool:
-    """Whether `gray` shows at least LEAST_SADDLES_PER_CORNER x `corners` saddle points
-    that stand out from its noise (`_saddle_points`)."""
-    return len(_saddle_points(gray, corners)) >= LEAST_SADDLES_PER_CORNER * corners
 
 
 def _part_around(points: np.ndarray, target: Target, shape: tuple[int, int]
@@ -311,7 +306,7 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool,
     """The chessboard's corners (N, 2) px by OpenCV's finders, the quickest first, each
     finder's in turn as the caller asks for more; NotFound when none finds them.
     `saddles_shown`: `gray` is known to show enough saddle points for the board's
-    corners (`_saddles_for_corners`, which the quick test then does not count again:
+    corners (`_saddle_points`, which the quick test then does not count again:
     at 4000 x 3000 px 0.07 to 0.09 CPU s an image).
 
     OpenCV's classic finder on plain thresholds, behind its quick test (FAST_CHECK, the
@@ -347,7 +342,8 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool,
 
     size = target.pattern_size
     missing = say("no {size} chessboard found", size=f"{size[0]}x{size[1]}")
-    in_view = _quick_test(gray, size, saddles_shown)
+    image = _Searched(gray)
+    in_view = _quick_test(image, size, saddles_shown)
     if in_view is None:
         raise NotFound(missing)
     plain = offered = False
@@ -357,7 +353,7 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool,
         if offered:
             yield corners.reshape(-1, 2).astype(float)
     if thorough and not plain:
-        layout = _chessboard_in_view(gray, size)
+        layout = _chessboard_in_view(image, size)
         seen = layout is not None
         if seen and sorted(layout) != sorted(size):
             a, b = sorted(layout, reverse=size[0] >= size[1])
@@ -401,12 +397,30 @@ def _chessboard_corners(gray: np.ndarray, target: Target, thorough: bool,
         raise NotFound(missing)
 
 
-def _quick_test(gray: np.ndarray, size: tuple[int, int], saddles_shown: bool = False
+class _Searched:
+    """An image the chessboard searches look at (8 bits: `finder_copy`) and what they
+    derive from it, each made once: its copy at half size, and its saddle points for a
+    chessboard of any size (`_saddle_points`, 3 x 3 corners), which the quick test counts
+    and the sector-based finder's look checks its boards against."""
+
+    def __init__(self, gray: np.ndarray):
+        self.gray = gray
+
+    @cached_property
+    def half(self) -> np.ndarray:
+        return _half_size(self.gray)
+
+    @cached_property
+    def saddles(self) -> np.ndarray:
+        return _saddle_points(self.gray, SMALLEST_CHESSBOARD_CORNERS)
+
+
+def _quick_test(image: _Searched, size: tuple[int, int], saddles_shown: bool = False
                 ) -> bool | None:
     """Whether OpenCV's quick test (checkChessboard, the test FAST_CHECK falls back on)
-    sees a chessboard of `size` inner corners, on a copy of `gray` reduced by half first
-    and on `gray` itself only where it sees none there; None where `gray` has too few
-    saddle points for a chessboard of any size (`_saddles_for_corners`, 3 x 3 corners):
+    sees a chessboard of `size` inner corners, on the image's copy at half size first
+    and on the image itself only where it sees none there; None where the image has too
+    few saddle points for a chessboard of any size (`_Searched.saddles`):
     then no finder can find one, and none need look (not counted where `saddles_shown`).
 
     The test costs as much as the classic finder after it, and a quarter of that on the
@@ -414,54 +428,52 @@ def _quick_test(gray: np.ndarray, size: tuple[int, int], saddles_shown: bool = F
     on the half copy it passes on the full one too (every image measured: the 47
     chessboard photographs of ../shared/data, the 194 of the twin's rig-and-axes set and
     the no-board scenes of benchmarks/detection_speed.py); it fails there on small
-    squares (12 of those 194), which the test on `gray` then decides as before. The
+    squares (12 of those 194), which the test on the image then decides as before. The
     saddle count (7 to 19 ms at 1224 x 1025) before that test and the sector-based finder's
     look for a chessboard of any size (together 0.1 s there) decides noise, a black
     image or a lens cap; the saddle count alone a board seen from behind (blank paper,
     whose edges' points are not saddles)."""
     import cv2
 
-    if min(gray.shape) >= 2:
-        half = _half_size(gray)
-        if cv2.checkChessboard(half, size):
-            return True
-    if not saddles_shown and not _saddles_for_corners(gray, SMALLEST_CHESSBOARD_CORNERS):
+    if min(image.gray.shape) >= 2 and cv2.checkChessboard(image.half, size):
+        return True
+    if not saddles_shown and len(image.saddles) < (LEAST_SADDLES_PER_CORNER
+                                                   * SMALLEST_CHESSBOARD_CORNERS):
         return None
-    return bool(cv2.checkChessboard(gray, size))
+    return bool(cv2.checkChessboard(image.gray, size))
 
 
-def _chessboard_in_view(gray: np.ndarray, size: tuple[int, int]) -> tuple[int, int] | None:
+def _chessboard_in_view(image: _Searched, size: tuple[int, int]) -> tuple[int, int] | None:
     """The rows and columns of inner corners of a chessboard of any size in view, by the
     sector-based finder's look for one (of 3 x 3 corners and more), None where it sees
-    none: on a copy at half size where `gray` is larger than DETECT_LONG_SIDE_PX, and
-    there on `gray` again where the copy shows one of fewer corners than `size`. A board
-    the look shows is taken only where at least half its corners are saddle points of
-    `gray` (`_at_saddle_points`): on a board seen nearly edge-on the look at half size
+    none: on the copy at half size where the image is larger than DETECT_LONG_SIDE_PX,
+    and there on the image again where the copy shows one of fewer corners than `size`.
+    A board the look shows is taken only where at least half its corners are saddle
+    points of the image (`_at_saddle_points`): on a board seen nearly edge-on the look at half size
     showed a 3 x 3 one spread over the grey background beside the sliver, none of whose
     corners is a saddle point, and then the look at the whole image took 0.18 s (before
     it, the slower finders had run on it for half a second); on 96 photographs where the
     look shows a board, 78 % of its corners and more are saddle points."""
     import cv2
 
-    def look(image: np.ndarray, scale: int) -> tuple[int, int] | None:
+    def look(gray: np.ndarray, scale: int) -> tuple[int, int] | None:
         seen, corners, layout = cv2.findChessboardCornersSBWithMeta(
-            image, (3, 3), flags=cv2.CALIB_CB_NORMALIZE_IMAGE | cv2.CALIB_CB_LARGER)
-        if not seen or not _at_saddle_points(gray, (corners.reshape(-1, 2) + 0.5) * scale
-                                             - 0.5):
+            gray, (3, 3), flags=cv2.CALIB_CB_NORMALIZE_IMAGE | cv2.CALIB_CB_LARGER)
+        if not seen or not _at_saddle_points(image.saddles,
+                                             (corners.reshape(-1, 2) + 0.5) * scale - 0.5):
             return None
         return layout.shape
 
-    if max(gray.shape) > DETECT_LONG_SIDE_PX:
-        layout = look(_half_size(gray), 2)
+    if max(image.gray.shape) > DETECT_LONG_SIDE_PX:
+        layout = look(image.half, 2)
         if layout is None or sorted(layout) == sorted(size) or _more_corners(layout, size):
             return layout
-    return look(gray, 1)
+    return look(image.gray, 1)
 
 
-def _at_saddle_points(gray: np.ndarray, corners: np.ndarray) -> bool:
-    """Whether at least half of `corners` (K, 2) px lie within CORNER_AT_SADDLE_PX of a
-    saddle point of `gray` (`_saddle_points`)."""
-    saddles = _saddle_points(gray, SMALLEST_CHESSBOARD_CORNERS)
+def _at_saddle_points(saddles: np.ndarray, corners: np.ndarray) -> bool:
+    """Whether at least half of `corners` (K, 2) px lie within CORNER_AT_SADDLE_PX of one
+    of the image's `saddles` (M, 2) px."""
     if not len(saddles):
         return False
     nearest = np.min(np.linalg.norm(corners[:, None, :] - saddles[None, :, :], axis=2), axis=1)
