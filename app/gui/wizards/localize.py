@@ -186,16 +186,21 @@ class CapturePage(QtWidgets.QWizardPage):
             button.setEnabled(not busy and name in self.axes)
 
     def _run(self, make_job, done, failed=None) -> None:
-        """Run the job off the UI thread: `done(result)` when it ends, `failed(sentence)`
-        (if given) as well as the page's own report when it fails or is stopped; both
-        connected before the job starts."""
+        """Run the job off the UI thread: `done(result)` when it ends; when it fails or is
+        stopped, `failed(sentence)` (if given), then the page's own report, in one slot:
+        two slots of a signal from the job's thread are two events, and the page could
+        show its report before the first had run."""
         self._busy(True)
+        self._on_failure = failed
         self.worker = JobWorker(make_job)
         self.worker.signals.finished.connect(done)
-        self.worker.signals.failed.connect(self._failed)
-        if failed is not None:
-            self.worker.signals.failed.connect(failed)
+        self.worker.signals.failed.connect(self._job_failed)
         self.pool.start(self.worker)
+
+    def _job_failed(self, sentence: str) -> None:
+        if self._on_failure is not None:
+            self._on_failure(sentence)
+        self._failed(sentence)
 
     def _look(self, goals) -> None:
         """Move the turntable (off the UI thread) to `goals(reading)`, a dict from pan and
