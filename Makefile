@@ -28,6 +28,12 @@ demo: $(VENV)/.installed
 	$(BIN)/rotvis simulate full -o $(DEMO) --seed 1
 	$(BIN)/rotvis batch $(DEMO)/imageset.yaml -o $(DEMO)/calibration.yaml
 
+# Python writes the bytecode of what it imports (__pycache__, ignored by git) even where
+# the environment says not to (PYTHONDONTWRITEBYTECODE, set on some CI machines): else
+# every test worker and every process a test starts compiles numpy, scipy, PySide6,
+# OpenCV's and rotvis's modules from source again, 1.4 CPU s a process (on a clean clone
+# the suite took 5 min 59 s, and 4 min 58 s so).
+test: export PYTHONDONTWRITEBYTECODE =
 test: $(VENV)/.installed
 	$(BIN)/ruff check app core devices tests benchmarks docs
 	$(BIN)/lint-imports
