@@ -89,11 +89,14 @@ def in_process(folder: Path, cache: str) -> dict[str, float]:
 
 
 def command(folder: Path, cache: str, output: Path) -> float:
-    """CPU seconds (user + system) of `rotvis batch --workers 1` on the set."""
+    """CPU seconds (user + system) of `rotvis batch --workers 1` on the set, its modules'
+    bytecode written, as an installed rotvis has it (an install compiles them; where the
+    environment says not to write it, PYTHONDONTWRITEBYTECODE, every run would compile
+    them again: the benchmark runs it once first)."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     subprocess.run([sys.executable, "-m", "app", "batch", str(folder), "-o", str(output),
                     "--workers", "1", "-q"], cwd=ROOT, check=True, stdout=subprocess.DEVNULL,
-                   env={**os.environ, "ROTVIS_CACHE_DIR": cache})
+                   env={**os.environ, "ROTVIS_CACHE_DIR": cache, "PYTHONDONTWRITEBYTECODE": ""})
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
@@ -139,6 +142,8 @@ def main() -> None:
             for run in ("cold", "cached"):
                 for name, seconds in in_process(folder, work + "/cache").items():
                     rows[name][run] = seconds
+            with tempfile.TemporaryDirectory() as warm_up:  # the bytecode written
+                command(folder, warm_up, Path(work) / "calibration-warm-up.yaml")
             with tempfile.TemporaryDirectory() as fresh:
                 for run in ("cold", "cached"):
                     rows["rotvis batch (command)"][run] = command(
