@@ -21,12 +21,13 @@ the perpendicular from the origin to the axis (FORMATS.md section 3).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 from core.errors import DegenerateGeometry
 from core.geometry.camera import CameraModel
-from core.geometry.kinematics import Axis, Pose, unit
+from core.geometry.kinematics import Axis, Pose, rotation_about, unit
 from core.geometry.pnp import board_pose
 from core.geometry.targets import Target
 from core.procedures.axes_checks import check_sweep
@@ -182,16 +183,33 @@ class _Model:
         return board, self.start.moved_across(p[6:10]), p[self.base:]
 
     def pixel_residuals(self, p: np.ndarray) -> np.ndarray:
-        """Projected minus detected corners, px, frame after frame."""
-
+        """Projected minus detected corners, px, frame after frame: in frame k the board's
+        points at reading 0 turned back by Rot(n, o, reading_k + error_k)^-1, i.e.
+        R_k^T (x - o) + o, every frame's at once (one projection for the sweep: a loop
+        over the frames made the fit's Jacobian, 11 evaluations, most of its time)."""
         board, axis, errors = self.unpack(p)
-        out = []
-        for v, error in zip(self.views, errors, strict=True):
-            camera_in_zero = axis.motion(v.reading_deg + error)  # T_cam0_camk
-            in_camera = board.then(camera_in_zero.inverse())
-            uv = self.camera.project(in_camera.apply(self.target.object_points()[v.ids]))
-            out.append((uv - v.points_px).ravel())
-        return np.concatenate(out)
+        turns = rotation_about(axis.direction, np.radians(self._readings_deg + errors))
+        around = self._corners_mm @ board.R.T + board.t - axis.point_mm
+        in_camera = np.einsum("nj,nji->ni", around, turns[self._frame_of_corner])
+        return (self.camera.project(in_camera + axis.point_mm) - self._detected_px).ravel()
+
+    @cached_property
+    def _readings_deg(self) -> np.ndarray:
+        return np.array([v.reading_deg for v in self.views], float)
+
+    @cached_property
+    def _corners_mm(self) -> np.ndarray:
+        """The board points (N, 3) mm of every frame's corners, frame after frame."""
+        points = self.target.object_points()
+        return np.concatenate([points[v.ids] for v in self.views])
+
+    @cached_property
+    def _frame_of_corner(self) -> np.ndarray:
+        return np.concatenate([np.full(len(v.ids), k) for k, v in enumerate(self.views)])
+
+    @cached_property
+    def _detected_px(self) -> np.ndarray:
+        return np.concatenate([v.points_px for v in self.views])
 
     def residuals(self, p: np.ndarray) -> np.ndarray:
         return np.concatenate([self.pixel_residuals(p) / self.noise_px,
