@@ -32,7 +32,7 @@ demo: $(VENV)/.installed
 # the environment says not to (PYTHONDONTWRITEBYTECODE, set on some CI machines): else
 # every test worker and every process a test starts compiles numpy, scipy, PySide6,
 # OpenCV's and rotvis's modules from source again, 1.4 CPU s a process (on a clean clone
-# the suite took 5 min 59 s, and 4 min 58 s so).
+# the suite took 5 min 59 s so, and 4 min 55 s to 5 min 18 s writing it).
 test: export PYTHONDONTWRITEBYTECODE =
 test: $(VENV)/.installed
 	$(BIN)/ruff check app core devices tests benchmarks docs
