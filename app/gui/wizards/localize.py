@@ -148,6 +148,7 @@ class CapturePage(QtWidgets.QWizardPage):
         layout.addLayout(body, 1)
         layout.addWidget(self.status)
         self.worker = None
+        self._on_failure = None  # the running job's own reaction to a failure (`_run`)
         self.folder = None  # the session's image set, from its first capture
         self.frames = 0
         self.in_view = None  # whether the last image showed the whole target
