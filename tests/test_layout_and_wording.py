@@ -43,18 +43,23 @@ def _stale_registration(window) -> None:
 def test_the_next_label_stays_clear_of_the_chains_last_row(window, qtbot):
     _stale_registration(window)
     window.resize(800, 600)  # a small screen: the splitter gives the chain its least
-    qtbot.wait(100)
     chain = window.chain
     label, table = chain.next_label, chain.table
-    assert label.text().startswith("Next: take main camera's registration again")
-    lines = label.heightForWidth(label.width()) // label.fontMetrics().lineSpacing()
-    assert lines >= 2  # the case of the issue: it wraps
-    last = table.visualRect(table.model().index(table.rowCount() - 1, 0))
-    last_row = QtCore.QRect(table.viewport().mapTo(chain, last.topLeft()), last.size())
-    assert not label.geometry().intersects(last_row)
-    assert label.height() >= label.heightForWidth(label.width())  # every line of it shown
-    shown = table.viewport().height()
-    assert shown >= sum(table.rowHeight(r) for r in range(table.rowCount()))
+
+    def laid_out() -> None:
+        assert label.text().startswith("Next: take main camera's registration again")
+        lines = label.heightForWidth(label.width()) // label.fontMetrics().lineSpacing()
+        assert lines >= 2  # the case of the issue: it wraps
+        last = table.visualRect(table.model().index(table.rowCount() - 1, 0))
+        last_row = QtCore.QRect(table.viewport().mapTo(chain, last.topLeft()), last.size())
+        assert not label.geometry().intersects(last_row)
+        assert label.height() >= label.heightForWidth(label.width())  # every line shown
+        shown = table.viewport().height()
+        assert shown >= sum(table.rowHeight(r) for r in range(table.rowCount()))
+
+    # once Qt has laid the window out again (a fixed 100 ms was too short on a busy
+    # machine: the label 2 px over the last row, mid-way)
+    qtbot.waitUntil(laid_out, timeout=5000)
 
 
 def test_the_results_lines_are_not_cut_off(window, qtbot):
