@@ -474,6 +474,10 @@ def _chessboard_in_view(image: _Searched, size: tuple[int, int]) -> tuple[int, i
 def _at_saddle_points(saddles: np.ndarray, corners: np.ndarray) -> bool:
     """Whether at least half of `corners` (K, 2) px lie within CORNER_AT_SADDLE_PX of one
     of the image's `saddles` (M, 2) px."""
+    low, high = corners.min(axis=0) - CORNER_AT_SADDLE_PX, corners.max(axis=0) + \
+        CORNER_AT_SADDLE_PX
+    saddles = saddles[np.all((saddles >= low) & (saddles <= high), axis=1)]  # the others
+    # are further than that from every corner (a scene's thousands: K x M distances)
     if not len(saddles):
         return False
     nearest = np.min(np.linalg.norm(corners[:, None, :] - saddles[None, :, :], axis=2), axis=1)
