@@ -322,6 +322,14 @@ def test_a_board_too_small_for_the_reduced_copy_is_found_at_full_resolution(sear
         assert np.linalg.norm(found.points_px - truth, axis=1).max() < 0.2
 
 
+def _centred_camera(width: int, height: int) -> CameraModel:
+    """A camera of `width` x `height` px without distortion, its focal length 1.2 times
+    its width, its principal point at the image's centre."""
+    return CameraModel(np.array([[1.2 * width, 0, width / 2 - 0.5],
+                                 [0, 1.2 * width, height / 2 - 0.5], [0, 0, 1]]),
+                       np.zeros(5), (width, height))
+
+
 def test_a_board_seen_from_behind_is_decided_by_its_saddle_points(searched, monkeypatch):
     """Blank paper on a grey background (a rig's camera at a turntable reading where it
     sees the board's back), at 1224 x 1025 and 4000 x 3000 px: the paper's edges make
@@ -337,9 +345,7 @@ def test_a_board_seen_from_behind_is_decided_by_its_saddle_points(searched, monk
     board = Target("chessboard", (9, 6), 25.0)
     behind = np.diag([-1.0, 1.0, -1.0])  # turned half round about its own y axis
     for width, height in ((1224, 1025), (4000, 3000)):
-        camera = CameraModel(np.array([[1.2 * width, 0, width / 2 - 0.5],
-                                       [0, 1.2 * width, height / 2 - 0.5], [0, 0, 1]]),
-                             np.zeros(5), (width, height))
+        camera = _centred_camera(width, height)
         centre = board.object_points().mean(axis=0)
         translation = np.array([0.0, 0.0, 900.0]) - behind @ centre
         gray = Renderer(camera, supersample=1).render(
@@ -372,9 +378,7 @@ def test_a_false_board_beside_one_seen_edge_on_is_not_looked_at_again(monkeypatc
     monkeypatch.setattr(cv2, "findChessboardCornersSBWithMeta", seen)
     board = Target("chessboard", (9, 6), 25.0)
     width, height = 1224, 1025
-    camera = CameraModel(np.array([[1.2 * width, 0, width / 2 - 0.5],
-                                   [0, 1.2 * width, height / 2 - 0.5], [0, 0, 1]]),
-                         np.zeros(5), (width, height))
+    camera = _centred_camera(width, height)
     points_mm = board.object_points()
     width_mm = np.ptp(points_mm[:, 0]) + 2 * board.spacing_mm
     turn = np.radians(89.5)
