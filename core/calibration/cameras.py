@@ -124,7 +124,11 @@ class CameraIntrinsics(Section):
 
     `covariance`, when known, is the joint one of the parameters that were fitted: fx,
     fy, cx, cy (px; "f" instead of fx and fy when the aspect ratio was held: fy, with fx
-    in its ratio) and the distortion coefficients (`DISTORTION_PARAMETERS`)."""
+    in its ratio) and the distortion coefficients (`DISTORTION_PARAMETERS`).
+    `corner_noise_px`: the noise of the camera's points (px, one sigma per coordinate)
+    that the joint adjustment estimated, by the kind of target and the frames' role
+    ("chessboard intrinsics", "circles localize"): what a plan of new frames is predicted
+    with (`core.planning`)."""
 
     name: str
     model: CameraModel
@@ -140,6 +144,7 @@ class CameraIntrinsics(Section):
     left_out_views: tuple[str, ...] = ()
     coverage: Coverage | None = None
     covariance: NamedCovariance | None = None
+    corner_noise_px: dict[str, float] = field(default_factory=dict)
 
     @property
     def address(self) -> str:
@@ -185,6 +190,8 @@ class CameraIntrinsics(Section):
             out["left_out_views"] = list(self.left_out_views)
         if self.covariance is not None:
             out["covariance"] = self.covariance.to_document()
+        if self.corner_noise_px:
+            out["corner_noise_px"] = dict(self.corner_noise_px)
         if self.coverage is not None:
             out["coverage"] = {"grid": list(self.coverage.grid),
                                "covered_fraction": self.coverage.covered_fraction}
@@ -213,6 +220,7 @@ class CameraIntrinsics(Section):
             left_out_views=fields.texts("left_out_views", ()),
             coverage=None if coverage is None else _coverage(coverage),
             covariance=None if covariance is None else NamedCovariance.from_fields(covariance),
+            corner_noise_px=fields.numbers_by_name("corner_noise_px"),
             **read_envelope(fields, folder), extra=fields.rest())
 
 

@@ -76,8 +76,8 @@ def adjust_jointly(context: StepContext, results: dict[str, StepResult],
     renamed = {s.provenance.id: new_id() for s in steps_sections}
     sections = []
     for section in steps_sections:
-        sections.append(_rewritten(section, figures, solution, used, left_out, corrected,
-                                   first, _restamped(section, renamed)))
+        sections.append(rewritten(section, figures, solution, used, left_out, corrected,
+                                  first, _restamped(section, renamed)))
         yield Progress(STAGE, 0, 1)
     yield Progress(STAGE, 1, 1)
     return StepResult(sections, warnings, used=[p for p in used if p[0].image not in left_out])
@@ -187,8 +187,13 @@ def _outlying_frames(assembled, solution) -> dict[str, tuple[str, float]]:
 
 # --- the sections, written again -------------------------------------------------------------
 
-def _rewritten(section: Section, figures, solution, used, left_out, corrected, first, stamp
-               ) -> Section:
+def rewritten(section: Section, figures, solution, used, left_out, corrected, first, stamp
+              ) -> Section:
+    """`section` written again with the adjustment's figures and one-sigmas (`figures`, a
+    `JointFigures`, at `solution`): `used`, the frames and detections adjusted,
+    `left_out` those it left out {image: (role, RMS)}, `corrected` the circle grids'
+    corrections by image, `first` the state before them; `stamp`, its provenance and
+    validity. A section of another kind is returned as it is."""
     if isinstance(section, CameraIntrinsics):
         return _camera(section, figures, solution, stamp)
     if isinstance(section, RigSection):
@@ -241,10 +246,13 @@ def _camera(section: CameraIntrinsics, figures, solution, stamp) -> CameraIntrin
                                                                    .size]])
     rms, per_view = _rms(solution, figures, lambda o: o.camera == key and
                          o.role == "intrinsics")
+    noise = {group.removeprefix(f"{key} "): value for group, value in solution.noise_px.items()
+             if group.startswith(f"{key} ")}  # the groups "intrinsics NAME KIND ROLE"
     return replace(section, model=intrinsics.model, focal_std_px=(std("fx"), std("fy")),
                    principal_point_std_px=(std("cx"), std("cy")), dist_coeffs_std=distortion,
                    covariance=named, rms_px=rms if rms is not None else section.rms_px,
-                   per_view_rms_px=per_view or section.per_view_rms_px, **stamp)
+                   per_view_rms_px=per_view or section.per_view_rms_px,
+                   corner_noise_px=noise, **stamp)
 
 
 def _placed(figures, solution, key: str, role: str):

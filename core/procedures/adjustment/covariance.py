@@ -34,6 +34,12 @@ length (an axis's direction across it: two coordinates) is the root of a sum of
 variances, and is widened for the ν of that sum (`JointCovariance.totals`), which is
 larger than each coordinate's when they are not carried by the same few clusters.
 
+Before any image is taken, the same covariance can be had in expectation
+(`covariance(..., expected=True)`, for a planned acquisition: `core.planning`): with the
+noises the true ones, each cluster's CR2 score has the expected outer product J_c^T J_c,
+so the sandwich is H^-1, each image's residual variance is 1, and the degrees of freedom
+(which depend on the Jacobian alone) are those the calibration of those images will have.
+
 Derived figures (a distance, an axis in another frame, a position) take their
 covariance by propagation: the numeric Jacobian of the figure with respect to the
 unknowns it depends on, G V G^T, each row then widened for its ν.
@@ -96,6 +102,7 @@ class _ClusterSpread:
     score: np.ndarray  # g_c = J_c^T A_c r_c
     stretched: np.ndarray  # B
     stretched_twice: np.ndarray  # C
+    information: np.ndarray  # J_c^T J_c, the expected outer product of the score
 
 
 def _cluster_score(jacobian, residuals: np.ndarray, inverse: np.ndarray) -> _ClusterSpread:
@@ -123,7 +130,7 @@ def _cluster_score(jacobian, residuals: np.ndarray, inverse: np.ndarray) -> _Clu
     return _ClusterSpread(columns,
                           part.T @ residuals + along @ ((stretch - 1) * (turned.T @ residuals)),
                           bare + (along * (stretch - 1)) @ along.T,
-                          bare + (along * (stretch ** 2 - 1)) @ along.T)
+                          bare + (along * (stretch ** 2 - 1)) @ along.T, bare)
 
 
 @dataclass
@@ -143,11 +150,17 @@ class _Scores:
     """Every cluster's `_ClusterSpread`, stacked: their columns one after another
     (`columns`, `cluster` the cluster of each, `starts` where each cluster's begin),
     their scores, and their B and C as block-diagonal matrices over those entries; with
-    what it takes to write H^-1 over the shared unknowns alone (`robust_part`)."""
+    what it takes to write H^-1 over the shared unknowns alone (`robust_part`).
+    `expected`: each cluster's squared score is taken at its expectation, h_c^T J_c^T
+    J_c h_c (a planned acquisition's), not at its residuals'."""
 
-    def __init__(self, spreads: list[_ClusterSpread], local: _LocalPart, inverse: np.ndarray):
+    def __init__(self, spreads: list[_ClusterSpread], local: _LocalPart, inverse: np.ndarray,
+                 expected: bool = False):
         from scipy import sparse
 
+        self.expected = expected
+        self.information = sparse.block_diag([s.information for s in spreads], format="csr") \
+            if expected else None
         self.count = len(spreads)
         self.columns = np.concatenate([s.columns for s in spreads])
         self.cluster = np.concatenate([np.full(len(s.columns), k) for k, s in
@@ -195,8 +208,12 @@ class _Scores:
         from scipy import sparse
 
         picked = through[self.columns]
-        variance = np.sum(np.add.reduceat(self.score[:, None] * picked, self.starts) ** 2,
-                          axis=0)
+        if self.expected:
+            variance = np.sum(np.add.reduceat(picked * (self.information @ picked),
+                                              self.starts), axis=0)
+        else:
+            variance = np.sum(np.add.reduceat(self.score[:, None] * picked, self.starts) ** 2,
+                              axis=0)
         own = np.add.reduceat(picked * (self.stretched_twice @ picked), self.starts)
         weighted = self.stretched @ picked  # q_c = B_c h_c, every cluster's, every figure's
         on_local = np.zeros((len(self.local_cluster), picked.shape[1]))
@@ -327,9 +344,13 @@ class JointCovariance:
 
 
 def covariance(problem: JointProblem, solution: Solution,
-               checkpoint: Checkpoint | None = None) -> JointCovariance:
+               checkpoint: Checkpoint | None = None, expected: bool = False
+               ) -> JointCovariance:
     """The covariance of every unknown and of the figures derived from them;
-    `checkpoint` is passed before each image's score (`core.procedures.checkpoints`)."""
+    `checkpoint` is passed before each image's score (`core.procedures.checkpoints`).
+    `expected`: the covariance that images of this problem's geometry will give, in
+    expectation, where the solution's noises are the true ones (see the module): its
+    residuals are not used."""
     state, evaluation = solution.state, solution.evaluation
     information = solution.information
     inverse = inverse_information(information)
@@ -360,9 +381,11 @@ def covariance(problem: JointProblem, solution: Solution,
         own = len(local_columns.get(cluster, []))
         dof_of[cluster] = max(len(rows) - own, 1)
         spread = cluster_score(jacobian[rows], residuals[rows], inverse)
-        meat[np.ix_(spread.columns, spread.columns)] += np.outer(spread.score, spread.score)
+        meat[np.ix_(spread.columns, spread.columns)] += spread.information if expected else \
+            np.outer(spread.score, spread.score)
         spreads.append(spread)
-        variance_of[cluster] = float(residuals[rows] @ residuals[rows]) / dof_of[cluster]
+        variance_of[cluster] = 1.0 if expected else \
+            float(residuals[rows] @ residuals[rows]) / dof_of[cluster]
     prior_information = None
     if external:  # priors from elsewhere: their information as it is
         priors = jacobian[external]
@@ -397,8 +420,8 @@ def covariance(problem: JointProblem, solution: Solution,
         local_local[places, places] += block * variance
     out[np.ix_(order, order)] = local_local
     local = _LocalPart(shared, order, carry, blocks)
-    return JointCovariance((out + out.T) / 2, inverse, _Scores(spreads, local, inverse),
-                           prior_information, local)
+    return JointCovariance((out + out.T) / 2, inverse,
+                           _Scores(spreads, local, inverse, expected), prior_information, local)
 
 
 def propagated(state: State, joint: JointCovariance, figures, keys: list[str]
