@@ -22,7 +22,7 @@ import tempfile
 import zlib
 from collections.abc import Callable
 from concurrent.futures import as_completed
-from dataclasses import dataclass, field, replace
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -56,13 +56,46 @@ from core.twin.rig import (
 from core.twin.truth import TRUTH_FILE, TruthParts, truth_calibration
 
 CALIBRATION_BOARD = Target("chessboard", (11, 8), 15.0)  # held by hand for intrinsics
-INTRINSICS_VIEWS = 15
 REFERENCE = "aux1"
 
 
 @dataclass(frozen=True)
+class PlanChoices:
+    """How many shots a scenario plans, where it may choose (`rotvis plan chain` searches
+    over these; the defaults are seeds 000's and 001's procedures): each camera's
+    intrinsics views; the rig shots' pan step (deg, every pan from -180 at tilts -10 and
+    10); the register shots' places (1 to the twin's 12); the axes' pan sweep's step
+    (from -180 to 170) and tilt sweep's step (from -40 to 40); the offset sweep's step
+    (from -10 to 10; `SimulationOptions.sweep_deg` sets both pan sweeps instead); and
+    the shots of each localized position (each turned a degree or so from the last)."""
+
+    intrinsics_views: int = 15
+    rig_pan_step_deg: float = 15.0
+    register_places: int = 12
+    pan_sweep_step_deg: float = 10.0
+    tilt_sweep_step_deg: float = 5.0
+    offset_sweep_step_deg: float = 1.0
+    shots_per_position: int = 2
+
+    def __post_init__(self):
+        for name in ("intrinsics_views", "register_places", "shots_per_position"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ValueError(f"{name} must be a whole number from 1, got {value!r}")
+        if self.register_places > len(REGISTER_PLACES):
+            raise ValueError(f"the twin has {len(REGISTER_PLACES)} register places, not "
+                             f"{self.register_places}")
+        for name in ("rig_pan_step_deg", "pan_sweep_step_deg", "tilt_sweep_step_deg",
+                     "offset_sweep_step_deg"):
+            value = getattr(self, name)
+            if not 0.05 <= value <= 90:
+                raise ValueError(f"{name} must be from 0.05 to 90 degrees, got {value!r}")
+
+
+@dataclass(frozen=True)
 class SimulationOptions:
-    """What the user may change: image quality, the main sweep, the main camera's size.
+    """What the user may change: image quality, the main sweep, the main camera's size,
+    the plan's shots (`choices`).
 
     `effects`: the photographic effects of every render (`core.twin.photographic`; their
     print seed is the set's, one print a target); `jpeg_quality`: the images are JPEG
@@ -78,6 +111,7 @@ class SimulationOptions:
     workers: int | None = None
     effects: Effects = NO_EFFECTS
     jpeg_quality: int | None = None
+    choices: PlanChoices = PlanChoices()
 
     def __post_init__(self):
         quality = self.jpeg_quality
@@ -94,6 +128,12 @@ class SimulationOptions:
         if self.jpeg_quality is not None:
             record["jpeg_quality"] = self.jpeg_quality
         return record
+
+    @property
+    def plan_record(self) -> dict:
+        """The plan's choices that are not the defaults, for the image set's `simulated`
+        record (empty when none)."""
+        return {k: v for k, v in asdict(self.choices).items() if v != getattr(PlanChoices(), k)}
 
 
 @dataclass
@@ -165,7 +205,7 @@ def _plan_intrinsics(rig: Rig, options, rng, plan: Plan, cameras=("main",)) -> N
 
     for camera in cameras:
         for rotation, translation in board_views(rig.cameras[camera].model, CALIBRATION_BOARD,
-                                                 INTRINSICS_VIEWS, rng):
+                                                 options.choices.intrinsics_views, rng):
             in_world = Pose(rotation, translation).then(rig.camera_in_world(camera))
             _add(plan, rig, camera, "cal", in_world, "intrinsics", None, (0.0, 0.0), None,
                  board=CALIBRATION_BOARD)
@@ -173,7 +213,7 @@ def _plan_intrinsics(rig: Rig, options, rng, plan: Plan, cameras=("main",)) -> N
 
 def _plan_offset(rig: Rig, options, rng, plan: Plan) -> None:
     """Seed 000: the main camera turns about the pan axis before the static board `wall`."""
-    readings = _sweep(options, (-10.0, 10.0, 1.0))
+    readings = _sweep(options, (-10.0, 10.0, options.choices.offset_sweep_step_deg))
     wall = rig.board_in_world("wall")
     used = 0
     for pan in readings:
@@ -223,7 +263,8 @@ def _plan_axes(rig: Rig, options, rng, plan: Plan) -> None:
         raise InputError(f"the axes scenario needs auxiliary cameras, {REFERENCE} among them")
     seen = dict.fromkeys(aux, 0)
     # rig shots: the board turned to face between neighbours, seen by two cameras at once
-    for pan in np.arange(-180.0, 180.0, 15.0):
+    choices = options.choices
+    for pan in np.arange(-180.0, 180.0, choices.rig_pan_step_deg):
         for tilt in (-10.0, 10.0):
             true = rig.turntable.true_angles(pan, tilt, rng)
             board = rig.board_in_world("board", *true)
@@ -235,7 +276,7 @@ def _plan_axes(rig: Rig, options, rng, plan: Plan) -> None:
                 for c in visible:
                     _add(plan, rig, c, "board", board, "rig", None, true, shot)
     # register shots: the reference board moved to places that main and aux1 both see
-    for place in range(1, len(REGISTER_PLACES) + 1):
+    for place in range(1, choices.register_places + 1):
         placed = rig.register_place("ref", place, REFERENCE)
         shot = plan.new_shot()
         for c in ("main", REFERENCE):
@@ -243,10 +284,11 @@ def _plan_axes(rig: Rig, options, rng, plan: Plan) -> None:
                 raise InputError(f"camera {c} does not see the reference board 'ref' of the "
                                  "register shots: move it or the camera in the rig description")
     # pan sweep at tilt 0, tilt sweep at pan 0
-    for role, readings in (("axis-pan", [(float(p), 0.0) for p in
-                                         _sweep(options, (-180.0, 170.0, 10.0))]),
+    tilt_step = choices.tilt_sweep_step_deg
+    for role, readings in (("axis-pan", [(float(p), 0.0) for p in _sweep(
+                                options, (-180.0, 170.0, choices.pan_sweep_step_deg))]),
                            ("axis-tilt", [(0.0, float(t)) for t in
-                                          np.arange(-40.0, 40.0 + 2.5, 5.0)])):
+                                          np.arange(-40.0, 40.0 + tilt_step / 2, tilt_step)])):
         for reading in readings:
             true = rig.turntable.true_angles(*reading, rng)
             board = rig.board_in_world("board", *true)
@@ -278,7 +320,7 @@ def _plan_localize(rig: Rig, options, rng, plan: Plan) -> None:
         name = f"P{k + 1:02d}"
         pan, tilt = _point_at(rig, centre)
         seen = 0
-        for nudge in ((0.0, 0.0), (1.0, -0.7)):
+        for nudge in _nudges(options.choices.shots_per_position):
             reading = (round(pan + nudge[0], 3), round(tilt + nudge[1], 3))
             true = rig.turntable.true_angles(*reading, rng)
             seen += _add(plan, rig, "main", "dots", board, "localize", reading, true,
@@ -290,6 +332,16 @@ def _plan_localize(rig: Rig, options, rng, plan: Plan) -> None:
         positions[name] = centre
     plan.truth.positions = positions
     plan.truth.turntable = True
+
+
+def _nudges(count: int) -> list[tuple[float, float]]:
+    """The turns (pan, tilt deg) of a position's `count` shots from pointing at it: none,
+    then (1, -0.7), then round a circle of a degree, 137.5 degrees apart."""
+    out = [(0.0, 0.0), (1.0, -0.7)][:count]
+    for k in range(2, count):
+        angle = np.radians(137.5 * k)
+        out.append((round(float(np.cos(angle)), 3), round(float(np.sin(angle)), 3)))
+    return out
 
 
 def _point_at(rig: Rig, point: np.ndarray) -> tuple[float, float]:
@@ -371,7 +423,8 @@ def simulate(name: str, folder: str | os.PathLike, seed: int = 0,
                             cameras={c: CameraEntry() for c in cameras},
                             frames=[s.frame for s in plan.shots],
                             extra={"simulated": {"scenario": name, "seed": seed, **(
-                                {"effects": options.record} if options.record else {})}})
+                                {"effects": options.record} if options.record else {}), **(
+                                {"plan": options.plan_record} if options.plan_record else {})}})
         manifest = imageset.save()
         truth = truth_calibration(rig, cameras, plan.truth, REFERENCE,
                                   ImageSetRef(manifest.resolve(), imageset.sha256()),
