@@ -20,7 +20,7 @@ from core.procedures.adjustment.parameters import AXIS
 from core.procedures.adjustment.problem import prior_difference
 from core.procedures.adjustment.solver import adjust
 from core.procedures.axes import direction_error_deg, position_error_mm
-from core.twin.projected import projected_set
+from core.twin.projected import DEFAULT_NOISE_PX, projected_set
 
 SEEDS = range(10)
 MANY = 60  # values in a class from which its RMS must be within 0.8-1.25
@@ -33,13 +33,14 @@ def _solved(seed: int):
     assembled = assemble(made.imageset, made.frames, truth, computed)
     solution = adjust(assembled.problem, assembled.start)
     return made, JointFigures(assembled, solution.state, covariance(assembled.problem,
-                                                                     solution))
+                                                                     solution)), solution
 
 
 @pytest.fixture(scope="module")
 def solved():
     """The `full` scenario projected and adjusted for each of SEEDS (some 6 s of CPU a
-    seed), once for the tests that read them (`joint-honesty`: one worker has them)."""
+    seed), once for the tests that read them (`joint-honesty`: one worker has them): the
+    set, its figures and its solution."""
     return {seed: _solved(seed) for seed in SEEDS}
 
 
@@ -96,7 +97,7 @@ def _ratios(made, figures) -> dict[str, list[float]]:
 @pytest.mark.xdist_group("joint-honesty")
 def test_every_sigma_of_the_joint_adjustment_is_honest(solved):
     z = defaultdict(list)
-    for made, figures in solved.values():
+    for made, figures, _ in solved.values():
         for key, values in _ratios(made, figures).items():
             z[key] += values
     report = {key: (len(v), float(np.sqrt(np.mean(np.square(v)))), float(np.max(np.abs(v))))
@@ -108,6 +109,31 @@ def test_every_sigma_of_the_joint_adjustment_is_honest(solved):
     inside = np.mean(np.abs(z["positions"]) < 2)
     assert 0.90 <= inside <= 0.99, f"{100 * inside:.0f} % of position coordinates in 2σ"
 
+
+
+@pytest.mark.xdist_group("joint-honesty")
+def test_the_sigmas_predicted_before_any_image_are_those_the_adjustment_writes(solved):
+    """A plan's prediction (`core.planning.prediction`: its frames projected without noise,
+    the covariance in expectation) against the one-sigmas the joint adjustment writes for
+    the same frames with noise, seed by seed: for every figure, the RMS over SEEDS of
+    written over predicted within 0.85-1.15 (one seed's written σ is itself an estimate,
+    spread by some 10-30 %)."""
+    from core.planning.prediction import Noises, predict, written
+    from core.planning.sigmas import sigmas
+
+    ratios = defaultdict(list)
+    for seed, (made, figures, solution) in solved.items():
+        clean = projected_set("full", seed, noise_px=0.0)
+        predicted = predict(clean.imageset, clean.frames, clean.truth,
+                            Noises(DEFAULT_NOISE_PX, made.truth.turntable.reading_noise_deg))
+        computed = {s.address for s in made.truth.sections()}
+        achieved = sigmas(written(made.truth, computed, figures, solution, made.frames))
+        assert set(achieved) == set(predicted.sigmas)
+        for name, sigma in predicted.sigmas.items():
+            ratios[name].append(achieved[name].value / sigma.value)
+    report = {name: round(float(np.sqrt(np.mean(np.square(r)))), 3)
+              for name, r in ratios.items()}
+    assert len(report) > 50 and all(0.85 < r < 1.15 for r in report.values()), report
 
 def test_the_offset_sweep_alone_is_honest_though_the_held_tilt_stage_moves():
     """The offset as the application's wizard makes it: the sweep and its check after the
@@ -151,7 +177,7 @@ def test_a_later_localization_takes_the_axes_joint_covariance(solved):
     from core.calibration.turntable import AxesInFrame, AxisEstimate, TurntableSection
     from core.pipeline.joint import axes_covariance
 
-    made, whole = solved[3]
+    made, whole, _ = solved[3]
     stamp = {"provenance": Provenance.new("test", simulated=True)}
     intrinsics = whole.state["intrinsics main"]
     names = tuple(DISTORTION_PARAMETERS[int(n[1:])] if n.startswith("d") else n

@@ -272,7 +272,7 @@ def test_plan_offset(capsys):
 def test_the_turntables_reading_noise_enters_the_plan():
     """0.003 deg a reading (the twin's turntable) widens a short sweep's bound several
     times: planned without it, the wizard promised 0.044 mm and measured 0.6 mm."""
-    from core.procedures.planning import face_on, plan_offset_sweep
+    from core.planning.offset_sweep import face_on, plan_offset_sweep
     from core.twin.rig import default_rig
 
     rig = default_rig()
@@ -298,7 +298,7 @@ def test_the_plans_sigma_is_what_the_planned_sweep_gives():
     the plan said, print the sigma it said, and hold the true distance within 3 of it.
     Planned at the turntable's own noise, a sweep of five frames was promised 0.099 mm;
     too short for the fit to estimate the readings' noise, it printed 0.46 mm."""
-    from core.procedures.planning import plan_offset_sweep
+    from core.planning.offset_sweep import plan_offset_sweep
     from core.twin.projected import projected_set
     from core.twin.rig import default_rig
     from core.twin.scenarios import SimulationOptions
@@ -347,7 +347,7 @@ def test_the_planner_proposes_only_sweeps_that_keep_the_board_in_view():
     image) narrows the sweeps."""
     import numpy as np
 
-    from core.procedures.planning import face_on, plan_offset_sweep
+    from core.planning.offset_sweep import face_on, plan_offset_sweep
     from core.twin.rig import board_facing, default_rig
 
     rig = default_rig()

@@ -24,3 +24,16 @@ def number(low: float | None = None, high: float | None = None, above: float | N
 
     parse.__name__ = "whole number" if whole else "number"  # argparse's name for it
     return parse
+
+
+def separated_numbers(text: str | None, separator: str, count: int, option: str, kind=float):
+    """'a:b:c' (or 'WxH') as a tuple of `count` finite numbers (`kind` int: whole numbers
+    from 1 on), or None when not given."""
+    if text is None:
+        return None
+    parts = text.split(separator)
+    if len(parts) != count:
+        example = "START:STOP:STEP" if count == 3 else "WIDTHxHEIGHT"
+        raise InputError(f"{option} {text!r}: expected {example}")
+    return tuple(checked_number(v, option, 1 if kind is int else None, whole=kind is int)
+                 for v in parts)

@@ -17,9 +17,10 @@ import threading
 import traceback
 from pathlib import Path
 
-from app.cli.arguments import number
+from app.cli.arguments import number, separated_numbers
 from app.cli.devices import add_acquire_command, add_align_command, add_device_commands
 from app.cli.patterns import add_pattern_command
+from app.cli.plan import add_plan_command
 from app.cli.progress import TerminalProgress
 from core import __version__
 from core.errors import DeviceError, InputError, WorkerLost
@@ -100,32 +101,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(run=_cmd_offset_pairs)
 
-    p = commands.add_parser("plan", help="which sweep reaches the accuracy wanted")
-    plans = p.add_subparsers(dest="what", metavar="PROCEDURE", parser_class=_Parser,
-                             required=True)
-    q = plans.add_parser("offset", help="the sweep for the optical-centre offset")
-    q.add_argument("--calib", help="take the main camera's intrinsics from this file (a "
-                   "calibration of rotvis, OpenCV, ROS or Kalibr)")
-    q.add_argument("--camera", default="main", help="camera in --calib (default main)")
-    q.add_argument("--f", type=number(above=0), default=1700.0,
-                   help="focal length, px (default 1700)")
-    q.add_argument("--image-size", default="1224x1025", help="WIDTHxHEIGHT (default 1224x1025)")
-    q.add_argument("--board", default="11x8", help="chessboard inner corners (default 11x8)")
-    q.add_argument("--spacing-mm", type=number(above=0), default=15.0,
-                   help="square size (default 15)")
-    q.add_argument("--distance-mm", type=number(above=0), default=850.0,
-                   help="board distance (850)")
-    q.add_argument("--noise-px", type=number(above=0), default=0.29, help="corner noise, px (0.29)")
-    q.add_argument("--offset-mm", type=number(above=0), default=50.0,
-                   help="a guess of the offset (50)")
-    q.add_argument("--reading-noise-deg", type=number(low=0), default=0.003, help="the turntable's "
-                   "reading noise, deg (0.003; calibration.yaml's turntable section has it "
-                   "once the axes are calibrated)")
-    q.add_argument("--accuracy-mm", type=number(above=0), required=True,
-                   help="the distance's one-sigma "
-                   "uncertainty wanted, mm")
-    q.add_argument("--json", action="store_true", help="print the result as JSON")
-    q.set_defaults(run=_cmd_plan_offset)
+    add_plan_command(commands)
 
     from core.formats.export import FORMATS
 
@@ -176,8 +152,11 @@ def build_parser() -> argparse.ArgumentParser:
     p = commands.add_parser("simulate", help="write a synthetic image set from the digital twin")
     p.add_argument("scenario", nargs="?", help="scenario name (see --list)")
     p.add_argument("-o", "--output", help="folder to write the image set into")
-    p.add_argument("--seed", type=number(0, 2**32 - 1, whole=True), default=0,
-                   help="random seed (default 0)")
+    p.add_argument("--seed", type=number(0, 2**32 - 1, whole=True),
+                   help="random seed (default 0, or the plan's)")
+    p.add_argument("--plan", metavar="PLAN.yaml", help="shoot this plan of rotvis plan chain "
+                   "-o: its choices of shots (its scenario must be SCENARIO; its seed unless "
+                   "--seed is given)")
     p.add_argument("--rig", help="a rig description (rig.yaml; default: the built-in rig, "
                    "which every simulated set carries as rig.yaml)")
     p.add_argument("--noise", type=number(0, 255), default=1.5, help="pixel noise, grey levels "
@@ -595,9 +574,9 @@ def _cmd_simulate(args, progress) -> dict:
     options = SimulationOptions(noise_std=args.noise, blur_sigma_px=args.blur,
                                 exposure=args.exposure, vignetting=args.vignetting,
                                 reading_noise_deg=args.reading_noise,
-                                sweep_deg=_numbers(args.sweep, ":", 3, "--sweep"),
-                                image_size=_numbers(args.image_size, "x", 2, "--image-size",
-                                                    int),
+                                sweep_deg=separated_numbers(args.sweep, ":", 3, "--sweep"),
+                                image_size=separated_numbers(args.image_size, "x", 2,
+                                                             "--image-size", int),
                                 workers=args.workers, jpeg_quality=args.jpeg,
                                 effects=Effects(defocus_px=args.defocus,
                                                 motion_px=args.motion_blur,
@@ -607,23 +586,22 @@ def _cmd_simulate(args, progress) -> dict:
                                                 glare_peak=args.glare_peak,
                                                 roughness_mm=args.roughness,
                                                 roughness_scale_mm=args.roughness_scale))
+    seed = args.seed
+    if args.plan:
+        from dataclasses import replace
+
+        from core.planning.scenario import load_plan
+
+        plan = load_plan(args.plan)
+        if plan.scenario != args.scenario:
+            raise InputError(f"is a plan of the {plan.scenario} scenario, not of "
+                             f"{args.scenario}", args.plan)
+        options = replace(options, choices=plan.choices)
+        seed = plan.seed if args.seed is None else args.seed
     rig = load_rig(args.rig) if args.rig else None
-    written = run_job(simulate(args.scenario, args.output, args.seed, options, rig), progress)
-    return {"output": str(written), "scenario": args.scenario, "seed": args.seed,
+    written = run_job(simulate(args.scenario, args.output, seed or 0, options, rig), progress)
+    return {"output": str(written), "scenario": args.scenario, "seed": seed or 0,
             "summary": [f"wrote {written}"]}
-
-
-def _numbers(text: str | None, separator: str, count: int, option: str, kind=float):
-    """'a:b:c' (or 'WxH') as a tuple of `count` finite numbers (`kind` int: whole numbers
-    from 1 on), or None when not given."""
-    if text is None:
-        return None
-    parts = text.split(separator)
-    if len(parts) != count:
-        example = "START:STOP:STEP" if count == 3 else "WIDTHxHEIGHT"
-        raise InputError(f"{option} {text!r}: expected {example}")
-    return tuple(checked_number(v, option, 1 if kind is int else None, whole=kind is int)
-                 for v in parts)
 
 
 def _cmd_offset_pairs(args, progress) -> dict:
@@ -668,49 +646,3 @@ def _read_csv(path: str, columns: tuple[str, ...]) -> list[list[float]]:
         raise InputError("file not found", path) from None
     except UnicodeDecodeError:
         raise InputError("not a text (CSV) file", path) from None
-
-
-def _cmd_plan_offset(args, progress) -> dict:
-    import numpy as np
-
-    from core.formats.given import read_given_calibration
-    from core.geometry.camera import CameraModel
-    from core.geometry.targets import Target
-    from core.procedures.planning import face_on, plan_offset_sweep
-
-    if args.calib:
-        found = read_given_calibration(args.calib, args.camera).cameras.get(args.camera)
-        if found is None:
-            raise InputError(f"holds no intrinsics of camera {args.camera}", args.calib)
-        camera = found.model
-    else:
-        width, height = _numbers(args.image_size, "x", 2, "--image-size", int)
-        camera = CameraModel(np.array([[args.f, 0, (width - 1) / 2], [0, args.f,
-                                                                       (height - 1) / 2],
-                                       [0, 0, 1]]), np.zeros(5), (width, height))
-    cols, rows = _numbers(args.board, "x", 2, "--board", int)
-    board = Target.from_spec({"type": "chessboard", "grid": [cols, rows],
-                              "spacing_mm": args.spacing_mm}, "--board")
-    plan = plan_offset_sweep(camera, board, face_on(board, args.distance_mm), args.noise_px,
-                             args.accuracy_mm, args.offset_mm, args.reading_noise_deg)
-    if not plan.options:
-        raise InputError(f"the board ({cols}x{rows} of {args.spacing_mm:g} mm at "
-                         f"{args.distance_mm:g} mm) does not fit in the image")
-    summary = [f"{'sweep':>14s} {'step':>6s} {'frames':>7s} {'distance std mm':>16s}"]
-    for o in plan.options:
-        mark = "  <- plan" if o == plan.chosen else ""
-        summary.append(f"{-o.range_deg:+6.1f}..{o.range_deg:+5.1f} {o.step_deg:6.1f} "
-                       f"{o.frames:7d} {o.distance_std_mm:16.4f}{mark}")
-    if plan.chosen:
-        c = plan.chosen
-        summary.append(f"plan: turn from {-c.range_deg:g} to {c.range_deg:g} deg in steps of "
-                       f"{c.step_deg:g} deg ({c.frames} frames): the distance to "
-                       f"±{c.distance_std_mm:.4f} mm (one sigma), {args.accuracy_mm:g} wanted")
-    else:
-        best = min(plan.options, key=lambda o: o.distance_std_mm)
-        summary.append(f"no sweep reaches ±{args.accuracy_mm:g} mm; the best, "
-                       f"{-best.range_deg:g}..{best.range_deg:g} deg in {best.step_deg:g} deg "
-                       f"steps, gives ±{best.distance_std_mm:.4f} mm: bring the board closer, "
-                       "use a larger one or a longer lens")
-    return {"options": [o.__dict__ for o in plan.options],
-            "plan": plan.chosen.__dict__ if plan.chosen else None, "summary": summary}

@@ -137,7 +137,7 @@ class PlanPage(QtWidgets.QWizardPage):
         does not see the whole board or the tilt is not at 0. Worked out off the UI thread
         (it weighs some fifty sweeps: seconds); `planned` is emitted once it is shown."""
         from core.errors import RotvisError
-        from core.procedures.planning import plan_offset_sweep
+        from core.planning.offset_sweep import plan_offset_sweep
         from core.project import Project
 
         try:

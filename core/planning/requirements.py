@@ -1,0 +1,85 @@
+"""An operator's requirements ("the positions to 0.05 mm", "the axes to 0.005 deg") and
+whether a prediction meets them, with what limits each one that it does not.
+
+Each kind of requirement covers the figures of one kind (`core.planning.sigmas` names)
+and judges them by their worst one-sigma: "the positions to 0.05 mm" asks every
+position's (the RMS length of its error in 3-D) to be 0.05 mm or less, so that their
+errors are under 0.05 mm on average (0.92 of a position's σ, for Gaussian errors). The
+focal lengths are judged relative to their value, in parts per million.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from core.planning.prediction import Prediction, Share
+from core.planning.sigmas import Sigma
+
+
+@dataclass(frozen=True)
+class Kind:
+    """A kind of requirement: its option's name, what it speaks of, its unit, and the
+    figures it covers (a test of their names)."""
+
+    option: str
+    label: str
+    unit: str
+    covers: tuple[str, ...]  # name prefixes and suffixes: "prefix*suffix"
+    relative: bool = False  # one-sigma over the figure's value, in ppm
+
+    def figures(self, sigmas: dict[str, Sigma]) -> list[Sigma]:
+        out = []
+        for pattern in self.covers:
+            prefix, _, suffix = pattern.partition("*")
+            out += [s for n, s in sigmas.items() if n.startswith(prefix) and n.endswith(suffix)]
+        return out
+
+    def value(self, sigma: Sigma) -> float:
+        return sigma.value / abs(sigma.figure) * 1e6 if self.relative else sigma.value
+
+
+KINDS = {kind.option: kind for kind in (
+    Kind("positions_mm", "the localized positions", "mm", ("positions.*_mm",)),
+    Kind("axes_deg", "the axes' directions", "deg", ("axes.*.direction_deg",)),
+    Kind("axes_mm", "the axes' positions", "mm", ("axes.*.position_mm",)),
+    Kind("offset_mm", "the optical centre's distance from the pan axis", "mm",
+         ("offset.distance_mm",)),
+    Kind("intrinsics_fx_ppm", "the focal lengths", "ppm",
+         ("intrinsics.*.fx", "intrinsics.*.fy"), relative=True),
+)}
+
+
+@dataclass(frozen=True)
+class Judgement:
+    """A requirement judged: its kind and limit, the predicted one-sigma it is judged by
+    (its worst figure's, in the kind's unit), that figure, whether it is met, and the
+    largest share of that figure's variance."""
+
+    kind: Kind
+    limit: float
+    predicted: float
+    worst: str
+    met: bool
+    largest: Share | None
+
+    @property
+    def excess(self) -> float:
+        """The predicted one-sigma over the limit (above 1: not met)."""
+        return self.predicted / self.limit
+
+
+def judged(prediction: Prediction, requirements: dict[str, float]) -> list[Judgement]:
+    """Each requirement ({option: limit}, KINDS' options) against the prediction; a
+    requirement none of whose figures the plan predicts is KeyError naming it."""
+    out = []
+    for option, limit in requirements.items():
+        kind = KINDS[option]
+        figures = kind.figures(prediction.sigmas)
+        if not figures:
+            raise KeyError(option)
+        worst = max(figures, key=kind.value)
+        predicted = kind.value(worst)
+        budget = prediction.budget(worst.name)
+        out.append(Judgement(kind, limit, predicted, worst.name, predicted <= limit,
+                             budget[0] if budget else None))
+    return out

@@ -1,0 +1,255 @@
+"""Planning to an accuracy (`core.planning`): a plan's predicted one-sigmas, their budgets,
+the requirements judged, the noises a calibration measured, and `rotvis plan chain`.
+(The predictions against the one-sigmas the adjustment writes over seeds:
+tests/test_joint_honesty.py.)"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from core.planning.prediction import Noises, predict
+from core.twin.projected import projected_set
+
+ROOT = Path(__file__).resolve().parents[1]
+NOISE_PX, READING_DEG = 0.02, 0.003
+
+
+@pytest.fixture(scope="module")
+def full_plan():
+    """The twin's `full` plan (seed 0) projected without noise, and its prediction."""
+    planned = projected_set("full", 0, noise_px=0.0)
+    return planned, predict(planned.imageset, planned.frames, planned.truth,
+                            Noises(NOISE_PX, READING_DEG))
+
+
+def test_a_plan_predicts_every_figure_a_calibration_writes(full_plan):
+    _, prediction = full_plan
+    names = set(prediction.sigmas)
+    for expected in ("intrinsics.main.fx", "intrinsics.aux4.cy", "rig.aux3.translation_mm",
+                     "registration.main.rotation_deg", "axes.pan.direction_deg",
+                     "axes.tilt.position_mm", "axes_in_reference.pan.position_mm",
+                     "axes.skew_deg", "axes.miss_mm", "offset.distance_mm",
+                     "offset.after_move_mm", "positions.P01_mm", "positions.P12_mm"):
+        assert expected in names
+    assert all(s.value > 0 and np.isfinite(s.value) for s in prediction.sigmas.values())
+    # the prediction is the calibration's file as it would be written, σ and all
+    section = prediction.calibration.turntable
+    assert section.axes.pan.direction_std_deg == prediction.sigmas[
+        "axes.pan.direction_deg"].value
+
+
+@pytest.mark.parametrize("name", ["positions.P03_mm", "axes.tilt.direction_deg",
+                                  "intrinsics.main.fx", "rig.aux2.rotation_deg",
+                                  "offset.distance_mm"])
+def test_a_budgets_shares_sum_to_the_figures_variance(full_plan, name):
+    _, prediction = full_plan
+    shares = prediction.budget(name)
+    total = sum(s.variance for s in shares)
+    assert total == pytest.approx(prediction.sigmas[name].value ** 2, rel=1e-9)
+    assert sum(s.fraction for s in shares) == pytest.approx(1.0)
+    assert all(s.variance >= 0 for s in shares)
+    assert [s.variance for s in shares] == sorted((s.variance for s in shares), reverse=True)
+
+
+def test_a_part_given_more_weight_takes_its_share_off_the_variance(full_plan):
+    """A part's share is the variance's derivative along its information: its frames
+    weighed 2 % more (their noise over sqrt(1.02)) take 2 % of its share off the
+    variance, to first order, here within 10 % of that."""
+    planned, prediction = full_plan
+    name = "positions.P03_mm"
+    shares = {s.part: s.variance for s in prediction.budget(name)}
+    groups = {o.noise_group for o in prediction.figures.assembled.problem.observations}
+    weighed = {g: NOISE_PX / np.sqrt(1.02) for g in groups if g.endswith(" register")}
+    again = predict(planned.imageset, planned.frames, planned.truth,
+                    Noises(NOISE_PX, READING_DEG, weighed))
+    change = prediction.sigmas[name].value ** 2 - again.sigmas[name].value ** 2
+    assert change == pytest.approx(0.02 * shares["register shots"], rel=0.1)
+    readings = predict(planned.imageset, planned.frames, planned.truth,
+                       Noises(NOISE_PX, READING_DEG / np.sqrt(1.02)))
+    change = prediction.sigmas[name].value ** 2 - readings.sigmas[name].value ** 2
+    assert change == pytest.approx(0.02 * shares["turntable readings"], rel=0.1)
+
+
+def test_requirements_are_judged_with_what_limits_those_not_met(full_plan):
+    from core.planning.requirements import judged
+
+    _, prediction = full_plan
+    loose, tight = judged(prediction, {"axes_deg": 1.0, "positions_mm": 0.01})
+    assert loose.met and loose.worst.startswith("axes.") and \
+        loose.predicted == max(prediction.sigmas[n].value for n in prediction.sigmas
+                               if n.startswith("axes.") and n.endswith(".direction_deg"))
+    positions = {n: s.value for n, s in prediction.sigmas.items() if n.startswith("positions.")}
+    assert not tight.met and tight.predicted == max(positions.values())
+    assert positions[tight.worst] == tight.predicted
+    assert tight.largest == prediction.budget(tight.worst)[0]
+    with pytest.raises(KeyError):
+        judged(replace(prediction, sigmas={}), {"offset_mm": 0.1})
+
+
+def test_the_noises_a_calibration_measured_are_those_its_adjustment_estimated(tmp_path):
+    from core.calibration.document import load_calibration, save_calibration
+    from core.planning.prediction import written
+    from core.procedures.adjustment.assembly import assemble
+    from core.procedures.adjustment.covariance import covariance
+    from core.procedures.adjustment.figures import JointFigures
+    from core.procedures.adjustment.solver import adjust
+
+    made = projected_set("rig-and-axes", 1, noise_px=NOISE_PX)
+    computed = {s.address for s in made.truth.sections()}
+    assembled = assemble(made.imageset, made.frames, made.truth, computed)
+    solution = adjust(assembled.problem, assembled.start)
+    figures = JointFigures(assembled, solution.state, covariance(assembled.problem, solution))
+    save_calibration(tmp_path / "calibration.yaml", written(made.truth, computed, figures,
+                                                             solution, made.frames))
+    noises = Noises.measured(load_calibration(tmp_path / "calibration.yaml"), 0.3, 0.01)
+    assert noises.by_group == pytest.approx(solution.noise_px)
+    assert noises.reading_deg == pytest.approx(solution.reading_noise_deg)
+    assert min(noises.by_group.values()) > 0.015 and max(noises.by_group.values()) < 0.025
+    # a group it did not measure: its camera's median, else the default
+    assert noises.of("intrinsics aux2 circles localize") == pytest.approx(float(np.median(
+        [v for g, v in solution.noise_px.items() if g.startswith("intrinsics aux2 ")])))
+    assert noises.of("intrinsics side chessboard rig") == 0.3
+
+
+def test_rotvis_plan_chain_plans_to_the_requirements_and_prints_a_budget(tmp_path):
+    run = subprocess.run(
+        [sys.executable, "-m", "app", "plan", "chain", "--scenario", "rig-and-axes",
+         "--noise-px", str(NOISE_PX), "--axes-deg", "0.004", "--axes-mm", "1",
+         "--budget", "axes.pan.direction_deg", "-o", str(tmp_path / "plan.yaml"), "--json"],
+        cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    result = json.loads(run.stdout)
+    assert result["sigmas"]["axes.pan.direction_deg"]["unit"] == "deg"
+    directions, positions = result["requirements"]
+    assert (directions["option"], directions["met"]) == ("axes_deg", True)
+    assert directions["predicted"] <= 0.004 and positions["met"]
+    assert max(s["value"] for n, s in result["sigmas"].items()
+               if n.endswith("direction_deg") and n.startswith("axes.")) == \
+        pytest.approx(directions["predicted"])
+    budget = result["budgets"]["axes.pan.direction_deg"]
+    assert sum(s["variance"] for s in budget) == pytest.approx(
+        result["sigmas"]["axes.pan.direction_deg"]["value"] ** 2)
+    from core.planning.scenario import load_plan
+
+    assert vars(load_plan(tmp_path / "plan.yaml").choices) == result["choices"]
+    refused = subprocess.run([sys.executable, "-m", "app", "plan", "chain", "--scenario",
+                              "rig-and-axes", "--positions-mm", "0.1"],
+                             cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert refused.returncode == 2
+    assert refused.stderr.strip().splitlines()[-1].endswith(
+        "--positions-mm: the rig-and-axes plan measures none of these figures")
+
+
+def _rig_and_axes_predictor(calls: list):
+    from core.planning.scenario import predict_scenario
+    from core.twin.rig import default_rig
+
+    rig = default_rig()
+
+    def predict_for(choices):
+        calls.append(choices)
+        return predict_scenario("rig-and-axes", 0, rig, choices,
+                                Noises(NOISE_PX, READING_DEG)).prediction
+
+    return predict_for
+
+
+def test_the_search_meets_the_requirements_by_raising_what_their_budgets_say():
+    from core.planning.search import LARGEST, SMALLEST, knob_for, search
+
+    calls = []
+    predict_for = _rig_and_axes_predictor(calls)
+    smallest = predict_for(SMALLEST)
+    worst = max(s.value for n, s in smallest.sigmas.items() if n.endswith("direction_deg")
+                and n.startswith("axes."))
+    searched = search(predict_for, {"axes_deg": 0.6 * worst})
+    assert calls[1] == LARGEST and calls[2] == SMALLEST  # is it possible at all, then up
+    [judgement] = searched.judgements
+    assert judgement.met and judgement.predicted <= 0.6 * worst
+    assert searched.steps and all(knob_for(part, "axes.pan.direction_deg") == knob
+                                  for knob, part in searched.steps)
+    assert searched.choices != LARGEST and all(
+        getattr(searched.choices, k) != getattr(SMALLEST, k) for k, _ in searched.steps)
+
+
+def test_a_requirement_the_largest_plan_cannot_meet_is_refused_naming_what_limits_it():
+    """0.001 mm for positions of a 7 x 7 grid of 15 mm spacing at up to 1.45 m."""
+    run = subprocess.run([sys.executable, "-m", "app", "plan", "chain", "--positions-mm",
+                          "0.001"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 2
+    [line] = [t for t in run.stderr.splitlines() if "cannot reach" in t]
+    assert "--positions-mm 0.001: the localized positions cannot reach 0.001 mm" in line
+    assert "the largest plan gives" in line and "the largest share of positions." in line
+
+
+def test_a_plan_file_holds_the_choices_and_is_refused_where_it_is_wrong(tmp_path):
+    from core.errors import InputError
+    from core.planning.scenario import load_plan, predict_scenario, save_plan
+    from core.twin.rig import default_rig
+    from core.twin.scenarios import PlanChoices
+
+    choices = PlanChoices(intrinsics_views=9, shots_per_position=3, register_places=4)
+    plan = predict_scenario("rig-and-axes", 2, default_rig(), choices,
+                            Noises(NOISE_PX, READING_DEG))
+    roles = [f.role for f, _ in plan.planned.frames]
+    assert roles.count("register") == 2 * 4 and roles.count("intrinsics") == 5 * 9
+    save_plan(tmp_path / "plan.yaml", plan, {"axes_deg": 0.01})
+    loaded = load_plan(tmp_path / "plan.yaml")
+    assert (loaded.scenario, loaded.seed, loaded.choices) == ("rig-and-axes", 2, choices)
+    for text, wrong in (("choices: {views: 3}", "choices: a mapping of"),
+                        ("choices: {register_places: 13}", "register places"),
+                        ("scenario: nowhere", "scenario: 'nowhere' is not one of")):
+        bad = tmp_path / "bad.yaml"
+        bad.write_text("rotvis_plan: 1\nscenario: full\nseed: 0\n" + text + "\n")
+        with pytest.raises(InputError, match=wrong):
+            load_plan(bad)
+    run = subprocess.run([sys.executable, "-m", "app", "simulate", "full", "--plan",
+                          str(tmp_path / "plan.yaml"), "-o", str(tmp_path / "set")],
+                         cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2 and "is a plan of the rig-and-axes scenario, not of full" in \
+        run.stderr and not (tmp_path / "set").exists()
+
+
+def test_a_plan_for_a_requirement_meets_it_once_rendered_and_calibrated(rendered,
+                                                                        small_intrinsics):
+    """The main camera's focal lengths to 40 ppm at 640 x 512 px, planned as a lab would:
+    with the corner noise that a first calibration of the camera measured (the twin's 15
+    views of seed 2). The plan's views (seed 4), rendered by the twin and calibrated by
+    `rotvis batch`'s pipeline, give fx and fy their σ within the requirement, and errors
+    within 3 σ."""
+    from core.formats.imageset import load_imageset
+    from core.jobs import run_job
+    from core.pipeline.batch import run_batch
+    from core.planning.scenario import predict_scenario
+    from core.planning.search import search
+    from core.twin.rig import default_rig
+    from core.twin.scenarios import SimulationOptions
+    from core.twin.truth import load_truth
+
+    def calibrated(folder):
+        return run_job(run_batch(load_imageset(folder / "imageset.yaml"))).calibration
+
+    first = calibrated(small_intrinsics)
+    noises = Noises.measured(first, 0.3, READING_DEG)
+    assert noises.by_group.keys() == {"intrinsics main chessboard intrinsics"}
+    options, rig = SimulationOptions(image_size=(640, 512)), default_rig()
+
+    def predict_for(choices):
+        return predict_scenario("intrinsics", 4, rig, choices, noises,
+                                options=options).prediction
+
+    searched = search(predict_for, {"intrinsics_fx_ppm": 40.0})
+    assert searched.steps and searched.judgements[0].met
+    folder = rendered("intrinsics", 4, image_size=(640, 512), choices=searched.choices)
+    camera, truth = calibrated(folder).cameras["main"], load_truth(folder).calibration
+    k, real = camera.model.camera_matrix, truth.cameras["main"].model.camera_matrix
+    for std, place in zip(camera.focal_std_px, ((0, 0), (1, 1)), strict=True):
+        assert std / k[place] * 1e6 <= 40.0
+        assert abs(k[place] - real[place]) < 3 * std
