@@ -91,6 +91,26 @@ class PlanChoices:
             if not 0.05 <= value <= 90:
                 raise ValueError(f"{name} must be from 0.05 to 90 degrees, got {value!r}")
 
+    # the readings (deg) of each kind of shot; the rig shots' are these pans at RIG_TILTS_DEG
+    def rig_pans_deg(self) -> list[float]:
+        return [float(pan) for pan in np.arange(-180.0, 180.0, self.rig_pan_step_deg)]
+
+    def pan_sweep_deg(self) -> list[float]:  # at tilt 0
+        return sweep_angles(-180.0, 170.0, self.pan_sweep_step_deg, "pan sweep",
+                            MOST_SWEEP_FRAMES)
+
+    def tilt_sweep_deg(self) -> list[float]:  # at pan 0
+        step = self.tilt_sweep_step_deg
+        return [float(tilt) for tilt in np.arange(-40.0, 40.0 + step / 2, step)]
+
+    def offset_sweep_deg(self) -> list[float]:
+        return sweep_angles(-10.0, 10.0, self.offset_sweep_step_deg, "offset sweep",
+                            MOST_SWEEP_FRAMES)
+
+
+RIG_TILTS_DEG = (-10.0, 10.0)
+MOST_SWEEP_FRAMES = 3600  # a pan sweep's frames: one every 0.1 deg of a full turn
+
 
 @dataclass(frozen=True)
 class SimulationOptions:
@@ -192,12 +212,11 @@ def _add(plan: Plan, rig: Rig, camera: str, target: str, board_in_world: Pose, r
     return True
 
 
-MOST_SWEEP_FRAMES = 3600  # a pan sweep's frames: one every 0.1 deg of a full turn
-
-
-def _sweep(options: SimulationOptions, default: tuple[float, float, float]) -> np.ndarray:
-    start, stop, step = options.sweep_deg or default
-    return np.array(sweep_angles(start, stop, step, "--sweep", MOST_SWEEP_FRAMES))
+def _sweep(options: SimulationOptions, planned: list[float]) -> list[float]:
+    """A pan sweep's readings (deg): the user's `sweep_deg` where given, else `planned`."""
+    if options.sweep_deg is None:
+        return planned
+    return sweep_angles(*options.sweep_deg, "--sweep", MOST_SWEEP_FRAMES)
 
 
 def _plan_intrinsics(rig: Rig, options, rng, plan: Plan, cameras=("main",)) -> None:
@@ -213,7 +232,7 @@ def _plan_intrinsics(rig: Rig, options, rng, plan: Plan, cameras=("main",)) -> N
 
 def _plan_offset(rig: Rig, options, rng, plan: Plan) -> None:
     """Seed 000: the main camera turns about the pan axis before the static board `wall`."""
-    readings = _sweep(options, (-10.0, 10.0, options.choices.offset_sweep_step_deg))
+    readings = _sweep(options, options.choices.offset_sweep_deg())
     wall = rig.board_in_world("wall")
     used = 0
     for pan in readings:
@@ -264,8 +283,8 @@ def _plan_axes(rig: Rig, options, rng, plan: Plan) -> None:
     seen = dict.fromkeys(aux, 0)
     # rig shots: the board turned to face between neighbours, seen by two cameras at once
     choices = options.choices
-    for pan in np.arange(-180.0, 180.0, choices.rig_pan_step_deg):
-        for tilt in (-10.0, 10.0):
+    for pan in choices.rig_pans_deg():
+        for tilt in RIG_TILTS_DEG:
             true = rig.turntable.true_angles(pan, tilt, rng)
             board = rig.board_in_world("board", *true)
             pose = {c: rig.board_in_camera(c, board, *true) for c in aux}
@@ -284,11 +303,9 @@ def _plan_axes(rig: Rig, options, rng, plan: Plan) -> None:
                 raise InputError(f"camera {c} does not see the reference board 'ref' of the "
                                  "register shots: move it or the camera in the rig description")
     # pan sweep at tilt 0, tilt sweep at pan 0
-    tilt_step = choices.tilt_sweep_step_deg
-    for role, readings in (("axis-pan", [(float(p), 0.0) for p in _sweep(
-                                options, (-180.0, 170.0, choices.pan_sweep_step_deg))]),
-                           ("axis-tilt", [(0.0, float(t)) for t in
-                                          np.arange(-40.0, 40.0 + tilt_step / 2, tilt_step)])):
+    for role, readings in (("axis-pan", [(p, 0.0) for p in _sweep(options,
+                                                                   choices.pan_sweep_deg())]),
+                           ("axis-tilt", [(0.0, t) for t in choices.tilt_sweep_deg()])):
         for reading in readings:
             true = rig.turntable.true_angles(*reading, rng)
             board = rig.board_in_world("board", *true)
