@@ -253,3 +253,42 @@ def test_a_plan_for_a_requirement_meets_it_once_rendered_and_calibrated(rendered
     for std, place in zip(camera.focal_std_px, ((0, 0), (1, 1)), strict=True):
         assert std / k[place] * 1e6 <= 40.0
         assert abs(k[place] - real[place]) < 3 * std
+
+
+def test_a_plans_turntable_shots_make_a_sequence_for_rotvis_acquire(tmp_path):
+    from collections import Counter
+
+    from core.acquisition.hardware import ControllerEntry, HardwareConfig, simulated_hardware
+    from core.acquisition.sequences import load_sequence, save_sequence
+    from core.errors import InputError
+    from core.planning.scenario import plan_sequence, predict_scenario
+    from core.twin.rig import default_rig
+    from core.twin.scenarios import PlanChoices
+
+    rig = default_rig()
+    choices = PlanChoices(rig_pan_step_deg=30.0, register_places=5, pan_sweep_step_deg=20.0,
+                          offset_sweep_step_deg=2.0, shots_per_position=3)
+    plan = predict_scenario("full", 1, rig, choices, Noises(NOISE_PX, READING_DEG))
+    sequence, left = plan_sequence(plan, simulated_hardware(), rig)
+    planned = Counter((f.role, f.camera) for f, _ in plan.planned.frames if f.role not in left)
+    taken = Counter((s.role, c) for s in sequence.shots for c in s.cameras)
+    # the same frames, but where a board stands at the edge of a view: the plan judged the
+    # shot at its true angles, the sequence at its readings (0.003 deg apart, on the twin)
+    assert set(taken) == set(planned)
+    assert sum(abs(taken[k] - planned[k]) for k in planned) <= 2
+    assert left == {"intrinsics": 75, "localize": 36, "offset-verify": 13}
+    assert [s.place for s in sequence.shots if s.role == "register"] == [1, 2, 3, 4, 5]
+    assert sorted({s.pan_deg for s in sequence.shots if s.role == "offset"}) == \
+        choices.offset_sweep_deg()
+    save_sequence(tmp_path / "sequence.yaml", sequence)
+    assert load_sequence(tmp_path / "sequence.yaml") == sequence
+    # on a real rig every camera of a step takes its shots; one it lacks is named
+    real = HardwareConfig(ControllerEntry("pi-gcs", "/dev/ttyUSB0", {"pan": "1", "tilt": "2"}),
+                          {name: {"backend": "opencv", "source": 0} for name in
+                           ("main", "aux1", "aux2", "aux3", "aux4")})
+    every, _ = plan_sequence(plan, real, rig)
+    assert all(s.cameras == ("aux1", "aux2", "aux3", "aux4") for s in every.shots
+               if s.role in ("rig", "axis-pan", "axis-tilt"))
+    with pytest.raises(InputError, match=r"camera\(s\) aux2, aux3, aux4, main, which the "):
+        plan_sequence(plan, replace(real, cameras={"aux1": {"backend": "opencv", "source": 0}}),
+                      rig)

@@ -66,6 +66,11 @@ def add_plan_command(commands) -> None:
                        help=f"the one-sigma wanted of {kind.label}, {kind.unit} (of each)")
     q.add_argument("-o", "--output", metavar="PLAN.yaml", help="write the plan (its choices "
                    "and predicted one-sigmas) for rotvis simulate --plan")
+    q.add_argument("--sequence", metavar="SEQUENCE.yaml", help="write the plan's turntable "
+                   "shots (rig, register, sweeps, offset) as a sequence for rotvis acquire")
+    q.add_argument("--hardware", metavar="HARDWARE.yaml", help="the sequence's turntable and "
+                   "cameras (a hardware configuration, as the application saves it; default: "
+                   "the simulated rig)")
     q.add_argument("--budget", action="append", default=[], metavar="FIGURE",
                    help="where this figure's variance comes from (a name the table prints; "
                    "repeatable)")
@@ -204,6 +209,19 @@ def _cmd_plan_chain(args, progress) -> dict:
         summary.append(f"budget of {name} ({sigma.value:.4g} {sigma.unit}):")
         summary += [f"  {s.part:<28s} {100 * s.fraction:5.1f} %  "
                     f"{s.variance ** 0.5:.4g} {sigma.unit}" for s in shares if s.fraction >= 0.001]
+    if args.sequence:
+        from core.acquisition.hardware import hardware_from_document, simulated_hardware
+        from core.acquisition.sequences import save_sequence
+        from core.files import read_yaml
+        from core.planning.scenario import BY_THE_OPERATOR, plan_sequence
+
+        hardware = hardware_from_document(read_yaml(args.hardware), args.hardware) \
+            if args.hardware else simulated_hardware()
+        sequence, left = plan_sequence(plan, hardware, rig)
+        save_sequence(args.sequence, sequence)
+        summary.append(f"wrote {args.sequence}: {len(sequence.shots)} shots for rotvis acquire")
+        summary += [f"  left to the operator: {n} {role} frames ({BY_THE_OPERATOR[role]})"
+                    for role, n in left.items()]
     if args.output:
         save_plan(args.output, plan, requirements)
         summary.append(f"wrote {args.output} (rotvis simulate {args.scenario} --plan "

@@ -47,7 +47,7 @@ from core.acquisition.capture import Camera, take_shot
 from core.acquisition.hardware import CAMERA_BACKENDS, check_camera
 from core.acquisition.motion import check_within_limits
 from core.errors import InputError
-from core.files import check_schema, read_yaml, write_png
+from core.files import check_schema, dump_yaml, read_yaml, write_atomically, write_png
 from core.formats.imageset import ROLES, CameraEntry, Frame, ImageSet, load_imageset
 from core.geometry.targets import Target
 from core.jobs import Job, Progress
@@ -157,6 +157,31 @@ def load_sequence(path: str | os.PathLike) -> Sequence:
     settle = checked_number(doc.get("settle_s", 0.2), f"{where}: settle_s", 0.0, MOST_SETTLE_S)
     return Sequence({**table, "axes": axes}, cameras, targets, shots, settle, alignment)
 
+
+def sequence_document(sequence: Sequence) -> dict:
+    """The sequence as its file says it (a shot an entry, in order; `load_sequence` reads
+    it back), for a sequence made by rotvis (a plan's: `core.planning.scenario`). An
+    alignment is not written."""
+    shots = []
+    for shot in sequence.shots:
+        entry = {"role": shot.role, "target": shot.target, "cameras": list(shot.cameras),
+                 "pan_deg": shot.pan_deg}
+        if "tilt" in sequence.turntable.get("axes", {}):
+            entry["tilt_deg"] = shot.tilt_deg
+        for key in ("position", "place"):
+            if getattr(shot, key) is not None:
+                entry[key] = getattr(shot, key)
+        shots.append(entry)
+    return {"rotvis_sequence": SCHEMA_VERSION, "turntable": dict(sequence.turntable),
+            "settle_s": sequence.settle_s,
+            "targets": {name: t.to_spec() for name, t in sequence.targets.items()},
+            "cameras": {name: dict(spec) for name, spec in sequence.cameras.items()},
+            "shots": shots}
+
+
+def save_sequence(path: str | os.PathLike, sequence: Sequence) -> None:
+    """Write the sequence file (`sequence_document`), whole or not at all."""
+    write_atomically(Path(path), dump_yaml(sequence_document(sequence)))
 
 def _alignment(spec, cameras: dict, targets: dict, where: str) -> AlignmentPlan | None:
     if spec is None:

@@ -1,5 +1,6 @@
 """A plan of the twin's scenarios: its choices predicted on a rig (`predict_scenario`),
-and the plan file `rotvis plan chain -o` writes and `rotvis simulate --plan` shoots.
+the plan file `rotvis plan chain -o` writes and `rotvis simulate --plan` shoots, and
+its turntable's shots as a sequence for `rotvis acquire` (`plan_sequence`).
 
 The plan file (YAML):
 
@@ -17,13 +18,16 @@ import os
 from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
 
+from core.acquisition.hardware import HardwareConfig
+from core.acquisition.sequences import PlannedShot, Sequence, axes_procedure
 from core.calibration.document import Calibration
 from core.errors import InputError
 from core.files import check_schema, dump_yaml, read_yaml, write_atomically
 from core.planning.prediction import Noises, Prediction, predict
 from core.twin.projected import ProjectedSet, projected_set
 from core.twin.rig import Rig
-from core.twin.scenarios import SCENARIOS, PlanChoices, SimulationOptions
+from core.twin.rig import sees as twin_sees
+from core.twin.scenarios import RIG_TILTS_DEG, SCENARIOS, PlanChoices, SimulationOptions
 
 PLAN_SCHEMA = 1
 
@@ -100,3 +104,62 @@ def load_plan(path: str | os.PathLike) -> PlanFile:
         return PlanFile(scenario, seed, PlanChoices(**choices))
     except (TypeError, ValueError) as exc:
         raise InputError(f"choices: {exc}", where) from None
+
+
+AXES_ROLES = ("rig", "register", "axis-pan", "axis-tilt")
+BY_THE_OPERATOR = {"intrinsics": "the intrinsics wizard's live capture",
+                   "localize": "the localization wizard",
+                   "offset-verify": "the offset wizard, after the move"}
+
+
+def plan_sequence(plan: PlannedScenario, hardware: HardwareConfig, rig: Rig
+                  ) -> tuple[Sequence, dict[str, int]]:
+    """The plan's turntable shots as a sequence for `rotvis acquire` on `hardware`: seed
+    001's procedure at the plan's angles and register places (`axes_procedure`), then the
+    offset sweep, as far as the plan has them; a shot is taken by the cameras that see
+    its target where `hardware` shows the twin (`rig`'s projection, as the plan has it),
+    by every camera of its step on a real rig. Returns it and the frames it leaves to the
+    operator ({role: frames}: intrinsics views held by hand, localized positions, the
+    sweep after the offset's move: `BY_THE_OPERATOR`)."""
+    roles: dict[str, int] = {}
+    for frame, _ in plan.planned.frames:
+        roles[frame.role] = roles.get(frame.role, 0) + 1
+    targets = plan.planned.imageset.targets
+    choices, turntable = plan.choices, hardware.turntable.to_spec()
+    missing = sorted({f.camera for f, _ in plan.planned.frames if f.role not in
+                      BY_THE_OPERATOR} - set(hardware.cameras))
+    if missing:
+        raise InputError(f"the plan's shots need camera(s) {', '.join(missing)}, which the "
+                         "hardware configuration does not have")
+
+    def sees(camera: str, target: str, pan_deg: float, tilt_deg: float,
+             place: int | None) -> bool:
+        """As the plan's frames were chosen (`core.twin.rig.sees`, as the scenario takes
+        them)."""
+        if not hardware.takes_simulated([camera]):
+            return True
+        placed = rig if place is None else rig.with_target_at(
+            target, rig.register_place(target, place))
+        pose = placed.board_in_camera(camera, placed.board_in_world(target, pan_deg, tilt_deg),
+                                      pan_deg, tilt_deg)
+        return twin_sees(placed.cameras[camera].model, placed.targets[target].target, pose)
+
+    if any(roles.get(r) for r in AXES_ROLES):
+        sequence = axes_procedure(turntable, targets["board"], targets["ref"],
+                                  rig_pan_deg=choices.rig_pans_deg(),
+                                  rig_tilt_deg=RIG_TILTS_DEG,
+                                  pan_sweep_deg=choices.pan_sweep_deg(),
+                                  tilt_sweep_deg=choices.tilt_sweep_deg(),
+                                  register_shots=choices.register_places,
+                                  cameras=hardware.cameras, sees=sees)
+    else:
+        sequence = Sequence(turntable, {}, {}, [])
+    if roles.get("offset"):
+        shots = list(sequence.shots)
+        for pan in choices.offset_sweep_deg():
+            if sees("main", "wall", pan, 0.0, None):
+                shots.append(PlannedShot(len(shots), "offset", "wall", ("main",), pan, 0.0))
+        sequence = replace(sequence, shots=shots,
+                           cameras={**sequence.cameras, "main": dict(hardware.cameras["main"])},
+                           targets={**sequence.targets, "wall": targets["wall"]})
+    return sequence, {role: n for role, n in roles.items() if role in BY_THE_OPERATOR}
