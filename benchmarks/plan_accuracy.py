@@ -32,7 +32,8 @@ sys.path.insert(0, str(ROOT))
 
 from core.calibration.document import Calibration, load_calibration  # noqa: E402
 from core.geometry.rotations import rotation_vector  # noqa: E402
-from core.planning.prediction import Noises, predict, written  # noqa: E402
+from core.planning.noises import Noises  # noqa: E402
+from core.planning.prediction import predict, written  # noqa: E402
 from core.planning.sigmas import sigmas  # noqa: E402
 from core.procedures.adjustment.assembly import assemble  # noqa: E402
 from core.procedures.adjustment.covariance import covariance  # noqa: E402

@@ -118,7 +118,8 @@ def test_the_sigmas_predicted_before_any_image_are_those_the_adjustment_writes(s
     the same frames with noise, seed by seed: for every figure, the RMS over SEEDS of
     written over predicted within 0.85-1.15 (one seed's written σ is itself an estimate,
     spread by some 10-30 %)."""
-    from core.planning.prediction import Noises, predict, written
+    from core.planning.noises import Noises
+    from core.planning.prediction import predict, written
     from core.planning.sigmas import sigmas
 
     ratios = defaultdict(list)

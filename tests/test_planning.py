@@ -14,7 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from core.planning.prediction import Noises, predict
+from core.planning.noises import Noises
+from core.planning.prediction import predict
 from core.twin.projected import projected_set
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -292,3 +293,35 @@ def test_a_plans_turntable_shots_make_a_sequence_for_rotvis_acquire(tmp_path):
     with pytest.raises(InputError, match=r"camera\(s\) aux2, aux3, aux4, main, which the "):
         plan_sequence(plan, replace(real, cameras={"aux1": {"backend": "opencv", "source": 0}}),
                       rig)
+
+
+def test_the_axes_wizard_plans_its_shots_to_the_requirement(window, qtbot):
+    """On the simulated rig (its whole scenario, intrinsics views too): the axes'
+    directions to 0.003°, planned off the UI thread, set the procedure's shots and say
+    what the plan predicts; 0.0001° is refused in one sentence naming what limits it."""
+    import re
+
+    wizard = window.open_axes()
+    source = wizard.page(0)
+    assert source.simulated.isChecked() and source.planning.isEnabled()
+    source.requirement.setValue(0.003)
+    source.plan_button.click()
+    qtbot.waitUntil(lambda: source.plan_button.isEnabled(), timeout=180000)
+    text = source.plan_note.text()
+    assert text.startswith("Planned: rig shots every") and source.choices is not None, text
+    predicted = float(re.search(r"the axes' directions to ([0-9.]+)°", text).group(1))
+    assert predicted <= 0.003
+    choices = source.choices
+    assert source.register_shots.value() == choices.register_places
+    assert wizard.procedure == {"rig_pan_deg": choices.rig_pans_deg(),
+                                "pan_sweep_deg": choices.pan_sweep_deg(),
+                                "tilt_sweep_deg": choices.tilt_sweep_deg()}
+    assert f"{choices.intrinsics_views} intrinsics views a camera" in text
+    source.requirement.setValue(0.0001)
+    source.plan_button.click()
+    qtbot.waitUntil(lambda: source.plan_button.isEnabled(), timeout=180000)
+    assert source.plan_note.text().startswith("No plan reaches 0.0001° with these boards, "
+                                              "cameras and noises: the most shots give ")
+    assert "limited most by the " in source.plan_note.text()
+    source.saved.setChecked(True)
+    assert not source.planning.isEnabled()

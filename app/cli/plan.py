@@ -40,6 +40,7 @@ def add_plan_command(commands) -> None:
                    "uncertainty wanted, mm")
     q.add_argument("--json", action="store_true", help="print the result as JSON")
     q.set_defaults(run=_cmd_plan_offset)
+    from core.planning.noises import TWIN_CORNER_NOISE_PX
     from core.planning.requirements import KINDS
 
     q = plans.add_parser("chain", help="the one-sigma of every figure that a plan's images "
@@ -125,17 +126,13 @@ def _cmd_plan_offset(args, progress) -> dict:
             "plan": plan.chosen.__dict__ if plan.chosen else None, "summary": summary}
 
 
-TWIN_CORNER_NOISE_PX = 0.005  # per coordinate, what the joint adjustment estimates on the
-# twin's renders at its default blur and noise (docs/validation.md, "Planning")
-
-
 def _cmd_plan_chain(args, progress) -> dict:
     from dataclasses import replace
 
-    from core.calibration.document import load_calibration
+    from core.calibration.document import Calibration, load_calibration
     from core.errors import InputError
     from core.jobs import Progress
-    from core.planning.prediction import Noises
+    from core.planning.noises import TWIN_CORNER_NOISE_PX, Noises
     from core.planning.requirements import KINDS
     from core.planning.scenario import predict_scenario, save_plan
     from core.planning.search import MOST_STEPS, Unreachable, search
@@ -146,8 +143,7 @@ def _cmd_plan_chain(args, progress) -> dict:
     so_far = load_calibration(args.calib) if args.calib else None
     noise = args.noise_px or TWIN_CORNER_NOISE_PX
     measured = load_calibration(args.noise_from) if args.noise_from else so_far
-    noises = Noises(noise, rig.turntable.reading_noise_deg) if measured is None else \
-        Noises.measured(measured, noise, rig.turntable.reading_noise_deg)
+    noises = Noises.measured(measured or Calibration(), noise, rig.turntable.reading_noise_deg)
     if args.reading_noise_deg:
         noises = replace(noises, reading_deg=args.reading_noise_deg)
     requirements = {k: getattr(args, k) for k in KINDS if getattr(args, k) is not None}

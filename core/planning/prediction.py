@@ -25,7 +25,7 @@ e times its share off the variance (the derivative of the variance along H_k).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -34,6 +34,7 @@ from core.calibration.offset import OffsetCheck
 from core.detection.images import Detection
 from core.formats.imageset import Frame, ImageSet
 from core.geometry.kinematics import miss_distance_mm, skew_angle_deg
+from core.planning.noises import Noises
 from core.planning.sigmas import Sigma, sigmas
 from core.procedures.adjustment.assembly import (
     MOVED_MAIN,
@@ -53,44 +54,6 @@ READINGS_PART = "turntable readings"
 ROLE_PARTS = {"rig": "rig shots", "register": "register shots", "axis-pan": "pan sweep",
               "axis-tilt": "tilt sweep", "offset": "offset sweep",
               "offset-verify": "sweep after the move"}
-
-
-@dataclass(frozen=True)
-class Noises:
-    """The noises a plan is predicted with: the corners' (px, one sigma per coordinate)
-    of every noise group, `by_group` where a group has its own ({group: px}, the
-    adjustment's group names "intrinsics NAME KIND ROLE": `Observation.noise`), else
-    `by_camera` where its camera has one ({"intrinsics NAME": px}); and the turntable
-    readings' (deg)."""
-
-    corner_px: float
-    reading_deg: float
-    by_group: dict[str, float] = field(default_factory=dict)
-    by_camera: dict[str, float] = field(default_factory=dict)
-
-    def of(self, group: str) -> float:
-        if group in self.by_group:
-            return self.by_group[group]
-        return self.by_camera.get(" ".join(group.split()[:2]), self.corner_px)
-
-    @classmethod
-    def measured(cls, calibration: Calibration, corner_px: float, reading_deg: float
-                 ) -> Noises:
-        """The noises a calibration's joint adjustment estimated: each camera's by kind of
-        target and role (`CameraIntrinsics.corner_noise_px`), the median of a camera's
-        for its other groups, and the readings' (the turntable section's); `corner_px`
-        for a camera it measured none of, and `reading_deg` where it has no turntable
-        noise."""
-        by_group, by_camera = {}, {}
-        for name, camera in calibration.cameras.items():
-            for group, value in camera.corner_noise_px.items():
-                by_group[f"{intrinsics_key(name)} {group}"] = value
-            if camera.corner_noise_px:
-                by_camera[intrinsics_key(name)] = float(np.median(list(
-                    camera.corner_noise_px.values())))
-        table = calibration.turntable
-        measured = table.reading_noise_deg if table is not None else None
-        return cls(corner_px, measured or reading_deg, by_group, by_camera)
 
 
 @dataclass(frozen=True)

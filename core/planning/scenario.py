@@ -23,7 +23,8 @@ from core.acquisition.sequences import PlannedShot, Sequence, axes_procedure
 from core.calibration.document import Calibration
 from core.errors import InputError
 from core.files import check_schema, dump_yaml, read_yaml, write_atomically
-from core.planning.prediction import Noises, Prediction, predict
+from core.planning.noises import Noises
+from core.planning.prediction import Prediction, predict
 from core.twin.projected import ProjectedSet, projected_set
 from core.twin.rig import Rig
 from core.twin.rig import sees as twin_sees
@@ -51,8 +52,8 @@ def predict_scenario(scenario: str, seed: int, rig: Rig, choices: PlanChoices,
     """Scenario `scenario` (seed `seed`: its intrinsics views' poses) planned with
     `choices` on `rig` (as `options` adjusts it: the main camera's image size, say),
     predicted at `noises`; the current sections of `so_far` (the calibration so far) are
-    not calibrated again but enter with their covariance, its stale ones are calibrated
-    again (and said so in the notes)."""
+    not calibrated again but enter with their covariance (a camera's intrinsics views are
+    then not taken), its stale ones are calibrated again (and said so in the notes)."""
     if scenario not in SCENARIOS:
         raise InputError(f"unknown scenario {scenario!r} (known: {', '.join(SCENARIOS)})")
     planned = projected_set(scenario, seed, noise_px=0.0,
@@ -65,6 +66,10 @@ def predict_scenario(scenario: str, seed: int, rig: Rig, choices: PlanChoices,
                  if s.is_stale]
         expected = planned.truth.with_results(current)
         given = frozenset(s.address for s in current)
+        frames = [(f, d) for f, d in planned.frames
+                  if not (f.role == "intrinsics" and f"cameras.{f.camera}" in given)]
+        planned = replace(planned, frames=frames, imageset=replace(
+            planned.imageset, frames=[f for f, _ in frames]))
     prediction = predict(planned.imageset, planned.frames, expected, noises, given)
     return PlannedScenario(scenario, seed, choices, planned, prediction, notes)
 

@@ -1913,6 +1913,50 @@ They will have to be taken again. Go on?</source>
         <translation>转台上的标定板（网格，间距 mm）</translation>
     </message>
     <message>
+        <source>Plan the shots</source>
+        <translation>规划拍摄</translation>
+    </message>
+    <message>
+        <source>Predicts the σ of the axes before any image, from the joint adjustment and the calibration so far, and chooses the fewest shots that reach it</source>
+        <translation>在拍摄任何图像之前，由联合平差和已有的标定预测各轴的 σ，并选出达到要求所需的最少拍摄</translation>
+    </message>
+    <message>
+        <source>The axes&apos; directions to</source>
+        <translation>各轴方向的要求</translation>
+    </message>
+    <message>
+        <source>Planning…</source>
+        <translation>正在规划…</translation>
+    </message>
+    <message>
+        <source>No plan reaches {limit:g}° with these boards, cameras and noises: the most shots give {predicted:.4f}° ({figure}), limited most by the {part} ({share:.0f} % of its variance).</source>
+        <translation>用这些标定板、相机和噪声，没有任何规划能达到 {limit:g}°：最多的拍摄给出 {predicted:.4f}°（{figure}），最大的限制来自 {part}（占其方差的 {share:.0f} %）。</translation>
+    </message>
+    <message>
+        <source>Planned: rig shots every {rig:g}° of pan, {register} register places, the pan sweep every {pan:g}°, the tilt sweep every {tilt:g}°{views}. Predicted: the axes&apos; directions to {direction:.4f}° ({figure}), their positions to {position:.3f} mm.</source>
+        <translation>规划：每隔 {rig:g}° 方位角一次相机组拍摄，{register} 个配准位置，方位扫描每隔 {pan:g}°，俯仰扫描每隔 {tilt:g}°{views}。预测：各轴方向达到 {direction:.4f}°（{figure}），其位置达到 {position:.3f} mm。</translation>
+    </message>
+    <message>
+        <source>, {views} intrinsics views a camera</source>
+        <translation>，每台相机 {views} 幅内参视图</translation>
+    </message>
+    <message>
+        <source>the tilt axis in aux1</source>
+        <translation>aux1 中的俯仰轴</translation>
+    </message>
+    <message>
+        <source>the pan axis in aux1</source>
+        <translation>aux1 中的方位轴</translation>
+    </message>
+    <message>
+        <source>the tilt axis</source>
+        <translation>俯仰轴</translation>
+    </message>
+    <message>
+        <source>the pan axis</source>
+        <translation>方位轴</translation>
+    </message>
+    <message>
         <source>{file} has no intrinsics for {cameras}: calibrate each of them first with the camera intrinsics wizard, or take the whole procedure, intrinsics frames included, on the simulated rig (the first choice).</source>
         <translation>{file} 中没有 {cameras} 的内参：请先用相机内参向导逐一标定，或在仿真装置上完成包括内参帧在内的整个流程（第一个选项）。</translation>
     </message>

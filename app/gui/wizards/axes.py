@@ -38,12 +38,17 @@ from app.gui.widgets import (
 )
 from app.gui.wizards.base import RigWizard
 from app.gui.wizards.job_page import JobPage
+from app.gui.worker import JobWorker
 from core.acquisition.sequences import REGISTER_SHOTS
 from core.jobs import ACQUIRING, Progress, share
 from core.pipeline.context import RunOptions
 from core.twin.rig import REGISTER_PLACES
+from core.twin.scenarios import SimulationOptions
 
 SOURCE, FIT, RESULTS = range(3)
+AXES_REQUIREMENT_DEG = 0.002  # the planner's requirement to begin with: seed 001's shots
+# reach it on the twin (0.0012 deg)
+
 RUN_OPTIONS = RunOptions(by="the axes wizard")
 MAIN = "main"
 AUX = ("aux1", "aux2", "aux3", "aux4")
@@ -54,9 +59,9 @@ class SourcePage(QtWidgets.QWizardPage):
     """Where the images come from: the simulated rig's whole scenario, the rig's
     turntable and cameras, or a saved set."""
 
-    def __init__(self, project: Path, devices):
+    def __init__(self, project: Path, devices, pool):
         super().__init__()
-        self.project, self.devices = project, devices
+        self.project, self.devices, self.pool = project, devices, pool
         self.setTitle(self.tr("The images"))
         self.setSubTitle(self.tr("Seed 001's procedure: rig and register shots, pan and tilt "
                                  "sweeps of the board on the turntable, seen by the "
@@ -95,6 +100,26 @@ class SourcePage(QtWidgets.QWizardPage):
             "less sure."))
         form.addRow(self.tr("Register shots (the board moved between them)"),
                     self.register_shots)
+        self.requirement = QtWidgets.QDoubleSpinBox()
+        self.requirement.setDecimals(4)
+        self.requirement.setRange(0.0001, 1.0)
+        self.requirement.setSingleStep(0.0005)
+        self.requirement.setValue(AXES_REQUIREMENT_DEG)
+        self.requirement.setSuffix(" °")
+        self.plan_button = QtWidgets.QPushButton(self.tr("Plan the shots"))
+        self.plan_button.setToolTip(self.tr(
+            "Predicts the σ of the axes before any image, from the joint adjustment and the "
+            "calibration so far, and chooses the fewest shots that reach it"))
+        self.plan_button.clicked.connect(self.plan)
+        self.plan_note = QtWidgets.QLabel()
+        self.plan_note.setWordWrap(True)
+        self.planning = QtWidgets.QWidget()
+        plan_row = QtWidgets.QHBoxLayout(self.planning)
+        plan_row.setContentsMargins(0, 0, 0, 0)
+        plan_row.addWidget(QtWidgets.QLabel(self.tr("The axes' directions to")))
+        plan_row.addWidget(self.requirement)
+        plan_row.addWidget(self.plan_button)
+        plan_row.addStretch(1)
         self.note = QtWidgets.QLabel()
         self.note.setWordWrap(True)
         self.note.setStyleSheet("color: #b00000;")
@@ -107,9 +132,114 @@ class SourcePage(QtWidgets.QWizardPage):
         row.addWidget(self.saved)
         row.addWidget(self.path, 1)
         layout.addLayout(row)
+        layout.addWidget(self.planning)
+        layout.addWidget(self.plan_note)
         layout.addWidget(self.note)
         layout.addStretch(1)
+        self.plan_worker = None
+        self.choices = None  # the plan's shots, once planned (core.twin.scenarios.PlanChoices)
+        self.saved.toggled.connect(lambda on: self.planning.setDisabled(on))
         self.check_turntable()
+
+    def plan(self) -> None:
+        """The fewest shots whose axes reach the requirement (`core.planning.search`),
+        predicted on the rig's description with the calibration so far (its intrinsics
+        given, and the noises it measured; where it measured none, the twin's or typical
+        ones): on the simulated rig's whole scenario, or on the turntable's procedure.
+        Worked out off the UI thread (a few predictions of a second each); the plan
+        then sets the procedure's shots and says what it predicts, or says in one
+        sentence what limits a requirement no plan reaches."""
+        from core.calibration.document import Calibration
+        from core.errors import Cancelled, RotvisError
+        from core.planning.noises import (
+            TWIN_CORNER_NOISE_PX,
+            TYPICAL_CORNER_NOISE_PX,
+            TYPICAL_READING_NOISE_DEG,
+            Noises,
+        )
+        from core.planning.scenario import predict_scenario
+        from core.planning.search import Unreachable, search
+        from core.project import Project
+
+        try:
+            calibration = Project(self.project).calibration()
+        except RotvisError as exc:
+            self.plan_note.setText(error_sentence(exc))
+            return
+        on_turntable, devices = self.turntable.isChecked(), self.devices
+        scenario = "axes" if on_turntable else "rig-and-axes"
+        so_far = Calibration().with_results(list(calibration.cameras.values()))
+        noises = Noises.measured(calibration, TWIN_CORNER_NOISE_PX if devices.simulated
+                                 else TYPICAL_CORNER_NOISE_PX,
+                                 devices.rig.turntable.reading_noise_deg if devices.simulated
+                                 else TYPICAL_READING_NOISE_DEG)
+        requirement, rig = self.requirement.value(), devices.rig_as_it_stands()
+
+        def job():
+            yield Progress("planning", 0, 1)
+
+            def predict_for(choices):
+                if self.plan_worker is not None and self.plan_worker.cancelled:
+                    raise Cancelled()
+                return predict_scenario(scenario, 0, rig, choices, noises, so_far).prediction
+
+            try:
+                return search(predict_for, {"axes_deg": requirement})
+            except Unreachable as exc:
+                return exc.judgement
+
+        self.plan_button.setEnabled(False)
+        self.plan_note.setText(self.tr("Planning…"))
+        self.plan_worker = JobWorker(job)
+        self.plan_worker.signals.finished.connect(self._planned)
+        self.plan_worker.signals.failed.connect(self._not_planned)
+        self.pool.start(self.plan_worker)
+
+    def _not_planned(self, sentence: str) -> None:
+        self.plan_button.setEnabled(True)
+        self.plan_note.setText(sentence)
+
+    def _planned(self, planned) -> None:
+        from core.planning.search import Searched
+
+        self.plan_button.setEnabled(True)
+        if not isinstance(planned, Searched):
+            self.plan_note.setText(self.tr(
+                "No plan reaches {limit:g}° with these boards, cameras and noises: the most "
+                "shots give {predicted:.4f}° ({figure}), limited most by the {part} "
+                "({share:.0f} % of its variance).").format(
+                limit=planned.limit, predicted=planned.predicted,
+                figure=self.axis_named(planned.worst), part=planned.largest.part,
+                share=100 * planned.largest.fraction))
+            return
+        choices, sigmas = planned.choices, planned.prediction.sigmas
+        self.choices = choices
+        self.register_shots.setValue(choices.register_places)
+        self.wizard().procedure = {"rig_pan_deg": choices.rig_pans_deg(),
+                                   "pan_sweep_deg": choices.pan_sweep_deg(),
+                                   "tilt_sweep_deg": choices.tilt_sweep_deg()}
+        [judgement] = planned.judgements
+        positions = max(s.value for n, s in sigmas.items()
+                        if n.startswith("axes.") and n.endswith("position_mm"))
+        self.plan_note.setText(self.tr(
+            "Planned: rig shots every {rig:g}° of pan, {register} register places, the pan "
+            "sweep every {pan:g}°, the tilt sweep every {tilt:g}°{views}. Predicted: the "
+            "axes' directions to {direction:.4f}° ({figure}), their positions to "
+            "{position:.3f} mm.").format(
+            rig=choices.rig_pan_step_deg, register=choices.register_places,
+            pan=choices.pan_sweep_step_deg, tilt=choices.tilt_sweep_step_deg,
+            views="" if self.turntable.isChecked() else self.tr(
+                ", {views} intrinsics views a camera").format(views=choices.intrinsics_views),
+            direction=judgement.predicted, figure=self.axis_named(judgement.worst),
+            position=positions))
+
+    def axis_named(self, figure: str) -> str:
+        """The axis a figure of `core.planning.sigmas` is of, as the wizard names it."""
+        tilt = ".tilt." in figure
+        reference = figure.startswith("axes_in_reference.")
+        if reference:
+            return self.tr("the tilt axis in aux1") if tilt else self.tr("the pan axis in aux1")
+        return self.tr("the tilt axis") if tilt else self.tr("the pan axis")
 
     def target(self, which: str):
         """The turntable's board (`BOARD`) or the reference board (`REFERENCE`): the twin's,
@@ -203,6 +333,8 @@ class FitPage(JobPage):
         self.folder = None  # no frames of the rig's to count as kept
         # the simulated rig as it stands: its main camera where its stage put it
         rig = self.devices.rig_as_it_stands() if saved is None else None
+        options = SimulationOptions() if source.choices is None else \
+            SimulationOptions(choices=source.choices)  # the planner's shots, once planned
 
         log = self.wizard().log
 
@@ -217,8 +349,8 @@ class FitPage(JobPage):
             manifest = saved
             if manifest is None:
                 manifest = yield from share(simulate(
-                    "rig-and-axes", Project(project).new_set("axes-simulated"), rig=rig),
-                    0.0, ACQUIRING)
+                    "rig-and-axes", Project(project).new_set("axes-simulated"),
+                    options=options, rig=rig), 0.0, ACQUIRING)
             imageset = load_imageset(manifest)
             base = Project(project).calibration()
             missing = tuple(name for name in imageset.cameras if name not in base.cameras
@@ -445,7 +577,7 @@ class AxesWizard(RigWizard):
         # keyword arguments of core.acquisition.sequences.axes_procedure (fewer angles, say); none:
         # seed 001's
         self.procedure: dict = {}
-        self.setPage(SOURCE, SourcePage(project, devices))
+        self.setPage(SOURCE, SourcePage(project, devices, pool))
         self.setPage(FIT, FitPage(project, pool, devices))
         self.setPage(RESULTS, ResultsPage(project))
         self.resize(900, 720)

@@ -41,6 +41,7 @@ from app.gui.wizards.job_page import BAR_STEPS, JobPage, progress_text
 from app.gui.worker import JobWorker, stopped_sentence
 from core.jobs import ACQUIRING, Progress, share
 from core.pipeline.context import RunOptions
+from core.planning.noises import TYPICAL_CORNER_NOISE_PX, TYPICAL_READING_NOISE_DEG
 from core.procedures.alignment import stage_moved
 from core.project import moved_by_hand, moved_by_the_alignment
 
@@ -53,7 +54,7 @@ ALIGNMENT_SWEEP_DEG = [float(a) for a in np.arange(-10.0, 10.5, 2.0)]
 ALIGNMENT_MOVES = 4  # the most moves of the stage an alignment makes
 ZERO_MM = 0.0005  # a component of the move that rounds to 0.000 mm
 # what the plan assumes where the project does not know better (rotvis plan's defaults)
-PLAN_NOISE_PX, PLAN_READING_NOISE_DEG, PLAN_OFFSET_MM = 0.29, 0.003, 50.0
+PLAN_OFFSET_MM = 50.0
 TILT_AT_ZERO_DEG = 0.05  # a tilt reading within this of 0 is the sweep's tilt
 
 
@@ -108,12 +109,12 @@ class PlanPage(QtWidgets.QWizardPage):
         the plan assumes: the project's calibration where it has them (the camera's RMS,
         the axes' reading noise, an earlier offset), else the twin's or typical ones."""
         camera = calibration.cameras.get(CAMERA)
-        noise_px = (camera.rms_px if camera is not None else None) or PLAN_NOISE_PX
+        noise_px = (camera.rms_px if camera is not None else None) or TYPICAL_CORNER_NOISE_PX
         table, offset = calibration.turntable, calibration.offset
         reading = ((table.reading_noise_deg if table is not None else None)
                    or (self.devices.rig.turntable.reading_noise_deg
                        if self.devices.config.turntable.driver == "sim"
-                       else PLAN_READING_NOISE_DEG))
+                       else TYPICAL_READING_NOISE_DEG))
         offset_mm = (offset.figures.distance_mm if offset is not None else None) or PLAN_OFFSET_MM
         return float(noise_px), float(reading), float(offset_mm)
 
