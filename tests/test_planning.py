@@ -79,19 +79,40 @@ def test_a_part_given_more_weight_takes_its_share_off_the_variance(full_plan):
 
 
 def test_requirements_are_judged_with_what_limits_those_not_met(full_plan):
+    """By the σ the calibration will write at most 19 times in 20, of the kind's worst
+    figure."""
     from core.planning.requirements import judged
 
     _, prediction = full_plan
     loose, tight = judged(prediction, {"axes_deg": 1.0, "positions_mm": 0.01})
-    assert loose.met and loose.worst.startswith("axes.") and \
-        loose.predicted == max(prediction.sigmas[n].value for n in prediction.sigmas
-                               if n.startswith("axes.") and n.endswith(".direction_deg"))
-    positions = {n: s.value for n, s in prediction.sigmas.items() if n.startswith("positions.")}
-    assert not tight.met and tight.predicted == max(positions.values())
-    assert positions[tight.worst] == tight.predicted
+    directions = [n for n in prediction.sigmas if n.startswith("axes.")
+                  and n.endswith(".direction_deg")]
+    assert loose.met and loose.worst in directions
+    assert loose.written_at_most == max(prediction.written_at_most(n) for n in directions)
+    assert loose.predicted == prediction.sigmas[loose.worst].value
+    positions = [n for n in prediction.sigmas if n.startswith("positions.")]
+    assert not tight.met and tight.written_at_most == max(
+        prediction.written_at_most(n) for n in positions)
     assert tight.largest == prediction.budget(tight.worst)[0]
     with pytest.raises(KeyError):
         judged(replace(prediction, sigmas={}), {"offset_mm": 0.1})
+
+
+def test_the_sigma_written_at_most_spreads_with_the_figures_degrees_of_freedom(full_plan):
+    """The σ a calibration writes spreads as sqrt(χ²_ν / ν) about the predicted, ν the
+    figure's degrees of freedom: fewer for one carried by a few images (the tilt axis's
+    direction: a sweep of 17 shots) than for a position, carried by its own frames' many
+    points."""
+    from scipy.stats import chi2
+
+    _, prediction = full_plan
+    for name in ("axes.tilt.direction_deg", "positions.P03_mm", "intrinsics.main.fx"):
+        dof = prediction.degrees_of_freedom(name)
+        assert dof >= 3
+        assert prediction.written_at_most(name) == pytest.approx(
+            prediction.sigmas[name].value * np.sqrt(chi2.ppf(0.95, dof) / dof))
+    assert prediction.degrees_of_freedom("axes.tilt.direction_deg") < \
+        prediction.degrees_of_freedom("positions.P03_mm")
 
 
 def test_the_noises_a_calibration_measured_are_those_its_adjustment_estimated(tmp_path):
@@ -130,10 +151,9 @@ def test_rotvis_plan_chain_plans_to_the_requirements_and_prints_a_budget(tmp_pat
     assert result["sigmas"]["axes.pan.direction_deg"]["unit"] == "deg"
     directions, positions = result["requirements"]
     assert (directions["option"], directions["met"]) == ("axes_deg", True)
-    assert directions["predicted"] <= 0.004 and positions["met"]
-    assert max(s["value"] for n, s in result["sigmas"].items()
-               if n.endswith("direction_deg") and n.startswith("axes.")) == \
-        pytest.approx(directions["predicted"])
+    assert directions["predicted"] <= directions["written_at_most"] <= 0.004
+    assert positions["met"]
+    assert result["sigmas"][directions["worst"]]["value"] == directions["predicted"]
     budget = result["budgets"]["axes.pan.direction_deg"]
     assert sum(s["variance"] for s in budget) == pytest.approx(
         result["sigmas"]["axes.pan.direction_deg"]["value"] ** 2)
@@ -310,7 +330,8 @@ def test_the_axes_wizard_plans_its_shots_to_the_requirement(window, qtbot):
     text = source.plan_note.text()
     assert text.startswith("Planned: rig shots every") and source.choices is not None, text
     predicted = float(re.search(r"the axes' directions to ([0-9.]+)°", text).group(1))
-    assert predicted <= 0.003
+    at_most = float(re.search(r"will write at most ([0-9.]+)°, 19 times in 20", text).group(1))
+    assert predicted <= at_most <= 0.003
     choices = source.choices
     assert source.register_shots.value() == choices.register_places
     assert wizard.procedure == {"rig_pan_deg": choices.rig_pans_deg(),

@@ -170,7 +170,8 @@ def _cmd_plan_chain(args, progress) -> dict:
         raise InputError(
             f"--{j.kind.option.replace('_', '-')} {j.limit:g}: {j.kind.label} cannot reach "
             f"{j.limit:g} {j.kind.unit} with these targets, cameras and noises: the largest "
-            f"plan gives {j.predicted:.4g} {j.kind.unit}, and the largest share of "
+            f"plan gives {j.predicted:.4g} {j.kind.unit} (written at most "
+            f"{j.written_at_most:.4g} 19 times in 20), and the largest share of "
             f"{j.worst}'s variance is {j.largest.part} ({100 * j.largest.fraction:.0f} %)"
         ) from None
     prediction, planned = plan.prediction, plan.planned
@@ -193,7 +194,8 @@ def _cmd_plan_chain(args, progress) -> dict:
             if sigma.figure else ""
         summary.append(f"{name:<40s} {sigma.value:10.4g} {sigma.unit}{relative}")
     summary += [f"{j.kind.label} to {j.limit:g} {j.kind.unit}: predicted {j.predicted:.4g} "
-                f"{j.kind.unit} (the worst, {j.worst}): met" for j in judgements]
+                f"{j.kind.unit}, written at most {j.written_at_most:.4g} {j.kind.unit} 19 "
+                f"times in 20 (the worst, {j.worst}): met" for j in judgements]
     budgets = {}
     for name in args.budget:
         if name not in prediction.sigmas:
@@ -229,6 +231,7 @@ def _cmd_plan_chain(args, progress) -> dict:
             "sigmas": {n: {"value": s.value, "unit": s.unit} for n, s in
                        prediction.sigmas.items()},
             "requirements": [{"option": j.kind.option, "limit": j.limit,
-                              "predicted": j.predicted, "met": j.met, "worst": j.worst}
+                              "predicted": j.predicted, "written_at_most": j.written_at_most,
+                              "met": j.met, "worst": j.worst}
                              for j in judgements],
             "budgets": budgets, "summary": summary}

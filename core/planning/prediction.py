@@ -51,6 +51,8 @@ from core.procedures.adjustment.problem import prior_difference
 from core.procedures.adjustment.solver import Solution
 
 READINGS_PART = "turntable readings"
+WRITTEN_QUANTILE = 0.95  # a requirement is met where the σ the calibration will write is
+# within it 19 times in 20 (`Prediction.written_at_most`)
 ROLE_PARTS = {"rig": "rig shots", "register": "register shots", "axis-pan": "pan sweep",
               "axis-tilt": "tilt sweep", "offset": "offset sweep",
               "offset-verify": "sweep after the move"}
@@ -80,6 +82,26 @@ class Prediction:
     def budget(self, name: str) -> list[Share]:
         """Where figure `name`'s variance comes from, the largest share first."""
         return figure_budget(self, name)
+
+    def degrees_of_freedom(self, name: str) -> float:
+        """The effective degrees of freedom ν of the σ the calibration will write for
+        figure `name` (the one its σ is widened for, `core.procedures.adjustment.
+        covariance`): read back from the widening ν / (ν - 2), the predicted variance
+        over the model's; infinite where it is not widened."""
+        rows = _gradient_rows(self.figures, name)
+        model = float(np.sum(rows * np.linalg.solve(self.solution.information, rows.T).T))
+        widening = self.sigmas[name].value ** 2 / model
+        return 2 * widening / (widening - 1) if widening > 1 + 1e-9 else float("inf")
+
+    def written_at_most(self, name: str, share: float = WRITTEN_QUANTILE) -> float:
+        """The σ of figure `name` that the calibration will write at most, `share` of the
+        time: its written σ is an estimate, spread as sqrt(χ²_ν / ν) times the
+        predicted one (ν: `degrees_of_freedom`)."""
+        from scipy.stats import chi2
+
+        dof = self.degrees_of_freedom(name)
+        spread = 1.0 if np.isinf(dof) else float(np.sqrt(chi2.ppf(share, dof) / dof))
+        return self.sigmas[name].value * spread
 
 
 def predict(imageset: ImageSet, frames: list[tuple[Frame, Detection]],
@@ -185,7 +207,16 @@ def _part(assembled: Assembled, observation) -> str:
 
 def _gradient_rows(figures: JointFigures, name: str) -> np.ndarray:
     """The derivatives (rows, unknowns) of the coordinates whose variances make figure
-    `name`'s (a total angle or length: several), at the solution."""
+    `name`'s (a total angle or length: several), at the solution, in the figure's unit
+    (a pose's rotation and an axis's direction in degrees)."""
+    rows = _rows_in_own_unit(figures, name)
+    turned = name.endswith("rotation_deg") or name.endswith("direction_deg")
+    return np.degrees(rows) if turned else rows
+
+
+def _rows_in_own_unit(figures: JointFigures, name: str) -> np.ndarray:
+    """`_gradient_rows` in the unit of the coordinates' own change (rad for a rotation's
+    and a direction's)."""
     section, *rest = name.split(".")
     state = figures.state
     if section == "intrinsics":

@@ -6,6 +6,11 @@ and judges them by their worst one-sigma: "the positions to 0.05 mm" asks every
 position's (the RMS length of its error in 3-D) to be 0.05 mm or less, so that their
 errors are under 0.05 mm on average (0.92 of a position's σ, for Gaussian errors). The
 focal lengths are judged relative to their value, in parts per million.
+
+A requirement is met where the σ the calibration will write is within it 19 times in 20
+(`Prediction.written_at_most`): the σ written is itself an estimate, and one carried by
+few images (a sweep of nine shots) spreads by a third about its expectation, the σ
+predicted.
 """
 
 from __future__ import annotations
@@ -51,21 +56,23 @@ KINDS = {kind.option: kind for kind in (
 
 @dataclass(frozen=True)
 class Judgement:
-    """A requirement judged: its kind and limit, the predicted one-sigma it is judged by
-    (its worst figure's, in the kind's unit), that figure, whether it is met, and the
-    largest share of that figure's variance."""
+    """A requirement judged: its kind and limit, the predicted one-sigma of its worst
+    figure (in the kind's unit), the σ the calibration will write for it at most 19 times
+    in 20 (what it is judged by), that figure, whether it is met, and the largest share
+    of that figure's variance."""
 
     kind: Kind
     limit: float
     predicted: float
+    written_at_most: float
     worst: str
     met: bool
     largest: Share | None
 
     @property
     def excess(self) -> float:
-        """The predicted one-sigma over the limit (above 1: not met)."""
-        return self.predicted / self.limit
+        """The σ it is judged by over the limit (above 1: not met)."""
+        return self.written_at_most / self.limit
 
 
 def judged(prediction: Prediction, requirements: dict[str, float]) -> list[Judgement]:
@@ -77,9 +84,10 @@ def judged(prediction: Prediction, requirements: dict[str, float]) -> list[Judge
         figures = kind.figures(prediction.sigmas)
         if not figures:
             raise KeyError(option)
-        worst = max(figures, key=kind.value)
-        predicted = kind.value(worst)
+        at_most = {s.name: kind.value(s) / s.value * prediction.written_at_most(s.name)
+                   for s in figures}
+        worst = max(figures, key=lambda s: at_most[s.name])
         budget = prediction.budget(worst.name)
-        out.append(Judgement(kind, limit, predicted, worst.name, predicted <= limit,
-                             budget[0] if budget else None))
+        out.append(Judgement(kind, limit, kind.value(worst), at_most[worst.name], worst.name,
+                             at_most[worst.name] <= limit, budget[0] if budget else None))
     return out

@@ -224,14 +224,15 @@ class SourcePage(QtWidgets.QWizardPage):
         self.plan_note.setText(self.tr(
             "Planned: rig shots every {rig:g}° of pan, {register} register places, the pan "
             "sweep every {pan:g}°, the tilt sweep every {tilt:g}°{views}. Predicted: the "
-            "axes' directions to {direction:.4f}° ({figure}), their positions to "
-            "{position:.3f} mm.").format(
+            "axes' directions to {direction:.4f}° ({figure}; the calibration will write at "
+            "most {at_most:.4f}°, 19 times in 20), their positions to {position:.3f} mm."
+        ).format(
             rig=choices.rig_pan_step_deg, register=choices.register_places,
             pan=choices.pan_sweep_step_deg, tilt=choices.tilt_sweep_step_deg,
             views="" if self.turntable.isChecked() else self.tr(
                 ", {views} intrinsics views a camera").format(views=choices.intrinsics_views),
             direction=judgement.predicted, figure=self.axis_named(judgement.worst),
-            position=positions))
+            at_most=judgement.written_at_most, position=positions))
 
     def axis_named(self, figure: str) -> str:
         """The axis a figure of `core.planning.sigmas` is of, as the wizard names it."""
