@@ -350,6 +350,7 @@ def rendered():
     for the same one, and by later runs while the twin's code is unchanged (the folder is
     named after a digest of it). Read it; copy it first to change anything (`copied`)."""
     import fcntl
+    import hashlib
     import shutil
 
     from core.jobs import run_job
@@ -362,8 +363,13 @@ def rendered():
             shutil.rmtree(old, ignore_errors=True)
 
     def render(scenario: str, seed: int = 0, **options) -> Path:
-        key = "-".join([scenario, str(seed)] + [f"{k}={v}" for k, v in sorted(options.items())])
-        folder = root / key.replace(" ", "").replace("/", "_")
+        def named(value) -> str:  # a long value (a plan's choices) by a digest of it
+            text = str(value).replace(" ", "").replace("/", "_")
+            return text if len(text) <= 40 else hashlib.sha256(text.encode()).hexdigest()[:12]
+
+        key = "-".join([scenario, str(seed)] + [f"{k}={named(v)}"
+                                                 for k, v in sorted(options.items())])
+        folder = root / key
         with open(root / f"{folder.name}.lock", "w") as lock:
             fcntl.flock(lock, fcntl.LOCK_EX)  # one worker renders, the others wait for it
             if not (folder / "truth.yaml").exists():

@@ -157,9 +157,9 @@ def test_rotvis_plan_chain_plans_to_the_requirements_and_prints_a_budget(tmp_pat
     budget = result["budgets"]["axes.pan.direction_deg"]
     assert sum(s["variance"] for s in budget) == pytest.approx(
         result["sigmas"]["axes.pan.direction_deg"]["value"] ** 2)
-    from core.planning.scenario import load_plan
+    from core.planning.scenario import choices_document, load_plan
 
-    assert vars(load_plan(tmp_path / "plan.yaml").choices) == result["choices"]
+    assert choices_document(load_plan(tmp_path / "plan.yaml").choices) == result["choices"]
     refused = subprocess.run([sys.executable, "-m", "app", "plan", "chain", "--scenario",
                               "rig-and-axes", "--positions-mm", "0.1"],
                              cwd=ROOT, capture_output=True, text=True, timeout=300)
@@ -196,8 +196,11 @@ def test_the_search_meets_the_requirements_by_raising_what_their_budgets_say():
     assert judgement.met and judgement.predicted <= 0.6 * worst
     assert searched.steps and all(knob_for(part, "axes.pan.direction_deg") == knob
                                   for knob, part in searched.steps)
-    assert searched.choices != LARGEST and all(
-        getattr(searched.choices, k) != getattr(SMALLEST, k) for k, _ in searched.steps)
+    assert searched.choices != LARGEST
+    for knob, _ in searched.steps:  # each knob raised from the smallest plan's
+        name, _, camera = knob.partition(" ")
+        assert (searched.choices.views_of(camera) != SMALLEST.views_of(camera)) if camera \
+            else getattr(searched.choices, name) != getattr(SMALLEST, name)
 
 
 def test_a_requirement_the_largest_plan_cannot_meet_is_refused_naming_what_limits_it():
@@ -216,15 +219,18 @@ def test_a_plan_file_holds_the_choices_and_is_refused_where_it_is_wrong(tmp_path
     from core.twin.rig import default_rig
     from core.twin.scenarios import PlanChoices
 
-    choices = PlanChoices(intrinsics_views=9, shots_per_position=3, register_places=4)
+    choices = PlanChoices(intrinsics_views=9, views_by_camera={"main": 12},
+                          shots_per_position=3, register_places=4)
     plan = predict_scenario("rig-and-axes", 2, default_rig(), choices,
                             Noises(NOISE_PX, READING_DEG))
-    roles = [f.role for f, _ in plan.planned.frames]
-    assert roles.count("register") == 2 * 4 and roles.count("intrinsics") == 5 * 9
+    roles = [(f.role, f.camera) for f, _ in plan.planned.frames]
+    assert sum(r == "register" for r, _ in roles) == 2 * 4
+    assert roles.count(("intrinsics", "main")) == 12 and roles.count(("intrinsics", "aux3")) == 9
     save_plan(tmp_path / "plan.yaml", plan, {"axes_deg": 0.01})
     loaded = load_plan(tmp_path / "plan.yaml")
     assert (loaded.scenario, loaded.seed, loaded.choices) == ("rig-and-axes", 2, choices)
     for text, wrong in (("choices: {views: 3}", "choices: a mapping of"),
+                        ("choices: {views_by_camera: {main: 0}}", "views_by_camera.main must"),
                         ("choices: {register_places: 13}", "register places"),
                         ("scenario: nowhere", "scenario: 'nowhere' is not one of")):
         bad = tmp_path / "bad.yaml"
@@ -338,6 +344,7 @@ def test_the_axes_wizard_plans_its_shots_to_the_requirement(window, qtbot):
                                 "pan_sweep_deg": choices.pan_sweep_deg(),
                                 "tilt_sweep_deg": choices.tilt_sweep_deg()}
     assert f"{choices.intrinsics_views} intrinsics views a camera" in text
+    assert all(f", {camera} {views}" in text for camera, views in choices.views_by_camera)
     source.requirement.setValue(0.0001)
     source.plan_button.click()
     qtbot.waitUntil(lambda: source.plan_button.isEnabled(), timeout=180000)

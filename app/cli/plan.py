@@ -134,7 +134,7 @@ def _cmd_plan_chain(args, progress) -> dict:
     from core.jobs import Progress
     from core.planning.noises import TWIN_CORNER_NOISE_PX, Noises
     from core.planning.requirements import KINDS
-    from core.planning.scenario import predict_scenario, save_plan
+    from core.planning.scenario import choices_document, predict_scenario, save_plan
     from core.planning.search import MOST_STEPS, Unreachable, search
     from core.twin.rig import default_rig, load_rig
     from core.twin.scenarios import PlanChoices
@@ -185,8 +185,7 @@ def _cmd_plan_chain(args, progress) -> dict:
                 f"{max(noises.by_group.values()):.3g} px; {noise:g} px elsewhere)") +
                f", readings' noise {noises.reading_deg:g} deg", *plan.notes]
     if requirements:
-        summary.append("plan: " + ", ".join(f"{k.replace('_', ' ')} {v:g}" for k, v in
-                                            vars(plan.choices).items()))
+        summary.append(f"plan: {_choices_line(plan.choices)}")
         summary += [f"  raised {knob.replace('_', ' ')} for the {part}" for knob, part in steps]
     summary.append(f"{'figure':<40s} {'one-sigma':>12s}")
     for name, sigma in prediction.sigmas.items():
@@ -225,7 +224,7 @@ def _cmd_plan_chain(args, progress) -> dict:
         summary.append(f"wrote {args.output} (rotvis simulate {args.scenario} --plan "
                        f"{args.output} shoots it on the simulated rig)")
     return {"scenario": args.scenario, "seed": args.seed, "frames": len(planned.frames),
-            "frames_by_role": roles, "choices": vars(plan.choices),
+            "frames_by_role": roles, "choices": choices_document(plan.choices),
             "corner_noise_px": {"elsewhere": noise, **noises.by_group},
             "reading_noise_deg": noises.reading_deg,
             "sigmas": {n: {"value": s.value, "unit": s.unit} for n, s in
@@ -235,3 +234,13 @@ def _cmd_plan_chain(args, progress) -> dict:
                               "met": j.met, "worst": j.worst}
                              for j in judgements],
             "budgets": budgets, "summary": summary}
+
+
+def _choices_line(choices) -> str:
+    """A plan's choices in one line: "intrinsics views 8 (main 30), rig pan step 30°, ..."."""
+    own = ", ".join(f"{camera} {views}" for camera, views in choices.views_by_camera)
+    return (f"intrinsics views {choices.intrinsics_views}{f' ({own})' if own else ''}, "
+            f"rig pan step {choices.rig_pan_step_deg:g}°, register places "
+            f"{choices.register_places}, pan sweep step {choices.pan_sweep_step_deg:g}°, tilt "
+            f"sweep step {choices.tilt_sweep_step_deg:g}°, offset sweep step "
+            f"{choices.offset_sweep_step_deg:g}°, shots per position {choices.shots_per_position}")

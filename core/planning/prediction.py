@@ -51,6 +51,7 @@ from core.procedures.adjustment.problem import prior_difference
 from core.procedures.adjustment.solver import Solution
 
 READINGS_PART = "turntable readings"
+VIEWS_PART = "'s intrinsics views"  # after a camera's name: its part of the chain
 WRITTEN_QUANTILE = 0.95  # a requirement is met where the σ the calibration will write is
 # within it 19 times in 20 (`Prediction.written_at_most`)
 ROLE_PARTS = {"rig": "rig shots", "register": "register shots", "axis-pan": "pan sweep",
@@ -199,7 +200,7 @@ def _part(assembled: Assembled, observation) -> str:
     frame = assembled.frames[observation.image]
     camera = frame.camera
     if frame.role == "intrinsics":
-        return f"{camera}'s intrinsics views"
+        return f"{camera}{VIEWS_PART}"
     if frame.role == "localize":
         return f"{frame.position}'s frames"
     return ROLE_PARTS.get(frame.role, frame.role)

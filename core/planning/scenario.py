@@ -7,7 +7,7 @@ The plan file (YAML):
     rotvis_plan: 1
     scenario: full
     seed: 0
-    choices: {intrinsics_views: 8, shots_per_position: 8, ...}   # PlanChoices' fields
+    choices: {intrinsics_views: 8, views_by_camera: {main: 30}, shots_per_position: 8, ...}
     requirements: {positions_mm: 0.05}                          # as rotvis plan chain took them
     predicted: {positions.P01_mm: 0.031, ...}                   # every one-sigma, its unit's
 """
@@ -74,12 +74,17 @@ def predict_scenario(scenario: str, seed: int, rig: Rig, choices: PlanChoices,
     return PlannedScenario(scenario, seed, choices, planned, prediction, notes)
 
 
+def choices_document(choices: PlanChoices) -> dict:
+    """The choices as a plan file writes them (a camera's own views as a mapping)."""
+    return {**asdict(choices), "views_by_camera": dict(choices.views_by_camera)}
+
+
 def save_plan(path: str | os.PathLike, plan: PlannedScenario,
               requirements: dict[str, float]) -> None:
     """Write the plan file (see the module), whole or not at all."""
     write_atomically(Path(path), dump_yaml({
         "rotvis_plan": PLAN_SCHEMA, "scenario": plan.scenario, "seed": plan.seed,
-        "choices": asdict(plan.choices), "requirements": dict(requirements),
+        "choices": choices_document(plan.choices), "requirements": dict(requirements),
         "predicted": {n: s.value for n, s in plan.prediction.sigmas.items()}}))
 
 

@@ -6,8 +6,9 @@ does not meet cannot be met with these targets, cameras and noises, and is refus
 what limits it (its worst figure's largest share). Otherwise the search starts from the
 smallest plan (`SMALLEST`) and, while a requirement is not met, takes the one furthest
 from its limit and raises the choice behind the largest share of its worst figure's
-variance that can still be raised (more intrinsics views, smaller steps, more register
-places, more shots of each position: `KNOBS`); the share is what more weight on that
+variance that can still be raised (more of one camera's intrinsics views, smaller steps,
+more register places, more shots of each position: `KNOBS`); the share is what more
+weight on that
 part takes off the variance, so each step goes where it helps most. The readings'
 share is raised through the shots whose readings the figure hangs on (a position's own
 shots, an axis's sweep, the offset sweep). A part that no choice raises (a section given
@@ -20,7 +21,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
-from core.planning.prediction import Prediction
+from core.planning.prediction import VIEWS_PART, Prediction
 from core.planning.requirements import Judgement, judged
 from core.twin.scenarios import PlanChoices
 
@@ -37,6 +38,7 @@ LEVELS = {  # each choice's values, from the fewest shots to the most
     "shots_per_position": (1, 2, 4, 8, 16),
 }
 LARGEST = PlanChoices(**{name: levels[-1] for name, levels in LEVELS.items()})
+VIEWS = "intrinsics_views"  # a knob (VIEWS, camera): that camera's views
 KNOBS = {"rig shots": "rig_pan_step_deg", "register shots": "register_places",
          "pan sweep": "pan_sweep_step_deg", "tilt sweep": "tilt_sweep_step_deg",
          "offset sweep": "offset_sweep_step_deg"}
@@ -46,7 +48,8 @@ MOST_STEPS = sum(len(levels) for levels in LEVELS.values())
 @dataclass
 class Searched:
     """The search's end: the plan's choices and their prediction, each requirement judged
-    there, and the steps it took ((choice raised, the part whose share raised it))."""
+    there, and the steps it took ((choice raised, the part whose share raised it); a
+    camera's views as "intrinsics_views CAMERA")."""
 
     choices: PlanChoices
     prediction: Prediction
@@ -64,9 +67,9 @@ class Unreachable(Exception):
 
 def knob_for(part: str, figure: str) -> str | None:
     """The choice that gives `part` of the chain more weight for `figure` (None: none
-    does)."""
-    if part.endswith("'s intrinsics views"):
-        return "intrinsics_views"
+    does): a field of `PlanChoices`, or "intrinsics_views CAMERA" for a camera's views."""
+    if part.endswith(VIEWS_PART):
+        return f"{VIEWS} {part.removesuffix(VIEWS_PART)}"
     if part.endswith("'s frames"):
         return "shots_per_position"
     if part == "turntable readings":
@@ -82,15 +85,18 @@ def knob_for(part: str, figure: str) -> str | None:
     return KNOBS.get(part)
 
 
-def raised(choices: PlanChoices, name: str) -> PlanChoices | None:
-    """`choices` with choice `name` at its next level; None at its last."""
+def raised(choices: PlanChoices, knob: str) -> PlanChoices | None:
+    """`choices` with `knob` (`knob_for`'s) at its next level; None at its last."""
+    name, _, camera = knob.partition(" ")
     levels = LEVELS[name]
-    value = getattr(choices, name)
-    later = [v for v in levels if (v > value if name in ("intrinsics_views",
-                                                          "register_places",
+    value = choices.views_of(camera) if camera else getattr(choices, name)
+    later = [v for v in levels if (v > value if name in (VIEWS, "register_places",
                                                           "shots_per_position")
                                    else v < value)]
-    return replace(choices, **{name: later[0]}) if later else None
+    if not later:
+        return None
+    return choices.with_views(camera, later[0]) if camera else \
+        replace(choices, **{name: later[0]})
 
 
 def search(predict_for: Callable[[PlanChoices], Prediction], requirements: dict[str, float],

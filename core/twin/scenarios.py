@@ -63,13 +63,16 @@ REFERENCE = "aux1"
 class PlanChoices:
     """How many shots a scenario plans, where it may choose (`rotvis plan chain` searches
     over these; the defaults are seeds 000's and 001's procedures): each camera's
-    intrinsics views; the rig shots' pan step (deg, every pan from -180 at tilts -10 and
-    10); the register shots' places (1 to the twin's 12); the axes' pan sweep's step
-    (from -180 to 170) and tilt sweep's step (from -40 to 40); the offset sweep's step
-    (from -10 to 10; `SimulationOptions.sweep_deg` sets both pan sweeps instead); and
-    the shots of each localized position (each turned a degree or so from the last)."""
+    intrinsics views (`intrinsics_views`, but for the cameras of `views_by_camera`,
+    (name, views) pairs, which have their own); the rig shots' pan step (deg, every pan
+    from -180 at tilts -10 and 10); the register shots' places (1 to the twin's 12); the
+    axes' pan sweep's step (from -180 to 170) and tilt sweep's step (from -40 to 40); the
+    offset sweep's step (from -10 to 10; `SimulationOptions.sweep_deg` sets both pan
+    sweeps instead); and the shots of each localized position (each turned a degree or
+    so from the last)."""
 
     intrinsics_views: int = 15
+    views_by_camera: tuple[tuple[str, int], ...] = ()
     rig_pan_step_deg: float = 15.0
     register_places: int = 12
     pan_sweep_step_deg: float = 10.0
@@ -78,8 +81,16 @@ class PlanChoices:
     shots_per_position: int = 2
 
     def __post_init__(self):
-        for name in ("intrinsics_views", "register_places", "shots_per_position"):
-            value = getattr(self, name)
+        try:  # as a plan file gives them: a mapping or pairs, in any order
+            pairs = dict(self.views_by_camera)
+        except (TypeError, ValueError):
+            raise ValueError(f"views_by_camera must map cameras to views, got "
+                             f"{self.views_by_camera!r}") from None
+        object.__setattr__(self, "views_by_camera", tuple(sorted(
+            (str(camera), views) for camera, views in pairs.items())))
+        whole = [(name, getattr(self, name)) for name in ("intrinsics_views", "register_places",
+                                                            "shots_per_position")]
+        for name, value in whole + [(f"views_by_camera.{c}", v) for c, v in pairs.items()]:
             if isinstance(value, bool) or not isinstance(value, int) or value < 1:
                 raise ValueError(f"{name} must be a whole number from 1, got {value!r}")
         if self.register_places > len(REGISTER_PLACES):
@@ -90,6 +101,14 @@ class PlanChoices:
             value = getattr(self, name)
             if not 0.05 <= value <= 90:
                 raise ValueError(f"{name} must be from 0.05 to 90 degrees, got {value!r}")
+
+    def views_of(self, camera: str) -> int:
+        """The intrinsics views of `camera`."""
+        return dict(self.views_by_camera).get(camera, self.intrinsics_views)
+
+    def with_views(self, camera: str, views: int) -> PlanChoices:
+        """These choices with `camera` taking `views` intrinsics views."""
+        return replace(self, views_by_camera={**dict(self.views_by_camera), camera: views})
 
     # the readings (deg) of each kind of shot; the rig shots' are these pans at RIG_TILTS_DEG
     def rig_pans_deg(self) -> list[float]:
@@ -153,7 +172,8 @@ class SimulationOptions:
     def plan_record(self) -> dict:
         """The plan's choices that are not the defaults, for the image set's `simulated`
         record (empty when none)."""
-        return {k: v for k, v in asdict(self.choices).items() if v != getattr(PlanChoices(), k)}
+        return {k: dict(v) if k == "views_by_camera" else v
+                for k, v in asdict(self.choices).items() if v != getattr(PlanChoices(), k)}
 
 
 @dataclass
@@ -224,7 +244,7 @@ def _plan_intrinsics(rig: Rig, options, rng, plan: Plan, cameras=("main",)) -> N
 
     for camera in cameras:
         for rotation, translation in board_views(rig.cameras[camera].model, CALIBRATION_BOARD,
-                                                 options.choices.intrinsics_views, rng):
+                                                 options.choices.views_of(camera), rng):
             in_world = Pose(rotation, translation).then(rig.camera_in_world(camera))
             _add(plan, rig, camera, "cal", in_world, "intrinsics", None, (0.0, 0.0), None,
                  board=CALIBRATION_BOARD)

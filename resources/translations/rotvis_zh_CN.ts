@@ -1933,10 +1933,6 @@ They will have to be taken again. Go on?</source>
         <translation>用这些标定板、相机和噪声，没有任何规划能达到 {limit:g}°：最多的拍摄给出 {predicted:.4f}°（{figure}），最大的限制来自 {part}（占其方差的 {share:.0f} %）。</translation>
     </message>
     <message>
-        <source>, {views} intrinsics views a camera</source>
-        <translation>，每台相机 {views} 幅内参视图</translation>
-    </message>
-    <message>
         <source>the tilt axis in aux1</source>
         <translation>aux1 中的俯仰轴</translation>
     </message>
@@ -1979,6 +1975,10 @@ They will have to be taken again. Go on?</source>
     <message>
         <source>Planned: rig shots every {rig:g}° of pan, {register} register places, the pan sweep every {pan:g}°, the tilt sweep every {tilt:g}°{views}. Predicted: the axes&apos; directions to {direction:.4f}° ({figure}; the calibration will write at most {at_most:.4f}°, 19 times in 20), their positions to {position:.3f} mm.</source>
         <translation>规划：每隔 {rig:g}° 方位角一次相机组拍摄，{register} 个配准位置，方位扫描每隔 {pan:g}°，俯仰扫描每隔 {tilt:g}°{views}。预测：各轴方向达到 {direction:.4f}°（{figure}；标定写出的值二十次中有十九次不超过 {at_most:.4f}°），其位置达到 {position:.3f} mm。</translation>
+    </message>
+    <message>
+        <source>, {views} intrinsics views a camera{own}</source>
+        <translation>，每台相机 {views} 幅内参视图{own}</translation>
     </message>
     <message>
         <source>The hardware configuration has no camera {cameras}: the axes procedure needs main and aux1 to aux4 (Rig, Hardware…).</source>

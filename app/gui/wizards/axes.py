@@ -230,7 +230,9 @@ class SourcePage(QtWidgets.QWizardPage):
             rig=choices.rig_pan_step_deg, register=choices.register_places,
             pan=choices.pan_sweep_step_deg, tilt=choices.tilt_sweep_step_deg,
             views="" if self.turntable.isChecked() else self.tr(
-                ", {views} intrinsics views a camera").format(views=choices.intrinsics_views),
+                ", {views} intrinsics views a camera{own}").format(
+                views=choices.intrinsics_views, own="".join(
+                    f", {camera} {views}" for camera, views in choices.views_by_camera)),
             direction=judgement.predicted, figure=self.axis_named(judgement.worst),
             at_most=judgement.written_at_most, position=positions))
 

@@ -372,7 +372,7 @@ def covariance(problem: JointProblem, solution: Solution,
         else:
             external += range(row, row + size)
         row += size
-    meat = np.zeros_like(information)
+    meat = None if expected else np.zeros_like(information)  # expected: H itself
     spreads, variance_of, dof_of, index_of = [], {}, {}, {}
     cluster_score = checked(_cluster_score, checkpoint)
     for cluster in sorted(rows_of):
@@ -381,8 +381,8 @@ def covariance(problem: JointProblem, solution: Solution,
         own = len(local_columns.get(cluster, []))
         dof_of[cluster] = max(len(rows) - own, 1)
         spread = cluster_score(jacobian[rows], residuals[rows], inverse)
-        meat[np.ix_(spread.columns, spread.columns)] += spread.information if expected else \
-            np.outer(spread.score, spread.score)
+        if not expected:
+            meat[np.ix_(spread.columns, spread.columns)] += np.outer(spread.score, spread.score)
         spreads.append(spread)
         variance_of[cluster] = 1.0 if expected else \
             float(residuals[rows] @ residuals[rows]) / dof_of[cluster]
@@ -390,8 +390,11 @@ def covariance(problem: JointProblem, solution: Solution,
     if external:  # priors from elsewhere: their information as it is
         priors = jacobian[external]
         prior_information = (priors.T @ priors).toarray()
-        meat += prior_information
-    robust = inverse @ meat @ inverse
+        if not expected:
+            meat += prior_information
+    # in expectation the clusters' scores and the priors make J^T J = H, and the sandwich
+    # H^-1 H H^-1 (its local part too: H_ll^-1 + D V_gg D^T is H^-1's by Schur) is H^-1
+    robust = inverse if expected else inverse @ meat @ inverse
     all_local = [c for columns in local_columns.values() for c in columns]
     shared = np.setdiff1d(np.arange(state.size), all_local)
     v_gg = robust[np.ix_(shared, shared)]
@@ -411,6 +414,10 @@ def covariance(problem: JointProblem, solution: Solution,
     order = np.concatenate(order + [np.zeros(0, int)])
     carry = np.vstack(carry + [np.zeros((0, len(shared)))])  # D: the local unknowns'
     # dependence on the shared ones
+    local = _LocalPart(shared, order, carry, blocks)
+    if expected:
+        return JointCovariance(inverse, inverse, _Scores(spreads, local, inverse, expected),
+                               prior_information, local)
     out = np.zeros_like(robust)
     out[np.ix_(shared, shared)] = v_gg
     out[np.ix_(order, shared)] = carry @ v_gg
@@ -419,9 +426,8 @@ def covariance(problem: JointProblem, solution: Solution,
     for _, places, block, variance, _ in blocks:
         local_local[places, places] += block * variance
     out[np.ix_(order, order)] = local_local
-    local = _LocalPart(shared, order, carry, blocks)
-    return JointCovariance((out + out.T) / 2, inverse,
-                           _Scores(spreads, local, inverse, expected), prior_information, local)
+    return JointCovariance((out + out.T) / 2, inverse, _Scores(spreads, local, inverse),
+                           prior_information, local)
 
 
 def propagated(state: State, joint: JointCovariance, figures, keys: list[str]
