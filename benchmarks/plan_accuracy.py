@@ -13,8 +13,15 @@ by `rotvis batch` once into build/bench-plan): predicted with the noises that ca
 measured (each camera's by target and role, and the readings'), per class the same
 columns for the one seed, and the share of figures within ±15 %.
 
+Planned (`--planned N`): `rotvis plan chain --positions-mm 0.05` on the twin's rig, the
+plan rendered by `rotvis simulate full --plan` for seeds 0 to N-1 and calibrated by
+`rotvis batch` (into build/bench-plan, once), beside the `full` set of seed 0: per set,
+its frames, the positions' mean and largest error against the truth, the σ written and
+the RMS of error over σ.
+
 Run: .venv/bin/python benchmarks/plan_accuracy.py [--seeds 10] [--scenarios full,rig-and-axes]
-[--rendered] (projected: some 8 s of CPU a seed of `full`; rendered: minutes, once).
+[--rendered] [--planned 3] (projected: some 8 s of CPU a seed of `full`; rendered: minutes,
+once; planned: 5 minutes a seed, once).
 """
 
 from __future__ import annotations
@@ -31,6 +38,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from core.calibration.document import Calibration, load_calibration  # noqa: E402
+from core.formats.imageset import load_imageset  # noqa: E402
 from core.geometry.rotations import rotation_vector  # noqa: E402
 from core.planning.noises import Noises  # noqa: E402
 from core.planning.prediction import predict, written  # noqa: E402
@@ -148,15 +156,22 @@ def table(ratios: dict[str, list[float]], z: dict[str, list[float]],
         print(line)
 
 
-def rendered() -> None:
-    folder = FOLDER / "full-seed0"
+def calibrated_set(name: str, simulate: list[str]) -> Path:
+    """build/bench-plan/NAME: rendered by `rotvis simulate full SIMULATE...` and calibrated
+    by `rotvis batch`, the first time."""
+    folder = FOLDER / name
     calibration_file = folder / "calibration.yaml"
     if not calibration_file.exists():
-        for command in (["simulate", "full", "-o", str(folder), "--seed", "0", "-q"],
+        for command in (["simulate", "full", *simulate, "-o", str(folder), "-q"],
                         ["batch", str(folder / "imageset.yaml"), "-o", str(calibration_file),
                          "-q"]):
             subprocess.run([sys.executable, "-m", "app", *command], cwd=ROOT, check=True)
-    calibration, truth = load_calibration(calibration_file), load_truth(folder)
+    return folder
+
+
+def rendered() -> None:
+    folder = calibrated_set("full-seed0", ["--seed", "0"])
+    calibration, truth = load_calibration(folder / "calibration.yaml"), load_truth(folder)
     clean = projected_set("full", 0, noise_px=0.0)
     predicted = predict(clean.imageset, clean.frames, clean.truth,
                         Noises.measured(calibration, DEFAULT_NOISE_PX, 0.003))
@@ -172,16 +187,43 @@ def rendered() -> None:
     table(ratios, z, within=True)
 
 
+def planned(seeds: int) -> None:
+    plan = FOLDER / "positions-0.05.yaml"
+    if not plan.exists():
+        FOLDER.mkdir(parents=True, exist_ok=True)
+        subprocess.run([sys.executable, "-m", "app", "plan", "chain", "--positions-mm", "0.05",
+                        "-o", str(plan), "-q"], cwd=ROOT, check=True)
+    sets = [("full, seed 0", calibrated_set("full-seed0", ["--seed", "0"]))]
+    sets += [(f"the plan, seed {seed}", calibrated_set(
+        f"planned-positions-seed{seed}", ["--plan", str(plan), "--seed", str(seed)]))
+        for seed in range(seeds)]
+    print(f"\nthe plan for the positions to 0.05 mm ({plan}), rendered and calibrated")
+    print(f"{'set':<18s} {'frames':>6s} {'mean error mm':>14s} {'largest mm':>11s} "
+          f"{'σ written mm':>14s} {'error/σ RMS':>12s}")
+    for label, folder in sets:
+        found = load_calibration(folder / "calibration.yaml").localization.positions
+        truth = load_truth(folder).calibration.localization.positions
+        error = np.array([np.linalg.norm(p.xyz_mm - truth[n].xyz_mm) for n, p in found.items()])
+        sigma = np.array([p.radial_std_mm for p in found.values()])
+        frames = len(load_imageset(folder / "imageset.yaml").frames)
+        print(f"{label:<18s} {frames:6d} {error.mean():14.3f} {error.max():11.3f} "
+              f"{f'{sigma.min():.3f}-{sigma.max():.3f}':>14s} "
+              f"{np.sqrt(np.mean((error / sigma) ** 2)):12.2f}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--scenarios", default="full,rig-and-axes")
     parser.add_argument("--rendered", action="store_true")
+    parser.add_argument("--planned", type=int, default=0, metavar="SEEDS")
     args = parser.parse_args()
-    for scenario in args.scenarios.split(","):
+    for scenario in args.scenarios.split(",") if args.scenarios else ():
         projected(scenario, args.seeds)
     if args.rendered:
         rendered()
+    if args.planned:
+        planned(args.planned)
 
 
 if __name__ == "__main__":
