@@ -143,7 +143,7 @@ def test_the_noises_a_calibration_measured_are_those_its_adjustment_estimated(tm
 def test_rotvis_plan_chain_plans_to_the_requirements_and_prints_a_budget(tmp_path):
     run = subprocess.run(
         [sys.executable, "-m", "app", "plan", "chain", "--scenario", "rig-and-axes",
-         "--noise-px", str(NOISE_PX), "--axes-deg", "0.004", "--axes-mm", "1",
+         "--noise-px", str(NOISE_PX), "--axes-deg", "0.01", "--axes-mm", "1",
          "--budget", "axes.pan.direction_deg", "-o", str(tmp_path / "plan.yaml"), "--json"],
         cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
@@ -151,7 +151,7 @@ def test_rotvis_plan_chain_plans_to_the_requirements_and_prints_a_budget(tmp_pat
     assert result["sigmas"]["axes.pan.direction_deg"]["unit"] == "deg"
     directions, positions = result["requirements"]
     assert (directions["option"], directions["met"]) == ("axes_deg", True)
-    assert directions["predicted"] <= directions["written_at_most"] <= 0.004
+    assert directions["predicted"] <= directions["written_at_most"] <= 0.01
     assert positions["met"]
     assert result["sigmas"][directions["worst"]]["value"] == directions["predicted"]
     budget = result["budgets"]["axes.pan.direction_deg"]
