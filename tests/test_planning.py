@@ -353,3 +353,19 @@ def test_the_axes_wizard_plans_its_shots_to_the_requirement(window, qtbot):
     assert "limited most by the " in source.plan_note.text()
     source.saved.setChecked(True)
     assert not source.planning.isEnabled()
+
+
+def test_a_camera_the_plan_takes_no_views_of_is_held_and_said_so():
+    """The offset scenario's sweep with the main camera's intrinsics from elsewhere (as
+    its calibration takes them): held at the rig's, not estimated from the sweep alone
+    (which predicted the distance at 1.3 mm where held it is 0.09 mm), and said so."""
+    from core.planning.scenario import predict_scenario
+    from core.twin.rig import default_rig
+    from core.twin.scenarios import PlanChoices
+
+    plan = predict_scenario("offset", 0, default_rig(), PlanChoices(),
+                            Noises(NOISE_PX, READING_DEG))
+    assert plan.notes == ["camera main's intrinsics: no views in this plan, held at the rig's "
+                          "as known (--calib gives their uncertainty)"]
+    assert "intrinsics.main.fx" not in plan.prediction.sigmas
+    assert plan.prediction.sigmas["offset.distance_mm"].value < 0.1

@@ -53,7 +53,10 @@ def predict_scenario(scenario: str, seed: int, rig: Rig, choices: PlanChoices,
     `choices` on `rig` (as `options` adjusts it: the main camera's image size, say),
     predicted at `noises`; the current sections of `so_far` (the calibration so far) are
     not calibrated again but enter with their covariance (a camera's intrinsics views are
-    then not taken), its stale ones are calibrated again (and said so in the notes)."""
+    then not taken), its stale ones are calibrated again (and said so in the notes). A
+    camera that the plan takes no intrinsics views of (the offset scenario's, whose
+    calibration takes them from a file) and the calibration so far does not hold has its
+    intrinsics held at the rig's, as known, and the notes say so."""
     if scenario not in SCENARIOS:
         raise InputError(f"unknown scenario {scenario!r} (known: {', '.join(SCENARIOS)})")
     planned = projected_set(scenario, seed, noise_px=0.0,
@@ -70,6 +73,12 @@ def predict_scenario(scenario: str, seed: int, rig: Rig, choices: PlanChoices,
                   if not (f.role == "intrinsics" and f"cameras.{f.camera}" in given)]
         planned = replace(planned, frames=frames, imageset=replace(
             planned.imageset, frames=[f for f, _ in frames]))
+    viewed = {f.camera for f, _ in planned.frames if f.role == "intrinsics"}
+    unviewed = [c for c in planned.truth.cameras if c not in viewed
+                and f"cameras.{c}" not in given]
+    notes += [f"camera {c}'s intrinsics: no views in this plan, held at the rig's as known "
+              "(--calib gives their uncertainty)" for c in unviewed]
+    given |= {f"cameras.{c}" for c in unviewed}
     prediction = predict(planned.imageset, planned.frames, expected, noises, given)
     return PlannedScenario(scenario, seed, choices, planned, prediction, notes)
 
