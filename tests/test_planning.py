@@ -351,6 +351,12 @@ def test_the_axes_wizard_plans_its_shots_to_the_requirement(window, qtbot):
     assert source.plan_note.text().startswith("No plan reaches 0.0001° with these boards, "
                                               "cameras and noises: the most shots give ")
     assert "limited most by the " in source.plan_note.text()
+    source.requirement.setValue(0.003)
+    source.plan_button.click()
+    qtbot.waitUntil(lambda: source.plan_button.isEnabled(), timeout=180000)
+    source.turntable.setChecked(True)  # a plan for the other source is dropped
+    assert source.choices is None and wizard.procedure == {}
+    assert source.plan_note.text().startswith("The plan was made for the other source")
     source.saved.setChecked(True)
     assert not source.planning.isEnabled()
 

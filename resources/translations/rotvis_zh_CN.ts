@@ -1925,6 +1925,10 @@ They will have to be taken again. Go on?</source>
         <translation>各轴方向的要求</translation>
     </message>
     <message>
+        <source>The plan was made for the other source: seed 001&apos;s shots again; plan again for this one.</source>
+        <translation>该规划是为另一图像来源做的：已恢复 seed 001 的拍摄；请为当前来源重新规划。</translation>
+    </message>
+    <message>
         <source>Planning…</source>
         <translation>正在规划…</translation>
     </message>

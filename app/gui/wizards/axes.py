@@ -47,8 +47,7 @@ from core.twin.scenarios import SimulationOptions
 
 SOURCE, FIT, RESULTS = range(3)
 AXES_REQUIREMENT_DEG = 0.002  # the planner's requirement to begin with: seed 001's shots
-# reach it on the twin (0.0012 deg)
-
+# reach it on the twin (0.0011 deg predicted, the tilt axis's)
 RUN_OPTIONS = RunOptions(by="the axes wizard")
 MAIN = "main"
 AUX = ("aux1", "aux2", "aux3", "aux4")
@@ -139,7 +138,19 @@ class SourcePage(QtWidgets.QWizardPage):
         self.plan_worker = None
         self.choices = None  # the plan's shots, once planned (core.twin.scenarios.PlanChoices)
         self.saved.toggled.connect(lambda on: self.planning.setDisabled(on))
+        self.simulated.toggled.connect(self._source_changed)
         self.check_turntable()
+
+    def _source_changed(self) -> None:
+        """A plan made for the other source (the simulated rig's whole scenario, or the
+        turntable's procedure) is dropped, and said so."""
+        if self.choices is None:
+            return
+        self.choices = None
+        self.wizard().procedure = {}
+        self.register_shots.setValue(REGISTER_SHOTS)
+        self.plan_note.setText(self.tr("The plan was made for the other source: seed 001's "
+                                       "shots again; plan again for this one."))
 
     def plan(self) -> None:
         """The fewest shots whose axes reach the requirement (`core.planning.search`),
