@@ -375,3 +375,30 @@ def test_a_camera_the_plan_takes_no_views_of_is_held_and_said_so():
                           "as known (--calib gives their uncertainty)"]
     assert "intrinsics.main.fx" not in plan.prediction.sigmas
     assert plan.prediction.sigmas["offset.distance_mm"].value < 0.1
+
+
+def test_the_calibration_so_far_enters_with_its_covariance_and_its_stale_sections_are_redone():
+    """A rig-and-axes plan over a calibration of aux2's intrinsics (current, with their
+    covariance) and of main's (stale): aux2 takes no views and its intrinsics are a prior
+    (the axes as sure as with its views taken again, within 10 %), main's views are taken
+    again, and the stale section is said so."""
+    from core.calibration.document import Calibration
+    from core.planning.scenario import predict_scenario
+    from core.twin.rig import default_rig
+    from core.twin.scenarios import PlanChoices
+
+    rig, noises = default_rig(), Noises(NOISE_PX, READING_DEG)
+    fresh = predict_scenario("rig-and-axes", 3, rig, PlanChoices(), noises)
+    cameras = fresh.prediction.calibration.cameras
+    so_far = Calibration().with_results([
+        cameras["aux2"], cameras["main"].made_stale("moved", "2026-12-25T00:00:00Z")])
+    plan = predict_scenario("rig-and-axes", 3, rig, PlanChoices(), noises, so_far)
+    viewed = {f.camera for f, _ in plan.planned.frames if f.role == "intrinsics"}
+    assert viewed == {"main", "aux1", "aux3", "aux4"}
+    assert plan.notes == [f"{cameras['main'].label}: stale, calibrated again by the plan"]
+    assert [p.keys for p in plan.prediction.figures.assembled.problem.priors] == [
+        ("intrinsics aux2",)]
+    again = plan.prediction.sigmas["axes.pan.direction_deg"].value
+    assert again == pytest.approx(fresh.prediction.sigmas["axes.pan.direction_deg"].value,
+                                  rel=0.1)
+    assert plan.prediction.sigmas["intrinsics.aux2.fx"].value == cameras["aux2"].focal_std_px[0]
