@@ -117,12 +117,14 @@ def test_the_sigmas_predicted_before_any_image_are_those_the_adjustment_writes(s
     the covariance in expectation) against the one-sigmas the joint adjustment writes for
     the same frames with noise, seed by seed: for every figure, the RMS over SEEDS of
     written over predicted within 0.85-1.15 (one seed's written σ is itself an estimate,
-    spread by some 10-30 %)."""
+    spread by some 10-30 %); and the σ written over the one the prediction says it will
+    be written at most 19 times in 20 (`Prediction.written_at_most`) 2 to 10 % of the
+    time over every figure and seed."""
     from core.planning.noises import Noises
     from core.planning.prediction import predict, written
     from core.planning.sigmas import sigmas
 
-    ratios = defaultdict(list)
+    ratios, over = defaultdict(list), []
     for seed, (made, figures, solution) in solved.items():
         clean = projected_set("full", seed, noise_px=0.0)
         predicted = predict(clean.imageset, clean.frames, clean.truth,
@@ -132,9 +134,11 @@ def test_the_sigmas_predicted_before_any_image_are_those_the_adjustment_writes(s
         assert set(achieved) == set(predicted.sigmas)
         for name, sigma in predicted.sigmas.items():
             ratios[name].append(achieved[name].value / sigma.value)
+            over.append(achieved[name].value > predicted.written_at_most(name))
     report = {name: round(float(np.sqrt(np.mean(np.square(r)))), 3)
               for name, r in ratios.items()}
     assert len(report) > 50 and all(0.85 < r < 1.15 for r in report.values()), report
+    assert 0.02 <= np.mean(over) <= 0.10, f"{100 * np.mean(over):.1f} % over"
 
 def test_the_offset_sweep_alone_is_honest_though_the_held_tilt_stage_moves():
     """The offset as the application's wizard makes it: the sweep and its check after the

@@ -80,6 +80,13 @@ class Prediction:
     figures: JointFigures
     solution: Solution
 
+    @property
+    def inverse_information(self) -> np.ndarray:
+        """H^-1, taken once: the covariance in expectation is H^-1 itself
+        (`covariance(..., expected=True)`), unwidened (a solve of H for each figure took
+        15 s on the largest `full` plan, against its 6 s prediction)."""
+        return self.figures.covariance.matrix
+
     def budget(self, name: str) -> list[Share]:
         """Where figure `name`'s variance comes from, the largest share first."""
         return figure_budget(self, name)
@@ -90,7 +97,7 @@ class Prediction:
         covariance`): read back from the widening ν / (ν - 2), the predicted variance
         over the model's; infinite where it is not widened."""
         rows = _gradient_rows(self.figures, name)
-        model = float(np.sum(rows * np.linalg.solve(self.solution.information, rows.T).T))
+        model = float(np.sum(rows * (rows @ self.inverse_information)))
         widening = self.sigmas[name].value ** 2 / model
         return 2 * widening / (widening - 1) if widening > 1 + 1e-9 else float("inf")
 
@@ -161,7 +168,7 @@ def figure_budget(prediction: Prediction, name: str) -> list[Share]:
     sigma = prediction.sigmas[name]
     figures = prediction.figures
     rows = _gradient_rows(figures, name)
-    solved = np.linalg.solve(prediction.solution.information, rows.T)  # H^-1 g, per row
+    solved = prediction.inverse_information @ rows.T  # H^-1 g, per row
     shares = _part_information(figures.assembled, prediction.solution, solved)
     total = sum(shares.values())
     scale = sigma.value ** 2 / total if total > 0 else 0.0
