@@ -402,3 +402,13 @@ def test_the_calibration_so_far_enters_with_its_covariance_and_its_stale_section
     assert again == pytest.approx(fresh.prediction.sigmas["axes.pan.direction_deg"].value,
                                   rel=0.1)
     assert plan.prediction.sigmas["intrinsics.aux2.fx"].value == cameras["aux2"].focal_std_px[0]
+
+
+def test_rotvis_plan_chain_refuses_a_folder_it_cannot_write_before_any_work(tmp_path):
+    for option in ("-o", "--sequence"):
+        run = subprocess.run([sys.executable, "-m", "app", "plan", "chain", "--scenario",
+                              "rig-and-axes", option, str(tmp_path / "none" / "out.yaml"), "-q"],
+                             cwd=ROOT, capture_output=True, text=True, timeout=60)
+        assert run.returncode == 2, run.stderr
+        assert run.stderr.strip() == (f"rotvis: error: {tmp_path / 'none'}: the folder to "
+                                      "write into does not exist")

@@ -76,6 +76,7 @@ def add_plan_command(commands) -> None:
                    help="where this figure's variance comes from (a name the table prints; "
                    "repeatable)")
     q.add_argument("--json", action="store_true", help="print the result as JSON")
+    q.add_argument("-q", "--quiet", action="store_true", help="no progress on standard error")
     q.set_defaults(run=_cmd_plan_chain)
 
 
@@ -128,9 +129,11 @@ def _cmd_plan_offset(args, progress) -> dict:
 
 def _cmd_plan_chain(args, progress) -> dict:
     from dataclasses import replace
+    from pathlib import Path
 
     from core.calibration.document import Calibration, load_calibration
     from core.errors import InputError
+    from core.files import check_writable
     from core.jobs import Progress
     from core.planning.noises import TWIN_CORNER_NOISE_PX, Noises
     from core.planning.requirements import KINDS
@@ -139,6 +142,9 @@ def _cmd_plan_chain(args, progress) -> dict:
     from core.twin.rig import default_rig, load_rig
     from core.twin.scenarios import PlanChoices
 
+    for written in (args.output, args.sequence):  # before any work (the rule of commands)
+        if written:
+            check_writable(Path(written).parent)
     rig = load_rig(args.rig) if args.rig else default_rig()
     so_far = load_calibration(args.calib) if args.calib else None
     noise = args.noise_px or TWIN_CORNER_NOISE_PX
