@@ -332,7 +332,9 @@ def test_the_axes_wizard_plans_its_shots_to_the_requirement(window, qtbot):
     assert source.simulated.isChecked() and source.planning.isEnabled()
     source.requirement.setValue(0.003)
     source.plan_button.click()
+    assert not source.isComplete()  # no Next while the plan may still change the shots
     qtbot.waitUntil(lambda: source.plan_button.isEnabled(), timeout=180000)
+    assert source.isComplete()
     text = source.plan_note.text()
     assert text.startswith("Planned: rig shots every") and source.choices is not None, text
     predicted = float(re.search(r"the axes' directions to ([0-9.]+)°", text).group(1))
@@ -359,6 +361,8 @@ def test_the_axes_wizard_plans_its_shots_to_the_requirement(window, qtbot):
     assert source.plan_note.text().startswith("The plan was made for the other source")
     source.saved.setChecked(True)
     assert not source.planning.isEnabled()
+    source.path.setText(str(source.project))  # a folder that exists: Next is offered
+    assert source.isComplete()
 
 
 def test_a_camera_the_plan_takes_no_views_of_is_held_and_said_so():

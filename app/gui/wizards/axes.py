@@ -135,7 +135,7 @@ class SourcePage(QtWidgets.QWizardPage):
         layout.addWidget(self.plan_note)
         layout.addWidget(self.note)
         layout.addStretch(1)
-        self.plan_worker = None
+        self.plan_worker, self.planning_now = None, False
         self.choices = None  # the plan's shots, once planned (core.twin.scenarios.PlanChoices)
         self.saved.toggled.connect(lambda on: self.planning.setDisabled(on))
         self.simulated.toggled.connect(self._source_changed)
@@ -200,20 +200,26 @@ class SourcePage(QtWidgets.QWizardPage):
                 return exc.judgement
 
         self.plan_button.setEnabled(False)
+        self.planning_now = True
         self.plan_note.setText(self.tr("Planning…"))
         self.plan_worker = JobWorker(job)
         self.plan_worker.signals.finished.connect(self._planned)
         self.plan_worker.signals.failed.connect(self._not_planned)
         self.pool.start(self.plan_worker)
+        self.completeChanged.emit()  # no Next while the plan may still change the shots
 
     def _not_planned(self, sentence: str) -> None:
         self.plan_button.setEnabled(True)
+        self.planning_now = False
         self.plan_note.setText(sentence)
+        self.completeChanged.emit()
 
     def _planned(self, planned) -> None:
         from core.planning.search import Searched
 
         self.plan_button.setEnabled(True)
+        self.planning_now = False
+        self.completeChanged.emit()
         if not isinstance(planned, Searched):
             self.plan_note.setText(self.tr(
                 "No plan reaches {limit:g}° with these boards, cameras and noises: the most "
@@ -309,6 +315,8 @@ class SourcePage(QtWidgets.QWizardPage):
         return self.check_turntable()
 
     def isComplete(self) -> bool:
+        if self.planning_now:
+            return False
         if self.saved.isChecked():
             return chosen_path(self.path.text()).exists()
         return True
