@@ -416,3 +416,25 @@ def test_rotvis_plan_chain_refuses_a_folder_it_cannot_write_before_any_work(tmp_
         assert run.returncode == 2, run.stderr
         assert run.stderr.strip() == (f"rotvis: error: {tmp_path / 'none'}: the folder to "
                                       "write into does not exist")
+
+
+def test_the_search_answers_the_largest_plan_where_raising_what_limits_runs_out():
+    """A requirement the largest plan meets, where the budget of every smaller plan names
+    only a part no choice raises (the sweep after the offset's move): the largest plan
+    is the answer. Plans here are stand-ins that say their σ (the search's logic alone)."""
+    from core.planning.prediction import Share
+    from core.planning.search import LARGEST, search
+    from core.planning.sigmas import Sigma
+
+    class Stand:
+        def __init__(self, value):
+            self.sigmas = {"offset.distance_mm": Sigma("offset.distance_mm", value, "mm")}
+
+        def written_at_most(self, name):
+            return self.sigmas[name].value
+
+        def budget(self, name):
+            return [Share("sweep after the move", self.sigmas[name].value ** 2, 1.0)]
+
+    searched = search(lambda c: Stand(0.01 if c == LARGEST else 0.1), {"offset_mm": 0.05})
+    assert searched.choices == LARGEST and searched.judgements[0].met and not searched.steps

@@ -163,7 +163,9 @@ def _cmd_plan_chain(args, progress) -> dict:
 
     try:
         if requirements:
-            searched = search(predict_for, requirements)  # its last prediction is its plan's
+            searched = search(predict_for, requirements)
+            if made["plan"].choices != searched.choices:  # the largest, found last resort
+                predict_for(searched.choices)
             plan, judgements, steps = made["plan"], searched.judgements, searched.steps
         else:
             predict_for(PlanChoices())

@@ -13,7 +13,9 @@ part takes off the variance, so each step goes where it helps most. The readings
 share is raised through the shots whose readings the figure hangs on (a position's own
 shots, an axis's sweep, the offset sweep). A part that no choice raises (a section given
 from elsewhere, the fixed sweep after the move) is passed over. The search is greedy: its
-plan meets the requirements with few shots, not provably the fewest.
+plan meets the requirements with few shots, not provably the fewest; where it finds
+none short of the largest plan (every choice behind a requirement raised), the largest
+plan is its answer.
 """
 
 from __future__ import annotations
@@ -90,9 +92,8 @@ def raised(choices: PlanChoices, knob: str) -> PlanChoices | None:
     name, _, camera = knob.partition(" ")
     levels = LEVELS[name]
     value = choices.views_of(camera) if camera else getattr(choices, name)
-    later = [v for v in levels if (v > value if name in (VIEWS, "register_places",
-                                                          "shots_per_position")
-                                   else v < value)]
+    rising = levels[-1] > levels[0]  # more views, places, shots; smaller steps
+    later = [v for v in levels if v != value and (v > value) == rising]
     if not later:
         return None
     return choices.with_views(camera, later[0]) if camera else \
@@ -104,7 +105,8 @@ def search(predict_for: Callable[[PlanChoices], Prediction], requirements: dict[
     """The plan from `start` that meets `requirements` ({option: limit}, as `judged`
     takes them); `predict_for(choices)` predicts a plan. Unreachable for a requirement
     that the largest plan does not meet."""
-    largest = judged(predict_for(LARGEST), requirements)
+    most = predict_for(LARGEST)
+    largest = judged(most, requirements)
     unmet = [j for j in largest if not j.met]
     if unmet:
         raise Unreachable(max(unmet, key=lambda j: j.excess))
@@ -124,5 +126,5 @@ def search(predict_for: Callable[[PlanChoices], Prediction], requirements: dict[
                 steps.append((knob, share.part))
                 break
         else:
-            raise Unreachable(worst)  # every choice behind it at its largest
-    raise Unreachable(worst)
+            break  # every choice behind it at its largest, others not
+    return Searched(LARGEST, most, largest, steps)  # met there, and nowhere smaller found
