@@ -169,22 +169,32 @@ def calibrated_set(name: str, simulate: list[str]) -> Path:
     return folder
 
 
-def rendered() -> None:
-    folder = calibrated_set("full-seed0", ["--seed", "0"])
-    calibration, truth = load_calibration(folder / "calibration.yaml"), load_truth(folder)
-    clean = projected_set("full", 0, noise_px=0.0)
-    predicted = predict(clean.imageset, clean.frames, clean.truth,
-                        Noises.measured(calibration, DEFAULT_NOISE_PX, 0.003))
-    achieved = sigmas(calibration)
-    error = errors(calibration, truth.calibration, truth.distance_after_move_mm)
-    ratios, z = defaultdict(list), defaultdict(list)
-    for name, sigma in predicted.sigmas.items():
-        if name in achieved:
-            ratios[class_of(name)].append(achieved[name].value / sigma.value)
-        if name in error:
-            z[class_of(name)].append(error[name] / sigma.value)
-    print("\nfull, rendered (seed 0), the noises that its calibration measured")
+def rendered(seeds: int) -> None:
+    ratios, z, per_figure = defaultdict(list), defaultdict(list), defaultdict(list)
+    for seed in range(seeds):
+        folder = calibrated_set(f"full-seed{seed}", ["--seed", str(seed)])
+        calibration, truth = load_calibration(folder / "calibration.yaml"), load_truth(folder)
+        clean = projected_set("full", seed, noise_px=0.0)
+        noises = Noises.measured(calibration, DEFAULT_NOISE_PX, 0.003, on_the_twin=True)
+        predicted = predict(clean.imageset, clean.frames, clean.truth, noises)
+        achieved = sigmas(calibration)
+        error = errors(calibration, truth.calibration, truth.distance_after_move_mm)
+        for name, sigma in predicted.sigmas.items():
+            if name in achieved:
+                ratios[class_of(name)].append(achieved[name].value / sigma.value)
+                per_figure[name].append(achieved[name].value / sigma.value)
+            if name in error:
+                z[class_of(name)].append(error[name] / sigma.value)
+    print(f"\nfull, rendered (seeds 0 to {seeds - 1}), each predicted with the noises its "
+          "calibration measured and the twin's size laws")
     table(ratios, z, within=True)
+    rms = {name: float(np.sqrt(np.mean(np.square(r)))) for name, r in per_figure.items()}
+    within = sum(abs(r - 1) <= 0.15 for r in rms.values())
+    print(f"per figure, the RMS over the seeds of written/predicted: {within} of {len(rms)} "
+          "within ±15 %; the furthest (each seed's):")
+    for name in sorted(rms, key=lambda n: -abs(rms[n] - 1))[:8]:
+        each = ", ".join(f"{r:.2f}" for r in per_figure[name])
+        print(f"  {name:<36s} {rms[name]:5.2f}  ({each})")
 
 
 def planned(seeds: int) -> None:
@@ -215,13 +225,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--scenarios", default="full,rig-and-axes")
-    parser.add_argument("--rendered", action="store_true")
+    parser.add_argument("--rendered", type=int, default=0, metavar="SEEDS")
     parser.add_argument("--planned", type=int, default=0, metavar="SEEDS")
     args = parser.parse_args()
     for scenario in args.scenarios.split(",") if args.scenarios else ():
         projected(scenario, args.seeds)
     if args.rendered:
-        rendered()
+        rendered(args.rendered)
     if args.planned:
         planned(args.planned)
 

@@ -39,6 +39,11 @@ Before any image is taken, the same covariance can be had in expectation
 noises the true ones, each cluster's CR2 score has the expected outer product J_c^T J_c,
 so the sandwich is H^-1, each image's residual variance is 1, and the degrees of freedom
 (which depend on the Jacobian alone) are those the calibration of those images will have.
+Where some images' corners are noisier than their group's (a board seen smaller: its
+group's noise is the mean over its images, and the adjustment weighs them alike), each
+whitened residual row has a variance v of its own (`row_variance`): the expected outer
+product is J_c^T diag(v_c) J_c, the sandwich H^-1 (sum_c J_c^T diag(v_c) J_c + priors)
+H^-1, and an image's own residual variance the mean of its v.
 
 Derived figures (a distance, an axis in another frame, a position) take their
 covariance by propagation: the numeric Jacobian of the figure with respect to the
@@ -105,7 +110,8 @@ class _ClusterSpread:
     information: np.ndarray  # J_c^T J_c, the expected outer product of the score
 
 
-def _cluster_score(jacobian, residuals: np.ndarray, inverse: np.ndarray) -> _ClusterSpread:
+def _cluster_score(jacobian, residuals: np.ndarray, inverse: np.ndarray,
+                   variance: np.ndarray | None = None) -> _ClusterSpread:
     """One cluster's score J_c^T (I - H_cc)^-1/2 r_c over the columns its rows touch
     (in its `_ClusterSpread`), H_cc = J_c H^-1 J_c^T its leverage
     ("CR2", Bell and McCaffrey): an image that weighs much in what it and the others
@@ -116,7 +122,8 @@ def _cluster_score(jacobian, residuals: np.ndarray, inverse: np.ndarray) -> _Clu
     H_cc has the rank of the few columns, not of the many rows: with H^-1 = L L^T over
     those columns and J_c L = U S W^T (thin), H_cc = U S^2 U^T, and a function of it that
     is 1 at 0 is I + U (f(S^2) - 1) U^T, so that everything is done in the columns'
-    dimension."""
+    dimension. `variance`: each row's expected squared residual, for the score's expected
+    outer product J_c^T diag(variance) J_c (1 for every row where None)."""
     columns = np.unique(jacobian.indices)
     part = jacobian[:, columns].toarray()
     values, vectors = np.linalg.eigh(inverse[np.ix_(columns, columns)])
@@ -130,7 +137,8 @@ def _cluster_score(jacobian, residuals: np.ndarray, inverse: np.ndarray) -> _Clu
     return _ClusterSpread(columns,
                           part.T @ residuals + along @ ((stretch - 1) * (turned.T @ residuals)),
                           bare + (along * (stretch - 1)) @ along.T,
-                          bare + (along * (stretch ** 2 - 1)) @ along.T, bare)
+                          bare + (along * (stretch ** 2 - 1)) @ along.T,
+                          bare if variance is None else part.T @ (variance[:, None] * part))
 
 
 @dataclass
@@ -262,6 +270,12 @@ class JointCovariance:
         self._inverse, self._scores = inverse, scores
         self._prior_information, self._local = prior_information, local
 
+    @property
+    def inverse_information(self) -> np.ndarray:
+        """H^-1, the covariance that equal independent noises of the estimated size
+        would give (`matrix` where that is what it is)."""
+        return self.matrix if self._inverse is None else self._inverse
+
     @classmethod
     def model_based(cls, information: np.ndarray) -> JointCovariance:
         """The usual covariance H^-1, which knows its noise (the Cramér–Rao bound, when
@@ -344,13 +358,14 @@ class JointCovariance:
 
 
 def covariance(problem: JointProblem, solution: Solution,
-               checkpoint: Checkpoint | None = None, expected: bool = False
-               ) -> JointCovariance:
+               checkpoint: Checkpoint | None = None, expected: bool = False,
+               row_variance: np.ndarray | None = None) -> JointCovariance:
     """The covariance of every unknown and of the figures derived from them;
     `checkpoint` is passed before each image's score (`core.procedures.checkpoints`).
     `expected`: the covariance that images of this problem's geometry will give, in
     expectation, where the solution's noises are the true ones (see the module): its
-    residuals are not used."""
+    residuals are not used; `row_variance`: then each whitened residual row's variance
+    (the Jacobian's rows; 1 for each where None)."""
     state, evaluation = solution.state, solution.evaluation
     information = solution.information
     inverse = inverse_information(information)
@@ -372,7 +387,8 @@ def covariance(problem: JointProblem, solution: Solution,
         else:
             external += range(row, row + size)
         row += size
-    meat = None if expected else np.zeros_like(information)  # expected: H itself
+    plain = expected and row_variance is None  # the sandwich is H^-1 itself
+    meat = None if plain else np.zeros_like(information)
     spreads, variance_of, dof_of, index_of = [], {}, {}, {}
     cluster_score = checked(_cluster_score, checkpoint)
     for cluster in sorted(rows_of):
@@ -380,21 +396,26 @@ def covariance(problem: JointProblem, solution: Solution,
         rows = np.concatenate(rows_of[cluster])
         own = len(local_columns.get(cluster, []))
         dof_of[cluster] = max(len(rows) - own, 1)
-        spread = cluster_score(jacobian[rows], residuals[rows], inverse)
-        if not expected:
-            meat[np.ix_(spread.columns, spread.columns)] += np.outer(spread.score, spread.score)
+        variance = None if row_variance is None else row_variance[rows]
+        spread = cluster_score(jacobian[rows], residuals[rows], inverse, variance)
+        if not plain:
+            meat[np.ix_(spread.columns, spread.columns)] += spread.information if expected \
+                else np.outer(spread.score, spread.score)
         spreads.append(spread)
-        variance_of[cluster] = 1.0 if expected else \
-            float(residuals[rows] @ residuals[rows]) / dof_of[cluster]
+        if expected:
+            variance_of[cluster] = 1.0 if variance is None else float(np.mean(variance))
+        else:
+            variance_of[cluster] = float(residuals[rows] @ residuals[rows]) / dof_of[cluster]
     prior_information = None
     if external:  # priors from elsewhere: their information as it is
         priors = jacobian[external]
         prior_information = (priors.T @ priors).toarray()
-        if not expected:
+        if not plain:
             meat += prior_information
-    # in expectation the clusters' scores and the priors make J^T J = H, and the sandwich
-    # H^-1 H H^-1 (its local part too: H_ll^-1 + D V_gg D^T is H^-1's by Schur) is H^-1
-    robust = inverse if expected else inverse @ meat @ inverse
+    # in expectation with every row's variance 1 the clusters' scores and the priors make
+    # J^T J = H, and the sandwich H^-1 H H^-1 (its local part too: H_ll^-1 + D V_gg D^T is
+    # H^-1's by Schur) is H^-1
+    robust = inverse if plain else inverse @ meat @ inverse
     all_local = [c for columns in local_columns.values() for c in columns]
     shared = np.setdiff1d(np.arange(state.size), all_local)
     v_gg = robust[np.ix_(shared, shared)]
@@ -415,9 +436,9 @@ def covariance(problem: JointProblem, solution: Solution,
     carry = np.vstack(carry + [np.zeros((0, len(shared)))])  # D: the local unknowns'
     # dependence on the shared ones
     local = _LocalPart(shared, order, carry, blocks)
-    if expected:
-        return JointCovariance(inverse, inverse, _Scores(spreads, local, inverse, expected),
-                               prior_information, local)
+    scores = _Scores(spreads, local, inverse, expected)
+    if plain:
+        return JointCovariance(inverse, inverse, scores, prior_information, local)
     out = np.zeros_like(robust)
     out[np.ix_(shared, shared)] = v_gg
     out[np.ix_(order, shared)] = carry @ v_gg
@@ -426,8 +447,7 @@ def covariance(problem: JointProblem, solution: Solution,
     for _, places, block, variance, _ in blocks:
         local_local[places, places] += block * variance
     out[np.ix_(order, order)] = local_local
-    return JointCovariance((out + out.T) / 2, inverse, _Scores(spreads, local, inverse),
-                           prior_information, local)
+    return JointCovariance((out + out.T) / 2, inverse, scores, prior_information, local)
 
 
 def propagated(state: State, joint: JointCovariance, figures, keys: list[str]
