@@ -244,9 +244,10 @@ def test_offset_sweep_result_and_alignment_on_the_simulated_rig(window, qtbot,
 
 
 def test_localization_capture_locate_and_compare(window, qtbot, tmp_path, twin_intrinsics):
-    """Two positions placed, aimed at, captured, located through the axes (the twin's
-    true ones, as if the axes wizard had run), drawn (from above: no OpenGL offscreen),
-    and compared with a reference distance."""
+    """Two positions placed, aimed at, planned (the shots each needs for 0.02 mm, and
+    how many are taken), captured, located through the axes (the twin's true ones, as if
+    the axes wizard had run), drawn (from above: no OpenGL offscreen), and compared with
+    a reference distance."""
     import numpy as np
     import yaml
 
@@ -257,6 +258,7 @@ def test_localization_capture_locate_and_compare(window, qtbot, tmp_path, twin_i
                                "tilt": table.tilt.to_spec(), "reading_noise_deg": 0.001})
     wizard = window.open_localize()
     capture = wizard.page(0)
+    capture.accuracy.setValue(0.02)
     truth = {}
     for count, (name, azimuth) in enumerate((("P01", 40.0), ("P02", -100.0)), start=1):
         capture.azimuth.setValue(azimuth)
@@ -266,8 +268,13 @@ def test_localization_capture_locate_and_compare(window, qtbot, tmp_path, twin_i
         capture.turn()
         qtbot.waitUntil(lambda: "in view" in capture.status.text(), timeout=30000)
         capture.position.setText(name)
+        qtbot.waitUntil(lambda: capture.position_plan is not None, timeout=30000)
+        plan = capture.position_plan  # the shots this position needs for the accuracy
+        assert plan.met and plan.shots > 1 and \
+            f"{plan.shots} shots of this position reach 0.02 mm" in capture.plan_note.text()
         qtbot.mouseClick(capture.capture_button, QtCore.Qt.LeftButton)
         qtbot.waitUntil(lambda n=count: capture.frames == n, timeout=30000)
+        assert f"{name} has 1 of them." in capture.plan_note.text()
     wizard.next()
     qtbot.waitUntil(lambda: wizard.currentId() == 2, timeout=60000)
     positions = wizard.page(2)

@@ -482,3 +482,40 @@ def test_the_search_answers_the_largest_plan_where_raising_what_limits_runs_out(
 
     searched = search(lambda c: Stand(0.01 if c == LARGEST else 0.1), {"offset_mm": 0.05})
     assert searched.choices == LARGEST and searched.judgements[0].met and not searched.steps
+
+
+def test_a_position_seen_is_planned_to_the_fewest_shots_that_reach_the_accuracy(full_plan):
+    """The localize wizard's plan of the position it sees (`core.planning.position`): the
+    fewest shots whose σ is written within the limit 19 times in 20, one fewer not; the
+    σ falls with the shots until the calibration so far limits it; refused in one line
+    without the turntable's axes."""
+    from core.calibration.document import Calibration
+    from core.errors import InputError
+    from core.planning.position import MOST_SHOTS, PLANNED, plan_position, predict_position
+
+    planned, prediction = full_plan
+    frame, seen = next((f, d) for f, d in planned.frames if f.position == "P03")
+    target = planned.imageset.targets[frame.target]
+    noises = Noises(NOISE_PX, READING_DEG)
+    name = f"positions.{PLANNED}_mm"
+
+    def at_most(shots: int, calibration=prediction.calibration) -> float:
+        return predict_position(calibration, target, seen.points_px, seen.image_size,
+                                frame.pan_deg, frame.tilt_deg, shots, noises
+                                ).written_at_most(name)
+
+    one, floor = at_most(1), at_most(MOST_SHOTS)
+    assert floor < one / 1.5
+    limit = floor + 0.3 * (one - floor)
+    plan = plan_position(prediction.calibration, target, seen.points_px, seen.image_size,
+                         frame.pan_deg, frame.tilt_deg, limit, noises)
+    assert plan.met and 1 < plan.shots < MOST_SHOTS
+    assert at_most(plan.shots) == pytest.approx(plan.written_at_most_mm)
+    assert plan.written_at_most_mm <= limit < at_most(plan.shots - 1)
+    hopeless = plan_position(prediction.calibration, target, seen.points_px, seen.image_size,
+                             frame.pan_deg, frame.tilt_deg, floor / 2, noises)
+    assert not hopeless.met and hopeless.shots == MOST_SHOTS
+    assert hopeless.largest.part.startswith("given") and hopeless.largest.fraction > 0.5
+    cameras_only = Calibration().with_results(list(prediction.calibration.cameras.values()))
+    with pytest.raises(InputError, match="turntable axes"):
+        at_most(1, cameras_only)

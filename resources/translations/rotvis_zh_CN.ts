@@ -149,6 +149,10 @@
         <translation>点位</translation>
     </message>
     <message>
+        <source>Accuracy (mm, one sigma)</source>
+        <translation>精度（毫米，一倍标准差）</translation>
+    </message>
+    <message>
         <source>Captured</source>
         <translation>已采集</translation>
     </message>
@@ -179,6 +183,46 @@
     <message>
         <source>Name the position first.</source>
         <translation>请先为点位命名。</translation>
+    </message>
+    <message>
+        <source>Planning the shots of this position…</source>
+        <translation>正在规划此位置的拍摄…</translation>
+    </message>
+    <message>
+        <source>the turntable&apos;s readings</source>
+        <translation>转台读数</translation>
+    </message>
+    <message>
+        <source>the calibration so far (axes, intrinsics)</source>
+        <translation>已有的标定（轴线、内参）</translation>
+    </message>
+    <message>
+        <source>this position&apos;s own shots</source>
+        <translation>此位置自身的拍摄</translation>
+    </message>
+    <message>
+        <source>Even {shots} shots give {sigma_mm:.3f} mm here: {share:.0f} % of its variance comes from {what}.</source>
+        <translation>即使拍摄 {shots} 次，此处也只能达到 {sigma_mm:.3f} 毫米：其方差的 {share:.0f} % 来自{what}。</translation>
+    </message>
+    <message>
+        <source>One shot of this position reaches</source>
+        <translation>此位置拍摄一次即可达到</translation>
+    </message>
+    <message>
+        <source>{shots} shots of this position reach</source>
+        <translation>此位置拍摄 {shots} 次可达到</translation>
+    </message>
+    <message>
+        <source>{limit_mm:g} mm (σ {sigma_mm:.3f} mm, written at most {at_most_mm:.3f} mm 19 times in 20).</source>
+        <translation>{limit_mm:g} 毫米（σ {sigma_mm:.3f} 毫米，20 次中有 19 次写入的值不超过 {at_most_mm:.3f} 毫米）。</translation>
+    </message>
+    <message>
+        <source>{name} has {taken}: reached.</source>
+        <translation>{name} 已拍摄 {taken} 次：已达到。</translation>
+    </message>
+    <message>
+        <source>{name} has {taken} of them.</source>
+        <translation>{name} 已拍摄其中 {taken} 次。</translation>
     </message>
     <message>
         <source>{name} at pan {pan_deg:.2f}, tilt {tilt_deg:.2f}</source>

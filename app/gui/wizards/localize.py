@@ -100,6 +100,14 @@ class CapturePage(QtWidgets.QWizardPage):
         self.refusal = QtWidgets.QLabel()  # why Locate would refuse the axes or intrinsics
         self.refusal.setWordWrap(True)
         self.refusal.setStyleSheet("color: #b00000;")
+        self.accuracy = number_box(0.05, 0.001, 5.0, 0.01, 3)
+        self.accuracy.valueChanged.connect(lambda _: self._plan_position())
+        self.plan_note = QtWidgets.QLabel()  # the shots the position seen needs
+        self.plan_note.setWordWrap(True)
+        self.seen = None  # the target seen last: its points, image size and readings
+        self.position_plan = None  # `core.planning.position.PositionPlan` for it
+        self.plan_worker = None
+        self.shots_of: dict[str, int] = {}  # each position's shots captured
 
         self.simulated_target = QtWidgets.QGroupBox(self.tr("Simulated target"))
         target_row = QtWidgets.QHBoxLayout(self.simulated_target)
@@ -134,6 +142,8 @@ class CapturePage(QtWidgets.QWizardPage):
         capture_row.addWidget(self.position)
         capture_row.addWidget(self.capture_button)
         controls.addRow(self.tr("Position"), capture_row)
+        controls.addRow(self.tr("Accuracy (mm, one sigma)"), self.accuracy)
+        controls.addRow("", self.plan_note)
         side = QtWidgets.QVBoxLayout()
         side.addWidget(QtWidgets.QLabel(self.tr("Captured")))
         side.addWidget(self.captured)
@@ -270,6 +280,9 @@ class CapturePage(QtWidgets.QWizardPage):
         try:
             points, _, _ = detect_target(image, self.target())
             self.in_view = True
+            self.seen = (points, (image.shape[1], image.shape[0]), readings["pan"],
+                         readings["tilt"])
+            self._plan_position()
             found = self.tr("the target is in view ({dots} dots)").format(dots=len(points))
             rgb = shown.convertToFormat(QtGui.QImage.Format_RGB32)
             painter = QtGui.QPainter(rgb)
@@ -342,8 +355,88 @@ class CapturePage(QtWidgets.QWizardPage):
         self._run(lambda: acquire(sequence, folder, turntable, {"main": camera},
                                   simulated=simulated), lambda _: self._captured(name, pan, tilt))
 
+    def _plan_position(self) -> None:
+        """The fewest shots of the position the camera sees (the target's points in the
+        last image, at its readings) that reach the accuracy asked, predicted through
+        the calibration so far (`core.planning.position`) off the UI thread; nothing
+        where no target was seen or Locate would refuse the calibration."""
+        from core.errors import RotvisError
+        from core.planning.noises import (
+            TWIN_CORNER_NOISE_PX,
+            TYPICAL_CORNER_NOISE_PX,
+            TYPICAL_READING_NOISE_DEG,
+            Noises,
+        )
+        from core.planning.position import plan_position
+        from core.project import Project
+
+        self.position_plan = None
+        if self.seen is None or self._refused():
+            self.plan_note.setText("")
+            return
+        try:
+            calibration = Project(self.project).calibration()
+            target = self.target()
+        except RotvisError as exc:
+            self.plan_note.setText(error_sentence(exc))
+            return
+        noises = Noises.measured(calibration, TWIN_CORNER_NOISE_PX if self.twin
+                                 else TYPICAL_CORNER_NOISE_PX, TYPICAL_READING_NOISE_DEG,
+                                 self.twin)
+        points, size, pan, tilt = self.seen
+        limit = self.accuracy.value()
+
+        def job():
+            yield Progress("planning", 0, 1)
+            return plan_position(calibration, target, points, size, pan, tilt, limit, noises)
+
+        self.plan_note.setText(self.tr("Planning the shots of this position…"))
+        self.plan_worker = JobWorker(job)
+        self.plan_worker.signals.finished.connect(self._position_planned)
+        self.plan_worker.signals.failed.connect(self.plan_note.setText)
+        self.pool.start(self.plan_worker)
+
+    def _position_planned(self, plan) -> None:
+        self.position_plan = plan
+        self._show_position_plan()
+
+    def _show_position_plan(self) -> None:
+        """What the plan of the position seen says, with the shots of the position named
+        that are captured."""
+        from core.planning.prediction import READINGS_PART
+
+        plan = self.position_plan
+        if plan is None:
+            return
+        if not plan.met:
+            part = plan.largest.part
+            what = (self.tr("the turntable's readings") if part == READINGS_PART else
+                    self.tr("the calibration so far (axes, intrinsics)")
+                    if part.startswith("given") else self.tr("this position's own shots"))
+            self.plan_note.setText(self.tr(
+                "Even {shots} shots give {sigma_mm:.3f} mm here: {share:.0f} % of its "
+                "variance comes from {what}.").format(
+                shots=plan.shots, sigma_mm=plan.written_at_most_mm,
+                share=100 * plan.largest.fraction, what=what))
+            return
+        name = self.position.text().strip()
+        taken = self.shots_of.get(name, 0)
+        reach = self.tr("One shot of this position reaches") if plan.shots == 1 else \
+            self.tr("{shots} shots of this position reach").format(shots=plan.shots)
+        text = reach + " " + self.tr("{limit_mm:g} mm (σ {sigma_mm:.3f} mm, written at most "
+                                     "{at_most_mm:.3f} mm 19 times in 20).").format(
+            limit_mm=self.accuracy.value(), sigma_mm=plan.sigma_mm,
+            at_most_mm=plan.written_at_most_mm)
+        if taken >= plan.shots:
+            text += " " + self.tr("{name} has {taken}: reached.").format(name=name, taken=taken)
+        else:
+            text += " " + self.tr("{name} has {taken} of them.").format(name=name, taken=taken)
+        self.plan_note.setText(text)
+
     def _captured(self, name: str, pan: float, tilt: float) -> None:
         self._busy(False)
+        self.shots_of[name] = self.shots_of.get(name, 0) + 1
+        self._show_position_plan()
         self.frames += 1
         taken = self.tr("{name} at pan {pan_deg:.2f}, tilt {tilt_deg:.2f}").format(
             name=name, pan_deg=pan, tilt_deg=tilt)
@@ -362,6 +455,8 @@ class CapturePage(QtWidgets.QWizardPage):
         self.folder = None  # a new session: a new set at its first capture
         self.frames = 0
         self.captured.clear()
+        self.shots_of, self.seen, self.position_plan = {}, None, None
+        self.plan_note.setText("")
         self.refusal.setText(self._refused())
         try:
             self.camera = self.devices.camera("main", TARGET)
