@@ -107,7 +107,7 @@ class _ClusterSpread:
     score: np.ndarray  # g_c = J_c^T A_c r_c
     stretched: np.ndarray  # B
     stretched_twice: np.ndarray  # C
-    information: np.ndarray  # J_c^T J_c, the expected outer product of the score
+    information: np.ndarray  # J_c^T diag(v_c) J_c, the expected outer product of the score
 
 
 def _cluster_score(jacobian, residuals: np.ndarray, inverse: np.ndarray,
