@@ -8,10 +8,11 @@ predicted (1 when the prediction is right, and the test's bound is 0.85-1.15 for
 figure), the smallest and largest of those ratios, and the RMS of error over predicted
 (1 when the predicted σ is honest).
 
-Rendered (`--rendered`: the `full` scenario of seed 0, rendered, detected and calibrated
-by `rotvis batch` once into build/bench-plan): predicted with the noises that calibration
-measured (each camera's by target and role, and the readings'), per class the same
-columns for the one seed, and the share of figures within ±15 %.
+Rendered (`--rendered N`: the `full` scenario of seeds 0 to N-1, rendered, detected and
+calibrated by `rotvis batch` once into build/bench-plan): each predicted with the noises
+its calibration measured (each camera's by target and role, and the readings'), per
+class the same columns over the seeds and the share of figures within ±15 %; then per
+figure the RMS over the seeds, and the furthest figures with each seed's ratio.
 
 Planned (`--planned N`): `rotvis plan chain --positions-mm 0.05` on the twin's rig, the
 plan rendered by `rotvis simulate full --plan` for seeds 0 to N-1 and calibrated by
@@ -20,7 +21,7 @@ its frames, the positions' mean and largest error against the truth, the σ writ
 the RMS of error over σ.
 
 Run: .venv/bin/python benchmarks/plan_accuracy.py [--seeds 10] [--scenarios full,rig-and-axes]
-[--rendered] [--planned 3] (projected: some 8 s of CPU a seed of `full`; rendered: minutes,
+[--rendered 3] [--planned 3] (projected: some 8 s of CPU a seed of `full`; rendered: minutes,
 once; planned: 5 minutes a seed, once).
 """
 
@@ -175,7 +176,7 @@ def rendered(seeds: int) -> None:
         folder = calibrated_set(f"full-seed{seed}", ["--seed", str(seed)])
         calibration, truth = load_calibration(folder / "calibration.yaml"), load_truth(folder)
         clean = projected_set("full", seed, noise_px=0.0)
-        noises = Noises.measured(calibration, DEFAULT_NOISE_PX, 0.003, on_the_twin=True)
+        noises = Noises.measured(calibration, DEFAULT_NOISE_PX, 0.003)
         predicted = predict(clean.imageset, clean.frames, clean.truth, noises)
         achieved = sigmas(calibration)
         error = errors(calibration, truth.calibration, truth.distance_after_move_mm)
@@ -186,7 +187,7 @@ def rendered(seeds: int) -> None:
             if name in error:
                 z[class_of(name)].append(error[name] / sigma.value)
     print(f"\nfull, rendered (seeds 0 to {seeds - 1}), each predicted with the noises its "
-          "calibration measured and the twin's size laws")
+          "calibration measured")
     table(ratios, z, within=True)
     rms = {name: float(np.sqrt(np.mean(np.square(r)))) for name, r in per_figure.items()}
     within = sum(abs(r - 1) <= 0.15 for r in rms.values())

@@ -294,3 +294,33 @@ def test_axes_without_a_registration_stay_in_aux1():
     found = next(s for s in result.sections if s.address == "turntable")
     assert found.method == "adjustment" and found.frame == "aux1" and found.covariance is None
     assert found.axes.pan.direction_std_deg > 0
+
+
+def test_a_position_whose_dots_are_found_better_keeps_the_sigma_its_readings_give():
+    """A localized position's σ is mostly its shots' reading errors (local unknowns of its
+    cluster, with the readings' noise as their prior). Where its dots are found three
+    times better than the rest of their noise group (a near position on the twin's
+    renders), its image's residual variance is a tenth of the group's; that scales its
+    dots' part of the σ, not its readings' part: P01's σ stays within 0.85-1.1 of what
+    the same frames with its group's noise give (scaled as a whole, it came out 0.46
+    of it)."""
+    from dataclasses import replace
+
+    from core.planning.prediction import written
+    from core.planning.sigmas import sigmas
+
+    clean = projected_set("full", 0, noise_px=0.0)
+    computed = {s.address for s in clean.truth.sections()}
+    rng = np.random.default_rng(11)
+    found = {}
+    for better in (1.0, 0.3):
+        frames = [(f, replace(d, points_px=d.points_px + rng.normal(
+            0.0, 0.005 * (better if f.position == "P01" else 1.0), d.points_px.shape)))
+            for f, d in clean.frames]
+        assembled = assemble(clean.imageset, frames, clean.truth, computed)
+        solution = adjust(assembled.problem, assembled.start)
+        figures = JointFigures(assembled, solution.state,
+                               covariance(assembled.problem, solution))
+        found[better] = sigmas(written(clean.truth, computed, figures, solution, frames))
+    ratio = found[0.3]["positions.P01_mm"].value / found[1.0]["positions.P01_mm"].value
+    assert 0.85 < ratio < 1.1, ratio

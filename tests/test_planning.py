@@ -78,50 +78,6 @@ def test_a_part_given_more_weight_takes_its_share_off_the_variance(full_plan):
     assert change == pytest.approx(0.02 * shares["turntable readings"], rel=0.1)
 
 
-def test_views_seen_smaller_are_noisier_and_the_prediction_foresees_what_that_writes(
-        full_plan):
-    """Where a view's corners are noisier as its image is smaller (the twin's size laws,
-    at the twin's noise: the far localization positions' dots twice as noisy as the
-    near ones'), the calibration weighs a noise group's views alike and its σ is the
-    sandwich's. The prediction with the laws gives every position's written σ within
-    0.85-1.15 (one seed: a position's σ has some 90 degrees of freedom); without them
-    the near and far positions' are more than 20 % off (here 0.73 and 1.28, as on the
-    rendered `full` set). Its budget still sums to the variance."""
-    from core.planning.noises import TWIN_CORNER_NOISE_PX, TWIN_SIZE_LAWS
-    from core.planning.prediction import written
-    from core.planning.sigmas import sigmas
-    from core.procedures.adjustment.assembly import assemble
-    from core.procedures.adjustment.covariance import covariance
-    from core.procedures.adjustment.figures import JointFigures
-    from core.procedures.adjustment.solver import adjust
-
-    planned, _ = full_plan
-    noises = Noises(TWIN_CORNER_NOISE_PX, READING_DEG)
-    flat = predict(planned.imageset, planned.frames, planned.truth, noises)
-    sized = predict(planned.imageset, planned.frames, planned.truth,
-                    replace(noises, size_laws=TWIN_SIZE_LAWS))
-    observations = sized.figures.assembled.problem.observations
-    variance = {o.image: v for o, v in zip(observations, sized.view_variances, strict=True)}
-    assert max(variance.values()) / min(variance.values()) > 4
-    rng = np.random.default_rng(5)
-    noisy = [(frame, replace(d, points_px=d.points_px + rng.normal(
-        0.0, TWIN_CORNER_NOISE_PX * np.sqrt(variance[frame.image]), d.points_px.shape)))
-        for frame, d in planned.frames]
-    computed = {s.address for s in planned.truth.sections()}
-    assembled = assemble(planned.imageset, noisy, planned.truth, computed)
-    solution = adjust(assembled.problem, assembled.start)
-    figures = JointFigures(assembled, solution.state, covariance(assembled.problem, solution))
-    achieved = sigmas(written(planned.truth, computed, figures, solution, noisy))
-    positions = [name for name in sized.sigmas if name.startswith("positions.")]
-    with_laws = {n: round(achieved[n].value / sized.sigmas[n].value, 3) for n in positions}
-    without = {n: round(achieved[n].value / flat.sigmas[n].value, 3) for n in positions}
-    assert all(0.85 < r < 1.15 for r in with_laws.values()), with_laws
-    assert max(abs(r - 1) for r in without.values()) > 0.2, without
-    far = max(positions, key=lambda n: sized.sigmas[n].value)
-    total = sum(share.variance for share in sized.budget(far))
-    assert total == pytest.approx(sized.sigmas[far].value ** 2, rel=1e-9)
-
-
 def test_requirements_are_judged_with_what_limits_those_not_met(full_plan):
     """By the σ the calibration will write at most 19 times in 20, of the kind's worst
     figure."""

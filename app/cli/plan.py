@@ -59,8 +59,7 @@ def add_plan_command(commands) -> None:
                    "target and role, and the readings' (--calib's are taken without it)")
     q.add_argument("--noise-px", type=number(above=0), help="the corner noise, px per "
                    "coordinate, of the cameras the noises' calibration does not measure "
-                   f"(default {TWIN_CORNER_NOISE_PX:g}: the twin's rendered corners, a "
-                   "view's noisier as it is smaller; given, every view of a camera alike)")
+                   f"(default {TWIN_CORNER_NOISE_PX:g}: the twin's rendered corners)")
     q.add_argument("--reading-noise-deg", type=number(above=0), help="the turntable "
                    "readings' noise, deg (default: the noises' calibration's, else the rig's)")
     for kind in KINDS.values():
@@ -150,9 +149,7 @@ def _cmd_plan_chain(args, progress) -> dict:
     so_far = load_calibration(args.calib) if args.calib else None
     noise = args.noise_px or TWIN_CORNER_NOISE_PX
     measured = load_calibration(args.noise_from) if args.noise_from else so_far
-    on_the_twin = args.noise_px is None and (measured is None or measured.simulated)
-    noises = Noises.measured(measured or Calibration(), noise, rig.turntable.reading_noise_deg,
-                             on_the_twin)
+    noises = Noises.measured(measured or Calibration(), noise, rig.turntable.reading_noise_deg)
     if args.reading_noise_deg:
         noises = replace(noises, reading_deg=args.reading_noise_deg)
     requirements = {k: getattr(args, k) for k in KINDS if getattr(args, k) is not None}
@@ -194,9 +191,7 @@ def _cmd_plan_chain(args, progress) -> dict:
                (f"corner noise {noise:g} px" if not noises.by_group else
                 f"corner noise as measured ({min(noises.by_group.values()):.3g} to "
                 f"{max(noises.by_group.values()):.3g} px; {noise:g} px elsewhere)") +
-               f", readings' noise {noises.reading_deg:g} deg" +
-               (", a view's corners noisier as it is smaller, as on the twin's renders"
-                if noises.size_laws else ""), *plan.notes]
+               f", readings' noise {noises.reading_deg:g} deg", *plan.notes]
     if requirements:
         summary.append(f"plan: {_choices_line(plan.choices)}")
         summary += [f"  raised {knob.replace('_', ' ')} for the {part}" for knob, part in steps]
@@ -240,8 +235,6 @@ def _cmd_plan_chain(args, progress) -> dict:
             "frames_by_role": roles, "choices": choices_document(plan.choices),
             "corner_noise_px": {"elsewhere": noise, **noises.by_group},
             "reading_noise_deg": noises.reading_deg,
-            "size_laws": {kind: {"exponent": law.exponent, "knee_px": law.knee_px}
-                          for kind, law in noises.size_laws.items()},
             "sigmas": {n: {"value": s.value, "unit": s.unit} for n, s in
                        prediction.sigmas.items()},
             "requirements": [{"option": j.kind.option, "limit": j.limit,

@@ -10,23 +10,17 @@ covariance), the corner noise of each noise group and the readings' noise as giv
 At the expected solution (the noise-free points fitted at those noises, which the start
 from the true values reaches in a step or two) the covariance is taken in expectation
 (`covariance(..., expected=True)`): H^-1, each figure widened for the degrees of freedom
-its calibration will have, as the calibration widens it. Where the noises say how a
-view's corners are noisier as its image is smaller (`Noises.size_laws`), each view's
-rows have that variance over its group's, and the covariance is the sandwich
-H^-1 M H^-1 that the calibration's equal weighting of a group's views will give, M the
-sum of each view's J_o^T J_o times its variance. The sections are written as
+its calibration will have, as the calibration widens it. The sections are written as
 the joint adjustment writes them (`core.pipeline.joint.rewritten`), and their
 one-sigmas read by name (`core.planning.sigmas`).
 
-The budget of a figure splits its variance g^T H^-1 M H^-1 g (M = H where each view's
-noise is its group's) into the parts of the chain whose rows of the Jacobian make
-M = sum_k M_k: each camera's intrinsics
+The budget of a figure splits its variance g^T H^-1 g into the parts of the chain whose
+rows of the Jacobian make the information H = sum_k H_k: each camera's intrinsics
 views, the rig shots, the register shots, each sweep, the localized positions' frames
 (each position's own), the readings' prior and each section given from elsewhere. Part
-k's share g^T H^-1 M_k H^-1 g is never negative and the shares sum to the variance;
-where M = H, giving part k a fraction e more weight (more of its frames, or less noise)
-takes about e times its share off the variance (the derivative of the variance along
-H_k).
+k's share g^T H^-1 H_k H^-1 g is never negative, the shares sum to the variance, and
+giving part k a fraction e more weight (more of its frames, or less noise) takes about
+e times its share off the variance (the derivative of the variance along H_k).
 """
 
 from __future__ import annotations
@@ -85,7 +79,13 @@ class Prediction:
     sigmas: dict[str, Sigma]
     figures: JointFigures
     solution: Solution
-    view_variances: np.ndarray  # each observation's corner variance over its group's
+
+    @property
+    def inverse_information(self) -> np.ndarray:
+        """H^-1, taken once: the covariance in expectation is H^-1 itself
+        (`covariance(..., expected=True)`), unwidened (a solve of H for each figure took
+        15 s on the largest `full` plan, against its 6 s prediction)."""
+        return self.figures.covariance.matrix
 
     def budget(self, name: str) -> list[Share]:
         """Where figure `name`'s variance comes from, the largest share first."""
@@ -97,7 +97,7 @@ class Prediction:
         covariance`): read back from the widening ν / (ν - 2), the predicted variance
         over the model's; infinite where it is not widened."""
         rows = _gradient_rows(self.figures, name)
-        model = float(np.sum(rows * (rows @ self.figures.covariance.matrix)))  # unwidened
+        model = float(np.sum(rows * (rows @ self.inverse_information)))
         widening = self.sigmas[name].value ** 2 / model
         return 2 * widening / (widening - 1) if widening > 1 + 1e-9 else float("inf")
 
@@ -130,17 +130,9 @@ def predict(imageset: ImageSet, frames: list[tuple[Frame, Detection]],
     state, evaluation = least_squares(problem, assembled.start, noise_px, noises.reading_deg)
     information = evaluation.information().toarray()
     solution = Solution(state, evaluation, noise_px, noises.reading_deg, information)
-    variances = noises.view_variances([o.noise_group for o in problem.observations],
-                                      [o.points_px for o in problem.observations])
-    row_variance = None
-    if not np.allclose(variances, 1.0):
-        row_variance = np.ones(len(evaluation.residuals))
-        for rows, variance in zip(evaluation.observation_rows, variances, strict=True):
-            row_variance[rows] = variance
-    figures = JointFigures(assembled, state, covariance(problem, solution, expected=True,
-                                                        row_variance=row_variance))
+    figures = JointFigures(assembled, state, covariance(problem, solution, expected=True))
     calibration = written(expected, computed, figures, solution, frames)
-    return Prediction(calibration, sigmas(calibration), figures, solution, variances)
+    return Prediction(calibration, sigmas(calibration), figures, solution)
 
 
 def written(expected: Calibration, computed: set[str], figures: JointFigures,
@@ -176,26 +168,25 @@ def figure_budget(prediction: Prediction, name: str) -> list[Share]:
     sigma = prediction.sigmas[name]
     figures = prediction.figures
     rows = _gradient_rows(figures, name)
-    solved = figures.covariance.inverse_information @ rows.T  # H^-1 g, per row
-    shares = _part_information(figures.assembled, prediction.solution, solved,
-                               prediction.view_variances)
+    solved = prediction.inverse_information @ rows.T  # H^-1 g, per row
+    shares = _part_information(figures.assembled, prediction.solution, solved)
     total = sum(shares.values())
     scale = sigma.value ** 2 / total if total > 0 else 0.0
     return sorted((Share(part, value * scale, value / total if total > 0 else 0.0)
                    for part, value in shares.items()), key=lambda s: -s.variance)
 
 
-def _part_information(assembled: Assembled, solution: Solution, solved: np.ndarray,
-                      view_variances: np.ndarray) -> dict[str, float]:
-    """Each part's sum over the figure's rows of u^T M_k u, u = H^-1 g (`solved`,
+def _part_information(assembled: Assembled, solution: Solution, solved: np.ndarray
+                      ) -> dict[str, float]:
+    """Each part's sum over the figure's rows of u^T H_k u, u = H^-1 g (`solved`,
     unknowns x rows)."""
     evaluation = solution.evaluation
     shares: dict[str, float] = {}
-    for observation, (columns, gram), variance in zip(
-            assembled.problem.observations, evaluation.grams(), view_variances, strict=True):
+    for observation, (columns, gram) in zip(assembled.problem.observations,
+                                            evaluation.grams(), strict=True):
         part = _part(assembled, observation)
         u = solved[columns]
-        shares[part] = shares.get(part, 0.0) + variance * float(np.sum(u * (gram @ u)))
+        shares[part] = shares.get(part, 0.0) + float(np.sum(u * (gram @ u)))
     jacobian = evaluation.jacobian
     problem = assembled.problem
     row = evaluation.prior_rows.start

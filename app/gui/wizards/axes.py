@@ -183,7 +183,7 @@ class SourcePage(QtWidgets.QWizardPage):
         noises = Noises.measured(calibration, TWIN_CORNER_NOISE_PX if devices.simulated
                                  else TYPICAL_CORNER_NOISE_PX,
                                  devices.rig.turntable.reading_noise_deg if devices.simulated
-                                 else TYPICAL_READING_NOISE_DEG, devices.simulated)
+                                 else TYPICAL_READING_NOISE_DEG)
         requirement, rig = self.requirement.value(), devices.rig_as_it_stands()
 
         def job():

@@ -381,8 +381,7 @@ class CapturePage(QtWidgets.QWizardPage):
             self.plan_note.setText(error_sentence(exc))
             return
         noises = Noises.measured(calibration, TWIN_CORNER_NOISE_PX if self.twin
-                                 else TYPICAL_CORNER_NOISE_PX, TYPICAL_READING_NOISE_DEG,
-                                 self.twin)
+                                 else TYPICAL_CORNER_NOISE_PX, TYPICAL_READING_NOISE_DEG)
         points, size, pan, tilt = self.seen
         limit = self.accuracy.value()
 

@@ -17,10 +17,15 @@ intrinsics) enters as the information it is.
 That holds for unknowns that several images share. An unknown that only one image sees
 (the board's pose in an intrinsics view, a single-image shot's reading error) has a
 zero score in that image at the solution, so the sandwich cannot see its spread. For
-those ("local" unknowns) the covariance is the usual one given the shared unknowns,
-scaled by its image's own residual variance, plus what the shared unknowns' uncertainty
-carries into them:
-    V_ll = H_ll^-1 s_c^2 + D V_gg D^T,  V_lg = D V_gg,  D = -H_ll^-1 H_lg.
+those ("local" unknowns) the covariance is the usual one given the shared unknowns, its
+image's part scaled by that image's own residual variance s_c^2 (over its points' rows)
+and its shot's readings' prior part as it is (the readings' noise is the turntable's,
+not the image's: a localized position's σ is mostly its shots' reading errors, and
+scaled by its dots' noise the near positions' σ came out 0.7 times and the far ones' 1.3
+times what the readings give on the twin's renders, whose dots are noisier as they are
+smaller), plus what the shared unknowns' uncertainty carries into them:
+    V_ll = H_ll^-1 (s_c^2 H_ll,points + H_ll,readings) H_ll^-1 + D V_gg D^T,
+    V_lg = D V_gg,  D = -H_ll^-1 H_lg.
 
 The sandwich is an estimate from the clusters' scores, and a noisy one where few
 clusters carry a figure: the pan axis's position in the main camera's frame hangs on
@@ -39,11 +44,6 @@ Before any image is taken, the same covariance can be had in expectation
 noises the true ones, each cluster's CR2 score has the expected outer product J_c^T J_c,
 so the sandwich is H^-1, each image's residual variance is 1, and the degrees of freedom
 (which depend on the Jacobian alone) are those the calibration of those images will have.
-Where some images' corners are noisier than their group's (a board seen smaller: its
-group's noise is the mean over its images, and the adjustment weighs them alike), each
-whitened residual row has a variance v of its own (`row_variance`): the expected outer
-product is J_c^T diag(v_c) J_c, the sandwich H^-1 (sum_c J_c^T diag(v_c) J_c + priors)
-H^-1, and an image's own residual variance the mean of its v.
 
 Derived figures (a distance, an axis in another frame, a position) take their
 covariance by propagation: the numeric Jacobian of the figure with respect to the
@@ -54,6 +54,7 @@ from __future__ import annotations
 
 from collections import defaultdict
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -107,11 +108,10 @@ class _ClusterSpread:
     score: np.ndarray  # g_c = J_c^T A_c r_c
     stretched: np.ndarray  # B
     stretched_twice: np.ndarray  # C
-    information: np.ndarray  # J_c^T diag(v_c) J_c, the expected outer product of the score
+    information: np.ndarray  # J_c^T J_c, the expected outer product of the score
 
 
-def _cluster_score(jacobian, residuals: np.ndarray, inverse: np.ndarray,
-                   variance: np.ndarray | None = None) -> _ClusterSpread:
+def _cluster_score(jacobian, residuals: np.ndarray, inverse: np.ndarray) -> _ClusterSpread:
     """One cluster's score J_c^T (I - H_cc)^-1/2 r_c over the columns its rows touch
     (in its `_ClusterSpread`), H_cc = J_c H^-1 J_c^T its leverage
     ("CR2", Bell and McCaffrey): an image that weighs much in what it and the others
@@ -122,8 +122,7 @@ def _cluster_score(jacobian, residuals: np.ndarray, inverse: np.ndarray,
     H_cc has the rank of the few columns, not of the many rows: with H^-1 = L L^T over
     those columns and J_c L = U S W^T (thin), H_cc = U S^2 U^T, and a function of it that
     is 1 at 0 is I + U (f(S^2) - 1) U^T, so that everything is done in the columns'
-    dimension. `variance`: each row's expected squared residual, for the score's expected
-    outer product J_c^T diag(variance) J_c (1 for every row where None)."""
+    dimension."""
     columns = np.unique(jacobian.indices)
     part = jacobian[:, columns].toarray()
     values, vectors = np.linalg.eigh(inverse[np.ix_(columns, columns)])
@@ -137,21 +136,34 @@ def _cluster_score(jacobian, residuals: np.ndarray, inverse: np.ndarray,
     return _ClusterSpread(columns,
                           part.T @ residuals + along @ ((stretch - 1) * (turned.T @ residuals)),
                           bare + (along * (stretch - 1)) @ along.T,
-                          bare + (along * (stretch ** 2 - 1)) @ along.T,
-                          bare if variance is None else part.T @ (variance[:, None] * part))
+                          bare + (along * (stretch ** 2 - 1)) @ along.T, bare)
+
+
+class _LocalCluster(NamedTuple):
+    """A cluster with local unknowns: its index among the clusters, its local columns'
+    places in `order`, H_ll^-1 and its two parts H_ll^-1 H_ll,points H_ll^-1 (`noisy`,
+    scaled by s_c^2, `variance`, of `dof` degrees of freedom) and H_ll^-1 H_ll,readings
+    H_ll^-1 (`known`)."""
+
+    index: int
+    places: slice
+    inverse: np.ndarray
+    noisy: np.ndarray
+    known: np.ndarray
+    variance: float
+    dof: int
 
 
 @dataclass
 class _LocalPart:
     """The shared unknowns (`shared`, their columns) and the local ones (`order`), the
     local ones' dependence on the shared D (rows in `order`'s order, columns in
-    `shared`'s), and per cluster with local unknowns: its index among the clusters, its
-    local columns' places in `order`, H_ll^-1, s_c^2 and the degrees of freedom of s_c^2."""
+    `shared`'s), and each cluster with local unknowns."""
 
     shared: np.ndarray
     order: np.ndarray
     carry: np.ndarray
-    blocks: list[tuple[int, slice, np.ndarray, float, int]]
+    blocks: list[_LocalCluster]
 
 
 class _Scores:
@@ -187,9 +199,9 @@ class _Scores:
         self.local_entries = np.flatnonzero(place[self.columns] >= 0)
         self.local_places = place[self.columns[self.local_entries]]
         self.local_cluster = np.zeros(len(local.order), int)
-        for index, places, _, _, _ in local.blocks:
-            self.local_cluster[places] = index
-        self.local_inverse = sparse.block_diag([b for _, _, b, _, _ in local.blocks] or
+        for block in local.blocks:
+            self.local_cluster[block.places] = block.index
+        self.local_inverse = sparse.block_diag([b.inverse for b in local.blocks] or
                                                [np.zeros((0, 0))], format="csr")
         self.carry, self.shared_size = local.carry, len(local.shared)
         try:  # S^-1 = H^-1 over the shared unknowns, as L L^T
@@ -270,12 +282,6 @@ class JointCovariance:
         self._inverse, self._scores = inverse, scores
         self._prior_information, self._local = prior_information, local
 
-    @property
-    def inverse_information(self) -> np.ndarray:
-        """H^-1, the covariance that equal independent noises of the estimated size
-        would give (`matrix` where that is what it is)."""
-        return self.matrix if self._inverse is None else self._inverse
-
     @classmethod
     def model_based(cls, information: np.ndarray) -> JointCovariance:
         """The usual covariance H^-1, which knows its noise (the Cramér–Rao bound, when
@@ -335,20 +341,26 @@ class JointCovariance:
 
     def _widening_of(self, gradient: np.ndarray, groups: list[list[int]]) -> np.ndarray:
         """ν / (ν - 2) for each group's total: its variance is the sum of a sandwich part,
-        each local cluster's own part (with that cluster's residual degrees of freedom)
-        and the priors' part (known), and its ν is Welch and Satterthwaite's over
-        them."""
+        each local cluster's own part (its points' with that cluster's residual degrees
+        of freedom, its readings' known) and the priors' part (known), and its ν is
+        Welch and Satterthwaite's over them."""
         local = self._local
         on_local = gradient[:, local.order]
         shared_rows = np.zeros_like(gradient)
         shared_rows[:, local.shared] = gradient[:, local.shared] + on_local @ local.carry
-        own_parts = [(np.sum((on_local[:, places] @ block) * on_local[:, places], axis=1)
-                      * variance, dof) for _, places, block, variance, dof in local.blocks]
+
+        def summed(part: np.ndarray) -> np.ndarray:
+            return np.array([part[group].sum() for group in groups])
+
+        def local_form(block: _LocalCluster, matrix: np.ndarray) -> np.ndarray:
+            picked = on_local[:, block.places]
+            return summed(np.sum((picked @ matrix) * picked, axis=1))
+
+        own_parts = [(local_form(b, b.noisy) * b.variance, b.dof) for b in local.blocks]
+        known = sum((local_form(b, b.known) for b in local.blocks), np.zeros(len(groups)))
         through = self._inverse @ shared_rows.T  # h: each figure's weights on the scores
         robust, robust_dof = self._scores.robust_part(through, groups)
-        own_parts = [(np.array([part[group].sum() for group in groups]), dof)
-                     for part, dof in own_parts]
-        total = robust + sum(part for part, _ in own_parts)
+        total = robust + sum(part for part, _ in own_parts) + known
         if self._prior_information is not None:
             prior = np.sum(through * (self._prior_information @ through), axis=0)
             total = total + np.array([prior[group].sum() for group in groups])
@@ -358,14 +370,13 @@ class JointCovariance:
 
 
 def covariance(problem: JointProblem, solution: Solution,
-               checkpoint: Checkpoint | None = None, expected: bool = False,
-               row_variance: np.ndarray | None = None) -> JointCovariance:
+               checkpoint: Checkpoint | None = None, expected: bool = False
+               ) -> JointCovariance:
     """The covariance of every unknown and of the figures derived from them;
     `checkpoint` is passed before each image's score (`core.procedures.checkpoints`).
     `expected`: the covariance that images of this problem's geometry will give, in
     expectation, where the solution's noises are the true ones (see the module): its
-    residuals are not used; `row_variance`: then each whitened residual row's variance
-    (the Jacobian's rows; 1 for each where None)."""
+    residuals are not used."""
     state, evaluation = solution.state, solution.evaluation
     information = solution.information
     inverse = inverse_information(information)
@@ -374,7 +385,8 @@ def covariance(problem: JointProblem, solution: Solution,
     local_columns = defaultdict(list)  # cluster: the columns of its local unknowns
     for key, cluster in local.items():
         local_columns[cluster] += list(state.column_indices([key]))
-    rows_of = defaultdict(list)
+    rows_of, readings_of = defaultdict(list), defaultdict(list)  # a cluster's rows, and
+    # of those its shots' reading priors'
     for observation, rows in zip(problem.observations, evaluation.observation_rows,
                                  strict=True):
         rows_of[observation.cluster].append(np.arange(rows.start, rows.stop))
@@ -384,38 +396,34 @@ def covariance(problem: JointProblem, solution: Solution,
         size = state.sizes[key]
         if key in local:
             rows_of[local[key]].append(np.arange(row, row + size))
+            readings_of[local[key]] += range(row, row + size)
         else:
             external += range(row, row + size)
         row += size
-    plain = expected and row_variance is None  # the sandwich is H^-1 itself
-    meat = None if plain else np.zeros_like(information)
+    meat = None if expected else np.zeros_like(information)  # expected: H itself
     spreads, variance_of, dof_of, index_of = [], {}, {}, {}
     cluster_score = checked(_cluster_score, checkpoint)
     for cluster in sorted(rows_of):
         index_of[cluster] = len(spreads)
         rows = np.concatenate(rows_of[cluster])
+        points = np.setdiff1d(rows, readings_of[cluster])
         own = len(local_columns.get(cluster, []))
-        dof_of[cluster] = max(len(rows) - own, 1)
-        variance = None if row_variance is None else row_variance[rows]
-        spread = cluster_score(jacobian[rows], residuals[rows], inverse, variance)
-        if not plain:
-            meat[np.ix_(spread.columns, spread.columns)] += spread.information if expected \
-                else np.outer(spread.score, spread.score)
+        dof_of[cluster] = max(len(points) - own, 1)
+        spread = cluster_score(jacobian[rows], residuals[rows], inverse)
+        if not expected:
+            meat[np.ix_(spread.columns, spread.columns)] += np.outer(spread.score, spread.score)
         spreads.append(spread)
-        if expected:
-            variance_of[cluster] = 1.0 if variance is None else float(np.mean(variance))
-        else:
-            variance_of[cluster] = float(residuals[rows] @ residuals[rows]) / dof_of[cluster]
+        variance_of[cluster] = 1.0 if expected else \
+            float(residuals[points] @ residuals[points]) / dof_of[cluster]
     prior_information = None
     if external:  # priors from elsewhere: their information as it is
         priors = jacobian[external]
         prior_information = (priors.T @ priors).toarray()
-        if not plain:
+        if not expected:
             meat += prior_information
-    # in expectation with every row's variance 1 the clusters' scores and the priors make
-    # J^T J = H, and the sandwich H^-1 H H^-1 (its local part too: H_ll^-1 + D V_gg D^T is
-    # H^-1's by Schur) is H^-1
-    robust = inverse if plain else inverse @ meat @ inverse
+    # in expectation the clusters' scores and the priors make J^T J = H, and the sandwich
+    # H^-1 H H^-1 (its local part too: H_ll^-1 + D V_gg D^T is H^-1's by Schur) is H^-1
+    robust = inverse if expected else inverse @ meat @ inverse
     all_local = [c for columns in local_columns.values() for c in columns]
     shared = np.setdiff1d(np.arange(state.size), all_local)
     v_gg = robust[np.ix_(shared, shared)]
@@ -429,23 +437,26 @@ def covariance(problem: JointProblem, solution: Solution,
             raise DegenerateGeometry("an image does not determine its own unknowns") from None
         order.append(columns)
         carry.append(-h_ll_inverse @ information[np.ix_(columns, shared)])
-        blocks.append((index_of[cluster], slice(start, start + len(columns)), h_ll_inverse,
-                       variance_of[cluster], dof_of[cluster]))
+        readings = jacobian[readings_of[cluster]][:, columns].toarray()
+        known = h_ll_inverse @ readings.T @ readings @ h_ll_inverse
+        blocks.append(_LocalCluster(index_of[cluster], slice(start, start + len(columns)),
+                                    h_ll_inverse, h_ll_inverse - known, known,
+                                    variance_of[cluster], dof_of[cluster]))
         start += len(columns)
     order = np.concatenate(order + [np.zeros(0, int)])
     carry = np.vstack(carry + [np.zeros((0, len(shared)))])  # D: the local unknowns'
     # dependence on the shared ones
     local = _LocalPart(shared, order, carry, blocks)
     scores = _Scores(spreads, local, inverse, expected)
-    if plain:
+    if expected:
         return JointCovariance(inverse, inverse, scores, prior_information, local)
     out = np.zeros_like(robust)
     out[np.ix_(shared, shared)] = v_gg
     out[np.ix_(order, shared)] = carry @ v_gg
     out[np.ix_(shared, order)] = (carry @ v_gg).T
     local_local = carry @ v_gg @ carry.T  # correlated through the shared unknowns
-    for _, places, block, variance, _ in blocks:
-        local_local[places, places] += block * variance
+    for block in blocks:
+        local_local[block.places, block.places] += block.noisy * block.variance + block.known
     out[np.ix_(order, order)] = local_local
     return JointCovariance((out + out.T) / 2, inverse, scores, prior_information, local)
 
