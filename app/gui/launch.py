@@ -363,6 +363,8 @@ def tour_localize(window, folder: Path) -> list[Path]:
         capture.turn()
         wait_until(lambda: capture.in_view, 120, "aiming at the target")
         capture.position.setText(name)
+        wait_until(lambda: capture.position_plan is not None or capture.refusal.text(), 60,
+                   "the position's plan")
         capture.capture_button.click()
         wait_until(lambda n=count: capture.frames == n, 60, "the capture")
     shots = [_shoot(wizard, folder / "localize_1_capture.png")]
