@@ -333,6 +333,34 @@ def test_cores_sentences_read_in_chinese_with_their_parameters(qapp):
         i18n.remove_translators()
 
 
+def test_a_budgets_parts_read_in_chinese(qapp, full_prediction_parts):
+    """The parts of the chain a budget names (`core.planning.prediction`), which the
+    wizards show where a requirement cannot be met: in Chinese, each camera's and
+    position's name kept."""
+    try:
+        i18n.install_translators("zh_CN")
+        read = {str(part): i18n.translated(part) for part in full_prediction_parts}
+    finally:
+        i18n.remove_translators()
+    assert read["turntable readings"] == "转台读数"
+    assert read["aux1's intrinsics views"] == "aux1 的内参视图"
+    assert read["P03's frames"] == "P03 的帧"
+    assert all(english != chinese for english, chinese in read.items()), read
+
+
+@pytest.fixture(scope="module")
+def full_prediction_parts():
+    """Every part of the budget of P03's position in the twin's `full` plan (projected)."""
+    from core.planning.noises import Noises
+    from core.planning.prediction import predict
+    from core.twin.projected import projected_set
+
+    planned = projected_set("full", 0, noise_px=0.0)
+    prediction = predict(planned.imageset, planned.frames, planned.truth,
+                         Noises(0.02, 0.003))
+    return [share.part for share in prediction.budget("positions.P03_mm")]
+
+
 def test_errors_that_core_and_devices_raise_read_in_chinese(qapp, tmp_path):
     """What an operator meets first, raised for real: a missing file, a wrong value in
     a calibration file (its expectation translated too), a port that cannot be opened

@@ -352,7 +352,9 @@ def test_the_axes_wizard_plans_its_shots_to_the_requirement(window, qtbot):
     qtbot.waitUntil(lambda: source.plan_button.isEnabled(), timeout=180000)
     assert source.plan_note.text().startswith("No plan reaches 0.0001° with these boards, "
                                               "cameras and noises: the most shots give ")
-    assert "limited most by the " in source.plan_note.text()
+    assert re.search(r"limited most by (turntable readings|pan sweep|tilt sweep|rig shots|"
+                     r"register shots|\w+'s intrinsics views) \(\d+ % of its variance\)\.$",
+                     source.plan_note.text()), source.plan_note.text()
     source.requirement.setValue(0.003)
     source.plan_button.click()
     qtbot.waitUntil(lambda: source.plan_button.isEnabled(), timeout=180000)

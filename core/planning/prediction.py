@@ -34,6 +34,7 @@ from core.calibration.offset import OffsetCheck
 from core.detection.images import Detection
 from core.formats.imageset import Frame, ImageSet
 from core.geometry.kinematics import miss_distance_mm, skew_angle_deg
+from core.messages import say
 from core.planning.noises import Noises
 from core.planning.sigmas import Sigma, sigmas
 from core.procedures.adjustment.assembly import (
@@ -50,13 +51,14 @@ from core.procedures.adjustment.parameters import POSE
 from core.procedures.adjustment.problem import prior_difference
 from core.procedures.adjustment.solver import Solution
 
-READINGS_PART = "turntable readings"
+# the parts of the chain, in words a front end may translate (`core.messages.say`)
+READINGS_PART = say("turntable readings")
 VIEWS_PART = "'s intrinsics views"  # after a camera's name: its part of the chain
 WRITTEN_QUANTILE = 0.95  # a requirement is met where the σ the calibration will write is
 # within it 19 times in 20 (`Prediction.written_at_most`)
-ROLE_PARTS = {"rig": "rig shots", "register": "register shots", "axis-pan": "pan sweep",
-              "axis-tilt": "tilt sweep", "offset": "offset sweep",
-              "offset-verify": "sweep after the move"}
+ROLE_PARTS = {"rig": say("rig shots"), "register": say("register shots"),
+              "axis-pan": say("pan sweep"), "axis-tilt": say("tilt sweep"),
+              "offset": say("offset sweep"), "offset-verify": say("sweep after the move")}
 
 
 @dataclass(frozen=True)
@@ -192,7 +194,7 @@ def _part_information(assembled: Assembled, solution: Solution, solved: np.ndarr
     row = evaluation.prior_rows.start
     for prior in problem.priors:
         rows = jacobian[row:row + len(prior.whitener)]
-        part = "given " + ", ".join(prior.keys)
+        part = say("given {keys}", keys=", ".join(prior.keys))
         value = rows @ solved
         shares[part] = shares.get(part, 0.0) + float(np.sum(value ** 2))
         row += len(prior.whitener)
@@ -207,9 +209,9 @@ def _part(assembled: Assembled, observation) -> str:
     frame = assembled.frames[observation.image]
     camera = frame.camera
     if frame.role == "intrinsics":
-        return f"{camera}{VIEWS_PART}"
+        return say("{camera}'s intrinsics views", camera=camera)
     if frame.role == "localize":
-        return f"{frame.position}'s frames"
+        return say("{position}'s frames", position=frame.position)
     return ROLE_PARTS.get(frame.role, frame.role)
 
 

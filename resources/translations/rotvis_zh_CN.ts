@@ -189,14 +189,6 @@
         <translation>正在规划此位置的拍摄…</translation>
     </message>
     <message>
-        <source>the turntable&apos;s readings</source>
-        <translation>转台读数</translation>
-    </message>
-    <message>
-        <source>the calibration so far (axes, intrinsics)</source>
-        <translation>已有的标定（轴线、内参）</translation>
-    </message>
-    <message>
         <source>this position&apos;s own shots</source>
         <translation>此位置自身的拍摄</translation>
     </message>
@@ -1977,10 +1969,6 @@ They will have to be taken again. Go on?</source>
         <translation>正在规划…</translation>
     </message>
     <message>
-        <source>No plan reaches {limit:g}° with these boards, cameras and noises: the most shots give {predicted:.4f}° ({figure}), limited most by the {part} ({share:.0f} % of its variance).</source>
-        <translation>用这些标定板、相机和噪声，没有任何规划能达到 {limit:g}°：最多的拍摄给出 {predicted:.4f}°（{figure}），最大的限制来自 {part}（占其方差的 {share:.0f} %）。</translation>
-    </message>
-    <message>
         <source>the tilt axis in aux1</source>
         <translation>aux1 中的俯仰轴</translation>
     </message>
@@ -2019,6 +2007,10 @@ They will have to be taken again. Go on?</source>
     <message>
         <source>Register shots (the board moved between them)</source>
         <translation>配准拍摄次数（每次之间移动标定板）</translation>
+    </message>
+    <message>
+        <source>No plan reaches {limit:g}° with these boards, cameras and noises: the most shots give {predicted:.4f}° ({figure}), limited most by {part} ({share:.0f} % of its variance).</source>
+        <translation>在这些标定板、相机和噪声下，没有方案能达到 {limit:g}°：拍摄最多时为 {predicted:.4f}°（{figure}），主要受限于{part}（占其方差的 {share:.0f} %）。</translation>
     </message>
     <message>
         <source>Planned: rig shots every {rig:g}° of pan, {register} register places, the pan sweep every {pan:g}°, the tilt sweep every {tilt:g}°{views}. Predicted: the axes&apos; directions to {direction:.4f}° ({figure}; the calibration will write at most {at_most:.4f}°, 19 times in 20), their positions to {position:.3f} mm.</source>
@@ -3436,6 +3428,46 @@ They will have to be taken again. Go on?</source>
     <message>
         <source>from simulated images (the digital twin)</source>
         <translation>来自仿真图像（数字孪生）</translation>
+    </message>
+    <message>
+        <source>turntable readings</source>
+        <translation>转台读数</translation>
+    </message>
+    <message>
+        <source>rig shots</source>
+        <translation>相机组拍摄</translation>
+    </message>
+    <message>
+        <source>register shots</source>
+        <translation>配准拍摄</translation>
+    </message>
+    <message>
+        <source>pan sweep</source>
+        <translation>方位扫描</translation>
+    </message>
+    <message>
+        <source>tilt sweep</source>
+        <translation>俯仰扫描</translation>
+    </message>
+    <message>
+        <source>offset sweep</source>
+        <translation>光心偏距扫描</translation>
+    </message>
+    <message>
+        <source>sweep after the move</source>
+        <translation>移动后的扫描</translation>
+    </message>
+    <message>
+        <source>given {keys}</source>
+        <translation>已给定的 {keys}</translation>
+    </message>
+    <message>
+        <source>{camera}&apos;s intrinsics views</source>
+        <translation>{camera} 的内参视图</translation>
+    </message>
+    <message>
+        <source>{position}&apos;s frames</source>
+        <translation>{position} 的帧</translation>
     </message>
     <message>
         <source>the joint adjustment needs the pan axis: no turntable or offset section to start it from</source>

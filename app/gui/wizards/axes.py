@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from app.gui import plots
-from app.gui.i18n import error_sentence
+from app.gui.i18n import error_sentence, translated
 from app.gui.operator_prompt import OperatorPrompt
 from app.gui.qt import QtCore, QtWidgets, opengl_available, pyqtgraph
 from app.gui.widgets import (
@@ -223,10 +223,10 @@ class SourcePage(QtWidgets.QWizardPage):
         if not isinstance(planned, Searched):
             self.plan_note.setText(self.tr(
                 "No plan reaches {limit:g}° with these boards, cameras and noises: the most "
-                "shots give {predicted:.4f}° ({figure}), limited most by the {part} "
-                "({share:.0f} % of its variance).").format(
+                "shots give {predicted:.4f}° ({figure}), limited most by {part} ({share:.0f} % "
+                "of its variance).").format(
                 limit=planned.limit, predicted=planned.predicted,
-                figure=self.axis_named(planned.worst), part=planned.largest.part,
+                figure=self.axis_named(planned.worst), part=translated(planned.largest.part),
                 share=100 * planned.largest.fraction))
             return
         choices, sigmas = planned.choices, planned.prediction.sigmas

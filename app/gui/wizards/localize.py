@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from app.gui import plots
-from app.gui.i18n import error_sentence
+from app.gui.i18n import error_sentence, translated
 from app.gui.qt import QtCore, QtGui, QtWidgets, opengl_available, pyqtgraph
 from app.gui.stopping import StopButton
 from app.gui.widgets import (
@@ -402,16 +402,15 @@ class CapturePage(QtWidgets.QWizardPage):
     def _show_position_plan(self) -> None:
         """What the plan of the position seen says, with the shots of the position named
         that are captured."""
-        from core.planning.prediction import READINGS_PART
+        from core.planning.position import PLANNED
 
         plan = self.position_plan
         if plan is None:
             return
         if not plan.met:
             part = plan.largest.part
-            what = (self.tr("the turntable's readings") if part == READINGS_PART else
-                    self.tr("the calibration so far (axes, intrinsics)")
-                    if part.startswith("given") else self.tr("this position's own shots"))
+            what = self.tr("this position's own shots") if getattr(
+                part, "params", {}).get("position") == PLANNED else translated(part)
             self.plan_note.setText(self.tr(
                 "Even {shots} shots give {sigma_mm:.3f} mm here: {share:.0f} % of its "
                 "variance comes from {what}.").format(
