@@ -110,7 +110,9 @@ def test_the_simulated_rig_is_the_rig_the_window_was_given(window, qtbot):
 @pytest.mark.small_rig
 def test_live_intrinsics_with_guidance_outliers_and_undistortion(window, qtbot):
     """The simulated operator holds the board; new poses held still are taken
-    automatically, the coverage and the hint follow; a view left out is left out."""
+    automatically, the coverage and the hint follow; the focal lengths' budget says
+    whether the views meet the requirement and which view to take next; a view left out
+    is left out."""
     import yaml
 
     wizard = window.open_intrinsics()
@@ -122,6 +124,15 @@ def test_live_intrinsics_with_guidance_outliers_and_undistortion(window, qtbot):
     qtbot.waitUntil(lambda: len(live.guide.views) >= 12, timeout=120000)
     assert live.view.frames_per_second > 0 and live.hint.text() != first_hint
     assert live.guide.coverage().covered_fraction > 0.9
+    live.automatic.setChecked(False)  # the views stay as they are: the budget of these
+    live.requirement.setValue(1)  # a requirement these views do not meet: the next view
+    qtbot.waitUntil(lambda: live.advice is not None and live.advice.limit_ppm == 1
+                    and live.advice.views == len(live.guide.views), timeout=60000)
+    assert not live.advice.met and live.advice.next_ppm < live.advice.written_ppm
+    assert "The view that lowers it most: the board at the " in live.budget_note.text()
+    live.requirement.setValue(100000)
+    qtbot.waitUntil(lambda: live.advice.limit_ppm == 100000, timeout=60000)
+    assert live.advice.met and "the 100000 ppm asked is met" in live.budget_note.text()
     live.writer.waitForDone()  # each view written off the UI thread, in order
     manifest = yaml.safe_load(live.manifest.read_text())  # written after every view
     assert len(manifest["frames"]) == len(live.guide.views) and "simulated" in manifest

@@ -477,3 +477,39 @@ def test_a_position_seen_is_planned_to_the_fewest_shots_that_reach_the_accuracy(
     cameras_only = Calibration().with_results(list(prediction.calibration.cameras.values()))
     with pytest.raises(InputError, match="turntable axes"):
         at_most(1, cameras_only)
+
+
+def test_a_live_capture_is_asked_for_the_view_that_lowers_the_focal_lengths_sigma_most():
+    """The live intrinsics capture's budget (`core.planning.intrinsics_views`): from five
+    views of the twin's main camera (0.02 px of noise), the view asked for lowers the
+    focal lengths' σ, and more than one of the views taken again would; a requirement
+    the views meet asks for none; fewer than LEAST_VIEWS are refused."""
+    from core.planning.intrinsics_views import (
+        LEAST_VIEWS,
+        advise,
+        focal_ppm,
+        predict_views,
+        quick_model,
+    )
+    from core.twin.poses import board_views
+    from core.twin.rig import default_rig
+    from core.twin.scenarios import CALIBRATION_BOARD as board
+
+    model = default_rig().cameras["main"].model
+    noise = np.random.default_rng(4)
+    views = [model.project(board.object_points() @ rotation.T + translation)
+             + noise.normal(0.0, NOISE_PX, (board.point_count, 2))
+             for rotation, translation in board_views(model, board, 5,
+                                                      np.random.default_rng(3))]
+    advice = advise("main", board, views, model.image_size, 1.0)
+    assert not advice.met and advice.views == 5 and advice.next_ppm < advice.written_ppm
+    assert advice.next_region and advice.next_points.shape == (board.point_count, 2)
+    fitted, noise_px = quick_model(board, views, model.image_size)
+    again = focal_ppm(predict_views("main", fitted, board, [*views, views[0]], noise_px),
+                      "main")
+    assert advice.next_ppm < again < advice.written_ppm
+    met = advise("main", board, views, model.image_size, 2 * advice.written_ppm)
+    assert met.met and met.next_points is None
+    assert met.written_ppm == pytest.approx(advice.written_ppm)
+    with pytest.raises(ValueError, match="views"):
+        advise("main", board, views[:LEAST_VIEWS - 1], model.image_size, 1.0)

@@ -801,6 +801,10 @@
         <translation>已采集的视图</translation>
     </message>
     <message>
+        <source>Focal lengths to (ppm, one sigma)</source>
+        <translation>焦距精度（ppm，一倍标准差）</translation>
+    </message>
+    <message>
         <source>No board in view: nothing taken.</source>
         <translation>视野内没有标定板：未采集。</translation>
     </message>
@@ -811,6 +815,22 @@
     <message>
         <source>{views} views; {covered:.0f} % of the image covered; written to {folder}</source>
         <translation>{views} 幅视图；图像覆盖 {covered:.0f} %；已写入 {folder}</translation>
+    </message>
+    <message>
+        <source>From {count} views on, the focal lengths&apos; σ is predicted here, and the view that lowers it most is asked for.</source>
+        <translation>拍满 {count} 个视图后，这里会预测焦距的 σ，并提示最能降低它的下一个视图。</translation>
+    </message>
+    <message>
+        <source>The focal lengths to ±{ppm:.0f} ppm (as the calibration will write them at most, 19 times in 20): the {limit:g} ppm asked is met.</source>
+        <translation>焦距精度为 ±{ppm:.0f} ppm（标定 20 次中有 19 次写入的值不超过此值）：已达到所要求的 {limit:g} ppm。</translation>
+    </message>
+    <message>
+        <source>{region}, {tilt}</source>
+        <translation>{region}，{tilt}</translation>
+    </message>
+    <message>
+        <source>The focal lengths to ±{ppm:.0f} ppm, {limit:g} asked. The view that lowers it most: the board at the {where} (with it ±{next_ppm:.0f} ppm).</source>
+        <translation>焦距精度为 ±{ppm:.0f} ppm，要求 {limit:g} ppm。最能降低它的视图：标定板放在图像的{where}（加上它为 ±{next_ppm:.0f} ppm）。</translation>
     </message>
 </context>
 <context>

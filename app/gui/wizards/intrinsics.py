@@ -30,6 +30,7 @@ from app.gui.widgets import (
     chosen_path,
     commit_results,
     fit_rows,
+    number_box,
     offer_export,
     show_warnings,
     warnings_label,
@@ -246,6 +247,14 @@ class LivePage(QtWidgets.QWizardPage):
         remove.clicked.connect(self._remove)
         self.status = QtWidgets.QLabel()
         self.status.setWordWrap(True)
+        self.requirement = number_box(100, 1, 100000, 10, 0)  # the focal lengths', ppm
+        self.requirement.valueChanged.connect(lambda _: self._advise())
+        self.budget_note = QtWidgets.QLabel()  # what the budget says of the views so far
+        self.budget_note.setWordWrap(True)
+        self.advice = None  # `core.planning.intrinsics_views.ViewAdvice` of the views now
+        self.adviser = QtCore.QThreadPool()  # one at a time: the newest views' wins
+        self.adviser.setMaxThreadCount(1)
+        self._advising: list[JobWorker] = []
         side = QtWidgets.QVBoxLayout()
         side.addWidget(QtWidgets.QLabel(self.tr("Views taken")))
         side.addWidget(self.taken, 1)
@@ -257,9 +266,12 @@ class LivePage(QtWidgets.QWizardPage):
         buttons.addWidget(self.capture_button)
         buttons.addWidget(self.automatic)
         buttons.addStretch(1)
+        buttons.addWidget(QtWidgets.QLabel(self.tr("Focal lengths to (ppm, one sigma)")))
+        buttons.addWidget(self.requirement)
         layout = QtWidgets.QVBoxLayout(self)
         layout.addLayout(row, 1)
         layout.addWidget(self.hint)
+        layout.addWidget(self.budget_note)
         layout.addLayout(buttons)
         layout.addWidget(self.status)
         self.guide = self.imageset = self.camera = None
@@ -286,11 +298,13 @@ class LivePage(QtWidgets.QWizardPage):
         self.guide = CaptureGuide(size, target.pattern_size)
         self._numbered, self._writes = 0, []
         self.taken.clear()
+        self.advice = None
         self._show_guidance()
         self.view.start(self.camera, target, self.status.setText)
 
     def cleanupPage(self) -> None:
         self.view.stop()
+        self.adviser.clear()
 
     def _frame(self, points) -> None:
         self._image = self.view.frame  # at the camera's depth: saved as it is
@@ -372,6 +386,7 @@ class LivePage(QtWidgets.QWizardPage):
         coverage = self.guide.coverage()
         self.view.show_coverage(coverage.counts, self.guide.image_size)
         self.hint.setText(hint_text(self.guide.hint()))
+        self._advise()
         if self.imageset is None:
             self.status.setText(self.tr("No view taken yet."))
             return
@@ -379,6 +394,57 @@ class LivePage(QtWidgets.QWizardPage):
                                     "written to {folder}").format(
             views=len(self.guide.views), covered=100 * coverage.covered_fraction,
             folder=self.imageset.folder))
+
+    def _advise(self) -> None:
+        """What the budget of the focal lengths says of the views so far, worked out off
+        the UI thread (`core.planning.intrinsics_views.advise`, a second or two): their
+        σ against the requirement, and the next view to take where they fall short."""
+        from core.jobs import Progress
+        from core.planning.intrinsics_views import LEAST_VIEWS, advise
+
+        if self.guide is None:
+            return
+        views = list(self.guide.views)
+        if len(views) < LEAST_VIEWS:
+            self.budget_note.setText(self.tr(
+                "From {count} views on, the focal lengths' σ is predicted here, and the view "
+                "that lowers it most is asked for.").format(count=LEAST_VIEWS))
+            return
+        camera, target, size = self.camera_name, self.target, self.guide.image_size
+        limit = self.requirement.value()
+
+        def job():
+            yield Progress("planning", 0, 1)
+            return advise(camera, target, views, size, limit)
+
+        worker = JobWorker(job)
+        worker.signals.finished.connect(self._advised)
+        worker.signals.failed.connect(self.budget_note.setText)
+        self._advising.append(worker)  # kept until its signals are handled
+        self.adviser.clear()  # an advice still waiting is of fewer views: this one instead
+        self.adviser.start(worker)
+
+    def _advised(self, advice) -> None:
+        """The advice, where it is of the views taken now (another view taken or removed
+        since: the newer advice follows)."""
+        if self.guide is None or advice.views != len(self.guide.views):
+            return
+        self.advice = advice
+        if advice.met:
+            self.budget_note.setText(self.tr(
+                "The focal lengths to ±{ppm:.0f} ppm (as the calibration will write them at "
+                "most, 19 times in 20): the {limit:g} ppm asked is met.").format(
+                ppm=advice.written_ppm, limit=advice.limit_ppm))
+            return
+        where = region_words()[advice.next_region]
+        if advice.next_tilt:
+            where = self.tr("{region}, {tilt}").format(region=where,
+                                                      tilt=tilt_words()[advice.next_tilt])
+        self.budget_note.setText(self.tr(
+            "The focal lengths to ±{ppm:.0f} ppm, {limit:g} asked. The view that lowers it "
+            "most: the board at the {where} (with it ±{next_ppm:.0f} ppm).").format(
+            ppm=advice.written_ppm, limit=advice.limit_ppm, where=where,
+            next_ppm=advice.next_ppm))
 
     def isComplete(self) -> bool:
         return self.guide is not None and len(self.guide.views) >= MIN_VIEWS
@@ -388,23 +454,37 @@ class LivePage(QtWidgets.QWizardPage):
 
     def validatePage(self) -> bool:
         self.view.stop()
+        self.adviser.clear()
         self.writer.waitForDone()  # the set complete on disk before it is calibrated
         return True
+
+
+def region_words() -> dict[str, str]:
+    """The image's regions (`core.procedures.capture_guide.REGIONS`) in the operator's
+    language."""
+    translate = QtCore.QCoreApplication.translate
+    return {"top left": translate("Hint", "top left"), "top": translate("Hint", "top"),
+            "top right": translate("Hint", "top right"), "left": translate("Hint", "left"),
+            "centre": translate("Hint", "centre"), "right": translate("Hint", "right"),
+            "bottom left": translate("Hint", "bottom left"),
+            "bottom": translate("Hint", "bottom"),
+            "bottom right": translate("Hint", "bottom right")}
+
+
+def tilt_words() -> dict[str, str]:
+    """The board's tilts (`core.procedures.capture_guide.TILTS`) in the operator's
+    language."""
+    translate = QtCore.QCoreApplication.translate
+    return {"left": translate("Hint", "turn the board's left edge away from the camera"),
+            "right": translate("Hint", "turn the board's right edge away from the camera"),
+            "up": translate("Hint", "tip the board's top edge away from the camera"),
+            "down": translate("Hint", "tip the board's bottom edge away from the camera")}
 
 
 def hint_text(hint) -> str:
     """A `core.procedures.capture_guide.Hint` in the operator's language."""
     translate = QtCore.QCoreApplication.translate
-    regions = {"top left": translate("Hint", "top left"), "top": translate("Hint", "top"),
-               "top right": translate("Hint", "top right"), "left": translate("Hint", "left"),
-               "centre": translate("Hint", "centre"), "right": translate("Hint", "right"),
-               "bottom left": translate("Hint", "bottom left"),
-               "bottom": translate("Hint", "bottom"),
-               "bottom right": translate("Hint", "bottom right")}
-    tilts = {"left": translate("Hint", "turn the board's left edge away from the camera"),
-             "right": translate("Hint", "turn the board's right edge away from the camera"),
-             "up": translate("Hint", "tip the board's top edge away from the camera"),
-             "down": translate("Hint", "tip the board's bottom edge away from the camera")}
+    regions, tilts = region_words(), tilt_words()
     if hint.kind == "region":
         return translate("Hint", "Hold the board so that it reaches the {region} of the "
                          "image.").format(region=regions[hint.detail])
