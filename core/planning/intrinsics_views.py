@@ -26,6 +26,7 @@ from core.calibration.provenance import Provenance
 from core.detection.images import Detection
 from core.formats.imageset import CameraEntry, Frame, ImageSet
 from core.geometry.camera import CameraModel
+from core.geometry.kinematics import Pose
 from core.geometry.targets import Target
 from core.planning.noises import Noises
 from core.planning.prediction import Prediction, predict
@@ -40,13 +41,16 @@ class ViewAdvice:
     """What the views so far give the focal lengths: the larger of fx's and fy's σ as the
     calibration will write it at most 19 times in 20 (`written_ppm`, parts per million
     of fx), whether that meets `limit_ppm`, and, where it does not, the next view asked
-    for (its points, N x 2 px, its region of the image and the edge turned away, as
-    `core.procedures.capture_guide` names them) and the σ with it (`next_ppm`)."""
+    for (the board's pose in the camera, x_camera = R x_board + t in mm; its points as the
+    quick model projects them, N x 2 px; its region of the image and the edge turned
+    away, as `core.procedures.capture_guide` names them) and the σ with it
+    (`next_ppm`)."""
 
     views: int
     written_ppm: float
     limit_ppm: float
     met: bool
+    next_pose: Pose | None = None
     next_points: np.ndarray | None = None
     next_region: str | None = None
     next_tilt: str | None = None
@@ -111,10 +115,10 @@ def advise(camera: str, target: Target, views: list[np.ndarray],
         ppm = focal_ppm(predict_views(camera, model, target, [*views, points], noise_px),
                         camera)
         if best is None or ppm < best[0]:
-            best = (ppm, points)
-    ppm, points = best
+            best = (ppm, Pose(rotation, translation), points)
+    ppm, pose, points = best
     width, height = image_size
     centre = points.mean(axis=0)
     region = REGIONS[(min(int(3 * centre[0] / width), 2), min(int(3 * centre[1] / height), 2))]
-    return ViewAdvice(len(views), now, limit_ppm, False, points, region,
+    return ViewAdvice(len(views), now, limit_ppm, False, pose, points, region,
                       tilt_direction(points, target.pattern_size, width), ppm)
