@@ -295,7 +295,11 @@ def tour_intrinsics(window, folder: Path) -> list[Path]:
     live = wizard.page(1)
     wait_until(lambda: live.guide is not None and len(live.guide.views) >= 7, 180,
                "taking seven live views")
+    live.automatic.setChecked(False)  # the views the budget's advice is of, kept
+    wait_until(lambda: live.advice is not None
+               and live.advice.views == len(live.guide.views), 60, "the focal lengths' budget")
     shots.append(_shoot(wizard, folder / "intrinsics_2_live.png"))
+    live.automatic.setChecked(True)
     wizard.next()
     shots.append(_shoot(wizard, folder / "intrinsics_3_calibrating.png"))
     wait_until(lambda: wizard.currentId() == 3, 300, "the intrinsics calibration")
