@@ -443,10 +443,12 @@ def test_the_search_answers_the_largest_plan_where_raising_what_limits_runs_out(
 
 
 def test_a_position_seen_is_planned_to_the_fewest_shots_that_reach_the_accuracy(full_plan):
-    """The localize wizard's plan of the position it sees (`core.planning.position`): the
-    fewest shots whose σ is written within the limit 19 times in 20, one fewer not; the
-    σ falls with the shots until the calibration so far limits it; refused in one line
-    without the turntable's axes."""
+    """The localize wizard's plan of the position it sees (`core.planning.position`): its
+    shots as many as the chain's, the σ the whole chain predicts for that position
+    (within 5 %: through the calibration so far, the axes' and intrinsics' covariance
+    carry what the chain's other frames give it); the fewest shots whose σ is written
+    within the limit 19 times in 20, one fewer not; the σ falls with the shots until the
+    calibration so far limits it; refused in one line without the turntable's axes."""
     from core.calibration.document import Calibration
     from core.errors import InputError
     from core.planning.position import MOST_SHOTS, PLANNED, plan_position, predict_position
@@ -462,6 +464,10 @@ def test_a_position_seen_is_planned_to_the_fewest_shots_that_reach_the_accuracy(
                                 frame.pan_deg, frame.tilt_deg, shots, noises
                                 ).written_at_most(name)
 
+    shots = sum(f.position == "P03" for f, _ in planned.frames)
+    alone = predict_position(prediction.calibration, target, seen.points_px, seen.image_size,
+                             frame.pan_deg, frame.tilt_deg, shots, noises).sigmas[name].value
+    assert alone == pytest.approx(prediction.sigmas["positions.P03_mm"].value, rel=0.05)
     one, floor = at_most(1), at_most(MOST_SHOTS)
     assert floor < one / 1.5
     limit = floor + 0.3 * (one - floor)
