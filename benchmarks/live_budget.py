@@ -57,7 +57,7 @@ def drawn(model, count: int, rng, noise_px: float) -> list[np.ndarray]:
             for rotation, translation in board_views(model, BOARD, count, rng)]
 
 
-def calibrated_sigmas(views: list[np.ndarray], noise_px: float):
+def calibrated_sigmas(views: list[np.ndarray]):
     """The σ the joint adjustment writes for the views, from their quick calibration."""
     model, noise = quick_model(BOARD, views, default_rig().cameras["main"].model.image_size)
     prediction = predict_views("main", model, BOARD, views, noise)
@@ -87,7 +87,7 @@ def promise(seeds: int, views: int, noise_px: float) -> None:
     for seed in range(seeds):
         taken = drawn(default_rig().cameras["main"].model, views,
                       np.random.default_rng(seed), noise_px)
-        prediction, calibration = calibrated_sigmas(taken, noise_px)
+        prediction, calibration = calibrated_sigmas(taken)
         achieved = sigmas(calibration)
         k = calibration.cameras["main"].model.camera_matrix
         for axis, place in (("fx", (0, 0)), ("fy", (1, 1))):

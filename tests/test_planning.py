@@ -519,3 +519,27 @@ def test_a_live_capture_is_asked_for_the_view_that_lowers_the_focal_lengths_sigm
     assert met.written_ppm == pytest.approx(advice.written_ppm)
     with pytest.raises(ValueError, match="views"):
         advise("main", board, views[:LEAST_VIEWS - 1], model.image_size, 1.0)
+
+
+def test_the_live_captures_sigma_is_the_one_its_views_calibration_writes():
+    """The live capture's budget of ten views (their quick calibration's σ of fx and fy)
+    against the σ the joint adjustment writes for the same views and their errors, over
+    eight seeds (benchmarks/live_budget.py has twenty: 0.94 and 0.93): written over
+    predicted, and error over written, RMS within 0.5-2."""
+    from benchmarks.live_budget import calibrated_sigmas, drawn
+    from core.planning.sigmas import sigmas
+    from core.twin.rig import default_rig
+
+    model = default_rig().cameras["main"].model
+    ratio, z = [], []
+    for seed in range(8):
+        prediction, calibration = calibrated_sigmas(
+            drawn(model, 10, np.random.default_rng(seed), NOISE_PX))
+        written_sigmas = sigmas(calibration)
+        found = calibration.cameras["main"].model.camera_matrix
+        for axis, place in (("fx", (0, 0)), ("fy", (1, 1))):
+            name = f"intrinsics.main.{axis}"
+            ratio.append(written_sigmas[name].value / prediction.sigmas[name].value)
+            z.append((found[place] - model.camera_matrix[place]) / written_sigmas[name].value)
+    assert 0.5 < np.sqrt(np.mean(np.square(ratio))) < 2, ratio
+    assert 0.5 < np.sqrt(np.mean(np.square(z))) < 2, z

@@ -183,9 +183,7 @@ def _cmd_plan_chain(args, progress) -> dict:
             f"{j.worst}'s variance is {j.largest.part} ({100 * j.largest.fraction:.0f} %)"
         ) from None
     prediction, planned = plan.prediction, plan.planned
-    roles: dict[str, int] = {}
-    for frame, _ in planned.frames:
-        roles[frame.role] = roles.get(frame.role, 0) + 1
+    roles = plan.frames_by_role()
     summary = [f"the twin's {args.scenario} scenario, seed {args.seed}: {len(planned.frames)} "
                "frames (" + ", ".join(f"{r} {n}" for r, n in roles.items()) + ")",
                (f"corner noise {noise:g} px" if not noises.by_group else

@@ -430,11 +430,7 @@ def _localization(section: LocalizationSection, figures, solution, corrected, fi
                   ) -> LocalizationSection:
     located = {}
     names = [n for n in section.positions if f"target {n}" in figures.state]
-    centroids = {}
-    for name in names:
-        frame = next(f for f in figures.assembled.frames.values() if f.position == name)
-        centroids[name] = figures.assembled.imageset.targets[frame.target].object_points(
-        ).mean(axis=0)
+    centroids = {name: figures.centroid(name) for name in names}
     xyz, covariance = figures.positions_and_covariance(centroids)
     uncorrected = figures.positions_at(first, centroids)
     for k, name in enumerate(names):

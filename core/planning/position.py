@@ -51,15 +51,16 @@ def predict_position(calibration: Calibration, target, points_px: np.ndarray,
     camera sees at `points_px` (N, 2, px, in the target's order) at the readings
     `pan_deg`, `tilt_deg`, from `shots` shots there, through `calibration`'s main
     camera and turntable sections (given: not calibrated again); InputError where the
-    calibration lacks one of them or it is stale."""
-    cameras = [s for s in calibration.sections() if s.address == "cameras.main"]
+    calibration lacks one of them, and StaleInput where one is stale (as Locate refuses
+    them: `core.pipeline.localize.check_inputs`)."""
+    from core.pipeline.localize import check_inputs
+
+    check_inputs(calibration)  # as Locate will take them: present, current, in main
+    cameras = [calibration.cameras["main"]]
     table = calibration.turntable
-    if not cameras or table is None:
-        raise InputError("a position's σ needs calibration.yaml's main camera intrinsics "
-                         "and turntable axes: calibrate them first")
-    stale = [s.label for s in (*cameras, table) if s.is_stale]
-    if stale:
-        raise InputError(f"{stale[0]} is stale: calibrate it again before planning a position")
+    if table is None:  # the offset step's pan axis alone: no joint section to give
+        raise InputError("a position's σ is planned through calibration.yaml's turntable "
+                         "axes: calibrate them first (the axes step)")
     frames = [Frame(f"planned/{shot}", "main", TARGET, "localize", shot=shot, pan_deg=pan_deg,
                     tilt_deg=tilt_deg, position=PLANNED) for shot in range(shots)]
     detections = [Detection(f.image, True, image_size=tuple(image_size),

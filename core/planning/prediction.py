@@ -259,8 +259,7 @@ def _rows_in_own_unit(figures: JointFigures, name: str) -> np.ndarray:
                                 figures.offset_keys(moved))
     if section == "positions":
         position = rest[0].removesuffix("_mm")
-        frame = next(f for f in figures.assembled.frames.values() if f.position == position)
-        centroid = figures.assembled.imageset.targets[frame.target].object_points().mean(axis=0)
+        centroid = figures.centroid(position)
         return figures.gradient(lambda s: figures.positions_at(s, {position: centroid})[
             position], [f"target {position}"] + figures.main_keys())
     raise KeyError(name)

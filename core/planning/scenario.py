@@ -15,6 +15,7 @@ The plan file (YAML):
 from __future__ import annotations
 
 import os
+from collections import Counter
 from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
 
@@ -44,6 +45,10 @@ class PlannedScenario:
     planned: ProjectedSet
     prediction: Prediction
     notes: list[str]
+
+    def frames_by_role(self) -> dict[str, int]:
+        """How many frames the plan takes of each role, in the order they come."""
+        return dict(Counter(frame.role for frame, _ in self.planned.frames))
 
 
 def predict_scenario(scenario: str, seed: int, rig: Rig, choices: PlanChoices,
@@ -140,9 +145,7 @@ def plan_sequence(plan: PlannedScenario, hardware: HardwareConfig, rig: Rig
     by every camera of its step on a real rig. Returns it and the frames it leaves to the
     operator ({role: frames}: intrinsics views held by hand, localized positions, the
     sweep after the offset's move: `BY_THE_OPERATOR`)."""
-    roles: dict[str, int] = {}
-    for frame, _ in plan.planned.frames:
-        roles[frame.role] = roles.get(frame.role, 0) + 1
+    roles = plan.frames_by_role()
     targets = plan.planned.imageset.targets
     choices, turntable = plan.choices, hardware.turntable.to_spec()
     missing = sorted({f.camera for f, _ in plan.planned.frames if f.role not in

@@ -23,7 +23,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
-from core.planning.prediction import VIEWS_PART, Prediction
+from core.planning.prediction import READINGS_PART, ROLE_PARTS, VIEWS_PART, Prediction
 from core.planning.requirements import Judgement, judged
 from core.twin.scenarios import PlanChoices
 
@@ -41,9 +41,10 @@ LEVELS = {  # each choice's values, from the fewest shots to the most
 }
 LARGEST = PlanChoices(**{name: levels[-1] for name, levels in LEVELS.items()})
 VIEWS = "intrinsics_views"  # a knob (VIEWS, camera): that camera's views
-KNOBS = {"rig shots": "rig_pan_step_deg", "register shots": "register_places",
-         "pan sweep": "pan_sweep_step_deg", "tilt sweep": "tilt_sweep_step_deg",
-         "offset sweep": "offset_sweep_step_deg"}
+KNOBS = {ROLE_PARTS[role]: knob for role, knob in (  # a part of the chain: its choice
+    ("rig", "rig_pan_step_deg"), ("register", "register_places"),
+    ("axis-pan", "pan_sweep_step_deg"), ("axis-tilt", "tilt_sweep_step_deg"),
+    ("offset", "offset_sweep_step_deg"))}
 MOST_STEPS = sum(len(levels) for levels in LEVELS.values())
 
 
@@ -74,7 +75,7 @@ def knob_for(part: str, figure: str) -> str | None:
         return f"{VIEWS} {part.removesuffix(VIEWS_PART)}"
     if part.endswith("'s frames"):
         return "shots_per_position"
-    if part == "turntable readings":
+    if part == READINGS_PART:
         if figure.startswith("positions."):
             return "shots_per_position"
         if figure.startswith("offset."):

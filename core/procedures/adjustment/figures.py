@@ -136,6 +136,12 @@ class JointFigures:
 
     # --- positions ---------------------------------------------------------------------
 
+    def centroid(self, position: str) -> np.ndarray:
+        """The centroid (mm, in the target's frame) of the target localized at `position`
+        (the target of its first frame)."""
+        frame = next(f for f in self.assembled.frames.values() if f.position == position)
+        return self.assembled.imageset.targets[frame.target].object_points().mean(axis=0)
+
     def positions_at(self, state: State, centroids: dict[str, np.ndarray]
                      ) -> dict[str, np.ndarray]:
         """Every position's centroid in main at another `state` (mm)."""
